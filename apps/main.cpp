@@ -1,0 +1,69 @@
+// rocklab: the command-line front end. It only dispatches subcommands to the libraries and maps
+// errors to exit codes: 0 ok, 2 bad input (a config, a data file, an option), 1 a failure while
+// running. Errors go to stderr as "rocklab: error: ...".
+#include <iostream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "apps/app_context.hpp"
+#include "core/error.hpp"
+#include "core/version.hpp"
+
+namespace {
+
+constexpr int kExitInput = 2;
+constexpr int kExitFailure = 1;
+
+void PrintError(const std::string& message) {
+  std::cerr << "rocklab: error: " << message << '\n';
+}
+
+std::string VersionText() {
+  return fmt::format("rocklab {}\n", rocklab::core::kVersion);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using rocklab::apps::AppContext;
+  CLI::App app{
+      "rocklab: reduce Split-Hopkinson bar and high-speed camera records, simulate rock tests "
+      "with a heterogeneous bonded-particle DEM, and calibrate the DEM to the lab.",
+      "rocklab"};
+  app.set_version_flag("--version", VersionText(), "Print the version and exit");
+  AppContext context;
+  app.add_flag("-q,--quiet", context.quiet, "No progress output");
+  app.add_flag("-f,--force", context.force, "Replace an existing output folder");
+  app.require_subcommand(0, 1);
+  app.footer(
+      "Subcommands arrive with their modules (shpb, static, dic, dem, calibrate, synth, "
+      "experiment). Exit codes: 0 ok, 2 bad input, 1 failure while running.");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    PrintError(std::string(e.what()) + " (see 'rocklab --help')");
+    return kExitInput;
+  } catch (const rocklab::core::InputError& e) {
+    for (const auto& error : e.errors()) PrintError(error.ToString());
+    return kExitInput;
+  } catch (const rocklab::core::NumericalError& e) {
+    PrintError(e.what());
+    return kExitFailure;
+  } catch (const std::exception& e) {
+    PrintError(e.what());
+    return kExitFailure;
+  }
+  if (argc == 1) {
+    std::cout << app.help();
+  }
+  return 0;
+}

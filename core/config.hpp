@@ -1,0 +1,757 @@
+// TOML configuration read into typed structs through a declared schema.
+//
+// Each options struct declares its keys once, in a static Describe function:
+//
+//   struct GridOptions {
+//     int subset_radius = 10;  // px
+//     double step = 5.0;       // px
+//     static void Describe(core::Schema<GridOptions>& s) {
+//       s.Field("subset_radius", &GridOptions::subset_radius, "half width of a subset")
+//           .Unit("px").Min(1);
+//       s.Field("step", &GridOptions::step, "distance between points").Unit("px").Above(0);
+//     }
+//   };
+//
+// The declaration gives the reader (required and optional keys, defaults from the in-class
+// initialisers, type and range checks, unknown keys rejected with the nearest valid name),
+// the echo of the effective configuration into summary.json (ToJson), and the key table of
+// docs/ (Markdown). Nested tables are declared with Table (a struct with its own Describe),
+// arrays of tables ([[gauge]]) with TableArray. A struct may add cross-key rules in
+//   void Validate(core::TableChecker& check) const;
+// Every problem in a file is collected and reported at once as a core::InputError, each as
+// "scene.toml:14: bond.tensile_strength = -1: must be > 0".
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <concepts>
+#include <filesystem>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <toml++/toml.h>
+
+#include "core/error.hpp"
+#include "core/suggest.hpp"
+
+namespace rocklab::core {
+
+// A parsed TOML document, with the name used in messages and the folder that relative paths in
+// it are resolved against.
+class ConfigDocument {
+ public:
+  // Reads and parses a file; a missing file or a syntax error is an InputError with the line.
+  static ConfigDocument Load(const std::filesystem::path& path);
+  // Parses text; `name` stands for the file in messages, `base_dir` resolves relative paths.
+  static ConfigDocument Parse(std::string_view text, std::string name,
+                              std::filesystem::path base_dir = ".");
+
+  const toml::table& root() const { return *root_; }
+  const std::string& name() const { return name_; }
+  const std::filesystem::path& base_dir() const { return base_dir_; }
+
+ private:
+  std::shared_ptr<const toml::table> root_;
+  std::string name_;
+  std::filesystem::path base_dir_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Enums as strings, in one place per enum:
+//   template <> struct core::EnumNames<Bridge> {
+//     static constexpr std::array<std::pair<Bridge, std::string_view>, 3> kValues{{
+//         {Bridge::kQuarter, "quarter"}, {Bridge::kHalf, "half"}, {Bridge::kFull, "full"}}};
+//   };
+template <class E>
+struct EnumNames;
+
+template <class E>
+concept NamedEnum = std::is_enum_v<E> && requires { EnumNames<E>::kValues; };
+
+template <NamedEnum E>
+std::string_view EnumToString(E value) {
+  for (const auto& [v, name] : EnumNames<E>::kValues) {
+    if (v == value) return name;
+  }
+  return "?";
+}
+
+template <NamedEnum E>
+std::optional<E> EnumFromString(std::string_view text) {
+  for (const auto& [v, name] : EnumNames<E>::kValues) {
+    if (name == text) return v;
+  }
+  return std::nullopt;
+}
+
+template <NamedEnum E>
+std::vector<std::string> EnumChoices() {
+  std::vector<std::string> out;
+  for (const auto& entry : EnumNames<E>::kValues) out.emplace_back(entry.second);
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Value codecs: TOML node <-> C++ value, JSON for the echo, a type name for the docs.
+
+struct DecodeContext {
+  const ConfigDocument* doc = nullptr;
+};
+
+// The text of a node for messages: 12.5, "abc", [1, 2], { ... }.
+std::string NodeText(const toml::node& node);
+// Where a node is: the document name and the node's line.
+Location NodeLocation(const ConfigDocument& doc, const toml::node& node, std::string key);
+
+template <class V>
+struct ValueCodec;
+
+template <class V>
+concept Codec = requires { ValueCodec<V>::TypeName(); };
+
+template <>
+struct ValueCodec<bool> {
+  static std::optional<std::string> Decode(const toml::node& n, bool& out, const DecodeContext&);
+  static nlohmann::json Encode(bool v) { return v; }
+  static std::string TypeName() { return "boolean"; }
+};
+
+template <>
+struct ValueCodec<double> {
+  static std::optional<std::string> Decode(const toml::node& n, double& out, const DecodeContext&);
+  static nlohmann::json Encode(double v) { return v; }
+  static std::string TypeName() { return "number"; }
+};
+
+template <>
+struct ValueCodec<std::int64_t> {
+  static std::optional<std::string> Decode(const toml::node& n, std::int64_t& out,
+                                           const DecodeContext&);
+  static nlohmann::json Encode(std::int64_t v) { return v; }
+  static std::string TypeName() { return "integer"; }
+};
+
+// Every other integer type goes through int64 with a range check.
+template <std::integral I>
+  requires(!std::same_as<I, bool> && !std::same_as<I, std::int64_t>)
+struct ValueCodec<I> {
+  static std::optional<std::string> Decode(const toml::node& n, I& out, const DecodeContext& c) {
+    std::int64_t wide = 0;
+    if (auto err = ValueCodec<std::int64_t>::Decode(n, wide, c)) return err;
+    if (!std::in_range<I>(wide)) {
+      return "expected an integer between " + std::to_string(std::numeric_limits<I>::min()) +
+             " and " + std::to_string(std::numeric_limits<I>::max());
+    }
+    out = static_cast<I>(wide);
+    return std::nullopt;
+  }
+  static nlohmann::json Encode(I v) { return v; }
+  static std::string TypeName() { return "integer"; }
+};
+
+template <>
+struct ValueCodec<std::string> {
+  static std::optional<std::string> Decode(const toml::node& n, std::string& out,
+                                           const DecodeContext&);
+  static nlohmann::json Encode(const std::string& v) { return v; }
+  static std::string TypeName() { return "string"; }
+};
+
+// A path; relative paths are resolved against the folder of the config file.
+template <>
+struct ValueCodec<std::filesystem::path> {
+  static std::optional<std::string> Decode(const toml::node& n, std::filesystem::path& out,
+                                           const DecodeContext& c);
+  static nlohmann::json Encode(const std::filesystem::path& v) { return v.string(); }
+  static std::string TypeName() { return "path"; }
+};
+
+std::optional<std::string> DecodeEnumText(const toml::node& n, std::string& text);
+std::string ChoicesMessage(std::string_view got, const std::vector<std::string>& choices);
+
+template <NamedEnum E>
+struct ValueCodec<E> {
+  static std::optional<std::string> Decode(const toml::node& n, E& out, const DecodeContext&) {
+    std::string text;
+    if (auto err = DecodeEnumText(n, text)) return err;
+    if (auto v = EnumFromString<E>(text)) {
+      out = *v;
+      return std::nullopt;
+    }
+    return ChoicesMessage(text, EnumChoices<E>());
+  }
+  static nlohmann::json Encode(E v) { return std::string(EnumToString(v)); }
+  static std::string TypeName() {
+    std::string out = "one of";
+    for (const auto& c : EnumChoices<E>()) out += " \"" + c + "\"";
+    return out;
+  }
+};
+
+template <Codec X>
+struct ValueCodec<std::vector<X>> {
+  static std::optional<std::string> Decode(const toml::node& n, std::vector<X>& out,
+                                           const DecodeContext& c) {
+    const toml::array* array = n.as_array();
+    if (array == nullptr) return "expected an array of " + ValueCodec<X>::TypeName();
+    std::vector<X> values(array->size());
+    for (std::size_t i = 0; i < array->size(); ++i) {
+      if (auto err = ValueCodec<X>::Decode(*array->get(i), values[i], c)) {
+        return "element " + std::to_string(i) + ": " + *err;
+      }
+    }
+    out = std::move(values);
+    return std::nullopt;
+  }
+  static nlohmann::json Encode(const std::vector<X>& v) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& x : v) out.push_back(ValueCodec<X>::Encode(x));
+    return out;
+  }
+  static std::string TypeName() { return "array of " + ValueCodec<X>::TypeName(); }
+};
+
+template <Codec X, std::size_t N>
+struct ValueCodec<std::array<X, N>> {
+  static std::optional<std::string> Decode(const toml::node& n, std::array<X, N>& out,
+                                           const DecodeContext& c) {
+    const toml::array* array = n.as_array();
+    if (array == nullptr || array->size() != N) return "expected " + TypeName();
+    std::array<X, N> values{};
+    for (std::size_t i = 0; i < N; ++i) {
+      if (auto err = ValueCodec<X>::Decode(*array->get(i), values[i], c)) {
+        return "element " + std::to_string(i) + ": " + *err;
+      }
+    }
+    out = values;
+    return std::nullopt;
+  }
+  static nlohmann::json Encode(const std::array<X, N>& v) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& x : v) out.push_back(ValueCodec<X>::Encode(x));
+    return out;
+  }
+  static std::string TypeName() {
+    return "array of " + std::to_string(N) + " " + ValueCodec<X>::TypeName();
+  }
+};
+
+// An optional value: absent means std::nullopt (the field's default).
+template <Codec X>
+struct ValueCodec<std::optional<X>> {
+  static std::optional<std::string> Decode(const toml::node& n, std::optional<X>& out,
+                                           const DecodeContext& c) {
+    X value{};
+    if (auto err = ValueCodec<X>::Decode(n, value, c)) return err;
+    out = std::move(value);
+    return std::nullopt;
+  }
+  static nlohmann::json Encode(const std::optional<X>& v) {
+    return v ? ValueCodec<X>::Encode(*v) : nlohmann::json(nullptr);
+  }
+  static std::string TypeName() { return ValueCodec<X>::TypeName(); }
+};
+
+// ---------------------------------------------------------------------------------------------
+// The schema.
+
+template <class T>
+class Schema;
+
+template <class T>
+concept Described = requires(Schema<T>& s) { T::Describe(s); };
+
+// The schema of T, built once from T::Describe.
+template <Described T>
+const Schema<T>& SchemaOf();
+
+// Given to a struct's Validate: reports cross-key problems at the key's line.
+class TableChecker {
+ public:
+  TableChecker(const ConfigDocument& doc, const toml::table& table, std::string prefix,
+               ErrorList& errors)
+      : doc_(doc), table_(table), prefix_(std::move(prefix)), errors_(errors) {}
+  // A problem with `key` of this table (located at the key when it is present).
+  void Fail(std::string_view key, std::string what, std::string expected = {});
+  const ConfigDocument& doc() const { return doc_; }
+  // "bars.density" for key "density" in [bars].
+  std::string Dotted(std::string_view key) const;
+
+ private:
+  const ConfigDocument& doc_;
+  const toml::table& table_;
+  std::string prefix_;
+  ErrorList& errors_;
+};
+
+// Everything Parse needs while walking a document.
+struct ParseState {
+  const ConfigDocument& doc;
+  ErrorList& errors;
+};
+
+std::string DottedKey(std::string_view prefix, std::string_view key);
+std::string TableLabel(std::string_view prefix);  // "[grid]", or "the top level"
+
+namespace internal {
+
+// Range predicates over every number in a value (a scalar, an array, an optional).
+template <class V>
+void ForEachNumber(const V& v, const std::function<void(double)>& fn) {
+  if constexpr (std::is_arithmetic_v<V> && !std::is_same_v<V, bool>) {
+    fn(static_cast<double>(v));
+  } else if constexpr (requires { v.has_value(); *v; }) {
+    if (v.has_value()) ForEachNumber(*v, fn);
+  } else if constexpr (requires { v.begin(); v.end(); } && !std::is_same_v<V, std::string>) {
+    for (const auto& x : v) ForEachNumber(x, fn);
+  }
+}
+
+template <class V>
+concept NumericValue = requires(const V& v) { ForEachNumber(v, [](double) {}); } &&
+                       !std::is_same_v<V, std::string> && !std::is_same_v<V, bool>;
+
+std::string FormatNumber(double v);
+
+}  // namespace internal
+
+// Base of every declared key of T.
+template <class T>
+class FieldBase {
+ public:
+  FieldBase(std::string name, std::string doc) : name_(std::move(name)), doc_(std::move(doc)) {}
+  virtual ~FieldBase() = default;
+  const std::string& name() const { return name_; }
+  const std::string& doc() const { return doc_; }
+  bool required() const { return required_; }
+  virtual bool is_table() const { return false; }
+  // Decodes `node` (nullptr when the key is absent) into `obj`.
+  virtual void Parse(const toml::node* node, const toml::table& parent, std::string_view prefix,
+                     T& obj, ParseState& state) const = 0;
+  virtual nlohmann::json Encode(const T& obj) const = 0;
+  // Rows of the docs key table.
+  virtual void Document(std::string_view prefix, std::string& out) const = 0;
+
+ protected:
+  std::string name_;
+  std::string doc_;
+  bool required_ = false;
+};
+
+// A scalar or array key.
+template <class T, Codec V>
+class ValueField : public FieldBase<T> {
+ public:
+  ValueField(std::string name, V T::*member, std::string doc)
+      : FieldBase<T>(std::move(name), std::move(doc)), member_(member) {}
+
+  ValueField& Required() {
+    this->required_ = true;
+    return *this;
+  }
+  ValueField& Unit(std::string unit) {
+    unit_ = std::move(unit);
+    return *this;
+  }
+  // A rule with its description for messages and docs ("must be > 0").
+  ValueField& Check(std::function<bool(const V&)> ok, std::string rule) {
+    checks_.push_back({std::move(ok), std::move(rule)});
+    return *this;
+  }
+  ValueField& Min(double bound)
+    requires internal::NumericValue<V>
+  {
+    return NumberRule([bound](double x) { return x >= bound; }, ">= " + internal::FormatNumber(bound));
+  }
+  ValueField& Max(double bound)
+    requires internal::NumericValue<V>
+  {
+    return NumberRule([bound](double x) { return x <= bound; }, "<= " + internal::FormatNumber(bound));
+  }
+  ValueField& Above(double bound)
+    requires internal::NumericValue<V>
+  {
+    return NumberRule([bound](double x) { return x > bound; }, "> " + internal::FormatNumber(bound));
+  }
+  ValueField& Below(double bound)
+    requires internal::NumericValue<V>
+  {
+    return NumberRule([bound](double x) { return x < bound; }, "< " + internal::FormatNumber(bound));
+  }
+  ValueField& OneOf(std::vector<std::string> choices)
+    requires std::same_as<V, std::string>
+  {
+    choices_ = std::move(choices);
+    return *this;
+  }
+  ValueField& NonEmpty()
+    requires requires(const V& v) { v.empty(); }
+  {
+    return Check([](const V& v) { return !v.empty(); }, "must not be empty");
+  }
+
+  void Parse(const toml::node* node, const toml::table& parent, std::string_view prefix, T& obj,
+             ParseState& state) const override {
+    const std::string key = DottedKey(prefix, this->name_);
+    if (node == nullptr) {
+      if (this->required_) {
+        Location where{state.doc.name(), static_cast<int>(parent.source().begin.line), 0, key};
+        state.errors.Add(where, "missing required key '" + key + "'",
+                         "expected " + Describe());
+      }
+      return;
+    }
+    const Location where = NodeLocation(state.doc, *node, key);
+    const std::string shown = key + " = " + NodeText(*node);
+    V value{};
+    DecodeContext context{&state.doc};
+    if (auto err = ValueCodec<V>::Decode(*node, value, context)) {
+      state.errors.Add(where, shown, *err + (unit_.empty() ? "" : " (" + unit_ + ")"));
+      return;
+    }
+    if constexpr (std::same_as<V, std::string>) {
+      if (!choices_.empty() &&
+          std::find(choices_.begin(), choices_.end(), value) == choices_.end()) {
+        state.errors.Add(where, shown, ChoicesMessage(value, choices_));
+        return;
+      }
+    }
+    bool ok = true;
+    for (const auto& c : checks_) {
+      if (!c.ok(value)) {
+        state.errors.Add(where, shown, c.rule);
+        ok = false;
+      }
+    }
+    if (ok) obj.*member_ = std::move(value);
+  }
+
+  nlohmann::json Encode(const T& obj) const override { return ValueCodec<V>::Encode(obj.*member_); }
+
+  void Document(std::string_view prefix, std::string& out) const override {
+    std::string rules;
+    for (const auto& c : checks_) rules += (rules.empty() ? "" : "; ") + c.rule;
+    if (!choices_.empty()) {
+      std::string list;
+      for (const auto& c : choices_) list += (list.empty() ? "\"" : ", \"") + c + "\"";
+      rules += (rules.empty() ? "one of " : "; one of ") + list;
+    }
+    std::string def = "required";
+    if (!this->required_) {
+      T fresh{};
+      nlohmann::json v = ValueCodec<V>::Encode(fresh.*member_);
+      def = v.is_null() ? "unset" : "`" + v.dump() + "`";
+    }
+    out += "| `" + DottedKey(prefix, this->name_) + "` | " + ValueCodec<V>::TypeName() + " | " +
+           def + " | " + (unit_.empty() ? "-" : unit_) + " | " + (rules.empty() ? "-" : rules) +
+           " | " + this->doc_ + " |\n";
+  }
+
+ private:
+  struct Rule {
+    std::function<bool(const V&)> ok;
+    std::string rule;
+  };
+  ValueField& NumberRule(std::function<bool(double)> pred, const std::string& bound) {
+    return Check(
+        [pred](const V& v) {
+          bool all = true;
+          internal::ForEachNumber(v, [&](double x) { all = all && pred(x); });
+          return all;
+        },
+        "must be " + bound);
+  }
+  std::string Describe() const {
+    std::string out = ValueCodec<V>::TypeName();
+    if (!unit_.empty()) out += " in " + unit_;
+    if (!this->doc_.empty()) out += " (" + this->doc_ + ")";
+    return out;
+  }
+
+  V T::*member_;
+  std::string unit_;
+  std::vector<Rule> checks_;
+  std::vector<std::string> choices_;
+};
+
+template <class T>
+class Schema {
+ public:
+  template <Codec V>
+  ValueField<T, V>& Field(std::string name, V T::*member, std::string doc) {
+    auto field = std::make_unique<ValueField<T, V>>(std::move(name), member, std::move(doc));
+    ValueField<T, V>& ref = *field;
+    fields_.push_back(std::move(field));
+    return ref;
+  }
+
+  // A nested table [name] with its own schema. A plain member: an absent table is read as an
+  // empty one (its required keys are reported missing). A std::optional member: an absent
+  // table leaves it unset.
+  template <class S>
+  void Table(std::string name, S T::*member, std::string doc, bool required = false);
+
+  // An array of tables [[name]], each element read by S's schema.
+  template <Described S>
+  void TableArray(std::string name, std::vector<S> T::*member, std::string doc);
+
+  // Reads `table` into `obj`, reporting every problem into state.errors.
+  void Parse(const toml::table& table, std::string_view prefix, T& obj, ParseState& state) const;
+  // The effective values of `obj` (defaults included) as JSON, for the summary echo.
+  nlohmann::json ToJson(const T& obj) const;
+  // The docs key table: one row per key, nested tables flattened with dotted names.
+  std::string Markdown(std::string_view prefix = {}) const;
+  void DocumentRows(std::string_view prefix, std::string& out) const;
+
+  std::vector<std::string> names() const {
+    std::vector<std::string> out;
+    for (const auto& f : fields_) out.push_back(f->name());
+    return out;
+  }
+  const FieldBase<T>* Find(std::string_view name) const {
+    for (const auto& f : fields_) {
+      if (f->name() == name) return f.get();
+    }
+    return nullptr;
+  }
+
+ private:
+  std::vector<std::unique_ptr<FieldBase<T>>> fields_;
+};
+
+template <class T>
+concept Validated = requires(const T& t, TableChecker& c) { t.Validate(c); };
+
+template <class T>
+void Schema<T>::Parse(const toml::table& table, std::string_view prefix, T& obj,
+                      ParseState& state) const {
+  for (const auto& field : fields_) {
+    field->Parse(table.get(field->name()), table, prefix, obj, state);
+  }
+  const std::vector<std::string> valid = names();
+  for (const auto& [key, node] : table) {
+    const std::string_view k = key.str();
+    if (Find(k) != nullptr) continue;
+    const bool is_table = node.is_table() || node.is_array_of_tables();
+    const bool array_of_tables = node.is_array_of_tables();
+    std::string what = is_table ? "unknown table " + std::string(array_of_tables ? "[[" : "[") +
+                                      DottedKey(prefix, k) + (array_of_tables ? "]]" : "]")
+                                : "unknown key '" + std::string(k) + "' in " + TableLabel(prefix);
+    if (auto near = ClosestName(k, valid)) {
+      what += is_table ? "; did you mean [" + DottedKey(prefix, *near) + "]?"
+                       : "; did you mean '" + *near + "'?";
+    } else if (!valid.empty()) {
+      what += "; valid keys: " + QuotedList(valid);
+    }
+    Location where{state.doc.name(), static_cast<int>(key.source().begin.line), 0,
+                   DottedKey(prefix, k)};
+    if (where.line == 0) where.line = static_cast<int>(node.source().begin.line);
+    state.errors.Add(where, what);
+  }
+  if constexpr (Validated<T>) {
+    if (state.errors.empty()) {
+      TableChecker checker(state.doc, table, std::string(prefix), state.errors);
+      obj.Validate(checker);
+    }
+  }
+}
+
+template <class T>
+nlohmann::json Schema<T>::ToJson(const T& obj) const {
+  nlohmann::json out = nlohmann::json::object();
+  for (const auto& field : fields_) out[field->name()] = field->Encode(obj);
+  return out;
+}
+
+template <class T>
+std::string Schema<T>::Markdown(std::string_view prefix) const {
+  std::string out =
+      "| key | type | default | unit | allowed | meaning |\n"
+      "|---|---|---|---|---|---|\n";
+  DocumentRows(prefix, out);
+  return out;
+}
+
+template <class T>
+void Schema<T>::DocumentRows(std::string_view prefix, std::string& out) const {
+  for (const auto& field : fields_) field->Document(prefix, out);
+}
+
+namespace internal {
+template <class S>
+struct OptionalOf : std::false_type {};
+template <class S>
+struct OptionalOf<std::optional<S>> : std::true_type {
+  using type = S;
+};
+}  // namespace internal
+
+// [name] read into a member of type S or std::optional<S>.
+template <class T, class M>
+class TableField : public FieldBase<T> {
+  static constexpr bool kOptional = internal::OptionalOf<M>::value;
+  using S = std::conditional_t<kOptional, typename internal::OptionalOf<M>::type, M>;
+
+ public:
+  TableField(std::string name, M T::*member, std::string doc, bool required)
+      : FieldBase<T>(std::move(name), std::move(doc)), member_(member) {
+    this->required_ = required;
+  }
+  bool is_table() const override { return true; }
+
+  void Parse(const toml::node* node, const toml::table& parent, std::string_view prefix, T& obj,
+             ParseState& state) const override {
+    const std::string key = DottedKey(prefix, this->name_);
+    if (node == nullptr) {
+      if (this->required_) {
+        Location where{state.doc.name(), static_cast<int>(parent.source().begin.line), 0, key};
+        state.errors.Add(where, "missing required table [" + key + "]",
+                         this->doc_.empty() ? "" : "expected " + this->doc_);
+        return;
+      }
+      if constexpr (!kOptional) {
+        static const toml::table kEmpty;
+        SchemaOf<S>().Parse(kEmpty, key, obj.*member_, state);
+      }
+      return;
+    }
+    const toml::table* table = node->as_table();
+    if (table == nullptr) {
+      state.errors.Add(NodeLocation(state.doc, *node, key), key + " = " + NodeText(*node),
+                       "expected a table [" + key + "]");
+      return;
+    }
+    if constexpr (kOptional) {
+      S value{};
+      SchemaOf<S>().Parse(*table, key, value, state);
+      obj.*member_ = std::move(value);
+    } else {
+      SchemaOf<S>().Parse(*table, key, obj.*member_, state);
+    }
+  }
+
+  nlohmann::json Encode(const T& obj) const override {
+    if constexpr (kOptional) {
+      const auto& v = obj.*member_;
+      return v ? SchemaOf<S>().ToJson(*v) : nlohmann::json(nullptr);
+    } else {
+      return SchemaOf<S>().ToJson(obj.*member_);
+    }
+  }
+
+  void Document(std::string_view prefix, std::string& out) const override {
+    const std::string key = DottedKey(prefix, this->name_);
+    out += "| `[" + key + "]` | table | " +
+           std::string(this->required_ ? "required" : (kOptional ? "optional" : "defaults")) +
+           " | - | - | " + this->doc_ + " |\n";
+    SchemaOf<S>().DocumentRows(key, out);
+  }
+
+ private:
+  M T::*member_;
+};
+
+// [[name]] read into std::vector<S>.
+template <class T, class S>
+class TableArrayField : public FieldBase<T> {
+ public:
+  TableArrayField(std::string name, std::vector<S> T::*member, std::string doc)
+      : FieldBase<T>(std::move(name), std::move(doc)), member_(member) {}
+  bool is_table() const override { return true; }
+
+  void Parse(const toml::node* node, const toml::table&, std::string_view prefix, T& obj,
+             ParseState& state) const override {
+    if (node == nullptr) return;
+    const std::string key = DottedKey(prefix, this->name_);
+    const toml::array* array = node->as_array();
+    if (array == nullptr || !array->is_array_of_tables()) {
+      state.errors.Add(NodeLocation(state.doc, *node, key), key + " = " + NodeText(*node),
+                       "expected an array of tables [[" + key + "]]");
+      return;
+    }
+    std::vector<S> values(array->size());
+    for (std::size_t i = 0; i < array->size(); ++i) {
+      SchemaOf<S>().Parse(*array->get(i)->as_table(), key + "[" + std::to_string(i) + "]",
+                          values[i], state);
+    }
+    obj.*member_ = std::move(values);
+  }
+
+  nlohmann::json Encode(const T& obj) const override {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& v : obj.*member_) out.push_back(SchemaOf<S>().ToJson(v));
+    return out;
+  }
+
+  void Document(std::string_view prefix, std::string& out) const override {
+    const std::string key = DottedKey(prefix, this->name_);
+    out += "| `[[" + key + "]]` | array of tables | none | - | - | " + this->doc_ + " |\n";
+    SchemaOf<S>().DocumentRows(key + "[]", out);
+  }
+
+ private:
+  std::vector<S> T::*member_;
+};
+
+template <class T>
+template <class S>
+void Schema<T>::Table(std::string name, S T::*member, std::string doc, bool required) {
+  fields_.push_back(
+      std::make_unique<TableField<T, S>>(std::move(name), member, std::move(doc), required));
+}
+
+template <class T>
+template <Described S>
+void Schema<T>::TableArray(std::string name, std::vector<S> T::*member, std::string doc) {
+  fields_.push_back(
+      std::make_unique<TableArrayField<T, S>>(std::move(name), member, std::move(doc)));
+}
+
+template <Described T>
+const Schema<T>& SchemaOf() {
+  static const Schema<T> schema = [] {
+    Schema<T> s;
+    T::Describe(s);
+    return s;
+  }();
+  return schema;
+}
+
+// Reads a whole document into T; every problem is collected and thrown as one InputError.
+template <Described T>
+T ParseConfig(const ConfigDocument& doc) {
+  ErrorList errors;
+  ParseState state{doc, errors};
+  T value{};
+  SchemaOf<T>().Parse(doc.root(), "", value, state);
+  if (!errors.empty()) {
+    // Reported in file order, as a user reads the file.
+    std::vector<Error> sorted = errors.errors();
+    std::stable_sort(sorted.begin(), sorted.end(), [](const Error& a, const Error& b) {
+      return a.where.line < b.where.line;
+    });
+    throw InputError(std::move(sorted));
+  }
+  return value;
+}
+
+template <Described T>
+T LoadConfig(const std::filesystem::path& path) {
+  return ParseConfig<T>(ConfigDocument::Load(path));
+}
+
+// The effective configuration for the summary echo.
+template <Described T>
+nlohmann::json ConfigToJson(const T& value) {
+  return SchemaOf<T>().ToJson(value);
+}
+
+}  // namespace rocklab::core

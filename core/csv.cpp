@@ -1,0 +1,300 @@
+#include "core/csv.hpp"
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "core/suggest.hpp"
+
+namespace rocklab::core {
+
+namespace {
+
+// Units recognised after a final underscore ("time_s"). Longer lab spellings first.
+constexpr std::array<std::string_view, 34> kKnownUnits = {
+    "s",  "ms", "us", "ns",  "Pa",  "kPa", "MPa", "GPa", "N",  "kN",   "m",   "mm",
+    "um", "V",  "mV", "uV",  "J",   "kg",  "K",   "px",  "deg", "rad", "Hz",  "kHz",
+    "MHz", "W", "A",  "mA",  "kg_m3", "m_s", "N_m", "fps", "pct", "ohm"};
+
+std::string_view Trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  if (s.size() >= 2 && s.front() == '"' && s.back() == '"') s = s.substr(1, s.size() - 2);
+  return s;
+}
+
+void Split(std::string_view line, char delimiter, std::vector<std::string_view>& out) {
+  out.clear();
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t pos = line.find(delimiter, start);
+    if (pos == std::string_view::npos) {
+      out.push_back(Trim(line.substr(start)));
+      return;
+    }
+    out.push_back(Trim(line.substr(start, pos - start)));
+    start = pos + 1;
+  }
+}
+
+// Parses a whole cell as a double; false when any character is left over.
+bool ParseNumber(std::string_view cell, bool decimal_comma, std::string& scratch, double& out) {
+  if (!cell.empty() && cell.front() == '+') cell.remove_prefix(1);
+  if (cell.empty()) return false;
+  if (decimal_comma && cell.find(',') != std::string_view::npos) {
+    scratch.assign(cell);
+    std::replace(scratch.begin(), scratch.end(), ',', '.');
+    cell = scratch;
+  }
+  const char* first = cell.data();
+  const char* last = first + cell.size();
+  auto [ptr, ec] = std::from_chars(first, last, out);
+  if (ec == std::errc::result_out_of_range && ptr == last) {
+    // from_chars refuses underflow to a denormal and overflow alike; strtod tells them apart.
+    out = std::strtod(std::string(cell).c_str(), nullptr);
+    return true;
+  }
+  return ec == std::errc() && ptr == last;
+}
+
+char DetectDelimiter(std::string_view header, std::string_view first_row) {
+  for (char d : {'\t', ';', ','}) {
+    const auto h = std::count(header.begin(), header.end(), d);
+    const auto r = std::count(first_row.begin(), first_row.end(), d);
+    if (h > 0 && h == r) return d;
+  }
+  // A header with trailing delimiters or a single column: take the most frequent candidate.
+  char best = ',';
+  std::ptrdiff_t best_count = 0;
+  for (char d : {'\t', ';', ','}) {
+    const auto h = std::count(header.begin(), header.end(), d);
+    if (h > best_count) {
+      best = d;
+      best_count = h;
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+CsvColumn ParseHeaderCell(std::string_view cell) {
+  CsvColumn col;
+  cell = Trim(cell);
+  col.header = std::string(cell);
+  // "name (unit)" or "name [unit]"
+  for (auto [open, close] : {std::pair{'(', ')'}, std::pair{'[', ']'}}) {
+    if (!cell.empty() && cell.back() == close) {
+      const std::size_t pos = cell.rfind(open);
+      if (pos != std::string_view::npos && pos > 0) {
+        col.name = std::string(Trim(cell.substr(0, pos)));
+        col.unit = std::string(Trim(cell.substr(pos + 1, cell.size() - pos - 2)));
+        return col;
+      }
+    }
+  }
+  // "strain_rate_per_s" -> unit "1/s"
+  constexpr std::string_view kPerSecond = "_per_s";
+  if (cell.size() > kPerSecond.size() && cell.ends_with(kPerSecond)) {
+    col.name = std::string(cell.substr(0, cell.size() - kPerSecond.size()));
+    col.unit = "1/s";
+    return col;
+  }
+  const std::size_t us = cell.rfind('_');
+  if (us != std::string_view::npos && us > 0) {
+    const std::string_view suffix = cell.substr(us + 1);
+    if (std::find(kKnownUnits.begin(), kKnownUnits.end(), suffix) != kKnownUnits.end()) {
+      col.name = std::string(cell.substr(0, us));
+      col.unit = std::string(suffix);
+      return col;
+    }
+  }
+  col.name = col.header;
+  return col;
+}
+
+CsvTable ParseCsv(std::string_view text, std::string source_name, const CsvReadOptions& options) {
+  CsvTable table;
+  table.source_ = std::move(source_name);
+  ErrorList errors;
+  std::size_t bad_cells = 0;
+  auto report = [&](int line, int column, std::string key, std::string what, std::string expected) {
+    ++bad_cells;
+    if (bad_cells <= options.max_reported_errors) {
+      errors.Add(Location{table.source_, line, column, std::move(key)}, std::move(what),
+                 std::move(expected));
+    }
+  };
+
+  // Collect the non-comment, non-blank lines with their line numbers.
+  std::vector<std::pair<int, std::string_view>> lines;
+  int line_no = 0;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string_view::npos) end = text.size();
+    ++line_no;
+    std::string_view line = text.substr(start, end - start);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    const std::string_view trimmed = Trim(line);
+    if (!trimmed.empty() && trimmed.front() != options.comment) lines.emplace_back(line_no, line);
+    if (end == text.size()) break;
+    start = end + 1;
+  }
+  if (lines.empty()) {
+    throw InputError(Error{Location{table.source_, 0, 0, {}}, "the file holds no data",
+                           "a header row and at least one row of numbers"});
+  }
+
+  std::size_t first_data = options.has_header ? 1 : 0;
+  const std::string_view probe_row = lines.size() > first_data ? lines[first_data].second
+                                                                : lines[0].second;
+  table.delimiter_ = options.delimiter.value_or(DetectDelimiter(lines[0].second, probe_row));
+
+  std::vector<std::string_view> cells;
+  Split(lines[0].second, table.delimiter_, cells);
+  while (cells.size() > 1 && cells.back().empty()) cells.pop_back();
+  std::size_t ncols = cells.size();
+  if (options.has_header) {
+    std::string scratch;
+    double unused = 0.0;
+    bool all_numeric = true;
+    for (std::size_t c = 0; c < ncols; ++c) {
+      all_numeric = all_numeric && ParseNumber(cells[c], false, scratch, unused);
+      table.columns_.push_back(ParseHeaderCell(cells[c]));
+      if (table.columns_.back().header.empty()) {
+        errors.Add(Location{table.source_, lines[0].first, static_cast<int>(c + 1), {}},
+                   "empty header cell", "a column name");
+      }
+    }
+    if (all_numeric) {
+      throw InputError(Error{Location{table.source_, lines[0].first, 0, {}},
+                             "the first row holds numbers, not column names",
+                             "a header row such as 'time_s,incident,transmitted'"});
+    }
+  } else {
+    for (std::size_t c = 0; c < ncols; ++c) {
+      table.columns_.push_back(CsvColumn{fmt::format("col{}", c + 1), fmt::format("col{}", c + 1), ""});
+    }
+  }
+
+  if (table.delimiter_ != ',' && lines.size() > first_data) {
+    const std::string_view row = lines[first_data].second;
+    table.decimal_comma_ = row.find(',') != std::string_view::npos &&
+                           row.find('.') == std::string_view::npos;
+  }
+
+  const std::size_t nrows = lines.size() - first_data;
+  table.values_.assign(ncols, std::vector<double>());
+  for (auto& v : table.values_) v.reserve(nrows);
+  table.lines_.reserve(nrows);
+  std::string scratch;
+  for (std::size_t r = first_data; r < lines.size(); ++r) {
+    const int ln = lines[r].first;
+    Split(lines[r].second, table.delimiter_, cells);
+    while (cells.size() > ncols && cells.back().empty()) cells.pop_back();
+    if (cells.size() != ncols) {
+      report(ln, 0, {}, fmt::format("row has {} cells", cells.size()),
+             fmt::format("{} cells, as the header has", ncols));
+      continue;
+    }
+    for (std::size_t c = 0; c < ncols; ++c) {
+      double v = 0.0;
+      const std::string_view cell = cells[c];
+      const bool parsed = ParseNumber(cell, table.decimal_comma_, scratch, v);
+      if (!parsed || !std::isfinite(v)) {
+        const bool missing = cell.empty() || (parsed && std::isnan(v));
+        if (options.allow_nan && missing) {
+          v = std::numeric_limits<double>::quiet_NaN();
+        } else {
+          report(ln, static_cast<int>(c + 1), table.columns_[c].header,
+                 cell.empty() ? std::string("empty cell") : fmt::format("'{}'", cell),
+                 parsed ? "a finite number" : "a number");
+          continue;
+        }
+      }
+      table.values_[c].push_back(v);
+    }
+    table.lines_.push_back(ln);
+  }
+  if (bad_cells > options.max_reported_errors) {
+    errors.Add(Location{table.source_, 0, 0, {}},
+               fmt::format("{} more bad cells not listed", bad_cells - options.max_reported_errors));
+  }
+  errors.ThrowIfAny();
+  if (table.lines_.empty()) {
+    throw InputError(Error{Location{table.source_, lines[0].first, 0, {}},
+                           "the file has a header but no data rows", "at least one row of numbers"});
+  }
+  return table;
+}
+
+CsvTable ReadCsv(const std::filesystem::path& path, const CsvReadOptions& options) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw InputError(Error{Location{path.string(), 0, 0, {}}, "cannot open CSV file",
+                           std::filesystem::exists(path) ? "a readable file" : "an existing file"});
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  return ParseCsv(text.str(), path.string(), options);
+}
+
+std::optional<std::size_t> CsvTable::Find(std::string_view name) const {
+  for (std::size_t c = 0; c < columns_.size(); ++c) {
+    if (columns_[c].header == name) return c;
+  }
+  for (std::size_t c = 0; c < columns_.size(); ++c) {
+    if (columns_[c].name == name) return c;
+  }
+  return std::nullopt;
+}
+
+std::size_t CsvTable::Require(std::string_view name) const {
+  if (auto c = Find(name)) return *c;
+  std::vector<std::string> headers;
+  for (const auto& c : columns_) headers.push_back(c.header);
+  std::string expected = "one of the columns " + QuotedList(headers);
+  if (auto near = ClosestName(name, headers)) expected += "; did you mean '" + *near + "'?";
+  throw InputError(Error{Location{source_, 0, 0, {}},
+                         fmt::format("no column '{}'", name), expected});
+}
+
+const std::vector<double>& CsvTable::Column(std::string_view name) const {
+  return values_[Require(name)];
+}
+
+const CsvColumn& CsvTable::Info(std::string_view name) const { return columns_[Require(name)]; }
+
+void WriteCsv(const std::filesystem::path& path, std::span<const CsvOutColumn> columns) {
+  ROCKLAB_CHECK(!columns.empty(), "WriteCsv needs at least one column");
+  const std::size_t rows = columns[0].values.size();
+  std::string out;
+  out.reserve((rows + 1) * columns.size() * 16);
+  for (std::size_t c = 0; c < columns.size(); ++c) {
+    ROCKLAB_CHECK(columns[c].values.size() == rows,
+                  fmt::format("column '{}' has {} values, the first has {}", columns[c].header,
+                              columns[c].values.size(), rows));
+    if (c > 0) out += ',';
+    out += columns[c].header;
+  }
+  out += '\n';
+  for (std::size_t r = 0; r < rows; ++r) {
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      if (c > 0) out += ',';
+      fmt::format_to(std::back_inserter(out), "{}", columns[c].values[r]);
+    }
+    out += '\n';
+  }
+  WriteFileAtomic(path, out);
+}
+
+}  // namespace rocklab::core

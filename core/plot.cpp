@@ -1,0 +1,326 @@
+#include "core/plot.hpp"
+
+#include <spawn.h>
+#include <sys/wait.h>
+#include <fcntl.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+
+extern char** environ;
+
+namespace rocklab::core {
+
+namespace {
+
+// A gnuplot single-quoted string: quotes doubled, line breaks dropped.
+std::string Quote(std::string_view text) {
+  std::string out = "'";
+  for (char c : text) {
+    if (c == '\'') {
+      out += "''";
+    } else if (c != '\n' && c != '\r') {
+      out += c;
+    }
+  }
+  return out + "'";
+}
+
+std::string Num(double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : "NaN"; }
+
+std::string ReadAll(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Runs `program script`, stdout and stderr to `log`; returns the exit status (-1: not started).
+int RunProgram(const std::string& program, const std::filesystem::path& script,
+               const std::filesystem::path& log) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
+  std::string script_arg = script.string();
+  std::string program_arg = program;
+  char* argv[] = {program_arg.data(), script_arg.data(), nullptr};
+  pid_t pid = 0;
+  const int rc = posix_spawnp(&pid, program.c_str(), &actions, nullptr, argv, environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) return -1;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return -1;
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+std::string GnuplotScript(const LinePlot& plot, const std::filesystem::path& output) {
+  std::string s;
+  s += fmt::format("set terminal pngcairo size {},{} noenhanced font 'Sans,11' linewidth 1.5\n",
+                   plot.width_px, plot.height_px);
+  s += "set output " + Quote(output.string()) + "\n";
+  s += "set datafile missing 'NaN'\n";
+  if (!plot.title.empty()) s += "set title " + Quote(plot.title) + "\n";
+  if (!plot.x_label.empty()) s += "set xlabel " + Quote(plot.x_label) + "\n";
+  if (!plot.y_label.empty()) s += "set ylabel " + Quote(plot.y_label) + "\n";
+  const bool right = std::any_of(plot.series.begin(), plot.series.end(),
+                                 [](const PlotSeries& p) { return p.right_axis; });
+  if (right) {
+    s += "set y2tics\nset ytics nomirror\n";
+    if (!plot.y2_label.empty()) s += "set y2label " + Quote(plot.y2_label) + "\n";
+  }
+  s += "set grid lc rgb '#d0d0d0'\nset key top right box opaque\nset mxtics\nset mytics\n";
+  if (plot.log_x) s += "set logscale x\n";
+  if (plot.log_y) s += "set logscale y\n";
+  if (plot.x_range) s += fmt::format("set xrange [{}:{}]\n", Num(plot.x_range->first), Num(plot.x_range->second));
+  if (plot.y_range) s += fmt::format("set yrange [{}:{}]\n", Num(plot.y_range->first), Num(plot.y_range->second));
+  for (const auto& band : plot.bands) {
+    s += fmt::format(
+        "set object rect from {}, graph 0 to {}, graph 1 fc rgb '#e8e8e8' fs solid 0.6 noborder behind\n",
+        Num(band.x0), Num(band.x1));
+    if (!band.label.empty()) {
+      s += fmt::format("set label {} at {}, graph 0.04 left tc rgb '#606060'\n", Quote(band.label),
+                       Num(band.x0));
+    }
+  }
+  for (const auto& m : plot.markers) {
+    s += fmt::format("set arrow from {}, graph 0 to {}, graph 1 nohead dt 2 lw 1.5 lc rgb '#444444'\n",
+                     Num(m.x), Num(m.x));
+    if (!m.label.empty()) {
+      s += fmt::format("set label {} at {}, graph 0.96 left offset 0.5,0 tc rgb '#444444'\n",
+                       Quote(m.label), Num(m.x));
+    }
+  }
+  // Inline data blocks: one per series.
+  std::vector<std::string> clauses;
+  std::size_t colour_index = 0;
+  for (std::size_t i = 0; i < plot.series.size(); ++i) {
+    const PlotSeries reduced = Decimate(plot.series[i], static_cast<std::size_t>(plot.width_px));
+    s += fmt::format("$d{} << EOD\n", i);
+    for (std::size_t k = 0; k < reduced.x.size(); ++k) {
+      s += Num(reduced.x[k]) + " " + Num(reduced.y[k]) + "\n";
+    }
+    s += "EOD\n";
+    const std::string colour = reduced.colour.empty()
+                                   ? kSeriesColours[colour_index++ % kSeriesColours.size()]
+                                   : reduced.colour;
+    const char* with = reduced.style == SeriesStyle::kLines    ? "lines lw 1.2"
+                       : reduced.style == SeriesStyle::kPoints ? "points pt 7 ps 0.6"
+                                                               : "linespoints lw 1.2 pt 7 ps 0.6";
+    clauses.push_back(fmt::format("$d{} using 1:2 {} with {} lc rgb '{}' title {}", i,
+                                  reduced.right_axis ? "axes x1y2" : "axes x1y1", with, colour,
+                                  reduced.label.empty() ? "''" : Quote(reduced.label)));
+  }
+  if (clauses.empty()) {
+    s += "set key off\nplot NaN notitle\n";
+  } else {
+    s += "plot ";
+    for (std::size_t i = 0; i < clauses.size(); ++i) s += (i ? ", \\\n     " : "") + clauses[i];
+    s += "\n";
+  }
+  s += "unset output\n";
+  return s;
+}
+
+}  // namespace
+
+PlotSeries Decimate(const PlotSeries& series, std::size_t buckets) {
+  const std::size_t n = std::min(series.x.size(), series.y.size());
+  if (buckets == 0 || n <= 2 * buckets) return series;
+  PlotSeries out = series;
+  out.x.clear();
+  out.y.clear();
+  out.x.reserve(2 * buckets + 2);
+  out.y.reserve(2 * buckets + 2);
+  for (std::size_t b = 0; b < buckets; ++b) {
+    const std::size_t begin = b * n / buckets;
+    const std::size_t end = (b + 1) * n / buckets;
+    std::size_t lo = begin;
+    std::size_t hi = begin;
+    bool gap = false;
+    for (std::size_t k = begin; k < end; ++k) {
+      if (!std::isfinite(series.y[k])) {
+        gap = true;
+        continue;
+      }
+      if (!std::isfinite(series.y[lo]) || series.y[k] < series.y[lo]) lo = k;
+      if (!std::isfinite(series.y[hi]) || series.y[k] > series.y[hi]) hi = k;
+    }
+    for (std::size_t k : {std::min(lo, hi), std::max(lo, hi)}) {
+      out.x.push_back(series.x[k]);
+      out.y.push_back(series.y[k]);
+    }
+    if (gap) {
+      out.x.push_back(series.x[end - 1]);
+      out.y.push_back(std::nan(""));
+    }
+  }
+  return out;
+}
+
+void WriteLinePlot(const LinePlot& plot, const std::filesystem::path& png) {
+  for (const auto& s : plot.series) {
+    ROCKLAB_CHECK(s.x.size() == s.y.size(),
+                  fmt::format("series '{}' has {} x and {} y values", s.label, s.x.size(), s.y.size()));
+  }
+  const char* env = std::getenv("ROCKLAB_GNUPLOT");
+  const std::string program = (env != nullptr && *env != '\0') ? env : "gnuplot";
+  AtomicFile image(png);
+  AtomicFile script(png.string() + ".gp");
+  AtomicFile log(png.string() + ".log");
+  {
+    std::ofstream out(script.temp_path());
+    out << GnuplotScript(plot, image.temp_path());
+    if (!out) throw RuntimeFailure(fmt::format("cannot write the plot script for {}", png.string()));
+  }
+  const int status = RunProgram(program, script.temp_path(), log.temp_path());
+  if (status == -1) {
+    throw RuntimeFailure(fmt::format(
+        "cannot run '{}' to draw {}: install gnuplot (apt-get install gnuplot-nox) or set "
+        "ROCKLAB_GNUPLOT", program, png.string()));
+  }
+  if (status != 0 || !std::filesystem::exists(image.temp_path())) {
+    throw RuntimeFailure(fmt::format("gnuplot failed (status {}) drawing {}: {}", status,
+                                     png.string(), ReadAll(log.temp_path())));
+  }
+  image.Commit();
+}
+
+namespace {
+
+cv::ColormapTypes ToOpenCv(ColourMap map) {
+  switch (map) {
+    case ColourMap::kViridis:
+      return cv::COLORMAP_VIRIDIS;
+    case ColourMap::kJet:
+      return cv::COLORMAP_JET;
+    case ColourMap::kTurbo:
+      break;
+  }
+  return cv::COLORMAP_TURBO;
+}
+
+std::pair<double, double> Percentiles(std::vector<double> values) {
+  values.erase(std::remove_if(values.begin(), values.end(), [](double v) { return !std::isfinite(v); }),
+               values.end());
+  if (values.empty()) return {0.0, 1.0};
+  std::sort(values.begin(), values.end());
+  const auto at = [&](double q) {
+    return values[static_cast<std::size_t>(q * static_cast<double>(values.size() - 1))];
+  };
+  double lo = at(0.01);
+  double hi = at(0.99);
+  if (!(hi > lo)) {
+    lo = values.front();
+    hi = values.back();
+  }
+  if (!(hi > lo)) hi = lo + (lo == 0.0 ? 1.0 : std::abs(lo) * 1e-3);
+  return {lo, hi};
+}
+
+}  // namespace
+
+void WriteFieldOverlay(const FieldOverlay& o, const std::filesystem::path& png) {
+  ROCKLAB_CHECK(o.width > 0 && o.height > 0, "field overlay needs an image size");
+  ROCKLAB_CHECK(o.background.empty() ||
+                    o.background.size() == static_cast<std::size_t>(o.width) * o.height,
+                "background size does not match width*height");
+  ROCKLAB_CHECK(o.field.size() == static_cast<std::size_t>(o.field_cols) * o.field_rows,
+                "field size does not match field_cols*field_rows");
+  // Grey background normalised to its own range.
+  cv::Mat grey(o.height, o.width, CV_8UC1, cv::Scalar(255));
+  if (!o.background.empty()) {
+    cv::Mat bg(o.height, o.width, CV_64FC1, const_cast<double*>(o.background.data()));
+    cv::normalize(bg, grey, 0, 255, cv::NORM_MINMAX, CV_8UC1);
+  }
+  cv::Mat base;
+  cv::cvtColor(grey, base, cv::COLOR_GRAY2BGR);
+
+  auto [auto_lo, auto_hi] = Percentiles(o.field);
+  const double lo = o.min.value_or(auto_lo);
+  const double hi = o.max.value_or(auto_hi);
+  const double span = hi > lo ? hi - lo : 1.0;
+  cv::Mat levels(1, 256, CV_8UC1);
+  for (int i = 0; i < 256; ++i) levels.at<unsigned char>(0, i) = static_cast<unsigned char>(i);
+  cv::Mat lut;
+  cv::applyColorMap(levels, lut, ToOpenCv(o.map));
+
+  const double half = 0.5 * o.step;
+  for (int j = 0; j < o.field_rows; ++j) {
+    for (int i = 0; i < o.field_cols; ++i) {
+      const double v = o.field[static_cast<std::size_t>(j) * o.field_cols + i];
+      if (!std::isfinite(v)) continue;
+      const int level = static_cast<int>(std::clamp((v - lo) / span, 0.0, 1.0) * 255.0 + 0.5);
+      const cv::Vec3b c = lut.at<cv::Vec3b>(0, level);
+      const double cx = o.origin_x + i * o.step;
+      const double cy = o.origin_y + j * o.step;
+      const int x0 = std::max(0, static_cast<int>(std::floor(cx - half + 0.5)));
+      const int x1 = std::min(o.width, static_cast<int>(std::floor(cx + half + 0.5)));
+      const int y0 = std::max(0, static_cast<int>(std::floor(cy - half + 0.5)));
+      const int y1 = std::min(o.height, static_cast<int>(std::floor(cy + half + 0.5)));
+      for (int y = y0; y < std::max(y1, y0 + 1) && y < o.height; ++y) {
+        for (int x = x0; x < std::max(x1, x0 + 1) && x < o.width; ++x) {
+          cv::Vec3b& p = base.at<cv::Vec3b>(y, x);
+          for (int k = 0; k < 3; ++k) {
+            p[k] = static_cast<unsigned char>((1.0 - o.alpha) * p[k] + o.alpha * c[k] + 0.5);
+          }
+        }
+      }
+    }
+  }
+
+  // Small frames are enlarged (nearest neighbour) so the labels stay legible.
+  const int scale = std::max(1, 640 / std::max(o.width, o.height));
+  cv::Mat shown;
+  cv::resize(base, shown, cv::Size(o.width * scale, o.height * scale), 0, 0, cv::INTER_NEAREST);
+  constexpr int kTop = 40;
+  constexpr int kRight = 150;
+  constexpr int kPad = 10;
+  cv::Mat canvas(shown.rows + kTop + kPad, shown.cols + kRight + kPad, CV_8UC3,
+                 cv::Scalar(255, 255, 255));
+  shown.copyTo(canvas(cv::Rect(kPad, kTop, shown.cols, shown.rows)));
+  const cv::Scalar black(0, 0, 0);
+  const int font = cv::FONT_HERSHEY_SIMPLEX;
+  if (!o.title.empty()) cv::putText(canvas, o.title, {kPad, 26}, font, 0.7, black, 1, cv::LINE_AA);
+  // Colour bar: high values on top.
+  const int bar_x = kPad + shown.cols + 20;
+  const int bar_w = 24;
+  const int bar_h = shown.rows;
+  for (int y = 0; y < bar_h; ++y) {
+    const int level = 255 - static_cast<int>(std::lround(255.0 * y / std::max(1, bar_h - 1)));
+    cv::line(canvas, {bar_x, kTop + y}, {bar_x + bar_w, kTop + y}, lut.at<cv::Vec3b>(0, level));
+  }
+  cv::rectangle(canvas, {bar_x, kTop}, {bar_x + bar_w, kTop + bar_h - 1}, black);
+  constexpr int kTicks = 5;
+  for (int t = 0; t < kTicks; ++t) {
+    const double frac = static_cast<double>(t) / (kTicks - 1);
+    const int y = kTop + static_cast<int>(std::lround((1.0 - frac) * (bar_h - 1)));
+    cv::line(canvas, {bar_x + bar_w, y}, {bar_x + bar_w + 5, y}, black);
+    cv::putText(canvas, fmt::format("{:.3g}", lo + frac * (hi - lo)), {bar_x + bar_w + 8, y + 5},
+                font, 0.45, black, 1, cv::LINE_AA);
+  }
+  if (!o.label.empty()) {
+    cv::putText(canvas, o.label, {bar_x - 10, kTop - 8}, font, 0.5, black, 1, cv::LINE_AA);
+  }
+  std::vector<unsigned char> bytes;
+  if (!cv::imencode(".png", canvas, bytes)) {
+    throw RuntimeFailure(fmt::format("cannot encode {} as PNG", png.string()));
+  }
+  WriteFileAtomic(png, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+}
+
+}  // namespace rocklab::core

@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Runs every benchmark program of a build folder (repetitions, medians reported) and keeps the
+# tables in docs/bench/<program>.txt. Usage: scripts/bench.sh BUILD_DIR [benchmark flags...]
+set -euo pipefail
+build=$1
+shift
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+mkdir -p "$here/docs/bench"
+for exe in "$build"/bench/*_bench; do
+  [ -x "$exe" ] || continue
+  name=$(basename "$exe")
+  echo "== $name"
+  "$exe" --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
+         --benchmark_min_time=0.2 "$@" | tee "$here/docs/bench/$name.txt"
+done
