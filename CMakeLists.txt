@@ -21,6 +21,7 @@ if(ROCKLAB_SANITIZE)
 endif()
 
 add_subdirectory(core)
+add_subdirectory(shpb)
 add_subdirectory(apps)
 
 if(ROCKLAB_BUILD_TESTS)

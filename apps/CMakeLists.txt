@@ -1,6 +1,7 @@
 add_executable(rocklab
   main.cpp
   app_context.cpp
+  shpb_command.cpp
 )
-target_link_libraries(rocklab PRIVATE rocklab_core CLI11::CLI11 fmt::fmt)
+target_link_libraries(rocklab PRIVATE rocklab_core rocklab_shpb CLI11::CLI11 fmt::fmt)
 rocklab_warnings(rocklab)

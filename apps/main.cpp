@@ -8,8 +8,11 @@
 #include <fmt/format.h>
 
 #include "apps/app_context.hpp"
+#include "apps/shpb_command.hpp"
 #include "core/error.hpp"
 #include "core/version.hpp"
+#include "shpb/config.hpp"
+#include "shpb/virtual_bar.hpp"
 
 namespace {
 
@@ -37,9 +40,18 @@ int main(int argc, char** argv) {
   app.add_flag("-q,--quiet", context.quiet, "No progress output");
   app.add_flag("-f,--force", context.force, "Replace an existing output folder");
   app.require_subcommand(0, 1);
-  app.footer(
-      "Subcommands arrive with their modules (shpb, static, dic, dem, calibrate, synth, "
-      "experiment). Exit codes: 0 ok, 2 bad input, 1 failure while running.");
+  rocklab::apps::RegisterShpb(app, context);
+  CLI::App* synth = app.add_subcommand("synth", "Ground-truth data: virtual tests with known answers");
+  synth->require_subcommand(1)->fallthrough();
+  rocklab::apps::RegisterSynthShpb(*synth, context);
+  std::string keys_of;
+  CLI::App* keys = app.add_subcommand("config-keys", "Print the key table of a config file kind (as in docs/)");
+  keys->add_option("kind", keys_of, "shpb | synth-shpb")->required()->check(CLI::IsMember({"shpb", "synth-shpb"}));
+  keys->callback([&keys_of] {
+    std::cout << (keys_of == "shpb" ? rocklab::core::SchemaOf<rocklab::shpb::ShpbConfig>().Markdown()
+                                    : rocklab::core::SchemaOf<rocklab::shpb::SynthConfig>().Markdown());
+  });
+  app.footer("Exit codes: 0 ok, 2 bad input, 1 failure while running.");
 
   try {
     app.parse(argc, argv);

@@ -5,6 +5,7 @@ add_library(rocklab_core
   config.cpp
   csv.cpp
   error.cpp
+  fft.cpp
   hdf5_io.cpp
   output_folder.cpp
   plot.cpp
@@ -18,6 +19,6 @@ target_include_directories(rocklab_core PUBLIC
 # toml++ and nlohmann_json appear in config.hpp and output_folder.hpp, so they are public.
 target_link_libraries(rocklab_core
   PUBLIC tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
-  PRIVATE fmt::fmt hdf5::hdf5 ${OpenCV_LIBS})
+  PRIVATE fmt::fmt hdf5::hdf5 Eigen3::Eigen ${OpenCV_LIBS})
 target_include_directories(rocklab_core SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 rocklab_warnings(rocklab_core)

@@ -88,13 +88,15 @@ std::string GnuplotScript(const LinePlot& plot, const std::filesystem::path& out
   if (plot.log_y) s += "set logscale y\n";
   if (plot.x_range) s += fmt::format("set xrange [{}:{}]\n", Num(plot.x_range->first), Num(plot.x_range->second));
   if (plot.y_range) s += fmt::format("set yrange [{}:{}]\n", Num(plot.y_range->first), Num(plot.y_range->second));
-  for (const auto& band : plot.bands) {
+  for (std::size_t b = 0; b < plot.bands.size(); ++b) {
+    const PlotBand& band = plot.bands[b];
     s += fmt::format(
         "set object rect from {}, graph 0 to {}, graph 1 fc rgb '#e8e8e8' fs solid 0.6 noborder behind\n",
         Num(band.x0), Num(band.x1));
     if (!band.label.empty()) {
-      s += fmt::format("set label {} at {}, graph 0.04 left tc rgb '#606060'\n", Quote(band.label),
-                       Num(band.x0));
+      // Staggered heights keep the labels of neighbouring bands apart.
+      s += fmt::format("set label {} at {}, graph {} left tc rgb '#606060'\n", Quote(band.label),
+                       Num(band.x0), 0.04 + 0.05 * static_cast<double>(b % 3));
     }
   }
   for (const auto& m : plot.markers) {

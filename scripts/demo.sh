@@ -2,18 +2,32 @@
 # The demonstration behind `./run demo`. Usage: scripts/demo.sh PATH/TO/rocklab
 set -euo pipefail
 rocklab=$1
-echo "rocklab demo"
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+out=${ROCKLAB_DEMO_OUT:-$here/out/demo}
+shared=$here/../shared/data
+mkdir -p "$out"
+echo "rocklab demo: results in $out"
 "$rocklab" --version
-cat <<'MSG'
-What exists today is the foundation: the build, the command line and the core library
-(typed TOML configs with errors that name file, line and key; CSV and HDF5 with units;
-atomic result folders; progress; plots; seeded random streams). Its tests run with
-`./run test`.
 
-The modules that do the science have not landed yet, so there is nothing more to show:
-  rocklab shpb / static   Split-Hopkinson bar and static test reduction   (issue 3)
-  rocklab dic             digital image correlation of high-speed frames (issue 4)
-  rocklab dem             heterogeneous bonded-particle DEM               (issues 5, 6, 9)
-  rocklab calibrate       DEM calibration with NLopt and Ceres            (issue 7)
-  rocklab experiment      the joined lab pipeline and the full demo       (issue 8)
+for case in cylinder disc; do
+  echo
+  echo "== virtual SHPB test, $case (data_synthetic/shpb/$case/synth.toml)"
+  "$rocklab" --force synth shpb "$here/data_synthetic/shpb/$case/synth.toml" --out "$out/virtual-$case"
+  "$rocklab" --force shpb reduce "$out/virtual-$case/shpb.toml" --out "$out/reduced-$case"
+done
+
+if [ -d "$shared" ]; then
+  echo
+  echo "== real record: LANL Ti-6Al-4V bars, annealed copper, from its self-describing .raw file"
+  "$rocklab" --force shpb reduce "$shared/lanl_hoppybar_cu/20061201_1148HE_CuOFE_273K.raw" --out "$out/lanl-copper"
+else
+  echo
+  echo "(../shared/data is absent: the real-record part of the demo is skipped)"
+fi
+
+cat <<MSG
+
+Pictures: $out/reduced-cylinder/{signals,stress_strain_rate,stress_strain,forces}.png
+Not yet in rocklab (their issues are open): static tests (rocklab static), DIC (rocklab dic),
+the DEM (rocklab dem), calibration (rocklab calibrate) and the joined pipeline (rocklab experiment).
 MSG

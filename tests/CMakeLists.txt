@@ -9,6 +9,7 @@ add_executable(core_tests
   core/config_test.cpp
   core/csv_test.cpp
   core/error_test.cpp
+  core/fft_test.cpp
   core/hdf5_io_test.cpp
   core/output_folder_test.cpp
   core/plot_test.cpp
@@ -21,6 +22,19 @@ target_link_libraries(core_tests PRIVATE rocklab_core rocklab_test_support GTest
 target_include_directories(core_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 rocklab_warnings(core_tests)
 gtest_discover_tests(core_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+add_executable(shpb_tests
+  shpb/bridge_test.cpp
+  shpb/config_test.cpp
+  shpb/dispersion_test.cpp
+  shpb/pochhammer_chree_test.cpp
+  shpb/pulse_test.cpp
+  shpb/record_test.cpp
+  shpb/reduce_test.cpp
+)
+target_link_libraries(shpb_tests PRIVATE rocklab_shpb rocklab_test_support GTest::gtest_main fmt::fmt)
+rocklab_warnings(shpb_tests)
+gtest_discover_tests(shpb_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 # h5py opens what core writes (skipped when Debian's python3-h5py is absent).
 add_executable(h5_sample_writer core/h5_sample_writer.cpp)
@@ -44,3 +58,22 @@ rocklab_cli_test(version 0 "^rocklab [0-9]+\\.[0-9]+\\.[0-9]+" --version)
 rocklab_cli_test(help 0 "Exit codes: 0 ok, 2 bad input" --help)
 rocklab_cli_test(unknown_option 2 "^rocklab: error: .*--frobnicate" --frobnicate)
 rocklab_cli_test(unknown_subcommand 2 "^rocklab: error: " no-such-command)
+
+# Virtual SHPB tests through the command line, against their truth (data_synthetic/shpb).
+foreach(case cylinder disc)
+  add_test(NAME shpb.cli.round_trip.${case}
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DCASE=${PROJECT_SOURCE_DIR}/data_synthetic/shpb/${case}
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work -DNAME=${case}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/shpb_round_trip.cmake)
+  set_tests_properties(shpb.cli.round_trip.${case} PROPERTIES LABELS regression)
+endforeach()
+rocklab_cli_test(shpb_missing_config 2 "rocklab: error: .*no-such.toml: cannot open config file"
+                 shpb reduce no-such.toml --out /tmp/rocklab-never-written)
+
+# docs/shpb.md holds the key tables that the schemas print: they cannot drift apart.
+foreach(kind shpb synth-shpb)
+  add_test(NAME docs.config_keys.${kind}
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DKIND=${kind}
+                   -DDOC=${PROJECT_SOURCE_DIR}/docs/shpb.md -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/docs_keys.cmake)
+  set_tests_properties(docs.config_keys.${kind} PROPERTIES LABELS unit)
+endforeach()

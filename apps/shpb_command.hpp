@@ -1,0 +1,12 @@
+// `rocklab shpb reduce` and `rocklab synth shpb`.
+#pragma once
+
+#include "apps/app_context.hpp"
+
+namespace rocklab::apps {
+
+void RegisterShpb(CLI::App& app, AppContext& context);
+// Adds `shpb` under an existing `synth` subcommand.
+void RegisterSynthShpb(CLI::App& synth, AppContext& context);
+
+}  // namespace rocklab::apps

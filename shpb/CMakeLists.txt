@@ -1,0 +1,13 @@
+add_library(rocklab_shpb
+  bridge.cpp
+  config.cpp
+  dispersion.cpp
+  pochhammer_chree.cpp
+  pulse.cpp
+  record.cpp
+  reduce.cpp
+  report.cpp
+  virtual_bar.cpp
+)
+target_link_libraries(rocklab_shpb PUBLIC rocklab_core PRIVATE fmt::fmt)
+rocklab_warnings(rocklab_shpb)

@@ -1,0 +1,150 @@
+#include "shpb/config.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace rocklab::shpb {
+
+double BarOptions::WaveSpeed() const {
+  return wave_speed.value_or(std::sqrt(youngs_modulus / density));
+}
+
+double BarOptions::Area() const { return 0.25 * std::numbers::pi * diameter * diameter; }
+
+void BarOptions::Describe(core::Schema<BarOptions>& s) {
+  s.Field("youngs_modulus", &BarOptions::youngs_modulus, "Young's modulus of the bars")
+      .Unit("Pa").Required().Above(0);
+  s.Field("density", &BarOptions::density, "density of the bars").Unit("kg/m^3").Required().Above(0);
+  s.Field("diameter", &BarOptions::diameter, "bar diameter").Unit("m").Required().Above(0);
+  s.Field("poisson_ratio", &BarOptions::poisson_ratio,
+          "Poisson's ratio of the bars (dispersion correction, full bridges)")
+      .Above(0).Below(0.5);
+  s.Field("wave_speed", &BarOptions::wave_speed, "bar wave speed; sqrt(E/rho) when unset")
+      .Unit("m/s").Above(0);
+}
+
+void GaugeOptions::Describe(core::Schema<GaugeOptions>& s) {
+  s.Field("incident_distance", &GaugeOptions::incident_distance,
+          "incident gauge to the specimen face").Unit("m").Required().Above(0);
+  s.Field("transmitted_distance", &GaugeOptions::transmitted_distance,
+          "specimen face to the transmitted gauge").Unit("m").Required().Above(0);
+}
+
+double SpecimenOptions::GaugeLength() const {
+  return kind == SpecimenKind::kCylinder ? length.value_or(0.0) : diameter;
+}
+
+double SpecimenOptions::StressPerForce() const {
+  if (kind == SpecimenKind::kCylinder) return 1.0 / (0.25 * std::numbers::pi * diameter * diameter);
+  return 2.0 / (std::numbers::pi * diameter * thickness.value_or(0.0));
+}
+
+void SpecimenOptions::Describe(core::Schema<SpecimenOptions>& s) {
+  s.Field("kind", &SpecimenOptions::kind, "specimen: compression cylinder or Brazilian disc");
+  s.Field("diameter", &SpecimenOptions::diameter, "specimen diameter").Unit("m").Required().Above(0);
+  s.Field("length", &SpecimenOptions::length, "cylinder length").Unit("m").Above(0);
+  s.Field("thickness", &SpecimenOptions::thickness, "disc thickness").Unit("m").Above(0);
+}
+
+void SpecimenOptions::Validate(core::TableChecker& check) const {
+  if (kind == SpecimenKind::kCylinder) {
+    if (!length) check.Fail("length", "missing key '" + check.Dotted("length") + "'", "a cylinder needs its length (m)");
+    if (thickness) check.Fail("thickness", check.Dotted("thickness") + " is for discs", "remove it, or set kind = \"disc\"");
+  } else {
+    if (!thickness) check.Fail("thickness", "missing key '" + check.Dotted("thickness") + "'", "a disc needs its thickness (m)");
+    if (length) check.Fail("length", check.Dotted("length") + " is for cylinders", "remove it, or set kind = \"cylinder\"");
+  }
+}
+
+GaugeChain SignalOptions::IncidentChain(double poisson_ratio) const {
+  return GaugeChain{bridge, gauge_factor, excitation_voltage, amplifier_gain, strain_per_volt,
+                    poisson_ratio};
+}
+
+GaugeChain SignalOptions::TransmittedChain(double poisson_ratio) const {
+  GaugeChain c = IncidentChain(poisson_ratio);
+  if (transmitted_gauge_factor) c.gauge_factor = *transmitted_gauge_factor;
+  if (transmitted_excitation_voltage) c.excitation_voltage = *transmitted_excitation_voltage;
+  if (transmitted_amplifier_gain) c.amplifier_gain = *transmitted_amplifier_gain;
+  return c;
+}
+
+void SignalOptions::Describe(core::Schema<SignalOptions>& s) {
+  s.Field("file", &SignalOptions::file, "signal CSV (or LANL .raw), relative to the config (required by reduce)");
+  s.Field("time_column", &SignalOptions::time_column, "time column");
+  s.Field("incident_column", &SignalOptions::incident_column, "incident-bar gauge column");
+  s.Field("transmitted_column", &SignalOptions::transmitted_column, "transmitted-bar gauge column");
+  s.Field("units", &SignalOptions::units, "what the gauge columns hold").OneOf({"strain", "volt"});
+  s.Field("bridge", &SignalOptions::bridge, "bridge of the gauges, for volts");
+  s.Field("gauge_factor", &SignalOptions::gauge_factor, "gauge factor").Above(0);
+  s.Field("excitation_voltage", &SignalOptions::excitation_voltage, "bridge excitation").Unit("V").Min(0);
+  s.Field("amplifier_gain", &SignalOptions::amplifier_gain, "amplifier gain").Above(0);
+  s.Field("strain_per_volt", &SignalOptions::strain_per_volt, "calibration factor, bridge = \"calibrated\"")
+      .Unit("1/V").Min(0);
+  s.Field("transmitted_gauge_factor", &SignalOptions::transmitted_gauge_factor,
+          "gauge factor of the transmitted channel, when it differs").Above(0);
+  s.Field("transmitted_excitation_voltage", &SignalOptions::transmitted_excitation_voltage,
+          "excitation of the transmitted channel, when it differs").Unit("V").Above(0);
+  s.Field("transmitted_amplifier_gain", &SignalOptions::transmitted_amplifier_gain,
+          "gain of the transmitted channel, when it differs").Above(0);
+  s.Field("compression_positive", &SignalOptions::compression_positive,
+          "true when compression is positive in the file");
+  s.Field("clip_level", &SignalOptions::clip_level,
+          "recorder limit (file units); samples at or beyond it are clipped").Above(0);
+  s.Field("time_scale", &SignalOptions::time_scale, "factor from the time column to seconds").Above(0);
+}
+
+void SignalOptions::Validate(core::TableChecker& check) const {
+  if (units != "volt") return;
+  if (bridge == Bridge::kCalibrated) {
+    if (!(strain_per_volt > 0)) {
+      check.Fail("strain_per_volt", "missing key '" + check.Dotted("strain_per_volt") + "'",
+                 "bridge = \"calibrated\" needs the strain per volt (1/V)");
+    }
+  } else if (!(excitation_voltage > 0)) {
+    check.Fail("excitation_voltage", "missing key '" + check.Dotted("excitation_voltage") + "'",
+               "volts through a bridge need its excitation voltage (V)");
+  }
+}
+
+void CrackOptions::Describe(core::Schema<CrackOptions>& s) {
+  s.Field("time", &CrackOptions::time, "time of the first visible crack, recorder clock").Unit("s").Required();
+}
+
+void WindowOptions::Describe(core::Schema<WindowOptions>& s) {
+  s.Field("incident", &WindowOptions::incident, "incident pulse [start, end] at its gauge").Unit("s");
+  s.Field("reflected_start", &WindowOptions::reflected_start, "reflected pulse start at the incident gauge").Unit("s");
+  s.Field("transmitted_start", &WindowOptions::transmitted_start, "transmitted pulse start at its gauge").Unit("s");
+}
+
+void AnalysisOptions::Describe(core::Schema<AnalysisOptions>& s) {
+  s.Field("dispersion_correction", &AnalysisOptions::dispersion_correction,
+          "Pochhammer-Chree phase correction from gauges to faces");
+  s.Field("stress", &AnalysisOptions::stress, "stress from the back (1-wave), front (2-wave) or mean (3-wave) force");
+  s.Field("strain_rate", &AnalysisOptions::strain_rate, "strain rate from the reflected wave (1-wave) or all three (3-wave)");
+  s.Field("alignment", &AnalysisOptions::alignment, "shift pulses by travel time or by their detected onsets");
+  s.Field("threshold_fraction", &AnalysisOptions::threshold_fraction, "pulse detection level, fraction of the peak")
+      .Above(0).Below(1);
+  s.Field("plateau_fraction", &AnalysisOptions::plateau_fraction, "strain-rate plateau level, fraction of the maximum")
+      .Above(0).Below(1);
+  s.Field("baseline_duration", &AnalysisOptions::baseline_duration, "pre-trigger time for the baseline; 0: automatic")
+      .Unit("s").Min(0);
+}
+
+void ShpbConfig::Describe(core::Schema<ShpbConfig>& s) {
+  s.Table("bars", &ShpbConfig::bars, "incident and transmitted bars", true);
+  s.Table("gauges", &ShpbConfig::gauges, "gauge positions", true);
+  s.Table("specimen", &ShpbConfig::specimen, "specimen geometry", true);
+  s.Table("signals", &ShpbConfig::signals, "the recorded gauge signals", true);
+  s.Table("crack", &ShpbConfig::crack, "crack time from DIC, for the crack-damage stress");
+  s.Table("windows", &ShpbConfig::windows, "pulse windows that override detection");
+  s.Table("analysis", &ShpbConfig::analysis, "analysis choices");
+}
+
+void ShpbConfig::Validate(core::TableChecker& check) const {
+  if (signals.file.empty()) {
+    check.Fail("signals", "missing required key 'signals.file'", "expected path (the signal CSV or .raw file)");
+  }
+}
+
+}  // namespace rocklab::shpb

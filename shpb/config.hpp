@@ -1,0 +1,130 @@
+// The `rocklab shpb reduce` configuration: bars, gauges, specimen, signals, analysis choices.
+//
+// Keys and units as in docs/shpb.md (generated from these schemas). Everything is SI; times are
+// on the recorder's clock (the time column of the signal file).
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "core/config.hpp"
+#include "shpb/bridge.hpp"
+
+namespace rocklab::shpb {
+
+enum class SpecimenKind { kCylinder, kDisc };
+enum class WaveAnalysis { kOneWave, kTwoWave, kThreeWave };
+enum class Alignment { kGeometry, kOnset };
+
+struct BarOptions {
+  double youngs_modulus = 0.0;       // Pa
+  double density = 0.0;              // kg/m^3
+  double diameter = 0.0;             // m
+  double poisson_ratio = 0.29;       // -, for dispersion correction and full bridges
+  std::optional<double> wave_speed;  // m/s; sqrt(E / rho) when unset
+  double WaveSpeed() const;          // m/s
+  double Area() const;               // m^2
+  static void Describe(core::Schema<BarOptions>& s);
+};
+
+struct GaugeOptions {
+  double incident_distance = 0.0;     // m, incident gauge to the specimen face
+  double transmitted_distance = 0.0;  // m, specimen face to the transmitted gauge
+  static void Describe(core::Schema<GaugeOptions>& s);
+};
+
+struct SpecimenOptions {
+  SpecimenKind kind = SpecimenKind::kCylinder;
+  double diameter = 0.0;               // m
+  std::optional<double> length;        // m, cylinder
+  std::optional<double> thickness;     // m, disc
+  // Length over which strain is measured: the cylinder length, or the disc diameter (nominal
+  // diametral strain = platen approach / D).
+  double GaugeLength() const;
+  // Stress from a force: F / A (cylinder), 2 F / (pi D t) (disc, eq. 3.2).
+  double StressPerForce() const;
+  static void Describe(core::Schema<SpecimenOptions>& s);
+  void Validate(core::TableChecker& check) const;
+};
+
+struct SignalOptions {
+  std::filesystem::path file;            // CSV, relative to the config
+  std::string time_column = "time_s";
+  std::string incident_column = "incident";
+  std::string transmitted_column = "transmitted";
+  std::string units = "strain";          // "strain" or "volt"
+  Bridge bridge = Bridge::kHalf;         // for volts
+  double gauge_factor = 2.0;             // -
+  double excitation_voltage = 0.0;       // V
+  double amplifier_gain = 1.0;           // -
+  double strain_per_volt = 0.0;          // 1/V, bridge = "calibrated"
+  std::optional<double> transmitted_gauge_factor;      // overrides for the transmitted channel
+  std::optional<double> transmitted_excitation_voltage;  // V
+  std::optional<double> transmitted_amplifier_gain;
+  bool compression_positive = true;      // sign of compression in the file
+  std::optional<double> clip_level;      // recorder limit in file units; none: auto-detect
+  double time_scale = 1.0;               // multiplies the time column (1e-6 for microseconds)
+  GaugeChain IncidentChain(double poisson_ratio) const;
+  GaugeChain TransmittedChain(double poisson_ratio) const;
+  static void Describe(core::Schema<SignalOptions>& s);
+  void Validate(core::TableChecker& check) const;
+};
+
+struct CrackOptions {
+  double time = 0.0;  // s, on the recorder clock (from DIC)
+  static void Describe(core::Schema<CrackOptions>& s);
+};
+
+struct WindowOptions {
+  std::optional<std::array<double, 2>> incident;  // s, [start, end] at the incident gauge
+  std::optional<double> reflected_start;          // s, at the incident gauge
+  std::optional<double> transmitted_start;        // s, at the transmitted gauge
+  static void Describe(core::Schema<WindowOptions>& s);
+};
+
+struct AnalysisOptions {
+  bool dispersion_correction = true;
+  WaveAnalysis stress = WaveAnalysis::kOneWave;       // which face force gives the stress
+  WaveAnalysis strain_rate = WaveAnalysis::kOneWave;  // 1-wave: -2 c0 eps_r / l
+  Alignment alignment = Alignment::kGeometry;
+  double threshold_fraction = 0.1;  // -, pulse detection level as a fraction of the peak
+  double plateau_fraction = 0.9;    // -, strain-rate plateau: where rate >= this x its maximum
+  double baseline_duration = 0.0;   // s of pre-trigger for the baseline; 0: automatic
+  static void Describe(core::Schema<AnalysisOptions>& s);
+};
+
+struct ShpbConfig {
+  BarOptions bars;
+  GaugeOptions gauges;
+  SpecimenOptions specimen;
+  SignalOptions signals;
+  std::optional<CrackOptions> crack;
+  WindowOptions windows;
+  AnalysisOptions analysis;
+  static void Describe(core::Schema<ShpbConfig>& s);
+  void Validate(core::TableChecker& check) const;
+};
+
+}  // namespace rocklab::shpb
+
+template <>
+struct rocklab::core::EnumNames<rocklab::shpb::SpecimenKind> {
+  static constexpr std::array<std::pair<rocklab::shpb::SpecimenKind, std::string_view>, 2> kValues{
+      {{rocklab::shpb::SpecimenKind::kCylinder, "cylinder"},
+       {rocklab::shpb::SpecimenKind::kDisc, "disc"}}};
+};
+template <>
+struct rocklab::core::EnumNames<rocklab::shpb::WaveAnalysis> {
+  static constexpr std::array<std::pair<rocklab::shpb::WaveAnalysis, std::string_view>, 3> kValues{
+      {{rocklab::shpb::WaveAnalysis::kOneWave, "1-wave"},
+       {rocklab::shpb::WaveAnalysis::kTwoWave, "2-wave"},
+       {rocklab::shpb::WaveAnalysis::kThreeWave, "3-wave"}}};
+};
+template <>
+struct rocklab::core::EnumNames<rocklab::shpb::Alignment> {
+  static constexpr std::array<std::pair<rocklab::shpb::Alignment, std::string_view>, 2> kValues{
+      {{rocklab::shpb::Alignment::kGeometry, "geometry"},
+       {rocklab::shpb::Alignment::kOnset, "onset"}}};
+};

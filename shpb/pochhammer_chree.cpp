@@ -1,0 +1,106 @@
+#include "shpb/pochhammer_chree.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+
+namespace rocklab::shpb {
+
+namespace {
+
+// J0(sqrt(P)) for P >= 0, I0(sqrt(-P)) for P < 0 (a = 1).
+double C0(double P) {
+  if (P >= 0) return std::cyl_bessel_j(0.0, std::sqrt(P));
+  return std::cyl_bessel_i(0.0, std::sqrt(-P));
+}
+
+// J1(sqrt(P))/sqrt(P) for P > 0, I1(sqrt(-P))/sqrt(-P) for P < 0, 1/2 at P = 0.
+double S1(double P) {
+  const double s = std::sqrt(std::abs(P));
+  if (s < 1e-8) return 0.5;
+  if (P > 0) return std::cyl_bessel_j(1.0, s) / s;
+  return std::cyl_bessel_i(1.0, s) / s;
+}
+
+}  // namespace
+
+double PochhammerResidual(double x, double v, double nu) {
+  const double w = 2.0 * std::numbers::pi * x;          // w a / c0
+  const double k = w / v;                                // k a
+  const double cl2 = (1.0 + nu) * (1.0 - 2.0 * nu) / (1.0 - nu);  // (c0/cL)^2
+  const double cs2 = 2.0 * (1.0 + nu);                   // (c0/cS)^2
+  const double P = w * w * cl2 - k * k;
+  const double Q = w * w * cs2 - k * k;
+  const double k2 = k * k;
+  return 2.0 * (Q + k2) * P * S1(P) * S1(Q) - (Q - k2) * (Q - k2) * C0(P) * S1(Q) -
+         4.0 * k2 * P * S1(P) * C0(Q);
+}
+
+PhaseVelocityTable::PhaseVelocityTable(double nu, double x_max, double dx)
+    : nu_(nu), x_max_(x_max), dx_(dx) {
+  ROCKLAB_CHECK(nu > 0.0 && nu < 0.5, "Poisson's ratio must be in (0, 0.5)");
+  const auto n = static_cast<std::size_t>(std::ceil(x_max / dx)) + 1;
+  v_.resize(n);
+  v_[0] = 1.0;
+  double prev = 1.0;
+  for (std::size_t i = 1; i < n; ++i) {
+    const double x = static_cast<double>(i) * dx;
+    const auto f = [&](double v) { return PochhammerResidual(x, v, nu); };
+    // The branch falls slowly: look just above the previous root first, then downwards in
+    // small steps, and take the first sign change (the root nearest the previous one).
+    double hi = std::min(1.0, prev + 1e-3);
+    double f_hi = f(hi);
+    const double step = 2e-4;
+    double lo = hi;
+    double f_lo = f_hi;
+    bool found = false;
+    for (int s = 0; s < 2000 && lo > 0.3; ++s) {
+      lo = hi - step;
+      f_lo = f(lo);
+      if ((f_lo <= 0) != (f_hi <= 0)) {
+        found = true;
+        break;
+      }
+      hi = lo;
+      f_hi = f_lo;
+    }
+    if (!found) {
+      throw core::NumericalError(
+          fmt::format("Pochhammer-Chree first mode not found at f a / c0 = {:.4g} (nu = {})", x, nu),
+          {});
+    }
+    for (int it = 0; it < 60 && hi - lo > 1e-13; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      const double f_mid = f(mid);
+      if ((f_mid <= 0) == (f_lo <= 0)) {
+        lo = mid;
+        f_lo = f_mid;
+      } else {
+        hi = mid;
+      }
+    }
+    prev = 0.5 * (lo + hi);
+    v_[i] = prev;
+  }
+}
+
+double PhaseVelocityTable::min() const { return *std::min_element(v_.begin(), v_.end()); }
+
+double PhaseVelocityTable::operator()(double x) const {
+  x = std::abs(x);
+  if (x >= x_max_) return v_.back();
+  const double u = x / dx_;
+  const auto i = static_cast<std::size_t>(u);
+  if (i + 1 >= v_.size()) return v_.back();
+  // Cubic (Catmull-Rom) interpolation between table points; linear at the ends.
+  const double t = u - static_cast<double>(i);
+  if (i == 0 || i + 2 >= v_.size()) return v_[i] + t * (v_[i + 1] - v_[i]);
+  const double p0 = v_[i - 1], p1 = v_[i], p2 = v_[i + 1], p3 = v_[i + 2];
+  return p1 + 0.5 * t * (p2 - p0 + t * (2 * p0 - 5 * p1 + 4 * p2 - p3 + t * (3 * (p1 - p2) + p3 - p0)));
+}
+
+}  // namespace rocklab::shpb

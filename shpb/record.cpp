@@ -1,0 +1,232 @@
+#include "shpb/record.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "core/csv.hpp"
+#include "core/error.hpp"
+#include "shpb/bridge.hpp"
+
+namespace rocklab::shpb {
+
+namespace {
+
+constexpr std::size_t kMinSamples = 64;
+
+[[noreturn]] void Bad(const std::string& file, int line, std::string what, std::string expected) {
+  throw core::InputError(core::Error{core::Location{file, line, 0, {}}, std::move(what), std::move(expected)});
+}
+
+// Uniform sampling check: every time within half a sample of t0 + i dt.
+void CheckUniform(const std::vector<double>& time, const core::CsvTable& table, const std::string& column) {
+  const std::size_t n = time.size();
+  const double dt = (time.back() - time.front()) / static_cast<double>(n - 1);
+  if (!(dt > 0)) {
+    Bad(table.source(), table.LineOfRow(0), fmt::format("column '{}' does not increase", column),
+        "times in increasing order");
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const double expected = time.front() + dt * static_cast<double>(i);
+    if (std::abs(time[i] - expected) > 0.5 * dt) {
+      Bad(table.source(), table.LineOfRow(i),
+          fmt::format("column '{}': time {:.9g} s is {:.3g} samples off a uniform {:.6g} s grid", column,
+                      time[i], (time[i] - expected) / dt, dt),
+          "uniformly sampled times (a gap or a repeated row?)");
+    }
+  }
+}
+
+double Parse(const std::string& text, bool& ok) {
+  double v = 0.0;
+  const char* first = text.data();
+  const char* last = first + text.size();
+  while (first < last && *first == ' ') ++first;
+  if (first < last && *first == '+') ++first;
+  auto [ptr, ec] = std::from_chars(first, last, v);
+  ok = ec == std::errc() && ptr == last && std::isfinite(v);
+  return v;
+}
+
+std::vector<std::string> SplitTabs(const std::string& line) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t pos = line.find('\t', start);
+    out.push_back(line.substr(start, pos == std::string::npos ? std::string::npos : pos - start));
+    if (pos == std::string::npos) break;
+    start = pos + 1;
+  }
+  for (auto& cell : out) {
+    while (!cell.empty() && (cell.back() == '\r' || cell.back() == ' ')) cell.pop_back();
+  }
+  return out;
+}
+
+}  // namespace
+
+LanlRaw ReadLanlRaw(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  std::ifstream in(path, std::ios::binary);
+  if (!in) Bad(file, 0, "cannot open the .raw file", std::filesystem::exists(path) ? "a readable file" : "an existing file");
+  LanlRaw raw;
+  std::string line;
+  int line_no = 0;
+  core::ErrorList errors;
+  std::vector<double>* columns[2] = {&raw.incident, &raw.transmitted};
+  double header[2][2] = {{0, 0}, {0, 0}};
+  int data_rows = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    const auto cells = SplitTabs(line);
+    if (!cells.empty() && !cells[0].empty() && cells.size() >= 2) raw.properties[cells[0]] = cells[1];
+    if (line_no == 1) {
+      if (cells.size() < 4 || cells[2].find("Waveform") == std::string::npos) {
+        Bad(file, 1, "not a LANL .raw file", "a tab-separated header with waveform columns 3 and 4");
+      }
+      continue;
+    }
+    for (int c = 0; c < 2; ++c) {
+      const std::size_t col = 2 + static_cast<std::size_t>(c);
+      if (col >= cells.size() || cells[col].empty()) continue;
+      bool ok = false;
+      const double v = Parse(cells[col], ok);
+      if (!ok) {
+        errors.Add(core::Location{file, line_no, static_cast<int>(col + 1), {}},
+                   fmt::format("'{}'", cells[col]), "a finite number");
+        continue;
+      }
+      if (line_no <= 3) {
+        header[c][line_no - 2] = v;
+      } else {
+        columns[c]->push_back(v);
+      }
+    }
+    if (line_no > 3) ++data_rows;
+  }
+  errors.ThrowIfAny();
+  if (raw.incident.size() != raw.transmitted.size()) {
+    Bad(file, 0, fmt::format("waveform columns differ in length ({} and {} samples)", raw.incident.size(),
+                             raw.transmitted.size()),
+        "two waveforms of equal length");
+  }
+  if (header[0][1] <= 0 || header[0][0] != header[1][0] || header[0][1] != header[1][1]) {
+    Bad(file, 3, "the two waveforms do not share one time base", "equal t0 and dt in rows 2 and 3");
+  }
+  raw.t0 = header[0][0];
+  raw.dt = header[0][1];
+  return raw;
+}
+
+ShpbConfig ConfigFromLanlRaw(const std::filesystem::path& path, std::vector<std::string>& notes) {
+  const LanlRaw raw = ReadLanlRaw(path);
+  const std::string file = path.string();
+  core::ErrorList errors;
+  auto number = [&](const std::string& key) {
+    auto it = raw.properties.find(key);
+    if (it == raw.properties.end()) {
+      errors.Add(core::Location{file, 0, 0, key}, fmt::format("missing property '{}'", key),
+                 "the LANL header field");
+      return 0.0;
+    }
+    bool ok = false;
+    const double v = Parse(it->second, ok);
+    if (!ok || v <= 0) {
+      errors.Add(core::Location{file, 0, 0, key}, fmt::format("property '{}' = '{}'", key, it->second),
+                 "a positive number");
+    }
+    return v;
+  };
+  ShpbConfig c;
+  c.bars.youngs_modulus = number("Incident Bar Young's Modulus(GPa)") * 1e9;
+  c.bars.poisson_ratio = number("Incident Bar Poisson Ratio");
+  c.bars.diameter = number("Incident Bar Diameter(mm)") * 1e-3;
+  c.bars.wave_speed = number("Incident Bar Rod Sound Speed(m/s)");
+  double density = number("Incident Bar Density(kg/m^3)");
+  if (density > 0 && density < 100) {
+    notes.push_back(fmt::format(
+        "{}: bar density {} under a kg/m^3 label read as g/cm^3 ({} kg/m^3)", file, density, density * 1000));
+    density *= 1000;
+  }
+  c.bars.density = density;
+  c.gauges.incident_distance = number("Incident Bar Strain Gage Location(mm)") * 1e-3;
+  c.gauges.transmitted_distance = number("Transmitted Bar Strain Gage Location(mm)") * 1e-3;
+  c.specimen.kind = SpecimenKind::kCylinder;
+  c.specimen.diameter = number("Initial Sample Diameter(mm)") * 1e-3;
+  c.specimen.length = number("Initial Sample Length(mm)") * 1e-3;
+  c.signals.file = path;
+  c.signals.units = "volt";
+  c.signals.bridge = Bridge::kHalf;
+  c.signals.gauge_factor = number("Incident Bar Calibrated Gage Factor");
+  c.signals.excitation_voltage = number("Incident Bar Excitation Voltage(V)");
+  c.signals.amplifier_gain = number("Incident/Reflected Bar Gain");
+  c.signals.transmitted_gauge_factor = number("Transmitted Bar Calibrated Gage Factor");
+  c.signals.transmitted_excitation_voltage = number("Transmitted Bar Excitation Voltage(V)");
+  c.signals.transmitted_amplifier_gain = number("Transmitted Bar Gain");
+  c.signals.compression_positive = true;
+  errors.ThrowIfAny();
+  notes.push_back(fmt::format("{}: gains from 'Incident/Reflected Bar Gain' ({}) and 'Transmitted Bar Gain' ({}), "
+                              "half bridge: strain = V (2/GF) / (gain x excitation)",
+                              file, c.signals.amplifier_gain, *c.signals.transmitted_amplifier_gain));
+  const auto loading = raw.properties.find("Test Loading");
+  if (loading != raw.properties.end() && loading->second != "Compression") {
+    throw core::InputError(core::Error{core::Location{file, 0, 0, "Test Loading"},
+                                       fmt::format("test loading '{}'", loading->second),
+                                       "a compression test (tension bars are not supported)"});
+  }
+  return c;
+}
+
+BarRecord LoadRecord(const ShpbConfig& config) {
+  const SignalOptions& s = config.signals;
+  BarRecord record;
+  record.source = s.file.string();
+  if (s.file.extension() == ".raw") {
+    const LanlRaw raw = ReadLanlRaw(s.file);
+    record.t0 = raw.t0;
+    record.dt = raw.dt;
+    record.incident_raw = raw.incident;
+    record.transmitted_raw = raw.transmitted;
+    if (s.units != "volt") {
+      Bad(record.source, 0, "signals.units = \"" + s.units + "\" for a .raw file", "units = \"volt\" (.raw files hold volts)");
+    }
+  } else {
+    const core::CsvTable table = core::ReadCsv(s.file);
+    std::vector<double> time = table.Column(s.time_column);
+    record.incident_raw = table.Column(s.incident_column);
+    record.transmitted_raw = table.Column(s.transmitted_column);
+    if (time.size() < kMinSamples) {
+      Bad(record.source, 0, fmt::format("only {} samples", time.size()),
+          fmt::format("a record of at least {} samples", kMinSamples));
+    }
+    for (auto& t : time) t *= s.time_scale;
+    CheckUniform(time, table, s.time_column);
+    record.t0 = time.front();
+    record.dt = (time.back() - time.front()) / static_cast<double>(time.size() - 1);
+  }
+  if (record.incident_raw.size() < kMinSamples) {
+    Bad(record.source, 0, fmt::format("only {} samples", record.incident_raw.size()),
+        fmt::format("a record of at least {} samples", kMinSamples));
+  }
+  const double sign = s.compression_positive ? 1.0 : -1.0;
+  double k_inc = 1.0;
+  double k_tr = 1.0;
+  record.raw_unit = "strain";
+  if (s.units == "volt") {
+    k_inc = StrainPerVolt(s.IncidentChain(config.bars.poisson_ratio));
+    k_tr = StrainPerVolt(s.TransmittedChain(config.bars.poisson_ratio));
+    record.raw_unit = "V";
+  }
+  record.incident.resize(record.incident_raw.size());
+  record.transmitted.resize(record.transmitted_raw.size());
+  for (std::size_t i = 0; i < record.incident.size(); ++i) {
+    record.incident[i] = sign * k_inc * record.incident_raw[i];
+    record.transmitted[i] = sign * k_tr * record.transmitted_raw[i];
+  }
+  return record;
+}
+
+}  // namespace rocklab::shpb

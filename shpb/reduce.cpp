@@ -1,0 +1,461 @@
+#include "shpb/reduce.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+#include "shpb/dispersion.hpp"
+#include "shpb/pochhammer_chree.hpp"
+#include "shpb/pulse.hpp"
+
+namespace rocklab::shpb {
+
+namespace {
+
+constexpr std::size_t kMinBaseline = 16;
+
+struct Context {
+  const ShpbConfig& config;
+  const BarRecord& record;
+
+  [[noreturn]] void Bad(std::string what, std::string expected, std::string key = {}) const {
+    throw core::InputError(
+        core::Error{core::Location{record.source, 0, 0, std::move(key)}, std::move(what), std::move(expected)});
+  }
+  double Us(std::size_t i) const { return record.Time(i) * 1e6; }
+  std::size_t Index(double t) const {
+    return static_cast<std::size_t>(std::max(0.0, std::round((t - record.t0) / record.dt)));
+  }
+};
+
+std::vector<double> Minus(const std::vector<double>& v, double level) {
+  std::vector<double> out(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) out[i] = v[i] - level;
+  return out;
+}
+
+// Cosine ramps over the first `a` and last `b` samples, so a segment starts and ends at zero.
+void Taper(std::vector<double>& s, std::size_t a, std::size_t b) {
+  for (std::size_t k = 0; k < a && k < s.size(); ++k) {
+    s[k] *= 0.5 * (1.0 - std::cos(std::numbers::pi * static_cast<double>(k) / static_cast<double>(a)));
+  }
+  for (std::size_t k = 0; k < b && k < s.size(); ++k) {
+    s[s.size() - 1 - k] *= 0.5 * (1.0 - std::cos(std::numbers::pi * static_cast<double>(k) / static_cast<double>(b)));
+  }
+}
+
+// The face wave from the gauge samples [start, start + length) of `channel`, with pads of up to
+// `pad_before` and `pad_after` samples of context, moved by `distance` and re-sampled on a grid
+// `grid_shift_samples` away.
+std::vector<double> FaceWave(const std::vector<double>& channel, std::size_t start, std::size_t length,
+                             std::size_t pad_before, std::size_t pad_after, double distance,
+                             double grid_shift_samples, double dt, const BarWave& bar) {
+  pad_before = std::min(pad_before, start);
+  pad_after = std::min(pad_after, channel.size() - (start + length));
+  std::vector<double> segment(channel.begin() + static_cast<std::ptrdiff_t>(start - pad_before),
+                              channel.begin() + static_cast<std::ptrdiff_t>(start + length + pad_after));
+  Taper(segment, pad_before, pad_after);
+  const std::vector<double> moved = Propagate(segment, dt, distance, grid_shift_samples * dt, bar);
+  return {moved.begin() + static_cast<std::ptrdiff_t>(pad_before),
+          moved.begin() + static_cast<std::ptrdiff_t>(pad_before + length)};
+}
+
+void CheckClipping(const Context& c, const std::vector<double>& raw, std::size_t from, std::size_t to,
+                   const char* channel) {
+  const auto& s = c.config.signals;
+  to = std::min(to, raw.size());
+  if (s.clip_level) {
+    std::size_t count = 0;
+    std::size_t first = to;
+    for (std::size_t i = from; i < to; ++i) {
+      if (std::abs(raw[i]) >= *s.clip_level) {
+        ++count;
+        first = std::min(first, i);
+      }
+    }
+    if (count > 0) {
+      c.Bad(fmt::format("{} signal clipped: {} samples at or beyond the recorder limit {} {} from t = {:.2f} us",
+                        channel, count, *s.clip_level, c.record.raw_unit, c.Us(first)),
+            "a recorder range that holds the whole pulse", "signals.clip_level");
+    }
+    return;
+  }
+  const std::size_t length = to - from;
+  const std::size_t limit = std::max<std::size_t>(8, length / 50);
+  const auto [lo, hi] = std::minmax_element(raw.begin(), raw.end());
+  for (double level : {*hi, *lo}) {
+    const std::size_t run = LongestRunAt(raw, from, to, level);
+    if (run >= limit && level != 0.0) {
+      c.Bad(fmt::format("{} signal clipped: {} consecutive samples sit at {} {}, the extreme of the record, "
+                        "inside the pulse window",
+                        channel, run, level, c.record.raw_unit),
+            "a recorder range that holds the whole pulse (if this flat top is real, set "
+            "signals.clip_level above it)");
+    }
+  }
+}
+
+}  // namespace
+
+std::pair<std::size_t, std::size_t> PeakWindow(std::span<const double> v) {
+  // A running mean sees through the noise: its largest value centres the window, and where it
+  // falls below 95 % of that value a low-order polynomial stops being a good model of the top.
+  const std::size_t n = v.size();
+  const std::size_t m = std::max<std::size_t>(1, n / 200);
+  std::vector<double> mean(n);
+  double sum = 0;
+  std::size_t a = 0, b = 0;
+  for (std::size_t j = 0; j < n; ++j) {
+    while (b < std::min(n, j + m + 1)) sum += v[b++];
+    while (a + m < j) sum -= v[a++];
+    mean[j] = sum / static_cast<double>(b - a);
+  }
+  const auto centre = static_cast<std::size_t>(std::max_element(mean.begin(), mean.end()) - mean.begin());
+  const double top = mean[centre];
+  std::size_t left = 0;
+  while (left < centre && mean[centre - left - 1] >= 0.95 * top) ++left;
+  std::size_t right = 0;
+  while (centre + right + 1 < n && mean[centre + right + 1] >= 0.95 * top) ++right;
+  return {centre, std::clamp<std::size_t>(std::min(left, right), 3, std::max<std::size_t>(3, n / 10))};
+}
+
+PeakEstimate RefinePeak(std::span<const double> v, std::size_t ip, std::size_t half_width) {
+  PeakEstimate raw{static_cast<double>(ip), v[ip]};
+  if (ip < half_width || ip + half_width >= v.size() || half_width < 3) return raw;
+  // Least-squares quartic in x = (j - ip) / half_width on [-1, 1] (normal equations, solved by
+  // Gaussian elimination with partial pivoting): a quartic follows both sharp and flat tops.
+  constexpr int kTerms = 5;
+  double a[kTerms][kTerms + 1] = {};
+  const auto h = static_cast<std::ptrdiff_t>(half_width);
+  for (std::ptrdiff_t u = -h; u <= h; ++u) {
+    const double x = static_cast<double>(u) / static_cast<double>(h);
+    const double y = v[static_cast<std::size_t>(static_cast<std::ptrdiff_t>(ip) + u)];
+    double p[kTerms] = {1, x, x * x, x * x * x, x * x * x * x};
+    for (int r = 0; r < kTerms; ++r) {
+      for (int c = 0; c < kTerms; ++c) a[r][c] += p[r] * p[c];
+      a[r][kTerms] += p[r] * y;
+    }
+  }
+  for (int col = 0; col < kTerms; ++col) {
+    int pivot = col;
+    for (int r = col + 1; r < kTerms; ++r) {
+      if (std::abs(a[r][col]) > std::abs(a[pivot][col])) pivot = r;
+    }
+    std::swap(a[col], a[pivot]);
+    for (int r = 0; r < kTerms; ++r) {
+      if (r == col) continue;
+      const double f = a[r][col] / a[col][col];
+      for (int c = col; c <= kTerms; ++c) a[r][c] -= f * a[col][c];
+    }
+  }
+  double coef[kTerms];
+  for (int r = 0; r < kTerms; ++r) coef[r] = a[r][kTerms] / a[r][r];
+  const auto poly = [&](double x) {
+    return coef[0] + x * (coef[1] + x * (coef[2] + x * (coef[3] + x * coef[4])));
+  };
+  // The polynomial's largest value on [-1, 1], on a fine grid refined by golden-section search.
+  double best_x = 0.0;
+  double best = poly(0.0);
+  for (int k = -200; k <= 200; ++k) {
+    const double x = k / 200.0;
+    if (poly(x) > best) {
+      best = poly(x);
+      best_x = x;
+    }
+  }
+  double lo = std::max(-1.0, best_x - 0.01), hi = std::min(1.0, best_x + 0.01);
+  for (int it = 0; it < 40; ++it) {
+    const double m1 = hi - 0.618 * (hi - lo), m2 = lo + 0.618 * (hi - lo);
+    if (poly(m1) < poly(m2)) {
+      lo = m1;
+    } else {
+      hi = m2;
+    }
+  }
+  best_x = 0.5 * (lo + hi);
+  if (std::abs(best_x) > 0.95) return raw;  // the top is not inside the fitted range
+  return {static_cast<double>(ip) + best_x * static_cast<double>(h), poly(best_x)};
+}
+
+std::pair<std::size_t, std::size_t> LongestPlateau(std::span<const double> rate, std::size_t last,
+                                                   double fraction) {
+  // Two-pointer sweep with monotone deques of the running maximum and minimum.
+  std::size_t best_a = 0, best_b = 0;
+  std::deque<std::size_t> hi, lo;
+  std::size_t a = 0;
+  last = std::min(last, rate.size() - 1);
+  for (std::size_t b = 0; b <= last; ++b) {
+    if (!(rate[b] > 0)) {
+      hi.clear();
+      lo.clear();
+      a = b + 1;
+      continue;
+    }
+    while (!hi.empty() && rate[hi.back()] <= rate[b]) hi.pop_back();
+    while (!lo.empty() && rate[lo.back()] >= rate[b]) lo.pop_back();
+    hi.push_back(b);
+    lo.push_back(b);
+    while (rate[lo.front()] < fraction * rate[hi.front()]) {
+      ++a;
+      if (hi.front() < a) hi.pop_front();
+      if (lo.front() < a) lo.pop_front();
+    }
+    if (b + 1 - a > best_b - best_a) {
+      best_a = a;
+      best_b = b + 1;
+    }
+  }
+  return {best_a, best_b};
+}
+
+ReduceResult Reduce(const ShpbConfig& config, const BarRecord& record) {
+  const Context ctx{config, record};
+  const AnalysisOptions& analysis = config.analysis;
+  const std::size_t n = record.size();
+  const double dt = record.dt;
+  const double c0 = config.bars.WaveSpeed();
+  ReduceResult r;
+
+  DetectOptions detect;
+  detect.threshold_fraction = analysis.threshold_fraction;
+
+  // Baseline: a rough one from the start of the record finds the pulse, whose foot then bounds
+  // the pre-trigger part used for the real one.
+  std::size_t baseline_count = std::max<std::size_t>(32, n / 20);
+  if (analysis.baseline_duration > 0) {
+    baseline_count = static_cast<std::size_t>(analysis.baseline_duration / dt);
+    if (baseline_count < kMinBaseline || baseline_count >= n) {
+      ctx.Bad(fmt::format("analysis.baseline_duration = {} s is {} samples", analysis.baseline_duration, baseline_count),
+              fmt::format("between {} samples and the record length", kMinBaseline), "analysis.baseline_duration");
+    }
+  }
+  const Baseline rough = MeasureBaseline(record.incident, baseline_count);
+  std::string reason;
+  std::optional<Pulse> pulse = DetectPulse(Minus(record.incident, rough.level), 0, n, rough.noise, detect, reason);
+  if (!pulse && !config.windows.incident) {
+    ctx.Bad("no incident pulse found: " + reason,
+            "a compressive incident pulse (check signals.compression_positive, the columns and the units)");
+  }
+  std::size_t begin = pulse ? pulse->begin : 0;
+  if (config.windows.incident) begin = ctx.Index((*config.windows.incident)[0]);
+  std::size_t pre = analysis.baseline_duration > 0 ? baseline_count
+                                                   : (begin > 8 ? begin - std::max<std::size_t>(4, begin / 50) : 0);
+  if (pre < kMinBaseline) {
+    ctx.Bad(fmt::format("the incident pulse starts at t = {:.2f} us, {} samples into the record", ctx.Us(begin), begin),
+            fmt::format("a pre-trigger part of at least {} samples for the baseline", kMinBaseline));
+  }
+  if (pre > begin) {
+    ctx.Bad(fmt::format("analysis.baseline_duration reaches t = {:.2f} us, past the incident pulse start at {:.2f} us",
+                        ctx.Us(pre), ctx.Us(begin)),
+            "a baseline that ends before the pulse", "analysis.baseline_duration");
+  }
+  const Baseline bi = MeasureBaseline(record.incident, pre);
+  const Baseline bt = MeasureBaseline(record.transmitted, pre);
+  r.incident_noise = bi.noise;
+  r.transmitted_noise = bt.noise;
+  const std::vector<double> inc = Minus(record.incident, bi.level);
+  const std::vector<double> tr = Minus(record.transmitted, bt.level);
+
+  std::size_t end = 0;
+  double onset_i = 0.0;
+  if (config.windows.incident) {
+    end = ctx.Index((*config.windows.incident)[1]);
+    if (end <= begin + 8 || end > n) {
+      ctx.Bad(fmt::format("windows.incident = [{}, {}] s", (*config.windows.incident)[0], (*config.windows.incident)[1]),
+              fmt::format("a window of more than 8 samples inside the record [{:.6g}, {:.6g}] s", record.Time(0),
+                          record.Time(n - 1)),
+              "windows.incident");
+    }
+    onset_i = static_cast<double>(begin);
+  } else {
+    pulse = DetectPulse(inc, 0, n, bi.noise, detect, reason);
+    if (!pulse) ctx.Bad("no incident pulse found: " + reason, "a compressive incident pulse");
+    // Start a little before the foot, so the window opens on a specimen at rest.
+    const std::size_t margin = std::max<std::size_t>(8, pulse->length() / 20);
+    begin = pulse->begin > pre + margin ? pulse->begin - margin : pre;
+    end = pulse->end;
+    onset_i = pulse->onset;
+    if (end >= n) {
+      ctx.Bad(fmt::format("the incident pulse is cut by the record end: it starts at t = {:.2f} us and is still on "
+                          "at the last sample ({:.2f} us)",
+                          ctx.Us(begin), ctx.Us(n - 1)),
+              "a record that holds the whole incident pulse");
+    }
+  }
+  const std::size_t length = end - begin;  // incident pulse, samples
+  r.incident_window = {record.Time(begin), record.Time(end), record.Time(0) + onset_i * dt};
+
+  // Travel times between gauges and faces, in whole samples.
+  const double li = config.gauges.incident_distance;
+  const double lt = config.gauges.transmitted_distance;
+  const auto n_i = static_cast<std::ptrdiff_t>(std::llround(li / (c0 * dt)));
+  const auto n_r = static_cast<std::size_t>(std::llround(2.0 * li / (c0 * dt)));
+  const auto n_t = static_cast<std::size_t>(std::llround((li + lt) / (c0 * dt)));
+  if (n_r < length) {
+    ctx.Bad(fmt::format("the reflected pulse returns to the incident gauge {:.1f} us after the incident pulse starts, "
+                        "before that {:.1f} us pulse has passed",
+                        static_cast<double>(n_r) * dt * 1e6, static_cast<double>(length) * dt * 1e6),
+            fmt::format("gauges.incident_distance of at least c0 x pulse length / 2 = {:.3f} m (or a shorter striker)",
+                        0.5 * c0 * static_cast<double>(length) * dt),
+            "gauges.incident_distance");
+  }
+  std::size_t r_start = begin + n_r;
+  std::size_t t_start = begin + n_t;
+  const auto search_from = [&](std::size_t s) { return s > length / 4 ? s - length / 4 : 0; };
+  const std::optional<double> onset_r = DetectOnset(inc, std::max(search_from(r_start), end), r_start + length / 2, bi.noise, detect);
+  const std::optional<double> onset_t = DetectOnset(tr, search_from(t_start), t_start + length / 2, bt.noise, detect);
+  if (analysis.alignment == Alignment::kOnset) {
+    if (!onset_r || !onset_t) {
+      ctx.Bad("analysis.alignment = \"onset\" but the reflected or transmitted pulse has no clear onset",
+              "alignment = \"geometry\", or pulses that rise clearly above the noise", "analysis.alignment");
+    }
+    r_start = static_cast<std::size_t>(std::llround(static_cast<double>(begin) + *onset_r - onset_i));
+    t_start = static_cast<std::size_t>(std::llround(static_cast<double>(begin) + *onset_t - onset_i));
+  }
+  if (config.windows.reflected_start) r_start = ctx.Index(*config.windows.reflected_start);
+  if (config.windows.transmitted_start) t_start = ctx.Index(*config.windows.transmitted_start);
+
+  // The analysis window: the incident pulse plus a fifth for the specimen's response to end.
+  std::size_t window = length + length / 5;
+  const std::size_t last = std::max(r_start, t_start);
+  if (last + length > n) {
+    const bool reflected = r_start >= t_start;
+    ctx.Bad(fmt::format("the {} pulse is cut by the record end: its window runs to t = {:.2f} us, the record to "
+                        "{:.2f} us",
+                        reflected ? "reflected" : "transmitted", ctx.Us(last + length), ctx.Us(n - 1)),
+            "a record with more time after the trigger (or a shorter pulse)");
+  }
+  window = std::min(window, n - last);
+  r.reflected_window = {record.Time(r_start), record.Time(r_start + length),
+                        onset_r ? std::optional<double>(record.Time(0) + *onset_r * dt) : std::nullopt};
+  r.transmitted_window = {record.Time(t_start), record.Time(t_start + length),
+                          onset_t ? std::optional<double>(record.Time(0) + *onset_t * dt) : std::nullopt};
+
+  double tr_peak = 0.0;
+  for (std::size_t i = t_start; i < t_start + length; ++i) tr_peak = std::max(tr_peak, std::abs(tr[i]));
+  if (!(tr_peak > detect.min_snr * bt.noise)) {
+    ctx.Bad(fmt::format("no transmitted pulse between t = {:.2f} and {:.2f} us: its largest value {:.3g} is {:.1f} "
+                        "times the noise",
+                        ctx.Us(t_start), ctx.Us(t_start + length), tr_peak, bt.noise > 0 ? tr_peak / bt.noise : 0.0),
+            "a transmitted pulse where the bar geometry puts it (check gauges.* and signals.transmitted_column)");
+  }
+  CheckClipping(ctx, record.incident_raw, begin, end, "incident");
+  CheckClipping(ctx, record.incident_raw, r_start, r_start + length, "reflected (incident channel)");
+  CheckClipping(ctx, record.transmitted_raw, t_start, t_start + length, "transmitted");
+  if (onset_t) {
+    r.notes.push_back(fmt::format("transmitted pulse onset {:+.2f} us from its travel-time position",
+                                  (*onset_t - static_cast<double>(begin + n_t) - (onset_i - static_cast<double>(begin))) * dt * 1e6));
+  }
+
+  // Gauges to faces.
+  std::optional<PhaseVelocityTable> table;
+  if (analysis.dispersion_correction) table.emplace(config.bars.poisson_ratio);
+  const BarWave bar{c0, 0.5 * config.bars.diameter, table ? &*table : nullptr};
+  // Context around each window: a quarter pulse, and on the side the waves are moved from, as
+  // far as dispersion spreads a pulse over its path (the slowest phase velocity's lag).
+  const std::size_t pad = length / 4;
+  const auto spread = [&](double z) {
+    if (!table) return pad;
+    const double lag = z / c0 * (1.0 / table->min() - 1.0);
+    return std::max(pad, std::min<std::size_t>(static_cast<std::size_t>(lag / dt), 2 * length));
+  };
+  const std::size_t gap_after_incident = r_start > begin + window ? r_start - (begin + window) : 0;
+  const std::size_t gap_before_reflected = r_start > end ? r_start - end : 0;
+  const auto grid = [&](std::size_t start) {
+    return static_cast<double>(static_cast<std::ptrdiff_t>(begin) + n_i - static_cast<std::ptrdiff_t>(start));
+  };
+  r.incident = FaceWave(inc, begin, window, spread(li), std::min(pad, gap_after_incident), li,
+                        static_cast<double>(n_i), dt, bar);
+  r.reflected = FaceWave(inc, r_start, window, std::min(pad, gap_before_reflected), spread(li), -li, grid(r_start), dt, bar);
+  r.transmitted = FaceWave(tr, t_start, window, pad, spread(lt), -lt, grid(t_start), dt, bar);
+
+  // 1D wave theory.
+  const double ea = config.bars.youngs_modulus * config.bars.Area();
+  const double per_force = config.specimen.StressPerForce();
+  const double l = config.specimen.GaugeLength();
+  const double t_face0 = record.Time(begin) + static_cast<double>(n_i) * dt;
+  r.time.resize(window);
+  r.front_force.resize(window);
+  r.back_force.resize(window);
+  r.stress_1wave.resize(window);
+  r.stress_2wave.resize(window);
+  r.stress_3wave.resize(window);
+  r.strain_rate_1wave.resize(window);
+  r.strain_rate_3wave.resize(window);
+  for (std::size_t j = 0; j < window; ++j) {
+    r.time[j] = t_face0 + static_cast<double>(j) * dt;
+    r.front_force[j] = ea * (r.incident[j] + r.reflected[j]);
+    r.back_force[j] = ea * r.transmitted[j];
+    r.stress_1wave[j] = per_force * r.back_force[j];
+    r.stress_2wave[j] = per_force * r.front_force[j];
+    r.stress_3wave[j] = 0.5 * per_force * (r.front_force[j] + r.back_force[j]);
+    r.strain_rate_1wave[j] = -2.0 * c0 * r.reflected[j] / l;
+    r.strain_rate_3wave[j] = c0 * (r.incident[j] - r.reflected[j] - r.transmitted[j]) / l;
+  }
+  r.stress = analysis.stress == WaveAnalysis::kOneWave   ? r.stress_1wave
+             : analysis.stress == WaveAnalysis::kTwoWave ? r.stress_2wave
+                                                         : r.stress_3wave;
+  r.strain_rate = analysis.strain_rate == WaveAnalysis::kThreeWave ? r.strain_rate_3wave : r.strain_rate_1wave;
+  r.strain.assign(window, 0.0);
+  for (std::size_t j = 1; j < window; ++j) {
+    r.strain[j] = r.strain[j - 1] + 0.5 * dt * (r.strain_rate[j - 1] + r.strain_rate[j]);
+  }
+
+  // Peak: the top of a least-squares quartic through the samples around the largest one,
+  // so gauge noise neither lifts the peak nor moves its time as the bare maximum would.
+  const auto [ip, half_width] = PeakWindow(r.stress);
+  const PeakEstimate peak = RefinePeak(r.stress, ip, half_width);
+  const auto at = [&](const std::vector<double>& v) {
+    const auto j = std::min(static_cast<std::size_t>(peak.index), window - 2);
+    const double f = peak.index - static_cast<double>(j);
+    return (1.0 - f) * v[j] + f * v[j + 1];
+  };
+  r.peak_stress = peak.value;
+  r.time_of_peak = t_face0 + peak.index * dt;
+  r.strain_at_peak = at(r.strain);
+  r.strain_rate_at_peak = at(r.strain_rate);
+  r.equilibrium_ratio_at_peak = r.back_force[ip] != 0.0 ? r.front_force[ip] / r.back_force[ip] : 0.0;
+  const auto [best_a, best_b] = LongestPlateau(r.strain_rate, ip, analysis.plateau_fraction);
+  if (best_b > best_a) {
+    double sum = 0.0, lo = r.strain_rate[best_a], hi = lo, ratio_sum = 0.0;
+    std::size_t ratio_count = 0;
+    const double f2_max = *std::max_element(r.back_force.begin(), r.back_force.end());
+    for (std::size_t j = best_a; j < best_b; ++j) {
+      sum += r.strain_rate[j];
+      lo = std::min(lo, r.strain_rate[j]);
+      hi = std::max(hi, r.strain_rate[j]);
+      if (r.back_force[j] > 0.05 * f2_max) {
+        ratio_sum += r.front_force[j] / r.back_force[j];
+        ++ratio_count;
+      }
+    }
+    r.plateau = {sum / static_cast<double>(best_b - best_a), lo, hi, r.time[best_a], r.time[best_b - 1]};
+    r.equilibrium_ratio_plateau = ratio_count > 0 ? ratio_sum / static_cast<double>(ratio_count) : 0.0;
+  } else {
+    r.notes.push_back("the strain rate never rises above zero before the peak: no plateau");
+  }
+
+  if (config.crack) {
+    const double t = config.crack->time;
+    if (t < r.time.front() || t > r.time.back()) {
+      throw core::InputError(core::Error{
+          core::Location{record.source, 0, 0, "crack.time"},
+          fmt::format("crack.time = {:.6g} s is outside the analysed window [{:.6g}, {:.6g}] s (specimen clock)", t,
+                      r.time.front(), r.time.back()),
+          "a crack time while the specimen is loaded"});
+    }
+    const double u = (t - r.time.front()) / dt;
+    const auto j = std::min(static_cast<std::size_t>(u), window - 2);
+    const double f = u - static_cast<double>(j);
+    r.crack_time = t;
+    r.crack_damage_stress = (1.0 - f) * r.stress[j] + f * r.stress[j + 1];
+    r.crack_damage_ratio = *r.crack_damage_stress / r.peak_stress;
+  }
+  return r;
+}
+
+}  // namespace rocklab::shpb

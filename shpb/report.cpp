@@ -1,0 +1,191 @@
+#include "shpb/report.hpp"
+
+#include <algorithm>
+
+#include <fmt/format.h>
+
+#include "core/atomic_file.hpp"
+#include "core/csv.hpp"
+#include "core/plot.hpp"
+
+namespace rocklab::shpb {
+
+namespace {
+
+std::vector<double> Scaled(const std::vector<double>& v, double k) {
+  std::vector<double> out(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) out[i] = v[i] * k;
+  return out;
+}
+
+core::PlotSeries Series(std::string label, std::vector<double> x, std::vector<double> y, bool right = false) {
+  core::PlotSeries s;
+  s.label = std::move(label);
+  s.x = std::move(x);
+  s.y = std::move(y);
+  s.right_axis = right;
+  return s;
+}
+
+nlohmann::json Optional(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+
+// Peak and plateau of a history by the reduction's definitions.
+struct Scalars {
+  double peak = 0, time = 0, strain = 0, plateau = 0;
+};
+
+Scalars Measure(const std::vector<double>& time, const std::vector<double>& stress, const std::vector<double>& strain,
+                const std::vector<double>& rate, double fraction) {
+  Scalars s;
+  const auto ip = static_cast<std::size_t>(std::max_element(stress.begin(), stress.end()) - stress.begin());
+  s.peak = stress[ip];
+  s.time = time[ip];
+  s.strain = strain[ip];
+  const auto [best_a, best_b] = LongestPlateau(rate, ip, fraction);
+  double sum = 0;
+  for (std::size_t j = best_a; j < best_b; ++j) sum += rate[j];
+  s.plateau = best_b > best_a ? sum / static_cast<double>(best_b - best_a) : 0.0;
+  return s;
+}
+
+}  // namespace
+
+nlohmann::json ReductionSummary(const ReduceResult& r, const ShpbConfig& config) {
+  nlohmann::json j;
+  j["specimen_kind"] = std::string(core::EnumToString(config.specimen.kind));
+  j["stress_measure"] = config.specimen.kind == SpecimenKind::kDisc ? "indirect tensile stress 2F/(pi D t)"
+                                                                      : "axial stress F/A_s";
+  j["stress_analysis"] = std::string(core::EnumToString(config.analysis.stress));
+  j["strain_rate_analysis"] = std::string(core::EnumToString(config.analysis.strain_rate));
+  j["dispersion_correction"] = config.analysis.dispersion_correction;
+  j["peak_stress_Pa"] = r.peak_stress;
+  j["time_of_peak_s"] = r.time_of_peak;
+  j["strain_at_peak"] = r.strain_at_peak;
+  j["strain_rate_at_peak_per_s"] = r.strain_rate_at_peak;
+  j["strain_rate_plateau_per_s"] = r.plateau.mean;
+  j["strain_rate_plateau_min_per_s"] = r.plateau.min;
+  j["strain_rate_plateau_max_per_s"] = r.plateau.max;
+  j["strain_rate_plateau_start_s"] = r.plateau.start;
+  j["strain_rate_plateau_end_s"] = r.plateau.end;
+  j["equilibrium_ratio_at_peak"] = r.equilibrium_ratio_at_peak;
+  j["equilibrium_ratio_plateau"] = r.equilibrium_ratio_plateau;
+  j["crack_time_s"] = Optional(r.crack_time);
+  j["crack_damage_stress_Pa"] = Optional(r.crack_damage_stress);
+  j["crack_damage_ratio"] = Optional(r.crack_damage_ratio);
+  if (config.specimen.kind == SpecimenKind::kDisc) j["tensile_strength_Pa"] = r.peak_stress;
+  for (const auto& [name, w] : {std::pair{"incident", &r.incident_window}, std::pair{"reflected", &r.reflected_window},
+                                std::pair{"transmitted", &r.transmitted_window}}) {
+    j[std::string(name) + "_window_start_s"] = w->start;
+    j[std::string(name) + "_window_end_s"] = w->end;
+    j[std::string(name) + "_onset_s"] = Optional(w->detected_onset);
+  }
+  j["incident_noise_strain"] = r.incident_noise;
+  j["transmitted_noise_strain"] = r.transmitted_noise;
+  j["notes"] = r.notes;
+  return j;
+}
+
+void WriteReduction(const core::OutputFolder& out, const ShpbConfig& config, const BarRecord& record,
+                    const ReduceResult& r) {
+  core::WriteSummary(out, "shpb reduce", ReductionSummary(r, config), core::ConfigToJson(config));
+  const std::vector<core::CsvOutColumn> history = {
+      {"time_s", r.time},
+      {"stress_Pa", r.stress},
+      {"strain", r.strain},
+      {"strain_rate_per_s", r.strain_rate},
+      {"front_force_N", r.front_force},
+      {"back_force_N", r.back_force},
+      {"stress_1wave_Pa", r.stress_1wave},
+      {"stress_2wave_Pa", r.stress_2wave},
+      {"stress_3wave_Pa", r.stress_3wave},
+      {"strain_rate_1wave_per_s", r.strain_rate_1wave},
+      {"strain_rate_3wave_per_s", r.strain_rate_3wave}};
+  core::WriteCsv(out.File("history.csv"), history);
+  const std::vector<core::CsvOutColumn> waves = {{"time_s", r.time},
+                                                 {"incident", r.incident},
+                                                 {"reflected", r.reflected},
+                                                 {"transmitted", r.transmitted}};
+  core::WriteCsv(out.File("waves.csv"), waves);
+
+  std::vector<double> t_us(record.size());
+  for (std::size_t i = 0; i < record.size(); ++i) t_us[i] = record.Time(i) * 1e6;
+  core::LinePlot signals;
+  signals.title = "gauge signals (compression positive) and pulse windows";
+  signals.x_label = "time (us)";
+  signals.y_label = "strain (-)";
+  signals.series = {Series("incident bar", t_us, record.incident), Series("transmitted bar", t_us, record.transmitted)};
+  signals.bands = {{r.incident_window.start * 1e6, r.incident_window.end * 1e6, "incident"},
+                   {r.reflected_window.start * 1e6, r.reflected_window.end * 1e6, "reflected"},
+                   {r.transmitted_window.start * 1e6, r.transmitted_window.end * 1e6, "transmitted"}};
+  core::WriteLinePlot(signals, out.File("signals.png"));
+
+  const std::vector<double> time_us = Scaled(r.time, 1e6);
+  const bool disc = config.specimen.kind == SpecimenKind::kDisc;
+  core::LinePlot history_plot;
+  history_plot.title = disc ? "indirect tensile stress and strain rate" : "stress and strain rate";
+  history_plot.x_label = "time at the specimen (us)";
+  history_plot.y_label = disc ? "tensile stress 2F/(pi D t) (MPa)" : "stress (MPa)";
+  history_plot.y2_label = "strain rate (1/s)";
+  history_plot.series = {Series("stress", time_us, Scaled(r.stress, 1e-6)),
+                         Series("strain rate", time_us, r.strain_rate, true)};
+  if (r.crack_time) history_plot.markers.push_back({*r.crack_time * 1e6, "crack"});
+  history_plot.markers.push_back({r.time_of_peak * 1e6, "peak"});
+  core::WriteLinePlot(history_plot, out.File("stress_strain_rate.png"));
+
+  core::LinePlot curve;
+  curve.title = disc ? "indirect tensile stress against nominal diametral strain" : "stress against strain";
+  curve.x_label = disc ? "nominal diametral strain (-)" : "strain (-)";
+  curve.y_label = history_plot.y_label;
+  curve.series = {Series("1-wave", r.strain, Scaled(r.stress_1wave, 1e-6)),
+                  Series("2-wave", r.strain, Scaled(r.stress_2wave, 1e-6)),
+                  Series("3-wave", r.strain, Scaled(r.stress_3wave, 1e-6))};
+  core::WriteLinePlot(curve, out.File("stress_strain.png"));
+
+  core::LinePlot forces;
+  forces.title = fmt::format("specimen face forces (F1/F2 = {:.3f} at the peak)", r.equilibrium_ratio_at_peak);
+  forces.x_label = "time at the specimen (us)";
+  forces.y_label = "force (kN)";
+  forces.series = {Series("front F1 = EA(eps_i + eps_r)", time_us, Scaled(r.front_force, 1e-3)),
+                   Series("back F2 = EA eps_t", time_us, Scaled(r.back_force, 1e-3))};
+  core::WriteLinePlot(forces, out.File("forces.png"));
+}
+
+nlohmann::json TruthSummary(const VirtualTest& v, const SynthConfig& config, double plateau_fraction) {
+  const Scalars s = Measure(v.face_time, v.stress, v.strain, v.strain_rate, plateau_fraction);
+  nlohmann::json j;
+  j["peak_stress_Pa"] = s.peak;
+  j["time_of_peak_s"] = s.time;
+  j["strain_at_peak"] = s.strain;
+  j["strain_rate_plateau_per_s"] = s.plateau;
+  j["incident_amplitude_strain"] = config.striker.velocity / (2.0 * config.bars.WaveSpeed());
+  j["incident_duration_s"] = 2.0 * config.striker.length / config.bars.WaveSpeed();
+  j["clipped"] = v.clipped;
+  return j;
+}
+
+void WriteVirtualTest(const core::OutputFolder& out, const SynthConfig& config, const VirtualTest& v) {
+  const std::vector<core::CsvOutColumn> signals = {
+      {"time_s", v.time}, {"incident", v.incident}, {"transmitted", v.transmitted}};
+  core::WriteCsv(out.File("signals.csv"), signals);
+  const std::vector<core::CsvOutColumn> truth = {{"time_s", v.face_time},
+                                                 {"stress_Pa", v.stress},
+                                                 {"strain", v.strain},
+                                                 {"strain_rate_per_s", v.strain_rate},
+                                                 {"force_N", v.force},
+                                                 {"incident", v.face_incident},
+                                                 {"reflected", v.face_reflected},
+                                                 {"transmitted", v.face_transmitted}};
+  core::WriteCsv(out.File("truth.csv"), truth);
+  core::WriteFileAtomic(out.File("shpb.toml"), ReduceConfigToml(config, "signals.csv"));
+  core::WriteSummary(out, "synth shpb", TruthSummary(v, config), core::ConfigToJson(config));
+
+  core::LinePlot plot;
+  plot.title = "virtual bar: recorded signals";
+  plot.x_label = "time (us)";
+  plot.y_label = config.signals.units == "volt" ? "gauge signal (V)" : "gauge strain (-)";
+  plot.series = {Series("incident bar", Scaled(v.time, 1e6), v.incident),
+                 Series("transmitted bar", Scaled(v.time, 1e6), v.transmitted)};
+  core::WriteLinePlot(plot, out.File("signals.png"));
+}
+
+}  // namespace rocklab::shpb

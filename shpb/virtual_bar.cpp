@@ -1,0 +1,236 @@
+#include "shpb/virtual_bar.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+#include "core/rng.hpp"
+#include "shpb/bridge.hpp"
+#include "shpb/dispersion.hpp"
+
+namespace rocklab::shpb {
+
+void StrikerOptions::Describe(core::Schema<StrikerOptions>& s) {
+  s.Field("length", &StrikerOptions::length, "striker length").Unit("m").Above(0);
+  s.Field("velocity", &StrikerOptions::velocity, "striker impact speed").Unit("m/s").Above(0);
+  s.Field("rise_time", &StrikerOptions::rise_time, "raised-cosine rise of the incident pulse").Unit("s").Min(0);
+}
+
+double MaterialOptions::Stress(double e) const {
+  switch (law) {
+    case MaterialLaw::kElastic:
+      return youngs_modulus * e;
+    case MaterialLaw::kElasticDamage: {
+      // sigma = E e exp(-(e/e0)^m / m) peaks at e = e0 with sigma = E e0 exp(-1/m).
+      const double e0 = peak_stress * std::exp(1.0 / damage_exponent) / youngs_modulus;
+      if (e <= 0) return youngs_modulus * e;
+      return youngs_modulus * e * std::exp(-std::pow(e / e0, damage_exponent) / damage_exponent);
+    }
+    case MaterialLaw::kBrittle: {
+      const double ep = peak_stress / youngs_modulus;
+      if (e <= ep) return youngs_modulus * e;
+      return std::max(0.0, peak_stress * (1.0 - (e - ep) / softening_strain));
+    }
+  }
+  return 0.0;
+}
+
+double MaterialOptions::MaxSlope() const {
+  if (law == MaterialLaw::kBrittle) return std::max(youngs_modulus, peak_stress / softening_strain);
+  return youngs_modulus;
+}
+
+void MaterialOptions::Describe(core::Schema<MaterialOptions>& s) {
+  s.Field("law", &MaterialOptions::law, "specimen stress-strain law");
+  s.Field("youngs_modulus", &MaterialOptions::youngs_modulus, "initial slope of the law").Unit("Pa").Above(0);
+  s.Field("peak_stress", &MaterialOptions::peak_stress, "peak of elastic_damage and brittle laws").Unit("Pa").Above(0);
+  s.Field("damage_exponent", &MaterialOptions::damage_exponent, "m of elastic_damage").Above(0);
+  s.Field("softening_strain", &MaterialOptions::softening_strain, "brittle: strain from peak to zero stress").Above(0);
+}
+
+void RecorderOptions::Describe(core::Schema<RecorderOptions>& s) {
+  s.Field("sample_rate", &RecorderOptions::sample_rate, "sampling frequency").Unit("Hz").Above(0);
+  s.Field("pre_trigger", &RecorderOptions::pre_trigger, "record time before the pulse reaches its gauge").Unit("s").Min(0);
+  s.Field("duration", &RecorderOptions::duration, "record length").Unit("s").Above(0);
+  s.Field("noise", &RecorderOptions::noise, "gauge noise, standard deviation in strain").Min(0);
+  s.Field("bits", &RecorderOptions::bits, "quantisation bits over [-range, range]; 0: none").Min(0).Max(24);
+  s.Field("range", &RecorderOptions::range, "recorder full scale in file units; 0: unlimited").Min(0);
+  s.Field("dispersion", &RecorderOptions::dispersion, "Pochhammer-Chree dispersion between faces and gauges");
+}
+
+void SynthConfig::Describe(core::Schema<SynthConfig>& s) {
+  s.Field("seed", &SynthConfig::seed, "random seed (gauge noise)");
+  s.Table("bars", &SynthConfig::bars, "bars", true);
+  s.Table("gauges", &SynthConfig::gauges, "gauge positions", true);
+  s.Table("specimen", &SynthConfig::specimen, "specimen geometry", true);
+  s.Table("striker", &SynthConfig::striker, "striker");
+  s.Table("material", &SynthConfig::material, "specimen law");
+  s.Table("recorder", &SynthConfig::recorder, "recorder");
+  s.Table("signals", &SynthConfig::signals, "how the signals are written (units, bridge, sign)");
+}
+
+void SynthConfig::Validate(core::TableChecker& check) const {
+  if (!signals.file.empty()) {
+    check.Fail("signals", "signals.file is set", "no file: synth writes signals.csv into its output folder");
+  }
+}
+
+namespace {
+
+std::vector<double> IncidentAtGauge(const SynthConfig& c, const std::vector<double>& t) {
+  const double c0 = c.bars.WaveSpeed();
+  const double amplitude = c.striker.velocity / (2.0 * c0);
+  const double duration = 2.0 * c.striker.length / c0;
+  const double rise = c.striker.rise_time;
+  std::vector<double> out(t.size(), 0.0);
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    const double s = t[k];
+    if (s <= 0 || s >= duration) continue;
+    double shape = 1.0;
+    if (rise > 0 && s < rise) shape = 0.5 * (1.0 - std::cos(std::numbers::pi * s / rise));
+    if (rise > 0 && s > duration - rise) shape = 0.5 * (1.0 - std::cos(std::numbers::pi * (duration - s) / rise));
+    out[k] = amplitude * shape;
+  }
+  return out;
+}
+
+}  // namespace
+
+VirtualTest RunVirtualTest(const SynthConfig& c) {
+  const double c0 = c.bars.WaveSpeed();
+  const double dt = 1.0 / c.recorder.sample_rate;
+  const auto n = static_cast<std::size_t>(std::llround(c.recorder.duration / dt));
+  const double pulse = 2.0 * c.striker.length / c0;
+  core::ErrorList errors;
+  if (n < 64) errors.Add(core::Location{"", 0, 0, "recorder"}, fmt::format("the record has {} samples", n), "at least 64");
+  if (2.0 * c.striker.rise_time > pulse) {
+    errors.Add(core::Location{"", 0, 0, "striker.rise_time"},
+               fmt::format("striker.rise_time = {} s with a {:.3g} s pulse", c.striker.rise_time, pulse),
+               "at most half the pulse duration 2 L / c0");
+  }
+  if (c.recorder.bits > 0 && !(c.recorder.range > 0)) {
+    errors.Add(core::Location{"", 0, 0, "recorder.range"}, "recorder.bits set without recorder.range",
+               "the full scale that the bits divide");
+  }
+  errors.ThrowIfAny();
+
+  VirtualTest v;
+  v.time.resize(n);
+  for (std::size_t k = 0; k < n; ++k) v.time[k] = -c.recorder.pre_trigger + static_cast<double>(k) * dt;
+  const std::vector<double> gauge_incident = IncidentAtGauge(c, v.time);
+
+  std::optional<PhaseVelocityTable> table;
+  if (c.recorder.dispersion) table.emplace(c.bars.poisson_ratio);
+  const BarWave bar{c0, 0.5 * c.bars.diameter, table ? &*table : nullptr};
+  const double li = c.gauges.incident_distance;
+  const double lt = c.gauges.transmitted_distance;
+  const double n_i = std::round(li / (c0 * dt));
+  v.face_incident = Propagate(gauge_incident, dt, li, n_i * dt, bar);
+
+  // Specimen: d e / dt = 2 c0 (eps_i - F(e) / (E A)) / l, by RK4 on sub-steps.
+  const double ea = c.bars.youngs_modulus * c.bars.Area();
+  const double per_force = c.specimen.StressPerForce();
+  const double l = c.specimen.GaugeLength();
+  const auto eps_t = [&](double e) { return c.material.Stress(e) / per_force / ea; };
+  const double stiffness = c.material.MaxSlope() / per_force / ea;  // d eps_t / d e
+  const double tau = l / (2.0 * c0 * stiffness);
+  const int sub = std::max(1, static_cast<int>(std::ceil(dt / (0.05 * tau))));
+  const double h = dt / sub;
+  v.strain.assign(n, 0.0);
+  v.strain_rate.assign(n, 0.0);
+  double e = 0.0;
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    const double a = v.face_incident[k];
+    const double b = v.face_incident[k + 1];
+    const auto rate = [&](double s, double strain) {
+      const double ei = a + (b - a) * s / dt;
+      return 2.0 * c0 * (ei - eps_t(strain)) / l;
+    };
+    for (int m = 0; m < sub; ++m) {
+      const double s = m * h;
+      const double k1 = rate(s, e);
+      const double k2 = rate(s + 0.5 * h, e + 0.5 * h * k1);
+      const double k3 = rate(s + 0.5 * h, e + 0.5 * h * k2);
+      const double k4 = rate(s + h, e + h * k3);
+      e += h * (k1 + 2 * k2 + 2 * k3 + k4) / 6.0;
+    }
+    v.strain[k + 1] = e;
+  }
+  v.stress.resize(n);
+  v.force.resize(n);
+  v.face_transmitted.resize(n);
+  v.face_reflected.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    v.stress[k] = c.material.Stress(v.strain[k]);
+    v.force[k] = v.stress[k] / per_force;
+    v.face_transmitted[k] = v.force[k] / ea;
+    v.face_reflected[k] = v.face_transmitted[k] - v.face_incident[k];
+    v.strain_rate[k] = 2.0 * c0 * (v.face_incident[k] - v.face_transmitted[k]) / l;
+  }
+
+  // Faces to gauges; the face grid is the record grid moved by n_i samples.
+  const std::vector<double> gauge_reflected = Propagate(v.face_reflected, dt, li, -n_i * dt, bar);
+  const std::vector<double> gauge_transmitted = Propagate(v.face_transmitted, dt, lt, -n_i * dt, bar);
+
+  core::Rng root(c.seed);
+  core::Rng noise_i = root.Stream("noise", 0);
+  core::Rng noise_t = root.Stream("noise", 1);
+  const double sign = c.signals.compression_positive ? 1.0 : -1.0;
+  double k_i = 1.0, k_t = 1.0;
+  if (c.signals.units == "volt") {
+    k_i = StrainPerVolt(c.signals.IncidentChain(c.bars.poisson_ratio));
+    k_t = StrainPerVolt(c.signals.TransmittedChain(c.bars.poisson_ratio));
+  }
+  const double range = c.recorder.range;
+  const double q = c.recorder.bits > 0 ? 2.0 * range / std::ldexp(1.0, c.recorder.bits) : 0.0;
+  const auto record = [&](double strain, double k) {
+    double value = sign * strain / k;
+    if (range > 0 && std::abs(value) > range) {
+      value = std::copysign(range, value);
+      v.clipped = true;
+    }
+    if (q > 0) value = std::round(value / q) * q;
+    return value;
+  };
+  v.incident.resize(n);
+  v.transmitted.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double ni = c.recorder.noise > 0 ? c.recorder.noise * noise_i.Normal() : 0.0;
+    const double nt = c.recorder.noise > 0 ? c.recorder.noise * noise_t.Normal() : 0.0;
+    v.incident[k] = record(gauge_incident[k] + gauge_reflected[k] + ni, k_i);
+    v.transmitted[k] = record(gauge_transmitted[k] + nt, k_t);
+  }
+  v.face_time.resize(n);
+  for (std::size_t k = 0; k < n; ++k) v.face_time[k] = v.time[k] + n_i * dt;
+  return v;
+}
+
+std::string ReduceConfigToml(const SynthConfig& c, const std::string& signals_file) {
+  std::string out = "# Reduce the virtual test written by `rocklab synth shpb`.\n";
+  out += fmt::format("[bars]\nyoungs_modulus = {}\ndensity = {}\ndiameter = {}\npoisson_ratio = {}\n",
+                     c.bars.youngs_modulus, c.bars.density, c.bars.diameter, c.bars.poisson_ratio);
+  if (c.bars.wave_speed) out += fmt::format("wave_speed = {}\n", *c.bars.wave_speed);
+  out += fmt::format("\n[gauges]\nincident_distance = {}\ntransmitted_distance = {}\n", c.gauges.incident_distance,
+                     c.gauges.transmitted_distance);
+  out += fmt::format("\n[specimen]\nkind = \"{}\"\ndiameter = {}\n", core::EnumToString(c.specimen.kind),
+                     c.specimen.diameter);
+  if (c.specimen.length) out += fmt::format("length = {}\n", *c.specimen.length);
+  if (c.specimen.thickness) out += fmt::format("thickness = {}\n", *c.specimen.thickness);
+  out += fmt::format("\n[signals]\nfile = \"{}\"\ntime_column = \"time_s\"\nincident_column = \"incident\"\n"
+                     "transmitted_column = \"transmitted\"\nunits = \"{}\"\ncompression_positive = {}\n",
+                     signals_file, c.signals.units, c.signals.compression_positive);
+  if (c.signals.units == "volt") {
+    out += fmt::format("bridge = \"{}\"\ngauge_factor = {}\nexcitation_voltage = {}\namplifier_gain = {}\n",
+                       core::EnumToString(c.signals.bridge), c.signals.gauge_factor, c.signals.excitation_voltage,
+                       c.signals.amplifier_gain);
+    if (c.signals.bridge == Bridge::kCalibrated) out += fmt::format("strain_per_volt = {}\n", c.signals.strain_per_volt);
+  }
+  if (c.recorder.range > 0) out += fmt::format("clip_level = {}\n", c.recorder.range);
+  out += fmt::format("\n[analysis]\ndispersion_correction = {}\n", c.recorder.dispersion);
+  return out;
+}
+
+}  // namespace rocklab::shpb

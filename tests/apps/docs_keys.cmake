@@ -1,0 +1,10 @@
+# Checks that DOC contains, verbatim, the key table `rocklab config-keys KIND` prints.
+execute_process(COMMAND ${EXE} config-keys ${KIND} OUTPUT_VARIABLE table RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "config-keys ${KIND} failed")
+endif()
+file(READ ${DOC} doc)
+string(FIND "${doc}" "${table}" at)
+if(at EQUAL -1)
+  message(FATAL_ERROR "${DOC} does not hold the current key table of '${KIND}': regenerate it with `rocklab config-keys ${KIND}`")
+endif()

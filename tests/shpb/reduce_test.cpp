@@ -1,0 +1,266 @@
+#include "shpb/reduce.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+
+#include "core/csv.hpp"
+#include "core/error.hpp"
+#include "shpb/report.hpp"
+#include "shpb/virtual_bar.hpp"
+#include "tests/support/temp_dir.hpp"
+
+namespace rocklab::shpb {
+namespace {
+
+// A steel bar set-up like the thesis' (25 mm maraging steel bars), gauges 1.5 m and 0.5 m from
+// the specimen, a 0.3 m striker at 12 m/s.
+SynthConfig Base(SpecimenKind kind) {
+  SynthConfig c;
+  c.seed = 11;
+  c.bars.youngs_modulus = 200e9;
+  c.bars.density = 7850;
+  c.bars.diameter = 0.025;
+  c.bars.poisson_ratio = 0.29;
+  c.gauges.incident_distance = 1.5;
+  c.gauges.transmitted_distance = 0.5;
+  c.specimen.kind = kind;
+  c.specimen.diameter = kind == SpecimenKind::kDisc ? 0.04 : 0.02;
+  if (kind == SpecimenKind::kDisc) {
+    c.specimen.thickness = 0.016;
+  } else {
+    c.specimen.length = 0.02;
+  }
+  c.striker = {0.3, 12.0, 25e-6};
+  c.material.law = MaterialLaw::kElasticDamage;
+  c.material.youngs_modulus = kind == SpecimenKind::kDisc ? 8e9 : 60e9;
+  c.material.peak_stress = kind == SpecimenKind::kDisc ? 20e6 : 200e6;
+  c.recorder.sample_rate = 10e6;
+  c.recorder.pre_trigger = 100e-6;
+  c.recorder.duration = 1.2e-3;
+  // The same signal-to-noise ratio on the transmitted bar for both: the disc transmits about a
+  // third of the cylinder's force (20 kN against 63 kN), so its gauge noise is a third.
+  c.recorder.noise = kind == SpecimenKind::kDisc ? 0.6e-6 : 2e-6;
+  c.recorder.dispersion = true;
+  return c;
+}
+
+struct RoundTrip {
+  VirtualTest truth;
+  nlohmann::json true_scalars;
+  ShpbConfig config;
+  ReduceResult result;
+};
+
+// Runs the virtual test, writes it as `rocklab synth shpb` does, and reduces what was written.
+RoundTrip VirtualRoundTrip(const SynthConfig& synth, const std::function<void(ShpbConfig&)>& edit = {}) {
+  testing::TempDir dir;
+  RoundTrip run;
+  run.truth = RunVirtualTest(synth);
+  run.true_scalars = TruthSummary(run.truth, synth);
+  {
+    auto out = core::OutputFolder::Begin(dir / "v", false);
+    const std::vector<core::CsvOutColumn> cols = {
+        {"time_s", run.truth.time}, {"incident", run.truth.incident}, {"transmitted", run.truth.transmitted}};
+    core::WriteCsv(out.File("signals.csv"), cols);
+    std::ofstream(out.File("shpb.toml")) << ReduceConfigToml(synth, "signals.csv");
+    out.Commit();
+  }
+  run.config = core::LoadConfig<ShpbConfig>(dir / "v" / "shpb.toml");
+  if (edit) edit(run.config);
+  run.result = Reduce(run.config, LoadRecord(run.config));
+  return run;
+}
+
+double Rel(double a, double b) { return std::abs(a / b - 1.0); }
+
+void ExpectRoundTrip(const RoundTrip& r) {
+  const auto& t = r.true_scalars;
+  EXPECT_LT(Rel(r.result.peak_stress, t["peak_stress_Pa"]), 0.01)
+      << r.result.peak_stress << " vs " << t["peak_stress_Pa"];
+  EXPECT_LT(Rel(r.result.plateau.mean, t["strain_rate_plateau_per_s"]), 0.02)
+      << r.result.plateau.mean << " vs " << t["strain_rate_plateau_per_s"];
+  EXPECT_LT(Rel(r.result.strain_at_peak, t["strain_at_peak"]), 0.03)
+      << r.result.strain_at_peak << " vs " << t["strain_at_peak"];
+}
+
+// The round trips: peak within 1 %, plateau strain rate within 2 %, strain at peak
+// within 3 %, for cylinder and disc, strain and volt inputs, with dispersion and noise.
+TEST(ReduceRoundTrip, CylinderStrainInput) { ExpectRoundTrip(VirtualRoundTrip(Base(SpecimenKind::kCylinder))); }
+
+TEST(ReduceRoundTrip, CylinderVoltsQuarterBridge12BitCompressionNegative) {
+  SynthConfig c = Base(SpecimenKind::kCylinder);
+  c.signals.units = "volt";
+  c.signals.bridge = Bridge::kQuarter;
+  c.signals.gauge_factor = 2.1;
+  c.signals.excitation_voltage = 10.0;
+  c.signals.amplifier_gain = 100.0;
+  c.signals.compression_positive = false;
+  c.recorder.bits = 12;
+  c.recorder.range = 2.5;  // V; the incident plateau is about 0.63 V
+  ExpectRoundTrip(VirtualRoundTrip(c));
+}
+
+TEST(ReduceRoundTrip, DiscStrainInput) { ExpectRoundTrip(VirtualRoundTrip(Base(SpecimenKind::kDisc))); }
+
+TEST(ReduceRoundTrip, DiscVoltsHalfBridge) {
+  SynthConfig c = Base(SpecimenKind::kDisc);
+  c.signals.units = "volt";
+  c.signals.bridge = Bridge::kHalf;
+  c.signals.gauge_factor = 2.0;
+  c.signals.excitation_voltage = 5.0;
+  c.signals.amplifier_gain = 500.0;
+  ExpectRoundTrip(VirtualRoundTrip(c));
+}
+
+// An elastic specimen's stress against strain has its modulus as slope (least squares over
+// 20-80 % of the peak, loading branch).
+TEST(Reduce, ElasticSpecimenReducesToItsModulus) {
+  SynthConfig c = Base(SpecimenKind::kCylinder);
+  c.material.law = MaterialLaw::kElastic;
+  c.material.youngs_modulus = 40e9;
+  c.recorder.noise = 0.0;
+  const RoundTrip r = VirtualRoundTrip(c);
+  const auto& s = r.result.stress;
+  const auto& e = r.result.strain;
+  const auto ip = static_cast<std::size_t>(std::max_element(s.begin(), s.end()) - s.begin());
+  double sx = 0, sy = 0, sxx = 0, sxy = 0, n = 0;
+  for (std::size_t j = 0; j <= ip; ++j) {
+    if (s[j] < 0.2 * s[ip] || s[j] > 0.8 * s[ip]) continue;
+    sx += e[j];
+    sy += s[j];
+    sxx += e[j] * e[j];
+    sxy += e[j] * s[j];
+    n += 1;
+  }
+  const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  EXPECT_LT(Rel(slope, 40e9), 0.01) << slope;
+}
+
+// With a massless specimen the faces are in equilibrium: 1-, 2- and 3-wave stresses agree, and
+// the stress matches the true face force (without dispersion the reduction is exact).
+TEST(Reduce, OneTwoThreeWaveAgreeAndMatchTrueForce) {
+  SynthConfig c = Base(SpecimenKind::kCylinder);
+  c.recorder.noise = 0.0;
+  c.recorder.dispersion = false;
+  const RoundTrip r = VirtualRoundTrip(c);
+  const auto peak = [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); };
+  const double p1 = peak(r.result.stress_1wave);
+  EXPECT_LT(Rel(peak(r.result.stress_2wave), p1), 0.005);
+  EXPECT_LT(Rel(peak(r.result.stress_3wave), p1), 0.005);
+  EXPECT_NEAR(r.result.equilibrium_ratio_at_peak, 1.0, 0.01);
+  EXPECT_LT(Rel(p1, *std::max_element(r.truth.stress.begin(), r.truth.stress.end())), 1e-3);
+  // 1-wave and 3-wave strain rates agree too.
+  const auto ip = static_cast<std::size_t>(std::max_element(r.result.stress.begin(), r.result.stress.end()) -
+                                           r.result.stress.begin());
+  EXPECT_LT(Rel(r.result.strain_rate_3wave[ip], r.result.strain_rate_1wave[ip]), 0.01);
+}
+
+// The crack-damage stress is the stress at the crack time: put the crack where the truth is at
+// 80 % of its peak on the loading branch.
+TEST(Reduce, CrackDamageStressIsStressAtCrackTime) {
+  SynthConfig c = Base(SpecimenKind::kCylinder);
+  const VirtualTest truth = RunVirtualTest(c);
+  const auto ip = static_cast<std::size_t>(std::max_element(truth.stress.begin(), truth.stress.end()) -
+                                           truth.stress.begin());
+  std::size_t k = ip;
+  while (k > 0 && truth.stress[k] > 0.8 * truth.stress[ip]) --k;
+  const double crack = truth.face_time[k];
+  const RoundTrip r = VirtualRoundTrip(c, [&](ShpbConfig& cfg) { cfg.crack = CrackOptions{crack}; });
+  ASSERT_TRUE(r.result.crack_damage_ratio.has_value());
+  EXPECT_NEAR(*r.result.crack_damage_ratio, 0.8, 0.02);
+  EXPECT_NEAR(*r.result.crack_damage_stress / truth.stress[k], 1.0, 0.02);
+}
+
+std::string ErrorText(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const core::InputError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "expected an InputError";
+  return {};
+}
+
+TEST(ReduceBadInput, CrackTimeOutsideTheWindow) {
+  const std::string m = ErrorText([] {
+    VirtualRoundTrip(Base(SpecimenKind::kCylinder), [](ShpbConfig& cfg) { cfg.crack = CrackOptions{5e-3}; });
+  });
+  EXPECT_NE(m.find("crack.time"), std::string::npos) << m;
+}
+
+TEST(ReduceBadInput, MissingColumn) {
+  const std::string m = ErrorText([] {
+    VirtualRoundTrip(Base(SpecimenKind::kCylinder), [](ShpbConfig& cfg) { cfg.signals.incident_column = "incidnet"; });
+  });
+  EXPECT_NE(m.find("no column 'incidnet'"), std::string::npos) << m;
+  EXPECT_NE(m.find("did you mean 'incident'?"), std::string::npos) << m;
+}
+
+TEST(ReduceBadInput, NaNCellNamesLineAndColumn) {
+  testing::TempDir dir;
+  const VirtualTest v = RunVirtualTest(Base(SpecimenKind::kCylinder));
+  std::vector<double> inc = v.incident;
+  inc[100] = std::nan("");
+  const std::vector<core::CsvOutColumn> cols = {{"time_s", v.time}, {"incident", inc}, {"transmitted", v.transmitted}};
+  core::WriteCsv(dir / "signals.csv", cols);
+  std::ofstream(dir / "shpb.toml") << ReduceConfigToml(Base(SpecimenKind::kCylinder), "signals.csv");
+  const std::string m = ErrorText([&] { LoadRecord(core::LoadConfig<ShpbConfig>(dir / "shpb.toml")); });
+  EXPECT_NE(m.find("signals.csv:102: column 2 'incident': 'nan': a finite number"), std::string::npos) << m;
+}
+
+TEST(ReduceBadInput, NoPulseFound) {
+  SynthConfig c = Base(SpecimenKind::kCylinder);
+  c.striker.velocity = 1e-3;  // a pulse far below the noise
+  const std::string m = ErrorText([&] { VirtualRoundTrip(c); });
+  EXPECT_NE(m.find("no incident pulse found"), std::string::npos) << m;
+}
+
+TEST(ReduceBadInput, PulseCutByRecordEnd) {
+  SynthConfig c = Base(SpecimenKind::kCylinder);
+  c.recorder.duration = 0.65e-3;  // the reflected pulse arrives at about 0.6 ms
+  const std::string m = ErrorText([&] { VirtualRoundTrip(c); });
+  EXPECT_NE(m.find("cut by the record end"), std::string::npos) << m;
+}
+
+TEST(ReduceBadInput, ClippedSignalAtRecorderLimit) {
+  SynthConfig c = Base(SpecimenKind::kCylinder);
+  c.signals.units = "volt";
+  c.signals.bridge = Bridge::kHalf;
+  c.signals.gauge_factor = 2.0;
+  c.signals.excitation_voltage = 10.0;
+  c.signals.amplifier_gain = 100.0;
+  c.recorder.bits = 8;
+  c.recorder.range = 1.0;  // V; the incident plateau needs 1.19 V
+  const std::string m = ErrorText([&] { VirtualRoundTrip(c); });
+  EXPECT_NE(m.find("incident signal clipped"), std::string::npos) << m;
+}
+
+TEST(ReduceBadInput, ClippingDetectedWithoutAClipLevel) {
+  SynthConfig c = Base(SpecimenKind::kCylinder);
+  c.recorder.range = 1.0e-3;  // strain; the plateau is 1.19e-3
+  const std::string m = ErrorText([&] {
+    VirtualRoundTrip(c, [](ShpbConfig& cfg) { cfg.signals.clip_level.reset(); });
+  });
+  EXPECT_NE(m.find("consecutive samples sit at"), std::string::npos) << m;
+}
+
+TEST(ReduceBadInput, GaugeTooCloseForThePulse) {
+  SynthConfig c = Base(SpecimenKind::kCylinder);
+  c.gauges.incident_distance = 0.2;  // 2 x 0.2 m / c0 = 80 us < the 120 us pulse
+  const std::string m = ErrorText([&] { VirtualRoundTrip(c); });
+  EXPECT_NE(m.find("before that"), std::string::npos) << m;
+  EXPECT_NE(m.find("gauges.incident_distance of at least"), std::string::npos) << m;
+}
+
+TEST(LongestPlateau, FindsTheLongestBandLimitedRun) {
+  const std::vector<double> rate = {0, 10, 95, 100, 96, 99, 50, 97, 98};
+  const auto [a, b] = LongestPlateau(rate, rate.size() - 1, 0.9);
+  EXPECT_EQ(a, 2u);
+  EXPECT_EQ(b, 6u);
+}
+
+}  // namespace
+}  // namespace rocklab::shpb
