@@ -2,3 +2,7 @@
 add_executable(core_bench core_bench.cpp)
 target_link_libraries(core_bench PRIVATE rocklab_core benchmark::benchmark fmt::fmt)
 rocklab_warnings(core_bench)
+
+add_executable(shpb_bench shpb_bench.cpp)
+target_link_libraries(shpb_bench PRIVATE rocklab_shpb benchmark::benchmark fmt::fmt)
+rocklab_warnings(shpb_bench)

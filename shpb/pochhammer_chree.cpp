@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <mutex>
 #include <numbers>
 
 #include <fmt/format.h>
@@ -86,6 +88,15 @@ PhaseVelocityTable::PhaseVelocityTable(double nu, double x_max, double dx)
     prev = 0.5 * (lo + hi);
     v_[i] = prev;
   }
+}
+
+std::shared_ptr<const PhaseVelocityTable> PhaseVelocityTable::Shared(double nu) {
+  static std::mutex mutex;
+  static std::map<double, std::shared_ptr<const PhaseVelocityTable>> tables;
+  std::lock_guard lock(mutex);
+  auto& table = tables[nu];
+  if (!table) table = std::make_shared<const PhaseVelocityTable>(nu);
+  return table;
 }
 
 double PhaseVelocityTable::min() const { return *std::min_element(v_.begin(), v_.end()); }

@@ -10,6 +10,7 @@
 // from Poisson's ratio alone: cS/c0 = 1/sqrt(2(1+nu)), cL/c0 = sqrt((1-nu)/((1+nu)(1-2nu))).
 #pragma once
 
+#include <memory>
 #include <vector>
 
 namespace rocklab::shpb {
@@ -21,8 +22,10 @@ double PochhammerResidual(double x, double v, double nu);
 // c_p / c0 of the first mode, tabulated once for a Poisson ratio and interpolated.
 class PhaseVelocityTable {
  public:
-  // Traces the first branch on [0, x_max] in steps of dx.
+  // Traces the first branch on [0, x_max] in steps of dx (about 0.1 s for the defaults).
   explicit PhaseVelocityTable(double nu, double x_max = 4.0, double dx = 0.002);
+  // The default table for `nu`, built once per process and shared (thread-safe).
+  static std::shared_ptr<const PhaseVelocityTable> Shared(double nu);
   // c_p / c0 at x = f a / c0; beyond x_max the last (Rayleigh-like) value holds.
   double operator()(double x) const;
   double nu() const { return nu_; }

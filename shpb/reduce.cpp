@@ -352,9 +352,9 @@ ReduceResult Reduce(const ShpbConfig& config, const BarRecord& record) {
   }
 
   // Gauges to faces.
-  std::optional<PhaseVelocityTable> table;
-  if (analysis.dispersion_correction) table.emplace(config.bars.poisson_ratio);
-  const BarWave bar{c0, 0.5 * config.bars.diameter, table ? &*table : nullptr};
+  std::shared_ptr<const PhaseVelocityTable> table;
+  if (analysis.dispersion_correction) table = PhaseVelocityTable::Shared(config.bars.poisson_ratio);
+  const BarWave bar{c0, 0.5 * config.bars.diameter, table.get()};
   // Context around each window: a quarter pulse, and on the side the waves are moved from, as
   // far as dispersion spreads a pulse over its path (the slowest phase velocity's lag).
   const std::size_t pad = length / 4;

@@ -122,9 +122,9 @@ VirtualTest RunVirtualTest(const SynthConfig& c) {
   for (std::size_t k = 0; k < n; ++k) v.time[k] = -c.recorder.pre_trigger + static_cast<double>(k) * dt;
   const std::vector<double> gauge_incident = IncidentAtGauge(c, v.time);
 
-  std::optional<PhaseVelocityTable> table;
-  if (c.recorder.dispersion) table.emplace(c.bars.poisson_ratio);
-  const BarWave bar{c0, 0.5 * c.bars.diameter, table ? &*table : nullptr};
+  std::shared_ptr<const PhaseVelocityTable> table;
+  if (c.recorder.dispersion) table = PhaseVelocityTable::Shared(c.bars.poisson_ratio);
+  const BarWave bar{c0, 0.5 * c.bars.diameter, table.get()};
   const double li = c.gauges.incident_distance;
   const double lt = c.gauges.transmitted_distance;
   const double n_i = std::round(li / (c0 * dt));

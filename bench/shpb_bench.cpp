@@ -1,0 +1,134 @@
+// The SHPB module's speed/accuracy table: reduction time for a 1e6-sample record with and
+// without the Pochhammer-Chree correction, and the error each leaves on a dispersive virtual
+// test (cylinder of data_synthetic/shpb/cylinder, five noise seeds).
+#include <benchmark/benchmark.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "core/csv.hpp"
+#include "core/output_folder.hpp"
+#include "shpb/record.hpp"
+#include "shpb/reduce.hpp"
+#include "shpb/report.hpp"
+#include "shpb/virtual_bar.hpp"
+
+namespace {
+
+using namespace rocklab;
+
+shpb::SynthConfig Cylinder(double sample_rate, double duration, std::uint64_t seed) {
+  shpb::SynthConfig c;
+  c.seed = seed;
+  c.bars.youngs_modulus = 200e9;
+  c.bars.density = 7850;
+  c.bars.diameter = 0.025;
+  c.bars.poisson_ratio = 0.29;
+  c.gauges.incident_distance = 1.5;
+  c.gauges.transmitted_distance = 0.5;
+  c.specimen.kind = shpb::SpecimenKind::kCylinder;
+  c.specimen.diameter = 0.02;
+  c.specimen.length = 0.02;
+  c.striker = {0.3, 12.0, 25e-6};
+  c.material.law = shpb::MaterialLaw::kElasticDamage;
+  c.material.youngs_modulus = 60e9;
+  c.material.peak_stress = 200e6;
+  c.recorder.sample_rate = sample_rate;
+  c.recorder.pre_trigger = 100e-6;
+  c.recorder.duration = duration;
+  c.recorder.noise = 2e-6;
+  c.recorder.dispersion = true;
+  return c;
+}
+
+// A record written to CSV once, as `synth shpb` does: 1e6 samples at 1 GS/s.
+struct MillionSampleRecord {
+  std::filesystem::path dir;
+  shpb::ShpbConfig config;
+  MillionSampleRecord() {
+    dir = std::filesystem::temp_directory_path() / fmt::format("rocklab-shpb-bench-{}", ::getpid());
+    std::filesystem::remove_all(dir);
+    const auto synth = Cylinder(1e9, 1e-3, 1);
+    const auto test = shpb::RunVirtualTest(synth);
+    {
+      auto out = core::OutputFolder::Begin(dir, true);
+      shpb::WriteVirtualTest(out, synth, test);
+      out.Commit();
+    }
+    config = core::LoadConfig<shpb::ShpbConfig>(dir / "shpb.toml");
+  }
+  ~MillionSampleRecord() { std::filesystem::remove_all(dir); }
+};
+
+const MillionSampleRecord& Record() {
+  static const MillionSampleRecord record;
+  return record;
+}
+
+void BM_Reduce1e6(benchmark::State& state) {
+  shpb::ShpbConfig config = Record().config;
+  config.analysis.dispersion_correction = state.range(0) != 0;
+  const shpb::BarRecord record = shpb::LoadRecord(config);
+  for (auto _ : state) benchmark::DoNotOptimize(shpb::Reduce(config, record).peak_stress);
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(record.size()));
+  state.SetLabel(config.analysis.dispersion_correction ? "dispersion correction" : "time shift only");
+}
+BENCHMARK(BM_Reduce1e6)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+void BM_LoadAndReduce1e6(benchmark::State& state) {
+  shpb::ShpbConfig config = Record().config;
+  config.analysis.dispersion_correction = state.range(0) != 0;
+  for (auto _ : state) {
+    const shpb::BarRecord record = shpb::LoadRecord(config);
+    benchmark::DoNotOptimize(shpb::Reduce(config, record).peak_stress);
+  }
+  state.SetLabel(config.analysis.dispersion_correction ? "CSV + dispersion correction" : "CSV + time shift only");
+}
+BENCHMARK(BM_LoadAndReduce1e6)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// Error left on the dispersive virtual cylinder (10 MS/s, 1.2 ms), median over five seeds.
+void BM_AccuracyOnDispersiveTest(benchmark::State& state) {
+  const bool correct = state.range(0) != 0;
+  std::vector<double> peak, strain, rate;
+  for (auto _ : state) {
+    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+      const auto synth = Cylinder(10e6, 1.2e-3, seed);
+      const auto test = shpb::RunVirtualTest(synth);
+      const auto truth = shpb::TruthSummary(test, synth);
+      shpb::ShpbConfig config;
+      config.bars = synth.bars;
+      config.gauges = synth.gauges;
+      config.specimen = synth.specimen;
+      config.analysis.dispersion_correction = correct;
+      shpb::BarRecord record;
+      record.source = "virtual";
+      record.t0 = test.time.front();
+      record.dt = test.time[1] - test.time[0];
+      record.incident = record.incident_raw = test.incident;
+      record.transmitted = record.transmitted_raw = test.transmitted;
+      const auto r = shpb::Reduce(config, record);
+      peak.push_back(100 * std::abs(r.peak_stress / truth["peak_stress_Pa"].get<double>() - 1));
+      strain.push_back(100 * std::abs(r.strain_at_peak / truth["strain_at_peak"].get<double>() - 1));
+      rate.push_back(100 * std::abs(r.plateau.mean / truth["strain_rate_plateau_per_s"].get<double>() - 1));
+    }
+  }
+  const auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  state.counters["peak_err_pct"] = median(peak);
+  state.counters["strain_at_peak_err_pct"] = median(strain);
+  state.counters["plateau_rate_err_pct"] = median(rate);
+  state.SetLabel(correct ? "dispersion correction" : "time shift only");
+}
+BENCHMARK(BM_AccuracyOnDispersiveTest)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
