@@ -12,6 +12,7 @@
 #include "core/error.hpp"
 #include "core/version.hpp"
 #include "shpb/config.hpp"
+#include "shpb/static_analysis.hpp"
 #include "shpb/virtual_bar.hpp"
 
 namespace {
@@ -41,15 +42,20 @@ int main(int argc, char** argv) {
   app.add_flag("-f,--force", context.force, "Replace an existing output folder");
   app.require_subcommand(0, 1);
   rocklab::apps::RegisterShpb(app, context);
+  rocklab::apps::RegisterStatic(app, context);
   CLI::App* synth = app.add_subcommand("synth", "Ground-truth data: virtual tests with known answers");
   synth->require_subcommand(1)->fallthrough();
   rocklab::apps::RegisterSynthShpb(*synth, context);
+  rocklab::apps::RegisterSynthStatic(*synth, context);
   std::string keys_of;
   CLI::App* keys = app.add_subcommand("config-keys", "Print the key table of a config file kind (as in docs/)");
-  keys->add_option("kind", keys_of, "shpb | synth-shpb")->required()->check(CLI::IsMember({"shpb", "synth-shpb"}));
+  keys->add_option("kind", keys_of, "shpb | synth-shpb | static")->required()->check(CLI::IsMember({"shpb", "synth-shpb", "static"}));
   keys->callback([&keys_of] {
-    std::cout << (keys_of == "shpb" ? rocklab::core::SchemaOf<rocklab::shpb::ShpbConfig>().Markdown()
-                                    : rocklab::core::SchemaOf<rocklab::shpb::SynthConfig>().Markdown());
+    using rocklab::core::SchemaOf;
+    namespace shpb = rocklab::shpb;
+    std::cout << (keys_of == "shpb"     ? SchemaOf<shpb::ShpbConfig>().Markdown()
+                  : keys_of == "static" ? SchemaOf<shpb::StaticConfig>().Markdown()
+                                        : SchemaOf<shpb::SynthConfig>().Markdown());
   });
   app.footer("Exit codes: 0 ok, 2 bad input, 1 failure while running.");
 

@@ -2,12 +2,17 @@
 
 #include <iostream>
 #include <memory>
+#include <tuple>
 
 #include <fmt/format.h>
 
 #include "core/output_folder.hpp"
 #include "shpb/record.hpp"
 #include "shpb/reduce.hpp"
+#include "shpb/static_analysis.hpp"
+#include "shpb/static_synth.hpp"
+#include "core/atomic_file.hpp"
+#include "core/csv.hpp"
 #include "shpb/report.hpp"
 #include "shpb/virtual_bar.hpp"
 
@@ -71,7 +76,98 @@ void RunSynth(const SynthArgs& args, const AppContext& context) {
   }
 }
 
+struct StaticArgs {
+  std::string config;
+  std::string out;
+};
+
+void RunStatic(shpb::StaticKind kind, const StaticArgs& args, const AppContext& context) {
+  const auto config = core::LoadConfig<shpb::StaticConfig>(args.config);
+  auto out = core::OutputFolder::Begin(args.out, context.force);
+  if (kind == shpb::StaticKind::kUct) {
+    const shpb::UctResult r = shpb::AnalyseUct(config);
+    shpb::WriteUct(out, config, r);
+    out.Commit();
+    if (context.quiet) return;
+    for (const auto& note : r.notes) std::cerr << "rocklab: note: " << note << '\n';
+    std::cout << fmt::format("UCS {:.4g} MPa, E (tangent at 50 %) {:.4g} GPa, nu {:.3f}, crack initiation {} MPa, "
+                             "crack damage {} MPa\n",
+                             r.peak_stress * 1e-6, r.tangent_modulus * 1e-9, r.poisson_ratio,
+                             r.crack_initiation_stress ? fmt::format("{:.4g}", *r.crack_initiation_stress * 1e-6) : "-",
+                             r.crack_damage_stress ? fmt::format("{:.4g}", *r.crack_damage_stress * 1e-6) : "-");
+  } else {
+    const shpb::BdtResult r = shpb::AnalyseBdt(config);
+    shpb::WriteBdt(out, config, r);
+    out.Commit();
+    if (context.quiet) return;
+    for (const auto& note : r.notes) std::cerr << "rocklab: note: " << note << '\n';
+    std::cout << fmt::format("tensile strength {:.4g} MPa, E_s {:.4g} GPa{}\n", r.tensile_strength * 1e-6,
+                             r.indirect_modulus * 1e-9,
+                             r.tensile_modulus ? fmt::format(", A* {:.4f}, E_t {:.4g} GPa, nu_t {:.3f}", r.a_star,
+                                                             *r.tensile_modulus * 1e-9, *r.tensile_poisson_ratio)
+                                               : "");
+  }
+  std::cout << "results in " << out.final_path().string() << '\n';
+}
+
+void RunSynthStatic(const StaticArgs& args, const AppContext& context) {
+  const auto config = core::LoadConfig<shpb::StaticSynthConfig>(args.config);
+  auto out = core::OutputFolder::Begin(args.out, context.force);
+  const shpb::StaticRecord record = shpb::MakeStaticRecord(config);
+  nlohmann::json truth;
+  if (config.kind == "uct") {
+    const std::vector<core::CsvOutColumn> cols = {
+        {"force_N", record.force}, {"axial_strain", record.strain_a}, {"lateral_strain", record.strain_b}};
+    core::WriteCsv(out.File("data.csv"), cols);
+    truth = {{"ucs_Pa", config.peak_stress},
+             {"youngs_modulus_Pa", config.youngs_modulus},
+             {"poisson_ratio", config.poisson_ratio},
+             {"crack_initiation_stress_Pa", config.crack_initiation_stress},
+             {"crack_damage_stress_Pa", config.crack_damage_stress}};
+  } else {
+    // A compression-positive load-frame file: the stretching centre gauge reads negative.
+    std::vector<double> gauge(record.strain_a.size());
+    for (std::size_t i = 0; i < gauge.size(); ++i) gauge[i] = -record.strain_a[i];
+    const std::vector<core::CsvOutColumn> cols = {{"force_N", record.force}, {"horizontal_strain", gauge}};
+    core::WriteCsv(out.File("data.csv"), cols);
+    truth = {{"tensile_strength_Pa", config.peak_stress},
+             {"tensile_modulus_Pa", config.youngs_modulus},
+             {"tensile_poisson_ratio",
+              config.youngs_modulus * config.compression->poisson_ratio / config.compression->youngs_modulus}};
+  }
+  core::WriteFileAtomic(out.File("static.toml"), shpb::StaticConfigToml(config, "data.csv"));
+  core::WriteSummary(out, "synth static", truth, core::ConfigToJson(config));
+  out.Commit();
+  if (!context.quiet) {
+    std::cout << "analyse it with: rocklab static " << config.kind << " "
+              << (out.final_path() / "static.toml").string() << " --out DIR\n";
+  }
+}
+
 }  // namespace
+
+void RegisterSynthStatic(CLI::App& synth, AppContext& context) {
+  auto args = std::make_shared<StaticArgs>();
+  CLI::App* cmd = synth.add_subcommand("static", "A static UCT or BDT record with known E, nu, CI, CD or E_t");
+  cmd->fallthrough();
+  cmd->add_option("config", args->config, "synth config (TOML)")->required();
+  cmd->add_option("--out", args->out, "result folder")->required();
+  cmd->callback([args, &context] { RunSynthStatic(*args, context); });
+}
+
+void RegisterStatic(CLI::App& app, AppContext& context) {
+  CLI::App* cmd = app.add_subcommand("static", "Static UCT and BDT: strength, moduli, Poisson's ratio, crack stresses");
+  cmd->require_subcommand(1)->fallthrough();
+  for (auto [name, kind, help] : {std::tuple{"uct", shpb::StaticKind::kUct, "uniaxial compression test"},
+                                  std::tuple{"bdt", shpb::StaticKind::kBdt, "Brazilian disc test"}}) {
+    auto args = std::make_shared<StaticArgs>();
+    CLI::App* sub = cmd->add_subcommand(name, help);
+    sub->fallthrough();
+    sub->add_option("config", args->config, "static test config (TOML)")->required();
+    sub->add_option("--out", args->out, "result folder")->required();
+    sub->callback([args, kind = kind, &context] { RunStatic(kind, *args, context); });
+  }
+}
 
 void RegisterShpb(CLI::App& app, AppContext& context) {
   CLI::App* shpb = app.add_subcommand("shpb", "Split-Hopkinson bar: reduce gauge signals to specimen histories");

@@ -16,6 +16,13 @@ for case in cylinder disc; do
   "$rocklab" --force shpb reduce "$out/virtual-$case/shpb.toml" --out "$out/reduced-$case"
 done
 
+for kind in uct bdt; do
+  echo
+  echo "== static $kind (data_synthetic/static/$kind/synth.toml)"
+  "$rocklab" --force synth static "$here/data_synthetic/static/$kind/synth.toml" --out "$out/static-$kind-record"
+  "$rocklab" --force static "$kind" "$out/static-$kind-record/static.toml" --out "$out/static-$kind"
+done
+
 if [ -d "$shared" ]; then
   echo
   echo "== real record: LANL Ti-6Al-4V bars, annealed copper, from its self-describing .raw file"
@@ -28,6 +35,6 @@ fi
 cat <<MSG
 
 Pictures: $out/reduced-cylinder/{signals,stress_strain_rate,stress_strain,forces}.png
-Not yet in rocklab (their issues are open): static tests (rocklab static), DIC (rocklab dic),
-the DEM (rocklab dem), calibration (rocklab calibrate) and the joined pipeline (rocklab experiment).
+Not yet in rocklab (their issues are open): DIC (rocklab dic), the DEM (rocklab dem),
+calibration (rocklab calibrate) and the joined pipeline (rocklab experiment).
 MSG

@@ -7,6 +7,8 @@ add_library(rocklab_shpb
   record.cpp
   reduce.cpp
   report.cpp
+  static_analysis.cpp
+  static_synth.cpp
   virtual_bar.cpp
 )
 target_link_libraries(rocklab_shpb PUBLIC rocklab_core PRIVATE fmt::fmt)

@@ -188,4 +188,55 @@ void WriteVirtualTest(const core::OutputFolder& out, const SynthConfig& config, 
   core::WriteLinePlot(plot, out.File("signals.png"));
 }
 
+void WriteUct(const core::OutputFolder& out, const StaticConfig& config, const UctResult& r) {
+  nlohmann::json j;
+  j["ucs_Pa"] = r.peak_stress;
+  j["strain_at_peak"] = r.strain_at_peak;
+  j["tangent_modulus_Pa"] = r.tangent_modulus;
+  j["secant_modulus_Pa"] = r.secant_modulus;
+  j["average_modulus_Pa"] = r.average_modulus;
+  j["youngs_modulus_Pa"] = r.tangent_modulus;
+  j["poisson_ratio"] = r.poisson_ratio;
+  j["crack_initiation_stress_Pa"] = Optional(r.crack_initiation_stress);
+  j["crack_damage_stress_Pa"] = Optional(r.crack_damage_stress);
+  j["crack_initiation_ratio"] = r.crack_initiation_stress ? nlohmann::json(*r.crack_initiation_stress / r.peak_stress) : nullptr;
+  j["crack_damage_ratio"] = r.crack_damage_stress ? nlohmann::json(*r.crack_damage_stress / r.peak_stress) : nullptr;
+  j["notes"] = r.notes;
+  core::WriteSummary(out, "static uct", j, core::ConfigToJson(config));
+  const std::vector<core::CsvOutColumn> history = {{"stress_Pa", r.stress},
+                                                   {"axial_strain", r.axial_strain},
+                                                   {"lateral_strain", r.lateral_strain},
+                                                   {"volumetric_strain", r.volumetric_strain},
+                                                   {"crack_volumetric_strain", r.crack_volumetric_strain}};
+  core::WriteCsv(out.File("history.csv"), history);
+  core::LinePlot plot;
+  plot.title = "uniaxial compression: stress against axial, lateral and volumetric strain";
+  plot.x_label = "strain (-), compression positive";
+  plot.y_label = "stress (MPa)";
+  const std::vector<double> mpa = Scaled(r.stress, 1e-6);
+  plot.series = {Series("axial", r.axial_strain, mpa), Series("lateral", r.lateral_strain, mpa),
+                 Series("volumetric", r.volumetric_strain, mpa),
+                 Series("crack volumetric", r.crack_volumetric_strain, mpa)};
+  core::WriteLinePlot(plot, out.File("stress_strain.png"));
+}
+
+void WriteBdt(const core::OutputFolder& out, const StaticConfig& config, const BdtResult& r) {
+  nlohmann::json j;
+  j["tensile_strength_Pa"] = r.tensile_strength;
+  j["indirect_modulus_Pa"] = r.indirect_modulus;
+  j["a_star"] = r.tensile_modulus ? nlohmann::json(r.a_star) : nullptr;
+  j["tensile_modulus_Pa"] = Optional(r.tensile_modulus);
+  j["tensile_poisson_ratio"] = Optional(r.tensile_poisson_ratio);
+  j["notes"] = r.notes;
+  core::WriteSummary(out, "static bdt", j, core::ConfigToJson(config));
+  const std::vector<core::CsvOutColumn> history = {{"stress_Pa", r.stress}, {"strain", r.strain}};
+  core::WriteCsv(out.File("history.csv"), history);
+  core::LinePlot plot;
+  plot.title = "Brazilian disc: indirect tensile stress against centre strain";
+  plot.x_label = "horizontal strain at the centre (-), tension positive";
+  plot.y_label = "indirect tensile stress 2F/(pi D t) (MPa)";
+  plot.series = {Series("measured", r.strain, Scaled(r.stress, 1e-6))};
+  core::WriteLinePlot(plot, out.File("stress_strain.png"));
+}
+
 }  // namespace rocklab::shpb

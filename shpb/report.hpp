@@ -9,6 +9,7 @@
 #include "shpb/config.hpp"
 #include "shpb/record.hpp"
 #include "shpb/reduce.hpp"
+#include "shpb/static_analysis.hpp"
 #include "shpb/virtual_bar.hpp"
 
 namespace rocklab::shpb {
@@ -29,5 +30,9 @@ void WriteVirtualTest(const core::OutputFolder& out, const SynthConfig& config, 
 // The truth's scalars by the same definitions as the reduction (peak, strain at peak, rate
 // plateau at `plateau_fraction` of the largest rate before the peak).
 nlohmann::json TruthSummary(const VirtualTest& test, const SynthConfig& config, double plateau_fraction = 0.9);
+
+// summary.json, history.csv and stress_strain.png of a static test.
+void WriteUct(const core::OutputFolder& out, const StaticConfig& config, const UctResult& result);
+void WriteBdt(const core::OutputFolder& out, const StaticConfig& config, const BdtResult& result);
 
 }  // namespace rocklab::shpb

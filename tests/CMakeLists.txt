@@ -31,6 +31,7 @@ add_executable(shpb_tests
   shpb/pulse_test.cpp
   shpb/record_test.cpp
   shpb/reduce_test.cpp
+  shpb/static_analysis_test.cpp
 )
 target_link_libraries(shpb_tests PRIVATE rocklab_shpb rocklab_test_support GTest::gtest_main fmt::fmt)
 rocklab_warnings(shpb_tests)
@@ -77,3 +78,21 @@ foreach(kind shpb synth-shpb)
                    -DDOC=${PROJECT_SOURCE_DIR}/docs/shpb.md -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/docs_keys.cmake)
   set_tests_properties(docs.config_keys.${kind} PROPERTIES LABELS unit)
 endforeach()
+
+# Static tests through the command line against their truth (data_synthetic/static). The crack
+# initiation threshold finds a quadratic departure late by design (docs/static.md): 10 %.
+add_test(NAME static.cli.round_trip.uct
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DCASE=${PROJECT_SOURCE_DIR}/data_synthetic/static/uct
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work -DNAME=uct
+                 "-DKEYS=ucs_Pa;0.001;youngs_modulus_Pa;0.01;poisson_ratio;0.02;crack_damage_stress_Pa;0.02;crack_initiation_stress_Pa;0.1"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/static_round_trip.cmake)
+add_test(NAME static.cli.round_trip.bdt
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DCASE=${PROJECT_SOURCE_DIR}/data_synthetic/static/bdt
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work -DNAME=bdt
+                 "-DKEYS=tensile_strength_Pa;0.001;tensile_modulus_Pa;0.01;tensile_poisson_ratio;0.01"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/static_round_trip.cmake)
+set_tests_properties(static.cli.round_trip.uct static.cli.round_trip.bdt PROPERTIES LABELS regression)
+add_test(NAME docs.config_keys.static
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DKIND=static
+                 -DDOC=${PROJECT_SOURCE_DIR}/docs/static.md -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/docs_keys.cmake)
+set_tests_properties(docs.config_keys.static PROPERTIES LABELS unit)
