@@ -5,4 +5,5 @@ rocklab_warnings(core_bench)
 
 add_executable(shpb_bench shpb_bench.cpp)
 target_link_libraries(shpb_bench PRIVATE rocklab_shpb benchmark::benchmark fmt::fmt)
+target_compile_definitions(shpb_bench PRIVATE ROCKLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 rocklab_warnings(shpb_bench)

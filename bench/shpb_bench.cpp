@@ -23,27 +23,13 @@ namespace {
 
 using namespace rocklab;
 
+// The virtual cylinder of data_synthetic/shpb/cylinder at another sampling, length and seed.
 shpb::SynthConfig Cylinder(double sample_rate, double duration, std::uint64_t seed) {
-  shpb::SynthConfig c;
+  auto c = core::LoadConfig<shpb::SynthConfig>(std::filesystem::path(ROCKLAB_SOURCE_DIR) /
+                                               "data_synthetic/shpb/cylinder/synth.toml");
   c.seed = seed;
-  c.bars.youngs_modulus = 200e9;
-  c.bars.density = 7850;
-  c.bars.diameter = 0.025;
-  c.bars.poisson_ratio = 0.29;
-  c.gauges.incident_distance = 1.5;
-  c.gauges.transmitted_distance = 0.5;
-  c.specimen.kind = shpb::SpecimenKind::kCylinder;
-  c.specimen.diameter = 0.02;
-  c.specimen.length = 0.02;
-  c.striker = {0.3, 12.0, 25e-6};
-  c.material.law = shpb::MaterialLaw::kElasticDamage;
-  c.material.youngs_modulus = 60e9;
-  c.material.peak_stress = 200e6;
   c.recorder.sample_rate = sample_rate;
-  c.recorder.pre_trigger = 100e-6;
   c.recorder.duration = duration;
-  c.recorder.noise = 2e-6;
-  c.recorder.dispersion = true;
   return c;
 }
 

@@ -19,6 +19,8 @@ class Handle {
   Handle(hid_t id, Closer closer) : id_(id), closer_(closer) {}
   Handle(const Handle&) = delete;
   Handle& operator=(const Handle&) = delete;
+  Handle(Handle&& other) noexcept : id_(other.id_), closer_(other.closer_) { other.id_ = -1; }
+  Handle& operator=(Handle&&) = delete;
   ~Handle() {
     if (id_ >= 0) closer_(id_);
   }
@@ -216,46 +218,52 @@ void H5Reader::ReadRaw(std::string_view path, std::int64_t type, void* buffer) c
   }
 }
 
+namespace {
+// The attribute `name` of the object at `path` and its type; nullopt when either is absent.
+std::optional<std::pair<Handle, Handle>> OpenAttribute(hid_t file, const std::string& path, const std::string& name) {
+  Handle object(H5Oopen(file, path.c_str(), H5P_DEFAULT), H5Oclose);
+  if (!object.ok() || H5Aexists(object.get(), name.c_str()) <= 0) return std::nullopt;
+  Handle attr(H5Aopen(object.get(), name.c_str(), H5P_DEFAULT), H5Aclose);
+  Handle type(H5Aget_type(attr.get()), H5Tclose);
+  std::optional<std::pair<Handle, Handle>> out;
+  out.emplace(std::move(attr), std::move(type));
+  return out;
+}
+}  // namespace
+
 std::optional<std::string> H5Reader::StringAttribute(std::string_view object_path,
                                                      std::string_view name) const {
-  const std::string path(object_path);
-  const std::string key(name);
-  if (!Exists(path)) return std::nullopt;
-  Handle object(H5Oopen(handle_, path.c_str(), H5P_DEFAULT), H5Oclose);
-  if (!object.ok() || H5Aexists(object.get(), key.c_str()) <= 0) return std::nullopt;
-  Handle attr(H5Aopen(object.get(), key.c_str(), H5P_DEFAULT), H5Aclose);
-  Handle file_type(H5Aget_type(attr.get()), H5Tclose);
-  if (H5Tget_class(file_type.get()) != H5T_STRING) return std::nullopt;
-  if (H5Tis_variable_str(file_type.get()) > 0) {
+  if (!Exists(object_path)) return std::nullopt;
+  const auto opened = OpenAttribute(handle_, std::string(object_path), std::string(name));
+  if (!opened) return std::nullopt;
+  const hid_t attr = opened->first.get();
+  const hid_t file_type = opened->second.get();
+  if (H5Tget_class(file_type) != H5T_STRING) return std::nullopt;
+  if (H5Tis_variable_str(file_type) > 0) {
     Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
     H5Tset_size(mem.get(), H5T_VARIABLE);
-    H5Tset_cset(mem.get(), H5Tget_cset(file_type.get()));
+    H5Tset_cset(mem.get(), H5Tget_cset(file_type));
     char* text = nullptr;
-    if (H5Aread(attr.get(), mem.get(), &text) < 0 || text == nullptr) return std::nullopt;
+    if (H5Aread(attr, mem.get(), &text) < 0 || text == nullptr) return std::nullopt;
     std::string out(text);
     H5free_memory(text);
     return out;
   }
-  const std::size_t size = H5Tget_size(file_type.get());
-  std::string out(size, '\0');
-  if (H5Aread(attr.get(), file_type.get(), out.data()) < 0) return std::nullopt;
+  std::string out(H5Tget_size(file_type), '\0');
+  if (H5Aread(attr, file_type, out.data()) < 0) return std::nullopt;
   out.erase(std::find(out.begin(), out.end(), '\0'), out.end());
   return out;
 }
 
 std::optional<double> H5Reader::NumberAttribute(std::string_view object_path,
                                                 std::string_view name) const {
-  const std::string path(object_path);
-  const std::string key(name);
-  if (!Exists(path)) return std::nullopt;
-  Handle object(H5Oopen(handle_, path.c_str(), H5P_DEFAULT), H5Oclose);
-  if (!object.ok() || H5Aexists(object.get(), key.c_str()) <= 0) return std::nullopt;
-  Handle attr(H5Aopen(object.get(), key.c_str(), H5P_DEFAULT), H5Aclose);
-  Handle file_type(H5Aget_type(attr.get()), H5Tclose);
-  const H5T_class_t cls = H5Tget_class(file_type.get());
+  if (!Exists(object_path)) return std::nullopt;
+  const auto opened = OpenAttribute(handle_, std::string(object_path), std::string(name));
+  if (!opened) return std::nullopt;
+  const H5T_class_t cls = H5Tget_class(opened->second.get());
   if (cls != H5T_FLOAT && cls != H5T_INTEGER) return std::nullopt;
   double value = 0.0;
-  if (H5Aread(attr.get(), H5T_NATIVE_DOUBLE, &value) < 0) return std::nullopt;
+  if (H5Aread(opened->first.get(), H5T_NATIVE_DOUBLE, &value) < 0) return std::nullopt;
   return value;
 }
 

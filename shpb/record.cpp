@@ -78,7 +78,6 @@ LanlRaw ReadLanlRaw(const std::filesystem::path& path) {
   core::ErrorList errors;
   std::vector<double>* columns[2] = {&raw.incident, &raw.transmitted};
   double header[2][2] = {{0, 0}, {0, 0}};
-  int data_rows = 0;
   while (std::getline(in, line)) {
     ++line_no;
     const auto cells = SplitTabs(line);
@@ -105,7 +104,6 @@ LanlRaw ReadLanlRaw(const std::filesystem::path& path) {
         columns[c]->push_back(v);
       }
     }
-    if (line_no > 3) ++data_rows;
   }
   errors.ThrowIfAny();
   if (raw.incident.size() != raw.transmitted.size()) {

@@ -13,21 +13,9 @@ execute_process(COMMAND ${EXE} --quiet shpb reduce ${work}/virtual/shpb.toml --o
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "reduce failed: ${rc}")
 endif()
-file(READ ${work}/virtual/summary.json truth)
-file(READ ${work}/result/summary.json reduced)
-foreach(pair "peak_stress_Pa;0.01" "strain_rate_plateau_per_s;0.02" "strain_at_peak;0.03")
-  list(GET pair 0 key)
-  list(GET pair 1 tol)
-  string(JSON t GET "${truth}" results ${key})
-  string(JSON r GET "${reduced}" results ${key})
-  # CMake has no floating point: awk checks |r/t - 1| < tol.
-  execute_process(COMMAND awk "BEGIN { d = (${r} - (${t})) / (${t}); if (d < 0) d = -d; exit !(d < ${tol}) }"
-                  RESULT_VARIABLE within)
-  if(NOT within EQUAL 0)
-    message(FATAL_ERROR "${key}: reduced ${r}, truth ${t}, tolerance ${tol}")
-  endif()
-  message("${key}: reduced ${r}, truth ${t}")
-endforeach()
+include(${CMAKE_CURRENT_LIST_DIR}/compare_summaries.cmake)
+compare_summaries(${work}/virtual/summary.json ${work}/result/summary.json
+                  peak_stress_Pa 0.01 strain_rate_plateau_per_s 0.02 strain_at_peak 0.03)
 execute_process(COMMAND ${EXE} --quiet shpb reduce ${work}/virtual/shpb.toml --out ${work}/result
                 RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(NOT rc EQUAL 2 OR NOT err MATCHES "rocklab: error: .*the output folder exists")

@@ -1,0 +1,22 @@
+# compare_summaries(TRUTH_JSON RESULT_JSON key tol key tol ...): each results.<key> of RESULT_JSON
+# within the relative tolerance of the one in TRUTH_JSON (awk does the arithmetic CMake lacks).
+function(compare_summaries truth_file result_file)
+  file(READ ${truth_file} truth)
+  file(READ ${result_file} result)
+  set(pairs ${ARGN})
+  list(LENGTH pairs n)
+  math(EXPR last "${n} - 1")
+  foreach(i RANGE 0 ${last} 2)
+    math(EXPR j "${i} + 1")
+    list(GET pairs ${i} key)
+    list(GET pairs ${j} tol)
+    string(JSON t GET "${truth}" results ${key})
+    string(JSON r GET "${result}" results ${key})
+    execute_process(COMMAND awk "BEGIN { d = (${r} - (${t})) / (${t}); if (d < 0) d = -d; exit !(d < ${tol}) }"
+                    RESULT_VARIABLE within)
+    if(NOT within EQUAL 0)
+      message(FATAL_ERROR "${key}: result ${r}, truth ${t}, tolerance ${tol}")
+    endif()
+    message("${key}: result ${r}, truth ${t}")
+  endforeach()
+endfunction()
