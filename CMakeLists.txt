@@ -22,6 +22,7 @@ endif()
 
 add_subdirectory(core)
 add_subdirectory(shpb)
+add_subdirectory(dic)
 add_subdirectory(apps)
 
 if(ROCKLAB_BUILD_TESTS)

@@ -96,3 +96,11 @@ add_test(NAME docs.config_keys.static
          COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DKIND=static
                  -DDOC=${PROJECT_SOURCE_DIR}/docs/static.md -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/docs_keys.cmake)
 set_tests_properties(docs.config_keys.static PROPERTIES LABELS unit)
+
+add_executable(dic_tests
+  dic/bspline_test.cpp
+  dic/icgn_test.cpp
+)
+target_link_libraries(dic_tests PRIVATE rocklab_dic rocklab_test_support GTest::gtest_main fmt::fmt)
+rocklab_warnings(dic_tests)
+gtest_discover_tests(dic_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,10 @@
+add_library(rocklab_dic
+  bspline.cpp
+  icgn.cpp
+  image.cpp
+  speckle.cpp
+  strain.cpp
+)
+target_link_libraries(rocklab_dic PUBLIC rocklab_core PRIVATE fmt::fmt ${OpenCV_LIBS} OpenMP::OpenMP_CXX)
+target_include_directories(rocklab_dic SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+rocklab_warnings(rocklab_dic)

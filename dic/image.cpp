@@ -1,0 +1,62 @@
+#include "dic/image.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+
+namespace rocklab::dic {
+
+Image LoadImage(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  if (!std::filesystem::exists(path)) {
+    throw core::InputError(core::Error{core::Location{name, 0, 0, {}}, "missing frame", "an existing image file"});
+  }
+  cv::Mat m = cv::imread(name, cv::IMREAD_UNCHANGED);
+  if (m.empty()) {
+    throw core::InputError(core::Error{core::Location{name, 0, 0, {}}, "unreadable frame",
+                                       "an 8- or 16-bit PNG, TIFF or BMP image"});
+  }
+  if (m.depth() != CV_8U && m.depth() != CV_16U) {
+    throw core::InputError(core::Error{core::Location{name, 0, 0, {}}, "frame with floating-point or signed samples",
+                                       "8- or 16-bit unsigned samples"});
+  }
+  Image image;
+  image.bit_depth = m.depth() == CV_8U ? 8 : 16;
+  if (m.channels() == 3 || m.channels() == 4) {
+    cv::Mat grey;
+    cv::cvtColor(m, grey, m.channels() == 3 ? cv::COLOR_BGR2GRAY : cv::COLOR_BGRA2GRAY);
+    m = grey;
+  }
+  cv::Mat f;
+  m.convertTo(f, CV_32F);
+  image.width = f.cols;
+  image.height = f.rows;
+  image.pixels.assign(f.begin<float>(), f.end<float>());
+  return image;
+}
+
+void SaveImage(const Image& image, const std::filesystem::path& path) {
+  const double top = image.bit_depth == 16 ? 65535.0 : 255.0;
+  cv::Mat m(image.height, image.width, image.bit_depth == 16 ? CV_16UC1 : CV_8UC1);
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      const double v = std::clamp(std::round(static_cast<double>(image.at(x, y))), 0.0, top);
+      if (image.bit_depth == 16) {
+        m.at<std::uint16_t>(y, x) = static_cast<std::uint16_t>(v);
+      } else {
+        m.at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(v);
+      }
+    }
+  }
+  std::vector<unsigned char> bytes;
+  if (!cv::imencode(".png", m, bytes)) throw core::RuntimeFailure(fmt::format("cannot encode {}", path.string()));
+  core::WriteFileAtomic(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+}
+
+}  // namespace rocklab::dic

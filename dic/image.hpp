@@ -1,0 +1,30 @@
+// Grey-level frames at their full bit depth.
+//
+// Frames are kept as float grey levels exactly as recorded: a 12-bit frame stored in 16-bit
+// words keeps values 0..4095, nothing is rescaled to 8 bits. LoadImage reads 8- and 16-bit
+// PNG/TIFF/BMP through OpenCV (colour frames become grey by the ITU-R BT.601 weights) and
+// reports unreadable files as InputError.
+#pragma once
+
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace rocklab::dic {
+
+struct Image {
+  int width = 0;
+  int height = 0;
+  int bit_depth = 8;          // bits per sample of the file (8 or 16)
+  std::vector<float> pixels;  // row-major, width * height
+  float at(int x, int y) const { return pixels[static_cast<std::size_t>(y) * width + x]; }
+  float& at(int x, int y) { return pixels[static_cast<std::size_t>(y) * width + x]; }
+};
+
+Image LoadImage(const std::filesystem::path& path);
+
+// Writes an image as 8- or 16-bit PNG (values rounded and clamped to the depth's range).
+void SaveImage(const Image& image, const std::filesystem::path& path);
+
+}  // namespace rocklab::dic
