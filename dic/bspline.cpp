@@ -1,6 +1,7 @@
 #include "dic/bspline.hpp"
 
 #include <cmath>
+#include <initializer_list>
 
 namespace rocklab::dic {
 
@@ -8,12 +9,8 @@ namespace {
 
 constexpr double kPole = -0.26794919243112270;  // sqrt(3) - 2
 
-// In-place cubic B-spline prefilter of one line with mirror (whole-sample symmetric) boundaries.
-void Prefilter(double* c, int n, int stride) {
-  if (n == 1) return;
-  const double z = kPole;
-  const double lambda = (1 - z) * (1 - 1 / z);
-  for (int i = 0; i < n; ++i) c[i * stride] *= lambda;
+// One causal/anti-causal pass of the B-spline prefilter for pole z, mirror boundaries.
+void PrefilterPole(double* c, int n, int stride, double z) {
   // Causal initialisation, exact for the mirror extension of period 2n - 2 (Unser 1999):
   // c+[0] = (c[0] + z^(n-1) c[n-1] + sum_{k=1}^{n-2} (z^k + z^(2n-2-k)) c[k]) / (1 - z^(2n-2)).
   const double z2n = std::pow(z, 2 * n - 2);
@@ -30,6 +27,55 @@ void Prefilter(double* c, int n, int stride) {
   // Anti-causal initialisation for mirror boundaries.
   c[(n - 1) * stride] = (z / (z * z - 1)) * (c[(n - 1) * stride] + z * c[(n - 2) * stride]);
   for (int i = n - 2; i >= 0; --i) c[i * stride] = z * (c[(i + 1) * stride] - c[i * stride]);
+}
+
+// In-place B-spline prefilter of one line: gain prod (1 - z)(1 - 1/z), then each pole.
+void Prefilter(double* c, int n, int stride, std::initializer_list<double> poles = {kPole}) {
+  if (n == 1) return;
+  double lambda = 1.0;
+  for (double z : poles) lambda *= (1 - z) * (1 - 1 / z);
+  for (int i = 0; i < n; ++i) c[i * stride] *= lambda;
+  for (double z : poles) PrefilterPole(c, n, stride, z);
+}
+
+constexpr double kPole5a = -0.43057534709997379;
+constexpr double kPole5b = -0.043096288203264652;
+
+// Centred B-spline of degree n by the explicit sum (1/n!) sum_j (-1)^j C(n+1, j) (s + (n+1)/2 - j)_+^n.
+double Beta(int n, double s) {
+  double sum = 0.0, binom = 1.0, fact = 1.0;
+  for (int k = 2; k <= n; ++k) fact *= k;
+  for (int j = 0; j <= n + 1; ++j) {
+    const double a = s + 0.5 * (n + 1) - j;
+    if (a > 0) sum += ((j % 2) ? -binom : binom) * std::pow(a, n);
+    binom = binom * (n + 1 - j) / (j + 1);
+  }
+  return sum / fact;
+}
+
+// Quintic weights for taps floor(x) - 2 .. floor(x) + 3 (Thevenaz, Blu & Unser 2000), and the
+// derivative weights beta4(s + 1/2) - beta4(s - 1/2).
+void Weights5(double t, double w[6], double d[6]) {
+  double u = t;
+  double u2 = u * u;
+  w[5] = (1.0 / 120.0) * u * u2 * u2;
+  u2 -= u;
+  const double u4 = u2 * u2;
+  u -= 0.5;
+  const double q = u2 * (u2 - 3.0);
+  w[0] = (1.0 / 24.0) * (1.0 / 5.0 + u2 + u4) - w[5];
+  double t0 = (1.0 / 24.0) * (u2 * (u2 - 5.0) + 46.0 / 5.0);
+  double t1 = (-1.0 / 12.0) * u * (q + 4.0);
+  w[2] = t0 + t1;
+  w[3] = t0 - t1;
+  t0 = (1.0 / 16.0) * (9.0 / 5.0 - q);
+  t1 = (1.0 / 24.0) * u * (u4 - u2 - 5.0);
+  w[1] = t0 + t1;
+  w[4] = t0 - t1;
+  for (int i = 0; i < 6; ++i) {
+    const double s = t + 2.0 - i;  // x - tap
+    d[i] = Beta(4, s + 0.5) - Beta(4, s - 0.5);
+  }
 }
 
 int Mirror(int i, int n) {
@@ -99,6 +145,43 @@ double BSpline3::ValueGradient(double x, double y, double& gx, double& gy) const
         row_v += wx[i] * c;
         row_d += dx[i] * c;
       }
+    }
+    v += wy[j] * row_v;
+    gx += wy[j] * row_d;
+    gy += dy[j] * row_v;
+  }
+  return v;
+}
+
+BSpline5::BSpline5(const Image& image) : width_(image.width), height_(image.height) {
+  coef_.assign(image.pixels.begin(), image.pixels.end());
+  for (int y = 0; y < height_; ++y) {
+    Prefilter(coef_.data() + static_cast<std::size_t>(y) * width_, width_, 1, {kPole5a, kPole5b});
+  }
+  for (int x = 0; x < width_; ++x) Prefilter(coef_.data() + x, height_, width_, {kPole5a, kPole5b});
+}
+
+double BSpline5::Value(double x, double y) const {
+  double gx = 0, gy = 0;
+  return ValueGradient(x, y, gx, gy);
+}
+
+double BSpline5::ValueGradient(double x, double y, double& gx, double& gy) const {
+  const double fx = std::floor(x), fy = std::floor(y);
+  const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
+  double wx[6], dx[6], wy[6], dy[6];
+  Weights5(x - fx, wx, dx);
+  Weights5(y - fy, wy, dy);
+  double v = 0;
+  gx = 0;
+  gy = 0;
+  for (int j = 0; j < 6; ++j) {
+    const int row = Mirror(iy - 2 + j, height_);
+    double row_v = 0, row_d = 0;
+    for (int i = 0; i < 6; ++i) {
+      const double c = coef_[static_cast<std::size_t>(row) * width_ + Mirror(ix - 2 + i, width_)];
+      row_v += wx[i] * c;
+      row_d += dx[i] * c;
     }
     v += wy[j] * row_v;
     gx += wy[j] * row_d;

@@ -14,19 +14,45 @@
 
 namespace rocklab::dic {
 
-class BSpline3 {
+// Interpolation the IC-GN matches through; one dispatch per subset, not per pixel.
+class Interpolator {
+ public:
+  virtual ~Interpolator() = default;
+  virtual int width() const = 0;
+  virtual int height() const = 0;
+  virtual double Value(double x, double y) const = 0;
+  virtual double ValueGradient(double x, double y, double& gx, double& gy) const = 0;
+};
+
+class BSpline3 final : public Interpolator {
  public:
   explicit BSpline3(const Image& image);
-  int width() const { return width_; }
-  int height() const { return height_; }
+  int width() const override { return width_; }
+  int height() const override { return height_; }
   // Value at (x, y) in pixel coordinates (pixel centres at integers); positions outside the
   // image mirror back in.
-  double Value(double x, double y) const;
+  double Value(double x, double y) const override;
   // Value and gradient (d/dx, d/dy).
-  double ValueGradient(double x, double y, double& gx, double& gy) const;
+  double ValueGradient(double x, double y, double& gx, double& gy) const override;
 
  private:
   double Coef(int x, int y) const;
+  int width_;
+  int height_;
+  std::vector<double> coef_;
+};
+
+// Quintic B-spline (poles -0.4305753, -0.0430963): 36 coefficients per value, reproduces
+// polynomials up to degree 5 and has a far smaller interpolation bias than the cubic.
+class BSpline5 final : public Interpolator {
+ public:
+  explicit BSpline5(const Image& image);
+  int width() const override { return width_; }
+  int height() const override { return height_; }
+  double Value(double x, double y) const override;
+  double ValueGradient(double x, double y, double& gx, double& gy) const override;
+
+ private:
   int width_;
   int height_;
   std::vector<double> coef_;

@@ -24,7 +24,7 @@ const char* ToString(PointStatus s) {
   return "not reached";
 }
 
-ReferenceSubset::ReferenceSubset(const Image& reference, const BSpline3& spline, int x0, int y0,
+ReferenceSubset::ReferenceSubset(const Image& reference, const Interpolator& spline, int x0, int y0,
                                  const IcgnOptions& options)
     : o_(options), x0_(x0), y0_(y0) {
   const int r = o_.subset_radius;
@@ -81,7 +81,7 @@ ReferenceSubset::ReferenceSubset(const Image& reference, const BSpline3& spline,
   }
 }
 
-IcgnResult ReferenceSubset::Match(const BSpline3& target, const Warp& initial) {
+IcgnResult ReferenceSubset::Match(const Interpolator& target, const Warp& initial) {
   IcgnResult result;
   if (status_ != PointStatus::kOk) {
     result.status = status_;

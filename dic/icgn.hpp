@@ -46,10 +46,10 @@ struct IcgnResult {
 // buffers: Match allocates nothing.
 class ReferenceSubset {
  public:
-  ReferenceSubset(const Image& reference, const BSpline3& reference_spline, int x0, int y0,
+  ReferenceSubset(const Image& reference, const Interpolator& reference_spline, int x0, int y0,
                   const IcgnOptions& options);
   PointStatus status() const { return status_; }
-  IcgnResult Match(const BSpline3& target, const Warp& initial);
+  IcgnResult Match(const Interpolator& target, const Warp& initial);
 
  private:
   IcgnOptions o_;

@@ -44,3 +44,36 @@ TEST(BSpline3, InterpolatesEveryPixel) {
 
 }  // namespace
 }  // namespace rocklab::dic
+
+namespace rocklab::dic {
+namespace {
+
+// The quintic reproduces polynomials of degree 5 inside, and interpolates every pixel.
+TEST(BSpline5, ReproducesQuinticPolynomialsAndInterpolates) {
+  Image img;
+  img.width = 72;
+  img.height = 64;
+  const auto f = [](double x, double y) {
+    const double a = (x - 36) / 36, b = (y - 32) / 32;
+    return 100 + 20 * a - 10 * b + 5 * a * a * a * b * b + 3 * std::pow(a, 5) - 2 * std::pow(b, 4);
+  };
+  for (int y = 0; y < img.height; ++y) {
+    for (int x = 0; x < img.width; ++x) img.pixels.push_back(static_cast<float>(f(x, y)));
+  }
+  const BSpline5 s(img);
+  for (double y = 24; y <= 40; y += 0.53) {
+    for (double x = 24; x <= 48; x += 0.47) {
+      double gx = 0, gy = 0;
+      EXPECT_NEAR(s.ValueGradient(x, y, gx, gy), f(x, y), 5e-5);
+      const double h = 1e-4;
+      EXPECT_NEAR(gx, (f(x + h, y) - f(x - h, y)) / (2 * h), 5e-5);
+      EXPECT_NEAR(gy, (f(x, y + h) - f(x, y - h)) / (2 * h), 5e-5);
+    }
+  }
+  for (int y = 0; y < img.height; y += 7) {
+    for (int x = 0; x < img.width; x += 5) EXPECT_NEAR(s.Value(x, y), img.at(x, y), 1e-6);
+  }
+}
+
+}  // namespace
+}  // namespace rocklab::dic

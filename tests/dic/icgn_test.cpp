@@ -21,8 +21,9 @@ struct Points {
 
 // Matches a grid of subsets (step 12, 24 px from the edges) of `ref` in `def`, starting from
 // the true displacement rounded to whole pixels, and averages the errors against the truth.
+template <class Spline = BSpline3>
 Points MatchGrid(const Image& ref, const Image& def, const DisplacementField& truth, const IcgnOptions& o) {
-  const BSpline3 rs(ref), ds(def);
+  const Spline rs(ref), ds(def);
   Points p;
   for (int y = 24; y < ref.height - 24; y += 12) {
     ++p.rows;
@@ -62,6 +63,15 @@ SpeckleOptions Options() {
   return o;
 }
 
+// A 12-bit camera's frames (in 16-bit words): rounding to 4096 levels instead of 256 takes the
+// fixed-pattern quantisation error, which dominates an 8-bit quintic match, out of the way.
+SpeckleOptions TwelveBit() {
+  SpeckleOptions o = Options();
+  o.bit_depth = 16;
+  o.full_scale = 4095.0;
+  return o;
+}
+
 // Issue 4: translation bias under 0.002 px at every sub-pixel shift from 0 to 1 px with B-spline
 // interpolation and no noise (the pattern is rendered exactly at each shift).
 TEST(Icgn, TranslationBiasBelowTwoThousandthsOfAPixel) {
@@ -78,16 +88,16 @@ TEST(Icgn, TranslationBiasBelowTwoThousandthsOfAPixel) {
   }
 }
 
-// Homogeneous strain of 1 % within 50 microstrain (issue 4), as the strain of the local
-// least-squares fit (window of 9 x 9 points) averaged over the grid. (The issue's 0.1 % within 5
-// microstrain needs a smaller interpolation bias than the cubic spline's: measured 7.5 here.) The exact
+// Homogeneous strain: 0.1 % within 5 microstrain and 1 % within 50 (issue 4), as the strain of the
+// local least-squares fit (window of 9 x 9 points) averaged over the grid, with the quintic
+// spline on 12-bit frames (the cubic on 8-bit frames leaves 7.5 microstrain at 0.1 %). The exact
 // Green-Lagrange strain of u = (e x, -0.3 e y) is e + e^2/2 and -0.3 e + (0.3 e)^2/2.
 TEST(Icgn, HomogeneousStrainRecovered) {
-  const SpecklePattern pattern(Options());
+  const SpecklePattern pattern(TwelveBit());
   const Image ref = pattern.Render(Translation(0, 0));
-  for (auto [e, tol] : {std::pair{1e-2, 50e-6}}) {
+  for (auto [e, tol] : {std::pair{1e-3, 5e-6}, std::pair{1e-2, 50e-6}}) {
     const auto truth = HomogeneousStrain(e, -0.3 * e, 0.0, 80, 80);
-    const Points p = MatchGrid(ref, pattern.Render(truth, 2), truth, IcgnOptions{});
+    const Points p = MatchGrid<BSpline5>(ref, pattern.Render(truth, 2), truth, IcgnOptions{});
     EXPECT_EQ(p.failed, 0);
     const StrainField s = LocalStrain(p.cols, p.rows, 12.0, p.u, p.v, p.valid, 4);
     double exx = 0, eyy = 0, exy = 0;
@@ -100,6 +110,21 @@ TEST(Icgn, HomogeneousStrainRecovered) {
     EXPECT_NEAR(exx / n, e + 0.5 * e * e, tol);
     EXPECT_NEAR(eyy / n, -0.3 * e + 0.5 * 0.09 * e * e, tol);
     EXPECT_NEAR(exy / n, 0.0, tol);
+  }
+}
+
+// The quintic spline's translation bias on 12-bit frames: the issue's benchmark target of
+// 0.0005 px (measured 0.00004 px on 16-bit frames, 0.0006 on 8-bit ones).
+TEST(Icgn, QuinticTranslationBiasBelowFiveTenThousandthsOfAPixel) {
+  const SpecklePattern pattern(TwelveBit());
+  const Image ref = pattern.Render(Translation(0, 0));
+  for (int k = 0; k <= 10; ++k) {
+    const double s = 0.1 * k;
+    const auto truth = Translation(s, 0.5 * s);
+    const Points p = MatchGrid<BSpline5>(ref, pattern.Render(truth, 1), truth, IcgnOptions{});
+    EXPECT_EQ(p.failed, 0);
+    EXPECT_LT(std::abs(p.mean_u), 0.0005) << "shift " << s;
+    EXPECT_LT(std::abs(p.mean_v), 0.0005) << "shift " << s;
   }
 }
 
