@@ -1,9 +1,12 @@
 add_library(rocklab_dic
   bspline.cpp
+  config.cpp
   icgn.cpp
   image.cpp
+  sequence.cpp
   speckle.cpp
   strain.cpp
+  tracker.cpp
 )
 target_link_libraries(rocklab_dic PUBLIC rocklab_core PRIVATE fmt::fmt ${OpenCV_LIBS} OpenMP::OpenMP_CXX)
 target_include_directories(rocklab_dic SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

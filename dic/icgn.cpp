@@ -26,19 +26,30 @@ const char* ToString(PointStatus s) {
 
 ReferenceSubset::ReferenceSubset(const Image& reference, const Interpolator& spline, int x0, int y0,
                                  const IcgnOptions& options)
-    : o_(options), x0_(x0), y0_(y0) {
-  const int r = o_.subset_radius;
-  const std::size_t n = static_cast<std::size_t>(2 * r + 1) * (2 * r + 1);
+    : reference_(reference), spline_(spline), o_(options), x0_(x0), y0_(y0) {
+  const std::size_t n = static_cast<std::size_t>(2 * o_.subset_radius + 1) * (2 * o_.subset_radius + 1);
   f_.resize(n);
   j_.resize(n);
   g_.resize(n);
+  grad_.resize(n);
+  Reset(x0, y0);
+}
+
+void ReferenceSubset::Reset(int x0, int y0) {
+  const Image& reference = reference_;
+  const Interpolator& spline = spline_;
+  x0_ = x0;
+  y0_ = y0;
+  status_ = PointStatus::kOk;
+  const int r = o_.subset_radius;
+  const std::size_t n = f_.size();
   if (x0 - r < 0 || y0 - r < 0 || x0 + r >= reference.width || y0 + r >= reference.height) {
     status_ = PointStatus::kOutsideImage;
     return;
   }
   double mean = 0.0;
   std::size_t k = 0;
-  std::vector<std::array<double, 2>> grad(n);
+  auto& grad = grad_;
   for (int dy = -r; dy <= r; ++dy) {
     for (int dx = -r; dx <= r; ++dx, ++k) {
       double gx = 0, gy = 0;

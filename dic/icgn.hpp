@@ -48,12 +48,17 @@ class ReferenceSubset {
  public:
   ReferenceSubset(const Image& reference, const Interpolator& reference_spline, int x0, int y0,
                   const IcgnOptions& options);
+  // Re-prepares the same buffers for another centre (no allocation).
+  void Reset(int x0, int y0);
   PointStatus status() const { return status_; }
   IcgnResult Match(const Interpolator& target, const Warp& initial);
 
  private:
+  const Image& reference_;
+  const Interpolator& spline_;
   IcgnOptions o_;
   int x0_, y0_;
+  std::vector<std::array<double, 2>> grad_;  // scratch: reference gradients
   PointStatus status_ = PointStatus::kOk;
   std::vector<double> f_;                    // f - f_m
   std::vector<std::array<double, 6>> j_;     // steepest-descent images

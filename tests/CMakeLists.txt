@@ -100,6 +100,7 @@ set_tests_properties(docs.config_keys.static PROPERTIES LABELS unit)
 add_executable(dic_tests
   dic/bspline_test.cpp
   dic/icgn_test.cpp
+  dic/tracker_test.cpp
 )
 target_link_libraries(dic_tests PRIVATE rocklab_dic rocklab_test_support GTest::gtest_main fmt::fmt)
 rocklab_warnings(dic_tests)

@@ -1,0 +1,100 @@
+#include "dic/config.hpp"
+
+#include <algorithm>
+
+#include <fmt/format.h>
+
+namespace rocklab::dic {
+
+void ImagesOptions::Describe(core::Schema<ImagesOptions>& s) {
+  s.Field("folder", &ImagesOptions::folder, "folder of the frames, relative to the config").Required();
+  s.Field("pattern", &ImagesOptions::pattern, "file name pattern (* and ?), natural sort order").NonEmpty();
+  s.Field("frame_rate", &ImagesOptions::frame_rate, "camera frame rate").Unit("1/s").Required().Above(0);
+  s.Field("time_of_first_frame", &ImagesOptions::time_of_first_frame, "time of frame 0 on the gauge clock").Unit("s");
+}
+
+bool RoiOptions::Contains(double x, double y) const {
+  switch (shape) {
+    case RoiShape::kCircle:
+      return (x - center[0]) * (x - center[0]) + (y - center[1]) * (y - center[1]) <= radius * radius;
+    case RoiShape::kRectangle:
+      return x >= corner[0] && y >= corner[1] && x <= corner[0] + size[0] && y <= corner[1] + size[1];
+    case RoiShape::kPolygon: {
+      bool inside = false;  // even-odd rule
+      for (std::size_t i = 0, j = points.size() - 1; i < points.size(); j = i++) {
+        const auto& a = points[i];
+        const auto& b = points[j];
+        if ((a[1] > y) != (b[1] > y) && x < (b[0] - a[0]) * (y - a[1]) / (b[1] - a[1]) + a[0]) inside = !inside;
+      }
+      return inside;
+    }
+  }
+  return false;
+}
+
+std::array<double, 4> RoiOptions::BoundingBox() const {
+  if (shape == RoiShape::kCircle) {
+    return {center[0] - radius, center[1] - radius, center[0] + radius, center[1] + radius};
+  }
+  if (shape == RoiShape::kRectangle) return {corner[0], corner[1], corner[0] + size[0], corner[1] + size[1]};
+  std::array<double, 4> b = {points[0][0], points[0][1], points[0][0], points[0][1]};
+  for (const auto& p : points) {
+    b[0] = std::min(b[0], p[0]);
+    b[1] = std::min(b[1], p[1]);
+    b[2] = std::max(b[2], p[0]);
+    b[3] = std::max(b[3], p[1]);
+  }
+  return b;
+}
+
+void RoiOptions::Describe(core::Schema<RoiOptions>& s) {
+  s.Field("shape", &RoiOptions::shape, "region of interest");
+  s.Field("center", &RoiOptions::center, "circle centre").Unit("px");
+  s.Field("radius", &RoiOptions::radius, "circle radius").Unit("px").Min(0);
+  s.Field("corner", &RoiOptions::corner, "rectangle top-left corner").Unit("px");
+  s.Field("size", &RoiOptions::size, "rectangle width and height").Unit("px").Min(0);
+  s.Field("points", &RoiOptions::points, "polygon vertices").Unit("px");
+}
+
+void RoiOptions::Validate(core::TableChecker& check) const {
+  if (shape == RoiShape::kCircle && !(radius > 0)) check.Fail("radius", "missing key 'roi.radius'", "a circle needs radius > 0 (px)");
+  if (shape == RoiShape::kRectangle && !(size[0] > 0 && size[1] > 0)) {
+    check.Fail("size", "missing key 'roi.size'", "a rectangle needs size = [width, height] > 0 (px)");
+  }
+  if (shape == RoiShape::kPolygon && points.size() < 3) check.Fail("points", "roi.points has fewer than 3 vertices", "a polygon");
+}
+
+void CorrelationOptions::Describe(core::Schema<CorrelationOptions>& s) {
+  s.Field("subset_radius", &CorrelationOptions::subset_radius, "subset half width; subsets of (2r+1)^2 px").Unit("px").Min(3).Max(100);
+  s.Field("step", &CorrelationOptions::step, "distance between points").Unit("px").Min(1);
+  s.Field("shape_function", &CorrelationOptions::shape_function, "shape function order (1: affine)").Min(1).Max(1);
+  s.Field("interpolation", &CorrelationOptions::interpolation, "sub-pixel interpolation");
+  s.Field("prefilter_sigma", &CorrelationOptions::prefilter_sigma, "Gaussian prefilter of the frames; 0: none").Unit("px").Min(0);
+  s.Field("reference", &CorrelationOptions::reference, "reference frame (frame 0)");
+  s.Field("min_zncc", &CorrelationOptions::min_zncc, "points below this ZNCC are invalid").Min(0).Max(1);
+  s.Field("search_radius", &CorrelationOptions::search_radius, "integer search half width around a seed").Unit("px").Min(1);
+}
+
+void StrainOptions::Describe(core::Schema<StrainOptions>& s) {
+  s.Field("window", &StrainOptions::window, "points per side of the local least-squares fit").Min(1);
+}
+
+void GaugeOptions::Describe(core::Schema<GaugeOptions>& s) {
+  s.Field("name", &GaugeOptions::name, "gauge name (the gauges.csv column)").Required().NonEmpty();
+  s.Field("kind", &GaugeOptions::kind, "virtual extensometer or area average").OneOf({"line", "area"});
+  s.Field("points", &GaugeOptions::points, "line ends, or area corner and opposite corner").Unit("px").Required();
+}
+
+void GaugeOptions::Validate(core::TableChecker& check) const {
+  if (points.size() != 2) check.Fail("points", fmt::format("{} has {} points", check.Dotted("points"), points.size()), "2 points");
+}
+
+void DicConfig::Describe(core::Schema<DicConfig>& s) {
+  s.Table("images", &DicConfig::images, "the frame sequence", true);
+  s.Table("roi", &DicConfig::roi, "region of interest (reference frame)", true);
+  s.Table("correlation", &DicConfig::correlation, "subset correlation");
+  s.Table("strain", &DicConfig::strain, "strain computation");
+  s.TableArray("gauge", &DicConfig::gauge, "virtual strain gauges");
+}
+
+}  // namespace rocklab::dic

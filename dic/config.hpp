@@ -1,0 +1,92 @@
+// The `rocklab dic track` configuration (keys as in docs/dic.md, generated from these schemas).
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/config.hpp"
+
+namespace rocklab::dic {
+
+enum class RoiShape { kCircle, kRectangle, kPolygon };
+enum class ReferencePolicy { kFixed };
+enum class Interpolation { kBSpline3, kBSpline5 };
+
+struct ImagesOptions {
+  std::filesystem::path folder;          // relative to the config
+  std::string pattern = "*.png";         // natural sort order; frame 0 is the reference
+  double frame_rate = 0.0;               // frames per second
+  double time_of_first_frame = 0.0;      // s on the gauge clock
+  static void Describe(core::Schema<ImagesOptions>& s);
+};
+
+struct RoiOptions {
+  RoiShape shape = RoiShape::kCircle;
+  std::array<double, 2> center{};                 // px
+  double radius = 0.0;                            // px
+  std::array<double, 2> corner{};                 // px, rectangle top-left
+  std::array<double, 2> size{};                   // px, rectangle width and height
+  std::vector<std::array<double, 2>> points;      // px, polygon vertices
+  bool Contains(double x, double y) const;
+  // [x0, y0, x1, y1] px of the shape.
+  std::array<double, 4> BoundingBox() const;
+  static void Describe(core::Schema<RoiOptions>& s);
+  void Validate(core::TableChecker& check) const;
+};
+
+struct CorrelationOptions {
+  int subset_radius = 10;            // px (21 x 21 subsets)
+  int step = 5;                      // px between points
+  int shape_function = 1;            // 1: affine
+  Interpolation interpolation = Interpolation::kBSpline5;
+  double prefilter_sigma = 0.0;      // px, Gaussian prefilter of the frames; 0: none
+  ReferencePolicy reference = ReferencePolicy::kFixed;
+  double min_zncc = 0.8;             // -, points below are invalid
+  int search_radius = 40;            // px, integer search around a seed
+  static void Describe(core::Schema<CorrelationOptions>& s);
+};
+
+struct StrainOptions {
+  int window = 5;  // points per side of the local least-squares fit
+  static void Describe(core::Schema<StrainOptions>& s);
+};
+
+struct GaugeOptions {
+  std::string name;
+  std::string kind = "line";                    // "line" (two points) or "area" (rectangle)
+  std::vector<std::array<double, 2>> points;    // px: line ends, or area corner and opposite corner
+  static void Describe(core::Schema<GaugeOptions>& s);
+  void Validate(core::TableChecker& check) const;
+};
+
+struct DicConfig {
+  ImagesOptions images;
+  RoiOptions roi;
+  CorrelationOptions correlation;
+  StrainOptions strain;
+  std::vector<GaugeOptions> gauge;
+  static void Describe(core::Schema<DicConfig>& s);
+};
+
+}  // namespace rocklab::dic
+
+template <>
+struct rocklab::core::EnumNames<rocklab::dic::RoiShape> {
+  static constexpr std::array<std::pair<rocklab::dic::RoiShape, std::string_view>, 3> kValues{
+      {{rocklab::dic::RoiShape::kCircle, "circle"},
+       {rocklab::dic::RoiShape::kRectangle, "rectangle"},
+       {rocklab::dic::RoiShape::kPolygon, "polygon"}}};
+};
+template <>
+struct rocklab::core::EnumNames<rocklab::dic::ReferencePolicy> {
+  static constexpr std::array<std::pair<rocklab::dic::ReferencePolicy, std::string_view>, 1> kValues{
+      {{rocklab::dic::ReferencePolicy::kFixed, "fixed"}}};
+};
+template <>
+struct rocklab::core::EnumNames<rocklab::dic::Interpolation> {
+  static constexpr std::array<std::pair<rocklab::dic::Interpolation, std::string_view>, 2> kValues{
+      {{rocklab::dic::Interpolation::kBSpline3, "bspline3"}, {rocklab::dic::Interpolation::kBSpline5, "bspline5"}}};
+};

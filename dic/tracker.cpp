@@ -1,0 +1,308 @@
+#include "dic/tracker.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <queue>
+
+#include <fmt/format.h>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "core/error.hpp"
+#include "dic/bspline.hpp"
+
+namespace rocklab::dic {
+
+namespace {
+
+Image Prefiltered(const Image& image, double sigma) {
+  if (sigma <= 0) return image;
+  Image out = image;
+  cv::Mat in(image.height, image.width, CV_32F, const_cast<float*>(image.pixels.data()));
+  cv::Mat dst(out.height, out.width, CV_32F, out.pixels.data());
+  cv::GaussianBlur(in, dst, cv::Size(0, 0), sigma, sigma, cv::BORDER_REFLECT);
+  return out;
+}
+
+std::unique_ptr<Interpolator> MakeSpline(const Image& image, Interpolation kind) {
+  if (kind == Interpolation::kBSpline3) return std::make_unique<BSpline3>(image);
+  return std::make_unique<BSpline5>(image);
+}
+
+void CheckGeometry(const DicConfig& c, const Image& frame) {
+  const auto [x0, y0, x1, y1] = c.roi.BoundingBox();
+  if (x1 < 0 || y1 < 0 || x0 > frame.width - 1 || y0 > frame.height - 1) {
+    throw core::InputError(core::Error{core::Location{{}, 0, 0, "roi"},
+                                       fmt::format("the ROI [{}, {}] x [{}, {}] px lies outside the {}x{} px frames", x0,
+                                                   x1, y0, y1, frame.width, frame.height),
+                                       "an ROI on the specimen in the frames"});
+  }
+  const int side = 2 * c.correlation.subset_radius + 1;
+  if (side > x1 - x0 + 1 || side > y1 - y0 + 1) {
+    throw core::InputError(core::Error{core::Location{{}, 0, 0, "correlation.subset_radius"},
+                                       fmt::format("subsets of {} px are larger than the ROI ({:.0f} x {:.0f} px)", side,
+                                                   x1 - x0 + 1, y1 - y0 + 1),
+                                       "a smaller subset_radius or a larger ROI"});
+  }
+}
+
+// Grid over the ROI's bounding box.
+void BuildGrid(const DicConfig& c, TrackResult& r) {
+  const RoiOptions& roi = c.roi;
+  const auto [x0, y0, x1, y1] = roi.BoundingBox();
+  const double step = c.correlation.step;
+  r.step = step;
+  r.origin_x = std::ceil(x0);
+  r.origin_y = std::ceil(y0);
+  r.cols = static_cast<int>(std::floor((x1 - r.origin_x) / step)) + 1;
+  r.rows = static_cast<int>(std::floor((y1 - r.origin_y) / step)) + 1;
+  for (int j = 0; j < r.rows; ++j) {
+    for (int i = 0; i < r.cols; ++i) {
+      const double x = r.origin_x + i * step, y = r.origin_y + j * step;
+      r.x.push_back(x);
+      r.y.push_back(y);
+      r.in_roi.push_back(roi.Contains(x, y));
+    }
+  }
+}
+
+struct Matcher {
+  const Image& ref;
+  const Interpolator& ref_spline;
+  IcgnOptions options;
+};
+
+// Integer ZNCC search of the subset around (x, y) in `target`, then IC-GN.
+IcgnResult SeedSearch(const Matcher& m, const Image& target, const Interpolator& target_spline, int x, int y,
+                      int search, ReferenceSubset& subset) {
+  const int r = m.options.subset_radius;
+  subset.Reset(x, y);
+  if (subset.status() != PointStatus::kOk) return IcgnResult{{}, 0, 0, subset.status()};
+  const int sx0 = std::max(0, x - r - search), sy0 = std::max(0, y - r - search);
+  const int sx1 = std::min(target.width, x + r + search + 1), sy1 = std::min(target.height, y + r + search + 1);
+  cv::Mat templ(2 * r + 1, 2 * r + 1, CV_32F);
+  for (int dy = -r; dy <= r; ++dy) {
+    for (int dx = -r; dx <= r; ++dx) templ.at<float>(dy + r, dx + r) = m.ref.at(x + dx, y + dy);
+  }
+  cv::Mat area(sy1 - sy0, sx1 - sx0, CV_32F);
+  for (int yy = sy0; yy < sy1; ++yy) {
+    for (int xx = sx0; xx < sx1; ++xx) area.at<float>(yy - sy0, xx - sx0) = target.at(xx, yy);
+  }
+  if (area.cols < templ.cols || area.rows < templ.rows) return IcgnResult{{}, 0, 0, PointStatus::kOutsideImage};
+  cv::Mat score;
+  cv::matchTemplate(area, templ, score, cv::TM_CCOEFF_NORMED);
+  cv::Point best;
+  cv::minMaxLoc(score, nullptr, nullptr, nullptr, &best);
+  Warp guess;
+  guess.u = sx0 + best.x + r - x;
+  guess.v = sy0 + best.y + r - y;
+  return subset.Match(target_spline, guess);
+}
+
+}  // namespace
+
+TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames, core::Progress& progress) {
+  ROCKLAB_CHECK(raw_frames.size() >= 2, "Track needs a reference and one more frame");
+  CheckGeometry(config, raw_frames[0]);
+  TrackResult r;
+  BuildGrid(config, r);
+  const std::size_t n = r.points();
+  const auto frames_count = static_cast<int>(raw_frames.size());
+  r.frames = frames_count;
+  const std::size_t total = n * raw_frames.size();
+  r.u.assign(total, 0.0);
+  r.v.assign(total, 0.0);
+  r.zncc.assign(total, 0.0);
+  r.status.assign(total, PointStatus::kNotReached);
+  for (std::size_t k = 0; k < n; ++k) {
+    if (r.in_roi[k]) {
+      r.status[k] = PointStatus::kOk;
+      r.zncc[k] = 1.0;
+    }
+  }
+  IcgnOptions icgn;
+  icgn.subset_radius = config.correlation.subset_radius;
+  icgn.min_zncc = config.correlation.min_zncc;
+  const Image ref = Prefiltered(raw_frames[0], config.correlation.prefilter_sigma);
+  const auto ref_spline = MakeSpline(ref, config.correlation.interpolation);
+  const Matcher matcher{ref, *ref_spline, icgn};
+  // Points whose subset cannot exist in the reference are out for good.
+  {
+    ReferenceSubset probe(ref, *ref_spline, 0, 0, icgn);
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!r.in_roi[k]) continue;
+      probe.Reset(static_cast<int>(r.x[k]), static_cast<int>(r.y[k]));
+      if (probe.status() != PointStatus::kOk) r.status[k] = probe.status();
+    }
+    std::size_t usable = 0;
+    for (std::size_t k = 0; k < n; ++k) usable += r.in_roi[k] && r.status[k] == PointStatus::kOk;
+    if (usable == 0) {
+      throw core::InputError(core::Error{core::Location{{}, 0, 0, "roi"},
+                                         "no point of the ROI has a textured subset inside the reference frame",
+                                         "a speckled specimen in the ROI (an untextured image cannot be correlated)"});
+    }
+  }
+  progress.Start("dic", static_cast<std::uint64_t>(frames_count - 1));
+  std::vector<Warp> warps(n);
+  std::vector<std::uint8_t> have(n, 0);
+  for (int f = 1; f < frames_count; ++f) {
+    const Image target = Prefiltered(raw_frames[static_cast<std::size_t>(f)], config.correlation.prefilter_sigma);
+    const auto spline = MakeSpline(target, config.correlation.interpolation);
+    const std::size_t base = static_cast<std::size_t>(f) * n;
+    std::vector<IcgnResult> results(n);
+    std::vector<std::uint8_t> done(n, 0);
+    // Every point from its previous warp.
+    if (f > 1) {
+#pragma omp parallel
+      {
+        ReferenceSubset subset(ref, *ref_spline, 0, 0, icgn);
+#pragma omp for schedule(dynamic, 16)
+        for (std::size_t k = 0; k < n; ++k) {
+          if (!have[k] || r.status[k] != PointStatus::kOk) continue;
+          subset.Reset(static_cast<int>(r.x[k]), static_cast<int>(r.y[k]));
+          results[k] = subset.Match(*spline, warps[k]);
+          done[k] = results[k].status == PointStatus::kOk;
+        }
+      }
+    }
+    // Reliability-guided propagation into every point not matched yet, from seeds if needed.
+    ReferenceSubset subset(ref, *ref_spline, 0, 0, icgn);
+    using Entry = std::pair<double, std::size_t>;
+    std::priority_queue<Entry> queue;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (done[k]) queue.push({results[k].zncc, k});
+    }
+    const auto trackable = [&](std::size_t k) { return r.in_roi[k] && r.status[k] == PointStatus::kOk; };
+    std::vector<std::uint8_t> tried(n, 0);
+    const double cx = r.origin_x + 0.5 * (r.cols - 1) * r.step, cy = r.origin_y + 0.5 * (r.rows - 1) * r.step;
+    for (int seeds = 0; seeds < 64; ++seeds) {
+      while (!queue.empty()) {
+        const std::size_t k = queue.top().second;
+        queue.pop();
+        const int i = static_cast<int>(k % static_cast<std::size_t>(r.cols));
+        const int j = static_cast<int>(k / static_cast<std::size_t>(r.cols));
+        const int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
+        for (int d = 0; d < 4; ++d) {
+          const int ni = i + di[d], nj = j + dj[d];
+          if (ni < 0 || nj < 0 || ni >= r.cols || nj >= r.rows) continue;
+          const std::size_t q = static_cast<std::size_t>(nj) * r.cols + ni;
+          if (done[q] || tried[q] || !trackable(q)) continue;
+          tried[q] = 1;
+          Warp guess = results[k].warp;
+          const double ox = r.x[q] - r.x[k], oy = r.y[q] - r.y[k];
+          guess.u += guess.ux * ox + guess.uy * oy;
+          guess.v += guess.vx * ox + guess.vy * oy;
+          subset.Reset(static_cast<int>(r.x[q]), static_cast<int>(r.y[q]));
+          results[q] = subset.Match(*spline, guess);
+          if (results[q].status == PointStatus::kOk) {
+            done[q] = 1;
+            queue.push({results[q].zncc, q});
+          }
+        }
+      }
+      // A new seed: the untried trackable point nearest the grid centre.
+      std::size_t seed = n;
+      double best = 1e300;
+      for (std::size_t k = 0; k < n; ++k) {
+        if (done[k] || tried[k] || !trackable(k)) continue;
+        const double d = (r.x[k] - cx) * (r.x[k] - cx) + (r.y[k] - cy) * (r.y[k] - cy);
+        if (d < best) {
+          best = d;
+          seed = k;
+        }
+      }
+      if (seed == n) break;
+      tried[seed] = 1;
+      results[seed] = SeedSearch(matcher, target, *spline, static_cast<int>(r.x[seed]), static_cast<int>(r.y[seed]),
+                                 config.correlation.search_radius, subset);
+      if (results[seed].status == PointStatus::kOk) {
+        done[seed] = 1;
+        queue.push({results[seed].zncc, seed});
+      }
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!r.in_roi[k]) continue;
+      if (r.status[k] != PointStatus::kOk) {
+        r.status[base + k] = r.status[k];
+        continue;
+      }
+      r.status[base + k] = done[k] ? PointStatus::kOk
+                                   : (tried[k] ? results[k].status : PointStatus::kNotReached);
+      r.zncc[base + k] = results[k].zncc;
+      if (done[k]) {
+        warps[k] = results[k].warp;
+        have[k] = 1;
+        r.u[base + k] = results[k].warp.u;
+        r.v[base + k] = results[k].warp.v;
+      }
+    }
+    progress.Advance();
+  }
+  progress.Finish();
+
+  // Strains and gauges.
+  const std::size_t total_n = total;
+  r.exx.assign(total_n, 0.0);
+  r.eyy.assign(total_n, 0.0);
+  r.exy.assign(total_n, 0.0);
+  r.valid.assign(total_n, 0);
+  r.gauges.assign(config.gauge.size(), std::vector<double>(raw_frames.size(), 0.0));
+  for (int f = 0; f < frames_count; ++f) {
+    const std::size_t base = static_cast<std::size_t>(f) * n;
+    std::vector<double> u(r.u.begin() + static_cast<std::ptrdiff_t>(base), r.u.begin() + static_cast<std::ptrdiff_t>(base + n));
+    std::vector<double> v(r.v.begin() + static_cast<std::ptrdiff_t>(base), r.v.begin() + static_cast<std::ptrdiff_t>(base + n));
+    std::vector<std::uint8_t> ok(n);
+    for (std::size_t k = 0; k < n; ++k) ok[k] = r.in_roi[k] && r.status[base + k] == PointStatus::kOk;
+    const StrainField s = LocalStrain(r.cols, r.rows, r.step, u, v, ok, config.strain.window);
+    for (std::size_t k = 0; k < n; ++k) {
+      r.exx[base + k] = s.exx[k];
+      r.eyy[base + k] = s.eyy[k];
+      r.exy[base + k] = s.exy[k];
+      r.valid[base + k] = s.valid[k];
+    }
+    for (std::size_t g = 0; g < config.gauge.size(); ++g) {
+      const GaugeOptions& gauge = config.gauge[g];
+      if (gauge.kind == "area") {
+        // Mean strain along the gauge's longer side over the valid points inside the rectangle.
+        const double ax = std::min(gauge.points[0][0], gauge.points[1][0]), bx = std::max(gauge.points[0][0], gauge.points[1][0]);
+        const double ay = std::min(gauge.points[0][1], gauge.points[1][1]), by = std::max(gauge.points[0][1], gauge.points[1][1]);
+        const bool along_x = bx - ax >= by - ay;
+        double sum = 0;
+        int count = 0;
+        for (std::size_t k = 0; k < n; ++k) {
+          if (!s.valid[k] || r.x[k] < ax || r.x[k] > bx || r.y[k] < ay || r.y[k] > by) continue;
+          sum += along_x ? s.exx[k] : s.eyy[k];
+          ++count;
+        }
+        r.gauges[g][static_cast<std::size_t>(f)] = count > 0 ? sum / count : std::nan("");
+      } else {
+        // Virtual extensometer: change of length between the grid points nearest the two ends.
+        std::size_t ends[2] = {n, n};
+        for (int e = 0; e < 2; ++e) {
+          double best = 1e300;
+          for (std::size_t k = 0; k < n; ++k) {
+            if (!ok[k]) continue;
+            const double d = std::hypot(r.x[k] - gauge.points[static_cast<std::size_t>(e)][0],
+                                        r.y[k] - gauge.points[static_cast<std::size_t>(e)][1]);
+            if (d < best) {
+              best = d;
+              ends[e] = k;
+            }
+          }
+        }
+        if (ends[0] == n || ends[1] == n || ends[0] == ends[1]) {
+          r.gauges[g][static_cast<std::size_t>(f)] = std::nan("");
+          continue;
+        }
+        const double l0 = std::hypot(r.x[ends[1]] - r.x[ends[0]], r.y[ends[1]] - r.y[ends[0]]);
+        const double l = std::hypot(r.x[ends[1]] + u[ends[1]] - r.x[ends[0]] - u[ends[0]],
+                                    r.y[ends[1]] + v[ends[1]] - r.y[ends[0]] - v[ends[0]]);
+        r.gauges[g][static_cast<std::size_t>(f)] = (l - l0) / l0;
+      }
+    }
+  }
+  return r;
+}
+
+}  // namespace rocklab::dic

@@ -1,0 +1,43 @@
+// Tracking a grid of points through a frame sequence.
+//
+// The points lie on a regular grid of spacing `step` over the ROI's bounding box; those inside
+// the ROI are tracked. Frame 1 starts from seeds: the point nearest the ROI centre is found by
+// an integer ZNCC search (OpenCV matchTemplate) over +-search_radius px, refined by IC-GN, and
+// the match then spreads by reliability-guided propagation (Pan 2009): the best-correlated
+// matched point hands its warp, extrapolated by its gradients, to its unmatched neighbours;
+// unreached islands get their own seeds. Later frames start every point from its previous
+// warp (OpenMP across points), and points that fail are re-started from matched neighbours.
+// Strains come from dic/strain.hpp on each frame; gauges read the fields.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "core/progress.hpp"
+#include "dic/config.hpp"
+#include "dic/icgn.hpp"
+#include "dic/image.hpp"
+#include "dic/strain.hpp"
+
+namespace rocklab::dic {
+
+struct TrackResult {
+  int cols = 0;
+  int rows = 0;
+  double step = 0.0;                  // px
+  double origin_x = 0.0, origin_y = 0.0;  // px, grid point (0, 0)
+  int frames = 0;
+  std::vector<double> x, y;           // px, reference positions of the N grid points
+  std::vector<std::uint8_t> in_roi;   // N
+  // F x N, frame-major; frame 0 is the reference (zero displacement).
+  std::vector<double> u, v, zncc;
+  std::vector<PointStatus> status;
+  std::vector<double> exx, eyy, exy;
+  std::vector<std::uint8_t> valid;    // displacement and strain both valid
+  std::vector<std::vector<double>> gauges;  // per gauge, per frame: strain
+  std::size_t points() const { return x.size(); }
+};
+
+TrackResult Track(const DicConfig& config, const std::vector<Image>& frames, core::Progress& progress);
+
+}  // namespace rocklab::dic

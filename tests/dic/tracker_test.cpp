@@ -1,0 +1,160 @@
+#include "dic/tracker.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <numbers>
+
+#include "core/error.hpp"
+#include "dic/sequence.hpp"
+#include "dic/speckle.hpp"
+#include "tests/support/temp_dir.hpp"
+
+namespace rocklab::dic {
+namespace {
+
+DicConfig Config(double cx, double cy, double radius) {
+  DicConfig c;
+  c.images.frame_rate = 1e5;
+  c.roi.shape = RoiShape::kCircle;
+  c.roi.center = {cx, cy};
+  c.roi.radius = radius;
+  c.correlation.subset_radius = 10;
+  c.correlation.step = 8;
+  c.strain.window = 3;
+  return c;
+}
+
+// Issue 4: 5 % strain together with a 5 degree rotation, tracked over four frames with no
+// failed point and no user seed (the tracker finds its own). The truth is the combined field,
+// u(X) = R (I + E) (X - c) - (X - c).
+TEST(Track, LargeStrainAndRotationWithoutUserSeed) {
+  SpeckleOptions o;
+  o.width = o.height = 200;
+  const SpecklePattern pattern(o);
+  std::vector<Image> frames = {pattern.Render(Translation(0, 0))};
+  std::vector<DisplacementField> truths;
+  for (int f = 1; f <= 4; ++f) {
+    const double a = 5.0 * std::numbers::pi / 180.0 * f / 4.0, e = 0.05 * f / 4.0;
+    const double c = std::cos(a), s = std::sin(a);
+    DisplacementField truth = [=](double x, double y) {
+      const double dx = (x - 100) * (1 + e), dy = (y - 100) * (1 - 0.3 * e);
+      return std::array<double, 2>{c * dx - s * dy - (x - 100) + 0.7 * f, s * dx + c * dy - (y - 100) - 0.4 * f};
+    };
+    truths.push_back(truth);
+    frames.push_back(pattern.Render(truth, static_cast<std::uint64_t>(f)));
+  }
+  const DicConfig config = Config(100, 100, 60);
+  core::NullProgress progress;
+  const TrackResult r = Track(config, frames, progress);
+  const std::size_t n = r.points();
+  int tracked = 0;
+  double worst = 0.0;
+  for (int f = 1; f <= 4; ++f) {
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!r.in_roi[k]) continue;
+      const std::size_t i = static_cast<std::size_t>(f) * n + k;
+      ASSERT_EQ(r.status[i], PointStatus::kOk) << "frame " << f << " point " << r.x[k] << "," << r.y[k] << ": "
+                                               << ToString(r.status[i]);
+      const auto t = truths[static_cast<std::size_t>(f - 1)](r.x[k], r.y[k]);
+      worst = std::max({worst, std::abs(r.u[i] - t[0]), std::abs(r.v[i] - t[1])});
+      ++tracked;
+    }
+  }
+  EXPECT_GT(tracked, 4 * 150);
+  EXPECT_LT(worst, 0.02);  // px
+}
+
+TEST(Track, GaugesReadTheStrain) {
+  SpeckleOptions o;
+  o.width = o.height = 160;
+  o.bit_depth = 16;
+  o.full_scale = 4095;
+  const SpecklePattern pattern(o);
+  const auto truth = HomogeneousStrain(2e-3, -6e-4, 0.0, 80, 80);
+  const std::vector<Image> frames = {pattern.Render(Translation(0, 0)), pattern.Render(truth, 1)};
+  DicConfig config = Config(80, 80, 55);
+  config.gauge = {{"line", "line", {{{40.0, 80.0}}, {{120.0, 80.0}}}},
+                  {"area", "area", {{{50.0, 60.0}}, {{110.0, 100.0}}}}};
+  core::NullProgress progress;
+  const TrackResult r = Track(config, frames, progress);
+  // The extensometer reads the engineering strain e = 2e-3; the area average the Green-Lagrange
+  // strain e + e^2/2 of u along x.
+  EXPECT_NEAR(r.gauges[0][1], 2e-3, 20e-6);
+  EXPECT_NEAR(r.gauges[1][1], 2e-3 + 2e-6, 20e-6);
+  EXPECT_DOUBLE_EQ(r.gauges[0][0], 0.0);
+}
+
+TEST(TrackBadInput, RoiOutsideImageSubsetLargerThanRoiUntextured) {
+  SpeckleOptions o;
+  o.width = o.height = 100;
+  const SpecklePattern pattern(o);
+  const std::vector<Image> frames = {pattern.Render(Translation(0, 0)), pattern.Render(Translation(0.5, 0), 1)};
+  core::NullProgress progress;
+  try {
+    Track(Config(300, 300, 20), frames, progress);
+    FAIL();
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("outside the 100x100 px frames"), std::string::npos) << e.what();
+  }
+  try {
+    Track(Config(50, 50, 8), frames, progress);
+    FAIL();
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("larger than the ROI"), std::string::npos) << e.what();
+  }
+  Image flat = frames[0];
+  std::fill(flat.pixels.begin(), flat.pixels.end(), 128.0f);
+  try {
+    Track(Config(50, 50, 30), {flat, flat}, progress);
+    FAIL();
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("untextured"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Sequence, NaturalOrderWildcardsAndMismatchedFrames) {
+  EXPECT_TRUE(NaturalLess("frame2.png", "frame10.png"));
+  EXPECT_FALSE(NaturalLess("frame10.png", "frame2.png"));
+  EXPECT_TRUE(NaturalLess("f007.tif", "f8.tif"));
+  EXPECT_TRUE(WildcardMatch("*.png", "a.png"));
+  EXPECT_FALSE(WildcardMatch("*.png", "a.tif"));
+  EXPECT_TRUE(WildcardMatch("img_??.tif", "img_01.tif"));
+  testing::TempDir dir;
+  EXPECT_THROW(ListFrames(dir / "none", "*.png"), core::InputError);
+  EXPECT_THROW(ListFrames(dir.path(), "*.png"), core::InputError);  // nothing matches
+  SpeckleOptions o;
+  o.width = o.height = 64;
+  SaveImage(SpecklePattern(o).Render(Translation(0, 0)), dir / "f1.png");
+  o.width = 80;
+  SaveImage(SpecklePattern(o).Render(Translation(0, 0)), dir / "f2.png");
+  const auto files = ListFrames(dir.path(), "f*.png");
+  ASSERT_EQ(files.size(), 2u);
+  try {
+    LoadFrames(files);
+    FAIL();
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("f2.png"), std::string::npos) << e.what();
+  }
+  std::ofstream(dir / "f3.png") << "not a png";
+  EXPECT_THROW(LoadImage(dir / "f3.png"), core::InputError);
+}
+
+// A 12-bit frame keeps its 4096 levels through a 16-bit PNG.
+TEST(Image, TwelveBitFramesKeepTheirDepth) {
+  testing::TempDir dir;
+  SpeckleOptions o;
+  o.width = o.height = 64;
+  o.bit_depth = 16;
+  o.full_scale = 4095;
+  const Image a = SpecklePattern(o).Render(Translation(0, 0));
+  SaveImage(a, dir / "a.png");
+  const Image b = LoadImage(dir / "a.png");
+  EXPECT_EQ(b.bit_depth, 16);
+  EXPECT_EQ(b.pixels, a.pixels);
+  EXPECT_GT(*std::max_element(b.pixels.begin(), b.pixels.end()), 255.0f);
+}
+
+}  // namespace
+}  // namespace rocklab::dic
