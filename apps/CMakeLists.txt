@@ -1,7 +1,8 @@
 add_executable(rocklab
   main.cpp
   app_context.cpp
+  dic_command.cpp
   shpb_command.cpp
 )
-target_link_libraries(rocklab PRIVATE rocklab_core rocklab_shpb CLI11::CLI11 fmt::fmt)
+target_link_libraries(rocklab PRIVATE rocklab_core rocklab_shpb rocklab_dic CLI11::CLI11 fmt::fmt)
 rocklab_warnings(rocklab)

@@ -8,9 +8,12 @@
 #include <fmt/format.h>
 
 #include "apps/app_context.hpp"
+#include "apps/dic_command.hpp"
 #include "apps/shpb_command.hpp"
 #include "core/error.hpp"
 #include "core/version.hpp"
+#include "dic/config.hpp"
+#include "dic/synth_config.hpp"
 #include "shpb/config.hpp"
 #include "shpb/static_analysis.hpp"
 #include "shpb/virtual_bar.hpp"
@@ -43,19 +46,26 @@ int main(int argc, char** argv) {
   app.require_subcommand(0, 1);
   rocklab::apps::RegisterShpb(app, context);
   rocklab::apps::RegisterStatic(app, context);
+  rocklab::apps::RegisterDic(app, context);
   CLI::App* synth = app.add_subcommand("synth", "Ground-truth data: virtual tests with known answers");
   synth->require_subcommand(1)->fallthrough();
   rocklab::apps::RegisterSynthShpb(*synth, context);
   rocklab::apps::RegisterSynthStatic(*synth, context);
+  rocklab::apps::RegisterSynthSpeckle(*synth, context);
   std::string keys_of;
   CLI::App* keys = app.add_subcommand("config-keys", "Print the key table of a config file kind (as in docs/)");
-  keys->add_option("kind", keys_of, "shpb | synth-shpb | static")->required()->check(CLI::IsMember({"shpb", "synth-shpb", "static"}));
+  keys->add_option("kind", keys_of, "shpb | synth-shpb | static | dic | synth-speckle")
+      ->required()
+      ->check(CLI::IsMember({"shpb", "synth-shpb", "static", "dic", "synth-speckle"}));
   keys->callback([&keys_of] {
     using rocklab::core::SchemaOf;
     namespace shpb = rocklab::shpb;
-    std::cout << (keys_of == "shpb"     ? SchemaOf<shpb::ShpbConfig>().Markdown()
-                  : keys_of == "static" ? SchemaOf<shpb::StaticConfig>().Markdown()
-                                        : SchemaOf<shpb::SynthConfig>().Markdown());
+    namespace dic = rocklab::dic;
+    std::cout << (keys_of == "shpb"          ? SchemaOf<shpb::ShpbConfig>().Markdown()
+                  : keys_of == "static"      ? SchemaOf<shpb::StaticConfig>().Markdown()
+                  : keys_of == "dic"         ? SchemaOf<dic::DicConfig>().Markdown()
+                  : keys_of == "synth-speckle" ? SchemaOf<dic::SpeckleSynthConfig>().Markdown()
+                                             : SchemaOf<shpb::SynthConfig>().Markdown());
   });
   app.footer("Exit codes: 0 ok, 2 bad input, 1 failure while running.");
 

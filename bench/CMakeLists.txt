@@ -7,3 +7,7 @@ add_executable(shpb_bench shpb_bench.cpp)
 target_link_libraries(shpb_bench PRIVATE rocklab_shpb benchmark::benchmark fmt::fmt)
 target_compile_definitions(shpb_bench PRIVATE ROCKLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 rocklab_warnings(shpb_bench)
+
+add_executable(dic_bench dic_bench.cpp)
+target_link_libraries(dic_bench PRIVATE rocklab_dic benchmark::benchmark OpenMP::OpenMP_CXX)
+rocklab_warnings(dic_bench)

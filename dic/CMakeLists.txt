@@ -6,6 +6,7 @@ add_library(rocklab_dic
   sequence.cpp
   speckle.cpp
   strain.cpp
+  synth_config.cpp
   tracker.cpp
 )
 target_link_libraries(rocklab_dic PUBLIC rocklab_core PRIVATE fmt::fmt ${OpenCV_LIBS} OpenMP::OpenMP_CXX)

@@ -41,16 +41,18 @@ void Prefilter(double* c, int n, int stride, std::initializer_list<double> poles
 constexpr double kPole5a = -0.43057534709997379;
 constexpr double kPole5b = -0.043096288203264652;
 
-// Centred B-spline of degree n by the explicit sum (1/n!) sum_j (-1)^j C(n+1, j) (s + (n+1)/2 - j)_+^n.
-double Beta(int n, double s) {
-  double sum = 0.0, binom = 1.0, fact = 1.0;
-  for (int k = 2; k <= n; ++k) fact *= k;
-  for (int j = 0; j <= n + 1; ++j) {
-    const double a = s + 0.5 * (n + 1) - j;
-    if (a > 0) sum += ((j % 2) ? -binom : binom) * std::pow(a, n);
-    binom = binom * (n + 1 - j) / (j + 1);
+// Centred quartic B-spline, piecewise (no powers).
+double Beta4(double s) {
+  s = std::abs(s);
+  const double s2 = s * s;
+  if (s < 0.5) return 115.0 / 192.0 - 0.625 * s2 + 0.25 * s2 * s2;
+  if (s < 1.5) return 55.0 / 96.0 + (5.0 / 24.0) * s - 1.25 * s2 + (5.0 / 6.0) * s2 * s - s2 * s2 / 6.0;
+  if (s < 2.5) {
+    const double t = 2.5 - s;
+    const double t2 = t * t;
+    return t2 * t2 / 24.0;
   }
-  return sum / fact;
+  return 0.0;
 }
 
 // Quintic weights for taps floor(x) - 2 .. floor(x) + 3 (Thevenaz, Blu & Unser 2000), and the
@@ -74,7 +76,7 @@ void Weights5(double t, double w[6], double d[6]) {
   w[4] = t0 - t1;
   for (int i = 0; i < 6; ++i) {
     const double s = t + 2.0 - i;  // x - tap
-    d[i] = Beta(4, s + 0.5) - Beta(4, s - 0.5);
+    d[i] = Beta4(s + 0.5) - Beta4(s - 0.5);
   }
 }
 

@@ -23,6 +23,11 @@ for kind in uct bdt; do
   "$rocklab" --force static "$kind" "$out/static-$kind-record/static.toml" --out "$out/static-$kind"
 done
 
+echo
+echo "== DIC: synthetic 12-bit speckle sequence, exx 0.5 %, eyy -0.15 % (data_synthetic/dic/strain)"
+"$rocklab" --force synth speckle "$here/data_synthetic/dic/strain/synth.toml" --out "$out/speckle"
+"$rocklab" --force dic track "$out/speckle/dic.toml" --out "$out/dic"
+
 if [ -d "$shared" ]; then
   echo
   echo "== real record: LANL Ti-6Al-4V bars, annealed copper, from its self-describing .raw file"
@@ -34,7 +39,8 @@ fi
 
 cat <<MSG
 
-Pictures: $out/reduced-cylinder/{signals,stress_strain_rate,stress_strain,forces}.png
-Not yet in rocklab (their issues are open): DIC (rocklab dic), the DEM (rocklab dem),
-calibration (rocklab calibrate) and the joined pipeline (rocklab experiment).
+Pictures: $out/reduced-cylinder/{signals,stress_strain_rate,stress_strain,forces}.png,
+          $out/static-uct/stress_strain.png, $out/dic/eyy_last_frame.png
+Not yet in rocklab (their issues are open): the rest of DIC (docs/dic.md), the DEM
+(rocklab dem), calibration (rocklab calibrate) and the joined pipeline (rocklab experiment).
 MSG

@@ -105,3 +105,15 @@ add_executable(dic_tests
 target_link_libraries(dic_tests PRIVATE rocklab_dic rocklab_test_support GTest::gtest_main fmt::fmt)
 rocklab_warnings(dic_tests)
 gtest_discover_tests(dic_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+foreach(kind dic synth-speckle)
+  add_test(NAME docs.config_keys.${kind}
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DKIND=${kind}
+                   -DDOC=${PROJECT_SOURCE_DIR}/docs/dic.md -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/docs_keys.cmake)
+  set_tests_properties(docs.config_keys.${kind} PROPERTIES LABELS unit)
+endforeach()
+
+# DIC through the command line: synth speckle, track, and the strain against the truth.
+add_test(NAME dic.cli.round_trip.strain
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DCASE=${PROJECT_SOURCE_DIR}/data_synthetic/dic/strain
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/dic_round_trip.cmake)
+set_tests_properties(dic.cli.round_trip.strain PROPERTIES LABELS regression)
