@@ -70,7 +70,7 @@ void CorrelationOptions::Describe(core::Schema<CorrelationOptions>& s) {
   s.Field("shape_function", &CorrelationOptions::shape_function, "shape function order (1: affine)").Min(1).Max(1);
   s.Field("interpolation", &CorrelationOptions::interpolation, "sub-pixel interpolation");
   s.Field("prefilter_sigma", &CorrelationOptions::prefilter_sigma, "Gaussian prefilter of the frames; 0: none").Unit("px").Min(0);
-  s.Field("reference", &CorrelationOptions::reference, "reference frame (frame 0)");
+  s.Field("reference", &CorrelationOptions::reference, "reference: frame 0, or the previous frame with displacements accumulated back to frame 0");
   s.Field("min_zncc", &CorrelationOptions::min_zncc, "points below this ZNCC are invalid").Min(0).Max(1);
   s.Field("search_radius", &CorrelationOptions::search_radius, "integer search half width around a seed").Unit("px").Min(1);
 }

@@ -12,7 +12,7 @@
 namespace rocklab::dic {
 
 enum class RoiShape { kCircle, kRectangle, kPolygon };
-enum class ReferencePolicy { kFixed };
+enum class ReferencePolicy { kFixed, kIncremental };
 enum class Interpolation { kBSpline3, kBSpline5 };
 
 struct ImagesOptions {
@@ -82,8 +82,8 @@ struct rocklab::core::EnumNames<rocklab::dic::RoiShape> {
 };
 template <>
 struct rocklab::core::EnumNames<rocklab::dic::ReferencePolicy> {
-  static constexpr std::array<std::pair<rocklab::dic::ReferencePolicy, std::string_view>, 1> kValues{
-      {{rocklab::dic::ReferencePolicy::kFixed, "fixed"}}};
+  static constexpr std::array<std::pair<rocklab::dic::ReferencePolicy, std::string_view>, 2> kValues{
+      {{rocklab::dic::ReferencePolicy::kFixed, "fixed"}, {rocklab::dic::ReferencePolicy::kIncremental, "incremental"}}};
 };
 template <>
 struct rocklab::core::EnumNames<rocklab::dic::Interpolation> {

@@ -126,7 +126,6 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
   icgn.min_zncc = config.correlation.min_zncc;
   const Image ref = Prefiltered(raw_frames[0], config.correlation.prefilter_sigma);
   const auto ref_spline = MakeSpline(ref, config.correlation.interpolation);
-  const Matcher matcher{ref, *ref_spline, icgn};
   // Points whose subset cannot exist in the reference are out for good.
   {
     ReferenceSubset probe(ref, *ref_spline, 0, 0, icgn);
@@ -144,38 +143,59 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
     }
   }
   progress.Start("dic", static_cast<std::uint64_t>(frames_count - 1));
+  const bool incremental = config.correlation.reference == ReferencePolicy::kIncremental;
+  // Per point: the warp found last (the next frame's start), whether there is one, and with an
+  // incremental reference the displacement accumulated back to frame 0.
   std::vector<Warp> warps(n);
   std::vector<std::uint8_t> have(n, 0);
+  std::vector<double> acc_u(n, 0.0), acc_v(n, 0.0);
+  // The current reference: frame 0, or with an incremental reference the previous frame.
+  Image cur_ref = ref;
+  std::unique_ptr<Interpolator> cur_spline = MakeSpline(cur_ref, config.correlation.interpolation);
   for (int f = 1; f < frames_count; ++f) {
     const Image target = Prefiltered(raw_frames[static_cast<std::size_t>(f)], config.correlation.prefilter_sigma);
-    const auto spline = MakeSpline(target, config.correlation.interpolation);
+    auto spline = MakeSpline(target, config.correlation.interpolation);
     const std::size_t base = static_cast<std::size_t>(f) * n;
     std::vector<IcgnResult> results(n);
     std::vector<std::uint8_t> done(n, 0);
+    // Where point k's subset sits in the current reference: its reference position, or (with an
+    // incremental reference) its current position rounded to a pixel, with the remainder kept.
+    std::vector<int> cx(n), cy(n);
+    std::vector<double> ox(n, 0.0), oy(n, 0.0);
+    for (std::size_t k = 0; k < n; ++k) {
+      const double px = r.x[k] + acc_u[k], py = r.y[k] + acc_v[k];
+      cx[k] = static_cast<int>(std::lround(px));
+      cy[k] = static_cast<int>(std::lround(py));
+      ox[k] = px - cx[k];
+      oy[k] = py - cy[k];
+    }
+    const auto trackable = [&](std::size_t k) {
+      return r.in_roi[k] && r.status[k] == PointStatus::kOk && (!incremental || f == 1 || have[k]);
+    };
     // Every point from its previous warp.
     if (f > 1) {
 #pragma omp parallel
       {
-        ReferenceSubset subset(ref, *ref_spline, 0, 0, icgn);
+        ReferenceSubset subset(cur_ref, *cur_spline, 0, 0, icgn);
 #pragma omp for schedule(dynamic, 16)
         for (std::size_t k = 0; k < n; ++k) {
-          if (!have[k] || r.status[k] != PointStatus::kOk) continue;
-          subset.Reset(static_cast<int>(r.x[k]), static_cast<int>(r.y[k]));
+          if (!have[k] || !trackable(k)) continue;
+          subset.Reset(cx[k], cy[k]);
           results[k] = subset.Match(*spline, warps[k]);
           done[k] = results[k].status == PointStatus::kOk;
         }
       }
     }
     // Reliability-guided propagation into every point not matched yet, from seeds if needed.
-    ReferenceSubset subset(ref, *ref_spline, 0, 0, icgn);
+    ReferenceSubset subset(cur_ref, *cur_spline, 0, 0, icgn);
+    const Matcher current{cur_ref, *cur_spline, icgn};
     using Entry = std::pair<double, std::size_t>;
     std::priority_queue<Entry> queue;
     for (std::size_t k = 0; k < n; ++k) {
       if (done[k]) queue.push({results[k].zncc, k});
     }
-    const auto trackable = [&](std::size_t k) { return r.in_roi[k] && r.status[k] == PointStatus::kOk; };
     std::vector<std::uint8_t> tried(n, 0);
-    const double cx = r.origin_x + 0.5 * (r.cols - 1) * r.step, cy = r.origin_y + 0.5 * (r.rows - 1) * r.step;
+    const double gx = r.origin_x + 0.5 * (r.cols - 1) * r.step, gy = r.origin_y + 0.5 * (r.rows - 1) * r.step;
     for (int seeds = 0; seeds < 64; ++seeds) {
       while (!queue.empty()) {
         const std::size_t k = queue.top().second;
@@ -190,10 +210,10 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
           if (done[q] || tried[q] || !trackable(q)) continue;
           tried[q] = 1;
           Warp guess = results[k].warp;
-          const double ox = r.x[q] - r.x[k], oy = r.y[q] - r.y[k];
-          guess.u += guess.ux * ox + guess.uy * oy;
-          guess.v += guess.vx * ox + guess.vy * oy;
-          subset.Reset(static_cast<int>(r.x[q]), static_cast<int>(r.y[q]));
+          const double dx = cx[q] - cx[k], dy = cy[q] - cy[k];
+          guess.u += guess.ux * dx + guess.uy * dy;
+          guess.v += guess.vx * dx + guess.vy * dy;
+          subset.Reset(cx[q], cy[q]);
           results[q] = subset.Match(*spline, guess);
           if (results[q].status == PointStatus::kOk) {
             done[q] = 1;
@@ -206,7 +226,7 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
       double best = 1e300;
       for (std::size_t k = 0; k < n; ++k) {
         if (done[k] || tried[k] || !trackable(k)) continue;
-        const double d = (r.x[k] - cx) * (r.x[k] - cx) + (r.y[k] - cy) * (r.y[k] - cy);
+        const double d = (r.x[k] - gx) * (r.x[k] - gx) + (r.y[k] - gy) * (r.y[k] - gy);
         if (d < best) {
           best = d;
           seed = k;
@@ -214,8 +234,7 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
       }
       if (seed == n) break;
       tried[seed] = 1;
-      results[seed] = SeedSearch(matcher, target, *spline, static_cast<int>(r.x[seed]), static_cast<int>(r.y[seed]),
-                                 config.correlation.search_radius, subset);
+      results[seed] = SeedSearch(current, target, *spline, cx[seed], cy[seed], config.correlation.search_radius, subset);
       if (results[seed].status == PointStatus::kOk) {
         done[seed] = 1;
         queue.push({results[seed].zncc, seed});
@@ -227,15 +246,33 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
         r.status[base + k] = r.status[k];
         continue;
       }
-      r.status[base + k] = done[k] ? PointStatus::kOk
-                                   : (tried[k] ? results[k].status : PointStatus::kNotReached);
+      r.status[base + k] = done[k] ? PointStatus::kOk : (tried[k] ? results[k].status : PointStatus::kNotReached);
       r.zncc[base + k] = results[k].zncc;
       if (done[k]) {
-        warps[k] = results[k].warp;
+        const Warp& w = results[k].warp;
+        // The displacement of the material point itself, at its offset inside the subset.
+        const double du = w.u + w.ux * ox[k] + w.uy * oy[k];
+        const double dv = w.v + w.vx * ox[k] + w.vy * oy[k];
+        if (incremental) {
+          acc_u[k] += du;
+          acc_v[k] += dv;
+          // The next increment starts like this one, without its offset part.
+          warps[k] = w;
+          r.u[base + k] = acc_u[k];
+          r.v[base + k] = acc_v[k];
+        } else {
+          warps[k] = w;
+          r.u[base + k] = du;
+          r.v[base + k] = dv;
+        }
         have[k] = 1;
-        r.u[base + k] = results[k].warp.u;
-        r.v[base + k] = results[k].warp.v;
+      } else if (incremental) {
+        have[k] = 0;  // lost: without the previous frame's match it cannot be followed
       }
+    }
+    if (incremental) {
+      cur_ref = target;
+      cur_spline = std::move(spline);
     }
     progress.Advance();
   }

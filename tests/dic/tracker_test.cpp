@@ -158,3 +158,45 @@ TEST(Image, TwelveBitFramesKeepTheirDepth) {
 
 }  // namespace
 }  // namespace rocklab::dic
+
+namespace rocklab::dic {
+namespace {
+
+// Issue 4: reference update over 100 frames with drift under 0.05 px. A rigid motion of 0.37 px
+// per frame (37 px in all, far beyond any one subset's reach from frame 0) tracked with the
+// previous frame as reference; the accumulated displacement is compared with the truth at the
+// last frame.
+TEST(Track, IncrementalReferenceOver100FramesDriftsLessThanFiveHundredthsOfAPixel) {
+  SpeckleOptions o;
+  o.width = 200;
+  o.height = 120;
+  o.bit_depth = 16;
+  o.full_scale = 4095;
+  o.supersample = 2;
+  const SpecklePattern pattern(o);
+  std::vector<Image> frames;
+  for (int f = 0; f <= 100; ++f) frames.push_back(pattern.Render(Translation(0.37 * f, 0.11 * f), static_cast<std::uint64_t>(f)));
+  DicConfig c = Config(50, 50, 20);
+  c.roi.shape = RoiShape::kRectangle;
+  c.roi.corner = {30, 30};
+  c.roi.size = {40, 40};
+  c.correlation.step = 10;
+  c.correlation.reference = ReferencePolicy::kIncremental;  // quintic: the cubic's 0.0006 px a step adds up to 0.06
+  core::NullProgress progress;
+  const TrackResult r = Track(c, frames, progress);
+  const std::size_t n = r.points();
+  double worst = 0;
+  int tracked = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!r.in_roi[k]) continue;
+    const std::size_t i = 100 * n + k;
+    ASSERT_EQ(r.status[i], PointStatus::kOk) << ToString(r.status[i]);
+    worst = std::max({worst, std::abs(r.u[i] - 37.0), std::abs(r.v[i] - 11.0)});
+    ++tracked;
+  }
+  EXPECT_GE(tracked, 20);
+  EXPECT_LT(worst, 0.05);
+}
+
+}  // namespace
+}  // namespace rocklab::dic
