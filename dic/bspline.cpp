@@ -30,7 +30,7 @@ void PrefilterPole(double* c, int n, int stride, double z) {
 }
 
 // In-place B-spline prefilter of one line: gain prod (1 - z)(1 - 1/z), then each pole.
-void Prefilter(double* c, int n, int stride, std::initializer_list<double> poles = {kPole}) {
+void Prefilter(double* c, int n, int stride, std::initializer_list<double> poles) {
   if (n == 1) return;
   double lambda = 1.0;
   for (double z : poles) lambda *= (1 - z) * (1 - 1 / z);
@@ -102,48 +102,35 @@ void Weights(double t, double w[4], double d[4]) {
   d[3] = t2 / 2;
 }
 
-}  // namespace
-
-BSpline3::BSpline3(const Image& image) : width_(image.width), height_(image.height) {
-  coef_.assign(image.pixels.begin(), image.pixels.end());
-  for (int y = 0; y < height_; ++y) Prefilter(coef_.data() + static_cast<std::size_t>(y) * width_, width_, 1);
-  for (int x = 0; x < width_; ++x) Prefilter(coef_.data() + x, height_, width_);
+// The image's spline coefficients: every row, then every column, prefiltered.
+std::vector<double> Coefficients(const Image& image, std::initializer_list<double> poles) {
+  std::vector<double> c(image.pixels.begin(), image.pixels.end());
+  for (int y = 0; y < image.height; ++y) Prefilter(c.data() + static_cast<std::size_t>(y) * image.width, image.width, 1, poles);
+  for (int x = 0; x < image.width; ++x) Prefilter(c.data() + x, image.height, image.width, poles);
+  return c;
 }
 
-double BSpline3::Coef(int x, int y) const {
-  if (x < 0 || y < 0 || x >= width_ || y >= height_) {
-    x = Mirror(x, width_);
-    y = Mirror(y, height_);
-  }
-  return coef_[static_cast<std::size_t>(y) * width_ + x];
-}
-
-double BSpline3::Value(double x, double y) const {
-  double gx = 0, gy = 0;
-  return ValueGradient(x, y, gx, gy);
-}
-
-double BSpline3::ValueGradient(double x, double y, double& gx, double& gy) const {
-  const double fx = std::floor(x), fy = std::floor(y);
-  const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
-  double wx[4], dx[4], wy[4], dy[4];
-  Weights(x - fx, wx, dx);
-  Weights(y - fy, wy, dy);
+// Value and gradient from kTaps x kTaps coefficients starting at (ix0, iy0) with separable
+// weights w and derivative weights d; mirrored indices only near the border.
+template <int kTaps>
+double Evaluate(const std::vector<double>& coef, int width, int height, int ix0, int iy0, const double* wx,
+                const double* dx, const double* wy, const double* dy, double& gx, double& gy) {
   double v = 0;
   gx = 0;
   gy = 0;
-  const bool inside = ix >= 1 && iy >= 1 && ix + 2 < width_ && iy + 2 < height_;
-  for (int j = 0; j < 4; ++j) {
+  const bool inside = ix0 >= 0 && iy0 >= 0 && ix0 + kTaps <= width && iy0 + kTaps <= height;
+  for (int j = 0; j < kTaps; ++j) {
     double row_v = 0, row_d = 0;
     if (inside) {
-      const double* c = coef_.data() + static_cast<std::size_t>(iy - 1 + j) * width_ + (ix - 1);
-      for (int i = 0; i < 4; ++i) {
+      const double* c = coef.data() + static_cast<std::size_t>(iy0 + j) * width + ix0;
+      for (int i = 0; i < kTaps; ++i) {
         row_v += wx[i] * c[i];
         row_d += dx[i] * c[i];
       }
     } else {
-      for (int i = 0; i < 4; ++i) {
-        const double c = Coef(ix - 1 + i, iy - 1 + j);
+      const std::size_t row = static_cast<std::size_t>(Mirror(iy0 + j, height)) * width;
+      for (int i = 0; i < kTaps; ++i) {
+        const double c = coef[row + static_cast<std::size_t>(Mirror(ix0 + i, width))];
         row_v += wx[i] * c;
         row_d += dx[i] * c;
       }
@@ -155,13 +142,26 @@ double BSpline3::ValueGradient(double x, double y, double& gx, double& gy) const
   return v;
 }
 
-BSpline5::BSpline5(const Image& image) : width_(image.width), height_(image.height) {
-  coef_.assign(image.pixels.begin(), image.pixels.end());
-  for (int y = 0; y < height_; ++y) {
-    Prefilter(coef_.data() + static_cast<std::size_t>(y) * width_, width_, 1, {kPole5a, kPole5b});
-  }
-  for (int x = 0; x < width_; ++x) Prefilter(coef_.data() + x, height_, width_, {kPole5a, kPole5b});
+}  // namespace
+
+BSpline3::BSpline3(const Image& image)
+    : width_(image.width), height_(image.height), coef_(Coefficients(image, {kPole})) {}
+
+double BSpline3::Value(double x, double y) const {
+  double gx = 0, gy = 0;
+  return ValueGradient(x, y, gx, gy);
 }
+
+double BSpline3::ValueGradient(double x, double y, double& gx, double& gy) const {
+  const double fx = std::floor(x), fy = std::floor(y);
+  double wx[4], dx[4], wy[4], dy[4];
+  Weights(x - fx, wx, dx);
+  Weights(y - fy, wy, dy);
+  return Evaluate<4>(coef_, width_, height_, static_cast<int>(fx) - 1, static_cast<int>(fy) - 1, wx, dx, wy, dy, gx, gy);
+}
+
+BSpline5::BSpline5(const Image& image)
+    : width_(image.width), height_(image.height), coef_(Coefficients(image, {kPole5a, kPole5b})) {}
 
 double BSpline5::Value(double x, double y) const {
   double gx = 0, gy = 0;
@@ -170,26 +170,10 @@ double BSpline5::Value(double x, double y) const {
 
 double BSpline5::ValueGradient(double x, double y, double& gx, double& gy) const {
   const double fx = std::floor(x), fy = std::floor(y);
-  const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
   double wx[6], dx[6], wy[6], dy[6];
   Weights5(x - fx, wx, dx);
   Weights5(y - fy, wy, dy);
-  double v = 0;
-  gx = 0;
-  gy = 0;
-  for (int j = 0; j < 6; ++j) {
-    const int row = Mirror(iy - 2 + j, height_);
-    double row_v = 0, row_d = 0;
-    for (int i = 0; i < 6; ++i) {
-      const double c = coef_[static_cast<std::size_t>(row) * width_ + Mirror(ix - 2 + i, width_)];
-      row_v += wx[i] * c;
-      row_d += dx[i] * c;
-    }
-    v += wy[j] * row_v;
-    gx += wy[j] * row_d;
-    gy += dy[j] * row_v;
-  }
-  return v;
+  return Evaluate<6>(coef_, width_, height_, static_cast<int>(fx) - 2, static_cast<int>(fy) - 2, wx, dx, wy, dy, gx, gy);
 }
 
 }  // namespace rocklab::dic

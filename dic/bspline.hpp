@@ -36,7 +36,6 @@ class BSpline3 final : public Interpolator {
   double ValueGradient(double x, double y, double& gx, double& gy) const override;
 
  private:
-  double Coef(int x, int y) const;
   int width_;
   int height_;
   std::vector<double> coef_;
