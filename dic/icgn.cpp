@@ -93,6 +93,14 @@ void ReferenceSubset::Reset(int x0, int y0) {
 }
 
 IcgnResult ReferenceSubset::Match(const Interpolator& target, const Warp& initial) {
+  // One dispatch per subset: the per-pixel loop runs on the concrete (final) spline type.
+  if (const auto* cubic = dynamic_cast<const BSpline3*>(&target)) return MatchWith(*cubic, initial);
+  if (const auto* quintic = dynamic_cast<const BSpline5*>(&target)) return MatchWith(*quintic, initial);
+  return MatchWith(target, initial);
+}
+
+template <class Spline>
+IcgnResult ReferenceSubset::MatchWith(const Spline& target, const Warp& initial) {
   IcgnResult result;
   if (status_ != PointStatus::kOk) {
     result.status = status_;

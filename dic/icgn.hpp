@@ -56,6 +56,9 @@ class ReferenceSubset {
  private:
   const Image& reference_;
   const Interpolator& spline_;
+  template <class Spline>
+  IcgnResult MatchWith(const Spline& target, const Warp& initial);
+
   IcgnOptions o_;
   int x0_, y0_;
   std::vector<std::array<double, 2>> grad_;  // scratch: reference gradients
