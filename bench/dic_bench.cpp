@@ -63,8 +63,8 @@ void BM_MatchPoints(benchmark::State& state) {
   state.counters["iterations_per_point"] =
       static_cast<double>(iterations) / static_cast<double>(state.iterations() * static_cast<std::int64_t>(points.size()));
 }
-BENCHMARK(BM_MatchPoints<BSpline3>)->Name("MatchPoints/bspline3/threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_MatchPoints<BSpline5>)->Name("MatchPoints/bspline5/threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MatchPoints<BSpline3>)->Name("MatchPoints/bspline3/threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MatchPoints<BSpline5>)->Name("MatchPoints/bspline5/threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -55,9 +55,8 @@ double Beta4(double s) {
   return 0.0;
 }
 
-// Quintic weights for taps floor(x) - 2 .. floor(x) + 3 (Thevenaz, Blu & Unser 2000), and the
-// derivative weights beta4(s + 1/2) - beta4(s - 1/2).
-void Weights5(double t, double w[6], double d[6]) {
+// Quintic weights for taps floor(x) - 2 .. floor(x) + 3 (Thevenaz, Blu & Unser 2000).
+void Weights5Value(double t, double w[6]) {
   double u = t;
   double u2 = u * u;
   w[5] = (1.0 / 120.0) * u * u2 * u2;
@@ -74,6 +73,11 @@ void Weights5(double t, double w[6], double d[6]) {
   t1 = (1.0 / 24.0) * u * (u4 - u2 - 5.0);
   w[1] = t0 + t1;
   w[4] = t0 - t1;
+}
+
+// The same weights and the derivative weights beta4(s + 1/2) - beta4(s - 1/2).
+void Weights5(double t, double w[6], double d[6]) {
+  Weights5Value(t, w);
   for (int i = 0; i < 6; ++i) {
     const double s = t + 2.0 - i;  // x - tap
     d[i] = Beta4(s + 0.5) - Beta4(s - 0.5);
@@ -87,15 +91,21 @@ int Mirror(int i, int n) {
   return i < n ? i : period - i;
 }
 
-// Cubic B-spline weights for fractional offset t in [0, 1) at taps -1, 0, 1, 2, and their
-// derivatives.
-void Weights(double t, double w[4], double d[4]) {
+// Cubic B-spline weights for fractional offset t in [0, 1) at taps -1, 0, 1, 2.
+void WeightsValue(double t, double w[4]) {
   const double t2 = t * t, t3 = t2 * t;
   const double s = 1 - t;
   w[0] = s * s * s / 6;
   w[1] = (4 - 6 * t2 + 3 * t3) / 6;
   w[2] = (1 + 3 * t + 3 * t2 - 3 * t3) / 6;
   w[3] = t3 / 6;
+}
+
+// The same weights and their derivatives.
+void Weights(double t, double w[4], double d[4]) {
+  WeightsValue(t, w);
+  const double t2 = t * t;
+  const double s = 1 - t;
   d[0] = -s * s / 2;
   d[1] = (-4 * t + 3 * t2) / 2;
   d[2] = (1 + 2 * t - 3 * t2) / 2;
@@ -142,14 +152,37 @@ double Evaluate(const std::vector<double>& coef, int width, int height, int ix0,
   return v;
 }
 
+// Value alone from kTaps x kTaps coefficients starting at (ix0, iy0).
+template <int kTaps>
+double EvaluateValue(const std::vector<double>& coef, int width, int height, int ix0, int iy0, const double* wx,
+                     const double* wy) {
+  double v = 0;
+  const bool inside = ix0 >= 0 && iy0 >= 0 && ix0 + kTaps <= width && iy0 + kTaps <= height;
+  for (int j = 0; j < kTaps; ++j) {
+    double row = 0;
+    if (inside) {
+      const double* c = coef.data() + static_cast<std::size_t>(iy0 + j) * width + ix0;
+      for (int i = 0; i < kTaps; ++i) row += wx[i] * c[i];
+    } else {
+      const std::size_t r = static_cast<std::size_t>(Mirror(iy0 + j, height)) * width;
+      for (int i = 0; i < kTaps; ++i) row += wx[i] * coef[r + static_cast<std::size_t>(Mirror(ix0 + i, width))];
+    }
+    v += wy[j] * row;
+  }
+  return v;
+}
+
 }  // namespace
 
 BSpline3::BSpline3(const Image& image)
     : width_(image.width), height_(image.height), coef_(Coefficients(image, {kPole})) {}
 
 double BSpline3::Value(double x, double y) const {
-  double gx = 0, gy = 0;
-  return ValueGradient(x, y, gx, gy);
+  const double fx = std::floor(x), fy = std::floor(y);
+  double wx[4], wy[4];
+  WeightsValue(x - fx, wx);
+  WeightsValue(y - fy, wy);
+  return EvaluateValue<4>(coef_, width_, height_, static_cast<int>(fx) - 1, static_cast<int>(fy) - 1, wx, wy);
 }
 
 double BSpline3::ValueGradient(double x, double y, double& gx, double& gy) const {
@@ -164,8 +197,11 @@ BSpline5::BSpline5(const Image& image)
     : width_(image.width), height_(image.height), coef_(Coefficients(image, {kPole5a, kPole5b})) {}
 
 double BSpline5::Value(double x, double y) const {
-  double gx = 0, gy = 0;
-  return ValueGradient(x, y, gx, gy);
+  const double fx = std::floor(x), fy = std::floor(y);
+  double wx[6], wy[6];
+  Weights5Value(x - fx, wx);
+  Weights5Value(y - fy, wy);
+  return EvaluateValue<6>(coef_, width_, height_, static_cast<int>(fx) - 2, static_cast<int>(fy) - 2, wx, wy);
 }
 
 double BSpline5::ValueGradient(double x, double y, double& gx, double& gy) const {
