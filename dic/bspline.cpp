@@ -152,6 +152,20 @@ double Evaluate(const std::vector<double>& coef, int width, int height, int ix0,
   return v;
 }
 
+// Keys' cubic convolution kernel with a = -0.5 and its derivative.
+double Keys(double s) {
+  const double a = -0.5, x = std::abs(s);
+  if (x <= 1) return ((a + 2) * x - (a + 3)) * x * x + 1;
+  if (x < 2) return ((a * x - 5 * a) * x + 8 * a) * x - 4 * a;
+  return 0.0;
+}
+double KeysDerivative(double s) {
+  const double a = -0.5, x = std::abs(s), sign = s < 0 ? -1.0 : 1.0;
+  if (x <= 1) return sign * (3 * (a + 2) * x - 2 * (a + 3)) * x;
+  if (x < 2) return sign * ((3 * a * x - 10 * a) * x + 8 * a);
+  return 0.0;
+}
+
 // Value alone from kTaps x kTaps coefficients starting at (ix0, iy0).
 template <int kTaps>
 double EvaluateValue(const std::vector<double>& coef, int width, int height, int ix0, int iy0, const double* wx,
@@ -210,6 +224,48 @@ double BSpline5::ValueGradient(double x, double y, double& gx, double& gy) const
   Weights5(x - fx, wx, dx);
   Weights5(y - fy, wy, dy);
   return Evaluate<6>(coef_, width_, height_, static_cast<int>(fx) - 2, static_cast<int>(fy) - 2, wx, dx, wy, dy, gx, gy);
+}
+
+Bicubic::Bicubic(const Image& image)
+    : width_(image.width), height_(image.height), pixels_(image.pixels.begin(), image.pixels.end()) {}
+
+double Bicubic::Value(double x, double y) const {
+  const double fx = std::floor(x), fy = std::floor(y);
+  double wx[4], wy[4];
+  for (int i = 0; i < 4; ++i) {
+    wx[i] = Keys(x - fx - (i - 1));
+    wy[i] = Keys(y - fy - (i - 1));
+  }
+  return EvaluateValue<4>(pixels_, width_, height_, static_cast<int>(fx) - 1, static_cast<int>(fy) - 1, wx, wy);
+}
+
+double Bicubic::ValueGradient(double x, double y, double& gx, double& gy) const {
+  const double fx = std::floor(x), fy = std::floor(y);
+  double wx[4], dx[4], wy[4], dy[4];
+  for (int i = 0; i < 4; ++i) {
+    wx[i] = Keys(x - fx - (i - 1));
+    dx[i] = KeysDerivative(x - fx - (i - 1));
+    wy[i] = Keys(y - fy - (i - 1));
+    dy[i] = KeysDerivative(y - fy - (i - 1));
+  }
+  return Evaluate<4>(pixels_, width_, height_, static_cast<int>(fx) - 1, static_cast<int>(fy) - 1, wx, dx, wy, dy, gx, gy);
+}
+
+Bilinear::Bilinear(const Image& image)
+    : width_(image.width), height_(image.height), pixels_(image.pixels.begin(), image.pixels.end()) {}
+
+double Bilinear::Value(double x, double y) const {
+  const double fx = std::floor(x), fy = std::floor(y);
+  const double tx = x - fx, ty = y - fy;
+  const double wx[2] = {1 - tx, tx}, wy[2] = {1 - ty, ty};
+  return EvaluateValue<2>(pixels_, width_, height_, static_cast<int>(fx), static_cast<int>(fy), wx, wy);
+}
+
+double Bilinear::ValueGradient(double x, double y, double& gx, double& gy) const {
+  const double fx = std::floor(x), fy = std::floor(y);
+  const double tx = x - fx, ty = y - fy;
+  const double wx[2] = {1 - tx, tx}, wy[2] = {1 - ty, ty}, d[2] = {-1.0, 1.0};
+  return Evaluate<2>(pixels_, width_, height_, static_cast<int>(fx), static_cast<int>(fy), wx, d, wy, d, gx, gy);
 }
 
 }  // namespace rocklab::dic

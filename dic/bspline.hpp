@@ -57,4 +57,35 @@ class BSpline5 final : public Interpolator {
   std::vector<double> coef_;
 };
 
+// Keys cubic convolution (a = -0.5) on the raw pixels: no prefilter, reproduces quadratics;
+// cheaper than the B-splines and with a larger interpolation bias.
+class Bicubic final : public Interpolator {
+ public:
+  explicit Bicubic(const Image& image);
+  int width() const override { return width_; }
+  int height() const override { return height_; }
+  double Value(double x, double y) const override;
+  double ValueGradient(double x, double y, double& gx, double& gy) const override;
+
+ private:
+  int width_;
+  int height_;
+  std::vector<double> pixels_;
+};
+
+// Bilinear interpolation: reproduces linear functions only; its gradient jumps at pixel edges.
+class Bilinear final : public Interpolator {
+ public:
+  explicit Bilinear(const Image& image);
+  int width() const override { return width_; }
+  int height() const override { return height_; }
+  double Value(double x, double y) const override;
+  double ValueGradient(double x, double y, double& gx, double& gy) const override;
+
+ private:
+  int width_;
+  int height_;
+  std::vector<double> pixels_;
+};
+
 }  // namespace rocklab::dic

@@ -13,7 +13,7 @@ namespace rocklab::dic {
 
 enum class RoiShape { kCircle, kRectangle, kPolygon };
 enum class ReferencePolicy { kFixed, kIncremental };
-enum class Interpolation { kBSpline3, kBSpline5 };
+enum class Interpolation { kBSpline5, kBSpline3, kBicubic, kBilinear };
 
 struct ImagesOptions {
   std::filesystem::path folder;          // relative to the config
@@ -87,6 +87,9 @@ struct rocklab::core::EnumNames<rocklab::dic::ReferencePolicy> {
 };
 template <>
 struct rocklab::core::EnumNames<rocklab::dic::Interpolation> {
-  static constexpr std::array<std::pair<rocklab::dic::Interpolation, std::string_view>, 2> kValues{
-      {{rocklab::dic::Interpolation::kBSpline3, "bspline3"}, {rocklab::dic::Interpolation::kBSpline5, "bspline5"}}};
+  static constexpr std::array<std::pair<rocklab::dic::Interpolation, std::string_view>, 4> kValues{
+      {{rocklab::dic::Interpolation::kBSpline5, "bspline5"},
+       {rocklab::dic::Interpolation::kBSpline3, "bspline3"},
+       {rocklab::dic::Interpolation::kBicubic, "bicubic"},
+       {rocklab::dic::Interpolation::kBilinear, "bilinear"}}};
 };

@@ -96,6 +96,8 @@ IcgnResult ReferenceSubset::Match(const Interpolator& target, const Warp& initia
   // One dispatch per subset: the per-pixel loop runs on the concrete (final) spline type.
   if (const auto* cubic = dynamic_cast<const BSpline3*>(&target)) return MatchWith(*cubic, initial);
   if (const auto* quintic = dynamic_cast<const BSpline5*>(&target)) return MatchWith(*quintic, initial);
+  if (const auto* bicubic = dynamic_cast<const Bicubic*>(&target)) return MatchWith(*bicubic, initial);
+  if (const auto* bilinear = dynamic_cast<const Bilinear*>(&target)) return MatchWith(*bilinear, initial);
   return MatchWith(target, initial);
 }
 

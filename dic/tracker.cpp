@@ -26,7 +26,16 @@ Image Prefiltered(const Image& image, double sigma) {
 }
 
 std::unique_ptr<Interpolator> MakeSpline(const Image& image, Interpolation kind) {
-  if (kind == Interpolation::kBSpline3) return std::make_unique<BSpline3>(image);
+  switch (kind) {
+    case Interpolation::kBSpline3:
+      return std::make_unique<BSpline3>(image);
+    case Interpolation::kBicubic:
+      return std::make_unique<Bicubic>(image);
+    case Interpolation::kBilinear:
+      return std::make_unique<Bilinear>(image);
+    case Interpolation::kBSpline5:
+      break;
+  }
   return std::make_unique<BSpline5>(image);
 }
 

@@ -77,3 +77,46 @@ TEST(BSpline5, ReproducesQuinticPolynomialsAndInterpolates) {
 
 }  // namespace
 }  // namespace rocklab::dic
+
+namespace rocklab::dic {
+namespace {
+
+// Keys' cubic convolution (a = -0.5) reproduces quadratics, bilinear interpolation linear
+// functions (Keys, IEEE Trans. ASSP 29, 1981); both pass through every pixel.
+TEST(Bicubic, ReproducesQuadraticsAndInterpolates) {
+  Image img;
+  img.width = 40;
+  img.height = 30;
+  const auto f = [](double x, double y) { return 50 + 3 * x - 2 * y + 0.05 * x * x + 0.02 * x * y - 0.03 * y * y; };
+  for (int y = 0; y < img.height; ++y) {
+    for (int x = 0; x < img.width; ++x) img.pixels.push_back(static_cast<float>(f(x, y)));
+  }
+  const Bicubic s(img);
+  for (double y = 3; y <= 25; y += 0.61) {
+    for (double x = 3; x <= 35; x += 0.53) {
+      double gx = 0, gy = 0;
+      EXPECT_NEAR(s.ValueGradient(x, y, gx, gy), f(x, y), 2e-4);
+      EXPECT_NEAR(s.Value(x, y), f(x, y), 2e-4);
+    }
+  }
+  for (int y = 0; y < img.height; y += 3) {
+    for (int x = 0; x < img.width; x += 4) EXPECT_NEAR(s.Value(x, y), img.at(x, y), 1e-9);
+  }
+}
+
+TEST(Bilinear, ReproducesLinearFunctionsAndTheirGradient) {
+  Image img;
+  img.width = 20;
+  img.height = 10;
+  for (int y = 0; y < img.height; ++y) {
+    for (int x = 0; x < img.width; ++x) img.pixels.push_back(static_cast<float>(7 + 2 * x - 3 * y));
+  }
+  const Bilinear s(img);
+  double gx = 0, gy = 0;
+  EXPECT_NEAR(s.ValueGradient(5.3, 4.7, gx, gy), 7 + 2 * 5.3 - 3 * 4.7, 1e-9);
+  EXPECT_NEAR(gx, 2.0, 1e-9);
+  EXPECT_NEAR(gy, -3.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace rocklab::dic

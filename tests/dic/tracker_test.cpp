@@ -200,3 +200,35 @@ TEST(Track, IncrementalReferenceOver100FramesDriftsLessThanFiveHundredthsOfAPixe
 
 }  // namespace
 }  // namespace rocklab::dic
+
+namespace rocklab::dic {
+namespace {
+
+// The cheaper interpolations through the whole tracker: worst mean bias over shifts 0..1 px
+// measured 0.0085 px (Keys bicubic) and 0.024 px (bilinear) on 8-bit frames, against 0.001 for
+// the cubic B-spline; here one 0.3 px shift, where both are near their worst.
+TEST(Track, BicubicAndBilinearInterpolationTrackWithTheirLargerBias) {
+  SpeckleOptions o;
+  o.width = o.height = 120;
+  const SpecklePattern pattern(o);
+  const std::vector<Image> frames = {pattern.Render(Translation(0, 0)), pattern.Render(Translation(0.3, 0.3), 1)};
+  core::NullProgress progress;
+  for (auto [kind, tol] : {std::pair{Interpolation::kBicubic, 0.015}, std::pair{Interpolation::kBilinear, 0.04}}) {
+    DicConfig c = Config(60, 60, 30);
+    c.correlation.interpolation = kind;
+    const TrackResult r = Track(c, frames, progress);
+    double mean = 0;
+    int n = 0;
+    for (std::size_t k = 0; k < r.points(); ++k) {
+      const std::size_t i = r.points() + k;
+      if (!r.in_roi[k] || r.status[i] != PointStatus::kOk) continue;
+      mean += r.u[i] - 0.3;
+      ++n;
+    }
+    ASSERT_GT(n, 20);
+    EXPECT_LT(std::abs(mean / n), tol) << core::EnumToString(kind);
+  }
+}
+
+}  // namespace
+}  // namespace rocklab::dic
