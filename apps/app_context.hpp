@@ -5,7 +5,9 @@
 // writes the outputs. Only apps/ writes to the terminal.
 #pragma once
 
+#include <functional>
 #include <memory>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
@@ -20,5 +22,16 @@ struct AppContext {
   // Progress rendered on stderr: a bar on a terminal, plain lines otherwise, none when quiet.
   std::unique_ptr<core::Progress> MakeProgress() const;
 };
+
+// The arguments of a command that reads one config and writes one result folder.
+struct ConfigArgs {
+  std::string config;  // the config file (TOML, or a format the command reads directly)
+  std::string out;     // the result folder
+};
+
+// Adds `parent name CONFIG --out DIR`, which calls `run` with the parsed arguments. Global flags
+// (--quiet, --force) are accepted after the subcommand too.
+CLI::App* AddConfigCommand(CLI::App& parent, const std::string& name, const std::string& help,
+                           const std::string& config_help, std::function<void(const ConfigArgs&)> run);
 
 }  // namespace rocklab::apps

@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <iostream>
-#include <memory>
 
 #include <fmt/format.h>
 
@@ -19,11 +18,6 @@
 namespace rocklab::apps {
 
 namespace {
-
-struct Args {
-  std::string config;
-  std::string out;
-};
 
 void WriteFields(const core::OutputFolder& out, const dic::TrackResult& r) {
   core::H5Writer h5(out.File("fields.h5"));
@@ -48,7 +42,7 @@ void WriteFields(const core::OutputFolder& out, const dic::TrackResult& r) {
   h5.Commit();
 }
 
-void RunTrack(const Args& args, const AppContext& context) {
+void RunTrack(const ConfigArgs& args, const AppContext& context) {
   const auto config = core::LoadConfig<dic::DicConfig>(args.config);
   const auto files = dic::ListFrames(config.images.folder, config.images.pattern);
   const auto frames = dic::LoadFrames(files);
@@ -110,7 +104,7 @@ void RunTrack(const Args& args, const AppContext& context) {
   }
 }
 
-void RunSynth(const Args& args, const AppContext& context) {
+void RunSynth(const ConfigArgs& args, const AppContext& context) {
   const auto c = core::LoadConfig<dic::SpeckleSynthConfig>(args.config);
   auto out = core::OutputFolder::Begin(args.out, context.force);
   dic::SpeckleOptions o;
@@ -164,21 +158,13 @@ void RunSynth(const Args& args, const AppContext& context) {
 void RegisterDic(CLI::App& app, AppContext& context) {
   CLI::App* dic = app.add_subcommand("dic", "Digital image correlation of high-speed frames");
   dic->require_subcommand(1)->fallthrough();
-  auto args = std::make_shared<Args>();
-  CLI::App* track = dic->add_subcommand("track", "Displacement and strain fields, gauges, on every frame");
-  track->fallthrough();
-  track->add_option("config", args->config, "dic config (TOML)")->required();
-  track->add_option("--out", args->out, "result folder")->required();
-  track->callback([args, &context] { RunTrack(*args, context); });
+  AddConfigCommand(*dic, "track", "Displacement and strain fields, gauges, on every frame", "dic config (TOML)",
+                   [&context](const ConfigArgs& args) { RunTrack(args, context); });
 }
 
 void RegisterSynthSpeckle(CLI::App& synth, AppContext& context) {
-  auto args = std::make_shared<Args>();
-  CLI::App* cmd = synth.add_subcommand("speckle", "Speckle frames with a known displacement field");
-  cmd->fallthrough();
-  cmd->add_option("config", args->config, "synth config (TOML)")->required();
-  cmd->add_option("--out", args->out, "result folder")->required();
-  cmd->callback([args, &context] { RunSynth(*args, context); });
+  AddConfigCommand(synth, "speckle", "Speckle frames with a known displacement field", "synth config (TOML)",
+                   [&context](const ConfigArgs& args) { RunSynth(args, context); });
 }
 
 }  // namespace rocklab::apps

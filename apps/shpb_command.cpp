@@ -1,7 +1,6 @@
 #include "apps/shpb_command.hpp"
 
 #include <iostream>
-#include <memory>
 #include <tuple>
 
 #include <fmt/format.h>
@@ -20,12 +19,7 @@ namespace rocklab::apps {
 
 namespace {
 
-struct ReduceArgs {
-  std::string config;
-  std::string out;
-};
-
-void RunReduce(const ReduceArgs& args, const AppContext& context) {
+void RunReduce(const ConfigArgs& args, const AppContext& context) {
   std::vector<std::string> notes;
   shpb::ShpbConfig config;
   const std::filesystem::path input(args.config);
@@ -54,12 +48,7 @@ void RunReduce(const ReduceArgs& args, const AppContext& context) {
   }
 }
 
-struct SynthArgs {
-  std::string config;
-  std::string out;
-};
-
-void RunSynth(const SynthArgs& args, const AppContext& context) {
+void RunSynth(const ConfigArgs& args, const AppContext& context) {
   const auto config = core::LoadConfig<shpb::SynthConfig>(args.config);
   auto out = core::OutputFolder::Begin(args.out, context.force);
   const shpb::VirtualTest test = shpb::RunVirtualTest(config);
@@ -76,12 +65,7 @@ void RunSynth(const SynthArgs& args, const AppContext& context) {
   }
 }
 
-struct StaticArgs {
-  std::string config;
-  std::string out;
-};
-
-void RunStatic(shpb::StaticKind kind, const StaticArgs& args, const AppContext& context) {
+void RunStatic(shpb::StaticKind kind, const ConfigArgs& args, const AppContext& context) {
   const auto config = core::LoadConfig<shpb::StaticConfig>(args.config);
   auto out = core::OutputFolder::Begin(args.out, context.force);
   if (kind == shpb::StaticKind::kUct) {
@@ -110,7 +94,7 @@ void RunStatic(shpb::StaticKind kind, const StaticArgs& args, const AppContext& 
   std::cout << "results in " << out.final_path().string() << '\n';
 }
 
-void RunSynthStatic(const StaticArgs& args, const AppContext& context) {
+void RunSynthStatic(const ConfigArgs& args, const AppContext& context) {
   const auto config = core::LoadConfig<shpb::StaticSynthConfig>(args.config);
   auto out = core::OutputFolder::Begin(args.out, context.force);
   const shpb::StaticRecord record = shpb::MakeStaticRecord(config);
@@ -147,12 +131,8 @@ void RunSynthStatic(const StaticArgs& args, const AppContext& context) {
 }  // namespace
 
 void RegisterSynthStatic(CLI::App& synth, AppContext& context) {
-  auto args = std::make_shared<StaticArgs>();
-  CLI::App* cmd = synth.add_subcommand("static", "A static UCT or BDT record with known E, nu, CI, CD or E_t");
-  cmd->fallthrough();
-  cmd->add_option("config", args->config, "synth config (TOML)")->required();
-  cmd->add_option("--out", args->out, "result folder")->required();
-  cmd->callback([args, &context] { RunSynthStatic(*args, context); });
+  AddConfigCommand(synth, "static", "A static UCT or BDT record with known E, nu, CI, CD or E_t", "synth config (TOML)",
+                   [&context](const ConfigArgs& args) { RunSynthStatic(args, context); });
 }
 
 void RegisterStatic(CLI::App& app, AppContext& context) {
@@ -160,35 +140,23 @@ void RegisterStatic(CLI::App& app, AppContext& context) {
   cmd->require_subcommand(1)->fallthrough();
   for (auto [name, kind, help] : {std::tuple{"uct", shpb::StaticKind::kUct, "uniaxial compression test"},
                                   std::tuple{"bdt", shpb::StaticKind::kBdt, "Brazilian disc test"}}) {
-    auto args = std::make_shared<StaticArgs>();
-    CLI::App* sub = cmd->add_subcommand(name, help);
-    sub->fallthrough();
-    sub->add_option("config", args->config, "static test config (TOML)")->required();
-    sub->add_option("--out", args->out, "result folder")->required();
-    sub->callback([args, kind = kind, &context] { RunStatic(kind, *args, context); });
+    AddConfigCommand(*cmd, name, help, "static test config (TOML)",
+                     [kind = kind, &context](const ConfigArgs& args) { RunStatic(kind, args, context); });
   }
 }
 
 void RegisterShpb(CLI::App& app, AppContext& context) {
   CLI::App* shpb = app.add_subcommand("shpb", "Split-Hopkinson bar: reduce gauge signals to specimen histories");
   shpb->require_subcommand(1)->fallthrough();
-  auto args = std::make_shared<ReduceArgs>();
-  CLI::App* reduce = shpb->add_subcommand(
-      "reduce", "Stress, strain rate and strain of the specimen from incident and transmitted gauge signals");
-  reduce->fallthrough();
-  reduce->add_option("config", args->config, "reduce config (TOML), or a LANL .raw file with its own metadata")
-      ->required();
-  reduce->add_option("--out", args->out, "result folder")->required();
-  reduce->callback([args, &context] { RunReduce(*args, context); });
+  AddConfigCommand(*shpb, "reduce",
+                   "Stress, strain rate and strain of the specimen from incident and transmitted gauge signals",
+                   "reduce config (TOML), or a LANL .raw file with its own metadata",
+                   [&context](const ConfigArgs& args) { RunReduce(args, context); });
 }
 
 void RegisterSynthShpb(CLI::App& synth, AppContext& context) {
-  auto args = std::make_shared<SynthArgs>();
-  CLI::App* cmd = synth.add_subcommand("shpb", "A virtual bar test with known specimen histories (ground truth)");
-  cmd->fallthrough();
-  cmd->add_option("config", args->config, "synth config (TOML)")->required();
-  cmd->add_option("--out", args->out, "result folder")->required();
-  cmd->callback([args, &context] { RunSynth(*args, context); });
+  AddConfigCommand(synth, "shpb", "A virtual bar test with known specimen histories (ground truth)", "synth config (TOML)",
+                   [&context](const ConfigArgs& args) { RunSynth(args, context); });
 }
 
 }  // namespace rocklab::apps

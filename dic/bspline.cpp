@@ -189,7 +189,7 @@ double EvaluateValue(const std::vector<double>& coef, int width, int height, int
 }  // namespace
 
 BSpline3::BSpline3(const Image& image)
-    : width_(image.width), height_(image.height), coef_(Coefficients(image, {kPole})) {}
+    : Interpolator(image.width, image.height, Coefficients(image, {kPole})) {}
 
 double BSpline3::Value(double x, double y) const {
   const double fx = std::floor(x), fy = std::floor(y);
@@ -208,7 +208,7 @@ double BSpline3::ValueGradient(double x, double y, double& gx, double& gy) const
 }
 
 BSpline5::BSpline5(const Image& image)
-    : width_(image.width), height_(image.height), coef_(Coefficients(image, {kPole5a, kPole5b})) {}
+    : Interpolator(image.width, image.height, Coefficients(image, {kPole5a, kPole5b})) {}
 
 double BSpline5::Value(double x, double y) const {
   const double fx = std::floor(x), fy = std::floor(y);
@@ -227,7 +227,7 @@ double BSpline5::ValueGradient(double x, double y, double& gx, double& gy) const
 }
 
 Bicubic::Bicubic(const Image& image)
-    : width_(image.width), height_(image.height), pixels_(image.pixels.begin(), image.pixels.end()) {}
+    : Interpolator(image.width, image.height, {image.pixels.begin(), image.pixels.end()}) {}
 
 double Bicubic::Value(double x, double y) const {
   const double fx = std::floor(x), fy = std::floor(y);
@@ -236,7 +236,7 @@ double Bicubic::Value(double x, double y) const {
     wx[i] = Keys(x - fx - (i - 1));
     wy[i] = Keys(y - fy - (i - 1));
   }
-  return EvaluateValue<4>(pixels_, width_, height_, static_cast<int>(fx) - 1, static_cast<int>(fy) - 1, wx, wy);
+  return EvaluateValue<4>(coef_, width_, height_, static_cast<int>(fx) - 1, static_cast<int>(fy) - 1, wx, wy);
 }
 
 double Bicubic::ValueGradient(double x, double y, double& gx, double& gy) const {
@@ -248,24 +248,24 @@ double Bicubic::ValueGradient(double x, double y, double& gx, double& gy) const 
     wy[i] = Keys(y - fy - (i - 1));
     dy[i] = KeysDerivative(y - fy - (i - 1));
   }
-  return Evaluate<4>(pixels_, width_, height_, static_cast<int>(fx) - 1, static_cast<int>(fy) - 1, wx, dx, wy, dy, gx, gy);
+  return Evaluate<4>(coef_, width_, height_, static_cast<int>(fx) - 1, static_cast<int>(fy) - 1, wx, dx, wy, dy, gx, gy);
 }
 
 Bilinear::Bilinear(const Image& image)
-    : width_(image.width), height_(image.height), pixels_(image.pixels.begin(), image.pixels.end()) {}
+    : Interpolator(image.width, image.height, {image.pixels.begin(), image.pixels.end()}) {}
 
 double Bilinear::Value(double x, double y) const {
   const double fx = std::floor(x), fy = std::floor(y);
   const double tx = x - fx, ty = y - fy;
   const double wx[2] = {1 - tx, tx}, wy[2] = {1 - ty, ty};
-  return EvaluateValue<2>(pixels_, width_, height_, static_cast<int>(fx), static_cast<int>(fy), wx, wy);
+  return EvaluateValue<2>(coef_, width_, height_, static_cast<int>(fx), static_cast<int>(fy), wx, wy);
 }
 
 double Bilinear::ValueGradient(double x, double y, double& gx, double& gy) const {
   const double fx = std::floor(x), fy = std::floor(y);
   const double tx = x - fx, ty = y - fy;
   const double wx[2] = {1 - tx, tx}, wy[2] = {1 - ty, ty}, d[2] = {-1.0, 1.0};
-  return Evaluate<2>(pixels_, width_, height_, static_cast<int>(fx), static_cast<int>(fy), wx, d, wy, d, gx, gy);
+  return Evaluate<2>(coef_, width_, height_, static_cast<int>(fx), static_cast<int>(fy), wx, d, wy, d, gx, gy);
 }
 
 }  // namespace rocklab::dic

@@ -8,6 +8,7 @@
 // small at every sub-pixel shift.
 #pragma once
 
+#include <utility>
 #include <vector>
 
 #include "dic/image.hpp"
@@ -18,27 +19,29 @@ namespace rocklab::dic {
 class Interpolator {
  public:
   virtual ~Interpolator() = default;
-  virtual int width() const = 0;
-  virtual int height() const = 0;
+  int width() const { return width_; }
+  int height() const { return height_; }
+  // Value at (x, y) in pixel coordinates (pixel centres at integers); positions outside the
+  // image mirror back in.
   virtual double Value(double x, double y) const = 0;
+  // Value and gradient (d/dx, d/dy).
   virtual double ValueGradient(double x, double y, double& gx, double& gy) const = 0;
+
+ protected:
+  // `coef` holds width * height interpolation coefficients (the pixels themselves for the
+  // interpolating kernels, the prefiltered spline coefficients for the B-splines).
+  Interpolator(int width, int height, std::vector<double> coef)
+      : width_(width), height_(height), coef_(std::move(coef)) {}
+  int width_;
+  int height_;
+  std::vector<double> coef_;
 };
 
 class BSpline3 final : public Interpolator {
  public:
   explicit BSpline3(const Image& image);
-  int width() const override { return width_; }
-  int height() const override { return height_; }
-  // Value at (x, y) in pixel coordinates (pixel centres at integers); positions outside the
-  // image mirror back in.
   double Value(double x, double y) const override;
-  // Value and gradient (d/dx, d/dy).
   double ValueGradient(double x, double y, double& gx, double& gy) const override;
-
- private:
-  int width_;
-  int height_;
-  std::vector<double> coef_;
 };
 
 // Quintic B-spline (poles -0.4305753, -0.0430963): 36 coefficients per value, reproduces
@@ -46,15 +49,8 @@ class BSpline3 final : public Interpolator {
 class BSpline5 final : public Interpolator {
  public:
   explicit BSpline5(const Image& image);
-  int width() const override { return width_; }
-  int height() const override { return height_; }
   double Value(double x, double y) const override;
   double ValueGradient(double x, double y, double& gx, double& gy) const override;
-
- private:
-  int width_;
-  int height_;
-  std::vector<double> coef_;
 };
 
 // Keys cubic convolution (a = -0.5) on the raw pixels: no prefilter, reproduces quadratics;
@@ -62,30 +58,16 @@ class BSpline5 final : public Interpolator {
 class Bicubic final : public Interpolator {
  public:
   explicit Bicubic(const Image& image);
-  int width() const override { return width_; }
-  int height() const override { return height_; }
   double Value(double x, double y) const override;
   double ValueGradient(double x, double y, double& gx, double& gy) const override;
-
- private:
-  int width_;
-  int height_;
-  std::vector<double> pixels_;
 };
 
 // Bilinear interpolation: reproduces linear functions only; its gradient jumps at pixel edges.
 class Bilinear final : public Interpolator {
  public:
   explicit Bilinear(const Image& image);
-  int width() const override { return width_; }
-  int height() const override { return height_; }
   double Value(double x, double y) const override;
   double ValueGradient(double x, double y, double& gx, double& gy) const override;
-
- private:
-  int width_;
-  int height_;
-  std::vector<double> pixels_;
 };
 
 }  // namespace rocklab::dic
