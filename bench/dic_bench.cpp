@@ -43,11 +43,12 @@ void BM_MatchPoints(benchmark::State& state) {
   for (int y = 20; y < 492; y += 5) {
     for (int x = 20; x < 492; x += 5) points.push_back({x, y});
   }
+  const ReferenceFrame frame(s.ref, rs);
   std::int64_t iterations = 0;
   for (auto _ : state) {
 #pragma omp parallel num_threads(threads) reduction(+ : iterations)
     {
-      ReferenceSubset subset(s.ref, rs, 0, 0, o);
+      ReferenceSubset subset(frame, o);
 #pragma omp for schedule(dynamic, 64)
       for (std::size_t k = 0; k < points.size(); ++k) {
         subset.Reset(points[k].first, points[k].second);

@@ -8,6 +8,8 @@ namespace rocklab::dic {
 namespace {
 
 constexpr double kPole = -0.26794919243112270;  // sqrt(3) - 2
+constexpr double kPole5a = -0.43057534709997379;
+constexpr double kPole5b = -0.043096288203264652;
 
 // One causal/anti-causal pass of the B-spline prefilter for pole z, mirror boundaries.
 void PrefilterPole(double* c, int n, int stride, double z) {
@@ -38,8 +40,22 @@ void Prefilter(double* c, int n, int stride, std::initializer_list<double> poles
   for (double z : poles) PrefilterPole(c, n, stride, z);
 }
 
-constexpr double kPole5a = -0.43057534709997379;
-constexpr double kPole5b = -0.043096288203264652;
+// The image's spline coefficients: every row, then every column, prefiltered.
+std::vector<double> Coefficients(const Image& image, std::initializer_list<double> poles) {
+  std::vector<double> c(image.pixels.begin(), image.pixels.end());
+  for (int y = 0; y < image.height; ++y) Prefilter(c.data() + static_cast<std::size_t>(y) * image.width, image.width, 1, poles);
+  for (int x = 0; x < image.width; ++x) Prefilter(c.data() + x, image.height, image.width, poles);
+  return c;
+}
+
+std::vector<double> Pixels(const Image& image) { return {image.pixels.begin(), image.pixels.end()}; }
+
+int Mirror(int i, int n) {
+  if (n == 1) return 0;
+  const int period = 2 * n - 2;
+  i = std::abs(i) % period;
+  return i < n ? i : period - i;
+}
 
 // Centred quartic B-spline, piecewise (no powers).
 double Beta4(double s) {
@@ -55,217 +71,91 @@ double Beta4(double s) {
   return 0.0;
 }
 
-// Quintic weights for taps floor(x) - 2 .. floor(x) + 3 (Thevenaz, Blu & Unser 2000).
-void Weights5Value(double t, double w[6]) {
-  double u = t;
-  double u2 = u * u;
-  w[5] = (1.0 / 120.0) * u * u2 * u2;
-  u2 -= u;
-  const double u4 = u2 * u2;
-  u -= 0.5;
-  const double q = u2 * (u2 - 3.0);
-  w[0] = (1.0 / 24.0) * (1.0 / 5.0 + u2 + u4) - w[5];
-  double t0 = (1.0 / 24.0) * (u2 * (u2 - 5.0) + 46.0 / 5.0);
-  double t1 = (-1.0 / 12.0) * u * (q + 4.0);
-  w[2] = t0 + t1;
-  w[3] = t0 - t1;
-  t0 = (1.0 / 16.0) * (9.0 / 5.0 - q);
-  t1 = (1.0 / 24.0) * u * (u4 - u2 - 5.0);
-  w[1] = t0 + t1;
-  w[4] = t0 - t1;
-}
-
-// The same weights and the derivative weights beta4(s + 1/2) - beta4(s - 1/2).
-void Weights5(double t, double w[6], double d[6]) {
-  Weights5Value(t, w);
-  for (int i = 0; i < 6; ++i) {
-    const double s = t + 2.0 - i;  // x - tap
-    d[i] = Beta4(s + 0.5) - Beta4(s - 0.5);
-  }
-}
-
-int Mirror(int i, int n) {
-  if (n == 1) return 0;
-  const int period = 2 * n - 2;
-  i = std::abs(i) % period;
-  return i < n ? i : period - i;
-}
-
-// Cubic B-spline weights for fractional offset t in [0, 1) at taps -1, 0, 1, 2.
-void WeightsValue(double t, double w[4]) {
-  const double t2 = t * t, t3 = t2 * t;
-  const double s = 1 - t;
-  w[0] = s * s * s / 6;
-  w[1] = (4 - 6 * t2 + 3 * t3) / 6;
-  w[2] = (1 + 3 * t + 3 * t2 - 3 * t3) / 6;
-  w[3] = t3 / 6;
-}
-
-// The same weights and their derivatives.
-void Weights(double t, double w[4], double d[4]) {
-  WeightsValue(t, w);
-  const double t2 = t * t;
-  const double s = 1 - t;
-  d[0] = -s * s / 2;
-  d[1] = (-4 * t + 3 * t2) / 2;
-  d[2] = (1 + 2 * t - 3 * t2) / 2;
-  d[3] = t2 / 2;
-}
-
-// The image's spline coefficients: every row, then every column, prefiltered.
-std::vector<double> Coefficients(const Image& image, std::initializer_list<double> poles) {
-  std::vector<double> c(image.pixels.begin(), image.pixels.end());
-  for (int y = 0; y < image.height; ++y) Prefilter(c.data() + static_cast<std::size_t>(y) * image.width, image.width, 1, poles);
-  for (int x = 0; x < image.width; ++x) Prefilter(c.data() + x, image.height, image.width, poles);
-  return c;
-}
-
-// Value and gradient from kTaps x kTaps coefficients starting at (ix0, iy0) with separable
-// weights w and derivative weights d; mirrored indices only near the border.
-template <int kTaps>
-double Evaluate(const std::vector<double>& coef, int width, int height, int ix0, int iy0, const double* wx,
-                const double* dx, const double* wy, const double* dy, double& gx, double& gy) {
-  double v = 0;
-  gx = 0;
-  gy = 0;
-  const bool inside = ix0 >= 0 && iy0 >= 0 && ix0 + kTaps <= width && iy0 + kTaps <= height;
-  for (int j = 0; j < kTaps; ++j) {
-    double row_v = 0, row_d = 0;
-    if (inside) {
-      const double* c = coef.data() + static_cast<std::size_t>(iy0 + j) * width + ix0;
-      for (int i = 0; i < kTaps; ++i) {
-        row_v += wx[i] * c[i];
-        row_d += dx[i] * c[i];
-      }
-    } else {
-      const std::size_t row = static_cast<std::size_t>(Mirror(iy0 + j, height)) * width;
-      for (int i = 0; i < kTaps; ++i) {
-        const double c = coef[row + static_cast<std::size_t>(Mirror(ix0 + i, width))];
-        row_v += wx[i] * c;
-        row_d += dx[i] * c;
-      }
-    }
-    v += wy[j] * row_v;
-    gx += wy[j] * row_d;
-    gy += dy[j] * row_v;
-  }
-  return v;
-}
-
-// Keys' cubic convolution kernel with a = -0.5 and its derivative.
-double Keys(double s) {
-  const double a = -0.5, x = std::abs(s);
-  if (x <= 1) return ((a + 2) * x - (a + 3)) * x * x + 1;
-  if (x < 2) return ((a * x - 5 * a) * x + 8 * a) * x - 4 * a;
-  return 0.0;
-}
-double KeysDerivative(double s) {
-  const double a = -0.5, x = std::abs(s), sign = s < 0 ? -1.0 : 1.0;
-  if (x <= 1) return sign * (3 * (a + 2) * x - 2 * (a + 3)) * x;
-  if (x < 2) return sign * ((3 * a * x - 10 * a) * x + 8 * a);
-  return 0.0;
-}
-
-// Value alone from kTaps x kTaps coefficients starting at (ix0, iy0).
-template <int kTaps>
-double EvaluateValue(const std::vector<double>& coef, int width, int height, int ix0, int iy0, const double* wx,
-                     const double* wy) {
-  double v = 0;
-  const bool inside = ix0 >= 0 && iy0 >= 0 && ix0 + kTaps <= width && iy0 + kTaps <= height;
-  for (int j = 0; j < kTaps; ++j) {
-    double row = 0;
-    if (inside) {
-      const double* c = coef.data() + static_cast<std::size_t>(iy0 + j) * width + ix0;
-      for (int i = 0; i < kTaps; ++i) row += wx[i] * c[i];
-    } else {
-      const std::size_t r = static_cast<std::size_t>(Mirror(iy0 + j, height)) * width;
-      for (int i = 0; i < kTaps; ++i) row += wx[i] * coef[r + static_cast<std::size_t>(Mirror(ix0 + i, width))];
-    }
-    v += wy[j] * row;
-  }
-  return v;
-}
-
 }  // namespace
 
-BSpline3::BSpline3(const Image& image)
-    : Interpolator(image.width, image.height, Coefficients(image, {kPole})) {}
-
-double BSpline3::Value(double x, double y) const {
-  const double fx = std::floor(x), fy = std::floor(y);
-  double wx[4], wy[4];
-  WeightsValue(x - fx, wx);
-  WeightsValue(y - fy, wy);
-  return EvaluateValue<4>(coef_, width_, height_, static_cast<int>(fx) - 1, static_cast<int>(fy) - 1, wx, wy);
+Interpolator::Interpolator(int width, int height, const std::vector<double>& coef)
+    : width_(width), height_(height), stride_(width + 2 * kPad) {
+  coef_.resize(static_cast<std::size_t>(stride_) * (height + 2 * kPad));
+  for (int y = -kPad; y < height + kPad; ++y) {
+    const std::size_t src = static_cast<std::size_t>(Mirror(y, height)) * width;
+    double* dst = coef_.data() + static_cast<std::size_t>(y + kPad) * stride_ + kPad;
+    for (int x = -kPad; x < width + kPad; ++x) dst[x] = coef[src + static_cast<std::size_t>(Mirror(x, width))];
+  }
 }
 
+double Interpolator::SumMirrored(int taps, int ix0, int iy0, const double* wx, const double* wy) const {
+  double v = 0;
+  for (int j = 0; j < taps; ++j) {
+    const double* row = Row(Mirror(iy0 + j, height_));
+    double s = 0;
+    for (int i = 0; i < taps; ++i) s += wx[i] * row[Mirror(ix0 + i, width_)];
+    v += wy[j] * s;
+  }
+  return v;
+}
+
+BSpline3::BSpline3(const Image& image) : Interpolator(image.width, image.height, Coefficients(image, {kPole})) {}
+
 double BSpline3::ValueGradient(double x, double y, double& gx, double& gy) const {
-  const double fx = std::floor(x), fy = std::floor(y);
-  double wx[4], dx[4], wy[4], dy[4];
-  Weights(x - fx, wx, dx);
-  Weights(y - fy, wy, dy);
-  return Evaluate<4>(coef_, width_, height_, static_cast<int>(fx) - 1, static_cast<int>(fy) - 1, wx, dx, wy, dy, gx, gy);
+  const int ix = Floor(x), iy = Floor(y);
+  double wx[4], wy[4];
+  const double tx = x - ix, ty = y - iy;
+  Weights(tx, wx);
+  Weights(ty, wy);
+  // Derivative weights: the quadratic B-spline differences.
+  const double dx[4] = {-0.5 * (1 - tx) * (1 - tx), (-4 * tx + 3 * tx * tx) / 2, (1 + 2 * tx - 3 * tx * tx) / 2,
+                        tx * tx / 2};
+  const double dy[4] = {-0.5 * (1 - ty) * (1 - ty), (-4 * ty + 3 * ty * ty) / 2, (1 + 2 * ty - 3 * ty * ty) / 2,
+                        ty * ty / 2};
+  return SumGradient<4>(ix - 1, iy - 1, wx, dx, wy, dy, gx, gy);
 }
 
 BSpline5::BSpline5(const Image& image)
     : Interpolator(image.width, image.height, Coefficients(image, {kPole5a, kPole5b})) {}
 
-double BSpline5::Value(double x, double y) const {
-  const double fx = std::floor(x), fy = std::floor(y);
-  double wx[6], wy[6];
-  Weights5Value(x - fx, wx);
-  Weights5Value(y - fy, wy);
-  return EvaluateValue<6>(coef_, width_, height_, static_cast<int>(fx) - 2, static_cast<int>(fy) - 2, wx, wy);
-}
-
 double BSpline5::ValueGradient(double x, double y, double& gx, double& gy) const {
-  const double fx = std::floor(x), fy = std::floor(y);
-  double wx[6], dx[6], wy[6], dy[6];
-  Weights5(x - fx, wx, dx);
-  Weights5(y - fy, wy, dy);
-  return Evaluate<6>(coef_, width_, height_, static_cast<int>(fx) - 2, static_cast<int>(fy) - 2, wx, dx, wy, dy, gx, gy);
-}
-
-Bicubic::Bicubic(const Image& image)
-    : Interpolator(image.width, image.height, {image.pixels.begin(), image.pixels.end()}) {}
-
-double Bicubic::Value(double x, double y) const {
-  const double fx = std::floor(x), fy = std::floor(y);
-  double wx[4], wy[4];
-  for (int i = 0; i < 4; ++i) {
-    wx[i] = Keys(x - fx - (i - 1));
-    wy[i] = Keys(y - fy - (i - 1));
+  const int ix = Floor(x), iy = Floor(y);
+  const double tx = x - ix, ty = y - iy;
+  double wx[6], wy[6], dx[6], dy[6];
+  Weights(tx, wx);
+  Weights(ty, wy);
+  // Derivative weights beta4(s + 1/2) - beta4(s - 1/2) at s = x - tap.
+  for (int i = 0; i < 6; ++i) {
+    dx[i] = Beta4(tx + 2.5 - i) - Beta4(tx + 1.5 - i);
+    dy[i] = Beta4(ty + 2.5 - i) - Beta4(ty + 1.5 - i);
   }
-  return EvaluateValue<4>(coef_, width_, height_, static_cast<int>(fx) - 1, static_cast<int>(fy) - 1, wx, wy);
+  return SumGradient<6>(ix - 2, iy - 2, wx, dx, wy, dy, gx, gy);
 }
+
+Bicubic::Bicubic(const Image& image) : Interpolator(image.width, image.height, Pixels(image)) {}
 
 double Bicubic::ValueGradient(double x, double y, double& gx, double& gy) const {
-  const double fx = std::floor(x), fy = std::floor(y);
-  double wx[4], dx[4], wy[4], dy[4];
-  for (int i = 0; i < 4; ++i) {
-    wx[i] = Keys(x - fx - (i - 1));
-    dx[i] = KeysDerivative(x - fx - (i - 1));
-    wy[i] = Keys(y - fy - (i - 1));
-    dy[i] = KeysDerivative(y - fy - (i - 1));
-  }
-  return Evaluate<4>(coef_, width_, height_, static_cast<int>(fx) - 1, static_cast<int>(fy) - 1, wx, dx, wy, dy, gx, gy);
+  const int ix = Floor(x), iy = Floor(y);
+  const double tx = x - ix, ty = y - iy;
+  double wx[4], wy[4];
+  Weights(tx, wx);
+  Weights(ty, wy);
+  // d/dt of the weights.
+  const auto derivative = [](double t, double d[4]) {
+    const double t2 = t * t;
+    d[0] = -1.5 * t2 + 2 * t - 0.5;
+    d[1] = 4.5 * t2 - 5 * t;
+    d[2] = -4.5 * t2 + 4 * t + 0.5;
+    d[3] = 1.5 * t2 - t;
+  };
+  double dx[4], dy[4];
+  derivative(tx, dx);
+  derivative(ty, dy);
+  return SumGradient<4>(ix - 1, iy - 1, wx, dx, wy, dy, gx, gy);
 }
 
-Bilinear::Bilinear(const Image& image)
-    : Interpolator(image.width, image.height, {image.pixels.begin(), image.pixels.end()}) {}
-
-double Bilinear::Value(double x, double y) const {
-  const double fx = std::floor(x), fy = std::floor(y);
-  const double tx = x - fx, ty = y - fy;
-  const double wx[2] = {1 - tx, tx}, wy[2] = {1 - ty, ty};
-  return EvaluateValue<2>(coef_, width_, height_, static_cast<int>(fx), static_cast<int>(fy), wx, wy);
-}
+Bilinear::Bilinear(const Image& image) : Interpolator(image.width, image.height, Pixels(image)) {}
 
 double Bilinear::ValueGradient(double x, double y, double& gx, double& gy) const {
-  const double fx = std::floor(x), fy = std::floor(y);
-  const double tx = x - fx, ty = y - fy;
+  const int ix = Floor(x), iy = Floor(y);
+  const double tx = x - ix, ty = y - iy;
   const double wx[2] = {1 - tx, tx}, wy[2] = {1 - ty, ty}, d[2] = {-1.0, 1.0};
-  return Evaluate<2>(coef_, width_, height_, static_cast<int>(fx), static_cast<int>(fy), wx, d, wy, d, gx, gy);
+  return SumGradient<2>(ix, iy, wx, d, wy, d, gx, gy);
 }
 
 }  // namespace rocklab::dic

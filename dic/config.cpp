@@ -67,10 +67,14 @@ void RoiOptions::Validate(core::TableChecker& check) const {
 void CorrelationOptions::Describe(core::Schema<CorrelationOptions>& s) {
   s.Field("subset_radius", &CorrelationOptions::subset_radius, "subset half width; subsets of (2r+1)^2 px").Unit("px").Min(3).Max(100);
   s.Field("step", &CorrelationOptions::step, "distance between points").Unit("px").Min(1);
-  s.Field("shape_function", &CorrelationOptions::shape_function, "shape function order (1: affine)").Min(1).Max(1);
+  s.Field("shape_function", &CorrelationOptions::shape_function, "shape function order (1: affine, 2: quadratic)").Min(1).Max(2);
   s.Field("interpolation", &CorrelationOptions::interpolation, "sub-pixel interpolation");
   s.Field("prefilter_sigma", &CorrelationOptions::prefilter_sigma, "Gaussian prefilter of the frames; 0: none").Unit("px").Min(0);
-  s.Field("reference", &CorrelationOptions::reference, "reference: frame 0, or the previous frame with displacements accumulated back to frame 0");
+  s.Field("reference", &CorrelationOptions::reference,
+          "reference: frame 0; the previous frame; or auto, moved to the current frame when the median ZNCC falls below "
+          "update_zncc (displacements always accumulated back to frame 0)");
+  s.Field("update_zncc", &CorrelationOptions::update_zncc, "auto reference: median ZNCC that moves the reference").Above(0).Below(1);
+  s.Field("tolerance", &CorrelationOptions::tolerance, "IC-GN stops when its update (gradient terms times the subset radius) is below").Unit("px").Above(0);
   s.Field("min_zncc", &CorrelationOptions::min_zncc, "points below this ZNCC are invalid").Min(0).Max(1);
   s.Field("search_radius", &CorrelationOptions::search_radius, "integer search half width around a seed").Unit("px").Min(1);
 }

@@ -12,7 +12,7 @@
 namespace rocklab::dic {
 
 enum class RoiShape { kCircle, kRectangle, kPolygon };
-enum class ReferencePolicy { kFixed, kIncremental };
+enum class ReferencePolicy { kFixed, kIncremental, kAuto };
 enum class Interpolation { kBSpline5, kBSpline3, kBicubic, kBilinear };
 
 struct ImagesOptions {
@@ -40,10 +40,12 @@ struct RoiOptions {
 struct CorrelationOptions {
   int subset_radius = 10;            // px (21 x 21 subsets)
   int step = 5;                      // px between points
-  int shape_function = 1;            // 1: affine
+  int shape_function = 1;            // 1: affine, 2: quadratic
   Interpolation interpolation = Interpolation::kBSpline5;
   double prefilter_sigma = 0.0;      // px, Gaussian prefilter of the frames; 0: none
   ReferencePolicy reference = ReferencePolicy::kFixed;
+  double update_zncc = 0.95;         // -, auto: move the reference when the median ZNCC falls below
+  double tolerance = 1e-4;           // px, IC-GN stops when the update is smaller
   double min_zncc = 0.8;             // -, points below are invalid
   int search_radius = 40;            // px, integer search around a seed
   static void Describe(core::Schema<CorrelationOptions>& s);
@@ -82,8 +84,10 @@ struct rocklab::core::EnumNames<rocklab::dic::RoiShape> {
 };
 template <>
 struct rocklab::core::EnumNames<rocklab::dic::ReferencePolicy> {
-  static constexpr std::array<std::pair<rocklab::dic::ReferencePolicy, std::string_view>, 2> kValues{
-      {{rocklab::dic::ReferencePolicy::kFixed, "fixed"}, {rocklab::dic::ReferencePolicy::kIncremental, "incremental"}}};
+  static constexpr std::array<std::pair<rocklab::dic::ReferencePolicy, std::string_view>, 3> kValues{
+      {{rocklab::dic::ReferencePolicy::kFixed, "fixed"},
+       {rocklab::dic::ReferencePolicy::kIncremental, "incremental"},
+       {rocklab::dic::ReferencePolicy::kAuto, "auto"}}};
 };
 template <>
 struct rocklab::core::EnumNames<rocklab::dic::Interpolation> {

@@ -1,11 +1,14 @@
 // Sub-pixel subset matching by the inverse-compositional Gauss-Newton algorithm (IC-GN) with
-// the zero-mean normalised sum of squared differences (ZNSSD), first-order (affine) shape
-// function. Pan, Li & Tong, "Fast, robust and accurate digital image correlation calculation
-// without redundant computations", Experimental Mechanics 53 (2013) 1277-1289.
+// the zero-mean normalised sum of squared differences (ZNSSD). Pan, Li & Tong, "Fast, robust and
+// accurate digital image correlation calculation without redundant computations", Experimental
+// Mechanics 53 (2013) 1277-1289; second-order shape function as Gao, Cheng, Su & Qian, "High-
+// efficiency and high-accuracy digital image correlation for three-dimensional measurement",
+// Optics and Lasers in Engineering 65 (2015) 73-80.
 //
-// For a subset of (2r+1)^2 reference pixels f around (x0, y0) the reference gradients, the
-// steepest-descent images J = grad f . dW/dp and the Hessian H = sum J J^T are computed once;
-// each iteration interpolates the target g at the warped points, solves
+// For a subset of (2r+1)^2 reference pixels f around (x0, y0) the steepest-descent images
+// J = grad f . dW/dp and the Hessian H = sum J J^T are computed once (the reference gradients
+// once per reference frame, in ReferenceFrame); each iteration interpolates the target g at the
+// warped points, solves
 //   dp = -H^-1 sum J [ (f - f_m) - (df/dg) (g - g_m) ]
 // and composes W(p) <- W(p) o W(dp)^-1. ZNCC = 1 - ZNSSD / 2. A point whose subset has no
 // texture, leaves the image, or does not converge gets that status, never a made-up value.
@@ -19,19 +22,34 @@
 
 namespace rocklab::dic {
 
-enum class PointStatus { kOk, kUntextured, kOutsideImage, kNotConverged, kLowCorrelation, kNotReached };
+enum class PointStatus {
+  kOk,
+  kUntextured,
+  kOutsideImage,
+  kNotConverged,
+  kLowCorrelation,
+  kNotReached,  // not reached by propagation, or outside the ROI
+  kLost,        // not matched in the frame the reference moved to, so no longer followed
+};
 
 const char* ToString(PointStatus status);
 
-// First-order shape function: u(xi) = u + ux xi_x + uy xi_y, likewise v.
+// Shape function about the subset centre, in offsets (xi, eta) from it:
+//   u(xi, eta) = u + ux xi + uy eta + uxx xi^2 / 2 + uxy xi eta + uyy eta^2 / 2, likewise v.
+// First order (affine) leaves the second derivatives at zero.
 struct Warp {
   double u = 0, ux = 0, uy = 0, v = 0, vx = 0, vy = 0;
+  double uxx = 0, uxy = 0, uyy = 0, vxx = 0, vxy = 0, vyy = 0;
 };
+
+// The same warp re-expanded about the point (dx, dy) from the centre (exact for the quadratic).
+Warp Recentred(const Warp& w, double dx, double dy);
 
 struct IcgnOptions {
   int subset_radius = 10;       // px, subsets of (2 r + 1)^2 pixels
+  int shape_order = 1;          // 1: affine, 2: quadratic
   int max_iterations = 40;
-  double tolerance = 1e-5;      // px, |dp| with gradient terms scaled by r
+  double tolerance = 1e-4;      // px: stop when |dp| (gradient terms scaled by r) is below
   double min_zncc = 0.8;        // below: kLowCorrelation
 };
 
@@ -42,30 +60,46 @@ struct IcgnResult {
   PointStatus status = PointStatus::kNotReached;
 };
 
-// One reference subset, prepared once, matched against any number of targets. Holds its own
-// buffers: Match allocates nothing.
+// A reference frame ready for matching: grey levels and their interpolated gradients at every
+// pixel, computed once and shared by all subsets and threads.
+class ReferenceFrame {
+ public:
+  ReferenceFrame(const Image& image, const Interpolator& spline);
+  int width() const { return width_; }
+  int height() const { return height_; }
+  std::size_t Index(int x, int y) const { return static_cast<std::size_t>(y) * width_ + x; }
+  const std::vector<double>& f() const { return f_; }
+  const std::vector<double>& gx() const { return gx_; }
+  const std::vector<double>& gy() const { return gy_; }
+
+ private:
+  int width_, height_;
+  std::vector<double> f_, gx_, gy_;
+};
+
+// One reference subset, prepared by Reset, matched against any number of targets. Holds its
+// own buffers: Reset and Match allocate nothing.
 class ReferenceSubset {
  public:
-  ReferenceSubset(const Image& reference, const Interpolator& reference_spline, int x0, int y0,
-                  const IcgnOptions& options);
-  // Re-prepares the same buffers for another centre (no allocation).
+  ReferenceSubset(const ReferenceFrame& reference, const IcgnOptions& options);
+  // Prepares the subset centred at (x0, y0).
   void Reset(int x0, int y0);
   PointStatus status() const { return status_; }
   IcgnResult Match(const Interpolator& target, const Warp& initial);
 
  private:
-  const Image& reference_;
-  const Interpolator& spline_;
-  template <class Spline>
+  template <int kOrder, class Spline>
   IcgnResult MatchWith(const Spline& target, const Warp& initial);
+  template <int kOrder>
+  void Prepare();
 
+  const ReferenceFrame& ref_;
   IcgnOptions o_;
-  int x0_, y0_;
-  std::vector<std::array<double, 2>> grad_;  // scratch: reference gradients
-  PointStatus status_ = PointStatus::kOk;
+  int x0_ = 0, y0_ = 0;
+  PointStatus status_ = PointStatus::kNotReached;
   std::vector<double> f_;                    // f - f_m
-  std::vector<std::array<double, 6>> j_;     // steepest-descent images
-  std::array<double, 36> h_inv_{};           // H^-1, row-major
+  std::vector<double> gx_, gy_;              // reference gradients over the subset
+  std::array<double, 144> h_inv_{};          // H^-1, row-major, 6 x 6 or 12 x 12
   double df_ = 0.0;                          // sqrt(sum (f - f_m)^2)
   std::vector<double> g_;                    // scratch: target values
 };

@@ -76,23 +76,16 @@ void BuildGrid(const DicConfig& c, TrackResult& r) {
   }
 }
 
-struct Matcher {
-  const Image& ref;
-  const Interpolator& ref_spline;
-  IcgnOptions options;
-};
-
-// Integer ZNCC search of the subset around (x, y) in `target`, then IC-GN.
-IcgnResult SeedSearch(const Matcher& m, const Image& target, const Interpolator& target_spline, int x, int y,
-                      int search, ReferenceSubset& subset) {
-  const int r = m.options.subset_radius;
+// Integer ZNCC search of the reference subset around (x, y) in `target`, then IC-GN.
+IcgnResult SeedSearch(const Image& ref, const Image& target, const Interpolator& target_spline, int x, int y,
+                      int search, ReferenceSubset& subset, int r) {
   subset.Reset(x, y);
   if (subset.status() != PointStatus::kOk) return IcgnResult{{}, 0, 0, subset.status()};
   const int sx0 = std::max(0, x - r - search), sy0 = std::max(0, y - r - search);
   const int sx1 = std::min(target.width, x + r + search + 1), sy1 = std::min(target.height, y + r + search + 1);
   cv::Mat templ(2 * r + 1, 2 * r + 1, CV_32F);
   for (int dy = -r; dy <= r; ++dy) {
-    for (int dx = -r; dx <= r; ++dx) templ.at<float>(dy + r, dx + r) = m.ref.at(x + dx, y + dy);
+    for (int dx = -r; dx <= r; ++dx) templ.at<float>(dy + r, dx + r) = ref.at(x + dx, y + dy);
   }
   cv::Mat area(sy1 - sy0, sx1 - sx0, CV_32F);
   for (int yy = sy0; yy < sy1; ++yy) {
@@ -124,20 +117,26 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
   r.v.assign(total, 0.0);
   r.zncc.assign(total, 0.0);
   r.status.assign(total, PointStatus::kNotReached);
+  r.reference_frame.assign(raw_frames.size(), 0);
   for (std::size_t k = 0; k < n; ++k) {
     if (r.in_roi[k]) {
       r.status[k] = PointStatus::kOk;
       r.zncc[k] = 1.0;
     }
   }
+  const CorrelationOptions& co = config.correlation;
   IcgnOptions icgn;
-  icgn.subset_radius = config.correlation.subset_radius;
-  icgn.min_zncc = config.correlation.min_zncc;
-  const Image ref = Prefiltered(raw_frames[0], config.correlation.prefilter_sigma);
-  const auto ref_spline = MakeSpline(ref, config.correlation.interpolation);
+  icgn.subset_radius = co.subset_radius;
+  icgn.shape_order = co.shape_function;
+  icgn.tolerance = co.tolerance;
+  icgn.min_zncc = co.min_zncc;
+  // The current reference: frame 0 until an update moves it to a later frame.
+  Image cur_image = Prefiltered(raw_frames[0], co.prefilter_sigma);
+  auto cur_spline = MakeSpline(cur_image, co.interpolation);
+  auto cur_ref = std::make_unique<ReferenceFrame>(cur_image, *cur_spline);
   // Points whose subset cannot exist in the reference are out for good.
   {
-    ReferenceSubset probe(ref, *ref_spline, 0, 0, icgn);
+    ReferenceSubset probe(*cur_ref, icgn);
     for (std::size_t k = 0; k < n; ++k) {
       if (!r.in_roi[k]) continue;
       probe.Reset(static_cast<int>(r.x[k]), static_cast<int>(r.y[k]));
@@ -152,25 +151,27 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
     }
   }
   progress.Start("dic", static_cast<std::uint64_t>(frames_count - 1));
-  const bool incremental = config.correlation.reference == ReferencePolicy::kIncremental;
-  // Per point: the warp found last (the next frame's start), whether there is one, and with an
-  // incremental reference the displacement accumulated back to frame 0.
-  std::vector<Warp> warps(n);
-  std::vector<std::uint8_t> have(n, 0);
+  // Per point: the warp found last against the current reference (the next frame's start) and
+  // whether there is one; the displacement from frame 0 to the current reference; lost points
+  // (not matched when the reference moved) cannot be followed any more.
+  std::vector<Warp> warps(n), previous(n);
+  std::vector<std::uint8_t> have(n, 0), had_previous(n, 0), lost(n, 0);
   std::vector<double> acc_u(n, 0.0), acc_v(n, 0.0);
-  // The current reference: frame 0, or with an incremental reference the previous frame.
-  Image cur_ref = ref;
-  std::unique_ptr<Interpolator> cur_spline = MakeSpline(cur_ref, config.correlation.interpolation);
+  int reference_index = 0;
+  std::vector<IcgnResult> results(n);
+  std::vector<std::uint8_t> done(n), tried(n);
+  std::vector<int> cx(n), cy(n);
+  std::vector<double> ox(n), oy(n);
   for (int f = 1; f < frames_count; ++f) {
-    const Image target = Prefiltered(raw_frames[static_cast<std::size_t>(f)], config.correlation.prefilter_sigma);
-    auto spline = MakeSpline(target, config.correlation.interpolation);
+    Image target = Prefiltered(raw_frames[static_cast<std::size_t>(f)], co.prefilter_sigma);
+    auto spline = MakeSpline(target, co.interpolation);
     const std::size_t base = static_cast<std::size_t>(f) * n;
-    std::vector<IcgnResult> results(n);
-    std::vector<std::uint8_t> done(n, 0);
-    // Where point k's subset sits in the current reference: its reference position, or (with an
-    // incremental reference) its current position rounded to a pixel, with the remainder kept.
-    std::vector<int> cx(n), cy(n);
-    std::vector<double> ox(n, 0.0), oy(n, 0.0);
+    r.reference_frame[static_cast<std::size_t>(f)] = reference_index;
+    std::fill(results.begin(), results.end(), IcgnResult{});
+    std::fill(done.begin(), done.end(), 0);
+    std::fill(tried.begin(), tried.end(), 0);
+    // Where point k's subset sits in the current reference: its position there rounded to a
+    // pixel, with the remainder carried by the warp.
     for (std::size_t k = 0; k < n; ++k) {
       const double px = r.x[k] + acc_u[k], py = r.y[k] + acc_v[k];
       cx[k] = static_cast<int>(std::lround(px));
@@ -178,32 +179,26 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
       ox[k] = px - cx[k];
       oy[k] = py - cy[k];
     }
-    const auto trackable = [&](std::size_t k) {
-      return r.in_roi[k] && r.status[k] == PointStatus::kOk && (!incremental || f == 1 || have[k]);
-    };
-    // Every point from its previous warp.
-    if (f > 1) {
+    const auto trackable = [&](std::size_t k) { return r.in_roi[k] && r.status[k] == PointStatus::kOk && !lost[k]; };
+    // Every point with a previous warp starts from it.
 #pragma omp parallel
-      {
-        ReferenceSubset subset(cur_ref, *cur_spline, 0, 0, icgn);
+    {
+      ReferenceSubset subset(*cur_ref, icgn);
 #pragma omp for schedule(dynamic, 16)
-        for (std::size_t k = 0; k < n; ++k) {
-          if (!have[k] || !trackable(k)) continue;
-          subset.Reset(cx[k], cy[k]);
-          results[k] = subset.Match(*spline, warps[k]);
-          done[k] = results[k].status == PointStatus::kOk;
-        }
+      for (std::size_t k = 0; k < n; ++k) {
+        if (!have[k] || !trackable(k)) continue;
+        subset.Reset(cx[k], cy[k]);
+        results[k] = subset.Match(*spline, warps[k]);
+        done[k] = results[k].status == PointStatus::kOk;
       }
     }
     // Reliability-guided propagation into every point not matched yet, from seeds if needed.
-    ReferenceSubset subset(cur_ref, *cur_spline, 0, 0, icgn);
-    const Matcher current{cur_ref, *cur_spline, icgn};
+    ReferenceSubset subset(*cur_ref, icgn);
     using Entry = std::pair<double, std::size_t>;
     std::priority_queue<Entry> queue;
     for (std::size_t k = 0; k < n; ++k) {
       if (done[k]) queue.push({results[k].zncc, k});
     }
-    std::vector<std::uint8_t> tried(n, 0);
     const double gx = r.origin_x + 0.5 * (r.cols - 1) * r.step, gy = r.origin_y + 0.5 * (r.rows - 1) * r.step;
     for (int seeds = 0; seeds < 64; ++seeds) {
       while (!queue.empty()) {
@@ -218,12 +213,8 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
           const std::size_t q = static_cast<std::size_t>(nj) * r.cols + ni;
           if (done[q] || tried[q] || !trackable(q)) continue;
           tried[q] = 1;
-          Warp guess = results[k].warp;
-          const double dx = cx[q] - cx[k], dy = cy[q] - cy[k];
-          guess.u += guess.ux * dx + guess.uy * dy;
-          guess.v += guess.vx * dx + guess.vy * dy;
           subset.Reset(cx[q], cy[q]);
-          results[q] = subset.Match(*spline, guess);
+          results[q] = subset.Match(*spline, Recentred(results[k].warp, cx[q] - cx[k], cy[q] - cy[k]));
           if (results[q].status == PointStatus::kOk) {
             done[q] = 1;
             queue.push({results[q].zncc, q});
@@ -243,45 +234,69 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
       }
       if (seed == n) break;
       tried[seed] = 1;
-      results[seed] = SeedSearch(current, target, *spline, cx[seed], cy[seed], config.correlation.search_radius, subset);
+      results[seed] = SeedSearch(cur_image, target, *spline, cx[seed], cy[seed], co.search_radius, subset,
+                                 co.subset_radius);
       if (results[seed].status == PointStatus::kOk) {
         done[seed] = 1;
         queue.push({results[seed].zncc, seed});
       }
     }
+    std::vector<double> matched_zncc;
     for (std::size_t k = 0; k < n; ++k) {
       if (!r.in_roi[k]) continue;
       if (r.status[k] != PointStatus::kOk) {
         r.status[base + k] = r.status[k];
         continue;
       }
-      r.status[base + k] = done[k] ? PointStatus::kOk : (tried[k] ? results[k].status : PointStatus::kNotReached);
+      r.status[base + k] = done[k] ? PointStatus::kOk
+                                   : (lost[k] ? PointStatus::kLost : (tried[k] || have[k]) ? results[k].status : PointStatus::kNotReached);
       r.zncc[base + k] = results[k].zncc;
-      if (done[k]) {
-        const Warp& w = results[k].warp;
-        // The displacement of the material point itself, at its offset inside the subset.
-        const double du = w.u + w.ux * ox[k] + w.uy * oy[k];
-        const double dv = w.v + w.vx * ox[k] + w.vy * oy[k];
-        if (incremental) {
-          acc_u[k] += du;
-          acc_v[k] += dv;
-          // The next increment starts like this one, without its offset part.
-          warps[k] = w;
-          r.u[base + k] = acc_u[k];
-          r.v[base + k] = acc_v[k];
-        } else {
-          warps[k] = w;
-          r.u[base + k] = du;
-          r.v[base + k] = dv;
-        }
-        have[k] = 1;
-      } else if (incremental) {
-        have[k] = 0;  // lost: without the previous frame's match it cannot be followed
-      }
+      if (!done[k]) continue;
+      // The displacement of the material point itself, at its offset inside the subset.
+      const Warp at = Recentred(results[k].warp, ox[k], oy[k]);
+      r.u[base + k] = acc_u[k] + at.u;
+      r.v[base + k] = acc_v[k] + at.v;
+      matched_zncc.push_back(results[k].zncc);
     }
-    if (incremental) {
-      cur_ref = target;
+    // Move the reference to this frame: every frame (incremental), or when the median ZNCC
+    // against the current reference fell below the threshold (auto).
+    bool update = co.reference == ReferencePolicy::kIncremental;
+    if (co.reference == ReferencePolicy::kAuto && !matched_zncc.empty() && f + 1 < frames_count) {
+      auto mid = matched_zncc.begin() + static_cast<std::ptrdiff_t>(matched_zncc.size() / 2);
+      std::nth_element(matched_zncc.begin(), mid, matched_zncc.end());
+      update = *mid < co.update_zncc;
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!done[k]) {
+        if (update) lost[k] = 1;
+        continue;
+      }
+      const Warp& w = results[k].warp;
+      if (update) {
+        acc_u[k] = r.u[base + k];
+        acc_v[k] = r.v[base + k];
+        // The next frame against this one starts from the last frame-to-frame change.
+        Warp step;
+        if (co.reference == ReferencePolicy::kIncremental) {
+          step = w;
+        } else if (had_previous[k]) {
+          step.u = w.u - previous[k].u;
+          step.v = w.v - previous[k].v;
+        }
+        warps[k] = step;
+        had_previous[k] = 0;
+      } else {
+        previous[k] = w;
+        had_previous[k] = 1;
+        warps[k] = w;
+      }
+      have[k] = 1;
+    }
+    if (update) {
+      reference_index = f;
+      cur_image = std::move(target);
       cur_spline = std::move(spline);
+      cur_ref = std::make_unique<ReferenceFrame>(cur_image, *cur_spline);
     }
     progress.Advance();
   }
@@ -292,6 +307,8 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
   r.exx.assign(total_n, 0.0);
   r.eyy.assign(total_n, 0.0);
   r.exy.assign(total_n, 0.0);
+  r.e1.assign(total_n, 0.0);
+  r.e2.assign(total_n, 0.0);
   r.valid.assign(total_n, 0);
   r.gauges.assign(config.gauge.size(), std::vector<double>(raw_frames.size(), 0.0));
   for (int f = 0; f < frames_count; ++f) {
@@ -305,6 +322,8 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
       r.exx[base + k] = s.exx[k];
       r.eyy[base + k] = s.eyy[k];
       r.exy[base + k] = s.exy[k];
+      r.e1[base + k] = s.e1[k];
+      r.e2[base + k] = s.e2[k];
       r.valid[base + k] = s.valid[k];
     }
     for (std::size_t g = 0; g < config.gauge.size(); ++g) {

@@ -32,8 +32,9 @@ struct TrackResult {
   // F x N, frame-major; frame 0 is the reference (zero displacement).
   std::vector<double> u, v, zncc;
   std::vector<PointStatus> status;
-  std::vector<double> exx, eyy, exy;
+  std::vector<double> exx, eyy, exy, e1, e2;  // e1 >= e2 principal strains
   std::vector<std::uint8_t> valid;    // displacement and strain both valid
+  std::vector<int> reference_frame;   // F: the frame each frame was matched against
   std::vector<std::vector<double>> gauges;  // per gauge, per frame: strain
   std::size_t points() const { return x.size(); }
 };

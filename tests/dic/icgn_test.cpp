@@ -24,13 +24,15 @@ struct Points {
 template <class Spline = BSpline3>
 Points MatchGrid(const Image& ref, const Image& def, const DisplacementField& truth, const IcgnOptions& o) {
   const Spline rs(ref), ds(def);
+  const ReferenceFrame frame(ref, rs);
+  ReferenceSubset subset(frame, o);
   Points p;
   for (int y = 24; y < ref.height - 24; y += 12) {
     ++p.rows;
     p.cols = 0;
     for (int x = 24; x < ref.width - 24; x += 12) {
       ++p.cols;
-      ReferenceSubset subset(ref, rs, x, y, o);
+      subset.Reset(x, y);
       const auto u = truth(x, y);
       Warp guess;
       guess.u = std::round(u[0]);
@@ -133,7 +135,9 @@ TEST(Icgn, UntexturedSubsetIsFlagged) {
   flat.width = flat.height = 64;
   flat.pixels.assign(64 * 64, 100.0f);
   const BSpline3 s(flat);
-  ReferenceSubset subset(flat, s, 32, 32, IcgnOptions{});
+  const ReferenceFrame frame(flat, s);
+  ReferenceSubset subset(frame, IcgnOptions{});
+  subset.Reset(32, 32);
   EXPECT_EQ(subset.status(), PointStatus::kUntextured);
   EXPECT_EQ(subset.Match(s, Warp{}).status, PointStatus::kUntextured);
 }
@@ -142,9 +146,12 @@ TEST(Icgn, SubsetOutsideTheImageIsFlagged) {
   const SpecklePattern pattern(Options());
   const Image ref = pattern.Render(Translation(0, 0));
   const BSpline3 s(ref);
-  ReferenceSubset edge(ref, s, 5, 80, IcgnOptions{});
-  EXPECT_EQ(edge.status(), PointStatus::kOutsideImage);
-  ReferenceSubset inside(ref, s, 20, 80, IcgnOptions{});
+  const ReferenceFrame frame(ref, s);
+  ReferenceSubset subset(frame, IcgnOptions{});
+  subset.Reset(5, 80);
+  EXPECT_EQ(subset.status(), PointStatus::kOutsideImage);
+  subset.Reset(20, 80);
+  ReferenceSubset& inside = subset;
   Warp far;
   far.u = -15;  // the matched subset would start left of the image
   EXPECT_EQ(inside.Match(s, far).status, PointStatus::kOutsideImage);
