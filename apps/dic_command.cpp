@@ -1,7 +1,10 @@
 #include "apps/dic_command.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <map>
+#include <set>
 
 #include <fmt/format.h>
 
@@ -11,6 +14,7 @@
 #include "core/output_folder.hpp"
 #include "core/plot.hpp"
 #include "dic/config.hpp"
+#include "dic/crack.hpp"
 #include "dic/sequence.hpp"
 #include "dic/synth_config.hpp"
 #include "dic/tracker.hpp"
@@ -19,7 +23,7 @@ namespace rocklab::apps {
 
 namespace {
 
-void WriteFields(const core::OutputFolder& out, const dic::TrackResult& r) {
+void WriteFields(const core::OutputFolder& out, const dic::TrackResult& r, const dic::CrackResult& crack) {
   core::H5Writer h5(out.File("fields.h5"));
   const std::size_t n = r.points(), f = static_cast<std::size_t>(r.frames);
   h5.Write<double>("/x", r.x, {n}, "px", "reference x of each point");
@@ -29,13 +33,19 @@ void WriteFields(const core::OutputFolder& out, const dic::TrackResult& r) {
   h5.Write<double>("/exx", r.exx, {f, n}, "", "Green-Lagrange strain exx");
   h5.Write<double>("/eyy", r.eyy, {f, n}, "", "Green-Lagrange strain eyy");
   h5.Write<double>("/exy", r.exy, {f, n}, "", "Green-Lagrange strain exy");
+  h5.Write<double>("/e1", r.e1, {f, n}, "", "major principal strain");
+  h5.Write<double>("/e2", r.e2, {f, n}, "", "minor principal strain");
+  h5.Write<std::uint8_t>("/crack", crack.flagged, {f, n}, "", "1: flagged as cracked (correlation lost or a displacement jump)");
+  std::vector<std::int32_t> reference(r.reference_frame.begin(), r.reference_frame.end());
+  h5.Write<std::int32_t>("/reference_frame", reference, {f}, "", "the frame each frame was matched against");
   h5.Write<double>("/zncc", r.zncc, {f, n}, "", "zero-mean normalised cross-correlation");
   std::vector<std::uint8_t> valid(r.valid.begin(), r.valid.end());
   h5.Write<std::uint8_t>("/valid", valid, {f, n}, "", "1: displacement and strain valid");
   std::vector<std::int32_t> status(r.status.size());
   for (std::size_t i = 0; i < status.size(); ++i) status[i] = static_cast<std::int32_t>(r.status[i]);
   h5.Write<std::int32_t>("/status", status, {f, n}, "",
-                         "0 ok, 1 untextured, 2 leaves the image, 3 not converged, 4 low ZNCC, 5 not reached or outside the ROI");
+                         "0 ok, 1 untextured, 2 leaves the image, 3 not converged, 4 low ZNCC, 5 not reached or outside the ROI, "
+                         "6 lost when the reference moved");
   h5.SetAttribute("/", "grid_cols", static_cast<double>(r.cols));
   h5.SetAttribute("/", "grid_rows", static_cast<double>(r.rows));
   h5.SetAttribute("/", "grid_step_px", r.step);
@@ -46,16 +56,25 @@ void RunTrack(const ConfigArgs& args, const AppContext& context) {
   const auto config = core::LoadConfig<dic::DicConfig>(args.config);
   const auto files = dic::ListFrames(config.images.folder, config.images.pattern);
   const auto frames = dic::LoadFrames(files);
+  for (const int f : config.output.frames) {
+    if (f < 0 || static_cast<std::size_t>(f) >= frames.size()) {
+      throw core::InputError(core::Error{core::Location{args.config, 0, 0, "output.frames"},
+                                         fmt::format("frame {} is not in the {}-frame sequence", f, frames.size()),
+                                         fmt::format("frames from 0 to {}", frames.size() - 1)});
+    }
+  }
   auto out = core::OutputFolder::Begin(args.out, context.force);
   auto progress = context.MakeProgress();
   const dic::TrackResult r = dic::Track(config, frames, *progress);
-  WriteFields(out, r);
+  const dic::CrackResult crack = dic::DetectCrack(r, config.crack);
+  WriteFields(out, r, crack);
 
   const std::size_t n = r.points();
+  const auto time_of = [&config](int f) { return config.images.time_of_first_frame + f / config.images.frame_rate; };
   std::vector<double> frame_index(static_cast<std::size_t>(r.frames)), time(frame_index.size());
   for (std::size_t f = 0; f < frame_index.size(); ++f) {
     frame_index[f] = static_cast<double>(f);
-    time[f] = config.images.time_of_first_frame + static_cast<double>(f) / config.images.frame_rate;
+    time[f] = time_of(static_cast<int>(f));
   }
   std::vector<core::CsvOutColumn> cols = {{"frame", frame_index}, {"time_s", time}};
   for (std::size_t g = 0; g < config.gauge.size(); ++g) cols.push_back({config.gauge[g].name, r.gauges[g]});
@@ -77,29 +96,64 @@ void RunTrack(const ConfigArgs& args, const AppContext& context) {
   nlohmann::json results = {{"frames", r.frames},
                             {"points", std::count(r.in_roi.begin(), r.in_roi.end(), 1)},
                             {"valid_fraction", roi_points ? static_cast<double>(valid) / static_cast<double>(roi_points) : 0.0},
-                            {"mean_zncc", valid ? zncc / static_cast<double>(valid) : 0.0}};
+                            {"mean_zncc", valid ? zncc / static_cast<double>(valid) : 0.0},
+                            {"reference_updates", std::set<int>(r.reference_frame.begin(), r.reference_frame.end()).size() - 1}};
+  if (crack.onset_frame) {
+    results["crack_onset_frame"] = *crack.onset_frame;
+    results["crack_onset_time_s"] = time_of(*crack.onset_frame);
+    results["crack_onset_points"] = crack.onset_points;
+    results["crack_onset_length_px"] = crack.onset_length;
+  } else {
+    results["crack_onset_frame"] = nullptr;
+    results["crack_onset_time_s"] = nullptr;
+  }
   core::WriteSummary(out, "dic track", results, core::ConfigToJson(config));
 
-  // eyy on the last frame over the reference image.
-  core::FieldOverlay overlay;
-  overlay.title = fmt::format("eyy, frame {}", r.frames - 1);
-  overlay.label = "eyy (-)";
-  overlay.width = frames[0].width;
-  overlay.height = frames[0].height;
-  overlay.background.assign(frames[0].pixels.begin(), frames[0].pixels.end());
-  overlay.field_cols = r.cols;
-  overlay.field_rows = r.rows;
-  overlay.origin_x = r.origin_x;
-  overlay.origin_y = r.origin_y;
-  overlay.step = r.step;
-  const std::size_t last = static_cast<std::size_t>(r.frames - 1) * n;
-  for (std::size_t k = 0; k < n; ++k) overlay.field.push_back(r.valid[last + k] ? r.eyy[last + k] : std::nan(""));
-  core::WriteFieldOverlay(overlay, out.File("eyy_last_frame.png"));
+  // Overlays of the chosen field on the chosen frames (default: the last, and around the crack onset).
+  std::vector<int> shown = config.output.frames;
+  if (shown.empty()) {
+    if (crack.onset_frame) {
+      if (*crack.onset_frame > 1) shown.push_back(*crack.onset_frame - 1);
+      shown.push_back(*crack.onset_frame);
+    }
+    if (std::find(shown.begin(), shown.end(), r.frames - 1) == shown.end()) shown.push_back(r.frames - 1);
+  }
+  const std::string& name = config.output.field;
+  const std::map<std::string, const std::vector<double>*> fields = {
+      {"u", &r.u}, {"v", &r.v}, {"exx", &r.exx}, {"eyy", &r.eyy}, {"exy", &r.exy}, {"e1", &r.e1}, {"e2", &r.e2}, {"zncc", &r.zncc}};
+  const std::vector<double>& field = *fields.at(name);
+  const bool displacement = name == "u" || name == "v" || name == "zncc";
+  for (const int f : shown) {
+    core::FieldOverlay overlay;
+    const bool is_onset = crack.onset_frame && f == *crack.onset_frame;
+    overlay.title = fmt::format("{}, frame {} (t = {:.3g} us){}", name, f, 1e6 * time_of(f), is_onset ? ", crack onset" : "");
+    overlay.label = displacement ? (name == "zncc" ? "ZNCC (-)" : name + " (px)") : name + " (-)";
+    overlay.width = frames[0].width;
+    overlay.height = frames[0].height;
+    overlay.background.assign(frames[static_cast<std::size_t>(f)].pixels.begin(), frames[static_cast<std::size_t>(f)].pixels.end());
+    overlay.field_cols = r.cols;
+    overlay.field_rows = r.rows;
+    overlay.origin_x = r.origin_x;
+    overlay.origin_y = r.origin_y;
+    overlay.step = r.step;
+    const std::size_t base = static_cast<std::size_t>(f) * n;
+    for (std::size_t k = 0; k < n; ++k) {
+      const bool ok = displacement ? r.status[base + k] == dic::PointStatus::kOk : r.valid[base + k] != 0;
+      overlay.field.push_back(ok ? field[base + k] : std::nan(""));
+    }
+    core::WriteFieldOverlay(overlay, out.File(fmt::format("{}_frame_{:04d}.png", name, f)));
+  }
   out.Commit();
   if (!context.quiet) {
     std::cout << fmt::format("{} frames, {} points, {:.1f} % valid, mean ZNCC {:.4f}\n", r.frames,
                              results["points"].get<long>(), 100.0 * results["valid_fraction"].get<double>(),
                              results["mean_zncc"].get<double>());
+    if (crack.onset_frame) {
+      std::cout << fmt::format("crack onset: frame {} (t = {:.6g} s), {} points over {:.0f} px\n", *crack.onset_frame,
+                               time_of(*crack.onset_frame), crack.onset_points, crack.onset_length);
+    } else {
+      std::cout << "no crack detected\n";
+    }
     std::cout << "results in " << out.final_path().string() << '\n';
   }
 }
@@ -119,34 +173,50 @@ void RunSynth(const ConfigArgs& args, const AppContext& context) {
   o.seed = c.seed;
   const dic::SpecklePattern pattern(o);
   std::filesystem::create_directories(out.File("frames"));
-  const double cx = 0.5 * (o.width - 1), cy = 0.5 * (o.height - 1);
+  const auto [cx, cy] = c.Centre();
   const auto frames = static_cast<std::size_t>(c.frames);
-  std::vector<float> tu(frames * o.width * o.height), tv(tu.size());
+  const std::size_t w = static_cast<std::size_t>(o.width), h = static_cast<std::size_t>(o.height);
+  std::vector<float> tu(frames * w * h), tv(tu.size());
+  std::vector<double> opening(frames, 0.0);
+  dic::CrackOpening crack;
+  crack.x = cx;
+  const double half = c.crack.length > 0 ? 0.5 * c.crack.length : static_cast<double>(o.height);
+  crack.y0 = cy - half;
+  crack.y1 = cy + half;
+  crack.intensity = c.crack.intensity;
   for (std::size_t f = 0; f < frames; ++f) {
     const auto field = c.field.At(static_cast<double>(f) / static_cast<double>(frames - 1), cx, cy);
-    dic::SaveImage(pattern.Render(field, f), out.File(fmt::format("frames/frame_{:04d}.png", f)));
-    for (int y = 0; y < o.height; ++y) {
-      for (int x = 0; x < o.width; ++x) {
-        const auto d = field(x, y);
-        const std::size_t i = (f * o.height + y) * o.width + x;
-        tu[i] = static_cast<float>(d[0]);
+    crack.opening = opening[f] = c.crack.OpeningAt(static_cast<int>(f), c.frames);
+    dic::SaveImage(pattern.Render(field, f, &crack), out.File(fmt::format("frames/frame_{:04d}.png", f)));
+    for (std::size_t y = 0; y < h; ++y) {
+      for (std::size_t x = 0; x < w; ++x) {
+        const auto d = field(static_cast<double>(x), static_cast<double>(y));
+        const std::size_t i = (f * h + y) * w + x;
+        tu[i] = static_cast<float>(d[0] + crack.Jump(static_cast<double>(x), static_cast<double>(y)));
         tv[i] = static_cast<float>(d[1]);
       }
     }
   }
   core::H5Writer h5(out.File("truth.h5"));
-  h5.Write<float>("/u", tu, {frames, static_cast<std::size_t>(o.height), static_cast<std::size_t>(o.width)}, "px",
+  h5.Write<float>("/u", tu, {frames, h, w}, "px",
                   "true horizontal displacement of the material point at each reference pixel");
-  h5.Write<float>("/v", tv, {frames, static_cast<std::size_t>(o.height), static_cast<std::size_t>(o.width)}, "px",
-                  "true vertical displacement");
+  h5.Write<float>("/v", tv, {frames, h, w}, "px", "true vertical displacement");
+  h5.Write<double>("/crack_opening", opening, {frames}, "px", "crack opening per frame (0: closed or no crack)");
   h5.Commit();
-  const double radius = 0.4 * std::min(o.width, o.height);
+  const bool disc = c.field.kind == "brazilian";
+  const double radius = disc ? 0.85 * c.field.radius : 0.4 * std::min(o.width, o.height);
   core::WriteFileAtomic(out.File("dic.toml"),
                         fmt::format("# Track the frames written by `rocklab synth speckle`.\n[images]\nfolder = \"frames\"\n"
                                     "pattern = \"frame_*.png\"\nframe_rate = {}\n\n[roi]\nshape = \"circle\"\n"
                                     "center = [{}, {}]\nradius = {}\n\n[correlation]\nsubset_radius = 10\nstep = 5\n",
                                     c.camera.frame_rate, cx, cy, radius));
-  core::WriteSummary(out, "synth speckle", {{"frames", c.frames}}, core::ConfigToJson(c));
+  nlohmann::json truth = {{"frames", c.frames}};
+  if (c.crack.enabled) {
+    truth["crack_onset_frame"] = c.crack.onset_frame;
+    truth["crack_onset_time_s"] = c.crack.onset_frame / c.camera.frame_rate;
+    truth["crack_line"] = {{"x", cx}, {"y0", crack.y0}, {"y1", crack.y1}};
+  }
+  core::WriteSummary(out, "synth speckle", truth, core::ConfigToJson(c));
   out.Commit();
   if (!context.quiet) {
     std::cout << "track it with: rocklab dic track " << (out.final_path() / "dic.toml").string() << " --out DIR\n";

@@ -83,6 +83,18 @@ void StrainOptions::Describe(core::Schema<StrainOptions>& s) {
   s.Field("window", &StrainOptions::window, "points per side of the local least-squares fit").Min(1);
 }
 
+void CrackDetectOptions::Describe(core::Schema<CrackDetectOptions>& s) {
+  s.Field("enabled", &CrackDetectOptions::enabled, "detect the crack onset");
+  s.Field("jump", &CrackDetectOptions::jump, "neighbour displacement difference off its local median that flags a crack").Unit("px").Above(0);
+  s.Field("decorrelation", &CrackDetectOptions::decorrelation, "1 - ZNCC above this multiple of the frame's median flags a point").Above(1);
+  s.Field("min_length", &CrackDetectOptions::min_length, "extent of a connected cluster of flagged points that makes a crack").Unit("px").Above(0);
+}
+
+void OutputOptions::Describe(core::Schema<OutputOptions>& s) {
+  s.Field("field", &OutputOptions::field, "field of the PNG overlays").OneOf({"u", "v", "exx", "eyy", "exy", "e1", "e2", "zncc"});
+  s.Field("frames", &OutputOptions::frames, "frames to overlay; empty: the last, and the frames before and at the crack onset");
+}
+
 void GaugeOptions::Describe(core::Schema<GaugeOptions>& s) {
   s.Field("name", &GaugeOptions::name, "gauge name (the gauges.csv column)").Required().NonEmpty();
   s.Field("kind", &GaugeOptions::kind, "virtual extensometer or area average").OneOf({"line", "area"});
@@ -98,6 +110,8 @@ void DicConfig::Describe(core::Schema<DicConfig>& s) {
   s.Table("roi", &DicConfig::roi, "region of interest (reference frame)", true);
   s.Table("correlation", &DicConfig::correlation, "subset correlation");
   s.Table("strain", &DicConfig::strain, "strain computation");
+  s.Table("crack", &DicConfig::crack, "crack-onset detection");
+  s.Table("output", &DicConfig::output, "PNG overlays");
   s.TableArray("gauge", &DicConfig::gauge, "virtual strain gauges");
 }
 

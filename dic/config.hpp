@@ -56,6 +56,20 @@ struct StrainOptions {
   static void Describe(core::Schema<StrainOptions>& s);
 };
 
+struct CrackDetectOptions {
+  bool enabled = true;
+  double jump = 0.1;          // px, a neighbour difference departing this far from its local median
+  double decorrelation = 20;  // -, 1 - ZNCC above this multiple of the frame's median flags a point
+  double min_length = 25.0;   // px, extent of a flagged cluster that makes a crack
+  static void Describe(core::Schema<CrackDetectOptions>& s);
+};
+
+struct OutputOptions {
+  std::string field = "eyy";              // overlay field: u, v, exx, eyy, exy, e1, e2, zncc
+  std::vector<int> frames;                // frames to overlay; empty: the last (and the crack onset's neighbours)
+  static void Describe(core::Schema<OutputOptions>& s);
+};
+
 struct GaugeOptions {
   std::string name;
   std::string kind = "line";                    // "line" (two points) or "area" (rectangle)
@@ -69,6 +83,8 @@ struct DicConfig {
   RoiOptions roi;
   CorrelationOptions correlation;
   StrainOptions strain;
+  CrackDetectOptions crack;
+  OutputOptions output;
   std::vector<GaugeOptions> gauge;
   static void Describe(core::Schema<DicConfig>& s);
 };

@@ -35,13 +35,29 @@ struct SpeckleOptions {
 // u(X, Y) in px, as a function of reference coordinates.
 using DisplacementField = std::function<std::array<double, 2>(double x, double y)>;
 
+// A straight crack along the vertical line x = `x` for y0 <= Y <= y1 (reference coordinates)
+// whose faces have moved `opening` px apart: material left of the line moves by -opening/2,
+// right of it by +opening/2 (on top of the continuous field); the gap shows `intensity`.
+struct CrackOpening {
+  double x = 0.0;          // px
+  double y0 = 0.0, y1 = 0.0;  // px
+  double opening = 0.0;    // px
+  double intensity = 0.1;  // 0..1, what the camera sees in the gap (a dark crack)
+  // The jump of the material at reference position (X, Y): -opening/2, 0 or +opening/2.
+  double Jump(double x_ref, double y_ref) const {
+    if (opening <= 0.0 || y_ref < y0 || y_ref > y1) return 0.0;
+    return x_ref < x ? -0.5 * opening : 0.5 * opening;
+  }
+};
+
 class SpecklePattern {
  public:
   explicit SpecklePattern(const SpeckleOptions& options, double margin = 50.0);
   // Intensity (0..1) at material position (x, y).
   double Intensity(double x, double y) const;
-  // The frame showing the pattern displaced by u; `frame` selects the noise stream.
-  Image Render(const DisplacementField& u, std::uint64_t frame = 0) const;
+  // The frame showing the pattern displaced by u (and split by `crack` if given); `frame`
+  // selects the noise stream.
+  Image Render(const DisplacementField& u, std::uint64_t frame = 0, const CrackOpening* crack = nullptr) const;
 
  private:
   SpeckleOptions o_;
@@ -57,5 +73,16 @@ DisplacementField Translation(double ux, double uy);
 DisplacementField Rotation(double angle_rad, double cx, double cy);
 DisplacementField HomogeneousStrain(double exx, double eyy, double exy, double cx, double cy);
 DisplacementField Sinusoid(double amplitude, double wavelength);
+
+// Plane-stress elastic field of a disc of `radius` px centred at (cx, cy) under two opposite
+// point loads along its vertical diameter (the Brazilian test): the Flamant solution of each
+// load plus a uniform biaxial tension P / (pi R) (Timoshenko & Goodier, Theory of Elasticity,
+// section 41). Per load, in polar coordinates (r, theta) about the load point with theta from
+// the load's inward direction and k = P / (pi E):
+//   u_r = -k [2 cos(theta) ln(r / R) + (1 - nu) theta sin(theta)],
+//   u_theta = k [2 sin(theta) ln(r / R) - (1 - nu) theta cos(theta) + (1 + nu) sin(theta)].
+// The load is given as the strain sigma_t / E of the centre's tensile stress
+// sigma_t = 2 P / (pi D t); the centre does not move.
+DisplacementField BrazilianDisc(double cx, double cy, double radius, double tensile_strain, double poisson);
 
 }  // namespace rocklab::dic

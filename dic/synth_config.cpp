@@ -1,5 +1,7 @@
 #include "dic/synth_config.hpp"
 
+#include <fmt/format.h>
+
 namespace rocklab::dic {
 
 void CameraOptions::Describe(core::Schema<CameraOptions>& s) {
@@ -16,24 +18,51 @@ void CameraOptions::Describe(core::Schema<CameraOptions>& s) {
 }
 
 DisplacementField FieldOptions::At(double s, double cx, double cy) const {
-  if (center[0] != 0.0 || center[1] != 0.0) {
-    cx = center[0];
-    cy = center[1];
-  }
   if (kind == "rotation") return Rotation(s * angle, cx, cy);
   if (kind == "strain") return HomogeneousStrain(s * strain[0], s * strain[1], s * strain[2], cx, cy);
   if (kind == "sinusoid") return Sinusoid(s * amplitude, wavelength);
+  if (kind == "brazilian") return BrazilianDisc(cx, cy, radius, s * tensile_strain, poisson);
   return Translation(s * translation[0], s * translation[1]);
 }
 
 void FieldOptions::Describe(core::Schema<FieldOptions>& s) {
-  s.Field("kind", &FieldOptions::kind, "displacement field").OneOf({"translation", "rotation", "strain", "sinusoid"});
+  s.Field("kind", &FieldOptions::kind, "displacement field").OneOf({"translation", "rotation", "strain", "sinusoid", "brazilian"});
   s.Field("translation", &FieldOptions::translation, "rigid translation at the last frame").Unit("px");
   s.Field("angle", &FieldOptions::angle, "rotation at the last frame").Unit("rad");
   s.Field("strain", &FieldOptions::strain, "exx, eyy, exy at the last frame");
   s.Field("amplitude", &FieldOptions::amplitude, "sinusoid amplitude at the last frame").Unit("px");
   s.Field("wavelength", &FieldOptions::wavelength, "sinusoid wavelength").Unit("px").Above(0);
-  s.Field("center", &FieldOptions::center, "centre of rotation and strain; [0, 0]: the image centre").Unit("px");
+  s.Field("radius", &FieldOptions::radius, "brazilian: disc radius").Unit("px").Above(0);
+  s.Field("tensile_strain", &FieldOptions::tensile_strain, "brazilian: centre tensile stress over E at the last frame");
+  s.Field("poisson", &FieldOptions::poisson, "brazilian: Poisson's ratio").Min(0).Below(0.5);
+  s.Field("center", &FieldOptions::center, "centre of rotation, strain and the disc; [0, 0]: the image centre").Unit("px");
+}
+
+double CrackOptions::OpeningAt(int f, int frames) const {
+  if (!enabled || f < onset_frame) return 0.0;
+  if (frames - 1 <= onset_frame) return opening;
+  return opening_at_onset + (opening - opening_at_onset) * (f - onset_frame) / (frames - 1 - onset_frame);
+}
+
+void CrackOptions::Describe(core::Schema<CrackOptions>& s) {
+  s.Field("enabled", &CrackOptions::enabled, "open a crack along the vertical line through the field centre");
+  s.Field("onset_frame", &CrackOptions::onset_frame, "first frame with the crack open").Min(1);
+  s.Field("opening_at_onset", &CrackOptions::opening_at_onset, "opening at the onset frame").Unit("px").Above(0);
+  s.Field("opening", &CrackOptions::opening, "opening at the last frame").Unit("px").Above(0);
+  s.Field("length", &CrackOptions::length, "crack length, centred on the field centre; 0: the frame height").Unit("px").Min(0);
+  s.Field("intensity", &CrackOptions::intensity, "intensity seen in the gap (0 black, 1 full scale)").Min(0).Max(1);
+}
+
+std::array<double, 2> SpeckleSynthConfig::Centre() const {
+  if (field.center[0] != 0.0 || field.center[1] != 0.0) return field.center;
+  return {0.5 * (camera.width - 1), 0.5 * (camera.height - 1)};
+}
+
+void SpeckleSynthConfig::Validate(core::TableChecker& check) const {
+  if (crack.enabled && crack.onset_frame >= frames) {
+    check.Fail("crack", fmt::format("crack.onset_frame = {} is not a frame of the {}-frame sequence", crack.onset_frame, frames),
+               "onset_frame < frames");
+  }
 }
 
 void SpeckleSynthConfig::Describe(core::Schema<SpeckleSynthConfig>& s) {
@@ -41,6 +70,7 @@ void SpeckleSynthConfig::Describe(core::Schema<SpeckleSynthConfig>& s) {
   s.Field("frames", &SpeckleSynthConfig::frames, "frames including the reference").Min(2).Max(10000);
   s.Table("camera", &SpeckleSynthConfig::camera, "camera and pattern");
   s.Table("field", &SpeckleSynthConfig::field, "displacement field");
+  s.Table("crack", &SpeckleSynthConfig::crack, "a crack opening across the loaded diameter");
 }
 
 }  // namespace rocklab::dic

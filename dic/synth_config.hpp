@@ -25,16 +25,34 @@ struct CameraOptions {
 };
 
 struct FieldOptions {
-  std::string kind = "translation";  // translation, rotation, strain, sinusoid
+  std::string kind = "translation";  // translation, rotation, strain, sinusoid, brazilian
   std::array<double, 2> translation{};  // px at the last frame
   double angle = 0.0;                // rad at the last frame
   std::array<double, 3> strain{};    // exx, eyy, exy at the last frame
   double amplitude = 0.0;            // px, sinusoid along x
   double wavelength = 64.0;          // px
-  std::array<double, 2> center{};    // px; rotation and strain centre (default: image centre)
+  double radius = 100.0;             // px, brazilian: disc radius
+  double tensile_strain = 0.0;       // -, brazilian: sigma_t / E at the centre at the last frame
+  double poisson = 0.25;             // -, brazilian
+  std::array<double, 2> center{};    // px; rotation, strain and disc centre (default: image centre)
   // The field at fraction s (0..1) of its full size.
   DisplacementField At(double s, double cx, double cy) const;
   static void Describe(core::Schema<FieldOptions>& s);
+};
+
+// A crack along the vertical line through the field's centre (the disc's loaded diameter),
+// opening from `onset_frame` on: opening_at_onset px there, growing linearly to `opening` px
+// at the last frame.
+struct CrackOptions {
+  bool enabled = false;
+  int onset_frame = 1;
+  double opening_at_onset = 0.5;  // px
+  double opening = 2.0;           // px at the last frame
+  double length = 0.0;            // px, centred on the field centre; 0: the whole frame height
+  double intensity = 0.1;         // 0..1, what the camera sees in the gap
+  // The opening at frame f of a sequence of `frames` frames (0 before the onset).
+  double OpeningAt(int f, int frames) const;
+  static void Describe(core::Schema<CrackOptions>& s);
 };
 
 struct SpeckleSynthConfig {
@@ -42,7 +60,11 @@ struct SpeckleSynthConfig {
   int frames = 5;
   CameraOptions camera;
   FieldOptions field;
+  CrackOptions crack;
+  // The centre of rotation, strain, disc and crack: field.center, or the image centre.
+  std::array<double, 2> Centre() const;
   static void Describe(core::Schema<SpeckleSynthConfig>& s);
+  void Validate(core::TableChecker& check) const;
 };
 
 }  // namespace rocklab::dic

@@ -100,6 +100,8 @@ set_tests_properties(docs.config_keys.static PROPERTIES LABELS unit)
 add_executable(dic_tests
   dic/bspline_test.cpp
   dic/icgn_test.cpp
+  dic/speckle_test.cpp
+  dic/fields_test.cpp
   dic/tracker_test.cpp
 )
 target_link_libraries(dic_tests PRIVATE rocklab_dic rocklab_test_support GTest::gtest_main fmt::fmt)
@@ -117,3 +119,7 @@ add_test(NAME dic.cli.round_trip.strain
          COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DCASE=${PROJECT_SOURCE_DIR}/data_synthetic/dic/strain
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/dic_round_trip.cmake)
 set_tests_properties(dic.cli.round_trip.strain PROPERTIES LABELS regression)
+add_test(NAME dic.cli.round_trip.disc_crack
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DCASE=${PROJECT_SOURCE_DIR}/data_synthetic/dic/disc
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/dic_crack_round_trip.cmake)
+set_tests_properties(dic.cli.round_trip.disc_crack PROPERTIES LABELS regression)

@@ -12,7 +12,7 @@ execute_process(COMMAND ${EXE} --quiet dic track ${work}/frames/dic.toml --out $
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "dic track failed: ${rc}")
 endif()
-foreach(f fields.h5 gauges.csv summary.json eyy_last_frame.png)
+foreach(f fields.h5 gauges.csv summary.json eyy_frame_0005.png)
   if(NOT EXISTS ${work}/result/${f})
     message(FATAL_ERROR "missing ${f}")
   endif()
