@@ -53,9 +53,9 @@ void WriteFields(const core::OutputFolder& out, const dic::TrackResult& r, const
 }
 
 void RunTrack(const ConfigArgs& args, const AppContext& context) {
-  const auto config = core::LoadConfig<dic::DicConfig>(args.config);
-  const auto files = dic::ListFrames(config.images.folder, config.images.pattern);
-  const auto frames = dic::LoadFrames(files);
+  auto config = core::LoadConfig<dic::DicConfig>(args.config);
+  config.roi.LoadMask();
+  const auto frames = dic::LoadSequence(config.images);
   for (const int f : config.output.frames) {
     if (f < 0 || static_cast<std::size_t>(f) >= frames.size()) {
       throw core::InputError(core::Error{core::Location{args.config, 0, 0, "output.frames"},

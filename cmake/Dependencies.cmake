@@ -1,7 +1,7 @@
 # Every external dependency of rocklab, found in one place. All come from Debian packages
 # (scripts/deps.sh lists and installs them).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Ceres 2 REQUIRED)

@@ -533,6 +533,7 @@ concept Validated = requires(const T& t, TableChecker& c) { t.Validate(c); };
 template <class T>
 void Schema<T>::Parse(const toml::table& table, std::string_view prefix, T& obj,
                       ParseState& state) const {
+  const std::size_t errors_before = state.errors.size();
   for (const auto& field : fields_) {
     field->Parse(table.get(field->name()), table, prefix, obj, state);
   }
@@ -557,7 +558,8 @@ void Schema<T>::Parse(const toml::table& table, std::string_view prefix, T& obj,
     state.errors.Add(where, what);
   }
   if constexpr (Validated<T>) {
-    if (state.errors.empty()) {
+    // Cross-key rules once this table's own keys parsed cleanly (other tables' errors aside).
+    if (state.errors.size() == errors_before) {
       TableChecker checker(state.doc, table, std::string(prefix), state.errors);
       obj.Validate(checker);
     }

@@ -1,20 +1,53 @@
 #include "dic/config.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include <fmt/format.h>
+
+#include "core/error.hpp"
+#include "dic/image.hpp"
 
 namespace rocklab::dic {
 
 void ImagesOptions::Describe(core::Schema<ImagesOptions>& s) {
-  s.Field("folder", &ImagesOptions::folder, "folder of the frames, relative to the config").Required();
+  s.Field("folder", &ImagesOptions::folder, "folder of the frames, relative to the config");
+  s.Field("file", &ImagesOptions::file, "or one file: a multi-page TIFF or a video, relative to the config");
   s.Field("pattern", &ImagesOptions::pattern, "file name pattern (* and ?), natural sort order").NonEmpty();
   s.Field("frame_rate", &ImagesOptions::frame_rate, "camera frame rate").Unit("1/s").Required().Above(0);
   s.Field("time_of_first_frame", &ImagesOptions::time_of_first_frame, "time of frame 0 on the gauge clock").Unit("s");
 }
 
+void ImagesOptions::Validate(core::TableChecker& check) const {
+  if (folder.empty() == file.empty()) {
+    check.Fail(folder.empty() ? "folder" : "file",
+               folder.empty() ? "missing key 'images.folder' (or 'images.file')" : "both 'images.folder' and 'images.file' given",
+               "either folder (with pattern) or file");
+  }
+}
+
+void RoiOptions::LoadMask() {
+  if (shape != RoiShape::kMask) return;
+  const Image m = LoadImage(mask);
+  mask_width_ = m.width;
+  mask_height_ = m.height;
+  mask_pixels_.resize(m.pixels.size());
+  std::size_t inside = 0;
+  for (std::size_t i = 0; i < m.pixels.size(); ++i) inside += mask_pixels_[i] = m.pixels[i] > 0;
+  if (inside == 0) {
+    throw core::InputError(core::Error{core::Location{mask.string(), 0, 0, "roi.mask"}, "the mask has no nonzero pixel",
+                                       "an image whose nonzero pixels mark the region of interest"});
+  }
+}
+
 bool RoiOptions::Contains(double x, double y) const {
   switch (shape) {
+    case RoiShape::kMask: {
+      ROCKLAB_CHECK(!mask_pixels_.empty(), "RoiOptions::LoadMask was not called");
+      const auto i = static_cast<long>(std::lround(x)), j = static_cast<long>(std::lround(y));
+      if (i < 0 || j < 0 || i >= mask_width_ || j >= mask_height_) return false;
+      return mask_pixels_[static_cast<std::size_t>(j * mask_width_ + i)] != 0;
+    }
     case RoiShape::kCircle:
       return (x - center[0]) * (x - center[0]) + (y - center[1]) * (y - center[1]) <= radius * radius;
     case RoiShape::kRectangle:
@@ -37,6 +70,17 @@ std::array<double, 4> RoiOptions::BoundingBox() const {
     return {center[0] - radius, center[1] - radius, center[0] + radius, center[1] + radius};
   }
   if (shape == RoiShape::kRectangle) return {corner[0], corner[1], corner[0] + size[0], corner[1] + size[1]};
+  if (shape == RoiShape::kMask) {
+    ROCKLAB_CHECK(!mask_pixels_.empty(), "RoiOptions::LoadMask was not called");
+    std::array<double, 4> b = {1e300, 1e300, -1e300, -1e300};
+    for (int j = 0; j < mask_height_; ++j) {
+      for (int i = 0; i < mask_width_; ++i) {
+        if (!mask_pixels_[static_cast<std::size_t>(j * mask_width_ + i)]) continue;
+        b = {std::min(b[0], 1.0 * i), std::min(b[1], 1.0 * j), std::max(b[2], 1.0 * i), std::max(b[3], 1.0 * j)};
+      }
+    }
+    return b;
+  }
   std::array<double, 4> b = {points[0][0], points[0][1], points[0][0], points[0][1]};
   for (const auto& p : points) {
     b[0] = std::min(b[0], p[0]);
@@ -54,6 +98,7 @@ void RoiOptions::Describe(core::Schema<RoiOptions>& s) {
   s.Field("corner", &RoiOptions::corner, "rectangle top-left corner").Unit("px");
   s.Field("size", &RoiOptions::size, "rectangle width and height").Unit("px").Min(0);
   s.Field("points", &RoiOptions::points, "polygon vertices").Unit("px");
+  s.Field("mask", &RoiOptions::mask, "mask image (nonzero: inside), relative to the config");
 }
 
 void RoiOptions::Validate(core::TableChecker& check) const {
@@ -62,6 +107,7 @@ void RoiOptions::Validate(core::TableChecker& check) const {
     check.Fail("size", "missing key 'roi.size'", "a rectangle needs size = [width, height] > 0 (px)");
   }
   if (shape == RoiShape::kPolygon && points.size() < 3) check.Fail("points", "roi.points has fewer than 3 vertices", "a polygon");
+  if (shape == RoiShape::kMask && mask.empty()) check.Fail("mask", "missing key 'roi.mask'", "a mask image file for shape \"mask\"");
 }
 
 void CorrelationOptions::Describe(core::Schema<CorrelationOptions>& s) {
@@ -87,6 +133,7 @@ void CrackDetectOptions::Describe(core::Schema<CrackDetectOptions>& s) {
   s.Field("enabled", &CrackDetectOptions::enabled, "detect the crack onset");
   s.Field("jump", &CrackDetectOptions::jump, "neighbour displacement difference off its local median that flags a crack").Unit("px").Above(0);
   s.Field("decorrelation", &CrackDetectOptions::decorrelation, "1 - ZNCC above this multiple of the frame's median flags a point").Above(1);
+  s.Field("min_decorrelation", &CrackDetectOptions::min_decorrelation, "and 1 - ZNCC above this").Above(0).Below(1);
   s.Field("min_length", &CrackDetectOptions::min_length, "extent of a connected cluster of flagged points that makes a crack").Unit("px").Above(0);
 }
 

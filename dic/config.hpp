@@ -2,6 +2,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -11,16 +12,18 @@
 
 namespace rocklab::dic {
 
-enum class RoiShape { kCircle, kRectangle, kPolygon };
+enum class RoiShape { kCircle, kRectangle, kPolygon, kMask };
 enum class ReferencePolicy { kFixed, kIncremental, kAuto };
 enum class Interpolation { kBSpline5, kBSpline3, kBicubic, kBilinear };
 
 struct ImagesOptions {
   std::filesystem::path folder;          // relative to the config
+  std::filesystem::path file;            // or: a multi-page TIFF or a video
   std::string pattern = "*.png";         // natural sort order; frame 0 is the reference
   double frame_rate = 0.0;               // frames per second
   double time_of_first_frame = 0.0;      // s on the gauge clock
   static void Describe(core::Schema<ImagesOptions>& s);
+  void Validate(core::TableChecker& check) const;
 };
 
 struct RoiOptions {
@@ -30,19 +33,26 @@ struct RoiOptions {
   std::array<double, 2> corner{};                 // px, rectangle top-left
   std::array<double, 2> size{};                   // px, rectangle width and height
   std::vector<std::array<double, 2>> points;      // px, polygon vertices
+  std::filesystem::path mask;                     // image: nonzero pixels are inside
+  // Reads the mask image (shape "mask"); InputError when it is unreadable or empty.
+  void LoadMask();
   bool Contains(double x, double y) const;
   // [x0, y0, x1, y1] px of the shape.
   std::array<double, 4> BoundingBox() const;
   static void Describe(core::Schema<RoiOptions>& s);
   void Validate(core::TableChecker& check) const;
+
+ private:
+  std::vector<std::uint8_t> mask_pixels_;
+  int mask_width_ = 0, mask_height_ = 0;
 };
 
 struct CorrelationOptions {
   int subset_radius = 10;            // px (21 x 21 subsets)
   int step = 5;                      // px between points
   int shape_function = 1;            // 1: affine, 2: quadratic
-  Interpolation interpolation = Interpolation::kBSpline5;
-  double prefilter_sigma = 0.0;      // px, Gaussian prefilter of the frames; 0: none
+  Interpolation interpolation = Interpolation::kBSpline3;  // on the trade table's Pareto front (docs/dic.md)
+  double prefilter_sigma = 0.8;      // px, Gaussian prefilter of the frames; 0: none
   ReferencePolicy reference = ReferencePolicy::kFixed;
   double update_zncc = 0.95;         // -, auto: move the reference when the median ZNCC falls below
   double tolerance = 1e-4;           // px, IC-GN stops when the update is smaller
@@ -60,6 +70,7 @@ struct CrackDetectOptions {
   bool enabled = true;
   double jump = 0.1;          // px, a neighbour difference departing this far from its local median
   double decorrelation = 20;  // -, 1 - ZNCC above this multiple of the frame's median flags a point
+  double min_decorrelation = 1e-3;  // -, ... and above this (ZNCC below 0.999)
   double min_length = 25.0;   // px, extent of a flagged cluster that makes a crack
   static void Describe(core::Schema<CrackDetectOptions>& s);
 };
@@ -93,10 +104,11 @@ struct DicConfig {
 
 template <>
 struct rocklab::core::EnumNames<rocklab::dic::RoiShape> {
-  static constexpr std::array<std::pair<rocklab::dic::RoiShape, std::string_view>, 3> kValues{
+  static constexpr std::array<std::pair<rocklab::dic::RoiShape, std::string_view>, 4> kValues{
       {{rocklab::dic::RoiShape::kCircle, "circle"},
        {rocklab::dic::RoiShape::kRectangle, "rectangle"},
-       {rocklab::dic::RoiShape::kPolygon, "polygon"}}};
+       {rocklab::dic::RoiShape::kPolygon, "polygon"},
+       {rocklab::dic::RoiShape::kMask, "mask"}}};
 };
 template <>
 struct rocklab::core::EnumNames<rocklab::dic::ReferencePolicy> {

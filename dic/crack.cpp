@@ -42,7 +42,7 @@ CrackResult DetectCrack(const TrackResult& t, const CrackDetectOptions& o) {
     const double typical = residual.empty() ? 0.0 : Median(residual);
     for (std::size_t k = 0; k < n; ++k) {
       const bool reference_ok = t.in_roi[k] && t.status[k] == PointStatus::kOk;
-      const bool torn = ok(k) && 1.0 - t.zncc[base + k] > o.decorrelation * typical;
+      const bool torn = ok(k) && 1.0 - t.zncc[base + k] > std::max(o.decorrelation * typical, o.min_decorrelation);
       flag[k] = reference_ok && (LostCorrelation(t.status[base + k]) || torn);
     }
     // Neighbour differences along x (di = 1) and along y (dj = 1).

@@ -6,8 +6,9 @@
 //   - it correlated in the reference but has lost correlation (low ZNCC, no convergence, or
 //     lost when the reference moved), or
 //   - it still matches, but decorrelated: 1 - ZNCC above `decorrelation` times the frame's
-//     median of 1 - ZNCC (a torn pattern raises it by orders of magnitude, while noise, strain
-//     and interpolation spread it by a factor under 10 across a frame), or
+//     median of 1 - ZNCC and above `min_decorrelation` (a torn pattern raises it by orders of
+//     magnitude, to 0.03 at a 0.5 px opening on 12-bit frames; noise, strain and interpolation
+//     spread it by a factor under 100 across an uncracked frame and keep it under 2e-4), or
 //   - the displacement difference to a grid neighbour departs from the local median of the
 //     same neighbour differences (over 11 x 5 pairs along the pair's direction) by more than
 //     `jump` px in u or v: a continuous field, however strained, changes its neighbour

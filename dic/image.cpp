@@ -1,29 +1,25 @@
 #include "dic/image.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 
 #include <fmt/format.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 
 namespace rocklab::dic {
 
-Image LoadImage(const std::filesystem::path& path) {
-  const std::string name = path.string();
-  if (!std::filesystem::exists(path)) {
-    throw core::InputError(core::Error{core::Location{name, 0, 0, {}}, "missing frame", "an existing image file"});
-  }
-  cv::Mat m = cv::imread(name, cv::IMREAD_UNCHANGED);
-  if (m.empty()) {
-    throw core::InputError(core::Error{core::Location{name, 0, 0, {}}, "unreadable frame",
-                                       "an 8- or 16-bit PNG, TIFF or BMP image"});
-  }
+namespace {
+
+// An 8- or 16-bit, grey or colour matrix as a full-depth grey Image; `where` names it in errors.
+Image FromMat(cv::Mat m, const std::string& where) {
   if (m.depth() != CV_8U && m.depth() != CV_16U) {
-    throw core::InputError(core::Error{core::Location{name, 0, 0, {}}, "frame with floating-point or signed samples",
+    throw core::InputError(core::Error{core::Location{where, 0, 0, {}}, "frame with floating-point or signed samples",
                                        "8- or 16-bit unsigned samples"});
   }
   Image image;
@@ -39,6 +35,62 @@ Image LoadImage(const std::filesystem::path& path) {
   image.height = f.rows;
   image.pixels.assign(f.begin<float>(), f.end<float>());
   return image;
+}
+
+}  // namespace
+
+Image LoadImage(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  if (!std::filesystem::exists(path)) {
+    throw core::InputError(core::Error{core::Location{name, 0, 0, {}}, "missing frame", "an existing image file"});
+  }
+  cv::Mat m = cv::imread(name, cv::IMREAD_UNCHANGED);
+  if (m.empty()) {
+    throw core::InputError(core::Error{core::Location{name, 0, 0, {}}, "unreadable frame",
+                                       "an 8- or 16-bit PNG, TIFF or BMP image"});
+  }
+  return FromMat(m, name);
+}
+
+std::vector<Image> LoadSequenceFile(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  if (!std::filesystem::exists(path)) {
+    throw core::InputError(core::Error{core::Location{name, 0, 0, "images.file"}, "missing sequence file",
+                                       "an existing multi-page TIFF or video"});
+  }
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::vector<Image> frames;
+  if (ext == ".tif" || ext == ".tiff") {
+    std::vector<cv::Mat> pages;
+    if (!cv::imreadmulti(name, pages, cv::IMREAD_UNCHANGED) || pages.empty()) {
+      throw core::InputError(core::Error{core::Location{name, 0, 0, "images.file"}, "unreadable TIFF", "a multi-page 8- or 16-bit TIFF"});
+    }
+    for (std::size_t i = 0; i < pages.size(); ++i) frames.push_back(FromMat(pages[i], fmt::format("{} page {}", name, i)));
+  } else {
+    cv::VideoCapture video(name);
+    if (!video.isOpened()) {
+      throw core::InputError(core::Error{core::Location{name, 0, 0, "images.file"}, "unreadable video",
+                                         "a video OpenCV can decode (AVI, MP4, ...) or a multi-page TIFF"});
+    }
+    cv::Mat m;
+    while (video.read(m)) frames.push_back(FromMat(m.clone(), fmt::format("{} frame {}", name, frames.size())));
+  }
+  if (frames.size() < 2) {
+    throw core::InputError(core::Error{core::Location{name, 0, 0, "images.file"},
+                                       fmt::format("{} frame(s) in the file", frames.size()), "a reference frame and at least one more"});
+  }
+  for (std::size_t i = 1; i < frames.size(); ++i) {
+    const Image& a = frames.front();
+    const Image& b = frames[i];
+    if (b.width != a.width || b.height != a.height || b.bit_depth != a.bit_depth) {
+      throw core::InputError(core::Error{
+          core::Location{name, 0, 0, "images.file"},
+          fmt::format("frame {} of {}x{} px, {} bit", i, b.width, b.height, b.bit_depth),
+          fmt::format("the size and depth of frame 0 ({}x{} px, {} bit)", a.width, a.height, a.bit_depth)});
+    }
+  }
+  return frames;
 }
 
 void SaveImage(const Image& image, const std::filesystem::path& path) {

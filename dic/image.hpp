@@ -24,6 +24,11 @@ struct Image {
 
 Image LoadImage(const std::filesystem::path& path);
 
+// A multi-page TIFF (every page at its depth) or a video (through OpenCV's FFmpeg backend:
+// 8-bit frames) as a frame sequence; InputError when missing, unreadable or shorter than two
+// frames, or when a page differs in size or depth from the first.
+std::vector<Image> LoadSequenceFile(const std::filesystem::path& path);
+
 // Writes an image as 8- or 16-bit PNG (values rounded and clamped to the depth's range).
 void SaveImage(const Image& image, const std::filesystem::path& path);
 

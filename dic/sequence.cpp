@@ -89,4 +89,9 @@ std::vector<Image> LoadFrames(const std::vector<std::filesystem::path>& files) {
   return frames;
 }
 
+std::vector<Image> LoadSequence(const ImagesOptions& images) {
+  if (!images.file.empty()) return LoadSequenceFile(images.file);
+  return LoadFrames(ListFrames(images.folder, images.pattern));
+}
+
 }  // namespace rocklab::dic

@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "dic/config.hpp"
 #include "dic/image.hpp"
 
 namespace rocklab::dic {
@@ -22,5 +23,8 @@ std::vector<std::filesystem::path> ListFrames(const std::filesystem::path& folde
 // Loads every frame; a frame that differs in size or bit depth from frame 0 is an InputError
 // naming it.
 std::vector<Image> LoadFrames(const std::vector<std::filesystem::path>& files);
+
+// The frames the [images] table names: a folder and pattern, or one file.
+std::vector<Image> LoadSequence(const ImagesOptions& images);
 
 }  // namespace rocklab::dic

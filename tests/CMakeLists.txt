@@ -102,9 +102,11 @@ add_executable(dic_tests
   dic/icgn_test.cpp
   dic/speckle_test.cpp
   dic/fields_test.cpp
+  dic/sequence_file_test.cpp
   dic/tracker_test.cpp
 )
-target_link_libraries(dic_tests PRIVATE rocklab_dic rocklab_test_support GTest::gtest_main fmt::fmt)
+target_link_libraries(dic_tests PRIVATE rocklab_dic rocklab_test_support GTest::gtest_main fmt::fmt ${OpenCV_LIBS})
+target_include_directories(dic_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 rocklab_warnings(dic_tests)
 gtest_discover_tests(dic_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 foreach(kind dic synth-speckle)

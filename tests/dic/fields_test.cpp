@@ -73,7 +73,9 @@ TEST(Fields, BrazilianDiscFieldWithinTwoHundredthsOfAPixel) {
 // quadratic field u = kappa (x - c)^2 / 2, v = kappa (y - c)^2 / 2 with kappa = 1e-3 / px. An
 // affine subset fits the parabola over its (2r+1) pixels, so its centre value carries the mean
 // of kappa dx^2 / 2 over dx = -r..r, kappa r (r + 1) / 6 = 0.0183 px at r = 10; the quadratic
-// shape function represents the field exactly.
+// shape function represents the field exactly. No prefilter: blurring frames whose strain
+// varies this much (6.5 % at the ROI's edge, 1 % across a subset) is not the same as warping
+// the blurred reference (measured worst 0.027 px with the 0.8 px prefilter).
 TEST(Fields, SecondOrderShapeFunctionFollowsCurvature) {
   SpeckleOptions o = TwelveBitCamera(200);
   o.noise = 0;
@@ -87,6 +89,7 @@ TEST(Fields, SecondOrderShapeFunctionFollowsCurvature) {
   for (const int order : {1, 2}) {
     DicConfig c = DiscConfig(100, 100, 70);
     c.correlation.shape_function = order;
+    c.correlation.prefilter_sigma = 0.0;
     const TrackResult r = Track(c, frames, progress);
     const std::size_t n = r.points();
     double mean = 0, worst = 0;
@@ -224,8 +227,9 @@ TEST(Fields, AutoReferenceFollowsADecorrelatingPattern) {
 }
 
 // The same bookkeeping without the structured noise: a clean translation of 0.4 px a frame. At
-// the default threshold `auto` never moves the reference; at update_zncc = 0.99999 it moves it
-// every frame and must then agree with `incremental`, and both with the truth.
+// the default threshold `auto` never moves the reference; at update_zncc = 0.9999999 it moves it
+// every frame and must then agree with `incremental`, and both with the truth (the prefiltered
+// 12-bit frames match with 1 - ZNCC of about 1.5e-6).
 TEST(Fields, AutoReferenceAccumulatesLikeIncremental) {
   const SpecklePattern pattern(TwelveBitCamera(120));
   std::vector<Image> frames;
@@ -237,7 +241,7 @@ TEST(Fields, AutoReferenceAccumulatesLikeIncremental) {
   c.correlation.reference = ReferencePolicy::kAuto;
   const TrackResult quiet = Track(c, frames, progress);
   EXPECT_EQ(quiet.reference_frame.back(), 0);
-  c.correlation.update_zncc = 0.99999;
+  c.correlation.update_zncc = 0.9999999;
   const TrackResult every = Track(c, frames, progress);
   EXPECT_EQ(every.reference_frame.back(), count - 2);
   c.correlation.reference = ReferencePolicy::kIncremental;

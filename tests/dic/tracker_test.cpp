@@ -181,7 +181,9 @@ TEST(Track, IncrementalReferenceOver100FramesDriftsLessThanFiveHundredthsOfAPixe
   c.roi.corner = {30, 30};
   c.roi.size = {40, 40};
   c.correlation.step = 10;
-  c.correlation.reference = ReferencePolicy::kIncremental;  // quintic: the cubic's 0.0006 px a step adds up to 0.06
+  c.correlation.reference = ReferencePolicy::kIncremental;
+  c.correlation.interpolation = Interpolation::kBSpline5;  // the cubic's 0.0004-0.0006 px a step add up to 0.04-0.06
+  c.correlation.prefilter_sigma = 0.0;
   core::NullProgress progress;
   const TrackResult r = Track(c, frames, progress);
   const std::size_t n = r.points();

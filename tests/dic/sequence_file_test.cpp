@@ -1,0 +1,131 @@
+// Frame sequences from one file (multi-page TIFF, video) and ROIs from a mask image.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "core/config.hpp"
+#include "core/error.hpp"
+#include "dic/config.hpp"
+#include "dic/sequence.hpp"
+#include "dic/speckle.hpp"
+#include "tests/support/temp_dir.hpp"
+
+namespace rocklab::dic {
+namespace {
+
+cv::Mat ToMat16(const Image& image) {
+  cv::Mat m(image.height, image.width, CV_16UC1);
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) m.at<std::uint16_t>(y, x) = static_cast<std::uint16_t>(image.at(x, y));
+  }
+  return m;
+}
+
+// A 12-bit sequence stored as one multi-page 16-bit TIFF keeps every page at full depth.
+TEST(SequenceFile, MultiPageTiffAtFullDepth) {
+  testing::TempDir dir;
+  SpeckleOptions o;
+  o.width = o.height = 48;
+  o.bit_depth = 16;
+  o.full_scale = 4095;
+  const SpecklePattern pattern(o);
+  std::vector<Image> truth;
+  std::vector<cv::Mat> pages;
+  for (int f = 0; f < 3; ++f) {
+    truth.push_back(pattern.Render(Translation(0.3 * f, 0), static_cast<std::uint64_t>(f)));
+    pages.push_back(ToMat16(truth.back()));
+  }
+  ASSERT_TRUE(cv::imwritemulti((dir / "seq.tif").string(), pages));
+  ImagesOptions images;
+  images.file = dir / "seq.tif";
+  const std::vector<Image> frames = LoadSequence(images);
+  ASSERT_EQ(frames.size(), 3u);
+  for (std::size_t f = 0; f < 3; ++f) {
+    EXPECT_EQ(frames[f].bit_depth, 16);
+    EXPECT_EQ(frames[f].pixels, truth[f].pixels);
+  }
+  // One page is not a sequence; a text file is not a TIFF; a missing file is named.
+  ASSERT_TRUE(cv::imwrite((dir / "one.tif").string(), pages[0]));
+  images.file = dir / "one.tif";
+  EXPECT_THROW(LoadSequence(images), core::InputError);
+  std::ofstream(dir / "bad.tif") << "not a tiff";
+  images.file = dir / "bad.tif";
+  EXPECT_THROW(LoadSequence(images), core::InputError);
+  images.file = dir / "none.avi";
+  try {
+    LoadSequence(images);
+    FAIL();
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("none.avi"), std::string::npos) << e.what();
+  }
+}
+
+// A video (Motion JPEG in AVI, which OpenCV writes itself) reads back frame by frame.
+TEST(SequenceFile, VideoFrames) {
+  testing::TempDir dir;
+  const std::string path = (dir / "seq.avi").string();
+  cv::VideoWriter writer(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10.0, cv::Size(64, 48), false);
+  if (!writer.isOpened()) GTEST_SKIP() << "this OpenCV build cannot write Motion-JPEG AVI files";
+  SpeckleOptions o;
+  o.width = 64;
+  o.height = 48;
+  const SpecklePattern pattern(o);
+  for (int f = 0; f < 4; ++f) {
+    const Image image = pattern.Render(Translation(0.5 * f, 0), static_cast<std::uint64_t>(f));
+    cv::Mat m(image.height, image.width, CV_8UC1);
+    for (int y = 0; y < image.height; ++y) {
+      for (int x = 0; x < image.width; ++x) m.at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(image.at(x, y));
+    }
+    writer.write(m);
+  }
+  writer.release();
+  ImagesOptions images;
+  images.file = dir / "seq.avi";
+  const std::vector<Image> frames = LoadSequence(images);
+  ASSERT_EQ(frames.size(), 4u);
+  EXPECT_EQ(frames[0].width, 64);
+  EXPECT_EQ(frames[0].height, 48);
+  EXPECT_EQ(frames[0].bit_depth, 8);
+}
+
+// roi.shape = "mask": the nonzero pixels of an image; the bounding box is theirs.
+TEST(RoiMask, NonzeroPixelsAreInside) {
+  testing::TempDir dir;
+  Image mask;
+  mask.width = 40;
+  mask.height = 30;
+  mask.pixels.assign(40 * 30, 0.0f);
+  for (int y = 5; y <= 20; ++y) {
+    for (int x = 10; x <= 30; ++x) mask.at(x, y) = 255.0f;
+  }
+  SaveImage(mask, dir / "mask.png");
+  std::ofstream(dir / "dic.toml") << "[images]\nfolder = \"frames\"\nframe_rate = 1e5\n[roi]\nshape = \"mask\"\nmask = \"mask.png\"\n";
+  DicConfig c = core::LoadConfig<DicConfig>(dir / "dic.toml");
+  c.roi.LoadMask();
+  EXPECT_TRUE(c.roi.Contains(10, 5));
+  EXPECT_TRUE(c.roi.Contains(30.4, 20.4));
+  EXPECT_FALSE(c.roi.Contains(9, 12));
+  EXPECT_FALSE(c.roi.Contains(31, 12));
+  const auto box = c.roi.BoundingBox();
+  EXPECT_EQ(box[0], 10);
+  EXPECT_EQ(box[1], 5);
+  EXPECT_EQ(box[2], 30);
+  EXPECT_EQ(box[3], 20);
+  // Neither folder nor file, or a mask shape without its file: config errors.
+  std::ofstream(dir / "bad.toml") << "[images]\nframe_rate = 1e5\n[roi]\nshape = \"mask\"\n";
+  try {
+    core::LoadConfig<DicConfig>(dir / "bad.toml");
+    FAIL();
+  } catch (const core::InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("images.folder"), std::string::npos) << what;
+    EXPECT_NE(what.find("roi.mask"), std::string::npos) << what;
+  }
+}
+
+}  // namespace
+}  // namespace rocklab::dic
