@@ -1,5 +1,6 @@
 // DIC throughput: points per second matching a 512 x 512 8-bit frame with 21 x 21 subsets at
-// step 5 (the peers' test case in issue 4), for each interpolation, on one and two threads.
+// step 5 (the peers' test case in issue 4), for each interpolation, on one and two threads;
+// and the whole tracker over a short sequence.
 // Each point is prepared (reference gradients, Hessian) and matched from the previous frame's
 // warp, as the tracker does on every frame after the first.
 #include <benchmark/benchmark.h>
@@ -10,6 +11,7 @@
 #include "dic/bspline.hpp"
 #include "dic/icgn.hpp"
 #include "dic/speckle.hpp"
+#include "dic/tracker.hpp"
 
 namespace {
 
@@ -64,6 +66,34 @@ void BM_MatchPoints(benchmark::State& state) {
   state.counters["iterations_per_point"] =
       static_cast<double>(iterations) / static_cast<double>(state.iterations() * static_cast<std::int64_t>(points.size()));
 }
+// The whole tracker with the default config (cubic B-spline, 0.8 px prefilter, fixed reference)
+// on 6 frames of 512 x 512 under growing strain: points x frames per second, including the
+// per-frame prefilter, spline coefficients, propagation and strains.
+void BM_TrackSequence(benchmark::State& state) {
+  SpeckleOptions o;
+  o.width = o.height = 512;
+  o.noise = 2.0;
+  const SpecklePattern p(o);
+  std::vector<Image> frames;
+  for (int f = 0; f < 6; ++f) frames.push_back(p.Render(HomogeneousStrain(4e-4 * f, -1.2e-4 * f, 0, 256, 256), static_cast<std::uint64_t>(f)));
+  DicConfig c;
+  c.images.frame_rate = 1e5;
+  c.roi.shape = RoiShape::kRectangle;
+  c.roi.corner = {20, 20};
+  c.roi.size = {470, 470};
+  omp_set_num_threads(static_cast<int>(state.range(0)));
+  rocklab::core::NullProgress progress;
+  std::size_t points = 0;
+  for (auto _ : state) {
+    const TrackResult r = Track(c, frames, progress);
+    points = r.points();
+    benchmark::DoNotOptimize(r.u.data());
+  }
+  omp_set_num_threads(2);
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(points * 5));
+}
+BENCHMARK(BM_TrackSequence)->Name("TrackSequence/default/threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
 BENCHMARK(BM_MatchPoints<BSpline3>)->Name("MatchPoints/bspline3/threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MatchPoints<BSpline5>)->Name("MatchPoints/bspline5/threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 

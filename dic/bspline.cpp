@@ -1,5 +1,6 @@
 #include "dic/bspline.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <initializer_list>
 
@@ -40,11 +41,55 @@ void Prefilter(double* c, int n, int stride, std::initializer_list<double> poles
   for (double z : poles) PrefilterPole(c, n, stride, z);
 }
 
+// The same pole pass on the columns x0 .. x0 + w - 1 of an image `width` wide and n high at
+// once, as sweeps along the rows (contiguous in memory, vectorised across the columns).
+void PrefilterPoleColumns(double* c, int width, int n, double z, int x0, int count) {
+  const std::size_t w = static_cast<std::size_t>(count);
+  const auto row = [c, width, x0](int i) { return c + static_cast<std::size_t>(i) * width + x0; };
+  std::vector<double> sum(row(0), row(0) + w);
+  const double z2n = std::pow(z, 2 * n - 2), zn = std::pow(z, n - 1);
+  for (std::size_t x = 0; x < w; ++x) sum[x] += zn * row(n - 1)[x];
+  double zk = z, zr = z2n / z;
+  for (int k = 1; k <= n - 2; ++k) {
+    const double f = zk + zr;
+    const double* r = row(k);
+    for (std::size_t x = 0; x < w; ++x) sum[x] += f * r[x];
+    zk *= z;
+    zr /= z;
+  }
+  for (std::size_t x = 0; x < w; ++x) row(0)[x] = sum[x] / (1 - z2n);
+  for (int i = 1; i < n; ++i) {
+    double* r = row(i);
+    const double* p = row(i - 1);
+    for (std::size_t x = 0; x < w; ++x) r[x] += z * p[x];
+  }
+  const double g = z / (z * z - 1);
+  for (std::size_t x = 0; x < w; ++x) row(n - 1)[x] = g * (row(n - 1)[x] + z * row(n - 2)[x]);
+  for (int i = n - 2; i >= 0; --i) {
+    double* r = row(i);
+    const double* q = row(i + 1);
+    for (std::size_t x = 0; x < w; ++x) r[x] = z * (q[x] - r[x]);
+  }
+}
+
 // The image's spline coefficients: every row, then every column, prefiltered.
 std::vector<double> Coefficients(const Image& image, std::initializer_list<double> poles) {
   std::vector<double> c(image.pixels.begin(), image.pixels.end());
+#pragma omp parallel for schedule(static)
   for (int y = 0; y < image.height; ++y) Prefilter(c.data() + static_cast<std::size_t>(y) * image.width, image.width, 1, poles);
-  for (int x = 0; x < image.width; ++x) Prefilter(c.data() + x, image.height, image.width, poles);
+  if (image.height > 1) {
+    double lambda = 1.0;
+    for (double z : poles) lambda *= (1 - z) * (1 - 1 / z);
+  #pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < c.size(); ++i) c[i] *= lambda;
+    constexpr int kBlock = 64;  // columns per task: 512 bytes of each row
+    const int blocks = (image.width + kBlock - 1) / kBlock;
+#pragma omp parallel for schedule(static)
+    for (int b = 0; b < blocks; ++b) {
+      const int x0 = b * kBlock, count = std::min(kBlock, image.width - x0);
+      for (double z : poles) PrefilterPoleColumns(c.data(), image.width, image.height, z, x0, count);
+    }
+  }
   return c;
 }
 

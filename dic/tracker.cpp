@@ -16,6 +16,9 @@ namespace rocklab::dic {
 
 namespace {
 
+// Matched points whose neighbours are propagated to together (in parallel).
+constexpr int kBatch = 32;
+
 Image Prefiltered(const Image& image, double sigma) {
   if (sigma <= 0) return image;
   Image out = image;
@@ -192,7 +195,10 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
         done[k] = results[k].status == PointStatus::kOk;
       }
     }
-    // Reliability-guided propagation into every point not matched yet, from seeds if needed.
+    // Reliability-guided propagation into every point not matched yet, from seeds if needed:
+    // the best-correlated matched points (a batch of them, highest ZNCC first) hand their
+    // warps, re-expanded about each neighbour, to their untried neighbours, which are matched
+    // in parallel and join the queue.
     ReferenceSubset subset(*cur_ref, icgn);
     using Entry = std::pair<double, std::size_t>;
     std::priority_queue<Entry> queue;
@@ -200,25 +206,39 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
       if (done[k]) queue.push({results[k].zncc, k});
     }
     const double gx = r.origin_x + 0.5 * (r.cols - 1) * r.step, gy = r.origin_y + 0.5 * (r.rows - 1) * r.step;
+    std::vector<std::pair<std::size_t, std::size_t>> batch;  // (point, parent)
     for (int seeds = 0; seeds < 64; ++seeds) {
       while (!queue.empty()) {
-        const std::size_t k = queue.top().second;
-        queue.pop();
-        const int i = static_cast<int>(k % static_cast<std::size_t>(r.cols));
-        const int j = static_cast<int>(k / static_cast<std::size_t>(r.cols));
-        const int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
-        for (int d = 0; d < 4; ++d) {
-          const int ni = i + di[d], nj = j + dj[d];
-          if (ni < 0 || nj < 0 || ni >= r.cols || nj >= r.rows) continue;
-          const std::size_t q = static_cast<std::size_t>(nj) * r.cols + ni;
-          if (done[q] || tried[q] || !trackable(q)) continue;
-          tried[q] = 1;
-          subset.Reset(cx[q], cy[q]);
-          results[q] = subset.Match(*spline, Recentred(results[k].warp, cx[q] - cx[k], cy[q] - cy[k]));
-          if (results[q].status == PointStatus::kOk) {
-            done[q] = 1;
-            queue.push({results[q].zncc, q});
+        batch.clear();
+        for (int popped = 0; popped < kBatch && !queue.empty(); ++popped) {
+          const std::size_t k = queue.top().second;
+          queue.pop();
+          const int i = static_cast<int>(k % static_cast<std::size_t>(r.cols));
+          const int j = static_cast<int>(k / static_cast<std::size_t>(r.cols));
+          const int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
+          for (int d = 0; d < 4; ++d) {
+            const int ni = i + di[d], nj = j + dj[d];
+            if (ni < 0 || nj < 0 || ni >= r.cols || nj >= r.rows) continue;
+            const std::size_t q = static_cast<std::size_t>(nj) * r.cols + ni;
+            if (done[q] || tried[q] || !trackable(q)) continue;
+            tried[q] = 1;
+            batch.push_back({q, k});
           }
+        }
+#pragma omp parallel
+        {
+          ReferenceSubset local(*cur_ref, icgn);
+#pragma omp for schedule(dynamic, 4)
+          for (std::size_t b = 0; b < batch.size(); ++b) {
+            const auto [q, k] = batch[b];
+            local.Reset(cx[q], cy[q]);
+            results[q] = local.Match(*spline, Recentred(results[k].warp, cx[q] - cx[k], cy[q] - cy[k]));
+          }
+        }
+        for (const auto& [q, k] : batch) {
+          if (results[q].status != PointStatus::kOk) continue;
+          done[q] = 1;
+          queue.push({results[q].zncc, q});
         }
       }
       // A new seed: the untried trackable point nearest the grid centre.
