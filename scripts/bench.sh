@@ -13,3 +13,8 @@ for exe in "$build"/bench/*_bench; do
   "$exe" --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
          --benchmark_min_time=0.2 "$@" | tee "$here/docs/bench/$name.txt"
 done
+# The DIC trade table (a plain program: one pass, about 6 minutes).
+if [ -x "$build/bench/dic_trade" ]; then
+  echo "== dic_trade"
+  "$build/bench/dic_trade" | tee "$here/docs/bench/dic_trade.txt"
+fi

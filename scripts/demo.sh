@@ -27,6 +27,10 @@ echo
 echo "== DIC: synthetic 12-bit speckle sequence, exx 0.5 %, eyy -0.15 % (data_synthetic/dic/strain)"
 "$rocklab" --force synth speckle "$here/data_synthetic/dic/strain/synth.toml" --out "$out/speckle"
 "$rocklab" --force dic track "$out/speckle/dic.toml" --out "$out/dic"
+echo
+echo "== DIC: a Brazilian disc that splits along its loaded diameter at frame 7 (data_synthetic/dic/disc)"
+"$rocklab" --force synth speckle "$here/data_synthetic/dic/disc/synth.toml" --out "$out/disc-frames"
+"$rocklab" --force dic track "$out/disc-frames/dic.toml" --out "$out/disc-dic"
 
 if [ -d "$shared" ]; then
   echo
@@ -40,7 +44,8 @@ fi
 cat <<MSG
 
 Pictures: $out/reduced-cylinder/{signals,stress_strain_rate,stress_strain,forces}.png,
-          $out/static-uct/stress_strain.png, $out/dic/eyy_last_frame.png
-Not yet in rocklab (their issues are open): the rest of DIC (docs/dic.md), the DEM
-(rocklab dem), calibration (rocklab calibrate) and the joined pipeline (rocklab experiment).
+          $out/static-uct/stress_strain.png, $out/dic/eyy_frame_0005.png,
+          $out/disc-dic/eyy_frame_000{6,7,9}.png (before, at and after the crack onset)
+Not yet in rocklab (their issues are open): the DEM (rocklab dem), calibration
+(rocklab calibrate) and the joined pipeline (rocklab experiment).
 MSG
