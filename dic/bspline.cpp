@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <initializer_list>
+#include <utility>
 
 namespace rocklab::dic {
 
@@ -32,17 +32,7 @@ void PrefilterPole(double* c, int n, int stride, double z) {
   for (int i = n - 2; i >= 0; --i) c[i * stride] = z * (c[(i + 1) * stride] - c[i * stride]);
 }
 
-// In-place B-spline prefilter of one line: gain prod (1 - z)(1 - 1/z), then each pole.
-void Prefilter(double* c, int n, int stride, std::initializer_list<double> poles) {
-  if (n == 1) return;
-  double lambda = 1.0;
-  for (double z : poles) lambda *= (1 - z) * (1 - 1 / z);
-  for (int i = 0; i < n; ++i) c[i * stride] *= lambda;
-  for (double z : poles) PrefilterPole(c, n, stride, z);
-}
-
-// The same pole pass on the columns x0 .. x0 + w - 1 of an image `width` wide and n high at
-// once, as sweeps along the rows (contiguous in memory, vectorised across the columns).
+// The same pole pass on the columns x0 .. x0 + count - 1 of n rows `width` apart at once, as sweeps along the rows (contiguous in memory, vectorised across the columns).
 void PrefilterPoleColumns(double* c, int width, int n, double z, int x0, int count) {
   const std::size_t w = static_cast<std::size_t>(count);
   const auto row = [c, width, x0](int i) { return c + static_cast<std::size_t>(i) * width + x0; };
@@ -72,29 +62,6 @@ void PrefilterPoleColumns(double* c, int width, int n, double z, int x0, int cou
   }
 }
 
-// The image's spline coefficients: every row, then every column, prefiltered.
-std::vector<double> Coefficients(const Image& image, std::initializer_list<double> poles) {
-  std::vector<double> c(image.pixels.begin(), image.pixels.end());
-#pragma omp parallel for schedule(static)
-  for (int y = 0; y < image.height; ++y) Prefilter(c.data() + static_cast<std::size_t>(y) * image.width, image.width, 1, poles);
-  if (image.height > 1) {
-    double lambda = 1.0;
-    for (double z : poles) lambda *= (1 - z) * (1 - 1 / z);
-  #pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < c.size(); ++i) c[i] *= lambda;
-    constexpr int kBlock = 64;  // columns per task: 512 bytes of each row
-    const int blocks = (image.width + kBlock - 1) / kBlock;
-#pragma omp parallel for schedule(static)
-    for (int b = 0; b < blocks; ++b) {
-      const int x0 = b * kBlock, count = std::min(kBlock, image.width - x0);
-      for (double z : poles) PrefilterPoleColumns(c.data(), image.width, image.height, z, x0, count);
-    }
-  }
-  return c;
-}
-
-std::vector<double> Pixels(const Image& image) { return {image.pixels.begin(), image.pixels.end()}; }
-
 int Mirror(int i, int n) {
   if (n == 1) return 0;
   const int period = 2 * n - 2;
@@ -118,13 +85,51 @@ double Beta4(double s) {
 
 }  // namespace
 
-Interpolator::Interpolator(int width, int height, const std::vector<double>& coef)
-    : width_(width), height_(height), stride_(width + 2 * kPad) {
-  coef_.resize(static_cast<std::size_t>(stride_) * (height + 2 * kPad));
-  for (int y = -kPad; y < height + kPad; ++y) {
-    const std::size_t src = static_cast<std::size_t>(Mirror(y, height)) * width;
-    double* dst = coef_.data() + static_cast<std::size_t>(y + kPad) * stride_ + kPad;
-    for (int x = -kPad; x < width + kPad; ++x) dst[x] = coef[src + static_cast<std::size_t>(Mirror(x, width))];
+Interpolator::Interpolator(const Image& image, std::vector<double> poles) : poles_(std::move(poles)) { Assign(image); }
+
+void Interpolator::Assign(const Image& image) {
+  width_ = image.width;
+  height_ = image.height;
+  stride_ = width_ + 2 * kPad;
+  coef_.resize(static_cast<std::size_t>(stride_) * (height_ + 2 * kPad));  // reuses the buffer
+  double* interior = coef_.data() + static_cast<std::size_t>(kPad) * stride_ + kPad;
+  const auto row = [&](int y) { return interior + static_cast<std::ptrdiff_t>(y) * stride_; };
+  // The prefilter gain prod (1 - z)(1 - 1/z), once for the rows and once for the columns.
+  double lambda = 1.0;
+  for (double z : poles_) lambda *= (1 - z) * (1 - 1 / z);
+  const double gain = (width_ > 1 ? lambda : 1.0) * (height_ > 1 ? lambda : 1.0);
+  // The pixels times the gain, then every row and every column prefiltered in place.
+#pragma omp parallel
+  {
+#pragma omp for schedule(static)
+    for (int y = 0; y < height_; ++y) {
+      double* r = row(y);
+      const float* src = image.pixels.data() + static_cast<std::size_t>(y) * width_;
+      for (int x = 0; x < width_; ++x) r[x] = gain * src[x];
+      if (width_ > 1) {
+        for (double z : poles_) PrefilterPole(r, width_, 1, z);
+      }
+    }
+    constexpr int kBlock = 64;  // columns per task: 512 bytes of each row
+    const int blocks = (width_ + kBlock - 1) / kBlock;
+    if (height_ > 1 && !poles_.empty()) {
+#pragma omp for schedule(static)
+      for (int b = 0; b < blocks; ++b) {
+        const int x0 = b * kBlock, count = std::min(kBlock, width_ - x0);
+        for (double z : poles_) PrefilterPoleColumns(interior, stride_, height_, z, x0, count);
+      }
+    }
+    // The mirrored margin: left and right of every row, then whole rows above and below.
+#pragma omp for schedule(static)
+    for (int y = 0; y < height_; ++y) {
+      double* r = row(y);
+      for (int x = -kPad; x < 0; ++x) r[x] = r[Mirror(x, width_)];
+      for (int x = width_; x < width_ + kPad; ++x) r[x] = r[Mirror(x, width_)];
+    }
+  }
+  for (int y = -kPad; y < 0; ++y) std::copy(row(Mirror(y, height_)) - kPad, row(Mirror(y, height_)) + width_ + kPad, row(y) - kPad);
+  for (int y = height_; y < height_ + kPad; ++y) {
+    std::copy(row(Mirror(y, height_)) - kPad, row(Mirror(y, height_)) + width_ + kPad, row(y) - kPad);
   }
 }
 
@@ -139,7 +144,7 @@ double Interpolator::SumMirrored(int taps, int ix0, int iy0, const double* wx, c
   return v;
 }
 
-BSpline3::BSpline3(const Image& image) : Interpolator(image.width, image.height, Coefficients(image, {kPole})) {}
+BSpline3::BSpline3(const Image& image) : Interpolator(image, {kPole}) {}
 
 double BSpline3::ValueGradient(double x, double y, double& gx, double& gy) const {
   const int ix = Floor(x), iy = Floor(y);
@@ -155,8 +160,7 @@ double BSpline3::ValueGradient(double x, double y, double& gx, double& gy) const
   return SumGradient<4>(ix - 1, iy - 1, wx, dx, wy, dy, gx, gy);
 }
 
-BSpline5::BSpline5(const Image& image)
-    : Interpolator(image.width, image.height, Coefficients(image, {kPole5a, kPole5b})) {}
+BSpline5::BSpline5(const Image& image) : Interpolator(image, {kPole5a, kPole5b}) {}
 
 double BSpline5::ValueGradient(double x, double y, double& gx, double& gy) const {
   const int ix = Floor(x), iy = Floor(y);
@@ -172,7 +176,7 @@ double BSpline5::ValueGradient(double x, double y, double& gx, double& gy) const
   return SumGradient<6>(ix - 2, iy - 2, wx, dx, wy, dy, gx, gy);
 }
 
-Bicubic::Bicubic(const Image& image) : Interpolator(image.width, image.height, Pixels(image)) {}
+Bicubic::Bicubic(const Image& image) : Interpolator(image, {}) {}
 
 double Bicubic::ValueGradient(double x, double y, double& gx, double& gy) const {
   const int ix = Floor(x), iy = Floor(y);
@@ -194,7 +198,7 @@ double Bicubic::ValueGradient(double x, double y, double& gx, double& gy) const 
   return SumGradient<4>(ix - 1, iy - 1, wx, dx, wy, dy, gx, gy);
 }
 
-Bilinear::Bilinear(const Image& image) : Interpolator(image.width, image.height, Pixels(image)) {}
+Bilinear::Bilinear(const Image& image) : Interpolator(image, {}) {}
 
 double Bilinear::ValueGradient(double x, double y, double& gx, double& gy) const {
   const int ix = Floor(x), iy = Floor(y);

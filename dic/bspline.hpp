@@ -36,14 +36,17 @@ class Interpolator {
   virtual double Value(double x, double y) const = 0;
   // Value and gradient (d/dx, d/dy).
   virtual double ValueGradient(double x, double y, double& gx, double& gy) const = 0;
+  // Recomputes the coefficients for another frame, reusing the buffer (no allocation when the
+  // size is unchanged).
+  void Assign(const Image& image);
   // Each final class also has an inline ValueIn(x, y): the value for 0 <= x <= width - 1 and
   // 0 <= y <= height - 1 only, with no check and no branch (the IC-GN's vectorised inner loop).
 
  protected:
   static constexpr int kPad = 4;
-  // `coef` holds width * height interpolation coefficients (the pixels themselves for the
-  // interpolating kernels, the prefiltered spline coefficients for the B-splines).
-  Interpolator(int width, int height, const std::vector<double>& coef);
+  // The coefficients of `image`: the pixels prefiltered by the B-spline poles (none: the
+  // pixels themselves, for the interpolating kernels).
+  Interpolator(const Image& image, std::vector<double> poles);
   // floor(x) without a libm call.
   static int Floor(double x) {
     const int i = static_cast<int>(x);
@@ -134,9 +137,10 @@ class Interpolator {
     return coef_.data() + static_cast<std::ptrdiff_t>(iy + kPad) * stride_ + kPad;
   }
   double SumMirrored(int taps, int ix0, int iy0, const double* wx, const double* wy) const;
-  int width_;
-  int height_;
-  int stride_;
+  std::vector<double> poles_;
+  int width_ = 0;
+  int height_ = 0;
+  int stride_ = 0;
   std::vector<double> coef_;  // (width + 2 kPad) x (height + 2 kPad), mirrored margin
 };
 

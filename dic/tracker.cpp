@@ -17,7 +17,7 @@ namespace rocklab::dic {
 namespace {
 
 // Matched points whose neighbours are propagated to together (in parallel).
-constexpr int kBatch = 32;
+constexpr int kBatch = 128;
 
 Image Prefiltered(const Image& image, double sigma) {
   if (sigma <= 0) return image;
@@ -165,9 +165,16 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
   std::vector<std::uint8_t> done(n), tried(n);
   std::vector<int> cx(n), cy(n);
   std::vector<double> ox(n), oy(n);
+  // The target's spline, recomputed in place every frame (swapped with the reference's when the
+  // reference moves).
+  std::unique_ptr<Interpolator> spline;
   for (int f = 1; f < frames_count; ++f) {
     Image target = Prefiltered(raw_frames[static_cast<std::size_t>(f)], co.prefilter_sigma);
-    auto spline = MakeSpline(target, co.interpolation);
+    if (spline) {
+      spline->Assign(target);
+    } else {
+      spline = MakeSpline(target, co.interpolation);
+    }
     const std::size_t base = static_cast<std::size_t>(f) * n;
     r.reference_frame[static_cast<std::size_t>(f)] = reference_index;
     std::fill(results.begin(), results.end(), IcgnResult{});
@@ -315,7 +322,7 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
     if (update) {
       reference_index = f;
       cur_image = std::move(target);
-      cur_spline = std::move(spline);
+      std::swap(cur_spline, spline);
       cur_ref = std::make_unique<ReferenceFrame>(cur_image, *cur_spline);
     }
     progress.Advance();
