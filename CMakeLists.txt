@@ -24,6 +24,7 @@ endif()
 add_subdirectory(core)
 add_subdirectory(shpb)
 add_subdirectory(dic)
+add_subdirectory(dem)
 add_subdirectory(apps)
 
 if(ROCKLAB_BUILD_TESTS)

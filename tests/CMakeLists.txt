@@ -125,3 +125,10 @@ add_test(NAME dic.cli.round_trip.disc_crack
          COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DCASE=${PROJECT_SOURCE_DIR}/data_synthetic/dic/disc
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/dic_crack_round_trip.cmake)
 set_tests_properties(dic.cli.round_trip.disc_crack PROPERTIES LABELS regression)
+
+add_executable(dem_tests
+  dem/bond_test.cpp
+)
+target_link_libraries(dem_tests PRIVATE rocklab_dem GTest::gtest_main fmt::fmt OpenMP::OpenMP_CXX)
+rocklab_warnings(dem_tests)
+gtest_discover_tests(dem_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,9 @@
+add_library(rocklab_dem
+  contact.cpp
+  engine.cpp
+  neighbours.cpp
+  parallel_bond.cpp
+  particles.cpp
+)
+target_link_libraries(rocklab_dem PUBLIC rocklab_core PRIVATE fmt::fmt OpenMP::OpenMP_CXX)
+rocklab_warnings(rocklab_dem)

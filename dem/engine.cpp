@@ -1,0 +1,291 @@
+#include "dem/engine.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+
+namespace rocklab::dem {
+
+namespace {
+
+double SmallestRadius(const Particles& p) {
+  double r = std::numeric_limits<double>::infinity();
+  for (const double x : p.radius) r = std::min(r, x);
+  return r;
+}
+
+// CSR incidence of pairs on particles, in pair order (fixed: the gather is deterministic).
+template <class Pair>
+void Incidence(std::size_t particles, const std::vector<Pair>& pairs, std::vector<std::uint32_t>& start,
+               std::vector<std::uint32_t>& entry) {
+  start.assign(particles + 1, 0);
+  for (const Pair& q : pairs) {
+    ++start[q.i + 1];
+    ++start[q.j + 1];
+  }
+  for (std::size_t k = 0; k < particles; ++k) start[k + 1] += start[k];
+  entry.resize(start.back());
+  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+  for (std::size_t b = 0; b < pairs.size(); ++b) {
+    entry[fill[pairs[b].i]++] = static_cast<std::uint32_t>(2 * b);
+    entry[fill[pairs[b].j]++] = static_cast<std::uint32_t>(2 * b + 1);
+  }
+}
+
+PairKinematics Kinematics(const Particles& p, std::uint32_t i, std::uint32_t j) {
+  return {p.position[i], p.position[j], p.velocity[i], p.velocity[j],
+          p.angular_velocity[i], p.angular_velocity[j], p.radius[i], p.radius[j]};
+}
+
+double Sign(double v) { return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0); }
+
+}  // namespace
+
+Engine::Engine(Particles particles, std::vector<Bond> bonds, const ContactProperties& contact, const EngineOptions& options)
+    : p_(std::move(particles)),
+      bonds_(std::move(bonds)),
+      contact_props_(contact),
+      o_(options),
+      neighbours_(options.skin > 0 ? options.skin : 0.1 * SmallestRadius(p_)) {
+  for (std::size_t k = 0; k < p_.size(); ++k) {
+    if (!(p_.mass[k] > 0) || !(p_.radius[k] > 0)) {
+      throw core::InputError(core::Error{core::Location{{}, 0, 0, "specimen"},
+                                         fmt::format("particle {} has radius {} m and mass {} kg", k, p_.radius[k], p_.mass[k]),
+                                         "positive radius and density"});
+    }
+  }
+  for (const Bond& b : bonds_) ROCKLAB_CHECK(b.i < p_.size() && b.j < p_.size() && b.i != b.j, "bond between unknown particles");
+  Incidence(p_.size(), bonds_, bond_start_, bond_entry_);
+  bond_loads_.resize(bonds_.size());
+  RefreshContacts();
+  dt_ = o_.safety_factor * CriticalTimeStep();
+  for (const Bond& b : bonds_) energy_.bond += b.Energy();
+  for (std::size_t k = 0; k < p_.size(); ++k) {
+    energy_.kinetic += 0.5 * p_.mass[k] * Dot(p_.velocity[k], p_.velocity[k]) +
+                       0.5 * p_.inertia[k] * Dot(p_.angular_velocity[k], p_.angular_velocity[k]);
+  }
+  // Particles that overlap at the start hold the contact springs' energy.
+  for (const Contact& c : contacts_) {
+    const double overlap = p_.radius[c.i] + p_.radius[c.j] - Norm(p_.position[c.j] - p_.position[c.i]);
+    if (overlap > 0) energy_.contact += 0.5 * contact_props_.normal_stiffness * overlap * overlap;
+  }
+  initial_ = energy_.kinetic + energy_.bond + energy_.contact;
+}
+
+double Engine::CriticalTimeStep() const {
+  const std::size_t n = p_.size();
+  std::vector<double> k_t(n, 0.0), k_r(n, 0.0);
+  for (const Bond& b : bonds_) {
+    if (b.broken != BreakMode::kNone) continue;
+    const double kt = std::max(b.kn, b.ks) * b.area;
+    const double kr = std::max(b.kn * b.inertia, b.ks * b.polar);
+    for (const std::uint32_t q : {b.i, b.j}) {
+      k_t[q] += kt;
+      k_r[q] += kr + b.ks * b.area * p_.radius[q] * p_.radius[q];
+    }
+  }
+  // Every particle may meet contacts: count the contact spring of each candidate pair, and at
+  // least one (a particle alone can still hit another).
+  std::vector<int> pairs(n, 0);
+  if (o_.contacts) {
+    for (const Contact& c : contacts_) {
+      ++pairs[c.i];
+      ++pairs[c.j];
+    }
+  }
+  const double kc = std::max(contact_props_.normal_stiffness, contact_props_.shear_stiffness);
+  double dt = std::numeric_limits<double>::infinity();
+  for (std::size_t q = 0; q < n; ++q) {
+    if (p_.flags[q] & kFixed) continue;
+    const double contacts = o_.contacts ? std::max(1, pairs[q]) : 0;
+    const double kt = k_t[q] + contacts * kc;
+    const double kr = k_r[q] + contacts * contact_props_.shear_stiffness * p_.radius[q] * p_.radius[q];
+    if (kt > 0) dt = std::min(dt, std::sqrt(p_.mass[q] / kt));
+    if (kr > 0) dt = std::min(dt, std::sqrt(p_.inertia[q] / kr));
+  }
+  return dt;
+}
+
+void Engine::SetTimeStep(double dt) {
+  const double critical = CriticalTimeStep();
+  if (!(dt > 0) || dt > critical) {
+    throw core::InputError(core::Error{core::Location{{}, 0, 0, "time"},
+                                       fmt::format("time step {:.4g} s is not stable: the critical step of this assembly "
+                                                   "is {:.4g} s (stiffest particle: sqrt(m / sum k))",
+                                                   dt, critical),
+                                       "a step of at most the critical one (time.safety_factor <= 1)"});
+  }
+  dt_ = dt;
+}
+
+void Engine::RefreshContacts() {
+  if (!o_.contacts) return;
+  if (!neighbours_.Stale(p_)) return;
+  neighbours_.Build(p_);
+  // Keep the history of pairs that stay candidates (both lists sorted by pair).
+  std::vector<Contact> next;
+  next.reserve(neighbours_.pairs().size());
+  std::size_t old = 0;
+  for (const auto& [i, j] : neighbours_.pairs()) {
+    while (old < contacts_.size() && std::pair{contacts_[old].i, contacts_[old].j} < std::pair{i, j}) ++old;
+    if (old < contacts_.size() && contacts_[old].i == i && contacts_[old].j == j) {
+      next.push_back(contacts_[old]);
+    } else {
+      Contact c;
+      c.i = i;
+      c.j = j;
+      next.push_back(c);
+    }
+  }
+  contacts_ = std::move(next);
+  contact_loads_.assign(contacts_.size(), ContactResult{});
+  Incidence(p_.size(), contacts_, contact_start_, contact_entry_);
+}
+
+void Engine::Step() {
+  const double dt = dt_;
+  RefreshContacts();
+  const auto nb = static_cast<std::ptrdiff_t>(bonds_.size());
+  const auto nc = static_cast<std::ptrdiff_t>(contacts_.size());
+  const auto np = static_cast<std::ptrdiff_t>(p_.size());
+  double bond_energy = 0, contact_energy = 0, friction = 0, damping = 0;
+  // Threads only where there is work for them (a fork costs microseconds).
+  const bool parallel = nb + nc + np > 2048;
+#pragma omp parallel if (parallel)
+  {
+#pragma omp for schedule(static) reduction(+ : bond_energy)
+    for (std::ptrdiff_t b = 0; b < nb; ++b) {
+      Bond& bond = bonds_[static_cast<std::size_t>(b)];
+      bond_loads_[static_cast<std::size_t>(b)] = UpdateBond(bond, Kinematics(p_, bond.i, bond.j), dt);
+      if (bond.broken == BreakMode::kNone) bond_energy += bond.Energy();
+    }
+#pragma omp for schedule(static) reduction(+ : contact_energy, friction, damping)
+    for (std::ptrdiff_t c = 0; c < nc; ++c) {
+      Contact& contact = contacts_[static_cast<std::size_t>(c)];
+      ContactResult& r = contact_loads_[static_cast<std::size_t>(c)];
+      r = UpdateContact(contact, Kinematics(p_, contact.i, contact.j), p_.mass[contact.i], p_.mass[contact.j],
+                        contact_props_, dt);
+      contact_energy += r.strain_energy;
+      friction += r.friction_work;
+      damping += r.damping_work;
+    }
+  }
+  // Breaks of this step, in bond order.
+  for (std::size_t b = 0; b < bonds_.size(); ++b) {
+    Bond& bond = bonds_[b];
+    if (bond.broken == BreakMode::kNone || bond.normal.x != bond.normal.x) continue;
+    BreakEvent e;
+    e.time = time_;
+    e.mode = bond.broken;
+    e.position = 0.5 * (p_.position[bond.i] + p_.position[bond.j]);
+    e.normal = bond.normal;
+    e.stress = bond.broken == BreakMode::kTension ? bond.TensileStress() : bond.ShearStress();
+    e.grain_i = p_.grain[bond.i];
+    e.grain_j = p_.grain[bond.j];
+    energy_.broken += bond.Energy();
+    breaks_.push_back(e);
+    bond.fn = 0;
+    bond.fs = {};
+    bond.mn = 0;
+    bond.ms = {};
+    bond.normal.x = std::nan("");  // recorded: not reported again
+  }
+  double kinetic = 0, damp_work = 0, boundary = 0;
+  std::ptrdiff_t bad = -1;
+  const double alpha = o_.local_damping;
+#pragma omp parallel for if (parallel) schedule(static) reduction(+ : kinetic, damp_work, boundary) reduction(max : bad)
+  for (std::ptrdiff_t q = 0; q < np; ++q) {
+    const auto k = static_cast<std::size_t>(q);
+    Vec3 f = p_.external[k], m;
+    for (std::uint32_t e = bond_start_[k]; e < bond_start_[k + 1]; ++e) {
+      const BondLoad& l = bond_loads_[bond_entry_[e] >> 1];
+      if (bond_entry_[e] & 1) {
+        f += l.force_j;
+        m += l.moment_j;
+      } else {
+        f -= l.force_j;
+        m += l.moment_i;
+      }
+    }
+    if (!contact_start_.empty()) {
+      for (std::uint32_t e = contact_start_[k]; e < contact_start_[k + 1]; ++e) {
+        const BondLoad& l = contact_loads_[contact_entry_[e] >> 1].load;
+        if (contact_entry_[e] & 1) {
+          f += l.force_j;
+          m += l.moment_j;
+        } else {
+          f -= l.force_j;
+          m += l.moment_i;
+        }
+      }
+    }
+    p_.force[k] = f;
+    p_.moment[k] = m;
+    Vec3& v = p_.velocity[k];
+    Vec3& w = p_.angular_velocity[k];
+    if (p_.flags[k] & kFixed) {
+      // A prescribed particle: what the assembly pushes on it, it pushes back, doing work.
+      boundary -= (Dot(f - p_.external[k], v) + Dot(m, w)) * dt;
+    } else {
+      const Vec3 v0 = v, w0 = w;
+      Vec3 fd, md;
+      if (alpha > 0) {
+        fd = {-alpha * std::abs(f.x) * Sign(v.x), -alpha * std::abs(f.y) * Sign(v.y), -alpha * std::abs(f.z) * Sign(v.z)};
+        md = {-alpha * std::abs(m.x) * Sign(w.x), -alpha * std::abs(m.y) * Sign(w.y), -alpha * std::abs(m.z) * Sign(w.z)};
+      }
+      v += (dt / p_.mass[k]) * (f + fd);
+      w += (dt / p_.inertia[k]) * (m + md);
+      const Vec3 vm = 0.5 * (v0 + v), wm = 0.5 * (w0 + w);
+      damp_work -= (Dot(fd, vm) + Dot(md, wm)) * dt;
+      boundary += Dot(p_.external[k], vm) * dt;
+      kinetic += 0.5 * p_.mass[k] * Dot(vm, vm) + 0.5 * p_.inertia[k] * Dot(wm, wm);
+      if (!std::isfinite(v.x + v.y + v.z + w.x + w.y + w.z)) bad = std::max(bad, q);
+    }
+    p_.position[k] += dt * v;
+  }
+  if (bad >= 0) {
+    throw core::NumericalError(fmt::format(
+        "DEM state not finite at step {} (t = {:.6g} s): particle {} at ({:.4g}, {:.4g}, {:.4g}) m; the time step "
+        "{:.4g} s against the critical {:.4g} s, or a stiffness or load out of range",
+        steps_, time_, bad, p_.position[static_cast<std::size_t>(bad)].x, p_.position[static_cast<std::size_t>(bad)].y,
+        p_.position[static_cast<std::size_t>(bad)].z, dt_, CriticalTimeStep()),
+        core::NumericalContext{static_cast<std::int64_t>(steps_), time_, static_cast<std::int64_t>(bad), "particle"});
+  }
+  energy_.kinetic = kinetic;
+  energy_.bond = bond_energy;
+  energy_.contact = contact_energy;
+  energy_.friction += friction;
+  energy_.damping += damping + damp_work;
+  energy_.boundary += boundary;
+  // Energy growth: more stored and dissipated than was there and was put in.
+  const double budget = initial_ + std::max(0.0, energy_.boundary);
+  const double held = energy_.kinetic + energy_.bond + energy_.contact;
+  if (held > 2.0 * budget + 1e-30 && held > 1e-300) {
+    throw core::NumericalError(fmt::format(
+        "DEM energy grows at step {} (t = {:.6g} s): {:.4g} J held against {:.4g} J available; the time step {:.4g} s "
+        "(critical {:.4g} s) is not stable for this assembly",
+        steps_, time_, held, budget, dt_, CriticalTimeStep()),
+        core::NumericalContext{static_cast<std::int64_t>(steps_), time_, {}, {}});
+  }
+  time_ += dt;
+  ++steps_;
+}
+
+void Engine::Run(std::uint64_t steps) {
+  for (std::uint64_t s = 0; s < steps; ++s) Step();
+}
+
+std::size_t Engine::active_contacts() const {
+  return static_cast<std::size_t>(std::count_if(contacts_.begin(), contacts_.end(), [](const Contact& c) { return c.touching; }));
+}
+
+std::size_t Engine::intact_bonds() const {
+  return static_cast<std::size_t>(
+      std::count_if(bonds_.begin(), bonds_.end(), [](const Bond& b) { return b.broken == BreakMode::kNone; }));
+}
+
+}  // namespace rocklab::dem

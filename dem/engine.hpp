@@ -1,0 +1,96 @@
+// The bonded-particle DEM engine: rigid spheres (4.1), (4.3) under parallel bonds (4.4)-(4.6)
+// and linear spring-dashpot contacts, local non-viscous damping, explicit central differences.
+//
+// Per step: bond and contact loads are computed per pair (in parallel) into per-pair buffers,
+// then gathered per particle in a fixed order (each particle's incidence list), so a run gives
+// the same result on any number of threads; then every free particle is integrated,
+//   v(t + dt/2) = v(t - dt/2) + dt (F + F_damp) / m,  x(t + dt) = x(t) + dt v(t + dt/2),
+// likewise the angular velocity with the moments, with the local damping of Cundall
+// F_damp = -alpha |F| sign(v) per component. Fixed particles keep their prescribed velocity
+// (platens). Energies are booked every step; a non-finite state or energy that grows beyond
+// what the boundaries put in stops the run with the particle and the step named.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "dem/contact.hpp"
+#include "dem/neighbours.hpp"
+#include "dem/parallel_bond.hpp"
+#include "dem/particles.hpp"
+
+namespace rocklab::dem {
+
+struct EngineOptions {
+  double local_damping = 0.0;   // alpha
+  double safety_factor = 0.5;   // of the critical time step
+  double skin = 0.0;            // m, Verlet skin; 0: a tenth of the smallest radius
+  bool contacts = true;         // false: bonds only (no contact search)
+};
+
+struct Energies {
+  double kinetic = 0, bond = 0, contact = 0;     // J, stored now
+  double friction = 0, damping = 0;              // J, dissipated so far
+  double boundary = 0;                           // J, put in by external loads and fixed particles
+  double broken = 0;                             // J, strain energy lost with broken bonds
+  // Stored + dissipated - put in: constant in an exact integration (the balance).
+  double Balance() const { return kinetic + bond + contact + friction + damping + broken - boundary; }
+};
+
+struct BreakEvent {
+  double time = 0;       // s
+  Vec3 position;         // m, bond centre
+  Vec3 normal;
+  BreakMode mode = BreakMode::kNone;
+  double stress = 0;     // Pa, sigma_max (tension) or tau_max (shear) at the break
+  std::int32_t grain_i = -1, grain_j = -1;
+};
+
+class Engine {
+ public:
+  Engine(Particles particles, std::vector<Bond> bonds, const ContactProperties& contact, const EngineOptions& options);
+
+  // The critical time step: min over particles of sqrt(m / k) and sqrt(I / k_rot), with k the
+  // sum of the translational stiffnesses of its bonds and contact springs, k_rot that of the
+  // bonds' bending and twisting plus the shear springs' lever arms.
+  double CriticalTimeStep() const;
+  double time_step() const { return dt_; }
+  // Sets the step; a step above the critical one is a NumericalError.
+  void SetTimeStep(double dt);
+  void Step();
+  void Run(std::uint64_t steps);
+
+  Particles& particles() { return p_; }
+  const Particles& particles() const { return p_; }
+  const std::vector<Bond>& bonds() const { return bonds_; }
+  const Energies& energies() const { return energy_; }
+  const std::vector<BreakEvent>& breaks() const { return breaks_; }
+  double time() const { return time_; }
+  std::uint64_t steps() const { return steps_; }
+  std::size_t active_contacts() const;
+  std::size_t intact_bonds() const;
+
+ private:
+  void RefreshContacts();
+  void BuildIncidence();
+
+  Particles p_;
+  std::vector<Bond> bonds_;
+  ContactProperties contact_props_;
+  EngineOptions o_;
+  NeighbourList neighbours_;
+  std::vector<Contact> contacts_;
+  std::vector<BondLoad> bond_loads_;
+  std::vector<ContactResult> contact_loads_;
+  // Per particle, the pairs acting on it: offsets into a flat list of (pair, side) entries.
+  std::vector<std::uint32_t> bond_start_, contact_start_;
+  std::vector<std::uint32_t> bond_entry_, contact_entry_;  // pair index * 2 + (1 if the particle is j)
+  double dt_ = 0.0;
+  double time_ = 0.0;
+  std::uint64_t steps_ = 0;
+  Energies energy_;
+  double initial_ = 0.0;  // energy at the start
+  std::vector<BreakEvent> breaks_;
+};
+
+}  // namespace rocklab::dem

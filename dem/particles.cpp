@@ -1,0 +1,23 @@
+#include "dem/particles.hpp"
+
+#include <numbers>
+
+namespace rocklab::dem {
+
+std::size_t Particles::Add(const Vec3& at, double r, double density) {
+  const double m = density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  position.push_back(at);
+  velocity.push_back({});
+  angular_velocity.push_back({});
+  force.push_back({});
+  moment.push_back({});
+  external.push_back({});
+  radius.push_back(r);
+  mass.push_back(m);
+  inertia.push_back(0.4 * m * r * r);
+  grain.push_back(-1);
+  flags.push_back(0);
+  return position.size() - 1;
+}
+
+}  // namespace rocklab::dem

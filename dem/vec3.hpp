@@ -1,0 +1,57 @@
+// A 3-vector of doubles for the DEM's particle arrays and contact laws.
+#pragma once
+
+#include <cmath>
+
+namespace rocklab::dem {
+
+struct Vec3 {
+  double x = 0, y = 0, z = 0;
+  Vec3& operator+=(const Vec3& o) {
+    x += o.x;
+    y += o.y;
+    z += o.z;
+    return *this;
+  }
+  Vec3& operator-=(const Vec3& o) {
+    x -= o.x;
+    y -= o.y;
+    z -= o.z;
+    return *this;
+  }
+  Vec3& operator*=(double s) {
+    x *= s;
+    y *= s;
+    z *= s;
+    return *this;
+  }
+};
+
+inline Vec3 operator+(Vec3 a, const Vec3& b) { return a += b; }
+inline Vec3 operator-(Vec3 a, const Vec3& b) { return a -= b; }
+inline Vec3 operator-(const Vec3& a) { return {-a.x, -a.y, -a.z}; }
+inline Vec3 operator*(double s, Vec3 a) { return a *= s; }
+inline Vec3 operator*(Vec3 a, double s) { return a *= s; }
+inline double Dot(const Vec3& a, const Vec3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+inline Vec3 Cross(const Vec3& a, const Vec3& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+inline double Norm(const Vec3& a) { return std::sqrt(Dot(a, a)); }
+
+// v rotated so that the unit vector `from` goes to the unit vector `to` (Rodrigues, about
+// from x to); exact for any angle below 180 degrees.
+inline Vec3 RotateBetween(const Vec3& v, const Vec3& from, const Vec3& to) {
+  const Vec3 axis = Cross(from, to);
+  const double s = Norm(axis), c = Dot(from, to);
+  if (s < 1e-300) return v;
+  const Vec3 k = (1.0 / s) * axis;
+  return c * v + s * Cross(k, v) + (1 - c) * Dot(k, v) * k;
+}
+
+// v rotated by `angle` about the unit vector k.
+inline Vec3 RotateAbout(const Vec3& v, const Vec3& k, double angle) {
+  const double c = std::cos(angle), s = std::sin(angle);
+  return c * v + s * Cross(k, v) + (1 - c) * Dot(k, v) * k;
+}
+
+}  // namespace rocklab::dem
