@@ -18,3 +18,7 @@ add_executable(dic_trade dic_trade.cpp)
 target_link_libraries(dic_trade PRIVATE rocklab_dic Eigen3::Eigen OpenMP::OpenMP_CXX ${OpenCV_LIBS})
 target_include_directories(dic_trade SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 rocklab_warnings(dic_trade)
+
+add_executable(dem_bench dem_bench.cpp)
+target_link_libraries(dem_bench PRIVATE rocklab_dem benchmark::benchmark OpenMP::OpenMP_CXX)
+rocklab_warnings(dem_bench)

@@ -8,16 +8,22 @@ ContactResult UpdateContact(Contact& c, const PairKinematics& k, double mi, doub
                             double dt) {
   ContactResult out;
   const Vec3 d = k.xj - k.xi;
-  const double dist = Norm(d);
-  const double overlap = k.ri + k.rj - dist;
-  if (overlap <= 0.0 || dist <= 0.0) {
+  const double reach = k.ri + k.rj, d2 = Dot(d, d);
+  if (d2 >= reach * reach || d2 <= 0.0) {
+    c.touching = false;
+    c.fs = {};
+    return out;
+  }
+  const double dist = std::sqrt(d2);
+  const double overlap = reach - dist;
+  if (overlap <= 0.0) {
     c.touching = false;
     c.fs = {};
     return out;
   }
   const Vec3 n = (1.0 / dist) * d;
   if (c.touching) {
-    c.fs = RotateAbout(RotateBetween(c.fs, c.normal, n), n, 0.5 * Dot(k.wi + k.wj, n) * dt);
+    c.fs = TurnSmall(c.fs, Cross(c.normal, n) + (0.5 * Dot(k.wi + k.wj, n) * dt) * n);
     c.fs -= Dot(c.fs, n) * n;
   } else {
     c.fs = {};

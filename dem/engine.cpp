@@ -1,6 +1,7 @@
 #include "dem/engine.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 
@@ -18,22 +19,38 @@ double SmallestRadius(const Particles& p) {
   return r;
 }
 
-// CSR incidence of pairs on particles, in pair order (fixed: the gather is deterministic).
+// Greedy edge colouring of the pairs: no two pairs of one colour share a particle, so a colour's
+// pairs can add their loads straight into the particles from any number of threads, and each
+// particle receives its loads in colour order whatever the threads (deterministic sums). The
+// pairs are reordered by colour (stable within a colour); `start` gets the colour offsets.
 template <class Pair>
-void Incidence(std::size_t particles, const std::vector<Pair>& pairs, std::vector<std::uint32_t>& start,
-               std::vector<std::uint32_t>& entry) {
-  start.assign(particles + 1, 0);
-  for (const Pair& q : pairs) {
-    ++start[q.i + 1];
-    ++start[q.j + 1];
-  }
-  for (std::size_t k = 0; k < particles; ++k) start[k + 1] += start[k];
-  entry.resize(start.back());
-  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+void ColourPairs(std::size_t particles, std::vector<Pair>& pairs, std::vector<std::uint32_t>& start) {
+  std::vector<std::uint64_t> used(particles, 0);
+  std::vector<std::uint8_t> colour(pairs.size());
+  int colours = 0;
   for (std::size_t b = 0; b < pairs.size(); ++b) {
-    entry[fill[pairs[b].i]++] = static_cast<std::uint32_t>(2 * b);
-    entry[fill[pairs[b].j]++] = static_cast<std::uint32_t>(2 * b + 1);
+    const std::uint64_t taken = used[pairs[b].i] | used[pairs[b].j];
+    ROCKLAB_CHECK(~taken != 0, "more than 64 pair colours: a particle with over 63 partners");
+    const int c = std::countr_one(taken);
+    colour[b] = static_cast<std::uint8_t>(c);
+    used[pairs[b].i] |= std::uint64_t{1} << c;
+    used[pairs[b].j] |= std::uint64_t{1} << c;
+    colours = std::max(colours, c + 1);
   }
+  start.assign(static_cast<std::size_t>(colours) + 1, 0);
+  for (const std::uint8_t c : colour) ++start[c + 1u];
+  for (int c = 0; c < colours; ++c) start[static_cast<std::size_t>(c) + 1] += start[static_cast<std::size_t>(c)];
+  std::vector<Pair> sorted(pairs.size());
+  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+  for (std::size_t b = 0; b < pairs.size(); ++b) sorted[fill[colour[b]]++] = pairs[b];
+  pairs = std::move(sorted);
+}
+
+void Apply(Particles& p, std::uint32_t i, std::uint32_t j, const BondLoad& l) {
+  p.force[i] -= l.force_j;
+  p.force[j] += l.force_j;
+  p.moment[i] += l.moment_i;
+  p.moment[j] += l.moment_j;
 }
 
 PairKinematics Kinematics(const Particles& p, std::uint32_t i, std::uint32_t j) {
@@ -59,8 +76,13 @@ Engine::Engine(Particles particles, std::vector<Bond> bonds, const ContactProper
     }
   }
   for (const Bond& b : bonds_) ROCKLAB_CHECK(b.i < p_.size() && b.j < p_.size() && b.i != b.j, "bond between unknown particles");
-  Incidence(p_.size(), bonds_, bond_start_, bond_entry_);
-  bond_loads_.resize(bonds_.size());
+  ColourPairs(p_.size(), bonds_, bond_colour_);
+  // The arrays were grown by appends: give back their slack.
+  for (auto* v : {&p_.position, &p_.velocity, &p_.angular_velocity, &p_.force, &p_.moment, &p_.external}) v->shrink_to_fit();
+  for (auto* v : {&p_.radius, &p_.mass, &p_.inertia}) v->shrink_to_fit();
+  p_.grain.shrink_to_fit();
+  p_.flags.shrink_to_fit();
+  bonds_.shrink_to_fit();
   RefreshContacts();
   dt_ = o_.safety_factor * CriticalTimeStep();
   for (const Bond& b : bonds_) energy_.bond += b.Energy();
@@ -81,11 +103,11 @@ double Engine::CriticalTimeStep() const {
   std::vector<double> k_t(n, 0.0), k_r(n, 0.0);
   for (const Bond& b : bonds_) {
     if (b.broken != BreakMode::kNone) continue;
-    const double kt = std::max(b.kn, b.ks) * b.area;
-    const double kr = std::max(b.kn * b.inertia, b.ks * b.polar);
+    const double kt = std::max(b.kn, b.ks) * b.Area();
+    const double kr = std::max(b.kn * b.Inertia(), b.ks * b.Polar());
     for (const std::uint32_t q : {b.i, b.j}) {
       k_t[q] += kt;
-      k_r[q] += kr + b.ks * b.area * p_.radius[q] * p_.radius[q];
+      k_r[q] += kr + b.ks * b.Area() * p_.radius[q] * p_.radius[q];
     }
   }
   // Every particle may meet contacts: count the contact spring of each candidate pair, and at
@@ -142,8 +164,7 @@ void Engine::RefreshContacts() {
     }
   }
   contacts_ = std::move(next);
-  contact_loads_.assign(contacts_.size(), ContactResult{});
-  Incidence(p_.size(), contacts_, contact_start_, contact_entry_);
+  ColourPairs(p_.size(), contacts_, contact_colour_);
 }
 
 void Engine::Step() {
@@ -152,32 +173,52 @@ void Engine::Step() {
   const auto nb = static_cast<std::ptrdiff_t>(bonds_.size());
   const auto nc = static_cast<std::ptrdiff_t>(contacts_.size());
   const auto np = static_cast<std::ptrdiff_t>(p_.size());
-  double bond_energy = 0, contact_energy = 0, friction = 0, damping = 0;
+  double contact_energy = 0, friction = 0, damping = 0;
+  std::size_t broke = 0;
   // Threads only where there is work for them (a fork costs microseconds).
   const bool parallel = nb + nc + np > 2048;
 #pragma omp parallel if (parallel)
   {
-#pragma omp for schedule(static) reduction(+ : bond_energy)
-    for (std::ptrdiff_t b = 0; b < nb; ++b) {
-      Bond& bond = bonds_[static_cast<std::size_t>(b)];
-      bond_loads_[static_cast<std::size_t>(b)] = UpdateBond(bond, Kinematics(p_, bond.i, bond.j), dt);
-      if (bond.broken == BreakMode::kNone) bond_energy += bond.Energy();
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t q = 0; q < np; ++q) {
+      p_.force[static_cast<std::size_t>(q)] = p_.external[static_cast<std::size_t>(q)];
+      p_.moment[static_cast<std::size_t>(q)] = {};
     }
+    // Colour by colour: the pairs of one colour touch each particle at most once.
+    for (std::size_t c = 0; c + 1 < bond_colour_.size(); ++c) {
+      const auto b0 = static_cast<std::ptrdiff_t>(bond_colour_[c]), b1 = static_cast<std::ptrdiff_t>(bond_colour_[c + 1]);
+#pragma omp for schedule(static) reduction(+ : broke)
+      for (std::ptrdiff_t b = b0; b < b1; ++b) {
+        Bond& bond = bonds_[static_cast<std::size_t>(b)];
+        if (bond.broken != BreakMode::kNone) continue;
+        const BondLoad l = UpdateBond(bond, Kinematics(p_, bond.i, bond.j), dt);
+        if (bond.broken != BreakMode::kNone) {
+          ++broke;
+          continue;
+        }
+        Apply(p_, bond.i, bond.j, l);
+      }
+    }
+    for (std::size_t c = 0; c + 1 < contact_colour_.size(); ++c) {
+      const auto c0 = static_cast<std::ptrdiff_t>(contact_colour_[c]), c1 = static_cast<std::ptrdiff_t>(contact_colour_[c + 1]);
 #pragma omp for schedule(static) reduction(+ : contact_energy, friction, damping)
-    for (std::ptrdiff_t c = 0; c < nc; ++c) {
-      Contact& contact = contacts_[static_cast<std::size_t>(c)];
-      ContactResult& r = contact_loads_[static_cast<std::size_t>(c)];
-      r = UpdateContact(contact, Kinematics(p_, contact.i, contact.j), p_.mass[contact.i], p_.mass[contact.j],
-                        contact_props_, dt);
-      contact_energy += r.strain_energy;
-      friction += r.friction_work;
-      damping += r.damping_work;
+      for (std::ptrdiff_t q = c0; q < c1; ++q) {
+        Contact& contact = contacts_[static_cast<std::size_t>(q)];
+        const ContactResult r = UpdateContact(contact, Kinematics(p_, contact.i, contact.j), p_.mass[contact.i],
+                                              p_.mass[contact.j], contact_props_, dt);
+        if (!contact.touching) continue;
+        contact_energy += r.strain_energy;
+        friction += r.friction_work;
+        damping += r.damping_work;
+        Apply(p_, contact.i, contact.j, r.load);
+      }
     }
   }
   // Breaks of this step, in bond order.
-  for (std::size_t b = 0; b < bonds_.size(); ++b) {
+  for (std::size_t b = 0; broke > 0 && b < bonds_.size(); ++b) {
     Bond& bond = bonds_[b];
     if (bond.broken == BreakMode::kNone || bond.normal.x != bond.normal.x) continue;
+    --broke;
     BreakEvent e;
     e.time = time_;
     e.mode = bond.broken;
@@ -200,31 +241,7 @@ void Engine::Step() {
 #pragma omp parallel for if (parallel) schedule(static) reduction(+ : kinetic, damp_work, boundary) reduction(max : bad)
   for (std::ptrdiff_t q = 0; q < np; ++q) {
     const auto k = static_cast<std::size_t>(q);
-    Vec3 f = p_.external[k], m;
-    for (std::uint32_t e = bond_start_[k]; e < bond_start_[k + 1]; ++e) {
-      const BondLoad& l = bond_loads_[bond_entry_[e] >> 1];
-      if (bond_entry_[e] & 1) {
-        f += l.force_j;
-        m += l.moment_j;
-      } else {
-        f -= l.force_j;
-        m += l.moment_i;
-      }
-    }
-    if (!contact_start_.empty()) {
-      for (std::uint32_t e = contact_start_[k]; e < contact_start_[k + 1]; ++e) {
-        const BondLoad& l = contact_loads_[contact_entry_[e] >> 1].load;
-        if (contact_entry_[e] & 1) {
-          f += l.force_j;
-          m += l.moment_j;
-        } else {
-          f -= l.force_j;
-          m += l.moment_i;
-        }
-      }
-    }
-    p_.force[k] = f;
-    p_.moment[k] = m;
+    const Vec3 f = p_.force[k], m = p_.moment[k];
     Vec3& v = p_.velocity[k];
     Vec3& w = p_.angular_velocity[k];
     if (p_.flags[k] & kFixed) {
@@ -256,12 +273,19 @@ void Engine::Step() {
         core::NumericalContext{static_cast<std::int64_t>(steps_), time_, static_cast<std::int64_t>(bad), "particle"});
   }
   energy_.kinetic = kinetic;
-  energy_.bond = bond_energy;
   energy_.contact = contact_energy;
   energy_.friction += friction;
   energy_.damping += damping + damp_work;
   energy_.boundary += boundary;
-  // Energy growth: more stored and dissipated than was there and was put in.
+  // Energy growth: more stored than was there and was put in (checked every kEnergyEvery steps,
+  // when the bonds' strain energy is summed).
+  time_ += dt;
+  ++steps_;
+  if (steps_ % kEnergyEvery == 0 || steps_ < kEnergyEvery) CheckEnergy();
+}
+
+void Engine::CheckEnergy() {
+  energy_.bond = BondEnergy();
   const double budget = initial_ + std::max(0.0, energy_.boundary);
   const double held = energy_.kinetic + energy_.bond + energy_.contact;
   if (held > 2.0 * budget + 1e-30 && held > 1e-300) {
@@ -271,8 +295,22 @@ void Engine::Step() {
         steps_, time_, held, budget, dt_, CriticalTimeStep()),
         core::NumericalContext{static_cast<std::int64_t>(steps_), time_, {}, {}});
   }
-  time_ += dt;
-  ++steps_;
+}
+
+double Engine::BondEnergy() const {
+  double e = 0.0;
+  const auto nb = static_cast<std::ptrdiff_t>(bonds_.size());
+#pragma omp parallel for if (nb > 4096) schedule(static) reduction(+ : e)
+  for (std::ptrdiff_t b = 0; b < nb; ++b) {
+    const Bond& bond = bonds_[static_cast<std::size_t>(b)];
+    if (bond.broken == BreakMode::kNone) e += bond.Energy();
+  }
+  return e;
+}
+
+const Energies& Engine::energies() {
+  energy_.bond = BondEnergy();
+  return energy_;
 }
 
 void Engine::Run(std::uint64_t steps) {
@@ -281,6 +319,13 @@ void Engine::Run(std::uint64_t steps) {
 
 std::size_t Engine::active_contacts() const {
   return static_cast<std::size_t>(std::count_if(contacts_.begin(), contacts_.end(), [](const Contact& c) { return c.touching; }));
+}
+
+std::size_t Engine::MemoryBytes() const {
+  const auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  return bytes(p_.position) + bytes(p_.velocity) + bytes(p_.angular_velocity) + bytes(p_.force) + bytes(p_.moment) +
+         bytes(p_.external) + bytes(p_.radius) + bytes(p_.mass) + bytes(p_.inertia) + bytes(p_.grain) + bytes(p_.flags) +
+         bytes(bonds_) + bytes(contacts_) + bytes(bond_colour_) + bytes(contact_colour_) + neighbours_.MemoryBytes();
 }
 
 std::size_t Engine::intact_bonds() const {

@@ -1,9 +1,10 @@
 // The bonded-particle DEM engine: rigid spheres (4.1), (4.3) under parallel bonds (4.4)-(4.6)
 // and linear spring-dashpot contacts, local non-viscous damping, explicit central differences.
 //
-// Per step: bond and contact loads are computed per pair (in parallel) into per-pair buffers,
-// then gathered per particle in a fixed order (each particle's incidence list), so a run gives
-// the same result on any number of threads; then every free particle is integrated,
+// Per step: the bonds and contacts are edge-coloured (no two pairs of a colour share a
+// particle), and colour by colour each pair's loads go straight into its two particles from
+// any thread: no load buffers, and every particle sums its loads in colour order, so a run
+// gives the same result on any number of threads. Then every free particle is integrated,
 //   v(t + dt/2) = v(t - dt/2) + dt (F + F_damp) / m,  x(t + dt) = x(t) + dt v(t + dt/2),
 // likewise the angular velocity with the moments, with the local damping of Cundall
 // F_damp = -alpha |F| sign(v) per component. Fixed particles keep their prescribed velocity
@@ -63,16 +64,23 @@ class Engine {
   Particles& particles() { return p_; }
   const Particles& particles() const { return p_; }
   const std::vector<Bond>& bonds() const { return bonds_; }
-  const Energies& energies() const { return energy_; }
+  // The energy book at the present step (sums the bonds' strain energy).
+  const Energies& energies();
+  // Strain energy held by the intact bonds, J.
+  double BondEnergy() const;
   const std::vector<BreakEvent>& breaks() const { return breaks_; }
   double time() const { return time_; }
   std::uint64_t steps() const { return steps_; }
   std::size_t active_contacts() const;
+  std::size_t candidate_pairs() const { return contacts_.size(); }
   std::size_t intact_bonds() const;
+  // Bytes held by the particle arrays, bonds, contacts and neighbour list.
+  std::size_t MemoryBytes() const;
 
  private:
   void RefreshContacts();
-  void BuildIncidence();
+  void CheckEnergy();
+  static constexpr std::uint64_t kEnergyEvery = 64;  // steps between energy-growth checks
 
   Particles p_;
   std::vector<Bond> bonds_;
@@ -80,11 +88,8 @@ class Engine {
   EngineOptions o_;
   NeighbourList neighbours_;
   std::vector<Contact> contacts_;
-  std::vector<BondLoad> bond_loads_;
-  std::vector<ContactResult> contact_loads_;
-  // Per particle, the pairs acting on it: offsets into a flat list of (pair, side) entries.
-  std::vector<std::uint32_t> bond_start_, contact_start_;
-  std::vector<std::uint32_t> bond_entry_, contact_entry_;  // pair index * 2 + (1 if the particle is j)
+  // Offsets of the colours in the bond and contact arrays (sorted by colour).
+  std::vector<std::uint32_t> bond_colour_, contact_colour_;
   double dt_ = 0.0;
   double time_ = 0.0;
   std::uint64_t steps_ = 0;

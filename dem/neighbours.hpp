@@ -20,6 +20,7 @@ class NeighbourList {
   void Build(const Particles& p);
   const std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs() const { return pairs_; }
   std::size_t builds() const { return builds_; }
+  std::size_t MemoryBytes() const { return built_at_.capacity() * sizeof(Vec3) + pairs_.capacity() * sizeof(pairs_[0]); }
 
  private:
   double skin_;

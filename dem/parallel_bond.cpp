@@ -14,18 +14,14 @@ Bond Bond::Make(std::uint32_t i, std::uint32_t j, double ri, double rj, const Ve
   b.sigma_c = p.tensile_strength;
   b.tau_c = p.shear_strength;
   b.radius = p.radius_multiplier * std::min(ri, rj);
-  const double r2 = b.radius * b.radius;
-  b.area = std::numbers::pi * r2;
-  b.inertia = 0.25 * std::numbers::pi * r2 * r2;
-  b.polar = 0.5 * std::numbers::pi * r2 * r2;
   b.normal = n;
   return b;
 }
 
 double Bond::Energy() const {
   double e = 0.0;
-  if (kn > 0) e += 0.5 * (fn * fn / (kn * area) + Dot(ms, ms) / (kn * inertia));
-  if (ks > 0) e += 0.5 * (Dot(fs, fs) / (ks * area) + mn * mn / (ks * polar));
+  if (kn > 0) e += 0.5 * (fn * fn / (kn * Area()) + Dot(ms, ms) / (kn * Inertia()));
+  if (ks > 0) e += 0.5 * (Dot(fs, fs) / (ks * Area()) + mn * mn / (ks * Polar()));
   return e;
 }
 
@@ -38,12 +34,12 @@ BondLoad UpdateBond(Bond& b, const PairKinematics& k, double dt) {
   // The bond centre: midway across the gap (or overlap) between the two surfaces.
   const double gap = dist - k.ri - k.rj;
   const Vec3 c = k.xi + (k.ri + 0.5 * gap) * n;
-  // Carry the shear force and bending moment onto the new plane: with the normal's turn, then
-  // with the pair's mean spin about the normal.
-  const double spin = 0.5 * Dot(k.wi + k.wj, n) * dt;
-  b.fs = RotateAbout(RotateBetween(b.fs, b.normal, n), n, spin);
-  b.ms = RotateAbout(RotateBetween(b.ms, b.normal, n), n, spin);
-  // Drop what the turn left off the plane (round-off).
+  // Carry the shear force and bending moment onto the new plane: turned with the normal
+  // (n_old x n) and with the pair's mean spin about it, to first order (per-step angles are
+  // tiny), then projected onto the plane so that no error accumulates off it.
+  const Vec3 turn = Cross(b.normal, n) + (0.5 * Dot(k.wi + k.wj, n) * dt) * n;
+  b.fs = TurnSmall(b.fs, turn);
+  b.ms = TurnSmall(b.ms, turn);
   b.fs -= Dot(b.fs, n) * n;
   b.ms -= Dot(b.ms, n) * n;
   b.normal = n;
@@ -54,15 +50,16 @@ BondLoad UpdateBond(Bond& b, const PairKinematics& k, double dt) {
   const Vec3 w = k.wj - k.wi;
   const double wn = Dot(w, n);
   const Vec3 ws = w - wn * n;
-  b.fn += b.kn * b.area * (-vn * dt);
-  b.fs -= (b.ks * b.area * dt) * vs;
-  b.mn -= b.ks * b.polar * wn * dt;
-  b.ms -= (b.kn * b.inertia * dt) * ws;
-  if (b.TensileStress() >= b.sigma_c) {
+  const double area = b.Area(), inertia = b.Inertia(), polar = 2 * inertia;
+  b.fn += b.kn * area * (-vn * dt);
+  b.fs -= (b.ks * area * dt) * vs;
+  b.mn -= b.ks * polar * wn * dt;
+  b.ms -= (b.kn * inertia * dt) * ws;
+  if (-b.fn / area + Norm(b.ms) * b.radius / inertia >= b.sigma_c) {
     b.broken = BreakMode::kTension;
     return load;
   }
-  if (b.ShearStress() >= b.tau_c) {
+  if (Norm(b.fs) / area + std::abs(b.mn) * b.radius / polar >= b.tau_c) {
     b.broken = BreakMode::kShear;
     return load;
   }

@@ -13,7 +13,9 @@
 //   tau_max = |Fs| / A + |Mn| R / J >= tau_c     (shear, 4.5).
 #pragma once
 
+#include <cmath>
 #include <cstdint>
+#include <numbers>
 
 #include "dem/vec3.hpp"
 
@@ -32,7 +34,10 @@ struct BondProperties {
 struct Bond {
   std::uint32_t i = 0, j = 0;
   double kn = 0, ks = 0, sigma_c = 0, tau_c = 0;
-  double radius = 0, area = 0, inertia = 0, polar = 0;  // R, A, I, J
+  double radius = 0;      // m, R
+  double Area() const { return std::numbers::pi * radius * radius; }                          // A
+  double Inertia() const { return 0.25 * std::numbers::pi * radius * radius * radius * radius; }  // I
+  double Polar() const { return 2.0 * Inertia(); }                                             // J
   double fn = 0;          // N, compression positive
   Vec3 fs;                // N, shear force on j
   double mn = 0;          // N m, twisting moment on j
@@ -45,8 +50,8 @@ struct Bond {
   // Strain energy held by the bond, J.
   double Energy() const;
   // sigma_max (4.4) and tau_max (4.5) at the present forces, Pa.
-  double TensileStress() const { return -fn / area + Norm(ms) * radius / inertia; }
-  double ShearStress() const { return Norm(fs) / area + std::abs(mn) * radius / polar; }
+  double TensileStress() const { return -fn / Area() + Norm(ms) * radius / Inertia(); }
+  double ShearStress() const { return Norm(fs) / Area() + std::abs(mn) * radius / Polar(); }
 };
 
 // What one bond does to its two particles in one step.

@@ -48,6 +48,10 @@ inline Vec3 RotateBetween(const Vec3& v, const Vec3& from, const Vec3& to) {
   return c * v + s * Cross(k, v) + (1 - c) * Dot(k, v) * k;
 }
 
+// v turned by the small rotation vector theta (|theta| << 1): v + theta x v, the first-order
+// rotation DEM codes apply each step (the angles per step are below 1e-4 rad).
+inline Vec3 TurnSmall(const Vec3& v, const Vec3& theta) { return v + Cross(theta, v); }
+
 // v rotated by `angle` about the unit vector k.
 inline Vec3 RotateAbout(const Vec3& v, const Vec3& k, double angle) {
   const double c = std::cos(angle), s = std::sin(angle);

@@ -1,0 +1,98 @@
+// DEM engine throughput: bond-steps and particle-steps per second for a bonded disc of about
+// 5,000, 20,000 and 50,000 spheres on one and two threads, with the memory per sphere.
+// The disc is an hcp lattice of equal spheres (D x T with T = D / 4), every neighbour pair
+// within 1 % of contact bonded (about 6 bonds per sphere), contacts on, the spheres given small
+// random velocities: the per-step work of a Brazilian test before cracking.
+#include <benchmark/benchmark.h>
+#include <omp.h>
+
+#include <cmath>
+#include <map>
+#include <memory>
+
+#include "dem/engine.hpp"
+
+namespace {
+
+using namespace rocklab::dem;
+
+struct Disc {
+  Particles particles;
+  std::vector<Bond> bonds;
+};
+
+// hcp lattice inside a disc of `spheres_across` spheres per diameter, thickness a quarter of D.
+Disc MakeDisc(int spheres_across) {
+  const double r = 0.2e-3, d = 2 * r;
+  const double radius = spheres_across * r, thick = 0.5 * radius;
+  Disc disc;
+  const int nx = spheres_across + 2, ny = static_cast<int>(spheres_across / std::sqrt(0.75)) + 2,
+            nz = static_cast<int>(thick / (d * std::sqrt(2.0 / 3.0))) + 1;
+  for (int k = 0; k < nz; ++k) {
+    for (int j = 0; j < ny; ++j) {
+      for (int i = 0; i < nx; ++i) {
+        const double x = (i + 0.5 * ((j + k) % 2)) * d - radius;
+        const double y = (j + (k % 2) / 3.0) * d * std::sqrt(0.75) - radius;
+        const double z = k * d * std::sqrt(2.0 / 3.0);
+        if (x * x + y * y > (radius - r) * (radius - r)) continue;
+        disc.particles.Add({x, y, z}, r, 2650);
+      }
+    }
+  }
+  BondProperties props{1.5e13, 0.6e13, 20e6, 40e6, 1.0};
+  // Neighbours by a coarse hash of cells of size d.
+  std::map<std::tuple<long, long, long>, std::vector<std::uint32_t>> cells;
+  const auto key = [d](const Vec3& p) {
+    return std::tuple<long, long, long>{std::lround(std::floor(p.x / d)), std::lround(std::floor(p.y / d)), std::lround(std::floor(p.z / d))};
+  };
+  for (std::uint32_t q = 0; q < disc.particles.size(); ++q) cells[key(disc.particles.position[q])].push_back(q);
+  for (std::uint32_t a = 0; a < disc.particles.size(); ++a) {
+    const auto [ci, cj, ck] = key(disc.particles.position[a]);
+    for (long dk = -1; dk <= 1; ++dk) {
+      for (long dj = -1; dj <= 1; ++dj) {
+        for (long di = -1; di <= 1; ++di) {
+          const auto it = cells.find({ci + di, cj + dj, ck + dk});
+          if (it == cells.end()) continue;
+          for (const std::uint32_t b : it->second) {
+            if (b <= a) continue;
+            const Vec3 v = disc.particles.position[b] - disc.particles.position[a];
+            const double dist = Norm(v);
+            if (dist < 1.01 * d) disc.bonds.push_back(Bond::Make(a, b, r, r, (1.0 / dist) * v, props));
+          }
+        }
+      }
+    }
+  }
+  for (std::size_t q = 0; q < disc.particles.size(); ++q) {
+    const double s = static_cast<double>(q);
+    disc.particles.velocity[q] = {1e-3 * std::sin(s), 1e-3 * std::cos(1.3 * s), 1e-3 * std::sin(0.7 * s)};
+  }
+  return disc;
+}
+
+void BM_DiscSteps(benchmark::State& state) {
+  const int across = static_cast<int>(state.range(0)), threads = static_cast<int>(state.range(1));
+  Disc disc = MakeDisc(across);
+  ContactProperties c{1.5e13 * 3.14159 * 0.04e-6, 0.6e13 * 3.14159 * 0.04e-6, 0.5, 0.05};
+  EngineOptions o;
+  o.local_damping = 0.7;
+  omp_set_num_threads(threads);
+  Engine e(std::move(disc.particles), std::move(disc.bonds), c, o);
+  const int steps = 100;
+  for (auto _ : state) e.Run(steps);
+  omp_set_num_threads(2);
+  const auto runs = state.iterations() * steps;
+  state.counters["spheres"] = static_cast<double>(e.particles().size());
+  state.counters["bonds_per_sphere"] = static_cast<double>(e.bonds().size()) / static_cast<double>(e.particles().size());
+  state.counters["bond_steps_per_s"] = benchmark::Counter(static_cast<double>(runs * e.bonds().size()), benchmark::Counter::kIsRate);
+  state.counters["particle_steps_per_s"] = benchmark::Counter(static_cast<double>(runs * e.particles().size()), benchmark::Counter::kIsRate);
+  state.counters["bytes_per_sphere"] = static_cast<double>(e.MemoryBytes()) / static_cast<double>(e.particles().size());
+  state.counters["contact_pairs_per_sphere"] = static_cast<double>(e.candidate_pairs()) / static_cast<double>(e.particles().size());
+}
+BENCHMARK(BM_DiscSteps)->Name("DiscSteps/spheres_across/threads")
+    ->Args({26, 1})->Args({26, 2})->Args({41, 1})->Args({41, 2})->Args({56, 1})->Args({56, 2})
+    ->UseRealTime()->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
