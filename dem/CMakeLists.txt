@@ -2,6 +2,7 @@ add_library(rocklab_dem
   contact.cpp
   engine.cpp
   neighbours.cpp
+  packing.cpp
   parallel_bond.cpp
   particles.cpp
 )

@@ -123,7 +123,7 @@ double Engine::CriticalTimeStep() const {
   double dt = std::numeric_limits<double>::infinity();
   for (std::size_t q = 0; q < n; ++q) {
     if (p_.flags[q] & kFixed) continue;
-    const double contacts = o_.contacts ? std::max(1, pairs[q]) : 0;
+    const double contacts = (o_.contacts ? std::max(1, pairs[q]) : 0) + static_cast<double>(walls_.size());
     const double kt = k_t[q] + contacts * kc;
     const double kr = k_r[q] + contacts * contact_props_.shear_stiffness * p_.radius[q] * p_.radius[q];
     if (kt > 0) dt = std::min(dt, std::sqrt(p_.mass[q] / kt));
@@ -142,6 +142,7 @@ void Engine::SetTimeStep(double dt) {
                                        "a step of at most the critical one (time.safety_factor <= 1)"});
   }
   dt_ = dt;
+  user_time_step_ = true;
 }
 
 void Engine::RefreshContacts() {
@@ -169,6 +170,11 @@ void Engine::RefreshContacts() {
 
 void Engine::Step() {
   const double dt = dt_;
+  if (!std::isfinite(dt)) {
+    throw core::InputError(core::Error{core::Location{{}, 0, 0, "scene"},
+                                       "nothing in the scene limits the time step (no bond, contact or wall)",
+                                       "particles that interact, or a time step set explicitly"});
+  }
   RefreshContacts();
   const auto nb = static_cast<std::ptrdiff_t>(bonds_.size());
   const auto nc = static_cast<std::ptrdiff_t>(contacts_.size());
@@ -236,12 +242,19 @@ void Engine::Step() {
     bond.normal.x = std::nan("");  // recorded: not reported again
   }
   double kinetic = 0, damp_work = 0, boundary = 0;
+  double contact_energy_walls = 0, friction_walls = 0, damping_walls = 0, wall_work = 0;
   std::ptrdiff_t bad = -1;
   const double alpha = o_.local_damping;
-#pragma omp parallel for if (parallel) schedule(static) reduction(+ : kinetic, damp_work, boundary) reduction(max : bad)
+#pragma omp parallel for if (parallel) schedule(static) reduction(+ : kinetic, damp_work, boundary, contact_energy_walls, friction_walls, damping_walls, wall_work) reduction(max : bad)
   for (std::ptrdiff_t q = 0; q < np; ++q) {
     const auto k = static_cast<std::size_t>(q);
-    const Vec3 f = p_.force[k], m = p_.moment[k];
+    Vec3 f = p_.force[k], m = p_.moment[k];
+    for (WallState& ws : walls_) {
+      const Vec3 wall_force = WallContact(ws, k, dt, contact_energy_walls, friction_walls, damping_walls, wall_work, m);
+      f += wall_force;
+    }
+    p_.force[k] = f;
+    p_.moment[k] = m;
     Vec3& v = p_.velocity[k];
     Vec3& w = p_.angular_velocity[k];
     if (p_.flags[k] & kFixed) {
@@ -272,8 +285,18 @@ void Engine::Step() {
         p_.position[static_cast<std::size_t>(bad)].z, dt_, CriticalTimeStep()),
         core::NumericalContext{static_cast<std::int64_t>(steps_), time_, static_cast<std::int64_t>(bad), "particle"});
   }
+  // The walls: their forces summed in particle order (the same on any thread count), then moved.
+  for (WallState& ws : walls_) {
+    double sum = 0.0;
+    for (const double fn : ws.normal) sum += fn;
+    ws.force = sum;
+    ws.wall.point += dt * ws.wall.velocity;
+  }
   energy_.kinetic = kinetic;
-  energy_.contact = contact_energy;
+  energy_.contact = contact_energy + contact_energy_walls;
+  energy_.friction += friction_walls;
+  energy_.damping += damping_walls;
+  energy_.boundary += wall_work;
   energy_.friction += friction;
   energy_.damping += damping + damp_work;
   energy_.boundary += boundary;
@@ -311,6 +334,58 @@ double Engine::BondEnergy() const {
 const Energies& Engine::energies() {
   energy_.bond = BondEnergy();
   return energy_;
+}
+
+std::size_t Engine::AddWall(const Wall& wall) {
+  WallState ws;
+  ws.wall = wall;
+  const double len = Norm(wall.normal);
+  ROCKLAB_CHECK(len > 0, "a wall needs a normal");
+  ws.wall.normal = (1.0 / len) * wall.normal;
+  ws.shear.assign(p_.size(), Vec3{});
+  ws.normal.assign(p_.size(), 0.0);
+  walls_.push_back(std::move(ws));
+  if (!user_time_step_) dt_ = o_.safety_factor * CriticalTimeStep();
+  return walls_.size() - 1;
+}
+
+Vec3 Engine::WallContact(WallState& ws, std::size_t k, double dt, double& energy, double& friction, double& damping,
+                         double& work, Vec3& moment) {
+  const Wall& w = ws.wall;
+  const double r = p_.radius[k];
+  const double depth = Dot(p_.position[k] - w.point, w.normal);
+  const double overlap = r - depth;
+  ws.normal[k] = 0.0;
+  if (overlap <= 0.0) {
+    ws.shear[k] = {};
+    return {};
+  }
+  const Vec3& n = w.normal;  // from the wall into the particle
+  const Vec3 arm = -(r - 0.5 * overlap) * n;  // particle centre to contact point
+  const Vec3 vc = p_.velocity[k] + Cross(p_.angular_velocity[k], arm) - w.velocity;  // particle against wall
+  const double vn = Dot(vc, n);
+  const Vec3 vs = vc - vn * n;
+  const double m = p_.mass[k];
+  const double cn = 2 * contact_props_.damping_ratio * std::sqrt(m * contact_props_.normal_stiffness);
+  const double cs = 2 * contact_props_.damping_ratio * std::sqrt(m * contact_props_.shear_stiffness);
+  double fn = contact_props_.normal_stiffness * overlap - cn * vn;
+  if (fn < 0) fn = 0;
+  Vec3& fs = ws.shear[k];
+  fs -= Dot(fs, n) * n;
+  fs -= (contact_props_.shear_stiffness * dt) * vs;
+  const double limit = w.friction * fn, norm = Norm(fs);
+  if (norm > limit) {
+    if (contact_props_.shear_stiffness > 0) friction += limit * (norm - limit) / contact_props_.shear_stiffness;
+    fs = norm > 0 ? (limit / norm) * fs : Vec3{};
+  }
+  const Vec3 force = fn * n + fs - cs * vs;
+  damping += (cn * vn * vn + cs * Dot(vs, vs)) * dt;
+  energy += 0.5 * contact_props_.normal_stiffness * overlap * overlap +
+            (contact_props_.shear_stiffness > 0 ? 0.5 * Dot(fs, fs) / contact_props_.shear_stiffness : 0.0);
+  work += Dot(force, w.velocity) * dt;
+  moment += Cross(arm, force);
+  ws.normal[k] = fn;
+  return force;
 }
 
 void Engine::Run(std::uint64_t steps) {

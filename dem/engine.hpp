@@ -29,6 +29,15 @@ struct EngineOptions {
   bool contacts = true;         // false: bonds only (no contact search)
 };
 
+// A rigid plane (a platen): particles on its inner side touch it through the contact law
+// (spring-dashpot, friction; wall_friction may differ from the particles').
+struct Wall {
+  Vec3 point;          // m, a point of the plane
+  Vec3 normal;         // unit, pointing into the specimen
+  Vec3 velocity;       // m/s, prescribed
+  double friction = 0.5;
+};
+
 struct Energies {
   double kinetic = 0, bond = 0, contact = 0;     // J, stored now
   double friction = 0, damping = 0;              // J, dissipated so far
@@ -61,6 +70,13 @@ class Engine {
   void Step();
   void Run(std::uint64_t steps);
 
+  // Adds a platen; returns its index. Walls move with their velocity every step.
+  std::size_t AddWall(const Wall& wall);
+  const Wall& wall(std::size_t w) const { return walls_[w].wall; }
+  void SetWallVelocity(std::size_t w, const Vec3& v) { walls_[w].wall.velocity = v; }
+  // Normal force the particles exert on the wall in the last step, N (compression positive).
+  double WallForce(std::size_t w) const { return walls_[w].force; }
+
   Particles& particles() { return p_; }
   const Particles& particles() const { return p_; }
   const std::vector<Bond>& bonds() const { return bonds_; }
@@ -80,6 +96,9 @@ class Engine {
  private:
   void RefreshContacts();
   void CheckEnergy();
+  struct WallState;
+  Vec3 WallContact(WallState& ws, std::size_t k, double dt, double& energy, double& friction, double& damping,
+                   double& work, Vec3& moment);
   static constexpr std::uint64_t kEnergyEvery = 64;  // steps between energy-growth checks
 
   Particles p_;
@@ -88,9 +107,17 @@ class Engine {
   EngineOptions o_;
   NeighbourList neighbours_;
   std::vector<Contact> contacts_;
+  struct WallState {
+    Wall wall;
+    std::vector<Vec3> shear;        // per particle: shear spring force on it (history)
+    std::vector<double> normal;     // per particle: normal force of this step
+    double force = 0.0;
+  };
+  std::vector<WallState> walls_;
   // Offsets of the colours in the bond and contact arrays (sorted by colour).
   std::vector<std::uint32_t> bond_colour_, contact_colour_;
   double dt_ = 0.0;
+  bool user_time_step_ = false;
   double time_ = 0.0;
   std::uint64_t steps_ = 0;
   Energies energy_;
