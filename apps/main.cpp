@@ -8,10 +8,12 @@
 #include <fmt/format.h>
 
 #include "apps/app_context.hpp"
+#include "apps/dem_command.hpp"
 #include "apps/dic_command.hpp"
 #include "apps/shpb_command.hpp"
 #include "core/error.hpp"
 #include "core/version.hpp"
+#include "dem/config.hpp"
 #include "dic/config.hpp"
 #include "dic/synth_config.hpp"
 #include "shpb/config.hpp"
@@ -47,6 +49,7 @@ int main(int argc, char** argv) {
   rocklab::apps::RegisterShpb(app, context);
   rocklab::apps::RegisterStatic(app, context);
   rocklab::apps::RegisterDic(app, context);
+  rocklab::apps::RegisterDem(app, context);
   CLI::App* synth = app.add_subcommand("synth", "Ground-truth data: virtual tests with known answers");
   synth->require_subcommand(1)->fallthrough();
   rocklab::apps::RegisterSynthShpb(*synth, context);
@@ -54,9 +57,9 @@ int main(int argc, char** argv) {
   rocklab::apps::RegisterSynthSpeckle(*synth, context);
   std::string keys_of;
   CLI::App* keys = app.add_subcommand("config-keys", "Print the key table of a config file kind (as in docs/)");
-  keys->add_option("kind", keys_of, "shpb | synth-shpb | static | dic | synth-speckle")
+  keys->add_option("kind", keys_of, "shpb | synth-shpb | static | dic | synth-speckle | dem")
       ->required()
-      ->check(CLI::IsMember({"shpb", "synth-shpb", "static", "dic", "synth-speckle"}));
+      ->check(CLI::IsMember({"shpb", "synth-shpb", "static", "dic", "synth-speckle", "dem"}));
   keys->callback([&keys_of] {
     using rocklab::core::SchemaOf;
     namespace shpb = rocklab::shpb;
@@ -65,6 +68,7 @@ int main(int argc, char** argv) {
                   : keys_of == "static"      ? SchemaOf<shpb::StaticConfig>().Markdown()
                   : keys_of == "dic"         ? SchemaOf<dic::DicConfig>().Markdown()
                   : keys_of == "synth-speckle" ? SchemaOf<dic::SpeckleSynthConfig>().Markdown()
+                  : keys_of == "dem"         ? SchemaOf<rocklab::dem::SceneConfig>().Markdown()
                                              : SchemaOf<shpb::SynthConfig>().Markdown());
   });
   app.footer("Exit codes: 0 ok, 2 bad input, 1 failure while running.");

@@ -182,7 +182,7 @@ void Engine::Step() {
   double contact_energy = 0, friction = 0, damping = 0;
   std::size_t broke = 0;
   // Threads only where there is work for them (a fork costs microseconds).
-  const bool parallel = nb + nc + np > 2048;
+  const bool parallel = nb + nc + np > kParallelWork;
 #pragma omp parallel if (parallel)
   {
 #pragma omp for schedule(static)

@@ -100,6 +100,9 @@ class Engine {
   Vec3 WallContact(WallState& ws, std::size_t k, double dt, double& energy, double& friction, double& damping,
                    double& work, Vec3& moment);
   static constexpr std::uint64_t kEnergyEvery = 64;  // steps between energy-growth checks
+  // Pairs plus particles below which a step runs on one thread: each colour costs a barrier
+  // (about 25 a step), which small assemblies cannot pay for.
+  static constexpr std::ptrdiff_t kParallelWork = 16384;
 
   Particles p_;
   std::vector<Bond> bonds_;

@@ -32,6 +32,10 @@ echo "== DIC: a Brazilian disc that splits along its loaded diameter at frame 7 
 "$rocklab" --force synth speckle "$here/data_synthetic/dic/disc/synth.toml" --out "$out/disc-frames"
 "$rocklab" --force dic track "$out/disc-frames/dic.toml" --out "$out/disc-dic"
 
+echo
+echo "== DEM: a one-layer Brazilian disc of bonded spheres to its post-peak drop (data_synthetic/dem/bdt)"
+"$rocklab" --force dem run "$here/data_synthetic/dem/bdt/scene.toml" --out "$out/dem-bdt"
+
 if [ -d "$shared" ]; then
   echo
   echo "== real record: LANL Ti-6Al-4V bars, annealed copper, from its self-describing .raw file"
@@ -46,6 +50,6 @@ cat <<MSG
 Pictures: $out/reduced-cylinder/{signals,stress_strain_rate,stress_strain,forces}.png,
           $out/static-uct/stress_strain.png, $out/dic/eyy_frame_0005.png,
           $out/disc-dic/eyy_frame_000{6,7,9}.png (before, at and after the crack onset)
-Not yet in rocklab (their issues are open): the DEM (rocklab dem), calibration
-(rocklab calibrate) and the joined pipeline (rocklab experiment).
+Not yet in rocklab (their issues are open): the rest of the DEM (grains, measurements, VTK),
+calibration (rocklab calibrate) and the joined pipeline (rocklab experiment).
 MSG

@@ -133,3 +133,13 @@ add_executable(dem_tests
 target_link_libraries(dem_tests PRIVATE rocklab_dem GTest::gtest_main fmt::fmt OpenMP::OpenMP_CXX)
 rocklab_warnings(dem_tests)
 gtest_discover_tests(dem_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+add_test(NAME dem.cli.round_trip.bdt
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DCASE=${PROJECT_SOURCE_DIR}/data_synthetic/dem/bdt
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/dem_round_trip.cmake)
+set_tests_properties(dem.cli.round_trip.bdt PROPERTIES LABELS regression)
+rocklab_cli_test(dem_bad_scene 2 "thinner than one particle|platen_speed"
+                 --quiet dem run ${CMAKE_CURRENT_SOURCE_DIR}/dem/data/thin_disc.toml --out ${CMAKE_CURRENT_BINARY_DIR}/cli_work/dem_bad)
+add_test(NAME docs.config_keys.dem
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DKIND=dem
+                 -DDOC=${PROJECT_SOURCE_DIR}/docs/dem.md -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/docs_keys.cmake)
+set_tests_properties(docs.config_keys.dem PROPERTIES LABELS unit)

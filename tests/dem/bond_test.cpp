@@ -237,15 +237,15 @@ TEST(Engine, UnstableTimeStepRefusedOrCaught) {
   }
 }
 
-// The same assembly gives bit-identical results on 1 and 2 threads: a bonded block of 1,000
-// spheres (large enough for the engine's threads: over 2,048 pairs and particles) with
+// The same assembly gives bit-identical results on 1 and 2 threads: a bonded block of 3,375
+// spheres (large enough for the engine's threads: over 16,384 pairs and particles) with
 // contacts, local damping and breaking bonds.
 TEST(Engine, SameResultOnOneAndTwoThreads) {
   const auto run = [](int threads) {
     omp_set_num_threads(threads);
     Particles p;
     std::vector<Bond> bonds;
-    const int side = 10;
+    const int side = 15;
     for (int z = 0; z < side; ++z) {
       for (int y = 0; y < side; ++y) {
         for (int x = 0; x < side; ++x) p.Add({1.98 * kR * x, 1.98 * kR * y, 1.98 * kR * z}, kR, kDensity);
@@ -275,7 +275,7 @@ TEST(Engine, SameResultOnOneAndTwoThreads) {
     o.local_damping = 0.1;
     Engine e(std::move(p), std::move(bonds), c, o);
     try {
-      e.Run(1000);
+      e.Run(300);
     } catch (const std::exception& err) {
       ADD_FAILURE() << err.what();
     }

@@ -1,0 +1,78 @@
+#include "dem/config.hpp"
+
+#include <fmt/format.h>
+
+namespace rocklab::dem {
+
+void SceneOptions::Describe(core::Schema<SceneOptions>& s) {
+  s.Field("kind", &SceneOptions::kind, "bdt: disc between platens across a diameter; uct: cylinder along its axis");
+}
+
+void SpecimenOptions::Describe(core::Schema<SpecimenOptions>& s) {
+  s.Field("diameter", &SpecimenOptions::diameter, "specimen diameter").Unit("m").Required().Above(0);
+  s.Field("thickness", &SpecimenOptions::thickness, "disc thickness (bdt); 2 particle_radius: one layer").Unit("m").Min(0);
+  s.Field("length", &SpecimenOptions::length, "cylinder length (uct)").Unit("m").Min(0);
+  s.Field("particle_radius", &SpecimenOptions::particle_radius, "sphere radius").Unit("m").Required().Above(0);
+  s.Field("density", &SpecimenOptions::density, "particle density").Unit("kg/m^3").Above(0);
+  s.Field("packing", &SpecimenOptions::packing, "sphere packing").OneOf({"hcp"});
+  s.Field("seed", &SpecimenOptions::seed, "random seed");
+}
+
+void ContactOptions::Describe(core::Schema<ContactOptions>& s) {
+  s.Field("normal_stiffness", &ContactOptions::normal_stiffness, "contact normal stiffness").Unit("N/m").Required().Above(0);
+  s.Field("stiffness_ratio", &ContactOptions::stiffness_ratio, "normal over shear stiffness").Above(0);
+  s.Field("friction", &ContactOptions::friction, "contact friction coefficient").Min(0);
+  s.Field("damping", &ContactOptions::damping, "local non-viscous damping alpha").Min(0).Below(1);
+  s.Field("viscous_damping", &ContactOptions::viscous_damping, "contact dashpots, fraction of critical").Min(0).Max(1);
+}
+
+void BondOptions::Describe(core::Schema<BondOptions>& s) {
+  s.Field("normal_stiffness", &BondOptions::normal_stiffness, "bond normal stiffness per area").Unit("Pa/m").Required().Min(0);
+  s.Field("shear_stiffness", &BondOptions::shear_stiffness, "bond shear stiffness per area").Unit("Pa/m").Required().Min(0);
+  s.Field("tensile_strength", &BondOptions::tensile_strength, "bond tensile strength sigma_c").Unit("Pa").Required().Min(0);
+  s.Field("shear_strength", &BondOptions::shear_strength, "bond shear strength tau_c").Unit("Pa").Required().Min(0);
+  s.Field("radius_multiplier", &BondOptions::radius_multiplier, "bond radius over the smaller particle radius").Above(0);
+  s.Field("interlocking_range", &BondOptions::interlocking_range, "largest gap bonded, over the smaller radius").Min(0);
+}
+
+void LoadingOptions::Describe(core::Schema<LoadingOptions>& s) {
+  s.Field("platen_velocity", &LoadingOptions::platen_velocity, "closing speed of the platens").Unit("m/s").Required().Above(0);
+  s.Field("platen_friction", &LoadingOptions::platen_friction, "friction between platens and particles").Min(0);
+  s.Field("stop_fraction", &LoadingOptions::stop_fraction, "stop once the load fell to this fraction of its peak").Above(0).Below(1);
+  s.Field("max_strain", &LoadingOptions::max_strain, "stop at this platen strain (closing over D or L)").Above(0);
+}
+
+void TimeOptions::Describe(core::Schema<TimeOptions>& s) {
+  s.Field("safety_factor", &TimeOptions::safety_factor, "time step over the critical one").Above(0).Max(1);
+}
+
+void OutputOptions::Describe(core::Schema<OutputOptions>& s) {
+  s.Field("history_every", &OutputOptions::history_every, "steps between history.csv rows").Min(1);
+}
+
+void SceneConfig::Describe(core::Schema<SceneConfig>& s) {
+  s.Table("scene", &SceneConfig::scene, "the test", true);
+  s.Table("specimen", &SceneConfig::specimen, "geometry and packing", true);
+  s.Table("contact", &SceneConfig::contact, "particle contacts", true);
+  s.Table("bond", &SceneConfig::bond, "parallel bonds", true);
+  s.Table("loading", &SceneConfig::loading, "platens and stop rule", true);
+  s.Table("time", &SceneConfig::time, "time step");
+  s.Table("output", &SceneConfig::output, "what is written");
+}
+
+void SceneConfig::Validate(core::TableChecker& check) const {
+  const double r = specimen.particle_radius;
+  if (scene.kind == SceneKind::kBdt && specimen.thickness < 2 * r * (1 - 1e-9)) {
+    check.Fail("specimen", fmt::format("specimen.thickness = {} m is thinner than one particle ({} m)", specimen.thickness, 2 * r),
+               "thickness >= 2 particle_radius for scene.kind = \"bdt\"");
+  }
+  if (scene.kind == SceneKind::kUct && specimen.length < 2 * r) {
+    check.Fail("specimen", "missing or too small specimen.length", "length >= 2 particle_radius for scene.kind = \"uct\"");
+  }
+  if (specimen.diameter < 4 * r) {
+    check.Fail("specimen", fmt::format("specimen.diameter = {} m holds fewer than 2 particles across", specimen.diameter),
+               "diameter >= 4 particle_radius");
+  }
+}
+
+}  // namespace rocklab::dem
