@@ -396,6 +396,49 @@ std::size_t Engine::active_contacts() const {
   return static_cast<std::size_t>(std::count_if(contacts_.begin(), contacts_.end(), [](const Contact& c) { return c.touching; }));
 }
 
+std::vector<std::array<double, 6>> Engine::StressVolumes() const {
+  std::vector<std::array<double, 6>> sv(p_.size(), std::array<double, 6>{});
+  // arm (x) force, symmetrised, added to particle k.
+  const auto add = [&sv](std::size_t k, const Vec3& arm, const Vec3& f) {
+    auto& s = sv[k];
+    s[0] += arm.x * f.x;
+    s[1] += arm.y * f.y;
+    s[2] += arm.z * f.z;
+    s[3] += 0.5 * (arm.x * f.y + arm.y * f.x);
+    s[4] += 0.5 * (arm.y * f.z + arm.z * f.y);
+    s[5] += 0.5 * (arm.z * f.x + arm.x * f.z);
+  };
+  for (const Bond& b : bonds_) {
+    if (b.broken != BreakMode::kNone) continue;
+    const Vec3 d = p_.position[b.j] - p_.position[b.i];
+    const double dist = Norm(d);
+    const Vec3 n = (1.0 / dist) * d;
+    const Vec3 c = p_.position[b.i] + (p_.radius[b.i] + 0.5 * (dist - p_.radius[b.i] - p_.radius[b.j])) * n;
+    const Vec3 fj = b.fn * n + b.fs;
+    add(b.j, c - p_.position[b.j], fj);
+    add(b.i, c - p_.position[b.i], -fj);
+  }
+  for (const Contact& c : contacts_) {
+    if (!c.touching) continue;
+    const Vec3 d = p_.position[c.j] - p_.position[c.i];
+    const double dist = Norm(d), overlap = p_.radius[c.i] + p_.radius[c.j] - dist;
+    if (overlap <= 0) continue;
+    const Vec3 n = (1.0 / dist) * d;
+    const Vec3 cp = p_.position[c.i] + (p_.radius[c.i] - 0.5 * overlap) * n;
+    const Vec3 fj = (contact_props_.normal_stiffness * overlap) * n + c.fs;
+    add(c.j, cp - p_.position[c.j], fj);
+    add(c.i, cp - p_.position[c.i], -fj);
+  }
+  for (const WallState& ws : walls_) {
+    for (std::size_t k = 0; k < p_.size(); ++k) {
+      if (ws.normal[k] <= 0) continue;
+      const double overlap = p_.radius[k] - Dot(p_.position[k] - ws.wall.point, ws.wall.normal);
+      add(k, -(p_.radius[k] - 0.5 * overlap) * ws.wall.normal, ws.normal[k] * ws.wall.normal + ws.shear[k]);
+    }
+  }
+  return sv;
+}
+
 std::size_t Engine::MemoryBytes() const {
   const auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   return bytes(p_.position) + bytes(p_.velocity) + bytes(p_.angular_velocity) + bytes(p_.force) + bytes(p_.moment) +

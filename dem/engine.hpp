@@ -12,6 +12,7 @@
 // what the boundaries put in stops the run with the particle and the step named.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -90,6 +91,10 @@ class Engine {
   std::size_t active_contacts() const;
   std::size_t candidate_pairs() const { return contacts_.size(); }
   std::size_t intact_bonds() const;
+  // Each particle's stress times its volume (Love-Weber), sigma V = sum over its bonds, contacts
+  // and walls of (contact point - centre) (x) force on it, symmetrised; tension positive, Pa m^3, as
+  // [xx, yy, zz, xy, yz, zx]. Divide by the volume a particle stands for.
+  std::vector<std::array<double, 6>> StressVolumes() const;
   // Bytes held by the particle arrays, bonds, contacts and neighbour list.
   std::size_t MemoryBytes() const;
 

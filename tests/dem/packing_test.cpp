@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "dem/engine.hpp"
@@ -104,6 +105,65 @@ TEST(Walls, ElasticBounceConservesEnergy) {
   EXPECT_NEAR(e.particles().velocity[0].y, -0.1, 1e-3);
   EXPECT_NEAR(e.energies().kinetic, e0, 1e-3 * e0);
   EXPECT_NEAR(e.energies().Balance(), e0, 1e-3 * e0);
+}
+
+}  // namespace
+}  // namespace rocklab::dem
+
+namespace rocklab::dem {
+namespace {
+
+// Issue 5: an elastic disc's horizontal stress along the loaded diameter matches the elastic
+// solution within 10 % in its central third. For diametral point loads P on a disc of diameter
+// D and thickness t, sigma_xx on the loaded diameter is the uniform 2P / (pi D t) (Hondros;
+// Timoshenko & Goodier section 41). A one-layer hcp disc (isotropic in its plane) of 41
+// spheres across with unbreakable bonds is closed slowly between frictional platens, the platens
+// stop, the disc settles under local damping, and the particles' stresses (sigma V over the
+// lattice's volume per sphere, sqrt(3)/2 d^2 t) in the central third of the loaded diameter are
+// compared with 2F/(pi D t) from the platen force F.
+TEST(Scenes, ElasticDiscHorizontalStressOnTheLoadedDiameter) {
+  const double r = 0.25e-3, d = 2 * r, D = 41 * d, t = d;
+  Particles p = HcpDisc(D, t, r, 2650);
+  const BondProperties props{1.5e13, 6e12, 1e20, 1e20, 1.0};
+  std::vector<Bond> bonds = BondNeighbours(p, props, 0.01);
+  double top = -1e300, bottom = 1e300;
+  for (std::size_t q = 0; q < p.size(); ++q) {
+    top = std::max(top, p.position[q].y + r);
+    bottom = std::min(bottom, p.position[q].y - r);
+  }
+  ContactProperties c;
+  c.normal_stiffness = 1.5e13 * std::numbers::pi * r * r;
+  c.shear_stiffness = c.normal_stiffness / 2.5;
+  c.friction = 0.5;
+  EngineOptions o;
+  o.local_damping = 0.7;
+  Engine e(std::move(p), std::move(bonds), c, o);
+  const double v = 0.02;  // m/s closing: about 200 wave transits of the disc to the hold
+  const std::size_t up = e.AddWall(Wall{{0, top, 0}, {0, -1, 0}, {0, -0.5 * v, 0}, 0.5});
+  const std::size_t down = e.AddWall(Wall{{0, bottom, 0}, {0, 1, 0}, {0, 0.5 * v, 0}, 0.5});
+  // Close to a strain of 2e-4, then hold and settle.
+  const auto closing = static_cast<std::uint64_t>(2e-4 * D / v / e.time_step());
+  e.Run(closing);
+  e.SetWallVelocity(up, {});
+  e.SetWallVelocity(down, {});
+  e.Run(closing / 2);
+  const double F = 0.5 * (e.WallForce(up) + e.WallForce(down));
+  ASSERT_GT(F, 0.0);
+  const double expected = 2 * F / (std::numbers::pi * D * t);
+  const double volume = std::sqrt(0.75) * d * d * t;
+  const auto sv = e.StressVolumes();
+  double sum = 0;
+  int n = 0;
+  for (std::size_t q = 0; q < e.particles().size(); ++q) {
+    const Vec3& x = e.particles().position[q];
+    if (std::abs(x.x) > 1.01 * d || std::abs(x.y) > D / 6) continue;
+    sum += sv[q][0] / volume;
+    ++n;
+  }
+  ASSERT_GT(n, 10);
+  std::printf("central-third sigma_xx %.4g Pa over %d particles, 2F/(pi D t) = %.4g Pa (ratio %.3f)\n", sum / n, n,
+              expected, sum / n / expected);
+  EXPECT_NEAR(sum / n, expected, 0.1 * expected) << n << " particles, platen force " << F << " N";
 }
 
 }  // namespace
