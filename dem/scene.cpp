@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/error.hpp"
 #include "dem/packing.hpp"
 
 namespace rocklab::dem {
@@ -13,6 +14,11 @@ SceneResult RunScene(const SceneConfig& c, core::Progress& progress) {
   const SpecimenOptions& s = c.specimen;
   Particles particles = disc ? HcpDisc(s.diameter, s.thickness, s.particle_radius, s.density)
                              : HcpCylinder(s.diameter, s.length, s.particle_radius, s.density);
+  if (particles.size() == 0) {
+    throw core::InputError(core::Error{core::Location{{}, 0, 0, "specimen"},
+                                       "no sphere of particle_radius fits in the specimen",
+                                       "a diameter and a thickness (bdt) or length (uct) of at least 2 particle_radius"});
+  }
   BondProperties bp{c.bond.normal_stiffness, c.bond.shear_stiffness, c.bond.tensile_strength, c.bond.shear_strength,
                     c.bond.radius_multiplier};
   std::vector<Bond> bonds = BondNeighbours(particles, bp, c.bond.interlocking_range);

@@ -129,6 +129,7 @@ set_tests_properties(dic.cli.round_trip.disc_crack PROPERTIES LABELS regression)
 add_executable(dem_tests
   dem/bond_test.cpp
   dem/packing_test.cpp
+  dem/extremes_test.cpp
 )
 target_link_libraries(dem_tests PRIVATE rocklab_dem GTest::gtest_main fmt::fmt OpenMP::OpenMP_CXX)
 rocklab_warnings(dem_tests)
