@@ -15,8 +15,7 @@ rocklab_warnings(dic_bench)
 # The DIC trade table (bias, random error, speed over the correlation knobs); a plain program,
 # run by scripts/bench.sh into docs/bench/dic_trade.txt.
 add_executable(dic_trade dic_trade.cpp)
-target_link_libraries(dic_trade PRIVATE rocklab_dic Eigen3::Eigen OpenMP::OpenMP_CXX ${OpenCV_LIBS})
-target_include_directories(dic_trade SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(dic_trade PRIVATE rocklab_dic Eigen3::Eigen OpenMP::OpenMP_CXX)
 rocklab_warnings(dic_trade)
 
 add_executable(dem_bench dem_bench.cpp)

@@ -34,41 +34,18 @@
 #include <vector>
 
 #include <Eigen/Dense>
-#include <opencv2/imgproc.hpp>
 
 #include "dic/bspline.hpp"
 #include "dic/config.hpp"
 #include "dic/icgn.hpp"
 #include "dic/speckle.hpp"
+#include "dic/tracker.hpp"
 
 namespace {
 
 using namespace rocklab::dic;
 
 constexpr double kNoise = 2.0;      // grey levels
-
-Image Filtered(const Image& image, double sigma) {
-  if (sigma <= 0) return image;
-  Image out = image;
-  cv::Mat in(image.height, image.width, CV_32F, const_cast<float*>(image.pixels.data()));
-  cv::Mat dst(out.height, out.width, CV_32F, out.pixels.data());
-  cv::GaussianBlur(in, dst, cv::Size(0, 0), sigma, sigma, cv::BORDER_REFLECT);
-  return out;
-}
-
-std::unique_ptr<Interpolator> Make(Interpolation kind, const Image& image) {
-  switch (kind) {
-    case Interpolation::kBilinear:
-      return std::make_unique<Bilinear>(image);
-    case Interpolation::kBicubic:
-      return std::make_unique<Bicubic>(image);
-    case Interpolation::kBSpline3:
-      return std::make_unique<BSpline3>(image);
-    case Interpolation::kBSpline5:
-      break;
-  }
-  return std::make_unique<BSpline5>(image);
-}
 
 const char* Name(Interpolation kind) {
   switch (kind) {
@@ -178,13 +155,13 @@ Accuracy Measure(const Frames& fr, int radius, int order, Interpolation kind, do
   double var = 0;
   int var_n = 0;
   for (int noisy = 0; noisy < 2; ++noisy) {
-    const Image ref_image = Filtered(noisy ? fr.ref_noisy : fr.ref, prefilter);
-    const auto ref_spline = Make(kind, ref_image);
+    const Image ref_image = Prefiltered(noisy ? fr.ref_noisy : fr.ref, prefilter);
+    const auto ref_spline = MakeInterpolator(ref_image, kind);
     const ReferenceFrame ref(ref_image, *ref_spline);
     for (std::size_t i = 0; i < fr.clean.size(); ++i) {
       const double s = 0.1 * static_cast<double>(i);
-      const Image target = Filtered(noisy ? fr.noisy[i] : fr.clean[i], prefilter);
-      const auto spline = Make(kind, target);
+      const Image target = Prefiltered(noisy ? fr.noisy[i] : fr.clean[i], prefilter);
+      const auto spline = MakeInterpolator(target, kind);
       double su = 0, sv = 0, suu = 0, svv = 0;
       int n = 0;
 #pragma omp parallel reduction(+ : su, sv, suu, svv, n)
@@ -227,9 +204,9 @@ double Speed(const SpeedScene& sc, int radius, int step, int order, Interpolatio
   IcgnOptions o;
   o.subset_radius = radius;
   o.shape_order = order;
-  const Image ref_image = Filtered(sc.ref, prefilter), def_image = Filtered(sc.def, prefilter);
-  const auto rs = Make(kind, ref_image);
-  const auto ds = Make(kind, def_image);
+  const Image ref_image = Prefiltered(sc.ref, prefilter), def_image = Prefiltered(sc.def, prefilter);
+  const auto rs = MakeInterpolator(ref_image, kind);
+  const auto ds = MakeInterpolator(def_image, kind);
   const ReferenceFrame ref(ref_image, *rs);
   const int side = std::min(400, 40 * step), x0 = 256 - side / 2;
   std::vector<std::pair<int, int>> points;

@@ -19,29 +19,6 @@ namespace {
 // Matched points whose neighbours are propagated to together (in parallel).
 constexpr int kBatch = 128;
 
-Image Prefiltered(const Image& image, double sigma) {
-  if (sigma <= 0) return image;
-  Image out = image;
-  cv::Mat in(image.height, image.width, CV_32F, const_cast<float*>(image.pixels.data()));
-  cv::Mat dst(out.height, out.width, CV_32F, out.pixels.data());
-  cv::GaussianBlur(in, dst, cv::Size(0, 0), sigma, sigma, cv::BORDER_REFLECT);
-  return out;
-}
-
-std::unique_ptr<Interpolator> MakeSpline(const Image& image, Interpolation kind) {
-  switch (kind) {
-    case Interpolation::kBSpline3:
-      return std::make_unique<BSpline3>(image);
-    case Interpolation::kBicubic:
-      return std::make_unique<Bicubic>(image);
-    case Interpolation::kBilinear:
-      return std::make_unique<Bilinear>(image);
-    case Interpolation::kBSpline5:
-      break;
-  }
-  return std::make_unique<BSpline5>(image);
-}
-
 void CheckGeometry(const DicConfig& c, const Image& frame) {
   const auto [x0, y0, x1, y1] = c.roi.BoundingBox();
   if (x1 < 0 || y1 < 0 || x0 > frame.width - 1 || y0 > frame.height - 1) {
@@ -107,6 +84,29 @@ IcgnResult SeedSearch(const Image& ref, const Image& target, const Interpolator&
 
 }  // namespace
 
+Image Prefiltered(const Image& image, double sigma) {
+  if (sigma <= 0) return image;
+  Image out = image;
+  cv::Mat in(image.height, image.width, CV_32F, const_cast<float*>(image.pixels.data()));
+  cv::Mat dst(out.height, out.width, CV_32F, out.pixels.data());
+  cv::GaussianBlur(in, dst, cv::Size(0, 0), sigma, sigma, cv::BORDER_REFLECT);
+  return out;
+}
+
+std::unique_ptr<Interpolator> MakeInterpolator(const Image& image, Interpolation kind) {
+  switch (kind) {
+    case Interpolation::kBSpline3:
+      return std::make_unique<BSpline3>(image);
+    case Interpolation::kBicubic:
+      return std::make_unique<Bicubic>(image);
+    case Interpolation::kBilinear:
+      return std::make_unique<Bilinear>(image);
+    case Interpolation::kBSpline5:
+      break;
+  }
+  return std::make_unique<BSpline5>(image);
+}
+
 TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames, core::Progress& progress) {
   ROCKLAB_CHECK(raw_frames.size() >= 2, "Track needs a reference and one more frame");
   CheckGeometry(config, raw_frames[0]);
@@ -135,7 +135,7 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
   icgn.min_zncc = co.min_zncc;
   // The current reference: frame 0 until an update moves it to a later frame.
   Image cur_image = Prefiltered(raw_frames[0], co.prefilter_sigma);
-  auto cur_spline = MakeSpline(cur_image, co.interpolation);
+  auto cur_spline = MakeInterpolator(cur_image, co.interpolation);
   auto cur_ref = std::make_unique<ReferenceFrame>(cur_image, *cur_spline);
   // Points whose subset cannot exist in the reference are out for good.
   {
@@ -173,7 +173,7 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
     if (spline) {
       spline->Assign(target);
     } else {
-      spline = MakeSpline(target, co.interpolation);
+      spline = MakeInterpolator(target, co.interpolation);
     }
     const std::size_t base = static_cast<std::size_t>(f) * n;
     r.reference_frame[static_cast<std::size_t>(f)] = reference_index;

@@ -11,9 +11,11 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "core/progress.hpp"
+#include "dic/bspline.hpp"
 #include "dic/config.hpp"
 #include "dic/icgn.hpp"
 #include "dic/image.hpp"
@@ -40,5 +42,10 @@ struct TrackResult {
 };
 
 TrackResult Track(const DicConfig& config, const std::vector<Image>& frames, core::Progress& progress);
+
+// The frame smoothed by a Gaussian of `sigma` px (mirror boundaries); sigma <= 0: unchanged.
+Image Prefiltered(const Image& image, double sigma);
+// The interpolator of `kind` over `image`.
+std::unique_ptr<Interpolator> MakeInterpolator(const Image& image, Interpolation kind);
 
 }  // namespace rocklab::dic
