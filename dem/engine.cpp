@@ -392,10 +392,6 @@ void Engine::Run(std::uint64_t steps) {
   for (std::uint64_t s = 0; s < steps; ++s) Step();
 }
 
-std::size_t Engine::active_contacts() const {
-  return static_cast<std::size_t>(std::count_if(contacts_.begin(), contacts_.end(), [](const Contact& c) { return c.touching; }));
-}
-
 std::vector<std::array<double, 6>> Engine::StressVolumes() const {
   std::vector<std::array<double, 6>> sv(p_.size(), std::array<double, 6>{});
   // arm (x) force, symmetrised, added to particle k.
@@ -444,11 +440,6 @@ std::size_t Engine::MemoryBytes() const {
   return bytes(p_.position) + bytes(p_.velocity) + bytes(p_.angular_velocity) + bytes(p_.force) + bytes(p_.moment) +
          bytes(p_.external) + bytes(p_.radius) + bytes(p_.mass) + bytes(p_.inertia) + bytes(p_.grain) + bytes(p_.flags) +
          bytes(bonds_) + bytes(contacts_) + bytes(bond_colour_) + bytes(contact_colour_) + neighbours_.MemoryBytes();
-}
-
-std::size_t Engine::intact_bonds() const {
-  return static_cast<std::size_t>(
-      std::count_if(bonds_.begin(), bonds_.end(), [](const Bond& b) { return b.broken == BreakMode::kNone; }));
 }
 
 }  // namespace rocklab::dem

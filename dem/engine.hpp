@@ -88,9 +88,7 @@ class Engine {
   const std::vector<BreakEvent>& breaks() const { return breaks_; }
   double time() const { return time_; }
   std::uint64_t steps() const { return steps_; }
-  std::size_t active_contacts() const;
   std::size_t candidate_pairs() const { return contacts_.size(); }
-  std::size_t intact_bonds() const;
   // Each particle's stress times its volume (Love-Weber), sigma V = sum over its bonds, contacts
   // and walls of (contact point - centre) (x) force on it, symmetrised; tension positive, Pa m^3, as
   // [xx, yy, zz, xy, yz, zx]. Divide by the volume a particle stands for.

@@ -17,7 +17,6 @@ bool NeighbourList::Stale(const Particles& p) const {
 }
 
 void NeighbourList::Build(const Particles& p) {
-  ++builds_;
   built_at_ = p.position;
   pairs_.clear();
   const std::size_t n = p.size();

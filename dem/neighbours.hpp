@@ -19,14 +19,12 @@ class NeighbourList {
   // Rebuilds; the pairs (i < j) come out sorted.
   void Build(const Particles& p);
   const std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs() const { return pairs_; }
-  std::size_t builds() const { return builds_; }
   std::size_t MemoryBytes() const { return built_at_.capacity() * sizeof(Vec3) + pairs_.capacity() * sizeof(pairs_[0]); }
 
  private:
   double skin_;
   std::vector<Vec3> built_at_;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs_;
-  std::size_t builds_ = 0;
 };
 
 }  // namespace rocklab::dem

@@ -38,24 +38,8 @@ inline Vec3 Cross(const Vec3& a, const Vec3& b) {
 }
 inline double Norm(const Vec3& a) { return std::sqrt(Dot(a, a)); }
 
-// v rotated so that the unit vector `from` goes to the unit vector `to` (Rodrigues, about
-// from x to); exact for any angle below 180 degrees.
-inline Vec3 RotateBetween(const Vec3& v, const Vec3& from, const Vec3& to) {
-  const Vec3 axis = Cross(from, to);
-  const double s = Norm(axis), c = Dot(from, to);
-  if (s < 1e-300) return v;
-  const Vec3 k = (1.0 / s) * axis;
-  return c * v + s * Cross(k, v) + (1 - c) * Dot(k, v) * k;
-}
-
 // v turned by the small rotation vector theta (|theta| << 1): v + theta x v, the first-order
 // rotation DEM codes apply each step (the angles per step are below 1e-4 rad).
 inline Vec3 TurnSmall(const Vec3& v, const Vec3& theta) { return v + Cross(theta, v); }
-
-// v rotated by `angle` about the unit vector k.
-inline Vec3 RotateAbout(const Vec3& v, const Vec3& k, double angle) {
-  const double c = std::cos(angle), s = std::sin(angle);
-  return c * v + s * Cross(k, v) + (1 - c) * Dot(k, v) * k;
-}
 
 }  // namespace rocklab::dem
