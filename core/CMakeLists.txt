@@ -12,6 +12,7 @@ add_library(rocklab_core
   progress.cpp
   rng.cpp
   suggest.cpp
+  uct_curve.cpp
 )
 target_include_directories(rocklab_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>

@@ -1,13 +1,8 @@
 // Static (quasi-static) rock tests: uniaxial compression (UCT) and Brazilian disc (BDT).
 //
-// UCT (ISRM suggested method): compressive strength sigma_c = F_max / A_0 (thesis eq. 3.1);
-// Young's modulus as the tangent at 50 % of the peak (least-squares slope over
-// 50 % +- tangent_width / 2), the secant to 50 % of the peak, and the average over
-// linear_range; Poisson's ratio -d(eps_lat)/d(eps_ax) over linear_range; volumetric strain
-// eps_v = eps_ax + 2 eps_lat (compression positive); crack-damage stress at its reversal
-// (largest eps_v); crack-initiation stress where the crack volumetric strain
-// eps_cv = eps_v - (1 - 2 nu) sigma / E (Martin & Chandler 1994) leaves its linear-range
-// level for good.
+// UCT (ISRM suggested method): compressive strength sigma_c = F_max / A_0 (thesis eq. 3.1), read
+// by core/uct_curve.hpp (tangent, secant and average modulus, Poisson's ratio, crack-damage
+// stress at the volumetric strain's reversal, crack-initiation stress), as the DEM's UCT is.
 // BDT: indirect tensile strength sigma_t = 2 F_max / (pi D t) (3.2); the modulus E_s from the
 // indirect tensile stress against the centre gauge's horizontal strain, E_t = E_s A* (3.3) with
 //   A* = (1 - nu)(1 - (D/L) arctan(2L/D)) + 2 D^2 (1 + nu) / (D^2 + 4 L^2)
@@ -23,6 +18,7 @@
 #include <vector>
 
 #include "core/config.hpp"
+#include "core/uct_curve.hpp"
 
 namespace rocklab::shpb {
 
@@ -70,18 +66,8 @@ struct StaticConfig {
   static void Describe(core::Schema<StaticConfig>& s);
 };
 
-struct UctResult {
-  std::vector<double> stress, axial_strain, lateral_strain, volumetric_strain, crack_volumetric_strain;
-  double peak_stress = 0.0;              // Pa, sigma_c
-  double strain_at_peak = 0.0;
-  double tangent_modulus = 0.0;          // Pa, at 50 % of the peak
-  double secant_modulus = 0.0;           // Pa, to 50 % of the peak
-  double average_modulus = 0.0;          // Pa, over linear_range
-  double poisson_ratio = 0.0;
-  std::optional<double> crack_initiation_stress;  // Pa
-  std::optional<double> crack_damage_stress;      // Pa
-  std::vector<std::string> notes;
-};
+// The UCT readings (definitions in core/uct_curve.hpp, shared with the DEM scenes).
+using UctResult = core::UctCurve;
 
 struct BdtResult {
   std::vector<double> stress, strain;    // indirect tensile stress (Pa), centre gauge strain
