@@ -241,20 +241,31 @@ void Engine::Step() {
     bond.ms = {};
     bond.normal.x = std::nan("");  // recorded: not reported again
   }
+  // The walls, one after the other (a particle may touch two): each adds its loads after the
+  // pairs', in wall order.
+  WallSums wall_sums;
+  if (!walls_.empty()) {
+    bool stale = walls_stale_ || wall_search_at_.size() != p_.size();
+    const double limit = 0.0625 * neighbours_.skin() * neighbours_.skin();
+    for (std::size_t k = 0; !stale && k < p_.size(); ++k) {
+      const Vec3 d = p_.position[k] - wall_search_at_[k];
+      stale = Dot(d, d) > limit;
+    }
+    if (stale) wall_search_at_ = p_.position;
+    for (WallState& ws : walls_) {
+      const Vec3 moved = ws.wall.point - ws.searched_at;
+      RefreshWall(ws, stale || Dot(moved, moved) > limit);
+      WallContacts(ws, dt, wall_sums);
+    }
+    walls_stale_ = false;
+  }
   double kinetic = 0, damp_work = 0, boundary = 0;
-  double contact_energy_walls = 0, friction_walls = 0, damping_walls = 0, wall_work = 0;
   std::ptrdiff_t bad = -1;
   const double alpha = o_.local_damping;
-#pragma omp parallel for if (parallel) schedule(static) reduction(+ : kinetic, damp_work, boundary, contact_energy_walls, friction_walls, damping_walls, wall_work) reduction(max : bad)
+#pragma omp parallel for if (parallel) schedule(static) reduction(+ : kinetic, damp_work, boundary) reduction(max : bad)
   for (std::ptrdiff_t q = 0; q < np; ++q) {
     const auto k = static_cast<std::size_t>(q);
-    Vec3 f = p_.force[k], m = p_.moment[k];
-    for (WallState& ws : walls_) {
-      const Vec3 wall_force = WallContact(ws, k, dt, contact_energy_walls, friction_walls, damping_walls, wall_work, m);
-      f += wall_force;
-    }
-    p_.force[k] = f;
-    p_.moment[k] = m;
+    const Vec3 f = p_.force[k], m = p_.moment[k];
     Vec3& v = p_.velocity[k];
     Vec3& w = p_.angular_velocity[k];
     if (p_.flags[k] & kFixed) {
@@ -285,18 +296,12 @@ void Engine::Step() {
         p_.position[static_cast<std::size_t>(bad)].z, dt_, CriticalTimeStep()),
         core::NumericalContext{static_cast<std::int64_t>(steps_), time_, static_cast<std::int64_t>(bad), "particle"});
   }
-  // The walls: their forces summed in particle order (the same on any thread count), then moved.
-  for (WallState& ws : walls_) {
-    double sum = 0.0;
-    for (const double fn : ws.normal) sum += fn;
-    ws.force = sum;
-    ws.wall.point += dt * ws.wall.velocity;
-  }
+  for (WallState& ws : walls_) ws.wall.point += dt * ws.wall.velocity;
   energy_.kinetic = kinetic;
-  energy_.contact = contact_energy + contact_energy_walls;
-  energy_.friction += friction_walls;
-  energy_.damping += damping_walls;
-  energy_.boundary += wall_work;
+  energy_.contact = contact_energy + wall_sums.energy;
+  energy_.friction += wall_sums.friction;
+  energy_.damping += wall_sums.damping;
+  energy_.boundary += wall_sums.work;
   energy_.friction += friction;
   energy_.damping += damping + damp_work;
   energy_.boundary += boundary;
@@ -339,53 +344,118 @@ const Energies& Engine::energies() {
 std::size_t Engine::AddWall(const Wall& wall) {
   WallState ws;
   ws.wall = wall;
-  const double len = Norm(wall.normal);
+  const double len = Norm(wall.normal), axis = Norm(wall.axis);
   ROCKLAB_CHECK(len > 0, "a wall needs a normal");
+  ROCKLAB_CHECK(wall.radius >= 0 && (wall.radius == 0 || axis > 0), "a curved wall needs a radius and an axis");
   ws.wall.normal = (1.0 / len) * wall.normal;
-  ws.shear.assign(p_.size(), Vec3{});
-  ws.normal.assign(p_.size(), 0.0);
+  if (wall.radius > 0) ws.wall.axis = (1.0 / axis) * wall.axis;
   walls_.push_back(std::move(ws));
+  walls_stale_ = true;
   if (!user_time_step_) dt_ = o_.safety_factor * CriticalTimeStep();
   return walls_.size() - 1;
 }
 
-Vec3 Engine::WallContact(WallState& ws, std::size_t k, double dt, double& energy, double& friction, double& damping,
-                         double& work, Vec3& moment) {
+void Engine::RadiiChanged() {
+  neighbours_.Invalidate();
+  walls_stale_ = true;
+}
+
+namespace {
+
+// Where a sphere at x meets a wall: the unit normal from the wall into it, and the distance of
+// its centre from the surface (negative through it); false when it is off a curved wall's span.
+bool WallGeometry(const Wall& w, const Vec3& x, Vec3& n, double& depth) {
+  if (w.radius <= 0) {
+    n = w.normal;
+    depth = Dot(x - w.point, w.normal);
+    return true;
+  }
+  Vec3 d = x - (w.point + w.radius * w.normal);
+  d -= Dot(d, w.axis) * w.axis;
+  const double dist = Norm(d);
+  if (!(dist > 0)) return false;
+  n = (-1.0 / dist) * d;
+  depth = w.radius - dist;
+  return Dot(n, w.normal) >= std::cos(w.half_angle) - 1e-12;
+}
+
+}  // namespace
+
+void Engine::RefreshWall(WallState& ws, bool search) {
+  if (!search && !walls_stale_) return;
+  ws.searched_at = ws.wall.point;
+  std::vector<std::uint32_t> near;
+  std::vector<Vec3> shear;
+  const double skin = neighbours_.skin();
+  std::size_t old = 0;
+  for (std::size_t k = 0; k < p_.size(); ++k) {
+    Vec3 n;
+    double depth = 0;
+    // The span test is left to the step: a sphere may slide onto a curved wall's span.
+    WallGeometry(Wall{ws.wall.point, ws.wall.normal, {}, 0, ws.wall.radius, ws.wall.axis, 3.141592653589793}, p_.position[k], n,
+                 depth);
+    if (depth - p_.radius[k] >= skin) continue;
+    while (old < ws.near.size() && ws.near[old] < k) ++old;
+    near.push_back(static_cast<std::uint32_t>(k));
+    shear.push_back(old < ws.near.size() && ws.near[old] == k ? ws.shear[old] : Vec3{});
+  }
+  ws.near = std::move(near);
+  ws.shear = std::move(shear);
+  ws.load.assign(ws.near.size(), Vec3{});
+}
+
+void Engine::WallContacts(WallState& ws, double dt, WallSums& sums) {
   const Wall& w = ws.wall;
-  const double r = p_.radius[k];
-  const double depth = Dot(p_.position[k] - w.point, w.normal);
-  const double overlap = r - depth;
-  ws.normal[k] = 0.0;
-  if (overlap <= 0.0) {
-    ws.shear[k] = {};
-    return {};
+  const auto count = static_cast<std::ptrdiff_t>(ws.near.size());
+  double energy = 0, friction = 0, damping = 0, work = 0;
+#pragma omp parallel for if (count > 4096) schedule(static) reduction(+ : energy, friction, damping, work)
+  for (std::ptrdiff_t c = 0; c < count; ++c) {
+    const auto q = static_cast<std::size_t>(c);
+    const std::uint32_t k = ws.near[q];
+    const double r = p_.radius[k];
+    Vec3 n;
+    double depth = 0;
+    const bool on = WallGeometry(w, p_.position[k], n, depth);
+    const double overlap = r - depth;
+    ws.load[q] = {};
+    Vec3& fs = ws.shear[q];
+    if (!on || overlap <= 0.0) {
+      fs = {};
+      continue;
+    }
+    const Vec3 arm = -(r - 0.5 * overlap) * n;  // particle centre to contact point
+    const Vec3 vc = p_.velocity[k] + Cross(p_.angular_velocity[k], arm) - w.velocity;  // particle against wall
+    const double vn = Dot(vc, n);
+    const Vec3 vs = vc - vn * n;
+    const double m = p_.mass[k];
+    const double cn = 2 * contact_props_.damping_ratio * std::sqrt(m * contact_props_.normal_stiffness);
+    const double cs = 2 * contact_props_.damping_ratio * std::sqrt(m * contact_props_.shear_stiffness);
+    double fn = contact_props_.normal_stiffness * overlap - cn * vn;
+    if (fn < 0) fn = 0;
+    fs -= Dot(fs, n) * n;
+    fs -= (contact_props_.shear_stiffness * dt) * vs;
+    const double limit = w.friction * fn, norm = Norm(fs);
+    if (norm > limit) {
+      if (contact_props_.shear_stiffness > 0) friction += limit * (norm - limit) / contact_props_.shear_stiffness;
+      fs = norm > 0 ? (limit / norm) * fs : Vec3{};
+    }
+    const Vec3 force = fn * n + fs - cs * vs;
+    damping += (cn * vn * vn + cs * Dot(vs, vs)) * dt;
+    energy += 0.5 * contact_props_.normal_stiffness * overlap * overlap +
+              (contact_props_.shear_stiffness > 0 ? 0.5 * Dot(fs, fs) / contact_props_.shear_stiffness : 0.0);
+    work += Dot(force, w.velocity) * dt;
+    ws.load[q] = force;
+    p_.force[k] += force;
+    p_.moment[k] += Cross(arm, force);
   }
-  const Vec3& n = w.normal;  // from the wall into the particle
-  const Vec3 arm = -(r - 0.5 * overlap) * n;  // particle centre to contact point
-  const Vec3 vc = p_.velocity[k] + Cross(p_.angular_velocity[k], arm) - w.velocity;  // particle against wall
-  const double vn = Dot(vc, n);
-  const Vec3 vs = vc - vn * n;
-  const double m = p_.mass[k];
-  const double cn = 2 * contact_props_.damping_ratio * std::sqrt(m * contact_props_.normal_stiffness);
-  const double cs = 2 * contact_props_.damping_ratio * std::sqrt(m * contact_props_.shear_stiffness);
-  double fn = contact_props_.normal_stiffness * overlap - cn * vn;
-  if (fn < 0) fn = 0;
-  Vec3& fs = ws.shear[k];
-  fs -= Dot(fs, n) * n;
-  fs -= (contact_props_.shear_stiffness * dt) * vs;
-  const double limit = w.friction * fn, norm = Norm(fs);
-  if (norm > limit) {
-    if (contact_props_.shear_stiffness > 0) friction += limit * (norm - limit) / contact_props_.shear_stiffness;
-    fs = norm > 0 ? (limit / norm) * fs : Vec3{};
-  }
-  const Vec3 force = fn * n + fs - cs * vs;
-  damping += (cn * vn * vn + cs * Dot(vs, vs)) * dt;
-  energy += 0.5 * contact_props_.normal_stiffness * overlap * overlap +
-            (contact_props_.shear_stiffness > 0 ? 0.5 * Dot(fs, fs) / contact_props_.shear_stiffness : 0.0);
-  work += Dot(force, w.velocity) * dt;
-  moment += Cross(arm, force);
-  ws.normal[k] = fn;
-  return force;
+  // The push on the wall, summed in particle order (the same on any thread count).
+  double along = 0.0;
+  for (const Vec3& f : ws.load) along += Dot(f, w.normal);
+  ws.force = along;
+  sums.energy += energy;
+  sums.friction += friction;
+  sums.damping += damping;
+  sums.work += work;
 }
 
 void Engine::Run(std::uint64_t steps) {
@@ -426,10 +496,12 @@ std::vector<std::array<double, 6>> Engine::StressVolumes() const {
     add(c.i, cp - p_.position[c.i], -fj);
   }
   for (const WallState& ws : walls_) {
-    for (std::size_t k = 0; k < p_.size(); ++k) {
-      if (ws.normal[k] <= 0) continue;
-      const double overlap = p_.radius[k] - Dot(p_.position[k] - ws.wall.point, ws.wall.normal);
-      add(k, -(p_.radius[k] - 0.5 * overlap) * ws.wall.normal, ws.normal[k] * ws.wall.normal + ws.shear[k]);
+    for (std::size_t q = 0; q < ws.near.size(); ++q) {
+      const std::uint32_t k = ws.near[q];
+      Vec3 n;
+      double depth = 0;
+      if (Dot(ws.load[q], ws.load[q]) == 0 || !WallGeometry(ws.wall, p_.position[k], n, depth)) continue;
+      add(k, -(0.5 * (p_.radius[k] + depth)) * n, ws.load[q]);
     }
   }
   return sv;

@@ -30,13 +30,19 @@ struct EngineOptions {
   bool contacts = true;         // false: bonds only (no contact search)
 };
 
-// A rigid plane (a platen): particles on its inner side touch it through the contact law
-// (spring-dashpot, friction; wall_friction may differ from the particles').
+// A rigid platen: a plane, or a concave cylindrical surface (a curved jaw, or a container's
+// mantle). Particles on its inner side touch it through the contact law (spring-dashpot,
+// friction; `friction` may differ from the particles'). A curved wall of radius R has its axis
+// through point + R normal along `axis`, and spans the angle half_angle either side of `point`
+// (pi: the whole mantle).
 struct Wall {
-  Vec3 point;          // m, a point of the plane
-  Vec3 normal;         // unit, pointing into the specimen
+  Vec3 point;          // m, a point of the surface (a curved wall's apex)
+  Vec3 normal;         // unit, pointing into the specimen at `point`
   Vec3 velocity;       // m/s, prescribed
   double friction = 0.5;
+  double radius = 0.0;  // m, 0: a plane
+  Vec3 axis{0, 0, 1};   // a curved wall's axis
+  double half_angle = 3.141592653589793;  // rad, a curved wall's half span
 };
 
 struct Energies {
@@ -75,8 +81,11 @@ class Engine {
   std::size_t AddWall(const Wall& wall);
   const Wall& wall(std::size_t w) const { return walls_[w].wall; }
   void SetWallVelocity(std::size_t w, const Vec3& v) { walls_[w].wall.velocity = v; }
-  // Normal force the particles exert on the wall in the last step, N (compression positive).
+  // The particles' push on the wall along its normal in the last step, N (compression positive).
   double WallForce(std::size_t w) const { return walls_[w].force; }
+  // After the radii were changed from outside (packing by radius expansion): pairs and wall
+  // contacts are searched again before the next step.
+  void RadiiChanged();
 
   Particles& particles() { return p_; }
   const Particles& particles() const { return p_; }
@@ -100,8 +109,11 @@ class Engine {
   void RefreshContacts();
   void CheckEnergy();
   struct WallState;
-  Vec3 WallContact(WallState& ws, std::size_t k, double dt, double& energy, double& friction, double& damping,
-                   double& work, Vec3& moment);
+  struct WallSums {
+    double energy = 0, friction = 0, damping = 0, work = 0;
+  };
+  void RefreshWall(WallState& ws, bool rebuilt);
+  void WallContacts(WallState& ws, double dt, WallSums& sums);
   static constexpr std::uint64_t kEnergyEvery = 64;  // steps between energy-growth checks
   // Pairs plus particles below which a step runs on one thread: each colour costs a barrier
   // (about 25 a step), which small assemblies cannot pay for.
@@ -113,13 +125,19 @@ class Engine {
   EngineOptions o_;
   NeighbourList neighbours_;
   std::vector<Contact> contacts_;
+  // A wall's candidates: the particles whose surface is within the skin of it, searched again
+  // once a particle or the wall has moved a quarter of the skin since the search.
   struct WallState {
     Wall wall;
-    std::vector<Vec3> shear;        // per particle: shear spring force on it (history)
-    std::vector<double> normal;     // per particle: normal force of this step
+    Vec3 searched_at;
+    std::vector<std::uint32_t> near;  // particle indices, ascending
+    std::vector<Vec3> shear;          // per candidate: shear spring force on it (history)
+    std::vector<Vec3> load;           // per candidate: this step's force on the particle
     double force = 0.0;
   };
   std::vector<WallState> walls_;
+  std::vector<Vec3> wall_search_at_;  // positions at the last wall search
+  bool walls_stale_ = true;
   // Offsets of the colours in the bond and contact arrays (sorted by colour).
   std::vector<std::uint32_t> bond_colour_, contact_colour_;
   double dt_ = 0.0;

@@ -19,6 +19,9 @@ class NeighbourList {
   // Rebuilds; the pairs (i < j) come out sorted.
   void Build(const Particles& p);
   const std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs() const { return pairs_; }
+  double skin() const { return skin_; }
+  // Marks the list stale (the radii changed).
+  void Invalidate() { built_at_.clear(); }
   std::size_t MemoryBytes() const { return built_at_.capacity() * sizeof(Vec3) + pairs_.capacity() * sizeof(pairs_[0]); }
 
  private:

@@ -1,8 +1,15 @@
 #include "dem/packing.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <numbers>
+#include <numeric>
+
+#include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "core/rng.hpp"
 #include "dem/neighbours.hpp"
 
 namespace rocklab::dem {
@@ -37,7 +44,186 @@ Particles Hcp(double r, double density, const Vec3& h, int axis, Keep keep) {
   return p;
 }
 
+// The specimen as a region for sphere centres: inside, and the push back in.
+struct Domain {
+  Region region;
+  double radius = 0, half = 0;  // disc and cylinder: R, half thickness or length
+  Vec3 box;                     // block: half sizes
+  bool one_layer = false;
+
+  double Volume() const {
+    switch (region) {
+      case Region::kDisc: return one_layer ? std::numbers::pi * radius * radius : std::numbers::pi * radius * radius * 2 * half;
+      case Region::kCylinder: return std::numbers::pi * radius * radius * 2 * half;
+      case Region::kBlock: return 8 * box.x * box.y * box.z;
+    }
+    return 0;
+  }
+  // Moves the centre x of a sphere of radius r inside; returns how far it was outside.
+  double Confine(Vec3& x, double r) const {
+    double out = 0;
+    const auto clamp = [&out](double& v, double limit) {
+      const double lim = std::max(0.0, limit);
+      if (std::abs(v) > lim) {
+        out = std::max(out, std::abs(v) - lim);
+        v = std::copysign(lim, v);
+      }
+    };
+    const auto round = [&out](double& a, double& b, double limit) {
+      const double lim = std::max(0.0, limit), h = std::hypot(a, b);
+      if (h > lim) {
+        out = std::max(out, h - lim);
+        a *= lim / h;
+        b *= lim / h;
+      }
+    };
+    switch (region) {
+      case Region::kDisc:
+        round(x.x, x.y, radius - r);
+        if (one_layer) x.z = 0;
+        else clamp(x.z, half - r);
+        break;
+      case Region::kCylinder:
+        round(x.x, x.z, radius - r);
+        clamp(x.y, half - r);
+        break;
+      case Region::kBlock:
+        clamp(x.x, box.x - r);
+        clamp(x.y, box.y - r);
+        clamp(x.z, box.z - r);
+        break;
+    }
+    return out;
+  }
+  Vec3 Sample(core::Rng& rng, double r) const {
+    Vec3 x;
+    switch (region) {
+      case Region::kDisc:
+      case Region::kCylinder: {
+        const double a = 2 * std::numbers::pi * rng.Uniform(), s = (radius - r) * std::sqrt(rng.Uniform());
+        const double along = (one_layer ? 0.0 : rng.Uniform(-1, 1) * std::max(0.0, half - r));
+        x = region == Region::kDisc ? Vec3{s * std::cos(a), s * std::sin(a), along} : Vec3{s * std::cos(a), along, s * std::sin(a)};
+        break;
+      }
+      case Region::kBlock:
+        x = {rng.Uniform(-1, 1) * (box.x - r), rng.Uniform(-1, 1) * (box.y - r), rng.Uniform(-1, 1) * (box.z - r)};
+        break;
+    }
+    return x;
+  }
+};
+
+// Gauss-Seidel sweeps at the present radii until no overlap (pair or boundary) exceeds `tol` or
+// `limit` sweeps; returns the largest overlap of the last sweep.
+double Relax(Particles& p, const Domain& domain, NeighbourList& list, double tol, int limit, int& sweeps) {
+  double worst = 0;
+  for (int s = 0; s < limit; ++s) {
+    if (list.Stale(p)) list.Build(p);
+    worst = 0;
+    for (const auto& [i, j] : list.pairs()) {
+      Vec3 d = p.position[j] - p.position[i];
+      const double dist = Norm(d);
+      const double overlap = p.radius[i] + p.radius[j] - dist;
+      if (overlap <= 0) continue;
+      worst = std::max(worst, overlap);
+      const Vec3 n = dist > 0 ? (1.0 / dist) * d : Vec3{1, 0, 0};
+      // Push a little past contact, so that the sweeps do not crawl towards it.
+      const Vec3 push = (0.5 * 1.02 * overlap) * n;
+      p.position[i] -= push;
+      p.position[j] += push;
+    }
+    for (std::size_t k = 0; k < p.size(); ++k) worst = std::max(worst, domain.Confine(p.position[k], p.radius[k]));
+    ++sweeps;
+    if (worst <= tol) break;
+  }
+  return worst;
+}
+
 }  // namespace
+
+Particles RandomPacking(const RandomPackingOptions& o, PackingReport* report) {
+  ROCKLAB_CHECK(o.mean_radius > 0 && o.size_ratio >= 1, "random packing needs a positive radius and size_ratio >= 1");
+  const double rmin = 2 * o.mean_radius / (1 + o.size_ratio), rmax = o.size_ratio * rmin;
+  Domain domain;
+  domain.region = o.region;
+  switch (o.region) {
+    case Region::kDisc:
+      domain.radius = 0.5 * o.size.x;
+      domain.half = 0.5 * o.size.y;
+      domain.one_layer = o.size.y <= 2 * rmax * (1 + 1e-9);
+      break;
+    case Region::kCylinder:
+      domain.radius = 0.5 * o.size.x;
+      domain.half = 0.5 * o.size.y;
+      break;
+    case Region::kBlock: domain.box = 0.5 * o.size; break;
+  }
+  const bool planar = domain.one_layer;
+  // Sphere count from the target solid volume (area for one layer) and the radii's moments.
+  const double solid = (1 - o.porosity) * domain.Volume();
+  const double span = rmax - rmin;
+  const double moment = planar ? (span > 0 ? (rmax * rmax * rmax - rmin * rmin * rmin) / (3 * span) : rmin * rmin)
+                               : (span > 0 ? (std::pow(rmax, 4) - std::pow(rmin, 4)) / (4 * span) : std::pow(rmin, 3));
+  const double each = planar ? std::numbers::pi * moment : 4.0 / 3.0 * std::numbers::pi * moment;
+  const auto n = static_cast<std::size_t>(std::llround(solid / each));
+  if (n == 0) {
+    throw core::InputError(core::Error{core::Location{{}, 0, 0, "specimen"},
+                                       "no sphere of particle_radius fits in the specimen at this porosity",
+                                       "a specimen larger than its particles"});
+  }
+  core::Rng rng = core::Rng(o.seed).Stream("packing");
+  std::vector<double> radii(n);
+  double sum = 0;
+  for (double& r : radii) {
+    r = rmin + span * rng.Uniform();
+    sum += planar ? std::numbers::pi * r * r : 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  }
+  const double scale = std::pow(solid / sum, planar ? 0.5 : 1.0 / 3.0);
+  for (double& r : radii) r *= scale;
+  // Dropped at random at half size, then grown.
+  Particles p;
+  constexpr double kStart = 0.5;
+  for (const double r : radii) p.Add(domain.Sample(rng, r), kStart * r, o.density);
+  NeighbourList list(0.3 * o.mean_radius);
+  int sweeps = 0;
+  constexpr int kStages = 16;
+  double worst = 0;
+  for (int stage = 1; stage <= kStages; ++stage) {
+    const double f = kStart + (1 - kStart) * stage / kStages;
+    for (std::size_t k = 0; k < n; ++k) p.radius[k] = f * radii[k];
+    list.Build(p);  // the radii grew: pairs may have come within reach
+    const bool last = stage == kStages;
+    worst = Relax(p, domain, list, (last ? 1e-3 : 1e-2) * o.mean_radius, last ? 20000 : 200, sweeps);
+  }
+  if (worst > 1e-3 * o.mean_radius) {
+    throw core::InputError(core::Error{
+        core::Location{{}, 0, 0, "specimen.porosity"},
+        fmt::format("the random packing does not relax at porosity {}: overlaps of {:.3g} of the mean radius remain "
+                    "after {} sweeps", o.porosity, worst / o.mean_radius, sweeps),
+        planar ? "a larger porosity (one layer: about 0.18 or more)" : "a larger porosity (3-D: about 0.38 or more)"});
+  }
+  // Masses at the final radii, and the spheres ordered by a cell grid of one mean diameter.
+  const double cell = 2 * o.mean_radius;
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::vector<std::array<long, 3>> key(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec3& x = p.position[k];
+    key[k] = {std::lround(std::floor(x.z / cell)), std::lround(std::floor(x.y / cell)), std::lround(std::floor(x.x / cell))};
+  }
+  std::stable_sort(order.begin(), order.end(), [&key](std::size_t a, std::size_t b) { return key[a] < key[b]; });
+  Particles out;
+  for (const std::size_t k : order) out.Add(p.position[k], radii[k], o.density);
+  if (report) {
+    double filled = 0;
+    for (const double r : radii) filled += planar ? std::numbers::pi * r * r : 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    report->porosity = 1 - filled / domain.Volume();
+    report->max_overlap = worst;
+    report->sweeps = sweeps;
+    report->one_layer = planar;
+  }
+  return out;
+}
 
 Particles HcpDisc(double diameter, double thickness, double r, double density) {
   const double R = 0.5 * diameter, t = 0.5 * thickness;

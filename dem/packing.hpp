@@ -5,8 +5,19 @@
 // lattice (packing fraction pi / (3 sqrt 2) = 0.7405 in the bulk), keeping the spheres that lie
 // wholly inside. BondNeighbours bonds every pair whose gap is at most `interlocking_range`
 // times the smaller radius (Potyondy & Cundall's installation gap), with one set of properties.
+//
+// RandomPacking fills a disc, a cylinder or a block with spheres of radii uniform on
+// [r_min, r_max] (r_max / r_min = size_ratio, mean radius as asked) by radius expansion: as many
+// spheres as give the target porosity (radii scaled so the solid volume is exactly (1 - n) V) are
+// dropped at random centres at half size, grown to full size in 16 stages, and relaxed after
+// each by Gauss-Seidel sweeps that push every overlapping pair apart along its line of centres
+// and every sphere back inside the specimen, until no overlap exceeds 1e-4 of the mean radius.
+// A disc no thicker than 2 r_max is one layer: centres on z = 0, porosity by area
+// (1 - sum pi r^2 / (pi R^2)). A porosity the relaxation cannot reach is an InputError. The
+// spheres come out ordered by a cell grid (neighbours close in memory).
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "dem/parallel_bond.hpp"
@@ -16,6 +27,28 @@ namespace rocklab::dem {
 
 Particles HcpDisc(double diameter, double thickness, double radius, double density);
 Particles HcpCylinder(double diameter, double length, double radius, double density);
+
+enum class Region { kDisc, kCylinder, kBlock };
+
+struct RandomPackingOptions {
+  Region region = Region::kDisc;
+  // disc: diameter, thickness (axis z); cylinder: diameter, length (axis y); block: x, y, z.
+  Vec3 size;
+  double mean_radius = 0.0;  // m
+  double size_ratio = 1.0;   // r_max / r_min
+  double porosity = 0.4;     // target: 1 - solid volume / specimen volume (area for one layer)
+  double density = 2650.0;   // kg/m^3
+  std::uint64_t seed = 1;
+};
+
+struct PackingReport {
+  double porosity = 0.0;     // reached
+  double max_overlap = 0.0;  // m, largest remaining overlap
+  int sweeps = 0;            // relaxation sweeps, all stages
+  bool one_layer = false;
+};
+
+Particles RandomPacking(const RandomPackingOptions& options, PackingReport* report = nullptr);
 
 std::vector<Bond> BondNeighbours(const Particles& p, const BondProperties& props, double interlocking_range);
 
