@@ -234,6 +234,50 @@ std::pair<double, double> Percentiles(std::vector<double> values) {
   return {lo, hi};
 }
 
+// The picture with a title above and a labelled colour bar (lut over lo..hi) on its right,
+// written atomically as PNG.
+void WriteFramed(const cv::Mat& base, const std::string& title, const std::string& label, const cv::Mat& lut, double lo,
+                 double hi, const std::filesystem::path& png) {
+  // Small frames are enlarged (nearest neighbour) so the labels stay legible.
+  const int scale = std::max(1, 640 / std::max(base.cols, base.rows));
+  cv::Mat shown;
+  cv::resize(base, shown, cv::Size(base.cols * scale, base.rows * scale), 0, 0, cv::INTER_NEAREST);
+  constexpr int kTop = 40;
+  constexpr int kRight = 150;
+  constexpr int kPad = 10;
+  cv::Mat canvas(shown.rows + kTop + kPad, shown.cols + kRight + kPad, CV_8UC3,
+                 cv::Scalar(255, 255, 255));
+  shown.copyTo(canvas(cv::Rect(kPad, kTop, shown.cols, shown.rows)));
+  const cv::Scalar black(0, 0, 0);
+  const int font = cv::FONT_HERSHEY_SIMPLEX;
+  if (!title.empty()) cv::putText(canvas, title, {kPad, 26}, font, 0.7, black, 1, cv::LINE_AA);
+  // Colour bar: high values on top.
+  const int bar_x = kPad + shown.cols + 20;
+  const int bar_w = 24;
+  const int bar_h = shown.rows;
+  for (int y = 0; y < bar_h; ++y) {
+    const int level = 255 - static_cast<int>(std::lround(255.0 * y / std::max(1, bar_h - 1)));
+    cv::line(canvas, {bar_x, kTop + y}, {bar_x + bar_w, kTop + y}, lut.at<cv::Vec3b>(0, level));
+  }
+  cv::rectangle(canvas, {bar_x, kTop}, {bar_x + bar_w, kTop + bar_h - 1}, black);
+  constexpr int kTicks = 5;
+  for (int t = 0; t < kTicks; ++t) {
+    const double frac = static_cast<double>(t) / (kTicks - 1);
+    const int y = kTop + static_cast<int>(std::lround((1.0 - frac) * (bar_h - 1)));
+    cv::line(canvas, {bar_x + bar_w, y}, {bar_x + bar_w + 5, y}, black);
+    cv::putText(canvas, fmt::format("{:.3g}", lo + frac * (hi - lo)), {bar_x + bar_w + 8, y + 5},
+                font, 0.45, black, 1, cv::LINE_AA);
+  }
+  if (!label.empty()) {
+    cv::putText(canvas, label, {bar_x - 10, kTop - 8}, font, 0.5, black, 1, cv::LINE_AA);
+  }
+  std::vector<unsigned char> bytes;
+  if (!cv::imencode(".png", canvas, bytes)) {
+    throw RuntimeFailure(fmt::format("cannot encode {} as PNG", png.string()));
+  }
+  WriteFileAtomic(png, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+}
+
 }  // namespace
 
 void WriteFieldOverlay(const FieldOverlay& o, const std::filesystem::path& png) {
@@ -285,44 +329,46 @@ void WriteFieldOverlay(const FieldOverlay& o, const std::filesystem::path& png) 
     }
   }
 
-  // Small frames are enlarged (nearest neighbour) so the labels stay legible.
-  const int scale = std::max(1, 640 / std::max(o.width, o.height));
-  cv::Mat shown;
-  cv::resize(base, shown, cv::Size(o.width * scale, o.height * scale), 0, 0, cv::INTER_NEAREST);
-  constexpr int kTop = 40;
-  constexpr int kRight = 150;
-  constexpr int kPad = 10;
-  cv::Mat canvas(shown.rows + kTop + kPad, shown.cols + kRight + kPad, CV_8UC3,
-                 cv::Scalar(255, 255, 255));
-  shown.copyTo(canvas(cv::Rect(kPad, kTop, shown.cols, shown.rows)));
-  const cv::Scalar black(0, 0, 0);
-  const int font = cv::FONT_HERSHEY_SIMPLEX;
-  if (!o.title.empty()) cv::putText(canvas, o.title, {kPad, 26}, font, 0.7, black, 1, cv::LINE_AA);
-  // Colour bar: high values on top.
-  const int bar_x = kPad + shown.cols + 20;
-  const int bar_w = 24;
-  const int bar_h = shown.rows;
-  for (int y = 0; y < bar_h; ++y) {
-    const int level = 255 - static_cast<int>(std::lround(255.0 * y / std::max(1, bar_h - 1)));
-    cv::line(canvas, {bar_x, kTop + y}, {bar_x + bar_w, kTop + y}, lut.at<cv::Vec3b>(0, level));
+  WriteFramed(base, o.title, o.label, lut, lo, hi, png);
+}
+
+void WriteParticleMap(const ParticleMap& m, const std::filesystem::path& png) {
+  const std::size_t n = m.x.size();
+  ROCKLAB_CHECK(m.y.size() == n && m.radius.size() == n && m.value.size() == n, "particle map arrays differ in length");
+  ROCKLAB_CHECK(m.width_px > 0, "particle map needs a width");
+  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+  for (std::size_t k = 0; k < n; ++k) {
+    x0 = std::min(x0, m.x[k] - m.radius[k]);
+    x1 = std::max(x1, m.x[k] + m.radius[k]);
+    y0 = std::min(y0, m.y[k] - m.radius[k]);
+    y1 = std::max(y1, m.y[k] + m.radius[k]);
   }
-  cv::rectangle(canvas, {bar_x, kTop}, {bar_x + bar_w, kTop + bar_h - 1}, black);
-  constexpr int kTicks = 5;
-  for (int t = 0; t < kTicks; ++t) {
-    const double frac = static_cast<double>(t) / (kTicks - 1);
-    const int y = kTop + static_cast<int>(std::lround((1.0 - frac) * (bar_h - 1)));
-    cv::line(canvas, {bar_x + bar_w, y}, {bar_x + bar_w + 5, y}, black);
-    cv::putText(canvas, fmt::format("{:.3g}", lo + frac * (hi - lo)), {bar_x + bar_w + 8, y + 5},
-                font, 0.45, black, 1, cv::LINE_AA);
+  if (n == 0) x0 = y0 = 0, x1 = y1 = 1;
+  const double scale = m.width_px / std::max(x1 - x0, 1e-300);
+  const int height = std::max(1, static_cast<int>(std::lround((y1 - y0) * scale)));
+  cv::Mat base(height, m.width_px, CV_8UC3, cv::Scalar(255, 255, 255));
+  cv::Mat levels(1, 256, CV_8UC1);
+  for (int i = 0; i < 256; ++i) levels.at<unsigned char>(0, i) = static_cast<unsigned char>(i);
+  cv::Mat lut;
+  cv::applyColorMap(levels, lut, ToOpenCv(m.map));
+  const double span = m.max > m.min ? m.max - m.min : 1.0;
+  // Lowest values first, so the highest stay on top where particles hide each other.
+  std::vector<std::size_t> order(n);
+  for (std::size_t k = 0; k < n; ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&m](std::size_t a, std::size_t b) { return m.value[a] < m.value[b]; });
+  constexpr int kShift = 4;  // sub-pixel centres
+  for (const std::size_t k : order) {
+    const double v = m.value[k];
+    if (!std::isfinite(v)) continue;
+    const int level = static_cast<int>(std::clamp((v - m.min) / span, 0.0, 1.0) * 255.0 + 0.5);
+    const cv::Vec3b c = lut.at<cv::Vec3b>(0, level);
+    // y up in the picture.
+    const cv::Point centre(static_cast<int>(std::lround((m.x[k] - x0) * scale * (1 << kShift))),
+                           static_cast<int>(std::lround((y1 - m.y[k]) * scale * (1 << kShift))));
+    const int r = std::max(1 << kShift, static_cast<int>(std::lround(m.radius[k] * scale * (1 << kShift))));
+    cv::circle(base, centre, r, cv::Scalar(c[0], c[1], c[2]), cv::FILLED, cv::LINE_AA, kShift);
   }
-  if (!o.label.empty()) {
-    cv::putText(canvas, o.label, {bar_x - 10, kTop - 8}, font, 0.5, black, 1, cv::LINE_AA);
-  }
-  std::vector<unsigned char> bytes;
-  if (!cv::imencode(".png", canvas, bytes)) {
-    throw RuntimeFailure(fmt::format("cannot encode {} as PNG", png.string()));
-  }
-  WriteFileAtomic(png, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  WriteFramed(base, m.title, m.label, lut, m.min, m.max, png);
 }
 
 }  // namespace rocklab::core

@@ -93,4 +93,16 @@ struct FieldOverlay {
 // Draws the field over the image with a labelled colour bar.
 void WriteFieldOverlay(const FieldOverlay& overlay, const std::filesystem::path& png);
 
+// Particles seen along z: each a filled circle coloured by its value (a DEM disc's damage).
+struct ParticleMap {
+  std::string title;
+  std::string label;             // colour bar label with unit
+  std::vector<double> x, y, radius, value;  // m, m, m, any; NaN values are not drawn
+  double min = 0.0, max = 1.0;   // colour limits
+  int width_px = 800;            // picture width; the height follows the aspect
+  ColourMap map = ColourMap::kTurbo;
+};
+
+void WriteParticleMap(const ParticleMap& map, const std::filesystem::path& png);
+
 }  // namespace rocklab::core

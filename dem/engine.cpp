@@ -309,7 +309,7 @@ void Engine::Step() {
   // when the bonds' strain energy is summed).
   time_ += dt;
   ++steps_;
-  if (steps_ % kEnergyEvery == 0 || steps_ < kEnergyEvery) CheckEnergy();
+  if (o_.check_energy && (steps_ % kEnergyEvery == 0 || steps_ < kEnergyEvery)) CheckEnergy();
 }
 
 void Engine::CheckEnergy() {
@@ -456,6 +456,10 @@ void Engine::WallContacts(WallState& ws, double dt, WallSums& sums) {
   sums.friction += friction;
   sums.damping += damping;
   sums.work += work;
+}
+
+std::size_t Engine::touching_pairs() const {
+  return static_cast<std::size_t>(std::count_if(contacts_.begin(), contacts_.end(), [](const Contact& c) { return c.touching; }));
 }
 
 void Engine::Run(std::uint64_t steps) {

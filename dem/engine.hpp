@@ -28,6 +28,9 @@ struct EngineOptions {
   double safety_factor = 0.5;   // of the critical time step
   double skin = 0.0;            // m, Verlet skin; 0: a tenth of the smallest radius
   bool contacts = true;         // false: bonds only (no contact search)
+  // false: no energy-growth check (radius expansion puts in energy that no boundary books);
+  // non-finite states are still caught.
+  bool check_energy = true;
 };
 
 // A rigid platen: a plane, or a concave cylindrical surface (a curved jaw, or a container's
@@ -98,6 +101,8 @@ class Engine {
   double time() const { return time_; }
   std::uint64_t steps() const { return steps_; }
   std::size_t candidate_pairs() const { return contacts_.size(); }
+  // Pairs in contact (overlapping) at the last step.
+  std::size_t touching_pairs() const;
   // Each particle's stress times its volume (Love-Weber), sigma V = sum over its bonds, contacts
   // and walls of (contact point - centre) (x) force on it, symmetrised; tension positive, Pa m^3, as
   // [xx, yy, zz, xy, yz, zx]. Divide by the volume a particle stands for.

@@ -10,6 +10,7 @@
 
 #include "core/error.hpp"
 #include "core/rng.hpp"
+#include "dem/engine.hpp"
 #include "dem/neighbours.hpp"
 
 namespace rocklab::dem {
@@ -113,6 +114,12 @@ struct Domain {
   }
 };
 
+// The relaxation's loose porosities (the sweeps reach them in a few hundred), the DEM's growth
+// and relaxation steps, and the least shrink accepted after it (1 %).
+constexpr double kLoose3d = 0.45, kLooseOneLayer = 0.25;
+constexpr int kGrowSteps = 2000, kRelaxSteps = 6000, kGrowLimit = 40000;
+constexpr double kShrinkLimit = 0.99;
+
 // Gauss-Seidel sweeps at the present radii until no overlap (pair or boundary) exceeds `tol` or
 // `limit` sweeps; returns the largest overlap of the last sweep.
 double Relax(Particles& p, const Domain& domain, NeighbourList& list, double tol, int limit, int& sweeps) {
@@ -180,27 +187,125 @@ Particles RandomPacking(const RandomPackingOptions& o, PackingReport* report) {
   }
   const double scale = std::pow(solid / sum, planar ? 0.5 : 1.0 / 3.0);
   for (double& r : radii) r *= scale;
-  // Dropped at random at half size, then grown.
+  // Dropped at random at half size, grown by Gauss-Seidel relaxation up to a loose porosity
+  // (below which the sweeps crawl)...
+  const double dim = planar ? 2.0 : 3.0;
+  const double loose = std::max(o.porosity, planar ? kLooseOneLayer : kLoose3d);
+  const double g0 = std::pow((1 - loose) / (1 - o.porosity), 1.0 / dim);
   Particles p;
   constexpr double kStart = 0.5;
-  for (const double r : radii) p.Add(domain.Sample(rng, r), kStart * r, o.density);
+  for (const double r : radii) p.Add(domain.Sample(rng, r), kStart * g0 * r, o.density);
   NeighbourList list(0.3 * o.mean_radius);
   int sweeps = 0;
   constexpr int kStages = 16;
   double worst = 0;
   for (int stage = 1; stage <= kStages; ++stage) {
-    const double f = kStart + (1 - kStart) * stage / kStages;
+    const double f = g0 * (kStart + (1 - kStart) * stage / kStages);
     for (std::size_t k = 0; k < n; ++k) p.radius[k] = f * radii[k];
     list.Build(p);  // the radii grew: pairs may have come within reach
     const bool last = stage == kStages;
-    worst = Relax(p, domain, list, (last ? 1e-3 : 1e-2) * o.mean_radius, last ? 20000 : 200, sweeps);
+    worst = Relax(p, domain, list, (last ? 1e-3 : 1e-2) * o.mean_radius, last ? 5000 : 200, sweeps);
   }
-  if (worst > 1e-3 * o.mean_radius) {
-    throw core::InputError(core::Error{
-        core::Location{{}, 0, 0, "specimen.porosity"},
-        fmt::format("the random packing does not relax at porosity {}: overlaps of {:.3g} of the mean radius remain "
-                    "after {} sweeps", o.porosity, worst / o.mean_radius, sweeps),
-        planar ? "a larger porosity (one layer: about 0.18 or more)" : "a larger porosity (3-D: about 0.38 or more)"});
+  ROCKLAB_CHECK(worst <= 1e-3 * o.mean_radius, "the loose packing did not relax");
+  // ... then to the target by DEM: frictionless contacts in the specimen's container while the
+  // radii grow, and relaxation under local damping.
+  double shrink = 1.0, report_contacts = 0;
+  int steps = 0;
+  if (o.porosity < loose || o.contact_number > 0) {
+    Particles q;
+    for (std::size_t k = 0; k < n; ++k) {
+      q.Add(p.position[k], radii[k], o.density);
+      q.radius[k] = p.radius[k];
+    }
+    const double kn = 1e7;  // N/m; the packing's geometry does not depend on it
+    EngineOptions eo;
+    eo.local_damping = 0.7;
+    eo.skin = 0.2 * o.mean_radius;
+    eo.check_energy = false;
+    Engine e(std::move(q), {}, ContactProperties{kn, 0.0, 0.0, 0.0}, eo);
+    const auto flat = [&e](Vec3 at, Vec3 normal) { e.AddWall(Wall{at, normal, {}, 0.0}); };
+    switch (o.region) {
+      case Region::kDisc:
+        e.AddWall(Wall{{domain.radius, 0, 0}, {-1, 0, 0}, {}, 0.0, domain.radius, {0, 0, 1}});
+        if (!planar) {
+          flat({0, 0, domain.half}, {0, 0, -1});
+          flat({0, 0, -domain.half}, {0, 0, 1});
+        }
+        break;
+      case Region::kCylinder:
+        e.AddWall(Wall{{domain.radius, 0, 0}, {-1, 0, 0}, {}, 0.0, domain.radius, {0, 1, 0}});
+        flat({0, domain.half, 0}, {0, -1, 0});
+        flat({0, -domain.half, 0}, {0, 1, 0});
+        break;
+      case Region::kBlock:
+        for (int axis = 0; axis < 3; ++axis) {
+          for (const double side : {-1.0, 1.0}) {
+            Vec3 at, normal;
+            (axis == 0 ? at.x : axis == 1 ? at.y : at.z) = side * (axis == 0 ? domain.box.x : axis == 1 ? domain.box.y : domain.box.z);
+            (axis == 0 ? normal.x : axis == 1 ? normal.y : normal.z) = -side;
+            flat(at, normal);
+          }
+        }
+        break;
+    }
+    Particles& ep = e.particles();
+    double grown = 0, f = g0;
+    const double rate = (1 - g0) / kGrowSteps;  // radius factor per step
+    const bool by_contacts = o.contact_number > 0;
+    for (int s = 1; by_contacts ? s <= kGrowLimit : s <= kGrowSteps; ++s, ++steps) {
+      f = by_contacts ? g0 + rate * s : g0 + (1 - g0) * s / kGrowSteps;
+      for (std::size_t k = 0; k < n; ++k) ep.radius[k] = f * radii[k];
+      grown += rate * o.mean_radius * o.size_ratio;
+      if (grown > 0.2 * eo.skin) {
+        e.RadiiChanged();
+        grown = 0;
+      }
+      e.Step();
+      if (by_contacts && s % 50 == 0) {
+        report_contacts = 2.0 * static_cast<double>(e.touching_pairs()) / static_cast<double>(n);
+        if (report_contacts >= o.contact_number) break;
+      }
+    }
+    if (by_contacts && report_contacts < o.contact_number) {
+      throw core::InputError(core::Error{core::Location{{}, 0, 0, "specimen.contact_number"},
+                                         fmt::format("the packing reached {:.3g} contacts per sphere, not {}", report_contacts,
+                                                     o.contact_number),
+                                         planar ? "at most about 3.8 for one layer" : "at most about 5.8 in 3-D"});
+    }
+    if (by_contacts) {
+      for (double& r : radii) r *= f;
+    }
+    e.RadiiChanged();
+    // Relaxed once the motion has died down against the springs' energy.
+    for (int s = 0; s < kRelaxSteps; ++s, ++steps) {
+      e.Step();
+      const Energies& en = e.energies();
+      if (s > 100 && en.kinetic < 1e-4 * en.contact) break;
+    }
+    if (!by_contacts) report_contacts = 2.0 * static_cast<double>(e.touching_pairs()) / static_cast<double>(n);
+    // Left overlaps go by one uniform shrink (Potyondy & Cundall lower the locked-in stress the
+    // same way): the largest factor at which no pair or wall overlaps.
+    for (std::size_t k = 0; k < n; ++k) {
+      p.position[k] = ep.position[k];
+      p.radius[k] = radii[k];
+      Vec3 x = p.position[k];
+      const double out = domain.Confine(x, radii[k]);
+      if (out > 0) shrink = std::min(shrink, 1 - out / radii[k]);
+    }
+    NeighbourList touching(0.0);
+    touching.Build(p);
+    for (const auto& [i, j] : touching.pairs()) {
+      shrink = std::min(shrink, Norm(p.position[j] - p.position[i]) / (radii[i] + radii[j]));
+    }
+    if (shrink < kShrinkLimit) {
+      throw core::InputError(core::Error{
+          core::Location{{}, 0, 0, "specimen.porosity"},
+          fmt::format("porosity {} is denser than the spheres jam at: overlaps of {:.3g} of the mean radius remain after "
+                      "{} steps", o.porosity, 1 - shrink, steps),
+          planar ? "a larger porosity (one layer of size_ratio 1.5: about 0.16 or more)"
+                 : "a larger porosity (3-D of size_ratio 1.5: about 0.37 or more)"});
+    }
+    for (double& r : radii) r *= shrink * (1 - 1e-9);
   }
   // Masses at the final radii, and the spheres ordered by a cell grid of one mean diameter.
   const double cell = 2 * o.mean_radius;
@@ -218,8 +323,10 @@ Particles RandomPacking(const RandomPackingOptions& o, PackingReport* report) {
     double filled = 0;
     for (const double r : radii) filled += planar ? std::numbers::pi * r * r : 4.0 / 3.0 * std::numbers::pi * r * r * r;
     report->porosity = 1 - filled / domain.Volume();
-    report->max_overlap = worst;
+    report->shrink = shrink;
     report->sweeps = sweeps;
+    report->steps = steps;
+    report->contact_number = report_contacts;
     report->one_layer = planar;
   }
   return out;

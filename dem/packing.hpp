@@ -9,9 +9,15 @@
 // RandomPacking fills a disc, a cylinder or a block with spheres of radii uniform on
 // [r_min, r_max] (r_max / r_min = size_ratio, mean radius as asked) by radius expansion: as many
 // spheres as give the target porosity (radii scaled so the solid volume is exactly (1 - n) V) are
-// dropped at random centres at half size, grown to full size in 16 stages, and relaxed after
-// each by Gauss-Seidel sweeps that push every overlapping pair apart along its line of centres
-// and every sphere back inside the specimen, until no overlap exceeds 1e-4 of the mean radius.
+// dropped at random centres at half size and grown in two parts. Up to a loose porosity (0.45;
+// one layer 0.25), in 16 stages each relaxed by Gauss-Seidel sweeps that push every overlapping
+// pair apart along its line of centres and every sphere back inside; then to the target by DEM:
+// frictionless spring contacts inside the specimen's walls while the radii grow over 2,000 steps,
+// relaxed under local damping until the kinetic energy is below 1e-4 of the springs'. With a
+// target contact number instead, the radii keep growing at that rate until the spheres touch
+// that many others on average (a jammed packing; the porosity is what it gives). The overlaps
+// left go by one uniform shrink of the radii (at most 1 %, else the target is past jamming: an
+// InputError).
 // A disc no thicker than 2 r_max is one layer: centres on z = 0, porosity by area
 // (1 - sum pi r^2 / (pi R^2)). A porosity the relaxation cannot reach is an InputError. The
 // spheres come out ordered by a cell grid (neighbours close in memory).
@@ -37,14 +43,18 @@ struct RandomPackingOptions {
   double mean_radius = 0.0;  // m
   double size_ratio = 1.0;   // r_max / r_min
   double porosity = 0.4;     // target: 1 - solid volume / specimen volume (area for one layer)
+  // > 0: grow instead until this many contacts per sphere (porosity then only sets the count).
+  double contact_number = 0.0;
   double density = 2650.0;   // kg/m^3
   std::uint64_t seed = 1;
 };
 
 struct PackingReport {
   double porosity = 0.0;     // reached
-  double max_overlap = 0.0;  // m, largest remaining overlap
-  int sweeps = 0;            // relaxation sweeps, all stages
+  double shrink = 1.0;       // radius factor that took away the overlaps left by the DEM stage
+  int sweeps = 0;            // Gauss-Seidel sweeps, all stages
+  int steps = 0;             // DEM steps
+  double contact_number = 0; // contacts per sphere at the end of the DEM stage
   bool one_layer = false;
 };
 
