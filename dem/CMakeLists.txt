@@ -7,6 +7,7 @@ add_library(rocklab_dem
   parallel_bond.cpp
   particles.cpp
   scene.cpp
+  vtk.cpp
 )
 target_link_libraries(rocklab_dem PUBLIC rocklab_core PRIVATE fmt::fmt OpenMP::OpenMP_CXX)
 rocklab_warnings(rocklab_dem)

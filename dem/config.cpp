@@ -14,7 +14,10 @@ void SpecimenOptions::Describe(core::Schema<SpecimenOptions>& s) {
   s.Field("length", &SpecimenOptions::length, "cylinder length (uct)").Unit("m").Min(0);
   s.Field("particle_radius", &SpecimenOptions::particle_radius, "sphere radius").Unit("m").Required().Above(0);
   s.Field("density", &SpecimenOptions::density, "particle density").Unit("kg/m^3").Above(0);
-  s.Field("packing", &SpecimenOptions::packing, "sphere packing").OneOf({"hcp"});
+  s.Field("packing", &SpecimenOptions::packing, "hcp: equal spheres on a lattice; random: radius expansion").OneOf({"hcp", "random"});
+  s.Field("size_ratio", &SpecimenOptions::size_ratio, "random: largest over smallest radius (uniform between)").Min(1);
+  s.Field("porosity", &SpecimenOptions::porosity, "random: target porosity (one layer: by area); 0: by contact_number").Min(0).Below(1);
+  s.Field("contact_number", &SpecimenOptions::contact_number, "random: target contacts per sphere; 0: 3.5 one layer, 5 in 3-D").Min(0);
   s.Field("seed", &SpecimenOptions::seed, "random seed");
 }
 
@@ -36,7 +39,11 @@ void BondOptions::Describe(core::Schema<BondOptions>& s) {
 }
 
 void LoadingOptions::Describe(core::Schema<LoadingOptions>& s) {
-  s.Field("platen_velocity", &LoadingOptions::platen_velocity, "closing speed of the platens").Unit("m/s").Required().Above(0);
+  s.Field("platen_velocity", &LoadingOptions::platen_velocity, "closing speed of the platens").Unit("m/s").Min(0);
+  s.Field("strain_rate", &LoadingOptions::strain_rate, "instead of platen_velocity: closing speed over D (bdt) or L (uct)").Unit("1/s").Min(0);
+  s.Field("jaws", &LoadingOptions::jaws, "bdt: flat platens or curved jaws");
+  s.Field("jaw_angle", &LoadingOptions::jaw_angle, "curved jaws: arc 2 alpha").Unit("deg").Above(0).Below(180);
+  s.Field("jaw_radius", &LoadingOptions::jaw_radius, "curved jaws: radius over the disc radius").Min(1);
   s.Field("platen_friction", &LoadingOptions::platen_friction, "friction between platens and particles").Min(0);
   s.Field("stop_fraction", &LoadingOptions::stop_fraction, "stop once the load fell to this fraction of its peak").Above(0).Below(1);
   s.Field("max_strain", &LoadingOptions::max_strain, "stop at this platen strain (closing over D or L)").Above(0);
@@ -46,8 +53,17 @@ void TimeOptions::Describe(core::Schema<TimeOptions>& s) {
   s.Field("safety_factor", &TimeOptions::safety_factor, "time step over the critical one").Above(0).Max(1);
 }
 
+void MeasureOptions::Describe(core::Schema<MeasureOptions>& s) {
+  s.Field("crack_length", &MeasureOptions::crack_length, "bdt: a macro crack is a cluster of broken bonds this long, over D").Above(0).Max(1);
+  s.Field("lateral_band", &MeasureOptions::lateral_band, "uct: height of the mid-height band for the lateral strain, over L").Above(0).Max(1);
+  s.Field("every", &MeasureOptions::every, "steps between measurement samples").Min(1);
+}
+
 void OutputOptions::Describe(core::Schema<OutputOptions>& s) {
   s.Field("history_every", &OutputOptions::history_every, "steps between history.csv rows").Min(1);
+  s.Field("vtk_every", &OutputOptions::vtk_every, "steps between VTK particle files; 0: the last state only").Min(0);
+  s.Field("vtk", &OutputOptions::vtk, "write the particles as VTK (.vtu) files");
+  s.Field("damage_png", &OutputOptions::damage_png, "bdt: write damage.png (fraction of lost bonds on the disc face)");
 }
 
 void SceneConfig::Describe(core::Schema<SceneConfig>& s) {
@@ -57,6 +73,7 @@ void SceneConfig::Describe(core::Schema<SceneConfig>& s) {
   s.Table("bond", &SceneConfig::bond, "parallel bonds", true);
   s.Table("loading", &SceneConfig::loading, "platens and stop rule", true);
   s.Table("time", &SceneConfig::time, "time step");
+  s.Table("measure", &SceneConfig::measure, "how the readings are taken");
   s.Table("output", &SceneConfig::output, "what is written");
 }
 
@@ -68,6 +85,16 @@ void SceneConfig::Validate(core::TableChecker& check) const {
   }
   if (scene.kind == SceneKind::kUct && specimen.length < 2 * r) {
     check.Fail("specimen", "missing or too small specimen.length", "length >= 2 particle_radius for scene.kind = \"uct\"");
+  }
+  if ((loading.platen_velocity > 0) == (loading.strain_rate > 0)) {
+    check.Fail("loading", "give one of loading.platen_velocity and loading.strain_rate", "one of the two, > 0");
+  }
+  if (specimen.packing == "hcp" && specimen.size_ratio != 1.0) {
+    check.Fail("specimen", fmt::format("specimen.size_ratio = {} with an hcp packing of equal spheres", specimen.size_ratio),
+               "packing = \"random\" for unequal spheres");
+  }
+  if (scene.kind == SceneKind::kUct && loading.jaws == Jaws::kCurved) {
+    check.Fail("loading", "curved jaws on a cylinder", "loading.jaws = \"flat\" for scene.kind = \"uct\"");
   }
   if (specimen.diameter < 4 * r) {
     check.Fail("specimen", fmt::format("specimen.diameter = {} m holds fewer than 2 particles across", specimen.diameter),

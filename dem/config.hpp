@@ -10,6 +10,7 @@
 namespace rocklab::dem {
 
 enum class SceneKind { kBdt, kUct };
+enum class Jaws { kFlat, kCurved };
 
 struct SceneOptions {
   SceneKind kind = SceneKind::kBdt;  // bdt: disc loaded across a diameter; uct: cylinder along its axis
@@ -22,7 +23,10 @@ struct SpecimenOptions {
   double length = 0.0;            // m, uct
   double particle_radius = 0.0;   // m
   double density = 2650.0;        // kg/m^3
-  std::string packing = "hcp";
+  std::string packing = "hcp";   // hcp | random
+  double size_ratio = 1.0;        // random: r_max / r_min
+  double porosity = 0.0;          // random: target; 0: by contact_number
+  double contact_number = 0.0;    // random: target contacts per sphere; 0: 3.5 one layer, 5 in 3-D
   std::uint64_t seed = 1;
   static void Describe(core::Schema<SpecimenOptions>& s);
 };
@@ -48,6 +52,10 @@ struct BondOptions {
 
 struct LoadingOptions {
   double platen_velocity = 0.0;   // m/s, closing speed of the two platens
+  double strain_rate = 0.0;       // 1/s, instead: platen_velocity = strain_rate x (D or L)
+  Jaws jaws = Jaws::kFlat;        // bdt: flat platens or curved jaws
+  double jaw_angle = 20.0;        // degrees, the curved jaws' arc 2 alpha
+  double jaw_radius = 1.0;        // curved jaws' radius over the disc's
   double platen_friction = 0.5;
   double stop_fraction = 0.5;     // stop once the load has fallen to this fraction of its peak
   double max_strain = 0.05;       // stop at this platen strain whatever happens
@@ -59,8 +67,18 @@ struct TimeOptions {
   static void Describe(core::Schema<TimeOptions>& s);
 };
 
+struct MeasureOptions {
+  double crack_length = 0.1;      // bdt: a macro crack spans this fraction of D
+  double lateral_band = 0.2;      // uct: mid-height band for the lateral strain, fraction of L
+  int every = 10;                 // steps between measurement samples
+  static void Describe(core::Schema<MeasureOptions>& s);
+};
+
 struct OutputOptions {
   int history_every = 50;         // steps between history rows
+  int vtk_every = 0;              // steps between VTK files; 0: the last state only
+  bool vtk = true;                // write particles as VTK
+  bool damage_png = true;         // bdt: damage.png of the disc face
   static void Describe(core::Schema<OutputOptions>& s);
 };
 
@@ -71,12 +89,19 @@ struct SceneConfig {
   BondOptions bond;
   LoadingOptions loading;
   TimeOptions time;
+  MeasureOptions measure;
   OutputOptions output;
   static void Describe(core::Schema<SceneConfig>& s);
   void Validate(core::TableChecker& check) const;
 };
 
 }  // namespace rocklab::dem
+
+template <>
+struct rocklab::core::EnumNames<rocklab::dem::Jaws> {
+  static constexpr std::array<std::pair<rocklab::dem::Jaws, std::string_view>, 2> kValues{
+      {{rocklab::dem::Jaws::kFlat, "flat"}, {rocklab::dem::Jaws::kCurved, "curved"}}};
+};
 
 template <>
 struct rocklab::core::EnumNames<rocklab::dem::SceneKind> {

@@ -231,6 +231,8 @@ void Engine::Step() {
     e.position = 0.5 * (p_.position[bond.i] + p_.position[bond.j]);
     e.normal = bond.normal;
     e.stress = bond.broken == BreakMode::kTension ? bond.TensileStress() : bond.ShearStress();
+    e.particle_i = bond.i;
+    e.particle_j = bond.j;
     e.grain_i = p_.grain[bond.i];
     e.grain_j = p_.grain[bond.j];
     energy_.broken += bond.Energy();

@@ -63,6 +63,7 @@ struct BreakEvent {
   Vec3 normal;
   BreakMode mode = BreakMode::kNone;
   double stress = 0;     // Pa, sigma_max (tension) or tau_max (shear) at the break
+  std::uint32_t particle_i = 0, particle_j = 0;
   std::int32_t grain_i = -1, grain_j = -1;
 };
 

@@ -115,14 +115,15 @@ struct Domain {
 };
 
 // The relaxation's loose porosities (the sweeps reach them in a few hundred), the DEM's growth
-// and relaxation steps, and the least shrink accepted after it (1 %).
+// and relaxation steps, and the least mean shrink accepted after it (1 %).
 constexpr double kLoose3d = 0.45, kLooseOneLayer = 0.25;
 constexpr int kGrowSteps = 2000, kRelaxSteps = 6000, kGrowLimit = 40000;
 constexpr double kShrinkLimit = 0.99;
 
 // Gauss-Seidel sweeps at the present radii until no overlap (pair or boundary) exceeds `tol` or
-// `limit` sweeps; returns the largest overlap of the last sweep.
-double Relax(Particles& p, const Domain& domain, NeighbourList& list, double tol, int limit, int& sweeps) {
+// `limit` sweeps, each pair parted by push_factor x its overlap; returns the largest overlap of
+// the last sweep.
+double Relax(Particles& p, const Domain& domain, NeighbourList& list, double tol, int limit, int& sweeps, double push_factor) {
   double worst = 0;
   for (int s = 0; s < limit; ++s) {
     if (list.Stale(p)) list.Build(p);
@@ -134,8 +135,7 @@ double Relax(Particles& p, const Domain& domain, NeighbourList& list, double tol
       if (overlap <= 0) continue;
       worst = std::max(worst, overlap);
       const Vec3 n = dist > 0 ? (1.0 / dist) * d : Vec3{1, 0, 0};
-      // Push a little past contact, so that the sweeps do not crawl towards it.
-      const Vec3 push = (0.5 * 1.02 * overlap) * n;
+      const Vec3 push = (0.5 * push_factor * overlap) * n;
       p.position[i] -= push;
       p.position[j] += push;
     }
@@ -204,7 +204,8 @@ Particles RandomPacking(const RandomPackingOptions& o, PackingReport* report) {
     for (std::size_t k = 0; k < n; ++k) p.radius[k] = f * radii[k];
     list.Build(p);  // the radii grew: pairs may have come within reach
     const bool last = stage == kStages;
-    worst = Relax(p, domain, list, (last ? 1e-3 : 1e-2) * o.mean_radius, last ? 5000 : 200, sweeps);
+    // Pushed a little past contact, so that the sweeps do not crawl towards it.
+    worst = Relax(p, domain, list, (last ? 1e-3 : 1e-2) * o.mean_radius, last ? 5000 : 200, sweeps, 1.02);
   }
   ROCKLAB_CHECK(worst <= 1e-3 * o.mean_radius, "the loose packing did not relax");
   // ... then to the target by DEM: frictionless contacts in the specimen's container while the
@@ -268,8 +269,8 @@ Particles RandomPacking(const RandomPackingOptions& o, PackingReport* report) {
     }
     if (by_contacts && report_contacts < o.contact_number) {
       throw core::InputError(core::Error{core::Location{{}, 0, 0, "specimen.contact_number"},
-                                         fmt::format("the packing reached {:.3g} contacts per sphere, not {}", report_contacts,
-                                                     o.contact_number),
+                                         fmt::format("specimen.contact_number = {}: the packing reached {:.3g} contacts per sphere",
+                                                     o.contact_number, report_contacts),
                                          planar ? "at most about 3.8 for one layer" : "at most about 5.8 in 3-D"});
     }
     if (by_contacts) {
@@ -283,29 +284,43 @@ Particles RandomPacking(const RandomPackingOptions& o, PackingReport* report) {
       if (s > 100 && en.kinetic < 1e-4 * en.contact) break;
     }
     if (!by_contacts) report_contacts = 2.0 * static_cast<double>(e.touching_pairs()) / static_cast<double>(n);
-    // Left overlaps go by one uniform shrink (Potyondy & Cundall lower the locked-in stress the
-    // same way): the largest factor at which no pair or wall overlaps.
+    // The overlaps left (the locked-in stress) go by shrinking each sphere by half its largest
+    // overlap (and by all of its overlap with a wall): no pair overlaps after, and the pairs that
+    // touched are left within that much of contact, where the bonds find them.
     for (std::size_t k = 0; k < n; ++k) {
       p.position[k] = ep.position[k];
       p.radius[k] = radii[k];
-      Vec3 x = p.position[k];
-      const double out = domain.Confine(x, radii[k]);
-      if (out > 0) shrink = std::min(shrink, 1 - out / radii[k]);
     }
     NeighbourList touching(0.0);
     touching.Build(p);
-    for (const auto& [i, j] : touching.pairs()) {
-      shrink = std::min(shrink, Norm(p.position[j] - p.position[i]) / (radii[i] + radii[j]));
+    std::vector<double> cut(n, 0.0);
+    for (std::size_t k = 0; k < n; ++k) {
+      Vec3 x = p.position[k];
+      cut[k] = domain.Confine(x, radii[k]);
     }
+    for (const auto& [i, j] : touching.pairs()) {
+      const double overlap = radii[i] + radii[j] - Norm(p.position[j] - p.position[i]);
+      cut[i] = std::max(cut[i], 0.5 * overlap);
+      cut[j] = std::max(cut[j], 0.5 * overlap);
+    }
+    double lost = 0, before = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      before += radii[k];
+      radii[k] -= cut[k] * (1 + 1e-9);
+      lost += cut[k];
+    }
+    shrink = 1 - lost / before;
     if (shrink < kShrinkLimit) {
       throw core::InputError(core::Error{
-          core::Location{{}, 0, 0, "specimen.porosity"},
-          fmt::format("porosity {} is denser than the spheres jam at: overlaps of {:.3g} of the mean radius remain after "
-                      "{} steps", o.porosity, 1 - shrink, steps),
-          planar ? "a larger porosity (one layer of size_ratio 1.5: about 0.16 or more)"
-                 : "a larger porosity (3-D of size_ratio 1.5: about 0.37 or more)"});
+          core::Location{{}, 0, 0, o.contact_number > 0 ? "specimen.contact_number" : "specimen.porosity"},
+          fmt::format("{}: the packing is compressed past jamming: taking its overlaps away shrinks the radii by {:.3g} "
+                      "on average after {} steps",
+                      o.contact_number > 0 ? fmt::format("specimen.contact_number = {}", o.contact_number)
+                                           : fmt::format("specimen.porosity = {}", o.porosity),
+                      1 - shrink, steps),
+          planar ? "a larger porosity or a smaller contact number (one layer of size_ratio 1.5: porosity 0.16 or more)"
+                 : "a larger porosity or a smaller contact number (3-D of size_ratio 1.5: porosity 0.37 or more)"});
     }
-    for (double& r : radii) r *= shrink * (1 - 1e-9);
   }
   // Masses at the final radii, and the spheres ordered by a cell grid of one mean diameter.
   const double cell = 2 * o.mean_radius;

@@ -16,8 +16,8 @@
 // relaxed under local damping until the kinetic energy is below 1e-4 of the springs'. With a
 // target contact number instead, the radii keep growing at that rate until the spheres touch
 // that many others on average (a jammed packing; the porosity is what it gives). The overlaps
-// left go by one uniform shrink of the radii (at most 1 %, else the target is past jamming: an
-// InputError).
+// left go by shrinking each sphere by half its largest overlap (at most 1 % on average, else the
+// target is past jamming: an InputError), so that no locked-in force is left.
 // A disc no thicker than 2 r_max is one layer: centres on z = 0, porosity by area
 // (1 - sum pi r^2 / (pi R^2)). A porosity the relaxation cannot reach is an InputError. The
 // spheres come out ordered by a cell grid (neighbours close in memory).
@@ -51,7 +51,7 @@ struct RandomPackingOptions {
 
 struct PackingReport {
   double porosity = 0.0;     // reached
-  double shrink = 1.0;       // radius factor that took away the overlaps left by the DEM stage
+  double shrink = 1.0;       // mean radius factor that took away the overlaps the DEM stage left
   int sweeps = 0;            // Gauss-Seidel sweeps, all stages
   int steps = 0;             // DEM steps
   double contact_number = 0; // contacts per sphere at the end of the DEM stage

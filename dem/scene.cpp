@@ -3,17 +3,141 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <numeric>
+
+#include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "core/uct_curve.hpp"
 #include "dem/packing.hpp"
 
 namespace rocklab::dem {
 
-SceneResult RunScene(const SceneConfig& c, core::Progress& progress) {
+namespace {
+
+Particles BuildPacking(const SceneConfig& c, SceneResult& r) {
   const bool disc = c.scene.kind == SceneKind::kBdt;
   const SpecimenOptions& s = c.specimen;
-  Particles particles = disc ? HcpDisc(s.diameter, s.thickness, s.particle_radius, s.density)
-                             : HcpCylinder(s.diameter, s.length, s.particle_radius, s.density);
+  if (s.packing == "hcp") {
+    return disc ? HcpDisc(s.diameter, s.thickness, s.particle_radius, s.density)
+                : HcpCylinder(s.diameter, s.length, s.particle_radius, s.density);
+  }
+  RandomPackingOptions o;
+  o.region = disc ? Region::kDisc : Region::kCylinder;
+  o.size = {s.diameter, disc ? s.thickness : s.length, 0};
+  o.mean_radius = s.particle_radius;
+  o.size_ratio = s.size_ratio;
+  o.density = s.density;
+  o.seed = s.seed;
+  const double rmax = 2 * s.particle_radius * s.size_ratio / (1 + s.size_ratio);
+  const bool one_layer = disc && s.thickness <= 2 * rmax * (1 + 1e-9);
+  if (s.porosity > 0) {
+    o.porosity = s.porosity;
+  } else {
+    // The count comes from a porosity near the one the contact number gives.
+    o.contact_number = s.contact_number > 0 ? s.contact_number : (one_layer ? 3.5 : 5.0);
+    o.porosity = one_layer ? 0.19 : 0.40;
+  }
+  PackingReport report;
+  Particles p = RandomPacking(o, &report);
+  r.porosity = report.porosity;
+  return p;
+}
+
+// Drops the spheres that no bond holds (a random packing's rattlers), renumbering the bonds.
+std::size_t RemoveFloaters(Particles& p, std::vector<Bond>& bonds) {
+  std::vector<char> held(p.size(), 0);
+  for (const Bond& b : bonds) held[b.i] = held[b.j] = 1;
+  std::vector<std::uint32_t> index(p.size(), 0);
+  Particles kept;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    if (!held[k]) continue;
+    index[k] = static_cast<std::uint32_t>(kept.Add(p.position[k], p.radius[k], 1.0));
+    kept.mass.back() = p.mass[k];
+    kept.inertia.back() = p.inertia[k];
+    kept.grain.back() = p.grain[k];
+    kept.flags.back() = p.flags[k];
+  }
+  const std::size_t removed = p.size() - kept.size();
+  for (Bond& b : bonds) {
+    b.i = index[b.i];
+    b.j = index[b.j];
+  }
+  p = std::move(kept);
+  return removed;
+}
+
+// Union-find of particles joined by broken bonds, with each cluster's extent in the disc face:
+// a macro crack is a cluster whose bounding box in x-y has a diagonal of at least `length`.
+class CrackClusters {
+ public:
+  explicit CrackClusters(std::size_t n) : parent_(n), lo_(n, Vec3{1e300, 1e300, 0}), hi_(n, Vec3{-1e300, -1e300, 0}) {
+    std::iota(parent_.begin(), parent_.end(), 0u);
+  }
+  // Adds a break; returns the diagonal of its cluster's extent.
+  double Add(std::uint32_t i, std::uint32_t j, const Vec3& at) {
+    std::uint32_t a = Find(i), b = Find(j);
+    if (a != b) {
+      parent_[b] = a;
+      lo_[a] = {std::min(lo_[a].x, lo_[b].x), std::min(lo_[a].y, lo_[b].y), 0};
+      hi_[a] = {std::max(hi_[a].x, hi_[b].x), std::max(hi_[a].y, hi_[b].y), 0};
+    }
+    lo_[a] = {std::min(lo_[a].x, at.x), std::min(lo_[a].y, at.y), 0};
+    hi_[a] = {std::max(hi_[a].x, at.x), std::max(hi_[a].y, at.y), 0};
+    return std::hypot(hi_[a].x - lo_[a].x, hi_[a].y - lo_[a].y);
+  }
+
+ private:
+  std::uint32_t Find(std::uint32_t k) {
+    while (parent_[k] != k) k = parent_[k] = parent_[parent_[k]];
+    return k;
+  }
+  std::vector<std::uint32_t> parent_;
+  std::vector<Vec3> lo_, hi_;
+};
+
+// The curved jaw's apex height along its normal so that it just touches the disc: the jaw of
+// radius rj centred on the loading axis, the spheres within its span.
+double JawApex(const Particles& p, double rj, double half_angle, double sign) {
+  double apex = 0;
+  for (std::size_t k = 0; k < p.size(); ++k) apex = std::max(apex, sign * p.position[k].y + p.radius[k]);
+  for (int it = 0; it < 50; ++it) {
+    const double cy = apex - rj;  // the jaw's axis, along sign y
+    double excess = -1e300;
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      const double x = p.position[k].x, y = sign * p.position[k].y - cy;
+      const double dist = std::hypot(x, y);
+      if (dist <= 0 || y / dist < std::cos(half_angle)) continue;
+      excess = std::max(excess, dist + p.radius[k] - rj);
+    }
+    if (excess == -1e300 || std::abs(excess) < 1e-12 * rj) break;
+    apex += excess;
+  }
+  return apex;
+}
+
+}  // namespace
+
+std::vector<double> BondDamage(const Engine& engine) {
+  const std::size_t n = engine.particles().size();
+  std::vector<double> total(n, 0), lost(n, 0);
+  for (const Bond& b : engine.bonds()) {
+    total[b.i] += 1;
+    total[b.j] += 1;
+    if (b.broken != BreakMode::kNone) {
+      lost[b.i] += 1;
+      lost[b.j] += 1;
+    }
+  }
+  for (std::size_t k = 0; k < n; ++k) lost[k] = total[k] > 0 ? lost[k] / total[k] : 0.0;
+  return lost;
+}
+
+SceneResult RunScene(const SceneConfig& c, core::Progress& progress, const SceneObserver& observe) {
+  const bool disc = c.scene.kind == SceneKind::kBdt;
+  const SpecimenOptions& s = c.specimen;
+  SceneResult r;
+  Particles particles = BuildPacking(c, r);
   if (particles.size() == 0) {
     throw core::InputError(core::Error{core::Location{{}, 0, 0, "specimen"},
                                        "no sphere of particle_radius fits in the specimen",
@@ -22,63 +146,142 @@ SceneResult RunScene(const SceneConfig& c, core::Progress& progress) {
   BondProperties bp{c.bond.normal_stiffness, c.bond.shear_stiffness, c.bond.tensile_strength, c.bond.shear_strength,
                     c.bond.radius_multiplier};
   std::vector<Bond> bonds = BondNeighbours(particles, bp, c.bond.interlocking_range);
+  if (s.packing != "hcp") r.floaters_removed = RemoveFloaters(particles, bonds);
+  const double gauge = disc ? s.diameter : s.length;
+  const double area = disc ? std::numbers::pi * s.diameter * s.thickness / 2.0 : std::numbers::pi * s.diameter * s.diameter / 4.0;
+  if (s.packing == "hcp") {
+    double solid = 0;
+    for (const double rad : particles.radius) solid += 4.0 / 3.0 * std::numbers::pi * rad * rad * rad;
+    const double volume = std::numbers::pi * s.diameter * s.diameter / 4 * (disc ? s.thickness : s.length);
+    r.porosity = 1 - solid / volume;
+  }
   ContactProperties cp{c.contact.normal_stiffness, c.contact.normal_stiffness / c.contact.stiffness_ratio, c.contact.friction,
                        c.contact.viscous_damping};
   EngineOptions eo;
   eo.local_damping = c.contact.damping;
   eo.safety_factor = c.time.safety_factor;
-  SceneResult r;
   r.particles = particles.size();
   r.bonds = bonds.size();
-  // The platens touch the outermost spheres along y.
-  double top = -1e300, bottom = 1e300;
-  for (std::size_t q = 0; q < particles.size(); ++q) {
-    top = std::max(top, particles.position[q].y + particles.radius[q]);
-    bottom = std::min(bottom, particles.position[q].y - particles.radius[q]);
+  r.contact_number = particles.size() > 0 ? 2.0 * static_cast<double>(bonds.size()) / static_cast<double>(particles.size()) : 0;
+  // uct: the outer spheres of the mid-height band, and their radii from the axis at the start.
+  std::vector<std::uint32_t> band;
+  std::vector<double> band_r0;
+  if (!disc) {
+    double rmax = 0;
+    for (const double rad : particles.radius) rmax = std::max(rmax, rad);
+    for (std::size_t k = 0; k < particles.size(); ++k) {
+      const Vec3& x = particles.position[k];
+      const double rho = std::hypot(x.x, x.z);
+      if (std::abs(x.y) <= 0.5 * c.measure.lateral_band * s.length && rho >= 0.5 * s.diameter - 3 * rmax) {
+        band.push_back(static_cast<std::uint32_t>(k));
+        band_r0.push_back(rho);
+      }
+    }
   }
+  const double velocity = c.loading.platen_velocity > 0 ? c.loading.platen_velocity : c.loading.strain_rate * gauge;
+  const double half = 0.5 * velocity;
   Engine engine(std::move(particles), std::move(bonds), cp, eo);
-  const double half = 0.5 * c.loading.platen_velocity;
-  const std::size_t upper = engine.AddWall(Wall{{0, top, 0}, {0, -1, 0}, {0, -half, 0}, c.loading.platen_friction});
-  const std::size_t lower = engine.AddWall(Wall{{0, bottom, 0}, {0, 1, 0}, {0, half, 0}, c.loading.platen_friction});
+  const Particles& p = engine.particles();
+  std::size_t upper = 0, lower = 0;
+  if (c.loading.jaws == Jaws::kCurved) {
+    const double rj = c.loading.jaw_radius * 0.5 * s.diameter, alpha = 0.5 * c.loading.jaw_angle * std::numbers::pi / 180.0;
+    const double top = JawApex(p, rj, alpha, 1.0), bottom = -JawApex(p, rj, alpha, -1.0);
+    upper = engine.AddWall(Wall{{0, top, 0}, {0, -1, 0}, {0, -half, 0}, c.loading.platen_friction, rj, {0, 0, 1}, alpha});
+    lower = engine.AddWall(Wall{{0, bottom, 0}, {0, 1, 0}, {0, half, 0}, c.loading.platen_friction, rj, {0, 0, 1}, alpha});
+  } else {
+    // Flat platens touch the outermost spheres along y.
+    double top = -1e300, bottom = 1e300;
+    for (std::size_t q = 0; q < p.size(); ++q) {
+      top = std::max(top, p.position[q].y + p.radius[q]);
+      bottom = std::min(bottom, p.position[q].y - p.radius[q]);
+    }
+    upper = engine.AddWall(Wall{{0, top, 0}, {0, -1, 0}, {0, -half, 0}, c.loading.platen_friction});
+    lower = engine.AddWall(Wall{{0, bottom, 0}, {0, 1, 0}, {0, half, 0}, c.loading.platen_friction});
+  }
   r.time_step = engine.time_step();
-  const double gauge = disc ? s.diameter : s.length;
-  const double area = disc ? std::numbers::pi * s.diameter * s.thickness / 2.0 : std::numbers::pi * s.diameter * s.diameter / 4.0;
-  const auto max_steps = static_cast<std::uint64_t>(std::ceil(c.loading.max_strain * gauge / c.loading.platen_velocity / r.time_step));
+  const auto max_steps = static_cast<std::uint64_t>(std::ceil(c.loading.max_strain * gauge / velocity / r.time_step));
   progress.Start(disc ? "dem bdt" : "dem uct", max_steps);
+  const auto lateral_strain = [&]() {
+    if (band.empty()) return 0.0;
+    double sum = 0;
+    for (std::size_t q = 0; q < band.size(); ++q) {
+      const Vec3& x = p.position[band[q]];
+      sum += (band_r0[q] - std::hypot(x.x, x.z)) / band_r0[q];
+    }
+    return sum / static_cast<double>(band.size());
+  };
+  std::vector<double> m_stress, m_axial, m_lateral;  // the measurement samples
+  CrackClusters clusters(p.size());
+  const double macro = c.measure.crack_length * s.diameter;
   double peak_force = 0.0;
   std::size_t tension = 0, shear = 0, seen = 0;
   while (engine.steps() < max_steps) {
     engine.Step();
-    const auto& breaks = engine.breaks();
-    for (; seen < breaks.size(); ++seen) (breaks[seen].mode == BreakMode::kTension ? tension : shear)++;
     const double force = 0.5 * (engine.WallForce(upper) + engine.WallForce(lower));
+    const double stress = force / area;
+    const auto& breaks = engine.breaks();
+    for (; seen < breaks.size(); ++seen) {
+      const BreakEvent& e = breaks[seen];
+      (e.mode == BreakMode::kTension ? tension : shear)++;
+      if (disc && !r.crack_damage_stress && clusters.Add(e.particle_i, e.particle_j, e.position) >= macro) {
+        r.crack_damage_stress = stress;
+        r.crack_damage_time = e.time;
+      }
+    }
     if (force > peak_force) {
       peak_force = force;
-      r.strain_at_peak = engine.time() * c.loading.platen_velocity / gauge;
+      r.strain_at_peak = engine.time() * velocity / gauge;
     }
     const bool stop = peak_force > 0 && force < c.loading.stop_fraction * peak_force && tension + shear > 0;
+    const double strain = engine.time() * velocity / gauge;
+    if (!disc && (engine.steps() % static_cast<std::uint64_t>(c.measure.every) == 0)) {
+      m_stress.push_back(stress);
+      m_axial.push_back(strain);
+      m_lateral.push_back(lateral_strain());
+    }
     if (engine.steps() % static_cast<std::uint64_t>(c.output.history_every) == 0 || stop) {
       HistoryRow h;
       h.time = engine.time();
-      h.displacement = engine.time() * c.loading.platen_velocity;
+      h.displacement = engine.time() * velocity;
       h.force = force;
-      h.stress = force / area;
-      h.strain = h.displacement / gauge;
+      h.stress = stress;
+      h.strain = strain;
+      if (!disc) {
+        h.lateral_strain = lateral_strain();
+        h.volumetric_strain = h.strain + 2 * h.lateral_strain;
+      }
       h.broken_tension = tension;
       h.broken_shear = shear;
       h.energies = engine.energies();
       r.history.push_back(h);
       progress.Advance(static_cast<std::uint64_t>(c.output.history_every));
     }
+    if (observe && c.output.vtk_every > 0 && engine.steps() % static_cast<std::uint64_t>(c.output.vtk_every) == 0) observe(engine);
     if (stop) {
       r.stop_rule = true;
       break;
     }
   }
   progress.Finish();
+  if (observe) observe(engine);
   r.peak_stress = peak_force / area;
   r.steps = engine.steps();
   r.breaks = engine.breaks();
+  if (disc) {
+    if (!r.crack_damage_stress) {
+      r.notes.push_back(fmt::format("no cluster of broken bonds reached {:.3g} m (measure.crack_length x D): no crack-damage stress", macro));
+    }
+  } else {
+    try {
+      const core::UctCurve u = core::AnalyseUctCurve(m_stress, m_axial, m_lateral, core::CurveWindows{});
+      r.youngs_modulus = u.tangent_modulus;
+      r.poisson_ratio = u.poisson_ratio;
+      r.crack_damage_stress = u.crack_damage_stress;
+      r.notes.insert(r.notes.end(), u.notes.begin(), u.notes.end());
+    } catch (const core::InputError& e) {
+      r.notes.push_back(fmt::format("the stress-strain record cannot be read: {}", e.what()));
+    }
+  }
   return r;
 }
 

@@ -1,12 +1,21 @@
 // The Brazilian-disc (bdt) and uniaxial-compression (uct) scenes: a bonded packing between two
-// frictional platens closing at a set speed, with only what the test needs (no gravity, no
-// walls but the platens), stopped once the load has fallen to `stop_fraction` of its peak.
-//   bdt: disc axis z, loaded along y; tensile stress 2F / (pi D t) (3.2), strain closing / D.
-//   uct: cylinder axis y; axial stress F / A0 (3.1), strain closing / L.
+// frictional platens (or, for the disc, curved jaws) closing at a set speed, with only what the
+// test needs (no gravity, no walls but the platens), stopped once the load has fallen to
+// `stop_fraction` of its peak.
+//   bdt: disc axis z, loaded along y; tensile stress 2F / (pi D t) (3.2), strain closing / D;
+//        crack-damage stress at the first macro crack: the first time a cluster of broken bonds
+//        joined through shared particles spans measure.crack_length x D in the disc face.
+//   uct: cylinder axis y; axial stress F / A0 (3.1), axial strain closing / L; lateral strain
+//        from the outer spheres of the mid-height band (their mean radial contraction over
+//        their radius, compression positive); E, nu and the crack-damage stress (volumetric
+//        strain reversal) read by core/uct_curve.hpp, as the lab's UCT is.
 // F is the mean of the two platens' forces.
 #pragma once
 
 #include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "core/progress.hpp"
@@ -20,7 +29,9 @@ struct HistoryRow {
   double displacement = 0;  // m, platen closing
   double force = 0;         // N
   double stress = 0;        // Pa
-  double strain = 0;        // -
+  double strain = 0;        // -, axial (closing over D or L)
+  double lateral_strain = 0;     // -, uct (compression positive)
+  double volumetric_strain = 0;  // -, uct: axial + 2 lateral
   std::size_t broken_tension = 0, broken_shear = 0;
   Energies energies;
 };
@@ -30,12 +41,26 @@ struct SceneResult {
   std::vector<BreakEvent> breaks;
   double peak_stress = 0;   // Pa
   double strain_at_peak = 0;
+  std::optional<double> crack_damage_stress;  // Pa
+  std::optional<double> crack_damage_time;    // s
+  std::optional<double> youngs_modulus;       // Pa, uct: tangent at 50 % of the peak
+  std::optional<double> poisson_ratio;        // uct
+  std::vector<std::string> notes;
   std::size_t particles = 0, bonds = 0;
+  std::size_t floaters_removed = 0;  // random packing: spheres left without a bond
+  double porosity = 0;               // of the packing
+  double contact_number = 0;         // bonds per sphere x 2
   std::uint64_t steps = 0;
   double time_step = 0;     // s
   bool stop_rule = false;   // ended by the post-peak drop (else by max_strain)
 };
 
-SceneResult RunScene(const SceneConfig& config, core::Progress& progress);
+// Called with the engine every output.vtk_every steps (when > 0) and once at the end.
+using SceneObserver = std::function<void(const Engine&)>;
+
+SceneResult RunScene(const SceneConfig& config, core::Progress& progress, const SceneObserver& observe = {});
+
+// Each particle's fraction of its bonds that broke (0 for a particle that had none).
+std::vector<double> BondDamage(const Engine& engine);
 
 }  // namespace rocklab::dem

@@ -130,6 +130,7 @@ add_executable(dem_tests
   dem/bond_test.cpp
   dem/packing_test.cpp
   dem/extremes_test.cpp
+  dem/scene_test.cpp
 )
 target_link_libraries(dem_tests PRIVATE rocklab_dem GTest::gtest_main fmt::fmt OpenMP::OpenMP_CXX)
 rocklab_warnings(dem_tests)
@@ -140,6 +141,10 @@ add_test(NAME dem.cli.round_trip.bdt
 set_tests_properties(dem.cli.round_trip.bdt PROPERTIES LABELS regression)
 rocklab_cli_test(dem_bad_scene 2 "thinner than one particle|platen_speed"
                  --quiet dem run ${CMAKE_CURRENT_SOURCE_DIR}/dem/data/thin_disc.toml --out ${CMAKE_CURRENT_BINARY_DIR}/cli_work/dem_bad)
+rocklab_cli_test(dem_two_speeds 2 "give one of loading.platen_velocity and loading.strain_rate.*\n.*curved jaws on a cylinder.*\n.*hcp packing of equal spheres|curved jaws on a cylinder"
+                 --quiet dem run ${CMAKE_CURRENT_SOURCE_DIR}/dem/data/two_speeds.toml --out ${CMAKE_CURRENT_BINARY_DIR}/cli_work/dem_two)
+rocklab_cli_test(dem_too_dense 2 "specimen.porosity.*jamming"
+                 --quiet dem run ${CMAKE_CURRENT_SOURCE_DIR}/dem/data/too_dense.toml --out ${CMAKE_CURRENT_BINARY_DIR}/cli_work/dem_dense)
 add_test(NAME docs.config_keys.dem
          COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DKIND=dem
                  -DDOC=${PROJECT_SOURCE_DIR}/docs/dem.md -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/docs_keys.cmake)

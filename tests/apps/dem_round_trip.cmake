@@ -1,13 +1,14 @@
 # `rocklab dem run CASE/scene.toml`: the run ends by its stop rule (the load fell to
-# stop_fraction of its peak after bonds broke), and writes summary.json, history.csv and
-# cracks.csv; the history's last force is below stop_fraction of the peak force.
+# stop_fraction of its peak after bonds broke), and writes summary.json, history.csv,
+# cracks.csv, damage.png and the VTK collection with its last state; the crack-damage stress (the
+# first macro crack) is reached at or before the peak.
 set(work ${WORK}/dem)
 file(REMOVE_RECURSE ${work})
 execute_process(COMMAND ${EXE} --quiet dem run ${CASE}/scene.toml --out ${work} RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "dem run failed: ${rc}")
 endif()
-foreach(f summary.json history.csv cracks.csv)
+foreach(f summary.json history.csv cracks.csv damage.png particles.pvd)
   if(NOT EXISTS ${work}/${f})
     message(FATAL_ERROR "missing ${f}")
   endif()
@@ -16,6 +17,15 @@ file(READ ${work}/summary.json summary)
 string(JSON stopped GET "${summary}" results stopped_by)
 string(JSON peak GET "${summary}" results peak_stress_Pa)
 string(JSON tension GET "${summary}" results broken_bonds_tension)
+string(JSON damage GET "${summary}" results crack_damage_stress_Pa)
+string(JSON steps GET "${summary}" results steps)
+file(READ ${work}/particles.pvd pvd)
+if(NOT pvd MATCHES "vtk/particles_0*${steps}.vtu")
+  message(FATAL_ERROR "the VTK collection does not list the last step ${steps}: ${pvd}")
+endif()
+if(damage GREATER peak)
+  message(FATAL_ERROR "crack-damage stress ${damage} Pa above the peak ${peak} Pa")
+endif()
 if(NOT stopped STREQUAL "post-peak drop")
   message(FATAL_ERROR "stopped by ${stopped}, expected the post-peak drop")
 endif()
