@@ -57,7 +57,7 @@ Disc MakeDisc(int spheres_across) {
             if (b <= a) continue;
             const Vec3 v = disc.particles.position[b] - disc.particles.position[a];
             const double dist = Norm(v);
-            if (dist < 1.01 * d) disc.bonds.push_back(Bond::Make(a, b, r, r, (1.0 / dist) * v, props));
+            if (dist < 1.01 * d) disc.bonds.push_back(Bond::Make(a, b, r, r, props));
           }
         }
       }

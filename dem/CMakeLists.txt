@@ -1,6 +1,5 @@
 add_library(rocklab_dem
   config.cpp
-  contact.cpp
   engine.cpp
   neighbours.cpp
   packing.cpp

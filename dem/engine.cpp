@@ -19,43 +19,47 @@ double SmallestRadius(const Particles& p) {
   return r;
 }
 
-// Greedy edge colouring of the pairs: no two pairs of one colour share a particle, so a colour's
-// pairs can add their loads straight into the particles from any number of threads, and each
-// particle receives its loads in colour order whatever the threads (deterministic sums). The
-// pairs are reordered by colour (stable within a colour); `start` gets the colour offsets.
-template <class Pair>
-void ColourPairs(std::size_t particles, std::vector<Pair>& pairs, std::vector<std::uint32_t>& start) {
-  std::vector<std::uint64_t> used(particles, 0);
-  std::vector<std::uint8_t> colour(pairs.size());
-  int colours = 0;
-  for (std::size_t b = 0; b < pairs.size(); ++b) {
-    const std::uint64_t taken = used[pairs[b].i] | used[pairs[b].j];
-    ROCKLAB_CHECK(~taken != 0, "more than 64 pair colours: a particle with over 63 partners");
-    const int c = std::countr_one(taken);
-    colour[b] = static_cast<std::uint8_t>(c);
-    used[pairs[b].i] |= std::uint64_t{1} << c;
-    used[pairs[b].j] |= std::uint64_t{1} << c;
-    colours = std::max(colours, c + 1);
-  }
-  start.assign(static_cast<std::size_t>(colours) + 1, 0);
-  for (const std::uint8_t c : colour) ++start[c + 1u];
-  for (int c = 0; c < colours; ++c) start[static_cast<std::size_t>(c) + 1] += start[static_cast<std::size_t>(c)];
-  std::vector<Pair> sorted(pairs.size());
-  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-  for (std::size_t b = 0; b < pairs.size(); ++b) sorted[fill[colour[b]]++] = pairs[b];
-  pairs = std::move(sorted);
-}
-
-void Apply(Particles& p, std::uint32_t i, std::uint32_t j, const BondLoad& l) {
-  p.force[i] -= l.force_j;
-  p.force[j] += l.force_j;
-  p.moment[i] += l.moment_i;
-  p.moment[j] += l.moment_j;
-}
-
 PairKinematics Kinematics(const Particles& p, std::uint32_t i, std::uint32_t j) {
-  return {p.position[i], p.position[j], p.velocity[i], p.velocity[j],
-          p.angular_velocity[i], p.angular_velocity[j], p.radius[i], p.radius[j]};
+  return {p.position[i], p.position[j], p.velocity[i], p.velocity[j], p.angular_velocity[i], p.angular_velocity[j],
+          p.radius[i],   p.radius[j],   p.mass[i],     p.mass[j]};
+}
+
+// For each particle, its pairs (index << 1 | 1 when it is the pair's j) in pair order: the
+// order in which it sums their loads, the same on any number of threads.
+template <class Pair>
+void Incidence(std::size_t particles, const std::vector<Pair>& pairs, std::vector<std::uint32_t>& start,
+               std::vector<std::uint32_t>& ends) {
+  start.assign(particles + 1, 0);
+  for (const Pair& q : pairs) {
+    ++start[q.i + 1];
+    ++start[q.j + 1];
+  }
+  for (std::size_t k = 0; k < particles; ++k) start[k + 1] += start[k];
+  ends.resize(2 * pairs.size());
+  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+  for (std::size_t b = 0; b < pairs.size(); ++b) {
+    ends[fill[pairs[b].i]++] = static_cast<std::uint32_t>(b << 1);
+    ends[fill[pairs[b].j]++] = static_cast<std::uint32_t>(b << 1 | 1);
+  }
+}
+
+// The load and moment a pair puts on particle `end` refers to (j when its low bit is set): the
+// force L on j (-L on i) acts at the middle of the gap or overlap on the line of centres, plus
+// the couple C on j (-C on i).
+inline void AddPairLoad(const Particles& p, std::uint32_t i, std::uint32_t j, bool on_j, const Vec3& load,
+                        const Vec3& couple, Vec3& force, Vec3& moment) {
+  const Vec3 d = p.position[j] - p.position[i];
+  const double dist = Norm(d);
+  const Vec3 n = (1.0 / dist) * d;
+  const double ai = 0.5 * (dist + p.radius[i] - p.radius[j]);
+  const Vec3 t = Cross(n, load);
+  if (on_j) {
+    force += load;
+    moment += couple - (dist - ai) * t;
+  } else {
+    force -= load;
+    moment -= couple + ai * t;
+  }
 }
 
 double Sign(double v) { return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0); }
@@ -75,8 +79,17 @@ Engine::Engine(Particles particles, std::vector<Bond> bonds, const ContactProper
                                          "positive radius and density"});
     }
   }
-  for (const Bond& b : bonds_) ROCKLAB_CHECK(b.i < p_.size() && b.j < p_.size() && b.i != b.j, "bond between unknown particles");
-  ColourPairs(p_.size(), bonds_, bond_colour_);
+  // Bonds ordered by pair (i < j): the contact search skips them by one merge, and the loop
+  // over them walks the particles in order.
+  for (Bond& b : bonds_) {
+    ROCKLAB_CHECK(b.i < p_.size() && b.j < p_.size() && b.i != b.j, "bond between unknown particles");
+    if (b.i > b.j) std::swap(b.i, b.j);
+  }
+  std::stable_sort(bonds_.begin(), bonds_.end(), [](const Bond& a, const Bond& b) { return std::pair{a.i, a.j} < std::pair{b.i, b.j}; });
+  for (std::size_t b = 1; b < bonds_.size(); ++b) {
+    ROCKLAB_CHECK(bonds_[b].i != bonds_[b - 1].i || bonds_[b].j != bonds_[b - 1].j, "two bonds between one pair");
+  }
+  Incidence(p_.size(), bonds_, bond_start_, bond_ends_);
   // The arrays were grown by appends: give back their slack.
   for (auto* v : {&p_.position, &p_.velocity, &p_.angular_velocity, &p_.force, &p_.moment, &p_.external}) v->shrink_to_fit();
   for (auto* v : {&p_.radius, &p_.mass, &p_.inertia}) v->shrink_to_fit();
@@ -85,23 +98,30 @@ Engine::Engine(Particles particles, std::vector<Bond> bonds, const ContactProper
   bonds_.shrink_to_fit();
   RefreshContacts();
   dt_ = o_.safety_factor * CriticalTimeStep();
-  for (const Bond& b : bonds_) energy_.bond += b.Energy();
+  energy_.bond = BondEnergy();
   for (std::size_t k = 0; k < p_.size(); ++k) {
     energy_.kinetic += 0.5 * p_.mass[k] * Dot(p_.velocity[k], p_.velocity[k]) +
                        0.5 * p_.inertia[k] * Dot(p_.angular_velocity[k], p_.angular_velocity[k]);
   }
   // Particles that overlap at the start hold the contact springs' energy.
-  for (const Contact& c : contacts_) {
-    const double overlap = p_.radius[c.i] + p_.radius[c.j] - Norm(p_.position[c.j] - p_.position[c.i]);
-    if (overlap > 0) energy_.contact += 0.5 * contact_props_.normal_stiffness * overlap * overlap;
-  }
+  const auto overlap_energy = [this](std::uint32_t i, std::uint32_t j) {
+    const double overlap = p_.radius[i] + p_.radius[j] - Norm(p_.position[j] - p_.position[i]);
+    return overlap > 0 ? 0.5 * contact_props_.normal_stiffness * overlap * overlap : 0.0;
+  };
+  for (const Contact& c : contacts_) energy_.contact += overlap_energy(c.i, c.j);
+  for (const Bond& b : bonds_) energy_.contact += overlap_energy(b.i, b.j);
   initial_ = energy_.kinetic + energy_.bond + energy_.contact;
 }
 
 double Engine::CriticalTimeStep() const {
   const std::size_t n = p_.size();
   std::vector<double> k_t(n, 0.0), k_r(n, 0.0);
+  // Every bonded pair may also touch, and every candidate pair: their contact springs count,
+  // and at least one per particle (a particle alone can still hit another).
+  std::vector<int> pairs(n, 0);
   for (const Bond& b : bonds_) {
+    ++pairs[b.i];
+    ++pairs[b.j];
     if (b.broken != BreakMode::kNone) continue;
     const double kt = std::max(b.kn, b.ks) * b.Area();
     const double kr = std::max(b.kn * b.Inertia(), b.ks * b.Polar());
@@ -110,9 +130,6 @@ double Engine::CriticalTimeStep() const {
       k_r[q] += kr + b.ks * b.Area() * p_.radius[q] * p_.radius[q];
     }
   }
-  // Every particle may meet contacts: count the contact spring of each candidate pair, and at
-  // least one (a particle alone can still hit another).
-  std::vector<int> pairs(n, 0);
   if (o_.contacts) {
     for (const Contact& c : contacts_) {
       ++pairs[c.i];
@@ -149,12 +166,16 @@ void Engine::RefreshContacts() {
   if (!o_.contacts) return;
   if (!neighbours_.Stale(p_)) return;
   neighbours_.Build(p_);
-  // Keep the history of pairs that stay candidates (both lists sorted by pair).
+  // The candidates that no bond joins (a bonded pair's contact is its bond's), keeping the
+  // history of those that stay candidates (all three lists sorted by pair).
   std::vector<Contact> next;
   next.reserve(neighbours_.pairs().size());
-  std::size_t old = 0;
+  std::size_t old = 0, bond = 0;
   for (const auto& [i, j] : neighbours_.pairs()) {
-    while (old < contacts_.size() && std::pair{contacts_[old].i, contacts_[old].j} < std::pair{i, j}) ++old;
+    const std::pair key{i, j};
+    while (bond < bonds_.size() && std::pair{bonds_[bond].i, bonds_[bond].j} < key) ++bond;
+    if (bond < bonds_.size() && bonds_[bond].i == i && bonds_[bond].j == j) continue;
+    while (old < contacts_.size() && std::pair{contacts_[old].i, contacts_[old].j} < key) ++old;
     if (old < contacts_.size() && contacts_[old].i == i && contacts_[old].j == j) {
       next.push_back(contacts_[old]);
     } else {
@@ -164,8 +185,10 @@ void Engine::RefreshContacts() {
       next.push_back(c);
     }
   }
+  next.shrink_to_fit();
   contacts_ = std::move(next);
-  ColourPairs(p_.size(), contacts_, contact_colour_);
+  neighbours_.ReleasePairs();
+  Incidence(p_.size(), contacts_, contact_start_, contact_ends_);
 }
 
 void Engine::Step() {
@@ -179,70 +202,81 @@ void Engine::Step() {
   const auto nb = static_cast<std::ptrdiff_t>(bonds_.size());
   const auto nc = static_cast<std::ptrdiff_t>(contacts_.size());
   const auto np = static_cast<std::ptrdiff_t>(p_.size());
-  double contact_energy = 0, friction = 0, damping = 0;
+  double strain = 0, friction = 0, damping = 0;
   std::size_t broke = 0;
+  const bool use_contacts = o_.contacts;
   // Threads only where there is work for them (a fork costs microseconds).
   const bool parallel = nb + nc + np > kParallelWork;
 #pragma omp parallel if (parallel)
   {
+    // Each pair advances its own record...
+#pragma omp for schedule(static) reduction(+ : broke, strain, friction, damping) nowait
+    for (std::ptrdiff_t q = 0; q < nb; ++q) {
+      Bond& b = bonds_[static_cast<std::size_t>(q)];
+      if (b.broken != BreakMode::kNone && !use_contacts) {
+        b.load = {};
+        continue;
+      }
+      const bool intact = b.broken == BreakMode::kNone;
+      PairWork work;
+      UpdateBondedPair(b, Kinematics(p_, b.i, b.j), contact_props_, use_contacts, dt, work);
+      if (intact && b.broken != BreakMode::kNone) ++broke;
+      strain += work.strain;
+      friction += work.friction;
+      damping += work.damping;
+    }
+#pragma omp for schedule(static) reduction(+ : strain, friction, damping)
+    for (std::ptrdiff_t q = 0; q < nc; ++q) {
+      Contact& c = contacts_[static_cast<std::size_t>(q)];
+      PairWork work;
+      UpdateContact(c, Kinematics(p_, c.i, c.j), contact_props_, dt, work);
+      strain += work.strain;
+      friction += work.friction;
+      damping += work.damping;
+    }
+    // ... then each particle sums its pairs' loads in pair order.
 #pragma omp for schedule(static)
     for (std::ptrdiff_t q = 0; q < np; ++q) {
-      p_.force[static_cast<std::size_t>(q)] = p_.external[static_cast<std::size_t>(q)];
-      p_.moment[static_cast<std::size_t>(q)] = {};
-    }
-    // Colour by colour: the pairs of one colour touch each particle at most once.
-    for (std::size_t c = 0; c + 1 < bond_colour_.size(); ++c) {
-      const auto b0 = static_cast<std::ptrdiff_t>(bond_colour_[c]), b1 = static_cast<std::ptrdiff_t>(bond_colour_[c + 1]);
-#pragma omp for schedule(static) reduction(+ : broke)
-      for (std::ptrdiff_t b = b0; b < b1; ++b) {
-        Bond& bond = bonds_[static_cast<std::size_t>(b)];
-        if (bond.broken != BreakMode::kNone) continue;
-        const BondLoad l = UpdateBond(bond, Kinematics(p_, bond.i, bond.j), dt);
-        if (bond.broken != BreakMode::kNone) {
-          ++broke;
-          continue;
+      const auto k = static_cast<std::size_t>(q);
+      Vec3 f = p_.external[k], m;
+      for (std::uint32_t e = bond_start_[k]; e < bond_start_[k + 1]; ++e) {
+        const Bond& b = bonds_[bond_ends_[e] >> 1];
+        AddPairLoad(p_, b.i, b.j, bond_ends_[e] & 1, b.load, b.broken == BreakMode::kNone ? b.couple : Vec3{}, f, m);
+      }
+      if (use_contacts) {
+        for (std::uint32_t e = contact_start_[k]; e < contact_start_[k + 1]; ++e) {
+          const Contact& c = contacts_[contact_ends_[e] >> 1];
+          if (c.touching) AddPairLoad(p_, c.i, c.j, contact_ends_[e] & 1, c.load, {}, f, m);
         }
-        Apply(p_, bond.i, bond.j, l);
       }
-    }
-    for (std::size_t c = 0; c + 1 < contact_colour_.size(); ++c) {
-      const auto c0 = static_cast<std::ptrdiff_t>(contact_colour_[c]), c1 = static_cast<std::ptrdiff_t>(contact_colour_[c + 1]);
-#pragma omp for schedule(static) reduction(+ : contact_energy, friction, damping)
-      for (std::ptrdiff_t q = c0; q < c1; ++q) {
-        Contact& contact = contacts_[static_cast<std::size_t>(q)];
-        const ContactResult r = UpdateContact(contact, Kinematics(p_, contact.i, contact.j), p_.mass[contact.i],
-                                              p_.mass[contact.j], contact_props_, dt);
-        if (!contact.touching) continue;
-        contact_energy += r.strain_energy;
-        friction += r.friction_work;
-        damping += r.damping_work;
-        Apply(p_, contact.i, contact.j, r.load);
-      }
+      p_.force[k] = f;
+      p_.moment[k] = m;
     }
   }
   // Breaks of this step, in bond order.
-  for (std::size_t b = 0; broke > 0 && b < bonds_.size(); ++b) {
-    Bond& bond = bonds_[b];
-    if (bond.broken == BreakMode::kNone || bond.normal.x != bond.normal.x) continue;
+  for (std::size_t q = 0; broke > 0 && q < bonds_.size(); ++q) {
+    Bond& b = bonds_[q];
+    if (b.broken == BreakMode::kNone || b.reported) continue;
     --broke;
+    const Vec3 d = p_.position[b.j] - p_.position[b.i];
+    const Vec3 n = (1.0 / Norm(d)) * d;
     BreakEvent e;
     e.time = time_;
-    e.mode = bond.broken;
-    e.position = 0.5 * (p_.position[bond.i] + p_.position[bond.j]);
-    e.normal = bond.normal;
-    e.stress = bond.broken == BreakMode::kTension ? bond.TensileStress() : bond.ShearStress();
-    e.particle_i = bond.i;
-    e.particle_j = bond.j;
-    e.grain_i = p_.grain[bond.i];
-    e.grain_j = p_.grain[bond.j];
-    energy_.broken += bond.Energy();
+    e.mode = b.broken;
+    e.position = 0.5 * (p_.position[b.i] + p_.position[b.j]);
+    e.normal = n;
+    e.stress = b.broken == BreakMode::kTension ? b.TensileStress(n) : b.ShearStress(n);
+    e.particle_i = b.i;
+    e.particle_j = b.j;
+    e.grain_i = p_.grain[b.i];
+    e.grain_j = p_.grain[b.j];
+    energy_.broken += b.Energy(n);
     breaks_.push_back(e);
-    bond.fn = 0;
-    bond.fs = {};
-    bond.mn = 0;
-    bond.ms = {};
-    bond.normal.x = std::nan("");  // recorded: not reported again
+    b.force = {};
+    b.couple = {};
+    b.reported = true;
   }
+  const double contact_energy = strain;
   // The walls, one after the other (a particle may touch two): each adds its loads after the
   // pairs', in wall order.
   WallSums wall_sums;
@@ -331,9 +365,11 @@ double Engine::BondEnergy() const {
   double e = 0.0;
   const auto nb = static_cast<std::ptrdiff_t>(bonds_.size());
 #pragma omp parallel for if (nb > 4096) schedule(static) reduction(+ : e)
-  for (std::ptrdiff_t b = 0; b < nb; ++b) {
-    const Bond& bond = bonds_[static_cast<std::size_t>(b)];
-    if (bond.broken == BreakMode::kNone) e += bond.Energy();
+  for (std::ptrdiff_t q = 0; q < nb; ++q) {
+    const Bond& b = bonds_[static_cast<std::size_t>(q)];
+    if (b.broken != BreakMode::kNone) continue;
+    const Vec3 d = p_.position[b.j] - p_.position[b.i];
+    e += b.Energy((1.0 / Norm(d)) * d);
   }
   return e;
 }
@@ -461,7 +497,10 @@ void Engine::WallContacts(WallState& ws, double dt, WallSums& sums) {
 }
 
 std::size_t Engine::touching_pairs() const {
-  return static_cast<std::size_t>(std::count_if(contacts_.begin(), contacts_.end(), [](const Contact& c) { return c.touching; }));
+  const auto touching = [](const auto& v) {
+    return static_cast<std::size_t>(std::count_if(v.begin(), v.end(), [](const auto& c) { return c.touching; }));
+  };
+  return touching(contacts_) + touching(bonds_);
 }
 
 void Engine::Run(std::uint64_t steps) {
@@ -480,26 +519,18 @@ std::vector<std::array<double, 6>> Engine::StressVolumes() const {
     s[4] += 0.5 * (arm.y * f.z + arm.z * f.y);
     s[5] += 0.5 * (arm.z * f.x + arm.x * f.z);
   };
-  for (const Bond& b : bonds_) {
-    if (b.broken != BreakMode::kNone) continue;
-    const Vec3 d = p_.position[b.j] - p_.position[b.i];
+  // Every pair's force on j acts at the middle of its gap or overlap on the line of centres.
+  const auto pair = [&](std::uint32_t i, std::uint32_t j, const Vec3& load) {
+    const Vec3 d = p_.position[j] - p_.position[i];
     const double dist = Norm(d);
     const Vec3 n = (1.0 / dist) * d;
-    const Vec3 c = p_.position[b.i] + (p_.radius[b.i] + 0.5 * (dist - p_.radius[b.i] - p_.radius[b.j])) * n;
-    const Vec3 fj = b.fn * n + b.fs;
-    add(b.j, c - p_.position[b.j], fj);
-    add(b.i, c - p_.position[b.i], -fj);
-  }
+    const double ai = 0.5 * (dist + p_.radius[i] - p_.radius[j]);
+    add(j, (ai - dist) * n, load);
+    add(i, ai * n, -1.0 * load);
+  };
+  for (const Bond& b : bonds_) pair(b.i, b.j, b.load);
   for (const Contact& c : contacts_) {
-    if (!c.touching) continue;
-    const Vec3 d = p_.position[c.j] - p_.position[c.i];
-    const double dist = Norm(d), overlap = p_.radius[c.i] + p_.radius[c.j] - dist;
-    if (overlap <= 0) continue;
-    const Vec3 n = (1.0 / dist) * d;
-    const Vec3 cp = p_.position[c.i] + (p_.radius[c.i] - 0.5 * overlap) * n;
-    const Vec3 fj = (contact_props_.normal_stiffness * overlap) * n + c.fs;
-    add(c.j, cp - p_.position[c.j], fj);
-    add(c.i, cp - p_.position[c.i], -fj);
+    if (c.touching) pair(c.i, c.j, c.load);
   }
   for (const WallState& ws : walls_) {
     for (std::size_t q = 0; q < ws.near.size(); ++q) {
@@ -517,7 +548,8 @@ std::size_t Engine::MemoryBytes() const {
   const auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   return bytes(p_.position) + bytes(p_.velocity) + bytes(p_.angular_velocity) + bytes(p_.force) + bytes(p_.moment) +
          bytes(p_.external) + bytes(p_.radius) + bytes(p_.mass) + bytes(p_.inertia) + bytes(p_.grain) + bytes(p_.flags) +
-         bytes(bonds_) + bytes(contacts_) + bytes(bond_colour_) + bytes(contact_colour_) + neighbours_.MemoryBytes();
+         bytes(bonds_) + bytes(contacts_) + bytes(bond_start_) + bytes(bond_ends_) + bytes(contact_start_) +
+         bytes(contact_ends_) + neighbours_.MemoryBytes();
 }
 
 }  // namespace rocklab::dem

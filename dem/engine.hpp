@@ -1,10 +1,10 @@
 // The bonded-particle DEM engine: rigid spheres (4.1), (4.3) under parallel bonds (4.4)-(4.6)
 // and linear spring-dashpot contacts, local non-viscous damping, explicit central differences.
 //
-// Per step: the bonds and contacts are edge-coloured (no two pairs of a colour share a
-// particle), and colour by colour each pair's loads go straight into its two particles from
-// any thread: no load buffers, and every particle sums its loads in colour order, so a run
-// gives the same result on any number of threads. Then every free particle is integrated,
+// Per step: every pair (bond, or candidate contact) advances its own record from its two
+// particles' motion and stores its load, each pair on any thread; then every particle sums the
+// loads of its pairs in pair order (a fixed incidence list), so a run gives the same result on
+// any number of threads. A bonded pair's contact is computed with its bond, in the same pass. Then every free particle is integrated,
 //   v(t + dt/2) = v(t - dt/2) + dt (F + F_damp) / m,  x(t + dt) = x(t) + dt v(t + dt/2),
 // likewise the angular velocity with the moments, with the local damping of Cundall
 // F_damp = -alpha |F| sign(v) per component. Fixed particles keep their prescribed velocity
@@ -121,9 +121,9 @@ class Engine {
   void RefreshWall(WallState& ws, bool rebuilt);
   void WallContacts(WallState& ws, double dt, WallSums& sums);
   static constexpr std::uint64_t kEnergyEvery = 64;  // steps between energy-growth checks
-  // Pairs plus particles below which a step runs on one thread: each colour costs a barrier
-  // (about 25 a step), which small assemblies cannot pay for.
-  static constexpr std::ptrdiff_t kParallelWork = 16384;
+  // Pairs plus particles below which a step runs on one thread (a fork and its barriers cost
+  // microseconds).
+  static constexpr std::ptrdiff_t kParallelWork = 4096;
 
   Particles p_;
   std::vector<Bond> bonds_;
@@ -144,8 +144,8 @@ class Engine {
   std::vector<WallState> walls_;
   std::vector<Vec3> wall_search_at_;  // positions at the last wall search
   bool walls_stale_ = true;
-  // Offsets of the colours in the bond and contact arrays (sorted by colour).
-  std::vector<std::uint32_t> bond_colour_, contact_colour_;
+  // Each particle's pairs: start[k] .. start[k + 1] in ends (pair index << 1 | 1 for its j end).
+  std::vector<std::uint32_t> bond_start_, bond_ends_, contact_start_, contact_ends_;
   double dt_ = 0.0;
   bool user_time_step_ = false;
   double time_ = 0.0;

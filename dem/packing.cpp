@@ -368,11 +368,9 @@ std::vector<Bond> BondNeighbours(const Particles& p, const BondProperties& props
   list.Build(p);
   std::vector<Bond> bonds;
   for (const auto& [i, j] : list.pairs()) {
-    const Vec3 d = p.position[j] - p.position[i];
-    const double dist = Norm(d);
-    const double gap = dist - p.radius[i] - p.radius[j];
+    const double gap = Norm(p.position[j] - p.position[i]) - p.radius[i] - p.radius[j];
     if (gap <= interlocking_range * std::min(p.radius[i], p.radius[j]) + 1e-9 * rmin) {
-      bonds.push_back(Bond::Make(i, j, p.radius[i], p.radius[j], (1.0 / dist) * d, props));
+      bonds.push_back(Bond::Make(i, j, p.radius[i], p.radius[j], props));
     }
   }
   return bonds;

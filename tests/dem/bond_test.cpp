@@ -33,7 +33,7 @@ BondProperties Properties(double sigma_c = 20e6, double tau_c = 40e6) {
 struct Pair {
   Engine engine;
   explicit Pair(const BondProperties& props)
-      : engine(Make(props), {Bond::Make(0, 1, kR, kR, {1, 0, 0}, props)}, ContactProperties{}, Options()) {
+      : engine(Make(props), {Bond::Make(0, 1, kR, kR, props)}, ContactProperties{}, Options()) {
     engine.SetTimeStep(1e-9);
   }
   static Particles Make(const BondProperties&) {
@@ -61,6 +61,8 @@ int StepsToBreak(Engine& e, int max_steps) {
 
 // Tension: j pulled away at v, so after s steps the stretch is v s dt and (4.6) gives
 // Fn = -kn A v s dt, the force on j pointing back to i; (4.4) breaks it at kn stretch = sigma_c.
+// The bond keeps kn and its radius in single precision: the stiffness laws hold to their
+// rounding (6e-8 each, the area twice), hence 5e-7.
 TEST(ParallelBond, TensionStiffnessAndBreak) {
   const BondProperties props = Properties();
   Pair pair(props);
@@ -68,8 +70,8 @@ TEST(ParallelBond, TensionStiffnessAndBreak) {
   const double v = 0.1, dt = e.time_step(), area = std::numbers::pi * kR * kR;
   e.particles().velocity[1] = {v, 0, 0};
   e.Run(100);
-  EXPECT_NEAR(e.particles().force[1].x, -kKn * area * v * 100 * dt, 1e-9 * kKn * area * v * 100 * dt);
-  EXPECT_NEAR(e.particles().force[0].x, kKn * area * v * 100 * dt, 1e-9 * kKn * area * v * 100 * dt);
+  EXPECT_NEAR(e.particles().force[1].x, -kKn * area * v * 100 * dt, 5e-7 * kKn * area * v * 100 * dt);
+  EXPECT_NEAR(e.particles().force[0].x, kKn * area * v * 100 * dt, 5e-7 * kKn * area * v * 100 * dt);
   const int expected = static_cast<int>(std::ceil(props.tensile_strength / (kKn * v * dt) - 1e-9));
   const int steps = 100 + StepsToBreak(e, 1000000);
   EXPECT_NEAR(steps, expected, 1);
@@ -106,7 +108,7 @@ TEST(ParallelBond, BendingStiffnessAndBreak) {
   e.particles().angular_velocity[1] = {0, 0, w};
   e.Run(100);
   const double expect = -kKn * inertia * 2 * w * 100 * dt;
-  EXPECT_NEAR(e.particles().moment[1].z, expect, 1e-9 * std::abs(expect));
+  EXPECT_NEAR(e.particles().moment[1].z, expect, 5e-7 * std::abs(expect));
   EXPECT_NEAR(e.particles().force[1].y, 0.0, 1e-12);
   const int expected = static_cast<int>(std::ceil(props.tensile_strength / (kKn * 2 * w * dt * kR)));
   const int steps = 100 + StepsToBreak(e, 1000000);
@@ -125,7 +127,7 @@ TEST(ParallelBond, TwistStiffnessAndBreak) {
   e.particles().angular_velocity[1] = {w, 0, 0};
   e.Run(100);
   const double expect = -kKs * polar * 2 * w * 100 * dt;
-  EXPECT_NEAR(e.particles().moment[1].x, expect, 1e-9 * std::abs(expect));
+  EXPECT_NEAR(e.particles().moment[1].x, expect, 5e-7 * std::abs(expect));
   const int expected = static_cast<int>(std::ceil(props.shear_strength / (kKs * 2 * w * dt * kR)));
   const int steps = 100 + StepsToBreak(e, 1000000);
   EXPECT_NEAR(steps, expected, 1);
@@ -141,7 +143,7 @@ TEST(Engine, ChainCarriesAWaveAtTheLatticeSpeed) {
   const int n = 120;
   std::vector<Bond> bonds;
   for (int q = 0; q < n; ++q) p.Add({2 * kR * q, 0, 0}, kR, kDensity);
-  for (int q = 0; q + 1 < n; ++q) bonds.push_back(Bond::Make(static_cast<std::uint32_t>(q), static_cast<std::uint32_t>(q + 1), kR, kR, {1, 0, 0}, props));
+  for (int q = 0; q + 1 < n; ++q) bonds.push_back(Bond::Make(static_cast<std::uint32_t>(q), static_cast<std::uint32_t>(q + 1), kR, kR, props));
   p.flags[0] = kFixed;
   const double v0 = 0.01;
   p.velocity[0] = {v0, 0, 0};
@@ -181,9 +183,9 @@ TEST(Engine, UndampedVibrationConservesEnergy) {
   for (int z = 0; z < side; ++z) {
     for (int y = 0; y < side; ++y) {
       for (int x = 0; x < side; ++x) {
-        if (x + 1 < side) bonds.push_back(Bond::Make(at(x, y, z), at(x + 1, y, z), kR, kR, {1, 0, 0}, props));
-        if (y + 1 < side) bonds.push_back(Bond::Make(at(x, y, z), at(x, y + 1, z), kR, kR, {0, 1, 0}, props));
-        if (z + 1 < side) bonds.push_back(Bond::Make(at(x, y, z), at(x, y, z + 1), kR, kR, {0, 0, 1}, props));
+        if (x + 1 < side) bonds.push_back(Bond::Make(at(x, y, z), at(x + 1, y, z), kR, kR, props));
+        if (y + 1 < side) bonds.push_back(Bond::Make(at(x, y, z), at(x, y + 1, z), kR, kR, props));
+        if (z + 1 < side) bonds.push_back(Bond::Make(at(x, y, z), at(x, y, z + 1), kR, kR, props));
       }
     }
   }
@@ -223,11 +225,11 @@ TEST(Engine, UnstableTimeStepRefusedOrCaught) {
   p.velocity[1] = {1e-3, 0, 0};
   EngineOptions o;
   o.contacts = false;
-  Engine e(p, {Bond::Make(0, 1, kR, kR, {1, 0, 0}, props)}, ContactProperties{}, o);
+  Engine e(p, {Bond::Make(0, 1, kR, kR, props)}, ContactProperties{}, o);
   EXPECT_THROW(e.SetTimeStep(2.5 * e.CriticalTimeStep()), core::InputError);
   EXPECT_THROW(e.SetTimeStep(0.0), core::InputError);
   o.safety_factor = 3.0;  // past 2 sqrt(m / k): the central difference diverges
-  Engine bad(p, {Bond::Make(0, 1, kR, kR, {1, 0, 0}, props)}, ContactProperties{}, o);
+  Engine bad(p, {Bond::Make(0, 1, kR, kR, props)}, ContactProperties{}, o);
   try {
     bad.Run(10000);
     FAIL() << "an unstable step ran to the end";
@@ -256,9 +258,9 @@ TEST(Engine, SameResultOnOneAndTwoThreads) {
       for (int y = 0; y < side; ++y) {
         for (int x = 0; x < side; ++x) {
           const BondProperties weak = Properties(2e5, 4e5);
-          if (x + 1 < side) bonds.push_back(Bond::Make(at(x, y, z), at(x + 1, y, z), kR, kR, {1, 0, 0}, weak));
-          if (y + 1 < side) bonds.push_back(Bond::Make(at(x, y, z), at(x, y + 1, z), kR, kR, {0, 1, 0}, weak));
-          if (z + 1 < side) bonds.push_back(Bond::Make(at(x, y, z), at(x, y, z + 1), kR, kR, {0, 0, 1}, weak));
+          if (x + 1 < side) bonds.push_back(Bond::Make(at(x, y, z), at(x + 1, y, z), kR, kR, weak));
+          if (y + 1 < side) bonds.push_back(Bond::Make(at(x, y, z), at(x, y + 1, z), kR, kR, weak));
+          if (z + 1 < side) bonds.push_back(Bond::Make(at(x, y, z), at(x, y, z + 1), kR, kR, weak));
         }
       }
     }

@@ -71,8 +71,8 @@ TEST(RandomPacking, OneLayerDiscReachesItsPorosity) {
 
 // Radius expansion to a contact number in 3-D: the DEM stage stops growing once the spheres
 // touch 5 others on average; after the overlaps are taken away, the pairs that touched are left
-// within the default interlocking range (1 % of the smaller radius), so the bonds found give a
-// coordination of at least the target (less the rattlers, which have no contact).
+// within the default interlocking range (1 % of the smaller radius) but for those next to a
+// sphere shrunk for a larger overlap elsewhere: the bonds found give at least 90 % of the target.
 TEST(RandomPacking, CylinderReachesItsContactNumber) {
   RandomPackingOptions o;
   o.region = Region::kCylinder;
@@ -92,7 +92,7 @@ TEST(RandomPacking, CylinderReachesItsContactNumber) {
     EXPECT_LE(std::abs(x.y) + p.radius[k], 3e-3 * (1 + 1e-9));
   }
   const std::vector<Bond> bonds = BondNeighbours(p, BondProperties{1, 1, 1, 1, 1}, 0.01);
-  EXPECT_GE(2.0 * static_cast<double>(bonds.size()) / static_cast<double>(p.size()), 0.95 * 5.0);
+  EXPECT_GE(2.0 * static_cast<double>(bonds.size()) / static_cast<double>(p.size()), 0.9 * 5.0);
 }
 
 // A porosity denser than the spheres can jam at is refused, naming the key.
@@ -150,7 +150,7 @@ TEST(Walls, CurvedJawPushesAlongItsRadius) {
 SceneConfig SmallDisc() {
   SceneConfig c;
   c.scene.kind = SceneKind::kBdt;
-  c.specimen.diameter = 12e-3;
+  c.specimen.diameter = 16e-3;
   c.specimen.thickness = 2 * kR * 1.2;
   c.specimen.particle_radius = kR;
   c.specimen.packing = "random";
@@ -220,8 +220,8 @@ TEST(Scenes, DiscCrackDamageAtTheFirstMacroCrack) {
 TEST(Scenes, CylinderModulusPoissonAndVolumetricReversal) {
   SceneConfig c;
   c.scene.kind = SceneKind::kUct;
-  c.specimen.diameter = 6e-3;
-  c.specimen.length = 12e-3;
+  c.specimen.diameter = 8e-3;
+  c.specimen.length = 16e-3;
   c.specimen.particle_radius = kR;
   c.specimen.packing = "random";
   c.specimen.size_ratio = 1.5;
