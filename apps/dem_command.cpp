@@ -113,6 +113,8 @@ void RunDem(const ConfigArgs& args, const AppContext& context) {
                             {"strain_at_peak", r.strain_at_peak},
                             {"crack_damage_stress_Pa", optional(r.crack_damage_stress)},
                             {"crack_damage_time_s", optional(r.crack_damage_time)},
+                            {"crack_origin_m", r.crack_origin ? nlohmann::json::array({r.crack_origin->x, r.crack_origin->y, r.crack_origin->z})
+                                                              : nlohmann::json(nullptr)},
                             {"youngs_modulus_Pa", optional(r.youngs_modulus)},
                             {"poisson_ratio", optional(r.poisson_ratio)},
                             {"porosity", r.porosity},

@@ -67,33 +67,52 @@ std::size_t RemoveFloaters(Particles& p, std::vector<Bond>& bonds) {
   return removed;
 }
 
-// Union-find of particles joined by broken bonds, with each cluster's extent in the disc face:
-// a macro crack is a cluster whose bounding box in x-y has a diagonal of at least `length`.
+// Union-find of particles joined by broken bonds, with each cluster's extent in the disc face
+// and its first break: a macro crack is a cluster whose bounding box in x-y has a diagonal of at
+// least the set length, and it started where its first break was.
 class CrackClusters {
  public:
-  explicit CrackClusters(std::size_t n) : parent_(n), lo_(n, Vec3{1e300, 1e300, 0}), hi_(n, Vec3{-1e300, -1e300, 0}) {
+  explicit CrackClusters(std::size_t n)
+      : parent_(n), lo_(n, Vec3{1e300, 1e300, 0}), hi_(n, Vec3{-1e300, -1e300, 0}), first_(n, kNone), origin_(n) {
     std::iota(parent_.begin(), parent_.end(), 0u);
   }
-  // Adds a break; returns the diagonal of its cluster's extent.
+  // Adds a break (in time order); returns the diagonal of its cluster's extent.
   double Add(std::uint32_t i, std::uint32_t j, const Vec3& at) {
-    std::uint32_t a = Find(i), b = Find(j);
+    const std::uint32_t a = Find(i), b = Find(j);
     if (a != b) {
       parent_[b] = a;
       lo_[a] = {std::min(lo_[a].x, lo_[b].x), std::min(lo_[a].y, lo_[b].y), 0};
       hi_[a] = {std::max(hi_[a].x, hi_[b].x), std::max(hi_[a].y, hi_[b].y), 0};
+      if (first_[b] < first_[a]) {
+        first_[a] = first_[b];
+        origin_[a] = origin_[b];
+      }
     }
+    if (first_[a] == kNone) {
+      first_[a] = count_;
+      origin_[a] = at;
+    }
+    ++count_;
     lo_[a] = {std::min(lo_[a].x, at.x), std::min(lo_[a].y, at.y), 0};
     hi_[a] = {std::max(hi_[a].x, at.x), std::max(hi_[a].y, at.y), 0};
+    last_ = a;
     return std::hypot(hi_[a].x - lo_[a].x, hi_[a].y - lo_[a].y);
   }
+  // Where the cluster of the last break added began.
+  const Vec3& Origin() const { return origin_[last_]; }
 
  private:
+  static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
   std::uint32_t Find(std::uint32_t k) {
     while (parent_[k] != k) k = parent_[k] = parent_[parent_[k]];
     return k;
   }
   std::vector<std::uint32_t> parent_;
   std::vector<Vec3> lo_, hi_;
+  std::vector<std::size_t> first_;  // per root: the index of its earliest break
+  std::vector<Vec3> origin_;        // per root: where that break was
+  std::size_t count_ = 0;
+  std::uint32_t last_ = 0;
 };
 
 // The curved jaw's apex height along its normal so that it just touches the disc: the jaw of
@@ -226,6 +245,7 @@ SceneResult RunScene(const SceneConfig& c, core::Progress& progress, const Scene
       if (disc && !r.crack_damage_stress && clusters.Add(e.particle_i, e.particle_j, e.position) >= macro) {
         r.crack_damage_stress = stress;
         r.crack_damage_time = e.time;
+        r.crack_origin = clusters.Origin();
       }
     }
     if (force > peak_force) {

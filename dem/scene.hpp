@@ -43,6 +43,7 @@ struct SceneResult {
   double strain_at_peak = 0;
   std::optional<double> crack_damage_stress;  // Pa
   std::optional<double> crack_damage_time;    // s
+  std::optional<Vec3> crack_origin;           // m, bdt: the first break of the first macro crack
   std::optional<double> youngs_modulus;       // Pa, uct: tangent at 50 % of the peak
   std::optional<double> poisson_ratio;        // uct
   std::vector<std::string> notes;

@@ -166,8 +166,8 @@ SceneConfig SmallDisc() {
 
 // The disc's crack-damage stress is the stress when a cluster of broken bonds joined through
 // shared particles first spans crack_length x D in the disc face: recomputed here from the
-// break events by brute force (connected components by search, their extent over all pairs of
-// break positions) and compared with the scene's union-find.
+// break events by brute force (connected components by search, their bounding boxes) and
+// compared with the scene's union-find, as is the crack's origin (its cluster's first break).
 TEST(Scenes, DiscCrackDamageAtTheFirstMacroCrack) {
   SceneConfig c = SmallDisc();
   core::NullProgress progress;
@@ -177,6 +177,7 @@ TEST(Scenes, DiscCrackDamageAtTheFirstMacroCrack) {
   EXPECT_LE(*r.crack_damage_stress, r.peak_stress * (1 + 1e-12));
   const double length = c.measure.crack_length * c.specimen.diameter;
   std::optional<double> first;
+  Vec3 origin;
   for (std::size_t upto = 1; upto <= r.breaks.size() && !first; ++upto) {
     // Components of the breaks 0..upto-1, joined when they share a particle.
     std::vector<int> component(upto, -1);
@@ -205,11 +206,18 @@ TEST(Scenes, DiscCrackDamageAtTheFirstMacroCrack) {
         y0 = std::min(y0, r.breaks[m].position.y);
         y1 = std::max(y1, r.breaks[m].position.y);
       }
-      if (std::hypot(x1 - x0, y1 - y0) >= length) first = r.breaks[upto - 1].time;
+      if (std::hypot(x1 - x0, y1 - y0) >= length) {
+        first = r.breaks[upto - 1].time;
+        origin = r.breaks[*std::min_element(members.begin(), members.end())].position;
+      }
     }
   }
   ASSERT_TRUE(first.has_value());
   EXPECT_EQ(*first, *r.crack_damage_time) << r.breaks.size() << " breaks";
+  // The crack's origin: the earliest break of that cluster.
+  ASSERT_TRUE(r.crack_origin.has_value());
+  EXPECT_EQ(r.crack_origin->x, origin.x);
+  EXPECT_EQ(r.crack_origin->y, origin.y);
 }
 
 // The cylinder's readings: E, nu and the crack-damage stress from the mid-height band's lateral
