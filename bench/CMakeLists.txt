@@ -21,3 +21,9 @@ rocklab_warnings(dic_trade)
 add_executable(dem_bench dem_bench.cpp)
 target_link_libraries(dem_bench PRIVATE rocklab_dem benchmark::benchmark OpenMP::OpenMP_CXX)
 rocklab_warnings(dem_bench)
+
+# The DEM trade table (strength and cost over resolution, time step, loading rate, damping,
+# one layer against 3-D); a plain program, run by scripts/bench.sh into docs/bench/dem_trade.txt.
+add_executable(dem_trade dem_trade.cpp)
+target_link_libraries(dem_trade PRIVATE rocklab_dem fmt::fmt OpenMP::OpenMP_CXX)
+rocklab_warnings(dem_trade)

@@ -272,7 +272,7 @@ void WriteFramed(const cv::Mat& base, const std::string& title, const std::strin
     cv::putText(canvas, label, {bar_x - 10, kTop - 8}, font, 0.5, black, 1, cv::LINE_AA);
   }
   std::vector<unsigned char> bytes;
-  if (!cv::imencode(".png", canvas, bytes)) {
+  if (!cv::imencode(".png", canvas, bytes, {cv::IMWRITE_PNG_COMPRESSION, 9})) {
     throw RuntimeFailure(fmt::format("cannot encode {} as PNG", png.string()));
   }
   WriteFileAtomic(png, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));

@@ -45,7 +45,7 @@ void LoadingOptions::Describe(core::Schema<LoadingOptions>& s) {
   s.Field("jaw_angle", &LoadingOptions::jaw_angle, "curved jaws: arc 2 alpha").Unit("deg").Above(0).Below(180);
   s.Field("jaw_radius", &LoadingOptions::jaw_radius, "curved jaws: radius over the disc radius").Min(1);
   s.Field("platen_friction", &LoadingOptions::platen_friction, "friction between platens and particles").Min(0);
-  s.Field("stop_fraction", &LoadingOptions::stop_fraction, "stop once the load fell to this fraction of its peak").Above(0).Below(1);
+  s.Field("stop_fraction", &LoadingOptions::stop_fraction, "stop once the load fell to this fraction of its peak (bdt: after the first macro crack)").Above(0).Below(1);
   s.Field("max_strain", &LoadingOptions::max_strain, "stop at this platen strain (closing over D or L)").Above(0);
 }
 

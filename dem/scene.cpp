@@ -252,7 +252,10 @@ SceneResult RunScene(const SceneConfig& c, core::Progress& progress, const Scene
       peak_force = force;
       r.strain_at_peak = engine.time() * velocity / gauge;
     }
-    const bool stop = peak_force > 0 && force < c.loading.stop_fraction * peak_force && tension + shear > 0;
+    // Failed: the load fell after bonds broke (a disc: after its first macro crack, so that the
+    // seating of the jaws, a few bonds crushed under them, does not end the test).
+    const bool failed = disc ? r.crack_damage_stress.has_value() : tension + shear > 0;
+    const bool stop = failed && peak_force > 0 && force < c.loading.stop_fraction * peak_force;
     const double strain = engine.time() * velocity / gauge;
     if (!disc && (engine.steps() % static_cast<std::uint64_t>(c.measure.every) == 0)) {
       m_stress.push_back(stress);

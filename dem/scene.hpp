@@ -1,7 +1,7 @@
 // The Brazilian-disc (bdt) and uniaxial-compression (uct) scenes: a bonded packing between two
 // frictional platens (or, for the disc, curved jaws) closing at a set speed, with only what the
 // test needs (no gravity, no walls but the platens), stopped once the load has fallen to
-// `stop_fraction` of its peak.
+// `stop_fraction` of its peak after bonds broke (a disc: after its first macro crack).
 //   bdt: disc axis z, loaded along y; tensile stress 2F / (pi D t) (3.2), strain closing / D;
 //        crack-damage stress at the first macro crack: the first time a cluster of broken bonds
 //        joined through shared particles spans measure.crack_length x D in the disc face.

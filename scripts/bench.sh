@@ -18,3 +18,8 @@ if [ -x "$build/bench/dic_trade" ]; then
   echo "== dic_trade"
   "$build/bench/dic_trade" | tee "$here/docs/bench/dic_trade.txt"
 fi
+# The DEM trade table (a plain program: 3 seeds a setting, about 10 minutes).
+if [ -x "$build/bench/dem_trade" ]; then
+  echo "== dem_trade"
+  "$build/bench/dem_trade" | tee "$here/docs/bench/dem_trade.txt"
+fi
