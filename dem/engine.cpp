@@ -401,7 +401,8 @@ void Engine::RadiiChanged() {
 namespace {
 
 // Where a sphere at x meets a wall: the unit normal from the wall into it, and the distance of
-// its centre from the surface (negative through it); false when it is off a curved wall's span.
+// its centre from the surface (negative through it). Beyond a curved wall's span the jaw goes on
+// as a flat shoulder: the plane normal to `normal` through the arc's ends.
 bool WallGeometry(const Wall& w, const Vec3& x, Vec3& n, double& depth) {
   if (w.radius <= 0) {
     n = w.normal;
@@ -413,8 +414,13 @@ bool WallGeometry(const Wall& w, const Vec3& x, Vec3& n, double& depth) {
   const double dist = Norm(d);
   if (!(dist > 0)) return false;
   n = (-1.0 / dist) * d;
+  if (w.half_angle < 3.141592653589793 && Dot(n, w.normal) < std::cos(w.half_angle)) {
+    n = w.normal;
+    depth = Dot(x - w.point, w.normal) - w.radius * (1 - std::cos(w.half_angle));
+    return true;
+  }
   depth = w.radius - dist;
-  return Dot(n, w.normal) >= std::cos(w.half_angle) - 1e-12;
+  return true;
 }
 
 }  // namespace
@@ -429,9 +435,7 @@ void Engine::RefreshWall(WallState& ws, bool search) {
   for (std::size_t k = 0; k < p_.size(); ++k) {
     Vec3 n;
     double depth = 0;
-    // The span test is left to the step: a sphere may slide onto a curved wall's span.
-    WallGeometry(Wall{ws.wall.point, ws.wall.normal, {}, 0, ws.wall.radius, ws.wall.axis, 3.141592653589793}, p_.position[k], n,
-                 depth);
+    WallGeometry(ws.wall, p_.position[k], n, depth);
     if (depth - p_.radius[k] >= skin) continue;
     while (old < ws.near.size() && ws.near[old] < k) ++old;
     near.push_back(static_cast<std::uint32_t>(k));

@@ -37,7 +37,8 @@ struct EngineOptions {
 // mantle). Particles on its inner side touch it through the contact law (spring-dashpot,
 // friction; `friction` may differ from the particles'). A curved wall of radius R has its axis
 // through point + R normal along `axis`, and spans the angle half_angle either side of `point`
-// (pi: the whole mantle).
+// (pi: the whole mantle); beyond its span a jaw goes on as a flat shoulder through the arc's
+// ends, normal to `normal` (the jaw's body: nothing slips past its edges).
 struct Wall {
   Vec3 point;          // m, a point of the surface (a curved wall's apex)
   Vec3 normal;         // unit, pointing into the specimen at `point`

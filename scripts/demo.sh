@@ -35,6 +35,10 @@ echo "== DIC: a Brazilian disc that splits along its loaded diameter at frame 7 
 echo
 echo "== DEM: a one-layer Brazilian disc of bonded spheres to its post-peak drop (data_synthetic/dem/bdt)"
 "$rocklab" --force dem run "$here/data_synthetic/dem/bdt/scene.toml" --out "$out/dem-bdt"
+echo
+echo "== DEM: a random disc between curved jaws, a compression cylinder (data_synthetic/dem/bdt_random, uct)"
+"$rocklab" --force dem run "$here/data_synthetic/dem/bdt_random/scene.toml" --out "$out/dem-bdt-random"
+"$rocklab" --force dem run "$here/data_synthetic/dem/uct/scene.toml" --out "$out/dem-uct"
 
 if [ -d "$shared" ]; then
   echo
@@ -49,7 +53,8 @@ cat <<MSG
 
 Pictures: $out/reduced-cylinder/{signals,stress_strain_rate,stress_strain,forces}.png,
           $out/static-uct/stress_strain.png, $out/dic/eyy_frame_0005.png,
-          $out/disc-dic/eyy_frame_000{6,7,9}.png (before, at and after the crack onset)
-Not yet in rocklab (their issues are open): the rest of the DEM (grains, measurements, VTK),
+          $out/disc-dic/eyy_frame_000{6,7,9}.png (before, at and after the crack onset),
+          $out/dem-bdt-random/damage.png (the split disc; particles.pvd for ParaView)
+Not yet in rocklab (their issues are open): the DEM's grains and cement, the virtual SHPB,
 calibration (rocklab calibrate) and the joined pipeline (rocklab experiment).
 MSG

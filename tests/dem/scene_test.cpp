@@ -114,7 +114,9 @@ TEST(RandomPacking, PorosityPastJammingIsRefused) {
 }
 
 // A curved jaw of radius Rj: a held sphere on its axis plane at depth Rj - dist feels
-// kn (r - (Rj - dist)) along the line to the jaw's axis; a sphere off the jaw's arc feels none.
+// kn (r - (Rj - dist)) along the line to the jaw's axis; a sphere off the jaw's arc, clear of its
+// flat shoulder (0.045 Rj + 0.94 r from it), feels none; a sphere pushed into the shoulder feels
+// kn times its overlap along the jaw's normal.
 TEST(Walls, CurvedJawPushesAlongItsRadius) {
   const double Rj = 10e-3, alpha = 10.0 * std::numbers::pi / 180.0;
   Particles p;
@@ -125,7 +127,10 @@ TEST(Walls, CurvedJawPushesAlongItsRadius) {
     const double a = deg * std::numbers::pi / 180.0;
     p.Add({dist * std::sin(a), dist * std::cos(a), 0}, kR, 2650);
   }
-  p.flags[0] = p.flags[1] = kFixed;
+  // Sphere 2 at 30 degrees, 2 um into the shoulder y = Rj cos(10 degrees).
+  const double shoulder = Rj * std::cos(alpha);
+  p.Add({Rj * std::sin(30.0 * std::numbers::pi / 180.0), shoulder - kR + 2e-6, 0}, kR, 2650);
+  p.flags[0] = p.flags[1] = p.flags[2] = kFixed;
   ContactProperties c{1e6, 4e5, 0.5, 0.0};
   EngineOptions o;
   o.contacts = false;
@@ -144,7 +149,9 @@ TEST(Walls, CurvedJawPushesAlongItsRadius) {
   EXPECT_NEAR(e.particles().force[0].y, -f * std::cos(a), 1e-9 * f);
   EXPECT_EQ(e.particles().force[1].x, 0.0);
   EXPECT_EQ(e.particles().force[1].y, 0.0);
-  EXPECT_NEAR(e.WallForce(jaw), f * std::cos(a), 1e-9 * f);
+  EXPECT_NEAR(e.particles().force[2].x, 0.0, 1e-12);
+  EXPECT_NEAR(e.particles().force[2].y, -2 * f, 1e-6 * f);
+  EXPECT_NEAR(e.WallForce(jaw), f * std::cos(a) + 2 * f, 1e-6 * f);
 }
 
 SceneConfig SmallDisc() {
