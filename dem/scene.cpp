@@ -116,20 +116,25 @@ class CrackClusters {
 };
 
 // The curved jaw's apex height along its normal so that it just touches the disc: the jaw of
-// radius rj centred on the loading axis, the spheres within its span.
+// radius rj centred on the loading axis touches the spheres within its span, its flat shoulders
+// (rj (1 - cos alpha) below the apex) those beyond.
 double JawApex(const Particles& p, double rj, double half_angle, double sign) {
   double apex = 0;
   for (std::size_t k = 0; k < p.size(); ++k) apex = std::max(apex, sign * p.position[k].y + p.radius[k]);
+  const double drop = rj * (1 - std::cos(half_angle));
   for (int it = 0; it < 50; ++it) {
     const double cy = apex - rj;  // the jaw's axis, along sign y
     double excess = -1e300;
     for (std::size_t k = 0; k < p.size(); ++k) {
       const double x = p.position[k].x, y = sign * p.position[k].y - cy;
       const double dist = std::hypot(x, y);
-      if (dist <= 0 || y / dist < std::cos(half_angle)) continue;
-      excess = std::max(excess, dist + p.radius[k] - rj);
+      if (dist > 0 && y / dist >= std::cos(half_angle)) {
+        excess = std::max(excess, dist + p.radius[k] - rj);
+      } else {
+        excess = std::max(excess, sign * p.position[k].y + p.radius[k] - (apex - drop));
+      }
     }
-    if (excess == -1e300 || std::abs(excess) < 1e-12 * rj) break;
+    if (std::abs(excess) < 1e-12 * rj) break;
     apex += excess;
   }
   return apex;
