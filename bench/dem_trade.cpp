@@ -12,7 +12,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
-#include <functional>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -98,31 +98,21 @@ int main(int argc, char** argv) {
   const int seeds = argc > 1 && std::strcmp(argv[1], "quick") == 0 ? 1 : 3;
   fmt::print("| knob | value | particles | steps | peak (MPa) | crack damage (MPa) (runs with a macro crack) | crack start abs(y)/R | CPU s per run |\n");
   fmt::print("|---|---|---|---|---|---|---|---|\n");
-  const Setting ref;
-  for (const double n : {15.0, 20.0, 30.0, 45.0, 60.0}) {
-    Setting s = ref;
-    s.per_diameter = n;
-    Row("particles per diameter", fmt::format("{:.0f}", n), s, seeds);
-  }
-  for (const double f : {0.1, 0.25, 0.5, 0.9}) {
-    Setting s = ref;
-    s.safety = f;
-    Row("time step / critical", fmt::format("{}", f), s, seeds);
-  }
-  for (const double rate : {1.0, 2.0, 5.0, 20.0, 50.0}) {
-    Setting s = ref;
-    s.strain_rate = rate;
-    Row("strain rate (1/s)", fmt::format("{}", rate), s, seeds);
-  }
-  for (const double a : {0.3, 0.5, 0.7, 0.9}) {
-    Setting s = ref;
-    s.damping = a;
-    Row("local damping", fmt::format("{}", a), s, seeds);
-  }
-  for (const double t : {0.0, 5.0}) {
-    Setting s = ref;
-    s.thickness_diameters = t;
-    Row("disc", t > 0 ? "3-D, 5 diameters thick" : "one layer", s, seeds);
-  }
+  // One knob at a time from the reference.
+  const auto sweep = [seeds](const char* knob, std::initializer_list<double> values, double Setting::*field) {
+    for (const double v : values) {
+      Setting s;
+      s.*field = v;
+      Row(knob, fmt::format("{}", v), s, seeds);
+    }
+  };
+  sweep("particles per diameter", {15, 20, 30, 45, 60}, &Setting::per_diameter);
+  sweep("time step / critical", {0.1, 0.25, 0.5, 0.9}, &Setting::safety);
+  sweep("strain rate (1/s)", {1, 2, 5, 20, 50}, &Setting::strain_rate);
+  sweep("local damping", {0.3, 0.5, 0.7, 0.9}, &Setting::damping);
+  Row("disc", "one layer", Setting{}, seeds);
+  Setting thick;
+  thick.thickness_diameters = 5;
+  Row("disc", "3-D, 5 diameters thick", thick, seeds);
   return 0;
 }

@@ -36,17 +36,23 @@ void ExpectInsideWithoutOverlap(const Particles& p, double R, double half_thickn
   }
 }
 
+// A random packing of spheres of mean radius kR and size ratio 1.5 in `region` of `size`.
+RandomPackingOptions Random(Region region, const Vec3& size, double porosity) {
+  RandomPackingOptions o;
+  o.region = region;
+  o.size = size;
+  o.mean_radius = kR;
+  o.size_ratio = 1.5;
+  o.porosity = porosity;
+  return o;
+}
+
 // Radius expansion to a target porosity: the solid area of a one-layer disc is (1 - n) pi R^2
 // by construction (radii scaled to it), less the overlaps taken away after the DEM stage
 // (at most 1 % of the radii); the radii stay within [r_min, r_max] of size_ratio 1.5 and mean
 // kR (r_min = 2 kR / (1 + 1.5)); the same seed gives the same packing, another seed another.
 TEST(RandomPacking, OneLayerDiscReachesItsPorosity) {
-  RandomPackingOptions o;
-  o.region = Region::kDisc;
-  o.size = {16e-3, 2 * kR, 0};
-  o.mean_radius = kR;
-  o.size_ratio = 1.5;
-  o.porosity = 0.2;
+  RandomPackingOptions o = Random(Region::kDisc, {16e-3, 2 * kR, 0}, 0.2);
   PackingReport report;
   const Particles p = RandomPacking(o, &report);
   EXPECT_TRUE(report.one_layer);
@@ -74,12 +80,7 @@ TEST(RandomPacking, OneLayerDiscReachesItsPorosity) {
 // within the default interlocking range (1 % of the smaller radius) but for those next to a
 // sphere shrunk for a larger overlap elsewhere: the bonds found give at least 90 % of the target.
 TEST(RandomPacking, CylinderReachesItsContactNumber) {
-  RandomPackingOptions o;
-  o.region = Region::kCylinder;
-  o.size = {6e-3, 6e-3, 0};
-  o.mean_radius = kR;
-  o.size_ratio = 1.5;
-  o.porosity = 0.4;
+  RandomPackingOptions o = Random(Region::kCylinder, {6e-3, 6e-3, 0}, 0.4);
   o.contact_number = 5.0;
   PackingReport report;
   const Particles p = RandomPacking(o, &report);
@@ -97,12 +98,8 @@ TEST(RandomPacking, CylinderReachesItsContactNumber) {
 
 // A porosity denser than the spheres can jam at is refused, naming the key.
 TEST(RandomPacking, PorosityPastJammingIsRefused) {
-  RandomPackingOptions o;
-  o.region = Region::kDisc;
-  o.size = {10e-3, 2 * kR, 0};
-  o.mean_radius = kR;
-  o.size_ratio = 1.5;
-  o.porosity = 0.08;  // an area fraction of 0.92, above the densest random disc packings (about 0.85)
+  // Porosity 0.08: an area fraction of 0.92, above the densest random disc packings (about 0.85).
+  const RandomPackingOptions o = Random(Region::kDisc, {10e-3, 2 * kR, 0}, 0.08);
   try {
     RandomPacking(o);
     FAIL() << "a porosity past jamming was accepted";
