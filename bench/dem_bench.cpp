@@ -83,8 +83,8 @@ void BM_DiscSteps(benchmark::State& state) {
   omp_set_num_threads(2);
   const auto runs = state.iterations() * steps;
   state.counters["spheres"] = static_cast<double>(e.particles().size());
-  state.counters["bonds_per_sphere"] = static_cast<double>(e.bonds().size()) / static_cast<double>(e.particles().size());
-  state.counters["bond_steps_per_s"] = benchmark::Counter(static_cast<double>(runs * e.bonds().size()), benchmark::Counter::kIsRate);
+  state.counters["bonds_per_sphere"] = static_cast<double>(e.bond_count()) / static_cast<double>(e.particles().size());
+  state.counters["bond_steps_per_s"] = benchmark::Counter(static_cast<double>(runs * e.bond_count()), benchmark::Counter::kIsRate);
   state.counters["particle_steps_per_s"] = benchmark::Counter(static_cast<double>(runs * e.particles().size()), benchmark::Counter::kIsRate);
   state.counters["bytes_per_sphere"] = static_cast<double>(e.MemoryBytes()) / static_cast<double>(e.particles().size());
   state.counters["contact_pairs_per_sphere"] = static_cast<double>(e.candidate_pairs()) / static_cast<double>(e.particles().size());

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "dem/simd.hpp"
 #include "dem/vec3.hpp"
 
 namespace rocklab::dem {
@@ -29,76 +30,88 @@ struct Contact {
   bool touching = false;
 };
 
-// What a pair law needs of its two particles.
-struct PairKinematics {
-  Vec3 xi, xj, vi, vj, wi, wj;
-  double ri = 0, rj = 0, mi = 0, mj = 0;
+// What a pair law needs of its two particles (T: double for one pair, Lanes for a block).
+template <class T>
+struct PairKinematicsT {
+  Vec3T<T> xi, xj, vi, vj, wi, wj;
+  T ri = 0, rj = 0, mi = 0, mj = 0;
 };
+using PairKinematics = PairKinematicsT<double>;
 
 // Energy a pair holds and dissipates in a step, J.
-struct PairWork {
-  double strain = 0.0, friction = 0.0, damping = 0.0;
+template <class T>
+struct PairWorkT {
+  T strain = 0.0, friction = 0.0, damping = 0.0;
 };
+using PairWork = PairWorkT<double>;
 
 // The line of centres of a pair: unit normal i to j, distance, and the turn of the normal in the
 // last step, dt (n x (vj - vi)) / dist plus the pair's mean spin about n: the small rotation that
 // carries the pair's springs onto the present plane (first order; the angles per step are below
 // 1e-4 rad). The positions moved by dt v in the last step, so the old normal is the line of
 // x - dt v, whose turn this is to first order.
-struct PairFrame {
-  Vec3 n, turn;
-  double dist = 0;
+template <class T>
+struct PairFrameT {
+  Vec3T<T> n, turn;
+  T dist = 0;
 };
 
-[[gnu::always_inline]] inline PairFrame Frame(const PairKinematics& k, double dt) {
-  PairFrame f;
-  const Vec3 d = k.xj - k.xi;
-  f.dist = Norm(d);
-  const double inv = 1.0 / f.dist;
+template <class T>
+[[gnu::always_inline]] inline PairFrameT<T> Frame(const PairKinematicsT<T>& k, double dt) {
+  PairFrameT<T> f;
+  const Vec3T<T> d = k.xj - k.xi;
+  f.dist = Sqrt(Dot(d, d));
+  const T inv = 1.0 / f.dist;
   f.n = inv * d;
-  f.turn = (dt * inv) * Cross(f.n, k.vj - k.vi) + (0.5 * Dot(k.wi + k.wj, f.n) * dt) * f.n;
+  f.turn = (dt * inv) * Cross(f.n, k.vj - k.vi) + (0.5 * dt * Dot(k.wi + k.wj, f.n)) * f.n;
   return f;
 }
 
-// The contact law at a pair whose surfaces overlap by `overlap` > 0; `touching` says whether
-// they did in the last step (else the shear spring starts from zero). Returns the force on j.
-[[gnu::always_inline]] inline Vec3 ContactForce(Vec3& shear, bool touching, const PairFrame& f, double overlap, const PairKinematics& k,
-                         const ContactProperties& p, double dt, PairWork& work) {
-  const Vec3& n = f.n;
-  if (touching) {
-    shear = TurnSmall(shear, f.turn);
-    shear -= Dot(shear, n) * n;
-  } else {
-    shear = {};
-  }
+// The contact law, for the pairs (lanes) where `on` (their surfaces overlap by `overlap` > 0);
+// `was` says which touched in the last step (else the shear spring starts from zero). Returns
+// the force on j; where not `on` the force, the spring and the energies are zero. Branch-free
+// but for the sliding lanes' root.
+template <class T, class M>
+[[gnu::always_inline]] inline Vec3T<T> ContactForce(Vec3T<T>& shear, const M& was, const M& on, const PairFrameT<T>& f,
+                                                     const T& overlap, const PairKinematicsT<T>& k, const ContactProperties& p,
+                                                     double dt, PairWorkT<T>& work) {
+  const Vec3T<T>& n = f.n;
+  const Vec3T<T> zero{};
+  Vec3T<T> s = TurnSmall(shear, f.turn);
+  s -= Dot(s, n) * n;
+  s = Select(was && on, s, zero);
   // Contact point: on the line of centres, in the middle of the overlap.
-  const double ai = k.ri - 0.5 * overlap, aj = k.rj - 0.5 * overlap;
-  const Vec3 vc = (k.vj - aj * Cross(k.wj, n)) - (k.vi + ai * Cross(k.wi, n));
-  const double vn = Dot(vc, n);
-  const Vec3 vs = vc - vn * n;
-  double fn = p.normal_stiffness * overlap;
-  Vec3 dashpot;
+  const T ai = k.ri - 0.5 * overlap, aj = k.rj - 0.5 * overlap;
+  const Vec3T<T> vc = (k.vj - aj * Cross(k.wj, n)) - (k.vi + ai * Cross(k.wi, n));
+  const T vn = Dot(vc, n);
+  const Vec3T<T> vs = vc - vn * n;
+  T fn = p.normal_stiffness * overlap;
+  Vec3T<T> dashpot;
   if (p.damping_ratio > 0) {
-    const double meff = k.mi * k.mj / (k.mi + k.mj);
-    const double cn = 2 * p.damping_ratio * std::sqrt(meff * p.normal_stiffness);
-    const double cs = 2 * p.damping_ratio * std::sqrt(meff * p.shear_stiffness);
+    const T root_meff = Sqrt(k.mi * k.mj / (k.mi + k.mj));
+    const T cn = (2 * p.damping_ratio * std::sqrt(p.normal_stiffness)) * root_meff;
+    const T cs = (2 * p.damping_ratio * std::sqrt(p.shear_stiffness)) * root_meff;
     fn -= cn * vn;
     dashpot = -cs * vs;
-    work.damping += (cn * vn * vn + cs * Dot(vs, vs)) * dt;
+    work.damping += Select(on, (cn * vn * vn + cs * Dot(vs, vs)) * dt, T(0));
   }
-  if (fn < 0) fn = 0;
-  shear -= (p.shear_stiffness * dt) * vs;
-  const double limit = p.friction * fn;
-  const double norm2 = Dot(shear, shear);
-  if (norm2 > limit * limit) {
+  fn = Select(fn < 0, T(0), fn);
+  s -= (p.shear_stiffness * dt) * vs;
+  const T limit = p.friction * fn;
+  const T norm2 = Dot(s, s);
+  const M slide = on && norm2 > limit * limit;
+  if (Any(slide)) {
     // Sliding: the spring gives way to the Coulomb limit; the excess spring stretch slips.
-    const double norm = std::sqrt(norm2);
-    if (p.shear_stiffness > 0) work.friction += limit * (norm - limit) / p.shear_stiffness;
-    shear = (limit / norm) * shear;
+    const T norm = Sqrt(Select(slide, norm2, T(1)));
+    if (p.shear_stiffness > 0) work.friction += Select(slide, limit * (norm - limit) / p.shear_stiffness, T(0));
+    s = Select(slide, (limit / norm) * s, s);
   }
-  work.strain += 0.5 * p.normal_stiffness * overlap * overlap +
-                 (p.shear_stiffness > 0 ? 0.5 * Dot(shear, shear) / p.shear_stiffness : 0.0);
-  return fn * n + shear + dashpot;
+  s = Select(on, s, zero);
+  work.strain += Select(on, 0.5 * p.normal_stiffness * overlap * overlap +
+                                (p.shear_stiffness > 0 ? 0.5 / p.shear_stiffness : 0.0) * Dot(s, s),
+                        T(0));
+  shear = s;
+  return Select(on, fn * n + s + dashpot, zero);
 }
 
 // Advances a candidate pair by dt; a pair that does not overlap loses its history.
@@ -111,8 +124,8 @@ struct PairFrame {
     c.load = {};
     return;
   }
-  const PairFrame f = Frame(k, dt);
-  c.load = ContactForce(c.shear, c.touching, f, reach - f.dist, k, p, dt, work);
+  const PairFrameT<double> f = Frame(k, dt);
+  c.load = ContactForce(c.shear, c.touching, true, f, reach - f.dist, k, p, dt, work);
   c.touching = true;
 }
 

@@ -64,11 +64,25 @@ inline void AddPairLoad(const Particles& p, std::uint32_t i, std::uint32_t j, bo
 
 double Sign(double v) { return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0); }
 
+// Bonds ordered by pair (i < j): the contact search skips them by one merge, the loop over them
+// walks the particles in order, and each particle's bonds as i are one run.
+std::vector<Bond> PairOrder(std::vector<Bond> bonds, std::size_t particles) {
+  for (Bond& b : bonds) {
+    ROCKLAB_CHECK(b.i < particles && b.j < particles && b.i != b.j, "bond between unknown particles");
+    if (b.i > b.j) std::swap(b.i, b.j);
+  }
+  std::stable_sort(bonds.begin(), bonds.end(), [](const Bond& a, const Bond& b) { return std::pair{a.i, a.j} < std::pair{b.i, b.j}; });
+  for (std::size_t b = 1; b < bonds.size(); ++b) {
+    ROCKLAB_CHECK(bonds[b].i != bonds[b - 1].i || bonds[b].j != bonds[b - 1].j, "two bonds between one pair");
+  }
+  return bonds;
+}
+
 }  // namespace
 
 Engine::Engine(Particles particles, std::vector<Bond> bonds, const ContactProperties& contact, const EngineOptions& options)
     : p_(std::move(particles)),
-      bonds_(std::move(bonds)),
+      bonds_(PairOrder(std::move(bonds), p_.size())),
       contact_props_(contact),
       o_(options),
       neighbours_(options.skin > 0 ? options.skin : 0.1 * SmallestRadius(p_)) {
@@ -79,23 +93,25 @@ Engine::Engine(Particles particles, std::vector<Bond> bonds, const ContactProper
                                          "positive radius and density"});
     }
   }
-  // Bonds ordered by pair (i < j): the contact search skips them by one merge, and the loop
-  // over them walks the particles in order.
-  for (Bond& b : bonds_) {
-    ROCKLAB_CHECK(b.i < p_.size() && b.j < p_.size() && b.i != b.j, "bond between unknown particles");
-    if (b.i > b.j) std::swap(b.i, b.j);
+  const std::size_t nb = bonds_.count;
+  bond_first_.assign(p_.size() + 1, 0);
+  bond_j_start_.assign(p_.size() + 1, 0);
+  for (std::size_t b = 0; b < nb; ++b) {
+    ++bond_first_[bonds_.i[b] + 1];
+    ++bond_j_start_[bonds_.j[b] + 1];
   }
-  std::stable_sort(bonds_.begin(), bonds_.end(), [](const Bond& a, const Bond& b) { return std::pair{a.i, a.j} < std::pair{b.i, b.j}; });
-  for (std::size_t b = 1; b < bonds_.size(); ++b) {
-    ROCKLAB_CHECK(bonds_[b].i != bonds_[b - 1].i || bonds_[b].j != bonds_[b - 1].j, "two bonds between one pair");
+  for (std::size_t k = 0; k < p_.size(); ++k) {
+    bond_first_[k + 1] += bond_first_[k];
+    bond_j_start_[k + 1] += bond_j_start_[k];
   }
-  Incidence(p_.size(), bonds_, bond_start_, bond_ends_);
+  bond_ends_.resize(nb);
+  std::vector<std::uint32_t> fill(bond_j_start_.begin(), bond_j_start_.end() - 1);
+  for (std::size_t b = 0; b < nb; ++b) bond_ends_[fill[bonds_.j[b]]++] = static_cast<std::uint32_t>(b);
   // The arrays were grown by appends: give back their slack.
   for (auto* v : {&p_.position, &p_.velocity, &p_.angular_velocity, &p_.force, &p_.moment, &p_.external}) v->shrink_to_fit();
   for (auto* v : {&p_.radius, &p_.mass, &p_.inertia}) v->shrink_to_fit();
   p_.grain.shrink_to_fit();
   p_.flags.shrink_to_fit();
-  bonds_.shrink_to_fit();
   RefreshContacts();
   dt_ = o_.safety_factor * CriticalTimeStep();
   energy_.bond = BondEnergy();
@@ -109,7 +125,7 @@ Engine::Engine(Particles particles, std::vector<Bond> bonds, const ContactProper
     return overlap > 0 ? 0.5 * contact_props_.normal_stiffness * overlap * overlap : 0.0;
   };
   for (const Contact& c : contacts_) energy_.contact += overlap_energy(c.i, c.j);
-  for (const Bond& b : bonds_) energy_.contact += overlap_energy(b.i, b.j);
+  for (std::size_t b = 0; b < bonds_.count; ++b) energy_.contact += overlap_energy(bonds_.i[b], bonds_.j[b]);
   initial_ = energy_.kinetic + energy_.bond + energy_.contact;
 }
 
@@ -119,7 +135,8 @@ double Engine::CriticalTimeStep() const {
   // Every bonded pair may also touch, and every candidate pair: their contact springs count,
   // and at least one per particle (a particle alone can still hit another).
   std::vector<int> pairs(n, 0);
-  for (const Bond& b : bonds_) {
+  for (std::size_t k = 0; k < bonds_.count; ++k) {
+    const Bond b = bonds_.Get(k);
     ++pairs[b.i];
     ++pairs[b.j];
     if (b.broken != BreakMode::kNone) continue;
@@ -173,8 +190,8 @@ void Engine::RefreshContacts() {
   std::size_t old = 0, bond = 0;
   for (const auto& [i, j] : neighbours_.pairs()) {
     const std::pair key{i, j};
-    while (bond < bonds_.size() && std::pair{bonds_[bond].i, bonds_[bond].j} < key) ++bond;
-    if (bond < bonds_.size() && bonds_[bond].i == i && bonds_[bond].j == j) continue;
+    while (bond < bonds_.count && std::pair{bonds_.i[bond], bonds_.j[bond]} < key) ++bond;
+    if (bond < bonds_.count && bonds_.i[bond] == i && bonds_.j[bond] == j) continue;
     while (old < contacts_.size() && std::pair{contacts_[old].i, contacts_[old].j} < key) ++old;
     if (old < contacts_.size() && contacts_[old].i == i && contacts_[old].j == j) {
       next.push_back(contacts_[old]);
@@ -199,7 +216,8 @@ void Engine::Step() {
                                        "particles that interact, or a time step set explicitly"});
   }
   RefreshContacts();
-  const auto nb = static_cast<std::ptrdiff_t>(bonds_.size());
+  const auto blocks = static_cast<std::ptrdiff_t>(bonds_.padded() / kLanes);
+  const auto nb = static_cast<std::ptrdiff_t>(bonds_.count);
   const auto nc = static_cast<std::ptrdiff_t>(contacts_.size());
   const auto np = static_cast<std::ptrdiff_t>(p_.size());
   double strain = 0, friction = 0, damping = 0;
@@ -211,19 +229,14 @@ void Engine::Step() {
   {
     // Each pair advances its own record...
 #pragma omp for schedule(static) reduction(+ : broke, strain, friction, damping) nowait
-    for (std::ptrdiff_t q = 0; q < nb; ++q) {
-      Bond& b = bonds_[static_cast<std::size_t>(q)];
-      if (b.broken != BreakMode::kNone && !use_contacts) {
-        b.load = {};
-        continue;
-      }
-      const bool intact = b.broken == BreakMode::kNone;
-      PairWork work;
-      UpdateBondedPair(b, Kinematics(p_, b.i, b.j), contact_props_, use_contacts, dt, work);
-      if (intact && b.broken != BreakMode::kNone) ++broke;
-      strain += work.strain;
-      friction += work.friction;
-      damping += work.damping;
+    for (std::ptrdiff_t blk = 0; blk < blocks; ++blk) {
+      PairWorkT<Lanes> work;
+      broke += static_cast<std::size_t>(UpdateBondBlock(bonds_, static_cast<std::size_t>(blk) * kLanes, p_.position.data(),
+                                                        p_.velocity.data(), p_.angular_velocity.data(), p_.radius.data(),
+                                                        p_.mass.data(), contact_props_, use_contacts, dt, work));
+      strain += Sum(work.strain);
+      friction += Sum(work.friction);
+      damping += Sum(work.damping);
     }
 #pragma omp for schedule(static) reduction(+ : strain, friction, damping)
     for (std::ptrdiff_t q = 0; q < nc; ++q) {
@@ -239,9 +252,15 @@ void Engine::Step() {
     for (std::ptrdiff_t q = 0; q < np; ++q) {
       const auto k = static_cast<std::size_t>(q);
       Vec3 f = p_.external[k], m;
-      for (std::uint32_t e = bond_start_[k]; e < bond_start_[k + 1]; ++e) {
-        const Bond& b = bonds_[bond_ends_[e] >> 1];
-        AddPairLoad(p_, b.i, b.j, bond_ends_[e] & 1, b.load, b.broken == BreakMode::kNone ? b.couple : Vec3{}, f, m);
+      // As i: the load L on j is -L on k, and the moment G on j is -G - (x_j - x_k) x L on k.
+      for (std::uint32_t b = bond_first_[k]; b < bond_first_[k + 1]; ++b) {
+        const Vec3 load = bonds_.Load(b);
+        f -= load;
+        m -= bonds_.Moment(b) + Cross(p_.position[bonds_.j[b]] - p_.position[k], load);
+      }
+      for (std::uint32_t e = bond_j_start_[k]; e < bond_j_start_[k + 1]; ++e) {
+        f += bonds_.Load(bond_ends_[e]);
+        m += bonds_.Moment(bond_ends_[e]);
       }
       if (use_contacts) {
         for (std::uint32_t e = contact_start_[k]; e < contact_start_[k + 1]; ++e) {
@@ -254,9 +273,9 @@ void Engine::Step() {
     }
   }
   // Breaks of this step, in bond order.
-  for (std::size_t q = 0; broke > 0 && q < bonds_.size(); ++q) {
-    Bond& b = bonds_[q];
-    if (b.broken == BreakMode::kNone || b.reported) continue;
+  for (std::size_t q = 0; broke > 0 && q < bonds_.count; ++q) {
+    if (bonds_.Mode(q) == BreakMode::kNone || (bonds_.state[q] & BondStore::kReported)) continue;
+    const Bond b = bonds_.Get(q);
     --broke;
     const Vec3 d = p_.position[b.j] - p_.position[b.i];
     const Vec3 n = (1.0 / Norm(d)) * d;
@@ -272,9 +291,7 @@ void Engine::Step() {
     e.grain_j = p_.grain[b.j];
     energy_.broken += b.Energy(n);
     breaks_.push_back(e);
-    b.force = {};
-    b.couple = {};
-    b.reported = true;
+    bonds_.Retire(q);
   }
   const double contact_energy = strain;
   // The walls, one after the other (a particle may touch two): each adds its loads after the
@@ -363,13 +380,13 @@ void Engine::CheckEnergy() {
 
 double Engine::BondEnergy() const {
   double e = 0.0;
-  const auto nb = static_cast<std::ptrdiff_t>(bonds_.size());
+  const auto nb = static_cast<std::ptrdiff_t>(bonds_.count);
 #pragma omp parallel for if (nb > 4096) schedule(static) reduction(+ : e)
   for (std::ptrdiff_t q = 0; q < nb; ++q) {
-    const Bond& b = bonds_[static_cast<std::size_t>(q)];
-    if (b.broken != BreakMode::kNone) continue;
-    const Vec3 d = p_.position[b.j] - p_.position[b.i];
-    e += b.Energy((1.0 / Norm(d)) * d);
+    const auto k = static_cast<std::size_t>(q);
+    if (bonds_.Mode(k) != BreakMode::kNone) continue;
+    const Vec3 d = p_.position[bonds_.j[k]] - p_.position[bonds_.i[k]];
+    e += BondStrainEnergy(bonds_.Force(k), bonds_.Couple(k), bonds_.kn[k], bonds_.ks[k], bonds_.radius[k], (1.0 / Norm(d)) * d);
   }
   return e;
 }
@@ -504,7 +521,9 @@ std::size_t Engine::touching_pairs() const {
   const auto touching = [](const auto& v) {
     return static_cast<std::size_t>(std::count_if(v.begin(), v.end(), [](const auto& c) { return c.touching; }));
   };
-  return touching(contacts_) + touching(bonds_);
+  std::size_t bonded = 0;
+  for (std::size_t b = 0; b < bonds_.count; ++b) bonded += (bonds_.state[b] & BondStore::kTouching) ? 1 : 0;
+  return touching(contacts_) + bonded;
 }
 
 void Engine::Run(std::uint64_t steps) {
@@ -532,7 +551,7 @@ std::vector<std::array<double, 6>> Engine::StressVolumes() const {
     add(j, (ai - dist) * n, load);
     add(i, ai * n, -1.0 * load);
   };
-  for (const Bond& b : bonds_) pair(b.i, b.j, b.load);
+  for (std::size_t b = 0; b < bonds_.count; ++b) pair(bonds_.i[b], bonds_.j[b], bonds_.Load(b));
   for (const Contact& c : contacts_) {
     if (c.touching) pair(c.i, c.j, c.load);
   }
@@ -552,7 +571,7 @@ std::size_t Engine::MemoryBytes() const {
   const auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   return bytes(p_.position) + bytes(p_.velocity) + bytes(p_.angular_velocity) + bytes(p_.force) + bytes(p_.moment) +
          bytes(p_.external) + bytes(p_.radius) + bytes(p_.mass) + bytes(p_.inertia) + bytes(p_.grain) + bytes(p_.flags) +
-         bytes(bonds_) + bytes(contacts_) + bytes(bond_start_) + bytes(bond_ends_) + bytes(contact_start_) +
+         bonds_.MemoryBytes() + bytes(contacts_) + bytes(bond_first_) + bytes(bond_j_start_) + bytes(bond_ends_) + bytes(contact_start_) +
          bytes(contact_ends_) + neighbours_.MemoryBytes();
 }
 

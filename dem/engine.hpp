@@ -2,9 +2,11 @@
 // and linear spring-dashpot contacts, local non-viscous damping, explicit central differences.
 //
 // Per step: every pair (bond, or candidate contact) advances its own record from its two
-// particles' motion and stores its load, each pair on any thread; then every particle sums the
-// loads of its pairs in pair order (a fixed incidence list), so a run gives the same result on
-// any number of threads. A bonded pair's contact is computed with its bond, in the same pass. Then every free particle is integrated,
+// particles' motion and stores its load and moment, each pair on any thread (bonds kLanes at a
+// time, in blocks fixed by their index); then every particle sums the loads of its pairs in a
+// fixed order (pair order, as i and then as j), so a run gives the same result on any number of
+// threads. A bonded pair's contact is computed with its bond, in the same pass. Then every free
+// particle is integrated,
 //   v(t + dt/2) = v(t - dt/2) + dt (F + F_damp) / m,  x(t + dt) = x(t) + dt v(t + dt/2),
 // likewise the angular velocity with the moments, with the local damping of Cundall
 // F_damp = -alpha |F| sign(v) per component. Fixed particles keep their prescribed velocity
@@ -94,7 +96,10 @@ class Engine {
 
   Particles& particles() { return p_; }
   const Particles& particles() const { return p_; }
-  const std::vector<Bond>& bonds() const { return bonds_; }
+  std::size_t bond_count() const { return bonds_.count; }
+  // Bond k as a record (bonds in pair order, i < j).
+  Bond bond(std::size_t k) const { return bonds_.Get(k); }
+  BreakMode bond_mode(std::size_t k) const { return bonds_.Mode(k); }
   // The energy book at the present step (sums the bonds' strain energy).
   const Energies& energies();
   // Strain energy held by the intact bonds, J.
@@ -127,7 +132,7 @@ class Engine {
   static constexpr std::ptrdiff_t kParallelWork = 4096;
 
   Particles p_;
-  std::vector<Bond> bonds_;
+  BondStore bonds_;
   ContactProperties contact_props_;
   EngineOptions o_;
   NeighbourList neighbours_;
@@ -145,8 +150,11 @@ class Engine {
   std::vector<WallState> walls_;
   std::vector<Vec3> wall_search_at_;  // positions at the last wall search
   bool walls_stale_ = true;
-  // Each particle's pairs: start[k] .. start[k + 1] in ends (pair index << 1 | 1 for its j end).
-  std::vector<std::uint32_t> bond_start_, bond_ends_, contact_start_, contact_ends_;
+  // Each particle's pairs. Bonds are in pair order, so particle k is the i of bonds
+  // bond_first_[k] .. bond_first_[k + 1] and the j of bond_ends_[bond_j_start_[k] ..
+  // bond_j_start_[k + 1]]; contacts: contact_start_[k] .. contact_start_[k + 1] in contact_ends_
+  // (pair index << 1 | 1 for its j end).
+  std::vector<std::uint32_t> bond_first_, bond_j_start_, bond_ends_, contact_start_, contact_ends_;
   double dt_ = 0.0;
   bool user_time_step_ = false;
   double time_ = 0.0;

@@ -16,14 +16,73 @@ Bond Bond::Make(std::uint32_t i, std::uint32_t j, double ri, double rj, const Bo
   return b;
 }
 
-double Bond::Energy(const Vec3& n) const {
-  // With I = A R^2 / 4 and J = 2 I: one division per stiffness.
+double BondStrainEnergy(const Vec3& force, const Vec3& couple, double kn, double ks, double radius, const Vec3& n) {
+  const double fn = Dot(force, n), mn = Dot(couple, n), r2 = radius * radius, area = std::numbers::pi * r2;
+  const Vec3 fs = force - fn * n, ms = couple - mn * n;
   double e = 0.0;
-  const double fn = Fn(n), mn = Mn(n), r2 = double(radius) * radius;
-  const Vec3 fs = Fs(n), ms = Ms(n);
-  if (kn > 0) e += 0.5 * (fn * fn + 4.0 * Dot(ms, ms) / r2) / (kn * Area());
-  if (ks > 0) e += 0.5 * (Dot(fs, fs) + 2.0 * mn * mn / r2) / (ks * Area());
+  if (kn > 0) e += 0.5 * (fn * fn + 4.0 * Dot(ms, ms) / r2) / (kn * area);
+  if (ks > 0) e += 0.5 * (Dot(fs, fs) + 2.0 * mn * mn / r2) / (ks * area);
   return e;
+}
+
+BondStore::BondStore(const std::vector<Bond>& bonds) : count(bonds.size()) {
+  const std::size_t n = count == 0 ? 0 : (count + kLanes - 1) / kLanes * kLanes;
+  for (auto* a : {&i, &j}) a->reserve(n);
+  for (auto* a : {&kn, &ks, &sigma_c, &tau_c, &radius}) a->reserve(n);
+  state.reserve(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const Bond& b = bonds[std::min(k, count - 1)];
+    i.push_back(b.i);
+    j.push_back(b.j);
+    kn.push_back(b.kn);
+    ks.push_back(b.ks);
+    sigma_c.push_back(b.sigma_c);
+    tau_c.push_back(b.tau_c);
+    radius.push_back(b.radius);
+    std::uint8_t st = static_cast<std::uint8_t>(b.broken) | (b.touching ? kTouching : 0);
+    if (k >= count) st = static_cast<std::uint8_t>(BreakMode::kTension) | kReported | kPad;
+    state.push_back(st);
+  }
+  for (auto* a : {&fx, &fy, &fz, &cx, &cy, &cz, &sx, &sy, &sz}) a->assign(n, 0.0);
+  for (std::size_t k = 0; k < count; ++k) {
+    const Bond& b = bonds[k];
+    fx[k] = b.force.x, fy[k] = b.force.y, fz[k] = b.force.z;
+    cx[k] = b.couple.x, cy[k] = b.couple.y, cz[k] = b.couple.z;
+    sx[k] = b.shear.x, sy[k] = b.shear.y, sz[k] = b.shear.z;
+  }
+  for (auto* a : {&lx, &ly, &lz, &gx, &gy, &gz}) a->assign(n, 0.0f);
+}
+
+Bond BondStore::Get(std::size_t k) const {
+  Bond b;
+  b.i = i[k];
+  b.j = j[k];
+  b.kn = kn[k];
+  b.ks = ks[k];
+  b.sigma_c = sigma_c[k];
+  b.tau_c = tau_c[k];
+  b.radius = radius[k];
+  b.broken = Mode(k);
+  b.touching = (state[k] & kTouching) != 0;
+  b.force = {fx[k], fy[k], fz[k]};
+  b.couple = {cx[k], cy[k], cz[k]};
+  b.shear = {sx[k], sy[k], sz[k]};
+  b.load = Load(k);
+  return b;
+}
+
+void BondStore::Retire(std::size_t k) {
+  fx[k] = fy[k] = fz[k] = 0.0;
+  cx[k] = cy[k] = cz[k] = 0.0;
+  state[k] |= kReported;
+}
+
+std::size_t BondStore::MemoryBytes() const {
+  const auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  std::size_t total = bytes(i) + bytes(j) + bytes(state);
+  for (const auto* a : {&kn, &ks, &sigma_c, &tau_c, &radius, &lx, &ly, &lz, &gx, &gy, &gz}) total += bytes(*a);
+  for (const auto* a : {&fx, &fy, &fz, &cx, &cy, &cz, &sx, &sy, &sz}) total += bytes(*a);
+  return total;
 }
 
 }  // namespace rocklab::dem

@@ -12,17 +12,22 @@
 //   sigma_max = -Fn / A + |Ms| R / I >= sigma_c  (tension, 4.4)  or
 //   tau_max = |Fs| / A + |Mn| R / J >= tau_c     (shear, 4.5).
 //
-// A Bond record is also its pair's contact (the bonded pair is never a separate candidate), so
-// one pass computes both, and after a break the record goes on as a plain contact. The
+// A bond is also its pair's contact (the bonded pair is never a separate candidate), so one pass
+// computes both, and after a break it goes on as a plain contact. The engine keeps its bonds in
+// a BondStore, one array per quantity, and advances them kLanes at a time (dem/simd.hpp). The
 // per-bond properties are single precision (the material's parameters are not known to 7
-// digits; the forces and moments are double): 128 bytes a bond.
+// digits), the forces, moments and spring histories double; the load each pair hands to its
+// particles in a step is single precision (it is summed once and never accumulates): 125 bytes
+// a bond.
 #pragma once
 
 #include <cmath>
 #include <cstdint>
 #include <numbers>
+#include <vector>
 
 #include "dem/contact.hpp"
+#include "dem/simd.hpp"
 #include "dem/vec3.hpp"
 
 namespace rocklab::dem {
@@ -37,13 +42,18 @@ struct BondProperties {
   double radius_multiplier = 1.0;  // lambda
 };
 
+// Strain energy held by a bond of radius R with force F and couple C on j at normal n, J:
+// (Fn^2 + 4 |Ms|^2 / R^2) / (2 kn A) + (|Fs|^2 + 2 Mn^2 / R^2) / (2 ks A), with I = A R^2 / 4
+// and J = 2 I.
+double BondStrainEnergy(const Vec3& force, const Vec3& couple, double kn, double ks, double radius, const Vec3& n);
+
+// One bond as a record: what a packing creates and what the engine reports.
 struct Bond {
   std::uint32_t i = 0, j = 0;
   float kn = 0, ks = 0, sigma_c = 0, tau_c = 0;  // Pa/m, Pa/m, Pa, Pa
   float radius = 0;                              // m, R
   BreakMode broken = BreakMode::kNone;
   bool touching = false;   // the pair's surfaces overlapped in the last step
-  bool reported = false;   // the break is in the engine's events
   Vec3 force;              // N, the bond's force on j: Fn n (Fn > 0 in compression) + Fs
   Vec3 couple;             // N m, the bond's moment on j: Mn n + Ms
   Vec3 shear;              // N, the pair's contact shear spring (history)
@@ -61,65 +71,128 @@ struct Bond {
   // A bond between spheres of radii ri and rj.
   static Bond Make(std::uint32_t i, std::uint32_t j, double ri, double rj, const BondProperties& p);
   // Strain energy held by the bond at normal n, J.
-  double Energy(const Vec3& n) const;
+  double Energy(const Vec3& n) const { return BondStrainEnergy(force, couple, kn, ks, radius, n); }
   // sigma_max (4.4) and tau_max (4.5) at the present forces, Pa.
   double TensileStress(const Vec3& n) const { return -Fn(n) / Area() + Norm(Ms(n)) * radius / Inertia(); }
   double ShearStress(const Vec3& n) const { return Norm(Fs(n)) / Area() + std::abs(Mn(n)) * radius / Polar(); }
 };
-static_assert(sizeof(Bond) == 128);
 
-// Advances a bonded pair by dt: the bond (while intact) and, with `contacts`, the pair's contact
-// (while its surfaces overlap). Sets `load`, and `broken` in the step the bond breaks (its force
-// and couple then stay as they were at the break for the engine to read, and no longer act).
-[[gnu::always_inline]] inline void UpdateBondedPair(Bond& b, const PairKinematics& k, const ContactProperties& contact,
-                                                    bool contacts, double dt, PairWork& work) {
-  const PairFrame f = Frame(k, dt);
-  const Vec3& n = f.n;
-  const double overlap = k.ri + k.rj - f.dist;
-  Vec3 load;
-  if (contacts && overlap > 0) {
-    load = ContactForce(b.shear, b.touching, f, overlap, k, contact, dt, work);
-    b.touching = true;
-  } else {
-    b.touching = false;
-    b.shear = {};
+// The engine's bonds, one array per quantity, padded to whole blocks of kLanes (the padding
+// repeats the last bond's pair, broken and marked, so it never acts or touches).
+struct BondStore {
+  enum State : std::uint8_t { kModeBits = 3, kTouching = 4, kReported = 8, kPad = 16 };
+  std::vector<std::uint32_t> i, j;
+  std::vector<float> kn, ks, sigma_c, tau_c, radius;
+  std::vector<std::uint8_t> state;                          // BreakMode in the low bits, State flags
+  std::vector<double> fx, fy, fz, cx, cy, cz, sx, sy, sz;   // force, couple, contact spring (Bond's)
+  std::vector<float> lx, ly, lz, gx, gy, gz;                // this step: load on j, moment on j
+  std::size_t count = 0;                                    // bonds, without the padding
+
+  explicit BondStore(const std::vector<Bond>& bonds);
+  std::size_t padded() const { return i.size(); }
+  Bond Get(std::size_t k) const;
+  BreakMode Mode(std::size_t k) const { return static_cast<BreakMode>(state[k] & kModeBits); }
+  Vec3 Force(std::size_t k) const { return {fx[k], fy[k], fz[k]}; }
+  Vec3 Couple(std::size_t k) const { return {cx[k], cy[k], cz[k]}; }
+  Vec3 Load(std::size_t k) const { return {lx[k], ly[k], lz[k]}; }
+  Vec3 Moment(std::size_t k) const { return {gx[k], gy[k], gz[k]}; }
+  // Forgets a broken bond's force and couple once its break is reported.
+  void Retire(std::size_t k);
+  std::size_t MemoryBytes() const;
+};
+
+// Advances the kLanes bonded pairs from `q` (a multiple of kLanes) by dt: each bond (while
+// intact) and, with `contacts`, its pair's contact (while the surfaces overlap). Sets the
+// pairs' loads and moments on j and, in the step a bond breaks, its mode (its force and couple
+// then stay as they were at the break for the engine to read, and no longer act); returns how
+// many broke.
+[[gnu::always_inline]] inline int UpdateBondBlock(BondStore& s, std::size_t q, const Vec3* x, const Vec3* v, const Vec3* w,
+                                                  const double* radius, const double* mass, const ContactProperties& contact,
+                                                  bool contacts, double dt, PairWorkT<Lanes>& work) {
+  using V = Lanes;
+  using V3 = Vec3T<Lanes>;
+  const std::uint32_t* I = &s.i[q];
+  const std::uint32_t* J = &s.j[q];
+  const PairKinematicsT<V> k{GatherLanes(x, I),      GatherLanes(x, J),      GatherLanes(v, I),    GatherLanes(v, J),
+                             GatherLanes(w, I),      GatherLanes(w, J),      GatherLanes(radius, I), GatherLanes(radius, J),
+                             GatherLanes(mass, I),   GatherLanes(mass, J)};
+  bool intact_b[kLanes], was_b[kLanes], real_b[kLanes];
+  for (std::size_t l = 0; l < kLanes; ++l) {
+    const std::uint8_t st = s.state[q + l];
+    intact_b[l] = (st & BondStore::kModeBits) == 0;
+    was_b[l] = (st & BondStore::kTouching) != 0;
+    real_b[l] = contacts && (st & BondStore::kPad) == 0;
   }
-  if (b.broken == BreakMode::kNone) {
-    // Split along the old plane, carried onto the new one (turned and projected, so that no
-    // error accumulates off it).
-    const Vec3 n_old = n - Cross(f.turn, n);
-    double fn = Dot(b.force, n_old), mn = Dot(b.couple, n_old);
-    Vec3 fs = TurnSmall(b.force - fn * n_old, f.turn), ms = TurnSmall(b.couple - mn * n_old, f.turn);
-    fs -= Dot(fs, n) * n;
-    ms -= Dot(ms, n) * n;
-    // Relative motion of j against i at the bond centre, midway across the gap or overlap.
-    const double ai = 0.5 * (f.dist + k.ri - k.rj), aj = f.dist - ai;
-    const Vec3 vc = (k.vj - aj * Cross(k.wj, n)) - (k.vi + ai * Cross(k.wi, n));
-    const double vn = Dot(vc, n);
-    const Vec3 vs = vc - vn * n;
-    const Vec3 w = k.wj - k.wi;
-    const double wn = Dot(w, n);
-    const Vec3 ws = w - wn * n;
-    const double r = b.radius, area = std::numbers::pi * r * r, inertia = 0.25 * area * r * r, polar = 2 * inertia;
-    fn -= double(b.kn) * area * vn * dt;  // compression positive: pushes j away along n
-    fs -= (double(b.ks) * area * dt) * vs;
-    mn -= double(b.ks) * polar * wn * dt;
-    ms -= (double(b.kn) * inertia * dt) * ws;
-    b.force = fn * n + fs;
-    b.couple = mn * n + ms;
-    // (4.4) and (4.5) without roots: |Ms| R / I >= sigma_c + Fn / A, |Fs| / A >= tau_c - |Mn| R / J.
-    const double inv_area = 1.0 / area, arm = 4.0 * inv_area / r;  // R / I = 4 / (pi R^3); R / J = arm / 2
-    const double tension = b.sigma_c + fn * inv_area, bend2 = Dot(ms, ms) * arm * arm;
-    const double shear = b.tau_c - std::abs(mn) * 0.5 * arm, slide2 = Dot(fs, fs) * inv_area * inv_area;
-    if (tension <= 0 || bend2 >= tension * tension) {
-      b.broken = BreakMode::kTension;
-    } else if (shear <= 0 || slide2 >= shear * shear) {
-      b.broken = BreakMode::kShear;
-    } else {
-      load += b.force;
+  const LaneMask intact(intact_b, stdx::element_aligned), was(was_b, stdx::element_aligned),
+      real(real_b, stdx::element_aligned);
+  const auto load3 = [q](const std::vector<double>& a, const std::vector<double>& b, const std::vector<double>& c) {
+    return V3{V(&a[q], stdx::element_aligned), V(&b[q], stdx::element_aligned), V(&c[q], stdx::element_aligned)};
+  };
+  const auto store3 = [q](const V3& val, std::vector<double>& a, std::vector<double>& b, std::vector<double>& c) {
+    StoreLanes(val.x, &a[q]);
+    StoreLanes(val.y, &b[q]);
+    StoreLanes(val.z, &c[q]);
+  };
+  const PairFrameT<V> f = Frame(k, dt);
+  const V3& n = f.n;
+  const V overlap = k.ri + k.rj - f.dist;
+  const LaneMask on = real && overlap > 0;
+  V3 shear = load3(s.sx, s.sy, s.sz);
+  V3 load = ContactForce(shear, was, on, f, overlap, k, contact, dt, work);
+  store3(shear, s.sx, s.sy, s.sz);
+
+  // The bond: split along the old plane, carried onto the new one (turned and projected, so
+  // that no error accumulates off it).
+  const V3 force = load3(s.fx, s.fy, s.fz), couple = load3(s.cx, s.cy, s.cz);
+  const V3 n_old = n - Cross(f.turn, n);
+  V fn = Dot(force, n_old), mn = Dot(couple, n_old);
+  V3 fs = TurnSmall(force - fn * n_old, f.turn), ms = TurnSmall(couple - mn * n_old, f.turn);
+  fs -= Dot(fs, n) * n;
+  ms -= Dot(ms, n) * n;
+  // Relative motion of j against i at the bond centre, midway across the gap or overlap.
+  const V ai = 0.5 * (f.dist + k.ri - k.rj), aj = f.dist - ai;
+  const V3 vc = (k.vj - aj * Cross(k.wj, n)) - (k.vi + ai * Cross(k.wi, n));
+  const V vn = Dot(vc, n);
+  const V3 vs = vc - vn * n;
+  const V3 rot = k.wj - k.wi;
+  const V wn = Dot(rot, n);
+  const V3 ws = rot - wn * n;
+  const V r = LoadLanes(&s.radius[q]), kn = LoadLanes(&s.kn[q]), ks = LoadLanes(&s.ks[q]);
+  const V area = std::numbers::pi * r * r, inertia = 0.25 * area * r * r, polar = 2 * inertia;
+  fn -= kn * area * vn * dt;  // compression positive: pushes j away along n
+  fs -= (ks * area * dt) * vs;
+  mn -= ks * polar * wn * dt;
+  ms -= (kn * inertia * dt) * ws;
+  const V3 new_force = fn * n + fs, new_couple = mn * n + ms;
+  store3(Select(intact, new_force, force), s.fx, s.fy, s.fz);
+  store3(Select(intact, new_couple, couple), s.cx, s.cy, s.cz);
+  // (4.4) and (4.5) without roots: |Ms| R / I >= sigma_c + Fn / A, |Fs| / A >= tau_c - |Mn| R / J.
+  const V inv_area = 1.0 / area, arm = 4.0 * inv_area / r;  // R / I = 4 / (pi R^3); R / J = arm / 2
+  const V tension = LoadLanes(&s.sigma_c[q]) + fn * inv_area, bend2 = Dot(ms, ms) * arm * arm;
+  const V shear_margin = LoadLanes(&s.tau_c[q]) - Abs(mn) * (0.5 * arm), slide2 = Dot(fs, fs) * inv_area * inv_area;
+  const LaneMask tensile = tension <= 0 || bend2 >= tension * tension;
+  const LaneMask sheared = shear_margin <= 0 || slide2 >= shear_margin * shear_margin;
+  const LaneMask live = intact && !(tensile || sheared);
+  const V3 zero{};
+  load += Select(live, new_force, zero);
+  const V3 moment = Select(live, new_couple, zero) - aj * Cross(n, load);
+  StoreLanes(load.x, &s.lx[q]);
+  StoreLanes(load.y, &s.ly[q]);
+  StoreLanes(load.z, &s.lz[q]);
+  StoreLanes(moment.x, &s.gx[q]);
+  StoreLanes(moment.y, &s.gy[q]);
+  StoreLanes(moment.z, &s.gz[q]);
+  int broke = 0;
+  for (std::size_t l = 0; l < kLanes; ++l) {
+    std::uint8_t st = static_cast<std::uint8_t>(s.state[q + l] & ~BondStore::kTouching);
+    if (on[l]) st |= BondStore::kTouching;
+    if (intact_b[l] && !live[l]) {
+      st |= static_cast<std::uint8_t>(tensile[l] ? BreakMode::kTension : BreakMode::kShear);
+      ++broke;
     }
+    s.state[q + l] = st;
   }
-  b.load = load;
+  return broke;
 }
 
 }  // namespace rocklab::dem

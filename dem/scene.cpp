@@ -145,7 +145,8 @@ double JawApex(const Particles& p, double rj, double half_angle, double sign) {
 std::vector<double> BondDamage(const Engine& engine) {
   const std::size_t n = engine.particles().size();
   std::vector<double> total(n, 0), lost(n, 0);
-  for (const Bond& b : engine.bonds()) {
+  for (std::size_t k = 0; k < engine.bond_count(); ++k) {
+    const Bond b = engine.bond(k);
     total[b.i] += 1;
     total[b.j] += 1;
     if (b.broken != BreakMode::kNone) {

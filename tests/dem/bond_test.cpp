@@ -54,7 +54,7 @@ struct Pair {
 int StepsToBreak(Engine& e, int max_steps) {
   for (int s = 1; s <= max_steps; ++s) {
     e.Step();
-    if (e.bonds()[0].broken != BreakMode::kNone) return s;
+    if (e.bond_mode(0) != BreakMode::kNone) return s;
   }
   return -1;
 }

@@ -287,7 +287,8 @@ TEST(Vtk, ParticlesRoundTrip) {
     vtu = ParticlesVtu(e.particles(), damage);
     n = e.particles().size();
     std::vector<int> total(n, 0), lost(n, 0);
-    for (const Bond& b : e.bonds()) {
+    for (std::size_t q = 0; q < e.bond_count(); ++q) {
+      const Bond b = e.bond(q);
       ++total[b.i];
       ++total[b.j];
       if (b.broken != BreakMode::kNone) {
