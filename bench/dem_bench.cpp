@@ -79,6 +79,9 @@ void BM_DiscSteps(benchmark::State& state) {
   omp_set_num_threads(threads);
   Engine e(std::move(disc.particles), std::move(disc.bonds), c, o);
   const int steps = 100;
+  // Steady state: the engine checks its energy book every step for its first 64 steps (then
+  // every 64th), and the first steps warm the caches.
+  e.Run(steps);
   for (auto _ : state) e.Run(steps);
   omp_set_num_threads(2);
   const auto runs = state.iterations() * steps;

@@ -10,3 +10,7 @@ add_library(rocklab_dem
 )
 target_link_libraries(rocklab_dem PUBLIC rocklab_core PRIVATE fmt::fmt OpenMP::OpenMP_CXX)
 rocklab_warnings(rocklab_dem)
+if(ROCKLAB_DEM_ARCH)
+  # After the global -march (cmake/Arch.cmake), so this one wins.
+  target_compile_options(rocklab_dem PRIVATE -march=${ROCKLAB_DEM_ARCH})
+endif()

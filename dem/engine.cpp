@@ -62,7 +62,8 @@ inline void AddPairLoad(const Particles& p, std::uint32_t i, std::uint32_t j, bo
   }
 }
 
-double Sign(double v) { return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0); }
+// -alpha |f| sign(v), the local damping force of one component (none where v = 0).
+double Damping(double alpha, double f, double v) { return -alpha * std::abs(f) * (double(v > 0) - double(v < 0)); }
 
 // Bonds ordered by pair (i < j): the contact search skips them by one merge, the loop over them
 // walks the particles in order, and each particle's bonds as i are one run.
@@ -328,8 +329,8 @@ void Engine::Step() {
       const Vec3 v0 = v, w0 = w;
       Vec3 fd, md;
       if (alpha > 0) {
-        fd = {-alpha * std::abs(f.x) * Sign(v.x), -alpha * std::abs(f.y) * Sign(v.y), -alpha * std::abs(f.z) * Sign(v.z)};
-        md = {-alpha * std::abs(m.x) * Sign(w.x), -alpha * std::abs(m.y) * Sign(w.y), -alpha * std::abs(m.z) * Sign(w.z)};
+        fd = {Damping(alpha, f.x, v.x), Damping(alpha, f.y, v.y), Damping(alpha, f.z, v.z)};
+        md = {Damping(alpha, m.x, w.x), Damping(alpha, m.y, w.y), Damping(alpha, m.z, w.z)};
       }
       v += (dt / p_.mass[k]) * (f + fd);
       w += (dt / p_.inertia[k]) * (m + md);

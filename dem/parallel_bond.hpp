@@ -116,15 +116,12 @@ struct BondStore {
   const PairKinematicsT<V> k{GatherLanes(x, I),      GatherLanes(x, J),      GatherLanes(v, I),    GatherLanes(v, J),
                              GatherLanes(w, I),      GatherLanes(w, J),      GatherLanes(radius, I), GatherLanes(radius, J),
                              GatherLanes(mass, I),   GatherLanes(mass, J)};
-  bool intact_b[kLanes], was_b[kLanes], real_b[kLanes];
-  for (std::size_t l = 0; l < kLanes; ++l) {
-    const std::uint8_t st = s.state[q + l];
-    intact_b[l] = (st & BondStore::kModeBits) == 0;
-    was_b[l] = (st & BondStore::kTouching) != 0;
-    real_b[l] = contacts && (st & BondStore::kPad) == 0;
-  }
-  const LaneMask intact(intact_b, stdx::element_aligned), was(was_b, stdx::element_aligned),
-      real(real_b, stdx::element_aligned);
+  // The lanes' states as small integers, tested and updated in the lanes.
+  using Bits = stdx::rebind_simd_t<std::int32_t, Lanes>;
+  const Bits bits = stdx::static_simd_cast<Bits>(stdx::rebind_simd_t<std::uint8_t, Lanes>(&s.state[q], stdx::element_aligned));
+  const auto test = [&bits](int mask) { return stdx::static_simd_cast<Lanes>(bits & mask) != 0; };
+  const LaneMask intact = !test(BondStore::kModeBits), was = test(BondStore::kTouching);
+  const LaneMask real = contacts ? !test(BondStore::kPad) : LaneMask(false);
   const auto load3 = [q](const std::vector<double>& a, const std::vector<double>& b, const std::vector<double>& c) {
     return V3{V(&a[q], stdx::element_aligned), V(&b[q], stdx::element_aligned), V(&c[q], stdx::element_aligned)};
   };
@@ -182,17 +179,11 @@ struct BondStore {
   StoreLanes(moment.x, &s.gx[q]);
   StoreLanes(moment.y, &s.gy[q]);
   StoreLanes(moment.z, &s.gz[q]);
-  int broke = 0;
-  for (std::size_t l = 0; l < kLanes; ++l) {
-    std::uint8_t st = static_cast<std::uint8_t>(s.state[q + l] & ~BondStore::kTouching);
-    if (on[l]) st |= BondStore::kTouching;
-    if (intact_b[l] && !live[l]) {
-      st |= static_cast<std::uint8_t>(tensile[l] ? BreakMode::kTension : BreakMode::kShear);
-      ++broke;
-    }
-    s.state[q + l] = st;
-  }
-  return broke;
+  const LaneMask broke = intact && !live;
+  const Lanes state = stdx::static_simd_cast<Lanes>(bits & ~BondStore::kTouching) + Select(on, Lanes(BondStore::kTouching), Lanes(0)) +
+                      Select(broke, Select(tensile, Lanes(double(BreakMode::kTension)), Lanes(double(BreakMode::kShear))), Lanes(0));
+  stdx::static_simd_cast<stdx::rebind_simd_t<std::uint8_t, Lanes>>(state).copy_to(&s.state[q], stdx::element_aligned);
+  return stdx::popcount(broke);
 }
 
 }  // namespace rocklab::dem
