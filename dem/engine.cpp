@@ -63,7 +63,7 @@ inline void AddPairLoad(const Particles& p, std::uint32_t i, std::uint32_t j, bo
 }
 
 // -alpha |f| sign(v), the local damping force of one component (none where v = 0).
-double Damping(double alpha, double f, double v) { return -alpha * std::abs(f) * (double(v > 0) - double(v < 0)); }
+double Damping(double alpha, double f, double v) { return -alpha * std::abs(f) * ((v > 0 ? 1.0 : 0.0) - (v < 0 ? 1.0 : 0.0)); }
 
 // Bonds ordered by pair (i < j): the contact search skips them by one merge, the loop over them
 // walks the particles in order, and each particle's bonds as i are one run.
@@ -316,15 +316,14 @@ void Engine::Step() {
   double kinetic = 0, damp_work = 0, boundary = 0;
   std::ptrdiff_t bad = -1;
   const double alpha = o_.local_damping;
-#pragma omp parallel for if (parallel) schedule(static) reduction(+ : kinetic, damp_work, boundary) reduction(max : bad)
-  for (std::ptrdiff_t q = 0; q < np; ++q) {
-    const auto k = static_cast<std::size_t>(q);
+  // One particle: leapfrog with local damping, booking its energies.
+  const auto one = [&](std::size_t k, double& ke, double& dw, double& bw, std::ptrdiff_t& worst) {
     const Vec3 f = p_.force[k], m = p_.moment[k];
     Vec3& v = p_.velocity[k];
     Vec3& w = p_.angular_velocity[k];
     if (p_.flags[k] & kFixed) {
       // A prescribed particle: what the assembly pushes on it, it pushes back, doing work.
-      boundary -= (Dot(f - p_.external[k], v) + Dot(m, w)) * dt;
+      bw -= (Dot(f - p_.external[k], v) + Dot(m, w)) * dt;
     } else {
       const Vec3 v0 = v, w0 = w;
       Vec3 fd, md;
@@ -335,13 +334,75 @@ void Engine::Step() {
       v += (dt / p_.mass[k]) * (f + fd);
       w += (dt / p_.inertia[k]) * (m + md);
       const Vec3 vm = 0.5 * (v0 + v), wm = 0.5 * (w0 + w);
-      damp_work -= (Dot(fd, vm) + Dot(md, wm)) * dt;
-      boundary += Dot(p_.external[k], vm) * dt;
-      kinetic += 0.5 * p_.mass[k] * Dot(vm, vm) + 0.5 * p_.inertia[k] * Dot(wm, wm);
-      if (!std::isfinite(v.x + v.y + v.z + w.x + w.y + w.z)) bad = std::max(bad, q);
+      dw -= (Dot(fd, vm) + Dot(md, wm)) * dt;
+      bw += Dot(p_.external[k], vm) * dt;
+      ke += 0.5 * p_.mass[k] * Dot(vm, vm) + 0.5 * p_.inertia[k] * Dot(wm, wm);
+      if (!std::isfinite(v.x + v.y + v.z + w.x + w.y + w.z)) worst = std::max(worst, static_cast<std::ptrdiff_t>(k));
     }
     p_.position[k] += dt * v;
+  };
+  // kLanes free particles at once: their 3 kLanes components of each array are contiguous, so
+  // the same updates run on three packs of lanes (each component as `one` computes it).
+  const auto groups = static_cast<std::ptrdiff_t>(p_.size() / kLanes);
+  double* const force = reinterpret_cast<double*>(p_.force.data());
+  double* const moment = reinterpret_cast<double*>(p_.moment.data());
+  double* const velocity = reinterpret_cast<double*>(p_.velocity.data());
+  double* const spin = reinterpret_cast<double*>(p_.angular_velocity.data());
+  double* const position = reinterpret_cast<double*>(p_.position.data());
+  const double* const external = reinterpret_cast<const double*>(p_.external.data());
+#pragma omp parallel for if (parallel) schedule(static) reduction(+ : kinetic, damp_work, boundary) reduction(max : bad)
+  for (std::ptrdiff_t g = 0; g < groups; ++g) {
+    const std::size_t k0 = static_cast<std::size_t>(g) * kLanes;
+    bool fixed = false;
+    for (std::size_t l = 0; l < kLanes; ++l) fixed |= (p_.flags[k0 + l] & kFixed) != 0;
+    if (fixed) {
+      for (std::size_t l = 0; l < kLanes; ++l) one(k0 + l, kinetic, damp_work, boundary, bad);
+      continue;
+    }
+    alignas(64) double mass[kLanes], inertia[kLanes], rate_v[kLanes], rate_w[kLanes];
+    const Lanes mv(&p_.mass[k0], stdx::element_aligned), iv(&p_.inertia[k0], stdx::element_aligned);
+    mv.copy_to(mass, stdx::vector_aligned);
+    iv.copy_to(inertia, stdx::vector_aligned);
+    (dt / mv).copy_to(rate_v, stdx::vector_aligned);
+    (dt / iv).copy_to(rate_w, stdx::vector_aligned);
+    Lanes ke = 0, dw = 0, bw = 0;
+    LaneMask finite(true);
+    const auto chunk = [&]<std::size_t C>(std::integral_constant<std::size_t, C>) {
+      const std::size_t at = 3 * k0 + C * kLanes;
+      // The particle of lane l of this chunk: (C kLanes + l) / 3.
+      const auto per = [](const double* a) { return Lanes([a](auto l) { return a[(C * kLanes + l) / 3]; }); };
+      const Lanes f(force + at, stdx::element_aligned), m(moment + at, stdx::element_aligned);
+      const Lanes v(velocity + at, stdx::element_aligned), w(spin + at, stdx::element_aligned);
+      Lanes fd = 0, md = 0;
+      if (alpha > 0) {
+        const auto sign = [](const Lanes& x) { return Select(x > 0, Lanes(1), Lanes(0)) - Select(x < 0, Lanes(1), Lanes(0)); };
+        fd = -alpha * Abs(f) * sign(v);
+        md = -alpha * Abs(m) * sign(w);
+      }
+      const Lanes vn = v + per(rate_v) * (f + fd), wn = w + per(rate_w) * (m + md);
+      const Lanes vm = 0.5 * (v + vn), wm = 0.5 * (w + wn);
+      dw -= (fd * vm + md * wm) * dt;
+      bw += Lanes(external + at, stdx::element_aligned) * vm * dt;
+      ke += 0.5 * per(mass) * (vm * vm) + 0.5 * per(inertia) * (wm * wm);
+      finite = finite && stdx::isfinite(vn) && stdx::isfinite(wn);
+      vn.copy_to(velocity + at, stdx::element_aligned);
+      wn.copy_to(spin + at, stdx::element_aligned);
+      (Lanes(position + at, stdx::element_aligned) + dt * vn).copy_to(position + at, stdx::element_aligned);
+    };
+    chunk(std::integral_constant<std::size_t, 0>{});
+    chunk(std::integral_constant<std::size_t, 1>{});
+    chunk(std::integral_constant<std::size_t, 2>{});
+    kinetic += Sum(ke);
+    damp_work += Sum(dw);
+    boundary += Sum(bw);
+    if (!stdx::all_of(finite)) {
+      for (std::size_t l = 0; l < kLanes; ++l) {
+        const Vec3 &v = p_.velocity[k0 + l], &w = p_.angular_velocity[k0 + l];
+        if (!std::isfinite(v.x + v.y + v.z + w.x + w.y + w.z)) bad = std::max(bad, static_cast<std::ptrdiff_t>(k0 + l));
+      }
+    }
   }
+  for (std::size_t k = static_cast<std::size_t>(groups) * kLanes; k < p_.size(); ++k) one(k, kinetic, damp_work, boundary, bad);
   if (bad >= 0) {
     throw core::NumericalError(fmt::format(
         "DEM state not finite at step {} (t = {:.6g} s): particle {} at ({:.4g}, {:.4g}, {:.4g}) m; the time step "

@@ -1,6 +1,7 @@
 #include "dem/parallel_bond.hpp"
 
 #include <algorithm>
+#include <bit>
 
 namespace rocklab::dem {
 
@@ -26,6 +27,9 @@ double BondStrainEnergy(const Vec3& force, const Vec3& couple, double kn, double
 }
 
 BondStore::BondStore(const std::vector<Bond>& bonds) : count(bonds.size()) {
+  static_assert(std::has_single_bit(kLanes));
+  lane_bits = static_cast<std::size_t>(std::countr_zero(kLanes));
+  lane_mask = kLanes - 1;
   const std::size_t n = count == 0 ? 0 : (count + kLanes - 1) / kLanes * kLanes;
   for (auto* a : {&i, &j}) a->reserve(n);
   for (auto* a : {&kn, &ks, &sigma_c, &tau_c, &radius}) a->reserve(n);
@@ -50,7 +54,7 @@ BondStore::BondStore(const std::vector<Bond>& bonds) : count(bonds.size()) {
     cx[k] = b.couple.x, cy[k] = b.couple.y, cz[k] = b.couple.z;
     sx[k] = b.shear.x, sy[k] = b.shear.y, sz[k] = b.shear.z;
   }
-  for (auto* a : {&lx, &ly, &lz, &gx, &gy, &gz}) a->assign(n, 0.0f);
+  out.assign(6 * n, 0.0f);
 }
 
 Bond BondStore::Get(std::size_t k) const {
@@ -80,7 +84,7 @@ void BondStore::Retire(std::size_t k) {
 std::size_t BondStore::MemoryBytes() const {
   const auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   std::size_t total = bytes(i) + bytes(j) + bytes(state);
-  for (const auto* a : {&kn, &ks, &sigma_c, &tau_c, &radius, &lx, &ly, &lz, &gx, &gy, &gz}) total += bytes(*a);
+  for (const auto* a : {&kn, &ks, &sigma_c, &tau_c, &radius, &out}) total += bytes(*a);
   for (const auto* a : {&fx, &fy, &fz, &cx, &cy, &cz, &sx, &sy, &sz}) total += bytes(*a);
   return total;
 }

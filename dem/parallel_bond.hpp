@@ -85,8 +85,11 @@ struct BondStore {
   std::vector<float> kn, ks, sigma_c, tau_c, radius;
   std::vector<std::uint8_t> state;                          // BreakMode in the low bits, State flags
   std::vector<double> fx, fy, fz, cx, cy, cz, sx, sy, sz;   // force, couple, contact spring (Bond's)
-  std::vector<float> lx, ly, lz, gx, gy, gz;                // this step: load on j, moment on j
+  // This step's load and moment on j, per block of kLanes bonds: the block's kLanes x loads,
+  // then y, z, and the moments' x, y, z (the gather finds a bond's six in three cache lines).
+  std::vector<float> out;
   std::size_t count = 0;                                    // bonds, without the padding
+  std::size_t lane_bits = 0, lane_mask = 0;                 // kLanes = 1 << lane_bits
 
   explicit BondStore(const std::vector<Bond>& bonds);
   std::size_t padded() const { return i.size(); }
@@ -94,8 +97,11 @@ struct BondStore {
   BreakMode Mode(std::size_t k) const { return static_cast<BreakMode>(state[k] & kModeBits); }
   Vec3 Force(std::size_t k) const { return {fx[k], fy[k], fz[k]}; }
   Vec3 Couple(std::size_t k) const { return {cx[k], cy[k], cz[k]}; }
-  Vec3 Load(std::size_t k) const { return {lx[k], ly[k], lz[k]}; }
-  Vec3 Moment(std::size_t k) const { return {gx[k], gy[k], gz[k]}; }
+  // Where bond k's component c is in `out`. The block width is the DEM library's (kept here so
+  // that code built for another instruction set reads the same layout).
+  std::size_t Out(std::size_t k, std::size_t c) const { return (((k >> lane_bits) * 6 + c) << lane_bits) | (k & lane_mask); }
+  Vec3 Load(std::size_t k) const { return {out[Out(k, 0)], out[Out(k, 1)], out[Out(k, 2)]}; }
+  Vec3 Moment(std::size_t k) const { return {out[Out(k, 3)], out[Out(k, 4)], out[Out(k, 5)]}; }
   // Forgets a broken bond's force and couple once its break is reported.
   void Retire(std::size_t k);
   std::size_t MemoryBytes() const;
@@ -173,12 +179,13 @@ struct BondStore {
   const V3 zero{};
   load += Select(live, new_force, zero);
   const V3 moment = Select(live, new_couple, zero) - aj * Cross(n, load);
-  StoreLanes(load.x, &s.lx[q]);
-  StoreLanes(load.y, &s.ly[q]);
-  StoreLanes(load.z, &s.lz[q]);
-  StoreLanes(moment.x, &s.gx[q]);
-  StoreLanes(moment.y, &s.gy[q]);
-  StoreLanes(moment.z, &s.gz[q]);
+  float* out = &s.out[q * 6];
+  StoreLanes(load.x, out);
+  StoreLanes(load.y, out + kLanes);
+  StoreLanes(load.z, out + 2 * kLanes);
+  StoreLanes(moment.x, out + 3 * kLanes);
+  StoreLanes(moment.y, out + 4 * kLanes);
+  StoreLanes(moment.z, out + 5 * kLanes);
   const LaneMask broke = intact && !live;
   const Lanes state = stdx::static_simd_cast<Lanes>(bits & ~BondStore::kTouching) + Select(on, Lanes(BondStore::kTouching), Lanes(0)) +
                       Select(broke, Select(tensile, Lanes(double(BreakMode::kTension)), Lanes(double(BreakMode::kShear))), Lanes(0));
