@@ -10,8 +10,10 @@ for exe in "$build"/bench/*_bench; do
   [ -x "$exe" ] || continue
   name=$(basename "$exe")
   echo "== $name"
+  # Repetitions interleaved at random across the cases, so that the machine's slow spells
+  # spread over all of them instead of landing on one.
   "$exe" --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
-         --benchmark_min_time=0.2 "$@" | tee "$here/docs/bench/$name.txt"
+         --benchmark_enable_random_interleaving=true --benchmark_min_time=0.2 "$@" | tee "$here/docs/bench/$name.txt"
 done
 # The DIC trade table (a plain program: one pass, about 6 minutes).
 if [ -x "$build/bench/dic_trade" ]; then
