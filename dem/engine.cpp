@@ -43,11 +43,10 @@ void Incidence(std::size_t particles, const std::vector<Pair>& pairs, std::vecto
   }
 }
 
-// The load and moment a pair puts on particle `end` refers to (j when its low bit is set): the
-// force L on j (-L on i) acts at the middle of the gap or overlap on the line of centres, plus
-// the couple C on j (-C on i).
-inline void AddPairLoad(const Particles& p, std::uint32_t i, std::uint32_t j, bool on_j, const Vec3& load,
-                        const Vec3& couple, Vec3& force, Vec3& moment) {
+// The load and moment a contact puts on particle `end` refers to (j when its low bit is set):
+// the force L on j (-L on i) acts at the middle of the overlap on the line of centres.
+inline void AddContactLoad(const Particles& p, std::uint32_t i, std::uint32_t j, bool on_j, const Vec3& load, Vec3& force,
+                           Vec3& moment) {
   const Vec3 d = p.position[j] - p.position[i];
   const double dist = Norm(d);
   const Vec3 n = (1.0 / dist) * d;
@@ -55,10 +54,10 @@ inline void AddPairLoad(const Particles& p, std::uint32_t i, std::uint32_t j, bo
   const Vec3 t = Cross(n, load);
   if (on_j) {
     force += load;
-    moment += couple - (dist - ai) * t;
+    moment -= (dist - ai) * t;
   } else {
     force -= load;
-    moment -= couple + ai * t;
+    moment -= ai * t;
   }
 }
 
@@ -266,7 +265,7 @@ void Engine::Step() {
       if (use_contacts) {
         for (std::uint32_t e = contact_start_[k]; e < contact_start_[k + 1]; ++e) {
           const Contact& c = contacts_[contact_ends_[e] >> 1];
-          if (c.touching) AddPairLoad(p_, c.i, c.j, contact_ends_[e] & 1, c.load, {}, f, m);
+          if (c.touching) AddContactLoad(p_, c.i, c.j, contact_ends_[e] & 1, c.load, f, m);
         }
       }
       p_.force[k] = f;
