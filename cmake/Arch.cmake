@@ -6,37 +6,35 @@
 # (Not everything: GCC 12 reports false -Wuninitialized warnings from its AVX-512 intrinsics
 # inlined through Eigen, PR 105593, and nothing else measured faster with it.)
 include(CheckCXXSourceRuns)
+# Sets `result` to `level` when a probe built with -march=`level` runs here and finds every CPU
+# feature of the list `features`, else to "".
+function(rocklab_probe_arch level features result)
+  set(test "1")
+  foreach(f IN LISTS features)
+    string(APPEND test " && __builtin_cpu_supports(\"${f}\")")
+  endforeach()
+  string(MAKE_C_IDENTIFIER "ROCKLAB_HAS_${level}" var)
+  string(TOUPPER "${var}" var)
+  set(CMAKE_REQUIRED_FLAGS "-march=${level}")
+  check_cxx_source_runs("int main() { __builtin_cpu_init(); return ${test} ? 0 : 1; }" ${var})
+  if(${var})
+    set(${result} "${level}" PARENT_SCOPE)
+  else()
+    set(${result} "" PARENT_SCOPE)
+  endif()
+endfunction()
+
 if(NOT DEFINED ROCKLAB_ARCH)
   set(_arch "")
   if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-    set(CMAKE_REQUIRED_FLAGS "-march=x86-64-v3")
-    check_cxx_source_runs("
-      int main() {
-        __builtin_cpu_init();
-        return __builtin_cpu_supports(\"avx2\") && __builtin_cpu_supports(\"fma\") ? 0 : 1;
-      }" ROCKLAB_HAS_X86_64_V3)
-    unset(CMAKE_REQUIRED_FLAGS)
-    if(ROCKLAB_HAS_X86_64_V3)
-      set(_arch "x86-64-v3")
-    endif()
+    rocklab_probe_arch(x86-64-v3 "avx2;fma" _arch)
   endif()
   set(ROCKLAB_ARCH "${_arch}" CACHE STRING "-march= for all targets; empty: the compiler's default")
 endif()
 if(NOT DEFINED ROCKLAB_DEM_ARCH)
   set(_dem_arch "")
   if(ROCKLAB_ARCH STREQUAL "x86-64-v3")
-    set(CMAKE_REQUIRED_FLAGS "-march=x86-64-v4")
-    check_cxx_source_runs("
-      int main() {
-        __builtin_cpu_init();
-        return __builtin_cpu_supports(\"avx512f\") && __builtin_cpu_supports(\"avx512vl\") &&
-               __builtin_cpu_supports(\"avx512bw\") && __builtin_cpu_supports(\"avx512dq\") &&
-               __builtin_cpu_supports(\"avx512cd\") ? 0 : 1;
-      }" ROCKLAB_HAS_X86_64_V4)
-    unset(CMAKE_REQUIRED_FLAGS)
-    if(ROCKLAB_HAS_X86_64_V4)
-      set(_dem_arch "x86-64-v4")
-    endif()
+    rocklab_probe_arch(x86-64-v4 "avx512f;avx512vl;avx512bw;avx512dq;avx512cd" _dem_arch)
   endif()
   set(ROCKLAB_DEM_ARCH "${_dem_arch}" CACHE STRING "-march= for the DEM library; empty: ROCKLAB_ARCH")
 endif()
