@@ -34,7 +34,8 @@ struct Contact {
 template <class T>
 struct PairKinematicsT {
   Vec3T<T> xi, xj, vi, vj, wi, wj;
-  T ri = 0, rj = 0, mi = 0, mj = 0;
+  T ri = 0, rj = 0;
+  T root_mass = 0;  // kg^0.5, sqrt(m*) of the reduced mass m* = m_i m_j / (m_i + m_j)
 };
 using PairKinematics = PairKinematicsT<double>;
 
@@ -88,7 +89,7 @@ template <class T, class M>
   T fn = p.normal_stiffness * overlap;
   Vec3T<T> dashpot;
   if (p.damping_ratio > 0) {
-    const T root_meff = Sqrt(k.mi * k.mj / (k.mi + k.mj));
+    const T& root_meff = k.root_mass;
     const T cn = (2 * p.damping_ratio * std::sqrt(p.normal_stiffness)) * root_meff;
     const T cs = (2 * p.damping_ratio * std::sqrt(p.shear_stiffness)) * root_meff;
     fn -= cn * vn;

@@ -21,7 +21,7 @@ double SmallestRadius(const Particles& p) {
 
 PairKinematics Kinematics(const Particles& p, std::uint32_t i, std::uint32_t j) {
   return {p.position[i], p.position[j], p.velocity[i], p.velocity[j], p.angular_velocity[i], p.angular_velocity[j],
-          p.radius[i],   p.radius[j],   p.mass[i],     p.mass[j]};
+          p.radius[i],   p.radius[j],   std::sqrt(p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]))};
 }
 
 // For each particle, its pairs (index << 1 | 1 when it is the pair's j) in pair order: the
@@ -82,7 +82,7 @@ std::vector<Bond> PairOrder(std::vector<Bond> bonds, std::size_t particles) {
 
 Engine::Engine(Particles particles, std::vector<Bond> bonds, const ContactProperties& contact, const EngineOptions& options)
     : p_(std::move(particles)),
-      bonds_(PairOrder(std::move(bonds), p_.size())),
+      bonds_(PairOrder(std::move(bonds), p_.size()), p_.mass),
       contact_props_(contact),
       o_(options),
       neighbours_(options.skin > 0 ? options.skin : 0.1 * SmallestRadius(p_)) {
@@ -221,6 +221,7 @@ void Engine::Step() {
   const auto nc = static_cast<std::ptrdiff_t>(contacts_.size());
   const auto np = static_cast<std::ptrdiff_t>(p_.size());
   double strain = 0, friction = 0, damping = 0;
+  double bond_strain = 0, bond_friction = 0, bond_damping = 0;
   std::size_t broke = 0;
   const bool use_contacts = o_.contacts;
   // Threads only where there is work for them (a fork costs microseconds).
@@ -228,15 +229,19 @@ void Engine::Step() {
 #pragma omp parallel if (parallel)
   {
     // Each pair advances its own record...
-#pragma omp for schedule(static) reduction(+ : broke, strain, friction, damping) nowait
+    // (their energies summed in the lanes, across lanes once a thread is done).
+    PairWorkT<Lanes> lanes;
+#pragma omp for schedule(static) reduction(+ : broke) nowait
     for (std::ptrdiff_t blk = 0; blk < blocks; ++blk) {
-      PairWorkT<Lanes> work;
       broke += static_cast<std::size_t>(UpdateBondBlock(bonds_, static_cast<std::size_t>(blk) * kLanes, p_.position.data(),
                                                         p_.velocity.data(), p_.angular_velocity.data(), p_.radius.data(),
-                                                        p_.mass.data(), contact_props_, use_contacts, dt, work));
-      strain += Sum(work.strain);
-      friction += Sum(work.friction);
-      damping += Sum(work.damping);
+                                                        contact_props_, use_contacts, dt, lanes));
+    }
+#pragma omp critical(rocklab_dem_bond_work)
+    {
+      bond_strain += Sum(lanes.strain);
+      bond_friction += Sum(lanes.friction);
+      bond_damping += Sum(lanes.damping);
     }
 #pragma omp for schedule(static) reduction(+ : strain, friction, damping)
     for (std::ptrdiff_t q = 0; q < nc; ++q) {
@@ -293,7 +298,7 @@ void Engine::Step() {
     breaks_.push_back(e);
     bonds_.Retire(q);
   }
-  const double contact_energy = strain;
+  const double contact_energy = strain + bond_strain;
   // The walls, one after the other (a particle may touch two): each adds its loads after the
   // pairs', in wall order.
   WallSums wall_sums;
@@ -416,8 +421,8 @@ void Engine::Step() {
   energy_.friction += wall_sums.friction;
   energy_.damping += wall_sums.damping;
   energy_.boundary += wall_sums.work;
-  energy_.friction += friction;
-  energy_.damping += damping + damp_work;
+  energy_.friction += friction + bond_friction;
+  energy_.damping += damping + bond_damping + damp_work;
   energy_.boundary += boundary;
   // Energy growth: more stored than was there and was put in (checked every kEnergyEvery steps,
   // when the bonds' strain energy is summed).

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cmath>
 
 namespace rocklab::dem {
 
@@ -26,13 +27,13 @@ double BondStrainEnergy(const Vec3& force, const Vec3& couple, double kn, double
   return e;
 }
 
-BondStore::BondStore(const std::vector<Bond>& bonds) : count(bonds.size()) {
+BondStore::BondStore(const std::vector<Bond>& bonds, const std::vector<double>& mass) : count(bonds.size()) {
   static_assert(std::has_single_bit(kLanes));
   lane_bits = static_cast<std::size_t>(std::countr_zero(kLanes));
   lane_mask = kLanes - 1;
   const std::size_t n = count == 0 ? 0 : (count + kLanes - 1) / kLanes * kLanes;
   for (auto* a : {&i, &j}) a->reserve(n);
-  for (auto* a : {&kn, &ks, &sigma_c, &tau_c, &radius}) a->reserve(n);
+  for (auto* a : {&kn, &ks, &sigma_c, &tau_c, &radius, &root_mass}) a->reserve(n);
   state.reserve(n);
   for (std::size_t k = 0; k < n; ++k) {
     const Bond& b = bonds[std::min(k, count - 1)];
@@ -43,6 +44,7 @@ BondStore::BondStore(const std::vector<Bond>& bonds) : count(bonds.size()) {
     sigma_c.push_back(b.sigma_c);
     tau_c.push_back(b.tau_c);
     radius.push_back(b.radius);
+    root_mass.push_back(static_cast<float>(std::sqrt(mass[b.i] * mass[b.j] / (mass[b.i] + mass[b.j]))));
     std::uint8_t st = static_cast<std::uint8_t>(b.broken) | (b.touching ? kTouching : 0);
     if (k >= count) st = static_cast<std::uint8_t>(BreakMode::kTension) | kReported | kPad;
     state.push_back(st);
@@ -84,7 +86,7 @@ void BondStore::Retire(std::size_t k) {
 std::size_t BondStore::MemoryBytes() const {
   const auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   std::size_t total = bytes(i) + bytes(j) + bytes(state);
-  for (const auto* a : {&kn, &ks, &sigma_c, &tau_c, &radius, &out}) total += bytes(*a);
+  for (const auto* a : {&kn, &ks, &sigma_c, &tau_c, &radius, &root_mass, &out}) total += bytes(*a);
   for (const auto* a : {&fx, &fy, &fz, &cx, &cy, &cz, &sx, &sy, &sz}) total += bytes(*a);
   return total;
 }

@@ -16,9 +16,9 @@
 // computes both, and after a break it goes on as a plain contact. The engine keeps its bonds in
 // a BondStore, one array per quantity, and advances them kLanes at a time (dem/simd.hpp). The
 // per-bond properties are single precision (the material's parameters are not known to 7
-// digits), the forces, moments and spring histories double; the load each pair hands to its
-// particles in a step is single precision (it is summed once and never accumulates): 125 bytes
-// a bond.
+// digits; among them the root of the pair's reduced mass, for its contact's dashpot), the
+// forces, moments and spring histories double; the load each pair hands to its particles in a
+// step is single precision (it is summed once and never accumulates): 129 bytes a bond.
 #pragma once
 
 #include <cmath>
@@ -83,6 +83,7 @@ struct BondStore {
   enum State : std::uint8_t { kModeBits = 3, kTouching = 4, kReported = 8, kPad = 16 };
   std::vector<std::uint32_t> i, j;
   std::vector<float> kn, ks, sigma_c, tau_c, radius;
+  std::vector<float> root_mass;                             // sqrt of the pair's reduced mass
   std::vector<std::uint8_t> state;                          // BreakMode in the low bits, State flags
   std::vector<double> fx, fy, fz, cx, cy, cz, sx, sy, sz;   // force, couple, contact spring (Bond's)
   // This step's load and moment on j, per block of kLanes bonds: the block's kLanes x loads,
@@ -91,7 +92,8 @@ struct BondStore {
   std::size_t count = 0;                                    // bonds, without the padding
   std::size_t lane_bits = 0, lane_mask = 0;                 // kLanes = 1 << lane_bits
 
-  explicit BondStore(const std::vector<Bond>& bonds);
+  // The bonds between particles of masses `mass`.
+  BondStore(const std::vector<Bond>& bonds, const std::vector<double>& mass);
   std::size_t padded() const { return i.size(); }
   Bond Get(std::size_t k) const;
   BreakMode Mode(std::size_t k) const { return static_cast<BreakMode>(state[k] & kModeBits); }
@@ -113,7 +115,7 @@ struct BondStore {
 // then stay as they were at the break for the engine to read, and no longer act); returns how
 // many broke.
 [[gnu::always_inline]] inline int UpdateBondBlock(BondStore& s, std::size_t q, const Vec3* x, const Vec3* v, const Vec3* w,
-                                                  const double* radius, const double* mass, const ContactProperties& contact,
+                                                  const double* radius, const ContactProperties& contact,
                                                   bool contacts, double dt, PairWorkT<Lanes>& work) {
   using V = Lanes;
   using V3 = Vec3T<Lanes>;
@@ -121,7 +123,7 @@ struct BondStore {
   const std::uint32_t* J = &s.j[q];
   const PairKinematicsT<V> k{GatherLanes(x, I),      GatherLanes(x, J),      GatherLanes(v, I),    GatherLanes(v, J),
                              GatherLanes(w, I),      GatherLanes(w, J),      GatherLanes(radius, I), GatherLanes(radius, J),
-                             GatherLanes(mass, I),   GatherLanes(mass, J)};
+                             LoadLanes(&s.root_mass[q])};
   // The lanes' states as small integers, tested and updated in the lanes.
   using Bits = stdx::rebind_simd_t<std::int32_t, Lanes>;
   const Bits bits = stdx::static_simd_cast<Bits>(stdx::rebind_simd_t<std::uint8_t, Lanes>(&s.state[q], stdx::element_aligned));
@@ -170,7 +172,7 @@ struct BondStore {
   store3(Select(intact, new_force, force), s.fx, s.fy, s.fz);
   store3(Select(intact, new_couple, couple), s.cx, s.cy, s.cz);
   // (4.4) and (4.5) without roots: |Ms| R / I >= sigma_c + Fn / A, |Fs| / A >= tau_c - |Mn| R / J.
-  const V inv_area = 1.0 / area, arm = 4.0 * inv_area / r;  // R / I = 4 / (pi R^3); R / J = arm / 2
+  const V inv_r = 1.0 / r, inv_area = std::numbers::inv_pi * inv_r * inv_r, arm = 4.0 * inv_area * inv_r;  // R / I = 4 / (pi R^3); R / J = arm / 2
   const V tension = LoadLanes(&s.sigma_c[q]) + fn * inv_area, bend2 = Dot(ms, ms) * arm * arm;
   const V shear_margin = LoadLanes(&s.tau_c[q]) - Abs(mn) * (0.5 * arm), slide2 = Dot(fs, fs) * inv_area * inv_area;
   const LaneMask tensile = tension <= 0 || bend2 >= tension * tension;
