@@ -52,16 +52,19 @@ void WriteHistory(const core::OutputFolder& out, const dem::SceneResult& r, bool
 
 void WriteCracks(const core::OutputFolder& out, const dem::SceneResult& r) {
   const std::size_t n = r.breaks.size();
-  std::vector<std::vector<double>> col(9, std::vector<double>(n));
+  constexpr std::size_t kColumns = 12;
+  std::vector<std::vector<double>> col(kColumns, std::vector<double>(n));
   for (std::size_t i = 0; i < n; ++i) {
     const dem::BreakEvent& b = r.breaks[i];
-    const double values[9] = {b.time, b.position.x, b.position.y, b.position.z, b.normal.x, b.normal.y, b.normal.z,
-                              b.mode == dem::BreakMode::kTension ? 1.0 : 2.0, b.stress};
-    for (std::size_t c = 0; c < 9; ++c) col[c][i] = values[c];
+    const double values[kColumns] = {b.time, b.position.x, b.position.y, b.position.z, b.normal.x, b.normal.y, b.normal.z,
+                                     b.mode == dem::BreakMode::kTension ? 1.0 : 2.0, b.stress, static_cast<double>(b.grain_i),
+                                     static_cast<double>(b.grain_j), b.grain_i != b.grain_j ? 1.0 : 0.0};
+    for (std::size_t c = 0; c < kColumns; ++c) col[c][i] = values[c];
   }
-  const char* names[9] = {"time_s", "x_m", "y_m", "z_m", "nx", "ny", "nz", "mode_1tension_2shear", "stress_at_break_Pa"};
+  const char* names[kColumns] = {"time_s", "x_m", "y_m", "z_m", "nx", "ny", "nz", "mode_1tension_2shear", "stress_at_break_Pa",
+                                 "grain_i", "grain_j", "cement"};
   std::vector<core::CsvOutColumn> columns;
-  for (std::size_t c = 0; c < 9; ++c) columns.push_back({names[c], col[c]});
+  for (std::size_t c = 0; c < kColumns; ++c) columns.push_back({names[c], col[c]});
   core::WriteCsv(out.File("cracks.csv"), columns);
 }
 
@@ -106,8 +109,11 @@ void RunDem(const ConfigArgs& args, const AppContext& context) {
     return files;
   }()));
   if (damage) core::WriteParticleMap(*damage, out.File("damage.png"));
-  std::size_t tension = 0, shear = 0;
-  for (const auto& b : r.breaks) (b.mode == dem::BreakMode::kTension ? tension : shear)++;
+  std::size_t tension = 0, shear = 0, cement = 0;
+  for (const auto& b : r.breaks) {
+    (b.mode == dem::BreakMode::kTension ? tension : shear)++;
+    cement += b.grain_i != b.grain_j ? 1 : 0;
+  }
   const auto optional = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
   nlohmann::json results = {{"peak_stress_Pa", r.peak_stress},
                             {"strain_at_peak", r.strain_at_peak},
@@ -123,6 +129,11 @@ void RunDem(const ConfigArgs& args, const AppContext& context) {
                             {"notes", r.notes},
                             {"broken_bonds_tension", tension},
                             {"broken_bonds_shear", shear},
+                            {"grains", r.grains},
+                            {"grain_bonds", r.grain_bonds},
+                            {"cement_bonds", r.cement_bonds},
+                            {"broken_cement_bonds", cement},
+                            {"broken_grain_bonds", r.grains > 0 ? tension + shear - cement : 0},
                             {"particles", r.particles},
                             {"bonds", r.bonds},
                             {"steps", r.steps},
@@ -140,6 +151,128 @@ void RunDem(const ConfigArgs& args, const AppContext& context) {
   }
 }
 
+// The particles of a section through the specimen (the disc's mid-plane, the cylinder's x-y
+// plane through its axis) seen along z, each with `value` and, if given, its mark.
+core::ParticleMap Section(const dem::Particles& p, const std::vector<double>& value, const std::vector<std::uint8_t>& marks = {}) {
+  double rmax = 0;
+  for (const double r : p.radius) rmax = std::max(rmax, r);
+  core::ParticleMap m;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    if (std::abs(p.position[k].z) > rmax) continue;
+    m.x.push_back(p.position[k].x);
+    m.y.push_back(p.position[k].y);
+    m.radius.push_back(p.radius[k]);
+    m.value.push_back(value[k]);
+    if (!marks.empty()) m.marked.push_back(marks[k]);
+  }
+  return m;
+}
+
+void RunGrains(const ConfigArgs& args, const AppContext& context) {
+  const auto config = core::LoadConfig<dem::SceneConfig>(args.config);
+  if (!config.grains.enabled) {
+    throw core::InputError(core::Error{core::Location{args.config, 0, 0, "grains.enabled"}, "grains.enabled is false: no grains to draw",
+                                       "[grains] enabled = true with r_min and r_max"});
+  }
+  auto out = core::OutputFolder::Begin(args.out, context.force);
+  const auto t0 = std::chrono::steady_clock::now();
+  const dem::Specimen sp = dem::BuildSpecimen(config);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const dem::Particles& p = sp.particles;
+  const dem::GrainMap& map = *sp.grains;
+  const bool one_layer = config.scene.kind == dem::SceneKind::kBdt && [&] {
+    double rmax = 0;
+    for (const double r : p.radius) rmax = std::max(rmax, r);
+    return config.specimen.thickness <= 2 * rmax * (1 + 1e-9);
+  }();
+  const std::vector<dem::GrainShape> shapes = dem::MeasureGrains(map, p, one_layer);
+  const std::vector<std::uint8_t> boundary = dem::BoundaryParticles(map, p, sp.bonds);
+  // grains.csv: one grain a row.
+  const std::size_t g = map.grains.size();
+  const char* names[] = {"grain", "parent", "centre_x_m", "centre_y_m", "centre_z_m", "radius_x_m", "radius_y_m", "radius_z_m",
+                         "particles", "normal_stiffness_Pa_per_m", "shear_stiffness_Pa_per_m", "tensile_strength_Pa",
+                         "shear_strength_Pa", "spread_x_m", "spread_y_m", "spread_z_m", "aspect_ratio", "cement_turn"};
+  constexpr std::size_t kColumns = std::size(names);
+  std::vector<std::vector<double>> col(kColumns, std::vector<double>(g));
+  for (std::size_t k = 0; k < g; ++k) {
+    const dem::Grain& gr = map.grains[k];
+    const dem::GrainShape& s = shapes[k];
+    const double values[kColumns] = {static_cast<double>(k), static_cast<double>(gr.parent), gr.centre.x, gr.centre.y, gr.centre.z,
+                                     gr.radii.x, gr.radii.y, gr.radii.z, static_cast<double>(gr.particles),
+                                     gr.mean.normal_stiffness, gr.mean.shear_stiffness, gr.mean.tensile_strength,
+                                     gr.mean.shear_strength, s.spread.x, s.spread.y, s.spread.z, s.aspect,
+                                     static_cast<double>(gr.turn)};
+    for (std::size_t c = 0; c < kColumns; ++c) col[c][k] = values[c];
+  }
+  std::vector<core::CsvOutColumn> columns;
+  for (std::size_t c = 0; c < kColumns; ++c) columns.push_back({names[c], col[c]});
+  core::WriteCsv(out.File("grains.csv"), columns);
+  // Statistics.
+  const auto stats = [](const std::vector<double>& v) {
+    double mean = 0, var = 0, lo = 1e300, hi = -1e300;
+    for (const double x : v) mean += x, lo = std::min(lo, x), hi = std::max(hi, x);
+    mean /= static_cast<double>(std::max<std::size_t>(1, v.size()));
+    for (const double x : v) var += (x - mean) * (x - mean);
+    const double sd = v.size() > 1 ? std::sqrt(var / static_cast<double>(v.size() - 1)) : 0.0;
+    return nlohmann::json{{"mean", mean}, {"std", sd}, {"min", v.empty() ? 0.0 : lo}, {"max", v.empty() ? 0.0 : hi}};
+  };
+  std::vector<double> sizes, aspects, strengths, sx, sy, sz;
+  for (std::size_t k = 0; k < g; ++k) {
+    sizes.push_back(map.grains[k].particles);
+    strengths.push_back(map.grains[k].mean.tensile_strength);
+    if (shapes[k].aspect > 0) {
+      aspects.push_back(shapes[k].aspect);
+      sx.push_back(shapes[k].spread.x);
+      sy.push_back(shapes[k].spread.y);
+      sz.push_back(shapes[k].spread.z);
+    }
+  }
+  const auto mean_of = [](const std::vector<double>& v) {
+    double s = 0;
+    for (const double x : v) s += x;
+    return v.empty() ? 0.0 : s / static_cast<double>(v.size());
+  };
+  std::size_t on_boundary = 0;
+  for (const auto b : boundary) on_boundary += b;
+  nlohmann::json results = {{"grains", g},
+                            {"particles", p.size()},
+                            {"bonds", sp.bonds.size()},
+                            {"grain_bonds", map.grain_bonds},
+                            {"cement_bonds", map.cement_bonds},
+                            {"boundary_particle_fraction", p.size() ? static_cast<double>(on_boundary) / static_cast<double>(p.size()) : 0.0},
+                            {"particles_per_grain", stats(sizes)},
+                            {"aspect_ratio", stats(aspects)},
+                            {"shaped_grains", aspects.size()},
+                            {"mean_spread_m", {mean_of(sx), mean_of(sy), mean_of(sz)}},
+                            {"grain_tensile_strength_Pa", stats(strengths)},
+                            {"porosity", sp.porosity},
+                            {"generation_time_s", seconds}};
+  // grains.png: the section shaded by each grain's mean tensile strength, boundaries marked.
+  std::vector<double> shade(p.size());
+  for (std::size_t k = 0; k < p.size(); ++k) shade[k] = map.grains[static_cast<std::size_t>(p.grain[k])].mean.tensile_strength;
+  std::vector<double> shade_mpa(shade);
+  for (double& v : shade_mpa) v *= 1e-6;
+  core::ParticleMap m = Section(p, shade_mpa, dem::BoundaryParticles(map, p, sp.bonds, true));
+  const auto [lo, hi] = std::minmax_element(strengths.begin(), strengths.end());
+  m.min = *lo * 1e-6;
+  m.max = *hi > *lo ? *hi * 1e-6 : m.min + 1;
+  m.map = core::ColourMap::kGrey;
+  m.title = fmt::format("{} grains, {} particles; yellow: boundaries", g, p.size());
+  m.label = "sigma_c (MPa)";
+  core::WriteParticleMap(m, out.File("grains.png"));
+  std::vector<double> boundary_field(boundary.begin(), boundary.end());
+  core::WriteFileAtomic(out.File("grains.vtu"), dem::ParticlesVtu(p, std::vector<double>(p.size(), 0.0),
+                                                                 {{"grain_tensile_strength", shade}, {"grain_boundary", boundary_field}}));
+  core::WriteSummary(out, "dem grains", results, core::ConfigToJson(config));
+  out.Commit();
+  if (!context.quiet) {
+    std::cout << fmt::format("{} particles in {} grains ({:.1f} particles a grain, aspect ratio {:.2f}); {} grain bonds, {} cement "
+                             "bonds; drawn in {:.3g} s\n",
+                             p.size(), g, mean_of(sizes), mean_of(aspects), map.grain_bonds, map.cement_bonds, seconds);
+    std::cout << "results in " << out.final_path().string() << '\n';
+  }
+}
+
 }  // namespace
 
 void RegisterDem(CLI::App& app, AppContext& context) {
@@ -147,6 +280,8 @@ void RegisterDem(CLI::App& app, AppContext& context) {
   dem->require_subcommand(1)->fallthrough();
   AddConfigCommand(*dem, "run", "Run a scene (bdt, uct) to its stop rule", "scene file (TOML)",
                    [&context](const ConfigArgs& args) { RunDem(args, context); });
+  AddConfigCommand(*dem, "grains", "Draw a scene's grains (no test): grain map, sizes, shapes", "scene file (TOML)",
+                   [&context](const ConfigArgs& args) { RunGrains(args, context); });
 }
 
 }  // namespace rocklab::apps

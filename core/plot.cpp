@@ -211,9 +211,23 @@ cv::ColormapTypes ToOpenCv(ColourMap map) {
     case ColourMap::kJet:
       return cv::COLORMAP_JET;
     case ColourMap::kTurbo:
+    case ColourMap::kGrey:
       break;
   }
   return cv::COLORMAP_TURBO;
+}
+
+// The 256-entry BGR lookup table of a colour map.
+cv::Mat ColourTable(ColourMap map) {
+  cv::Mat levels(1, 256, CV_8UC1);
+  for (int i = 0; i < 256; ++i) levels.at<unsigned char>(0, i) = static_cast<unsigned char>(i);
+  cv::Mat lut;
+  if (map == ColourMap::kGrey) {
+    cv::cvtColor(levels, lut, cv::COLOR_GRAY2BGR);
+  } else {
+    cv::applyColorMap(levels, lut, ToOpenCv(map));
+  }
+  return lut;
 }
 
 std::pair<double, double> Percentiles(std::vector<double> values) {
@@ -300,10 +314,7 @@ void WriteFieldOverlay(const FieldOverlay& o, const std::filesystem::path& png) 
   const double lo = o.min.value_or(auto_lo);
   const double hi = o.max.value_or(auto_hi);
   const double span = hi > lo ? hi - lo : 1.0;
-  cv::Mat levels(1, 256, CV_8UC1);
-  for (int i = 0; i < 256; ++i) levels.at<unsigned char>(0, i) = static_cast<unsigned char>(i);
-  cv::Mat lut;
-  cv::applyColorMap(levels, lut, ToOpenCv(o.map));
+  const cv::Mat lut = ColourTable(o.map);
 
   const double half = 0.5 * o.step;
   for (int j = 0; j < o.field_rows; ++j) {
@@ -346,11 +357,9 @@ void WriteParticleMap(const ParticleMap& m, const std::filesystem::path& png) {
   if (n == 0) x0 = y0 = 0, x1 = y1 = 1;
   const double scale = m.width_px / std::max(x1 - x0, 1e-300);
   const int height = std::max(1, static_cast<int>(std::lround((y1 - y0) * scale)));
+  ROCKLAB_CHECK(m.marked.empty() || m.marked.size() == n, "particle map marks differ in length");
   cv::Mat base(height, m.width_px, CV_8UC3, cv::Scalar(255, 255, 255));
-  cv::Mat levels(1, 256, CV_8UC1);
-  for (int i = 0; i < 256; ++i) levels.at<unsigned char>(0, i) = static_cast<unsigned char>(i);
-  cv::Mat lut;
-  cv::applyColorMap(levels, lut, ToOpenCv(m.map));
+  const cv::Mat lut = ColourTable(m.map);
   const double span = m.max > m.min ? m.max - m.min : 1.0;
   // Lowest values first, so the highest stay on top where particles hide each other.
   std::vector<std::size_t> order(n);
@@ -367,6 +376,13 @@ void WriteParticleMap(const ParticleMap& m, const std::filesystem::path& png) {
                            static_cast<int>(std::lround((y1 - m.y[k]) * scale * (1 << kShift))));
     const int r = std::max(1 << kShift, static_cast<int>(std::lround(m.radius[k] * scale * (1 << kShift))));
     cv::circle(base, centre, r, cv::Scalar(c[0], c[1], c[2]), cv::FILLED, cv::LINE_AA, kShift);
+  }
+  for (std::size_t k = 0; k < m.marked.size(); ++k) {
+    if (m.marked[k] == 0 || !std::isfinite(m.value[k])) continue;
+    const cv::Point centre(static_cast<int>(std::lround((m.x[k] - x0) * scale * (1 << kShift))),
+                           static_cast<int>(std::lround((y1 - m.y[k]) * scale * (1 << kShift))));
+    const int r = std::max(1 << (kShift - 1), static_cast<int>(std::lround(0.5 * m.radius[k] * scale * (1 << kShift))));
+    cv::circle(base, centre, r, cv::Scalar(0, 215, 255), cv::FILLED, cv::LINE_AA, kShift);
   }
   WriteFramed(base, m.title, m.label, lut, m.min, m.max, png);
 }

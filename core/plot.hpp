@@ -9,6 +9,7 @@
 // docs/plotting.md. Both write atomically: a figure is complete or absent.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -68,7 +69,7 @@ void WriteLinePlot(const LinePlot& plot, const std::filesystem::path& png);
 // highest point, in x order). Series shorter than 2 * buckets are returned unchanged.
 PlotSeries Decimate(const PlotSeries& series, std::size_t buckets);
 
-enum class ColourMap { kViridis, kTurbo, kJet };
+enum class ColourMap { kViridis, kTurbo, kJet, kGrey };  // kGrey: black (low) to white
 
 struct FieldOverlay {
   std::string title;
@@ -98,6 +99,9 @@ struct ParticleMap {
   std::string title;
   std::string label;             // colour bar label with unit
   std::vector<double> x, y, radius, value;  // m, m, m, any; NaN values are not drawn
+  // Optional, one per particle: non-zero ones get a yellow dot of half their radius on top
+  // (e.g. a grain map's boundary particles).
+  std::vector<std::uint8_t> marked;
   double min = 0.0, max = 1.0;   // colour limits
   int width_px = 800;            // picture width; the height follows the aspect
   ColourMap map = ColourMap::kTurbo;

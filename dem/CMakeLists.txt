@@ -1,6 +1,7 @@
 add_library(rocklab_dem
   config.cpp
   engine.cpp
+  grains.cpp
   neighbours.cpp
   packing.cpp
   parallel_bond.cpp

@@ -38,6 +38,27 @@ void BondOptions::Describe(core::Schema<BondOptions>& s) {
   s.Field("interlocking_range", &BondOptions::interlocking_range, "largest gap bonded, over the smaller radius").Min(0);
 }
 
+void GrainOptions::Describe(core::Schema<GrainOptions>& s) {
+  s.Field("enabled", &GrainOptions::enabled, "grains and cement (false: every bond as in [bond])");
+  s.Field("r_min", &GrainOptions::r_min, "smallest grain ellipsoid radii along x, y, z").Unit("m");
+  s.Field("r_max", &GrainOptions::r_max, "largest grain ellipsoid radii along x, y, z").Unit("m");
+  s.Field("orientation", &GrainOptions::orientation, "aligned: ellipsoid axes along x, y, z; random: turned at random (one layer: about z)");
+  s.Field("spread", &GrainOptions::spread, "a grain bond's properties lie within +-spread of its grain's mean").Min(0).Below(1);
+  s.Field("cement_factor", &GrainOptions::cement_factor, "C_f: cement strengths over the cementing grain's mean strengths").Above(0);
+}
+
+void WeibullOptions::Describe(core::Schema<WeibullOptions>& s) {
+  s.Field("scale", &WeibullOptions::scale, "eta0 of the grain means; 0: the [bond] value").Min(0);
+  s.Field("shape", &WeibullOptions::shape, "m, the heterogeneity index (1e6: practically constant)").Above(0);
+}
+
+void WeibullTables::Describe(core::Schema<WeibullTables>& s) {
+  s.Table("normal_stiffness", &WeibullTables::normal_stiffness, "grain bond normal stiffness per area (Pa/m)");
+  s.Table("shear_stiffness", &WeibullTables::shear_stiffness, "grain bond shear stiffness per area (Pa/m)");
+  s.Table("tensile_strength", &WeibullTables::tensile_strength, "grain bond tensile strength (Pa)");
+  s.Table("shear_strength", &WeibullTables::shear_strength, "grain bond shear strength (Pa)");
+}
+
 void LoadingOptions::Describe(core::Schema<LoadingOptions>& s) {
   s.Field("platen_velocity", &LoadingOptions::platen_velocity, "closing speed of the platens").Unit("m/s").Min(0);
   s.Field("strain_rate", &LoadingOptions::strain_rate, "instead of platen_velocity: closing speed over D (bdt) or L (uct)").Unit("1/s").Min(0);
@@ -71,6 +92,8 @@ void SceneConfig::Describe(core::Schema<SceneConfig>& s) {
   s.Table("specimen", &SceneConfig::specimen, "geometry and packing", true);
   s.Table("contact", &SceneConfig::contact, "particle contacts", true);
   s.Table("bond", &SceneConfig::bond, "parallel bonds", true);
+  s.Table("grains", &SceneConfig::grains, "heterogeneous rock: grains and cement");
+  s.Table("weibull", &SceneConfig::weibull, "Weibull laws of the grains' mean bond properties");
   s.Table("loading", &SceneConfig::loading, "platens and stop rule", true);
   s.Table("time", &SceneConfig::time, "time step");
   s.Table("measure", &SceneConfig::measure, "how the readings are taken");
@@ -95,6 +118,17 @@ void SceneConfig::Validate(core::TableChecker& check) const {
   }
   if (scene.kind == SceneKind::kUct && loading.jaws == Jaws::kCurved) {
     check.Fail("loading", "curved jaws on a cylinder", "loading.jaws = \"flat\" for scene.kind = \"uct\"");
+  }
+  if (grains.enabled) {
+    const char* axis[3] = {"x", "y", "z"};
+    for (int a = 0; a < 3; ++a) {
+      const auto k = static_cast<std::size_t>(a);
+      if (!(grains.r_min[k] > 0) || grains.r_max[k] < grains.r_min[k]) {
+        check.Fail("grains", fmt::format("grains.r_min[{}] = {} m and grains.r_max[{}] = {} m ({})", a, grains.r_min[k], a,
+                                         grains.r_max[k], axis[a]),
+                   "0 < r_min <= r_max on each axis");
+      }
+    }
   }
   if (specimen.diameter < 4 * r) {
     check.Fail("specimen", fmt::format("specimen.diameter = {} m holds fewer than 2 particles across", specimen.diameter),

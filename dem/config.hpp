@@ -11,6 +11,7 @@ namespace rocklab::dem {
 
 enum class SceneKind { kBdt, kUct };
 enum class Jaws { kFlat, kCurved };
+enum class GrainOrientation { kAligned, kRandom };
 
 struct SceneOptions {
   SceneKind kind = SceneKind::kBdt;  // bdt: disc loaded across a diameter; uct: cylinder along its axis
@@ -50,6 +51,30 @@ struct BondOptions {
   static void Describe(core::Schema<BondOptions>& s);
 };
 
+// The thesis' heterogeneous rock (dem/grains.hpp): grains drawn as random ellipsoids, their
+// bond properties from the [weibull.*] laws, the cement between them (4.9).
+struct GrainOptions {
+  bool enabled = false;
+  std::array<double, 3> r_min{};  // m, the ellipsoid radii R_x, R_y, R_z ~ U(r_min, r_max) (4.8)
+  std::array<double, 3> r_max{};
+  GrainOrientation orientation = GrainOrientation::kAligned;
+  double spread = 0.1;            // a grain bond's properties within +-spread of its grain's mean
+  double cement_factor = 0.5;     // C_f: cement strengths over the cementing grain's mean
+  static void Describe(core::Schema<GrainOptions>& s);
+};
+
+// One micro-parameter's Weibull law (4.7); scale 0: the [bond] table's value.
+struct WeibullOptions {
+  double scale = 0.0;
+  double shape = 1e6;
+  static void Describe(core::Schema<WeibullOptions>& s);
+};
+
+struct WeibullTables {
+  WeibullOptions normal_stiffness, shear_stiffness, tensile_strength, shear_strength;
+  static void Describe(core::Schema<WeibullTables>& s);
+};
+
 struct LoadingOptions {
   double platen_velocity = 0.0;   // m/s, closing speed of the two platens
   double strain_rate = 0.0;       // 1/s, instead: platen_velocity = strain_rate x (D or L)
@@ -87,6 +112,8 @@ struct SceneConfig {
   SpecimenOptions specimen;
   ContactOptions contact;
   BondOptions bond;
+  GrainOptions grains;
+  WeibullTables weibull;
   LoadingOptions loading;
   TimeOptions time;
   MeasureOptions measure;
@@ -101,6 +128,12 @@ template <>
 struct rocklab::core::EnumNames<rocklab::dem::Jaws> {
   static constexpr std::array<std::pair<rocklab::dem::Jaws, std::string_view>, 2> kValues{
       {{rocklab::dem::Jaws::kFlat, "flat"}, {rocklab::dem::Jaws::kCurved, "curved"}}};
+};
+
+template <>
+struct rocklab::core::EnumNames<rocklab::dem::GrainOrientation> {
+  static constexpr std::array<std::pair<rocklab::dem::GrainOrientation, std::string_view>, 2> kValues{
+      {{rocklab::dem::GrainOrientation::kAligned, "aligned"}, {rocklab::dem::GrainOrientation::kRandom, "random"}}};
 };
 
 template <>

@@ -15,7 +15,7 @@ namespace rocklab::dem {
 
 namespace {
 
-Particles BuildPacking(const SceneConfig& c, SceneResult& r) {
+Particles BuildPacking(const SceneConfig& c, double& porosity) {
   const bool disc = c.scene.kind == SceneKind::kBdt;
   const SpecimenOptions& s = c.specimen;
   if (s.packing == "hcp") {
@@ -40,7 +40,7 @@ Particles BuildPacking(const SceneConfig& c, SceneResult& r) {
   }
   PackingReport report;
   Particles p = RandomPacking(o, &report);
-  r.porosity = report.porosity;
+  porosity = report.porosity;
   return p;
 }
 
@@ -158,11 +158,29 @@ std::vector<double> BondDamage(const Engine& engine) {
   return lost;
 }
 
-SceneResult RunScene(const SceneConfig& c, core::Progress& progress, const SceneObserver& observe) {
+GrainLaws GrainLawsOf(const SceneConfig& c) {
+  const auto law = [](const WeibullOptions& w, double bond) { return WeibullLaw{w.scale > 0 ? w.scale : bond, w.shape}; };
+  return {law(c.weibull.normal_stiffness, c.bond.normal_stiffness), law(c.weibull.shear_stiffness, c.bond.shear_stiffness),
+          law(c.weibull.tensile_strength, c.bond.tensile_strength), law(c.weibull.shear_strength, c.bond.shear_strength)};
+}
+
+GrainSettings GrainSettingsOf(const SceneConfig& c) {
+  const GrainOptions& g = c.grains;
+  GrainSettings s;
+  s.r_min = {g.r_min[0], g.r_min[1], g.r_min[2]};
+  s.r_max = {g.r_max[0], g.r_max[1], g.r_max[2]};
+  s.random_orientation = g.orientation == GrainOrientation::kRandom;
+  s.spread = g.spread;
+  s.cement_factor = g.cement_factor;
+  return s;
+}
+
+Specimen BuildSpecimen(const SceneConfig& c) {
   const bool disc = c.scene.kind == SceneKind::kBdt;
   const SpecimenOptions& s = c.specimen;
-  SceneResult r;
-  Particles particles = BuildPacking(c, r);
+  Specimen sp;
+  sp.particles = BuildPacking(c, sp.porosity);
+  Particles& particles = sp.particles;
   if (particles.size() == 0) {
     throw core::InputError(core::Error{core::Location{{}, 0, 0, "specimen"},
                                        "no sphere of particle_radius fits in the specimen",
@@ -170,16 +188,42 @@ SceneResult RunScene(const SceneConfig& c, core::Progress& progress, const Scene
   }
   BondProperties bp{c.bond.normal_stiffness, c.bond.shear_stiffness, c.bond.tensile_strength, c.bond.shear_strength,
                     c.bond.radius_multiplier};
-  std::vector<Bond> bonds = BondNeighbours(particles, bp, c.bond.interlocking_range);
-  if (s.packing != "hcp") r.floaters_removed = RemoveFloaters(particles, bonds);
-  const double gauge = disc ? s.diameter : s.length;
-  const double area = disc ? std::numbers::pi * s.diameter * s.thickness / 2.0 : std::numbers::pi * s.diameter * s.diameter / 4.0;
+  sp.bonds = BondNeighbours(particles, bp, c.bond.interlocking_range);
+  if (s.packing != "hcp") sp.floaters_removed = RemoveFloaters(particles, sp.bonds);
   if (s.packing == "hcp") {
     double solid = 0;
     for (const double rad : particles.radius) solid += 4.0 / 3.0 * std::numbers::pi * rad * rad * rad;
     const double volume = std::numbers::pi * s.diameter * s.diameter / 4 * (disc ? s.thickness : s.length);
-    r.porosity = 1 - solid / volume;
+    sp.porosity = 1 - solid / volume;
   }
+  if (c.grains.enabled) {
+    GrainSettings settings = GrainSettingsOf(c);
+    double rmax = 0;
+    for (const double rad : particles.radius) rmax = std::max(rmax, rad);
+    settings.one_layer = disc && s.thickness <= 2 * rmax * (1 + 1e-9);
+    const core::Rng root(s.seed);
+    sp.grains = DrawGrains(particles, settings, GrainLawsOf(c), root);
+    BondGrains(*sp.grains, particles, sp.bonds, settings, root);
+  }
+  return sp;
+}
+
+SceneResult RunScene(const SceneConfig& c, core::Progress& progress, const SceneObserver& observe) {
+  const bool disc = c.scene.kind == SceneKind::kBdt;
+  const SpecimenOptions& s = c.specimen;
+  SceneResult r;
+  Specimen sp = BuildSpecimen(c);
+  Particles& particles = sp.particles;
+  std::vector<Bond>& bonds = sp.bonds;
+  r.floaters_removed = sp.floaters_removed;
+  r.porosity = sp.porosity;
+  if (sp.grains) {
+    r.grains = sp.grains->grains.size();
+    r.grain_bonds = sp.grains->grain_bonds;
+    r.cement_bonds = sp.grains->cement_bonds;
+  }
+  const double gauge = disc ? s.diameter : s.length;
+  const double area = disc ? std::numbers::pi * s.diameter * s.thickness / 2.0 : std::numbers::pi * s.diameter * s.diameter / 4.0;
   ContactProperties cp{c.contact.normal_stiffness, c.contact.normal_stiffness / c.contact.stiffness_ratio, c.contact.friction,
                        c.contact.viscous_damping};
   EngineOptions eo;

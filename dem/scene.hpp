@@ -21,6 +21,7 @@
 #include "core/progress.hpp"
 #include "dem/config.hpp"
 #include "dem/engine.hpp"
+#include "dem/grains.hpp"
 
 namespace rocklab::dem {
 
@@ -36,6 +37,22 @@ struct HistoryRow {
   Energies energies;
 };
 
+// A scene's bonded packing before the test: the spheres, their bonds and, with [grains], the
+// grains (p.grain set, the bonds given their grain or cement properties).
+struct Specimen {
+  Particles particles;
+  std::vector<Bond> bonds;
+  std::optional<GrainMap> grains;
+  double porosity = 0;
+  std::size_t floaters_removed = 0;  // random packing: spheres left without a bond
+};
+
+Specimen BuildSpecimen(const SceneConfig& config);
+
+// The [weibull.*] laws with their scales resolved (0: the [bond] value).
+GrainLaws GrainLawsOf(const SceneConfig& config);
+GrainSettings GrainSettingsOf(const SceneConfig& config);
+
 struct SceneResult {
   std::vector<HistoryRow> history;
   std::vector<BreakEvent> breaks;
@@ -49,6 +66,7 @@ struct SceneResult {
   std::vector<std::string> notes;
   std::size_t particles = 0, bonds = 0;
   std::size_t floaters_removed = 0;  // random packing: spheres left without a bond
+  std::size_t grains = 0, grain_bonds = 0, cement_bonds = 0;  // with [grains]
   double porosity = 0;               // of the packing
   double contact_number = 0;         // bonds per sphere x 2
   std::uint64_t steps = 0;

@@ -22,9 +22,11 @@ void Vectors(std::string& out, const char* name, const std::vector<Vec3>& v) {
 
 }  // namespace
 
-std::string ParticlesVtu(const Particles& p, const std::vector<double>& damage) {
+std::string ParticlesVtu(const Particles& p, const std::vector<double>& damage,
+                         const std::vector<std::pair<std::string, std::vector<double>>>& fields) {
   const std::size_t n = p.size();
   ROCKLAB_CHECK(damage.size() == n, "damage array does not match the particles");
+  for (const auto& f : fields) ROCKLAB_CHECK(f.second.size() == n, "a particle field does not match the particles");
   std::string out;
   out.reserve(200 * n + 1024);
   out += "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n";
@@ -35,6 +37,9 @@ std::string ParticlesVtu(const Particles& p, const std::vector<double>& damage) 
   Vectors(out, "angular_velocity", p.angular_velocity);
   Scalars(out, "Int32", "grain", n, [&](std::size_t k) { return p.grain[k]; });
   Scalars(out, "Float64", "damage", n, [&](std::size_t k) { return fmt::format("{:.6g}", damage[k]); });
+  for (const auto& [name, values] : fields) {
+    Scalars(out, "Float64", name.c_str(), n, [&values](std::size_t k) { return fmt::format("{:.9g}", values[k]); });
+  }
   out += "</PointData>\n<Points>\n";
   Vectors(out, "position", p.position);
   out += "</Points>\n<Cells>\n";
