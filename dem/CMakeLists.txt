@@ -7,9 +7,11 @@ add_library(rocklab_dem
   parallel_bond.cpp
   particles.cpp
   scene.cpp
+  study.cpp
   vtk.cpp
 )
-target_link_libraries(rocklab_dem PUBLIC rocklab_core PRIVATE fmt::fmt OpenMP::OpenMP_CXX)
+# Ceres for the studies' Weibull fit (dem/study.hpp).
+target_link_libraries(rocklab_dem PUBLIC rocklab_core PRIVATE fmt::fmt OpenMP::OpenMP_CXX Ceres::ceres)
 rocklab_warnings(rocklab_dem)
 if(ROCKLAB_DEM_ARCH)
   # After the global -march (cmake/Arch.cmake), so this one wins.

@@ -131,6 +131,7 @@ add_executable(dem_tests
   dem/packing_test.cpp
   dem/extremes_test.cpp
   dem/grains_test.cpp
+  dem/study_test.cpp
   dem/scene_test.cpp
 )
 target_link_libraries(dem_tests PRIVATE rocklab_dem GTest::gtest_main fmt::fmt OpenMP::OpenMP_CXX)
