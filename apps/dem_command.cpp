@@ -1,9 +1,13 @@
 #include "apps/dem_command.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
-#include <optional>
 #include <iostream>
+#include <limits>
+#include <map>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -13,6 +17,7 @@
 #include "core/plot.hpp"
 #include "dem/config.hpp"
 #include "dem/scene.hpp"
+#include "dem/study.hpp"
 #include "dem/vtk.hpp"
 
 namespace rocklab::apps {
@@ -273,6 +278,185 @@ void RunGrains(const ConfigArgs& args, const AppContext& context) {
   }
 }
 
+nlohmann::json Stats(const std::vector<double>& v) {
+  double mean = 0, var = 0, lo = 1e300, hi = -1e300;
+  for (const double x : v) mean += x, lo = std::min(lo, x), hi = std::max(hi, x);
+  if (v.empty()) return nullptr;
+  mean /= static_cast<double>(v.size());
+  for (const double x : v) var += (x - mean) * (x - mean);
+  const double sd = v.size() > 1 ? std::sqrt(var / static_cast<double>(v.size() - 1)) : 0.0;
+  return {{"mean", mean}, {"std", sd}, {"min", lo}, {"max", hi}, {"count", v.size()}};
+}
+
+// The Weibull fit of some strengths, or null with the reason in `notes`.
+nlohmann::json Fit(const std::vector<double>& x, const std::string& what, std::vector<std::string>& notes) {
+  try {
+    const dem::WeibullFit f = dem::FitWeibull(x);
+    const auto finite = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+    return {{"modulus", finite(f.modulus)},
+            {"scale_Pa", f.scale},
+            {"modulus_interval", {finite(f.modulus_low), finite(f.modulus_high)}},
+            {"confidence", f.confidence},
+            {"samples", f.samples}};
+  } catch (const core::InputError& e) {
+    notes.push_back(fmt::format("no Weibull fit of the {}: {}", what, e.what()));
+    return nullptr;
+  }
+}
+
+// The Weibull probability plot of the strengths (ln(-ln(1 - F)) against ln sigma, F by the
+// median rank (i - 0.3) / (n + 0.4)) with the fitted line m (ln sigma - ln eta0).
+void WriteWeibullPlot(std::vector<double> x, const nlohmann::json& fit, const std::filesystem::path& png) {
+  std::sort(x.begin(), x.end());
+  core::PlotSeries points;
+  points.label = "realisations";
+  points.style = core::SeriesStyle::kPoints;
+  const double n = static_cast<double>(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double f = (static_cast<double>(i) + 0.7) / (n + 0.4);
+    points.x.push_back(x[i] * 1e-6);
+    points.y.push_back(std::log(-std::log1p(-f)));
+  }
+  core::LinePlot plot;
+  plot.title = "Weibull plot of the peak strengths";
+  plot.x_label = "peak stress (MPa)";
+  plot.y_label = "ln(-ln(1 - F))";
+  plot.log_x = true;
+  plot.x_range = std::pair{x.front() * 0.95e-6, x.back() * 1.05e-6};
+  plot.series.push_back(points);
+  if (!fit.is_null() && fit["modulus"].is_number()) {
+    const double m = fit["modulus"], eta = fit["scale_Pa"];
+    core::PlotSeries line;
+    line.label = fmt::format("fit: m = {:.3g}, eta0 = {:.4g} MPa", m, eta * 1e-6);
+    for (const double s : {x.front() * 0.95, x.back() * 1.05}) {
+      line.x.push_back(s * 1e-6);
+      line.y.push_back(m * (std::log(s) - std::log(eta)));
+    }
+    plot.series.push_back(line);
+  }
+  core::WriteLinePlot(plot, png);
+}
+
+void RunStudyCommand(const ConfigArgs& args, int realisations, int threads, const AppContext& context) {
+  const auto config = core::LoadConfig<dem::SceneConfig>(args.config);
+  if (realisations < 1) {
+    throw core::InputError(core::Error{core::Location{"--realisations", 0, 0, ""}, fmt::format("--realisations {}", realisations),
+                                       "at least 1 realisation"});
+  }
+  auto out = core::OutputFolder::Begin(args.out, context.force);
+  auto progress = context.MakeProgress();
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<dem::Realisation> runs = dem::RunStudy(config, realisations, threads, *progress);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const bool disc = config.scene.kind == dem::SceneKind::kBdt;
+  // realisations.csv, and the lists for the statistics.
+  const char* names[] = {"realisation", "seed", "ok", "peak_stress_Pa", "crack_damage_stress_Pa", "crack_damage_over_peak",
+                         "crack_start_1contact_2between_3centre", "crack_start_abs_y_over_R", "tortuosity", "main_crack_breaks",
+                         "broken_tension", "broken_shear", "broken_cement", "broken_grain", "steps", "wall_time_s"};
+  constexpr std::size_t kColumns = std::size(names);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<std::vector<double>> col(kColumns, std::vector<double>(runs.size(), nan));
+  std::vector<double> peaks, damages, ratios, tortuosity, cement_share;
+  std::map<std::string, int> starts{{"contact", 0}, {"between", 0}, {"centre", 0}, {"none", 0}};
+  nlohmann::json failed = nlohmann::json::array();
+  std::size_t tension_total = 0, shear_total = 0;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const dem::Realisation& r = runs[k];
+    col[0][k] = static_cast<double>(k);
+    col[1][k] = static_cast<double>(r.seed);
+    col[2][k] = r.ok ? 1 : 0;
+    col[15][k] = r.wall_time;
+    if (!r.ok) {
+      failed.push_back({{"realisation", k}, {"seed", r.seed}, {"reason", r.failure}});
+      continue;
+    }
+    const dem::SceneResult& s = r.result;
+    std::size_t tension = 0, shear = 0;
+    for (const dem::BreakEvent& e : s.breaks) (e.mode == dem::BreakMode::kTension ? tension : shear)++;
+    tension_total += tension;
+    shear_total += shear;
+    col[3][k] = s.peak_stress;
+    peaks.push_back(s.peak_stress);
+    if (s.crack_damage_stress) {
+      col[4][k] = *s.crack_damage_stress;
+      col[5][k] = *s.crack_damage_stress / s.peak_stress;
+      damages.push_back(*s.crack_damage_stress);
+      ratios.push_back(col[5][k]);
+    }
+    const char* start = "none";
+    switch (r.start) {
+      case dem::CrackStart::kContact: start = "contact", col[6][k] = 1; break;
+      case dem::CrackStart::kBetween: start = "between", col[6][k] = 2; break;
+      case dem::CrackStart::kCentre: start = "centre", col[6][k] = 3; break;
+      case dem::CrackStart::kNone: break;
+    }
+    ++starts[start];
+    if (s.crack_origin) col[7][k] = std::abs(s.crack_origin->y) / (0.5 * config.specimen.diameter);
+    col[8][k] = r.crack.tortuosity;
+    if (std::isfinite(r.crack.tortuosity)) tortuosity.push_back(r.crack.tortuosity);
+    col[9][k] = static_cast<double>(r.crack.breaks);
+    col[10][k] = static_cast<double>(tension);
+    col[11][k] = static_cast<double>(shear);
+    col[12][k] = static_cast<double>(r.broken_cement);
+    col[13][k] = static_cast<double>(r.broken_grain);
+    if (!s.breaks.empty() && s.grains > 0) cement_share.push_back(static_cast<double>(r.broken_cement) / static_cast<double>(s.breaks.size()));
+    col[14][k] = static_cast<double>(s.steps);
+  }
+  std::vector<core::CsvOutColumn> columns;
+  for (std::size_t c = 0; c < kColumns; ++c) columns.push_back({names[c], col[c]});
+  core::WriteCsv(out.File("realisations.csv"), columns);
+  if (peaks.empty()) {
+    throw core::RuntimeFailure(fmt::format("all {} realisations failed; the first: {}", runs.size(), runs[0].failure));
+  }
+  // The crack paths: each realisation's last state, its particles coloured by lost bonds.
+  std::filesystem::create_directories(out.File("cracks"));
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const dem::Realisation& r = runs[k];
+    if (!r.ok || r.positions.empty()) continue;
+    dem::Particles p;
+    for (std::size_t q = 0; q < r.positions.size(); ++q) p.Add(r.positions[q], r.radii[q], 1.0);
+    core::ParticleMap m = Section(p, r.damage);
+    m.title = fmt::format("seed {}: peak {:.3g} MPa, tortuosity {:.3g}", r.seed, r.result.peak_stress * 1e-6, r.crack.tortuosity);
+    m.label = "lost bonds";
+    m.width_px = 500;
+    core::WriteParticleMap(m, out.File("cracks") / fmt::format("realisation_{:03d}.png", k));
+  }
+  std::vector<std::string> notes;
+  const nlohmann::json peak_fit = Fit(peaks, "peak stresses", notes);
+  const double ok = static_cast<double>(peaks.size());
+  nlohmann::json start_fraction = nlohmann::json::object();
+  for (const auto& [name, n] : starts) start_fraction[name] = n / ok;
+  nlohmann::json results = {{"realisations", runs.size()},
+                            {"succeeded", peaks.size()},
+                            {"failed", failed},
+                            {"peak_stress_Pa", Stats(peaks)},
+                            {"peak_stress_weibull", peak_fit},
+                            {"crack_damage_stress_Pa", Stats(damages)},
+                            {"crack_damage_weibull", Fit(damages, "crack-damage stresses", notes)},
+                            {"crack_damage_over_peak", Stats(ratios)},
+                            {"crack_start_fraction", disc ? start_fraction : nlohmann::json(nullptr)},
+                            {"tortuosity", Stats(tortuosity)},
+                            {"broken_cement_fraction", Stats(cement_share)},
+                            {"broken_bonds_tension", tension_total},
+                            {"broken_bonds_shear", shear_total},
+                            {"wall_time_s", wall},
+                            {"notes", notes}};
+  if (peaks.size() >= 3) WriteWeibullPlot(peaks, peak_fit, out.File("weibull.png"));
+  core::WriteSummary(out, "dem study", results, core::ConfigToJson(config));
+  out.Commit();
+  if (!context.quiet) {
+    const nlohmann::json& ps = results["peak_stress_Pa"];
+    std::cout << fmt::format("{} of {} realisations ran: peak stress {:.4g} +- {:.3g} MPa", peaks.size(), runs.size(),
+                             ps["mean"].get<double>() * 1e-6, ps["std"].get<double>() * 1e-6);
+    if (!peak_fit.is_null() && peak_fit["modulus"].is_number()) {
+      std::cout << fmt::format(", Weibull modulus {:.3g} ({:.3g}-{:.3g})", peak_fit["modulus"].get<double>(),
+                               peak_fit["modulus_interval"][0].get<double>(), peak_fit["modulus_interval"][1].get<double>());
+    }
+    if (disc) std::cout << fmt::format("; first macro crack at the loading contacts in {} of them", starts["contact"]);
+    std::cout << "\nresults in " << out.final_path().string() << '\n';
+  }
+}
+
 }  // namespace
 
 void RegisterDem(CLI::App& app, AppContext& context) {
@@ -282,6 +466,13 @@ void RegisterDem(CLI::App& app, AppContext& context) {
                    [&context](const ConfigArgs& args) { RunDem(args, context); });
   AddConfigCommand(*dem, "grains", "Draw a scene's grains (no test): grain map, sizes, shapes", "scene file (TOML)",
                    [&context](const ConfigArgs& args) { RunGrains(args, context); });
+  static int realisations = 10, threads = 0;
+  CLI::App* study = AddConfigCommand(*dem, "study", "Run a scene over N seeds: strength scatter, Weibull modulus, crack paths",
+                                     "scene file (TOML)", [&context](const ConfigArgs& args) {
+                                       RunStudyCommand(args, realisations, threads, context);
+                                     });
+  study->add_option("--realisations,-n", realisations, "number of seeds (specimen.seed, seed + 1, ...)")->capture_default_str();
+  study->add_option("--threads", threads, "runs at a time (0: one per core)")->capture_default_str();
 }
 
 }  // namespace rocklab::apps
