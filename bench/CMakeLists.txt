@@ -27,3 +27,7 @@ rocklab_warnings(dem_bench)
 add_executable(dem_trade dem_trade.cpp)
 target_link_libraries(dem_trade PRIVATE rocklab_dem fmt::fmt OpenMP::OpenMP_CXX)
 rocklab_warnings(dem_trade)
+
+add_executable(grain_bench grain_bench.cpp)
+target_link_libraries(grain_bench PRIVATE rocklab_dem benchmark::benchmark OpenMP::OpenMP_CXX)
+rocklab_warnings(grain_bench)

@@ -4,6 +4,7 @@
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include <fmt/format.h>
 
@@ -127,6 +128,22 @@ Engine::Engine(Particles particles, std::vector<Bond> bonds, const ContactProper
   for (const Contact& c : contacts_) energy_.contact += overlap_energy(c.i, c.j);
   for (std::size_t b = 0; b < bonds_.count; ++b) energy_.contact += overlap_energy(bonds_.i[b], bonds_.j[b]);
   initial_ = energy_.kinetic + energy_.bond + energy_.contact;
+  // What round-off alone can store: every pair's springs stretched by a few ulps of the
+  // specimen's coordinates (at rest, the forces are nothing but that), so that a still assembly
+  // does not read as a growing one.
+  Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+  for (const Vec3& x : p_.position) {
+    lo = {std::min(lo.x, x.x), std::min(lo.y, x.y), std::min(lo.z, x.z)};
+    hi = {std::max(hi.x, x.x), std::max(hi.y, x.y), std::max(hi.z, x.z)};
+  }
+  double stiffest = std::max(contact_props_.normal_stiffness, contact_props_.shear_stiffness);
+  for (std::size_t b = 0; b < bonds_.count; ++b) {
+    const double area = std::numbers::pi * double(bonds_.radius[b]) * bonds_.radius[b];
+    stiffest = std::max(stiffest, std::max(double(bonds_.kn[b]), double(bonds_.ks[b])) * area);
+  }
+  const double reach = std::max({std::abs(lo.x), std::abs(lo.y), std::abs(lo.z), std::abs(hi.x), std::abs(hi.y), std::abs(hi.z)});
+  const double ulps = p_.size() > 0 ? 16 * std::numeric_limits<double>::epsilon() * reach : 0.0;
+  round_off_ = static_cast<double>(bonds_.count + contacts_.size() + p_.size()) * stiffest * ulps * ulps;
 }
 
 double Engine::CriticalTimeStep() const {
@@ -435,7 +452,7 @@ void Engine::CheckEnergy() {
   energy_.bond = BondEnergy();
   const double budget = initial_ + std::max(0.0, energy_.boundary);
   const double held = energy_.kinetic + energy_.bond + energy_.contact;
-  if (held > 2.0 * budget + 1e-30 && held > 1e-300) {
+  if (held > 2.0 * budget + round_off_ && held > 1e-300) {
     throw core::NumericalError(fmt::format(
         "DEM energy grows at step {} (t = {:.6g} s): {:.4g} J held against {:.4g} J available; the time step {:.4g} s "
         "(critical {:.4g} s) is not stable for this assembly",

@@ -161,6 +161,7 @@ class Engine {
   std::uint64_t steps_ = 0;
   Energies energy_;
   double initial_ = 0.0;  // energy at the start
+  double round_off_ = 0.0;  // J, energy the springs can hold from round-off alone
   std::vector<BreakEvent> breaks_;
 };
 

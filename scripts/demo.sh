@@ -39,6 +39,10 @@ echo
 echo "== DEM: a random disc between curved jaws, a compression cylinder (data_synthetic/dem/bdt_random, uct)"
 "$rocklab" --force dem run "$here/data_synthetic/dem/bdt_random/scene.toml" --out "$out/dem-bdt-random"
 "$rocklab" --force dem run "$here/data_synthetic/dem/uct/scene.toml" --out "$out/dem-uct"
+echo
+echo "== DEM, heterogeneous rock: Weibull grains and cement, their map and 6 seeds of the disc (data_synthetic/dem/bdt_grains)"
+"$rocklab" --force dem grains "$here/data_synthetic/dem/bdt_grains/scene.toml" --out "$out/dem-grains"
+"$rocklab" --force dem study "$here/data_synthetic/dem/bdt_grains/scene.toml" -n 6 --out "$out/dem-grain-study"
 
 if [ -d "$shared" ]; then
   echo
@@ -54,7 +58,8 @@ cat <<MSG
 Pictures: $out/reduced-cylinder/{signals,stress_strain_rate,stress_strain,forces}.png,
           $out/static-uct/stress_strain.png, $out/dic/eyy_frame_0005.png,
           $out/disc-dic/eyy_frame_000{6,7,9}.png (before, at and after the crack onset),
-          $out/dem-bdt-random/damage.png (the split disc; particles.pvd for ParaView)
-Not yet in rocklab (their issues are open): the DEM's grains and cement, the virtual SHPB,
-calibration (rocklab calibrate) and the joined pipeline (rocklab experiment).
+          $out/dem-bdt-random/damage.png (the split disc; particles.pvd for ParaView),
+          $out/dem-grains/grains.png (the grain map), $out/dem-grain-study/cracks/*.png and weibull.png
+Not yet in rocklab (their issues are open): the virtual SHPB, calibration (rocklab calibrate)
+and the joined pipeline (rocklab experiment).
 MSG

@@ -151,6 +151,18 @@ rocklab_cli_test(dem_two_speeds 2 "give one of loading.platen_velocity and loadi
                  --quiet dem run ${CMAKE_CURRENT_SOURCE_DIR}/dem/data/two_speeds.toml --out ${CMAKE_CURRENT_BINARY_DIR}/cli_work/dem_two)
 rocklab_cli_test(dem_too_dense 2 "specimen.porosity.*jamming"
                  --quiet dem run ${CMAKE_CURRENT_SOURCE_DIR}/dem/data/too_dense.toml --out ${CMAKE_CURRENT_BINARY_DIR}/cli_work/dem_dense)
+add_test(NAME dem.cli.grains_and_study
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DCASE=${PROJECT_SOURCE_DIR}/data_synthetic/dem/bdt_grains
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work/grains -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/dem_grains_round_trip.cmake)
+set_tests_properties(dem.cli.grains_and_study PROPERTIES LABELS regression)
+rocklab_cli_test(dem_bad_weibull 2 "weibull.tensile_strength.shape = 0: must be > 0"
+                 --quiet dem run ${CMAKE_CURRENT_SOURCE_DIR}/dem/data/bad_grains.toml --out ${CMAKE_CURRENT_BINARY_DIR}/cli_work/dem_bad_grains)
+rocklab_cli_test(dem_bad_grain_radii 2 "grains.r_min.1. = 0.002 m and grains.r_max.1. = 0.001 m .y."
+                 --quiet dem run ${CMAKE_CURRENT_SOURCE_DIR}/dem/data/bad_grain_radii.toml --out ${CMAKE_CURRENT_BINARY_DIR}/cli_work/dem_bad_radii)
+rocklab_cli_test(dem_no_grains 2 "grains.enabled is false"
+                 --quiet dem grains ${CMAKE_CURRENT_SOURCE_DIR}/dem/data/no_grains.toml --out ${CMAKE_CURRENT_BINARY_DIR}/cli_work/dem_no_grains)
+rocklab_cli_test(dem_study_no_runs 2 "realisations"
+                 --quiet dem study ${PROJECT_SOURCE_DIR}/data_synthetic/dem/bdt_grains/scene.toml -n 0 --out ${CMAKE_CURRENT_BINARY_DIR}/cli_work/dem_study0)
 add_test(NAME docs.config_keys.dem
          COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DKIND=dem
                  -DDOC=${PROJECT_SOURCE_DIR}/docs/dem.md -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/docs_keys.cmake)

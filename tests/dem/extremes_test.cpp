@@ -5,6 +5,7 @@
 #include <functional>
 
 #include "core/error.hpp"
+#include "dem/packing.hpp"
 #include "dem/scene.hpp"
 
 namespace rocklab::dem {
@@ -103,6 +104,25 @@ TEST(Extremes, OneParticle) {
   EXPECT_EQ(r.bonds, 0u);
   EXPECT_GT(r.peak_stress, 0.0);
   EXPECT_FALSE(r.stop_rule);  // nothing breaks: the run ends at max_strain
+}
+
+// A bonded lattice at rest, far from the origin (coordinates near 1 m, spheres of 0.25 mm): its
+// forces are round-off alone, and the energy they store (about 1e-25 J a bond) must not read as
+// a growing energy (the budget is zero); a kick of 1 mm/s is a real energy and runs as well.
+TEST(Extremes, StillAssemblyIsNotAnInstability) {
+  Particles p = HcpDisc(0.02, 0.0005, 0.25e-3, 2650);
+  for (Vec3& x : p.position) x += Vec3{1.0, -2.0, 0.0};
+  std::vector<Bond> bonds = BondNeighbours(p, BondProperties{3e13, 1.2e13, 10e6, 20e6, 1.0}, 0.01);
+  ASSERT_GT(bonds.size(), 3000u);
+  const ContactProperties contact{6e6, 2.4e6, 0.5, 0.0};
+  EngineOptions o;
+  o.local_damping = 0.0;
+  Engine still(p, bonds, contact, o);
+  EXPECT_NO_THROW(still.Run(200));
+  p.velocity[0] = {1e-3, 0, 0};
+  Engine kicked(p, bonds, contact, o);
+  EXPECT_NO_THROW(kicked.Run(200));
+  EXPECT_GT(kicked.energies().kinetic + kicked.energies().bond, 0.0);
 }
 
 }  // namespace
