@@ -25,6 +25,7 @@ add_subdirectory(core)
 add_subdirectory(shpb)
 add_subdirectory(dic)
 add_subdirectory(dem)
+add_subdirectory(calibrate)
 add_subdirectory(apps)
 
 if(ROCKLAB_BUILD_TESTS)

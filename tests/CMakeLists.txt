@@ -126,6 +126,13 @@ add_test(NAME dic.cli.round_trip.disc_crack
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/dic_crack_round_trip.cmake)
 set_tests_properties(dic.cli.round_trip.disc_crack PROPERTIES LABELS regression)
 
+add_executable(calibrate_tests
+  calibrate/calibrate_test.cpp
+)
+target_link_libraries(calibrate_tests PRIVATE rocklab_calibrate GTest::gtest_main fmt::fmt)
+rocklab_warnings(calibrate_tests)
+gtest_discover_tests(calibrate_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
 add_executable(dem_tests
   dem/bond_test.cpp
   dem/packing_test.cpp

@@ -1,0 +1,256 @@
+#include "calibrate/strategy.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include <fmt/format.h>
+#include <nlopt.hpp>
+
+#include "core/error.hpp"
+
+namespace rocklab::calibrate {
+
+namespace {
+
+class Runner {
+ public:
+  Runner(const std::vector<Parameter>& parameters, const std::vector<Target>& targets, Simulator& simulator,
+         const SearchOptions& o, const Journal* journal, core::Progress& progress)
+      : parameters_(parameters), targets_(targets), simulator_(simulator), o_(o), journal_(journal), progress_(progress),
+        start_(std::chrono::steady_clock::now()) {
+    if (journal_ != nullptr) {
+      for (Evaluation& e : journal_->Load()) done_[e.index] = std::move(e);
+    }
+    const int hardware = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    threads_ = o.threads > 0 ? o.threads : hardware;
+  }
+
+  bool Exhausted() const {
+    if (static_cast<int>(evaluations_.size()) >= o_.budget) return true;
+    return o_.time_budget > 0 && Elapsed() >= o_.time_budget;
+  }
+  std::string WhyExhausted() const {
+    return static_cast<int>(evaluations_.size()) >= o_.budget ? "budget" : "time budget";
+  }
+
+  // Evaluates the points (unit cube) at once, as many in parallel as there are threads; returns
+  // their objectives. Stops short (fewer results) when the budget runs out.
+  std::vector<double> Batch(const std::vector<std::vector<double>>& points, const std::string& stage) {
+    std::vector<Evaluation> batch;
+    for (const auto& u : points) {
+      if (static_cast<int>(evaluations_.size() + batch.size()) >= o_.budget) break;
+      Evaluation e;
+      e.index = evaluations_.size() + batch.size();
+      e.stage = stage;
+      e.unit = u;
+      for (std::size_t k = 0; k < parameters_.size(); ++k) e.values.push_back(parameters_[k].FromUnit(u[k]));
+      batch.push_back(std::move(e));
+    }
+    std::vector<std::size_t> todo;
+    for (std::size_t k = 0; k < batch.size(); ++k) {
+      const auto it = done_.find(batch[k].index);
+      if (it != done_.end() && it->second.unit == batch[k].unit) {
+        batch[k] = it->second;
+        ++reused_;
+        progress_.Advance();
+      } else {
+        todo.push_back(k);
+      }
+    }
+    const int workers = std::max(1, std::min<int>(threads_, static_cast<int>(todo.size())));
+    const int inner = std::max(1, threads_ / workers);
+    std::atomic<std::size_t> next{0};
+    std::mutex journal_mutex;
+    const auto work = [&]() {
+      omp_set_num_threads(inner);
+      for (std::size_t q = next++; q < todo.size(); q = next++) {
+        Evaluation& e = batch[todo[q]];
+        Run(e);
+        if (journal_ != nullptr) {
+          const std::lock_guard<std::mutex> lock(journal_mutex);
+          journal_->Append(e);
+        }
+        progress_.Advance();
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int w = 1; w < workers; ++w) pool.emplace_back(work);
+    work();
+    for (std::thread& t : pool) t.join();
+    std::vector<double> out;
+    for (Evaluation& e : batch) {
+      out.push_back(e.ok ? e.objective : Penalty());
+      evaluations_.push_back(std::move(e));
+    }
+    return out;
+  }
+
+  std::size_t Best() const {
+    std::size_t best = evaluations_.size();
+    for (std::size_t k = 0; k < evaluations_.size(); ++k) {
+      if (evaluations_[k].ok && (best == evaluations_.size() || evaluations_[k].objective < evaluations_[best].objective)) best = k;
+    }
+    return best;
+  }
+  std::vector<Evaluation>& evaluations() { return evaluations_; }
+  std::size_t reused() const { return reused_; }
+
+ private:
+  double Elapsed() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+
+  double Penalty() const {
+    double worst = 0;
+    bool any = false;
+    for (const Evaluation& e : evaluations_) {
+      if (e.ok) worst = std::max(worst, e.objective), any = true;
+    }
+    return any ? 10 * std::max(worst, 1.0) : 1e30;
+  }
+
+  void Run(Evaluation& e) {
+    const auto t0 = std::chrono::steady_clock::now();
+    try {
+      Overrides values;
+      for (std::size_t k = 0; k < parameters_.size(); ++k) values.emplace_back(parameters_[k].key, e.values[k]);
+      const std::vector<std::vector<double>> runs = simulator_.Run(values, o_.realisations, o_.seed);
+      for (std::size_t t = 0; t < targets_.size(); ++t) {
+        double sum = 0, sq = 0;
+        int n = 0;
+        for (const double v : runs[t]) {
+          if (!std::isfinite(v)) continue;
+          sum += v;
+          sq += v * v;
+          ++n;
+        }
+        if (n == 0) throw core::RuntimeFailure(fmt::format("no realisation gave {}", targets_[t].name));
+        const double mean = sum / n;
+        e.mean.push_back(mean);
+        e.spread.push_back(n > 1 ? std::sqrt(std::max(0.0, (sq - n * mean * mean) / (n - 1))) : 0.0);
+      }
+      Score(targets_, o_.realisations, e);
+      e.ok = true;
+    } catch (const std::exception& ex) {
+      e.ok = false;
+      e.failure = ex.what();
+      e.mean.assign(targets_.size(), std::numeric_limits<double>::quiet_NaN());
+      e.spread = e.mean;
+      e.objective = e.scatter = std::numeric_limits<double>::quiet_NaN();
+    }
+    e.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+
+  const std::vector<Parameter>& parameters_;
+  const std::vector<Target>& targets_;
+  Simulator& simulator_;
+  const SearchOptions& o_;
+  const Journal* journal_;
+  core::Progress& progress_;
+  std::chrono::steady_clock::time_point start_;
+  std::map<std::size_t, Evaluation> done_;
+  std::vector<Evaluation> evaluations_;
+  std::size_t reused_ = 0;
+  int threads_ = 1;
+};
+
+// NLopt on the true objective, one evaluation at a time, from `x0`; returns why it stopped. With
+// `noise_stop`, it stops once `patience` evaluations in a row have not improved the best
+// objective by more than the best point's scatter (what seed noise leaves in J there).
+std::string Local(Runner& runner, nlopt::algorithm algorithm, std::vector<double> x0, double step, const std::string& stage,
+                  bool noise_stop, int patience) {
+  const unsigned n = static_cast<unsigned>(x0.size());
+  nlopt::opt opt(algorithm, n);
+  opt.set_lower_bounds(std::vector<double>(n, 0.0));
+  opt.set_upper_bounds(std::vector<double>(n, 1.0));
+  opt.set_initial_step(std::vector<double>(n, step));
+  opt.set_xtol_abs(std::vector<double>(n, 1e-5));
+  struct Context {
+    Runner* runner;
+    const std::string* stage;
+    bool noise_stop;
+    int patience;
+    int stale = 0;
+    std::string why;
+  } c{&runner, &stage, noise_stop, patience, 0, {}};
+  opt.set_min_objective(
+      [](const std::vector<double>& x, std::vector<double>&, void* data) {
+        auto* ctx = static_cast<Context*>(data);
+        if (ctx->runner->Exhausted()) {
+          ctx->why = ctx->runner->WhyExhausted();
+          throw nlopt::forced_stop();
+        }
+        const std::size_t before = ctx->runner->Best();
+        const bool had = before < ctx->runner->evaluations().size();
+        const double best = had ? ctx->runner->evaluations()[before].objective : std::numeric_limits<double>::infinity();
+        const double scatter = had ? ctx->runner->evaluations()[before].scatter : 0.0;
+        const double f = ctx->runner->Batch({x}, *ctx->stage).at(0);
+        ctx->stale = f < best - scatter ? 0 : ctx->stale + 1;
+        if (ctx->noise_stop && ctx->stale >= ctx->patience) {
+          ctx->why = "converged (no gain above the objective's scatter)";
+          throw nlopt::forced_stop();
+        }
+        return f;
+      },
+      &c);
+  double f = 0;
+  try {
+    opt.optimize(x0, f);
+  } catch (const nlopt::forced_stop&) {
+  } catch (const std::runtime_error&) {
+    // NLopt's own failure (a roundoff-limited stop): the evaluations so far stand.
+  }
+  return c.why.empty() ? "converged (NLopt's tolerances)" : c.why;
+}
+
+}  // namespace
+
+SearchResult Search(const std::vector<Parameter>& parameters, const std::vector<Target>& targets, Simulator& simulator,
+                    const SearchOptions& o, const Journal* journal, core::Progress& progress) {
+  ROCKLAB_CHECK(!parameters.empty() && !targets.empty(), "a calibration needs parameters and targets");
+  const int n = static_cast<int>(parameters.size());
+  progress.Start("calibrate", static_cast<std::uint64_t>(o.budget));
+  Runner runner(parameters, targets, simulator, o, journal, progress);
+  SearchResult result;
+  switch (o.strategy) {
+    case Strategy::kStaged: {
+      const int points = o.design_points > 0 ? o.design_points : 2 * n + 1;
+      runner.Batch(LatinHypercube(points, n, core::Rng(o.seed).Stream("calibration design")), "design");
+      const std::size_t best = runner.Best();
+      if (runner.Exhausted() || best == runner.evaluations().size()) {
+        result.stopped_by = runner.Exhausted() ? runner.WhyExhausted() : "every design point failed";
+        break;
+      }
+      result.stopped_by = Local(runner, nlopt::LN_BOBYQA, runner.evaluations()[best].unit, 0.25, "local", true, 2 * n + 2);
+      break;
+    }
+    case Strategy::kBobyqa:
+      result.stopped_by = Local(runner, nlopt::LN_BOBYQA, std::vector<double>(static_cast<std::size_t>(n), 0.5), 0.25, "local", false, 0);
+      break;
+    case Strategy::kCrs2: {
+      result.stopped_by = Local(runner, nlopt::GN_CRS2_LM, std::vector<double>(static_cast<std::size_t>(n), 0.5), 0.25, "global", false, 0);
+      break;
+    }
+  }
+  progress.Finish();
+  result.evaluations = std::move(runner.evaluations());
+  result.reused = runner.reused();
+  result.best = 0;
+  for (std::size_t k = 0; k < result.evaluations.size(); ++k) {
+    const Evaluation& e = result.evaluations[k];
+    if (e.ok && (!result.evaluations[result.best].ok || e.objective < result.evaluations[result.best].objective)) result.best = k;
+  }
+  if (result.evaluations.empty() || !result.evaluations[result.best].ok) {
+    throw core::RuntimeFailure(fmt::format("no evaluation of the calibration succeeded ({} tried){}", result.evaluations.size(),
+                                           result.evaluations.empty() ? "" : ": " + result.evaluations[0].failure));
+  }
+  return result;
+}
+
+}  // namespace rocklab::calibrate

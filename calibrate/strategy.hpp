@@ -1,0 +1,49 @@
+// The calibration's search, in the unit cube of the parameters.
+//
+//   staged: a Latin hypercube of `design_points` (2 n + 1 by default) evaluated in parallel, then
+//           NLopt BOBYQA from the best of them on the true objective (initial trust radius a
+//           quarter of the cube), stopped when an iteration improves J by less than its scatter
+//           (the seed noise of J at the best point) or at the budget;
+//   bobyqa: BOBYQA from the centre of the cube (the plain peer);
+//   crs2:   NLopt's controlled random search with local mutation over the cube (a global peer).
+// A failed evaluation (a blow-up, a crash of the run) is recorded with its reason and given the
+// objective of the worst evaluation so far times 10 (1e30 before any), so the search moves on.
+// The budget counts evaluations, failed ones included; the time budget stops after the running
+// evaluations finish.
+//
+// Every evaluation gets its index when the strategy asks for it, in a deterministic order, and
+// goes to the journal when it finishes; a resumed calibration takes the journal's evaluation for
+// the same index and point instead of running it again, so it follows the same path and ends at
+// the same best point, with no evaluation repeated or lost.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "calibrate/problem.hpp"
+#include "core/progress.hpp"
+
+namespace rocklab::calibrate {
+
+struct SearchOptions {
+  Strategy strategy = Strategy::kStaged;
+  int budget = 60;
+  double time_budget = 0;   // s; 0: none
+  int design_points = 0;    // 0: 2 n + 1
+  int threads = 0;          // evaluations at a time; 0: the machine's
+  int realisations = 3;
+  std::uint64_t seed = 1;
+};
+
+struct SearchResult {
+  std::vector<Evaluation> evaluations;  // in index order
+  std::size_t best = 0;                 // index of the best successful evaluation
+  std::size_t reused = 0;               // taken from the journal
+  std::string stopped_by;               // budget, time budget, converged, design only
+};
+
+SearchResult Search(const std::vector<Parameter>& parameters, const std::vector<Target>& targets, Simulator& simulator,
+                    const SearchOptions& options, const Journal* journal, core::Progress& progress);
+
+}  // namespace rocklab::calibrate

@@ -1,0 +1,209 @@
+// The calibration problem and search (issue 7), against analytic simulators with known answers.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdio>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <toml++/toml.h>
+
+#include "calibrate/overrides.hpp"
+#include "calibrate/problem.hpp"
+#include "calibrate/strategy.hpp"
+#include "core/error.hpp"
+#include "core/progress.hpp"
+
+namespace rocklab::calibrate {
+namespace {
+
+std::filesystem::path Scratch(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("rocklab_calibrate_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  return dir / name;
+}
+
+TEST(Calibrate, ParametersMapTheUnitCube) {
+  const Parameter lin{"a", 2, 6, Scaling::kLinear}, log{"b", 1e6, 1e8, Scaling::kLog};
+  EXPECT_DOUBLE_EQ(lin.FromUnit(0.25), 3.0);
+  EXPECT_DOUBLE_EQ(lin.ToUnit(5.0), 0.75);
+  EXPECT_NEAR(log.FromUnit(0.5), 1e7, 1e-3);  // the geometric middle
+  EXPECT_NEAR(log.ToUnit(log.FromUnit(0.3)), 0.3, 1e-12);
+  EXPECT_DOUBLE_EQ(lin.FromUnit(1.5), 6.0);  // clamped to the bounds
+}
+
+TEST(Calibrate, OverridesSetAnyKey) {
+  const auto scene = Scratch("scene.toml");
+  std::ofstream(scene) << "[bond]\nnormal_stiffness = 1e13\ntensile_strength = 5e6\n";
+  const std::string text = OverrideScene(scene, {{"bond.tensile_strength", 8e6}, {"weibull.tensile_strength.shape", 3.5}});
+  const toml::table t = toml::parse(text);
+  EXPECT_DOUBLE_EQ(t["bond"]["tensile_strength"].value_or(0.0), 8e6);
+  EXPECT_DOUBLE_EQ(t["bond"]["normal_stiffness"].value_or(0.0), 1e13);  // untouched
+  EXPECT_DOUBLE_EQ(t["weibull"]["tensile_strength"]["shape"].value_or(0.0), 3.5);  // tables made
+  EXPECT_THROW(OverrideScene(scene, {{"bond.tensile_strength.x", 1.0}}), core::InputError);
+  EXPECT_THROW(OverrideScene(Scratch("missing.toml"), {{"a", 1.0}}), core::InputError);
+}
+
+// J = sum w r^2 and its scatter sqrt(sum (2 w r e)^2) + sum w e^2, e = sd / sqrt(R) / u.
+TEST(Calibrate, ObjectiveAndItsScatter) {
+  const std::vector<Target> targets{{"a", "peak_stress_Pa", {}, 10.0, 2.0, 1.0}, {"b", "peak_stress_Pa", {}, 1.0, 0.1, 2.0}};
+  Evaluation e;
+  e.mean = {12.0, 0.9};
+  e.spread = {1.0, 0.2};
+  Score(targets, 4, e);
+  EXPECT_DOUBLE_EQ(e.objective, 1.0 + 2.0 * 1.0);
+  const double e1 = 1.0 / 2 / 2, e2 = 0.2 / 2 / 0.1;
+  EXPECT_NEAR(e.scatter, std::sqrt(std::pow(2 * 1 * 1.0 * e1, 2) + std::pow(2 * 2 * -1.0 * e2, 2)) + e1 * e1 + 2 * e2 * e2, 1e-12);
+}
+
+// A Latin hypercube: in every dimension, one point in each of the n strata.
+TEST(Calibrate, LatinHypercubeFillsEveryStratum) {
+  const auto x = LatinHypercube(13, 4, core::Rng(3));
+  ASSERT_EQ(x.size(), 13u);
+  for (std::size_t d = 0; d < 4; ++d) {
+    std::vector<int> count(13, 0);
+    for (const auto& p : x) ++count[static_cast<std::size_t>(p[d] * 13)];
+    for (const int c : count) EXPECT_EQ(c, 1);
+  }
+}
+
+TEST(Calibrate, JournalRoundTripDropsATornLine) {
+  const auto path = Scratch("journal.jsonl");
+  std::filesystem::remove(path);
+  const Journal j(path);
+  Evaluation e;
+  e.index = 4;
+  e.stage = "design";
+  e.unit = {0.25, 0.5};
+  e.values = {3, 4};
+  e.ok = true;
+  e.mean = {1.5, std::nan("")};
+  e.spread = {0.1, 0.2};
+  e.objective = 2.5;
+  e.scatter = 0.1;
+  j.Append(e);
+  std::ofstream(path, std::ios::app) << "{\"index\": 5, \"sta";  // a kill mid-write
+  const std::vector<Evaluation> back = j.Load();
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_EQ(back[0].index, 4u);
+  EXPECT_EQ(back[0].unit, e.unit);
+  EXPECT_DOUBLE_EQ(back[0].objective, 2.5);
+  EXPECT_TRUE(std::isnan(back[0].mean[1]));
+}
+
+// A smooth model of three parameters with seed noise (1 % of each reading, the same for every
+// parameter vector: common random numbers): a "peak" a sqrt(b), a "modulus" 3 b + c, a "ratio"
+// c / (1 + a / 50); the targets are the model's own noise-free values at a known point.
+class Model final : public Simulator {
+ public:
+  std::atomic<int> runs{0};
+  double fail_below_a = 0;  // runs with a below this fail (a blow-up)
+  std::vector<std::vector<double>> Run(const Overrides& v, int realisations, std::uint64_t seed) override {
+    ++runs;
+    const double a = v[0].second, b = v[1].second, c = v[2].second;
+    if (a < fail_below_a) throw core::NumericalError("DEM energy grows (a stand-in)", core::NumericalContext{});
+    std::vector<std::vector<double>> out(3);
+    for (int r = 0; r < realisations; ++r) {
+      core::Rng rng(seed + static_cast<std::uint64_t>(r));
+      out[0].push_back(Peak(a, b) * (1 + 0.01 * rng.Normal()));
+      out[1].push_back(Modulus(b, c) * (1 + 0.01 * rng.Normal()));
+      out[2].push_back(Ratio(a, c) * (1 + 0.01 * rng.Normal()));
+    }
+    return out;
+  }
+  static double Peak(double a, double b) { return a * std::sqrt(b); }
+  static double Modulus(double b, double c) { return 3 * b + c; }
+  static double Ratio(double a, double c) { return c / (1 + a / 50); }
+};
+
+struct Case {
+  std::vector<Parameter> parameters{{"a", 5, 100, Scaling::kLog}, {"b", 1, 9, Scaling::kLinear}, {"c", 0.5, 4, Scaling::kLinear}};
+  std::vector<Target> targets;
+  Case() {
+    const double a = 30, b = 4, c = 2;  // the truth
+    targets = {{"peak", "peak_stress_Pa", {}, Model::Peak(a, b), 0.02 * Model::Peak(a, b), 1},
+               {"modulus", "youngs_modulus_Pa", {}, Model::Modulus(b, c), 0.02 * Model::Modulus(b, c), 1},
+               {"ratio", "crack_damage_over_peak", {}, Model::Ratio(a, c), 0.02 * Model::Ratio(a, c), 1}};
+  }
+};
+
+// Identifiability: the staged search recovers the known point's targets within their 2 %
+// uncertainty, and the parameters within 5 %, in at most 60 evaluations.
+TEST(Calibrate, StagedSearchRecoversKnownParameters) {
+  Case k;
+  Model model;
+  core::NullProgress progress;
+  SearchOptions o;
+  o.budget = 60;
+  o.realisations = 3;
+  const SearchResult r = Search(k.parameters, k.targets, model, o, nullptr, progress);
+  const Evaluation& best = r.evaluations[r.best];
+  std::printf("staged: %zu evaluations, best J = %.3g (scatter %.3g) at %zu, stopped by %s\n", r.evaluations.size(), best.objective,
+              best.scatter, r.best, r.stopped_by.c_str());
+  EXPECT_LE(r.evaluations.size(), 60u);
+  EXPECT_EQ(model.runs.load(), static_cast<int>(r.evaluations.size()));
+  for (std::size_t t = 0; t < 3; ++t) EXPECT_NEAR(best.mean[t], k.targets[t].value, k.targets[t].uncertainty) << k.targets[t].name;
+  EXPECT_NEAR(best.values[0] / 30, 1, 0.05);
+  EXPECT_NEAR(best.values[1] / 4, 1, 0.05);
+  EXPECT_NEAR(best.values[2] / 2, 1, 0.05);
+  EXPECT_EQ(r.evaluations[0].stage, "design");
+  EXPECT_EQ(r.evaluations.back().stage, "local");
+}
+
+// A run that fails is recorded with its reason and the search goes on.
+TEST(Calibrate, FailedRunsAreKeptAndSkipped) {
+  Case k;
+  Model model;
+  model.fail_below_a = 12;  // part of the design fails
+  core::NullProgress progress;
+  SearchOptions o;
+  o.budget = 40;
+  const SearchResult r = Search(k.parameters, k.targets, model, o, nullptr, progress);
+  int failed = 0;
+  for (const Evaluation& e : r.evaluations) {
+    if (!e.ok) {
+      ++failed;
+      EXPECT_NE(e.failure.find("energy grows"), std::string::npos);
+    }
+  }
+  EXPECT_GT(failed, 0);
+  EXPECT_TRUE(r.evaluations[r.best].ok);
+  EXPECT_NEAR(r.evaluations[r.best].values[0] / 30, 1, 0.1);
+  // Every run failing is an error that says so.
+  model.fail_below_a = 1e9;
+  EXPECT_THROW(Search(k.parameters, k.targets, model, o, nullptr, progress), core::RuntimeFailure);
+}
+
+// Resume: a calibration stopped after 17 evaluations (its journal holds them) and resumed with
+// the full budget ends at the same best point as an uninterrupted one, runs only the 43 it had
+// not run, and lists the same evaluations.
+TEST(Calibrate, ResumeEndsWhereAnUninterruptedRunEnds) {
+  Case k;
+  core::NullProgress progress;
+  SearchOptions o;
+  o.budget = 60;
+  Model whole;
+  const SearchResult full = Search(k.parameters, k.targets, whole, o, nullptr, progress);
+  const auto path = Scratch("resume.jsonl");
+  std::filesystem::remove(path);
+  const Journal journal(path);
+  Model first, second;
+  SearchOptions cut = o;
+  cut.budget = 17;
+  Search(k.parameters, k.targets, first, cut, &journal, progress);
+  ASSERT_EQ(journal.Load().size(), 17u);
+  const SearchResult resumed = Search(k.parameters, k.targets, second, o, &journal, progress);
+  EXPECT_EQ(resumed.reused, 17u);
+  EXPECT_EQ(second.runs.load(), static_cast<int>(full.evaluations.size()) - 17);
+  ASSERT_EQ(resumed.evaluations.size(), full.evaluations.size());
+  for (std::size_t q = 0; q < full.evaluations.size(); ++q) EXPECT_EQ(resumed.evaluations[q].unit, full.evaluations[q].unit);
+  EXPECT_EQ(resumed.best, full.best);
+  EXPECT_EQ(resumed.evaluations[resumed.best].values, full.evaluations[full.best].values);
+  EXPECT_EQ(journal.Load().size(), full.evaluations.size());
+}
+
+}  // namespace
+}  // namespace rocklab::calibrate
