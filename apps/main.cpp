@@ -8,11 +8,13 @@
 #include <fmt/format.h>
 
 #include "apps/app_context.hpp"
+#include "apps/calibrate_command.hpp"
 #include "apps/dem_command.hpp"
 #include "apps/dic_command.hpp"
 #include "apps/shpb_command.hpp"
 #include "core/error.hpp"
 #include "core/version.hpp"
+#include "calibrate/config.hpp"
 #include "dem/config.hpp"
 #include "dic/config.hpp"
 #include "dic/synth_config.hpp"
@@ -50,6 +52,7 @@ int main(int argc, char** argv) {
   rocklab::apps::RegisterStatic(app, context);
   rocklab::apps::RegisterDic(app, context);
   rocklab::apps::RegisterDem(app, context);
+  rocklab::apps::RegisterCalibrate(app, context);
   CLI::App* synth = app.add_subcommand("synth", "Ground-truth data: virtual tests with known answers");
   synth->require_subcommand(1)->fallthrough();
   rocklab::apps::RegisterSynthShpb(*synth, context);
@@ -57,9 +60,9 @@ int main(int argc, char** argv) {
   rocklab::apps::RegisterSynthSpeckle(*synth, context);
   std::string keys_of;
   CLI::App* keys = app.add_subcommand("config-keys", "Print the key table of a config file kind (as in docs/)");
-  keys->add_option("kind", keys_of, "shpb | synth-shpb | static | dic | synth-speckle | dem")
+  keys->add_option("kind", keys_of, "shpb | synth-shpb | static | dic | synth-speckle | dem | calibrate")
       ->required()
-      ->check(CLI::IsMember({"shpb", "synth-shpb", "static", "dic", "synth-speckle", "dem"}));
+      ->check(CLI::IsMember({"shpb", "synth-shpb", "static", "dic", "synth-speckle", "dem", "calibrate"}));
   keys->callback([&keys_of] {
     using rocklab::core::SchemaOf;
     namespace shpb = rocklab::shpb;
@@ -69,6 +72,7 @@ int main(int argc, char** argv) {
                   : keys_of == "dic"         ? SchemaOf<dic::DicConfig>().Markdown()
                   : keys_of == "synth-speckle" ? SchemaOf<dic::SpeckleSynthConfig>().Markdown()
                   : keys_of == "dem"         ? SchemaOf<rocklab::dem::SceneConfig>().Markdown()
+                  : keys_of == "calibrate"   ? SchemaOf<rocklab::calibrate::CalibrationConfig>().Markdown()
                                              : SchemaOf<shpb::SynthConfig>().Markdown());
   });
   app.footer("Exit codes: 0 ok, 2 bad input, 1 failure while running.");

@@ -6,3 +6,8 @@ add_library(rocklab_calibrate
 )
 target_link_libraries(rocklab_calibrate PUBLIC rocklab_core PRIVATE fmt::fmt NLopt::nlopt OpenMP::OpenMP_CXX)
 rocklab_warnings(rocklab_calibrate)
+
+# The DEM behind the Simulator interface: the only part of calibrate/ that sees dem/.
+add_library(rocklab_calibrate_dem dem_simulator.cpp)
+target_link_libraries(rocklab_calibrate_dem PUBLIC rocklab_calibrate PRIVATE rocklab_dem)
+rocklab_warnings(rocklab_calibrate_dem)

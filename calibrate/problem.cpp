@@ -32,20 +32,20 @@ std::vector<Parameter> ParametersOf(const CalibrationConfig& c) {
   return out;
 }
 
-std::vector<Target> TargetsOf(const CalibrationConfig& c, const std::filesystem::path& base_dir) {
+std::vector<Target> TargetsOf(const CalibrationConfig& c) {
   std::vector<Target> out;
   for (std::size_t k = 0; k < c.target.size(); ++k) {
     const TargetOptions& t = c.target[k];
     Target target;
     target.field = t.field;
-    target.scene = t.scene.is_absolute() ? t.scene : base_dir / t.scene;
+    target.scene = t.scene;
     target.name = t.name.empty() ? fmt::format("{}:{}", t.scene.stem().string(), t.field) : t.name;
     target.uncertainty = t.uncertainty;
     target.weight = t.weight;
     if (t.value) {
       target.value = *t.value;
     } else {
-      const std::filesystem::path path = t.summary.is_absolute() ? t.summary : base_dir / t.summary;
+      const std::filesystem::path& path = t.summary;
       const std::string field = t.summary_field.empty() ? t.field : t.summary_field;
       std::ifstream in(path);
       if (!in) {

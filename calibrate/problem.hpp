@@ -39,10 +39,10 @@ struct Target {
   double value = 0, uncertainty = 1, weight = 1;
 };
 
-// The problem of a config; targets read from summary files are resolved (InputError when the file
-// or its field is missing).
+// The problem of a config (its paths resolved against the config's folder when it was read);
+// targets read from summary files are resolved (InputError when the file or its field is missing).
 std::vector<Parameter> ParametersOf(const CalibrationConfig& c);
-std::vector<Target> TargetsOf(const CalibrationConfig& c, const std::filesystem::path& base_dir);
+std::vector<Target> TargetsOf(const CalibrationConfig& c);
 
 // Runs `realisations` seeds (seed, seed + 1, ...) of every target's scene with the parameter values
 // set, and returns per target the realisations' values (NaN where a run gave no reading). Throws

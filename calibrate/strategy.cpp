@@ -161,8 +161,9 @@ class Runner {
 };
 
 // NLopt on the true objective, one evaluation at a time, from `x0`; returns why it stopped. With
-// `noise_stop`, it stops once `patience` evaluations in a row have not improved the best
-// objective by more than the best point's scatter (what seed noise leaves in J there).
+// `noise_stop`, it stops once the best objective is within its own scatter (what seed noise
+// leaves in J there: no evaluation could tell a better point from it), or once `patience`
+// evaluations in a row have not improved it by 0.1 %.
 std::string Local(Runner& runner, nlopt::algorithm algorithm, std::vector<double> x0, double step, const std::string& stage,
                   bool noise_stop, int patience) {
   const unsigned n = static_cast<unsigned>(x0.size());
@@ -189,12 +190,18 @@ std::string Local(Runner& runner, nlopt::algorithm algorithm, std::vector<double
         const std::size_t before = ctx->runner->Best();
         const bool had = before < ctx->runner->evaluations().size();
         const double best = had ? ctx->runner->evaluations()[before].objective : std::numeric_limits<double>::infinity();
-        const double scatter = had ? ctx->runner->evaluations()[before].scatter : 0.0;
         const double f = ctx->runner->Batch({x}, *ctx->stage).at(0);
-        ctx->stale = f < best - scatter ? 0 : ctx->stale + 1;
-        if (ctx->noise_stop && ctx->stale >= ctx->patience) {
-          ctx->why = "converged (no gain above the objective's scatter)";
-          throw nlopt::forced_stop();
+        ctx->stale = f < best - 1e-3 * std::abs(best) ? 0 : ctx->stale + 1;
+        if (ctx->noise_stop) {
+          const calibrate::Evaluation& now = ctx->runner->evaluations()[ctx->runner->Best()];
+          if (now.objective <= now.scatter) {
+            ctx->why = "converged (the objective is within its scatter)";
+            throw nlopt::forced_stop();
+          }
+          if (ctx->stale >= ctx->patience) {
+            ctx->why = "converged (no gain in the last evaluations)";
+            throw nlopt::forced_stop();
+          }
         }
         return f;
       },
@@ -227,7 +234,7 @@ SearchResult Search(const std::vector<Parameter>& parameters, const std::vector<
         result.stopped_by = runner.Exhausted() ? runner.WhyExhausted() : "every design point failed";
         break;
       }
-      result.stopped_by = Local(runner, nlopt::LN_BOBYQA, runner.evaluations()[best].unit, 0.25, "local", true, 2 * n + 2);
+      result.stopped_by = Local(runner, nlopt::LN_BOBYQA, runner.evaluations()[best].unit, 0.25, "local", true, 3 * (n + 1));
       break;
     }
     case Strategy::kBobyqa:

@@ -2,8 +2,9 @@
 //
 //   staged: a Latin hypercube of `design_points` (2 n + 1 by default) evaluated in parallel, then
 //           NLopt BOBYQA from the best of them on the true objective (initial trust radius a
-//           quarter of the cube), stopped when an iteration improves J by less than its scatter
-//           (the seed noise of J at the best point) or at the budget;
+//           quarter of the cube), stopped once the best J is within its scatter (the seed noise
+//           of J there: no evaluation could tell a better point), after 3 (n + 1) evaluations
+//           without a 0.1 % gain, or at the budget;
 //   bobyqa: BOBYQA from the centre of the cube (the plain peer);
 //   crs2:   NLopt's controlled random search with local mutation over the cube (a global peer).
 // A failed evaluation (a blow-up, a crash of the run) is recorded with its reason and given the

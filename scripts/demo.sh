@@ -43,6 +43,9 @@ echo
 echo "== DEM, heterogeneous rock: Weibull grains and cement, their map and 6 seeds of the disc (data_synthetic/dem/bdt_grains)"
 "$rocklab" --force dem grains "$here/data_synthetic/dem/bdt_grains/scene.toml" --out "$out/dem-grains"
 "$rocklab" --force dem study "$here/data_synthetic/dem/bdt_grains/scene.toml" -n 6 --out "$out/dem-grain-study"
+echo
+echo "== calibration: two keys of a grain disc to readings it gave at known values (data_synthetic/calibrate/bdt)"
+"$rocklab" --force calibrate "$here/data_synthetic/calibrate/bdt/calibrate.toml" --out "$out/calibration"
 
 if [ -d "$shared" ]; then
   echo
@@ -59,7 +62,8 @@ Pictures: $out/reduced-cylinder/{signals,stress_strain_rate,stress_strain,forces
           $out/static-uct/stress_strain.png, $out/dic/eyy_frame_0005.png,
           $out/disc-dic/eyy_frame_000{6,7,9}.png (before, at and after the crack onset),
           $out/dem-bdt-random/damage.png (the split disc; particles.pvd for ParaView),
-          $out/dem-grains/grains.png (the grain map), $out/dem-grain-study/cracks/*.png and weibull.png
-Not yet in rocklab (their issues are open): the virtual SHPB, calibration (rocklab calibrate)
-and the joined pipeline (rocklab experiment).
+          $out/dem-grains/grains.png (the grain map), $out/dem-grain-study/cracks/*.png and weibull.png,
+          $out/calibration/{objective,targets}.png (best.toml: the calibrated scene)
+Not yet in rocklab (their issues are open): the virtual SHPB, the calibration's surrogate stage
+and MPI, and the joined pipeline (rocklab experiment).
 MSG

@@ -170,6 +170,18 @@ rocklab_cli_test(dem_no_grains 2 "grains.enabled is false"
                  --quiet dem grains ${CMAKE_CURRENT_SOURCE_DIR}/dem/data/no_grains.toml --out ${CMAKE_CURRENT_BINARY_DIR}/cli_work/dem_no_grains)
 rocklab_cli_test(dem_study_no_runs 2 "realisations"
                  --quiet dem study ${PROJECT_SOURCE_DIR}/data_synthetic/dem/bdt_grains/scene.toml -n 0 --out ${CMAKE_CURRENT_BINARY_DIR}/cli_work/dem_study0)
+add_test(NAME calibrate.cli.identifiability_and_resume
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DCASE=${PROJECT_SOURCE_DIR}/data_synthetic/calibrate/bdt
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work/calibrate -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/calibrate_round_trip.cmake)
+set_tests_properties(calibrate.cli.identifiability_and_resume PROPERTIES LABELS regression)
+rocklab_cli_test(calibrate_bad_key 2 "unknown key 'cement_facter' in .grains.; did you mean 'cement_factor'"
+                 --quiet calibrate ${CMAKE_CURRENT_SOURCE_DIR}/calibrate/data/bad_key.toml --out ${CMAKE_CURRENT_BINARY_DIR}/cli_work/cal_bad)
+rocklab_cli_test(calibrate_not_a_folder 2 "not a calibration folder"
+                 --quiet calibrate --resume ${CMAKE_CURRENT_SOURCE_DIR}/calibrate)
+add_test(NAME docs.config_keys.calibrate
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DKIND=calibrate
+                 -DDOC=${PROJECT_SOURCE_DIR}/docs/calibrate.md -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/docs_keys.cmake)
+set_tests_properties(docs.config_keys.calibrate PROPERTIES LABELS unit)
 add_test(NAME docs.config_keys.dem
          COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DKIND=dem
                  -DDOC=${PROJECT_SOURCE_DIR}/docs/dem.md -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/docs_keys.cmake)

@@ -1,0 +1,267 @@
+#include "apps/calibrate_command.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "calibrate/config.hpp"
+#include "calibrate/dem_simulator.hpp"
+#include "calibrate/problem.hpp"
+#include "calibrate/strategy.hpp"
+#include "core/atomic_file.hpp"
+#include "core/csv.hpp"
+#include "core/error.hpp"
+#include "core/output_folder.hpp"
+#include "core/plot.hpp"
+
+namespace rocklab::apps {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string ReadText(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// The calibration folder: written in place (not staged), because its journal must outlive a
+// kill; resume.json names the config and holds its text, so that a resume runs the same problem.
+struct Folder {
+  fs::path dir, config;
+  std::string config_text;
+};
+
+Folder Start(const std::string& config, const std::string& out, bool force) {
+  Folder f{fs::path(out), fs::absolute(config), {}};
+  if (!fs::exists(f.config)) {
+    throw core::InputError(core::Error{core::Location{config, 0, 0, {}}, "cannot open config file", "an existing file"});
+  }
+  if (fs::exists(f.dir)) {
+    if (!force) {
+      throw core::InputError(core::Error{core::Location{out, 0, 0, {}}, "the output folder exists",
+                                         "a new folder, --force to replace it, or --resume to continue it"});
+    }
+    fs::remove_all(f.dir);
+  }
+  f.config_text = ReadText(f.config);
+  fs::create_directories(f.dir);
+  core::WriteFileAtomic(f.dir / "resume.json",
+                        nlohmann::json{{"config", f.config.string()}, {"config_text", f.config_text}}.dump(2) + "\n");
+  return f;
+}
+
+Folder Resume(const std::string& dir) {
+  const fs::path marker = fs::path(dir) / "resume.json";
+  if (!fs::exists(marker)) {
+    throw core::InputError(core::Error{core::Location{dir, 0, 0, "--resume"}, "not a calibration folder (no resume.json)",
+                                       "the --out folder of an interrupted `rocklab calibrate`"});
+  }
+  const nlohmann::json j = nlohmann::json::parse(ReadText(marker));
+  Folder f{fs::path(dir), fs::path(j.at("config").get<std::string>()), j.at("config_text").get<std::string>()};
+  if (!fs::exists(f.config) || ReadText(f.config) != f.config_text) {
+    throw core::InputError(core::Error{core::Location{f.config.string(), 0, 0, "--resume"},
+                                       "the calibration config is gone or changed since the calibration started",
+                                       "the config as it was (its text is in resume.json)"});
+  }
+  return f;
+}
+
+void WriteHistory(const fs::path& path, const calibrate::SearchResult& r, const std::vector<calibrate::Parameter>& parameters,
+                  const std::vector<calibrate::Target>& targets) {
+  const std::size_t n = r.evaluations.size();
+  std::vector<std::string> names = {"evaluation", "stage_0design_1local_2global", "ok"};
+  for (const auto& p : parameters) names.push_back(p.key);
+  for (const auto& t : targets) {
+    names.push_back(t.name + "_mean");
+    names.push_back(t.name + "_spread");
+  }
+  for (const char* s : {"objective", "objective_scatter", "wall_time_s"}) names.emplace_back(s);
+  std::vector<std::vector<double>> col(names.size(), std::vector<double>(n));
+  for (std::size_t k = 0; k < n; ++k) {
+    const calibrate::Evaluation& e = r.evaluations[k];
+    std::vector<double> v = {static_cast<double>(e.index), e.stage == "design" ? 0.0 : (e.stage == "local" ? 1.0 : 2.0), e.ok ? 1.0 : 0.0};
+    for (const double x : e.values) v.push_back(x);
+    for (std::size_t t = 0; t < targets.size(); ++t) {
+      v.push_back(e.mean[t]);
+      v.push_back(e.spread[t]);
+    }
+    v.push_back(e.objective);
+    v.push_back(e.scatter);
+    v.push_back(e.wall_time);
+    for (std::size_t c = 0; c < names.size(); ++c) col[c][k] = v[c];
+  }
+  std::vector<core::CsvOutColumn> columns;
+  for (std::size_t c = 0; c < names.size(); ++c) columns.push_back({names[c], col[c]});
+  core::WriteCsv(path, columns);
+}
+
+void WritePlots(const fs::path& dir, const calibrate::SearchResult& r, const std::vector<calibrate::Target>& targets) {
+  core::LinePlot objective;
+  objective.title = "calibration objective";
+  objective.x_label = "evaluation";
+  objective.y_label = "J (sum of squared normalised misfits)";
+  objective.log_y = true;
+  core::PlotSeries each, best;
+  each.label = "each evaluation";
+  each.style = core::SeriesStyle::kPoints;
+  best.label = "best so far";
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const auto& e : r.evaluations) {
+    if (!e.ok) continue;
+    each.x.push_back(static_cast<double>(e.index));
+    each.y.push_back(std::max(e.objective, 1e-12));
+    lowest = std::min(lowest, e.objective);
+    best.x.push_back(static_cast<double>(e.index));
+    best.y.push_back(std::max(lowest, 1e-12));
+  }
+  objective.series = {each, best};
+  core::WriteLinePlot(objective, dir / "objective.png");
+  // Each target: achieved over measured, with the measurement's and the model's bands.
+  core::LinePlot achieved;
+  achieved.title = "targets: achieved (best point) against measured";
+  achieved.x_label = "target";
+  achieved.y_label = "value / measured";
+  core::PlotSeries measured, sim, hi, lo;
+  measured.label = "measured +- uncertainty";
+  measured.style = core::SeriesStyle::kLinesPoints;
+  sim.label = "achieved (mean of the realisations)";
+  sim.style = core::SeriesStyle::kPoints;
+  const calibrate::Evaluation& b = r.evaluations[r.best];
+  for (std::size_t t = 0; t < targets.size(); ++t) {
+    const double x = static_cast<double>(t + 1), v = targets[t].value;
+    measured.x.insert(measured.x.end(), {x, x, std::nan("")});
+    measured.y.insert(measured.y.end(), {1 - targets[t].uncertainty / v, 1 + targets[t].uncertainty / v, std::nan("")});
+    sim.x.push_back(x);
+    sim.y.push_back(b.mean[t] / v);
+  }
+  achieved.series = {measured, sim};
+  achieved.x_range = std::pair{0.5, static_cast<double>(targets.size()) + 0.5};
+  core::WriteLinePlot(achieved, dir / "targets.png");
+}
+
+void RunCalibration(const Folder& folder, const AppContext& context, bool resumed) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto doc = core::ConfigDocument::Parse(folder.config_text, folder.config.string(), folder.config.parent_path());
+  const auto config = core::ParseConfig<calibrate::CalibrationConfig>(doc);
+  const std::vector<calibrate::Parameter> parameters = calibrate::ParametersOf(config);
+  const std::vector<calibrate::Target> targets = calibrate::TargetsOf(config);
+  calibrate::DemSimulator simulator(targets, parameters);
+  calibrate::SearchOptions o;
+  o.strategy = config.calibration.strategy;
+  o.budget = config.calibration.budget;
+  o.time_budget = config.calibration.time_budget;
+  o.design_points = config.calibration.design_points;
+  o.threads = config.calibration.threads;
+  o.realisations = config.calibration.realisations;
+  o.seed = config.calibration.seed;
+  const calibrate::Journal journal(folder.dir / "journal.jsonl");
+  auto progress = context.MakeProgress();
+  const calibrate::SearchResult r = calibrate::Search(parameters, targets, simulator, o, &journal, *progress);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const calibrate::Evaluation& best = r.evaluations[r.best];
+  // best.toml: the first target's scene with the calibrated values; other scenes beside it.
+  calibrate::Overrides values;
+  for (std::size_t k = 0; k < parameters.size(); ++k) values.emplace_back(parameters[k].key, best.values[k]);
+  std::vector<fs::path> scenes;
+  for (const auto& t : targets) {
+    if (std::find(scenes.begin(), scenes.end(), t.scene) == scenes.end()) scenes.push_back(t.scene);
+  }
+  for (std::size_t s = 0; s < scenes.size(); ++s) {
+    const std::string name = s == 0 ? "best.toml" : fmt::format("best_{}.toml", scenes[s].stem().string());
+    core::WriteFileAtomic(folder.dir / name, fmt::format("# {} with the calibrated values of {} (rocklab calibrate)\n{}",
+                                                         scenes[s].string(), folder.config.string(),
+                                                         calibrate::CalibratedScene(scenes[s], values)));
+  }
+  WriteHistory(folder.dir / "history.csv", r, parameters, targets);
+  WritePlots(folder.dir, r, targets);
+  nlohmann::json best_parameters = nlohmann::json::object(), achieved = nlohmann::json::array();
+  for (std::size_t k = 0; k < parameters.size(); ++k) best_parameters[parameters[k].key] = best.values[k];
+  for (std::size_t t = 0; t < targets.size(); ++t) {
+    achieved.push_back({{"name", targets[t].name},
+                        {"scene", targets[t].scene.string()},
+                        {"field", targets[t].field},
+                        {"measured", targets[t].value},
+                        {"uncertainty", targets[t].uncertainty},
+                        {"achieved", best.mean[t]},
+                        {"achieved_spread", best.spread[t]},
+                        {"normalised_misfit", (best.mean[t] - targets[t].value) / targets[t].uncertainty}});
+  }
+  std::size_t failed = 0;
+  for (const auto& e : r.evaluations) failed += e.ok ? 0 : 1;
+  nlohmann::json failures = nlohmann::json::array();
+  for (const auto& e : r.evaluations) {
+    if (!e.ok) failures.push_back({{"evaluation", e.index}, {"reason", e.failure}});
+  }
+  const nlohmann::json results = {{"best_parameters", best_parameters},
+                                  {"best_evaluation", r.best},
+                                  {"objective", best.objective},
+                                  {"objective_scatter", best.scatter},
+                                  {"targets", achieved},
+                                  {"evaluations", r.evaluations.size()},
+                                  {"failed_evaluations", failures},
+                                  {"dem_runs", (r.evaluations.size() - r.reused) * scenes.size() *
+                                                   static_cast<std::size_t>(o.realisations)},
+                                  {"reused_from_journal", r.reused},
+                                  {"resumed", resumed},
+                                  {"stopped_by", r.stopped_by},
+                                  {"wall_time_s", wall}};
+  nlohmann::json summary = {{"command", "calibrate"}, {"results", results}, {"config", core::ConfigToJson(config)}};
+  core::WriteFileAtomic(folder.dir / "summary.json", summary.dump(2) + "\n");
+  if (!context.quiet) {
+    std::cout << fmt::format("{} evaluations ({} from the journal, {} failed), stopped by {}: J = {:.4g} (scatter {:.2g})\n",
+                             r.evaluations.size(), r.reused, failed, r.stopped_by, best.objective, best.scatter);
+    for (std::size_t k = 0; k < parameters.size(); ++k) std::cout << fmt::format("  {} = {:.6g}\n", parameters[k].key, best.values[k]);
+    for (const auto& a : achieved) {
+      std::cout << fmt::format("  {}: {:.5g} against {:.5g} +- {:.3g}\n", a["name"].get<std::string>(), a["achieved"].get<double>(),
+                               a["measured"].get<double>(), a["uncertainty"].get<double>());
+    }
+    std::cout << "results in " << folder.dir.string() << '\n';
+  }
+}
+
+}  // namespace
+
+void RegisterCalibrate(CLI::App& app, AppContext& context) {
+  struct Args {
+    std::string config, out, resume;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand("calibrate", "Tune DEM scene keys until the simulated readings match measured ones");
+  cmd->fallthrough();
+  cmd->add_option("config", args->config, "calibration config (TOML)");
+  cmd->add_option("--out", args->out, "calibration folder (its journal checkpoints every evaluation)");
+  cmd->add_option("--resume", args->resume, "continue the calibration in this folder after a crash or a kill");
+  cmd->callback([args, &context] {
+    if (!args->resume.empty()) {
+      if (!args->config.empty() || !args->out.empty()) {
+        throw core::InputError(core::Error{core::Location{"--resume", 0, 0, {}}, "--resume takes the folder alone",
+                                           "rocklab calibrate --resume DIR"});
+      }
+      RunCalibration(Resume(args->resume), context, true);
+      return;
+    }
+    if (args->config.empty() || args->out.empty()) {
+      throw core::InputError(core::Error{core::Location{"calibrate", 0, 0, {}}, "a config and --out are needed",
+                                         "rocklab calibrate CONFIG --out DIR, or --resume DIR"});
+    }
+    // The config, its targets and its scenes are read before the folder is made, so that a bad
+    // one leaves nothing.
+    const auto config = core::ParseConfig<calibrate::CalibrationConfig>(core::ConfigDocument::Load(args->config));
+    calibrate::DemSimulator check(calibrate::TargetsOf(config), calibrate::ParametersOf(config));
+    RunCalibration(Start(args->config, args->out, context.force), context, false);
+  });
+}
+
+}  // namespace rocklab::apps
