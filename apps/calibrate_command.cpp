@@ -81,7 +81,7 @@ Folder Resume(const std::string& dir) {
 void WriteHistory(const fs::path& path, const calibrate::SearchResult& r, const std::vector<calibrate::Parameter>& parameters,
                   const std::vector<calibrate::Target>& targets) {
   const std::size_t n = r.evaluations.size();
-  std::vector<std::string> names = {"evaluation", "stage_0design_1local_2global", "ok"};
+  std::vector<std::string> names = {"evaluation", "stage_0design_1surrogate_2local_3global", "ok"};
   for (const auto& p : parameters) names.push_back(p.key);
   for (const auto& t : targets) {
     names.push_back(t.name + "_mean");
@@ -91,7 +91,8 @@ void WriteHistory(const fs::path& path, const calibrate::SearchResult& r, const 
   std::vector<std::vector<double>> col(names.size(), std::vector<double>(n));
   for (std::size_t k = 0; k < n; ++k) {
     const calibrate::Evaluation& e = r.evaluations[k];
-    std::vector<double> v = {static_cast<double>(e.index), e.stage == "design" ? 0.0 : (e.stage == "local" ? 1.0 : 2.0), e.ok ? 1.0 : 0.0};
+    const double stage = e.stage == "design" ? 0 : e.stage == "surrogate" ? 1 : e.stage == "local" ? 2 : 3;
+    std::vector<double> v = {static_cast<double>(e.index), stage, e.ok ? 1.0 : 0.0};
     for (const double x : e.values) v.push_back(x);
     for (std::size_t t = 0; t < targets.size(); ++t) {
       v.push_back(e.mean[t]);
@@ -187,7 +188,23 @@ void RunCalibration(const Folder& folder, const AppContext& context, bool resume
   WriteHistory(folder.dir / "history.csv", r, parameters, targets);
   WritePlots(folder.dir, r, targets);
   nlohmann::json best_parameters = nlohmann::json::object(), achieved = nlohmann::json::array();
-  for (std::size_t k = 0; k < parameters.size(); ++k) best_parameters[parameters[k].key] = best.values[k];
+  nlohmann::json intervals = nlohmann::json::object(), sensitivities = nlohmann::json::object();
+  const auto finite = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  for (std::size_t k = 0; k < parameters.size(); ++k) {
+    best_parameters[parameters[k].key] = best.values[k];
+    if (r.uncertainty) {
+      intervals[parameters[k].key] = {{"sd", finite(r.uncertainty->sd[k])},
+                                      {"low", finite(r.uncertainty->low[k])},
+                                      {"high", finite(r.uncertainty->high[k])}};
+    }
+  }
+  if (r.uncertainty) {
+    for (std::size_t t = 0; t < targets.size(); ++t) {
+      nlohmann::json row = nlohmann::json::object();
+      for (std::size_t k = 0; k < parameters.size(); ++k) row[parameters[k].key] = finite(r.uncertainty->sensitivity[t][k]);
+      sensitivities[targets[t].name] = row;
+    }
+  }
   for (std::size_t t = 0; t < targets.size(); ++t) {
     achieved.push_back({{"name", targets[t].name},
                         {"scene", targets[t].scene.string()},
@@ -206,6 +223,8 @@ void RunCalibration(const Folder& folder, const AppContext& context, bool resume
   }
   const nlohmann::json results = {{"best_parameters", best_parameters},
                                   {"best_evaluation", r.best},
+                                  {"confidence_intervals_95", intervals},
+                                  {"sensitivities_dln_target_dln_parameter", sensitivities},
                                   {"objective", best.objective},
                                   {"objective_scatter", best.scatter},
                                   {"targets", achieved},

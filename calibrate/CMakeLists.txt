@@ -3,8 +3,9 @@ add_library(rocklab_calibrate
   overrides.cpp
   problem.cpp
   strategy.cpp
+  surrogate.cpp
 )
-target_link_libraries(rocklab_calibrate PUBLIC rocklab_core PRIVATE fmt::fmt NLopt::nlopt OpenMP::OpenMP_CXX)
+target_link_libraries(rocklab_calibrate PUBLIC rocklab_core PRIVATE fmt::fmt NLopt::nlopt Ceres::ceres Eigen3::Eigen OpenMP::OpenMP_CXX)
 rocklab_warnings(rocklab_calibrate)
 
 # The DEM behind the Simulator interface: the only part of calibrate/ that sees dem/.

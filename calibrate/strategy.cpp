@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 #include <nlopt.hpp>
 
+#include "calibrate/surrogate.hpp"
 #include "core/error.hpp"
 
 namespace rocklab::calibrate {
@@ -229,12 +230,44 @@ SearchResult Search(const std::vector<Parameter>& parameters, const std::vector<
     case Strategy::kStaged: {
       const int points = o.design_points > 0 ? o.design_points : 2 * n + 1;
       runner.Batch(LatinHypercube(points, n, core::Rng(o.seed).Stream("calibration design")), "design");
-      const std::size_t best = runner.Best();
-      if (runner.Exhausted() || best == runner.evaluations().size()) {
+      if (runner.Exhausted() || runner.Best() == runner.evaluations().size()) {
         result.stopped_by = runner.Exhausted() ? runner.WhyExhausted() : "every design point failed";
         break;
       }
-      result.stopped_by = Local(runner, nlopt::LN_BOBYQA, runner.evaluations()[best].unit, 0.25, "local", true, 3 * (n + 1));
+      // Stage 2: the response surface's minimum, evaluated and refitted, until two proposals in
+      // a row gain nothing, a proposal repeats a point, or the best J is within its scatter.
+      int stale = 0;
+      bool within = false;
+      while (!runner.Exhausted() && stale < 2) {
+        const Evaluation& best = runner.evaluations()[runner.Best()];
+        if (best.objective <= best.scatter) {
+          within = true;
+          break;
+        }
+        const Surrogate s = FitSurrogate(runner.evaluations(), targets, o.realisations);
+        const std::vector<double> x = MinimiseSurrogate(s, targets, best.unit);
+        bool repeat = false;
+        for (const Evaluation& e : runner.evaluations()) {
+          double d2 = 0;
+          for (std::size_t k = 0; k < x.size(); ++k) d2 += (x[k] - e.unit[k]) * (x[k] - e.unit[k]);
+          repeat = repeat || d2 < 1e-6;
+        }
+        if (repeat) break;
+        const double before = best.objective;
+        const double f = runner.Batch({x}, "surrogate").at(0);
+        stale = f < before - 1e-3 * before ? 0 : stale + 1;
+      }
+      if (within) {
+        result.stopped_by = "converged (the objective is within its scatter)";
+        break;
+      }
+      if (runner.Exhausted()) {
+        result.stopped_by = runner.WhyExhausted();
+        break;
+      }
+      // Stage 3: BOBYQA on the true objective from the best point, with a trust radius that the
+      // surrogate's work has already narrowed.
+      result.stopped_by = Local(runner, nlopt::LN_BOBYQA, runner.evaluations()[runner.Best()].unit, 0.1, "local", true, 3 * (n + 1));
       break;
     }
     case Strategy::kBobyqa:
@@ -256,6 +289,22 @@ SearchResult Search(const std::vector<Parameter>& parameters, const std::vector<
   if (result.evaluations.empty() || !result.evaluations[result.best].ok) {
     throw core::RuntimeFailure(fmt::format("no evaluation of the calibration succeeded ({} tried){}", result.evaluations.size(),
                                            result.evaluations.empty() ? "" : ": " + result.evaluations[0].failure));
+  }
+  // Confidence intervals and sensitivities from a response surface of every evaluation, fitted
+  // about the best point (the evaluations nearest it, enough for the full quadratic if there are).
+  std::vector<Evaluation> near;
+  for (const Evaluation& e : result.evaluations) {
+    if (e.ok) near.push_back(e);
+  }
+  if (near.size() >= 3) {
+    const std::vector<double>& b = result.evaluations[result.best].unit;
+    std::sort(near.begin(), near.end(), [&b](const Evaluation& x, const Evaluation& y) {
+      double dx = 0, dy = 0;
+      for (std::size_t k = 0; k < b.size(); ++k) dx += std::pow(x.unit[k] - b[k], 2), dy += std::pow(y.unit[k] - b[k], 2);
+      return dx < dy;
+    });
+    near.resize(std::min(near.size(), static_cast<std::size_t>(2 * Quadratic::Terms(n, true))));
+    result.uncertainty = UncertaintyAt(FitSurrogate(near, targets, o.realisations), targets, parameters, b);
   }
   return result;
 }

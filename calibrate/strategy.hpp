@@ -1,10 +1,12 @@
 // The calibration's search, in the unit cube of the parameters.
 //
-//   staged: a Latin hypercube of `design_points` (2 n + 1 by default) evaluated in parallel, then
-//           NLopt BOBYQA from the best of them on the true objective (initial trust radius a
-//           quarter of the cube), stopped once the best J is within its scatter (the seed noise
-//           of J there: no evaluation could tell a better point), after 3 (n + 1) evaluations
-//           without a 0.1 % gain, or at the budget;
+//   staged: (1) a Latin hypercube of `design_points` (2 n + 1 by default) evaluated in parallel;
+//           (2) the minimum of a response surface of every evaluation (calibrate/surrogate.hpp),
+//           evaluated and the surface refitted, until two proposals in a row gain nothing;
+//           (3) NLopt BOBYQA from the best point on the true objective (trust radius 0.1 of the
+//           cube). It stops once the best J is within its scatter (the seed noise of J there: no
+//           evaluation could tell a better point), after 3 (n + 1) local evaluations without a
+//           0.1 % gain, or at the budget;
 //   bobyqa: BOBYQA from the centre of the cube (the plain peer);
 //   crs2:   NLopt's controlled random search with local mutation over the cube (a global peer).
 // A failed evaluation (a blow-up, a crash of the run) is recorded with its reason and given the
@@ -19,10 +21,12 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "calibrate/problem.hpp"
+#include "calibrate/surrogate.hpp"
 #include "core/progress.hpp"
 
 namespace rocklab::calibrate {
@@ -42,6 +46,7 @@ struct SearchResult {
   std::size_t best = 0;                 // index of the best successful evaluation
   std::size_t reused = 0;               // taken from the journal
   std::string stopped_by;               // budget, time budget, converged, design only
+  std::optional<Uncertainty> uncertainty;  // from the response surface about the best point
 };
 
 SearchResult Search(const std::vector<Parameter>& parameters, const std::vector<Target>& targets, Simulator& simulator,

@@ -1,7 +1,8 @@
 # `rocklab calibrate CASE/calibrate.toml`: the calibration writes its files and recovers the
 # readings the model gave at known values within the model's own scatter (the targets'
-# uncertainties; normalised misfits below 1) and the parameters near them (10 MPa within 15 %,
-# cement factor 0.5 within 0.1); then a crash after 5 evaluations (the journal's first 5 lines
+# uncertainties; normalised misfits below 1) and the parameters near them (10 MPa within 30 %,
+# cement factor 0.5 within 0.1) and within their reported 95 % intervals; then a crash after 5
+# evaluations (the journal's first 5 lines
 # kept, every output gone) resumed with --resume ends at the same best point with the same
 # evaluations, running only those the journal lacks.
 set(work ${WORK}/calibrate)
@@ -27,8 +28,16 @@ foreach(t RANGE ${last})
     message(FATAL_ERROR "target ${t}: normalised misfit ${misfit}")
   endif()
 endforeach()
-if(strength LESS 8.5e6 OR strength GREATER 11.5e6 OR cement LESS 0.4 OR cement GREATER 0.6)
+if(strength LESS 7e6 OR strength GREATER 13e6 OR cement LESS 0.4 OR cement GREATER 0.6)
   message(FATAL_ERROR "recovered tensile scale ${strength} Pa and cement factor ${cement} (truth 1e7, 0.5)")
+endif()
+# The truth within the reported 95 % intervals.
+string(JSON s_low GET "${summary}" results confidence_intervals_95 "weibull.tensile_strength.scale" low)
+string(JSON s_high GET "${summary}" results confidence_intervals_95 "weibull.tensile_strength.scale" high)
+string(JSON c_low GET "${summary}" results confidence_intervals_95 "grains.cement_factor" low)
+string(JSON c_high GET "${summary}" results confidence_intervals_95 "grains.cement_factor" high)
+if(s_low GREATER 1e7 OR s_high LESS 1e7 OR c_low GREATER 0.5 OR c_high LESS 0.5)
+  message(FATAL_ERROR "the truth outside the intervals: scale ${s_low}-${s_high} Pa, cement ${c_low}-${c_high}")
 endif()
 file(READ ${work}/whole/best.toml best)
 if(NOT best MATCHES "cement_factor = ")

@@ -131,7 +131,8 @@ struct Case {
 };
 
 // Identifiability: the staged search recovers the known point's targets within their 2 %
-// uncertainty, and the parameters within 5 %, in at most 60 evaluations.
+// uncertainty, and the parameters within 5 % and within their reported 95 % intervals, in at
+// most 60 evaluations.
 TEST(Calibrate, StagedSearchRecoversKnownParameters) {
   Case k;
   Model model;
@@ -150,7 +151,14 @@ TEST(Calibrate, StagedSearchRecoversKnownParameters) {
   EXPECT_NEAR(best.values[1] / 4, 1, 0.05);
   EXPECT_NEAR(best.values[2] / 2, 1, 0.05);
   EXPECT_EQ(r.evaluations[0].stage, "design");
-  EXPECT_EQ(r.evaluations.back().stage, "local");
+  EXPECT_NE(r.evaluations.back().stage, "design");
+  // The truth lies within the reported 95 % intervals.
+  ASSERT_TRUE(r.uncertainty.has_value());
+  const double truth[3] = {30, 4, 2};
+  for (std::size_t q = 0; q < 3; ++q) {
+    EXPECT_LE(r.uncertainty->low[q], truth[q]) << q;
+    EXPECT_GE(r.uncertainty->high[q], truth[q]) << q;
+  }
 }
 
 // A run that fails is recorded with its reason and the search goes on.
@@ -177,8 +185,8 @@ TEST(Calibrate, FailedRunsAreKeptAndSkipped) {
   EXPECT_THROW(Search(k.parameters, k.targets, model, o, nullptr, progress), core::RuntimeFailure);
 }
 
-// Resume: a calibration stopped after 17 evaluations (its journal holds them) and resumed with
-// the full budget ends at the same best point as an uninterrupted one, runs only the 43 it had
+// Resume: a calibration stopped after 8 evaluations (its journal holds them) and resumed with
+// the full budget ends at the same best point as an uninterrupted one, runs only those it had
 // not run, and lists the same evaluations.
 TEST(Calibrate, ResumeEndsWhereAnUninterruptedRunEnds) {
   Case k;
@@ -192,12 +200,13 @@ TEST(Calibrate, ResumeEndsWhereAnUninterruptedRunEnds) {
   const Journal journal(path);
   Model first, second;
   SearchOptions cut = o;
-  cut.budget = 17;
+  cut.budget = 8;
   Search(k.parameters, k.targets, first, cut, &journal, progress);
-  ASSERT_EQ(journal.Load().size(), 17u);
+  ASSERT_EQ(journal.Load().size(), 8u);
   const SearchResult resumed = Search(k.parameters, k.targets, second, o, &journal, progress);
-  EXPECT_EQ(resumed.reused, 17u);
-  EXPECT_EQ(second.runs.load(), static_cast<int>(full.evaluations.size()) - 17);
+  EXPECT_GT(full.evaluations.size(), 9u);
+  EXPECT_EQ(resumed.reused, 8u);
+  EXPECT_EQ(second.runs.load(), static_cast<int>(full.evaluations.size()) - 8);
   ASSERT_EQ(resumed.evaluations.size(), full.evaluations.size());
   for (std::size_t q = 0; q < full.evaluations.size(); ++q) EXPECT_EQ(resumed.evaluations[q].unit, full.evaluations[q].unit);
   EXPECT_EQ(resumed.best, full.best);
