@@ -15,6 +15,7 @@
 
 #include "calibrate/config.hpp"
 #include "calibrate/dem_simulator.hpp"
+#include "calibrate/history.hpp"
 #include "calibrate/problem.hpp"
 #include "calibrate/strategy.hpp"
 #include "core/atomic_file.hpp"
@@ -186,6 +187,7 @@ void RunCalibration(const Folder& folder, const AppContext& context, bool resume
                                                          calibrate::CalibratedScene(scenes[s], values)));
   }
   WriteHistory(folder.dir / "history.csv", r, parameters, targets);
+  calibrate::WriteHistoryH5(folder.dir / "history.h5", r.evaluations, parameters, targets);
   WritePlots(folder.dir, r, targets);
   nlohmann::json best_parameters = nlohmann::json::object(), achieved = nlohmann::json::array();
   nlohmann::json intervals = nlohmann::json::object(), sensitivities = nlohmann::json::object();

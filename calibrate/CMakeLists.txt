@@ -1,5 +1,6 @@
 add_library(rocklab_calibrate
   config.cpp
+  history.cpp
   overrides.cpp
   problem.cpp
   strategy.cpp

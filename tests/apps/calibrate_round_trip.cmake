@@ -11,7 +11,7 @@ execute_process(COMMAND ${EXE} --quiet calibrate ${CASE}/calibrate.toml --out ${
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "calibrate failed: ${rc}")
 endif()
-foreach(f summary.json history.csv journal.jsonl best.toml objective.png targets.png resume.json)
+foreach(f summary.json history.csv history.h5 journal.jsonl best.toml objective.png targets.png resume.json)
   if(NOT EXISTS ${work}/whole/${f})
     message(FATAL_ERROR "missing ${f}")
   endif()

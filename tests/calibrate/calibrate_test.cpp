@@ -11,7 +11,9 @@
 
 #include <toml++/toml.h>
 
+#include "calibrate/history.hpp"
 #include "calibrate/overrides.hpp"
+#include "core/hdf5_io.hpp"
 #include "calibrate/problem.hpp"
 #include "calibrate/strategy.hpp"
 #include "core/error.hpp"
@@ -92,6 +94,29 @@ TEST(Calibrate, JournalRoundTripDropsATornLine) {
   EXPECT_EQ(back[0].unit, e.unit);
   EXPECT_DOUBLE_EQ(back[0].objective, 2.5);
   EXPECT_TRUE(std::isnan(back[0].mean[1]));
+}
+
+// history.h5 holds every evaluation as history.csv does, with the keys and names as columns.
+TEST(Calibrate, HistoryH5RoundTrip) {
+  const std::vector<Parameter> parameters{{"a", 1, 2, Scaling::kLinear}, {"b.c", 1, 10, Scaling::kLog}};
+  const std::vector<Target> targets{{"peak", "peak_stress_Pa", {}, 5e6, 1e5, 1}};
+  std::vector<Evaluation> ev(2);
+  ev[0].index = 0, ev[0].stage = "design", ev[0].ok = true, ev[0].values = {1.5, 3}, ev[0].mean = {4.9e6}, ev[0].spread = {1e5};
+  ev[0].objective = 1, ev[0].scatter = 0.5, ev[0].wall_time = 2;
+  ev[1].index = 1, ev[1].stage = "surrogate", ev[1].ok = false, ev[1].values = {1.2, 8}, ev[1].mean = {std::nan("")};
+  ev[1].spread = {std::nan("")}, ev[1].objective = std::nan(""), ev[1].scatter = std::nan("");
+  const auto path = Scratch("history.h5");
+  WriteHistoryH5(path, ev, parameters, targets);
+  const core::H5Reader h5(path);
+  const auto values = h5.Read<double>("/evaluations/parameters");
+  EXPECT_EQ(values.dims, (std::vector<std::size_t>{2, 2}));
+  EXPECT_EQ(values.data, (std::vector<double>{1.5, 3, 1.2, 8}));
+  EXPECT_EQ(h5.StringAttribute("/evaluations/parameters", "columns").value_or(""), "a,b.c");
+  EXPECT_EQ(h5.Read<std::uint8_t>("/evaluations/stage").data, (std::vector<std::uint8_t>{0, 1}));
+  EXPECT_EQ(h5.Read<std::uint8_t>("/evaluations/ok").data, (std::vector<std::uint8_t>{1, 0}));
+  EXPECT_TRUE(std::isnan(h5.Read<double>("/evaluations/objective").data[1]));
+  EXPECT_EQ(h5.Read<double>("/evaluations/wall_time").units, "s");
+  EXPECT_DOUBLE_EQ(h5.Read<double>("/targets/value").data[0], 5e6);
 }
 
 // A smooth model of three parameters with seed noise (1 % of each reading, the same for every
