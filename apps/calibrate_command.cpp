@@ -16,6 +16,9 @@
 #include "calibrate/config.hpp"
 #include "calibrate/dem_simulator.hpp"
 #include "calibrate/history.hpp"
+#ifdef ROCKLAB_WITH_MPI
+#include "calibrate/mpi.hpp"
+#endif
 #include "calibrate/problem.hpp"
 #include "calibrate/strategy.hpp"
 #include "core/atomic_file.hpp"
@@ -153,7 +156,7 @@ void WritePlots(const fs::path& dir, const calibrate::SearchResult& r, const std
   core::WriteLinePlot(achieved, dir / "targets.png");
 }
 
-void RunCalibration(const Folder& folder, const AppContext& context, bool resumed) {
+void RunCalibration(const Folder& folder, const AppContext& context, bool resumed, const calibrate::Dispatch& dispatch) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto doc = core::ConfigDocument::Parse(folder.config_text, folder.config.string(), folder.config.parent_path());
   const auto config = core::ParseConfig<calibrate::CalibrationConfig>(doc);
@@ -161,6 +164,7 @@ void RunCalibration(const Folder& folder, const AppContext& context, bool resume
   const std::vector<calibrate::Target> targets = calibrate::TargetsOf(config);
   calibrate::DemSimulator simulator(targets, parameters);
   calibrate::SearchOptions o;
+  o.dispatch = dispatch;
   o.strategy = config.calibration.strategy;
   o.budget = config.calibration.budget;
   o.time_budget = config.calibration.time_budget;
@@ -265,23 +269,50 @@ void RegisterCalibrate(CLI::App& app, AppContext& context) {
   cmd->add_option("--out", args->out, "calibration folder (its journal checkpoints every evaluation)");
   cmd->add_option("--resume", args->resume, "continue the calibration in this folder after a crash or a kill");
   cmd->callback([args, &context] {
-    if (!args->resume.empty()) {
-      if (!args->config.empty() || !args->out.empty()) {
-        throw core::InputError(core::Error{core::Location{"--resume", 0, 0, {}}, "--resume takes the folder alone",
-                                           "rocklab calibrate --resume DIR"});
-      }
-      RunCalibration(Resume(args->resume), context, true);
-      return;
+    if (!args->resume.empty() && (!args->config.empty() || !args->out.empty())) {
+      throw core::InputError(core::Error{core::Location{"--resume", 0, 0, {}}, "--resume takes the folder alone",
+                                         "rocklab calibrate --resume DIR"});
     }
-    if (args->config.empty() || args->out.empty()) {
+    if (args->resume.empty() && (args->config.empty() || args->out.empty())) {
       throw core::InputError(core::Error{core::Location{"calibrate", 0, 0, {}}, "a config and --out are needed",
                                          "rocklab calibrate CONFIG --out DIR, or --resume DIR"});
+    }
+    calibrate::Dispatch dispatch;
+#ifdef ROCKLAB_WITH_MPI
+    std::unique_ptr<calibrate::MpiSession> mpi;
+    if (calibrate::MpiSession::Launched()) {
+      mpi = std::make_unique<calibrate::MpiSession>();
+      if (mpi->size() > 1 && mpi->rank() > 0) {
+        // A worker: the same problem, its evaluations from rank 0.
+        const Folder f = args->resume.empty() ? Folder{fs::path(args->out), fs::absolute(args->config), ReadText(args->config)}
+                                              : Resume(args->resume);
+        const auto config = core::ParseConfig<calibrate::CalibrationConfig>(
+            core::ConfigDocument::Parse(f.config_text, f.config.string(), f.config.parent_path()));
+        const auto parameters = calibrate::ParametersOf(config);
+        const auto targets = calibrate::TargetsOf(config);
+        calibrate::DemSimulator simulator(targets, parameters);
+        mpi->Serve(simulator, parameters, targets, config.calibration.realisations, config.calibration.seed);
+        return;
+      }
+      if (mpi->size() > 1) dispatch = mpi->Driver();
+    }
+    // Rank 0 tells the workers to stop however the calibration ends.
+    struct Stop {
+      calibrate::MpiSession* s;
+      ~Stop() {
+        if (s != nullptr && s->size() > 1) s->StopWorkers();
+      }
+    } stop{mpi.get()};
+#endif
+    if (!args->resume.empty()) {
+      RunCalibration(Resume(args->resume), context, true, dispatch);
+      return;
     }
     // The config, its targets and its scenes are read before the folder is made, so that a bad
     // one leaves nothing.
     const auto config = core::ParseConfig<calibrate::CalibrationConfig>(core::ConfigDocument::Load(args->config));
     calibrate::DemSimulator check(calibrate::TargetsOf(config), calibrate::ParametersOf(config));
-    RunCalibration(Start(args->config, args->out, context.force), context, false);
+    RunCalibration(Start(args->config, args->out, context.force), context, false, dispatch);
   });
 }
 

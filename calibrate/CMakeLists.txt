@@ -13,3 +13,10 @@ rocklab_warnings(rocklab_calibrate)
 add_library(rocklab_calibrate_dem dem_simulator.cpp)
 target_link_libraries(rocklab_calibrate_dem PUBLIC rocklab_calibrate PRIVATE rocklab_dem)
 rocklab_warnings(rocklab_calibrate_dem)
+
+# The OpenMPI executor (calibrate/mpi.hpp), when rocklab is built with MPI.
+if(ROCKLAB_WITH_MPI)
+  target_sources(rocklab_calibrate PRIVATE mpi.cpp)
+  target_link_libraries(rocklab_calibrate PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(rocklab_calibrate PUBLIC ROCKLAB_WITH_MPI=1)
+endif()

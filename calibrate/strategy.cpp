@@ -66,26 +66,35 @@ class Runner {
         todo.push_back(k);
       }
     }
-    const int workers = std::max(1, std::min<int>(threads_, static_cast<int>(todo.size())));
-    const int inner = std::max(1, threads_ / workers);
-    std::atomic<std::size_t> next{0};
     std::mutex journal_mutex;
-    const auto work = [&]() {
-      omp_set_num_threads(inner);
-      for (std::size_t q = next++; q < todo.size(); q = next++) {
-        Evaluation& e = batch[todo[q]];
-        Run(e);
-        if (journal_ != nullptr) {
-          const std::lock_guard<std::mutex> lock(journal_mutex);
-          journal_->Append(e);
-        }
-        progress_.Advance();
+    const auto done = [&](Evaluation& e) {
+      if (journal_ != nullptr) {
+        const std::lock_guard<std::mutex> lock(journal_mutex);
+        journal_->Append(e);
       }
+      progress_.Advance();
     };
-    std::vector<std::thread> pool;
-    for (int w = 1; w < workers; ++w) pool.emplace_back(work);
-    work();
-    for (std::thread& t : pool) t.join();
+    if (o_.dispatch) {
+      std::vector<Evaluation*> remote;
+      for (const std::size_t k : todo) remote.push_back(&batch[k]);
+      if (!remote.empty()) o_.dispatch(remote, done);
+    } else {
+      const int workers = std::max(1, std::min<int>(threads_, static_cast<int>(todo.size())));
+      const int inner = std::max(1, threads_ / workers);
+      std::atomic<std::size_t> next{0};
+      const auto work = [&]() {
+        omp_set_num_threads(inner);
+        for (std::size_t q = next++; q < todo.size(); q = next++) {
+          Evaluation& e = batch[todo[q]];
+          Evaluate(simulator_, parameters_, targets_, o_.realisations, o_.seed, e);
+          done(e);
+        }
+      };
+      std::vector<std::thread> pool;
+      for (int w = 1; w < workers; ++w) pool.emplace_back(work);
+      work();
+      for (std::thread& t : pool) t.join();
+    }
     std::vector<double> out;
     for (Evaluation& e : batch) {
       out.push_back(e.ok ? e.objective : Penalty());
@@ -116,38 +125,6 @@ class Runner {
     return any ? 10 * std::max(worst, 1.0) : 1e30;
   }
 
-  void Run(Evaluation& e) {
-    const auto t0 = std::chrono::steady_clock::now();
-    try {
-      Overrides values;
-      for (std::size_t k = 0; k < parameters_.size(); ++k) values.emplace_back(parameters_[k].key, e.values[k]);
-      const std::vector<std::vector<double>> runs = simulator_.Run(values, o_.realisations, o_.seed);
-      for (std::size_t t = 0; t < targets_.size(); ++t) {
-        double sum = 0, sq = 0;
-        int n = 0;
-        for (const double v : runs[t]) {
-          if (!std::isfinite(v)) continue;
-          sum += v;
-          sq += v * v;
-          ++n;
-        }
-        if (n == 0) throw core::RuntimeFailure(fmt::format("no realisation gave {}", targets_[t].name));
-        const double mean = sum / n;
-        e.mean.push_back(mean);
-        e.spread.push_back(n > 1 ? std::sqrt(std::max(0.0, (sq - n * mean * mean) / (n - 1))) : 0.0);
-      }
-      Score(targets_, o_.realisations, e);
-      e.ok = true;
-    } catch (const std::exception& ex) {
-      e.ok = false;
-      e.failure = ex.what();
-      e.mean.assign(targets_.size(), std::numeric_limits<double>::quiet_NaN());
-      e.spread = e.mean;
-      e.objective = e.scatter = std::numeric_limits<double>::quiet_NaN();
-    }
-    e.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  }
-
   const std::vector<Parameter>& parameters_;
   const std::vector<Target>& targets_;
   Simulator& simulator_;
@@ -160,6 +137,46 @@ class Runner {
   std::size_t reused_ = 0;
   int threads_ = 1;
 };
+
+}  // namespace
+
+void Evaluate(Simulator& simulator, const std::vector<Parameter>& parameters, const std::vector<Target>& targets,
+              int realisations, std::uint64_t seed, Evaluation& e) {
+  const auto t0 = std::chrono::steady_clock::now();
+  e.mean.clear();
+  e.spread.clear();
+  e.failure.clear();
+  try {
+    Overrides values;
+    for (std::size_t k = 0; k < parameters.size(); ++k) values.emplace_back(parameters[k].key, e.values[k]);
+    const std::vector<std::vector<double>> runs = simulator.Run(values, realisations, seed);
+    for (std::size_t t = 0; t < targets.size(); ++t) {
+      double sum = 0, sq = 0;
+      int n = 0;
+      for (const double v : runs[t]) {
+        if (!std::isfinite(v)) continue;
+        sum += v;
+        sq += v * v;
+        ++n;
+      }
+      if (n == 0) throw core::RuntimeFailure(fmt::format("no realisation gave {}", targets[t].name));
+      const double mean = sum / n;
+      e.mean.push_back(mean);
+      e.spread.push_back(n > 1 ? std::sqrt(std::max(0.0, (sq - n * mean * mean) / (n - 1))) : 0.0);
+    }
+    Score(targets, realisations, e);
+    e.ok = true;
+  } catch (const std::exception& ex) {
+    e.ok = false;
+    e.failure = ex.what();
+    e.mean.assign(targets.size(), std::numeric_limits<double>::quiet_NaN());
+    e.spread = e.mean;
+    e.objective = e.scatter = std::numeric_limits<double>::quiet_NaN();
+  }
+  e.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+namespace {
 
 // NLopt on the true objective, one evaluation at a time, from `x0`; returns why it stopped. With
 // `noise_stop`, it stops once the best objective is within its own scatter (what seed noise

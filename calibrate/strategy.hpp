@@ -31,6 +31,10 @@
 
 namespace rocklab::calibrate {
 
+// Runs the evaluations of a batch somewhere (the default: a thread pool here; calibrate/mpi.hpp:
+// OpenMPI ranks), calling `done` on this thread for each as it finishes, in any order.
+using Dispatch = std::function<void(const std::vector<Evaluation*>& todo, const std::function<void(Evaluation&)>& done)>;
+
 struct SearchOptions {
   Strategy strategy = Strategy::kStaged;
   int budget = 60;
@@ -39,7 +43,13 @@ struct SearchOptions {
   int threads = 0;          // evaluations at a time; 0: the machine's
   int realisations = 3;
   std::uint64_t seed = 1;
+  Dispatch dispatch;        // empty: `threads` threads here
 };
+
+// One evaluation: the simulator's realisations at e.values, their means and spreads, and the
+// objective; a run that throws makes a failed evaluation with its reason.
+void Evaluate(Simulator& simulator, const std::vector<Parameter>& parameters, const std::vector<Target>& targets,
+              int realisations, std::uint64_t seed, Evaluation& e);
 
 struct SearchResult {
   std::vector<Evaluation> evaluations;  // in index order

@@ -174,6 +174,15 @@ add_test(NAME calibrate.cli.identifiability_and_resume
          COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DCASE=${PROJECT_SOURCE_DIR}/data_synthetic/calibrate/bdt
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work/calibrate -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/calibrate_round_trip.cmake)
 set_tests_properties(calibrate.cli.identifiability_and_resume PROPERTIES LABELS regression)
+if(ROCKLAB_WITH_MPI)
+  add_test(NAME calibrate.cli.mpi_equals_threads
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
+                   -DCASE=${PROJECT_SOURCE_DIR}/data_synthetic/calibrate/bdt -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/calibrate_mpi.cmake)
+  # CI runs as root, which OpenMPI refuses unless told.
+  set_tests_properties(calibrate.cli.mpi_equals_threads PROPERTIES LABELS regression
+                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+endif()
 rocklab_cli_test(calibrate_bad_key 2 "unknown key 'cement_facter' in .grains.; did you mean 'cement_factor'"
                  --quiet calibrate ${CMAKE_CURRENT_SOURCE_DIR}/calibrate/data/bad_key.toml --out ${CMAKE_CURRENT_BINARY_DIR}/cli_work/cal_bad)
 rocklab_cli_test(calibrate_not_a_folder 2 "not a calibration folder"
