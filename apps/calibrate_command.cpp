@@ -162,7 +162,7 @@ void RunCalibration(const Folder& folder, const AppContext& context, bool resume
   const auto config = core::ParseConfig<calibrate::CalibrationConfig>(doc);
   const std::vector<calibrate::Parameter> parameters = calibrate::ParametersOf(config);
   const std::vector<calibrate::Target> targets = calibrate::TargetsOf(config);
-  calibrate::DemSimulator simulator(targets, parameters);
+  calibrate::DemSimulator simulator(targets, parameters, config.calibration.run_time_limit);
   calibrate::SearchOptions o;
   o.dispatch = dispatch;
   o.strategy = config.calibration.strategy;
@@ -290,7 +290,7 @@ void RegisterCalibrate(CLI::App& app, AppContext& context) {
             core::ConfigDocument::Parse(f.config_text, f.config.string(), f.config.parent_path()));
         const auto parameters = calibrate::ParametersOf(config);
         const auto targets = calibrate::TargetsOf(config);
-        calibrate::DemSimulator simulator(targets, parameters);
+        calibrate::DemSimulator simulator(targets, parameters, config.calibration.run_time_limit);
         mpi->Serve(simulator, parameters, targets, config.calibration.realisations, config.calibration.seed);
         return;
       }

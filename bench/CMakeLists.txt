@@ -31,3 +31,10 @@ rocklab_warnings(dem_trade)
 add_executable(grain_bench grain_bench.cpp)
 target_link_libraries(grain_bench PRIVATE rocklab_dem benchmark::benchmark OpenMP::OpenMP_CXX)
 rocklab_warnings(grain_bench)
+
+# The calibration benchmark (staged against plain BOBYQA and CRS2 on a 6-parameter BDT + UCT
+# calibration); a plain program, about 10 minutes, its table in docs/calibrate.md.
+add_executable(calibrate_bench calibrate_bench.cpp)
+target_link_libraries(calibrate_bench PRIVATE rocklab_calibrate_dem)
+target_compile_definitions(calibrate_bench PRIVATE ROCKLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+rocklab_warnings(calibrate_bench)

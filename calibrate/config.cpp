@@ -33,6 +33,9 @@ void CalibrationOptions::Describe(core::Schema<CalibrationOptions>& s) {
   s.Field("strategy", &CalibrationOptions::strategy, "staged: design, then BOBYQA from the best; bobyqa, crs2: plain NLopt");
   s.Field("design_points", &CalibrationOptions::design_points, "staged: space-filling points; 0: 2 n + 1").Min(0);
   s.Field("threads", &CalibrationOptions::threads, "evaluations at a time; 0: one per core").Min(0);
+  s.Field("run_time_limit", &CalibrationOptions::run_time_limit, "wall time a DEM run may take before it counts as failed; 0: none")
+      .Unit("s")
+      .Min(0);
 }
 
 void CalibrationConfig::Describe(core::Schema<CalibrationConfig>& s) {

@@ -44,6 +44,7 @@ struct CalibrationOptions {
   Strategy strategy = Strategy::kStaged;
   int design_points = 0;           // staged: space-filling points first; 0: 2 n + 1 for n parameters
   int threads = 0;                 // evaluations at a time; 0: the machine's cores
+  double run_time_limit = 0.0;     // s a DEM run may take before it counts as failed; 0: none
   static void Describe(core::Schema<CalibrationOptions>& s);
 };
 

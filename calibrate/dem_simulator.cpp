@@ -1,8 +1,11 @@
 #include "calibrate/dem_simulator.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <map>
+
+#include <fmt/format.h>
 
 #include "core/config.hpp"
 #include "core/error.hpp"
@@ -27,7 +30,29 @@ std::string CalibratedScene(const std::filesystem::path& scene, const Overrides&
   return OverrideScene(scene, values);
 }
 
-DemSimulator::DemSimulator(std::vector<Target> targets, const std::vector<Parameter>& parameters) : targets_(std::move(targets)) {
+namespace {
+
+// Progress that stops a run past its wall-time limit (the scene reports at every history row).
+class Deadline final : public core::Progress {
+ public:
+  explicit Deadline(double limit) : limit_(limit), start_(std::chrono::steady_clock::now()) {}
+  void Start(std::string, std::uint64_t) override {}
+  void Advance(std::uint64_t) override {
+    if (limit_ <= 0) return;
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    if (s > limit_) throw core::RuntimeFailure(fmt::format("the DEM run passed its time limit of {:.4g} s", limit_));
+  }
+  void Finish() override {}
+
+ private:
+  double limit_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace
+
+DemSimulator::DemSimulator(std::vector<Target> targets, const std::vector<Parameter>& parameters, double run_time_limit)
+    : targets_(std::move(targets)), run_time_limit_(run_time_limit) {
   Overrides middle;
   for (const Parameter& p : parameters) middle.emplace_back(p.key, p.FromUnit(0.5));
   for (const Target& t : targets_) ReadScene(t.scene, middle);
@@ -44,8 +69,8 @@ std::vector<std::vector<double>> DemSimulator::Run(const Overrides& values, int 
     std::vector<dem::SceneResult>& results = runs[t.scene];
     for (int r = 0; r < realisations; ++r) {
       c.specimen.seed = seed + static_cast<std::uint64_t>(r);
-      core::NullProgress quiet;
-      results.push_back(dem::RunScene(c, quiet));
+      Deadline deadline(run_time_limit_);
+      results.push_back(dem::RunScene(c, deadline));
     }
   }
   std::vector<std::vector<double>> out;

@@ -14,11 +14,14 @@ class DemSimulator final : public Simulator {
  public:
   // Reads every target's scene once with the parameters at their bounds' middle, so that a
   // parameter key the scene does not know is an InputError before anything runs.
-  DemSimulator(std::vector<Target> targets, const std::vector<Parameter>& parameters);
+  // `run_time_limit` (s, 0: none): a DEM run that takes longer fails with a RuntimeFailure
+  // saying so (checked at every history row of the scene).
+  DemSimulator(std::vector<Target> targets, const std::vector<Parameter>& parameters, double run_time_limit = 0);
   std::vector<std::vector<double>> Run(const Overrides& values, int realisations, std::uint64_t seed) override;
 
  private:
   std::vector<Target> targets_;
+  double run_time_limit_ = 0;
 };
 
 // The scene text of `scene` with `values`, as `rocklab dem run` reads it (InputError when the

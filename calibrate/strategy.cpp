@@ -251,28 +251,39 @@ SearchResult Search(const std::vector<Parameter>& parameters, const std::vector<
         result.stopped_by = runner.Exhausted() ? runner.WhyExhausted() : "every design point failed";
         break;
       }
-      // Stage 2: the response surface's minimum, evaluated and refitted, until two proposals in
-      // a row gain nothing, a proposal repeats a point, or the best J is within its scatter.
-      int stale = 0;
+      // Stage 2, a trust region on response surfaces: the surfaces of the evaluations nearest
+      // the best point, minimised within a box of half-width `radius` about it; the minimum is
+      // evaluated, and the box grows by half after a gain and halves after none, until it is
+      // smaller than 0.02 of the cube or the best J is within its scatter.
+      const std::size_t fit_points = static_cast<std::size_t>(2 * Quadratic::Terms(n, true));
+      double radius = 0.25;
       bool within = false;
-      while (!runner.Exhausted() && stale < 2) {
+      while (!runner.Exhausted() && radius >= 0.02) {
         const Evaluation& best = runner.evaluations()[runner.Best()];
         if (best.objective <= best.scatter) {
           within = true;
           break;
         }
-        const Surrogate s = FitSurrogate(runner.evaluations(), targets, o.realisations);
-        const std::vector<double> x = MinimiseSurrogate(s, targets, best.unit);
+        std::vector<double> lo(static_cast<std::size_t>(n)), hi(static_cast<std::size_t>(n));
+        for (std::size_t k = 0; k < lo.size(); ++k) {
+          lo[k] = std::max(0.0, best.unit[k] - radius);
+          hi[k] = std::min(1.0, best.unit[k] + radius);
+        }
+        const Surrogate s = FitSurrogate(Nearest(runner.evaluations(), best.unit, fit_points), targets, o.realisations);
+        const std::vector<double> x = MinimiseSurrogate(s, targets, best.unit, lo, hi);
         bool repeat = false;
         for (const Evaluation& e : runner.evaluations()) {
           double d2 = 0;
           for (std::size_t k = 0; k < x.size(); ++k) d2 += (x[k] - e.unit[k]) * (x[k] - e.unit[k]);
-          repeat = repeat || d2 < 1e-6;
+          repeat = repeat || d2 < 1e-8;
         }
-        if (repeat) break;
+        if (repeat) {
+          radius *= 0.5;
+          continue;
+        }
         const double before = best.objective;
         const double f = runner.Batch({x}, "surrogate").at(0);
-        stale = f < before - 1e-3 * before ? 0 : stale + 1;
+        radius = f < before - 1e-3 * before ? std::min(0.5, 1.5 * radius) : 0.5 * radius;
       }
       if (within) {
         result.stopped_by = "converged (the objective is within its scatter)";
@@ -284,7 +295,8 @@ SearchResult Search(const std::vector<Parameter>& parameters, const std::vector<
       }
       // Stage 3: BOBYQA on the true objective from the best point, with a trust radius that the
       // surrogate's work has already narrowed.
-      result.stopped_by = Local(runner, nlopt::LN_BOBYQA, runner.evaluations()[runner.Best()].unit, 0.1, "local", true, 3 * (n + 1));
+      result.stopped_by = Local(runner, nlopt::LN_BOBYQA, runner.evaluations()[runner.Best()].unit, std::max(radius, 0.02), "local",
+                                true, 3 * (n + 1));
       break;
     }
     case Strategy::kBobyqa:

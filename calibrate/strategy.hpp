@@ -1,10 +1,10 @@
 // The calibration's search, in the unit cube of the parameters.
 //
 //   staged: (1) a Latin hypercube of `design_points` (2 n + 1 by default) evaluated in parallel;
-//           (2) the minimum of a response surface of every evaluation (calibrate/surrogate.hpp),
-//           evaluated and the surface refitted, until two proposals in a row gain nothing;
-//           (3) NLopt BOBYQA from the best point on the true objective (trust radius 0.1 of the
-//           cube). It stops once the best J is within its scatter (the seed noise of J there: no
+//           (2) a trust region on response surfaces (calibrate/surrogate.hpp) of the evaluations
+//           nearest the best point: their minimum within a box about it is evaluated, the box
+//           grows after a gain and halves after none, down to 0.02 of the cube;
+//           (3) NLopt BOBYQA from the best point on the true objective (trust radius the box's). It stops once the best J is within its scatter (the seed noise of J there: no
 //           evaluation could tell a better point), after 3 (n + 1) local evaluations without a
 //           0.1 % gain, or at the budget;
 //   bobyqa: BOBYQA from the centre of the cube (the plain peer);

@@ -177,19 +177,39 @@ Surrogate FitSurrogate(const std::vector<Evaluation>& evaluations, const std::ve
   return s;
 }
 
-std::vector<double> MinimiseSurrogate(const Surrogate& s, const std::vector<Target>& targets, const std::vector<double>& start) {
+std::vector<Evaluation> Nearest(const std::vector<Evaluation>& evaluations, const std::vector<double>& at, std::size_t count) {
+  std::vector<Evaluation> near;
+  for (const Evaluation& e : evaluations) {
+    if (e.ok) near.push_back(e);
+  }
+  const auto d2 = [&at](const Evaluation& e) {
+    double d = 0;
+    for (std::size_t k = 0; k < at.size(); ++k) d += (e.unit[k] - at[k]) * (e.unit[k] - at[k]);
+    return d;
+  };
+  std::stable_sort(near.begin(), near.end(), [&d2](const Evaluation& a, const Evaluation& b) { return d2(a) < d2(b); });
+  if (near.size() > count) near.resize(count);
+  return near;
+}
+
+std::vector<double> MinimiseSurrogate(const Surrogate& s, const std::vector<Target>& targets, const std::vector<double>& start,
+                                      const std::vector<double>& lo, const std::vector<double>& hi) {
   const unsigned n = static_cast<unsigned>(start.size());
+  std::vector<double> centre(n);
+  for (unsigned k = 0; k < n; ++k) centre[k] = 0.5 * (lo[k] + hi[k]);
   struct Context {
     const Surrogate* s;
     const std::vector<Target>* t;
   } context{&s, &targets};
   std::vector<double> best = start;
   double best_f = s.Objective(targets, start);
-  for (const std::vector<double>& x0 : {start, std::vector<double>(n, 0.5)}) {
+  for (const std::vector<double>& x0 : {start, centre}) {
     nlopt::opt opt(nlopt::LN_BOBYQA, n);
-    opt.set_lower_bounds(std::vector<double>(n, 0.0));
-    opt.set_upper_bounds(std::vector<double>(n, 1.0));
-    opt.set_initial_step(std::vector<double>(n, 0.2));
+    opt.set_lower_bounds(lo);
+    opt.set_upper_bounds(hi);
+    std::vector<double> step(n);
+    for (unsigned k = 0; k < n; ++k) step[k] = std::max(1e-6, 0.25 * (hi[k] - lo[k]));
+    opt.set_initial_step(step);
     opt.set_xtol_abs(std::vector<double>(n, 1e-7));
     opt.set_maxeval(4000);
     opt.set_min_objective(

@@ -51,8 +51,12 @@ struct Surrogate {
 // The surrogate of the successful evaluations (at least 2 needed).
 Surrogate FitSurrogate(const std::vector<Evaluation>& evaluations, const std::vector<Target>& targets, int realisations);
 
-// The surrogate's minimum over the cube, from the best evaluation and the centre.
-std::vector<double> MinimiseSurrogate(const Surrogate& s, const std::vector<Target>& targets, const std::vector<double>& start);
+// The surrogate's minimum over the box [lo, hi] (inside the cube), from `start` and the box's centre.
+std::vector<double> MinimiseSurrogate(const Surrogate& s, const std::vector<Target>& targets, const std::vector<double>& start,
+                                      const std::vector<double>& lo, const std::vector<double>& hi);
+
+// The successful evaluations nearest `at`, at most `count` of them.
+std::vector<Evaluation> Nearest(const std::vector<Evaluation>& evaluations, const std::vector<double>& at, std::size_t count);
 
 struct Uncertainty {
   std::vector<double> sd;                        // per parameter, in its units (NaN: not determined)

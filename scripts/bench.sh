@@ -25,3 +25,8 @@ if [ -x "$build/bench/dem_trade" ]; then
   echo "== dem_trade"
   "$build/bench/dem_trade" | tee "$here/docs/bench/dem_trade.txt"
 fi
+# The calibration benchmark (a plain program: three strategies, about 10 minutes).
+if [ -x "$build/bench/calibrate_bench" ]; then
+  echo "== calibrate_bench"
+  "$build/bench/calibrate_bench" | tee "$here/docs/bench/calibrate_bench.txt"
+fi

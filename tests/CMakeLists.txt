@@ -129,7 +129,8 @@ set_tests_properties(dic.cli.round_trip.disc_crack PROPERTIES LABELS regression)
 add_executable(calibrate_tests
   calibrate/calibrate_test.cpp
 )
-target_link_libraries(calibrate_tests PRIVATE rocklab_calibrate GTest::gtest_main fmt::fmt)
+target_link_libraries(calibrate_tests PRIVATE rocklab_calibrate_dem GTest::gtest_main fmt::fmt)
+target_compile_definitions(calibrate_tests PRIVATE ROCKLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 rocklab_warnings(calibrate_tests)
 gtest_discover_tests(calibrate_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 

@@ -11,6 +11,7 @@
 
 #include <toml++/toml.h>
 
+#include "calibrate/dem_simulator.hpp"
 #include "calibrate/history.hpp"
 #include "calibrate/overrides.hpp"
 #include "core/hdf5_io.hpp"
@@ -237,6 +238,23 @@ TEST(Calibrate, ResumeEndsWhereAnUninterruptedRunEnds) {
   EXPECT_EQ(resumed.best, full.best);
   EXPECT_EQ(resumed.evaluations[resumed.best].values, full.evaluations[full.best].values);
   EXPECT_EQ(journal.Load().size(), full.evaluations.size());
+}
+
+// The DEM behind the interface: a run past its time limit fails saying so (the search then keeps
+// it as a failed evaluation), and a key the scene does not know is refused before any run.
+TEST(Calibrate, DemRunsStopAtTheirTimeLimit) {
+  const std::filesystem::path scene = std::filesystem::path(ROCKLAB_SOURCE_DIR) / "data_synthetic/calibrate/bdt/scene.toml";
+  const std::vector<Parameter> parameters{{"grains.cement_factor", 0.2, 1.0, Scaling::kLinear}};
+  const std::vector<Target> targets{{"peak", "peak_stress_Pa", scene, 6e6, 1e6, 1}};
+  DemSimulator quick(targets, parameters, 1e-3);
+  try {
+    quick.Run({{"grains.cement_factor", 0.5}}, 1, 7);
+    ADD_FAILURE() << "no time limit";
+  } catch (const core::RuntimeFailure& e) {
+    EXPECT_NE(std::string(e.what()).find("time limit"), std::string::npos) << e.what();
+  }
+  const std::vector<Parameter> typo{{"grains.cement_facter", 0.2, 1.0, Scaling::kLinear}};
+  EXPECT_THROW(DemSimulator(targets, typo), core::InputError);
 }
 
 }  // namespace
