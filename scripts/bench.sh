@@ -9,6 +9,7 @@ mkdir -p "$here/docs/bench"
 for exe in "$build"/bench/*_bench; do
   [ -x "$exe" ] || continue
   name=$(basename "$exe")
+  [ "$name" = calibrate_bench ] && continue  # a plain program, run below
   echo "== $name"
   # Repetitions interleaved at random across the cases, so that the machine's slow spells
   # spread over all of them instead of landing on one.
