@@ -95,8 +95,7 @@ void WriteHistory(const fs::path& path, const calibrate::SearchResult& r, const 
   std::vector<std::vector<double>> col(names.size(), std::vector<double>(n));
   for (std::size_t k = 0; k < n; ++k) {
     const calibrate::Evaluation& e = r.evaluations[k];
-    const double stage = e.stage == "design" ? 0 : e.stage == "surrogate" ? 1 : e.stage == "local" ? 2 : 3;
-    std::vector<double> v = {static_cast<double>(e.index), stage, e.ok ? 1.0 : 0.0};
+    std::vector<double> v = {static_cast<double>(e.index), static_cast<double>(calibrate::StageCode(e.stage)), e.ok ? 1.0 : 0.0};
     for (const double x : e.values) v.push_back(x);
     for (std::size_t t = 0; t < targets.size(); ++t) {
       v.push_back(e.mean[t]);

@@ -185,12 +185,7 @@ void RunGrains(const ConfigArgs& args, const AppContext& context) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const dem::Particles& p = sp.particles;
   const dem::GrainMap& map = *sp.grains;
-  const bool one_layer = config.scene.kind == dem::SceneKind::kBdt && [&] {
-    double rmax = 0;
-    for (const double r : p.radius) rmax = std::max(rmax, r);
-    return config.specimen.thickness <= 2 * rmax * (1 + 1e-9);
-  }();
-  const std::vector<dem::GrainShape> shapes = dem::MeasureGrains(map, p, one_layer);
+  const std::vector<dem::GrainShape> shapes = dem::MeasureGrains(map, p, sp.one_layer);
   const std::vector<std::uint8_t> boundary = dem::BoundaryParticles(map, p, sp.bonds);
   // grains.csv: one grain a row.
   const std::size_t g = map.grains.size();

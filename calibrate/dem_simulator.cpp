@@ -17,17 +17,21 @@ namespace rocklab::calibrate {
 
 namespace {
 
-dem::SceneConfig ReadScene(const std::filesystem::path& scene, const Overrides& values) {
-  const std::string text = OverrideScene(scene, values);
+dem::SceneConfig ParseScene(const std::filesystem::path& scene, const std::string& text) {
   const std::filesystem::path dir = scene.parent_path().empty() ? std::filesystem::path(".") : scene.parent_path();
   return core::ParseConfig<dem::SceneConfig>(core::ConfigDocument::Parse(text, scene.string() + " (with the calibrated keys)", dir));
+}
+
+dem::SceneConfig ReadScene(const std::filesystem::path& scene, const Overrides& values) {
+  return ParseScene(scene, OverrideScene(scene, values));
 }
 
 }  // namespace
 
 std::string CalibratedScene(const std::filesystem::path& scene, const Overrides& values) {
-  ReadScene(scene, values);
-  return OverrideScene(scene, values);
+  std::string text = OverrideScene(scene, values);
+  ParseScene(scene, text);
+  return text;
 }
 
 namespace {

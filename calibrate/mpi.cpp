@@ -56,9 +56,9 @@ MpiSession::~MpiSession() { MPI_Finalize(); }
 Dispatch MpiSession::Driver() const {
   ROCKLAB_CHECK(size_ >= 2, "an MPI calibration needs a rank to drive and at least one to evaluate");
   const int workers = size_ - 1;
-  return [workers](const std::vector<Evaluation*>& todo, const std::function<void(Evaluation&)>& done) {
+  return [workers](const std::vector<Evaluation*>& pending, const std::function<void(Evaluation&)>& done) {
     std::deque<std::size_t> queue;
-    for (std::size_t k = 0; k < todo.size(); ++k) queue.push_back(k);
+    for (std::size_t k = 0; k < pending.size(); ++k) queue.push_back(k);
     std::vector<long> busy(static_cast<std::size_t>(workers) + 1, -1);  // per rank: the evaluation it runs
     std::size_t running = 0;
     while (!queue.empty() || running > 0) {
@@ -66,14 +66,14 @@ Dispatch MpiSession::Driver() const {
         if (busy[static_cast<std::size_t>(r)] >= 0) continue;
         const std::size_t k = queue.front();
         queue.pop_front();
-        SendText(ToJson(*todo[k]).dump(), r, kWork);
+        SendText(ToJson(*pending[k]).dump(), r, kWork);
         busy[static_cast<std::size_t>(r)] = static_cast<long>(k);
         ++running;
       }
       MPI_Status status;
       const std::string text = ReceiveText(MPI_ANY_SOURCE, kResult, status);
       const auto r = static_cast<std::size_t>(status.MPI_SOURCE);
-      Evaluation& e = *todo[static_cast<std::size_t>(busy[r])];
+      Evaluation& e = *pending[static_cast<std::size_t>(busy[r])];
       e = EvaluationFromJson(nlohmann::json::parse(text));
       busy[r] = -1;
       --running;

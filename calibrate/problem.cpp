@@ -71,6 +71,8 @@ std::vector<Target> TargetsOf(const CalibrationConfig& c) {
   return out;
 }
 
+int StageCode(const std::string& stage) { return stage == "design" ? 0 : stage == "surrogate" ? 1 : stage == "local" ? 2 : 3; }
+
 nlohmann::json ToJson(const Evaluation& e) {
   const auto finite = [](const std::vector<double>& v) {
     nlohmann::json a = nlohmann::json::array();

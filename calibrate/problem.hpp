@@ -65,6 +65,9 @@ struct Evaluation {
   double wall_time = 0;          // s
 };
 
+// The stage as a number, for tables: 0 design, 1 surrogate, 2 local, 3 global.
+int StageCode(const std::string& stage);
+
 nlohmann::json ToJson(const Evaluation& e);
 Evaluation EvaluationFromJson(const nlohmann::json& j);
 

@@ -55,7 +55,7 @@ class Runner {
       for (std::size_t k = 0; k < parameters_.size(); ++k) e.values.push_back(parameters_[k].FromUnit(u[k]));
       batch.push_back(std::move(e));
     }
-    std::vector<std::size_t> todo;
+    std::vector<std::size_t> pending;
     for (std::size_t k = 0; k < batch.size(); ++k) {
       const auto it = done_.find(batch[k].index);
       if (it != done_.end() && it->second.unit == batch[k].unit) {
@@ -63,7 +63,7 @@ class Runner {
         ++reused_;
         progress_.Advance();
       } else {
-        todo.push_back(k);
+        pending.push_back(k);
       }
     }
     std::mutex journal_mutex;
@@ -76,16 +76,16 @@ class Runner {
     };
     if (o_.dispatch) {
       std::vector<Evaluation*> remote;
-      for (const std::size_t k : todo) remote.push_back(&batch[k]);
+      for (const std::size_t k : pending) remote.push_back(&batch[k]);
       if (!remote.empty()) o_.dispatch(remote, done);
     } else {
-      const int workers = std::max(1, std::min<int>(threads_, static_cast<int>(todo.size())));
+      const int workers = std::max(1, std::min<int>(threads_, static_cast<int>(pending.size())));
       const int inner = std::max(1, threads_ / workers);
       std::atomic<std::size_t> next{0};
       const auto work = [&]() {
         omp_set_num_threads(inner);
-        for (std::size_t q = next++; q < todo.size(); q = next++) {
-          Evaluation& e = batch[todo[q]];
+        for (std::size_t q = next++; q < pending.size(); q = next++) {
+          Evaluation& e = batch[pending[q]];
           Evaluate(simulator_, parameters_, targets_, o_.realisations, o_.seed, e);
           done(e);
         }
@@ -308,33 +308,19 @@ SearchResult Search(const std::vector<Parameter>& parameters, const std::vector<
     }
   }
   progress.Finish();
+  result.best = runner.Best();
   result.evaluations = std::move(runner.evaluations());
   result.reused = runner.reused();
-  result.best = 0;
-  for (std::size_t k = 0; k < result.evaluations.size(); ++k) {
-    const Evaluation& e = result.evaluations[k];
-    if (e.ok && (!result.evaluations[result.best].ok || e.objective < result.evaluations[result.best].objective)) result.best = k;
-  }
-  if (result.evaluations.empty() || !result.evaluations[result.best].ok) {
+  if (result.best == result.evaluations.size()) {
     throw core::RuntimeFailure(fmt::format("no evaluation of the calibration succeeded ({} tried){}", result.evaluations.size(),
                                            result.evaluations.empty() ? "" : ": " + result.evaluations[0].failure));
   }
   // Confidence intervals and sensitivities from a response surface of every evaluation, fitted
   // about the best point (the evaluations nearest it, enough for the full quadratic if there are).
-  std::vector<Evaluation> near;
-  for (const Evaluation& e : result.evaluations) {
-    if (e.ok) near.push_back(e);
-  }
-  if (near.size() >= 3) {
-    const std::vector<double>& b = result.evaluations[result.best].unit;
-    std::sort(near.begin(), near.end(), [&b](const Evaluation& x, const Evaluation& y) {
-      double dx = 0, dy = 0;
-      for (std::size_t k = 0; k < b.size(); ++k) dx += std::pow(x.unit[k] - b[k], 2), dy += std::pow(y.unit[k] - b[k], 2);
-      return dx < dy;
-    });
-    near.resize(std::min(near.size(), static_cast<std::size_t>(2 * Quadratic::Terms(n, true))));
-    result.uncertainty = UncertaintyAt(FitSurrogate(near, targets, o.realisations), targets, parameters, b);
-  }
+  const std::vector<double>& b = result.evaluations[result.best].unit;
+  const std::vector<Evaluation> near =
+      Nearest(result.evaluations, b, static_cast<std::size_t>(2 * Quadratic::Terms(n, true)));
+  if (near.size() >= 3) result.uncertainty = UncertaintyAt(FitSurrogate(near, targets, o.realisations), targets, parameters, b);
   return result;
 }
 

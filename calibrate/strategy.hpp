@@ -33,7 +33,7 @@ namespace rocklab::calibrate {
 
 // Runs the evaluations of a batch somewhere (the default: a thread pool here; calibrate/mpi.hpp:
 // OpenMPI ranks), calling `done` on this thread for each as it finishes, in any order.
-using Dispatch = std::function<void(const std::vector<Evaluation*>& todo, const std::function<void(Evaluation&)>& done)>;
+using Dispatch = std::function<void(const std::vector<Evaluation*>& pending, const std::function<void(Evaluation&)>& done)>;
 
 struct SearchOptions {
   Strategy strategy = Strategy::kStaged;

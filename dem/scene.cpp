@@ -196,11 +196,12 @@ Specimen BuildSpecimen(const SceneConfig& c) {
     const double volume = std::numbers::pi * s.diameter * s.diameter / 4 * (disc ? s.thickness : s.length);
     sp.porosity = 1 - solid / volume;
   }
+  double rmax = 0;
+  for (const double rad : particles.radius) rmax = std::max(rmax, rad);
+  sp.one_layer = disc && s.thickness <= 2 * rmax * (1 + 1e-9);
   if (c.grains.enabled) {
     GrainSettings settings = GrainSettingsOf(c);
-    double rmax = 0;
-    for (const double rad : particles.radius) rmax = std::max(rmax, rad);
-    settings.one_layer = disc && s.thickness <= 2 * rmax * (1 + 1e-9);
+    settings.one_layer = sp.one_layer;
     const core::Rng root(s.seed);
     sp.grains = DrawGrains(particles, settings, GrainLawsOf(c), root);
     BondGrains(*sp.grains, particles, sp.bonds, settings, root);

@@ -43,6 +43,7 @@ struct Specimen {
   Particles particles;
   std::vector<Bond> bonds;
   std::optional<GrainMap> grains;
+  bool one_layer = false;            // a disc no thicker than two of its largest spheres
   double porosity = 0;
   std::size_t floaters_removed = 0;  // random packing: spheres left without a bond
 };

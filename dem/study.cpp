@@ -166,22 +166,21 @@ CrackPath MainCrack(const std::vector<BreakEvent>& breaks, std::size_t particles
   const auto largest = std::max_element(size.begin(), size.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
   const std::uint32_t root = largest->first;
   path.breaks = largest->second;
-  std::map<long, std::pair<double, double>> bins;  // bin along y: (sum x, sum y) and count below
-  std::map<long, std::size_t> count;
+  struct Bin {
+    double x = 0, y = 0, n = 0;  // sums of the breaks' x and y, and their count
+  };
+  std::map<long, Bin> bins;  // along y, in order
   const double w = 2 * diameter;
   for (const BreakEvent& e : breaks) {
     if (find(e.particle_i) != root) continue;
-    const long b = static_cast<long>(std::floor(e.position.y / w));
-    bins[b].first += e.position.x;
-    bins[b].second += e.position.y;
-    ++count[b];
+    Bin& b = bins[static_cast<long>(std::floor(e.position.y / w))];
+    b.x += e.position.x;
+    b.y += e.position.y;
+    b.n += 1;
   }
   if (bins.size() < 3) return path;
   std::vector<std::pair<double, double>> line;
-  for (const auto& [b, sums] : bins) {
-    const double c = static_cast<double>(count[b]);
-    line.emplace_back(sums.first / c, sums.second / c);
-  }
+  for (const auto& [key, b] : bins) line.emplace_back(b.x / b.n, b.y / b.n);
   double length = 0;
   for (std::size_t k = 1; k < line.size(); ++k) length += std::hypot(line[k].first - line[k - 1].first, line[k].second - line[k - 1].second);
   const double chord = std::hypot(line.back().first - line.front().first, line.back().second - line.front().second);
