@@ -1,5 +1,7 @@
 #include "apps/calibrate_command.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -155,13 +157,22 @@ void WritePlots(const fs::path& dir, const calibrate::SearchResult& r, const std
   core::WriteLinePlot(achieved, dir / "targets.png");
 }
 
+// Each DEM run in a child rocklab (this executable's `calibrate-worker`), unless the config
+// keeps them in this process.
+calibrate::DemRunOptions RunOptionsOf(const calibrate::CalibrationConfig& config) {
+  calibrate::DemRunOptions o;
+  o.time_limit = config.calibration.run_time_limit;
+  if (config.calibration.isolate_runs) o.worker = {fs::read_symlink("/proc/self/exe").string(), "calibrate-worker"};
+  return o;
+}
+
 void RunCalibration(const Folder& folder, const AppContext& context, bool resumed, const calibrate::Dispatch& dispatch) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto doc = core::ConfigDocument::Parse(folder.config_text, folder.config.string(), folder.config.parent_path());
   const auto config = core::ParseConfig<calibrate::CalibrationConfig>(doc);
   const std::vector<calibrate::Parameter> parameters = calibrate::ParametersOf(config);
   const std::vector<calibrate::Target> targets = calibrate::TargetsOf(config);
-  calibrate::DemSimulator simulator(targets, parameters, config.calibration.run_time_limit);
+  calibrate::DemSimulator simulator(targets, parameters, RunOptionsOf(config));
   calibrate::SearchOptions o;
   o.dispatch = dispatch;
   o.strategy = config.calibration.strategy;
@@ -289,7 +300,7 @@ void RegisterCalibrate(CLI::App& app, AppContext& context) {
             core::ConfigDocument::Parse(f.config_text, f.config.string(), f.config.parent_path()));
         const auto parameters = calibrate::ParametersOf(config);
         const auto targets = calibrate::TargetsOf(config);
-        calibrate::DemSimulator simulator(targets, parameters, config.calibration.run_time_limit);
+        calibrate::DemSimulator simulator(targets, parameters, RunOptionsOf(config));
         mpi->Serve(simulator, parameters, targets, config.calibration.realisations, config.calibration.seed);
         return;
       }
@@ -312,6 +323,24 @@ void RegisterCalibrate(CLI::App& app, AppContext& context) {
     const auto config = core::ParseConfig<calibrate::CalibrationConfig>(core::ConfigDocument::Load(args->config));
     calibrate::DemSimulator check(calibrate::TargetsOf(config), calibrate::ParametersOf(config));
     RunCalibration(Start(args->config, args->out, context.force), context, false, dispatch);
+  });
+
+  // Hidden: a worker process of a calibration's DEM runs (calibrate/dem_simulator.hpp). Its
+  // replies go to the stdout it was started with; anything else written to stdout goes to stderr.
+  // It ends at the end of its input, which is also when the calibration that started it ends.
+  CLI::App* worker = app.add_subcommand("calibrate-worker", "serves the DEM runs of rocklab calibrate on stdin and stdout");
+  worker->group("");
+  worker->callback([] {
+    const int replies = ::dup(STDOUT_FILENO);
+    ::dup2(STDERR_FILENO, STDOUT_FILENO);
+    calibrate::ServeDemRuns(std::cin, [replies](const std::string& line) {
+      for (std::size_t sent = 0; sent < line.size();) {
+        const ssize_t n = ::write(replies, line.data() + sent, line.size() - sent);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) throw core::RuntimeFailure("the calibration that started this worker has gone");
+        sent += static_cast<std::size_t>(n);
+      }
+    });
   });
 }
 

@@ -11,7 +11,7 @@ rocklab_warnings(rocklab_calibrate)
 
 # The DEM behind the Simulator interface: the only part of calibrate/ that sees dem/.
 add_library(rocklab_calibrate_dem dem_simulator.cpp)
-target_link_libraries(rocklab_calibrate_dem PUBLIC rocklab_calibrate PRIVATE rocklab_dem fmt::fmt)
+target_link_libraries(rocklab_calibrate_dem PUBLIC rocklab_calibrate PRIVATE rocklab_dem fmt::fmt OpenMP::OpenMP_CXX)
 rocklab_warnings(rocklab_calibrate_dem)
 
 # The OpenMPI executor (calibrate/mpi.hpp), when rocklab is built with MPI.

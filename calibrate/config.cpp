@@ -36,6 +36,8 @@ void CalibrationOptions::Describe(core::Schema<CalibrationOptions>& s) {
   s.Field("run_time_limit", &CalibrationOptions::run_time_limit, "wall time a DEM run may take before it counts as failed; 0: none")
       .Unit("s")
       .Min(0);
+  s.Field("isolate_runs", &CalibrationOptions::isolate_runs,
+          "each DEM run in a rocklab process of its own: a crash or a hang fails that evaluation, not the calibration");
 }
 
 void CalibrationConfig::Describe(core::Schema<CalibrationConfig>& s) {

@@ -45,6 +45,7 @@ struct CalibrationOptions {
   int design_points = 0;           // staged: space-filling points first; 0: 2 n + 1 for n parameters
   int threads = 0;                 // evaluations at a time; 0: the machine's cores
   double run_time_limit = 0.0;     // s a DEM run may take before it counts as failed; 0: none
+  bool isolate_runs = true;        // each DEM run in a child process, so that a crash fails one evaluation
   static void Describe(core::Schema<CalibrationOptions>& s);
 };
 

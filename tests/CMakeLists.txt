@@ -130,7 +130,9 @@ add_executable(calibrate_tests
   calibrate/calibrate_test.cpp
 )
 target_link_libraries(calibrate_tests PRIVATE rocklab_calibrate_dem GTest::gtest_main fmt::fmt)
-target_compile_definitions(calibrate_tests PRIVATE ROCKLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The rocklab executable: the child process of the calibration's isolated DEM runs.
+target_compile_definitions(calibrate_tests PRIVATE ROCKLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ROCKLAB_EXE="$<TARGET_FILE:rocklab>")
+add_dependencies(calibrate_tests rocklab)
 rocklab_warnings(calibrate_tests)
 gtest_discover_tests(calibrate_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 

@@ -8,7 +8,10 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
 #include <toml++/toml.h>
 
 #include "calibrate/dem_simulator.hpp"
@@ -246,7 +249,9 @@ TEST(Calibrate, DemRunsStopAtTheirTimeLimit) {
   const std::filesystem::path scene = std::filesystem::path(ROCKLAB_SOURCE_DIR) / "data_synthetic/calibrate/bdt/scene.toml";
   const std::vector<Parameter> parameters{{"grains.cement_factor", 0.2, 1.0, Scaling::kLinear}};
   const std::vector<Target> targets{{"peak", "peak_stress_Pa", scene, 6e6, 1e6, 1}};
-  DemSimulator quick(targets, parameters, 1e-3);
+  DemRunOptions limited;
+  limited.time_limit = 1e-3;
+  DemSimulator quick(targets, parameters, limited);
   try {
     quick.Run({{"grains.cement_factor", 0.5}}, 1, 7);
     ADD_FAILURE() << "no time limit";
@@ -255,6 +260,100 @@ TEST(Calibrate, DemRunsStopAtTheirTimeLimit) {
   }
   const std::vector<Parameter> typo{{"grains.cement_facter", 0.2, 1.0, Scaling::kLinear}};
   EXPECT_THROW(DemSimulator(targets, typo), core::InputError);
+}
+
+// Runs in child processes (the default of `rocklab calibrate`) give the very readings of runs in
+// this process: the child is the same DEM, and its readings cross as 17-digit JSON.
+TEST(Calibrate, ChildRunsGiveTheInProcessReadings) {
+  const std::filesystem::path scene = std::filesystem::path(ROCKLAB_SOURCE_DIR) / "data_synthetic/calibrate/bdt/scene.toml";
+  const std::vector<Parameter> parameters{{"grains.cement_factor", 0.2, 1.0, Scaling::kLinear}};
+  const std::vector<Target> targets{{"peak", "peak_stress_Pa", scene, 6e6, 1e6, 1},
+                                    {"cd", "crack_damage_stress_Pa", scene, 4e6, 1e6, 1}};
+  DemSimulator here(targets, parameters);
+  DemRunOptions isolated;
+  isolated.worker = {ROCKLAB_EXE, "calibrate-worker"};
+  DemSimulator child(targets, parameters, isolated);
+  const Overrides values{{"grains.cement_factor", 0.6}};
+  const auto a = here.Run(values, 2, 7);
+  const auto b = child.Run(values, 2, 7);
+  ASSERT_EQ(a.size(), 2u);
+  EXPECT_EQ(a, b);
+  EXPECT_GT(a[0][0], 1e6);
+}
+
+// What a worker's end means for its run: death by a signal, an error it replied, an exit without
+// readings and a hang past the time limit (killed) each fail the run saying which. The scripts
+// stand in for workers: they read the request line on stdin and reply (or not) on stdout.
+TEST(Calibrate, AWorkersEndIsItsRunsFailure) {
+  const std::filesystem::path scene = std::filesystem::path(ROCKLAB_SOURCE_DIR) / "data_synthetic/calibrate/bdt/scene.toml";
+  const std::vector<Parameter> parameters{{"grains.cement_factor", 0.2, 1.0, Scaling::kLinear}};
+  const std::vector<Target> targets{{"peak", "peak_stress_Pa", scene, 6e6, 1e6, 1}};
+  const auto failure = [&](const std::string& script, double time_limit) {
+    DemRunOptions o;
+    o.time_limit = time_limit;
+    o.worker = {"/bin/sh", "-c", "read -r line; " + script, "sh"};
+    DemSimulator sim(targets, parameters, o);
+    try {
+      sim.Run({{"grains.cement_factor", 0.5}}, 1, 7);
+    } catch (const core::RuntimeFailure& e) {
+      return std::string(e.what());
+    }
+    return std::string("no failure");
+  };
+  const std::string crash = failure("echo 'about to fall' >&2; kill -SEGV $$", 0);
+  EXPECT_NE(crash.find("signal 11 (Segmentation fault)"), std::string::npos) << crash;
+  EXPECT_NE(crash.find("about to fall"), std::string::npos) << crash;
+  EXPECT_NE(crash.find("seed 7"), std::string::npos) << crash;
+  EXPECT_EQ(failure("echo '{\"error\": \"energy grows at step 12\"}'", 0), "energy grows at step 12 (seed 7)");
+  EXPECT_NE(failure("exit 3", 0).find("exited with status 3 without its readings"), std::string::npos);
+  EXPECT_NE(failure("echo 'hello'", 0).find("something else than readings"), std::string::npos);
+  const std::string hang = failure("exec sleep 30", 0.05);
+  EXPECT_NE(hang.find("was killed"), std::string::npos) << hang;
+  // A line that is not a request is bad input for the worker; a run that fails is its reply.
+  std::istringstream bad("{\"scene\": 3}\n");
+  EXPECT_THROW(ServeDemRuns(bad, [](const std::string&) {}), core::InputError);
+  std::istringstream unknown(nlohmann::json{{"scene", scene.string()}, {"text", "[bond]\ntensile_strenght = 1\n"}, {"seed", 1},
+                                            {"threads", 1}, {"time_limit_s", 0}}.dump() + "\n");
+  std::string reply;
+  ServeDemRuns(unknown, [&reply](const std::string& line) { reply += line; });
+  EXPECT_NE(reply.find("\"error\""), std::string::npos) << reply;
+  EXPECT_NE(reply.find("tensile_strenght"), std::string::npos) << reply;
+}
+
+// A calibration whose DEM worker crashes now and then goes on: the crashed evaluations are kept
+// as failed with the signal as their reason, the others are the real DEM's. The stand-in worker
+// passes each request to a real one and dies by SIGSEGV at its second request, so with one
+// thread evaluations 1 and 3 crash (a new worker serves each after a crash).
+TEST(Calibrate, CrashedRunsDoNotStopTheCalibration) {
+  const std::filesystem::path scene = std::filesystem::path(ROCKLAB_SOURCE_DIR) / "data_synthetic/calibrate/bdt/scene.toml";
+  const std::vector<Parameter> parameters{{"grains.cement_factor", 0.2, 1.0, Scaling::kLinear}};
+  const std::vector<Target> targets{{"peak", "peak_stress_Pa", scene, 6.857e6, 0.455e6, 1}};
+  const std::string script = fmt::format(
+      "n=0; while IFS= read -r line; do n=$((n + 1)); if [ $n -eq 2 ]; then kill -SEGV $$; fi; "
+      "printf '%s\\n' \"$line\" | {} calibrate-worker; done",
+      ROCKLAB_EXE);
+  DemRunOptions crashing;
+  crashing.worker = {"/bin/sh", "-c", script, "sh"};
+  DemSimulator sim(targets, parameters, crashing);
+  core::NullProgress progress;
+  SearchOptions o;
+  o.budget = 5;
+  o.design_points = 5;
+  o.threads = 1;
+  o.realisations = 1;
+  o.seed = 7;
+  const SearchResult r = Search(parameters, targets, sim, o, nullptr, progress);
+  ASSERT_EQ(r.evaluations.size(), 5u);
+  for (const Evaluation& e : r.evaluations) {
+    const bool crashed = e.index == 1 || e.index == 3;
+    EXPECT_EQ(e.ok, !crashed) << e.index << ": " << e.failure;
+    if (crashed) {
+      EXPECT_NE(e.failure.find("signal 11"), std::string::npos) << e.failure;
+    } else {
+      EXPECT_GT(e.mean[0], 1e6);
+    }
+  }
+  EXPECT_TRUE(r.evaluations[r.best].ok);
 }
 
 }  // namespace
