@@ -52,21 +52,14 @@ void WriteFields(const core::OutputFolder& out, const dic::TrackResult& r, const
   h5.Commit();
 }
 
-void RunTrack(const ConfigArgs& args, const AppContext& context) {
-  auto config = core::LoadConfig<dic::DicConfig>(args.config);
-  config.roi.LoadMask();
-  const auto frames = dic::LoadSequence(config.images);
-  for (const int f : config.output.frames) {
-    if (f < 0 || static_cast<std::size_t>(f) >= frames.size()) {
-      throw core::InputError(core::Error{core::Location{args.config, 0, 0, "output.frames"},
-                                         fmt::format("frame {} is not in the {}-frame sequence", f, frames.size()),
-                                         fmt::format("frames from 0 to {}", frames.size() - 1)});
-    }
-  }
-  auto out = core::OutputFolder::Begin(args.out, context.force);
-  auto progress = context.MakeProgress();
-  const dic::TrackResult r = dic::Track(config, frames, *progress);
-  const dic::CrackResult crack = dic::DetectCrack(r, config.crack);
+}  // namespace
+
+TrackOutcome TrackInto(const dic::DicConfig& config, const std::vector<dic::Image>& frames, const core::OutputFolder& out,
+                       core::Progress& progress) {
+  TrackOutcome outcome{dic::Track(config, frames, progress), {}, {}};
+  outcome.crack = dic::DetectCrack(outcome.track, config.crack);
+  const dic::TrackResult& r = outcome.track;
+  const dic::CrackResult& crack = outcome.crack;
   WriteFields(out, r, crack);
 
   const std::size_t n = r.points();
@@ -93,7 +86,8 @@ void RunTrack(const ConfigArgs& args, const AppContext& context) {
       }
     }
   }
-  nlohmann::json results = {{"frames", r.frames},
+  nlohmann::json& results = outcome.results;
+  results = {{"frames", r.frames},
                             {"points", std::count(r.in_roi.begin(), r.in_roi.end(), 1)},
                             {"valid_fraction", roi_points ? static_cast<double>(valid) / static_cast<double>(roi_points) : 0.0},
                             {"mean_zncc", valid ? zncc / static_cast<double>(valid) : 0.0},
@@ -143,6 +137,29 @@ void RunTrack(const ConfigArgs& args, const AppContext& context) {
     }
     core::WriteFieldOverlay(overlay, out.File(fmt::format("{}_frame_{:04d}.png", name, f)));
   }
+  return outcome;
+}
+
+namespace {
+
+void RunTrack(const ConfigArgs& args, const AppContext& context) {
+  auto config = core::LoadConfig<dic::DicConfig>(args.config);
+  config.roi.LoadMask();
+  const auto frames = dic::LoadSequence(config.images);
+  for (const int f : config.output.frames) {
+    if (f < 0 || static_cast<std::size_t>(f) >= frames.size()) {
+      throw core::InputError(core::Error{core::Location{args.config, 0, 0, "output.frames"},
+                                         fmt::format("frame {} is not in the {}-frame sequence", f, frames.size()),
+                                         fmt::format("frames from 0 to {}", frames.size() - 1)});
+    }
+  }
+  auto out = core::OutputFolder::Begin(args.out, context.force);
+  auto progress = context.MakeProgress();
+  const TrackOutcome outcome = TrackInto(config, frames, out, *progress);
+  const dic::TrackResult& r = outcome.track;
+  const dic::CrackResult& crack = outcome.crack;
+  const nlohmann::json& results = outcome.results;
+  const auto time_of = [&config](int f) { return config.images.time_of_first_frame + f / config.images.frame_rate; };
   out.Commit();
   if (!context.quiet) {
     std::cout << fmt::format("{} frames, {} points, {:.1f} % valid, mean ZNCC {:.4f}\n", r.frames,
@@ -158,9 +175,20 @@ void RunTrack(const ConfigArgs& args, const AppContext& context) {
   }
 }
 
-void RunSynth(const ConfigArgs& args, const AppContext& context) {
-  const auto c = core::LoadConfig<dic::SpeckleSynthConfig>(args.config);
-  auto out = core::OutputFolder::Begin(args.out, context.force);
+}  // namespace
+
+std::string SpeckleTrackToml(const dic::SpeckleSynthConfig& c) {
+  const auto [cx, cy] = c.Centre();
+  const bool disc = c.field.kind == "brazilian";
+  const double radius = disc ? 0.85 * c.field.radius : 0.4 * std::min(c.camera.width, c.camera.height);
+  return fmt::format("# Track the frames written by `rocklab synth speckle`.\n[images]\nfolder = \"frames\"\n"
+                     "pattern = \"frame_*.png\"\nframe_rate = {}\n\n[roi]\nshape = \"circle\"\n"
+                     "center = [{}, {}]\nradius = {}\n\n[correlation]\nsubset_radius = 10\nstep = 5\n",
+                     c.camera.frame_rate, cx, cy, radius);
+}
+
+std::array<double, 2> RenderSpeckle(const dic::SpeckleSynthConfig& c, const std::vector<double>& scale, const std::vector<double>& opening,
+                                    const core::OutputFolder& out, bool truth_fields) {
   dic::SpeckleOptions o;
   o.width = c.camera.width;
   o.height = c.camera.height;
@@ -175,9 +203,9 @@ void RunSynth(const ConfigArgs& args, const AppContext& context) {
   std::filesystem::create_directories(out.File("frames"));
   const auto [cx, cy] = c.Centre();
   const auto frames = static_cast<std::size_t>(c.frames);
+  ROCKLAB_CHECK(scale.size() == frames && opening.size() == frames, "one scale and one opening per frame");
   const std::size_t w = static_cast<std::size_t>(o.width), h = static_cast<std::size_t>(o.height);
-  std::vector<float> tu(frames * w * h), tv(tu.size());
-  std::vector<double> opening(frames, 0.0);
+  std::vector<float> tu(truth_fields ? frames * w * h : 0), tv(tu.size());
   dic::CrackOpening crack;
   crack.x = cx;
   const double half = c.crack.length > 0 ? 0.5 * c.crack.length : static_cast<double>(o.height);
@@ -185,10 +213,10 @@ void RunSynth(const ConfigArgs& args, const AppContext& context) {
   crack.y1 = cy + half;
   crack.intensity = c.crack.intensity;
   for (std::size_t f = 0; f < frames; ++f) {
-    const auto field = c.field.At(static_cast<double>(f) / static_cast<double>(frames - 1), cx, cy);
-    crack.opening = opening[f] = c.crack.OpeningAt(static_cast<int>(f), c.frames);
+    const auto field = c.field.At(scale[f], cx, cy);
+    crack.opening = opening[f];
     dic::SaveImage(pattern.Render(field, f, &crack), out.File(fmt::format("frames/frame_{:04d}.png", f)));
-    for (std::size_t y = 0; y < h; ++y) {
+    for (std::size_t y = 0; truth_fields && y < h; ++y) {
       for (std::size_t x = 0; x < w; ++x) {
         const auto d = field(static_cast<double>(x), static_cast<double>(y));
         const std::size_t i = (f * h + y) * w + x;
@@ -197,24 +225,36 @@ void RunSynth(const ConfigArgs& args, const AppContext& context) {
       }
     }
   }
-  core::H5Writer h5(out.File("truth.h5"));
-  h5.Write<float>("/u", tu, {frames, h, w}, "px",
-                  "true horizontal displacement of the material point at each reference pixel");
-  h5.Write<float>("/v", tv, {frames, h, w}, "px", "true vertical displacement");
-  h5.Write<double>("/crack_opening", opening, {frames}, "px", "crack opening per frame (0: closed or no crack)");
-  h5.Commit();
-  const bool disc = c.field.kind == "brazilian";
-  const double radius = disc ? 0.85 * c.field.radius : 0.4 * std::min(o.width, o.height);
-  core::WriteFileAtomic(out.File("dic.toml"),
-                        fmt::format("# Track the frames written by `rocklab synth speckle`.\n[images]\nfolder = \"frames\"\n"
-                                    "pattern = \"frame_*.png\"\nframe_rate = {}\n\n[roi]\nshape = \"circle\"\n"
-                                    "center = [{}, {}]\nradius = {}\n\n[correlation]\nsubset_radius = 10\nstep = 5\n",
-                                    c.camera.frame_rate, cx, cy, radius));
+  if (truth_fields) {
+    core::H5Writer h5(out.File("truth.h5"));
+    h5.Write<double>("/scale", scale, {frames}, "", "fraction of the field's full size per frame");
+    h5.Write<float>("/u", tu, {frames, h, w}, "px",
+                    "true horizontal displacement of the material point at each reference pixel");
+    h5.Write<float>("/v", tv, {frames, h, w}, "px", "true vertical displacement");
+    h5.Write<double>("/crack_opening", opening, {frames}, "px", "crack opening per frame (0: closed or no crack)");
+    h5.Commit();
+  }
+  return {crack.y0, crack.y1};
+}
+
+namespace {
+
+void RunSynth(const ConfigArgs& args, const AppContext& context) {
+  const auto c = core::LoadConfig<dic::SpeckleSynthConfig>(args.config);
+  auto out = core::OutputFolder::Begin(args.out, context.force);
+  std::vector<double> scale(static_cast<std::size_t>(c.frames)), opening(scale.size());
+  for (std::size_t f = 0; f < scale.size(); ++f) {
+    scale[f] = static_cast<double>(f) / static_cast<double>(c.frames - 1);
+    opening[f] = c.crack.OpeningAt(static_cast<int>(f), c.frames);
+  }
+  const auto [cx, cy] = c.Centre();
+  const auto [y0, y1] = RenderSpeckle(c, scale, opening, out);
+  core::WriteFileAtomic(out.File("dic.toml"), SpeckleTrackToml(c));
   nlohmann::json truth = {{"frames", c.frames}};
   if (c.crack.enabled) {
     truth["crack_onset_frame"] = c.crack.onset_frame;
     truth["crack_onset_time_s"] = c.crack.onset_frame / c.camera.frame_rate;
-    truth["crack_line"] = {{"x", cx}, {"y0", crack.y0}, {"y1", crack.y1}};
+    truth["crack_line"] = {{"x", cx}, {"y0", y0}, {"y1", y1}};
   }
   core::WriteSummary(out, "synth speckle", truth, core::ConfigToJson(c));
   out.Commit();

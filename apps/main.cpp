@@ -11,6 +11,7 @@
 #include "apps/calibrate_command.hpp"
 #include "apps/dem_command.hpp"
 #include "apps/dic_command.hpp"
+#include "apps/experiment_command.hpp"
 #include "apps/shpb_command.hpp"
 #include "core/error.hpp"
 #include "core/version.hpp"
@@ -53,16 +54,18 @@ int main(int argc, char** argv) {
   rocklab::apps::RegisterDic(app, context);
   rocklab::apps::RegisterDem(app, context);
   rocklab::apps::RegisterCalibrate(app, context);
+  rocklab::apps::RegisterExperiment(app, context);
   CLI::App* synth = app.add_subcommand("synth", "Ground-truth data: virtual tests with known answers");
   synth->require_subcommand(1)->fallthrough();
   rocklab::apps::RegisterSynthShpb(*synth, context);
   rocklab::apps::RegisterSynthStatic(*synth, context);
   rocklab::apps::RegisterSynthSpeckle(*synth, context);
+  rocklab::apps::RegisterSynthExperiment(*synth, context);
   std::string keys_of;
   CLI::App* keys = app.add_subcommand("config-keys", "Print the key table of a config file kind (as in docs/)");
-  keys->add_option("kind", keys_of, "shpb | synth-shpb | static | dic | synth-speckle | dem | calibrate")
+  keys->add_option("kind", keys_of, "shpb | synth-shpb | static | dic | synth-speckle | dem | calibrate | experiment | synth-experiment")
       ->required()
-      ->check(CLI::IsMember({"shpb", "synth-shpb", "static", "dic", "synth-speckle", "dem", "calibrate"}));
+      ->check(CLI::IsMember({"shpb", "synth-shpb", "static", "dic", "synth-speckle", "dem", "calibrate", "experiment", "synth-experiment"}));
   keys->callback([&keys_of] {
     using rocklab::core::SchemaOf;
     namespace shpb = rocklab::shpb;
@@ -73,6 +76,8 @@ int main(int argc, char** argv) {
                   : keys_of == "synth-speckle" ? SchemaOf<dic::SpeckleSynthConfig>().Markdown()
                   : keys_of == "dem"         ? SchemaOf<rocklab::dem::SceneConfig>().Markdown()
                   : keys_of == "calibrate"   ? SchemaOf<rocklab::calibrate::CalibrationConfig>().Markdown()
+                  : keys_of == "experiment"  ? SchemaOf<rocklab::apps::ExperimentConfig>().Markdown()
+                  : keys_of == "synth-experiment" ? SchemaOf<rocklab::apps::ExperimentSynthConfig>().Markdown()
                                              : SchemaOf<shpb::SynthConfig>().Markdown());
   });
   app.footer("Exit codes: 0 ok, 2 bad input, 1 failure while running.");

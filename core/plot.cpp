@@ -204,6 +204,15 @@ void WriteLinePlot(const LinePlot& plot, const std::filesystem::path& png) {
 
 namespace {
 
+// Encodes the picture as PNG and writes it atomically.
+void WritePng(const cv::Mat& picture, const std::filesystem::path& png) {
+  std::vector<unsigned char> bytes;
+  if (!cv::imencode(".png", picture, bytes, {cv::IMWRITE_PNG_COMPRESSION, 9})) {
+    throw RuntimeFailure(fmt::format("cannot encode {} as PNG", png.string()));
+  }
+  WriteFileAtomic(png, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+}
+
 cv::ColormapTypes ToOpenCv(ColourMap map) {
   switch (map) {
     case ColourMap::kViridis:
@@ -285,14 +294,47 @@ void WriteFramed(const cv::Mat& base, const std::string& title, const std::strin
   if (!label.empty()) {
     cv::putText(canvas, label, {bar_x - 10, kTop - 8}, font, 0.5, black, 1, cv::LINE_AA);
   }
-  std::vector<unsigned char> bytes;
-  if (!cv::imencode(".png", canvas, bytes, {cv::IMWRITE_PNG_COMPRESSION, 9})) {
-    throw RuntimeFailure(fmt::format("cannot encode {} as PNG", png.string()));
-  }
-  WriteFileAtomic(png, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  WritePng(canvas, png);
 }
 
 }  // namespace
+
+void WritePage(const std::string& title, const std::vector<std::filesystem::path>& panels, int columns, int panel_width,
+               const std::filesystem::path& png) {
+  ROCKLAB_CHECK(!panels.empty() && columns > 0 && panel_width > 0, "a page needs panels, columns and a width");
+  std::vector<cv::Mat> shown;
+  for (const auto& panel : panels) {
+    const cv::Mat picture = cv::imread(panel.string(), cv::IMREAD_COLOR);
+    if (picture.empty()) throw RuntimeFailure(fmt::format("cannot read the figure {} for the page {}", panel.string(), png.string()));
+    cv::Mat scaled;
+    const double f = static_cast<double>(panel_width) / picture.cols;
+    cv::resize(picture, scaled, cv::Size(panel_width, static_cast<int>(std::lround(picture.rows * f))), 0, 0,
+               f < 1 ? cv::INTER_AREA : cv::INTER_CUBIC);
+    shown.push_back(scaled);
+  }
+  constexpr int kTop = 50;
+  constexpr int kPad = 10;
+  const int rows = (static_cast<int>(shown.size()) + columns - 1) / columns;
+  std::vector<int> row_height(static_cast<std::size_t>(rows), 0);
+  for (std::size_t k = 0; k < shown.size(); ++k) {
+    int& h = row_height[k / static_cast<std::size_t>(columns)];
+    h = std::max(h, shown[k].rows);
+  }
+  int height = kTop;
+  for (const int h : row_height) height += h + kPad;
+  cv::Mat page(height, columns * (panel_width + kPad) + kPad, CV_8UC3, cv::Scalar(255, 255, 255));
+  int y = kTop;
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < columns; ++c) {
+      const std::size_t k = static_cast<std::size_t>(r * columns + c);
+      if (k >= shown.size()) break;
+      shown[k].copyTo(page(cv::Rect(kPad + c * (panel_width + kPad), y, shown[k].cols, shown[k].rows)));
+    }
+    y += row_height[static_cast<std::size_t>(r)] + kPad;
+  }
+  cv::putText(page, title, {kPad, 34}, cv::FONT_HERSHEY_SIMPLEX, 0.9, cv::Scalar(0, 0, 0), 2, cv::LINE_AA);
+  WritePng(page, png);
+}
 
 void WriteFieldOverlay(const FieldOverlay& o, const std::filesystem::path& png) {
   ROCKLAB_CHECK(o.width > 0 && o.height > 0, "field overlay needs an image size");

@@ -109,4 +109,9 @@ struct ParticleMap {
 
 void WriteParticleMap(const ParticleMap& map, const std::filesystem::path& png);
 
+// A report page: the PNG figures `panels`, each scaled to `panel_width` px, in rows of `columns`
+// under `title`. RuntimeFailure when a figure cannot be read.
+void WritePage(const std::string& title, const std::vector<std::filesystem::path>& panels, int columns, int panel_width,
+               const std::filesystem::path& png);
+
 }  // namespace rocklab::core

@@ -126,6 +126,17 @@ add_test(NAME dic.cli.round_trip.disc_crack
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/dic_crack_round_trip.cmake)
 set_tests_properties(dic.cli.round_trip.disc_crack PROPERTIES LABELS regression)
 
+# The experiment pipeline on the committed virtual experiments (data_synthetic/experiment).
+foreach(case disc cylinder)
+  add_test(NAME experiment.cli.round_trip.${case}
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DCASE=${PROJECT_SOURCE_DIR}/data_synthetic/experiment/${case}
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work -DNAME=${case}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/experiment_round_trip.cmake)
+  set_tests_properties(experiment.cli.round_trip.${case} PROPERTIES LABELS regression)
+endforeach()
+rocklab_cli_test(experiment_missing_key 2 "experiment.toml.*trigger_offset"
+                 --quiet experiment ${CMAKE_CURRENT_SOURCE_DIR}/apps/data/experiment.toml --out ${CMAKE_CURRENT_BINARY_DIR}/cli_work/exp_bad)
+
 add_executable(calibrate_tests
   calibrate/calibrate_test.cpp
 )
