@@ -113,8 +113,10 @@ std::string GnuplotScript(const LinePlot& plot, const std::filesystem::path& out
   for (std::size_t i = 0; i < plot.series.size(); ++i) {
     const PlotSeries reduced = Decimate(plot.series[i], static_cast<std::size_t>(plot.width_px));
     s += fmt::format("$d{} << EOD\n", i);
+    // A point with NaN is a blank line: gnuplot breaks the line there (a missing value alone
+    // would be skipped and the line drawn across it).
     for (std::size_t k = 0; k < reduced.x.size(); ++k) {
-      s += Num(reduced.x[k]) + " " + Num(reduced.y[k]) + "\n";
+      s += std::isfinite(reduced.x[k]) && std::isfinite(reduced.y[k]) ? Num(reduced.x[k]) + " " + Num(reduced.y[k]) + "\n" : "\n";
     }
     s += "EOD\n";
     const std::string colour = reduced.colour.empty()
