@@ -134,8 +134,22 @@ foreach(case disc cylinder)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/experiment_round_trip.cmake)
   set_tests_properties(experiment.cli.round_trip.${case} PROPERTIES LABELS regression)
 endforeach()
+foreach(kind experiment synth-experiment)
+  add_test(NAME docs.config_keys.${kind}
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DKIND=${kind}
+                   -DDOC=${PROJECT_SOURCE_DIR}/docs/experiment.md -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/docs_keys.cmake)
+  set_tests_properties(docs.config_keys.${kind} PROPERTIES LABELS unit)
+endforeach()
 rocklab_cli_test(experiment_missing_key 2 "experiment.toml.*trigger_offset"
                  --quiet experiment ${CMAKE_CURRENT_SOURCE_DIR}/apps/data/experiment.toml --out ${CMAKE_CURRENT_BINARY_DIR}/cli_work/exp_bad)
+
+# Across modules: the DEM's virtual Split-Hopkinson bar reduced by shpb/ (issue 9).
+add_executable(integration_tests
+  integration/virtual_shpb_test.cpp
+)
+target_link_libraries(integration_tests PRIVATE rocklab_dem rocklab_shpb rocklab_core GTest::gtest_main fmt::fmt)
+rocklab_warnings(integration_tests)
+gtest_discover_tests(integration_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 add_executable(calibrate_tests
   calibrate/calibrate_test.cpp
@@ -148,6 +162,7 @@ rocklab_warnings(calibrate_tests)
 gtest_discover_tests(calibrate_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 add_executable(dem_tests
+  dem/bars_test.cpp
   dem/bond_test.cpp
   dem/packing_test.cpp
   dem/extremes_test.cpp
