@@ -26,7 +26,8 @@ namespace {
 
 void WriteHistory(const core::OutputFolder& out, const dem::SceneResult& r, bool uct) {
   const std::size_t n = r.history.size();
-  std::vector<const char*> names = {"time_s", "platen_displacement_m", "force_N", "stress_Pa", "axial_strain"};
+  std::vector<const char*> names = {"time_s", "platen_displacement_m", "force_N", "front_force_N", "back_force_N", "stress_Pa",
+                                    "axial_strain"};
   if (uct) {
     names.push_back("lateral_strain");
     names.push_back("volumetric_strain");
@@ -38,7 +39,7 @@ void WriteHistory(const core::OutputFolder& out, const dem::SceneResult& r, bool
   std::vector<std::vector<double>> col(names.size(), std::vector<double>(n));
   for (std::size_t i = 0; i < n; ++i) {
     const dem::HistoryRow& h = r.history[i];
-    std::vector<double> values = {h.time, h.displacement, h.force, h.stress, h.strain};
+    std::vector<double> values = {h.time, h.displacement, h.force, h.front_force, h.back_force, h.stress, h.strain};
     if (uct) {
       values.push_back(h.lateral_strain);
       values.push_back(h.volumetric_strain);
@@ -73,12 +74,21 @@ void WriteCracks(const core::OutputFolder& out, const dem::SceneResult& r) {
   core::WriteCsv(out.File("cracks.csv"), columns);
 }
 
+// shpb: the gauges' record (signals.csv, strains, compression positive) and the reduce config
+// that reads it (shpb.toml), so that the simulated test is reduced by the code that reduces a
+// measured one: `rocklab shpb reduce OUT/shpb.toml --out DIR`.
+void WriteBarRecord(const core::OutputFolder& out, const dem::SceneConfig& c, const dem::BarSignals& s) {
+  const std::vector<core::CsvOutColumn> columns = {{"time_s", s.time}, {"incident", s.incident}, {"transmitted", s.transmitted}};
+  core::WriteCsv(out.File("signals.csv"), columns);
+  core::WriteFileAtomic(out.File("shpb.toml"), dem::ShpbReduceConfig(c, "signals.csv"));
+}
+
 void RunDem(const ConfigArgs& args, const AppContext& context) {
   const auto config = core::LoadConfig<dem::SceneConfig>(args.config);
   auto out = core::OutputFolder::Begin(args.out, context.force);
   auto progress = context.MakeProgress();
   const auto t0 = std::chrono::steady_clock::now();
-  const bool uct = config.scene.kind == dem::SceneKind::kUct;
+  const bool uct = !config.Disc();
   // VTK files as the run goes (output.vtk_every) and of the last state; the disc's damage map.
   std::vector<std::pair<double, std::string>> vtk;
   if (config.output.vtk) std::filesystem::create_directories(out.File("vtk"));
@@ -114,6 +124,7 @@ void RunDem(const ConfigArgs& args, const AppContext& context) {
     return files;
   }()));
   if (damage) core::WriteParticleMap(*damage, out.File("damage.png"));
+  if (r.bar_signals) WriteBarRecord(out, config, *r.bar_signals);
   std::size_t tension = 0, shear = 0, cement = 0;
   for (const auto& b : r.breaks) {
     (b.mode == dem::BreakMode::kTension ? tension : shear)++;
@@ -144,7 +155,9 @@ void RunDem(const ConfigArgs& args, const AppContext& context) {
                             {"steps", r.steps},
                             {"time_step_s", r.time_step},
                             {"wall_time_s", wall},
-                            {"stopped_by", r.stop_rule ? "post-peak drop" : "max_strain"}};
+                            {"stopped_by", r.stop_rule                                       ? "post-peak drop"
+                                           : config.scene.kind == dem::SceneKind::kShpb ? "end of the pulse"
+                                                                                        : "max_strain"}};
   core::WriteSummary(out, "dem run", results, core::ConfigToJson(config));
   out.Commit();
   if (!context.quiet) {
@@ -343,7 +356,7 @@ void RunStudyCommand(const ConfigArgs& args, int realisations, int threads, cons
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<dem::Realisation> runs = dem::RunStudy(config, realisations, threads, *progress);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const bool disc = config.scene.kind == dem::SceneKind::kBdt;
+  const bool disc = config.Disc();
   // realisations.csv, and the lists for the statistics.
   const char* names[] = {"realisation", "seed", "ok", "peak_stress_Pa", "crack_damage_stress_Pa", "crack_damage_over_peak",
                          "crack_start_1contact_2between_3centre", "crack_start_abs_y_over_R", "tortuosity", "main_crack_breaks",

@@ -1,4 +1,5 @@
 add_library(rocklab_dem
+  bars.cpp
   config.cpp
   engine.cpp
   grains.cpp

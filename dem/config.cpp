@@ -5,7 +5,9 @@
 namespace rocklab::dem {
 
 void SceneOptions::Describe(core::Schema<SceneOptions>& s) {
-  s.Field("kind", &SceneOptions::kind, "bdt: disc between platens across a diameter; uct: cylinder along its axis");
+  s.Field("kind", &SceneOptions::kind,
+          "bdt: disc between platens across a diameter; uct: cylinder along its axis; shpb: the specimen between Hopkinson bars");
+  s.Field("specimen", &SceneOptions::specimen, "shpb: a disc loaded across its diameter, or a cylinder along its axis");
 }
 
 void SpecimenOptions::Describe(core::Schema<SpecimenOptions>& s) {
@@ -94,30 +96,53 @@ void SceneConfig::Describe(core::Schema<SceneConfig>& s) {
   s.Table("bond", &SceneConfig::bond, "parallel bonds", true);
   s.Table("grains", &SceneConfig::grains, "heterogeneous rock: grains and cement");
   s.Table("weibull", &SceneConfig::weibull, "Weibull laws of the grains' mean bond properties");
-  s.Table("loading", &SceneConfig::loading, "platens and stop rule", true);
+  s.Table("loading", &SceneConfig::loading, "platens and stop rule (bdt, uct: their speed)");
   s.Table("time", &SceneConfig::time, "time step");
   s.Table("measure", &SceneConfig::measure, "how the readings are taken");
   s.Table("output", &SceneConfig::output, "what is written");
+  s.Table("bars", &SceneConfig::bars, "shpb: the incident and transmitted bars and their gauges");
+  s.Table("striker", &SceneConfig::striker, "shpb: the striker and its pulse");
+  s.Table("recorder", &SceneConfig::recorder, "shpb: the gauge record");
 }
 
 void SceneConfig::Validate(core::TableChecker& check) const {
   const double r = specimen.particle_radius;
-  if (scene.kind == SceneKind::kBdt && specimen.thickness < 2 * r * (1 - 1e-9)) {
+  const bool shpb = scene.kind == SceneKind::kShpb;
+  if (Disc() && specimen.thickness < 2 * r * (1 - 1e-9)) {
     check.Fail("specimen", fmt::format("specimen.thickness = {} m is thinner than one particle ({} m)", specimen.thickness, 2 * r),
-               "thickness >= 2 particle_radius for scene.kind = \"bdt\"");
+               "thickness >= 2 particle_radius for a disc");
   }
-  if (scene.kind == SceneKind::kUct && specimen.length < 2 * r) {
-    check.Fail("specimen", "missing or too small specimen.length", "length >= 2 particle_radius for scene.kind = \"uct\"");
+  if (!Disc() && specimen.length < 2 * r) {
+    check.Fail("specimen", "missing or too small specimen.length", "length >= 2 particle_radius for a cylinder");
   }
-  if ((loading.platen_velocity > 0) == (loading.strain_rate > 0)) {
+  if (!shpb && (loading.platen_velocity > 0) == (loading.strain_rate > 0)) {
     check.Fail("loading", "give one of loading.platen_velocity and loading.strain_rate", "one of the two, > 0");
+  }
+  if (shpb && (loading.platen_velocity > 0 || loading.strain_rate > 0)) {
+    check.Fail("loading", "a platen speed in a shpb scene, where the bars load the specimen",
+               "no loading.platen_velocity or strain_rate: [striker] velocity sets the load");
+  }
+  if (shpb && (bars.incident_gauge >= bars.incident_length || bars.transmitted_gauge >= bars.transmitted_length)) {
+    check.Fail("bars", fmt::format("a gauge beyond its bar (incident {} m of {} m, transmitted {} m of {} m)", bars.incident_gauge,
+                                   bars.incident_length, bars.transmitted_gauge, bars.transmitted_length),
+               "gauges closer to the specimen than the bars are long");
+  }
+  if (shpb && bars.incident_gauge < striker.length) {
+    check.Fail("bars", fmt::format("bars.incident_gauge = {} m is closer to the specimen than the striker is long ({} m): the "
+                                   "incident and reflected pulses overlap at the gauge",
+                                   bars.incident_gauge, striker.length),
+               "incident_gauge >= striker.length");
+  }
+  if (shpb && 2 * striker.rise_time > striker.PulseDuration(bars)) {
+    check.Fail("striker", fmt::format("striker.rise_time = {} s with a {:.3g} s pulse", striker.rise_time, striker.PulseDuration(bars)),
+               "a rise and a fall that fit in the pulse (2 L / c)");
   }
   if (specimen.packing == "hcp" && specimen.size_ratio != 1.0) {
     check.Fail("specimen", fmt::format("specimen.size_ratio = {} with an hcp packing of equal spheres", specimen.size_ratio),
                "packing = \"random\" for unequal spheres");
   }
-  if (scene.kind == SceneKind::kUct && loading.jaws == Jaws::kCurved) {
-    check.Fail("loading", "curved jaws on a cylinder", "loading.jaws = \"flat\" for scene.kind = \"uct\"");
+  if (!Disc() && loading.jaws == Jaws::kCurved) {
+    check.Fail("loading", "curved jaws on a cylinder", "loading.jaws = \"flat\" for a cylinder");
   }
   if (grains.enabled) {
     const char* axis[3] = {"x", "y", "z"};

@@ -6,15 +6,18 @@
 #include <string>
 
 #include "core/config.hpp"
+#include "dem/bars.hpp"
 
 namespace rocklab::dem {
 
-enum class SceneKind { kBdt, kUct };
+enum class SceneKind { kBdt, kUct, kShpb };
+enum class BarSpecimen { kDisc, kCylinder };
 enum class Jaws { kFlat, kCurved };
 enum class GrainOrientation { kAligned, kRandom };
 
 struct SceneOptions {
-  SceneKind kind = SceneKind::kBdt;  // bdt: disc loaded across a diameter; uct: cylinder along its axis
+  SceneKind kind = SceneKind::kBdt;  // bdt: disc loaded across a diameter; uct: cylinder along its axis; shpb: between bars
+  BarSpecimen specimen = BarSpecimen::kDisc;  // shpb: a disc across its diameter, or a cylinder along its axis
   static void Describe(core::Schema<SceneOptions>& s);
 };
 
@@ -118,6 +121,11 @@ struct SceneConfig {
   TimeOptions time;
   MeasureOptions measure;
   OutputOptions output;
+  BarOptions bars;          // shpb
+  StrikerOptions striker;   // shpb
+  RecorderOptions recorder; // shpb
+  // A disc (bdt, or shpb with a disc), else a cylinder.
+  bool Disc() const { return scene.kind == SceneKind::kBdt || (scene.kind == SceneKind::kShpb && scene.specimen == BarSpecimen::kDisc); }
   static void Describe(core::Schema<SceneConfig>& s);
   void Validate(core::TableChecker& check) const;
 };
@@ -138,6 +146,12 @@ struct rocklab::core::EnumNames<rocklab::dem::GrainOrientation> {
 
 template <>
 struct rocklab::core::EnumNames<rocklab::dem::SceneKind> {
-  static constexpr std::array<std::pair<rocklab::dem::SceneKind, std::string_view>, 2> kValues{
-      {{rocklab::dem::SceneKind::kBdt, "bdt"}, {rocklab::dem::SceneKind::kUct, "uct"}}};
+  static constexpr std::array<std::pair<rocklab::dem::SceneKind, std::string_view>, 3> kValues{
+      {{rocklab::dem::SceneKind::kBdt, "bdt"}, {rocklab::dem::SceneKind::kUct, "uct"}, {rocklab::dem::SceneKind::kShpb, "shpb"}}};
+};
+
+template <>
+struct rocklab::core::EnumNames<rocklab::dem::BarSpecimen> {
+  static constexpr std::array<std::pair<rocklab::dem::BarSpecimen, std::string_view>, 2> kValues{
+      {{rocklab::dem::BarSpecimen::kDisc, "disc"}, {rocklab::dem::BarSpecimen::kCylinder, "cylinder"}}};
 };

@@ -16,7 +16,7 @@ namespace rocklab::dem {
 namespace {
 
 Particles BuildPacking(const SceneConfig& c, double& porosity) {
-  const bool disc = c.scene.kind == SceneKind::kBdt;
+  const bool disc = c.Disc();
   const SpecimenOptions& s = c.specimen;
   if (s.packing == "hcp") {
     return disc ? HcpDisc(s.diameter, s.thickness, s.particle_radius, s.density)
@@ -176,7 +176,7 @@ GrainSettings GrainSettingsOf(const SceneConfig& c) {
 }
 
 Specimen BuildSpecimen(const SceneConfig& c) {
-  const bool disc = c.scene.kind == SceneKind::kBdt;
+  const bool disc = c.Disc();
   const SpecimenOptions& s = c.specimen;
   Specimen sp;
   sp.particles = BuildPacking(c, sp.porosity);
@@ -210,7 +210,7 @@ Specimen BuildSpecimen(const SceneConfig& c) {
 }
 
 SceneResult RunScene(const SceneConfig& c, core::Progress& progress, const SceneObserver& observe) {
-  const bool disc = c.scene.kind == SceneKind::kBdt;
+  const bool disc = c.Disc();
   const SpecimenOptions& s = c.specimen;
   SceneResult r;
   Specimen sp = BuildSpecimen(c);
@@ -248,7 +248,9 @@ SceneResult RunScene(const SceneConfig& c, core::Progress& progress, const Scene
       }
     }
   }
-  const double velocity = c.loading.platen_velocity > 0 ? c.loading.platen_velocity : c.loading.strain_rate * gauge;
+  // The platens close at a set speed, or (shpb) are the bars' faces, moved by the bars.
+  const bool shpb = c.scene.kind == SceneKind::kShpb;
+  const double velocity = shpb ? 0.0 : c.loading.platen_velocity > 0 ? c.loading.platen_velocity : c.loading.strain_rate * gauge;
   const double half = 0.5 * velocity;
   Engine engine(std::move(particles), std::move(bonds), cp, eo);
   const Particles& p = engine.particles();
@@ -269,8 +271,17 @@ SceneResult RunScene(const SceneConfig& c, core::Progress& progress, const Scene
     lower = engine.AddWall(Wall{{0, bottom, 0}, {0, 1, 0}, {0, half, 0}, c.loading.platen_friction});
   }
   r.time_step = engine.time_step();
-  const auto max_steps = static_cast<std::uint64_t>(std::ceil(c.loading.max_strain * gauge / velocity / r.time_step));
-  progress.Start(disc ? "dem bdt" : "dem uct", max_steps);
+  // shpb: the bars run on the engine's step; the test lasts the pulse and a quarter more (the
+  // specimen's unloading), and its clock is the recorder's (the incident gauge's travel time on).
+  std::optional<SplitBar> bar;
+  double clock = 0.0;
+  if (shpb) {
+    bar.emplace(c.bars, c.striker, r.time_step);
+    clock = c.bars.incident_gauge / c.bars.WaveSpeed();
+  }
+  const auto max_steps = static_cast<std::uint64_t>(
+      std::ceil(shpb ? 1.25 * c.striker.PulseDuration(c.bars) / r.time_step : c.loading.max_strain * gauge / velocity / r.time_step));
+  progress.Start(shpb ? (disc ? "dem shpb disc" : "dem shpb cylinder") : disc ? "dem bdt" : "dem uct", max_steps);
   const auto lateral_strain = [&]() {
     if (band.empty()) return 0.0;
     double sum = 0;
@@ -285,9 +296,20 @@ SceneResult RunScene(const SceneConfig& c, core::Progress& progress, const Scene
   const double macro = c.measure.crack_length * s.diameter;
   double peak_force = 0.0;
   std::size_t tension = 0, shear = 0, seen = 0;
+  double closing = 0.0, front = 0.0, back = 0.0;
   while (engine.steps() < max_steps) {
+    if (bar) {
+      // The faces' forces of the last step set the bars' face velocities for this one.
+      bar->Step(front, back);
+      engine.SetWallVelocity(upper, {0, -bar->front_velocity(), 0});
+      engine.SetWallVelocity(lower, {0, -bar->back_velocity(), 0});
+      closing += (bar->front_velocity() - bar->back_velocity()) * r.time_step;
+    }
     engine.Step();
-    const double force = 0.5 * (engine.WallForce(upper) + engine.WallForce(lower));
+    if (!bar) closing = engine.time() * velocity;
+    front = engine.WallForce(upper);
+    back = engine.WallForce(lower);
+    const double force = 0.5 * (front + back);
     const double stress = force / area;
     const auto& breaks = engine.breaks();
     for (; seen < breaks.size(); ++seen) {
@@ -295,19 +317,19 @@ SceneResult RunScene(const SceneConfig& c, core::Progress& progress, const Scene
       (e.mode == BreakMode::kTension ? tension : shear)++;
       if (disc && !r.crack_damage_stress && clusters.Add(e.particle_i, e.particle_j, e.position) >= macro) {
         r.crack_damage_stress = stress;
-        r.crack_damage_time = e.time;
+        r.crack_damage_time = e.time + clock;
         r.crack_origin = clusters.Origin();
       }
     }
     if (force > peak_force) {
       peak_force = force;
-      r.strain_at_peak = engine.time() * velocity / gauge;
+      r.strain_at_peak = closing / gauge;
     }
     // Failed: the load fell after bonds broke (a disc: after its first macro crack, so that the
     // seating of the jaws, a few bonds crushed under them, does not end the test).
     const bool failed = disc ? r.crack_damage_stress.has_value() : tension + shear > 0;
     const bool stop = failed && peak_force > 0 && force < c.loading.stop_fraction * peak_force;
-    const double strain = engine.time() * velocity / gauge;
+    const double strain = closing / gauge;
     if (!disc && (engine.steps() % static_cast<std::uint64_t>(c.measure.every) == 0)) {
       m_stress.push_back(stress);
       m_axial.push_back(strain);
@@ -315,9 +337,11 @@ SceneResult RunScene(const SceneConfig& c, core::Progress& progress, const Scene
     }
     if (engine.steps() % static_cast<std::uint64_t>(c.output.history_every) == 0 || stop) {
       HistoryRow h;
-      h.time = engine.time();
-      h.displacement = engine.time() * velocity;
+      h.time = engine.time() + clock;
+      h.displacement = closing;
       h.force = force;
+      h.front_force = front;
+      h.back_force = back;
       h.stress = stress;
       h.strain = strain;
       if (!disc) {
@@ -337,6 +361,7 @@ SceneResult RunScene(const SceneConfig& c, core::Progress& progress, const Scene
     }
   }
   progress.Finish();
+  if (bar) r.bar_signals = bar->Gauges(c.recorder);
   if (observe) observe(engine);
   r.peak_stress = peak_force / area;
   r.steps = engine.steps();
@@ -357,6 +382,19 @@ SceneResult RunScene(const SceneConfig& c, core::Progress& progress, const Scene
     }
   }
   return r;
+}
+
+std::string ShpbReduceConfig(const SceneConfig& c, const std::string& signals_file) {
+  const bool disc = c.Disc();
+  return fmt::format(
+      "# Reduce the virtual Split-Hopkinson test written by `rocklab dem run` (1D bars: no dispersion).\n"
+      "[bars]\nyoungs_modulus = {}\ndensity = {}\ndiameter = {}\n\n[gauges]\nincident_distance = {}\n"
+      "transmitted_distance = {}\n\n[specimen]\nkind = \"{}\"\ndiameter = {}\n{} = {}\n\n[signals]\nfile = \"{}\"\n"
+      "time_column = \"time_s\"\nincident_column = \"incident\"\ntransmitted_column = \"transmitted\"\nunits = \"strain\"\n"
+      "compression_positive = true\n# a noise-free record: its flat tops are the striker's, not a recorder's range\nclip_level = 1.0\n\n"
+      "[analysis]\ndispersion_correction = false\n",
+      c.bars.youngs_modulus, c.bars.density, c.bars.diameter, c.bars.incident_gauge, c.bars.transmitted_gauge, disc ? "disc" : "cylinder",
+      c.specimen.diameter, disc ? "thickness" : "length", disc ? c.specimen.thickness : c.specimen.length, signals_file);
 }
 
 }  // namespace rocklab::dem

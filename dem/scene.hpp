@@ -9,6 +9,11 @@
 //        from the outer spheres of the mid-height band (their mean radial contraction over
 //        their radius, compression positive); E, nu and the crack-damage stress (volumetric
 //        strain reversal) read by core/uct_curve.hpp, as the lab's UCT is.
+//   shpb: the bdt disc or the uct cylinder between the faces of the virtual Split-Hopkinson bar
+//        (dem/bars.hpp): the faces move as the bars' waves say, their forces are the specimen's
+//        contacts with them; the readings are the ones above from the true face forces, the clock
+//        the recorder's (the history's time is when the specimen is in that state, as the SHPB
+//        reduction's), and the gauges' record comes with the result.
 // F is the mean of the two platens' forces.
 #pragma once
 
@@ -28,7 +33,8 @@ namespace rocklab::dem {
 struct HistoryRow {
   double time = 0;          // s
   double displacement = 0;  // m, platen closing
-  double force = 0;         // N
+  double force = 0;         // N, the mean of the two faces'
+  double front_force = 0, back_force = 0;  // N: the upper platen (shpb: incident bar), the lower one
   double stress = 0;        // Pa
   double strain = 0;        // -, axial (closing over D or L)
   double lateral_strain = 0;     // -, uct (compression positive)
@@ -72,13 +78,18 @@ struct SceneResult {
   double contact_number = 0;         // bonds per sphere x 2
   std::uint64_t steps = 0;
   double time_step = 0;     // s
-  bool stop_rule = false;   // ended by the post-peak drop (else by max_strain)
+  bool stop_rule = false;   // ended by the post-peak drop (else by max_strain, shpb: the pulse's end)
+  std::optional<BarSignals> bar_signals;  // shpb: the gauges' record
 };
 
 // Called with the engine every output.vtk_every steps (when > 0) and once at the end.
 using SceneObserver = std::function<void(const Engine&)>;
 
 SceneResult RunScene(const SceneConfig& config, core::Progress& progress, const SceneObserver& observe = {});
+
+// shpb: the `rocklab shpb reduce` config that reads the gauges' record written as CSV (columns
+// time_s, incident, transmitted; strains, compression positive) to `signals_file`.
+std::string ShpbReduceConfig(const SceneConfig& config, const std::string& signals_file);
 
 // Each particle's fraction of its bonds that broke (0 for a particle that had none).
 std::vector<double> BondDamage(const Engine& engine);

@@ -220,7 +220,7 @@ std::vector<Realisation> RunStudy(const SceneConfig& config, int count, int thre
       }
       r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       if (r.ok) {
-        const bool disc = c.scene.kind == SceneKind::kBdt;
+        const bool disc = c.Disc();
         r.start = disc ? ClassifyCrackStart(r.result.crack_origin, 0.5 * c.specimen.diameter) : CrackStart::kNone;
         double mean_d = 0;
         for (const double rad : r.radii) mean_d += 2 * rad;

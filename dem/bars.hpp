@@ -1,0 +1,92 @@
+// The virtual Split-Hopkinson bar around a DEM specimen: the incident and the transmitted bar as
+// 1D elastic rods, solved exactly by characteristics, coupled to the specimen through their
+// rigid end faces (the scene's platens).
+//
+// Strains are compression positive; f is a wave running towards +x (from the striker end of the
+// incident bar to the specimen, and from the specimen to the far end of the transmitted bar), g
+// one running back; a wave's particle velocity is c f (resp. -c g), its force E A f. On the face
+// clock (t = 0: the incident front reaches the specimen), with the faces' forces F1 (incident
+// side) and F2 (transmitted side) from the specimen's contacts:
+//   incident bar, length L1:     f1(t) = P(t) - g1(t - 2 L1 / c)   (a free striker end reflects)
+//                                g1(t) = F1(t) / (E A) - f1(t),     v1 = c (f1 - g1) into the specimen
+//   transmitted bar, length L2:  g2(t) = -f2(t - 2 L2 / c)          (a free far end reflects)
+//                                f2(t) = F2(t) / (E A) - g2(t),     v2 = c (f2 - g2) away from it
+// P is the striker's pulse: amplitude V / (2 c) for 2 Ls / c (a striker of the bars' material),
+// with raised-cosine rise and fall of `rise_time` (the pulse shape a pulse shaper gives). A gauge
+// d from the face reads f(t + d / c) + g(t - d / c) on the incident bar, f(t - d / c) + g(t + d / c)
+// on the transmitted one. The histories are kept once a step (O(1) a step: the bars cost nothing
+// beside the specimen); after the run the faces are free (a failed specimen carries nothing), so
+// the record can run on past the simulation.
+#pragma once
+
+#include <vector>
+
+#include "core/config.hpp"
+
+namespace rocklab::dem {
+
+struct BarOptions {
+  double youngs_modulus = 200e9;     // Pa
+  double density = 7850.0;           // kg/m^3
+  double diameter = 0.025;           // m
+  double incident_length = 2.0;      // m
+  double transmitted_length = 2.0;   // m
+  double incident_gauge = 1.0;       // m from the specimen face
+  double transmitted_gauge = 0.5;    // m from the specimen face
+  double WaveSpeed() const;
+  double Area() const;
+  static void Describe(core::Schema<BarOptions>& s);
+};
+
+struct StrikerOptions {
+  double length = 0.3;      // m, of the bars' material
+  double velocity = 10.0;   // m/s
+  double rise_time = 0.0;   // s, raised-cosine rise and fall of the pulse (a pulse shaper's)
+  double PulseDuration(const BarOptions& bars) const { return 2.0 * length / bars.WaveSpeed(); }
+  static void Describe(core::Schema<StrikerOptions>& s);
+};
+
+struct RecorderOptions {
+  double sample_rate = 10e6;   // Hz
+  double pre_trigger = 50e-6;  // s before the incident front reaches its gauge
+  double duration = 0.0;       // s, whole record; 0: until the reflected pulse has passed its gauge
+  static void Describe(core::Schema<RecorderOptions>& s);
+};
+
+// The gauges' strains as an oscilloscope would store them (compression positive), on the
+// recorder clock: 0 when the incident front passes its gauge.
+struct BarSignals {
+  std::vector<double> time, incident, transmitted;
+};
+
+class SplitBar {
+ public:
+  SplitBar(const BarOptions& bars, const StrikerOptions& striker, double dt);
+  // One step from t = steps x dt: the faces' forces (N, compression positive) of the last step
+  // give the faces' velocities for the next.
+  void Step(double front_force, double back_force);
+  double front_velocity() const { return v1_; }  // m/s, the incident bar's face into the specimen
+  double back_velocity() const { return v2_; }   // m/s, the transmitted bar's face away from it
+  double time() const { return static_cast<double>(g1_.size()) * dt_; }
+  // The face clock's time at which the recorder's 0 falls (the incident gauge's travel time).
+  double RecorderOffset() const { return -bars_.incident_gauge / c_; }
+  BarSignals Gauges(const RecorderOptions& recorder) const;
+  // The waves at the faces at face time t (strain).
+  double IncidentAtFace(double t) const;
+  double ReflectedAtFace(double t) const;
+  double TransmittedAtFace(double t) const;
+
+ private:
+  double Pulse(double t) const;
+  double TransmittedBack(double t) const;  // g2 at the face
+  // A per-step history at time t (linear between steps; 0 before the start).
+  double At(const std::vector<double>& h, double t) const;
+
+  BarOptions bars_;
+  StrikerOptions striker_;
+  double dt_ = 0, c_ = 0, ea_ = 0, amplitude_ = 0, duration_ = 0;
+  std::vector<double> g1_, f2_;  // per step
+  double v1_ = 0, v2_ = 0;
+};
+
+}  // namespace rocklab::dem
