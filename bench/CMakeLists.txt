@@ -38,3 +38,8 @@ add_executable(calibrate_bench calibrate_bench.cpp)
 target_link_libraries(calibrate_bench PRIVATE rocklab_calibrate_dem)
 target_compile_definitions(calibrate_bench PRIVATE ROCKLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 rocklab_warnings(calibrate_bench)
+
+add_executable(shpb_scene_bench shpb_scene_bench.cpp)
+target_link_libraries(shpb_scene_bench PRIVATE rocklab_dem benchmark::benchmark)
+target_compile_definitions(shpb_scene_bench PRIVATE ROCKLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+rocklab_warnings(shpb_scene_bench)

@@ -97,6 +97,10 @@ echo "== DEM: a random disc between curved jaws, a compression cylinder (data_sy
 "$rocklab" --force dem run "$here/data_synthetic/dem/bdt_random/scene.toml" --out "$out/dem-bdt-random"
 "$rocklab" --force dem run "$here/data_synthetic/dem/uct/scene.toml" --out "$out/dem-uct"
 echo
+echo "== DEM between virtual Hopkinson bars: the cylinder at 2 m/s, its gauges reduced by rocklab shpb (data_synthetic/dem/shpb_uct)"
+"$rocklab" --force dem run "$here/data_synthetic/dem/shpb_uct/scene.toml" --out "$out/dem-shpb"
+"$rocklab" --force shpb reduce "$out/dem-shpb/shpb.toml" --out "$out/dem-shpb-reduced"
+echo
 echo "== DEM, heterogeneous rock: Weibull grains and cement, their map and 6 seeds of the disc (data_synthetic/dem/bdt_grains)"
 "$rocklab" --force dem grains "$here/data_synthetic/dem/bdt_grains/scene.toml" --out "$out/dem-grains"
 "$rocklab" --force dem study "$here/data_synthetic/dem/bdt_grains/scene.toml" -n 6 --out "$out/dem-grain-study"
@@ -148,5 +152,5 @@ Pictures: $out/experiment-{disc,cylinder}/report.png (stress and strain rate wit
           $out/dem-bdt-random/damage.png (the split disc; particles.pvd for ParaView),
           $out/dem-grains/grains.png (the grain map), $out/dem-grain-study/cracks/*.png and weibull.png,
           $out/calibration/{objective,targets}.png (best.toml: the calibrated scene)
-Not yet in rocklab (its issue is open): the virtual SHPB scene of the DEM.
+          $out/dem-shpb-reduced/stress_strain_rate.png (the DEM cylinder's test reduced from its bars)
 MSG

@@ -143,6 +143,24 @@ endforeach()
 rocklab_cli_test(experiment_missing_key 2 "experiment.toml.*trigger_offset"
                  --quiet experiment ${CMAKE_CURRENT_SOURCE_DIR}/apps/data/experiment.toml --out ${CMAKE_CURRENT_BINARY_DIR}/cli_work/exp_bad)
 
+# The virtual Split-Hopkinson scenes through the command line: the cylinder's reduced peak
+# within 3 % of its true one; the disc (equilibrium 0.97 at its peak) runs and reduces.
+foreach(case uct bdt)
+  set(tolerance "")
+  if(case STREQUAL "uct")
+    set(tolerance 0.03)
+  endif()
+  add_test(NAME dem.cli.shpb_round_trip.${case}
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DCASE=${PROJECT_SOURCE_DIR}/data_synthetic/dem/shpb_${case}
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work -DNAME=${case} -DTOLERANCE=${tolerance}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/dem_shpb_round_trip.cmake)
+  set_tests_properties(dem.cli.shpb_round_trip.${case} PROPERTIES LABELS regression)
+endforeach()
+rocklab_cli_test(dem_shpb_gauge_too_close 2 "incident_gauge = 0.2 m is closer to the specimen than the striker is long"
+                 --quiet dem run ${CMAKE_CURRENT_SOURCE_DIR}/dem/data/shpb_gauge_too_close.toml --out ${CMAKE_CURRENT_BINARY_DIR}/cli_work/shpb_bad)
+rocklab_cli_test(dem_shpb_platen_speed 2 "a platen speed in a shpb scene"
+                 --quiet dem run ${CMAKE_CURRENT_SOURCE_DIR}/dem/data/shpb_platen_speed.toml --out ${CMAKE_CURRENT_BINARY_DIR}/cli_work/shpb_bad2)
+
 # Across modules: the DEM's virtual Split-Hopkinson bar reduced by shpb/ (issue 9).
 add_executable(integration_tests
   integration/virtual_shpb_test.cpp

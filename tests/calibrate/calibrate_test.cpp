@@ -356,5 +356,31 @@ TEST(Calibrate, CrashedRunsDoNotStopTheCalibration) {
   EXPECT_TRUE(r.evaluations[r.best].ok);
 }
 
+// A dynamic target (issue 9): a calibration names the virtual Split-Hopkinson scene like any
+// other, so a peak measured in the bars is matched by a simulated test at the same striker
+// velocity. Here the disc of data_synthetic/dem/shpb_bdt at its own grains' strength scale of
+// 10 MPa gives the readings; a search over 5-20 MPa finds that scale again within 10 %.
+TEST(Calibrate, DynamicTargetsNameTheVirtualBar) {
+  const std::filesystem::path scene = std::filesystem::path(ROCKLAB_SOURCE_DIR) / "data_synthetic/dem/shpb_bdt/scene.toml";
+  const std::vector<Parameter> parameters{{"weibull.tensile_strength.scale", 5e6, 20e6, Scaling::kLog}};
+  std::vector<Target> targets{{"dynamic peak", "peak_stress_Pa", scene, 0, 1, 1}};
+  DemSimulator truth(targets, parameters);
+  const double measured = truth.Run({{"weibull.tensile_strength.scale", 10e6}}, 1, 7)[0][0];
+  const double weaker = truth.Run({{"weibull.tensile_strength.scale", 7e6}}, 1, 7)[0][0];
+  EXPECT_LT(weaker, 0.9 * measured);
+  targets[0].value = measured;
+  targets[0].uncertainty = 0.02 * measured;
+  DemSimulator sim(targets, parameters);
+  core::NullProgress progress;
+  SearchOptions o;
+  o.budget = 12;
+  o.realisations = 1;
+  o.seed = 7;
+  const SearchResult r = Search(parameters, targets, sim, o, nullptr, progress);
+  const Evaluation& best = r.evaluations[r.best];
+  EXPECT_NEAR(best.values[0] / 10e6, 1.0, 0.1);
+  EXPECT_NEAR(best.mean[0] / measured, 1.0, 0.04);
+}
+
 }  // namespace
 }  // namespace rocklab::calibrate

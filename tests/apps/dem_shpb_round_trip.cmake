@@ -1,0 +1,23 @@
+# `rocklab dem run` on a virtual Split-Hopkinson scene (CASE/scene.toml), then `rocklab shpb
+# reduce` on the gauges' record it wrote: the reduction's peak stress within 3 % of the true
+# one (the mean of the specimen's face forces; issue 9), and every output there.
+set(work ${WORK}/dem_shpb_${NAME})
+file(REMOVE_RECURSE ${work})
+execute_process(COMMAND ${EXE} --quiet dem run ${CASE}/scene.toml --out ${work}/run RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "dem run failed: ${rc} ${err}")
+endif()
+foreach(f signals.csv shpb.toml history.csv summary.json)
+  if(NOT EXISTS ${work}/run/${f})
+    message(FATAL_ERROR "missing output ${f}")
+  endif()
+endforeach()
+execute_process(COMMAND ${EXE} --quiet shpb reduce ${work}/run/shpb.toml --out ${work}/reduced RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "shpb reduce failed: ${rc} ${err}")
+endif()
+if(TOLERANCE)
+  include(${CMAKE_CURRENT_LIST_DIR}/compare_summaries.cmake)
+  compare_summaries(${work}/run/summary.json ${work}/reduced/summary.json peak_stress_Pa ${TOLERANCE})
+endif()
+file(REMOVE_RECURSE ${work})
