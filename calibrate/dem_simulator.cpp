@@ -30,6 +30,9 @@
 #include "core/progress.hpp"
 #include "dem/config.hpp"
 #include "dem/scene.hpp"
+#include "shpb/config.hpp"
+#include "shpb/record.hpp"
+#include "shpb/reduce.hpp"
 
 namespace rocklab::calibrate {
 
@@ -99,12 +102,41 @@ Reading ReadingFromJson(const nlohmann::json& j) {
   return {value("peak_stress_Pa"), value("crack_damage_stress_Pa"), value("youngs_modulus_Pa"), value("poisson_ratio")};
 }
 
+// A virtual Split-Hopkinson test is read as the lab's is: its gauges' record reduced by
+// shpb/reduce.hpp (1-wave stress unless the reduce config says otherwise), with the DEM's first
+// macro crack as the crack time; the cylinder's E and nu stay the DEM's.
+Reading ReduceBars(const dem::SceneConfig& c, const dem::SceneResult& r) {
+  const dem::BarSignals& s = *r.bar_signals;
+  shpb::BarRecord record;
+  record.source = "the virtual bar's gauges";
+  record.t0 = s.time.front();
+  record.dt = s.time.size() > 1 ? s.time[1] - s.time[0] : 1.0;
+  record.incident = record.incident_raw = s.incident;
+  record.transmitted = record.transmitted_raw = s.transmitted;
+  record.raw_unit = "strain";
+  Reading reading = ReadingOf(r);
+  try {
+    auto config = core::ParseConfig<shpb::ShpbConfig>(core::ConfigDocument::Parse(dem::ShpbReduceConfig(c, "signals.csv"), "virtual bar"));
+    shpb::ReduceResult first = shpb::Reduce(config, record);
+    reading.peak = first.peak_stress;
+    reading.crack_damage = Nan();
+    if (r.crack_damage_time && *r.crack_damage_time >= first.time.front() && *r.crack_damage_time <= first.time.back()) {
+      config.crack = shpb::CrackOptions{*r.crack_damage_time};
+      reading.crack_damage = shpb::Reduce(config, record).crack_damage_stress.value_or(Nan());
+    }
+  } catch (const core::InputError& e) {
+    throw core::RuntimeFailure(fmt::format("the virtual bar's gauges cannot be reduced: {}", e.what()));
+  }
+  return reading;
+}
+
 Reading RunHere(const std::filesystem::path& scene, const std::string& text, std::uint64_t seed, double time_limit) {
   dem::SceneConfig c = ParseScene(scene, text);
   c.output.vtk_every = 0;
   c.specimen.seed = seed;
   Deadline deadline(time_limit);
-  return ReadingOf(dem::RunScene(c, deadline));
+  const dem::SceneResult r = dem::RunScene(c, deadline);
+  return r.bar_signals ? ReduceBars(c, r) : ReadingOf(r);
 }
 
 // One worker process and its end of the socket.

@@ -1,6 +1,8 @@
 // The DEM behind the calibration's Simulator interface: each target's scene file with the
 // parameters set (calibrate/overrides.hpp) is read by the scene's own schema and run by
 // dem::RunScene for the realisations' seeds; a scene shared by several targets runs once per seed.
+// A virtual Split-Hopkinson scene (kind = "shpb") is read as a lab test is: its peak and
+// crack-damage stresses come from its gauges' record reduced by shpb/reduce.hpp.
 //
 // A run executes in this process, or (DemRunOptions::worker) in a worker process, so that a
 // crash of the DEM (a signal, the out-of-memory killer) or a run that hangs fails that

@@ -358,8 +358,9 @@ TEST(Calibrate, CrashedRunsDoNotStopTheCalibration) {
 
 // A dynamic target (issue 9): a calibration names the virtual Split-Hopkinson scene like any
 // other, so a peak measured in the bars is matched by a simulated test at the same striker
-// velocity. Here the disc of data_synthetic/dem/shpb_bdt at its own grains' strength scale of
-// 10 MPa gives the readings; a search over 5-20 MPa finds that scale again within 10 %.
+// velocity, reduced from its gauges as the lab's is. Here the disc of data_synthetic/dem/shpb_bdt
+// (3.5 m/s, a 170 /s plateau) at its own grains' strength scale of 10 MPa gives the reading; a
+// search over 5-20 MPa finds that scale again within 10 %.
 TEST(Calibrate, DynamicTargetsNameTheVirtualBar) {
   const std::filesystem::path scene = std::filesystem::path(ROCKLAB_SOURCE_DIR) / "data_synthetic/dem/shpb_bdt/scene.toml";
   const std::vector<Parameter> parameters{{"weibull.tensile_strength.scale", 5e6, 20e6, Scaling::kLog}};
