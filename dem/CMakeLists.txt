@@ -14,6 +14,11 @@ add_library(rocklab_dem
 # Ceres for the studies' Weibull fit (dem/study.hpp).
 target_link_libraries(rocklab_dem PUBLIC rocklab_core PRIVATE fmt::fmt OpenMP::OpenMP_CXX Ceres::ceres)
 rocklab_warnings(rocklab_dem)
+# The sanitizer build runs at -O1 (a third less build time), but the pair laws' std::experimental::simd
+# operators only inline at -O2: at -O1 a DEM run under ASan is some 30 x slower.
+if(ROCKLAB_SANITIZE)
+  target_compile_options(rocklab_dem PRIVATE -O2)
+endif()
 if(ROCKLAB_DEM_ARCH)
   # After the global -march (cmake/Arch.cmake), so this one wins.
   target_compile_options(rocklab_dem PRIVATE -march=${ROCKLAB_DEM_ARCH})
