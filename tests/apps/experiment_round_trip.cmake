@@ -48,8 +48,17 @@ list(LENGTH frames n)
 if(n LESS 10)
   message(FATAL_ERROR "only ${n} committed frames")
 endif()
-foreach(f ${frames} bar/signals.csv bar/truth.csv camera/dic.toml experiment.toml)
+# Frames and configs byte for byte; the bar's CSVs value by value (tests/apps/csv_close.awk: a build at another
+# optimisation level rounds the virtual bar's last digits differently).
+foreach(f ${frames} camera/dic.toml experiment.toml)
   execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${CASE}/virtual/${f} ${work}/regenerated/${f} RESULT_VARIABLE same)
+  if(NOT same EQUAL 0)
+    message(FATAL_ERROR "${f} differs from what `rocklab synth experiment ${CASE}/synth.toml` makes: regenerate the data")
+  endif()
+endforeach()
+foreach(f bar/signals.csv bar/truth.csv)
+  execute_process(COMMAND awk -F, -f ${CMAKE_CURRENT_LIST_DIR}/csv_close.awk ${CASE}/virtual/${f} ${work}/regenerated/${f}
+                  RESULT_VARIABLE same)
   if(NOT same EQUAL 0)
     message(FATAL_ERROR "${f} differs from what `rocklab synth experiment ${CASE}/synth.toml` makes: regenerate the data")
   endif()
