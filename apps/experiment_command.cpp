@@ -209,23 +209,6 @@ double Slope(const std::vector<double>& t, const std::vector<double>& y) {
   return stt > 0 ? sty / stt : kNan;
 }
 
-std::vector<double> Scaled(const std::vector<double>& v, double f) {
-  std::vector<double> out(v.size());
-  for (std::size_t i = 0; i < v.size(); ++i) out[i] = f * v[i];
-  return out;
-}
-
-core::PlotSeries Series(std::string label, std::vector<double> x, std::vector<double> y,
-                        core::SeriesStyle style = core::SeriesStyle::kLines, bool right_axis = false) {
-  core::PlotSeries s;
-  s.label = std::move(label);
-  s.x = std::move(x);
-  s.y = std::move(y);
-  s.style = style;
-  s.right_axis = right_axis;
-  return s;
-}
-
 void RunExperiment(const ConfigArgs& args, const AppContext& context) {
   const auto config = core::LoadConfig<ExperimentConfig>(args.config);
   const auto shpb_config_in = core::LoadConfig<shpb::ShpbConfig>(config.shpb);
@@ -368,9 +351,9 @@ void RunExperiment(const ConfigArgs& args, const AppContext& context) {
   history.x_label = "time (us)";
   history.y_label = disc ? "indirect tensile stress (MPa)" : "stress (MPa)";
   history.y2_label = "strain rate (1/s)";
-  history.series = {Series("stress (bars)", Scaled(bars.time, 1e6), Scaled(bars.stress, 1e-6)),
-                    Series("strain rate (bars)", Scaled(bars.time, 1e6), bars.strain_rate, core::SeriesStyle::kLines, true),
-                    Series("frames", Scaled(time, 1e6), Scaled(stress, 1e-6), core::SeriesStyle::kPoints)};
+  history.series = {core::Series("stress (bars)", core::Scaled(bars.time, 1e6), core::Scaled(bars.stress, 1e-6)),
+                    core::Series("strain rate (bars)", core::Scaled(bars.time, 1e6), bars.strain_rate, core::SeriesStyle::kLines, true),
+                    core::Series("frames", core::Scaled(time, 1e6), core::Scaled(stress, 1e-6), core::SeriesStyle::kPoints)};
   if (onset) history.markers.push_back({1e6 * *bars.crack_time, fmt::format("crack (before frame {})", *onset)});
   const double span = time.back() - time.front();
   history.x_range = std::pair{1e6 * (time.front() - 0.05 * span), 1e6 * (time.back() + 0.05 * span)};
@@ -388,7 +371,7 @@ void RunExperiment(const ConfigArgs& args, const AppContext& context) {
     bar_strain.push_back(bars.strain[i]);
     bar_stress.push_back(1e-6 * bars.stress[i]);
   }
-  curves.series.push_back(Series("bars", bar_strain, bar_stress));
+  curves.series.push_back(core::Series("bars", bar_strain, bar_stress));
   for (std::size_t g = 0; g < dic_config.gauge.size(); ++g) {
     std::vector<double> x, y;
     for (std::size_t k = 0; k < shown; ++k) {
@@ -396,7 +379,7 @@ void RunExperiment(const ConfigArgs& args, const AppContext& context) {
       x.push_back(dic->track.gauges[g][k]);
       y.push_back(1e-6 * stress[k]);
     }
-    curves.series.push_back(Series("DIC " + dic_config.gauge[g].name, x, y, core::SeriesStyle::kLinesPoints));
+    curves.series.push_back(core::Series("DIC " + dic_config.gauge[g].name, x, y, core::SeriesStyle::kLinesPoints));
   }
   core::WriteLinePlot(curves, out.File("stress_strain.png"));
 

@@ -142,6 +142,22 @@ std::string GnuplotScript(const LinePlot& plot, const std::filesystem::path& out
 
 }  // namespace
 
+std::vector<double> Scaled(const std::vector<double>& v, double k) {
+  std::vector<double> out(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) out[i] = v[i] * k;
+  return out;
+}
+
+PlotSeries Series(std::string label, std::vector<double> x, std::vector<double> y, SeriesStyle style, bool right_axis) {
+  PlotSeries s;
+  s.label = std::move(label);
+  s.x = std::move(x);
+  s.y = std::move(y);
+  s.style = style;
+  s.right_axis = right_axis;
+  return s;
+}
+
 PlotSeries Decimate(const PlotSeries& series, std::size_t buckets) {
   const std::size_t n = std::min(series.x.size(), series.y.size());
   if (buckets == 0 || n <= 2 * buckets) return series;

@@ -56,6 +56,13 @@ struct LinePlot {
   int height_px = 650;
 };
 
+// v times k, element by element (a unit change for a plot axis: s to us, Pa to MPa).
+std::vector<double> Scaled(const std::vector<double>& v, double k);
+
+// A series of (x, y) points with its legend label, style and axis.
+PlotSeries Series(std::string label, std::vector<double> x, std::vector<double> y, SeriesStyle style = SeriesStyle::kLines,
+                  bool right_axis = false);
+
 // The default series colours, in order (colour-blind friendly, Wong 2011).
 inline const std::vector<std::string> kSeriesColours = {"#0072b2", "#d55e00", "#009e73",
                                                         "#cc79a7", "#e69f00", "#56b4e9",

@@ -12,21 +12,6 @@ namespace rocklab::shpb {
 
 namespace {
 
-std::vector<double> Scaled(const std::vector<double>& v, double k) {
-  std::vector<double> out(v.size());
-  for (std::size_t i = 0; i < v.size(); ++i) out[i] = v[i] * k;
-  return out;
-}
-
-core::PlotSeries Series(std::string label, std::vector<double> x, std::vector<double> y, bool right = false) {
-  core::PlotSeries s;
-  s.label = std::move(label);
-  s.x = std::move(x);
-  s.y = std::move(y);
-  s.right_axis = right;
-  return s;
-}
-
 nlohmann::json Optional(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
 
 // Peak and plateau of a history by the reduction's definitions.
@@ -113,21 +98,21 @@ void WriteReduction(const core::OutputFolder& out, const ShpbConfig& config, con
   signals.title = "gauge signals (compression positive) and pulse windows";
   signals.x_label = "time (us)";
   signals.y_label = "strain (-)";
-  signals.series = {Series("incident bar", t_us, record.incident), Series("transmitted bar", t_us, record.transmitted)};
+  signals.series = {core::Series("incident bar", t_us, record.incident), core::Series("transmitted bar", t_us, record.transmitted)};
   signals.bands = {{r.incident_window.start * 1e6, r.incident_window.end * 1e6, "incident"},
                    {r.reflected_window.start * 1e6, r.reflected_window.end * 1e6, "reflected"},
                    {r.transmitted_window.start * 1e6, r.transmitted_window.end * 1e6, "transmitted"}};
   core::WriteLinePlot(signals, out.File("signals.png"));
 
-  const std::vector<double> time_us = Scaled(r.time, 1e6);
+  const std::vector<double> time_us = core::Scaled(r.time, 1e6);
   const bool disc = config.specimen.kind == SpecimenKind::kDisc;
   core::LinePlot history_plot;
   history_plot.title = disc ? "indirect tensile stress and strain rate" : "stress and strain rate";
   history_plot.x_label = "time at the specimen (us)";
   history_plot.y_label = disc ? "tensile stress 2F/(pi D t) (MPa)" : "stress (MPa)";
   history_plot.y2_label = "strain rate (1/s)";
-  history_plot.series = {Series("stress", time_us, Scaled(r.stress, 1e-6)),
-                         Series("strain rate", time_us, r.strain_rate, true)};
+  history_plot.series = {core::Series("stress", time_us, core::Scaled(r.stress, 1e-6)),
+                         core::Series("strain rate", time_us, r.strain_rate, core::SeriesStyle::kLines, true)};
   if (r.crack_time) history_plot.markers.push_back({*r.crack_time * 1e6, "crack"});
   history_plot.markers.push_back({r.time_of_peak * 1e6, "peak"});
   core::WriteLinePlot(history_plot, out.File("stress_strain_rate.png"));
@@ -136,17 +121,17 @@ void WriteReduction(const core::OutputFolder& out, const ShpbConfig& config, con
   curve.title = disc ? "indirect tensile stress against nominal diametral strain" : "stress against strain";
   curve.x_label = disc ? "nominal diametral strain (-)" : "strain (-)";
   curve.y_label = history_plot.y_label;
-  curve.series = {Series("1-wave", r.strain, Scaled(r.stress_1wave, 1e-6)),
-                  Series("2-wave", r.strain, Scaled(r.stress_2wave, 1e-6)),
-                  Series("3-wave", r.strain, Scaled(r.stress_3wave, 1e-6))};
+  curve.series = {core::Series("1-wave", r.strain, core::Scaled(r.stress_1wave, 1e-6)),
+                  core::Series("2-wave", r.strain, core::Scaled(r.stress_2wave, 1e-6)),
+                  core::Series("3-wave", r.strain, core::Scaled(r.stress_3wave, 1e-6))};
   core::WriteLinePlot(curve, out.File("stress_strain.png"));
 
   core::LinePlot forces;
   forces.title = fmt::format("specimen face forces (F1/F2 = {:.3f} at the peak)", r.equilibrium_ratio_at_peak);
   forces.x_label = "time at the specimen (us)";
   forces.y_label = "force (kN)";
-  forces.series = {Series("front F1 = EA(eps_i + eps_r)", time_us, Scaled(r.front_force, 1e-3)),
-                   Series("back F2 = EA eps_t", time_us, Scaled(r.back_force, 1e-3))};
+  forces.series = {core::Series("front F1 = EA(eps_i + eps_r)", time_us, core::Scaled(r.front_force, 1e-3)),
+                   core::Series("back F2 = EA eps_t", time_us, core::Scaled(r.back_force, 1e-3))};
   core::WriteLinePlot(forces, out.File("forces.png"));
 }
 
@@ -183,8 +168,8 @@ void WriteVirtualTest(const core::OutputFolder& out, const SynthConfig& config, 
   plot.title = "virtual bar: recorded signals";
   plot.x_label = "time (us)";
   plot.y_label = config.signals.units == "volt" ? "gauge signal (V)" : "gauge strain (-)";
-  plot.series = {Series("incident bar", Scaled(v.time, 1e6), v.incident),
-                 Series("transmitted bar", Scaled(v.time, 1e6), v.transmitted)};
+  plot.series = {core::Series("incident bar", core::Scaled(v.time, 1e6), v.incident),
+                 core::Series("transmitted bar", core::Scaled(v.time, 1e6), v.transmitted)};
   core::WriteLinePlot(plot, out.File("signals.png"));
 }
 
@@ -213,10 +198,10 @@ void WriteUct(const core::OutputFolder& out, const StaticConfig& config, const U
   plot.title = "uniaxial compression: stress against axial, lateral and volumetric strain";
   plot.x_label = "strain (-), compression positive";
   plot.y_label = "stress (MPa)";
-  const std::vector<double> mpa = Scaled(r.stress, 1e-6);
-  plot.series = {Series("axial", r.axial_strain, mpa), Series("lateral", r.lateral_strain, mpa),
-                 Series("volumetric", r.volumetric_strain, mpa),
-                 Series("crack volumetric", r.crack_volumetric_strain, mpa)};
+  const std::vector<double> mpa = core::Scaled(r.stress, 1e-6);
+  plot.series = {core::Series("axial", r.axial_strain, mpa), core::Series("lateral", r.lateral_strain, mpa),
+                 core::Series("volumetric", r.volumetric_strain, mpa),
+                 core::Series("crack volumetric", r.crack_volumetric_strain, mpa)};
   core::WriteLinePlot(plot, out.File("stress_strain.png"));
 }
 
@@ -235,7 +220,7 @@ void WriteBdt(const core::OutputFolder& out, const StaticConfig& config, const B
   plot.title = "Brazilian disc: indirect tensile stress against centre strain";
   plot.x_label = "horizontal strain at the centre (-), tension positive";
   plot.y_label = "indirect tensile stress 2F/(pi D t) (MPa)";
-  plot.series = {Series("measured", r.strain, Scaled(r.stress, 1e-6))};
+  plot.series = {core::Series("measured", r.strain, core::Scaled(r.stress, 1e-6))};
   core::WriteLinePlot(plot, out.File("stress_strain.png"));
 }
 
