@@ -250,7 +250,9 @@ void Engine::Step() {
     PairWorkT<Lanes> lanes;
 #pragma omp for schedule(static) reduction(+ : broke) nowait
     for (std::ptrdiff_t blk = 0; blk < blocks; ++blk) {
-      broke += static_cast<std::size_t>(UpdateBondBlock(bonds_, static_cast<std::size_t>(blk) * kLanes, p_.position.data(),
+      const std::size_t q = static_cast<std::size_t>(blk) * kLanes;
+      if (q + kPrefetchBonds < bonds_.padded()) bonds_.Prefetch(q + kPrefetchBonds);
+      broke += static_cast<std::size_t>(UpdateBondBlock(bonds_, q, p_.position.data(),
                                                         p_.velocity.data(), p_.angular_velocity.data(), p_.radius.data(),
                                                         contact_props_, use_contacts, dt, lanes));
     }
@@ -462,14 +464,22 @@ void Engine::CheckEnergy() {
 }
 
 double Engine::BondEnergy() const {
+  const auto blocks = static_cast<std::ptrdiff_t>(bonds_.padded() / kLanes);
   double e = 0.0;
-  const auto nb = static_cast<std::ptrdiff_t>(bonds_.count);
-#pragma omp parallel for if (nb > 4096) schedule(static) reduction(+ : e)
-  for (std::ptrdiff_t q = 0; q < nb; ++q) {
-    const auto k = static_cast<std::size_t>(q);
-    if (bonds_.Mode(k) != BreakMode::kNone) continue;
-    const Vec3 d = p_.position[bonds_.j[k]] - p_.position[bonds_.i[k]];
-    e += BondStrainEnergy(bonds_.Force(k), bonds_.Couple(k), bonds_.kn[k], bonds_.ks[k], bonds_.radius[k], (1.0 / Norm(d)) * d);
+#pragma omp parallel for if (bonds_.count > 4096) schedule(static) reduction(+ : e)
+  for (std::ptrdiff_t blk = 0; blk < blocks; ++blk) {
+    const std::size_t q = static_cast<std::size_t>(blk) * kLanes;
+    if (q + kPrefetchBonds < bonds_.padded()) bonds_.Prefetch(q + kPrefetchBonds);
+    using Bits = stdx::rebind_simd_t<std::int32_t, Lanes>;
+    const Bits bits = stdx::static_simd_cast<Bits>(stdx::rebind_simd_t<std::uint8_t, Lanes>(&bonds_.state[q], stdx::element_aligned));
+    const LaneMask intact = stdx::static_simd_cast<Lanes>(bits & BondStore::kModeBits) == 0;
+    if (stdx::none_of(intact)) continue;
+    const Vec3T<Lanes> d = GatherLanes(p_.position.data(), &bonds_.j[q]) - GatherLanes(p_.position.data(), &bonds_.i[q]);
+    const auto at = [q](const std::vector<double>& a) { return Lanes(&a[q], stdx::element_aligned); };
+    const Vec3T<Lanes> force{at(bonds_.fx), at(bonds_.fy), at(bonds_.fz)}, couple{at(bonds_.cx), at(bonds_.cy), at(bonds_.cz)};
+    const Lanes held = BondStrainEnergy<Lanes>(force, couple, LoadLanes(&bonds_.kn[q]), LoadLanes(&bonds_.ks[q]),
+                                               LoadLanes(&bonds_.radius[q]), (1.0 / Sqrt(Dot(d, d))) * d);
+    e += Sum(Select(intact, held, Lanes(0)));
   }
   return e;
 }

@@ -127,6 +127,10 @@ class Engine {
   void RefreshWall(WallState& ws, bool rebuilt);
   void WallContacts(WallState& ws, double dt, WallSums& sums);
   static constexpr std::uint64_t kEnergyEvery = 64;  // steps between energy-growth checks
+  // How far ahead of its update a block of bonds is prefetched: the bond arrays stream from
+  // memory at 50,000 spheres, and 18 streams are more than the hardware prefetcher follows
+  // (docs/benchmarks.md: 64 to 512 bonds ahead all gave +15-25 %).
+  static constexpr std::size_t kPrefetchBonds = 256;
   // Pairs plus particles below which a step runs on one thread (a fork and its barriers cost
   // microseconds).
   static constexpr std::ptrdiff_t kParallelWork = 4096;

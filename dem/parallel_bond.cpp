@@ -18,15 +18,6 @@ Bond Bond::Make(std::uint32_t i, std::uint32_t j, double ri, double rj, const Bo
   return b;
 }
 
-double BondStrainEnergy(const Vec3& force, const Vec3& couple, double kn, double ks, double radius, const Vec3& n) {
-  const double fn = Dot(force, n), mn = Dot(couple, n), r2 = radius * radius, area = std::numbers::pi * r2;
-  const Vec3 fs = force - fn * n, ms = couple - mn * n;
-  double e = 0.0;
-  if (kn > 0) e += 0.5 * (fn * fn + 4.0 * Dot(ms, ms) / r2) / (kn * area);
-  if (ks > 0) e += 0.5 * (Dot(fs, fs) + 2.0 * mn * mn / r2) / (ks * area);
-  return e;
-}
-
 BondStore::BondStore(const std::vector<Bond>& bonds, const std::vector<double>& mass) : count(bonds.size()) {
   static_assert(std::has_single_bit(kLanes));
   lane_bits = static_cast<std::size_t>(std::countr_zero(kLanes));

@@ -22,7 +22,9 @@
 #pragma once
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
+#include <initializer_list>
 #include <numbers>
 #include <vector>
 
@@ -45,7 +47,17 @@ struct BondProperties {
 // Strain energy held by a bond of radius R with force F and couple C on j at normal n, J:
 // (Fn^2 + 4 |Ms|^2 / R^2) / (2 kn A) + (|Fs|^2 + 2 Mn^2 / R^2) / (2 ks A), with I = A R^2 / 4
 // and J = 2 I.
-double BondStrainEnergy(const Vec3& force, const Vec3& couple, double kn, double ks, double radius, const Vec3& n);
+// Written for T = double (one bond) and T = Lanes (a block; the engine's sum over its bonds).
+template <class T>
+[[gnu::always_inline]] inline T BondStrainEnergy(const Vec3T<T>& force, const Vec3T<T>& couple, const T& kn, const T& ks,
+                                                 const T& radius, const Vec3T<T>& n) {
+  const T fn = Dot(force, n), mn = Dot(couple, n), r2 = radius * radius, area = std::numbers::pi * r2;
+  const Vec3T<T> fs = force - fn * n, ms = couple - mn * n;
+  const T zero(0);
+  // A lane without stiffness holds nothing (its division is masked, not avoided).
+  return Select(kn > zero, 0.5 * (fn * fn + 4.0 * Dot(ms, ms) / r2) / (kn * area), zero) +
+         Select(ks > zero, 0.5 * (Dot(fs, fs) + 2.0 * mn * mn / r2) / (ks * area), zero);
+}
 
 // One bond as a record: what a packing creates and what the engine reports.
 struct Bond {
@@ -71,7 +83,7 @@ struct Bond {
   // A bond between spheres of radii ri and rj.
   static Bond Make(std::uint32_t i, std::uint32_t j, double ri, double rj, const BondProperties& p);
   // Strain energy held by the bond at normal n, J.
-  double Energy(const Vec3& n) const { return BondStrainEnergy(force, couple, kn, ks, radius, n); }
+  double Energy(const Vec3& n) const { return BondStrainEnergy<double>(force, couple, kn, ks, radius, n); }
   // sigma_max (4.4) and tau_max (4.5) at the present forces, Pa.
   double TensileStress(const Vec3& n) const { return -Fn(n) / Area() + Norm(Ms(n)) * radius / Inertia(); }
   double ShearStress(const Vec3& n) const { return Norm(Fs(n)) / Area() + std::abs(Mn(n)) * radius / Polar(); }
@@ -104,6 +116,28 @@ struct BondStore {
   std::size_t Out(std::size_t k, std::size_t c) const { return (((k >> lane_bits) * 6 + c) << lane_bits) | (k & lane_mask); }
   Vec3 Load(std::size_t k) const { return {out[Out(k, 0)], out[Out(k, 1)], out[Out(k, 2)]}; }
   Vec3 Moment(std::size_t k) const { return {out[Out(k, 3)], out[Out(k, 4)], out[Out(k, 5)]}; }
+  // Asks the memory for the block of bonds from q (a multiple of kLanes) ahead of its update: a
+  // cache line holds 8 doubles or 16 floats or indices, so the double arrays' line is fetched
+  // every 8 bonds, the others' every 16.
+  [[gnu::always_inline]] void Prefetch(std::size_t q) const {
+    if (q % 8 == 0) {
+      for (const double* a : {fx.data(), fy.data(), fz.data(), cx.data(), cy.data(), cz.data(), sx.data(), sy.data(), sz.data()}) {
+        __builtin_prefetch(a + q, 1);
+      }
+    }
+    if (q % 16 == 0) {
+      for (const float* a : {kn.data(), ks.data(), sigma_c.data(), tau_c.data(), radius.data(), root_mass.data()}) {
+        __builtin_prefetch(a + q);
+      }
+      __builtin_prefetch(i.data() + q);
+      __builtin_prefetch(j.data() + q);
+    }
+    if (q % 64 == 0) __builtin_prefetch(state.data() + q, 1);
+    // The block's loads: six components of kLanes floats.
+    const float* o = out.data() + 6 * q;
+    for (std::size_t b = 0; b < 6 * kLanes; b += 16) __builtin_prefetch(o + b, 1);
+    __builtin_prefetch(o + 6 * kLanes - 1, 1);
+  }
   // Forgets a broken bond's force and couple once its break is reported.
   void Retire(std::size_t k);
   std::size_t MemoryBytes() const;
