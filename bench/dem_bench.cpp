@@ -1,8 +1,9 @@
 // DEM engine throughput: bond-steps and particle-steps per second for a bonded disc of about
 // 5,000, 20,000 and 50,000 spheres on one and two threads, with the memory per sphere.
-// The disc is an hcp lattice of equal spheres (D x T with T = D / 4), every neighbour pair
-// within 1 % of contact bonded (about 6 bonds per sphere), contacts on, the spheres given small
-// random velocities: the per-step work of a Brazilian test before cracking.
+// DiscSteps: an hcp lattice of equal spheres (D x T with T = D / 4), every neighbour pair within
+// 1 % of contact bonded (about 6 bonds per sphere), contacts on, the spheres given small random
+// velocities: the per-step work of a Brazilian test before cracking. RandomDiscSteps: the same
+// on a random packing (below).
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
@@ -11,6 +12,7 @@
 #include <memory>
 
 #include "dem/engine.hpp"
+#include "dem/packing.hpp"
 
 namespace {
 
@@ -94,6 +96,56 @@ void BM_DiscSteps(benchmark::State& state) {
 }
 BENCHMARK(BM_DiscSteps)->Name("DiscSteps/spheres_across/threads")
     ->Args({26, 1})->Args({26, 2})->Args({41, 1})->Args({41, 2})->Args({56, 1})->Args({56, 2})
+    ->UseRealTime()->Unit(benchmark::kMillisecond);
+
+// The set-up of the Yade figures: a random packing of a disc D 40 mm x T 10 mm (radius
+// expansion, size ratio 1.5, porosity 0.4), bonds across gaps up to half the smaller radius
+// (about 4.5 bonds a sphere, as in the Yade runs), built once (its packing takes longer than the
+// runs) and advanced as above.
+const Disc& RandomDisc(double mean_radius) {
+  static std::map<double, Disc> made;
+  auto it = made.find(mean_radius);
+  if (it != made.end()) return it->second;
+  RandomPackingOptions o;
+  o.region = Region::kDisc;
+  o.size = {40e-3, 10e-3, 0};
+  o.mean_radius = mean_radius;
+  o.size_ratio = 1.5;
+  o.porosity = 0.4;
+  o.seed = 3;
+  Disc disc;
+  disc.particles = RandomPacking(o);
+  disc.bonds = BondNeighbours(disc.particles, BondProperties{1.5e13, 0.6e13, 20e6, 40e6, 1.0}, 0.5);
+  for (std::size_t q = 0; q < disc.particles.size(); ++q) {
+    const double s = static_cast<double>(q);
+    disc.particles.velocity[q] = {1e-3 * std::sin(s), 1e-3 * std::cos(1.3 * s), 1e-3 * std::sin(0.7 * s)};
+  }
+  return made.emplace(mean_radius, std::move(disc)).first->second;
+}
+
+void BM_RandomDiscSteps(benchmark::State& state) {
+  const double mean_radius = 1e-6 * static_cast<double>(state.range(0));
+  const int threads = static_cast<int>(state.range(1));
+  const Disc& disc = RandomDisc(mean_radius);
+  ContactProperties c{1.5e13 * 3.14159 * mean_radius * mean_radius, 0.6e13 * 3.14159 * mean_radius * mean_radius, 0.5, 0.05};
+  EngineOptions o;
+  o.local_damping = 0.7;
+  omp_set_num_threads(threads);
+  Engine e(disc.particles, disc.bonds, c, o);
+  const int steps = 100;
+  e.Run(steps);
+  for (auto _ : state) e.Run(steps);
+  omp_set_num_threads(2);
+  const auto runs = state.iterations() * steps;
+  state.counters["spheres"] = static_cast<double>(e.particles().size());
+  state.counters["bonds_per_sphere"] = static_cast<double>(e.bond_count()) / static_cast<double>(e.particles().size());
+  state.counters["bond_steps_per_s"] = benchmark::Counter(static_cast<double>(runs * e.bond_count()), benchmark::Counter::kIsRate);
+  state.counters["particle_steps_per_s"] = benchmark::Counter(static_cast<double>(runs * e.particles().size()), benchmark::Counter::kIsRate);
+  state.counters["bytes_per_sphere"] = static_cast<double>(e.MemoryBytes()) / static_cast<double>(e.particles().size());
+}
+// Mean radii 720 and 335 um: about 5,000 and 50,000 spheres.
+BENCHMARK(BM_RandomDiscSteps)->Name("RandomDiscSteps/mean_radius_um/threads")
+    ->Args({720, 1})->Args({720, 2})->Args({335, 1})->Args({335, 2})
     ->UseRealTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace

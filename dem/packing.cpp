@@ -318,8 +318,10 @@ Particles RandomPacking(const RandomPackingOptions& o, PackingReport* report) {
                       o.contact_number > 0 ? fmt::format("specimen.contact_number = {}", o.contact_number)
                                            : fmt::format("specimen.porosity = {}", o.porosity),
                       1 - shrink, steps),
-          planar ? "a larger porosity or a smaller contact number (one layer of size_ratio 1.5: porosity 0.16 or more)"
-                 : "a larger porosity or a smaller contact number (3-D of size_ratio 1.5: porosity 0.37 or more)"});
+          planar ? "a larger porosity or a smaller contact number (one layer of size_ratio 1.5 jams near porosity 0.16 away "
+                   "from its rim; a small disc, whose rim leaves a looser ring, higher)"
+                 : "a larger porosity or a smaller contact number (3-D of size_ratio 1.5 jams near porosity 0.37 in the bulk; "
+                   "its walls leave looser layers: a disc 7 spheres thick jammed between 0.38 and 0.39)"});
     }
   }
   // Masses at the final radii, and the spheres ordered by a cell grid of one mean diameter.
