@@ -72,17 +72,15 @@ Disc MakeDisc(int spheres_across) {
   return disc;
 }
 
-void BM_DiscSteps(benchmark::State& state) {
-  const int across = static_cast<int>(state.range(0)), threads = static_cast<int>(state.range(1));
-  Disc disc = MakeDisc(across);
-  ContactProperties c{1.5e13 * 3.14159 * 0.04e-6, 0.6e13 * 3.14159 * 0.04e-6, 0.5, 0.05};
+// Advances the disc 100 steps a run on `threads` threads (after 100 steps of warm-up: the engine
+// checks its energy book every step for its first 64 steps, then every 64th, and the first steps
+// warm the caches) and reports the rates and the memory per sphere.
+void Advance(benchmark::State& state, Particles particles, std::vector<Bond> bonds, const ContactProperties& c, int threads) {
   EngineOptions o;
   o.local_damping = 0.7;
   omp_set_num_threads(threads);
-  Engine e(std::move(disc.particles), std::move(disc.bonds), c, o);
+  Engine e(std::move(particles), std::move(bonds), c, o);
   const int steps = 100;
-  // Steady state: the engine checks its energy book every step for its first 64 steps (then
-  // every 64th), and the first steps warm the caches.
   e.Run(steps);
   for (auto _ : state) e.Run(steps);
   omp_set_num_threads(2);
@@ -93,6 +91,12 @@ void BM_DiscSteps(benchmark::State& state) {
   state.counters["particle_steps_per_s"] = benchmark::Counter(static_cast<double>(runs * e.particles().size()), benchmark::Counter::kIsRate);
   state.counters["bytes_per_sphere"] = static_cast<double>(e.MemoryBytes()) / static_cast<double>(e.particles().size());
   state.counters["contact_pairs_per_sphere"] = static_cast<double>(e.candidate_pairs()) / static_cast<double>(e.particles().size());
+}
+
+void BM_DiscSteps(benchmark::State& state) {
+  Disc disc = MakeDisc(static_cast<int>(state.range(0)));
+  const ContactProperties c{1.5e13 * 3.14159 * 0.04e-6, 0.6e13 * 3.14159 * 0.04e-6, 0.5, 0.05};
+  Advance(state, std::move(disc.particles), std::move(disc.bonds), c, static_cast<int>(state.range(1)));
 }
 BENCHMARK(BM_DiscSteps)->Name("DiscSteps/spheres_across/threads")
     ->Args({26, 1})->Args({26, 2})->Args({41, 1})->Args({41, 2})->Args({56, 1})->Args({56, 2})
@@ -124,24 +128,10 @@ const Disc& RandomDisc(double mean_radius) {
 }
 
 void BM_RandomDiscSteps(benchmark::State& state) {
-  const double mean_radius = 1e-6 * static_cast<double>(state.range(0));
-  const int threads = static_cast<int>(state.range(1));
-  const Disc& disc = RandomDisc(mean_radius);
-  ContactProperties c{1.5e13 * 3.14159 * mean_radius * mean_radius, 0.6e13 * 3.14159 * mean_radius * mean_radius, 0.5, 0.05};
-  EngineOptions o;
-  o.local_damping = 0.7;
-  omp_set_num_threads(threads);
-  Engine e(disc.particles, disc.bonds, c, o);
-  const int steps = 100;
-  e.Run(steps);
-  for (auto _ : state) e.Run(steps);
-  omp_set_num_threads(2);
-  const auto runs = state.iterations() * steps;
-  state.counters["spheres"] = static_cast<double>(e.particles().size());
-  state.counters["bonds_per_sphere"] = static_cast<double>(e.bond_count()) / static_cast<double>(e.particles().size());
-  state.counters["bond_steps_per_s"] = benchmark::Counter(static_cast<double>(runs * e.bond_count()), benchmark::Counter::kIsRate);
-  state.counters["particle_steps_per_s"] = benchmark::Counter(static_cast<double>(runs * e.particles().size()), benchmark::Counter::kIsRate);
-  state.counters["bytes_per_sphere"] = static_cast<double>(e.MemoryBytes()) / static_cast<double>(e.particles().size());
+  const double r = 1e-6 * static_cast<double>(state.range(0));
+  const Disc& disc = RandomDisc(r);
+  const ContactProperties c{1.5e13 * 3.14159 * r * r, 0.6e13 * 3.14159 * r * r, 0.5, 0.05};
+  Advance(state, disc.particles, disc.bonds, c, static_cast<int>(state.range(1)));
 }
 // Mean radii 720 and 335 um: about 5,000 and 50,000 spheres.
 BENCHMARK(BM_RandomDiscSteps)->Name("RandomDiscSteps/mean_radius_um/threads")
