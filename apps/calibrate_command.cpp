@@ -26,6 +26,8 @@
 #include "core/atomic_file.hpp"
 #include "core/csv.hpp"
 #include "core/error.hpp"
+#include "core/file_lock.hpp"
+#include "core/input_file.hpp"
 #include "core/output_folder.hpp"
 #include "core/plot.hpp"
 
@@ -35,25 +37,19 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string ReadText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 // The calibration folder: written in place (not staged), because its journal must outlive a
 // kill; resume.json names the config and holds its text, so that a resume runs the same problem.
+// The folder's lock is held for the calibration's life: a second run on it is refused.
 struct Folder {
   fs::path dir, config;
   std::string config_text;
 };
 
-Folder Start(const std::string& config, const std::string& out, bool force) {
-  Folder f{fs::path(out), fs::absolute(config), {}};
-  if (!fs::exists(f.config)) {
-    throw core::InputError(core::Error{core::Location{config, 0, 0, {}}, "cannot open config file", "an existing file"});
-  }
+Folder Start(const std::string& config, const calibrate::CalibrationConfig& parsed, const std::string& out, bool force) {
+  Folder f{fs::path(out), fs::absolute(config), core::ReadInputFile(config, "config file")};
+  std::vector<fs::path> inputs = parsed.Inputs();
+  inputs.push_back(f.config);
+  core::CheckOutputApart(f.dir, inputs);
   if (fs::exists(f.dir)) {
     if (!force) {
       throw core::InputError(core::Error{core::Location{out, 0, 0, {}}, "the output folder exists",
@@ -61,7 +57,6 @@ Folder Start(const std::string& config, const std::string& out, bool force) {
     }
     fs::remove_all(f.dir);
   }
-  f.config_text = ReadText(f.config);
   fs::create_directories(f.dir);
   core::WriteFileAtomic(f.dir / "resume.json",
                         nlohmann::json{{"config", f.config.string()}, {"config_text", f.config_text}}.dump(2) + "\n");
@@ -74,9 +69,18 @@ Folder Resume(const std::string& dir) {
     throw core::InputError(core::Error{core::Location{dir, 0, 0, "--resume"}, "not a calibration folder (no resume.json)",
                                        "the --out folder of an interrupted `rocklab calibrate`"});
   }
-  const nlohmann::json j = nlohmann::json::parse(ReadText(marker));
-  Folder f{fs::path(dir), fs::path(j.at("config").get<std::string>()), j.at("config_text").get<std::string>()};
-  if (!fs::exists(f.config) || ReadText(f.config) != f.config_text) {
+  const std::string text = core::ReadInputFile(marker, "resume marker");
+  Folder f{fs::path(dir), {}, {}};
+  try {
+    const nlohmann::json j = nlohmann::json::parse(text);
+    f.config = fs::path(j.at("config").get<std::string>());
+    f.config_text = j.at("config_text").get<std::string>();
+  } catch (const nlohmann::json::exception& e) {
+    throw core::InputError(core::Error{core::Location{marker.string(), 0, 0, {}}, "resume.json is damaged",
+                                       fmt::format("the JSON that rocklab calibrate wrote, with \"config\" and \"config_text\" ({})",
+                                                   e.what())});
+  }
+  if (!fs::exists(f.config) || core::ReadInputFile(f.config, "config file") != f.config_text) {
     throw core::InputError(core::Error{core::Location{f.config.string(), 0, 0, "--resume"},
                                        "the calibration config is gone or changed since the calibration started",
                                        "the config as it was (its text is in resume.json)"});
@@ -185,6 +189,9 @@ void RunCalibration(const Folder& folder, const AppContext& context, bool resume
   const calibrate::Journal journal(folder.dir / "journal.jsonl");
   auto progress = context.MakeProgress();
   const calibrate::SearchResult r = calibrate::Search(parameters, targets, simulator, o, &journal, *progress);
+  if (!context.quiet) {
+    for (const std::string& note : r.notes) std::cerr << "rocklab: note: " << note << '\n';
+  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const calibrate::Evaluation& best = r.evaluations[r.best];
   // best.toml: the first target's scene with the calibrated values; other scenes beside it.
@@ -249,6 +256,7 @@ void RunCalibration(const Folder& folder, const AppContext& context, bool resume
                                   {"dem_runs", (r.evaluations.size() - r.reused) * scenes.size() *
                                                    static_cast<std::size_t>(o.realisations)},
                                   {"reused_from_journal", r.reused},
+                                  {"journal_notes", r.notes},
                                   {"resumed", resumed},
                                   {"stopped_by", r.stopped_by},
                                   {"wall_time_s", wall}};
@@ -294,7 +302,8 @@ void RegisterCalibrate(CLI::App& app, AppContext& context) {
       mpi = std::make_unique<calibrate::MpiSession>();
       if (mpi->size() > 1 && mpi->rank() > 0) {
         // A worker: the same problem, its evaluations from rank 0.
-        const Folder f = args->resume.empty() ? Folder{fs::path(args->out), fs::absolute(args->config), ReadText(args->config)}
+        const Folder f = args->resume.empty()
+                             ? Folder{fs::path(args->out), fs::absolute(args->config), core::ReadInputFile(args->config, "config file")}
                                               : Resume(args->resume);
         const auto config = core::ParseConfig<calibrate::CalibrationConfig>(
             core::ConfigDocument::Parse(f.config_text, f.config.string(), f.config.parent_path()));
@@ -314,7 +323,10 @@ void RegisterCalibrate(CLI::App& app, AppContext& context) {
       }
     } stop{mpi.get()};
 #endif
+    const std::string& dir = args->resume.empty() ? args->out : args->resume;
+    if (dir.empty()) throw core::InputError(core::Error{core::Location{{}, 0, 0, "--out"}, "the folder is empty", "a folder name"});
     if (!args->resume.empty()) {
+      const core::FileLock lock = core::LockFolder(dir);
       RunCalibration(Resume(args->resume), context, true, dispatch);
       return;
     }
@@ -322,7 +334,8 @@ void RegisterCalibrate(CLI::App& app, AppContext& context) {
     // one leaves nothing.
     const auto config = core::ParseConfig<calibrate::CalibrationConfig>(core::ConfigDocument::Load(args->config));
     calibrate::DemSimulator check(calibrate::TargetsOf(config), calibrate::ParametersOf(config));
-    RunCalibration(Start(args->config, args->out, context.force), context, false, dispatch);
+    const core::FileLock lock = core::LockFolder(dir);
+    RunCalibration(Start(args->config, config, args->out, context.force), context, false, dispatch);
   });
 
   // Hidden: a worker process of a calibration's DEM runs (calibrate/dem_simulator.hpp). Its

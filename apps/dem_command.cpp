@@ -85,7 +85,7 @@ void WriteBarRecord(const core::OutputFolder& out, const dem::SceneConfig& c, co
 
 void RunDem(const ConfigArgs& args, const AppContext& context) {
   const auto config = core::LoadConfig<dem::SceneConfig>(args.config);
-  auto out = core::OutputFolder::Begin(args.out, context.force);
+  auto out = core::OutputFolder::Begin(args.out, context.force, {args.config});
   auto progress = context.MakeProgress();
   const auto t0 = std::chrono::steady_clock::now();
   const bool uct = !config.Disc();
@@ -192,7 +192,7 @@ void RunGrains(const ConfigArgs& args, const AppContext& context) {
     throw core::InputError(core::Error{core::Location{args.config, 0, 0, "grains.enabled"}, "grains.enabled is false: no grains to draw",
                                        "[grains] enabled = true with r_min and r_max"});
   }
-  auto out = core::OutputFolder::Begin(args.out, context.force);
+  auto out = core::OutputFolder::Begin(args.out, context.force, {args.config});
   const auto t0 = std::chrono::steady_clock::now();
   const dem::Specimen sp = dem::BuildSpecimen(config);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -351,7 +351,7 @@ void RunStudyCommand(const ConfigArgs& args, int realisations, int threads, cons
     throw core::InputError(core::Error{core::Location{"--realisations", 0, 0, ""}, fmt::format("--realisations {}", realisations),
                                        "at least 1 realisation"});
   }
-  auto out = core::OutputFolder::Begin(args.out, context.force);
+  auto out = core::OutputFolder::Begin(args.out, context.force, {args.config});
   auto progress = context.MakeProgress();
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<dem::Realisation> runs = dem::RunStudy(config, realisations, threads, *progress);

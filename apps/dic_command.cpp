@@ -144,6 +144,9 @@ namespace {
 
 void RunTrack(const ConfigArgs& args, const AppContext& context) {
   auto config = core::LoadConfig<dic::DicConfig>(args.config);
+  std::vector<std::filesystem::path> inputs = config.Inputs();
+  inputs.emplace_back(args.config);
+  core::CheckOutputApart(args.out, inputs);
   config.roi.LoadMask();
   const auto frames = dic::LoadSequence(config.images);
   for (const int f : config.output.frames) {
@@ -153,7 +156,7 @@ void RunTrack(const ConfigArgs& args, const AppContext& context) {
                                          fmt::format("frames from 0 to {}", frames.size() - 1)});
     }
   }
-  auto out = core::OutputFolder::Begin(args.out, context.force);
+  auto out = core::OutputFolder::Begin(args.out, context.force, inputs);
   auto progress = context.MakeProgress();
   const TrackOutcome outcome = TrackInto(config, frames, out, *progress);
   const dic::TrackResult& r = outcome.track;
@@ -241,7 +244,7 @@ namespace {
 
 void RunSynth(const ConfigArgs& args, const AppContext& context) {
   const auto c = core::LoadConfig<dic::SpeckleSynthConfig>(args.config);
-  auto out = core::OutputFolder::Begin(args.out, context.force);
+  auto out = core::OutputFolder::Begin(args.out, context.force, {args.config});
   std::vector<double> scale(static_cast<std::size_t>(c.frames)), opening(scale.size());
   for (std::size_t f = 0; f < scale.size(); ++f) {
     scale[f] = static_cast<double>(f) / static_cast<double>(c.frames - 1);

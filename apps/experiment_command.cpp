@@ -139,7 +139,7 @@ void RunSynthExperiment(const ConfigArgs& args, const AppContext& context) {
     opening[static_cast<std::size_t>(k)] = crack.OpeningAt(k, frames);
   }
 
-  auto out = core::OutputFolder::Begin(args.out, context.force);
+  auto out = core::OutputFolder::Begin(args.out, context.force, {args.config, config.bar, config.speckle});
   {
     auto sub = core::OutputFolder::Begin(out.File("bar"), false);
     shpb::WriteVirtualTest(sub, bar, test);
@@ -213,6 +213,10 @@ void RunExperiment(const ConfigArgs& args, const AppContext& context) {
   const auto config = core::LoadConfig<ExperimentConfig>(args.config);
   const auto shpb_config_in = core::LoadConfig<shpb::ShpbConfig>(config.shpb);
   auto dic_config = core::LoadConfig<dic::DicConfig>(config.dic);
+  std::vector<std::filesystem::path> inputs = shpb_config_in.Inputs();
+  for (const auto& f : dic_config.Inputs()) inputs.push_back(f);
+  inputs.insert(inputs.end(), {std::filesystem::path(args.config), config.shpb, config.dic});
+  core::CheckOutputApart(args.out, inputs);
   std::vector<std::string> notes;
   if (dic_config.images.frame_rate > 0 && std::abs(dic_config.images.frame_rate / config.frame_rate - 1) > 1e-9) {
     notes.push_back(fmt::format("the dic config's frame_rate {:.6g} is replaced by the experiment's {:.6g}", dic_config.images.frame_rate,
@@ -238,7 +242,7 @@ void RunExperiment(const ConfigArgs& args, const AppContext& context) {
                       "frame_rate and trigger_offset that put the frames over the loading");
   }
 
-  auto out = core::OutputFolder::Begin(args.out, context.force);
+  auto out = core::OutputFolder::Begin(args.out, context.force, inputs);
   auto progress = context.MakeProgress();
   std::optional<TrackOutcome> dic;
   {

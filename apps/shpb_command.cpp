@@ -28,7 +28,9 @@ void RunReduce(const ConfigArgs& args, const AppContext& context) {
   } else {
     config = core::LoadConfig<shpb::ShpbConfig>(input);
   }
-  auto out = core::OutputFolder::Begin(args.out, context.force);
+  std::vector<std::filesystem::path> inputs = config.Inputs();
+  inputs.push_back(input);
+  auto out = core::OutputFolder::Begin(args.out, context.force, inputs);
   const shpb::BarRecord record = shpb::LoadRecord(config);
   shpb::ReduceResult result = shpb::Reduce(config, record);
   result.notes.insert(result.notes.begin(), notes.begin(), notes.end());
@@ -50,7 +52,7 @@ void RunReduce(const ConfigArgs& args, const AppContext& context) {
 
 void RunSynth(const ConfigArgs& args, const AppContext& context) {
   const auto config = core::LoadConfig<shpb::SynthConfig>(args.config);
-  auto out = core::OutputFolder::Begin(args.out, context.force);
+  auto out = core::OutputFolder::Begin(args.out, context.force, {args.config});
   const shpb::VirtualTest test = shpb::RunVirtualTest(config);
   shpb::WriteVirtualTest(out, config, test);
   out.Commit();
@@ -67,7 +69,9 @@ void RunSynth(const ConfigArgs& args, const AppContext& context) {
 
 void RunStatic(shpb::StaticKind kind, const ConfigArgs& args, const AppContext& context) {
   const auto config = core::LoadConfig<shpb::StaticConfig>(args.config);
-  auto out = core::OutputFolder::Begin(args.out, context.force);
+  std::vector<std::filesystem::path> inputs = config.Inputs();
+  inputs.emplace_back(args.config);
+  auto out = core::OutputFolder::Begin(args.out, context.force, inputs);
   if (kind == shpb::StaticKind::kUct) {
     const shpb::UctResult r = shpb::AnalyseUct(config);
     shpb::WriteUct(out, config, r);
@@ -96,7 +100,7 @@ void RunStatic(shpb::StaticKind kind, const ConfigArgs& args, const AppContext& 
 
 void RunSynthStatic(const ConfigArgs& args, const AppContext& context) {
   const auto config = core::LoadConfig<shpb::StaticSynthConfig>(args.config);
-  auto out = core::OutputFolder::Begin(args.out, context.force);
+  auto out = core::OutputFolder::Begin(args.out, context.force, {args.config});
   const shpb::StaticRecord record = shpb::MakeStaticRecord(config);
   nlohmann::json truth;
   if (config.kind == "uct") {

@@ -69,4 +69,13 @@ void CalibrationConfig::Validate(core::TableChecker& check) const {
   }
 }
 
+std::vector<std::filesystem::path> CalibrationConfig::Inputs() const {
+  std::vector<std::filesystem::path> files;
+  for (const TargetOptions& t : target) {
+    files.push_back(t.scene);
+    if (!t.summary.empty()) files.push_back(t.summary);
+  }
+  return files;
+}
+
 }  // namespace rocklab::calibrate

@@ -55,6 +55,8 @@ struct CalibrationConfig {
   std::vector<TargetOptions> target;
   static void Describe(core::Schema<CalibrationConfig>& s);
   void Validate(core::TableChecker& check) const;
+  // The files a calibration reads besides its config: the targets' scenes and summaries.
+  std::vector<std::filesystem::path> Inputs() const;
 };
 
 }  // namespace rocklab::calibrate

@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -43,15 +44,45 @@ dem::SceneConfig ParseScene(const std::filesystem::path& scene, const std::strin
   return core::ParseConfig<dem::SceneConfig>(core::ConfigDocument::Parse(text, scene.string() + " (with the calibrated keys)", dir));
 }
 
+// The calibrated text is laid out anew, so its lines are not the scene file's: each problem is
+// put back at its key's line in the scene file, and a calibrated key says the value it was given.
+core::InputError AtSceneLines(const core::InputError& e, const std::filesystem::path& scene, const Overrides& values) {
+  const core::ConfigDocument original = core::ConfigDocument::Load(scene);
+  std::vector<core::Error> errors;
+  for (core::Error error : e.errors()) {
+    error.where.file = scene.string();
+    error.where.line = 0;
+    error.where.column = 0;
+    const std::string& key = error.where.key;
+    const auto set = std::find_if(values.begin(), values.end(), [&](const auto& v) { return v.first == key; });
+    if (set != values.end()) {
+      error.what += fmt::format(" (the calibration set {} = {:.6g})", key, set->second);
+    } else if (!key.empty()) {
+      const toml::node_view<const toml::node> node = original.root().at_path(key);
+      if (node) error.where.line = static_cast<int>(node.node()->source().begin.line);
+    }
+    errors.push_back(std::move(error));
+  }
+  return core::InputError(std::move(errors));
+}
+
+dem::SceneConfig ParseCalibrated(const std::filesystem::path& scene, const std::string& text, const Overrides& values) {
+  try {
+    return ParseScene(scene, text);
+  } catch (const core::InputError& e) {
+    throw AtSceneLines(e, scene, values);
+  }
+}
+
 dem::SceneConfig ReadScene(const std::filesystem::path& scene, const Overrides& values) {
-  return ParseScene(scene, OverrideScene(scene, values));
+  return ParseCalibrated(scene, OverrideScene(scene, values), values);
 }
 
 }  // namespace
 
 std::string CalibratedScene(const std::filesystem::path& scene, const Overrides& values) {
   std::string text = OverrideScene(scene, values);
-  ParseScene(scene, text);
+  ParseCalibrated(scene, text, values);
   return text;
 }
 

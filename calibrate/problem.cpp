@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "core/input_file.hpp"
 
 namespace rocklab::calibrate {
 
@@ -163,20 +164,58 @@ void Journal::Append(const Evaluation& e) const {
   }
 }
 
-std::vector<Evaluation> Journal::Load() const {
+namespace {
+
+std::optional<Evaluation> ParseRecord(const std::string& line) {
+  try {
+    return EvaluationFromJson(nlohmann::json::parse(line));
+  } catch (const nlohmann::json::exception&) {
+    return std::nullopt;
+  }
+}
+
+}  // namespace
+
+std::vector<Evaluation> Journal::Load(std::vector<std::string>* notes) const {
   std::vector<Evaluation> out;
-  std::ifstream in(path_);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    try {
-      out.push_back(EvaluationFromJson(nlohmann::json::parse(line)));
-    } catch (const nlohmann::json::exception&) {
-      // A line torn by a kill mid-write: what follows it cannot be trusted either.
-      break;
+  std::error_code ec;
+  if (!std::filesystem::exists(path_, ec)) return out;
+  const std::string text = core::ReadInputFile(path_, "calibration journal");
+  const auto note = [&](std::string message) {
+    if (notes != nullptr) notes->push_back(std::move(message));
+  };
+  std::size_t start = 0;
+  int line_no = 0;
+  while (start < text.size()) {
+    const std::size_t end = text.find('\n', start);
+    ++line_no;
+    const std::string line = text.substr(start, end == std::string::npos ? std::string::npos : end - start);
+    std::optional<Evaluation> e = line.empty() ? std::nullopt : ParseRecord(line);
+    if (end == std::string::npos) {
+      // The last line has no end: a kill tore it, or (rarely) it lost only its newline.
+      RepairTail(start, e.has_value());
+      if (!e) note(fmt::format("{}:{}: a record torn by a kill was dropped; that evaluation runs again", path_.string(), line_no));
+    } else if (!e && !line.empty()) {
+      note(fmt::format("{}:{}: not a journal record, skipped; that evaluation runs again", path_.string(), line_no));
     }
+    if (e) out.push_back(std::move(*e));
+    if (end == std::string::npos) break;
+    start = end + 1;
   }
   return out;
+}
+
+void Journal::RepairTail(std::size_t offset, bool whole) const {
+  if (whole) {
+    const int fd = ::open(path_.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+    const bool ok = fd >= 0 && ::write(fd, "\n", 1) == 1 && ::fsync(fd) == 0;
+    if (fd >= 0) ::close(fd);
+    if (!ok) throw core::RuntimeFailure(fmt::format("cannot end the last line of the journal {}", path_.string()));
+    return;
+  }
+  std::error_code ec;
+  std::filesystem::resize_file(path_, offset, ec);
+  if (ec) throw core::RuntimeFailure(fmt::format("cannot drop the torn line of the journal {}: {}", path_.string(), ec.message()));
 }
 
 }  // namespace rocklab::calibrate

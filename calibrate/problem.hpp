@@ -84,10 +84,14 @@ class Journal {
  public:
   explicit Journal(std::filesystem::path path) : path_(std::move(path)) {}
   void Append(const Evaluation& e) const;
-  std::vector<Evaluation> Load() const;  // empty when there is no journal; a torn last line is dropped
+  // The records, in file order; empty when there is no journal. A last line torn by a kill is
+  // cut off the file (so the next Append starts a line of its own), and a line in the middle that
+  // is no record is skipped: each is said in `notes`, and never costs the records after it.
+  std::vector<Evaluation> Load(std::vector<std::string>* notes = nullptr) const;
   const std::filesystem::path& path() const { return path_; }
 
  private:
+  void RepairTail(std::size_t offset, bool whole) const;
   std::filesystem::path path_;
 };
 

@@ -28,7 +28,7 @@ class Runner {
       : parameters_(parameters), targets_(targets), simulator_(simulator), o_(o), journal_(journal), progress_(progress),
         start_(std::chrono::steady_clock::now()) {
     if (journal_ != nullptr) {
-      for (Evaluation& e : journal_->Load()) done_[e.index] = std::move(e);
+      for (Evaluation& e : journal_->Load(&notes_)) done_[e.index] = std::move(e);
     }
     const int hardware = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
     threads_ = o.threads > 0 ? o.threads : hardware;
@@ -112,6 +112,7 @@ class Runner {
   }
   std::vector<Evaluation>& evaluations() { return evaluations_; }
   std::size_t reused() const { return reused_; }
+  const std::vector<std::string>& notes() const { return notes_; }
 
  private:
   double Elapsed() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
@@ -135,6 +136,7 @@ class Runner {
   std::map<std::size_t, Evaluation> done_;
   std::vector<Evaluation> evaluations_;
   std::size_t reused_ = 0;
+  std::vector<std::string> notes_;  // what the journal's reading had to say
   int threads_ = 1;
 };
 
@@ -311,6 +313,7 @@ SearchResult Search(const std::vector<Parameter>& parameters, const std::vector<
   result.best = runner.Best();
   result.evaluations = std::move(runner.evaluations());
   result.reused = runner.reused();
+  result.notes = runner.notes();
   if (result.best == result.evaluations.size()) {
     throw core::RuntimeFailure(fmt::format("no evaluation of the calibration succeeded ({} tried){}", result.evaluations.size(),
                                            result.evaluations.empty() ? "" : ": " + result.evaluations[0].failure));

@@ -57,6 +57,7 @@ struct SearchResult {
   std::size_t reused = 0;               // taken from the journal
   std::string stopped_by;               // budget, time budget, converged, design only
   std::optional<Uncertainty> uncertainty;  // from the response surface about the best point
+  std::vector<std::string> notes;       // records of the journal that were torn or unreadable
 };
 
 SearchResult Search(const std::vector<Parameter>& parameters, const std::vector<Target>& targets, Simulator& simulator,

@@ -2,6 +2,8 @@ configure_file(version.hpp.in ${PROJECT_BINARY_DIR}/generated/core/version.hpp @
 
 add_library(rocklab_core
   atomic_file.cpp
+  file_lock.cpp
+  input_file.cpp
   config.cpp
   csv.cpp
   error.cpp

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "core/input_file.hpp"
 #include "core/suggest.hpp"
 
 namespace rocklab::core {
@@ -23,17 +24,10 @@ std::shared_ptr<const toml::table> ParseOrThrow(std::string_view text, const std
 }  // namespace
 
 ConfigDocument ConfigDocument::Load(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw InputError(Error{Location{path.string(), 0, 0, {}}, "cannot open config file",
-                           std::filesystem::exists(path) ? "a readable file"
-                                                         : "an existing file"});
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
+  const std::string text = ReadInputFile(path, "config file");
   std::filesystem::path dir = path.parent_path();
   if (dir.empty()) dir = ".";
-  return Parse(text.str(), path.string(), dir);
+  return Parse(text, path.string(), dir);
 }
 
 ConfigDocument ConfigDocument::Parse(std::string_view text, std::string name,

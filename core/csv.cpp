@@ -12,6 +12,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/input_file.hpp"
 #include "core/suggest.hpp"
 
 namespace rocklab::core {
@@ -238,14 +239,7 @@ CsvTable ParseCsv(std::string_view text, std::string source_name, const CsvReadO
 }
 
 CsvTable ReadCsv(const std::filesystem::path& path, const CsvReadOptions& options) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw InputError(Error{Location{path.string(), 0, 0, {}}, "cannot open CSV file",
-                           std::filesystem::exists(path) ? "a readable file" : "an existing file"});
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return ParseCsv(text.str(), path.string(), options);
+  return ParseCsv(ReadInputFile(path, "CSV file"), path.string(), options);
 }
 
 std::optional<std::size_t> CsvTable::Find(std::string_view name) const {
@@ -254,6 +248,13 @@ std::optional<std::size_t> CsvTable::Find(std::string_view name) const {
   }
   for (std::size_t c = 0; c < columns_.size(); ++c) {
     if (columns_[c].name == name) return c;
+  }
+  // "force_N" names the column headed "force (N)" or "force [N]"; "time_s" the one of "time [s]".
+  for (std::size_t c = 0; c < columns_.size(); ++c) {
+    const CsvColumn& col = columns_[c];
+    if (col.unit.empty() || col.header == col.name) continue;
+    const std::string unit = col.unit == "1/s" ? "per_s" : col.unit;
+    if (col.name + "_" + unit == name) return c;
   }
   return std::nullopt;
 }

@@ -36,12 +36,65 @@ void RemoveStaleStaging(const std::filesystem::path& final_path) {
   }
 }
 
+std::filesystem::path Resolved(const std::filesystem::path& path) {
+  std::error_code ec;
+  std::filesystem::path r = std::filesystem::weakly_canonical(std::filesystem::absolute(path, ec), ec);
+  return ec ? std::filesystem::absolute(path).lexically_normal() : r;
+}
+
+// True when `inner` is `outer` or lies below it (both resolved).
+bool Within(const std::filesystem::path& inner, const std::filesystem::path& outer) {
+  auto i = inner.begin();
+  for (auto o = outer.begin(); o != outer.end(); ++o, ++i) {
+    if (o->empty()) continue;  // the empty element of a trailing slash
+    if (i == inner.end() || *i != *o) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
-OutputFolder OutputFolder::Begin(const std::filesystem::path& final_path, bool force) {
-  ROCKLAB_CHECK(!final_path.empty(), "OutputFolder needs a path");
+void CheckOutputApart(const std::filesystem::path& out,
+                      const std::vector<std::filesystem::path>& inputs) {
+  const std::filesystem::path o = Resolved(out);
+  for (const auto& input : inputs) {
+    if (input.empty()) continue;
+    const std::filesystem::path in = Resolved(input);
+    std::string what;
+    if (in == o) {
+      what = fmt::format("--out {} is the input {}", out.string(), input.string());
+    } else if (Within(in, o)) {
+      what = fmt::format("--out {} holds the input {} (--force would delete it with the old folder)",
+                         out.string(), input.string());
+    } else if (std::filesystem::is_directory(in) && Within(o, in)) {
+      what = fmt::format("--out {} lies inside the input folder {}", out.string(), input.string());
+    } else {
+      continue;
+    }
+    throw InputError(Error{Location{out.string(), 0, 0, "--out"}, what,
+                           "a result folder apart from the run's inputs"});
+  }
+}
+
+FileLock LockFolder(const std::filesystem::path& folder) {
+  std::string holder;
+  std::optional<FileLock> lock = FileLock::TryAcquire(FolderLockPath(folder), &holder);
+  if (!lock) {
+    throw InputError(Error{Location{folder.string(), 0, 0, "--out"},
+                           fmt::format("the folder is being written by {}", holder),
+                           "another folder, or wait until that run ends"});
+  }
+  return std::move(*lock);
+}
+
+OutputFolder OutputFolder::Begin(const std::filesystem::path& final_path, bool force,
+                                 const std::vector<std::filesystem::path>& inputs) {
+  if (final_path.empty()) {
+    throw InputError(Error{Location{{}, 0, 0, "--out"}, "--out is empty", "a folder name"});
+  }
   const std::filesystem::path target = final_path.lexically_normal();
   const std::string shown = final_path.string();
+  CheckOutputApart(final_path, inputs);
   if (std::filesystem::exists(target)) {
     if (!std::filesystem::is_directory(target)) {
       throw InputError(Error{Location{shown, 0, 0, {}}, "the output path is a file",
@@ -60,6 +113,7 @@ OutputFolder OutputFolder::Begin(const std::filesystem::path& final_path, bool f
       throw RuntimeFailure(fmt::format("cannot create {}: {}", parent.string(), ec.message()));
     }
   }
+  FileLock lock = LockFolder(target);
   RemoveStaleStaging(target);
   std::filesystem::path staging = PartialName(target);
   std::error_code ec;
@@ -67,19 +121,24 @@ OutputFolder OutputFolder::Begin(const std::filesystem::path& final_path, bool f
   if (ec) {
     throw RuntimeFailure(fmt::format("cannot create {}: {}", staging.string(), ec.message()));
   }
-  return OutputFolder(target, staging, force);
+  return OutputFolder(target, staging, force, std::move(lock));
 }
 
 OutputFolder::OutputFolder(std::filesystem::path final_path, std::filesystem::path staging,
-                           bool force)
-    : final_(std::move(final_path)), staging_(std::move(staging)), force_(force) {}
+                           bool force, FileLock lock)
+    : final_(std::move(final_path)),
+      staging_(std::move(staging)),
+      force_(force),
+      lock_(std::move(lock)) {}
 
 OutputFolder::OutputFolder(OutputFolder&& other) noexcept
     : final_(std::move(other.final_)),
       staging_(std::move(other.staging_)),
       force_(other.force_),
-      committed_(other.committed_) {
+      committed_(other.committed_),
+      lock_(std::move(other.lock_)) {
   other.committed_ = true;  // the moved-from object owns nothing
+  other.lock_.reset();
 }
 
 OutputFolder::~OutputFolder() {
@@ -100,6 +159,7 @@ void OutputFolder::Commit() {
   std::filesystem::path old;
   if (std::filesystem::exists(final_)) {
     if (!force_) {
+      committed_ = true;  // the results stay where the message says
       throw RuntimeFailure(fmt::format("{} appeared while the run was writing; results kept in {}",
                                        final_.string(), staging_.string()));
     }
@@ -117,6 +177,7 @@ void OutputFolder::Commit() {
   }
   committed_ = true;
   if (!old.empty()) std::filesystem::remove_all(old, ec);
+  lock_.reset();
 }
 
 void WriteJson(const std::filesystem::path& path, const nlohmann::json& value) {

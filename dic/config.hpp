@@ -98,6 +98,8 @@ struct DicConfig {
   OutputOptions output;
   std::vector<GaugeOptions> gauge;
   static void Describe(core::Schema<DicConfig>& s);
+  // What a track reads besides its config: the frames' folder or file and the mask.
+  std::vector<std::filesystem::path> Inputs() const { return {images.folder, images.file, roi.mask}; }
 };
 
 }  // namespace rocklab::dic

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/config.hpp"
 #include "shpb/bridge.hpp"
@@ -105,6 +106,8 @@ struct ShpbConfig {
   AnalysisOptions analysis;
   static void Describe(core::Schema<ShpbConfig>& s);
   void Validate(core::TableChecker& check) const;
+  // The files a reduction reads besides its config: the gauge record.
+  std::vector<std::filesystem::path> Inputs() const { return {signals.file}; }
 };
 
 }  // namespace rocklab::shpb

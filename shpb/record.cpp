@@ -9,6 +9,7 @@
 
 #include "core/csv.hpp"
 #include "core/error.hpp"
+#include "core/input_file.hpp"
 #include "shpb/bridge.hpp"
 
 namespace rocklab::shpb {
@@ -70,8 +71,7 @@ std::vector<std::string> SplitTabs(const std::string& line) {
 
 LanlRaw ReadLanlRaw(const std::filesystem::path& path) {
   const std::string file = path.string();
-  std::ifstream in(path, std::ios::binary);
-  if (!in) Bad(file, 0, "cannot open the .raw file", std::filesystem::exists(path) ? "a readable file" : "an existing file");
+  std::istringstream in(core::ReadInputFile(path, "LANL .raw file"));
   LanlRaw raw;
   std::string line;
   int line_no = 0;
@@ -106,6 +106,11 @@ LanlRaw ReadLanlRaw(const std::filesystem::path& path) {
     }
   }
   errors.ThrowIfAny();
+  if (line_no == 0) Bad(file, 0, "the .raw file is empty", "a LANL .raw header and two waveform columns");
+  if (line_no < 3) Bad(file, line_no, "the .raw file ends inside its header", "rows 2 and 3 with t0 and dt, then samples");
+  if (raw.incident.empty() || raw.transmitted.empty()) {
+    Bad(file, line_no, "the .raw file holds no samples", "waveform samples from row 4 on");
+  }
   if (raw.incident.size() != raw.transmitted.size()) {
     Bad(file, 0, fmt::format("waveform columns differ in length ({} and {} samples)", raw.incident.size(),
                              raw.transmitted.size()),

@@ -12,6 +12,8 @@ add_executable(core_tests
   core/fft_test.cpp
   core/hdf5_io_test.cpp
   core/output_folder_test.cpp
+  core/file_lock_test.cpp
+  core/input_file_test.cpp
   core/plot_test.cpp
   core/progress_test.cpp
   core/rng_test.cpp

@@ -106,12 +106,80 @@ TEST(OutputFolder, KilledRunLeavesNoCompleteLookingFolder) {
 
   EXPECT_FALSE(std::filesystem::exists(dir / "run"));
   const auto left = Names(dir.path());
-  ASSERT_EQ(left.size(), 1u);
-  EXPECT_EQ(left[0].rfind(".run.partial-" + std::to_string(child), 0), 0u) << left[0];
+  // The staging folder and the lock file, which the kernel unlocked when the process died.
+  ASSERT_EQ(left.size(), 2u);
+  EXPECT_EQ(left[0], ".run.lock");
+  EXPECT_EQ(left[1].rfind(".run.partial-" + std::to_string(child), 0), 0u) << left[1];
 
-  auto again = OutputFolder::Begin(dir / "run", false);  // clears the dead run's staging
+  auto again = OutputFolder::Begin(dir / "run", false);  // takes the lock, clears the dead run's staging
   again.Commit();
   EXPECT_EQ(Names(dir.path()), (std::vector<std::string>{"run"}));
+}
+
+// Issue 18, case 1: --force on the folder that holds the inputs would delete them.
+TEST(OutputFolder, RefusesAFolderThatIsHoldsOrLiesInsideAnInput) {
+  testing::TempDir dir;
+  std::filesystem::create_directories(dir / "test" / "frames");
+  std::ofstream(dir / "test" / "shpb.toml") << "x";
+  const std::vector<std::filesystem::path> inputs = {dir / "test" / "shpb.toml", dir / "test" / "frames"};
+  for (const auto& out : {dir / "test", dir.path(), dir / "test" / "shpb.toml", dir / "test" / "frames" / "r"}) {
+    try {
+      OutputFolder::Begin(out, true, inputs);
+      ADD_FAILURE() << out << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.errors()[0].where.key, "--out") << e.what();
+    }
+  }
+  EXPECT_TRUE(std::filesystem::exists(dir / "test" / "shpb.toml"));
+  // Beside the inputs, and in the config's folder (not holding any input), is fine.
+  OutputFolder::Begin(dir / "result", true, inputs).Commit();
+  OutputFolder::Begin(dir / "test" / "result", true, inputs).Commit();
+  // A symbolic link to the inputs' folder is the same folder.
+  std::filesystem::create_directory_symlink(dir / "test", dir / "link");
+  EXPECT_THROW(OutputFolder::Begin(dir / "link", true, inputs), InputError);
+}
+
+TEST(OutputFolder, EmptyPathIsInputError) {
+  try {
+    OutputFolder::Begin("", false);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.errors()[0].where.key, "--out");
+  }
+}
+
+// Issue 18, case 8: a second run to the same folder is refused while the first writes, and a
+// folder that appears under the final name keeps the run's results where the message says.
+TEST(OutputFolder, SecondRunToTheSameFolderIsRefused) {
+  testing::TempDir dir;
+  auto first = OutputFolder::Begin(dir / "run", false);
+  try {
+    OutputFolder::Begin(dir / "run", false);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("being written by rocklab process"), std::string::npos) << e.what();
+  }
+  WriteFileAtomic(first.File("a.txt"), "a");
+  first.Commit();
+  EXPECT_EQ(Names(dir.path()), (std::vector<std::string>{"run"}));  // the lock went with the run
+}
+
+TEST(OutputFolder, ResultsAreKeptWhenTheFolderAppearsMeanwhile) {
+  testing::TempDir dir;
+  std::filesystem::path staging;
+  {
+    auto out = OutputFolder::Begin(dir / "run", false);
+    staging = out.staging();
+    WriteFileAtomic(out.File("a.txt"), "a");
+    std::filesystem::create_directory(dir / "run");  // another program made it
+    try {
+      out.Commit();
+      FAIL() << "expected a RuntimeFailure";
+    } catch (const RuntimeFailure& e) {
+      EXPECT_NE(std::string(e.what()).find(staging.string()), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_TRUE(std::filesystem::exists(staging / "a.txt"));
 }
 
 TEST(Summary, HoldsVersionCommandResultsAndConfig) {
