@@ -1,5 +1,7 @@
 #include "apps/app_context.hpp"
 
+#include "core/config.hpp"
+
 #include <unistd.h>
 
 #include <iostream>
@@ -18,7 +20,13 @@ CLI::App* AddConfigCommand(CLI::App& parent, const std::string& name, const std:
   cmd->fallthrough();
   cmd->add_option("config", args->config, config_help)->required();
   cmd->add_option("--out", args->out, "result folder")->required();
-  cmd->callback([args, run = std::move(run)] { run(*args); });
+  cmd->callback([args, run = std::move(run)] {
+    try {
+      run(*args);
+    } catch (const core::InputError& e) {
+      throw core::LocatedIn(e, args->config);
+    }
+  });
   return cmd;
 }
 

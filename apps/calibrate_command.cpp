@@ -163,8 +163,9 @@ void WritePlots(const fs::path& dir, const calibrate::SearchResult& r, const std
 
 // Each DEM run in a child rocklab (this executable's `calibrate-worker`), unless the config
 // keeps them in this process.
-calibrate::DemRunOptions RunOptionsOf(const calibrate::CalibrationConfig& config) {
+calibrate::DemRunOptions RunOptionsOf(const calibrate::CalibrationConfig& config, bool allow_long) {
   calibrate::DemRunOptions o;
+  o.allow_long = allow_long;
   o.time_limit = config.calibration.run_time_limit;
   if (config.calibration.isolate_runs) o.worker = {fs::read_symlink("/proc/self/exe").string(), "calibrate-worker"};
   return o;
@@ -176,7 +177,7 @@ void RunCalibration(const Folder& folder, const AppContext& context, bool resume
   const auto config = core::ParseConfig<calibrate::CalibrationConfig>(doc);
   const std::vector<calibrate::Parameter> parameters = calibrate::ParametersOf(config);
   const std::vector<calibrate::Target> targets = calibrate::TargetsOf(config);
-  calibrate::DemSimulator simulator(targets, parameters, RunOptionsOf(config));
+  calibrate::DemSimulator simulator(targets, parameters, RunOptionsOf(config, context.allow_long));
   calibrate::SearchOptions o;
   o.dispatch = dispatch;
   o.strategy = config.calibration.strategy;
@@ -309,7 +310,7 @@ void RegisterCalibrate(CLI::App& app, AppContext& context) {
             core::ConfigDocument::Parse(f.config_text, f.config.string(), f.config.parent_path()));
         const auto parameters = calibrate::ParametersOf(config);
         const auto targets = calibrate::TargetsOf(config);
-        calibrate::DemSimulator simulator(targets, parameters, RunOptionsOf(config));
+        calibrate::DemSimulator simulator(targets, parameters, RunOptionsOf(config, context.allow_long));
         mpi->Serve(simulator, parameters, targets, config.calibration.realisations, config.calibration.seed);
         return;
       }
@@ -333,7 +334,9 @@ void RegisterCalibrate(CLI::App& app, AppContext& context) {
     // The config, its targets and its scenes are read before the folder is made, so that a bad
     // one leaves nothing.
     const auto config = core::ParseConfig<calibrate::CalibrationConfig>(core::ConfigDocument::Load(args->config));
-    calibrate::DemSimulator check(calibrate::TargetsOf(config), calibrate::ParametersOf(config));
+    calibrate::DemRunOptions checks;
+    checks.allow_long = context.allow_long;
+    calibrate::DemSimulator check(calibrate::TargetsOf(config), calibrate::ParametersOf(config), checks);
     const core::FileLock lock = core::LockFolder(dir);
     RunCalibration(Start(args->config, config, args->out, context.force), context, false, dispatch);
   });

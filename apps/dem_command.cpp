@@ -16,6 +16,7 @@
 #include "core/output_folder.hpp"
 #include "core/plot.hpp"
 #include "dem/config.hpp"
+#include "dem/plan.hpp"
 #include "dem/scene.hpp"
 #include "dem/study.hpp"
 #include "dem/vtk.hpp"
@@ -83,8 +84,22 @@ void WriteBarRecord(const core::OutputFolder& out, const dem::SceneConfig& c, co
   core::WriteFileAtomic(out.File("shpb.toml"), dem::ShpbReduceConfig(c, "signals.csv"));
 }
 
+// The run's cost before anything is built: refused past the machine or the limits, else told.
+void Plan(const dem::SceneConfig& config, const AppContext& context, int runs = 1) {
+  dem::ScenePlan plan = dem::PlanScene(config);
+  dem::CheckLoading(config, plan);
+  plan.cpu_seconds *= runs;
+  dem::CostLimits limits;
+  limits.allow_long = context.allow_long;
+  dem::CheckCost(config, plan, limits);
+  if (!context.quiet) {
+    std::cerr << "rocklab: plan: " << plan.Describe() << (runs > 1 ? fmt::format(" for {} runs", runs) : "") << '\n';
+  }
+}
+
 void RunDem(const ConfigArgs& args, const AppContext& context) {
   const auto config = core::LoadConfig<dem::SceneConfig>(args.config);
+  Plan(config, context);
   auto out = core::OutputFolder::Begin(args.out, context.force, {args.config});
   auto progress = context.MakeProgress();
   const auto t0 = std::chrono::steady_clock::now();
@@ -155,12 +170,15 @@ void RunDem(const ConfigArgs& args, const AppContext& context) {
                             {"steps", r.steps},
                             {"time_step_s", r.time_step},
                             {"wall_time_s", wall},
+                            {"quasi_static", r.quasi_static},
+                            {"strain_per_wave_crossing", r.strain_per_wave_crossing},
                             {"stopped_by", r.stop_rule                                       ? "post-peak drop"
                                            : config.scene.kind == dem::SceneKind::kShpb ? "end of the pulse"
                                                                                         : "max_strain"}};
   core::WriteSummary(out, "dem run", results, core::ConfigToJson(config));
   out.Commit();
   if (!context.quiet) {
+    for (const auto& note : r.notes) std::cerr << "rocklab: note: " << note << '\n';
     std::cout << fmt::format("{} particles, {} bonds, {} steps of {:.3g} s: peak stress {:.4g} MPa at strain {:.3g}; "
                              "{} bonds broke in tension, {} in shear ({})\n",
                              r.particles, r.bonds, r.steps, r.time_step, r.peak_stress * 1e-6, r.strain_at_peak, tension,
@@ -192,6 +210,7 @@ void RunGrains(const ConfigArgs& args, const AppContext& context) {
     throw core::InputError(core::Error{core::Location{args.config, 0, 0, "grains.enabled"}, "grains.enabled is false: no grains to draw",
                                        "[grains] enabled = true with r_min and r_max"});
   }
+  Plan(config, context);
   auto out = core::OutputFolder::Begin(args.out, context.force, {args.config});
   const auto t0 = std::chrono::steady_clock::now();
   const dem::Specimen sp = dem::BuildSpecimen(config);
@@ -351,6 +370,7 @@ void RunStudyCommand(const ConfigArgs& args, int realisations, int threads, cons
     throw core::InputError(core::Error{core::Location{"--realisations", 0, 0, ""}, fmt::format("--realisations {}", realisations),
                                        "at least 1 realisation"});
   }
+  Plan(config, context, realisations);
   auto out = core::OutputFolder::Begin(args.out, context.force, {args.config});
   auto progress = context.MakeProgress();
   const auto t0 = std::chrono::steady_clock::now();

@@ -149,6 +149,7 @@ void RunTrack(const ConfigArgs& args, const AppContext& context) {
   core::CheckOutputApart(args.out, inputs);
   config.roi.LoadMask();
   const auto frames = dic::LoadSequence(config.images);
+  config.CheckFrames(frames.front().width, frames.front().height);
   for (const int f : config.output.frames) {
     if (f < 0 || static_cast<std::size_t>(f) >= frames.size()) {
       throw core::InputError(core::Error{core::Location{args.config, 0, 0, "output.frames"},

@@ -227,6 +227,11 @@ void RunExperiment(const ConfigArgs& args, const AppContext& context) {
   dic_config.roi.LoadMask();
   const shpb::BarRecord record = shpb::LoadRecord(shpb_config_in);
   const auto frames = dic::LoadSequence(dic_config.images);
+  try {
+    dic_config.CheckFrames(frames.front().width, frames.front().height);
+  } catch (const core::InputError& e) {
+    throw core::LocatedIn(e, config.dic);
+  }
   const int n_frames = static_cast<int>(frames.size());
   const auto time_of = [&](int k) { return config.trigger_offset + k / config.frame_rate; };
 

@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
   AppContext context;
   app.add_flag("-q,--quiet", context.quiet, "No progress output");
   app.add_flag("-f,--force", context.force, "Replace an existing output folder");
+  app.add_flag("--allow-long", context.allow_long, "Run a DEM scene past 1e9 steps or a day of CPU");
   app.require_subcommand(0, 1);
   rocklab::apps::RegisterShpb(app, context);
   rocklab::apps::RegisterStatic(app, context);

@@ -30,6 +30,7 @@
 #include "core/error.hpp"
 #include "core/progress.hpp"
 #include "dem/config.hpp"
+#include "dem/plan.hpp"
 #include "dem/scene.hpp"
 #include "shpb/config.hpp"
 #include "shpb/record.hpp"
@@ -373,7 +374,18 @@ DemSimulator::DemSimulator(std::vector<Target> targets, const std::vector<Parame
   if (!options_.worker.empty()) workers_ = std::make_unique<WorkerPool>(options_.worker);
   Overrides middle;
   for (const Parameter& p : parameters) middle.emplace_back(p.key, p.FromUnit(0.5));
-  for (const Target& t : targets_) ReadScene(t.scene, middle);
+  for (const Target& t : targets_) {
+    const dem::SceneConfig scene = ReadScene(t.scene, middle);
+    try {
+      const dem::ScenePlan plan = dem::PlanScene(scene);
+      dem::CheckLoading(scene, plan);
+      dem::CostLimits limits;
+      limits.allow_long = options_.allow_long;
+      dem::CheckCost(scene, plan, limits);
+    } catch (const core::InputError& e) {
+      throw AtSceneLines(e, t.scene, middle);
+    }
+  }
 }
 
 DemSimulator::~DemSimulator() = default;

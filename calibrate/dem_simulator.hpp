@@ -32,6 +32,8 @@ struct DemRunOptions {
   // Empty: runs in this process. Otherwise the command of a worker process, which reads
   // requests on stdin and replies on stdout (rocklab: {"/proc/self/exe", "calibrate-worker"}).
   std::vector<std::string> worker;
+  // The scenes may run past the DEM's step and CPU-time limits (dem/plan.hpp; --allow-long).
+  bool allow_long = false;
 };
 
 class WorkerPool;

@@ -158,4 +158,23 @@ namespace internal {
 std::string FormatNumber(double v) { return fmt::format("{}", v); }
 }  // namespace internal
 
+InputError LocatedIn(const InputError& e, const std::filesystem::path& config) {
+  std::optional<ConfigDocument> doc;
+  try {
+    doc = ConfigDocument::Load(config);
+  } catch (const InputError&) {
+    // Not a TOML file (a LANL .raw): the file name alone.
+  }
+  std::vector<Error> errors = e.errors();
+  for (Error& error : errors) {
+    if (!error.where.file.empty()) continue;
+    error.where.file = config.string();
+    if (doc && error.where.line == 0 && !error.where.key.empty()) {
+      const auto node = doc->root().at_path(error.where.key);
+      if (node) error.where.line = static_cast<int>(node.node()->source().begin.line);
+    }
+  }
+  return InputError(std::move(errors));
+}
+
 }  // namespace rocklab::core

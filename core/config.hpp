@@ -750,6 +750,10 @@ T LoadConfig(const std::filesystem::path& path) {
   return ParseConfig<T>(ConfigDocument::Load(path));
 }
 
+// `e` with each problem that names no file put in `config`, at the line of its key there (a
+// library that checks a typed config does not know the file it came from).
+InputError LocatedIn(const InputError& e, const std::filesystem::path& config);
+
 // The effective configuration for the summary echo.
 template <Described T>
 nlohmann::json ConfigToJson(const T& value) {

@@ -77,6 +77,11 @@ void CheckOutputApart(const std::filesystem::path& out,
 }
 
 FileLock LockFolder(const std::filesystem::path& folder) {
+  const std::filesystem::path lock_path = FolderLockPath(folder);
+  if (!lock_path.parent_path().empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(lock_path.parent_path(), ec);
+  }
   std::string holder;
   std::optional<FileLock> lock = FileLock::TryAcquire(FolderLockPath(folder), &holder);
   if (!lock) {

@@ -7,6 +7,7 @@ add_library(rocklab_dem
   packing.cpp
   parallel_bond.cpp
   particles.cpp
+  plan.cpp
   scene.cpp
   study.cpp
   vtk.cpp

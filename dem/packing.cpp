@@ -207,7 +207,17 @@ Particles RandomPacking(const RandomPackingOptions& o, PackingReport* report) {
     // Pushed a little past contact, so that the sweeps do not crawl towards it.
     worst = Relax(p, domain, list, (last ? 1e-3 : 1e-2) * o.mean_radius, last ? 5000 : 200, sweeps, 1.02);
   }
-  ROCKLAB_CHECK(worst <= 1e-3 * o.mean_radius, "the loose packing did not relax");
+  if (!(worst <= 1e-3 * o.mean_radius)) {
+    // The spheres do not fit at this density: a specimen only a few of them across.
+    const double thinnest = o.region == Region::kBlock ? std::min({o.size.x, o.size.y, o.size.z}) : std::min(o.size.x, o.size.y);
+    const bool across = o.region != Region::kBlock && o.size.x <= o.size.y;
+    throw core::InputError(core::Error{
+        core::Location{{}, 0, 0, o.region == Region::kBlock ? "specimen" : across ? "specimen.diameter" : o.region == Region::kDisc ? "specimen.thickness" : "specimen.length"},
+        fmt::format("the random packing cannot place {} spheres of up to {:.3g} m in a specimen {:.3g} m across its thinnest side "
+                    "(overlaps of {:.2g} radii left): {:.2g} of the largest spheres there",
+                    n, rmax, thinnest, worst / o.mean_radius, thinnest / (2 * rmax)),
+        "a specimen at least 4 of its largest spheres across, a smaller particle_radius, or a larger specimen.porosity"});
+  }
   // ... then to the target by DEM: frictionless contacts in the specimen's container while the
   // radii grow, and relaxation under local damping.
   double shrink = 1.0, report_contacts = 0;

@@ -10,6 +10,7 @@
 #include "core/error.hpp"
 #include "core/uct_curve.hpp"
 #include "dem/packing.hpp"
+#include "dem/plan.hpp"
 
 namespace rocklab::dem {
 
@@ -213,6 +214,15 @@ SceneResult RunScene(const SceneConfig& c, core::Progress& progress, const Scene
   const bool disc = c.Disc();
   const SpecimenOptions& s = c.specimen;
   SceneResult r;
+  const ScenePlan plan = PlanScene(c);
+  CheckLoading(c, plan);
+  r.quasi_static = plan.quasi_static;
+  r.strain_per_wave_crossing = plan.strain_per_crossing;
+  if (!plan.quasi_static) {
+    r.notes.push_back(fmt::format("not quasi-static: the platens add {:.2g} strain while a stress wave crosses the specimen once "
+                                  "(at most {:.0e} for a quasi-static reading); the strength reads high",
+                                  plan.strain_per_crossing, kMaxStrainPerCrossing));
+  }
   Specimen sp = BuildSpecimen(c);
   Particles& particles = sp.particles;
   std::vector<Bond>& bonds = sp.bonds;

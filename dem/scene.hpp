@@ -70,6 +70,8 @@ struct SceneResult {
   std::optional<Vec3> crack_origin;           // m, bdt: the first break of the first macro crack
   std::optional<double> youngs_modulus;       // Pa, uct: tangent at 50 % of the peak
   std::optional<double> poisson_ratio;        // uct
+  bool quasi_static = true;          // the loading adds at most kMaxStrainPerCrossing a wave crossing (dem/plan.hpp)
+  double strain_per_wave_crossing = 0;  // the platens' strain while a stress wave crosses the specimen once
   std::vector<std::string> notes;
   std::size_t particles = 0, bonds = 0;
   std::size_t floaters_removed = 0;  // random packing: spheres left without a bond

@@ -152,6 +152,32 @@ void GaugeOptions::Validate(core::TableChecker& check) const {
   if (points.size() != 2) check.Fail("points", fmt::format("{} has {} points", check.Dotted("points"), points.size()), "2 points");
 }
 
+void DicConfig::CheckFrames(int width, int height) const {
+  core::ErrorList errors;
+  const auto fail = [&errors](std::string key, std::string what, std::string expected) {
+    errors.Add(core::Location{{}, 0, 0, std::move(key)}, std::move(what), std::move(expected));
+  };
+  if (roi.shape == RoiShape::kMask && (roi.mask_width() != width || roi.mask_height() != height)) {
+    fail("roi.mask", fmt::format("the mask {} is {} x {} px, the frames {} x {} px", roi.mask.string(), roi.mask_width(),
+                                 roi.mask_height(), width, height),
+         "a mask of the frames' size");
+  }
+  const auto [x0, y0, x1, y1] = roi.BoundingBox();
+  if (!(x1 >= 0 && y1 >= 0 && x0 <= width - 1 && y0 <= height - 1)) {
+    fail("roi", fmt::format("the ROI [{:.1f}, {:.1f}] to [{:.1f}, {:.1f}] px misses the {} x {} px frames", x0, y0, x1, y1, width, height),
+         "an ROI on the frames");
+  }
+  for (std::size_t g = 0; g < gauge.size(); ++g) {
+    for (const auto& [x, y] : gauge[g].points) {
+      if (x >= 0 && y >= 0 && x <= width - 1 && y <= height - 1) continue;
+      fail(fmt::format("gauge[{}].points", g),
+           fmt::format("gauge '{}' has the point [{:.1f}, {:.1f}] px outside the {} x {} px frames", gauge[g].name, x, y, width, height),
+           fmt::format("points within [0, {}] x [0, {}] px", width - 1, height - 1));
+    }
+  }
+  errors.ThrowIfAny();
+}
+
 void DicConfig::Describe(core::Schema<DicConfig>& s) {
   s.Table("images", &DicConfig::images, "the frame sequence", true);
   s.Table("roi", &DicConfig::roi, "region of interest (reference frame)", true);

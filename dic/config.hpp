@@ -39,6 +39,8 @@ struct RoiOptions {
   bool Contains(double x, double y) const;
   // [x0, y0, x1, y1] px of the shape.
   std::array<double, 4> BoundingBox() const;
+  int mask_width() const { return mask_width_; }    // px; 0 before LoadMask
+  int mask_height() const { return mask_height_; }
   static void Describe(core::Schema<RoiOptions>& s);
   void Validate(core::TableChecker& check) const;
 
@@ -98,6 +100,9 @@ struct DicConfig {
   OutputOptions output;
   std::vector<GaugeOptions> gauge;
   static void Describe(core::Schema<DicConfig>& s);
+  // InputError (keys without a file: the caller's config) when the mask is not the frames' size,
+  // the ROI misses the frames, or a gauge point lies outside them.
+  void CheckFrames(int width, int height) const;
   // What a track reads besides its config: the frames' folder or file and the mask.
   std::vector<std::filesystem::path> Inputs() const { return {images.folder, images.file, roi.mask}; }
 };

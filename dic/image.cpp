@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
 
 #include <fmt/format.h>
 #include <opencv2/imgcodecs.hpp>
@@ -11,6 +14,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/input_file.hpp"
 
 namespace rocklab::dic {
 
@@ -37,14 +41,60 @@ Image FromMat(cv::Mat m, const std::string& where) {
   return image;
 }
 
+std::uint32_t BigEndian32(const unsigned char* b) {
+  return (std::uint32_t{b[0]} << 24) | (std::uint32_t{b[1]} << 16) | (std::uint32_t{b[2]} << 8) | std::uint32_t{b[3]};
+}
+
+// A PNG's or BMP's size from its header, before any decoding: refused past kMaxFramePixels, and
+// when the file is too short to hold that many pixels even at deflate's best ratio (1032:1).
+void CheckHeader(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  unsigned char h[32] = {};
+  in.read(reinterpret_cast<char*>(h), sizeof h);
+  if (in.gcount() < static_cast<std::streamsize>(sizeof h)) return;
+  std::uint64_t w = 0, ht = 0, bytes_per_pixel = 1;
+  bool png = false;
+  if (std::memcmp(h, "\x89PNG\r\n\x1a\n", 8) == 0 && std::memcmp(h + 12, "IHDR", 4) == 0) {
+    png = true;
+    w = BigEndian32(h + 16);
+    ht = BigEndian32(h + 20);
+    constexpr int kChannels[7] = {1, 0, 3, 1, 2, 0, 4};
+    const int colour = h[25] <= 6 ? kChannels[h[25]] : 1;
+    bytes_per_pixel = static_cast<std::uint64_t>(std::max(1, colour) * std::max(1, h[24] / 8));
+  } else if (h[0] == 'B' && h[1] == 'M') {
+    w = static_cast<std::uint64_t>(std::abs(static_cast<std::int32_t>(h[18] | h[19] << 8 | h[20] << 16 | static_cast<std::uint32_t>(h[21]) << 24)));
+    ht = static_cast<std::uint64_t>(std::abs(static_cast<std::int32_t>(h[22] | h[23] << 8 | h[24] << 16 | static_cast<std::uint32_t>(h[25]) << 24)));
+  } else {
+    return;
+  }
+  const std::string name = path.string();
+  if (w == 0 || ht == 0 || w * ht > kMaxFramePixels) {
+    throw core::InputError(core::Error{core::Location{name, 0, 0, {}}, fmt::format("the image header claims {} x {} px", w, ht),
+                                       fmt::format("a frame of 1 to {} pixels", kMaxFramePixels)});
+  }
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  const std::uint64_t least = png ? w * ht * bytes_per_pixel / 1032 : w * ht;
+  if (!ec && size < least) {
+    throw core::InputError(core::Error{core::Location{name, 0, 0, {}},
+                                       fmt::format("the image header claims {} x {} px, which no {}-byte file can hold", w, ht, size),
+                                       "a whole image file (this one is cut short or corrupt)"});
+  }
+}
+
 }  // namespace
 
 Image LoadImage(const std::filesystem::path& path) {
   const std::string name = path.string();
-  if (!std::filesystem::exists(path)) {
-    throw core::InputError(core::Error{core::Location{name, 0, 0, {}}, "missing frame", "an existing image file"});
+  core::CheckInputFile(path, "frame");
+  CheckHeader(path);
+  cv::Mat m;
+  try {
+    m = cv::imread(name, cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {
+    throw core::InputError(core::Error{core::Location{name, 0, 0, {}}, fmt::format("undecodable frame ({})", e.err),
+                                       "an 8- or 16-bit PNG, TIFF or BMP image"});
   }
-  cv::Mat m = cv::imread(name, cv::IMREAD_UNCHANGED);
   if (m.empty()) {
     throw core::InputError(core::Error{core::Location{name, 0, 0, {}}, "unreadable frame",
                                        "an 8- or 16-bit PNG, TIFF or BMP image"});
@@ -63,7 +113,13 @@ std::vector<Image> LoadSequenceFile(const std::filesystem::path& path) {
   std::vector<Image> frames;
   if (ext == ".tif" || ext == ".tiff") {
     std::vector<cv::Mat> pages;
-    if (!cv::imreadmulti(name, pages, cv::IMREAD_UNCHANGED) || pages.empty()) {
+    bool read = false;
+    try {
+      read = cv::imreadmulti(name, pages, cv::IMREAD_UNCHANGED);
+    } catch (const cv::Exception&) {
+      read = false;
+    }
+    if (!read || pages.empty()) {
       throw core::InputError(core::Error{core::Location{name, 0, 0, "images.file"}, "unreadable TIFF", "a multi-page 8- or 16-bit TIFF"});
     }
     for (std::size_t i = 0; i < pages.size(); ++i) frames.push_back(FromMat(pages[i], fmt::format("{} page {}", name, i)));

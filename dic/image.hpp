@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -21,6 +22,9 @@ struct Image {
   float at(int x, int y) const { return pixels[static_cast<std::size_t>(y) * width + x]; }
   float& at(int x, int y) { return pixels[static_cast<std::size_t>(y) * width + x]; }
 };
+
+// Frames beyond this many pixels (16384 x 16384) are refused before decoding.
+inline constexpr std::uint64_t kMaxFramePixels = 16384ull * 16384ull;
 
 Image LoadImage(const std::filesystem::path& path);
 

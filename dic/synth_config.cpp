@@ -5,8 +5,8 @@
 namespace rocklab::dic {
 
 void CameraOptions::Describe(core::Schema<CameraOptions>& s) {
-  s.Field("width", &CameraOptions::width, "frame width").Unit("px").Min(32);
-  s.Field("height", &CameraOptions::height, "frame height").Unit("px").Min(32);
+  s.Field("width", &CameraOptions::width, "frame width").Unit("px").Min(32).Max(16384);
+  s.Field("height", &CameraOptions::height, "frame height").Unit("px").Min(32).Max(16384);
   s.Field("bit_depth", &CameraOptions::bit_depth, "bits per sample of the PNG files (8 or 16)").Min(8).Max(16)
       .Check([](const int& b) { return b == 8 || b == 16; }, "must be 8 or 16");
   s.Field("full_scale", &CameraOptions::full_scale, "grey level of full intensity").Above(0);

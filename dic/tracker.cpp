@@ -145,8 +145,24 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
       probe.Reset(static_cast<int>(r.x[k]), static_cast<int>(r.y[k]));
       if (probe.status() != PointStatus::kOk) r.status[k] = probe.status();
     }
-    std::size_t usable = 0;
-    for (std::size_t k = 0; k < n; ++k) usable += r.in_roi[k] && r.status[k] == PointStatus::kOk;
+    std::size_t usable = 0, in_roi = 0, outside = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      in_roi += r.in_roi[k];
+      usable += r.in_roi[k] && r.status[k] == PointStatus::kOk;
+      outside += r.in_roi[k] && r.status[k] == PointStatus::kOutsideImage;
+    }
+    if (in_roi == 0) {
+      throw core::InputError(core::Error{core::Location{{}, 0, 0, "correlation.step"},
+                                         fmt::format("correlation.step = {} px puts no grid point inside the ROI", co.step),
+                                         "a step smaller than the ROI"});
+    }
+    if (usable == 0 && outside == in_roi) {
+      throw core::InputError(core::Error{core::Location{{}, 0, 0, "correlation.subset_radius"},
+                                         fmt::format("no subset of correlation.subset_radius = {} px about the ROI's {} points fits "
+                                                     "inside the {} x {} px frame",
+                                                     co.subset_radius, in_roi, raw_frames[0].width, raw_frames[0].height),
+                                         "a smaller subset, or an ROI away from the frame's edges"});
+    }
     if (usable == 0) {
       throw core::InputError(core::Error{core::Location{{}, 0, 0, "roi"},
                                          "no point of the ROI has a textured subset inside the reference frame",

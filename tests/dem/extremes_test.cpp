@@ -6,6 +6,7 @@
 
 #include "core/error.hpp"
 #include "dem/packing.hpp"
+#include "dem/plan.hpp"
 #include "dem/scene.hpp"
 
 namespace rocklab::dem {
@@ -48,7 +49,8 @@ TEST(Extremes, EachRunsStablyOrStopsClearly) {
       {"zero friction", [](SceneConfig& c) { c.contact.friction = 0.0; c.loading.platen_friction = 0.0; }},
       {"very stiff bonds", [](SceneConfig& c) { c.bond.normal_stiffness = 1.5e16; c.bond.shear_stiffness = 6e15; }},
       {"very soft bonds", [](SceneConfig& c) { c.bond.normal_stiffness = 1.5e9; c.bond.shear_stiffness = 6e8; }},
-      {"very fast loading", [](SceneConfig& c) { c.loading.platen_velocity = 50.0; }},
+      // 10 times the quasi-static limit (about 0.4 m/s here, dem/plan.hpp), a dozen wave crossings.
+      {"fast loading", [](SceneConfig& c) { c.loading.platen_velocity = 3.0; }},
       {"zero strength", [](SceneConfig& c) { c.bond.tensile_strength = 0.0; c.bond.shear_strength = 0.0; }},
   };
   for (const auto& [what, change] : cases) {
@@ -60,6 +62,28 @@ TEST(Extremes, EachRunsStablyOrStopsClearly) {
       ADD_FAILURE() << what << ": " << e.what();  // a blow-up would be a bug here: all are stable set-ups
     }
   }
+}
+
+// Issue 18, case 3: a loading over within a wave crossing (50 m/s: the platens reach max_strain
+// in 0.8 of the 1.6 us a wave takes across this disc) ended after a few steps with a peak of 0;
+// it is refused naming the loading key, and a fast loading that is still a test is reported as
+// not quasi-static.
+TEST(Extremes, ImpactLoadingIsRefusedAndFastLoadingReported) {
+  core::NullProgress progress;
+  SceneConfig c = Small();
+  c.loading.platen_velocity = 50.0;
+  try {
+    RunScene(c, progress);
+    FAIL() << "expected an InputError";
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(e.errors()[0].where.key, "loading.platen_velocity") << e.what();
+  }
+  c.loading.platen_velocity = 3.0;
+  const SceneResult fast = RunScene(c, progress);
+  EXPECT_FALSE(fast.quasi_static);
+  EXPECT_GT(fast.strain_per_wave_crossing, kMaxStrainPerCrossing);
+  c.loading.platen_velocity = 0.05;
+  EXPECT_TRUE(PlanScene(c).quasi_static);
 }
 
 // Particles overlapping at the start (5 % of a diameter, no bonds) push apart: the start's
