@@ -37,9 +37,12 @@ void CheckGeometry(const DicConfig& c, const Image& frame) {
 }
 
 // Grid over the ROI's bounding box.
-void BuildGrid(const DicConfig& c, TrackResult& r) {
+// The grid over the ROI's bounding box, clipped to the frame (no point can be tracked off it).
+void BuildGrid(const DicConfig& c, const Image& frame, TrackResult& r) {
   const RoiOptions& roi = c.roi;
-  const auto [x0, y0, x1, y1] = roi.BoundingBox();
+  const auto box = roi.BoundingBox();
+  const double x0 = std::max(box[0], 0.0), y0 = std::max(box[1], 0.0);
+  const double x1 = std::min(box[2], frame.width - 1.0), y1 = std::min(box[3], frame.height - 1.0);
   const double step = c.correlation.step;
   r.step = step;
   r.origin_x = std::ceil(x0);
@@ -111,7 +114,7 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
   ROCKLAB_CHECK(raw_frames.size() >= 2, "Track needs a reference and one more frame");
   CheckGeometry(config, raw_frames[0]);
   TrackResult r;
-  BuildGrid(config, r);
+  BuildGrid(config, raw_frames[0], r);
   const std::size_t n = r.points();
   const auto frames_count = static_cast<int>(raw_frames.size());
   r.frames = frames_count;

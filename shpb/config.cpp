@@ -18,7 +18,7 @@ void BarOptions::Describe(core::Schema<BarOptions>& s) {
   s.Field("diameter", &BarOptions::diameter, "bar diameter").Unit("m").Required().Above(0);
   s.Field("poisson_ratio", &BarOptions::poisson_ratio,
           "Poisson's ratio of the bars (dispersion correction, full bridges)")
-      .Above(0).Below(0.5);
+      .Min(0.05).Below(0.5);
   s.Field("wave_speed", &BarOptions::wave_speed, "bar wave speed; sqrt(E/rho) when unset")
       .Unit("m/s").Above(0);
 }

@@ -56,6 +56,16 @@ void StaticConfig::Describe(core::Schema<StaticConfig>& s) {
   s.Table("compression", &StaticConfig::compression, "bdt: E_c and nu_c from a UCT, for A* and nu_t");
 }
 
+void StaticConfig::Validate(core::TableChecker& check) const {
+  // The centre gauge lies along a diameter of the disc: its half-length is at most the radius.
+  if (gauge_half_length > 0.5 * specimen.diameter) {
+    check.Fail("gauge_half_length",
+               fmt::format("gauge_half_length = {} m on a disc of diameter {} m: the gauge would reach past the disc's edge",
+                           gauge_half_length, specimen.diameter),
+               fmt::format("at most the radius, {} m", 0.5 * specimen.diameter));
+  }
+}
+
 double AStar(double d, double l, double nu) {
   return (1.0 - nu) * (1.0 - d / l * std::atan(2.0 * l / d)) + 2.0 * d * d * (1.0 + nu) / (d * d + 4.0 * l * l);
 }

@@ -64,6 +64,7 @@ struct StaticConfig {
   double gauge_half_length = 0.0;                 // m, BDT centre gauge half-length L
   std::optional<CompressiveProperties> compression;  // BDT
   static void Describe(core::Schema<StaticConfig>& s);
+  void Validate(core::TableChecker& check) const;
   // The files the analysis reads besides its config: the load-frame record.
   std::vector<std::filesystem::path> Inputs() const { return {data.file}; }
 };

@@ -171,6 +171,16 @@ target_link_libraries(integration_tests PRIVATE rocklab_dem rocklab_shpb rocklab
 rocklab_warnings(integration_tests)
 gtest_discover_tests(integration_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
+# Issue 18: mutated configs and data files through each subcommand's library path.
+add_executable(fuzz_tests
+  fuzz/inputs_fuzz_test.cpp
+)
+target_link_libraries(fuzz_tests PRIVATE rocklab_calibrate_dem rocklab_dic rocklab_dem rocklab_shpb rocklab_core
+                                         rocklab_test_support GTest::gtest_main fmt::fmt)
+target_compile_definitions(fuzz_tests PRIVATE ROCKLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+rocklab_warnings(fuzz_tests)
+gtest_discover_tests(fuzz_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
 add_executable(calibrate_tests
   calibrate/calibrate_test.cpp
 )
