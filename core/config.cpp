@@ -148,7 +148,8 @@ std::string TableLabel(std::string_view prefix) {
 void TableChecker::Fail(std::string_view key, std::string what, std::string expected) {
   const std::string dotted = Dotted(key);
   Location where{doc_.name(), static_cast<int>(table_.source().begin.line), 0, dotted};
-  if (const toml::node* node = table_.get(key)) where.line = static_cast<int>(node->source().begin.line);
+  // A dotted key ("contact.stiffness_ratio") is found in its sub-table.
+  if (const auto node = table_.at_path(key)) where.line = static_cast<int>(node.node()->source().begin.line);
   errors_.Add(where, std::move(what), std::move(expected));
 }
 

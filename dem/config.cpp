@@ -118,12 +118,12 @@ void SceneConfig::Validate(core::TableChecker& check) const {
   // Springs a thousand times apart or more: the soft one's force is swamped by the stiff one's
   // round-off as the pair rotates, and its strain energy (F^2 / 2 k A) with it.
   if (bond.normal_stiffness > 0 && !(bond.shear_stiffness >= 1e-3 * bond.normal_stiffness && bond.shear_stiffness <= 1e3 * bond.normal_stiffness)) {
-    check.Fail("bond", fmt::format("bond.shear_stiffness = {} Pa/m against bond.normal_stiffness = {} Pa/m", bond.shear_stiffness,
+    check.Fail("bond.shear_stiffness", fmt::format("bond.shear_stiffness = {} Pa/m against bond.normal_stiffness = {} Pa/m", bond.shear_stiffness,
                                    bond.normal_stiffness),
                "a shear stiffness within a factor of 1000 of the normal one (rock: kn / ks of 1 to 4)");
   }
   if (!(contact.stiffness_ratio >= 1e-3 && contact.stiffness_ratio <= 1e3)) {
-    check.Fail("contact", fmt::format("contact.stiffness_ratio = {}", contact.stiffness_ratio),
+    check.Fail("contact.stiffness_ratio", fmt::format("contact.stiffness_ratio = {}", contact.stiffness_ratio),
                "kn / ks between 0.001 and 1000 (rock: 1 to 4)");
   }
   if (!shpb && (loading.platen_velocity > 0) == (loading.strain_rate > 0)) {

@@ -57,6 +57,11 @@ function(rocklab_cli_test name expected_code regex)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/expect_exit.cmake)
   set_tests_properties(cli.${name} PROPERTIES LABELS unit)
 endfunction()
+# Issue 18: each numbered case of lost inputs, runs that cannot finish, shared folders and messages.
+add_test(NAME cli.reliability
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/reliability.sh $<TARGET_FILE:rocklab> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/cli_work/reliability)
+set_tests_properties(cli.reliability PROPERTIES LABELS regression)
 rocklab_cli_test(version 0 "^rocklab [0-9]+\\.[0-9]+\\.[0-9]+" --version)
 rocklab_cli_test(help 0 "Exit codes: 0 ok, 2 bad input" --help)
 rocklab_cli_test(unknown_option 2 "^rocklab: error: .*--frobnicate" --frobnicate)
