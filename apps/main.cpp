@@ -97,6 +97,9 @@ int main(int argc, char** argv) {
   } catch (const rocklab::core::InputError& e) {
     for (const auto& error : e.errors()) PrintError(error.ToString());
     return kExitInput;
+  } catch (const std::bad_alloc&) {
+    PrintError("out of memory: the run asked for more memory than this machine could give");
+    return kExitFailure;
   } catch (const rocklab::core::NumericalError& e) {
     PrintError(e.what());
     return kExitFailure;

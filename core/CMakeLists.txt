@@ -4,6 +4,7 @@ add_library(rocklab_core
   atomic_file.cpp
   file_lock.cpp
   input_file.cpp
+  machine.cpp
   config.cpp
   csv.cpp
   error.cpp

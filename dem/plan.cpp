@@ -1,7 +1,5 @@
 #include "dem/plan.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -9,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "core/machine.hpp"
 
 namespace rocklab::dem {
 
@@ -55,16 +54,7 @@ double PairStiffness(const SceneConfig& c, double r) {
 
 double SphereMass(const SceneConfig& c, double r) { return c.specimen.density * 4.0 / 3.0 * kPi * r * r * r; }
 
-double MachineMemory() {
-  const long pages = ::sysconf(_SC_PHYS_PAGES), size = ::sysconf(_SC_PAGE_SIZE);
-  return pages > 0 && size > 0 ? static_cast<double>(pages) * static_cast<double>(size) : 16e9;
-}
-
-std::string Bytes(double b) {
-  if (b >= 1e9) return fmt::format("{:.3g} GB", b * 1e-9);
-  if (b >= 1e6) return fmt::format("{:.3g} MB", b * 1e-6);
-  return fmt::format("{:.3g} kB", b * 1e-3);
-}
+std::string Bytes(double b) { return core::ByteText(b); }
 
 std::string Seconds(double s) {
   if (s >= 86400 * 365) return fmt::format("{:.3g} years", s / (86400 * 365));
@@ -192,7 +182,7 @@ void CheckCost(const SceneConfig& c, const ScenePlan& plan, const CostLimits& li
     Refuse(StepKey(c, plan), fmt::format("the run would take {:.3g} steps: {}", plan.steps, StepCause(c, plan)),
            fmt::format("at most {:.0e} steps, or --allow-long to run it anyway", limits.max_steps));
   }
-  const double memory = limits.max_bytes > 0 ? limits.max_bytes : 0.8 * MachineMemory();
+  const double memory = limits.max_bytes > 0 ? limits.max_bytes : 0.8 * core::PhysicalMemoryBytes();
   if (!(plan.bytes <= memory)) {
     const double specimen = plan.spheres * kBytesPerSphere + plan.bonds * kBytesPerBond;
     const bool history = specimen < 0.5 * plan.bytes;

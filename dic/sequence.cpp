@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "core/machine.hpp"
 
 namespace rocklab::dic {
 
@@ -77,6 +78,16 @@ std::vector<Image> LoadFrames(const std::vector<std::filesystem::path>& files) {
   frames.reserve(files.size());
   for (const auto& f : files) {
     frames.push_back(LoadImage(f));
+    if (frames.size() == 1) {
+      // Held as float grey levels, with a prefiltered copy and a spline of the reference.
+      const double bytes = 4.0 * (static_cast<double>(files.size()) + 3) * frames[0].width * frames[0].height;
+      if (bytes > 0.7 * core::PhysicalMemoryBytes()) {
+        throw core::InputError(core::Error{core::Location{f.parent_path().string(), 0, 0, "images.pattern"},
+                                           fmt::format("{} frames of {} x {} px need {}, more than this machine can give", files.size(),
+                                                       frames[0].width, frames[0].height, core::ByteText(bytes)),
+                                           "fewer frames (a pattern that picks some)"});
+      }
+    }
     const Image& a = frames.front();
     const Image& b = frames.back();
     if (b.width != a.width || b.height != a.height || b.bit_depth != a.bit_depth) {

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "core/machine.hpp"
+
 namespace rocklab::dic {
 
 void CameraOptions::Describe(core::Schema<CameraOptions>& s) {
@@ -59,6 +61,13 @@ std::array<double, 2> SpeckleSynthConfig::Centre() const {
 }
 
 void SpeckleSynthConfig::Validate(core::TableChecker& check) const {
+  // The true fields of every frame are kept for truth.h5: 8 bytes a pixel a frame.
+  const double bytes = 8.0 * frames * static_cast<double>(camera.width) * camera.height;
+  if (bytes > 0.5 * core::PhysicalMemoryBytes()) {
+    check.Fail("frames", fmt::format("{} frames of {} x {} px: their true fields need {}, more than this machine can give", frames,
+                                     camera.width, camera.height, core::ByteText(bytes)),
+               "fewer or smaller frames");
+  }
   if (crack.enabled && crack.onset_frame >= frames) {
     check.Fail("crack", fmt::format("crack.onset_frame = {} is not a frame of the {}-frame sequence", crack.onset_frame, frames),
                "onset_frame < frames");

@@ -73,6 +73,14 @@ void SynthConfig::Describe(core::Schema<SynthConfig>& s) {
 }
 
 void SynthConfig::Validate(core::TableChecker& check) const {
+  // A lab's record has 1e4 to 1e7 samples; past kMaxSamples the histories alone outgrow memory.
+  constexpr double kMaxSamples = 2e7;
+  const double samples = recorder.duration * recorder.sample_rate;
+  if (!(samples <= kMaxSamples)) {
+    check.Fail("recorder.duration", fmt::format("recorder.duration = {} s at recorder.sample_rate = {} Hz: {:.3g} samples",
+                                                recorder.duration, recorder.sample_rate, samples),
+               fmt::format("a record of at most {:.0e} samples", kMaxSamples));
+  }
   if (!signals.file.empty()) {
     check.Fail("signals", "signals.file is set", "no file: synth writes signals.csv into its output folder");
   }

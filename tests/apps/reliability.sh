@@ -68,6 +68,11 @@ scene light.toml 's/^particle_radius = .*/&\ndensity = 1e-20/'
 expect 2 "light.toml:[0-9]+: a stress wave would run" -- -q dem run light.toml --out o
 sed 's/^width = 256/width = 2000000000/' "$SRC/data_synthetic/dic/strain/synth.toml" >wide.toml
 expect 2 "wide.toml:[0-9]+: camera.width = 2000000000: must be <= 16384" -- synth speckle wide.toml --out o
+sed 's/^duration = .*/duration = 1e3/' "$SRC/data_synthetic/shpb/cylinder/synth.toml" >long.toml
+expect 2 "long.toml:[0-9]+: recorder.duration = 1000 s .*1e\+10 samples" -- synth shpb long.toml --out o
+sed 's/^frames = .*/frames = 10000/; s/^width = 256/width = 16384/; s/^height = 256/height = 16384/' \
+  "$SRC/data_synthetic/dic/strain/synth.toml" >many.toml
+expect 2 "many.toml:[0-9]+: 10000 frames of 16384 x 16384 px: their true fields need .* GB" -- synth speckle many.toml --out o
 mkdir -p big/frames && cp speckle/frames/* big/frames/ && sed 's/^folder = .*/folder = "frames"/' speckle/dic.toml >big/dic.toml
 python3 - big/frames <<'EOF'
 import sys, os, struct

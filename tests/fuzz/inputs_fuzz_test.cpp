@@ -40,6 +40,7 @@
 #include "shpb/reduce.hpp"
 #include "shpb/static_analysis.hpp"
 #include "shpb/static_synth.hpp"
+#include "shpb/virtual_bar.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace rocklab {
@@ -155,11 +156,11 @@ int ExitCodeOf(const std::function<void()>& run, std::string& message) {
 
 // Feeds `inputs` mutations of `original` (file `name` in `dir`) to `run`; the original must pass.
 void Fuzz(const testing::TempDir& dir, const std::string& name, const std::string& original,
-          const std::function<void(const std::filesystem::path&)>& run, std::uint64_t seed) {
+          const std::function<void(const std::filesystem::path&)>& run, std::uint64_t seed, int inputs = Inputs()) {
   std::mt19937_64 rng(seed);
   const std::filesystem::path file = dir / name;
   std::map<int, int> codes;
-  for (int k = -1; k < Inputs(); ++k) {
+  for (int k = -1; k < inputs; ++k) {
     std::string text = original;
     if (k >= 0) {
       const int draw = static_cast<int>(rng() % 10);
@@ -203,6 +204,14 @@ TEST(Fuzz, GaugeRecordCsv) {
   testing::TempDir dir;
   Write(dir / "shpb.toml", Read(kBar / "shpb.toml"));
   Fuzz(dir, "signals.csv", Read(kBar / "signals.csv"), [&](const std::filesystem::path&) { Reduce(dir / "shpb.toml"); }, 2);
+}
+
+// The virtual bar simulates the specimen at every sample: a fifth of the inputs.
+TEST(Fuzz, SynthShpbConfig) {
+  testing::TempDir dir;
+  Fuzz(dir, "synth.toml", Read(kSource / "data_synthetic/shpb/cylinder/synth.toml"), [](const std::filesystem::path& f) {
+    shpb::RunVirtualTest(core::LoadConfig<shpb::SynthConfig>(f));
+  }, 11, std::max(1, Inputs() / 5));
 }
 
 TEST(Fuzz, LanlRaw) {

@@ -1,0 +1,20 @@
+#include "core/machine.hpp"
+
+#include <unistd.h>
+
+#include <fmt/format.h>
+
+namespace rocklab::core {
+
+double PhysicalMemoryBytes() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), size = ::sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && size > 0 ? static_cast<double>(pages) * static_cast<double>(size) : 16e9;
+}
+
+std::string ByteText(double b) {
+  if (b >= 1e9) return fmt::format("{:.3g} GB", b * 1e-9);
+  if (b >= 1e6) return fmt::format("{:.3g} MB", b * 1e-6);
+  return fmt::format("{:.3g} kB", b * 1e-3);
+}
+
+}  // namespace rocklab::core
