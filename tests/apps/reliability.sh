@@ -146,6 +146,10 @@ expect 2 "empty.raw: the .raw file is empty" -- shpb reduce empty.raw --out o
 sed -e "s|^folder = .*|folder = \"$W/speckle/frames\"|" -e 's/^step = .*/step = 100000/' speckle/dic.toml >step.toml
 grep -q "^step" step.toml || sed -i 's/^\[correlation\]/&\nstep = 100000/' step.toml
 expect 2 "step.toml:[0-9]+: correlation.step = 100000 px puts no grid point inside the ROI" -- dic track step.toml --out o
+"$R" -q synth static "$SRC/data_synthetic/static/uct/synth.toml" --out uct || exit 1
+awk -F, 'NR == 1 || NR < 30' uct/data.csv >uct/short.csv
+sed 's/^file = .*/file = "short.csv"/' uct/static.toml >uct/short.toml
+expect 2 "^rocklab: error: uct/short.toml: only 2 samples .* for the tangent modulus" -- static uct uct/short.toml --out o
 sed -e '1s/.*/force (N),horizontal_strain/' bdt/data.csv >bdt/headed.csv
 sed 's/^file = .*/file = "headed.csv"/' bdt/static.toml >bdt/headed.toml
 expect 0 "tensile strength" -- static bdt bdt/headed.toml --out headed
