@@ -337,6 +337,11 @@ void RegisterCalibrate(CLI::App& app, AppContext& context) {
     calibrate::DemRunOptions checks;
     checks.allow_long = context.allow_long;
     calibrate::DemSimulator check(calibrate::TargetsOf(config), calibrate::ParametersOf(config), checks);
+    try {
+      calibrate::CheckBudget(config.calibration, check, context.allow_long);
+    } catch (const core::InputError& e) {
+      throw core::LocatedIn(e, args->config);
+    }
     const core::FileLock lock = core::LockFolder(dir);
     RunCalibration(Start(args->config, config, args->out, context.force), context, false, dispatch);
   });

@@ -81,6 +81,17 @@ dem::SceneConfig ReadScene(const std::filesystem::path& scene, const Overrides& 
 
 }  // namespace
 
+void CheckBudget(const CalibrationOptions& o, const DemSimulator& simulator, bool allow_long) {
+  constexpr double kDay = 86400.0;
+  const double total = simulator.PlannedCpuSeconds() * o.budget * o.realisations;
+  if (allow_long || total <= kDay) return;
+  throw core::InputError(core::Error{
+      core::Location{{}, 0, 0, "calibration.budget"},
+      fmt::format("calibration.budget = {} evaluations of {} realisations, each planned at {:.3g} s of CPU: {:.3g} days in all",
+                  o.budget, o.realisations, simulator.PlannedCpuSeconds(), total / kDay),
+      "a smaller budget or fewer realisations, or --allow-long to run it anyway"});
+}
+
 std::string CalibratedScene(const std::filesystem::path& scene, const Overrides& values) {
   std::string text = OverrideScene(scene, values);
   ParseCalibrated(scene, text, values);
@@ -374,10 +385,15 @@ DemSimulator::DemSimulator(std::vector<Target> targets, const std::vector<Parame
   if (!options_.worker.empty()) workers_ = std::make_unique<WorkerPool>(options_.worker);
   Overrides middle;
   for (const Parameter& p : parameters) middle.emplace_back(p.key, p.FromUnit(0.5));
+  std::vector<std::filesystem::path> planned;
   for (const Target& t : targets_) {
     const dem::SceneConfig scene = ReadScene(t.scene, middle);
     try {
       const dem::ScenePlan plan = dem::PlanScene(scene);
+      if (std::find(planned.begin(), planned.end(), t.scene) == planned.end()) {
+        planned.push_back(t.scene);
+        planned_cpu_ += plan.cpu_seconds;
+      }
       dem::CheckLoading(scene, plan);
       dem::CostLimits limits;
       limits.allow_long = options_.allow_long;

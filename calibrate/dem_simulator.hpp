@@ -47,8 +47,11 @@ class DemSimulator final : public Simulator {
   // A failed run (the DEM's own diagnostic, the time limit, a child's death by a signal or an
   // exit without readings) throws a RuntimeFailure that says which and why.
   std::vector<std::vector<double>> Run(const Overrides& values, int realisations, std::uint64_t seed) override;
+  // The planned CPU time of one realisation of every scene at the middle point (dem/plan.hpp).
+  double PlannedCpuSeconds() const { return planned_cpu_; }
 
  private:
+  double planned_cpu_ = 0;
   std::vector<Target> targets_;
   DemRunOptions options_;
   std::unique_ptr<WorkerPool> workers_;
@@ -58,6 +61,10 @@ class DemSimulator final : public Simulator {
 // ({"readings": {...}} or {"error": "..."}, newline-terminated) to `reply`; a line that is not a
 // request is an InputError.
 void ServeDemRuns(std::istream& in, const std::function<void(const std::string&)>& reply);
+
+// InputError (key calibration.budget) when the budget's DEM runs are planned past a day of CPU,
+// unless `allow_long`.
+void CheckBudget(const CalibrationOptions& o, const DemSimulator& simulator, bool allow_long);
 
 // The scene text of `scene` with `values`, as `rocklab dem run` reads it (InputError when the
 // scene refuses a value).

@@ -73,6 +73,8 @@ expect 2 "long.toml:[0-9]+: recorder.duration = 1000 s .*1e\+10 samples" -- synt
 sed 's/^frames = .*/frames = 10000/; s/^width = 256/width = 16384/; s/^height = 256/height = 16384/' \
   "$SRC/data_synthetic/dic/strain/synth.toml" >many.toml
 expect 2 "many.toml:[0-9]+: 10000 frames of 16384 x 16384 px: their true fields need .* GB" -- synth speckle many.toml --out o
+sed 's/^budget = .*/budget = 10000000/' "$SRC/data_synthetic/calibrate/bdt/calibrate.toml" >cal/huge_budget.toml
+expect 2 "huge_budget.toml:[0-9]+: calibration.budget = 10000000 evaluations .* days in all" -- calibrate cal/huge_budget.toml --out o
 mkdir -p big/frames && cp speckle/frames/* big/frames/ && sed 's/^folder = .*/folder = "frames"/' speckle/dic.toml >big/dic.toml
 python3 - big/frames <<'EOF'
 import sys, os, struct
