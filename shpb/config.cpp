@@ -121,7 +121,7 @@ void AnalysisOptions::Describe(core::Schema<AnalysisOptions>& s) {
   s.Field("dispersion_correction", &AnalysisOptions::dispersion_correction,
           "Pochhammer-Chree phase correction from gauges to faces");
   s.Field("stress", &AnalysisOptions::stress, "stress from the back (1-wave), front (2-wave) or mean (3-wave) force");
-  s.Field("strain_rate", &AnalysisOptions::strain_rate, "strain rate from the reflected wave (1-wave) or all three (3-wave)");
+  s.Field("strain_rate", &AnalysisOptions::strain_rate, "strain rate from the reflected wave (1-wave), the incident and transmitted (2-wave) or all three (3-wave)");
   s.Field("alignment", &AnalysisOptions::alignment, "shift pulses by travel time or by their detected onsets");
   s.Field("threshold_fraction", &AnalysisOptions::threshold_fraction, "pulse detection level, fraction of the peak")
       .Above(0).Below(1);

@@ -385,6 +385,7 @@ ReduceResult Reduce(const ShpbConfig& config, const BarRecord& record) {
   r.stress_2wave.resize(window);
   r.stress_3wave.resize(window);
   r.strain_rate_1wave.resize(window);
+  r.strain_rate_2wave.resize(window);
   r.strain_rate_3wave.resize(window);
   for (std::size_t j = 0; j < window; ++j) {
     r.time[j] = t_face0 + static_cast<double>(j) * dt;
@@ -394,12 +395,15 @@ ReduceResult Reduce(const ShpbConfig& config, const BarRecord& record) {
     r.stress_2wave[j] = per_force * r.front_force[j];
     r.stress_3wave[j] = 0.5 * per_force * (r.front_force[j] + r.back_force[j]);
     r.strain_rate_1wave[j] = -2.0 * c0 * r.reflected[j] / l;
+    r.strain_rate_2wave[j] = 2.0 * c0 * (r.incident[j] - r.transmitted[j]) / l;
     r.strain_rate_3wave[j] = c0 * (r.incident[j] - r.reflected[j] - r.transmitted[j]) / l;
   }
   r.stress = analysis.stress == WaveAnalysis::kOneWave   ? r.stress_1wave
              : analysis.stress == WaveAnalysis::kTwoWave ? r.stress_2wave
                                                          : r.stress_3wave;
-  r.strain_rate = analysis.strain_rate == WaveAnalysis::kThreeWave ? r.strain_rate_3wave : r.strain_rate_1wave;
+  r.strain_rate = analysis.strain_rate == WaveAnalysis::kOneWave   ? r.strain_rate_1wave
+                  : analysis.strain_rate == WaveAnalysis::kTwoWave ? r.strain_rate_2wave
+                                                                   : r.strain_rate_3wave;
   r.strain.assign(window, 0.0);
   for (std::size_t j = 1; j < window; ++j) {
     r.strain[j] = r.strain[j - 1] + 0.5 * dt * (r.strain_rate[j - 1] + r.strain_rate[j]);

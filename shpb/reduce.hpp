@@ -51,8 +51,9 @@ struct ReduceResult {
   std::vector<double> stress_1wave;    // Pa
   std::vector<double> stress_2wave;
   std::vector<double> stress_3wave;
-  std::vector<double> strain_rate_1wave;  // 1/s
-  std::vector<double> strain_rate_3wave;
+  std::vector<double> strain_rate_1wave;  // 1/s, -2 c0 eps_r / l
+  std::vector<double> strain_rate_2wave;  // 1/s, 2 c0 (eps_i - eps_t) / l (eps_r = eps_t - eps_i in equilibrium)
+  std::vector<double> strain_rate_3wave;  // 1/s, c0 (eps_i - eps_r - eps_t) / l
   std::vector<double> stress;          // Pa, the configured analysis
   std::vector<double> strain_rate;     // 1/s, the configured analysis
   std::vector<double> strain;          // -

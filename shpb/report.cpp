@@ -84,6 +84,7 @@ void WriteReduction(const core::OutputFolder& out, const ShpbConfig& config, con
       {"stress_2wave_Pa", r.stress_2wave},
       {"stress_3wave_Pa", r.stress_3wave},
       {"strain_rate_1wave_per_s", r.strain_rate_1wave},
+      {"strain_rate_2wave_per_s", r.strain_rate_2wave},
       {"strain_rate_3wave_per_s", r.strain_rate_3wave}};
   core::WriteCsv(out.File("history.csv"), history);
   const std::vector<core::CsvOutColumn> waves = {{"time_s", r.time},

@@ -51,6 +51,7 @@ struct RoundTrip {
   VirtualTest truth;
   nlohmann::json true_scalars;
   ShpbConfig config;
+  BarRecord record;
   ReduceResult result;
 };
 
@@ -70,7 +71,8 @@ RoundTrip VirtualRoundTrip(const SynthConfig& synth, const std::function<void(Sh
   }
   run.config = core::LoadConfig<ShpbConfig>(dir / "v" / "shpb.toml");
   if (edit) edit(run.config);
-  run.result = Reduce(run.config, LoadRecord(run.config));
+  run.record = LoadRecord(run.config);
+  run.result = Reduce(run.config, run.record);
   return run;
 }
 
@@ -152,10 +154,19 @@ TEST(Reduce, OneTwoThreeWaveAgreeAndMatchTrueForce) {
   EXPECT_LT(Rel(peak(r.result.stress_3wave), p1), 0.005);
   EXPECT_NEAR(r.result.equilibrium_ratio_at_peak, 1.0, 0.01);
   EXPECT_LT(Rel(p1, *std::max_element(r.truth.stress.begin(), r.truth.stress.end())), 1e-3);
-  // 1-wave and 3-wave strain rates agree too.
+  // 1-, 2- and 3-wave strain rates agree too (in equilibrium eps_r = eps_t - eps_i makes the
+  // 2-wave rate 2 c0 (eps_i - eps_t) / l the 1-wave one), and the configured one is the one asked.
   const auto ip = static_cast<std::size_t>(std::max_element(r.result.stress.begin(), r.result.stress.end()) -
                                            r.result.stress.begin());
   EXPECT_LT(Rel(r.result.strain_rate_3wave[ip], r.result.strain_rate_1wave[ip]), 0.01);
+  EXPECT_LT(Rel(r.result.strain_rate_2wave[ip], r.result.strain_rate_1wave[ip]), 0.01);
+  EXPECT_EQ(r.result.strain_rate, r.result.strain_rate_1wave);
+  for (const WaveAnalysis w : {WaveAnalysis::kTwoWave, WaveAnalysis::kThreeWave}) {
+    ShpbConfig config = r.config;
+    config.analysis.strain_rate = w;
+    const ReduceResult again = Reduce(config, r.record);
+    EXPECT_EQ(again.strain_rate, w == WaveAnalysis::kTwoWave ? again.strain_rate_2wave : again.strain_rate_3wave);
+  }
 }
 
 // The crack-damage stress is the stress at the crack time: put the crack where the truth is at
