@@ -74,7 +74,7 @@ void SignalOptions::Describe(core::Schema<SignalOptions>& s) {
   s.Field("time_column", &SignalOptions::time_column, "time column");
   s.Field("incident_column", &SignalOptions::incident_column, "incident-bar gauge column");
   s.Field("transmitted_column", &SignalOptions::transmitted_column, "transmitted-bar gauge column");
-  s.Field("units", &SignalOptions::units, "what the gauge columns hold").OneOf({"strain", "volt"});
+  s.Field("units", &SignalOptions::units, "what the gauge columns hold").OneOf({"strain", "microstrain", "volt", "millivolt"});
   s.Field("bridge", &SignalOptions::bridge, "bridge of the gauges, for volts");
   s.Field("gauge_factor", &SignalOptions::gauge_factor, "gauge factor").Above(0);
   s.Field("excitation_voltage", &SignalOptions::excitation_voltage, "bridge excitation").Unit("V").Min(0);
@@ -95,7 +95,7 @@ void SignalOptions::Describe(core::Schema<SignalOptions>& s) {
 }
 
 void SignalOptions::Validate(core::TableChecker& check) const {
-  if (units != "volt") return;
+  if (!Volts()) return;
   if (bridge == Bridge::kCalibrated) {
     if (!(strain_per_volt > 0)) {
       check.Fail("strain_per_volt", "missing key '" + check.Dotted("strain_per_volt") + "'",

@@ -55,7 +55,7 @@ struct SignalOptions {
   std::string time_column = "time_s";
   std::string incident_column = "incident";
   std::string transmitted_column = "transmitted";
-  std::string units = "strain";          // "strain" or "volt"
+  std::string units = "strain";          // "strain", "microstrain", "volt" or "millivolt"
   Bridge bridge = Bridge::kHalf;         // for volts
   double gauge_factor = 2.0;             // -
   double excitation_voltage = 0.0;       // V
@@ -67,6 +67,9 @@ struct SignalOptions {
   bool compression_positive = true;      // sign of compression in the file
   std::optional<double> clip_level;      // recorder limit in file units; none: auto-detect
   double time_scale = 1.0;               // multiplies the time column (1e-6 for microseconds)
+  bool Volts() const { return units == "volt" || units == "millivolt"; }
+  // A file unit in strain or volts: 1e-6 for microstrain, 1e-3 for millivolts, else 1.
+  double UnitScale() const { return units == "microstrain" ? 1e-6 : units == "millivolt" ? 1e-3 : 1.0; }
   GaugeChain IncidentChain(double poisson_ratio) const;
   GaugeChain TransmittedChain(double poisson_ratio) const;
   static void Describe(core::Schema<SignalOptions>& s);

@@ -1,5 +1,6 @@
 #include "shpb/record.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -65,6 +66,31 @@ std::vector<std::string> SplitTabs(const std::string& line) {
     while (!cell.empty() && (cell.back() == '\r' || cell.back() == ' ')) cell.pop_back();
   }
   return out;
+}
+
+// No bar stays elastic past kMaxBarStress (maraging steel yields near 2.5 GPa) or kMaxBarStrain
+// (polymer bars): a record beyond them is in the wrong unit, factor or gain.
+constexpr double kMaxBarStress = 5e9;   // Pa
+constexpr double kMaxBarStrain = 0.05;  // -
+
+void CheckElastic(const std::vector<double>& strain, const char* channel, const ShpbConfig& config, const std::string& file) {
+  std::vector<double> sorted = strain;
+  const auto middle = sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2);
+  std::nth_element(sorted.begin(), middle, sorted.end());
+  const double baseline = *middle;
+  double largest = 0.0;
+  for (const double e : strain) largest = std::max(largest, std::abs(e - baseline));
+  const double stress = largest * config.bars.youngs_modulus;
+  if (largest <= kMaxBarStrain && stress <= kMaxBarStress) return;
+  const SignalOptions& s = config.signals;
+  const std::string cause = s.Volts() ? "signals.units (millivolts read as volts?), gauge_factor, excitation_voltage or amplifier_gain"
+                                      : s.units == "strain" ? "signals.units (a record in microstrain read as strain?)"
+                                                            : "signals.units";
+  throw core::InputError(core::Error{
+      core::Location{file, 0, 0, "signals.units"},
+      fmt::format("the {} gauge reads a bar strain of {:.3g} ({:.3g} Pa at bars.youngs_modulus = {:.3g} Pa), which no elastic bar carries",
+                  channel, largest, stress, config.bars.youngs_modulus),
+      fmt::format("bar strains below {} and {:.0e} Pa: check {}", kMaxBarStrain, kMaxBarStress, cause)});
 }
 
 }  // namespace
@@ -215,13 +241,12 @@ BarRecord LoadRecord(const ShpbConfig& config) {
         fmt::format("a record of at least {} samples", kMinSamples));
   }
   const double sign = s.compression_positive ? 1.0 : -1.0;
-  double k_inc = 1.0;
-  double k_tr = 1.0;
-  record.raw_unit = "strain";
-  if (s.units == "volt") {
-    k_inc = StrainPerVolt(s.IncidentChain(config.bars.poisson_ratio));
-    k_tr = StrainPerVolt(s.TransmittedChain(config.bars.poisson_ratio));
-    record.raw_unit = "V";
+  double k_inc = s.UnitScale();
+  double k_tr = s.UnitScale();
+  record.raw_unit = s.units == "volt" ? "V" : s.units == "millivolt" ? "mV" : s.units;
+  if (s.Volts()) {
+    k_inc *= StrainPerVolt(s.IncidentChain(config.bars.poisson_ratio));
+    k_tr *= StrainPerVolt(s.TransmittedChain(config.bars.poisson_ratio));
   }
   record.incident.resize(record.incident_raw.size());
   record.transmitted.resize(record.transmitted_raw.size());
@@ -229,6 +254,8 @@ BarRecord LoadRecord(const ShpbConfig& config) {
     record.incident[i] = sign * k_inc * record.incident_raw[i];
     record.transmitted[i] = sign * k_tr * record.transmitted_raw[i];
   }
+  CheckElastic(record.incident, "incident", config, record.source);
+  CheckElastic(record.transmitted, "transmitted", config, record.source);
   return record;
 }
 

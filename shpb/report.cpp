@@ -168,7 +168,10 @@ void WriteVirtualTest(const core::OutputFolder& out, const SynthConfig& config, 
   core::LinePlot plot;
   plot.title = "virtual bar: recorded signals";
   plot.x_label = "time (us)";
-  plot.y_label = config.signals.units == "volt" ? "gauge signal (V)" : "gauge strain (-)";
+  plot.y_label = config.signals.units == "volt"        ? "gauge signal (V)"
+                 : config.signals.units == "millivolt" ? "gauge signal (mV)"
+                 : config.signals.units == "microstrain" ? "gauge strain (microstrain)"
+                                                         : "gauge strain (-)";
   plot.series = {core::Series("incident bar", core::Scaled(v.time, 1e6), v.incident),
                  core::Series("transmitted bar", core::Scaled(v.time, 1e6), v.transmitted)};
   core::WriteLinePlot(plot, out.File("signals.png"));

@@ -187,10 +187,10 @@ VirtualTest RunVirtualTest(const SynthConfig& c) {
   core::Rng noise_i = root.Stream("noise", 0);
   core::Rng noise_t = root.Stream("noise", 1);
   const double sign = c.signals.compression_positive ? 1.0 : -1.0;
-  double k_i = 1.0, k_t = 1.0;
-  if (c.signals.units == "volt") {
-    k_i = StrainPerVolt(c.signals.IncidentChain(c.bars.poisson_ratio));
-    k_t = StrainPerVolt(c.signals.TransmittedChain(c.bars.poisson_ratio));
+  double k_i = c.signals.UnitScale(), k_t = c.signals.UnitScale();
+  if (c.signals.Volts()) {
+    k_i *= StrainPerVolt(c.signals.IncidentChain(c.bars.poisson_ratio));
+    k_t *= StrainPerVolt(c.signals.TransmittedChain(c.bars.poisson_ratio));
   }
   const double range = c.recorder.range;
   const double q = c.recorder.bits > 0 ? 2.0 * range / std::ldexp(1.0, c.recorder.bits) : 0.0;
@@ -230,7 +230,7 @@ std::string ReduceConfigToml(const SynthConfig& c, const std::string& signals_fi
   out += fmt::format("\n[signals]\nfile = \"{}\"\ntime_column = \"time_s\"\nincident_column = \"incident\"\n"
                      "transmitted_column = \"transmitted\"\nunits = \"{}\"\ncompression_positive = {}\n",
                      signals_file, c.signals.units, c.signals.compression_positive);
-  if (c.signals.units == "volt") {
+  if (c.signals.Volts()) {
     out += fmt::format("bridge = \"{}\"\ngauge_factor = {}\nexcitation_voltage = {}\namplifier_gain = {}\n",
                        core::EnumToString(c.signals.bridge), c.signals.gauge_factor, c.signals.excitation_voltage,
                        c.signals.amplifier_gain);

@@ -210,6 +210,39 @@ TEST(ReduceBadInput, MissingColumn) {
   EXPECT_NE(m.find("did you mean 'incident'?"), std::string::npos) << m;
 }
 
+// Records in microstrain and millivolts (issue 20): the same strains as in strain and volts, so
+// the same reduction to round-off.
+TEST(ReduceRoundTrip, MicrostrainAndMillivoltRecordsReduceAsStrainAndVolts) {
+  SynthConfig strain = Base(SpecimenKind::kCylinder);
+  SynthConfig micro = strain;
+  micro.signals.units = "microstrain";
+  const double peak = VirtualRoundTrip(strain).result.peak_stress;
+  EXPECT_NEAR(VirtualRoundTrip(micro).result.peak_stress, peak, 1e-9 * peak);
+  SynthConfig volt = strain;
+  volt.signals.units = "volt";
+  volt.signals.bridge = Bridge::kHalf;
+  volt.signals.excitation_voltage = 10.0;
+  volt.signals.amplifier_gain = 100.0;
+  SynthConfig milli = volt;
+  milli.signals.units = "millivolt";
+  const double v = VirtualRoundTrip(volt).result.peak_stress;
+  EXPECT_NEAR(VirtualRoundTrip(milli).result.peak_stress, v, 1e-9 * v);
+}
+
+// Issue 18/20: a microstrain record read as strain gave a peak of 1.1e9 MPa with exit 0; bar
+// strains no elastic bar carries are refused, naming signals.units.
+TEST(ReduceBadInput, MicrostrainReadAsStrainIsRefused) {
+  SynthConfig c = Base(SpecimenKind::kCylinder);
+  c.signals.units = "microstrain";
+  try {
+    VirtualRoundTrip(c, [](ShpbConfig& cfg) { cfg.signals.units = "strain"; });
+    FAIL() << "expected an InputError";
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(e.errors()[0].where.key, "signals.units");
+    EXPECT_NE(std::string(e.what()).find("microstrain read as strain"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ReduceBadInput, NaNCellNamesLineAndColumn) {
   testing::TempDir dir;
   const VirtualTest v = RunVirtualTest(Base(SpecimenKind::kCylinder));
