@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <vector>
 
 #include <fmt/format.h>
@@ -77,6 +78,46 @@ void BM_LoadAndReduce1e6(benchmark::State& state) {
   state.SetLabel(config.analysis.dispersion_correction ? "CSV + dispersion correction" : "CSV + time shift only");
 }
 BENCHMARK(BM_LoadAndReduce1e6)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// A 1e7-row scope CSV as a long lab record is: the virtual cylinder at 10 MS/s (1.2 ms) and a
+// second of quiet baseline after it, written once.
+struct TenMillionRowRecord {
+  std::filesystem::path dir;
+  TenMillionRowRecord() {
+    dir = std::filesystem::temp_directory_path() / fmt::format("rocklab-shpb-bench-1e7-{}", ::getpid());
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    const auto synth = Cylinder(10e6, 1.2e-3, 1);
+    shpb::VirtualTest test = shpb::RunVirtualTest(synth);
+    constexpr std::size_t kRows = 10'000'000;
+    const double dt = test.time[1] - test.time[0];
+    for (std::size_t k = test.time.size(); k < kRows; ++k) {
+      test.time.push_back(test.time.front() + static_cast<double>(k) * dt);
+      test.incident.push_back(test.incident[k % 1000]);  // the pre-trigger's noise again
+      test.transmitted.push_back(test.transmitted[k % 1000]);
+    }
+    const std::vector<core::CsvOutColumn> cols = {{"time_s", test.time}, {"incident", test.incident}, {"transmitted", test.transmitted}};
+    core::WriteCsv(dir / "signals.csv", cols);
+    std::ofstream(dir / "shpb.toml") << shpb::ReduceConfigToml(synth, "signals.csv");
+  }
+  ~TenMillionRowRecord() { std::filesystem::remove_all(dir); }
+};
+
+// Issue 20's target: a 1e7-row CSV record read, reduced and written with its plots in under 10 s.
+void BM_ReduceAndPlot1e7Csv(benchmark::State& state) {
+  static const TenMillionRowRecord record;
+  for (auto _ : state) {
+    const auto config = core::LoadConfig<shpb::ShpbConfig>(record.dir / "shpb.toml");
+    const shpb::BarRecord r = shpb::LoadRecord(config);
+    const shpb::ReduceResult result = shpb::Reduce(config, r);
+    auto out = core::OutputFolder::Begin(record.dir / "reduced", true);
+    shpb::WriteReduction(out, config, r, result);
+    out.Commit();
+    benchmark::DoNotOptimize(result.peak_stress);
+  }
+  state.SetLabel("read + reduce + history, waves, 4 plots");
+}
+BENCHMARK(BM_ReduceAndPlot1e7Csv)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Error left on the dispersive virtual cylinder (10 MS/s, 1.2 ms), median over five seeds.
 void BM_AccuracyOnDispersiveTest(benchmark::State& state) {

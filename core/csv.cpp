@@ -137,6 +137,7 @@ CsvTable ParseCsv(std::string_view text, std::string source_name, const CsvReadO
 
   // Collect the non-comment, non-blank lines with their line numbers.
   std::vector<std::pair<int, std::string_view>> lines;
+  lines.reserve(static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) + 1);
   int line_no = 0;
   std::size_t start = 0;
   while (start <= text.size()) {
@@ -239,7 +240,8 @@ CsvTable ParseCsv(std::string_view text, std::string source_name, const CsvReadO
 }
 
 CsvTable ReadCsv(const std::filesystem::path& path, const CsvReadOptions& options) {
-  return ParseCsv(ReadInputFile(path, "CSV file"), path.string(), options);
+  const MappedInput file(path, "CSV file");
+  return ParseCsv(file.text(), path.string(), options);
 }
 
 std::optional<std::size_t> CsvTable::Find(std::string_view name) const {
@@ -271,6 +273,11 @@ std::size_t CsvTable::Require(std::string_view name) const {
 
 const std::vector<double>& CsvTable::Column(std::string_view name) const {
   return values_[Require(name)];
+}
+
+std::vector<double> CsvTable::TakeColumn(std::string_view name) {
+  std::vector<double> out = std::move(values_[Require(name)]);
+  return out;
 }
 
 const CsvColumn& CsvTable::Info(std::string_view name) const { return columns_[Require(name)]; }

@@ -51,6 +51,9 @@ class CsvTable {
   // The values of a column by header or name. A missing column is an InputError that lists the
   // columns there are and suggests the nearest.
   const std::vector<double>& Column(std::string_view name) const;
+  // The column's values moved out of the table (a long record's columns are not copied); the
+  // table's column is empty after.
+  std::vector<double> TakeColumn(std::string_view name);
   const std::vector<double>& Column(std::size_t index) const { return values_.at(index); }
   const CsvColumn& Info(std::string_view name) const;
   // The file line (1-based) of data row `row`, for messages.

@@ -18,4 +18,20 @@ void CheckInputFile(const std::filesystem::path& path, std::string_view what);
 // The bytes of `path`, after CheckInputFile.
 std::string ReadInputFile(const std::filesystem::path& path, std::string_view what);
 
+// A file mapped read-only for its reader's life (a 1e7-row record is 400 MB: neither copied nor
+// read through a stream); after CheckInputFile, with the same errors.
+class MappedInput {
+ public:
+  MappedInput(const std::filesystem::path& path, std::string_view what);
+  MappedInput(const MappedInput&) = delete;
+  MappedInput& operator=(const MappedInput&) = delete;
+  ~MappedInput();
+  std::string_view text() const { return {data_, size_}; }
+
+ private:
+  const char* data_ = nullptr;
+  std::size_t size_ = 0;
+  void* map_ = nullptr;
+};
+
 }  // namespace rocklab::core

@@ -161,9 +161,28 @@ PlotSeries Series(std::string label, std::vector<double> x, std::vector<double> 
 PlotSeries Decimate(const PlotSeries& series, std::size_t buckets) {
   const std::size_t n = std::min(series.x.size(), series.y.size());
   if (buckets == 0 || n <= 2 * buckets) return series;
-  PlotSeries out = series;
-  out.x.clear();
-  out.y.clear();
+  PlotSeries out = DecimatedSeries(series.label, series.x, series.y, buckets);
+  out.style = series.style;
+  out.colour = series.colour;
+  out.right_axis = series.right_axis;
+  return out;
+}
+
+PlotSeries DecimatedSeries(std::string label, const std::vector<double>& x, const std::vector<double>& y,
+                           std::size_t buckets) {
+  PlotSeries series_out;
+  series_out.label = std::move(label);
+  const std::size_t n = std::min(x.size(), y.size());
+  if (buckets == 0 || n <= 2 * buckets) {
+    series_out.x.assign(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(n));
+    series_out.y.assign(y.begin(), y.begin() + static_cast<std::ptrdiff_t>(n));
+    return series_out;
+  }
+  struct View {
+    const std::vector<double>& x;
+    const std::vector<double>& y;
+  } series{x, y};
+  PlotSeries& out = series_out;
   out.x.reserve(2 * buckets + 2);
   out.y.reserve(2 * buckets + 2);
   for (std::size_t b = 0; b < buckets; ++b) {

@@ -75,6 +75,9 @@ void WriteLinePlot(const LinePlot& plot, const std::filesystem::path& png);
 // Min/max reduction of a series to about `buckets` x intervals (each keeps its lowest and
 // highest point, in x order). Series shorter than 2 * buckets are returned unchanged.
 PlotSeries Decimate(const PlotSeries& series, std::size_t buckets);
+// The same from x and y held elsewhere, without copying them first (a 1e7-sample record).
+PlotSeries DecimatedSeries(std::string label, const std::vector<double>& x, const std::vector<double>& y,
+                           std::size_t buckets);
 
 enum class ColourMap { kViridis, kTurbo, kJet, kGrey };  // kGrey: black (low) to white
 

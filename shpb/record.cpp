@@ -69,17 +69,14 @@ std::vector<std::string> SplitTabs(const std::string& line) {
 }
 
 // No bar stays elastic past kMaxBarStress (maraging steel yields near 2.5 GPa) or kMaxBarStrain
-// (polymer bars): a record beyond them is in the wrong unit, factor or gain.
+// (polymer bars): a record whose swing passes them is in the wrong unit, factor or gain.
 constexpr double kMaxBarStress = 5e9;   // Pa
 constexpr double kMaxBarStrain = 0.05;  // -
 
 void CheckElastic(const std::vector<double>& strain, const char* channel, const ShpbConfig& config, const std::string& file) {
-  std::vector<double> sorted = strain;
-  const auto middle = sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2);
-  std::nth_element(sorted.begin(), middle, sorted.end());
-  const double baseline = *middle;
-  double largest = 0.0;
-  for (const double e : strain) largest = std::max(largest, std::abs(e - baseline));
+  // The record's swing (at most twice the largest departure from its baseline).
+  const auto [lo, hi] = std::minmax_element(strain.begin(), strain.end());
+  const double largest = strain.empty() ? 0.0 : *hi - *lo;
   const double stress = largest * config.bars.youngs_modulus;
   if (largest <= kMaxBarStrain && stress <= kMaxBarStress) return;
   const SignalOptions& s = config.signals;
@@ -88,7 +85,7 @@ void CheckElastic(const std::vector<double>& strain, const char* channel, const 
                                                             : "signals.units";
   throw core::InputError(core::Error{
       core::Location{file, 0, 0, "signals.units"},
-      fmt::format("the {} gauge reads a bar strain of {:.3g} ({:.3g} Pa at bars.youngs_modulus = {:.3g} Pa), which no elastic bar carries",
+      fmt::format("the {} gauge swings through a bar strain of {:.3g} ({:.3g} Pa at bars.youngs_modulus = {:.3g} Pa), which no elastic bar carries",
                   channel, largest, stress, config.bars.youngs_modulus),
       fmt::format("bar strains below {} and {:.0e} Pa: check {}", kMaxBarStrain, kMaxBarStress, cause)});
 }
@@ -223,10 +220,10 @@ BarRecord LoadRecord(const ShpbConfig& config) {
       Bad(record.source, 0, "signals.units = \"" + s.units + "\" for a .raw file", "units = \"volt\" (.raw files hold volts)");
     }
   } else {
-    const core::CsvTable table = core::ReadCsv(s.file);
-    std::vector<double> time = table.Column(s.time_column);
-    record.incident_raw = table.Column(s.incident_column);
-    record.transmitted_raw = table.Column(s.transmitted_column);
+    core::CsvTable table = core::ReadCsv(s.file);
+    std::vector<double> time = table.TakeColumn(s.time_column);
+    record.incident_raw = table.TakeColumn(s.incident_column);
+    record.transmitted_raw = table.TakeColumn(s.transmitted_column);
     if (time.size() < kMinSamples) {
       Bad(record.source, 0, fmt::format("only {} samples", time.size()),
           fmt::format("a record of at least {} samples", kMinSamples));

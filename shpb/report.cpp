@@ -99,7 +99,10 @@ void WriteReduction(const core::OutputFolder& out, const ShpbConfig& config, con
   signals.title = "gauge signals (compression positive) and pulse windows";
   signals.x_label = "time (us)";
   signals.y_label = "strain (-)";
-  signals.series = {core::Series("incident bar", t_us, record.incident), core::Series("transmitted bar", t_us, record.transmitted)};
+  // Decimated here (min and max per pixel column), so that a long record is not copied whole.
+  const auto columns = static_cast<std::size_t>(signals.width_px);
+  signals.series = {core::DecimatedSeries("incident bar", t_us, record.incident, columns),
+                    core::DecimatedSeries("transmitted bar", t_us, record.transmitted, columns)};
   signals.bands = {{r.incident_window.start * 1e6, r.incident_window.end * 1e6, "incident"},
                    {r.reflected_window.start * 1e6, r.reflected_window.end * 1e6, "reflected"},
                    {r.transmitted_window.start * 1e6, r.transmitted_window.end * 1e6, "transmitted"}};
