@@ -64,6 +64,33 @@ std::vector<double> FaceWave(const std::vector<double>& channel, std::size_t sta
           moved.begin() + static_cast<std::ptrdiff_t>(pad_before + length)};
 }
 
+// Whether the longest run at `level` in [from, to) is a recorder's limit and not the signal's own
+// flat top. A noisy record cannot hold a flat top but at a limit. A noise-free one (a virtual or
+// a filtered record) can: there a limit cuts the pulse while it still rises, so the last step
+// before the run is a good part of the window's steepest, while a top of its own is reached with
+// a vanishing slope (a raised-cosine rise of N samples ends with pi / 2N of its steepest step).
+bool CutByLimit(const std::vector<double>& raw, std::size_t from, std::size_t to, double level) {
+  const std::size_t quiet = std::min<std::size_t>(from, 256);
+  const bool noisy = std::any_of(raw.begin(), raw.begin() + static_cast<std::ptrdiff_t>(quiet), [&](double v) { return v != raw.front(); });
+  if (noisy || quiet == 0) return true;
+  double steepest = 0.0, onto = 0.0;
+  std::size_t run = 0, best = 0, start = 0;
+  for (std::size_t i = std::max<std::size_t>(from, 1); i < to; ++i) {
+    steepest = std::max(steepest, std::abs(raw[i] - raw[i - 1]));
+    if (raw[i] != level) {
+      run = 0;
+      continue;
+    }
+    if (run++ == 0) start = i;
+    if (run > best && start >= 2) {
+      best = run;
+      // The approach's last whole step (the step onto the limit is a random part of one).
+      onto = std::abs(raw[start - 1] - raw[start - 2]);
+    }
+  }
+  return onto > 0.1 * steepest;
+}
+
 void CheckClipping(const Context& c, const std::vector<double>& raw, std::size_t from, std::size_t to,
                    const char* channel) {
   const auto& s = c.config.signals;
@@ -89,7 +116,7 @@ void CheckClipping(const Context& c, const std::vector<double>& raw, std::size_t
   const auto [lo, hi] = std::minmax_element(raw.begin(), raw.end());
   for (double level : {*hi, *lo}) {
     const std::size_t run = LongestRunAt(raw, from, to, level);
-    if (run >= limit && level != 0.0) {
+    if (run >= limit && level != 0.0 && CutByLimit(raw, from, to, level)) {
       c.Bad(fmt::format("{} signal clipped: {} consecutive samples sit at {} {}, the extreme of the record, "
                         "inside the pulse window",
                         channel, run, level, c.record.raw_unit),

@@ -291,6 +291,54 @@ TEST(ReduceBadInput, ClippingDetectedWithoutAClipLevel) {
   EXPECT_NE(m.find("consecutive samples sit at"), std::string::npos) << m;
 }
 
+// A noise-free trapezoid record written by hand, as a user's model makes one: raised-cosine
+// rise and fall of 100 samples and a flat top of 300 at 10 MS/s, the reflected and transmitted
+// pulses where the steel bars of Base put them (1.5 m and 0.5 m of gauge distance), in
+// equilibrium (eps_t = eps_i + eps_r). `top` caps the incident channel, as a recorder's range would.
+BarRecord HandMadeRecord(double top) {
+  constexpr double kAmplitude = 1.2e-3;
+  const double dt = 1e-7, c0 = std::sqrt(200e9 / 7850.0);
+  const auto shape = [](std::size_t k) {
+    constexpr double kPi = 3.14159265358979323846;
+    if (k < 100) return 0.5 * (1 - std::cos(kPi * static_cast<double>(k) / 100.0));
+    if (k < 400) return 1.0;
+    if (k < 500) return 0.5 * (1 + std::cos(kPi * static_cast<double>(k - 400) / 100.0));
+    return 0.0;
+  };
+  BarRecord r;
+  r.dt = dt;
+  const std::size_t n = 9000, start = 1000;
+  const auto reflected = start + static_cast<std::size_t>(std::lround(3.0 / c0 / dt));
+  const auto transmitted = start + static_cast<std::size_t>(std::lround(2.0 / c0 / dt));
+  r.incident.assign(n, 0.0);
+  r.transmitted.assign(n, 0.0);
+  for (std::size_t k = 0; k < 500; ++k) {
+    r.incident[start + k] = std::min(top, kAmplitude * shape(k));
+    r.incident[reflected + k] = -0.6 * kAmplitude * shape(k);
+    r.transmitted[transmitted + k] = 0.4 * kAmplitude * shape(k);
+  }
+  r.incident_raw = r.incident;
+  r.transmitted_raw = r.transmitted;
+  r.raw_unit = "strain";
+  r.source = "hand-made";
+  return r;
+}
+
+// Issue 20: a noise-free record's own flat top (reached by its smooth rise) is no clipping; the
+// same record cut by a recorder's range at 70 % of its plateau still is (the cut comes while the
+// pulse rises steeply). Before, both were refused as clipped.
+TEST(ReduceRoundTrip, NoiseFreeFlatTopIsNotClipping) {
+  ShpbConfig config = VirtualRoundTrip(Base(SpecimenKind::kCylinder)).config;
+  config.signals.clip_level.reset();
+  config.analysis.dispersion_correction = false;
+  const ReduceResult r = Reduce(config, HandMadeRecord(1.0));
+  // 1-wave stress: E eps_t A_bar / A_s at the transmitted plateau (0.4 x 1.2e-3 strain).
+  const double expected = 200e9 * 0.4 * 1.2e-3 * std::pow(0.025 / 0.02, 2);
+  EXPECT_LT(Rel(r.peak_stress, expected), 0.01) << r.peak_stress << " against " << expected;
+  const std::string m = ErrorText([&] { Reduce(config, HandMadeRecord(0.7 * 1.2e-3)); });
+  EXPECT_NE(m.find("consecutive samples sit at"), std::string::npos) << m;
+}
+
 TEST(ReduceBadInput, GaugeTooCloseForThePulse) {
   SynthConfig c = Base(SpecimenKind::kCylinder);
   c.gauges.incident_distance = 0.2;  // 2 x 0.2 m / c0 = 80 us < the 120 us pulse
