@@ -36,12 +36,15 @@ void RunReduce(const ConfigArgs& args, const AppContext& context) {
   result.notes.insert(result.notes.begin(), notes.begin(), notes.end());
   shpb::WriteReduction(out, config, record, result);
   out.Commit();
+  for (const auto& warning : result.warnings) std::cerr << "rocklab: warning: " << warning << '\n';
   if (!context.quiet) {
     for (const auto& note : result.notes) std::cerr << "rocklab: note: " << note << '\n';
     std::cout << fmt::format("peak stress {:.4g} MPa at {:.2f} us, strain at peak {:.4g}, "
-                             "plateau strain rate {:.4g} /s, F1/F2 at peak {:.3f}\n",
+                             "strain rate {:.4g} /s (mean from half the peak to the peak; plateau {:.4g} /s), "
+                             "F1/F2 {:.3f} over the loading, {:.3f} at peak\n",
                              result.peak_stress * 1e-6, result.time_of_peak * 1e6, result.strain_at_peak,
-                             result.plateau.mean, result.equilibrium_ratio_at_peak);
+                             result.strain_rate_mean_loading, result.plateau.mean, result.equilibrium_ratio_loading,
+                             result.equilibrium_ratio_at_peak);
     if (result.crack_damage_stress) {
       std::cout << fmt::format("crack-damage stress {:.4g} MPa ({:.1f} % of the peak)\n",
                                *result.crack_damage_stress * 1e-6, 100.0 * *result.crack_damage_ratio);

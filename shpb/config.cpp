@@ -127,6 +127,9 @@ void AnalysisOptions::Describe(core::Schema<AnalysisOptions>& s) {
       .Above(0).Below(1);
   s.Field("plateau_fraction", &AnalysisOptions::plateau_fraction, "strain-rate plateau level, fraction of the maximum")
       .Above(0).Below(1);
+  s.Field("equilibrium_tolerance", &AnalysisOptions::equilibrium_tolerance,
+          "|F1/F2 - 1| allowed over the loading branch (stress above half its peak) before a warning")
+      .Above(0);
   s.Field("baseline_duration", &AnalysisOptions::baseline_duration, "pre-trigger time for the baseline; 0: automatic")
       .Unit("s").Min(0);
 }

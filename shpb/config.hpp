@@ -95,6 +95,7 @@ struct AnalysisOptions {
   Alignment alignment = Alignment::kGeometry;
   double threshold_fraction = 0.1;  // -, pulse detection level as a fraction of the peak
   double plateau_fraction = 0.9;    // -, strain-rate plateau: where rate >= this x its maximum
+  double equilibrium_tolerance = 0.2;  // -, |F1/F2 - 1| the loading branch may show before a warning
   double baseline_duration = 0.0;   // s of pre-trigger for the baseline; 0: automatic
   static void Describe(core::Schema<AnalysisOptions>& s);
 };

@@ -126,6 +126,33 @@ void CheckClipping(const Context& c, const std::vector<double>& raw, std::size_t
   }
 }
 
+// The loading branch [a, ip]: the stress at or above half its peak up to the peak. Its mean
+// strain rate is the rate rock labs report; its mean F1/F2 says whether the specimen was in
+// equilibrium while it was loaded (a warning when not).
+void LoadingBranch(const AnalysisOptions& analysis, std::size_t ip, ReduceResult& r) {
+  std::size_t a = ip;
+  while (a > 0 && r.stress[a - 1] >= 0.5 * r.stress[ip]) --a;
+  double rate = 0.0, ratio = 0.0;
+  std::size_t ratios = 0;
+  for (std::size_t j = a; j <= ip; ++j) {
+    rate += r.strain_rate[j];
+    if (r.back_force[j] > 0.05 * r.back_force[ip] && r.back_force[ip] > 0) {
+      ratio += r.front_force[j] / r.back_force[j];
+      ++ratios;
+    }
+  }
+  r.loading_start = r.time[a];
+  r.strain_rate_mean_loading = rate / static_cast<double>(ip - a + 1);
+  r.equilibrium_ratio_loading = ratios > 0 ? ratio / static_cast<double>(ratios) : 0.0;
+  r.equilibrium_ok = ratios > 0 && std::abs(r.equilibrium_ratio_loading - 1.0) <= analysis.equilibrium_tolerance;
+  if (!r.equilibrium_ok) {
+    r.warnings.push_back(fmt::format(
+        "the specimen is not in equilibrium while loaded: F1/F2 averages {:.3g} from half the peak to the peak (tolerance "
+        "+-{:.2g}); the 1-wave stress reads the back face only (check the pulse windows, the gauge distances and the bars)",
+        r.equilibrium_ratio_loading, analysis.equilibrium_tolerance));
+  }
+}
+
 }  // namespace
 
 std::pair<std::size_t, std::size_t> PeakWindow(std::span<const double> v) {
@@ -469,6 +496,8 @@ ReduceResult Reduce(const ShpbConfig& config, const BarRecord& record) {
   } else {
     r.notes.push_back("the strain rate never rises above zero before the peak: no plateau");
   }
+
+  LoadingBranch(analysis, ip, r);
 
   if (config.crack) {
     const double t = config.crack->time;

@@ -71,6 +71,12 @@ struct ReduceResult {
   double equilibrium_ratio_at_peak = 0.0;  // F1 / F2
   double equilibrium_ratio_plateau = 0.0;  // mean F1 / F2 over the strain-rate plateau
   StrainRatePlateau plateau;
+  // The loading branch: from where the stress last rises through half its peak to the peak.
+  double loading_start = 0.0;               // s, specimen clock
+  double strain_rate_mean_loading = 0.0;    // 1/s, mean over the loading branch (the rate rock labs report)
+  double equilibrium_ratio_loading = 0.0;   // mean F1 / F2 over the loading branch
+  bool equilibrium_ok = true;               // |that - 1| <= analysis.equilibrium_tolerance
+  std::vector<std::string> warnings;        // readings that cannot be trusted as they stand
   std::optional<double> crack_time;            // s
   std::optional<double> crack_damage_stress;   // Pa
   std::optional<double> crack_damage_ratio;    // crack-damage stress / peak stress

@@ -54,6 +54,11 @@ nlohmann::json ReductionSummary(const ReduceResult& r, const ShpbConfig& config)
   j["strain_rate_plateau_end_s"] = r.plateau.end;
   j["equilibrium_ratio_at_peak"] = r.equilibrium_ratio_at_peak;
   j["equilibrium_ratio_plateau"] = r.equilibrium_ratio_plateau;
+  j["strain_rate_mean_loading_per_s"] = r.strain_rate_mean_loading;
+  j["loading_start_s"] = r.loading_start;
+  j["equilibrium_ratio_loading"] = r.equilibrium_ratio_loading;
+  j["equilibrium_ok"] = r.equilibrium_ok;
+  j["warnings"] = r.warnings;
   j["crack_time_s"] = Optional(r.crack_time);
   j["crack_damage_stress_Pa"] = Optional(r.crack_damage_stress);
   j["crack_damage_ratio"] = Optional(r.crack_damage_ratio);

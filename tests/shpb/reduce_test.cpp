@@ -295,7 +295,7 @@ TEST(ReduceBadInput, ClippingDetectedWithoutAClipLevel) {
 // rise and fall of 100 samples and a flat top of 300 at 10 MS/s, the reflected and transmitted
 // pulses where the steel bars of Base put them (1.5 m and 0.5 m of gauge distance), in
 // equilibrium (eps_t = eps_i + eps_r). `top` caps the incident channel, as a recorder's range would.
-BarRecord HandMadeRecord(double top) {
+BarRecord HandMadeRecord(double top, double transmitted_fraction = 0.4) {
   constexpr double kAmplitude = 1.2e-3;
   const double dt = 1e-7, c0 = std::sqrt(200e9 / 7850.0);
   const auto shape = [](std::size_t k) {
@@ -315,7 +315,7 @@ BarRecord HandMadeRecord(double top) {
   for (std::size_t k = 0; k < 500; ++k) {
     r.incident[start + k] = std::min(top, kAmplitude * shape(k));
     r.incident[reflected + k] = -0.6 * kAmplitude * shape(k);
-    r.transmitted[transmitted + k] = 0.4 * kAmplitude * shape(k);
+    r.transmitted[transmitted + k] = transmitted_fraction * kAmplitude * shape(k);
   }
   r.incident_raw = r.incident;
   r.transmitted_raw = r.transmitted;
@@ -337,6 +337,38 @@ TEST(ReduceRoundTrip, NoiseFreeFlatTopIsNotClipping) {
   EXPECT_LT(Rel(r.peak_stress, expected), 0.01) << r.peak_stress << " against " << expected;
   const std::string m = ErrorText([&] { Reduce(config, HandMadeRecord(0.7 * 1.2e-3)); });
   EXPECT_NE(m.find("consecutive samples sit at"), std::string::npos) << m;
+}
+
+// The rate rock labs report, the mean strain rate from where the stress rises through half its
+// peak to the peak, against the same mean of the virtual test's true history.
+TEST(ReduceRoundTrip, MeanLoadingStrainRateMatchesTheTruth) {
+  for (const SpecimenKind kind : {SpecimenKind::kCylinder, SpecimenKind::kDisc}) {
+    const RoundTrip r = VirtualRoundTrip(Base(kind));
+    const std::vector<double>& stress = r.truth.stress;
+    const auto ip = static_cast<std::size_t>(std::max_element(stress.begin(), stress.end()) - stress.begin());
+    std::size_t a = ip;
+    while (a > 0 && stress[a - 1] >= 0.5 * stress[ip]) --a;
+    double truth = 0;
+    for (std::size_t j = a; j <= ip; ++j) truth += r.truth.strain_rate[j];
+    truth /= static_cast<double>(ip - a + 1);
+    EXPECT_LT(Rel(r.result.strain_rate_mean_loading, truth), 0.03) << r.result.strain_rate_mean_loading << " against " << truth;
+    EXPECT_TRUE(r.result.equilibrium_ok);
+    EXPECT_TRUE(r.result.warnings.empty());
+  }
+}
+
+// F1/F2 far from 1 over the loading (here the transmitted pulse half what equilibrium gives, as
+// a wrong gauge factor on that bar would make it) is written with a warning, not silently.
+TEST(ReduceRoundTrip, NoEquilibriumIsWarned) {
+  ShpbConfig config = VirtualRoundTrip(Base(SpecimenKind::kCylinder)).config;
+  config.signals.clip_level.reset();
+  config.analysis.dispersion_correction = false;
+  EXPECT_TRUE(Reduce(config, HandMadeRecord(1.0)).equilibrium_ok);
+  const ReduceResult r = Reduce(config, HandMadeRecord(1.0, 0.2));
+  EXPECT_NEAR(r.equilibrium_ratio_loading, 2.0, 0.1);  // F1 = EA (1 - 0.6) eps, F2 = EA 0.2 eps
+  EXPECT_FALSE(r.equilibrium_ok);
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_NE(r.warnings[0].find("not in equilibrium"), std::string::npos) << r.warnings[0];
 }
 
 TEST(ReduceBadInput, GaugeTooCloseForThePulse) {
