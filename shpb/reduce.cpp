@@ -126,6 +126,65 @@ void CheckClipping(const Context& c, const std::vector<double>& raw, std::size_t
   }
 }
 
+// The first sustained excursion of `v` from `level`: 5 samples in a row beyond half the largest
+// departure (a single spike is not one); its index and sign, or nullopt for a flat record.
+std::optional<std::pair<std::size_t, double>> FirstExcursion(const std::vector<double>& v, double level) {
+  double largest = 0.0;
+  for (const double x : v) largest = std::max(largest, std::abs(x - level));
+  if (!(largest > 0)) return std::nullopt;
+  std::size_t run = 0;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    run = std::abs(v[i] - level) > 0.5 * largest ? run + 1 : 0;
+    if (run == 5) return std::pair{i - 4, v[i] - level > 0 ? 1.0 : -1.0};
+  }
+  return std::nullopt;
+}
+
+// A compression record's incident gauge sees the compressive incident pulse first, before the
+// transmitted gauge sees anything: a tensile first pulse is reversed polarity, a transmitted
+// channel that moves first is a swapped pair of columns.
+void CheckPolarityAndOrder(const Context& c, const Baseline& incident, std::size_t baseline_count) {
+  const auto first_i = FirstExcursion(c.record.incident, incident.level);
+  if (first_i && first_i->second < 0) {
+    c.Bad(fmt::format("the incident gauge's first pulse (at t = {:.2f} us) is tensile: the polarity is reversed", c.Us(first_i->first)),
+          fmt::format("signals.compression_positive = {} (the file's compression has the other sign)",
+                      c.config.signals.compression_positive ? "false" : "true"),
+          "signals.compression_positive");
+  }
+  const Baseline tr = MeasureBaseline(c.record.transmitted, baseline_count);
+  const auto first_t = FirstExcursion(c.record.transmitted, tr.level);
+  if (first_i && first_t && first_t->first + 5 < first_i->first) {
+    c.Bad(fmt::format("the column '{}' moves at t = {:.2f} us, before the incident column '{}' at {:.2f} us: the columns look swapped",
+                      c.config.signals.transmitted_column, c.Us(first_t->first), c.config.signals.incident_column, c.Us(first_i->first)),
+          "signals.incident_column and signals.transmitted_column the other way round", "signals.incident_column");
+  }
+}
+
+// Why no compressive incident pulse was found, where the record tells: a pulse of the other sign
+// (reversed polarity), or a compressive pulse on the transmitted channel only (swapped columns).
+[[noreturn]] void NoIncidentPulse(const Context& c, const Baseline& rough, std::size_t baseline_count, const DetectOptions& detect,
+                                  const std::string& reason) {
+  const BarRecord& record = c.record;
+  const std::size_t n = record.size();
+  std::string ignored;
+  std::vector<double> flipped = Minus(record.incident, rough.level);
+  for (double& v : flipped) v = -v;
+  if (DetectPulse(flipped, 0, n, rough.noise, detect, ignored)) {
+    c.Bad("no compressive incident pulse: the incident channel's first pulse is tensile, so the polarity is reversed",
+          fmt::format("signals.compression_positive = {} (the file's compression has the other sign)",
+                      c.config.signals.compression_positive ? "false" : "true"),
+          "signals.compression_positive");
+  }
+  const Baseline tr = MeasureBaseline(record.transmitted, baseline_count);
+  if (DetectPulse(Minus(record.transmitted, tr.level), 0, n, tr.noise, detect, ignored)) {
+    c.Bad(fmt::format("no incident pulse on the column '{}', but a compressive pulse on '{}': the columns look swapped",
+                      c.config.signals.incident_column, c.config.signals.transmitted_column),
+          "signals.incident_column and signals.transmitted_column the other way round", "signals.incident_column");
+  }
+  c.Bad("no incident pulse found: " + reason,
+        "a compressive incident pulse (check signals.compression_positive, the columns and the units)");
+}
+
 // The loading branch [a, ip]: the stress at or above half its peak up to the peak. Its mean
 // strain rate is the rate rock labs report; its mean F1/F2 says whether the specimen was in
 // equilibrium while it was loaded (a warning when not).
@@ -288,12 +347,10 @@ ReduceResult Reduce(const ShpbConfig& config, const BarRecord& record) {
     }
   }
   const Baseline rough = MeasureBaseline(record.incident, baseline_count);
+  CheckPolarityAndOrder(ctx, rough, baseline_count);
   std::string reason;
   std::optional<Pulse> pulse = DetectPulse(Minus(record.incident, rough.level), 0, n, rough.noise, detect, reason);
-  if (!pulse && !config.windows.incident) {
-    ctx.Bad("no incident pulse found: " + reason,
-            "a compressive incident pulse (check signals.compression_positive, the columns and the units)");
-  }
+  if (!pulse && !config.windows.incident) NoIncidentPulse(ctx, rough, baseline_count, detect, reason);
   std::size_t begin = pulse ? pulse->begin : 0;
   if (config.windows.incident) begin = ctx.Index((*config.windows.incident)[0]);
   std::size_t pre = analysis.baseline_duration > 0 ? baseline_count

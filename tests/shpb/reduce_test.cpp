@@ -371,6 +371,25 @@ TEST(ReduceRoundTrip, NoEquilibriumIsWarned) {
   EXPECT_NE(r.warnings[0].find("not in equilibrium"), std::string::npos) << r.warnings[0];
 }
 
+// Issue 20: reversed polarity and swapped channels are said as such (they read as a noise level
+// 200x too high or a reflected pulse cut by the record end before).
+TEST(ReduceBadInput, ReversedPolarityAndSwappedChannelsAreNamed) {
+  const auto key_of = [](const std::function<void(ShpbConfig&)>& edit) {
+    try {
+      VirtualRoundTrip(Base(SpecimenKind::kCylinder), edit);
+    } catch (const core::InputError& e) {
+      return e.errors()[0].where.key + ": " + e.what();
+    }
+    return std::string("no error");
+  };
+  const std::string polarity = key_of([](ShpbConfig& c) { c.signals.compression_positive = !c.signals.compression_positive; });
+  EXPECT_EQ(polarity.rfind("signals.compression_positive: ", 0), 0u) << polarity;
+  EXPECT_NE(polarity.find("polarity is reversed"), std::string::npos) << polarity;
+  const std::string swapped = key_of([](ShpbConfig& c) { std::swap(c.signals.incident_column, c.signals.transmitted_column); });
+  EXPECT_EQ(swapped.rfind("signals.incident_column: ", 0), 0u) << swapped;
+  EXPECT_NE(swapped.find("columns look swapped"), std::string::npos) << swapped;
+}
+
 TEST(ReduceBadInput, GaugeTooCloseForThePulse) {
   SynthConfig c = Base(SpecimenKind::kCylinder);
   c.gauges.incident_distance = 0.2;  // 2 x 0.2 m / c0 = 80 us < the 120 us pulse
