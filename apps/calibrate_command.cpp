@@ -325,7 +325,7 @@ void RegisterCalibrate(CLI::App& app, AppContext& context) {
     } stop{mpi.get()};
 #endif
     const std::string& dir = args->resume.empty() ? args->out : args->resume;
-    if (dir.empty()) throw core::InputError(core::Error{core::Location{{}, 0, 0, "--out"}, "the folder is empty", "a folder name"});
+    if (dir.empty()) throw core::InputError(core::Error{core::Location{{}, 0, 0, "--out"}, "--out is empty", "a folder name"});
     if (!args->resume.empty()) {
       const core::FileLock lock = core::LockFolder(dir);
       RunCalibration(Resume(args->resume), context, true, dispatch);

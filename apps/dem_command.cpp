@@ -86,12 +86,9 @@ void WriteBarRecord(const core::OutputFolder& out, const dem::SceneConfig& c, co
 
 // The run's cost before anything is built: refused past the machine or the limits, else told.
 void Plan(const dem::SceneConfig& config, const AppContext& context, int runs = 1) {
-  dem::ScenePlan plan = dem::PlanScene(config);
-  dem::CheckLoading(config, plan);
-  plan.cpu_seconds *= runs;
   dem::CostLimits limits;
   limits.allow_long = context.allow_long;
-  dem::CheckCost(config, plan, limits);
+  const dem::ScenePlan plan = dem::CheckedPlan(config, limits, runs);
   if (!context.quiet) {
     std::cerr << "rocklab: plan: " << plan.Describe() << (runs > 1 ? fmt::format(" for {} runs", runs) : "") << '\n';
   }

@@ -59,8 +59,7 @@ core::InputError AtSceneLines(const core::InputError& e, const std::filesystem::
     if (set != values.end()) {
       error.what += fmt::format(" (the calibration set {} = {:.6g})", key, set->second);
     } else if (!key.empty()) {
-      const toml::node_view<const toml::node> node = original.root().at_path(key);
-      if (node) error.where.line = static_cast<int>(node.node()->source().begin.line);
+      error.where.line = core::LineOf(original.root(), key);
     }
     errors.push_back(std::move(error));
   }
@@ -389,15 +388,13 @@ DemSimulator::DemSimulator(std::vector<Target> targets, const std::vector<Parame
   for (const Target& t : targets_) {
     const dem::SceneConfig scene = ReadScene(t.scene, middle);
     try {
-      const dem::ScenePlan plan = dem::PlanScene(scene);
+      dem::CostLimits limits;
+      limits.allow_long = options_.allow_long;
+      const dem::ScenePlan plan = dem::CheckedPlan(scene, limits);
       if (std::find(planned.begin(), planned.end(), t.scene) == planned.end()) {
         planned.push_back(t.scene);
         planned_cpu_ += plan.cpu_seconds;
       }
-      dem::CheckLoading(scene, plan);
-      dem::CostLimits limits;
-      limits.allow_long = options_.allow_long;
-      dem::CheckCost(scene, plan, limits);
     } catch (const core::InputError& e) {
       throw AtSceneLines(e, t.scene, middle);
     }

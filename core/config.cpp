@@ -148,8 +148,7 @@ std::string TableLabel(std::string_view prefix) {
 void TableChecker::Fail(std::string_view key, std::string what, std::string expected) {
   const std::string dotted = Dotted(key);
   Location where{doc_.name(), static_cast<int>(table_.source().begin.line), 0, dotted};
-  // A dotted key ("contact.stiffness_ratio") is found in its sub-table.
-  if (const auto node = table_.at_path(key)) where.line = static_cast<int>(node.node()->source().begin.line);
+  if (const int line = LineOf(table_, key)) where.line = line;
   errors_.Add(where, std::move(what), std::move(expected));
 }
 
@@ -158,6 +157,11 @@ std::string TableChecker::Dotted(std::string_view key) const { return DottedKey(
 namespace internal {
 std::string FormatNumber(double v) { return fmt::format("{}", v); }
 }  // namespace internal
+
+int LineOf(const toml::table& table, std::string_view key) {
+  const auto node = table.at_path(key);
+  return node ? static_cast<int>(node.node()->source().begin.line) : 0;
+}
 
 InputError LocatedIn(const InputError& e, const std::filesystem::path& config) {
   std::optional<ConfigDocument> doc;
@@ -170,10 +174,7 @@ InputError LocatedIn(const InputError& e, const std::filesystem::path& config) {
   for (Error& error : errors) {
     if (!error.where.file.empty()) continue;
     error.where.file = config.string();
-    if (doc && error.where.line == 0 && !error.where.key.empty()) {
-      const auto node = doc->root().at_path(error.where.key);
-      if (node) error.where.line = static_cast<int>(node.node()->source().begin.line);
-    }
+    if (doc && error.where.line == 0 && !error.where.key.empty()) error.where.line = LineOf(doc->root(), error.where.key);
   }
   return InputError(std::move(errors));
 }

@@ -750,6 +750,9 @@ T LoadConfig(const std::filesystem::path& path) {
   return ParseConfig<T>(ConfigDocument::Load(path));
 }
 
+// The line of `key` (dotted: "contact.stiffness_ratio") in `table`; 0 when it is not there.
+int LineOf(const toml::table& table, std::string_view key);
+
 // `e` with each problem that names no file put in `config`, at the line of its key there (a
 // library that checks a typed config does not know the file it came from).
 InputError LocatedIn(const InputError& e, const std::filesystem::path& config);

@@ -25,8 +25,6 @@ class FileLock {
   FileLock(const FileLock&) = delete;
   ~FileLock();
 
-  const std::filesystem::path& path() const { return path_; }
-
  private:
   FileLock(std::filesystem::path path, int fd) : path_(std::move(path)), fd_(fd) {}
   std::filesystem::path path_;

@@ -62,7 +62,6 @@ MappedInput::MappedInput(const std::filesystem::path& path, std::string_view wha
   if (size_ > 0 && map_ == nullptr) {
     throw InputError(Error{Location{path.string(), 0, 0, {}}, fmt::format("cannot map {}", what), "a readable file"});
   }
-  data_ = static_cast<const char*>(map_);
 }
 
 MappedInput::~MappedInput() {

@@ -26,10 +26,9 @@ class MappedInput {
   MappedInput(const MappedInput&) = delete;
   MappedInput& operator=(const MappedInput&) = delete;
   ~MappedInput();
-  std::string_view text() const { return {data_, size_}; }
+  std::string_view text() const { return {static_cast<const char*>(map_), size_}; }
 
  private:
-  const char* data_ = nullptr;
   std::size_t size_ = 0;
   void* map_ = nullptr;
 };

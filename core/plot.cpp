@@ -170,19 +170,14 @@ PlotSeries Decimate(const PlotSeries& series, std::size_t buckets) {
 
 PlotSeries DecimatedSeries(std::string label, const std::vector<double>& x, const std::vector<double>& y,
                            std::size_t buckets) {
-  PlotSeries series_out;
-  series_out.label = std::move(label);
+  PlotSeries out;
+  out.label = std::move(label);
   const std::size_t n = std::min(x.size(), y.size());
   if (buckets == 0 || n <= 2 * buckets) {
-    series_out.x.assign(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(n));
-    series_out.y.assign(y.begin(), y.begin() + static_cast<std::ptrdiff_t>(n));
-    return series_out;
+    out.x.assign(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(n));
+    out.y.assign(y.begin(), y.begin() + static_cast<std::ptrdiff_t>(n));
+    return out;
   }
-  struct View {
-    const std::vector<double>& x;
-    const std::vector<double>& y;
-  } series{x, y};
-  PlotSeries& out = series_out;
   out.x.reserve(2 * buckets + 2);
   out.y.reserve(2 * buckets + 2);
   for (std::size_t b = 0; b < buckets; ++b) {
@@ -192,19 +187,19 @@ PlotSeries DecimatedSeries(std::string label, const std::vector<double>& x, cons
     std::size_t hi = begin;
     bool gap = false;
     for (std::size_t k = begin; k < end; ++k) {
-      if (!std::isfinite(series.y[k])) {
+      if (!std::isfinite(y[k])) {
         gap = true;
         continue;
       }
-      if (!std::isfinite(series.y[lo]) || series.y[k] < series.y[lo]) lo = k;
-      if (!std::isfinite(series.y[hi]) || series.y[k] > series.y[hi]) hi = k;
+      if (!std::isfinite(y[lo]) || y[k] < y[lo]) lo = k;
+      if (!std::isfinite(y[hi]) || y[k] > y[hi]) hi = k;
     }
     for (std::size_t k : {std::min(lo, hi), std::max(lo, hi)}) {
-      out.x.push_back(series.x[k]);
-      out.y.push_back(series.y[k]);
+      out.x.push_back(x[k]);
+      out.y.push_back(y[k]);
     }
     if (gap) {
-      out.x.push_back(series.x[end - 1]);
+      out.x.push_back(x[end - 1]);
       out.y.push_back(std::nan(""));
     }
   }

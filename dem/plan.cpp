@@ -54,8 +54,6 @@ double PairStiffness(const SceneConfig& c, double r) {
 
 double SphereMass(const SceneConfig& c, double r) { return c.specimen.density * 4.0 / 3.0 * kPi * r * r * r; }
 
-std::string Bytes(double b) { return core::ByteText(b); }
-
 std::string Seconds(double s) {
   if (s >= 86400 * 365) return fmt::format("{:.3g} years", s / (86400 * 365));
   if (s >= 86400) return fmt::format("{:.3g} days", s / 86400);
@@ -100,7 +98,7 @@ std::string StepCause(const SceneConfig& c, const ScenePlan& plan) {
 
 std::string ScenePlan::Describe() const {
   return fmt::format("about {:.3g} spheres, {:.3g} bonds, {:.3g} steps of {:.3g} s, {}, {} of CPU", spheres, bonds, steps, time_step,
-                     Bytes(bytes), Seconds(cpu_seconds));
+                     core::ByteText(bytes), Seconds(cpu_seconds));
 }
 
 ScenePlan PlanScene(const SceneConfig& c) {
@@ -189,9 +187,9 @@ void CheckCost(const SceneConfig& c, const ScenePlan& plan, const CostLimits& li
     Refuse(history ? "output.history_every" : CountKey(c),
            fmt::format("the run needs about {}, more than the {} this machine can give: {:.3g} spheres of specimen.particle_radius = "
                        "{:.3g} m in a specimen of {:.3g} x {:.3g} m take {}, {:.3g} history rows (output.history_every = {}) {}",
-                       Bytes(plan.bytes), Bytes(memory), plan.spheres, c.specimen.particle_radius, c.specimen.diameter,
-                       c.Disc() ? c.specimen.thickness : c.specimen.length, Bytes(specimen),
-                       plan.steps / std::max(1, c.output.history_every), c.output.history_every, Bytes(plan.bytes - specimen)),
+                       core::ByteText(plan.bytes), core::ByteText(memory), plan.spheres, c.specimen.particle_radius, c.specimen.diameter,
+                       c.Disc() ? c.specimen.thickness : c.specimen.length, core::ByteText(specimen),
+                       plan.steps / std::max(1, c.output.history_every), c.output.history_every, core::ByteText(plan.bytes - specimen)),
            history ? "fewer history rows (a larger output.history_every) or fewer steps"
                    : "a specimen of fewer spheres (a larger particle_radius or a smaller specimen)");
   }
@@ -201,6 +199,14 @@ void CheckCost(const SceneConfig& c, const ScenePlan& plan, const CostLimits& li
                             plan.steps),
            fmt::format("at most {} of CPU, or --allow-long to run it anyway", Seconds(limits.max_cpu_seconds)));
   }
+}
+
+ScenePlan CheckedPlan(const SceneConfig& c, const CostLimits& limits, int runs) {
+  ScenePlan plan = PlanScene(c);
+  CheckLoading(c, plan);
+  plan.cpu_seconds *= runs;
+  CheckCost(c, plan, limits);
+  return plan;
 }
 
 }  // namespace rocklab::dem

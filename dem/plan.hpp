@@ -58,4 +58,7 @@ void CheckLoading(const SceneConfig& c, const ScenePlan& plan);
 // InputError naming the keys that drive the spheres, the steps or the time past the limits.
 void CheckCost(const SceneConfig& c, const ScenePlan& plan, const CostLimits& limits);
 
+// The plan of `runs` runs of the scene (their CPU summed), after CheckLoading and CheckCost.
+ScenePlan CheckedPlan(const SceneConfig& c, const CostLimits& limits, int runs = 1);
+
 }  // namespace rocklab::dem

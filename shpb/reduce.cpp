@@ -160,31 +160,6 @@ void CheckPolarityAndOrder(const Context& c, const Baseline& incident, std::size
   }
 }
 
-// Why no compressive incident pulse was found, where the record tells: a pulse of the other sign
-// (reversed polarity), or a compressive pulse on the transmitted channel only (swapped columns).
-[[noreturn]] void NoIncidentPulse(const Context& c, const Baseline& rough, std::size_t baseline_count, const DetectOptions& detect,
-                                  const std::string& reason) {
-  const BarRecord& record = c.record;
-  const std::size_t n = record.size();
-  std::string ignored;
-  std::vector<double> flipped = Minus(record.incident, rough.level);
-  for (double& v : flipped) v = -v;
-  if (DetectPulse(flipped, 0, n, rough.noise, detect, ignored)) {
-    c.Bad("no compressive incident pulse: the incident channel's first pulse is tensile, so the polarity is reversed",
-          fmt::format("signals.compression_positive = {} (the file's compression has the other sign)",
-                      c.config.signals.compression_positive ? "false" : "true"),
-          "signals.compression_positive");
-  }
-  const Baseline tr = MeasureBaseline(record.transmitted, baseline_count);
-  if (DetectPulse(Minus(record.transmitted, tr.level), 0, n, tr.noise, detect, ignored)) {
-    c.Bad(fmt::format("no incident pulse on the column '{}', but a compressive pulse on '{}': the columns look swapped",
-                      c.config.signals.incident_column, c.config.signals.transmitted_column),
-          "signals.incident_column and signals.transmitted_column the other way round", "signals.incident_column");
-  }
-  c.Bad("no incident pulse found: " + reason,
-        "a compressive incident pulse (check signals.compression_positive, the columns and the units)");
-}
-
 // The loading branch [a, ip]: the stress at or above half its peak up to the peak. Its mean
 // strain rate is the rate rock labs report; its mean F1/F2 says whether the specimen was in
 // equilibrium while it was loaded (a warning when not).
@@ -350,7 +325,10 @@ ReduceResult Reduce(const ShpbConfig& config, const BarRecord& record) {
   CheckPolarityAndOrder(ctx, rough, baseline_count);
   std::string reason;
   std::optional<Pulse> pulse = DetectPulse(Minus(record.incident, rough.level), 0, n, rough.noise, detect, reason);
-  if (!pulse && !config.windows.incident) NoIncidentPulse(ctx, rough, baseline_count, detect, reason);
+  if (!pulse && !config.windows.incident) {
+    ctx.Bad("no incident pulse found: " + reason,
+            "a compressive incident pulse (check signals.compression_positive, the columns and the units)");
+  }
   std::size_t begin = pulse ? pulse->begin : 0;
   if (config.windows.incident) begin = ctx.Index((*config.windows.incident)[0]);
   std::size_t pre = analysis.baseline_duration > 0 ? baseline_count

@@ -7,7 +7,6 @@
 // preset takes fewer). The unmutated input of each format runs first and must end in 0.
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -168,11 +167,8 @@ void Fuzz(const testing::TempDir& dir, const std::string& name, const std::strin
     }
     Write(file, text);
     std::string message;
-    const auto t0 = std::chrono::steady_clock::now();
     const int code = ExitCodeOf([&] { run(file); }, message);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     ++codes[code];
-    if (std::getenv("ROCKLAB_FUZZ_VERBOSE") != nullptr) std::cout << name << " " << k << ": " << code << " in " << seconds << " s: " << message << '\n';
     if (k < 0) {
       ASSERT_EQ(code, 0) << name << " as made: " << message;
       continue;
@@ -320,11 +316,9 @@ TEST(Fuzz, DemScene) {
   testing::TempDir dir;
   Fuzz(dir, "scene.toml", kScene, [](const std::filesystem::path& f) {
     const auto c = core::LoadConfig<dem::SceneConfig>(f);
-    const dem::ScenePlan plan = dem::PlanScene(c);
-    dem::CheckLoading(c, plan);
     dem::CostLimits limits;
     limits.max_cpu_seconds = 0.5;  // the fuzz's budget: a dearer valid scene is refused as `rocklab dem run` refuses a long one
-    dem::CheckCost(c, plan, limits);
+    dem::CheckedPlan(c, limits);
     core::NullProgress progress;
     dem::RunScene(c, progress);
   }, 8);
