@@ -5,7 +5,10 @@ add_library(rocklab_dem
   grains.cpp
   neighbours.cpp
   packing.cpp
-  parallel_bond.cpp
+  bond/bond.cpp
+  bond/flat_joint.cpp
+  bond/parallel_bond.cpp
+  bond/registry.cpp
   particles.cpp
   plan.cpp
   scene.cpp

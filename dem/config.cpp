@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "dem/bond/flat_joint.hpp"
+
 namespace rocklab::dem {
 
 void SceneOptions::Describe(core::Schema<SceneOptions>& s) {
@@ -32,12 +34,26 @@ void ContactOptions::Describe(core::Schema<ContactOptions>& s) {
 }
 
 void BondOptions::Describe(core::Schema<BondOptions>& s) {
+  std::vector<std::string> laws;
+  for (const BondLawEntry& law : BondLaws()) laws.emplace_back(law.name);
+  s.Field("model", &BondOptions::model, "the bond law: parallel (a cement cylinder) or flat_joint (a faceted interface, [flat_joint])")
+      .OneOf(laws);
   s.Field("normal_stiffness", &BondOptions::normal_stiffness, "bond normal stiffness per area").Unit("Pa/m").Required().Min(0);
   s.Field("shear_stiffness", &BondOptions::shear_stiffness, "bond shear stiffness per area").Unit("Pa/m").Required().Min(0);
   s.Field("tensile_strength", &BondOptions::tensile_strength, "bond tensile strength sigma_c").Unit("Pa").Required().Min(0);
   s.Field("shear_strength", &BondOptions::shear_strength, "bond shear strength tau_c").Unit("Pa").Required().Min(0);
   s.Field("radius_multiplier", &BondOptions::radius_multiplier, "bond radius over the smaller particle radius").Above(0);
   s.Field("interlocking_range", &BondOptions::interlocking_range, "largest gap bonded, over the smaller radius").Min(0);
+}
+
+void FlatJointOptions::Describe(core::Schema<FlatJointOptions>& s) {
+  s.Field("radial_elements", &FlatJointOptions::radial_elements, "rings the joint's disc is cut into").Min(1).Max(8);
+  s.Field("angular_elements", &FlatJointOptions::angular_elements, "sectors of each ring (>= 3: a joint resists bending about any axis)")
+      .Min(3).Max(32);
+  s.Field("friction_angle", &FlatJointOptions::friction_angle, "bonded elements: shear strength cohesion + sigma tan(angle)")
+      .Unit("deg").Min(0).Below(90);
+  s.Field("residual_friction", &FlatJointOptions::residual_friction, "friction coefficient of unbonded elements").Min(0);
+  s.Field("slit_fraction", &FlatJointOptions::slit_fraction, "share of the elements installed unbonded").Min(0).Below(1);
 }
 
 void GrainOptions::Describe(core::Schema<GrainOptions>& s) {
@@ -93,7 +109,8 @@ void SceneConfig::Describe(core::Schema<SceneConfig>& s) {
   s.Table("scene", &SceneConfig::scene, "the test", true);
   s.Table("specimen", &SceneConfig::specimen, "geometry and packing", true);
   s.Table("contact", &SceneConfig::contact, "particle contacts", true);
-  s.Table("bond", &SceneConfig::bond, "parallel bonds", true);
+  s.Table("bond", &SceneConfig::bond, "the bonds: their law, stiffnesses and strengths (flat joint: tau_c is the cohesion)", true);
+  s.Table("flat_joint", &SceneConfig::flat_joint, "bond.model = flat_joint: the joint's elements and their friction");
   s.Table("grains", &SceneConfig::grains, "heterogeneous rock: grains and cement");
   s.Table("weibull", &SceneConfig::weibull, "Weibull laws of the grains' mean bond properties");
   s.Table("loading", &SceneConfig::loading, "platens and stop rule (bdt, uct: their speed)");
@@ -165,6 +182,12 @@ void SceneConfig::Validate(core::TableChecker& check) const {
                    "0 < r_min <= r_max on each axis");
       }
     }
+  }
+  if (flat_joint.radial_elements * flat_joint.angular_elements > FlatJointLaw::kMaxElements) {
+    check.Fail("flat_joint.angular_elements",
+               fmt::format("{} rings of {} sectors: {} elements", flat_joint.radial_elements, flat_joint.angular_elements,
+                           flat_joint.radial_elements * flat_joint.angular_elements),
+               fmt::format("at most {} elements a joint", FlatJointLaw::kMaxElements));
   }
   if (specimen.diameter < 4 * r) {
     check.Fail("specimen", fmt::format("specimen.diameter = {} m holds fewer than 2 particles across", specimen.diameter),

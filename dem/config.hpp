@@ -51,7 +51,18 @@ struct BondOptions {
   double shear_strength = 0.0;     // Pa
   double radius_multiplier = 1.0;
   double interlocking_range = 0.01;  // gap / smaller radius at which pairs are bonded
+  std::string model = "parallel";    // a law of the registry (dem/bond/law.hpp)
   static void Describe(core::Schema<BondOptions>& s);
+};
+
+// The flat joint's keys (dem/bond/flat_joint.hpp): its elements and their friction.
+struct FlatJointOptions {
+  int radial_elements = 1;
+  int angular_elements = 4;
+  double friction_angle = 0.0;     // deg, phi_b of the bonded elements
+  double residual_friction = 0.5;  // mu of the unbonded ones
+  double slit_fraction = 0.0;      // elements installed unbonded
+  static void Describe(core::Schema<FlatJointOptions>& s);
 };
 
 // The thesis' heterogeneous rock (dem/grains.hpp): grains drawn as random ellipsoids, their
@@ -115,6 +126,7 @@ struct SceneConfig {
   SpecimenOptions specimen;
   ContactOptions contact;
   BondOptions bond;
+  FlatJointOptions flat_joint;
   GrainOptions grains;
   WeibullTables weibull;
   LoadingOptions loading;

@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include <fmt/format.h>
+#include <omp.h>
 
 #include "core/error.hpp"
 
@@ -83,7 +84,8 @@ std::vector<Bond> PairOrder(std::vector<Bond> bonds, std::size_t particles) {
 
 Engine::Engine(Particles particles, std::vector<Bond> bonds, const ContactProperties& contact, const EngineOptions& options)
     : p_(std::move(particles)),
-      bonds_(PairOrder(std::move(bonds), p_.size()), p_.mass),
+      law_(MakeBondLaw(PairOrder(std::move(bonds), p_.size()), p_, options.bond_law)),
+      bonds_(law_->view()),
       contact_props_(contact),
       o_(options),
       neighbours_(options.skin > 0 ? options.skin : 0.1 * SmallestRadius(p_)) {
@@ -136,11 +138,7 @@ Engine::Engine(Particles particles, std::vector<Bond> bonds, const ContactProper
     lo = {std::min(lo.x, x.x), std::min(lo.y, x.y), std::min(lo.z, x.z)};
     hi = {std::max(hi.x, x.x), std::max(hi.y, x.y), std::max(hi.z, x.z)};
   }
-  double stiffest = std::max(contact_props_.normal_stiffness, contact_props_.shear_stiffness);
-  for (std::size_t b = 0; b < bonds_.count; ++b) {
-    const double area = std::numbers::pi * double(bonds_.radius[b]) * bonds_.radius[b];
-    stiffest = std::max(stiffest, std::max(double(bonds_.kn[b]), double(bonds_.ks[b])) * area);
-  }
+  const double stiffest = std::max({contact_props_.normal_stiffness, contact_props_.shear_stiffness, law_->Stiffest()});
   const double reach = std::max({std::abs(lo.x), std::abs(lo.y), std::abs(lo.z), std::abs(hi.x), std::abs(hi.y), std::abs(hi.z)});
   const double ulps = p_.size() > 0 ? 16 * std::numeric_limits<double>::epsilon() * reach : 0.0;
   round_off_ = static_cast<double>(bonds_.count + contacts_.size() + p_.size()) * stiffest * ulps * ulps;
@@ -153,17 +151,10 @@ double Engine::CriticalTimeStep() const {
   // and at least one per particle (a particle alone can still hit another).
   std::vector<int> pairs(n, 0);
   for (std::size_t k = 0; k < bonds_.count; ++k) {
-    const Bond b = bonds_.Get(k);
-    ++pairs[b.i];
-    ++pairs[b.j];
-    if (b.broken != BreakMode::kNone) continue;
-    const double kt = std::max(b.kn, b.ks) * b.Area();
-    const double kr = std::max(b.kn * b.Inertia(), b.ks * b.Polar());
-    for (const std::uint32_t q : {b.i, b.j}) {
-      k_t[q] += kt;
-      k_r[q] += kr + b.ks * b.Area() * p_.radius[q] * p_.radius[q];
-    }
+    ++pairs[bonds_.i[k]];
+    ++pairs[bonds_.j[k]];
   }
+  law_->AddStiffness(p_.radius.data(), k_t, k_r);
   if (o_.contacts) {
     for (const Contact& c : contacts_) {
       ++pairs[c.i];
@@ -233,34 +224,31 @@ void Engine::Step() {
                                        "particles that interact, or a time step set explicitly"});
   }
   RefreshContacts();
-  const auto blocks = static_cast<std::ptrdiff_t>(bonds_.padded() / kLanes);
+  const std::size_t blocks = bonds_.padded / kLanes;
   const auto nb = static_cast<std::ptrdiff_t>(bonds_.count);
   const auto nc = static_cast<std::ptrdiff_t>(contacts_.size());
   const auto np = static_cast<std::ptrdiff_t>(p_.size());
   double strain = 0, friction = 0, damping = 0;
-  double bond_strain = 0, bond_friction = 0, bond_damping = 0;
-  std::size_t broke = 0;
+  BondWork bond_work;
+  const BondStep bond_step{p_.position.data(), p_.velocity.data(), p_.angular_velocity.data(), p_.radius.data(),
+                           contact_props_,     o_.contacts,         dt};
   const bool use_contacts = o_.contacts;
   // Threads only where there is work for them (a fork costs microseconds).
   const bool parallel = nb + nc + np > kParallelWork;
 #pragma omp parallel if (parallel)
   {
-    // Each pair advances its own record...
-    // (their energies summed in the lanes, across lanes once a thread is done).
-    PairWorkT<Lanes> lanes;
-#pragma omp for schedule(static) reduction(+ : broke) nowait
-    for (std::ptrdiff_t blk = 0; blk < blocks; ++blk) {
-      const std::size_t q = static_cast<std::size_t>(blk) * kLanes;
-      if (q + kPrefetchBonds < bonds_.padded()) bonds_.Prefetch(q + kPrefetchBonds);
-      broke += static_cast<std::size_t>(UpdateBondBlock(bonds_, q, p_.position.data(),
-                                                        p_.velocity.data(), p_.angular_velocity.data(), p_.radius.data(),
-                                                        contact_props_, use_contacts, dt, lanes));
-    }
+    // Each pair advances its own record: the bonds in one call of their law per thread (its
+    // share of the blocks, as a static schedule gives them)...
+    const auto threads = static_cast<std::size_t>(omp_get_num_threads()), me = static_cast<std::size_t>(omp_get_thread_num());
+    BondWork mine;
+    law_->Advance(bond_step, blocks * me / threads, blocks * (me + 1) / threads, mine);
 #pragma omp critical(rocklab_dem_bond_work)
     {
-      bond_strain += Sum(lanes.strain);
-      bond_friction += Sum(lanes.friction);
-      bond_damping += Sum(lanes.damping);
+      bond_work.strain += mine.strain;
+      bond_work.friction += mine.friction;
+      bond_work.damping += mine.damping;
+      bond_work.broken += mine.broken;
+      bond_work.broke += mine.broke;
     }
 #pragma omp for schedule(static) reduction(+ : strain, friction, damping)
     for (std::ptrdiff_t q = 0; q < nc; ++q) {
@@ -297,27 +285,29 @@ void Engine::Step() {
     }
   }
   // Breaks of this step, in bond order.
-  for (std::size_t q = 0; broke > 0 && q < bonds_.count; ++q) {
-    if (bonds_.Mode(q) == BreakMode::kNone || (bonds_.state[q] & BondStore::kReported)) continue;
-    const Bond b = bonds_.Get(q);
+  energy_.broken += bond_work.broken;
+  for (std::size_t q = 0, broke = bond_work.broke; broke > 0 && q < bonds_.count; ++q) {
+    if (bonds_.Mode(q) == BreakMode::kNone || bonds_.Reported(q)) continue;
     --broke;
-    const Vec3 d = p_.position[b.j] - p_.position[b.i];
+    const std::uint32_t i = bonds_.i[q], j = bonds_.j[q];
+    const Vec3 d = p_.position[j] - p_.position[i];
     const Vec3 n = (1.0 / Norm(d)) * d;
+    const BrokenBond report = law_->Break(q, n);
     BreakEvent e;
     e.time = time_;
-    e.mode = b.broken;
-    e.position = 0.5 * (p_.position[b.i] + p_.position[b.j]);
+    e.mode = bonds_.Mode(q);
+    e.position = 0.5 * (p_.position[i] + p_.position[j]);
     e.normal = n;
-    e.stress = b.broken == BreakMode::kTension ? b.TensileStress(n) : b.ShearStress(n);
-    e.particle_i = b.i;
-    e.particle_j = b.j;
-    e.grain_i = p_.grain[b.i];
-    e.grain_j = p_.grain[b.j];
-    energy_.broken += b.Energy(n);
+    e.stress = report.stress;
+    e.particle_i = i;
+    e.particle_j = j;
+    e.grain_i = p_.grain[i];
+    e.grain_j = p_.grain[j];
+    energy_.broken += report.energy;
     breaks_.push_back(e);
-    bonds_.Retire(q);
+    law_->Retire(q);
   }
-  const double contact_energy = strain + bond_strain;
+  const double contact_energy = strain + bond_work.strain;
   // The walls, one after the other (a particle may touch two): each adds its loads after the
   // pairs', in wall order.
   WallSums wall_sums;
@@ -440,8 +430,8 @@ void Engine::Step() {
   energy_.friction += wall_sums.friction;
   energy_.damping += wall_sums.damping;
   energy_.boundary += wall_sums.work;
-  energy_.friction += friction + bond_friction;
-  energy_.damping += damping + bond_damping + damp_work;
+  energy_.friction += friction + bond_work.friction;
+  energy_.damping += damping + bond_work.damping + damp_work;
   energy_.boundary += boundary;
   // Energy growth: more stored than was there and was put in (checked every kEnergyEvery steps,
   // when the bonds' strain energy is summed).
@@ -463,26 +453,7 @@ void Engine::CheckEnergy() {
   }
 }
 
-double Engine::BondEnergy() const {
-  const auto blocks = static_cast<std::ptrdiff_t>(bonds_.padded() / kLanes);
-  double e = 0.0;
-#pragma omp parallel for if (bonds_.count > 4096) schedule(static) reduction(+ : e)
-  for (std::ptrdiff_t blk = 0; blk < blocks; ++blk) {
-    const std::size_t q = static_cast<std::size_t>(blk) * kLanes;
-    if (q + kPrefetchBonds < bonds_.padded()) bonds_.Prefetch(q + kPrefetchBonds);
-    using Bits = stdx::rebind_simd_t<std::int32_t, Lanes>;
-    const Bits bits = stdx::static_simd_cast<Bits>(stdx::rebind_simd_t<std::uint8_t, Lanes>(&bonds_.state[q], stdx::element_aligned));
-    const LaneMask intact = stdx::static_simd_cast<Lanes>(bits & BondStore::kModeBits) == 0;
-    if (stdx::none_of(intact)) continue;
-    const Vec3T<Lanes> d = GatherLanes(p_.position.data(), &bonds_.j[q]) - GatherLanes(p_.position.data(), &bonds_.i[q]);
-    const auto at = [q](const std::vector<double>& a) { return Lanes(&a[q], stdx::element_aligned); };
-    const Vec3T<Lanes> force{at(bonds_.fx), at(bonds_.fy), at(bonds_.fz)}, couple{at(bonds_.cx), at(bonds_.cy), at(bonds_.cz)};
-    const Lanes held = BondStrainEnergy<Lanes>(force, couple, LoadLanes(&bonds_.kn[q]), LoadLanes(&bonds_.ks[q]),
-                                               LoadLanes(&bonds_.radius[q]), (1.0 / Sqrt(Dot(d, d))) * d);
-    e += Sum(Select(intact, held, Lanes(0)));
-  }
-  return e;
-}
+double Engine::BondEnergy() const { return law_->Energy(p_.position.data()); }
 
 const Energies& Engine::energies() {
   energy_.bond = BondEnergy();
@@ -615,7 +586,7 @@ std::size_t Engine::touching_pairs() const {
     return static_cast<std::size_t>(std::count_if(v.begin(), v.end(), [](const auto& c) { return c.touching; }));
   };
   std::size_t bonded = 0;
-  for (std::size_t b = 0; b < bonds_.count; ++b) bonded += (bonds_.state[b] & BondStore::kTouching) ? 1 : 0;
+  for (std::size_t b = 0; b < bonds_.count; ++b) bonded += bonds_.Touching(b) ? 1 : 0;
   return touching(contacts_) + bonded;
 }
 
@@ -664,7 +635,7 @@ std::size_t Engine::MemoryBytes() const {
   const auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   return bytes(p_.position) + bytes(p_.velocity) + bytes(p_.angular_velocity) + bytes(p_.force) + bytes(p_.moment) +
          bytes(p_.external) + bytes(p_.radius) + bytes(p_.mass) + bytes(p_.inertia) + bytes(p_.grain) + bytes(p_.flags) +
-         bonds_.MemoryBytes() + bytes(contacts_) + bytes(bond_first_) + bytes(bond_j_start_) + bytes(bond_ends_) + bytes(contact_start_) +
+         law_->MemoryBytes() + bytes(contacts_) + bytes(bond_first_) + bytes(bond_j_start_) + bytes(bond_ends_) + bytes(contact_start_) +
          bytes(contact_ends_) + neighbours_.MemoryBytes();
 }
 

@@ -1,9 +1,9 @@
-// The bonded-particle DEM engine: rigid spheres (4.1), (4.3) under parallel bonds (4.4)-(4.6)
-// and linear spring-dashpot contacts, local non-viscous damping, explicit central differences.
+// The bonded-particle DEM engine: rigid spheres (4.1), (4.3) under a bond law of the registry
+// (dem/bond/law.hpp: parallel bonds (4.4)-(4.6) or flat joints) and linear spring-dashpot contacts, local non-viscous damping, explicit central differences.
 //
 // Per step: every pair (bond, or candidate contact) advances its own record from its two
-// particles' motion and stores its load and moment, each pair on any thread (bonds kLanes at a
-// time, in blocks fixed by their index); then every particle sums the loads of its pairs in a
+// particles' motion and stores its load and moment, each pair on any thread (the bond law is
+// called once per thread with its share of the blocks of kLanes bonds); then every particle sums the loads of its pairs in a
 // fixed order (pair order, as i and then as j), so a run gives the same result on any number of
 // threads. A bonded pair's contact is computed with its bond, in the same pass. Then every free
 // particle is integrated,
@@ -16,11 +16,12 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "dem/contact.hpp"
 #include "dem/neighbours.hpp"
-#include "dem/parallel_bond.hpp"
+#include "dem/bond/law.hpp"
 #include "dem/particles.hpp"
 
 namespace rocklab::dem {
@@ -33,6 +34,7 @@ struct EngineOptions {
   // false: no energy-growth check (radius expansion puts in energy that no boundary books);
   // non-finite states are still caught.
   bool check_energy = true;
+  BondLawChoice bond_law;       // the bonds' law and its settings
 };
 
 // A rigid platen: a plane, or a concave cylindrical surface (a curved jaw, or a container's
@@ -98,8 +100,9 @@ class Engine {
   const Particles& particles() const { return p_; }
   std::size_t bond_count() const { return bonds_.count; }
   // Bond k as a record (bonds in pair order, i < j).
-  Bond bond(std::size_t k) const { return bonds_.Get(k); }
+  Bond bond(std::size_t k) const { return law_->Get(k); }
   BreakMode bond_mode(std::size_t k) const { return bonds_.Mode(k); }
+  const BondLaw& bond_law() const { return *law_; }
   // The energy book at the present step (sums the bonds' strain energy).
   const Energies& energies();
   // Strain energy held by the intact bonds, J.
@@ -127,16 +130,13 @@ class Engine {
   void RefreshWall(WallState& ws, bool rebuilt);
   void WallContacts(WallState& ws, double dt, WallSums& sums);
   static constexpr std::uint64_t kEnergyEvery = 64;  // steps between energy-growth checks
-  // How far ahead of its update a block of bonds is prefetched: the bond arrays stream from
-  // memory at 50,000 spheres, and 18 streams are more than the hardware prefetcher follows
-  // (docs/benchmarks.md: 64 to 512 bonds ahead all gave +15-25 %).
-  static constexpr std::size_t kPrefetchBonds = 256;
   // Pairs plus particles below which a step runs on one thread (a fork and its barriers cost
   // microseconds).
   static constexpr std::ptrdiff_t kParallelWork = 4096;
 
   Particles p_;
-  BondStore bonds_;
+  std::unique_ptr<BondLaw> law_;
+  BondView bonds_;  // the law's pairs, states and loads
   ContactProperties contact_props_;
   EngineOptions o_;
   NeighbourList neighbours_;

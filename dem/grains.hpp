@@ -28,7 +28,7 @@
 #include <vector>
 
 #include "core/rng.hpp"
-#include "dem/parallel_bond.hpp"
+#include "dem/bond/bond.hpp"
 #include "dem/particles.hpp"
 #include "dem/vec3.hpp"
 

@@ -26,7 +26,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "dem/parallel_bond.hpp"
+#include "dem/bond/bond.hpp"
 #include "dem/particles.hpp"
 
 namespace rocklab::dem {

@@ -176,6 +176,15 @@ GrainSettings GrainSettingsOf(const SceneConfig& c) {
   return s;
 }
 
+BondLawChoice BondLawOf(const SceneConfig& c) {
+  BondLawChoice law;
+  law.model = c.bond.model;
+  const FlatJointOptions& fj = c.flat_joint;
+  law.flat_joint = {fj.radial_elements, fj.angular_elements, fj.friction_angle * std::numbers::pi / 180.0, fj.residual_friction,
+                    fj.slit_fraction, c.specimen.seed};
+  return law;
+}
+
 Specimen BuildSpecimen(const SceneConfig& c) {
   const bool disc = c.Disc();
   const SpecimenOptions& s = c.specimen;
@@ -240,6 +249,7 @@ SceneResult RunScene(const SceneConfig& c, core::Progress& progress, const Scene
   EngineOptions eo;
   eo.local_damping = c.contact.damping;
   eo.safety_factor = c.time.safety_factor;
+  eo.bond_law = BondLawOf(c);
   r.particles = particles.size();
   r.bonds = bonds.size();
   r.contact_number = particles.size() > 0 ? 2.0 * static_cast<double>(bonds.size()) / static_cast<double>(particles.size()) : 0;

@@ -56,6 +56,10 @@ struct Specimen {
 
 Specimen BuildSpecimen(const SceneConfig& config);
 
+// The scene's bond law ([bond] model) and its settings ([flat_joint]; the slits drawn from the
+// specimen's seed).
+BondLawChoice BondLawOf(const SceneConfig& config);
+
 // The [weibull.*] laws with their scales resolved (0: the [bond] value).
 GrainLaws GrainLawsOf(const SceneConfig& config);
 GrainSettings GrainSettingsOf(const SceneConfig& config);

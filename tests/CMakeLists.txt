@@ -199,6 +199,7 @@ gtest_discover_tests(calibrate_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60
 add_executable(dem_tests
   dem/bars_test.cpp
   dem/bond_test.cpp
+  dem/flat_joint_test.cpp
   dem/packing_test.cpp
   dem/extremes_test.cpp
   dem/grains_test.cpp

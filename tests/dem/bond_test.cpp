@@ -1,5 +1,5 @@
 // The parallel bond and the engine against analytic answers (issue 5).
-#include "dem/parallel_bond.hpp"
+#include "dem/bond/parallel_bond.hpp"
 
 #include <gtest/gtest.h>
 #include <omp.h>
