@@ -149,6 +149,9 @@ void RunDem(const ConfigArgs& args, const AppContext& context) {
                             {"crack_damage_time_s", optional(r.crack_damage_time)},
                             {"crack_origin_m", r.crack_origin ? nlohmann::json::array({r.crack_origin->x, r.crack_origin->y, r.crack_origin->z})
                                                               : nlohmann::json(nullptr)},
+                            {"crack_start_y_over_R", optional(r.crack_start)},
+                            {"valid_tensile_test", config.Disc() ? nlohmann::json(r.valid_split) : nlohmann::json(nullptr)},
+                            {"warnings", r.warnings},
                             {"youngs_modulus_Pa", optional(r.youngs_modulus)},
                             {"poisson_ratio", optional(r.poisson_ratio)},
                             {"porosity", r.porosity},
@@ -174,6 +177,7 @@ void RunDem(const ConfigArgs& args, const AppContext& context) {
                                                                                         : "max_strain"}};
   core::WriteSummary(out, "dem run", results, core::ConfigToJson(config));
   out.Commit();
+  for (const auto& warning : r.warnings) std::cerr << "rocklab: warning: " << warning << '\n';
   if (!context.quiet) {
     for (const auto& note : r.notes) std::cerr << "rocklab: note: " << note << '\n';
     std::cout << fmt::format("{} particles, {} bonds, {} steps of {:.3g} s: peak stress {:.4g} MPa at strain {:.3g}; "
@@ -381,7 +385,7 @@ void RunStudyCommand(const ConfigArgs& args, int realisations, int threads, cons
   constexpr std::size_t kColumns = std::size(names);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   std::vector<std::vector<double>> col(kColumns, std::vector<double>(runs.size(), nan));
-  std::vector<double> peaks, damages, ratios, tortuosity, cement_share;
+  std::vector<double> peaks, damages, ratios, tortuosity, cement_share, valid_peaks;
   std::map<std::string, int> starts{{"contact", 0}, {"between", 0}, {"centre", 0}, {"none", 0}};
   nlohmann::json failed = nlohmann::json::array();
   std::size_t tension_total = 0, shear_total = 0;
@@ -402,6 +406,7 @@ void RunStudyCommand(const ConfigArgs& args, int realisations, int threads, cons
     shear_total += shear;
     col[3][k] = s.peak_stress;
     peaks.push_back(s.peak_stress);
+    if (disc && s.valid_split) valid_peaks.push_back(s.peak_stress);
     if (s.crack_damage_stress) {
       col[4][k] = *s.crack_damage_stress;
       col[5][k] = *s.crack_damage_stress / s.peak_stress;
@@ -460,6 +465,8 @@ void RunStudyCommand(const ConfigArgs& args, int realisations, int threads, cons
                             {"crack_damage_weibull", Fit(damages, "crack-damage stresses", notes)},
                             {"crack_damage_over_peak", Stats(ratios)},
                             {"crack_start_fraction", disc ? start_fraction : nlohmann::json(nullptr)},
+                            {"valid_tensile_tests", disc ? nlohmann::json(valid_peaks.size()) : nlohmann::json(nullptr)},
+                            {"peak_stress_valid_Pa", disc ? Stats(valid_peaks) : nlohmann::json(nullptr)},
                             {"tortuosity", Stats(tortuosity)},
                             {"broken_cement_fraction", Stats(cement_share)},
                             {"broken_bonds_tension", tension_total},
@@ -469,6 +476,11 @@ void RunStudyCommand(const ConfigArgs& args, int realisations, int threads, cons
   if (peaks.size() >= 3) WriteWeibullPlot(peaks, peak_fit, out.File("weibull.png"));
   core::WriteSummary(out, "dem study", results, core::ConfigToJson(config));
   out.Commit();
+  if (disc && valid_peaks.size() < peaks.size()) {
+    std::cerr << fmt::format("rocklab: warning: {} of {} realisations are no valid Brazilian test (their first macro crack did not "
+                             "start in the central third); peak_stress_valid_Pa holds the valid ones\n",
+                             peaks.size() - valid_peaks.size(), peaks.size());
+  }
   if (!context.quiet) {
     const nlohmann::json& ps = results["peak_stress_Pa"];
     std::cout << fmt::format("{} of {} realisations ran: peak stress {:.4g} +- {:.3g} MPa", peaks.size(), runs.size(),

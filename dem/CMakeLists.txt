@@ -9,6 +9,7 @@ add_library(rocklab_dem
   bond/flat_joint.cpp
   bond/parallel_bond.cpp
   bond/registry.cpp
+  contact/registry.cpp
   particles.cpp
   plan.cpp
   scene.cpp

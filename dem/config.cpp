@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "dem/bond/flat_joint.hpp"
+#include "dem/contact.hpp"
 
 namespace rocklab::dem {
 
@@ -26,11 +27,16 @@ void SpecimenOptions::Describe(core::Schema<SpecimenOptions>& s) {
 }
 
 void ContactOptions::Describe(core::Schema<ContactOptions>& s) {
-  s.Field("normal_stiffness", &ContactOptions::normal_stiffness, "contact normal stiffness").Unit("N/m").Required().Above(0);
-  s.Field("stiffness_ratio", &ContactOptions::stiffness_ratio, "normal over shear stiffness").Above(0);
+  s.Field("model", &ContactOptions::model, "the contact law: linear (springs of set stiffness) or hertz_mindlin (elastic spheres)")
+      .OneOf(ContactLawNames());
+  s.Field("normal_stiffness", &ContactOptions::normal_stiffness, "linear: contact normal stiffness (required)").Unit("N/m").Min(0);
+  s.Field("stiffness_ratio", &ContactOptions::stiffness_ratio, "linear: normal over shear stiffness").Above(0);
+  s.Field("youngs_modulus", &ContactOptions::youngs_modulus, "hertz_mindlin: Young's modulus of the grains (required)").Unit("Pa").Min(0);
+  s.Field("poisson_ratio", &ContactOptions::poisson_ratio, "hertz_mindlin: Poisson's ratio of the grains").Min(0).Below(0.5);
+  s.Field("restitution", &ContactOptions::restitution, "hertz_mindlin: normal coefficient of restitution (1: elastic)").Above(0).Max(1);
   s.Field("friction", &ContactOptions::friction, "contact friction coefficient").Min(0);
   s.Field("damping", &ContactOptions::damping, "local non-viscous damping alpha").Min(0).Below(1);
-  s.Field("viscous_damping", &ContactOptions::viscous_damping, "contact dashpots, fraction of critical").Min(0).Max(1);
+  s.Field("viscous_damping", &ContactOptions::viscous_damping, "linear: contact dashpots, fraction of critical").Min(0).Max(1);
 }
 
 void BondOptions::Describe(core::Schema<BondOptions>& s) {
@@ -131,6 +137,13 @@ void SceneConfig::Validate(core::TableChecker& check) const {
   }
   if (!Disc() && specimen.length < 2 * r) {
     check.Fail("specimen", "missing or too small specimen.length", "length >= 2 particle_radius for a cylinder");
+  }
+  if (contact.model == "linear" && !(contact.normal_stiffness > 0)) {
+    check.Fail("contact.normal_stiffness", "missing contact.normal_stiffness (the linear contact's spring)", "a stiffness > 0 N/m");
+  }
+  if (contact.model == "hertz_mindlin" && !(contact.youngs_modulus > 0)) {
+    check.Fail("contact.youngs_modulus", "missing contact.youngs_modulus (the Hertz-Mindlin contact's material)",
+               "the grains' Young's modulus > 0 Pa");
   }
   // Springs a thousand times apart or more: the soft one's force is swamped by the stiff one's
   // round-off as the pair rotates, and its strain energy (F^2 / 2 k A) with it.

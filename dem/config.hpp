@@ -41,6 +41,10 @@ struct ContactOptions {
   double friction = 0.5;
   double damping = 0.7;           // local (non-viscous) damping alpha
   double viscous_damping = 0.0;   // dashpot, fraction of critical
+  std::string model = "linear";   // a law of the registry (dem/contact.hpp)
+  double youngs_modulus = 0.0;    // Pa, hertz_mindlin: the particles' material
+  double poisson_ratio = 0.25;    // hertz_mindlin
+  double restitution = 1.0;       // hertz_mindlin: normal coefficient of restitution
   static void Describe(core::Schema<ContactOptions>& s);
 };
 

@@ -124,8 +124,11 @@ Engine::Engine(Particles particles, std::vector<Bond> bonds, const ContactProper
   }
   // Particles that overlap at the start hold the contact springs' energy.
   const auto overlap_energy = [this](std::uint32_t i, std::uint32_t j) {
-    const double overlap = p_.radius[i] + p_.radius[j] - Norm(p_.position[j] - p_.position[i]);
-    return overlap > 0 ? 0.5 * contact_props_.normal_stiffness * overlap * overlap : 0.0;
+    const double ri = p_.radius[i], rj = p_.radius[j], overlap = ri + rj - Norm(p_.position[j] - p_.position[i]);
+    if (!(overlap > 0)) return 0.0;
+    return WithContactLaw(contact_props_.model, [&]<class Law>(Law) {
+      return Law::Response(overlap, ri * rj / (ri + rj), 1.0, contact_props_).energy;
+    });
   };
   for (const Contact& c : contacts_) energy_.contact += overlap_energy(c.i, c.j);
   for (std::size_t b = 0; b < bonds_.count; ++b) energy_.contact += overlap_energy(bonds_.i[b], bonds_.j[b]);
@@ -161,13 +164,14 @@ double Engine::CriticalTimeStep() const {
       ++pairs[c.j];
     }
   }
-  const double kc = std::max(contact_props_.normal_stiffness, contact_props_.shear_stiffness);
   double dt = std::numeric_limits<double>::infinity();
   for (std::size_t q = 0; q < n; ++q) {
     if (p_.flags[q] & kFixed) continue;
+    const auto [kc, kcs] =
+        WithContactLaw(contact_props_.model, [&]<class Law>(Law) { return Law::StepStiffness(contact_props_, p_.radius[q]); });
     const double contacts = (o_.contacts ? std::max(1, pairs[q]) : 0) + static_cast<double>(walls_.size());
     const double kt = k_t[q] + contacts * kc;
-    const double kr = k_r[q] + contacts * contact_props_.shear_stiffness * p_.radius[q] * p_.radius[q];
+    const double kr = k_r[q] + contacts * kcs * p_.radius[q] * p_.radius[q];
     if (kt > 0) dt = std::min(dt, std::sqrt(p_.mass[q] / kt));
     if (kr > 0) dt = std::min(dt, std::sqrt(p_.inertia[q] / kr));
   }
@@ -250,15 +254,17 @@ void Engine::Step() {
       bond_work.broken += mine.broken;
       bond_work.broke += mine.broke;
     }
+    WithContactLaw(contact_props_.model, [&]<class Law>(Law) {
 #pragma omp for schedule(static) reduction(+ : strain, friction, damping)
-    for (std::ptrdiff_t q = 0; q < nc; ++q) {
-      Contact& c = contacts_[static_cast<std::size_t>(q)];
-      PairWork work;
-      UpdateContact(c, Kinematics(p_, c.i, c.j), contact_props_, dt, work);
-      strain += work.strain;
-      friction += work.friction;
-      damping += work.damping;
-    }
+      for (std::ptrdiff_t q = 0; q < nc; ++q) {
+        Contact& c = contacts_[static_cast<std::size_t>(q)];
+        PairWork work;
+        UpdateContact<Law>(c, Kinematics(p_, c.i, c.j), contact_props_, dt, work);
+        strain += work.strain;
+        friction += work.friction;
+        damping += work.damping;
+      }
+    });
     // ... then each particle sums its pairs' loads in pair order.
 #pragma omp for schedule(static)
     for (std::ptrdiff_t q = 0; q < np; ++q) {
@@ -322,7 +328,7 @@ void Engine::Step() {
     for (WallState& ws : walls_) {
       const Vec3 moved = ws.wall.point - ws.searched_at;
       RefreshWall(ws, stale || Dot(moved, moved) > limit);
-      WallContacts(ws, dt, wall_sums);
+      WithContactLaw(contact_props_.model, [&]<class Law>(Law) { WallContacts<Law>(ws, dt, wall_sums); });
     }
     walls_stale_ = false;
   }
@@ -527,6 +533,7 @@ void Engine::RefreshWall(WallState& ws, bool search) {
   ws.load.assign(ws.near.size(), Vec3{});
 }
 
+template <class Law>
 void Engine::WallContacts(WallState& ws, double dt, WallSums& sums) {
   const Wall& w = ws.wall;
   const auto count = static_cast<std::ptrdiff_t>(ws.near.size());
@@ -550,22 +557,20 @@ void Engine::WallContacts(WallState& ws, double dt, WallSums& sums) {
     const Vec3 vc = p_.velocity[k] + Cross(p_.angular_velocity[k], arm) - w.velocity;  // particle against wall
     const double vn = Dot(vc, n);
     const Vec3 vs = vc - vn * n;
-    const double m = p_.mass[k];
-    const double cn = 2 * contact_props_.damping_ratio * std::sqrt(m * contact_props_.normal_stiffness);
-    const double cs = 2 * contact_props_.damping_ratio * std::sqrt(m * contact_props_.shear_stiffness);
-    double fn = contact_props_.normal_stiffness * overlap - cn * vn;
-    if (fn < 0) fn = 0;
+    // The wall as a half-space of the particles' material: r* = r, m* = m.
+    const NormalResponseT<double> law = Law::Response(overlap, r, std::sqrt(p_.mass[k]), contact_props_);
+    const double cn = law.damped ? law.normal_damping : 0.0, cs = law.damped ? law.shear_damping : 0.0;
+    const double fn = std::max(0.0, law.force - cn * vn);
     fs -= Dot(fs, n) * n;
-    fs -= (contact_props_.shear_stiffness * dt) * vs;
+    fs -= (law.shear_stiffness * dt) * vs;
     const double limit = w.friction * fn, norm = Norm(fs);
     if (norm > limit) {
-      if (contact_props_.shear_stiffness > 0) friction += limit * (norm - limit) / contact_props_.shear_stiffness;
+      friction += limit * (norm - limit) * law.shear_compliance;
       fs = norm > 0 ? (limit / norm) * fs : Vec3{};
     }
     const Vec3 force = fn * n + fs - cs * vs;
-    damping += (cn * vn * vn + cs * Dot(vs, vs)) * dt;
-    energy += 0.5 * contact_props_.normal_stiffness * overlap * overlap +
-              (contact_props_.shear_stiffness > 0 ? 0.5 * Dot(fs, fs) / contact_props_.shear_stiffness : 0.0);
+    damping += ((law.force - fn) * vn + cs * Dot(vs, vs)) * dt;
+    energy += law.energy + 0.5 * Dot(fs, fs) * law.shear_compliance;
     work += Dot(force, w.velocity) * dt;
     ws.load[q] = force;
     p_.force[k] += force;

@@ -128,6 +128,7 @@ class Engine {
     double energy = 0, friction = 0, damping = 0, work = 0;
   };
   void RefreshWall(WallState& ws, bool rebuilt);
+  template <class Law>
   void WallContacts(WallState& ws, double dt, WallSums& sums);
   static constexpr std::uint64_t kEnergyEvery = 64;  // steps between energy-growth checks
   // Pairs plus particles below which a step runs on one thread (a fork and its barriers cost

@@ -8,6 +8,8 @@
 
 #include "core/error.hpp"
 #include "core/machine.hpp"
+#include "dem/contact.hpp"
+#include "dem/scene.hpp"
 
 namespace rocklab::dem {
 
@@ -48,7 +50,8 @@ double SphereCount(const SceneConfig& c, double r, bool one_layer) {
 double PairStiffness(const SceneConfig& c, double r) {
   const double lambda_r = c.bond.radius_multiplier * r;
   const double bond = std::max(c.bond.normal_stiffness, c.bond.shear_stiffness) * kPi * lambda_r * lambda_r;
-  const double contact = std::max(c.contact.normal_stiffness, c.contact.normal_stiffness / c.contact.stiffness_ratio);
+  const ContactProperties cp = ContactPropertiesOf(c);
+  const double contact = WithContactLaw(cp.model, [&]<class Law>(Law) { return Law::StepStiffness(cp, r).first; });
   return bond + contact;
 }
 

@@ -141,6 +141,21 @@ double JawApex(const Particles& p, double rj, double half_angle, double sign) {
   return apex;
 }
 
+// Where the disc's first macro crack started, and whether that makes its peak a tensile strength.
+void JudgeSplit(SceneResult& r, double radius) {
+  if (!r.crack_origin) {
+    r.warnings.push_back("not a valid Brazilian test: no macro crack formed, so the peak stress is no tensile strength");
+    return;
+  }
+  r.crack_start = std::abs(r.crack_origin->y) / radius;
+  r.valid_split = *r.crack_start <= kCentralThird;
+  if (!r.valid_split) {
+    r.warnings.push_back(fmt::format("not a valid Brazilian test: the first macro crack started at |y|/R = {:.2f}, {} (a tensile split "
+                                     "starts in the central third, |y|/R <= 1/3); the peak stress reads the crushing of the contacts",
+                                     *r.crack_start, *r.crack_start >= 2 * kCentralThird ? "under a jaw" : "between the centre and a jaw"));
+  }
+}
+
 }  // namespace
 
 std::vector<double> BondDamage(const Engine& engine) {
@@ -174,6 +189,16 @@ GrainSettings GrainSettingsOf(const SceneConfig& c) {
   s.spread = g.spread;
   s.cement_factor = g.cement_factor;
   return s;
+}
+
+ContactProperties ContactPropertiesOf(const SceneConfig& c) {
+  const ContactOptions& o = c.contact;
+  ContactProperties p{o.normal_stiffness, o.normal_stiffness / o.stiffness_ratio, o.friction, o.viscous_damping};
+  p.model = ContactModelIndex(o.model);
+  p.youngs_modulus = o.youngs_modulus;
+  p.poisson_ratio = o.poisson_ratio;
+  p.restitution = o.restitution;
+  return p;
 }
 
 BondLawChoice BondLawOf(const SceneConfig& c) {
@@ -244,8 +269,7 @@ SceneResult RunScene(const SceneConfig& c, core::Progress& progress, const Scene
   }
   const double gauge = disc ? s.diameter : s.length;
   const double area = disc ? std::numbers::pi * s.diameter * s.thickness / 2.0 : std::numbers::pi * s.diameter * s.diameter / 4.0;
-  ContactProperties cp{c.contact.normal_stiffness, c.contact.normal_stiffness / c.contact.stiffness_ratio, c.contact.friction,
-                       c.contact.viscous_damping};
+  const ContactProperties cp = ContactPropertiesOf(c);
   EngineOptions eo;
   eo.local_damping = c.contact.damping;
   eo.safety_factor = c.time.safety_factor;
@@ -390,6 +414,7 @@ SceneResult RunScene(const SceneConfig& c, core::Progress& progress, const Scene
     if (!r.crack_damage_stress) {
       r.notes.push_back(fmt::format("no cluster of broken bonds reached {:.3g} m (measure.crack_length x D): no crack-damage stress", macro));
     }
+    JudgeSplit(r, 0.5 * s.diameter);
   } else {
     try {
       const core::UctCurve u = core::AnalyseUctCurve(m_stress, m_axial, m_lateral, core::CurveWindows{});

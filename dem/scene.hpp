@@ -14,7 +14,10 @@
 //        contacts with them; the readings are the ones above from the true face forces, the clock
 //        the recorder's (the history's time is when the specimen is in that state, as the SHPB
 //        reduction's), and the gauges' record comes with the result.
-// F is the mean of the two platens' forces.
+// F is the mean of the two platens' forces. A disc's reading is a tensile strength only where its
+// first macro crack started in the central third of the loaded diameter (ISRM 1978, and the
+// validity criterion of Fairhurst 1964 and Hudson et al. 1972): a crack that starts under a jaw
+// or platen reads the crushing of the contact; the result says which it was.
 #pragma once
 
 #include <cstdint>
@@ -29,6 +32,9 @@
 #include "dem/grains.hpp"
 
 namespace rocklab::dem {
+
+// A valid Brazilian split starts at |y| / R at most this (the middle third of the diameter).
+inline constexpr double kCentralThird = 1.0 / 3.0;
 
 struct HistoryRow {
   double time = 0;          // s
@@ -56,6 +62,9 @@ struct Specimen {
 
 Specimen BuildSpecimen(const SceneConfig& config);
 
+// The scene's contact law ([contact] model) and its parameters.
+ContactProperties ContactPropertiesOf(const SceneConfig& config);
+
 // The scene's bond law ([bond] model) and its settings ([flat_joint]; the slits drawn from the
 // specimen's seed).
 BondLawChoice BondLawOf(const SceneConfig& config);
@@ -72,11 +81,16 @@ struct SceneResult {
   std::optional<double> crack_damage_stress;  // Pa
   std::optional<double> crack_damage_time;    // s
   std::optional<Vec3> crack_origin;           // m, bdt: the first break of the first macro crack
+  std::optional<double> crack_start;          // disc: |y| / R of crack_origin along the loading axis
+  // disc: a valid indirect tensile test, its first macro crack started in the central third of the
+  // loaded diameter (crack_start <= kCentralThird); else the peak is crushing at the contacts.
+  bool valid_split = false;
   std::optional<double> youngs_modulus;       // Pa, uct: tangent at 50 % of the peak
   std::optional<double> poisson_ratio;        // uct
   bool quasi_static = true;          // the loading adds at most kMaxStrainPerCrossing a wave crossing (dem/plan.hpp)
   double strain_per_wave_crossing = 0;  // the platens' strain while a stress wave crosses the specimen once
   std::vector<std::string> notes;
+  std::vector<std::string> warnings;  // readings the lab must not take as they stand
   std::size_t particles = 0, bonds = 0;
   std::size_t floaters_removed = 0;  // random packing: spheres left without a bond
   std::size_t grains = 0, grain_bonds = 0, cement_bonds = 0;  // with [grains]

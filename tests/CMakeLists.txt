@@ -200,6 +200,7 @@ add_executable(dem_tests
   dem/bars_test.cpp
   dem/bond_test.cpp
   dem/flat_joint_test.cpp
+  dem/hertz_mindlin_test.cpp
   dem/packing_test.cpp
   dem/extremes_test.cpp
   dem/grains_test.cpp

@@ -73,11 +73,13 @@ std::size_t BondStore::MemoryBytes() const {
 void ParallelBondLaw::Advance(const BondStep& step, std::size_t first, std::size_t last, BondWork& work) {
   PairWorkT<Lanes> lanes;
   int broke = 0;
-  for (std::size_t blk = first; blk < last; ++blk) {
-    const std::size_t q = blk * kLanes;
-    if (q + kPrefetchBonds < s_.padded()) s_.Prefetch(q + kPrefetchBonds);
-    broke += UpdateBondBlock(s_, q, step.x, step.v, step.w, step.radius, step.contact, step.contacts, step.dt, lanes);
-  }
+  WithContactLaw(step.contact.model, [&]<class Law>(Law) {
+    for (std::size_t blk = first; blk < last; ++blk) {
+      const std::size_t q = blk * kLanes;
+      if (q + kPrefetchBonds < s_.padded()) s_.Prefetch(q + kPrefetchBonds);
+      broke += UpdateBondBlock<Law>(s_, q, step.x, step.v, step.w, step.radius, step.contact, step.contacts, step.dt, lanes);
+    }
+  });
   work.strain += Sum(lanes.strain);
   work.friction += Sum(lanes.friction);
   work.damping += Sum(lanes.damping);

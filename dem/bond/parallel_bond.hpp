@@ -101,6 +101,7 @@ struct BondStore {
 // pairs' loads and moments on j and, in the step a bond breaks, its mode (its force and couple
 // then stay as they were at the break for the engine to read, and no longer act); returns how
 // many broke.
+template <class ContactLaw>
 [[gnu::always_inline]] inline int UpdateBondBlock(BondStore& s, std::size_t q, const Vec3* x, const Vec3* v, const Vec3* w,
                                                   const double* radius, const ContactProperties& contact,
                                                   bool contacts, double dt, PairWorkT<Lanes>& work) {
@@ -130,7 +131,7 @@ struct BondStore {
   const V overlap = k.ri + k.rj - f.dist;
   const LaneMask on = real && overlap > 0;
   V3 shear = load3(s.sx, s.sy, s.sz);
-  V3 load = ContactForce(shear, was, on, f, overlap, k, contact, dt, work);
+  V3 load = ContactForce<ContactLaw>(shear, was, on, f, overlap, k, contact, dt, work);
   store3(shear, s.sx, s.sy, s.sz);
 
   // The bond: split along the old plane, carried onto the new one (turned and projected, so
