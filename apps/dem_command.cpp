@@ -167,6 +167,7 @@ void RunDem(const ConfigArgs& args, const AppContext& context) {
                             {"broken_grain_bonds", r.grains > 0 ? tension + shear - cement : 0},
                             {"particles", r.particles},
                             {"bonds", r.bonds},
+                            {"slit_joints", r.slit_joints},
                             {"steps", r.steps},
                             {"time_step_s", r.time_step},
                             {"wall_time_s", wall},

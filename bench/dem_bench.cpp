@@ -1,5 +1,6 @@
 // DEM engine throughput: bond-steps and particle-steps per second for a bonded disc of about
-// 5,000, 20,000 and 50,000 spheres on one and two threads, with the memory per sphere.
+// 5,000, 20,000 and 50,000 spheres on one and two threads, with the memory per sphere; the same
+// disc under flat joints (FlatJointDiscSteps: element-steps per second and bytes per bond).
 // DiscSteps: an hcp lattice of equal spheres (D x T with T = D / 4), every neighbour pair within
 // 1 % of contact bonded (about 6 bonds per sphere), contacts on, the spheres given small random
 // velocities: the per-step work of a Brazilian test before cracking. RandomDiscSteps: the same
@@ -75,9 +76,11 @@ Disc MakeDisc(int spheres_across) {
 // Advances the disc 100 steps a run on `threads` threads (after 100 steps of warm-up: the engine
 // checks its energy book every step for its first 64 steps, then every 64th, and the first steps
 // warm the caches) and reports the rates and the memory per sphere.
-void Advance(benchmark::State& state, Particles particles, std::vector<Bond> bonds, const ContactProperties& c, int threads) {
+void Advance(benchmark::State& state, Particles particles, std::vector<Bond> bonds, const ContactProperties& c, int threads,
+             const BondLawChoice& law = {}) {
   EngineOptions o;
   o.local_damping = 0.7;
+  o.bond_law = law;
   omp_set_num_threads(threads);
   Engine e(std::move(particles), std::move(bonds), c, o);
   const int steps = 100;
@@ -91,6 +94,12 @@ void Advance(benchmark::State& state, Particles particles, std::vector<Bond> bon
   state.counters["particle_steps_per_s"] = benchmark::Counter(static_cast<double>(runs * e.particles().size()), benchmark::Counter::kIsRate);
   state.counters["bytes_per_sphere"] = static_cast<double>(e.MemoryBytes()) / static_cast<double>(e.particles().size());
   state.counters["contact_pairs_per_sphere"] = static_cast<double>(e.candidate_pairs()) / static_cast<double>(e.particles().size());
+  state.counters["bond_bytes"] = static_cast<double>(e.bond_law().MemoryBytes()) / static_cast<double>(e.bond_count());
+  if (law.model == "flat_joint") {
+    const double elements = static_cast<double>(law.flat_joint.radial_elements * law.flat_joint.angular_elements);
+    state.counters["element_steps_per_s"] =
+        benchmark::Counter(static_cast<double>(runs) * static_cast<double>(e.bond_count()) * elements, benchmark::Counter::kIsRate);
+  }
 }
 
 void BM_DiscSteps(benchmark::State& state) {
@@ -100,6 +109,21 @@ void BM_DiscSteps(benchmark::State& state) {
 }
 BENCHMARK(BM_DiscSteps)->Name("DiscSteps/spheres_across/threads")
     ->Args({26, 1})->Args({26, 2})->Args({41, 1})->Args({41, 2})->Args({56, 1})->Args({56, 2})
+    ->UseRealTime()->Unit(benchmark::kMillisecond);
+
+// The same disc under flat joints of one ring of four elements (the default) and two rings of
+// eight (16 elements).
+void BM_FlatJointDiscSteps(benchmark::State& state) {
+  Disc disc = MakeDisc(static_cast<int>(state.range(0)));
+  const ContactProperties c{1.5e13 * 3.14159 * 0.04e-6, 0.6e13 * 3.14159 * 0.04e-6, 0.5, 0.05};
+  BondLawChoice law;
+  law.model = "flat_joint";
+  law.flat_joint.radial_elements = static_cast<int>(state.range(2));
+  law.flat_joint.angular_elements = state.range(2) == 1 ? 4 : 8;
+  Advance(state, std::move(disc.particles), std::move(disc.bonds), c, static_cast<int>(state.range(1)), law);
+}
+BENCHMARK(BM_FlatJointDiscSteps)->Name("FlatJointDiscSteps/spheres_across/threads/rings")
+    ->Args({26, 1, 1})->Args({26, 2, 1})->Args({56, 1, 1})->Args({56, 2, 1})->Args({26, 1, 2})->Args({56, 2, 2})
     ->UseRealTime()->Unit(benchmark::kMillisecond);
 
 // The set-up of the Yade figures: a random packing of a disc D 40 mm x T 10 mm (radius

@@ -60,6 +60,9 @@ void FlatJointOptions::Describe(core::Schema<FlatJointOptions>& s) {
       .Unit("deg").Min(0).Below(90);
   s.Field("residual_friction", &FlatJointOptions::residual_friction, "friction coefficient of unbonded elements").Min(0);
   s.Field("slit_fraction", &FlatJointOptions::slit_fraction, "share of the elements installed unbonded").Min(0).Below(1);
+  s.Field("slit_range", &FlatJointOptions::slit_range,
+          "pairs beyond bond.interlocking_range up to this gap over the smaller radius get slits (joints of open faces)")
+      .Min(0);
 }
 
 void GrainOptions::Describe(core::Schema<GrainOptions>& s) {
@@ -195,6 +198,10 @@ void SceneConfig::Validate(core::TableChecker& check) const {
                    "0 < r_min <= r_max on each axis");
       }
     }
+  }
+  if (bond.model != "flat_joint" && flat_joint.slit_range > 0) {
+    check.Fail("flat_joint.slit_range", fmt::format("flat_joint.slit_range = {} with bond.model = \"{}\"", flat_joint.slit_range, bond.model),
+               "slits are flat joints: bond.model = \"flat_joint\"");
   }
   if (flat_joint.radial_elements * flat_joint.angular_elements > FlatJointLaw::kMaxElements) {
     check.Fail("flat_joint.angular_elements",

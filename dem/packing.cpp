@@ -373,16 +373,22 @@ Particles HcpCylinder(double diameter, double length, double r, double density) 
   });
 }
 
-std::vector<Bond> BondNeighbours(const Particles& p, const BondProperties& props, double interlocking_range) {
+std::vector<Bond> BondNeighbours(const Particles& p, const BondProperties& props, double interlocking_range, double slit_range) {
   double rmin = 1e300;
   for (const double r : p.radius) rmin = std::min(rmin, r);
-  NeighbourList list(interlocking_range * rmin + 1e-9 * rmin);
+  NeighbourList list(std::max(interlocking_range, slit_range) * rmin + 1e-9 * rmin);
   list.Build(p);
   std::vector<Bond> bonds;
   for (const auto& [i, j] : list.pairs()) {
     const double gap = Norm(p.position[j] - p.position[i]) - p.radius[i] - p.radius[j];
-    if (gap <= interlocking_range * std::min(p.radius[i], p.radius[j]) + 1e-9 * rmin) {
+    const double smaller = std::min(p.radius[i], p.radius[j]);
+    if (gap <= interlocking_range * smaller + 1e-9 * rmin) {
       bonds.push_back(Bond::Make(i, j, p.radius[i], p.radius[j], props));
+    } else if (gap <= slit_range * smaller + 1e-9 * rmin) {
+      Bond b = Bond::Make(i, j, p.radius[i], p.radius[j], props);
+      b.slit = true;
+      b.gap = static_cast<float>(gap);
+      bonds.push_back(b);
     }
   }
   return bonds;

@@ -60,6 +60,9 @@ struct PackingReport {
 
 Particles RandomPacking(const RandomPackingOptions& options, PackingReport* report = nullptr);
 
-std::vector<Bond> BondNeighbours(const Particles& p, const BondProperties& props, double interlocking_range);
+// A bond between every pair whose surfaces are at most interlocking_range x the smaller radius
+// apart, and (flat joints) a slit between every further pair up to slit_range x that radius: an
+// unbonded joint whose faces start as far apart as the surfaces.
+std::vector<Bond> BondNeighbours(const Particles& p, const BondProperties& props, double interlocking_range, double slit_range = 0.0);
 
 }  // namespace rocklab::dem

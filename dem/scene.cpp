@@ -48,7 +48,11 @@ Particles BuildPacking(const SceneConfig& c, double& porosity) {
 // Drops the spheres that no bond holds (a random packing's rattlers), renumbering the bonds.
 std::size_t RemoveFloaters(Particles& p, std::vector<Bond>& bonds) {
   std::vector<char> held(p.size(), 0);
-  for (const Bond& b : bonds) held[b.i] = held[b.j] = 1;
+  for (const Bond& b : bonds) {
+    if (!b.slit) held[b.i] = held[b.j] = 1;
+  }
+  // A slit to a dropped sphere goes with it.
+  std::erase_if(bonds, [&held](const Bond& b) { return !held[b.i] || !held[b.j]; });
   std::vector<std::uint32_t> index(p.size(), 0);
   Particles kept;
   for (std::size_t k = 0; k < p.size(); ++k) {
@@ -163,6 +167,7 @@ std::vector<double> BondDamage(const Engine& engine) {
   std::vector<double> total(n, 0), lost(n, 0);
   for (std::size_t k = 0; k < engine.bond_count(); ++k) {
     const Bond b = engine.bond(k);
+    if (b.slit) continue;
     total[b.i] += 1;
     total[b.j] += 1;
     if (b.broken != BreakMode::kNone) {
@@ -223,7 +228,7 @@ Specimen BuildSpecimen(const SceneConfig& c) {
   }
   BondProperties bp{c.bond.normal_stiffness, c.bond.shear_stiffness, c.bond.tensile_strength, c.bond.shear_strength,
                     c.bond.radius_multiplier};
-  sp.bonds = BondNeighbours(particles, bp, c.bond.interlocking_range);
+  sp.bonds = BondNeighbours(particles, bp, c.bond.interlocking_range, c.bond.model == "flat_joint" ? c.flat_joint.slit_range : 0.0);
   if (s.packing != "hcp") sp.floaters_removed = RemoveFloaters(particles, sp.bonds);
   if (s.packing == "hcp") {
     double solid = 0;
@@ -275,8 +280,9 @@ SceneResult RunScene(const SceneConfig& c, core::Progress& progress, const Scene
   eo.safety_factor = c.time.safety_factor;
   eo.bond_law = BondLawOf(c);
   r.particles = particles.size();
-  r.bonds = bonds.size();
-  r.contact_number = particles.size() > 0 ? 2.0 * static_cast<double>(bonds.size()) / static_cast<double>(particles.size()) : 0;
+  r.slit_joints = static_cast<std::size_t>(std::count_if(bonds.begin(), bonds.end(), [](const Bond& b) { return b.slit; }));
+  r.bonds = bonds.size() - r.slit_joints;
+  r.contact_number = particles.size() > 0 ? 2.0 * static_cast<double>(r.bonds) / static_cast<double>(particles.size()) : 0;
   // uct: the outer spheres of the mid-height band, and their radii from the axis at the start.
   std::vector<std::uint32_t> band;
   std::vector<double> band_r0;

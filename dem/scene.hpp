@@ -92,6 +92,7 @@ struct SceneResult {
   std::vector<std::string> notes;
   std::vector<std::string> warnings;  // readings the lab must not take as they stand
   std::size_t particles = 0, bonds = 0;
+  std::size_t slit_joints = 0;       // flat joints installed without a bonded element (flat_joint.slit_range)
   std::size_t floaters_removed = 0;  // random packing: spheres left without a bond
   std::size_t grains = 0, grain_bonds = 0, cement_bonds = 0;  // with [grains]
   double porosity = 0;               // of the packing

@@ -45,6 +45,8 @@ struct Bond {
   float kn = 0, ks = 0, sigma_c = 0, tau_c = 0;  // Pa/m, Pa/m, Pa, Pa
   float radius = 0;                              // m, R
   BreakMode broken = BreakMode::kNone;
+  bool slit = false;       // installed without a bonded element (flat joint): faces that only press and rub
+  float gap = 0;           // m, the surfaces' gap at installation (a slit's faces start that far apart)
   bool touching = false;   // the pair's surfaces overlapped in the last step
   Vec3 force;              // N, the bond's force on j: Fn n (Fn > 0 in compression) + Fs
   Vec3 couple;             // N m, the bond's moment on j: Mn n + Ms

@@ -86,7 +86,7 @@ FlatJointLaw::FlatJointLaw(const std::vector<Bond>& bonds, const Particles& p, c
     tx_.push_back(t.x);
     ty_.push_back(t.y);
     tz_.push_back(t.z);
-    std::uint32_t mask = k < count_ && b.broken == BreakMode::kNone ? all : 0;
+    std::uint32_t mask = k < count_ && b.broken == BreakMode::kNone && !b.slit ? all : 0;
     if (settings.slit_fraction > 0 && k < count_) {
       core::Rng r = root.Stream("flat_joint.slit", k);
       for (int e = 0; e < e_.count; ++e) {
@@ -94,19 +94,23 @@ FlatJointLaw::FlatJointLaw(const std::vector<Bond>& bonds, const Particles& p, c
       }
     }
     bonded_.push_back(mask);
+    installed_.push_back(mask);
     std::uint8_t st = 0;
     if (k >= count_) {
       st = static_cast<std::uint8_t>(BreakMode::kTension) | BondState::kReported | BondState::kPad;
-    } else if (mask == 0) {
-      // Installed without a bonded element: a frictional joint from the start, not a crack.
-      st = static_cast<std::uint8_t>(b.broken == BreakMode::kNone ? BreakMode::kTension : b.broken) | BondState::kReported;
+    } else if (b.broken != BreakMode::kNone) {
+      st = static_cast<std::uint8_t>(b.broken) | BondState::kReported;
     }
     state_.push_back(st);
   }
   break_stress_.assign(n, 0.0f);
   tensile_breaks_.assign(n, 0);
   shear_breaks_.assign(n, 0);
+  // Bonded faces meet at installation; a slit's stand open by the surfaces' gap.
   elem_.assign(n * 4 * ne, 0.0);
+  for (std::size_t k = 0; k < count_; ++k) {
+    if (bonds[k].slit) std::fill_n(Element(k), ne, -double(bonds[k].gap));
+  }
   out_.assign(6 * n, 0.0f);
 }
 
@@ -203,6 +207,7 @@ Bond FlatJointLaw::Get(std::size_t k) const {
   b.tau_c = cohesion_[k];
   b.radius = radius_[k];
   b.broken = static_cast<BreakMode>(state_[k] & BondState::kModeBits);
+  b.slit = installed_[k] == 0;
   b.touching = (state_[k] & BondState::kTouching) != 0;
   const BondView v = view();
   b.load = v.Load(k);
@@ -260,7 +265,7 @@ std::size_t FlatJointLaw::element_breaks(BreakMode mode) const {
 std::size_t FlatJointLaw::MemoryBytes() const {
   const auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   return bytes(i_) + bytes(j_) + bytes(state_) + bytes(out_) + bytes(kn_) + bytes(ks_) + bytes(sigma_c_) + bytes(cohesion_) +
-         bytes(radius_) + bytes(break_stress_) + bytes(tx_) + bytes(ty_) + bytes(tz_) + bytes(bonded_) + bytes(tensile_breaks_) +
+         bytes(radius_) + bytes(break_stress_) + bytes(tx_) + bytes(ty_) + bytes(tz_) + bytes(bonded_) + bytes(installed_) + bytes(tensile_breaks_) +
          bytes(shear_breaks_) + bytes(elem_);
 }
 

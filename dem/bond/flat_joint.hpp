@@ -27,9 +27,12 @@
 //   in shear when tau_e = |F_s,e| / A_e >= c + (F_n,e / A_e) tan(phi_b) (and >= 0),
 // sigma_c the tensile strength, c the cohesion (the Bond's tau_c), phi_b the friction angle; it
 // is unbonded from then on, and an unbonded element slides with |F_s,e| <= mu F_n,e. Some
-// elements may be unbonded from the start (slits, `flat_joint.slit_fraction`). A joint breaks
-// for good (a crack the scene counts) when its last bonded element breaks; it goes on carrying
-// compression and friction through its elements.
+// elements may be unbonded from the start (`flat_joint.slit_fraction`), and pairs a little
+// further apart than the bonding range may be joined by slits (`flat_joint.slit_range`): joints
+// without a bonded element whose faces start as far apart as the spheres' surfaces, so that they
+// press and rub (and resist rolling) once the gap closes. A joint breaks for good (a crack the
+// scene counts) when its last bonded element breaks; it goes on carrying compression and friction
+// through its elements. A joint that never had a bonded element is no bond and never breaks.
 //
 // Force and moment. The joint's force on j is F = sum_e (F_n,e n + F_s,e), acting at c + r_e,
 // so its moment on j about c is M_c = sum_e r_e x (F_n,e n + F_s,e): while every element is
@@ -104,7 +107,7 @@ class FlatJointLaw final : public BondLaw {
   std::vector<float> out_;
   std::vector<float> kn_, ks_, sigma_c_, cohesion_, radius_, break_stress_;
   std::vector<double> tx_, ty_, tz_;  // the joint's in-plane reference direction t
-  std::vector<std::uint32_t> bonded_;
+  std::vector<std::uint32_t> bonded_, installed_;  // bonded elements now and at installation
   std::vector<std::uint32_t> tensile_breaks_, shear_breaks_;  // per joint, element bits
   std::vector<double> elem_;  // per joint: N closures, then N shear forces' x, y, z
 };

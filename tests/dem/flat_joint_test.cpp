@@ -11,6 +11,7 @@
 
 #include "core/error.hpp"
 #include "dem/engine.hpp"
+#include "dem/packing.hpp"
 
 namespace rocklab::dem {
 namespace {
@@ -213,6 +214,34 @@ TEST(FlatJoint, FacesMeetAtInstallation) {
   e.Run(10);
   const double expect = kKn * std::numbers::pi * kR * kR * 0.1 * 10 * 1e-9;
   EXPECT_NEAR(e.particles().force[1].x, expect, 1e-5 * expect);
+}
+
+// A slit (flat_joint.slit_range): two spheres 10 % of R apart beyond the bonding range of 1 %
+// get a joint without a bonded element whose faces stand open by the gap; closed at v, it carries
+// nothing until v t = gap, then kn pi R^2 (v t - gap), and it never breaks (it is no bond).
+TEST(FlatJoint, SlitPressesOnceItsGapCloses) {
+  Particles p = TwoFixed(2.1 * kR);
+  const std::vector<Bond> bonds = BondNeighbours(p, BondProperties{kKn, kKs, 1e6, 1e6, 1.0}, 0.01, 0.2);
+  ASSERT_EQ(bonds.size(), 1u);
+  EXPECT_TRUE(bonds[0].slit);
+  EXPECT_NEAR(bonds[0].gap, 0.1 * kR, 1e-6 * kR);  // kept in single precision
+  EXPECT_TRUE(BondNeighbours(p, BondProperties{kKn, kKs, 1e6, 1e6, 1.0}, 0.01).empty());
+  Engine e(std::move(p), bonds, ContactProperties{}, Options(Settings()));
+  EXPECT_TRUE(e.bond(0).slit);
+  e.SetTimeStep(1e-9);
+  const double v = 1.0, dt = e.time_step(), gap = 0.1 * kR;
+  e.particles().velocity[1] = {-v, 0, 0};
+  const int closed = static_cast<int>(std::floor(gap / (v * dt)));
+  e.Run(static_cast<std::uint64_t>(closed - 1));
+  EXPECT_EQ(e.particles().force[1].x, 0.0);
+  e.Run(1000);
+  const double travel = v * dt * (closed - 1 + 1000);
+  const double expect = kKn * std::numbers::pi * kR * kR * (travel - gap);
+  EXPECT_NEAR(e.particles().force[1].x, expect, 2e-3 * expect);
+  e.particles().velocity[1] = {2 * v, 0, 0};
+  e.Run(5000);
+  EXPECT_EQ(e.particles().force[1].x, 0.0);
+  EXPECT_TRUE(e.breaks().empty());
 }
 
 TEST(BondLaws, UnknownLawNamesTheKey) {
