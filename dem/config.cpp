@@ -59,7 +59,7 @@ void FlatJointOptions::Describe(core::Schema<FlatJointOptions>& s) {
   s.Field("friction_angle", &FlatJointOptions::friction_angle, "bonded elements: shear strength cohesion + sigma tan(angle)")
       .Unit("deg").Min(0).Below(90);
   s.Field("residual_friction", &FlatJointOptions::residual_friction, "friction coefficient of unbonded elements").Min(0);
-  s.Field("slit_fraction", &FlatJointOptions::slit_fraction, "share of the elements installed unbonded").Min(0).Below(1);
+  s.Field("slit_fraction", &FlatJointOptions::slit_fraction, "share of the bonded pairs installed as slits (unbonded faces that meet)").Min(0).Below(1);
   s.Field("slit_range", &FlatJointOptions::slit_range,
           "pairs beyond bond.interlocking_range up to this gap over the smaller radius get slits (joints of open faces)")
       .Min(0);

@@ -65,7 +65,7 @@ struct FlatJointOptions {
   int angular_elements = 4;
   double friction_angle = 0.0;     // deg, phi_b of the bonded elements
   double residual_friction = 0.5;  // mu of the unbonded ones
-  double slit_fraction = 0.0;      // elements installed unbonded
+  double slit_fraction = 0.0;      // bonded pairs installed as slits instead
   double slit_range = 0.0;         // gap / smaller radius up to which unbonded joints are installed
   static void Describe(core::Schema<FlatJointOptions>& s);
 };

@@ -86,13 +86,9 @@ FlatJointLaw::FlatJointLaw(const std::vector<Bond>& bonds, const Particles& p, c
     tx_.push_back(t.x);
     ty_.push_back(t.y);
     tz_.push_back(t.z);
-    std::uint32_t mask = k < count_ && b.broken == BreakMode::kNone && !b.slit ? all : 0;
-    if (settings.slit_fraction > 0 && k < count_) {
-      core::Rng r = root.Stream("flat_joint.slit", k);
-      for (int e = 0; e < e_.count; ++e) {
-        if (r.Uniform() < settings.slit_fraction) mask &= ~(1u << e);
-      }
-    }
+    // A share of the bonded pairs is installed as slits: their faces meet, unbonded.
+    const bool slit = b.slit || (settings.slit_fraction > 0 && k < count_ && root.Stream("flat_joint.slit", k).Uniform() < settings.slit_fraction);
+    const std::uint32_t mask = k < count_ && b.broken == BreakMode::kNone && !slit ? all : 0;
     bonded_.push_back(mask);
     installed_.push_back(mask);
     std::uint8_t st = 0;

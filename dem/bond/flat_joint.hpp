@@ -26,8 +26,10 @@
 //   in tension when sigma_e = -F_n,e / A_e >= sigma_c,
 //   in shear when tau_e = |F_s,e| / A_e >= c + (F_n,e / A_e) tan(phi_b) (and >= 0),
 // sigma_c the tensile strength, c the cohesion (the Bond's tau_c), phi_b the friction angle; it
-// is unbonded from then on, and an unbonded element slides with |F_s,e| <= mu F_n,e. Some
-// elements may be unbonded from the start (`flat_joint.slit_fraction`), and pairs a little
+// is unbonded from then on, and an unbonded element slides with |F_s,e| <= mu F_n,e. A share of
+// the bonded pairs may be installed as slits, joints of unbonded faces that meet
+// (`flat_joint.slit_fraction`, Potyondy 2012's phi_s: slits lower the tensile strength more than
+// the compressive one, which their faces still carry), and pairs a little
 // further apart than the bonding range may be joined by slits (`flat_joint.slit_range`): joints
 // without a bonded element whose faces start as far apart as the spheres' surfaces, so that they
 // press and rub (and resist rolling) once the gap closes. A joint breaks for good (a crack the

@@ -107,7 +107,7 @@ struct FlatJointSettings {
   int angular_elements = 4;        // N_alpha: sectors of each ring
   double friction_angle = 0.0;     // rad, phi_b: a bonded element's shear strength c + sigma tan(phi_b)
   double residual_friction = 0.5;  // mu: an unbonded element's friction coefficient
-  double slit_fraction = 0.0;      // share of the elements installed unbonded (slits)
+  double slit_fraction = 0.0;      // share of the bonded pairs installed as slits (unbonded faces that meet)
   std::uint64_t seed = 1;          // which elements are slits
 };
 

@@ -167,8 +167,8 @@ TEST(FlatJoint, FrictionAfterBreakage) {
   EXPECT_LT(e.particles().force[1].y, 0.0);
 }
 
-// No damping, no contacts: two free spheres joined by a joint with slits (so some of its
-// elements open, press and slide), thrown apart and spun, 1e5 steps at a tenth of the critical
+// No damping, no contacts: two free spheres joined by a weak joint (so that some of its elements
+// break, and then open, press and slide), thrown apart and spun, 1e5 steps at a tenth of the critical
 // step. The leapfrog's energy oscillates within a step (O((w dt)^2), the kinetic energy being
 // taken at mid-step) but does not drift: the mean of stored + dissipated over the last 1000 steps
 // equals that over the first 1000 to 3e-3 of it. (The slip is booked as mu F_n times the slipped
@@ -182,13 +182,11 @@ TEST(FlatJoint, EnergyBookBalances) {
   p.velocity[1] = {0.02, 0.01, -0.005};
   p.angular_velocity[0] = {3, -5, 8};
   p.angular_velocity[1] = {-4, 6, 2};
-  FlatJointSettings fj = Settings(2, 6, 30.0, 0.4);
-  fj.slit_fraction = 0.4;
-  EngineOptions o = Options(fj);
+  // Strengths of a few hundredths of the throw's stresses: some elements break in tension and in
+  // shear and slide after (asserted below, so the book is tested with every column in use).
+  EngineOptions o = Options(Settings(2, 6, 30.0, 0.4));
   o.safety_factor = 0.1;
-  Engine e(std::move(p), {JointBond(1e12, 1e12)}, ContactProperties{}, o);
-  ASSERT_LT(std::popcount(Law(e).bonded(0)), 12);
-  ASSERT_GT(std::popcount(Law(e).bonded(0)), 0);
+  Engine e(std::move(p), {JointBond(1.2e5, 6e4)}, ContactProperties{}, o);
   const int steps = 100000, window = 1000;
   double first = 0, last = 0;
   for (int s = 0; s < steps; ++s) {
@@ -200,6 +198,9 @@ TEST(FlatJoint, EnergyBookBalances) {
   EXPECT_GT(first, 0.0);
   EXPECT_LT(std::abs(last - first) / first, 3e-3);
   EXPECT_GT(e.energies().friction, 0.0);
+  EXPECT_GT(e.energies().broken, 0.0);
+  EXPECT_LT(std::popcount(Law(e).bonded(0)), 12);
+  EXPECT_GT(std::popcount(Law(e).bonded(0)), 0);
   EXPECT_TRUE(e.breaks().empty());
 }
 
@@ -242,6 +243,29 @@ TEST(FlatJoint, SlitPressesOnceItsGapCloses) {
   e.Run(5000);
   EXPECT_EQ(e.particles().force[1].x, 0.0);
   EXPECT_TRUE(e.breaks().empty());
+}
+
+// flat_joint.slit_fraction installs that share of the bonded pairs as slits, each pair drawn on
+// its own (binomial: 2,000 pairs at 0.3 give 600 +- 20.5; within 4 sigma), the same for a seed.
+TEST(FlatJoint, SlitFractionOfThePairs) {
+  Particles p;
+  std::vector<Bond> bonds;
+  for (std::uint32_t k = 0; k < 2000; ++k) {
+    p.Add({2 * kR * k, 0, 0}, kR, kDensity);
+    if (k > 0) bonds.push_back(Bond::Make(k - 1, k, kR, kR, BondProperties{kKn, kKs, 1e6, 1e6, 1.0}));
+  }
+  p.Add({2 * kR * 2000, 0, 0}, kR, kDensity);
+  bonds.push_back(Bond::Make(1999, 2000, kR, kR, BondProperties{kKn, kKs, 1e6, 1e6, 1.0}));
+  FlatJointSettings fj = Settings();
+  fj.slit_fraction = 0.3;
+  const FlatJointLaw law(bonds, p, fj), again(bonds, p, fj);
+  int slits = 0;
+  for (std::size_t k = 0; k < bonds.size(); ++k) {
+    slits += law.Get(k).slit ? 1 : 0;
+    EXPECT_EQ(law.bonded(k), again.bonded(k));
+    EXPECT_TRUE(law.bonded(k) == 0 || law.bonded(k) == 0xfu);
+  }
+  EXPECT_NEAR(slits, 600, 4 * std::sqrt(2000 * 0.3 * 0.7));
 }
 
 TEST(BondLaws, UnknownLawNamesTheKey) {
