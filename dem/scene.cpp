@@ -154,9 +154,11 @@ void JudgeSplit(SceneResult& r, double radius) {
   r.crack_start = std::abs(r.crack_origin->y) / radius;
   r.valid_split = *r.crack_start <= kCentralThird;
   if (!r.valid_split) {
+    const bool contact = *r.crack_start >= 2 * kCentralThird;
     r.warnings.push_back(fmt::format("not a valid Brazilian test: the first macro crack started at |y|/R = {:.2f}, {} (a tensile split "
-                                     "starts in the central third, |y|/R <= 1/3); the peak stress reads the crushing of the contacts",
-                                     *r.crack_start, *r.crack_start >= 2 * kCentralThird ? "under a jaw" : "between the centre and a jaw"));
+                                     "starts in the central third, |y|/R <= 1/3); the peak stress {}",
+                                     *r.crack_start, contact ? "under a jaw" : "between the centre and a jaw",
+                                     contact ? "reads the crushing of the contacts" : "is not the tensile strength 2F / (pi D t) assumes"));
   }
 }
 

@@ -211,11 +211,11 @@ target_link_libraries(dem_tests PRIVATE rocklab_dem GTest::gtest_main fmt::fmt O
 rocklab_warnings(dem_tests)
 gtest_discover_tests(dem_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 add_test(NAME dem.cli.round_trip.bdt
-         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DCASE=${PROJECT_SOURCE_DIR}/data_synthetic/dem/bdt
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DCASE=${PROJECT_SOURCE_DIR}/data_synthetic/dem/bdt -DEXPECT_VALID=ON
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/dem_round_trip.cmake)
 set_tests_properties(dem.cli.round_trip.bdt PROPERTIES LABELS regression)
 add_test(NAME dem.cli.round_trip.bdt_random
-         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DCASE=${PROJECT_SOURCE_DIR}/data_synthetic/dem/bdt_random
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DCASE=${PROJECT_SOURCE_DIR}/data_synthetic/dem/bdt_random -DEXPECT_VALID=OFF
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work/random -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/dem_round_trip.cmake)
 set_tests_properties(dem.cli.round_trip.bdt_random PROPERTIES LABELS regression)
 rocklab_cli_test(dem_bad_scene 2 "thinner than one particle|platen_speed"

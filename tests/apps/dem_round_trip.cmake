@@ -1,10 +1,12 @@
 # `rocklab dem run CASE/scene.toml`: the run ends by its stop rule (the load fell to
 # stop_fraction of its peak after bonds broke), and writes summary.json, history.csv,
 # cracks.csv, damage.png and the VTK collection with its last state; the crack-damage stress (the
-# first macro crack) is reached at or before the peak.
+# first macro crack) is reached at or before the peak; the disc's crack start |y|/R says whether
+# it is a valid Brazilian test (at most 1/3: the central third), as EXPECT_VALID says it is for
+# this case, with a warning when it is not.
 set(work ${WORK}/dem)
 file(REMOVE_RECURSE ${work})
-execute_process(COMMAND ${EXE} --quiet dem run ${CASE}/scene.toml --out ${work} RESULT_VARIABLE rc)
+execute_process(COMMAND ${EXE} --quiet dem run ${CASE}/scene.toml --out ${work} RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "dem run failed: ${rc}")
 endif()
@@ -32,5 +34,20 @@ endif()
 if(tension LESS 1)
   message(FATAL_ERROR "no bond broke in tension")
 endif()
-message("peak stress ${peak} Pa, ${tension} bonds broken in tension")
+string(JSON start GET "${summary}" results crack_start_y_over_R)
+string(JSON valid GET "${summary}" results valid_tensile_test)
+string(JSON origin_y GET "${summary}" results crack_origin_m 1)
+string(JSON warnings LENGTH "${summary}" results warnings)
+if(start LESS_EQUAL 0.3333334)
+  set(central ON)
+else()
+  set(central OFF)
+endif()
+if(NOT valid STREQUAL central OR NOT valid STREQUAL EXPECT_VALID)
+  message(FATAL_ERROR "crack start |y|/R = ${start} (origin y ${origin_y} m): valid_tensile_test ${valid}, expected ${EXPECT_VALID}")
+endif()
+if(valid AND NOT warnings EQUAL 0 OR NOT valid AND NOT err MATCHES "warning: not a valid Brazilian test")
+  message(FATAL_ERROR "valid ${valid} with ${warnings} warnings; stderr: ${err}")
+endif()
+message("peak stress ${peak} Pa, ${tension} bonds broken in tension, crack start ${start} R")
 file(REMOVE_RECURSE ${work})
