@@ -17,6 +17,7 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 constexpr double kBondStepsPerSecond = 35e6;   // one core, docs/benchmarks.md
+constexpr double kElementStepsPerSecond = 37e6;  // one core, flat-joint elements
 constexpr double kBytesPerSphere = 300.0;      // with the bonds below: 970 B a sphere on the hcp disc
 constexpr double kBytesPerBond = 120.0;
 constexpr double kBytesPerRow = 160.0;         // a history row with its energies
@@ -25,6 +26,19 @@ constexpr double kMinCrossings = 10.0;         // a loading shorter than this is
 constexpr double kMinShpbSteps = 100.0;        // steps of the pulse
 constexpr double kMinSamples = 20.0;           // uct: the modulus and Poisson fit's samples
 constexpr double kWaveSpeedMin = 1.0, kWaveSpeedMax = 1e6;  // m/s: beyond, no material
+
+// A bond's bytes under the scene's law (a flat joint: 97 + 32 a element, dem/bond/flat_joint.hpp).
+double BytesPerBond(const SceneConfig& c) {
+  if (c.bond.model != "flat_joint") return kBytesPerBond;
+  return 97.0 + 32.0 * c.flat_joint.radial_elements * c.flat_joint.angular_elements;
+}
+
+// A bond-step's time under the scene's law over a parallel bond's: a flat joint's elements run
+// at 37 M element-steps a second on one core (bench/dem_bench FlatJointDiscSteps).
+double BondStepCost(const SceneConfig& c) {
+  if (c.bond.model != "flat_joint") return 1.0;
+  return kBondStepsPerSecond / kElementStepsPerSecond * c.flat_joint.radial_elements * c.flat_joint.angular_elements;
+}
 
 double Gauge(const SceneConfig& c) { return c.Disc() ? c.specimen.diameter : c.specimen.length; }
 
@@ -129,8 +143,8 @@ ScenePlan PlanScene(const SceneConfig& c) {
   plan.steps = std::ceil(plan.loading_time / plan.time_step);
   const double rows = plan.steps / std::max(1, c.output.history_every);
   const double samples = c.Disc() ? 0.0 : plan.steps / std::max(1, c.measure.every);
-  plan.bytes = plan.spheres * kBytesPerSphere + plan.bonds * kBytesPerBond + rows * kBytesPerRow + samples * 24.0;
-  plan.cpu_seconds = plan.steps * (plan.bonds + plan.spheres) / kBondStepsPerSecond +
+  plan.bytes = plan.spheres * kBytesPerSphere + plan.bonds * BytesPerBond(c) + rows * kBytesPerRow + samples * 24.0;
+  plan.cpu_seconds = plan.steps * (plan.bonds * BondStepCost(c) + plan.spheres) / kBondStepsPerSecond +
                      (c.specimen.packing == "hcp" ? 0.0 : plan.spheres * kPackSecondsPerSphere);
   return plan;
 }
@@ -185,7 +199,7 @@ void CheckCost(const SceneConfig& c, const ScenePlan& plan, const CostLimits& li
   }
   const double memory = limits.max_bytes > 0 ? limits.max_bytes : 0.8 * core::PhysicalMemoryBytes();
   if (!(plan.bytes <= memory)) {
-    const double specimen = plan.spheres * kBytesPerSphere + plan.bonds * kBytesPerBond;
+    const double specimen = plan.spheres * kBytesPerSphere + plan.bonds * BytesPerBond(c);
     const bool history = specimen < 0.5 * plan.bytes;
     Refuse(history ? "output.history_every" : CountKey(c),
            fmt::format("the run needs about {}, more than the {} this machine can give: {:.3g} spheres of specimen.particle_radius = "

@@ -282,9 +282,6 @@ SceneResult RunScene(const SceneConfig& c, core::Progress& progress, const Scene
   eo.safety_factor = c.time.safety_factor;
   eo.bond_law = BondLawOf(c);
   r.particles = particles.size();
-  r.slit_joints = static_cast<std::size_t>(std::count_if(bonds.begin(), bonds.end(), [](const Bond& b) { return b.slit; }));
-  r.bonds = bonds.size() - r.slit_joints;
-  r.contact_number = particles.size() > 0 ? 2.0 * static_cast<double>(r.bonds) / static_cast<double>(particles.size()) : 0;
   // uct: the outer spheres of the mid-height band, and their radii from the axis at the start.
   std::vector<std::uint32_t> band;
   std::vector<double> band_r0;
@@ -305,6 +302,10 @@ SceneResult RunScene(const SceneConfig& c, core::Progress& progress, const Scene
   const double velocity = shpb ? 0.0 : c.loading.platen_velocity > 0 ? c.loading.platen_velocity : c.loading.strain_rate * gauge;
   const double half = 0.5 * velocity;
   Engine engine(std::move(particles), std::move(bonds), cp, eo);
+  // The bond law decides which pairs are slits (flat_joint.slit_fraction): counted from it.
+  for (std::size_t k = 0; k < engine.bond_count(); ++k) r.slit_joints += engine.bond(k).slit ? 1 : 0;
+  r.bonds = engine.bond_count() - r.slit_joints;
+  r.contact_number = r.particles > 0 ? 2.0 * static_cast<double>(r.bonds) / static_cast<double>(r.particles) : 0;
   const Particles& p = engine.particles();
   std::size_t upper = 0, lower = 0;
   if (c.loading.jaws == Jaws::kCurved) {
