@@ -1,11 +1,11 @@
 #include "dem/bond/flat_joint.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
 #include <numbers>
-
-#include <fmt/format.h>
 
 #include "core/error.hpp"
 #include "core/rng.hpp"
@@ -14,11 +14,12 @@ namespace rocklab::dem {
 
 FlatJointElements FlatJointElements::Make(int radial, int angular) {
   if (radial < 1 || angular < 3 || radial * angular > FlatJointLaw::kMaxElements) {
-    throw core::InputError(core::Error{core::Location{{}, 0, 0, "flat_joint"},
-                                       fmt::format("{} rings of {} sectors", radial, angular),
-                                       fmt::format("radial_elements >= 1 and angular_elements >= 3 (a joint must resist bending "
-                                                   "about any axis), at most {} elements in all",
-                                                   FlatJointLaw::kMaxElements)});
+    throw core::InputError(core::Error{
+        core::Location{{}, 0, 0, "flat_joint"},
+        fmt::format("{} rings of {} sectors", radial, angular),
+        fmt::format("radial_elements >= 1 and angular_elements >= 3 (a joint must resist bending "
+                    "about any axis), at most {} elements in all",
+                    FlatJointLaw::kMaxElements)});
   }
   FlatJointElements e;
   e.count = radial * angular;
@@ -28,7 +29,8 @@ FlatJointElements FlatJointElements::Make(int radial, int angular) {
     for (int a = 0; a < angular; ++a) {
       const double alpha = (a + 0.5) * da;
       e.area.push_back(0.5 * da * (rb * rb - ra * ra) / std::numbers::pi);
-      e.rho.push_back(2.0 / 3.0 * (rb * rb * rb - ra * ra * ra) / (rb * rb - ra * ra) * std::sin(0.5 * da) / (0.5 * da));
+      e.rho.push_back(2.0 / 3.0 * (rb * rb * rb - ra * ra * ra) / (rb * rb - ra * ra) *
+                      std::sin(0.5 * da) / (0.5 * da));
       e.cos.push_back(std::cos(alpha));
       e.sin.push_back(std::sin(alpha));
     }
@@ -60,7 +62,8 @@ Vec3 Across(const Vec3& n) {
 
 }  // namespace
 
-FlatJointLaw::FlatJointLaw(const std::vector<Bond>& bonds, const Particles& p, const FlatJointSettings& settings)
+FlatJointLaw::FlatJointLaw(const std::vector<Bond>& bonds, const Particles& p,
+                           const FlatJointSettings& settings)
     : e_(FlatJointElements::Make(settings.radial_elements, settings.angular_elements)),
       s_(settings),
       tan_phi_(std::tan(settings.friction_angle)),
@@ -87,7 +90,9 @@ FlatJointLaw::FlatJointLaw(const std::vector<Bond>& bonds, const Particles& p, c
     ty_.push_back(t.y);
     tz_.push_back(t.z);
     // A share of the bonded pairs is installed as slits: their faces meet, unbonded.
-    const bool slit = b.slit || (settings.slit_fraction > 0 && k < count_ && root.Stream("flat_joint.slit", k).Uniform() < settings.slit_fraction);
+    const bool slit =
+        b.slit || (settings.slit_fraction > 0 && k < count_ &&
+                   root.Stream("flat_joint.slit", k).Uniform() < settings.slit_fraction);
     const std::uint32_t mask = k < count_ && b.broken == BreakMode::kNone && !slit ? all : 0;
     bonded_.push_back(mask);
     installed_.push_back(mask);
@@ -110,7 +115,8 @@ FlatJointLaw::FlatJointLaw(const std::vector<Bond>& bonds, const Particles& p, c
   out_.assign(6 * n, 0.0f);
 }
 
-void FlatJointLaw::Advance(const BondStep& step, std::size_t first, std::size_t last, BondWork& work) {
+void FlatJointLaw::Advance(const BondStep& step, std::size_t first, std::size_t last,
+                           BondWork& work) {
   const std::size_t end = std::min(last * kLanes, count_);
   for (std::size_t k = first * kLanes; k < end; ++k) AdvanceJoint(step, k, work);
 }
@@ -118,7 +124,8 @@ void FlatJointLaw::Advance(const BondStep& step, std::size_t first, std::size_t 
 void FlatJointLaw::AdvanceJoint(const BondStep& step, std::size_t k, BondWork& work) {
   const std::uint32_t bi = i_[k], bj = j_[k];
   const double dt = step.dt;
-  const Vec3 &xi = step.x[bi], &xj = step.x[bj], &vi = step.v[bi], &vj = step.v[bj], &wi = step.w[bi], &wj = step.w[bj];
+  const Vec3 &xi = step.x[bi], &xj = step.x[bj], &vi = step.v[bi], &vj = step.v[bj],
+             &wi = step.w[bi], &wj = step.w[bj];
   const double ri = step.radius[bi], rj = step.radius[bj];
   const Vec3 d = xj - xi;
   const double dist = Norm(d);
@@ -134,7 +141,8 @@ void FlatJointLaw::AdvanceJoint(const BondStep& step, std::size_t k, BondWork& w
   const Vec3 vc = (vj - aj * Cross(wj, n)) - (vi + ai * Cross(wi, n));
   const Vec3 rot = wj - wi;
   const double big_r = radius_[k], disc = std::numbers::pi * big_r * big_r;
-  const double kn = kn_[k], ks = ks_[k], sigma_c = sigma_c_[k], cohesion = cohesion_[k], mu = s_.residual_friction;
+  const double kn = kn_[k], ks = ks_[k], sigma_c = sigma_c_[k], cohesion = cohesion_[k],
+               mu = s_.residual_friction;
   const auto ne = static_cast<std::size_t>(e_.count);
   double* g = Element(k);
   double *fx = g + ne, *fy = g + 2 * ne, *fz = g + 3 * ne;
@@ -163,7 +171,9 @@ void FlatJointLaw::AdvanceJoint(const BondStep& step, std::size_t k, BondWork& w
         const bool tensile = sigma >= sigma_c;
         (tensile ? tensile_breaks_ : shear_breaks_)[k] |= bit;
         break_stress_[k] = static_cast<float>(tensile ? sigma : tau);
-        if (mask == 0) state_[k] = static_cast<std::uint8_t>((state_[k] & ~BondState::kModeBits) | (tensile ? 1 : 2));
+        if (mask == 0)
+          state_[k] =
+              static_cast<std::uint8_t>((state_[k] & ~BondState::kModeBits) | (tensile ? 1 : 2));
       }
     }
     if (!(mask & bit)) {
@@ -175,7 +185,8 @@ void FlatJointLaw::AdvanceJoint(const BondStep& step, std::size_t k, BondWork& w
         if (lost < 0 && ksa > 0) work.friction += limit * (norm - limit) / ksa;
         fs = (norm > 0 ? limit / norm : 0.0) * fs;
       }
-      if (lost >= 0) work.broken += lost - (0.5 * fn * fn / kna + (ksa > 0 ? 0.5 * Dot(fs, fs) / ksa : 0.0));
+      if (lost >= 0)
+        work.broken += lost - (0.5 * fn * fn / kna + (ksa > 0 ? 0.5 * Dot(fs, fs) / ksa : 0.0));
     }
     touching |= gap > 0;
     g[e] = gap;
@@ -190,7 +201,8 @@ void FlatJointLaw::AdvanceJoint(const BondStep& step, std::size_t k, BondWork& w
   const std::size_t base = (k >> lane_bits_) * 6 * kLanes + (k & lane_mask_);
   const double parts[6] = {force.x, force.y, force.z, moment.x, moment.y, moment.z};
   for (std::size_t c = 0; c < 6; ++c) out_[base + c * kLanes] = static_cast<float>(parts[c]);
-  state_[k] = static_cast<std::uint8_t>((state_[k] & ~BondState::kTouching) | (touching ? BondState::kTouching : 0));
+  state_[k] = static_cast<std::uint8_t>((state_[k] & ~BondState::kTouching) |
+                                        (touching ? BondState::kTouching : 0));
 }
 
 Bond FlatJointLaw::Get(std::size_t k) const {
@@ -222,14 +234,16 @@ double FlatJointLaw::Energy(const Vec3*) const {
       const double area = e_.area[e] * disc, kna = kn_[k] * area, ksa = ks_[k] * area;
       const double fn = kna * g[e];
       if ((bonded_[k] >> e & 1u) || fn > 0) total += 0.5 * fn * g[e];
-      const double f2 = g[ne + e] * g[ne + e] + g[2 * ne + e] * g[2 * ne + e] + g[3 * ne + e] * g[3 * ne + e];
+      const double f2 =
+          g[ne + e] * g[ne + e] + g[2 * ne + e] * g[2 * ne + e] + g[3 * ne + e] * g[3 * ne + e];
       if (ksa > 0) total += 0.5 * f2 / ksa;
     }
   }
   return total;
 }
 
-void FlatJointLaw::AddStiffness(const double* radius, std::vector<double>& k_t, std::vector<double>& k_r) const {
+void FlatJointLaw::AddStiffness(const double* radius, std::vector<double>& k_t,
+                                std::vector<double>& k_r) const {
   // Every joint acts as long as it exists (its unbonded elements press and rub).
   const double bend = e_.BendingFraction() / 4, twist = e_.TwistFraction() / 2;
   for (std::size_t k = 0; k < count_; ++k) {
@@ -246,7 +260,8 @@ void FlatJointLaw::AddStiffness(const double* radius, std::vector<double>& k_t, 
 double FlatJointLaw::Stiffest() const {
   double stiffest = 0.0;
   for (std::size_t k = 0; k < count_; ++k) {
-    stiffest = std::max(stiffest, std::max(double(kn_[k]), double(ks_[k])) * std::numbers::pi * double(radius_[k]) * radius_[k]);
+    stiffest = std::max(stiffest, std::max(double(kn_[k]), double(ks_[k])) * std::numbers::pi *
+                                      double(radius_[k]) * radius_[k]);
   }
   return stiffest;
 }
@@ -260,8 +275,9 @@ std::size_t FlatJointLaw::element_breaks(BreakMode mode) const {
 
 std::size_t FlatJointLaw::MemoryBytes() const {
   const auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  return bytes(i_) + bytes(j_) + bytes(state_) + bytes(out_) + bytes(kn_) + bytes(ks_) + bytes(sigma_c_) + bytes(cohesion_) +
-         bytes(radius_) + bytes(break_stress_) + bytes(tx_) + bytes(ty_) + bytes(tz_) + bytes(bonded_) + bytes(installed_) + bytes(tensile_breaks_) +
+  return bytes(i_) + bytes(j_) + bytes(state_) + bytes(out_) + bytes(kn_) + bytes(ks_) +
+         bytes(sigma_c_) + bytes(cohesion_) + bytes(radius_) + bytes(break_stress_) + bytes(tx_) +
+         bytes(ty_) + bytes(tz_) + bytes(bonded_) + bytes(installed_) + bytes(tensile_breaks_) +
          bytes(shear_breaks_) + bytes(elem_);
 }
 

@@ -10,7 +10,8 @@
 // rings of equal width and each ring into N_alpha equal sectors: element e of ring q and sector
 // a spans radii r_a = q R / N_r to r_b = (q + 1) R / N_r and angles a da to (a + 1) da,
 // da = 2 pi / N_alpha, so its area and the distance of its centroid from c are
-//   A_e = da (r_b^2 - r_a^2) / 2,   rho_e = 2/3 (r_b^3 - r_a^3) / (r_b^2 - r_a^2) sin(da/2) / (da/2),
+//   A_e = da (r_b^2 - r_a^2) / 2,   rho_e = 2/3 (r_b^3 - r_a^3) / (r_b^2 - r_a^2) sin(da/2) /
+//   (da/2),
 // and its centroid r_e = rho_e (cos(alpha_e) t + sin(alpha_e) s), alpha_e = (a + 1/2) da, in the
 // joint's own in-plane frame (t, s = n x t), carried with the pair's turn each step.
 //
@@ -18,7 +19,8 @@
 // whatever the spheres' gap, within the bonding range). Relative to i, j's face moves at the
 // element's centroid with u_e' = v_c + (w_j - w_i) x r_e, v_c the relative velocity at c; each
 // element keeps its closure g_e (compression positive) and its shear force F_s,e:
-//   g_e -= (u_e' . n) dt,   F_s,e = (carried onto the present plane) - k_s A_e (u_e' - (u_e' . n) n) dt,
+//   g_e -= (u_e' . n) dt,   F_s,e = (carried onto the present plane) - k_s A_e (u_e' - (u_e' . n)
+//   n) dt,
 // with k_n, k_s the stiffnesses per area. Its normal force is F_n,e = k_n A_e g_e while bonded
 // (either sign) and max(0, k_n A_e g_e) once not (its faces only push).
 //
@@ -39,9 +41,10 @@
 // Force and moment. The joint's force on j is F = sum_e (F_n,e n + F_s,e), acting at c + r_e,
 // so its moment on j about c is M_c = sum_e r_e x (F_n,e n + F_s,e): while every element is
 // bonded, a relative rotation theta about an in-plane axis gives a moment k_n theta I_fj with
-// I_fj = sum_e A_e (r_e . t_theta)^2 (= N_alpha / 2 sum over rings of A_e rho_e^2 for N_alpha >= 3), a twist k_s theta J_fj
-// with J_fj = sum_e A_e rho_e^2. The element forces act at centroids (no moment within an
-// element), so I_fj is below the full disc's pi R^4 / 4 by the elements' own second moments.
+// I_fj = sum_e A_e (r_e . t_theta)^2 (= N_alpha / 2 sum over rings of A_e rho_e^2 for N_alpha >=
+// 3), a twist k_s theta J_fj with J_fj = sum_e A_e rho_e^2. The element forces act at centroids (no
+// moment within an element), so I_fj is below the full disc's pi R^4 / 4 by the elements' own
+// second moments.
 //
 // Energy. Each element holds F_n,e^2 / (2 k_n A_e) (bonded, or pressed) + |F_s,e|^2 / (2 k_s A_e);
 // slip dissipates mu F_n,e times the slip; an element's break loses what it held beyond what it
@@ -61,9 +64,9 @@ namespace rocklab::dem {
 // The shape of a joint's elements (fractions of R and of pi R^2, the same for every joint).
 struct FlatJointElements {
   int count = 0;
-  std::vector<double> area;       // A_e / (pi R^2)
-  std::vector<double> rho;        // rho_e / R
-  std::vector<double> cos, sin;   // of alpha_e
+  std::vector<double> area;      // A_e / (pi R^2)
+  std::vector<double> rho;       // rho_e / R
+  std::vector<double> cos, sin;  // of alpha_e
   static FlatJointElements Make(int radial, int angular);
   // I_fj / (pi R^4 / 4) and J_fj / (pi R^4 / 2): the discretised interface's bending and twisting
   // moments over the full disc's.
@@ -74,17 +77,20 @@ struct FlatJointElements {
 class FlatJointLaw final : public BondLaw {
  public:
   static constexpr int kMaxElements = 32;
-  FlatJointLaw(const std::vector<Bond>& bonds, const Particles& p, const FlatJointSettings& settings);
+  FlatJointLaw(const std::vector<Bond>& bonds, const Particles& p,
+               const FlatJointSettings& settings);
   std::string_view name() const override { return "flat_joint"; }
   BondView view() const override {
-    return {i_.data(), j_.data(), state_.data(), out_.data(), count_, i_.size(), lane_bits_, lane_mask_};
+    return {i_.data(), j_.data(), state_.data(), out_.data(),
+            count_,    i_.size(), lane_bits_,    lane_mask_};
   }
   void Advance(const BondStep& step, std::size_t first, std::size_t last, BondWork& work) override;
   Bond Get(std::size_t k) const override;
   BrokenBond Break(std::size_t k, const Vec3&) const override { return {break_stress_[k], 0.0}; }
   void Retire(std::size_t k) override { state_[k] |= BondState::kReported; }
   double Energy(const Vec3* x) const override;
-  void AddStiffness(const double* radius, std::vector<double>& k_t, std::vector<double>& k_r) const override;
+  void AddStiffness(const double* radius, std::vector<double>& k_t,
+                    std::vector<double>& k_r) const override;
   double Stiffest() const override;
   std::size_t MemoryBytes() const override;
 
@@ -98,7 +104,9 @@ class FlatJointLaw final : public BondLaw {
   void AdvanceJoint(const BondStep& step, std::size_t k, BondWork& work);
   // Joint k's element e: its closure and shear force.
   double* Element(std::size_t k) { return &elem_[k * 4 * static_cast<std::size_t>(e_.count)]; }
-  const double* Element(std::size_t k) const { return &elem_[k * 4 * static_cast<std::size_t>(e_.count)]; }
+  const double* Element(std::size_t k) const {
+    return &elem_[k * 4 * static_cast<std::size_t>(e_.count)];
+  }
 
   FlatJointElements e_;
   FlatJointSettings s_;
@@ -108,7 +116,7 @@ class FlatJointLaw final : public BondLaw {
   std::vector<std::uint8_t> state_;
   std::vector<float> out_;
   std::vector<float> kn_, ks_, sigma_c_, cohesion_, radius_, break_stress_;
-  std::vector<double> tx_, ty_, tz_;  // the joint's in-plane reference direction t
+  std::vector<double> tx_, ty_, tz_;               // the joint's in-plane reference direction t
   std::vector<std::uint32_t> bonded_, installed_;  // bonded elements now and at installation
   std::vector<std::uint32_t> tensile_breaks_, shear_breaks_;  // per joint, element bits
   std::vector<double> elem_;  // per joint: N closures, then N shear forces' x, y, z

@@ -43,10 +43,14 @@ struct BondView {
   std::size_t count = 0, padded = 0;
   std::size_t lane_bits = 0, lane_mask = 0;
 
-  std::size_t Out(std::size_t k, std::size_t c) const { return (((k >> lane_bits) * 6 + c) << lane_bits) | (k & lane_mask); }
+  std::size_t Out(std::size_t k, std::size_t c) const {
+    return (((k >> lane_bits) * 6 + c) << lane_bits) | (k & lane_mask);
+  }
   Vec3 Load(std::size_t k) const { return {out[Out(k, 0)], out[Out(k, 1)], out[Out(k, 2)]}; }
   Vec3 Moment(std::size_t k) const { return {out[Out(k, 3)], out[Out(k, 4)], out[Out(k, 5)]}; }
-  BreakMode Mode(std::size_t k) const { return static_cast<BreakMode>(state[k] & BondState::kModeBits); }
+  BreakMode Mode(std::size_t k) const {
+    return static_cast<BreakMode>(state[k] & BondState::kModeBits);
+  }
   bool Touching(std::size_t k) const { return (state[k] & BondState::kTouching) != 0; }
   bool Reported(std::size_t k) const { return (state[k] & BondState::kReported) != 0; }
 };
@@ -65,8 +69,10 @@ struct BondStep {
 
 // What a law's bonds held, dissipated and lost in a step (J), and how many broke for good.
 struct BondWork {
-  double strain = 0, friction = 0, damping = 0;  // contact strain (stored), friction and dashpots (dissipated)
-  double broken = 0;                            // strain energy lost with the breaks of this step
+  double strain = 0;    // the bonded pairs' contact strain energy (stored)
+  double friction = 0;  // slip (dissipated)
+  double damping = 0;   // dashpots (dissipated)
+  double broken = 0;    // strain energy lost with the breaks of this step
   std::size_t broke = 0;
 };
 
@@ -84,7 +90,8 @@ class BondLaw {
   virtual BondView view() const = 0;
   // Advances the bonds of blocks [first, last) of kLanes by one step and stores their loads; a
   // bond that breaks for good gets its BreakMode in its state (unreported until Retire).
-  virtual void Advance(const BondStep& step, std::size_t first, std::size_t last, BondWork& work) = 0;
+  virtual void Advance(const BondStep& step, std::size_t first, std::size_t last,
+                       BondWork& work) = 0;
   // Bond k as a record (force and couple: what it carries now on j).
   virtual Bond Get(std::size_t k) const = 0;
   // Bond k just broke for good, n its pair's unit normal: its report.
@@ -95,7 +102,8 @@ class BondLaw {
   virtual double Energy(const Vec3* x) const = 0;
   // Adds each bond's translational stiffness (N/m) to both its particles' k_t and its rotational
   // stiffness (N m/rad, the lever arms of its shear springs included) to k_r.
-  virtual void AddStiffness(const double* radius, std::vector<double>& k_t, std::vector<double>& k_r) const = 0;
+  virtual void AddStiffness(const double* radius, std::vector<double>& k_t,
+                            std::vector<double>& k_r) const = 0;
   // The stiffest spring of any bond, N/m (the round-off floor of the energy check).
   virtual double Stiffest() const = 0;
   virtual std::size_t MemoryBytes() const = 0;
@@ -103,12 +111,14 @@ class BondLaw {
 
 // The flat joint's own keys (dem/bond/flat_joint.hpp), carried for whichever scene picks it.
 struct FlatJointSettings {
-  int radial_elements = 1;         // N_r: rings of the joint's disc
-  int angular_elements = 4;        // N_alpha: sectors of each ring
-  double friction_angle = 0.0;     // rad, phi_b: a bonded element's shear strength c + sigma tan(phi_b)
+  int radial_elements = 1;   // N_r: rings of the joint's disc
+  int angular_elements = 4;  // N_alpha: sectors of each ring
+  double friction_angle =
+      0.0;  // rad, phi_b: a bonded element's shear strength c + sigma tan(phi_b)
   double residual_friction = 0.5;  // mu: an unbonded element's friction coefficient
-  double slit_fraction = 0.0;      // share of the bonded pairs installed as slits (unbonded faces that meet)
-  std::uint64_t seed = 1;          // which elements are slits
+  double slit_fraction =
+      0.0;  // share of the bonded pairs installed as slits (unbonded faces that meet)
+  std::uint64_t seed = 1;  // which elements are slits
 };
 
 // The choice of law and its settings.
@@ -118,14 +128,17 @@ struct BondLawChoice {
 };
 
 // The bonds between particles p under the chosen law.
-using BondLawMaker = std::unique_ptr<BondLaw> (*)(const std::vector<Bond>& bonds, const Particles& p, const BondLawChoice& choice);
+using BondLawMaker = std::unique_ptr<BondLaw> (*)(const std::vector<Bond>& bonds,
+                                                  const Particles& p, const BondLawChoice& choice);
 struct BondLawEntry {
   std::string_view name;
   std::string_view summary;
   BondLawMaker make;
 };
 std::span<const BondLawEntry> BondLaws();
-// The law of that name; an unknown name is an InputError naming `bond.model` and the laws there are.
-std::unique_ptr<BondLaw> MakeBondLaw(const std::vector<Bond>& bonds, const Particles& p, const BondLawChoice& choice);
+// The law of that name; an unknown name is an InputError naming `bond.model` and the laws there
+// are.
+std::unique_ptr<BondLaw> MakeBondLaw(const std::vector<Bond>& bonds, const Particles& p,
+                                     const BondLawChoice& choice);
 
 }  // namespace rocklab::dem

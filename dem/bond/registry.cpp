@@ -1,7 +1,7 @@
 // The bond laws a scene may name in `[bond] model`: one line a law.
-#include <array>
-
 #include <fmt/format.h>
+
+#include <array>
 
 #include "core/error.hpp"
 #include "dem/bond/flat_joint.hpp"
@@ -12,31 +12,40 @@ namespace rocklab::dem {
 
 namespace {
 
-std::unique_ptr<BondLaw> MakeParallel(const std::vector<Bond>& bonds, const Particles& p, const BondLawChoice&) {
+std::unique_ptr<BondLaw> MakeParallel(const std::vector<Bond>& bonds, const Particles& p,
+                                      const BondLawChoice&) {
   return std::make_unique<ParallelBondLaw>(bonds, p.mass);
 }
 
-std::unique_ptr<BondLaw> MakeFlatJoint(const std::vector<Bond>& bonds, const Particles& p, const BondLawChoice& choice) {
+std::unique_ptr<BondLaw> MakeFlatJoint(const std::vector<Bond>& bonds, const Particles& p,
+                                       const BondLawChoice& choice) {
   return std::make_unique<FlatJointLaw>(bonds, p, choice.flat_joint);
 }
 
 constexpr std::array kLaws{
-    BondLawEntry{"parallel", "parallel bond (Potyondy and Cundall 2004): a cement cylinder, broken whole", &MakeParallel},
-    BondLawEntry{"flat_joint", "flat joint (Potyondy 2012): a faceted interface broken element by element", &MakeFlatJoint},
+    BondLawEntry{"parallel",
+                 "parallel bond (Potyondy and Cundall 2004): a cement cylinder, broken whole",
+                 &MakeParallel},
+    BondLawEntry{"flat_joint",
+                 "flat joint (Potyondy 2012): a faceted interface broken element by element",
+                 &MakeFlatJoint},
 };
 
 }  // namespace
 
 std::span<const BondLawEntry> BondLaws() { return kLaws; }
 
-std::unique_ptr<BondLaw> MakeBondLaw(const std::vector<Bond>& bonds, const Particles& p, const BondLawChoice& choice) {
+std::unique_ptr<BondLaw> MakeBondLaw(const std::vector<Bond>& bonds, const Particles& p,
+                                     const BondLawChoice& choice) {
   std::string names;
   for (const BondLawEntry& law : kLaws) {
     if (law.name == choice.model) return law.make(bonds, p, choice);
     names += fmt::format("{}{}", names.empty() ? "" : ", ", law.name);
   }
-  throw core::InputError(core::Error{core::Location{{}, 0, 0, "bond.model"}, fmt::format("bond.model = \"{}\": no such bond law", choice.model),
-                                     fmt::format("one of: {}", names)});
+  throw core::InputError(
+      core::Error{core::Location{{}, 0, 0, "bond.model"},
+                  fmt::format("bond.model = \"{}\": no such bond law", choice.model),
+                  fmt::format("one of: {}", names)});
 }
 
 }  // namespace rocklab::dem

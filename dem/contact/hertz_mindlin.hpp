@@ -7,7 +7,8 @@
 //   Fs += -S_t vs dt (Mindlin's no-slip stiffness S_t = 8 G* a),  |Fs| <= mu Fn,
 // and the normal spring holds 8/15 E* sqrt(r*) overlap^(5/2) = 2/5 Fn overlap.
 // Damping by a coefficient of restitution e (Tsuji et al. 1992, in the form LIGGGHTS uses):
-//   beta = ln e / sqrt(ln^2 e + pi^2),  c_n = -2 sqrt(5/6) beta sqrt(S_n m*),  c_t likewise with S_t,
+//   beta = ln e / sqrt(ln^2 e + pi^2),  c_n = -2 sqrt(5/6) beta sqrt(S_n m*),  c_t likewise with
+//   S_t,
 // so that e does not depend on the impact speed (e = 1: none).
 // The time step takes the stiffness at an overlap of kReferenceOverlap of the radius: a Hertz
 // contact stiffens as it closes, and rock grains in a quasi-static test press far less.
@@ -27,7 +28,9 @@ struct HertzMindlinContact {
   static constexpr std::string_view kName = "hertz_mindlin";
   static constexpr double kReferenceOverlap = 0.02;
 
-  static double EffectiveModulus(const ContactProperties& p) { return p.youngs_modulus / (2 * (1 - p.poisson_ratio * p.poisson_ratio)); }
+  static double EffectiveModulus(const ContactProperties& p) {
+    return p.youngs_modulus / (2 * (1 - p.poisson_ratio * p.poisson_ratio));
+  }
   static double EffectiveShearModulus(const ContactProperties& p) {
     return p.youngs_modulus / (2 * (1 + p.poisson_ratio)) / (2 * (2 - p.poisson_ratio));
   }
@@ -39,7 +42,9 @@ struct HertzMindlinContact {
   }
 
   template <class T>
-  [[gnu::always_inline]] static NormalResponseT<T> Response(const T& overlap, const T& reduced_radius, const T& root_mass,
+  [[gnu::always_inline]] static NormalResponseT<T> Response(const T& overlap,
+                                                            const T& reduced_radius,
+                                                            const T& root_mass,
                                                             const ContactProperties& p) {
     NormalResponseT<T> r;
     const T a = Sqrt(reduced_radius * overlap);

@@ -18,7 +18,9 @@ struct LinearContact {
 
   // At overlap > 0 between spheres of reduced radius r* (unused: the springs are the scene's).
   template <class T>
-  [[gnu::always_inline]] static NormalResponseT<T> Response(const T& overlap, const T& /*reduced_radius*/, const T& root_mass,
+  [[gnu::always_inline]] static NormalResponseT<T> Response(const T& overlap,
+                                                            const T& /*reduced_radius*/,
+                                                            const T& root_mass,
                                                             const ContactProperties& p) {
     NormalResponseT<T> r;
     r.force = p.normal_stiffness * overlap;

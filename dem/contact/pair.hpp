@@ -20,14 +20,14 @@ struct ContactProperties {
   int model = 0;                  // index of the law in ContactLaws (0: linear)
   double youngs_modulus = 0.0;    // Pa, E of the particles' material (hertz_mindlin)
   double poisson_ratio = 0.25;    // nu (hertz_mindlin)
-  double restitution = 1.0;       // e, normal coefficient of restitution (hertz_mindlin; 1: no damping)
+  double restitution = 1.0;  // e, normal coefficient of restitution (hertz_mindlin; 1: no damping)
 };
 
 // A candidate pair that no bond joins. A bonded pair's contact lives in its Bond.
 struct Contact {
   std::uint32_t i = 0, j = 0;
-  Vec3 shear;            // N, shear spring force on j (history)
-  Vec3 load;             // N, this step's force on j
+  Vec3 shear;  // N, shear spring force on j (history)
+  Vec3 load;   // N, this step's force on j
   bool touching = false;
 };
 

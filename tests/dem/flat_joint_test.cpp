@@ -21,7 +21,9 @@ constexpr double kDensity = 2650;  // kg/m^3
 constexpr double kKn = 1.5e13;     // Pa/m
 constexpr double kKs = 0.6e13;     // Pa/m
 
-Bond JointBond(double sigma_c, double cohesion) { return Bond::Make(0, 1, kR, kR, BondProperties{kKn, kKs, sigma_c, cohesion, 1.0}); }
+Bond JointBond(double sigma_c, double cohesion) {
+  return Bond::Make(0, 1, kR, kR, BondProperties{kKn, kKs, sigma_c, cohesion, 1.0});
+}
 
 EngineOptions Options(const FlatJointSettings& fj) {
   EngineOptions o;
@@ -61,7 +63,8 @@ TEST(FlatJoint, ElementGeometry) {
   double area = 0;
   for (const double a : one.area) area += a;
   EXPECT_NEAR(area, 1.0, 1e-15);
-  EXPECT_NEAR(one.rho[0], 2.0 / 3.0 * std::sin(std::numbers::pi / 4) / (std::numbers::pi / 4), 1e-15);
+  EXPECT_NEAR(one.rho[0], 2.0 / 3.0 * std::sin(std::numbers::pi / 4) / (std::numbers::pi / 4),
+              1e-15);
   EXPECT_NEAR(one.BendingFraction(), 0.720506, 1e-6);
   // J_fj / (pi R^4 / 2) = 2 sum A rho^2 = 2 x 0.360253.
   EXPECT_NEAR(one.TwistFraction(), 0.720506, 1e-6);
@@ -138,7 +141,8 @@ TEST(FlatJoint, MomentAndBreakageElementByElement) {
 // and the unbonded faces then slide at |Fs| = mu Fn0.
 TEST(FlatJoint, FrictionAfterBreakage) {
   const double phi = 30.0, mu = 0.6, cohesion = 5e6;
-  Engine e(TwoFixed(), {JointBond(1e12, cohesion)}, ContactProperties{}, Options(Settings(1, 4, phi, mu)));
+  Engine e(TwoFixed(), {JointBond(1e12, cohesion)}, ContactProperties{},
+           Options(Settings(1, 4, phi, mu)));
   e.SetTimeStep(1e-9);
   const double v = 0.1, dt = e.time_step(), area = std::numbers::pi * kR * kR;
   e.particles().velocity[1] = {-v, 0, 0};
@@ -168,12 +172,12 @@ TEST(FlatJoint, FrictionAfterBreakage) {
 }
 
 // No damping, no contacts: two free spheres joined by a weak joint (so that some of its elements
-// break, and then open, press and slide), thrown apart and spun, 1e5 steps at a tenth of the critical
-// step. The leapfrog's energy oscillates within a step (O((w dt)^2), the kinetic energy being
-// taken at mid-step) but does not drift: the mean of stored + dissipated over the last 1000 steps
-// equals that over the first 1000 to 3e-3 of it. (The slip is booked as mu F_n times the slipped
-// stretch, to first order; every element opening or closing between two steps adds an error of
-// order (w dt)^2, so at half the critical step this undamped pair drifts by tens of percent,
+// break, and then open, press and slide), thrown apart and spun, 1e5 steps at a tenth of the
+// critical step. The leapfrog's energy oscillates within a step (O((w dt)^2), the kinetic energy
+// being taken at mid-step) but does not drift: the mean of stored + dissipated over the last 1000
+// steps equals that over the first 1000 to 3e-3 of it. (The slip is booked as mu F_n times the
+// slipped stretch, to first order; every element opening or closing between two steps adds an error
+// of order (w dt)^2, so at half the critical step this undamped pair drifts by tens of percent,
 // where the scenes' local damping takes it out.)
 TEST(FlatJoint, EnergyBookBalances) {
   Particles p;
@@ -222,7 +226,8 @@ TEST(FlatJoint, FacesMeetAtInstallation) {
 // nothing until v t = gap, then kn pi R^2 (v t - gap), and it never breaks (it is no bond).
 TEST(FlatJoint, SlitPressesOnceItsGapCloses) {
   Particles p = TwoFixed(2.1 * kR);
-  const std::vector<Bond> bonds = BondNeighbours(p, BondProperties{kKn, kKs, 1e6, 1e6, 1.0}, 0.01, 0.2);
+  const std::vector<Bond> bonds =
+      BondNeighbours(p, BondProperties{kKn, kKs, 1e6, 1e6, 1.0}, 0.01, 0.2);
   ASSERT_EQ(bonds.size(), 1u);
   EXPECT_TRUE(bonds[0].slit);
   EXPECT_NEAR(bonds[0].gap, 0.1 * kR, 1e-6 * kR);  // kept in single precision
@@ -252,7 +257,8 @@ TEST(FlatJoint, SlitFractionOfThePairs) {
   std::vector<Bond> bonds;
   for (std::uint32_t k = 0; k < 2000; ++k) {
     p.Add({2 * kR * k, 0, 0}, kR, kDensity);
-    if (k > 0) bonds.push_back(Bond::Make(k - 1, k, kR, kR, BondProperties{kKn, kKs, 1e6, 1e6, 1.0}));
+    if (k > 0)
+      bonds.push_back(Bond::Make(k - 1, k, kR, kR, BondProperties{kKn, kKs, 1e6, 1e6, 1.0}));
   }
   p.Add({2 * kR * 2000, 0, 0}, kR, kDensity);
   bonds.push_back(Bond::Make(1999, 2000, kR, kR, BondProperties{kKn, kKs, 1e6, 1e6, 1.0}));

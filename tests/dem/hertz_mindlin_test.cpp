@@ -29,10 +29,10 @@ ContactProperties Hertz(double restitution) {
 }
 
 struct Impact {
-  double contact_time = 0;  // s
-  double peak_overlap = 0;  // m
-  double restitution = 0;   // separation speed over approach speed
-  double balance_drift = 0; // J, largest |stored + dissipated - put in - start| over the start
+  double contact_time = 0;   // s
+  double peak_overlap = 0;   // m
+  double restitution = 0;    // separation speed over approach speed
+  double balance_drift = 0;  // J, largest |stored + dissipated - put in - start| over the start
 };
 
 // Two spheres meeting head-on at relative speed v, stepped at dt = t_hertz / steps.
