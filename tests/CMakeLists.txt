@@ -218,6 +218,10 @@ add_test(NAME dem.cli.round_trip.bdt_random
          COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DCASE=${PROJECT_SOURCE_DIR}/data_synthetic/dem/bdt_random -DEXPECT_VALID=OFF
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work/random -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/dem_round_trip.cmake)
 set_tests_properties(dem.cli.round_trip.bdt_random PROPERTIES LABELS regression)
+add_test(NAME dem.cli.rock
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DCASE=${PROJECT_SOURCE_DIR}/data_synthetic/dem/rock
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/dem_rock.cmake)
+set_tests_properties(dem.cli.rock PROPERTIES LABELS slow TIMEOUT 3600)
 rocklab_cli_test(dem_bad_scene 2 "thinner than one particle|platen_speed"
                  --quiet dem run ${CMAKE_CURRENT_SOURCE_DIR}/dem/data/thin_disc.toml --out ${CMAKE_CURRENT_BINARY_DIR}/cli_work/dem_bad)
 rocklab_cli_test(dem_two_speeds 2 "give one of loading.platen_velocity and loading.strain_rate.*\n.*curved jaws on a cylinder.*\n.*hcp packing of equal spheres|curved jaws on a cylinder"

@@ -1,0 +1,42 @@
+# The granite-like rock of data_synthetic/dem/rock (issue 19), seed 1 of each scene: one set of
+# flat-joint micro-parameters must give a rock's ratio of compressive to tensile strength (at
+# least 12: granites measure 13-20, marbles 11-15), a rock's Young's modulus (30-70 GPa) and
+# Poisson's ratio (0.15-0.30, read by the lab's rule at 30-60 % of the peak), and a disc that
+# splits from its central third (a valid indirect tensile test). The ranges are the issue's, from
+# published rock data; the scenes are not tuned to a particular rock. About 10 CPU minutes: label slow.
+set(work ${WORK}/rock)
+file(REMOVE_RECURSE ${work})
+foreach(test uct bdt)
+  execute_process(COMMAND ${EXE} --quiet dem run ${CASE}/${test}.toml --out ${work}/${test} RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "dem run ${test}.toml failed: ${rc}")
+  endif()
+  file(READ ${work}/${test}/summary.json ${test})
+endforeach()
+string(JSON ucs GET "${uct}" results peak_stress_Pa)
+string(JSON youngs GET "${uct}" results youngs_modulus_Pa)
+string(JSON nu GET "${uct}" results poisson_ratio)
+string(JSON bts GET "${bdt}" results peak_stress_Pa)
+string(JSON valid GET "${bdt}" results valid_tensile_test)
+# CMake compares decimals but computes in integers: the stresses in whole Pa.
+foreach(v ucs bts)
+  if(NOT ${v} MATCHES "^[0-9]+(\\.[0-9]*)?$")
+    message(FATAL_ERROR "${v} = ${${v}} Pa: expected a plain positive decimal")
+  endif()
+  string(REGEX REPLACE "\\..*" "" ${v} "${${v}}")
+endforeach()
+math(EXPR ratio_x100 "100 * ${ucs} / ${bts}")
+message("UCS ${ucs} Pa, BTS ${bts} Pa, UCS/BTS x 100 = ${ratio_x100}, E ${youngs} Pa, nu ${nu}, valid split ${valid}")
+if(ratio_x100 LESS 1200)
+  message(FATAL_ERROR "UCS/BTS = ${ratio_x100} / 100: a rock's is at least 12")
+endif()
+if(youngs LESS 30e9 OR youngs GREATER 70e9)
+  message(FATAL_ERROR "E = ${youngs} Pa: outside a rock's 30-70 GPa")
+endif()
+if(nu LESS 0.15 OR nu GREATER 0.30)
+  message(FATAL_ERROR "Poisson's ratio ${nu}: outside a rock's 0.15-0.30")
+endif()
+if(NOT valid)
+  message(FATAL_ERROR "the disc did not split from its central third")
+endif()
+file(REMOVE_RECURSE ${work})
