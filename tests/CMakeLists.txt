@@ -214,8 +214,11 @@ add_test(NAME dem.cli.round_trip.bdt
          COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DCASE=${PROJECT_SOURCE_DIR}/data_synthetic/dem/bdt -DEXPECT_VALID=ON
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/dem_round_trip.cmake)
 set_tests_properties(dem.cli.round_trip.bdt PROPERTIES LABELS regression)
+# The random disc's crack start is chaotic in the last bits of its arithmetic: 0.55 R (invalid,
+# warned) in the -O3 AVX2 release build, 0.04 R in the -O1 sanitizer build; either way the
+# verdict must follow the start.
 add_test(NAME dem.cli.round_trip.bdt_random
-         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DCASE=${PROJECT_SOURCE_DIR}/data_synthetic/dem/bdt_random -DEXPECT_VALID=OFF
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DCASE=${PROJECT_SOURCE_DIR}/data_synthetic/dem/bdt_random -DEXPECT_VALID=ANY
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work/random -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/dem_round_trip.cmake)
 set_tests_properties(dem.cli.round_trip.bdt_random PROPERTIES LABELS regression)
 add_test(NAME dem.cli.rock

@@ -3,7 +3,8 @@
 # cracks.csv, damage.png and the VTK collection with its last state; the crack-damage stress (the
 # first macro crack) is reached at or before the peak; the disc's crack start |y|/R says whether
 # it is a valid Brazilian test (at most 1/3: the central third), as EXPECT_VALID says it is for
-# this case, with a warning when it is not.
+# this case (ANY: whichever it is, the verdict must follow the start), with a warning when it is
+# not.
 set(work ${WORK}/dem)
 file(REMOVE_RECURSE ${work})
 execute_process(COMMAND ${EXE} --quiet dem run ${CASE}/scene.toml --out ${work} RESULT_VARIABLE rc ERROR_VARIABLE err)
@@ -43,7 +44,7 @@ if(start LESS_EQUAL 0.3333334)
 else()
   set(central OFF)
 endif()
-if(NOT valid STREQUAL central OR NOT valid STREQUAL EXPECT_VALID)
+if(NOT valid STREQUAL central OR (NOT EXPECT_VALID STREQUAL "ANY" AND NOT valid STREQUAL EXPECT_VALID))
   message(FATAL_ERROR "crack start |y|/R = ${start} (origin y ${origin_y} m): valid_tensile_test ${valid}, expected ${EXPECT_VALID}")
 endif()
 if(valid AND NOT warnings EQUAL 0 OR NOT valid AND NOT err MATCHES "warning: not a valid Brazilian test")
