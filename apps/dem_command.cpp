@@ -382,11 +382,12 @@ void RunStudyCommand(const ConfigArgs& args, int realisations, int threads, cons
   // realisations.csv, and the lists for the statistics.
   const char* names[] = {"realisation", "seed", "ok", "peak_stress_Pa", "crack_damage_stress_Pa", "crack_damage_over_peak",
                          "crack_start_1contact_2between_3centre", "crack_start_abs_y_over_R", "tortuosity", "main_crack_breaks",
-                         "broken_tension", "broken_shear", "broken_cement", "broken_grain", "steps", "wall_time_s"};
+                         "broken_tension", "broken_shear", "broken_cement", "broken_grain", "steps", "wall_time_s",
+                         "youngs_modulus_Pa", "poisson_ratio"};
   constexpr std::size_t kColumns = std::size(names);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   std::vector<std::vector<double>> col(kColumns, std::vector<double>(runs.size(), nan));
-  std::vector<double> peaks, damages, ratios, tortuosity, cement_share, valid_peaks;
+  std::vector<double> peaks, damages, ratios, tortuosity, cement_share, valid_peaks, moduli, poisson;
   std::map<std::string, int> starts{{"contact", 0}, {"between", 0}, {"centre", 0}, {"none", 0}};
   nlohmann::json failed = nlohmann::json::array();
   std::size_t tension_total = 0, shear_total = 0;
@@ -432,6 +433,8 @@ void RunStudyCommand(const ConfigArgs& args, int realisations, int threads, cons
     col[13][k] = static_cast<double>(r.broken_grain);
     if (!s.breaks.empty() && s.grains > 0) cement_share.push_back(static_cast<double>(r.broken_cement) / static_cast<double>(s.breaks.size()));
     col[14][k] = static_cast<double>(s.steps);
+    if (s.youngs_modulus) moduli.push_back(col[16][k] = *s.youngs_modulus);
+    if (s.poisson_ratio) poisson.push_back(col[17][k] = *s.poisson_ratio);
   }
   std::vector<core::CsvOutColumn> columns;
   for (std::size_t c = 0; c < kColumns; ++c) columns.push_back({names[c], col[c]});
@@ -468,6 +471,8 @@ void RunStudyCommand(const ConfigArgs& args, int realisations, int threads, cons
                             {"crack_start_fraction", disc ? start_fraction : nlohmann::json(nullptr)},
                             {"valid_tensile_tests", disc ? nlohmann::json(valid_peaks.size()) : nlohmann::json(nullptr)},
                             {"peak_stress_valid_Pa", disc ? Stats(valid_peaks) : nlohmann::json(nullptr)},
+                            {"youngs_modulus_Pa", disc ? nlohmann::json(nullptr) : Stats(moduli)},
+                            {"poisson_ratio", disc ? nlohmann::json(nullptr) : Stats(poisson)},
                             {"tortuosity", Stats(tortuosity)},
                             {"broken_cement_fraction", Stats(cement_share)},
                             {"broken_bonds_tension", tension_total},

@@ -235,6 +235,10 @@ add_test(NAME dem.cli.grains_and_study
          COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DCASE=${PROJECT_SOURCE_DIR}/data_synthetic/dem/bdt_grains
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work/grains -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/dem_grains_round_trip.cmake)
 set_tests_properties(dem.cli.grains_and_study PROPERTIES LABELS regression)
+add_test(NAME dem.cli.study_moduli
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DSCENE=${PROJECT_SOURCE_DIR}/data_synthetic/calibrate/bench/uct.toml
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/dem_study_uct.cmake)
+set_tests_properties(dem.cli.study_moduli PROPERTIES LABELS regression)
 rocklab_cli_test(dem_bad_weibull 2 "weibull.tensile_strength.shape = 0: must be > 0"
                  --quiet dem run ${CMAKE_CURRENT_SOURCE_DIR}/dem/data/bad_grains.toml --out ${CMAKE_CURRENT_BINARY_DIR}/cli_work/dem_bad_grains)
 rocklab_cli_test(dem_bad_grain_radii 2 "grains.r_min.1. = 0.002 m and grains.r_max.1. = 0.001 m .y."
