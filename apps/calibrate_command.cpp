@@ -92,7 +92,7 @@ void WriteHistory(const fs::path& path, const calibrate::SearchResult& r, const 
                   const std::vector<calibrate::Target>& targets) {
   const std::size_t n = r.evaluations.size();
   std::vector<std::string> names = {"evaluation", "stage_0design_1surrogate_2local_3global", "ok"};
-  for (const auto& p : parameters) names.push_back(p.key);
+  for (const auto& p : parameters) names.push_back(p.Label());
   for (const auto& t : targets) {
     names.push_back(t.name + "_mean");
     names.push_back(t.name + "_spread");
@@ -187,6 +187,7 @@ void RunCalibration(const Folder& folder, const AppContext& context, bool resume
   o.threads = config.calibration.threads;
   o.realisations = config.calibration.realisations;
   o.seed = config.calibration.seed;
+  o.stop_within_uncertainty = config.calibration.stop_within_uncertainty;
   const calibrate::Journal journal(folder.dir / "journal.jsonl");
   auto progress = context.MakeProgress();
   const calibrate::SearchResult r = calibrate::Search(parameters, targets, simulator, o, &journal, *progress);
@@ -196,8 +197,7 @@ void RunCalibration(const Folder& folder, const AppContext& context, bool resume
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const calibrate::Evaluation& best = r.evaluations[r.best];
   // best.toml: the first target's scene with the calibrated values; other scenes beside it.
-  calibrate::Overrides values;
-  for (std::size_t k = 0; k < parameters.size(); ++k) values.emplace_back(parameters[k].key, best.values[k]);
+  const calibrate::Overrides values = calibrate::SceneValues(parameters, best.values);
   std::vector<fs::path> scenes;
   for (const auto& t : targets) {
     if (std::find(scenes.begin(), scenes.end(), t.scene) == scenes.end()) scenes.push_back(t.scene);
@@ -212,12 +212,14 @@ void RunCalibration(const Folder& folder, const AppContext& context, bool resume
   calibrate::WriteHistoryH5(folder.dir / "history.h5", r.evaluations, parameters, targets);
   WritePlots(folder.dir, r, targets);
   nlohmann::json best_parameters = nlohmann::json::object(), achieved = nlohmann::json::array();
+  nlohmann::json scene_values = nlohmann::json::object();
+  for (const auto& [key, value] : values) scene_values[key] = value;
   nlohmann::json intervals = nlohmann::json::object(), sensitivities = nlohmann::json::object();
   const auto finite = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
   for (std::size_t k = 0; k < parameters.size(); ++k) {
-    best_parameters[parameters[k].key] = best.values[k];
+    best_parameters[parameters[k].Label()] = best.values[k];
     if (r.uncertainty) {
-      intervals[parameters[k].key] = {{"sd", finite(r.uncertainty->sd[k])},
+      intervals[parameters[k].Label()] = {{"sd", finite(r.uncertainty->sd[k])},
                                       {"low", finite(r.uncertainty->low[k])},
                                       {"high", finite(r.uncertainty->high[k])}};
     }
@@ -225,7 +227,7 @@ void RunCalibration(const Folder& folder, const AppContext& context, bool resume
   if (r.uncertainty) {
     for (std::size_t t = 0; t < targets.size(); ++t) {
       nlohmann::json row = nlohmann::json::object();
-      for (std::size_t k = 0; k < parameters.size(); ++k) row[parameters[k].key] = finite(r.uncertainty->sensitivity[t][k]);
+      for (std::size_t k = 0; k < parameters.size(); ++k) row[parameters[k].Label()] = finite(r.uncertainty->sensitivity[t][k]);
       sensitivities[targets[t].name] = row;
     }
   }
@@ -246,6 +248,7 @@ void RunCalibration(const Folder& folder, const AppContext& context, bool resume
     if (!e.ok) failures.push_back({{"evaluation", e.index}, {"reason", e.failure}});
   }
   const nlohmann::json results = {{"best_parameters", best_parameters},
+                                  {"best_scene_values", scene_values},
                                   {"best_evaluation", r.best},
                                   {"confidence_intervals_95", intervals},
                                   {"sensitivities_dln_target_dln_parameter", sensitivities},
@@ -266,7 +269,7 @@ void RunCalibration(const Folder& folder, const AppContext& context, bool resume
   if (!context.quiet) {
     std::cout << fmt::format("{} evaluations ({} from the journal, {} failed), stopped by {}: J = {:.4g} (scatter {:.2g})\n",
                              r.evaluations.size(), r.reused, failed, r.stopped_by, best.objective, best.scatter);
-    for (std::size_t k = 0; k < parameters.size(); ++k) std::cout << fmt::format("  {} = {:.6g}\n", parameters[k].key, best.values[k]);
+    for (std::size_t k = 0; k < parameters.size(); ++k) std::cout << fmt::format("  {} = {:.6g}\n", parameters[k].Label(), best.values[k]);
     for (const auto& a : achieved) {
       std::cout << fmt::format("  {}: {:.5g} against {:.5g} +- {:.3g}\n", a["name"].get<std::string>(), a["achieved"].get<double>(),
                                a["measured"].get<double>(), a["uncertainty"].get<double>());

@@ -9,6 +9,9 @@ void ParameterOptions::Describe(core::Schema<ParameterOptions>& s) {
   s.Field("min", &ParameterOptions::min, "lower bound").Required();
   s.Field("max", &ParameterOptions::max, "upper bound").Required();
   s.Field("scaling", &ParameterOptions::scaling, "linear, or log (searched in ln value; bounds > 0)");
+  s.Field("relative_to", &ParameterOptions::relative_to,
+          "an earlier [[parameter]]'s key: this key is searched as a multiple of that one's value, min and max bounding the "
+          "ratio (a ratio the physics sets, ks / kn or cohesion / tensile strength, as a parameter of its own)");
 }
 
 void TargetOptions::Describe(core::Schema<TargetOptions>& s) {
@@ -36,6 +39,8 @@ void CalibrationOptions::Describe(core::Schema<CalibrationOptions>& s) {
   s.Field("run_time_limit", &CalibrationOptions::run_time_limit, "wall time a DEM run may take before it counts as failed; 0: none")
       .Unit("s")
       .Min(0);
+  s.Field("stop_within_uncertainty", &CalibrationOptions::stop_within_uncertainty,
+          "staged: stop once the best point has every target within its uncertainty (else only at J within its scatter)");
   s.Field("isolate_runs", &CalibrationOptions::isolate_runs,
           "each DEM run in a rocklab process of its own: a crash or a hang fails that evaluation, not the calibration");
 }
@@ -57,8 +62,14 @@ void CalibrationConfig::Validate(core::TableChecker& check) const {
     if (p.scaling == Scaling::kLog && !(p.min > 0)) {
       check.Fail("parameter", fmt::format("parameter {} ({}): log scaling with min {}", k + 1, p.key, p.min), "min > 0 for scaling = \"log\"");
     }
+    bool earlier = false;
     for (std::size_t q = 0; q < k; ++q) {
       if (parameter[q].key == p.key) check.Fail("parameter", fmt::format("{} is calibrated twice", p.key), "each key once");
+      earlier = earlier || parameter[q].key == p.relative_to;
+    }
+    if (!p.relative_to.empty() && !earlier) {
+      check.Fail("parameter", fmt::format("parameter {} ({}): relative_to = \"{}\" is no earlier parameter's key", k + 1, p.key, p.relative_to),
+                 "the key of a [[parameter]] listed before this one");
     }
   }
   for (std::size_t k = 0; k < target.size(); ++k) {

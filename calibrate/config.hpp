@@ -21,6 +21,7 @@ struct ParameterOptions {
   std::string key;                 // a scene-file key, e.g. "weibull.tensile_strength.scale"
   double min = 0.0, max = 0.0;
   Scaling scaling = Scaling::kLinear;
+  std::string relative_to;         // an earlier parameter's key: searched as a multiple of its value
   static void Describe(core::Schema<ParameterOptions>& s);
 };
 
@@ -45,6 +46,7 @@ struct CalibrationOptions {
   int design_points = 0;           // staged: space-filling points first; 0: 2 n + 1 for n parameters
   int threads = 0;                 // evaluations at a time; 0: the machine's cores
   double run_time_limit = 0.0;     // s a DEM run may take before it counts as failed; 0: none
+  bool stop_within_uncertainty = true;  // staged: stop once the best point has every target within its uncertainty
   bool isolate_runs = true;        // each DEM run in a child process, so that a crash fails one evaluation
   static void Describe(core::Schema<CalibrationOptions>& s);
 };

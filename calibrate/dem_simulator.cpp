@@ -382,8 +382,9 @@ class WorkerPool {
 DemSimulator::DemSimulator(std::vector<Target> targets, const std::vector<Parameter>& parameters, DemRunOptions options)
     : targets_(std::move(targets)), options_(std::move(options)) {
   if (!options_.worker.empty()) workers_ = std::make_unique<WorkerPool>(options_.worker);
-  Overrides middle;
-  for (const Parameter& p : parameters) middle.emplace_back(p.key, p.FromUnit(0.5));
+  std::vector<double> centre;
+  for (const Parameter& p : parameters) centre.push_back(p.FromUnit(0.5));
+  const Overrides middle = SceneValues(parameters, centre);
   std::vector<std::filesystem::path> planned;
   for (const Target& t : targets_) {
     const dem::SceneConfig scene = ReadScene(t.scene, middle);

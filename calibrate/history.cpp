@@ -25,7 +25,7 @@ void WriteHistoryH5(const std::filesystem::path& path, const std::vector<Evaluat
     wall.push_back(e.wall_time);
   }
   std::string keys, names;
-  for (const Parameter& q : parameters) keys += (keys.empty() ? "" : ",") + q.key;
+  for (const Parameter& q : parameters) keys += (keys.empty() ? "" : ",") + q.Label();
   for (const Target& g : targets) names += (names.empty() ? "" : ",") + g.name;
   std::vector<double> value, uncertainty;
   for (const Target& g : targets) {

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
@@ -27,9 +28,25 @@ double Parameter::ToUnit(double value) const {
   return (value - min) / (max - min);
 }
 
+std::string Parameter::Label() const { return relative_to.empty() ? key : key + "/" + relative_to; }
+
 std::vector<Parameter> ParametersOf(const CalibrationConfig& c) {
   std::vector<Parameter> out;
-  for (const ParameterOptions& p : c.parameter) out.push_back({p.key, p.min, p.max, p.scaling});
+  for (const ParameterOptions& p : c.parameter) out.push_back({p.key, p.min, p.max, p.scaling, p.relative_to});
+  return out;
+}
+
+Overrides SceneValues(const std::vector<Parameter>& parameters, const std::vector<double>& values) {
+  Overrides out;
+  for (std::size_t k = 0; k < parameters.size(); ++k) {
+    double v = values[k];
+    if (!parameters[k].relative_to.empty()) {
+      const auto base = std::find_if(out.begin(), out.end(), [&](const auto& kv) { return kv.first == parameters[k].relative_to; });
+      if (base == out.end()) throw std::invalid_argument("parameter " + parameters[k].key + ": relative_to names no earlier parameter");
+      v *= base->second;
+    }
+    out.emplace_back(parameters[k].key, v);
+  }
   return out;
 }
 

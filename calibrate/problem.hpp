@@ -29,8 +29,10 @@ struct Parameter {
   std::string key;
   double min = 0, max = 1;
   Scaling scaling = Scaling::kLinear;
+  std::string relative_to = {};     // empty, or an earlier parameter's key: the value is a multiple of it
   double FromUnit(double u) const;  // u in [0, 1] to the value
   double ToUnit(double value) const;
+  std::string Label() const;        // the key, or "key/relative_to" for a ratio
 };
 
 struct Target {
@@ -43,6 +45,10 @@ struct Target {
 // targets read from summary files are resolved (InputError when the file or its field is missing).
 std::vector<Parameter> ParametersOf(const CalibrationConfig& c);
 std::vector<Target> TargetsOf(const CalibrationConfig& c);
+
+// The scene keys' values for the searched `values`: a parameter relative to another is its value
+// times the other's scene value.
+Overrides SceneValues(const std::vector<Parameter>& parameters, const std::vector<double>& values);
 
 // Runs `realisations` seeds (seed, seed + 1, ...) of every target's scene with the parameter values
 // set, and returns per target the realisations' values (NaN where a run gave no reading). Throws

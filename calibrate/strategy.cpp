@@ -110,6 +110,19 @@ class Runner {
     }
     return best;
   }
+  // Why the search may stop at the best point: its objective within its scatter, or (with
+  // stop_within_uncertainty) every target within its uncertainty; empty when neither holds.
+  std::string Converged() const {
+    const std::size_t b = Best();
+    if (b == evaluations_.size()) return {};
+    const Evaluation& e = evaluations_[b];
+    if (e.objective <= e.scatter) return "converged (the objective is within its scatter)";
+    bool within = o_.stop_within_uncertainty;
+    for (std::size_t t = 0; t < targets_.size() && within; ++t) {
+      within = std::abs(e.mean[t] - targets_[t].value) <= targets_[t].uncertainty;
+    }
+    return within ? "converged (every target within its uncertainty)" : std::string();
+  }
   std::vector<Evaluation>& evaluations() { return evaluations_; }
   std::size_t reused() const { return reused_; }
   const std::vector<std::string>& notes() const { return notes_; }
@@ -149,8 +162,7 @@ void Evaluate(Simulator& simulator, const std::vector<Parameter>& parameters, co
   e.spread.clear();
   e.failure.clear();
   try {
-    Overrides values;
-    for (std::size_t k = 0; k < parameters.size(); ++k) values.emplace_back(parameters[k].key, e.values[k]);
+    const Overrides values = SceneValues(parameters, e.values);
     const std::vector<std::vector<double>> runs = simulator.Run(values, realisations, seed);
     for (std::size_t t = 0; t < targets.size(); ++t) {
       double sum = 0, sq = 0;
@@ -213,11 +225,8 @@ std::string Local(Runner& runner, nlopt::algorithm algorithm, std::vector<double
         const double f = ctx->runner->Batch({x}, *ctx->stage).at(0);
         ctx->stale = f < best - 1e-3 * std::abs(best) ? 0 : ctx->stale + 1;
         if (ctx->noise_stop) {
-          const calibrate::Evaluation& now = ctx->runner->evaluations()[ctx->runner->Best()];
-          if (now.objective <= now.scatter) {
-            ctx->why = "converged (the objective is within its scatter)";
-            throw nlopt::forced_stop();
-          }
+          ctx->why = ctx->runner->Converged();
+          if (!ctx->why.empty()) throw nlopt::forced_stop();
           if (ctx->stale >= ctx->patience) {
             ctx->why = "converged (no gain in the last evaluations)";
             throw nlopt::forced_stop();
@@ -259,13 +268,11 @@ SearchResult Search(const std::vector<Parameter>& parameters, const std::vector<
       // smaller than 0.02 of the cube or the best J is within its scatter.
       const std::size_t fit_points = static_cast<std::size_t>(2 * Quadratic::Terms(n, true));
       double radius = 0.25;
-      bool within = false;
+      std::string converged;
       while (!runner.Exhausted() && radius >= 0.02) {
         const Evaluation& best = runner.evaluations()[runner.Best()];
-        if (best.objective <= best.scatter) {
-          within = true;
-          break;
-        }
+        converged = runner.Converged();
+        if (!converged.empty()) break;
         std::vector<double> lo(static_cast<std::size_t>(n)), hi(static_cast<std::size_t>(n));
         for (std::size_t k = 0; k < lo.size(); ++k) {
           lo[k] = std::max(0.0, best.unit[k] - radius);
@@ -287,8 +294,8 @@ SearchResult Search(const std::vector<Parameter>& parameters, const std::vector<
         const double f = runner.Batch({x}, "surrogate").at(0);
         radius = f < before - 1e-3 * before ? std::min(0.5, 1.5 * radius) : 0.5 * radius;
       }
-      if (within) {
-        result.stopped_by = "converged (the objective is within its scatter)";
+      if (!converged.empty()) {
+        result.stopped_by = converged;
         break;
       }
       if (runner.Exhausted()) {

@@ -4,9 +4,11 @@
 //           (2) a trust region on response surfaces (calibrate/surrogate.hpp) of the evaluations
 //           nearest the best point: their minimum within a box about it is evaluated, the box
 //           grows after a gain and halves after none, down to 0.02 of the cube;
-//           (3) NLopt BOBYQA from the best point on the true objective (trust radius the box's). It stops once the best J is within its scatter (the seed noise of J there: no
-//           evaluation could tell a better point), after 3 (n + 1) local evaluations without a
-//           0.1 % gain, or at the budget;
+//           (3) NLopt BOBYQA from the best point on the true objective (trust radius the box's).
+//           It stops once the best J is within its scatter (the seed noise of J there: no
+//           evaluation could tell a better point) or, with stop_within_uncertainty, once the best
+//           point has every target within its uncertainty (the measurement cannot tell a better
+//           one), after 3 (n + 1) local evaluations without a 0.1 % gain, or at the budget;
 //   bobyqa: BOBYQA from the centre of the cube (the plain peer);
 //   crs2:   NLopt's controlled random search with local mutation over the cube (a global peer).
 // A failed evaluation (a blow-up, a crash of the run) is recorded with its reason and given the
@@ -43,6 +45,7 @@ struct SearchOptions {
   int threads = 0;          // evaluations at a time; 0: the machine's
   int realisations = 3;
   std::uint64_t seed = 1;
+  bool stop_within_uncertainty = true;  // staged: stop once every target is within its uncertainty
   Dispatch dispatch;        // empty: `threads` threads here
 };
 

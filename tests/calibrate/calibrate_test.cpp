@@ -14,12 +14,14 @@
 #include <nlohmann/json.hpp>
 #include <toml++/toml.h>
 
+#include "calibrate/config.hpp"
 #include "calibrate/dem_simulator.hpp"
 #include "calibrate/history.hpp"
 #include "calibrate/overrides.hpp"
 #include "core/hdf5_io.hpp"
 #include "calibrate/problem.hpp"
 #include "calibrate/strategy.hpp"
+#include "core/config.hpp"
 #include "core/error.hpp"
 #include "core/progress.hpp"
 
@@ -51,6 +53,26 @@ TEST(Calibrate, OverridesSetAnyKey) {
   EXPECT_DOUBLE_EQ(t["weibull"]["tensile_strength"]["shape"].value_or(0.0), 3.5);  // tables made
   EXPECT_THROW(OverrideScene(scene, {{"bond.tensile_strength.x", 1.0}}), core::InputError);
   EXPECT_THROW(OverrideScene(Scratch("missing.toml"), {{"a", 1.0}}), core::InputError);
+}
+
+// A ratio as a parameter: ks = 2.5 x kn goes to the scene as the product, its own key; a
+// relative_to naming no earlier parameter is refused by the config's check.
+TEST(Calibrate, RelativeParametersAreMultiplesOfAnother) {
+  const std::vector<Parameter> p{{"bond.normal_stiffness", 1e13, 1e14, Scaling::kLog, ""},
+                                 {"bond.shear_stiffness", 0.5, 4, Scaling::kLog, "bond.normal_stiffness"}};
+  const Overrides v = SceneValues(p, {4e13, 2.5});
+  ASSERT_EQ(v.size(), 2u);
+  EXPECT_EQ(v[1].first, "bond.shear_stiffness");
+  EXPECT_DOUBLE_EQ(v[1].second, 1e14);
+  EXPECT_EQ(p[1].Label(), "bond.shear_stiffness/bond.normal_stiffness");
+  const auto parse = [](const std::string& text) {
+    return core::ParseConfig<CalibrationConfig>(core::ConfigDocument::Parse(text, "calibrate.toml", "/cfg"));
+  };
+  const std::string target = "[[target]]\nscene = \"s.toml\"\nfield = \"peak_stress_Pa\"\nvalue = 1\nuncertainty = 1\n";
+  const std::string kn = "[[parameter]]\nkey = \"bond.normal_stiffness\"\nmin = 1\nmax = 2\n";
+  const std::string ks = "[[parameter]]\nkey = \"bond.shear_stiffness\"\nmin = 1\nmax = 2\nrelative_to = \"bond.normal_stiffness\"\n";
+  EXPECT_EQ(parse(kn + ks + target).parameter[1].relative_to, "bond.normal_stiffness");
+  EXPECT_THROW(parse(ks + kn + target), core::InputError);  // the base comes after it
 }
 
 // J = sum w r^2 and its scatter sqrt(sum (2 w r e)^2) + sum w e^2, e = sd / sqrt(R) / u.
@@ -188,6 +210,27 @@ TEST(Calibrate, StagedSearchRecoversKnownParameters) {
     EXPECT_LE(r.uncertainty->low[q], truth[q]) << q;
     EXPECT_GE(r.uncertainty->high[q], truth[q]) << q;
   }
+}
+
+// One realisation leaves J no scatter to stop at: the search stops once its best point has every
+// target within its uncertainty (the measurement cannot tell a better one), sooner than a search
+// told to go on to its patience or budget.
+TEST(Calibrate, StagedSearchStopsWithinTheUncertainties) {
+  Case k;
+  core::NullProgress progress;
+  SearchOptions o;
+  o.budget = 60;
+  o.realisations = 1;
+  Model model;
+  const SearchResult r = Search(k.parameters, k.targets, model, o, nullptr, progress);
+  EXPECT_EQ(r.stopped_by, "converged (every target within its uncertainty)");
+  const Evaluation& best = r.evaluations[r.best];
+  for (std::size_t t = 0; t < 3; ++t) EXPECT_LE(std::abs(best.mean[t] - k.targets[t].value), k.targets[t].uncertainty) << t;
+  o.stop_within_uncertainty = false;
+  Model on;
+  const SearchResult longer = Search(k.parameters, k.targets, on, o, nullptr, progress);
+  EXPECT_NE(longer.stopped_by, r.stopped_by);
+  EXPECT_GT(longer.evaluations.size(), r.evaluations.size());
 }
 
 // A run that fails is recorded with its reason and the search goes on.
