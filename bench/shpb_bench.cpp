@@ -133,12 +133,7 @@ void BM_AccuracyOnDispersiveTest(benchmark::State& state) {
       config.gauges = synth.gauges;
       config.specimen = synth.specimen;
       config.analysis.dispersion_correction = correct;
-      shpb::BarRecord record;
-      record.source = "virtual";
-      record.t0 = test.time.front();
-      record.dt = test.time[1] - test.time[0];
-      record.incident = record.incident_raw = test.incident;
-      record.transmitted = record.transmitted_raw = test.transmitted;
+      const shpb::BarRecord record = shpb::StrainRecord("virtual", test.time.front(), test.time[1] - test.time[0], test.incident, test.transmitted);
       const auto r = shpb::Reduce(config, record);
       peak.push_back(100 * std::abs(r.peak_stress / truth["peak_stress_Pa"].get<double>() - 1));
       strain.push_back(100 * std::abs(r.strain_at_peak / truth["strain_at_peak"].get<double>() - 1));

@@ -149,13 +149,8 @@ Reading ReadingFromJson(const nlohmann::json& j) {
 // macro crack as the crack time; the cylinder's E and nu stay the DEM's.
 Reading ReduceBars(const dem::SceneConfig& c, const dem::SceneResult& r) {
   const dem::BarSignals& s = *r.bar_signals;
-  shpb::BarRecord record;
-  record.source = "the virtual bar's gauges";
-  record.t0 = s.time.front();
-  record.dt = s.time.size() > 1 ? s.time[1] - s.time[0] : 1.0;
-  record.incident = record.incident_raw = s.incident;
-  record.transmitted = record.transmitted_raw = s.transmitted;
-  record.raw_unit = "strain";
+  const shpb::BarRecord record = shpb::StrainRecord("the virtual bar's gauges", s.time.front(), s.time.size() > 1 ? s.time[1] - s.time[0] : 1.0,
+                                                    s.incident, s.transmitted);
   Reading reading = ReadingOf(r);
   try {
     auto config = core::ParseConfig<shpb::ShpbConfig>(core::ConfigDocument::Parse(dem::ShpbReduceConfig(c, "signals.csv"), "virtual bar"));

@@ -1,7 +1,10 @@
 #include "shpb/config.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+
+#include <fmt/format.h>
 
 namespace rocklab::shpb {
 
@@ -69,6 +72,26 @@ GaugeChain SignalOptions::TransmittedChain(double poisson_ratio) const {
   return c;
 }
 
+GaugeChain SignalOptions::ChainOf(const GaugeChannelOptions& g, double poisson_ratio) const {
+  GaugeChain c = g.bar == BarSide::kIncident ? IncidentChain(poisson_ratio) : TransmittedChain(poisson_ratio);
+  if (g.gauge_factor) c.gauge_factor = *g.gauge_factor;
+  if (g.excitation_voltage) c.excitation_voltage = *g.excitation_voltage;
+  if (g.amplifier_gain) c.amplifier_gain = *g.amplifier_gain;
+  if (g.strain_per_volt) c.strain_per_volt = *g.strain_per_volt;
+  return c;
+}
+
+void GaugeChannelOptions::Describe(core::Schema<GaugeChannelOptions>& s) {
+  s.Field("bar", &GaugeChannelOptions::bar, "the bar the gauge is on").Required();
+  s.Field("column", &GaugeChannelOptions::column, "its column in the signal file").Required();
+  s.Field("gauge_factor", &GaugeChannelOptions::gauge_factor, "its gauge factor, when it differs from the bar's").Above(0);
+  s.Field("excitation_voltage", &GaugeChannelOptions::excitation_voltage, "its bridge excitation, when it differs").Unit("V").Above(0);
+  s.Field("amplifier_gain", &GaugeChannelOptions::amplifier_gain, "its amplifier gain, when it differs").Above(0);
+  s.Field("strain_per_volt", &GaugeChannelOptions::strain_per_volt, "its calibration factor, bridge = \"calibrated\"").Unit("1/V").Above(0);
+  s.Field("clip_level", &GaugeChannelOptions::clip_level, "its recorder limit (file units), when it differs from signals.clip_level").Above(0);
+  s.Field("use", &GaugeChannelOptions::use, "false: read and reported but left out of the bar's average (a gauge that came loose)");
+}
+
 void SignalOptions::Describe(core::Schema<SignalOptions>& s) {
   s.Field("file", &SignalOptions::file, "signal CSV (or LANL .raw), relative to the config (required by reduce)");
   s.Field("time_column", &SignalOptions::time_column, "time column");
@@ -92,9 +115,31 @@ void SignalOptions::Describe(core::Schema<SignalOptions>& s) {
   s.Field("clip_level", &SignalOptions::clip_level,
           "recorder limit (file units); samples at or beyond it are clipped").Above(0);
   s.Field("time_scale", &SignalOptions::time_scale, "factor from the time column to seconds").Above(0);
+  s.TableArray("gauge", &SignalOptions::gauge,
+               "several gauges a bar, each checked for clipping and averaged (instead of incident_column and transmitted_column)");
 }
 
 void SignalOptions::Validate(core::TableChecker& check) const {
+  if (!gauge.empty()) {
+    if (incident_column != "incident" || transmitted_column != "transmitted") {
+      check.Fail("gauge", "both [[signals.gauge]] and incident_column / transmitted_column",
+                 "the columns in [[signals.gauge]] alone");
+    }
+    for (const BarSide bar : {BarSide::kIncident, BarSide::kTransmitted}) {
+      const bool any = std::any_of(gauge.begin(), gauge.end(), [&](const GaugeChannelOptions& g) { return g.bar == bar && g.use; });
+      if (!any) {
+        check.Fail("gauge", fmt::format("no [[signals.gauge]] in use on the {} bar", core::EnumToString(bar)),
+                   "at least one gauge a bar with use = true");
+      }
+    }
+    for (std::size_t k = 0; k < gauge.size(); ++k) {
+      for (std::size_t q = 0; q < k; ++q) {
+        if (gauge[q].column == gauge[k].column) {
+          check.Fail("gauge", fmt::format("the column '{}' is named by two gauges", gauge[k].column), "one column a gauge");
+        }
+      }
+    }
+  }
   if (!Volts()) return;
   if (bridge == Bridge::kCalibrated) {
     if (!(strain_per_volt > 0)) {
@@ -122,13 +167,16 @@ void AnalysisOptions::Describe(core::Schema<AnalysisOptions>& s) {
           "Pochhammer-Chree phase correction from gauges to faces");
   s.Field("stress", &AnalysisOptions::stress, "stress from the back (1-wave), front (2-wave) or mean (3-wave) force");
   s.Field("strain_rate", &AnalysisOptions::strain_rate, "strain rate from the reflected wave (1-wave), the incident and transmitted (2-wave) or all three (3-wave)");
-  s.Field("alignment", &AnalysisOptions::alignment, "shift pulses by travel time or by their detected onsets");
+  s.Field("alignment", &AnalysisOptions::alignment, "place the reflected and transmitted windows by the bars' travel times (geometry), by each pulse's onset (its rising edge extrapolated to zero) or by its foot (where it leaves the noise) relative to the incident pulse's");
   s.Field("threshold_fraction", &AnalysisOptions::threshold_fraction, "pulse detection level, fraction of the peak")
       .Above(0).Below(1);
   s.Field("plateau_fraction", &AnalysisOptions::plateau_fraction, "strain-rate plateau level, fraction of the maximum")
       .Above(0).Below(1);
   s.Field("equilibrium_tolerance", &AnalysisOptions::equilibrium_tolerance,
           "|F1/F2 - 1| allowed over the loading branch (stress above half its peak) before a warning")
+      .Above(0);
+  s.Field("gauge_spread_tolerance", &AnalysisOptions::gauge_spread_tolerance,
+          "RMS difference between the gauges of one bar over the pulse, as a fraction of its peak, allowed before a warning")
       .Above(0);
   s.Field("baseline_duration", &AnalysisOptions::baseline_duration, "pre-trigger time for the baseline; 0: automatic")
       .Unit("s").Min(0);

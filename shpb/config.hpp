@@ -17,7 +17,8 @@ namespace rocklab::shpb {
 
 enum class SpecimenKind { kCylinder, kDisc };
 enum class WaveAnalysis { kOneWave, kTwoWave, kThreeWave };
-enum class Alignment { kGeometry, kOnset };
+enum class Alignment { kGeometry, kOnset, kFoot };
+enum class BarSide { kIncident, kTransmitted };
 
 struct BarOptions {
   double youngs_modulus = 0.0;       // Pa
@@ -50,6 +51,21 @@ struct SpecimenOptions {
   void Validate(core::TableChecker& check) const;
 };
 
+// One gauge of several on a bar ([[signals.gauge]]): its column, and the gauge-chain keys where
+// they differ from [signals]'. The gauges of a bar are checked one by one and averaged (two
+// gauges on opposite sides cancel the bar's bending); `use = false` masks one.
+struct GaugeChannelOptions {
+  BarSide bar = BarSide::kIncident;
+  std::string column;
+  std::optional<double> gauge_factor;
+  std::optional<double> excitation_voltage;  // V
+  std::optional<double> amplifier_gain;
+  std::optional<double> strain_per_volt;     // 1/V
+  std::optional<double> clip_level;          // recorder limit in file units
+  bool use = true;
+  static void Describe(core::Schema<GaugeChannelOptions>& s);
+};
+
 struct SignalOptions {
   std::filesystem::path file;            // CSV, relative to the config
   std::string time_column = "time_s";
@@ -67,11 +83,13 @@ struct SignalOptions {
   bool compression_positive = true;      // sign of compression in the file
   std::optional<double> clip_level;      // recorder limit in file units; none: auto-detect
   double time_scale = 1.0;               // multiplies the time column (1e-6 for microseconds)
+  std::vector<GaugeChannelOptions> gauge;  // several gauges a bar, instead of the two columns
   bool Volts() const { return units == "volt" || units == "millivolt"; }
   // A file unit in strain or volts: 1e-6 for microstrain, 1e-3 for millivolts, else 1.
   double UnitScale() const { return units == "microstrain" ? 1e-6 : units == "millivolt" ? 1e-3 : 1.0; }
   GaugeChain IncidentChain(double poisson_ratio) const;
   GaugeChain TransmittedChain(double poisson_ratio) const;
+  GaugeChain ChainOf(const GaugeChannelOptions& g, double poisson_ratio) const;
   static void Describe(core::Schema<SignalOptions>& s);
   void Validate(core::TableChecker& check) const;
 };
@@ -96,6 +114,7 @@ struct AnalysisOptions {
   double threshold_fraction = 0.1;  // -, pulse detection level as a fraction of the peak
   double plateau_fraction = 0.9;    // -, strain-rate plateau: where rate >= this x its maximum
   double equilibrium_tolerance = 0.2;  // -, |F1/F2 - 1| the loading branch may show before a warning
+  double gauge_spread_tolerance = 0.05;  // -, gauges of one bar may differ by this of the pulse before a warning
   double baseline_duration = 0.0;   // s of pre-trigger for the baseline; 0: automatic
   static void Describe(core::Schema<AnalysisOptions>& s);
 };
@@ -130,8 +149,15 @@ struct rocklab::core::EnumNames<rocklab::shpb::WaveAnalysis> {
        {rocklab::shpb::WaveAnalysis::kThreeWave, "3-wave"}}};
 };
 template <>
+struct rocklab::core::EnumNames<rocklab::shpb::BarSide> {
+  static constexpr std::array<std::pair<rocklab::shpb::BarSide, std::string_view>, 2> kValues{
+      {{rocklab::shpb::BarSide::kIncident, "incident"},
+       {rocklab::shpb::BarSide::kTransmitted, "transmitted"}}};
+};
+template <>
 struct rocklab::core::EnumNames<rocklab::shpb::Alignment> {
-  static constexpr std::array<std::pair<rocklab::shpb::Alignment, std::string_view>, 2> kValues{
+  static constexpr std::array<std::pair<rocklab::shpb::Alignment, std::string_view>, 3> kValues{
       {{rocklab::shpb::Alignment::kGeometry, "geometry"},
-       {rocklab::shpb::Alignment::kOnset, "onset"}}};
+       {rocklab::shpb::Alignment::kOnset, "onset"},
+       {rocklab::shpb::Alignment::kFoot, "foot"}}};
 };

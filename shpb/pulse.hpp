@@ -1,11 +1,15 @@
 // Baseline removal and pulse detection on bar gauge signals.
 //
 // The baseline is the mean of the pre-trigger part (the samples before the incident pulse's
-// foot, or a set duration), and its standard deviation is the noise level. The incident pulse is
-// the first compressive excursion above max(threshold x peak, 5 x noise): its start is where
-// the signal, walking back from that crossing, falls to the noise band; its end where it falls
-// back after staying below the threshold; its onset is the straight-line extrapolation of the
-// rising edge (threshold to half height) to zero, a start time that noise does not move.
+// foot, or a set duration), and its standard deviation is the noise level, both without the
+// samples beyond 5 robust standard deviations of its median (a trigger spike). The incident pulse is
+// the first compressive excursion above max(threshold x peak, 5 x noise) (the peak: the largest
+// value held for three samples, so that a spike is not taken for it) that lasts at least a
+// quarter of the longest excursion (a noise burst or a spike before the foot is an excursion of
+// its own, and a short one): its start is where the signal, walking back from that crossing, falls
+// to the noise band; its end where it falls back after staying below the threshold; its onset is
+// the straight-line extrapolation of the rising edge (threshold to half height) to zero, a start
+// time that noise does not move.
 #pragma once
 
 #include <cstddef>
@@ -19,7 +23,7 @@ namespace rocklab::shpb {
 struct Baseline {
   double level = 0.0;  // mean of the pre-trigger samples
   double noise = 0.0;  // their standard deviation
-  std::size_t samples = 0;
+  std::size_t samples = 0;  // kept (spikes left out)
 };
 
 Baseline MeasureBaseline(std::span<const double> signal, std::size_t count);
@@ -47,6 +51,11 @@ std::optional<Pulse> DetectPulse(std::span<const double> signal, std::size_t fro
 // threshold in [from, to); nullopt when there is none.
 std::optional<double> DetectOnset(std::span<const double> signal, std::size_t from, std::size_t to,
                                   double noise, const DetectOptions& options);
+
+// The foot (fractional index) of that first crossing: where |signal|, walking back from it, falls
+// to max(3 x noise, 2 % of the largest value), interpolated between samples; nullopt as above.
+std::optional<double> DetectFoot(std::span<const double> signal, std::size_t from, std::size_t to, double noise,
+                                 const DetectOptions& options);
 
 // The longest run of consecutive samples in raw[from, to) sitting exactly at `level`.
 std::size_t LongestRunAt(std::span<const double> raw, std::size_t from, std::size_t to, double level);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <tuple>
 
 #include <fmt/format.h>
 
@@ -206,24 +207,109 @@ ShpbConfig ConfigFromLanlRaw(const std::filesystem::path& path, std::vector<std:
   return c;
 }
 
+BarRecord StrainRecord(std::string source, double t0, double dt, std::vector<double> incident, std::vector<double> transmitted) {
+  BarRecord r;
+  r.source = std::move(source);
+  r.t0 = t0;
+  r.dt = dt;
+  r.raw_unit = "strain";
+  for (auto [bar, name, values] : {std::tuple{BarSide::kIncident, "incident", &incident}, std::tuple{BarSide::kTransmitted, "transmitted", &transmitted}}) {
+    GaugeSignal g;
+    g.column = name;
+    g.bar = bar;
+    g.raw = *values;
+    g.strain = std::move(*values);
+    r.gauges.push_back(std::move(g));
+  }
+  r.Average();
+  return r;
+}
+
+void BarRecord::Average() {
+  for (const BarSide bar : {BarSide::kIncident, BarSide::kTransmitted}) {
+    std::vector<double>& mean = bar == BarSide::kIncident ? incident : transmitted;
+    const std::size_t count = Averaged(bar);
+    mean.assign(gauges.empty() ? 0 : gauges.front().strain.size(), 0.0);
+    for (const GaugeSignal& g : gauges) {
+      if (g.bar != bar || !g.Averaged()) continue;
+      for (std::size_t i = 0; i < mean.size(); ++i) mean[i] += g.strain[i];
+    }
+    if (count > 1) {
+      for (double& v : mean) v /= static_cast<double>(count);
+    }
+  }
+}
+
+std::size_t BarRecord::Averaged(BarSide bar) const {
+  return static_cast<std::size_t>(std::count_if(gauges.begin(), gauges.end(), [&](const GaugeSignal& g) { return g.bar == bar && g.Averaged(); }));
+}
+
+namespace {
+
+// The gauges the config names: [[signals.gauge]], or one a bar from the two column keys.
+std::vector<GaugeChannelOptions> Channels(const SignalOptions& s) {
+  if (!s.gauge.empty()) return s.gauge;
+  GaugeChannelOptions incident, transmitted;
+  incident.column = s.incident_column;
+  transmitted.bar = BarSide::kTransmitted;
+  transmitted.column = s.transmitted_column;
+  return {incident, transmitted};
+}
+
+// Each gauge's file units to strain, compression positive, and the elastic-range check.
+void ToStrain(const ShpbConfig& config, BarRecord& record) {
+  const SignalOptions& s = config.signals;
+  const double sign = s.compression_positive ? 1.0 : -1.0;
+  const std::vector<GaugeChannelOptions> channels = Channels(s);
+  for (std::size_t k = 0; k < record.gauges.size(); ++k) {
+    GaugeSignal& g = record.gauges[k];
+    const GaugeChannelOptions& c = channels[k];
+    double factor = sign * s.UnitScale();
+    if (s.Volts()) {
+      const double poisson = config.bars.poisson_ratio;
+      factor *= StrainPerVolt(s.gauge.empty() ? (c.bar == BarSide::kIncident ? s.IncidentChain(poisson) : s.TransmittedChain(poisson))
+                                              : s.ChainOf(c, poisson));
+    }
+    g.strain.resize(g.raw.size());
+    for (std::size_t i = 0; i < g.raw.size(); ++i) g.strain[i] = factor * g.raw[i];
+    const std::string name = g.named ? fmt::format("{} gauge '{}'", core::EnumToString(g.bar), g.column)
+                                     : std::string(core::EnumToString(g.bar));
+    CheckElastic(g.strain, name.c_str(), config, record.source);
+  }
+}
+
+}  // namespace
+
 BarRecord LoadRecord(const ShpbConfig& config) {
   const SignalOptions& s = config.signals;
   BarRecord record;
   record.source = s.file.string();
+  const std::vector<GaugeChannelOptions> channels = Channels(s);
+  for (const GaugeChannelOptions& c : channels) {
+    GaugeSignal g;
+    g.column = c.column;
+    g.bar = c.bar;
+    g.use = c.use;
+    g.named = !s.gauge.empty();
+    g.clip_level = c.clip_level ? c.clip_level : s.clip_level;
+    record.gauges.push_back(std::move(g));
+  }
   if (s.file.extension() == ".raw") {
-    const LanlRaw raw = ReadLanlRaw(s.file);
+    if (!s.gauge.empty()) {
+      Bad(record.source, 0, "[[signals.gauge]] for a .raw file", "the .raw file's own two channels (no [[signals.gauge]])");
+    }
+    LanlRaw raw = ReadLanlRaw(s.file);
     record.t0 = raw.t0;
     record.dt = raw.dt;
-    record.incident_raw = raw.incident;
-    record.transmitted_raw = raw.transmitted;
+    record.gauges[0].raw = std::move(raw.incident);
+    record.gauges[1].raw = std::move(raw.transmitted);
     if (s.units != "volt") {
       Bad(record.source, 0, "signals.units = \"" + s.units + "\" for a .raw file", "units = \"volt\" (.raw files hold volts)");
     }
   } else {
     core::CsvTable table = core::ReadCsv(s.file);
     std::vector<double> time = table.TakeColumn(s.time_column);
-    record.incident_raw = table.TakeColumn(s.incident_column);
-    record.transmitted_raw = table.TakeColumn(s.transmitted_column);
+    for (GaugeSignal& g : record.gauges) g.raw = table.TakeColumn(g.column);
     if (time.size() < kMinSamples) {
       Bad(record.source, 0, fmt::format("only {} samples", time.size()),
           fmt::format("a record of at least {} samples", kMinSamples));
@@ -233,26 +319,13 @@ BarRecord LoadRecord(const ShpbConfig& config) {
     record.t0 = time.front();
     record.dt = (time.back() - time.front()) / static_cast<double>(time.size() - 1);
   }
-  if (record.incident_raw.size() < kMinSamples) {
-    Bad(record.source, 0, fmt::format("only {} samples", record.incident_raw.size()),
+  if (record.gauges[0].raw.size() < kMinSamples) {
+    Bad(record.source, 0, fmt::format("only {} samples", record.gauges[0].raw.size()),
         fmt::format("a record of at least {} samples", kMinSamples));
   }
-  const double sign = s.compression_positive ? 1.0 : -1.0;
-  double k_inc = s.UnitScale();
-  double k_tr = s.UnitScale();
   record.raw_unit = s.units == "volt" ? "V" : s.units == "millivolt" ? "mV" : s.units;
-  if (s.Volts()) {
-    k_inc *= StrainPerVolt(s.IncidentChain(config.bars.poisson_ratio));
-    k_tr *= StrainPerVolt(s.TransmittedChain(config.bars.poisson_ratio));
-  }
-  record.incident.resize(record.incident_raw.size());
-  record.transmitted.resize(record.transmitted_raw.size());
-  for (std::size_t i = 0; i < record.incident.size(); ++i) {
-    record.incident[i] = sign * k_inc * record.incident_raw[i];
-    record.transmitted[i] = sign * k_tr * record.transmitted_raw[i];
-  }
-  CheckElastic(record.incident, "incident", config, record.source);
-  CheckElastic(record.transmitted, "transmitted", config, record.source);
+  ToStrain(config, record);
+  record.Average();
   return record;
 }
 

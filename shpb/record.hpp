@@ -1,9 +1,11 @@
-// A bar record: the two gauge channels on one uniform time base, read from a CSV export or a
-// LANL self-describing .raw file, converted to strain with compression positive.
+// A bar record: the gauge channels on one uniform time base, read from a CSV export or a LANL
+// self-describing .raw file, converted to strain with compression positive. A bar's signal is
+// the mean of its gauges in use (one a bar unless [[signals.gauge]] names more).
 #pragma once
 
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,18 +13,37 @@
 
 namespace rocklab::shpb {
 
+struct GaugeSignal {
+  std::string column;               // its column in the file (the bar's name for a .raw file)
+  BarSide bar = BarSide::kIncident;
+  bool use = true;                  // the config's: averaged into its bar's signal
+  std::string dropped;              // why the reduction left a gauge in use out (clipped); empty: kept
+  std::optional<double> clip_level; // recorder limit in file units
+  bool named = false;               // one of [[signals.gauge]] (messages name it)
+  std::vector<double> raw;          // file units, for the clipping check
+  std::vector<double> strain;       // compression positive
+  bool Averaged() const { return use && dropped.empty(); }
+};
+
 struct BarRecord {
   std::string source;               // file name, for messages
   double t0 = 0.0;                  // s, time of sample 0 on the recorder clock
   double dt = 0.0;                  // s, sample interval
-  std::vector<double> incident;     // strain, compression positive
+  std::vector<double> incident;     // strain, compression positive: the mean of the bar's gauges
   std::vector<double> transmitted;  // strain, compression positive
-  std::vector<double> incident_raw;     // file units, for the clipping check and plots
-  std::vector<double> transmitted_raw;
+  std::vector<GaugeSignal> gauges;
   std::string raw_unit;             // "strain" or "V"
   std::size_t size() const { return incident.size(); }
   double Time(std::size_t i) const { return t0 + dt * static_cast<double>(i); }
+  // incident and transmitted as the means of each bar's averaged gauges.
+  void Average();
+  // The gauges of `bar` that are averaged.
+  std::size_t Averaged(BarSide bar) const;
 };
+
+// A record of strains already (a virtual bar's, a test's): one gauge a bar, its raw values the
+// strains, on the time base t0 + i dt.
+BarRecord StrainRecord(std::string source, double t0, double dt, std::vector<double> incident, std::vector<double> transmitted);
 
 // Reads the signals the config names (CSV, or .raw by extension) and converts them to strain.
 // A time column that is not uniformly sampled, too short a record, or a bad cell is an

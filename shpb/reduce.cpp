@@ -91,25 +91,36 @@ bool CutByLimit(const std::vector<double>& raw, std::size_t from, std::size_t to
   return onto > 0.1 * steepest;
 }
 
-void CheckClipping(const Context& c, const std::vector<double>& raw, std::size_t from, std::size_t to,
-                   const char* channel) {
-  const auto& s = c.config.signals;
+// A clipped pulse on one gauge: what the message says, and the key to look at.
+struct ClipFinding {
+  std::size_t gauge = 0;
+  std::string what, expected, key;
+};
+
+// Whether `window` ([from, to), "incident", "reflected" or "transmitted") of gauge g is clipped:
+// samples at or beyond its recorder limit, or (without one) a run at the record's extreme that a
+// limit cut.
+std::optional<ClipFinding> FindClipping(const Context& c, std::size_t k, std::size_t from, std::size_t to, const char* window) {
+  const GaugeSignal& g = c.record.gauges[k];
+  const std::vector<double>& raw = g.raw;
+  const std::string channel = g.named ? fmt::format("{} pulse on the {} gauge '{}'", window, core::EnumToString(g.bar), g.column)
+                              : g.bar == BarSide::kIncident && std::string_view(window) == "reflected" ? "reflected (incident channel) signal"
+                                                                                                         : fmt::format("{} signal", window);
   to = std::min(to, raw.size());
-  if (s.clip_level) {
+  if (g.clip_level) {
     std::size_t count = 0;
     std::size_t first = to;
     for (std::size_t i = from; i < to; ++i) {
-      if (std::abs(raw[i]) >= *s.clip_level) {
+      if (std::abs(raw[i]) >= *g.clip_level) {
         ++count;
         first = std::min(first, i);
       }
     }
-    if (count > 0) {
-      c.Bad(fmt::format("{} signal clipped: {} samples at or beyond the recorder limit {} {} from t = {:.2f} us",
-                        channel, count, *s.clip_level, c.record.raw_unit, c.Us(first)),
-            "a recorder range that holds the whole pulse", "signals.clip_level");
-    }
-    return;
+    if (count == 0) return std::nullopt;
+    return ClipFinding{k,
+                       fmt::format("{} clipped: {} samples at or beyond the recorder limit {} {} from t = {:.2f} us", channel, count,
+                                   *g.clip_level, c.record.raw_unit, c.Us(first)),
+                       "a recorder range that holds the whole pulse", g.named ? "signals.gauge.clip_level" : "signals.clip_level"};
   }
   const std::size_t length = to - from;
   const std::size_t limit = std::max<std::size_t>(8, length / 50);
@@ -117,13 +128,80 @@ void CheckClipping(const Context& c, const std::vector<double>& raw, std::size_t
   for (double level : {*hi, *lo}) {
     const std::size_t run = LongestRunAt(raw, from, to, level);
     if (run >= limit && level != 0.0 && CutByLimit(raw, from, to, level)) {
-      c.Bad(fmt::format("{} signal clipped: {} consecutive samples sit at {} {}, the extreme of the record, "
-                        "inside the pulse window",
-                        channel, run, level, c.record.raw_unit),
-            "a recorder range that holds the whole pulse (if this flat top is real, set "
-            "signals.clip_level above it)");
+      return ClipFinding{k,
+                         fmt::format("{} clipped: {} consecutive samples sit at {} {}, the extreme of the record, inside the pulse window",
+                                     channel, run, level, c.record.raw_unit),
+                         "a recorder range that holds the whole pulse (if this flat top is real, set signals.clip_level above it)",
+                         ""};
     }
   }
+  return std::nullopt;
+}
+
+// Every averaged gauge's pulse windows checked for clipping; the first finding of each gauge.
+std::vector<ClipFinding> FindClippedGauges(const Context& c, std::size_t begin, std::size_t end, std::size_t r_start,
+                                           std::size_t t_start, std::size_t length) {
+  std::vector<ClipFinding> found;
+  for (std::size_t k = 0; k < c.record.gauges.size(); ++k) {
+    const GaugeSignal& g = c.record.gauges[k];
+    if (!g.Averaged()) continue;
+    std::optional<ClipFinding> f;
+    if (g.bar == BarSide::kIncident) {
+      f = FindClipping(c, k, begin, end, "incident");
+      if (!f) f = FindClipping(c, k, r_start, r_start + length, "reflected");
+    } else {
+      f = FindClipping(c, k, t_start, t_start + length, "transmitted");
+    }
+    if (f) found.push_back(std::move(*f));
+  }
+  return found;
+}
+
+// Several gauges on a bar: each one's pulse peak in the bar's window [from, to) (its own
+// pre-trigger mean removed), and the spread, the largest RMS departure of a gauge in the average
+// from that average over the window, over the average's peak. Above the tolerance it is warned,
+// naming the gauge farthest from the others' median peak.
+void GaugeSpread(const Context& c, BarSide bar, std::size_t pre, std::size_t from, std::size_t to, ReduceResult& r) {
+  const BarRecord& rec = c.record;
+  const std::vector<double>& mean = bar == BarSide::kIncident ? rec.incident : rec.transmitted;
+  const double mean_level = MeasureBaseline(mean, pre).level;
+  double mean_peak = 0.0;
+  for (std::size_t i = from; i < to; ++i) mean_peak = std::max(mean_peak, std::abs(mean[i] - mean_level));
+  double spread = 0.0;
+  std::vector<double> peaks;
+  std::vector<std::string> names;
+  for (const GaugeSignal& g : rec.gauges) {
+    if (g.bar != bar) continue;
+    const double level = MeasureBaseline(g.strain, pre).level;
+    double peak = 0.0, sq = 0.0;
+    for (std::size_t i = from; i < to; ++i) {
+      peak = std::max(peak, g.strain[i] - level);
+      const double d = (g.strain[i] - level) - (mean[i] - mean_level);
+      sq += d * d;
+    }
+    r.gauges.push_back({g.column, bar, g.use, g.dropped, peak});
+    if (!g.Averaged()) continue;
+    spread = std::max(spread, std::sqrt(sq / static_cast<double>(std::max<std::size_t>(1, to - from))));
+    peaks.push_back(peak);
+    names.push_back(g.column);
+  }
+  if (peaks.size() < 2 || !(mean_peak > 0)) return;
+  const double relative = spread / mean_peak;
+  (bar == BarSide::kIncident ? r.gauge_spread_incident : r.gauge_spread_transmitted) = relative;
+  if (relative <= c.config.analysis.gauge_spread_tolerance) return;
+  std::vector<double> sorted = peaks;
+  std::sort(sorted.begin(), sorted.end());
+  const double median = 0.5 * (sorted[(sorted.size() - 1) / 2] + sorted[sorted.size() / 2]);
+  // Of two, the lower (a gauge that lost its bond reads low); of more, the odd one out.
+  std::size_t worst = 0;
+  for (std::size_t k = 1; k < peaks.size(); ++k) {
+    const bool further = peaks.size() == 2 ? peaks[k] < peaks[worst] : std::abs(peaks[k] - median) > std::abs(peaks[worst] - median);
+    if (further) worst = k;
+  }
+  r.warnings.push_back(fmt::format(
+      "the {} bar's gauges disagree by {:.1f} % of the pulse (tolerance {:.1f} %): '{}' peaks at {:.3g} against a median of {:.3g}; "
+      "a loose or misread gauge? (leave it out with use = false in its [[signals.gauge]])",
+      core::EnumToString(bar), 100 * relative, 100 * c.config.analysis.gauge_spread_tolerance, names[worst], peaks[worst], median));
 }
 
 // The first sustained excursion of `v` from `level`: 5 samples in a row beyond half the largest
@@ -300,7 +378,56 @@ std::pair<std::size_t, std::size_t> LongestPlateau(std::span<const double> rate,
   return {best_a, best_b};
 }
 
-ReduceResult Reduce(const ShpbConfig& config, const BarRecord& record) {
+namespace {
+
+// A pulse shaper's tail: the incident pulse, detected to where it falls below the threshold,
+// still runs when its reflection returns to the gauge (n_r samples after `begin`). When it is a
+// tail by then (below half the pulse's peak over the last tenth before the return), the window
+// ends at the return, and a note says how much of the pulse was left; else `end` stays and the
+// overlap is refused by the caller.
+std::size_t TailCut(const Context& c, const std::vector<double>& inc, std::size_t begin, std::size_t end, std::size_t n_r,
+                    ReduceResult& r) {
+  double peak = 0.0, late = 0.0;
+  for (std::size_t i = begin; i < end; ++i) peak = std::max(peak, inc[i]);
+  for (std::size_t i = begin + n_r - n_r / 10; i < begin + n_r; ++i) late = std::max(late, std::abs(inc[i]));
+  if (!(late < 0.5 * peak)) return end;
+  r.notes.push_back(fmt::format("the incident pulse's tail (up to {:.0f} % of its peak at t = {:.2f} us) runs on past the return of "
+                                "its reflection at {:.2f} us: the incident window ends there",
+                                100 * late / peak, c.Us(begin + n_r - 1), c.Us(begin + n_r)));
+  return begin + n_r;
+}
+
+// A pulse shaper's tail still on at the incident gauge when the reflection returns adds to the
+// reflected pulse there. Its decay over the last tenth of the way before the return but the
+// last quarter of it (where the reflection's foot may already show; all of it above 5 x noise
+// and falling) is fitted by an exponential, A exp(-t / tau) in least squares on
+// ln eps, and that continued under the reflected pulse is taken off a copy of the channel; empty
+// when there is no such tail.
+std::vector<double> WithoutIncidentTail(const Context& c, const std::vector<double>& inc, std::size_t begin, std::size_t r_start,
+                                        double noise, ReduceResult& r) {
+  const std::size_t m = std::max<std::size_t>(16, (r_start - begin) / 10);
+  if (r_start < begin + 2 * m) return {};
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (std::size_t i = r_start - m; i < r_start - m / 4; ++i) {
+    if (!(inc[i] > 5.0 * noise)) return {};
+    const double x = static_cast<double>(i) - static_cast<double>(r_start), y = std::log(inc[i]);
+    sx += x, sy += y, sxx += x * x, sxy += x * y;
+  }
+  const double n = static_cast<double>(m - m / 4);
+  const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);  // ln eps per sample
+  if (!(slope < 0)) return {};
+  const double level = std::exp((sy - slope * sx) / n);  // the tail's value at r_start
+  std::vector<double> out = inc;
+  for (std::size_t i = r_start; i < out.size(); ++i) out[i] -= level * std::exp(slope * static_cast<double>(i - r_start));
+  r.notes.push_back(fmt::format("the incident pulse's tail ({:.3g} at t = {:.2f} us, decaying over {:.3g} us) runs under the reflected pulse: "
+                                "its exponential fit is taken off it",
+                                level, c.Us(r_start), -1e6 * c.record.dt / slope));
+  return out;
+}
+
+// One pass of the reduction over the gauges the record averages; when some of them are clipped
+// it stops there and returns them in `clipped`.
+ReduceResult ReduceOnce(const ShpbConfig& config, const BarRecord& record, std::vector<ClipFinding>& clipped) {
   const Context ctx{config, record};
   const AnalysisOptions& analysis = config.analysis;
   const std::size_t n = record.size();
@@ -375,15 +502,16 @@ ReduceResult Reduce(const ShpbConfig& config, const BarRecord& record) {
               "a record that holds the whole incident pulse");
     }
   }
-  const std::size_t length = end - begin;  // incident pulse, samples
-  r.incident_window = {record.Time(begin), record.Time(end), record.Time(0) + onset_i * dt};
-
   // Travel times between gauges and faces, in whole samples.
   const double li = config.gauges.incident_distance;
   const double lt = config.gauges.transmitted_distance;
   const auto n_i = static_cast<std::ptrdiff_t>(std::llround(li / (c0 * dt)));
   const auto n_r = static_cast<std::size_t>(std::llround(2.0 * li / (c0 * dt)));
   const auto n_t = static_cast<std::size_t>(std::llround((li + lt) / (c0 * dt)));
+  if (!config.windows.incident && n_r < end - begin) end = TailCut(ctx, inc, begin, end, n_r, r);
+  const std::size_t length = end - begin;  // incident pulse, samples
+  r.incident_window = {record.Time(begin), record.Time(end), record.Time(0) + onset_i * dt};
+
   if (n_r < length) {
     ctx.Bad(fmt::format("the reflected pulse returns to the incident gauge {:.1f} us after the incident pulse starts, "
                         "before that {:.1f} us pulse has passed",
@@ -405,11 +533,25 @@ ReduceResult Reduce(const ShpbConfig& config, const BarRecord& record) {
     r_start = static_cast<std::size_t>(std::llround(static_cast<double>(begin) + *onset_r - onset_i));
     t_start = static_cast<std::size_t>(std::llround(static_cast<double>(begin) + *onset_t - onset_i));
   }
+  if (analysis.alignment == Alignment::kFoot) {
+    const std::optional<double> foot_i = DetectFoot(inc, begin, end, bi.noise, detect);
+    const std::optional<double> foot_r = DetectFoot(inc, std::max(search_from(r_start), end), r_start + length / 2, bi.noise, detect);
+    const std::optional<double> foot_t = DetectFoot(tr, search_from(t_start), t_start + length / 2, bt.noise, detect);
+    if (!foot_i || !foot_r || !foot_t) {
+      ctx.Bad("analysis.alignment = \"foot\" but a pulse has no clear foot",
+              "alignment = \"geometry\", or pulses that rise clearly above the noise", "analysis.alignment");
+    }
+    r_start = static_cast<std::size_t>(std::llround(static_cast<double>(begin) + *foot_r - *foot_i));
+    t_start = static_cast<std::size_t>(std::llround(static_cast<double>(begin) + *foot_t - *foot_i));
+  }
   if (config.windows.reflected_start) r_start = ctx.Index(*config.windows.reflected_start);
   if (config.windows.transmitted_start) t_start = ctx.Index(*config.windows.transmitted_start);
+  r.reflected_shift = (static_cast<double>(r_start) - static_cast<double>(begin + n_r)) * dt;
+  r.transmitted_shift = (static_cast<double>(t_start) - static_cast<double>(begin + n_t)) * dt;
 
   // The analysis window: the incident pulse plus a fifth for the specimen's response to end.
-  std::size_t window = length + length / 5;
+  // (never past the reflection's return to the incident gauge, which would enter the incident's window).
+  std::size_t window = std::min(length + length / 5, n_r);
   const std::size_t last = std::max(r_start, t_start);
   if (last + length > n) {
     const bool reflected = r_start >= t_start;
@@ -432,9 +574,10 @@ ReduceResult Reduce(const ShpbConfig& config, const BarRecord& record) {
                         ctx.Us(t_start), ctx.Us(t_start + length), tr_peak, bt.noise > 0 ? tr_peak / bt.noise : 0.0),
             "a transmitted pulse where the bar geometry puts it (check gauges.* and signals.transmitted_column)");
   }
-  CheckClipping(ctx, record.incident_raw, begin, end, "incident");
-  CheckClipping(ctx, record.incident_raw, r_start, r_start + length, "reflected (incident channel)");
-  CheckClipping(ctx, record.transmitted_raw, t_start, t_start + length, "transmitted");
+  clipped = FindClippedGauges(ctx, begin, end, r_start, t_start, length);
+  if (!clipped.empty()) return r;
+  GaugeSpread(ctx, BarSide::kIncident, pre, begin, end, r);
+  GaugeSpread(ctx, BarSide::kTransmitted, pre, t_start, t_start + length, r);
   if (onset_t) {
     r.notes.push_back(fmt::format("transmitted pulse onset {:+.2f} us from its travel-time position",
                                   (*onset_t - static_cast<double>(begin + n_t) - (onset_i - static_cast<double>(begin))) * dt * 1e6));
@@ -454,13 +597,14 @@ ReduceResult Reduce(const ShpbConfig& config, const BarRecord& record) {
   };
   const std::size_t gap_after_incident = r_start > begin + window ? r_start - (begin + window) : 0;
   const std::size_t gap_before_reflected = r_start > end ? r_start - end : 0;
-  const auto grid = [&](std::size_t start) {
-    return static_cast<double>(static_cast<std::ptrdiff_t>(begin) + n_i - static_cast<std::ptrdiff_t>(start));
-  };
+  // The face grid of a wave moved back from its gauge: the travel time's whole samples, so that
+  // its window's first sample lands on the face window's first, wherever the alignment put it.
+  const auto grid = [&](std::size_t travel) { return static_cast<double>(n_i - static_cast<std::ptrdiff_t>(travel)); };
   r.incident = FaceWave(inc, begin, window, spread(li), std::min(pad, gap_after_incident), li,
                         static_cast<double>(n_i), dt, bar);
-  r.reflected = FaceWave(inc, r_start, window, std::min(pad, gap_before_reflected), spread(li), -li, grid(r_start), dt, bar);
-  r.transmitted = FaceWave(tr, t_start, window, pad, spread(lt), -lt, grid(t_start), dt, bar);
+  const std::vector<double> under = WithoutIncidentTail(ctx, inc, begin, r_start, bi.noise, r);
+  r.reflected = FaceWave(under.empty() ? inc : under, r_start, window, std::min(pad, gap_before_reflected), spread(li), -li, grid(n_r), dt, bar);
+  r.transmitted = FaceWave(tr, t_start, window, pad, spread(lt), -lt, grid(n_t), dt, bar);
 
   // 1D wave theory.
   const double ea = config.bars.youngs_modulus * config.bars.Area();
@@ -551,6 +695,32 @@ ReduceResult Reduce(const ShpbConfig& config, const BarRecord& record) {
     r.crack_damage_ratio = *r.crack_damage_stress / r.peak_stress;
   }
   return r;
+}
+
+}  // namespace
+
+ReduceResult Reduce(const ShpbConfig& config, const BarRecord& record) {
+  std::optional<BarRecord> edited;  // the record with its clipped gauges left out
+  std::vector<std::string> dropped;
+  while (true) {
+    std::vector<ClipFinding> clipped;
+    ReduceResult r = ReduceOnce(config, edited ? *edited : record, clipped);
+    if (clipped.empty()) {
+      r.warnings.insert(r.warnings.begin(), dropped.begin(), dropped.end());
+      return r;
+    }
+    if (!edited) edited = record;
+    for (const ClipFinding& f : clipped) {
+      GaugeSignal& g = edited->gauges[f.gauge];
+      if (edited->Averaged(g.bar) < 2) {
+        throw core::InputError(core::Error{core::Location{record.source, 0, 0, f.key}, f.what, f.expected});
+      }
+      g.dropped = f.what;
+      dropped.push_back(fmt::format("{}: the gauge is left out of the {} bar's average ({} remain)", f.what,
+                                    core::EnumToString(g.bar), edited->Averaged(g.bar)));
+    }
+    edited->Average();
+  }
 }
 
 }  // namespace rocklab::shpb

@@ -40,6 +40,15 @@ struct StrainRatePlateau {
   double end = 0.0;    // s
 };
 
+// A gauge of the record as the reduction used it.
+struct GaugeReport {
+  std::string column;
+  BarSide bar = BarSide::kIncident;
+  bool use = true;            // the config's
+  std::string dropped;        // why it was left out of the average (clipped); empty: averaged when in use
+  double peak = 0.0;          // strain, its largest value in its bar's pulse window
+};
+
 struct ReduceResult {
   // Histories on the specimen clock, one value per sample of the analysis window.
   std::vector<double> time;            // s
@@ -61,8 +70,16 @@ struct ReduceResult {
   GaugeWindow incident_window;
   GaugeWindow reflected_window;
   GaugeWindow transmitted_window;
+  // How far the alignment (onsets, or the user's windows) moved the reflected and transmitted
+  // windows from where the bars' travel times put them; 0 with alignment = "geometry".
+  double reflected_shift = 0.0;    // s
+  double transmitted_shift = 0.0;  // s
   double incident_noise = 0.0;         // strain, pre-trigger standard deviation
   double transmitted_noise = 0.0;
+  std::vector<GaugeReport> gauges;     // every gauge of the record
+  // Several gauges on a bar: the largest RMS departure of one from their mean over the pulse,
+  // over the mean's peak (unset with one gauge).
+  std::optional<double> gauge_spread_incident, gauge_spread_transmitted;
 
   double peak_stress = 0.0;            // Pa
   double time_of_peak = 0.0;           // s

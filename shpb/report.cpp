@@ -69,8 +69,23 @@ nlohmann::json ReductionSummary(const ReduceResult& r, const ShpbConfig& config)
     j[std::string(name) + "_window_end_s"] = w->end;
     j[std::string(name) + "_onset_s"] = Optional(w->detected_onset);
   }
+  j["alignment"] = std::string(core::EnumToString(config.analysis.alignment));
+  j["reflected_shift_s"] = r.reflected_shift;
+  j["transmitted_shift_s"] = r.transmitted_shift;
   j["incident_noise_strain"] = r.incident_noise;
   j["transmitted_noise_strain"] = r.transmitted_noise;
+  nlohmann::json gauges = nlohmann::json::array();
+  for (const GaugeReport& g : r.gauges) {
+    gauges.push_back({{"column", g.column},
+                      {"bar", std::string(core::EnumToString(g.bar))},
+                      {"use", g.use},
+                      {"averaged", g.use && g.dropped.empty()},
+                      {"dropped", g.dropped.empty() ? nlohmann::json(nullptr) : nlohmann::json(g.dropped)},
+                      {"pulse_peak_strain", g.peak}});
+  }
+  j["gauges"] = gauges;
+  j["gauge_spread_incident"] = Optional(r.gauge_spread_incident);
+  j["gauge_spread_transmitted"] = Optional(r.gauge_spread_transmitted);
   j["notes"] = r.notes;
   return j;
 }
@@ -144,6 +159,16 @@ void WriteReduction(const core::OutputFolder& out, const ShpbConfig& config, con
   core::WriteLinePlot(forces, out.File("forces.png"));
 }
 
+std::vector<core::CsvOutColumn> SignalColumns(const VirtualTest& v) {
+  std::vector<core::CsvOutColumn> columns = {{"time_s", v.time}};
+  if (v.gauges.empty()) {
+    columns.push_back({"incident", v.incident});
+    columns.push_back({"transmitted", v.transmitted});
+  }
+  for (const auto& [name, values] : v.gauges) columns.push_back({name, values});
+  return columns;
+}
+
 nlohmann::json TruthSummary(const VirtualTest& v, const SynthConfig& config, double plateau_fraction) {
   const Scalars s = Measure(v.face_time, v.stress, v.strain, v.strain_rate, plateau_fraction);
   nlohmann::json j;
@@ -158,9 +183,7 @@ nlohmann::json TruthSummary(const VirtualTest& v, const SynthConfig& config, dou
 }
 
 void WriteVirtualTest(const core::OutputFolder& out, const SynthConfig& config, const VirtualTest& v) {
-  const std::vector<core::CsvOutColumn> signals = {
-      {"time_s", v.time}, {"incident", v.incident}, {"transmitted", v.transmitted}};
-  core::WriteCsv(out.File("signals.csv"), signals);
+  core::WriteCsv(out.File("signals.csv"), SignalColumns(v));
   const std::vector<core::CsvOutColumn> truth = {{"time_s", v.face_time},
                                                  {"stress_Pa", v.stress},
                                                  {"strain", v.strain},
@@ -180,8 +203,11 @@ void WriteVirtualTest(const core::OutputFolder& out, const SynthConfig& config, 
                  : config.signals.units == "millivolt" ? "gauge signal (mV)"
                  : config.signals.units == "microstrain" ? "gauge strain (microstrain)"
                                                          : "gauge strain (-)";
-  plot.series = {core::Series("incident bar", core::Scaled(v.time, 1e6), v.incident),
-                 core::Series("transmitted bar", core::Scaled(v.time, 1e6), v.transmitted)};
+  const std::vector<double> t_us = core::Scaled(v.time, 1e6);
+  const std::vector<core::CsvOutColumn> columns = SignalColumns(v);
+  for (std::size_t c = 1; c < columns.size(); ++c) {
+    plot.series.push_back(core::Series(columns[c].header, t_us, std::vector<double>(columns[c].values.begin(), columns[c].values.end())));
+  }
   core::WriteLinePlot(plot, out.File("signals.png"));
 }
 

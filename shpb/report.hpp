@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/csv.hpp"
 #include "core/output_folder.hpp"
 #include "shpb/config.hpp"
 #include "shpb/record.hpp"
@@ -22,6 +23,9 @@ nlohmann::json ReductionSummary(const ReduceResult& result, const ShpbConfig& co
 // signals.png, stress_strain_rate.png, stress_strain.png, forces.png.
 void WriteReduction(const core::OutputFolder& out, const ShpbConfig& config, const BarRecord& record,
                     const ReduceResult& result);
+
+// The columns of signals.csv: time_s, then incident and transmitted, or each gauge's.
+std::vector<core::CsvOutColumn> SignalColumns(const VirtualTest& test);
 
 // signals.csv (what `shpb reduce` reads), truth.csv, shpb.toml (a reduce config for them),
 // summary.json (the true peak, plateau rate and strain at peak) and signals.png.

@@ -17,6 +17,19 @@ void StrikerOptions::Describe(core::Schema<StrikerOptions>& s) {
   s.Field("length", &StrikerOptions::length, "striker length").Unit("m").Above(0);
   s.Field("velocity", &StrikerOptions::velocity, "striker impact speed").Unit("m/s").Above(0);
   s.Field("rise_time", &StrikerOptions::rise_time, "raised-cosine rise of the incident pulse").Unit("s").Min(0);
+  s.Field("tail_fraction", &StrikerOptions::tail_fraction, "pulse shaper: the tail after the pulse, fraction of its amplitude")
+      .Min(0)
+      .Below(1);
+  s.Field("tail_time", &StrikerOptions::tail_time, "pulse shaper: the tail's exponential decay time").Unit("s").Above(0);
+}
+
+void VirtualGaugeOptions::Describe(core::Schema<VirtualGaugeOptions>& s) {
+  s.Field("bar", &VirtualGaugeOptions::bar, "the bar the gauge is on").Required();
+  s.Field("column", &VirtualGaugeOptions::column, "its column in signals.csv").Required();
+  s.Field("sensitivity", &VirtualGaugeOptions::sensitivity, "what it reads of the bar's strain (a loose gauge: below 1)").Above(0);
+  s.Field("bending", &VirtualGaugeOptions::bending, "bending strain over the axial one at the gauge, signed (opposite gauges: opposite signs)");
+  s.Field("range", &VirtualGaugeOptions::range, "its recorder full scale in file units; 0: recorder.range").Min(0);
+  s.Field("delay", &VirtualGaugeOptions::delay, "its channel's lag behind the others").Unit("s").Min(0);
 }
 
 double MaterialOptions::Stress(double e) const {
@@ -59,6 +72,7 @@ void RecorderOptions::Describe(core::Schema<RecorderOptions>& s) {
   s.Field("bits", &RecorderOptions::bits, "quantisation bits over [-range, range]; 0: none").Min(0).Max(24);
   s.Field("range", &RecorderOptions::range, "recorder full scale in file units; 0: unlimited").Min(0);
   s.Field("dispersion", &RecorderOptions::dispersion, "Pochhammer-Chree dispersion between faces and gauges");
+  s.TableArray("gauge", &RecorderOptions::gauge, "several gauges a bar, each with its faults; none: one gauge a bar");
 }
 
 void SynthConfig::Describe(core::Schema<SynthConfig>& s) {
@@ -84,6 +98,16 @@ void SynthConfig::Validate(core::TableChecker& check) const {
   if (!signals.file.empty()) {
     check.Fail("signals", "signals.file is set", "no file: synth writes signals.csv into its output folder");
   }
+  if (!signals.gauge.empty()) {
+    check.Fail("signals", "[[signals.gauge]] in a synth config", "[[recorder.gauge]]: the gauges synth records (it writes their [[signals.gauge]])");
+  }
+  if (!recorder.gauge.empty()) {
+    for (const BarSide bar : {BarSide::kIncident, BarSide::kTransmitted}) {
+      if (std::none_of(recorder.gauge.begin(), recorder.gauge.end(), [&](const VirtualGaugeOptions& g) { return g.bar == bar; })) {
+        check.Fail("recorder", fmt::format("no [[recorder.gauge]] on the {} bar", core::EnumToString(bar)), "at least one gauge a bar");
+      }
+    }
+  }
 }
 
 namespace {
@@ -101,6 +125,50 @@ std::vector<double> IncidentAtGauge(const SynthConfig& c, const std::vector<doub
     if (rise > 0 && s < rise) shape = 0.5 * (1.0 - std::cos(std::numbers::pi * s / rise));
     if (rise > 0 && s > duration - rise) shape = 0.5 * (1.0 - std::cos(std::numbers::pi * (duration - s) / rise));
     out[k] = amplitude * shape;
+  }
+  // The shaper's tail: from where the main pulse falls through the tail's level on.
+  const double f = c.striker.tail_fraction;
+  if (f > 0) {
+    const double from = rise > 0 ? duration - rise * std::acos(2.0 * f - 1.0) / std::numbers::pi : duration;
+    for (std::size_t k = 0; k < t.size(); ++k) {
+      if (t[k] > from) out[k] = std::max(out[k], amplitude * f * std::exp(-(t[k] - from) / c.striker.tail_time));
+    }
+  }
+  return out;
+}
+
+// What one of several gauges records of its bar's strain: sensitivity x (1 + bending) x the
+// strain `delay` earlier (linear between samples), its own noise, the bridge, the range, the bits.
+std::vector<double> RecordGauge(const SynthConfig& c, const VirtualGaugeOptions& g, const std::vector<double>& strain, core::Rng rng,
+                                bool& clipped) {
+  const std::size_t n = strain.size();
+  const double dt = 1.0 / c.recorder.sample_rate;
+  const double sign = c.signals.compression_positive ? 1.0 : -1.0;
+  double k = c.signals.UnitScale();
+  if (c.signals.Volts()) {
+    k *= StrainPerVolt(g.bar == BarSide::kIncident ? c.signals.IncidentChain(c.bars.poisson_ratio)
+                                                   : c.signals.TransmittedChain(c.bars.poisson_ratio));
+  }
+  const double range = g.range > 0 ? g.range : c.recorder.range;
+  const double q = c.recorder.bits > 0 && range > 0 ? 2.0 * range / std::ldexp(1.0, c.recorder.bits) : 0.0;
+  const double lag = g.delay / dt;
+  std::vector<double> out(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double u = static_cast<double>(i) - lag;
+    double s = 0.0;
+    if (u >= 0) {
+      const auto j = std::min(static_cast<std::size_t>(u), n - 2);
+      const double f = u - static_cast<double>(j);
+      s = (1.0 - f) * strain[j] + f * strain[j + 1];
+    }
+    const double noise = c.recorder.noise > 0 ? c.recorder.noise * rng.Normal() : 0.0;
+    double value = sign * (g.sensitivity * (1.0 + g.bending) * s + noise) / k;
+    if (range > 0 && std::abs(value) > range) {
+      value = std::copysign(range, value);
+      clipped = true;
+    }
+    if (q > 0) value = std::round(value / q) * q;
+    out[i] = value;
   }
   return out;
 }
@@ -203,13 +271,23 @@ VirtualTest RunVirtualTest(const SynthConfig& c) {
     if (q > 0) value = std::round(value / q) * q;
     return value;
   };
-  v.incident.resize(n);
-  v.transmitted.resize(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    const double ni = c.recorder.noise > 0 ? c.recorder.noise * noise_i.Normal() : 0.0;
-    const double nt = c.recorder.noise > 0 ? c.recorder.noise * noise_t.Normal() : 0.0;
-    v.incident[k] = record(gauge_incident[k] + gauge_reflected[k] + ni, k_i);
-    v.transmitted[k] = record(gauge_transmitted[k] + nt, k_t);
+  std::vector<double> bar_incident(n);
+  for (std::size_t k = 0; k < n; ++k) bar_incident[k] = gauge_incident[k] + gauge_reflected[k];
+  if (c.recorder.gauge.empty()) {
+    v.incident.resize(n);
+    v.transmitted.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const double ni = c.recorder.noise > 0 ? c.recorder.noise * noise_i.Normal() : 0.0;
+      const double nt = c.recorder.noise > 0 ? c.recorder.noise * noise_t.Normal() : 0.0;
+      v.incident[k] = record(bar_incident[k] + ni, k_i);
+      v.transmitted[k] = record(gauge_transmitted[k] + nt, k_t);
+    }
+  } else {
+    for (std::size_t g = 0; g < c.recorder.gauge.size(); ++g) {
+      v.gauges.emplace_back(c.recorder.gauge[g].column,
+                            RecordGauge(c, c.recorder.gauge[g], c.recorder.gauge[g].bar == BarSide::kIncident ? bar_incident : gauge_transmitted,
+                                        root.Stream("gauge noise", g), v.clipped));
+    }
   }
   v.face_time.resize(n);
   for (std::size_t k = 0; k < n; ++k) v.face_time[k] = v.time[k] + n_i * dt;
@@ -227,9 +305,9 @@ std::string ReduceConfigToml(const SynthConfig& c, const std::string& signals_fi
                      c.specimen.diameter);
   if (c.specimen.length) out += fmt::format("length = {}\n", *c.specimen.length);
   if (c.specimen.thickness) out += fmt::format("thickness = {}\n", *c.specimen.thickness);
-  out += fmt::format("\n[signals]\nfile = \"{}\"\ntime_column = \"time_s\"\nincident_column = \"incident\"\n"
-                     "transmitted_column = \"transmitted\"\nunits = \"{}\"\ncompression_positive = {}\n",
-                     signals_file, c.signals.units, c.signals.compression_positive);
+  out += fmt::format("\n[signals]\nfile = \"{}\"\ntime_column = \"time_s\"\n", signals_file);
+  if (c.recorder.gauge.empty()) out += "incident_column = \"incident\"\ntransmitted_column = \"transmitted\"\n";
+  out += fmt::format("units = \"{}\"\ncompression_positive = {}\n", c.signals.units, c.signals.compression_positive);
   if (c.signals.Volts()) {
     out += fmt::format("bridge = \"{}\"\ngauge_factor = {}\nexcitation_voltage = {}\namplifier_gain = {}\n",
                        core::EnumToString(c.signals.bridge), c.signals.gauge_factor, c.signals.excitation_voltage,
@@ -237,6 +315,10 @@ std::string ReduceConfigToml(const SynthConfig& c, const std::string& signals_fi
     if (c.signals.bridge == Bridge::kCalibrated) out += fmt::format("strain_per_volt = {}\n", c.signals.strain_per_volt);
   }
   if (c.recorder.range > 0) out += fmt::format("clip_level = {}\n", c.recorder.range);
+  for (const VirtualGaugeOptions& g : c.recorder.gauge) {
+    out += fmt::format("\n[[signals.gauge]]\nbar = \"{}\"\ncolumn = \"{}\"\n", core::EnumToString(g.bar), g.column);
+    if (g.range > 0) out += fmt::format("clip_level = {}\n", g.range);
+  }
   out += fmt::format("\n[analysis]\ndispersion_correction = {}\n", c.recorder.dispersion);
   return out;
 }

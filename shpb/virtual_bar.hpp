@@ -12,6 +12,14 @@
 // The waves reach the gauges through shpb/dispersion.hpp (with or without Pochhammer-Chree
 // dispersion), then gauge noise, quantisation, the recorder range and the bridge turn them into
 // what an oscilloscope would store.
+//
+// A pulse shaper (a soft disc on the impact face) is modelled by its two marks on the incident
+// pulse: a long rise (rise_time, up to half the pulse) and a low tail after the pulse,
+// tail_fraction of the amplitude decaying with time constant tail_time, pulse(s) = max(main(s),
+// tail(s)). Several gauges a bar ([[recorder.gauge]]) each read the axial strain times their
+// sensitivity (a loose gauge reads less), plus `bending` times it (opposite signs on opposite
+// sides cancel in the mean), with noise of their own, their own recorder range and a channel
+// delay: the faults a lab's record has, with the truth known.
 #pragma once
 
 #include <cstdint>
@@ -31,6 +39,8 @@ struct StrikerOptions {
   double length = 0.2;        // m
   double velocity = 10.0;     // m/s
   double rise_time = 20e-6;   // s, raised-cosine rise (and fall) of the incident pulse
+  double tail_fraction = 0.0; // pulse shaper: the tail's start, fraction of the amplitude
+  double tail_time = 100e-6;  // s, pulse shaper: the tail's decay time
   static void Describe(core::Schema<StrikerOptions>& s);
 };
 
@@ -46,6 +56,16 @@ struct MaterialOptions {
   static void Describe(core::Schema<MaterialOptions>& s);
 };
 
+struct VirtualGaugeOptions {
+  BarSide bar = BarSide::kIncident;
+  std::string column;
+  double sensitivity = 1.0;   // what the gauge reads of the bar's strain
+  double bending = 0.0;       // bending strain over the axial one at this gauge (signed)
+  double range = 0.0;         // its recorder full scale in file units; 0: recorder.range
+  double delay = 0.0;         // s, its channel lags the others by this
+  static void Describe(core::Schema<VirtualGaugeOptions>& s);
+};
+
 struct RecorderOptions {
   double sample_rate = 10e6;     // Hz
   double pre_trigger = 100e-6;   // s before the incident pulse reaches its gauge
@@ -54,6 +74,7 @@ struct RecorderOptions {
   int bits = 0;                  // quantisation over [-range, range]; 0: none
   double range = 0.0;            // full scale in file units; 0: no range limit
   bool dispersion = true;        // Pochhammer-Chree dispersion between faces and gauges
+  std::vector<VirtualGaugeOptions> gauge;  // several gauges a bar; none: one a bar
   static void Describe(core::Schema<RecorderOptions>& s);
 };
 
@@ -73,8 +94,9 @@ struct SynthConfig {
 struct VirtualTest {
   // The record as an oscilloscope stores it.
   std::vector<double> time;          // s, recorder clock (0: incident front at its gauge)
-  std::vector<double> incident;      // file units
+  std::vector<double> incident;      // file units (one gauge a bar)
   std::vector<double> transmitted;
+  std::vector<std::pair<std::string, std::vector<double>>> gauges;  // [[recorder.gauge]]: column, file units
   // The truth, on the specimen clock (the recorder time at which the specimen is in that state).
   std::vector<double> face_time;        // s
   std::vector<double> face_incident;    // strain

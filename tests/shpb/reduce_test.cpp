@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -55,17 +56,18 @@ struct RoundTrip {
   ReduceResult result;
 };
 
-// Runs the virtual test, writes it as `rocklab synth shpb` does, and reduces what was written.
-RoundTrip VirtualRoundTrip(const SynthConfig& synth, const std::function<void(ShpbConfig&)>& edit = {}) {
+// Runs the virtual test, lets `alter` add a lab's artefacts to what it recorded, writes it as
+// `rocklab synth shpb` does, and reduces what was written with the config `edit` changes.
+RoundTrip VirtualRoundTrip(const SynthConfig& synth, const std::function<void(ShpbConfig&)>& edit = {},
+                           const std::function<void(VirtualTest&)>& alter = {}) {
   testing::TempDir dir;
   RoundTrip run;
   run.truth = RunVirtualTest(synth);
+  if (alter) alter(run.truth);
   run.true_scalars = TruthSummary(run.truth, synth);
   {
     auto out = core::OutputFolder::Begin(dir / "v", false);
-    const std::vector<core::CsvOutColumn> cols = {
-        {"time_s", run.truth.time}, {"incident", run.truth.incident}, {"transmitted", run.truth.transmitted}};
-    core::WriteCsv(out.File("signals.csv"), cols);
+    core::WriteCsv(out.File("signals.csv"), SignalColumns(run.truth));
     std::ofstream(out.File("shpb.toml")) << ReduceConfigToml(synth, "signals.csv");
     out.Commit();
   }
@@ -305,23 +307,16 @@ BarRecord HandMadeRecord(double top, double transmitted_fraction = 0.4) {
     if (k < 500) return 0.5 * (1 + std::cos(kPi * static_cast<double>(k - 400) / 100.0));
     return 0.0;
   };
-  BarRecord r;
-  r.dt = dt;
   const std::size_t n = 9000, start = 1000;
   const auto reflected = start + static_cast<std::size_t>(std::lround(3.0 / c0 / dt));
   const auto transmitted = start + static_cast<std::size_t>(std::lround(2.0 / c0 / dt));
-  r.incident.assign(n, 0.0);
-  r.transmitted.assign(n, 0.0);
+  std::vector<double> incident(n, 0.0), transmitted_bar(n, 0.0);
   for (std::size_t k = 0; k < 500; ++k) {
-    r.incident[start + k] = std::min(top, kAmplitude * shape(k));
-    r.incident[reflected + k] = -0.6 * kAmplitude * shape(k);
-    r.transmitted[transmitted + k] = transmitted_fraction * kAmplitude * shape(k);
+    incident[start + k] = std::min(top, kAmplitude * shape(k));
+    incident[reflected + k] = -0.6 * kAmplitude * shape(k);
+    transmitted_bar[transmitted + k] = transmitted_fraction * kAmplitude * shape(k);
   }
-  r.incident_raw = r.incident;
-  r.transmitted_raw = r.transmitted;
-  r.raw_unit = "strain";
-  r.source = "hand-made";
-  return r;
+  return StrainRecord("hand-made", 0.0, dt, incident, transmitted_bar);
 }
 
 // Issue 20: a noise-free record's own flat top (reached by its smooth rise) is no clipping; the
@@ -396,6 +391,147 @@ TEST(ReduceBadInput, GaugeTooCloseForThePulse) {
   const std::string m = ErrorText([&] { VirtualRoundTrip(c); });
   EXPECT_NE(m.find("before that"), std::string::npos) << m;
   EXPECT_NE(m.find("gauges.incident_distance of at least"), std::string::npos) << m;
+}
+
+// The mean strain rate over the loading branch of the truth (stress from half its peak to it).
+double TruthLoadingRate(const VirtualTest& truth) {
+  const std::vector<double>& stress = truth.stress;
+  const auto ip = static_cast<std::size_t>(std::max_element(stress.begin(), stress.end()) - stress.begin());
+  std::size_t a = ip;
+  while (a > 0 && stress[a - 1] >= 0.5 * stress[ip]) --a;
+  double sum = 0;
+  for (std::size_t j = a; j <= ip; ++j) sum += truth.strain_rate[j];
+  return sum / static_cast<double>(ip - a + 1);
+}
+
+// A shaped pulse (a 50 us rise and a tail of a quarter of the amplitude decaying over 200 us, as
+// a copper shaper leaves) read by two gauges a bar on opposite sides of a bent bar.
+SynthConfig ShapedTwoGauges() {
+  SynthConfig c = Base(SpecimenKind::kCylinder);
+  c.striker.rise_time = 50e-6;
+  c.striker.tail_fraction = 0.25;
+  c.striker.tail_time = 200e-6;
+  c.recorder.duration = 1.6e-3;
+  const auto gauge = [](BarSide bar, const char* column, double bending) {
+    VirtualGaugeOptions g;
+    g.bar = bar;
+    g.column = column;
+    g.bending = bending;
+    return g;
+  };
+  c.recorder.gauge = {gauge(BarSide::kIncident, "inc_a", 0.03), gauge(BarSide::kIncident, "inc_b", -0.03),
+                      gauge(BarSide::kTransmitted, "tr_a", 0.04), gauge(BarSide::kTransmitted, "tr_b", -0.04)};
+  return c;
+}
+
+// Issue 20's Must-show: the virtual bar with a shaped pulse and two gauges a bar reduces within
+// 1 % (peak) and 3 % (mean strain rate over the loading) of its truth; the bending cancels in the
+// mean, and the spread between the gauges is reported without a warning.
+TEST(ReduceRoundTrip, ShapedPulseWithTwoGaugesABar) {
+  const RoundTrip r = VirtualRoundTrip(ShapedTwoGauges());
+  EXPECT_LT(Rel(r.result.peak_stress, r.true_scalars["peak_stress_Pa"]), 0.01) << r.result.peak_stress;
+  EXPECT_LT(Rel(r.result.strain_rate_mean_loading, TruthLoadingRate(r.truth)), 0.03) << r.result.strain_rate_mean_loading;
+  ASSERT_EQ(r.result.gauges.size(), 4u);
+  ASSERT_TRUE(r.result.gauge_spread_incident && r.result.gauge_spread_transmitted);
+  // Each gauge departs from the mean by its bending, 3 % and 4 % of the strain: an RMS over the
+  // pulse window (a third of the peak's, with the shaper's tail in it) of about 1 %.
+  EXPECT_GT(*r.result.gauge_spread_incident, 0.005);
+  EXPECT_LT(*r.result.gauge_spread_incident, 0.03);
+  EXPECT_LT(*r.result.gauge_spread_transmitted, 0.04);
+  EXPECT_TRUE(r.result.warnings.empty()) << r.result.warnings[0];
+}
+
+// A gauge 0.6 m from the specimen: the shaper's tail still runs when the reflection returns
+// 238 us after the pulse's start. The window ends at the return (it was refused before), said in
+// a note, and the reading stays within 1 %.
+TEST(ReduceRoundTrip, AShapersTailPastTheReflectionIsCutThere) {
+  SynthConfig c = ShapedTwoGauges();
+  c.gauges.incident_distance = 0.6;
+  const RoundTrip r = VirtualRoundTrip(c);
+  EXPECT_LT(Rel(r.result.peak_stress, r.true_scalars["peak_stress_Pa"]), 0.01) << r.result.peak_stress;
+  const bool noted = std::any_of(r.result.notes.begin(), r.result.notes.end(), [](const std::string& n) { return n.find("tail") != std::string::npos; });
+  EXPECT_TRUE(noted);
+}
+
+// One transmitted gauge of two clipped by its recorder range (at 60 % of the pulse): left out of
+// the average, said in a warning naming it, and the other reads the truth. Both clipped: refused,
+// naming the gauge and its limit.
+TEST(ReduceRoundTrip, AClippedGaugeIsLeftOutWhileAnotherRemains) {
+  SynthConfig c = ShapedTwoGauges();
+  for (VirtualGaugeOptions& g : c.recorder.gauge) g.bending = 0;
+  const std::vector<double> tr_a = RunVirtualTest(c).gauges[2].second;
+  const double limit = 0.6 * *std::max_element(tr_a.begin(), tr_a.end());
+  c.recorder.gauge[3].range = limit;
+  const RoundTrip r = VirtualRoundTrip(c);
+  EXPECT_LT(Rel(r.result.peak_stress, r.true_scalars["peak_stress_Pa"]), 0.01) << r.result.peak_stress;
+  ASSERT_FALSE(r.result.warnings.empty());
+  EXPECT_NE(r.result.warnings[0].find("'tr_b' clipped"), std::string::npos) << r.result.warnings[0];
+  EXPECT_NE(r.result.warnings[0].find("left out"), std::string::npos) << r.result.warnings[0];
+  c.recorder.gauge[2].range = limit;
+  const std::string m = ErrorText([&] { VirtualRoundTrip(c); });
+  EXPECT_NE(m.find("clipped"), std::string::npos) << m;
+  EXPECT_NE(m.find("'tr_"), std::string::npos) << m;
+}
+
+// A gauge that came loose (it reads 60 % of the strain) is warned about by name; masked with
+// use = false, the other gauge reads the truth without a warning.
+TEST(ReduceRoundTrip, ALooseGaugeIsWarnedAndCanBeMasked) {
+  SynthConfig c = ShapedTwoGauges();
+  for (VirtualGaugeOptions& g : c.recorder.gauge) g.bending = 0;
+  c.recorder.gauge[1].sensitivity = 0.6;
+  const RoundTrip loose = VirtualRoundTrip(c);
+  ASSERT_FALSE(loose.result.warnings.empty());
+  EXPECT_NE(loose.result.warnings[0].find("'inc_b'"), std::string::npos) << loose.result.warnings[0];
+  const RoundTrip masked = VirtualRoundTrip(c, [](ShpbConfig& cfg) { cfg.signals.gauge[1].use = false; });
+  EXPECT_TRUE(masked.result.warnings.empty()) << masked.result.warnings[0];
+  EXPECT_LT(Rel(masked.result.peak_stress, masked.true_scalars["peak_stress_Pa"]), 0.01) << masked.result.peak_stress;
+}
+
+// A trigger spike in the pre-trigger (one sample at twice the pulse) and a noise burst of 8
+// samples at 30 % of the pulse 20 us before its foot: neither is taken for the pulse nor for the
+// noise level (they were refused as 'no transmitted pulse' before).
+TEST(ReduceRoundTrip, ASpikeAndABurstBeforeTheFootAreNotThePulse) {
+  const SynthConfig c = Base(SpecimenKind::kCylinder);
+  const double amplitude = c.striker.velocity / (2.0 * c.bars.WaveSpeed());
+  const auto at = [&](double t) { return static_cast<std::size_t>(std::llround((t + c.recorder.pre_trigger) * c.recorder.sample_rate)); };
+  const RoundTrip r = VirtualRoundTrip(c, {}, [&](VirtualTest& v) {
+    v.incident[at(-70e-6)] += 2 * amplitude;
+    for (std::size_t k = 0; k < 8; ++k) v.incident[at(-20e-6) + k] += 0.3 * amplitude;
+  });
+  EXPECT_LT(Rel(r.result.peak_stress, r.true_scalars["peak_stress_Pa"]), 0.01) << r.result.peak_stress;
+  EXPECT_LT(r.result.incident_noise, 3 * c.recorder.noise);
+  EXPECT_GT(r.result.incident_window.start, -20e-6);
+}
+
+// A transmitted channel delayed by 20 us (a trigger or cable delay): onset alignment moves the
+// transmitted window by those 20 us to one sample against the same record undelayed, and reads
+// what it reads on that record (an onset is a pulse shape's, so onset alignment of an undelayed
+// record is not the geometry's: docs/shpb.md); left unaligned, the front and back forces
+// disagree and a warning says so.
+TEST(ReduceRoundTrip, OnsetAlignmentRecoversAChannelDelay) {
+  SynthConfig c = Base(SpecimenKind::kCylinder);
+  VirtualGaugeOptions incident, transmitted;
+  incident.column = "incident";
+  transmitted.bar = BarSide::kTransmitted;
+  transmitted.column = "transmitted";
+  c.recorder.gauge = {incident, transmitted};
+  const auto onset = [](ShpbConfig& cfg) { cfg.analysis.alignment = Alignment::kOnset; };
+  const RoundTrip plain = VirtualRoundTrip(c, onset);
+  c.recorder.gauge[1].delay = 20e-6;
+  const RoundTrip delayed = VirtualRoundTrip(c, onset);
+  const double dt = 1.0 / c.recorder.sample_rate;
+  EXPECT_NEAR(delayed.result.transmitted_shift - plain.result.transmitted_shift, 20e-6, dt);
+  EXPECT_LT(Rel(delayed.result.peak_stress, plain.result.peak_stress), 0.005) << delayed.result.peak_stress;
+  EXPECT_LT(Rel(delayed.result.strain_at_peak, plain.result.strain_at_peak), 0.01) << delayed.result.strain_at_peak;
+  EXPECT_TRUE(delayed.result.equilibrium_ok);
+  const auto foot = [](ShpbConfig& cfg) { cfg.analysis.alignment = Alignment::kFoot; };
+  const double by_foot = VirtualRoundTrip(c, foot).result.transmitted_shift;
+  c.recorder.gauge[1].delay = 0;
+  EXPECT_NEAR(by_foot - VirtualRoundTrip(c, foot).result.transmitted_shift, 20e-6, 3 * dt);  // a noise-band crossing: noisier
+  c.recorder.gauge[1].delay = 20e-6;
+  const RoundTrip geometry = VirtualRoundTrip(c);
+  EXPECT_FALSE(geometry.result.equilibrium_ok) << geometry.result.equilibrium_ratio_loading;
+  EXPECT_GT(Rel(geometry.result.strain_at_peak, geometry.true_scalars["strain_at_peak"]), 0.05) << "a 20 us delay unaligned";
 }
 
 TEST(LongestPlateau, FindsTheLongestBandLimitedRun) {
