@@ -42,6 +42,11 @@ double SpecimenOptions::StressPerForce() const {
   return 2.0 / (std::numbers::pi * diameter * thickness.value_or(0.0));
 }
 
+double SpecimenOptions::Volume() const {
+  const double face = 0.25 * std::numbers::pi * diameter * diameter;
+  return kind == SpecimenKind::kCylinder ? face * length.value_or(0.0) : face * thickness.value_or(0.0);
+}
+
 void SpecimenOptions::Describe(core::Schema<SpecimenOptions>& s) {
   s.Field("kind", &SpecimenOptions::kind, "specimen: compression cylinder or Brazilian disc");
   s.Field("diameter", &SpecimenOptions::diameter, "specimen diameter").Unit("m").Required().Above(0);

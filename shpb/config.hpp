@@ -47,6 +47,7 @@ struct SpecimenOptions {
   double GaugeLength() const;
   // Stress from a force: F / A (cylinder), 2 F / (pi D t) (disc, eq. 3.2).
   double StressPerForce() const;
+  double Volume() const;  // m^3
   static void Describe(core::Schema<SpecimenOptions>& s);
   void Validate(core::TableChecker& check) const;
 };

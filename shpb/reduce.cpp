@@ -380,6 +380,24 @@ std::pair<std::size_t, std::size_t> LongestPlateau(std::span<const double> rate,
 
 namespace {
 
+// W = E A c0 integral eps^2 dt of each face wave (trapezoidal, from the window's start), over the
+// window and up to the (fractional) peak sample; the specimen's share W_i - W_r - W_t.
+void WaveEnergies(const ShpbConfig& config, double dt, double peak, ReduceResult& r) {
+  const double k = config.bars.youngs_modulus * config.bars.Area() * config.bars.WaveSpeed() * dt;
+  const auto energy = [&](const std::vector<double>& e, double upto) {
+    double sum = 0.0;
+    for (std::size_t j = 1; j < e.size() && static_cast<double>(j) <= upto; ++j) sum += 0.5 * (e[j - 1] * e[j - 1] + e[j] * e[j]);
+    return k * sum;
+  };
+  const double all = static_cast<double>(r.time.size());
+  r.energy_incident = energy(r.incident, all);
+  r.energy_reflected = energy(r.reflected, all);
+  r.energy_transmitted = energy(r.transmitted, all);
+  r.energy_absorbed = r.energy_incident - r.energy_reflected - r.energy_transmitted;
+  r.energy_absorbed_to_peak = energy(r.incident, peak) - energy(r.reflected, peak) - energy(r.transmitted, peak);
+  r.specific_energy_to_peak = r.energy_absorbed_to_peak / config.specimen.Volume();
+}
+
 // A pulse shaper's tail: the incident pulse, detected to where it falls below the threshold,
 // still runs when its reflection returns to the gauge (n_r samples after `begin`). When it is a
 // tail by then (below half the pulse's peak over the last tenth before the return), the window
@@ -677,6 +695,7 @@ ReduceResult ReduceOnce(const ShpbConfig& config, const BarRecord& record, std::
   }
 
   LoadingBranch(analysis, ip, r);
+  WaveEnergies(config, dt, peak.index, r);
 
   if (config.crack) {
     const double t = config.crack->time;

@@ -94,6 +94,11 @@ struct ReduceResult {
   double equilibrium_ratio_loading = 0.0;   // mean F1 / F2 over the loading branch
   bool equilibrium_ok = true;               // |that - 1| <= analysis.equilibrium_tolerance
   std::vector<std::string> warnings;        // readings that cannot be trusted as they stand
+  // The waves' energies over the analysis window, W = E A c0 integral eps^2 dt (J), and what the
+  // specimen took: W_i - W_r - W_t, over the window and up to the peak, and that per volume.
+  double energy_incident = 0.0, energy_reflected = 0.0, energy_transmitted = 0.0;
+  double energy_absorbed = 0.0, energy_absorbed_to_peak = 0.0;
+  double specific_energy_to_peak = 0.0;     // J/m^3
   std::optional<double> crack_time;            // s
   std::optional<double> crack_damage_stress;   // Pa
   std::optional<double> crack_damage_ratio;    // crack-damage stress / peak stress

@@ -59,6 +59,12 @@ nlohmann::json ReductionSummary(const ReduceResult& r, const ShpbConfig& config)
   j["equilibrium_ratio_loading"] = r.equilibrium_ratio_loading;
   j["equilibrium_ok"] = r.equilibrium_ok;
   j["warnings"] = r.warnings;
+  j["energy_incident_J"] = r.energy_incident;
+  j["energy_reflected_J"] = r.energy_reflected;
+  j["energy_transmitted_J"] = r.energy_transmitted;
+  j["energy_absorbed_J"] = r.energy_absorbed;
+  j["energy_absorbed_to_peak_J"] = r.energy_absorbed_to_peak;
+  j["specific_energy_to_peak_J_per_m3"] = r.specific_energy_to_peak;
   j["crack_time_s"] = Optional(r.crack_time);
   j["crack_damage_stress_Pa"] = Optional(r.crack_damage_stress);
   j["crack_damage_ratio"] = Optional(r.crack_damage_ratio);

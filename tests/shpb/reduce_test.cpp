@@ -534,6 +534,29 @@ TEST(ReduceRoundTrip, OnsetAlignmentRecoversAChannelDelay) {
   EXPECT_GT(Rel(geometry.result.strain_at_peak, geometry.true_scalars["strain_at_peak"]), 0.05) << "a 20 us delay unaligned";
 }
 
+// The energy the specimen takes up to its peak, W_i - W_r - W_t from the face waves, is the work
+// of the face forces on it, A_s l integral sigma d eps from the truth (the massless specimen of the
+// virtual bar stores or dissipates all of it), within 3 %, the strain's own tolerance (the energy
+// is the integral of the stress over the strain, and 2 eps_t (eps_i - eps_t) carries the rate's
+// error); the elastic one gives back all it took
+// once the pulse has passed (what is left over the window is under 2 % of the incident's).
+TEST(Reduce, AbsorbedEnergyIsTheSpecimensWork) {
+  const SynthConfig c = Base(SpecimenKind::kCylinder);
+  const RoundTrip r = VirtualRoundTrip(c);
+  const std::vector<double>& stress = r.truth.stress;
+  const auto ip = static_cast<std::size_t>(std::max_element(stress.begin(), stress.end()) - stress.begin());
+  double work = 0.0;
+  for (std::size_t k = 1; k <= ip; ++k) work += 0.5 * (stress[k - 1] + stress[k]) * (r.truth.strain[k] - r.truth.strain[k - 1]);
+  const double area = 0.25 * 3.14159265358979323846 * c.specimen.diameter * c.specimen.diameter;
+  work *= area * *c.specimen.length;
+  EXPECT_LT(Rel(r.result.energy_absorbed_to_peak, work), 0.03) << r.result.energy_absorbed_to_peak << " J against " << work;
+  EXPECT_NEAR(r.result.specific_energy_to_peak, r.result.energy_absorbed_to_peak / (area * *c.specimen.length), 1e-9 * work);
+  SynthConfig elastic = c;
+  elastic.material.law = MaterialLaw::kElastic;
+  const RoundTrip e = VirtualRoundTrip(elastic);
+  EXPECT_LT(std::abs(e.result.energy_absorbed), 0.02 * e.result.energy_incident) << e.result.energy_absorbed;
+}
+
 TEST(LongestPlateau, FindsTheLongestBandLimitedRun) {
   const std::vector<double> rate = {0, 10, 95, 100, 96, 99, 50, 97, 98};
   const auto [a, b] = LongestPlateau(rate, rate.size() - 1, 0.9);
