@@ -265,11 +265,7 @@ void ToStrain(const ShpbConfig& config, BarRecord& record) {
     GaugeSignal& g = record.gauges[k];
     const GaugeChannelOptions& c = channels[k];
     double factor = sign * s.UnitScale();
-    if (s.Volts()) {
-      const double poisson = config.bars.poisson_ratio;
-      factor *= StrainPerVolt(s.gauge.empty() ? (c.bar == BarSide::kIncident ? s.IncidentChain(poisson) : s.TransmittedChain(poisson))
-                                              : s.ChainOf(c, poisson));
-    }
+    if (s.Volts()) factor *= StrainPerVolt(s.ChainOf(c, config.bars.poisson_ratio));
     g.strain.resize(g.raw.size());
     for (std::size_t i = 0; i < g.raw.size(); ++i) g.strain[i] = factor * g.raw[i];
     const std::string name = g.named ? fmt::format("{} gauge '{}'", core::EnumToString(g.bar), g.column)

@@ -252,41 +252,18 @@ VirtualTest RunVirtualTest(const SynthConfig& c) {
   const std::vector<double> gauge_transmitted = Propagate(v.face_transmitted, dt, lt, -n_i * dt, bar);
 
   core::Rng root(c.seed);
-  core::Rng noise_i = root.Stream("noise", 0);
-  core::Rng noise_t = root.Stream("noise", 1);
-  const double sign = c.signals.compression_positive ? 1.0 : -1.0;
-  double k_i = c.signals.UnitScale(), k_t = c.signals.UnitScale();
-  if (c.signals.Volts()) {
-    k_i *= StrainPerVolt(c.signals.IncidentChain(c.bars.poisson_ratio));
-    k_t *= StrainPerVolt(c.signals.TransmittedChain(c.bars.poisson_ratio));
-  }
-  const double range = c.recorder.range;
-  const double q = c.recorder.bits > 0 ? 2.0 * range / std::ldexp(1.0, c.recorder.bits) : 0.0;
-  const auto record = [&](double strain, double k) {
-    double value = sign * strain / k;
-    if (range > 0 && std::abs(value) > range) {
-      value = std::copysign(range, value);
-      v.clipped = true;
-    }
-    if (q > 0) value = std::round(value / q) * q;
-    return value;
-  };
   std::vector<double> bar_incident(n);
   for (std::size_t k = 0; k < n; ++k) bar_incident[k] = gauge_incident[k] + gauge_reflected[k];
   if (c.recorder.gauge.empty()) {
-    v.incident.resize(n);
-    v.transmitted.resize(n);
-    for (std::size_t k = 0; k < n; ++k) {
-      const double ni = c.recorder.noise > 0 ? c.recorder.noise * noise_i.Normal() : 0.0;
-      const double nt = c.recorder.noise > 0 ? c.recorder.noise * noise_t.Normal() : 0.0;
-      v.incident[k] = record(bar_incident[k] + ni, k_i);
-      v.transmitted[k] = record(gauge_transmitted[k] + nt, k_t);
-    }
+    VirtualGaugeOptions incident, transmitted;
+    transmitted.bar = BarSide::kTransmitted;
+    v.incident = RecordGauge(c, incident, bar_incident, root.Stream("noise", 0), v.clipped);
+    v.transmitted = RecordGauge(c, transmitted, gauge_transmitted, root.Stream("noise", 1), v.clipped);
   } else {
     for (std::size_t g = 0; g < c.recorder.gauge.size(); ++g) {
-      v.gauges.emplace_back(c.recorder.gauge[g].column,
-                            RecordGauge(c, c.recorder.gauge[g], c.recorder.gauge[g].bar == BarSide::kIncident ? bar_incident : gauge_transmitted,
-                                        root.Stream("gauge noise", g), v.clipped));
+      const VirtualGaugeOptions& gauge = c.recorder.gauge[g];
+      v.gauges.emplace_back(gauge.column, RecordGauge(c, gauge, gauge.bar == BarSide::kIncident ? bar_incident : gauge_transmitted,
+                                                      root.Stream("gauge noise", g), v.clipped));
     }
   }
   v.face_time.resize(n);
