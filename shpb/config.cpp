@@ -14,6 +14,35 @@ double BarOptions::WaveSpeed() const {
 
 double BarOptions::Area() const { return 0.25 * std::numbers::pi * diameter * diameter; }
 
+BarOptions BarOptions::Incident() const {
+  BarOptions b = *this;
+  b.transmitted.reset();
+  return b;
+}
+
+BarOptions BarOptions::Transmitted() const {
+  BarOptions b = Incident();
+  if (!transmitted) return b;
+  const BarOverride& o = *transmitted;
+  if (o.youngs_modulus || o.density) b.wave_speed.reset();
+  b.youngs_modulus = o.youngs_modulus.value_or(b.youngs_modulus);
+  b.density = o.density.value_or(b.density);
+  b.diameter = o.diameter.value_or(b.diameter);
+  b.poisson_ratio = o.poisson_ratio.value_or(b.poisson_ratio);
+  if (o.wave_speed) b.wave_speed = o.wave_speed;
+  return b;
+}
+
+void BarOverride::Describe(core::Schema<BarOverride>& s) {
+  s.Field("youngs_modulus", &BarOverride::youngs_modulus, "Young's modulus of the transmitted bar").Unit("Pa").Above(0);
+  s.Field("density", &BarOverride::density, "density of the transmitted bar").Unit("kg/m^3").Above(0);
+  s.Field("diameter", &BarOverride::diameter, "diameter of the transmitted bar").Unit("m").Above(0);
+  s.Field("poisson_ratio", &BarOverride::poisson_ratio, "Poisson's ratio of the transmitted bar").Min(0.05).Below(0.5);
+  s.Field("wave_speed", &BarOverride::wave_speed,
+          "wave speed of the transmitted bar; sqrt(E/rho) when unset and its E or density is set")
+      .Unit("m/s").Above(0);
+}
+
 void BarOptions::Describe(core::Schema<BarOptions>& s) {
   s.Field("youngs_modulus", &BarOptions::youngs_modulus, "Young's modulus of the bars")
       .Unit("Pa").Required().Above(0);
@@ -24,6 +53,8 @@ void BarOptions::Describe(core::Schema<BarOptions>& s) {
       .Min(0.05).Below(0.5);
   s.Field("wave_speed", &BarOptions::wave_speed, "bar wave speed; sqrt(E/rho) when unset")
       .Unit("m/s").Above(0);
+  s.Table("transmitted", &BarOptions::transmitted,
+          "the transmitted bar where it differs from the incident one ([bars] above): any of the keys above");
 }
 
 void GaugeOptions::Describe(core::Schema<GaugeOptions>& s) {

@@ -20,14 +20,32 @@ enum class WaveAnalysis { kOneWave, kTwoWave, kThreeWave };
 enum class Alignment { kGeometry, kOnset, kFoot };
 enum class BarSide { kIncident, kTransmitted };
 
+// The transmitted bar where it differs from the incident one ([bars.transmitted]): each key
+// unset is the incident bar's. A new material (E or rho) without its own wave_speed takes
+// sqrt(E / rho), not the incident bar's measured one.
+struct BarOverride {
+  std::optional<double> youngs_modulus;  // Pa
+  std::optional<double> density;         // kg/m^3
+  std::optional<double> diameter;        // m
+  std::optional<double> poisson_ratio;   // -
+  std::optional<double> wave_speed;      // m/s
+  static void Describe(core::Schema<BarOverride>& s);
+};
+
 struct BarOptions {
   double youngs_modulus = 0.0;       // Pa
   double density = 0.0;              // kg/m^3
   double diameter = 0.0;             // m
   double poisson_ratio = 0.29;       // -, for dispersion correction and full bridges
   std::optional<double> wave_speed;  // m/s; sqrt(E / rho) when unset
+  std::optional<BarOverride> transmitted;  // the transmitted bar, where it differs
   double WaveSpeed() const;          // m/s
   double Area() const;               // m^2
+  double AxialStiffness() const { return youngs_modulus * Area(); }  // E A, N
+  // Each bar on its own (without `transmitted`): the incident bar is [bars] itself.
+  BarOptions Incident() const;
+  BarOptions Transmitted() const;
+  BarOptions Of(BarSide side) const { return side == BarSide::kIncident ? Incident() : Transmitted(); }
   static void Describe(core::Schema<BarOptions>& s);
 };
 

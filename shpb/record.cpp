@@ -74,11 +74,13 @@ std::vector<std::string> SplitTabs(const std::string& line) {
 constexpr double kMaxBarStress = 5e9;   // Pa
 constexpr double kMaxBarStrain = 0.05;  // -
 
-void CheckElastic(const std::vector<double>& strain, const char* channel, const ShpbConfig& config, const std::string& file) {
+void CheckElastic(const std::vector<double>& strain, const char* channel, const ShpbConfig& config, BarSide bar,
+                  const std::string& file) {
   // The record's swing (at most twice the largest departure from its baseline).
   const auto [lo, hi] = std::minmax_element(strain.begin(), strain.end());
   const double largest = strain.empty() ? 0.0 : *hi - *lo;
-  const double stress = largest * config.bars.youngs_modulus;
+  const double modulus = config.bars.Of(bar).youngs_modulus;
+  const double stress = largest * modulus;
   if (largest <= kMaxBarStrain && stress <= kMaxBarStress) return;
   const SignalOptions& s = config.signals;
   const std::string cause = s.Volts() ? "signals.units (millivolts read as volts?), gauge_factor, excitation_voltage or amplifier_gain"
@@ -86,8 +88,8 @@ void CheckElastic(const std::vector<double>& strain, const char* channel, const 
                                                             : "signals.units";
   throw core::InputError(core::Error{
       core::Location{file, 0, 0, "signals.units"},
-      fmt::format("the {} gauge swings through a bar strain of {:.3g} ({:.3g} Pa at bars.youngs_modulus = {:.3g} Pa), which no elastic bar carries",
-                  channel, largest, stress, config.bars.youngs_modulus),
+      fmt::format("the {} gauge swings through a bar strain of {:.3g} ({:.3g} Pa at the bar's Young's modulus {:.3g} Pa), which no elastic bar carries",
+                  channel, largest, stress, modulus),
       fmt::format("bar strains below {} and {:.0e} Pa: check {}", kMaxBarStrain, kMaxBarStress, cause)});
 }
 
@@ -167,18 +169,31 @@ ShpbConfig ConfigFromLanlRaw(const std::filesystem::path& path, std::vector<std:
     }
     return v;
   };
+  const auto bar = [&](const std::string& name) {
+    BarOptions b;
+    b.youngs_modulus = number(name + " Bar Young's Modulus(GPa)") * 1e9;
+    b.poisson_ratio = number(name + " Bar Poisson Ratio");
+    b.diameter = number(name + " Bar Diameter(mm)") * 1e-3;
+    b.wave_speed = number(name + " Bar Rod Sound Speed(m/s)");
+    b.density = number(name + " Bar Density(kg/m^3)");
+    if (b.density > 0 && b.density < 100) {
+      notes.push_back(fmt::format("{}: {} bar density {} under a kg/m^3 label read as g/cm^3 ({} kg/m^3)", file, name,
+                                  b.density, b.density * 1000));
+      b.density *= 1000;
+    }
+    return b;
+  };
   ShpbConfig c;
-  c.bars.youngs_modulus = number("Incident Bar Young's Modulus(GPa)") * 1e9;
-  c.bars.poisson_ratio = number("Incident Bar Poisson Ratio");
-  c.bars.diameter = number("Incident Bar Diameter(mm)") * 1e-3;
-  c.bars.wave_speed = number("Incident Bar Rod Sound Speed(m/s)");
-  double density = number("Incident Bar Density(kg/m^3)");
-  if (density > 0 && density < 100) {
-    notes.push_back(fmt::format(
-        "{}: bar density {} under a kg/m^3 label read as g/cm^3 ({} kg/m^3)", file, density, density * 1000));
-    density *= 1000;
+  c.bars = bar("Incident");
+  const BarOptions t = bar("Transmitted");
+  const auto differs = [](double a, double b) { return a != b ? std::optional<double>(b) : std::nullopt; };
+  BarOverride o{differs(c.bars.youngs_modulus, t.youngs_modulus), differs(c.bars.density, t.density),
+                differs(c.bars.diameter, t.diameter), differs(c.bars.poisson_ratio, t.poisson_ratio),
+                differs(*c.bars.wave_speed, *t.wave_speed)};
+  if (o.youngs_modulus || o.density || o.diameter || o.poisson_ratio || o.wave_speed) {
+    o.wave_speed = t.wave_speed;  // the header's measured speed, not sqrt(E / rho)
+    c.bars.transmitted = o;
   }
-  c.bars.density = density;
   c.gauges.incident_distance = number("Incident Bar Strain Gage Location(mm)") * 1e-3;
   c.gauges.transmitted_distance = number("Transmitted Bar Strain Gage Location(mm)") * 1e-3;
   c.specimen.kind = SpecimenKind::kCylinder;
@@ -265,12 +280,12 @@ void ToStrain(const ShpbConfig& config, BarRecord& record) {
     GaugeSignal& g = record.gauges[k];
     const GaugeChannelOptions& c = channels[k];
     double factor = sign * s.UnitScale();
-    if (s.Volts()) factor *= StrainPerVolt(s.ChainOf(c, config.bars.poisson_ratio));
+    if (s.Volts()) factor *= StrainPerVolt(s.ChainOf(c, config.bars.Of(c.bar).poisson_ratio));
     g.strain.resize(g.raw.size());
     for (std::size_t i = 0; i < g.raw.size(); ++i) g.strain[i] = factor * g.raw[i];
     const std::string name = g.named ? fmt::format("{} gauge '{}'", core::EnumToString(g.bar), g.column)
                                      : std::string(core::EnumToString(g.bar));
-    CheckElastic(g.strain, name.c_str(), config, record.source);
+    CheckElastic(g.strain, name.c_str(), config, g.bar, record.source);
   }
 }
 

@@ -383,18 +383,30 @@ namespace {
 // W = E A c0 integral eps^2 dt of each face wave (trapezoidal, from the window's start), over the
 // window and up to the (fractional) peak sample; the specimen's share W_i - W_r - W_t.
 void WaveEnergies(const ShpbConfig& config, double dt, double peak, ReduceResult& r) {
-  const double k = config.bars.youngs_modulus * config.bars.Area() * config.bars.WaveSpeed() * dt;
-  const auto energy = [&](const std::vector<double>& e, double upto) {
+  const BarOptions bar_i = config.bars.Incident(), bar_t = config.bars.Transmitted();
+  const double k_i = bar_i.AxialStiffness() * bar_i.WaveSpeed() * dt;
+  const double k_t = bar_t.AxialStiffness() * bar_t.WaveSpeed() * dt;
+  // Sum of eps^2 over samples [0, upto], trapezoidal, the last part interval to the fractional
+  // `upto` with eps linear in it (a peak a sample early or late moves a fast test's energy by %).
+  const auto squares = [&](const std::vector<double>& e, double upto) {
+    if (e.empty()) return 0.0;
+    upto = std::clamp(upto, 0.0, static_cast<double>(e.size() - 1));
+    const auto whole = static_cast<std::size_t>(upto);
     double sum = 0.0;
-    for (std::size_t j = 1; j < e.size() && static_cast<double>(j) <= upto; ++j) sum += 0.5 * (e[j - 1] * e[j - 1] + e[j] * e[j]);
-    return k * sum;
+    for (std::size_t j = 1; j <= whole; ++j) sum += 0.5 * (e[j - 1] * e[j - 1] + e[j] * e[j]);
+    const double f = upto - static_cast<double>(whole);
+    if (f > 0.0) {
+      const double at = (1.0 - f) * e[whole] + f * e[whole + 1];
+      sum += 0.5 * f * (e[whole] * e[whole] + at * at);
+    }
+    return sum;
   };
   const double all = static_cast<double>(r.time.size());
-  r.energy_incident = energy(r.incident, all);
-  r.energy_reflected = energy(r.reflected, all);
-  r.energy_transmitted = energy(r.transmitted, all);
+  r.energy_incident = k_i * squares(r.incident, all);
+  r.energy_reflected = k_i * squares(r.reflected, all);
+  r.energy_transmitted = k_t * squares(r.transmitted, all);
   r.energy_absorbed = r.energy_incident - r.energy_reflected - r.energy_transmitted;
-  r.energy_absorbed_to_peak = energy(r.incident, peak) - energy(r.reflected, peak) - energy(r.transmitted, peak);
+  r.energy_absorbed_to_peak = k_i * (squares(r.incident, peak) - squares(r.reflected, peak)) - k_t * squares(r.transmitted, peak);
   r.specific_energy_to_peak = r.energy_absorbed_to_peak / config.specimen.Volume();
 }
 
@@ -450,7 +462,9 @@ ReduceResult ReduceOnce(const ShpbConfig& config, const BarRecord& record, std::
   const AnalysisOptions& analysis = config.analysis;
   const std::size_t n = record.size();
   const double dt = record.dt;
-  const double c0 = config.bars.WaveSpeed();
+  const BarOptions bar_i = config.bars.Incident(), bar_t = config.bars.Transmitted();
+  const double c0 = bar_i.WaveSpeed();  // incident bar
+  const double ct = bar_t.WaveSpeed();  // transmitted bar
   ReduceResult r;
 
   DetectOptions detect;
@@ -525,7 +539,7 @@ ReduceResult ReduceOnce(const ShpbConfig& config, const BarRecord& record, std::
   const double lt = config.gauges.transmitted_distance;
   const auto n_i = static_cast<std::ptrdiff_t>(std::llround(li / (c0 * dt)));
   const auto n_r = static_cast<std::size_t>(std::llround(2.0 * li / (c0 * dt)));
-  const auto n_t = static_cast<std::size_t>(std::llround((li + lt) / (c0 * dt)));
+  const auto n_t = static_cast<std::size_t>(std::llround((li / c0 + lt / ct) / dt));
   if (!config.windows.incident && n_r < end - begin) end = TailCut(ctx, inc, begin, end, n_r, r);
   const std::size_t length = end - begin;  // incident pulse, samples
   r.incident_window = {record.Time(begin), record.Time(end), record.Time(0) + onset_i * dt};
@@ -602,15 +616,19 @@ ReduceResult ReduceOnce(const ShpbConfig& config, const BarRecord& record, std::
   }
 
   // Gauges to faces.
-  std::shared_ptr<const PhaseVelocityTable> table;
-  if (analysis.dispersion_correction) table = PhaseVelocityTable::Shared(config.bars.poisson_ratio);
-  const BarWave bar{c0, 0.5 * config.bars.diameter, table.get()};
+  std::shared_ptr<const PhaseVelocityTable> table_i, table_t;
+  if (analysis.dispersion_correction) {
+    table_i = PhaseVelocityTable::Shared(bar_i.poisson_ratio);
+    table_t = PhaseVelocityTable::Shared(bar_t.poisson_ratio);
+  }
+  const BarWave wave_i{c0, 0.5 * bar_i.diameter, table_i.get()};
+  const BarWave wave_t{ct, 0.5 * bar_t.diameter, table_t.get()};
   // Context around each window: a quarter pulse, and on the side the waves are moved from, as
   // far as dispersion spreads a pulse over its path (the slowest phase velocity's lag).
   const std::size_t pad = length / 4;
-  const auto spread = [&](double z) {
-    if (!table) return pad;
-    const double lag = z / c0 * (1.0 / table->min() - 1.0);
+  const auto spread = [&](double z, const BarWave& bar) {
+    if (!bar.table) return pad;
+    const double lag = z / bar.c0 * (1.0 / bar.table->min() - 1.0);
     return std::max(pad, std::min<std::size_t>(static_cast<std::size_t>(lag / dt), 2 * length));
   };
   const std::size_t gap_after_incident = r_start > begin + window ? r_start - (begin + window) : 0;
@@ -618,14 +636,20 @@ ReduceResult ReduceOnce(const ShpbConfig& config, const BarRecord& record, std::
   // The face grid of a wave moved back from its gauge: the travel time's whole samples, so that
   // its window's first sample lands on the face window's first, wherever the alignment put it.
   const auto grid = [&](std::size_t travel) { return static_cast<double>(n_i - static_cast<std::ptrdiff_t>(travel)); };
-  r.incident = FaceWave(inc, begin, window, spread(li), std::min(pad, gap_after_incident), li,
-                        static_cast<double>(n_i), dt, bar);
+  r.incident = FaceWave(inc, begin, window, spread(li, wave_i), std::min(pad, gap_after_incident), li,
+                        static_cast<double>(n_i), dt, wave_i);
   const std::vector<double> under = WithoutIncidentTail(ctx, inc, begin, r_start, bi.noise, r);
-  r.reflected = FaceWave(under.empty() ? inc : under, r_start, window, std::min(pad, gap_before_reflected), spread(li), -li, grid(n_r), dt, bar);
-  r.transmitted = FaceWave(tr, t_start, window, pad, spread(lt), -lt, grid(n_t), dt, bar);
+  r.reflected = FaceWave(under.empty() ? inc : under, r_start, window, std::min(pad, gap_before_reflected), spread(li, wave_i), -li, grid(n_r), dt,
+                         wave_i);
+  r.transmitted = FaceWave(tr, t_start, window, pad, spread(lt, wave_t), -lt, grid(n_t), dt, wave_t);
 
-  // 1D wave theory.
-  const double ea = config.bars.youngs_modulus * config.bars.Area();
+  // 1D wave theory, each face on its own bar: F1 = (E A)_i (eps_i + eps_r), F2 = (E A)_t eps_t,
+  // v1 = c_i (eps_i - eps_r), v2 = c_t eps_t. The 1-wave and 2-wave rates take F1 = F2 to
+  // eliminate the transmitted or the reflected wave: with m = (E A)_t / (E A)_i,
+  // 1-wave l e' = -2 c_i eps_r + (m c_i - c_t) eps_t, 2-wave l e' = 2 c_i eps_i - (m c_i + c_t) eps_t
+  // (-2 c0 eps_r and 2 c0 (eps_i - eps_t) for one bar material).
+  const double ea_i = bar_i.AxialStiffness(), ea_t = bar_t.AxialStiffness();
+  const double m = ea_t / ea_i;
   const double per_force = config.specimen.StressPerForce();
   const double l = config.specimen.GaugeLength();
   const double t_face0 = record.Time(begin) + static_cast<double>(n_i) * dt;
@@ -640,14 +664,14 @@ ReduceResult ReduceOnce(const ShpbConfig& config, const BarRecord& record, std::
   r.strain_rate_3wave.resize(window);
   for (std::size_t j = 0; j < window; ++j) {
     r.time[j] = t_face0 + static_cast<double>(j) * dt;
-    r.front_force[j] = ea * (r.incident[j] + r.reflected[j]);
-    r.back_force[j] = ea * r.transmitted[j];
+    r.front_force[j] = ea_i * (r.incident[j] + r.reflected[j]);
+    r.back_force[j] = ea_t * r.transmitted[j];
     r.stress_1wave[j] = per_force * r.back_force[j];
     r.stress_2wave[j] = per_force * r.front_force[j];
     r.stress_3wave[j] = 0.5 * per_force * (r.front_force[j] + r.back_force[j]);
-    r.strain_rate_1wave[j] = -2.0 * c0 * r.reflected[j] / l;
-    r.strain_rate_2wave[j] = 2.0 * c0 * (r.incident[j] - r.transmitted[j]) / l;
-    r.strain_rate_3wave[j] = c0 * (r.incident[j] - r.reflected[j] - r.transmitted[j]) / l;
+    r.strain_rate_1wave[j] = (-2.0 * c0 * r.reflected[j] + (m * c0 - ct) * r.transmitted[j]) / l;
+    r.strain_rate_2wave[j] = (2.0 * c0 * r.incident[j] - (m * c0 + ct) * r.transmitted[j]) / l;
+    r.strain_rate_3wave[j] = (c0 * (r.incident[j] - r.reflected[j]) - ct * r.transmitted[j]) / l;
   }
   r.stress = analysis.stress == WaveAnalysis::kOneWave   ? r.stress_1wave
              : analysis.stress == WaveAnalysis::kTwoWave ? r.stress_2wave

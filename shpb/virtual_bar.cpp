@@ -146,8 +146,8 @@ std::vector<double> RecordGauge(const SynthConfig& c, const VirtualGaugeOptions&
   const double sign = c.signals.compression_positive ? 1.0 : -1.0;
   double k = c.signals.UnitScale();
   if (c.signals.Volts()) {
-    k *= StrainPerVolt(g.bar == BarSide::kIncident ? c.signals.IncidentChain(c.bars.poisson_ratio)
-                                                   : c.signals.TransmittedChain(c.bars.poisson_ratio));
+    const double nu = c.bars.Of(g.bar).poisson_ratio;
+    k *= StrainPerVolt(g.bar == BarSide::kIncident ? c.signals.IncidentChain(nu) : c.signals.TransmittedChain(nu));
   }
   const double range = g.range > 0 ? g.range : c.recorder.range;
   const double q = c.recorder.bits > 0 && range > 0 ? 2.0 * range / std::ldexp(1.0, c.recorder.bits) : 0.0;
@@ -198,21 +198,28 @@ VirtualTest RunVirtualTest(const SynthConfig& c) {
   for (std::size_t k = 0; k < n; ++k) v.time[k] = -c.recorder.pre_trigger + static_cast<double>(k) * dt;
   const std::vector<double> gauge_incident = IncidentAtGauge(c, v.time);
 
-  std::shared_ptr<const PhaseVelocityTable> table;
-  if (c.recorder.dispersion) table = PhaseVelocityTable::Shared(c.bars.poisson_ratio);
-  const BarWave bar{c0, 0.5 * c.bars.diameter, table.get()};
+  const BarOptions bar_i = c.bars.Incident(), bar_t = c.bars.Transmitted();
+  const double ct = bar_t.WaveSpeed();
+  std::shared_ptr<const PhaseVelocityTable> table_i, table_t;
+  if (c.recorder.dispersion) {
+    table_i = PhaseVelocityTable::Shared(bar_i.poisson_ratio);
+    table_t = PhaseVelocityTable::Shared(bar_t.poisson_ratio);
+  }
+  const BarWave wave_i{c0, 0.5 * bar_i.diameter, table_i.get()};
+  const BarWave wave_t{ct, 0.5 * bar_t.diameter, table_t.get()};
   const double li = c.gauges.incident_distance;
   const double lt = c.gauges.transmitted_distance;
   const double n_i = std::round(li / (c0 * dt));
-  v.face_incident = Propagate(gauge_incident, dt, li, n_i * dt, bar);
+  v.face_incident = Propagate(gauge_incident, dt, li, n_i * dt, wave_i);
 
-  // Specimen: d e / dt = 2 c0 (eps_i - F(e) / (E A)) / l, by RK4 on sub-steps.
-  const double ea = c.bars.youngs_modulus * c.bars.Area();
+  // Specimen between the faces, F1 = F2 = F(e): v1 = c_i (2 eps_i - F / (E A)_i), v2 = c_t F / (E A)_t,
+  // so l de/dt = 2 c_i eps_i - F (c_i / (E A)_i + c_t / (E A)_t), by RK4 on sub-steps.
+  const double ea_i = bar_i.AxialStiffness(), ea_t = bar_t.AxialStiffness();
+  const double compliance = c0 / ea_i + ct / ea_t;  // m/s per N
   const double per_force = c.specimen.StressPerForce();
   const double l = c.specimen.GaugeLength();
-  const auto eps_t = [&](double e) { return c.material.Stress(e) / per_force / ea; };
-  const double stiffness = c.material.MaxSlope() / per_force / ea;  // d eps_t / d e
-  const double tau = l / (2.0 * c0 * stiffness);
+  const auto force = [&](double e) { return c.material.Stress(e) / per_force; };
+  const double tau = l / (c.material.MaxSlope() / per_force * compliance);
   const int sub = std::max(1, static_cast<int>(std::ceil(dt / (0.05 * tau))));
   const double h = dt / sub;
   v.strain.assign(n, 0.0);
@@ -223,7 +230,7 @@ VirtualTest RunVirtualTest(const SynthConfig& c) {
     const double b = v.face_incident[k + 1];
     const auto rate = [&](double s, double strain) {
       const double ei = a + (b - a) * s / dt;
-      return 2.0 * c0 * (ei - eps_t(strain)) / l;
+      return (2.0 * c0 * ei - compliance * force(strain)) / l;
     };
     for (int m = 0; m < sub; ++m) {
       const double s = m * h;
@@ -242,14 +249,14 @@ VirtualTest RunVirtualTest(const SynthConfig& c) {
   for (std::size_t k = 0; k < n; ++k) {
     v.stress[k] = c.material.Stress(v.strain[k]);
     v.force[k] = v.stress[k] / per_force;
-    v.face_transmitted[k] = v.force[k] / ea;
-    v.face_reflected[k] = v.face_transmitted[k] - v.face_incident[k];
-    v.strain_rate[k] = 2.0 * c0 * (v.face_incident[k] - v.face_transmitted[k]) / l;
+    v.face_transmitted[k] = v.force[k] / ea_t;
+    v.face_reflected[k] = v.force[k] / ea_i - v.face_incident[k];
+    v.strain_rate[k] = (2.0 * c0 * v.face_incident[k] - compliance * v.force[k]) / l;
   }
 
   // Faces to gauges; the face grid is the record grid moved by n_i samples.
-  const std::vector<double> gauge_reflected = Propagate(v.face_reflected, dt, li, -n_i * dt, bar);
-  const std::vector<double> gauge_transmitted = Propagate(v.face_transmitted, dt, lt, -n_i * dt, bar);
+  const std::vector<double> gauge_reflected = Propagate(v.face_reflected, dt, li, -n_i * dt, wave_i);
+  const std::vector<double> gauge_transmitted = Propagate(v.face_transmitted, dt, lt, -n_i * dt, wave_t);
 
   core::Rng root(c.seed);
   std::vector<double> bar_incident(n);
@@ -276,6 +283,18 @@ std::string ReduceConfigToml(const SynthConfig& c, const std::string& signals_fi
   out += fmt::format("[bars]\nyoungs_modulus = {}\ndensity = {}\ndiameter = {}\npoisson_ratio = {}\n",
                      c.bars.youngs_modulus, c.bars.density, c.bars.diameter, c.bars.poisson_ratio);
   if (c.bars.wave_speed) out += fmt::format("wave_speed = {}\n", *c.bars.wave_speed);
+  if (c.bars.transmitted) {
+    const BarOverride& o = *c.bars.transmitted;
+    out += "\n[bars.transmitted]\n";
+    const auto key = [&](const char* name, const std::optional<double>& v) {
+      if (v) out += fmt::format("{} = {}\n", name, *v);
+    };
+    key("youngs_modulus", o.youngs_modulus);
+    key("density", o.density);
+    key("diameter", o.diameter);
+    key("poisson_ratio", o.poisson_ratio);
+    key("wave_speed", o.wave_speed);
+  }
   out += fmt::format("\n[gauges]\nincident_distance = {}\ntransmitted_distance = {}\n", c.gauges.incident_distance,
                      c.gauges.transmitted_distance);
   out += fmt::format("\n[specimen]\nkind = \"{}\"\ndiameter = {}\n", core::EnumToString(c.specimen.kind),

@@ -37,7 +37,8 @@ TEST(LanlRaw, ReadsHeaderAndWaveforms) {
   EXPECT_NEAR(*c.bars.wave_speed, 4974.964141, 1e-9);
   EXPECT_DOUBLE_EQ(c.gauges.incident_distance, 0.381);
   EXPECT_DOUBLE_EQ(*c.specimen.length, 3.204e-3);
-  EXPECT_EQ(notes.size(), 2u);
+  EXPECT_FALSE(c.bars.transmitted.has_value()) << "the header's two bars are the same Ti-6Al-4V";
+  EXPECT_EQ(notes.size(), 3u);  // each bar's density unit, the gains
 }
 
 // End to end from the file's own metadata. Expected values are the README's independent scratch

@@ -80,6 +80,19 @@ RoundTrip VirtualRoundTrip(const SynthConfig& synth, const std::function<void(Sh
 
 double Rel(double a, double b) { return std::abs(a / b - 1.0); }
 
+// The work of the face forces on the virtual specimen, A_s l integral sigma d eps from its truth,
+// up to time t (linear in the last part interval): what the specimen took up to then.
+double TruthWorkUpTo(const RoundTrip& r, double t) {
+  const VirtualTest& v = r.truth;
+  double work = 0.0;
+  for (std::size_t k = 1; k < v.face_time.size() && v.face_time[k - 1] < t; ++k) {
+    const double f = std::min(1.0, (t - v.face_time[k - 1]) / (v.face_time[k] - v.face_time[k - 1]));
+    const double stress = v.stress[k - 1] + f * (v.stress[k] - v.stress[k - 1]);
+    work += 0.5 * (v.stress[k - 1] + stress) * f * (v.strain[k] - v.strain[k - 1]);
+  }
+  return work * r.config.specimen.Volume();
+}
+
 void ExpectRoundTrip(const RoundTrip& r) {
   const auto& t = r.true_scalars;
   EXPECT_LT(Rel(r.result.peak_stress, t["peak_stress_Pa"]), 0.01)
@@ -543,18 +556,83 @@ TEST(ReduceRoundTrip, OnsetAlignmentRecoversAChannelDelay) {
 TEST(Reduce, AbsorbedEnergyIsTheSpecimensWork) {
   const SynthConfig c = Base(SpecimenKind::kCylinder);
   const RoundTrip r = VirtualRoundTrip(c);
-  const std::vector<double>& stress = r.truth.stress;
-  const auto ip = static_cast<std::size_t>(std::max_element(stress.begin(), stress.end()) - stress.begin());
-  double work = 0.0;
-  for (std::size_t k = 1; k <= ip; ++k) work += 0.5 * (stress[k - 1] + stress[k]) * (r.truth.strain[k] - r.truth.strain[k - 1]);
+  const double work = TruthWorkUpTo(r, r.result.time_of_peak);
   const double area = 0.25 * 3.14159265358979323846 * c.specimen.diameter * c.specimen.diameter;
-  work *= area * *c.specimen.length;
   EXPECT_LT(Rel(r.result.energy_absorbed_to_peak, work), 0.03) << r.result.energy_absorbed_to_peak << " J against " << work;
   EXPECT_NEAR(r.result.specific_energy_to_peak, r.result.energy_absorbed_to_peak / (area * *c.specimen.length), 1e-9 * work);
   SynthConfig elastic = c;
   elastic.material.law = MaterialLaw::kElastic;
   const RoundTrip e = VirtualRoundTrip(elastic);
   EXPECT_LT(std::abs(e.result.energy_absorbed), 0.02 * e.result.energy_incident) << e.result.energy_absorbed;
+}
+
+// A transmitted bar of another material and diameter than the incident one (aluminium 7075,
+// 20 mm, against 25 mm maraging steel), as labs use for weak rock: the virtual bar solves the
+// specimen between the two impedances, the reduction reads each face on its own bar. Without
+// noise and dispersion the 1-, 2- and 3-wave stresses and rates agree (the faces are in
+// equilibrium, so the F1 = F2 forms are exact) and match the truth; with both, the round trip's
+// tolerances hold and the energy stays the specimen's work. Read as if both bars were steel, the
+// 1-wave stress is (E A)_steel / (E A)_Al = 4.4 times too high.
+SynthConfig AluminiumTransmittedBar() {
+  SynthConfig c = Base(SpecimenKind::kCylinder);
+  c.bars.transmitted = BarOverride{71.7e9, 2810.0, 0.020, 0.33, std::nullopt};
+  c.material.youngs_modulus = 30e9;
+  c.material.peak_stress = 80e6;
+  return c;
+}
+
+TEST(Reduce, TransmittedBarOfItsOwnMaterialAndDiameter) {
+  SynthConfig c = AluminiumTransmittedBar();
+  c.recorder.noise = 0.0;
+  c.recorder.dispersion = false;
+  const RoundTrip r = VirtualRoundTrip(c);
+  ASSERT_TRUE(r.config.bars.transmitted.has_value()) << "the reduce config synth writes names the transmitted bar";
+  EXPECT_NEAR(r.config.bars.Transmitted().WaveSpeed(), std::sqrt(71.7e9 / 2810.0), 1e-9);
+  const auto peak = [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); };
+  const double p1 = peak(r.result.stress_1wave);
+  EXPECT_LT(Rel(p1, peak(r.truth.stress)), 1e-3) << p1;
+  EXPECT_LT(Rel(peak(r.result.stress_2wave), p1), 0.005);
+  EXPECT_LT(Rel(peak(r.result.stress_3wave), p1), 0.005);
+  const auto ip = static_cast<std::size_t>(std::max_element(r.result.stress.begin(), r.result.stress.end()) -
+                                           r.result.stress.begin());
+  EXPECT_LT(Rel(r.result.strain_rate_2wave[ip], r.result.strain_rate_1wave[ip]), 0.01);
+  EXPECT_LT(Rel(r.result.strain_rate_3wave[ip], r.result.strain_rate_1wave[ip]), 0.01);
+  EXPECT_LT(Rel(r.result.strain_at_peak, r.true_scalars["strain_at_peak"]), 0.01);
+  const double work = TruthWorkUpTo(r, r.result.time_of_peak);
+  EXPECT_LT(Rel(r.result.energy_absorbed_to_peak, work), 0.005) << r.result.energy_absorbed_to_peak << " J against " << work;
+  ShpbConfig steel = r.config;
+  steel.bars.transmitted.reset();
+  const ReduceResult wrong = Reduce(steel, r.record);
+  EXPECT_NEAR(peak(wrong.stress_1wave) / p1, 200e9 * 0.025 * 0.025 / (71.7e9 * 0.020 * 0.020), 0.05);
+}
+
+TEST(ReduceRoundTrip, TransmittedBarOfItsOwnMaterialWithDispersionAndNoise) {
+  const RoundTrip r = VirtualRoundTrip(AluminiumTransmittedBar());
+  ExpectRoundTrip(r);
+  const double work = TruthWorkUpTo(r, r.result.time_of_peak);
+  EXPECT_LT(Rel(r.result.energy_absorbed_to_peak, work), 0.03) << r.result.energy_absorbed_to_peak << " J against " << work;
+}
+
+// [bars.transmitted] keys each replace the incident bar's; a new material without its own wave
+// speed takes sqrt(E / rho), not the incident bar's measured speed.
+TEST(ShpbBars, TransmittedBarInheritsWhatItDoesNotSet) {
+  BarOptions b;
+  b.youngs_modulus = 200e9;
+  b.density = 8000;
+  b.diameter = 0.025;
+  b.poisson_ratio = 0.29;
+  b.wave_speed = 4900.0;
+  EXPECT_EQ(b.Transmitted().WaveSpeed(), 4900.0);
+  b.transmitted = BarOverride{};
+  b.transmitted->diameter = 0.02;
+  EXPECT_EQ(b.Transmitted().WaveSpeed(), 4900.0);
+  EXPECT_EQ(b.Transmitted().diameter, 0.02);
+  EXPECT_EQ(b.Incident().diameter, 0.025);
+  b.transmitted->youngs_modulus = 70e9;
+  EXPECT_NEAR(b.Transmitted().WaveSpeed(), std::sqrt(70e9 / 8000.0), 1e-9);
+  EXPECT_EQ(b.Transmitted().poisson_ratio, 0.29);
+  b.transmitted->wave_speed = 5000.0;
+  EXPECT_EQ(b.Transmitted().WaveSpeed(), 5000.0);
 }
 
 TEST(LongestPlateau, FindsTheLongestBandLimitedRun) {
