@@ -7,6 +7,7 @@ add_library(rocklab_shpb
   record.cpp
   reduce.cpp
   report.cpp
+  scope.cpp
   static_analysis.cpp
   static_synth.cpp
   virtual_bar.cpp

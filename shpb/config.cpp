@@ -119,7 +119,8 @@ GaugeChain SignalOptions::ChainOf(const GaugeChannelOptions& g, double poisson_r
 
 void GaugeChannelOptions::Describe(core::Schema<GaugeChannelOptions>& s) {
   s.Field("bar", &GaugeChannelOptions::bar, "the bar the gauge is on").Required();
-  s.Field("column", &GaugeChannelOptions::column, "its column in the signal file").Required();
+  s.Field("column", &GaugeChannelOptions::column, "its column in the signal file (a scope channel: CH1, C2, Channel A)").Required();
+  s.Field("file", &GaugeChannelOptions::file, "its own file, when not signals.file (a one-channel scope file: its channel whatever the column)");
   s.Field("gauge_factor", &GaugeChannelOptions::gauge_factor, "its gauge factor, when it differs from the bar's").Above(0);
   s.Field("excitation_voltage", &GaugeChannelOptions::excitation_voltage, "its bridge excitation, when it differs").Unit("V").Above(0);
   s.Field("amplifier_gain", &GaugeChannelOptions::amplifier_gain, "its amplifier gain, when it differs").Above(0);
@@ -129,7 +130,12 @@ void GaugeChannelOptions::Describe(core::Schema<GaugeChannelOptions>& s) {
 }
 
 void SignalOptions::Describe(core::Schema<SignalOptions>& s) {
-  s.Field("file", &SignalOptions::file, "signal CSV (or LANL .raw), relative to the config (required by reduce)");
+  s.Field("file", &SignalOptions::file,
+          "signal file, relative to the config (required by reduce unless every channel has its own): a CSV table, a LANL .raw or a scope export");
+  s.Field("format", &SignalOptions::format,
+          "what the signal files are; auto: .raw LANL, .isf Tektronix, .trc LeCroy, .csv by its first lines (PicoScope, Tektronix or a plain table)");
+  s.Field("incident_file", &SignalOptions::incident_file, "the incident channel's own file (a scope's one-channel export)");
+  s.Field("transmitted_file", &SignalOptions::transmitted_file, "the transmitted channel's own file");
   s.Field("time_column", &SignalOptions::time_column, "time column");
   s.Field("incident_column", &SignalOptions::incident_column, "incident-bar gauge column");
   s.Field("transmitted_column", &SignalOptions::transmitted_column, "transmitted-bar gauge column");
@@ -160,6 +166,9 @@ void SignalOptions::Validate(core::TableChecker& check) const {
     if (incident_column != "incident" || transmitted_column != "transmitted") {
       check.Fail("gauge", "both [[signals.gauge]] and incident_column / transmitted_column",
                  "the columns in [[signals.gauge]] alone");
+    }
+    if (incident_file || transmitted_file) {
+      check.Fail("gauge", "both [[signals.gauge]] and incident_file / transmitted_file", "each gauge's own file in [[signals.gauge]]");
     }
     for (const BarSide bar : {BarSide::kIncident, BarSide::kTransmitted}) {
       const bool any = std::any_of(gauge.begin(), gauge.end(), [&](const GaugeChannelOptions& g) { return g.bar == bar && g.use; });
@@ -228,8 +237,25 @@ void ShpbConfig::Describe(core::Schema<ShpbConfig>& s) {
   s.Table("analysis", &ShpbConfig::analysis, "analysis choices");
 }
 
+std::vector<std::filesystem::path> ShpbConfig::Inputs() const {
+  std::vector<std::filesystem::path> out;
+  const auto add = [&](const std::optional<std::filesystem::path>& f) {
+    const std::filesystem::path p = f.value_or(signals.file);
+    if (!p.empty() && std::find(out.begin(), out.end(), p) == out.end()) out.push_back(p);
+  };
+  if (signals.gauge.empty()) {
+    add(signals.incident_file);
+    add(signals.transmitted_file);
+  }
+  for (const GaugeChannelOptions& g : signals.gauge) add(g.file);
+  return out;
+}
+
 void ShpbConfig::Validate(core::TableChecker& check) const {
-  if (signals.file.empty()) {
+  const bool own_files = signals.gauge.empty()
+                             ? signals.incident_file && signals.transmitted_file
+                             : std::all_of(signals.gauge.begin(), signals.gauge.end(), [](const GaugeChannelOptions& g) { return g.file.has_value(); });
+  if (signals.file.empty() && !own_files) {
     check.Fail("signals", "missing required key 'signals.file'", "expected path (the signal CSV or .raw file)");
   }
 }

@@ -19,6 +19,8 @@ enum class SpecimenKind { kCylinder, kDisc };
 enum class WaveAnalysis { kOneWave, kTwoWave, kThreeWave };
 enum class Alignment { kGeometry, kOnset, kFoot };
 enum class BarSide { kIncident, kTransmitted };
+// What a signal file is: found from its extension and first lines (auto), or named.
+enum class SignalFormat { kAuto, kCsv, kLanlRaw, kTektronixIsf, kTektronixCsv, kLecroyTrc, kPicoscopeCsv };
 
 // The transmitted bar where it differs from the incident one ([bars.transmitted]): each key
 // unset is the incident bar's. A new material (E or rho) without its own wave_speed takes
@@ -76,6 +78,7 @@ struct SpecimenOptions {
 struct GaugeChannelOptions {
   BarSide bar = BarSide::kIncident;
   std::string column;
+  std::optional<std::filesystem::path> file;  // its own file (a scope's one-channel .isf, .trc)
   std::optional<double> gauge_factor;
   std::optional<double> excitation_voltage;  // V
   std::optional<double> amplifier_gain;
@@ -86,7 +89,10 @@ struct GaugeChannelOptions {
 };
 
 struct SignalOptions {
-  std::filesystem::path file;            // CSV, relative to the config
+  std::filesystem::path file;            // CSV, LANL .raw or scope export, relative to the config
+  SignalFormat format = SignalFormat::kAuto;
+  std::optional<std::filesystem::path> incident_file;     // the incident channel's own file
+  std::optional<std::filesystem::path> transmitted_file;  // the transmitted channel's own file
   std::string time_column = "time_s";
   std::string incident_column = "incident";
   std::string transmitted_column = "transmitted";
@@ -149,11 +155,22 @@ struct ShpbConfig {
   static void Describe(core::Schema<ShpbConfig>& s);
   void Validate(core::TableChecker& check) const;
   // The files a reduction reads besides its config: the gauge record.
-  std::vector<std::filesystem::path> Inputs() const { return {signals.file}; }
+  std::vector<std::filesystem::path> Inputs() const;
 };
 
 }  // namespace rocklab::shpb
 
+template <>
+struct rocklab::core::EnumNames<rocklab::shpb::SignalFormat> {
+  static constexpr std::array<std::pair<rocklab::shpb::SignalFormat, std::string_view>, 7> kValues{
+      {{rocklab::shpb::SignalFormat::kAuto, "auto"},
+       {rocklab::shpb::SignalFormat::kCsv, "csv"},
+       {rocklab::shpb::SignalFormat::kLanlRaw, "lanl_raw"},
+       {rocklab::shpb::SignalFormat::kTektronixIsf, "tektronix_isf"},
+       {rocklab::shpb::SignalFormat::kTektronixCsv, "tektronix_csv"},
+       {rocklab::shpb::SignalFormat::kLecroyTrc, "lecroy_trc"},
+       {rocklab::shpb::SignalFormat::kPicoscopeCsv, "picoscope_csv"}}};
+};
 template <>
 struct rocklab::core::EnumNames<rocklab::shpb::SpecimenKind> {
   static constexpr std::array<std::pair<rocklab::shpb::SpecimenKind, std::string_view>, 2> kValues{

@@ -13,6 +13,7 @@
 #include "core/error.hpp"
 #include "core/input_file.hpp"
 #include "shpb/bridge.hpp"
+#include "shpb/scope.hpp"
 
 namespace rocklab::shpb {
 
@@ -266,9 +267,133 @@ std::vector<GaugeChannelOptions> Channels(const SignalOptions& s) {
   if (!s.gauge.empty()) return s.gauge;
   GaugeChannelOptions incident, transmitted;
   incident.column = s.incident_column;
+  incident.file = s.incident_file;
   transmitted.bar = BarSide::kTransmitted;
   transmitted.column = s.transmitted_column;
+  transmitted.file = s.transmitted_file;
   return {incident, transmitted};
+}
+
+// One gauge's samples as its file holds them, on its own time base.
+struct Channel {
+  double t0 = 0.0, dt = 0.0;
+  std::vector<double> raw;
+  std::optional<double> low, high;  // the recorder's range, file units
+};
+
+// The channel names of a scope compared as a user writes them: case and spaces aside.
+std::string Key(std::string_view name) {
+  std::string k;
+  for (const char c : name) {
+    if (c != ' ') k += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  }
+  return k;
+}
+
+// The channels of a scope export: the trace a gauge's column names (any one of a one-trace
+// file), in volts or millivolts as signals.units says.
+std::vector<Channel> ScopeChannels(const SignalOptions& s, const std::filesystem::path& file, ScopeFormat format,
+                                   const std::vector<const GaugeChannelOptions*>& gauges) {
+  const std::string source = file.string();
+  if (!s.Volts()) {
+    Bad(source, 0, fmt::format("signals.units = \"{}\" for a scope file", s.units), "units = \"volt\" or \"millivolt\" (a scope records volts)");
+  }
+  if (s.time_scale != 1.0) Bad(source, 0, "signals.time_scale for a scope file", "no time_scale: the scope's header gives seconds");
+  const std::vector<ScopeTrace> traces = ReadScopeFile(file, format);
+  const double unit = s.units == "millivolt" ? 1e3 : 1.0;
+  std::vector<Channel> out;
+  for (const GaugeChannelOptions* g : gauges) {
+    const auto it = std::find_if(traces.begin(), traces.end(), [&](const ScopeTrace& t) { return Key(t.name) == Key(g->column); });
+    if (it == traces.end() && traces.size() > 1) {
+      std::string names;
+      for (const ScopeTrace& t : traces) names += (names.empty() ? "'" : ", '") + t.name + "'";
+      Bad(source, 0, fmt::format("no channel '{}' in the scope file", g->column), "one of " + names);
+    }
+    const ScopeTrace& t = it == traces.end() ? traces.front() : *it;
+    Channel c{t.t0, t.dt, t.volts, {}, {}};
+    for (double& v : c.raw) v *= unit;
+    if (t.low) c.low = *t.low * unit;
+    if (t.high) c.high = *t.high * unit;
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+std::vector<Channel> CsvChannels(const SignalOptions& s, const std::filesystem::path& file,
+                                 const std::vector<const GaugeChannelOptions*>& gauges) {
+  core::CsvTable table = core::ReadCsv(file);
+  std::vector<double> time = table.TakeColumn(s.time_column);
+  std::vector<Channel> out;
+  for (const GaugeChannelOptions* g : gauges) out.push_back(Channel{0, 0, table.TakeColumn(g->column), {}, {}});
+  if (time.size() < kMinSamples) {
+    Bad(file.string(), 0, fmt::format("only {} samples", time.size()), fmt::format("a record of at least {} samples", kMinSamples));
+  }
+  for (auto& t : time) t *= s.time_scale;
+  CheckUniform(time, table, s.time_column);
+  for (Channel& c : out) {
+    c.t0 = time.front();
+    c.dt = (time.back() - time.front()) / static_cast<double>(time.size() - 1);
+  }
+  return out;
+}
+
+std::vector<Channel> RawChannels(const SignalOptions& s, const std::filesystem::path& file, std::size_t gauges) {
+  if (!s.gauge.empty() || gauges != 2) {
+    Bad(file.string(), 0, "[[signals.gauge]] or a channel file of its own for a .raw file",
+        "the .raw file's own two channels (no [[signals.gauge]])");
+  }
+  if (s.units != "volt") {
+    Bad(file.string(), 0, "signals.units = \"" + s.units + "\" for a .raw file", "units = \"volt\" (.raw files hold volts)");
+  }
+  LanlRaw raw = ReadLanlRaw(file);
+  return {Channel{raw.t0, raw.dt, std::move(raw.incident), {}, {}}, Channel{raw.t0, raw.dt, std::move(raw.transmitted), {}, {}}};
+}
+
+// The channels of one file, in the order of `gauges` (the gauges that read it).
+std::vector<Channel> FileChannels(const SignalOptions& s, const std::filesystem::path& file,
+                                  const std::vector<const GaugeChannelOptions*>& gauges) {
+  switch (s.format) {
+    case SignalFormat::kCsv: return CsvChannels(s, file, gauges);
+    case SignalFormat::kLanlRaw: return RawChannels(s, file, gauges.size());
+    case SignalFormat::kTektronixIsf: return ScopeChannels(s, file, ScopeFormat::kTektronixIsf, gauges);
+    case SignalFormat::kTektronixCsv: return ScopeChannels(s, file, ScopeFormat::kTektronixCsv, gauges);
+    case SignalFormat::kLecroyTrc: return ScopeChannels(s, file, ScopeFormat::kLecroyTrc, gauges);
+    case SignalFormat::kPicoscopeCsv: return ScopeChannels(s, file, ScopeFormat::kPicoscopeCsv, gauges);
+    case SignalFormat::kAuto: break;
+  }
+  if (const std::optional<ScopeFormat> scope = SniffScopeFormat(file)) return ScopeChannels(s, file, *scope, gauges);
+  if (file.extension() == ".raw") return RawChannels(s, file, gauges.size());
+  return CsvChannels(s, file, gauges);
+}
+
+// The gauges' channels on one time base: the same sample interval, starts a whole number of
+// samples apart (channels of one acquisition in files of their own), cut to the time all cover.
+void CommonTimeBase(const std::vector<std::filesystem::path>& files, std::vector<Channel>& channels, BarRecord& record) {
+  const Channel& ref = channels.front();
+  double start = ref.t0, end = ref.t0 + ref.dt * static_cast<double>(ref.raw.size());
+  for (std::size_t k = 0; k < channels.size(); ++k) {
+    const Channel& c = channels[k];
+    const double shift = (c.t0 - ref.t0) / ref.dt;
+    if (std::abs(c.dt / ref.dt - 1.0) > 1e-6 || std::abs(shift - std::round(shift)) > 0.01) {
+      Bad(files[k].string(), 0,
+          fmt::format("its channel samples every {:.6g} s from t = {:.9g} s, the first one's every {:.6g} s from {:.9g} s", c.dt, c.t0,
+                      ref.dt, ref.t0),
+          "channels of one acquisition (one sample interval, starts whole samples apart)");
+    }
+    start = std::max(start, c.t0);
+    end = std::min(end, c.t0 + ref.dt * static_cast<double>(c.raw.size()));
+  }
+  const auto n = static_cast<std::size_t>(std::max(0.0, std::round((end - start) / ref.dt)));
+  record.t0 = start;
+  record.dt = ref.dt;
+  for (std::size_t k = 0; k < channels.size(); ++k) {
+    const auto skip = static_cast<std::size_t>(std::llround((start - channels[k].t0) / ref.dt));
+    GaugeSignal& g = record.gauges[k];
+    g.raw.assign(channels[k].raw.begin() + static_cast<std::ptrdiff_t>(skip),
+                 channels[k].raw.begin() + static_cast<std::ptrdiff_t>(skip + n));
+    g.range_low = channels[k].low;
+    g.range_high = channels[k].high;
+  }
 }
 
 // Each gauge's file units to strain, compression positive, and the elastic-range check.
@@ -296,6 +421,7 @@ BarRecord LoadRecord(const ShpbConfig& config) {
   BarRecord record;
   record.source = s.file.string();
   const std::vector<GaugeChannelOptions> channels = Channels(s);
+  std::vector<std::filesystem::path> files;
   for (const GaugeChannelOptions& c : channels) {
     GaugeSignal g;
     g.column = c.column;
@@ -304,32 +430,26 @@ BarRecord LoadRecord(const ShpbConfig& config) {
     g.named = !s.gauge.empty();
     g.clip_level = c.clip_level ? c.clip_level : s.clip_level;
     record.gauges.push_back(std::move(g));
+    files.push_back(c.file.value_or(s.file));
   }
-  if (s.file.extension() == ".raw") {
-    if (!s.gauge.empty()) {
-      Bad(record.source, 0, "[[signals.gauge]] for a .raw file", "the .raw file's own two channels (no [[signals.gauge]])");
+  if (record.source.empty()) record.source = files.front().string();
+  // Each file read once, for all the gauges in it.
+  std::vector<Channel> read(channels.size());
+  std::vector<bool> done(channels.size(), false);
+  for (std::size_t k = 0; k < channels.size(); ++k) {
+    if (done[k]) continue;
+    std::vector<const GaugeChannelOptions*> in_file;
+    std::vector<std::size_t> index;
+    for (std::size_t j = k; j < channels.size(); ++j) {
+      if (files[j] == files[k]) in_file.push_back(&channels[j]), index.push_back(j);
     }
-    LanlRaw raw = ReadLanlRaw(s.file);
-    record.t0 = raw.t0;
-    record.dt = raw.dt;
-    record.gauges[0].raw = std::move(raw.incident);
-    record.gauges[1].raw = std::move(raw.transmitted);
-    if (s.units != "volt") {
-      Bad(record.source, 0, "signals.units = \"" + s.units + "\" for a .raw file", "units = \"volt\" (.raw files hold volts)");
+    std::vector<Channel> got = FileChannels(s, files[k], in_file);
+    for (std::size_t j = 0; j < index.size(); ++j) {
+      read[index[j]] = std::move(got[j]);
+      done[index[j]] = true;
     }
-  } else {
-    core::CsvTable table = core::ReadCsv(s.file);
-    std::vector<double> time = table.TakeColumn(s.time_column);
-    for (GaugeSignal& g : record.gauges) g.raw = table.TakeColumn(g.column);
-    if (time.size() < kMinSamples) {
-      Bad(record.source, 0, fmt::format("only {} samples", time.size()),
-          fmt::format("a record of at least {} samples", kMinSamples));
-    }
-    for (auto& t : time) t *= s.time_scale;
-    CheckUniform(time, table, s.time_column);
-    record.t0 = time.front();
-    record.dt = (time.back() - time.front()) / static_cast<double>(time.size() - 1);
   }
+  CommonTimeBase(files, read, record);
   if (record.gauges[0].raw.size() < kMinSamples) {
     Bad(record.source, 0, fmt::format("only {} samples", record.gauges[0].raw.size()),
         fmt::format("a record of at least {} samples", kMinSamples));

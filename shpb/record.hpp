@@ -19,6 +19,7 @@ struct GaugeSignal {
   bool use = true;                  // the config's: averaged into its bar's signal
   std::string dropped;              // why the reduction left a gauge in use out (clipped); empty: kept
   std::optional<double> clip_level; // recorder limit in file units
+  std::optional<double> range_low, range_high;  // the recorder's range from a scope file's header, file units
   bool named = false;               // one of [[signals.gauge]] (messages name it)
   std::vector<double> raw;          // file units, for the clipping check
   std::vector<double> strain;       // compression positive

@@ -122,6 +122,22 @@ std::optional<ClipFinding> FindClipping(const Context& c, std::size_t k, std::si
                                    *g.clip_level, c.record.raw_unit, c.Us(first)),
                        "a recorder range that holds the whole pulse", g.named ? "signals.gauge.clip_level" : "signals.clip_level"};
   }
+  if (g.range_low || g.range_high) {
+    std::size_t count = 0;
+    std::size_t first = to;
+    for (std::size_t i = from; i < to; ++i) {
+      if ((g.range_high && raw[i] >= *g.range_high) || (g.range_low && raw[i] <= *g.range_low)) {
+        ++count;
+        first = std::min(first, i);
+      }
+    }
+    if (count == 0) return std::nullopt;
+    return ClipFinding{k,
+                       fmt::format("{} clipped: {} samples at the edge of the recorder's range [{:.4g}, {:.4g}] {} (from the file's header) from t = {:.2f} us",
+                                   channel, count, g.range_low.value_or(-INFINITY), g.range_high.value_or(INFINITY), c.record.raw_unit,
+                                   c.Us(first)),
+                       "a recorder range that holds the whole pulse (a larger volts/div)", ""};
+  }
   const std::size_t length = to - from;
   const std::size_t limit = std::max<std::size_t>(8, length / 50);
   const auto [lo, hi] = std::minmax_element(raw.begin(), raw.end());

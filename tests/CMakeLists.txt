@@ -33,6 +33,7 @@ add_executable(shpb_tests
   shpb/pulse_test.cpp
   shpb/record_test.cpp
   shpb/reduce_test.cpp
+  shpb/scope_test.cpp
   shpb/static_analysis_test.cpp
 )
 target_link_libraries(shpb_tests PRIVATE rocklab_shpb rocklab_test_support GTest::gtest_main fmt::fmt)
