@@ -210,6 +210,8 @@ void WindowOptions::Describe(core::Schema<WindowOptions>& s) {
 void AnalysisOptions::Describe(core::Schema<AnalysisOptions>& s) {
   s.Field("dispersion_correction", &AnalysisOptions::dispersion_correction,
           "Pochhammer-Chree phase correction from gauges to faces");
+  s.Field("amplitude_correction", &AnalysisOptions::amplitude_correction,
+          "with the phase correction, the first mode's amplitude factors (Tyas & Pope): the force of a surface strain is E A M1 M2 x it, held at 1.25 above where it reaches it");
   s.Field("stress", &AnalysisOptions::stress, "stress from the back (1-wave), front (2-wave) or mean (3-wave) force");
   s.Field("strain_rate", &AnalysisOptions::strain_rate, "strain rate from the reflected wave (1-wave), the incident and transmitted (2-wave) or all three (3-wave)");
   s.Field("alignment", &AnalysisOptions::alignment, "place the reflected and transmitted windows by the bars' travel times (geometry), by each pulse's onset (its rising edge extrapolated to zero) or by its foot (where it leaves the noise) relative to the incident pulse's");
@@ -252,6 +254,10 @@ std::vector<std::filesystem::path> ShpbConfig::Inputs() const {
 }
 
 void ShpbConfig::Validate(core::TableChecker& check) const {
+  if (analysis.amplitude_correction && !analysis.dispersion_correction) {
+    check.Fail("analysis", "analysis.amplitude_correction without analysis.dispersion_correction",
+               "dispersion_correction = true (the amplitude factors belong to the dispersive mode)");
+  }
   const bool own_files = signals.gauge.empty()
                              ? signals.incident_file && signals.transmitted_file
                              : std::all_of(signals.gauge.begin(), signals.gauge.end(), [](const GaugeChannelOptions& g) { return g.file.has_value(); });

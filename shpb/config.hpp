@@ -133,6 +133,7 @@ struct WindowOptions {
 
 struct AnalysisOptions {
   bool dispersion_correction = true;
+  bool amplitude_correction = false;  // Tyas & Pope's M1 M2 besides the phases (needs dispersion_correction)
   WaveAnalysis stress = WaveAnalysis::kOneWave;       // which face force gives the stress
   WaveAnalysis strain_rate = WaveAnalysis::kOneWave;  // 1-wave: -2 c0 eps_r / l
   Alignment alignment = Alignment::kGeometry;

@@ -9,8 +9,14 @@
 
 namespace rocklab::shpb {
 
+double ModeShapeFactor(const PhaseVelocityTable& table, double x, ModeShape shape) {
+  if (shape == ModeShape::kNone) return 1.0;
+  const double m = table.ForceFactor(x);  // held at its cutoff value above it
+  return shape == ModeShape::kSectionToGauge ? 1.0 / m : m;
+}
+
 std::vector<double> Propagate(std::span<const double> signal, double dt, double distance,
-                              double grid_shift, const BarWave& bar) {
+                              double grid_shift, const BarWave& bar, ModeShape shape) {
   ROCKLAB_CHECK(!signal.empty() && dt > 0 && bar.c0 > 0, "Propagate needs samples, dt and c0");
   const std::size_t n = signal.size();
   // Zero padding to twice the length keeps shifted content from wrapping onto the segment.
@@ -26,7 +32,8 @@ std::vector<double> Propagate(std::span<const double> signal, double dt, double 
     if (bar.table != nullptr) c = bar.c0 * (*bar.table)(f * bar.radius / bar.c0);
     const double delay = distance / c - grid_shift;
     const double phase = -2.0 * std::numbers::pi * f * delay;
-    bins[k] *= std::complex<double>(std::cos(phase), std::sin(phase));
+    const double gain = bar.table != nullptr ? ModeShapeFactor(*bar.table, f * bar.radius / bar.c0, shape) : 1.0;
+    bins[k] *= gain * std::complex<double>(std::cos(phase), std::sin(phase));
   }
   // The Nyquist bin of an even length must stay real: keep its real part.
   bins.back() = std::complex<double>(bins.back().real(), 0.0);

@@ -42,6 +42,42 @@ double PochhammerResidual(double x, double v, double nu) {
          4.0 * k2 * P * S1(P) * C0(Q);
 }
 
+ModeSection PochhammerSection(double x, double v, double nu, double r) {
+  if (x < 1e-6) return {1.0, 1.0};
+  const double w = 2.0 * std::numbers::pi * x;
+  const double k2 = (w / v) * (w / v);
+  const double cl2 = (1.0 + nu) * (1.0 - 2.0 * nu) / (1.0 - nu);
+  const double P = w * w * cl2 - k2;
+  const double Q = w * w * 2.0 * (1.0 + nu) - k2;
+  const double C = 2.0 * P * S1(P) / ((k2 - Q) * S1(Q));
+  const auto c0r = [&](double p) { return C0(p * r * r); };  // J0(sqrt(p) r)
+  const double surface = C0(P) + C * C0(Q);
+  const double strain = (c0r(P) + C * c0r(Q)) / surface;
+  const double lambda = nu / ((1.0 + nu) * (1.0 - 2.0 * nu));
+  const double mu = 0.5 / (1.0 + nu);
+  // eps_z = -k^2 (J0(p r) + C J0(q r)), div u = -(w / cL)^2 J0(p r): sigma_z / E over the surface strain.
+  const double stress = (lambda * w * w * cl2 * c0r(P) / k2) / surface + 2.0 * mu * strain;
+  return {strain, stress};
+}
+
+ModeFactors PochhammerFactors(double x, double v, double nu) {
+  if (x < 1e-6) return {1.0, 1.0};
+  const double w = 2.0 * std::numbers::pi * x;
+  const double k2 = (w / v) * (w / v);
+  const double cl2 = (1.0 + nu) * (1.0 - 2.0 * nu) / (1.0 - nu);
+  const double P = w * w * cl2 - k2;
+  const double Q = w * w * 2.0 * (1.0 + nu) - k2;
+  // eps_z(r) ~ J0(p r) + C J0(q r), C from the free surface's zero shear stress.
+  const double C = 2.0 * P * S1(P) / ((k2 - Q) * S1(Q));
+  const double surface = C0(P) + C * C0(Q);
+  const double mean = 2.0 * (S1(P) + C * S1(Q));  // 2 integral_0^1 eps_z r dr
+  const double lambda = nu / ((1.0 + nu) * (1.0 - 2.0 * nu));  // Lame's constants over E
+  const double mu = 0.5 / (1.0 + nu);
+  // sigma_z = lambda div u + 2 mu eps_z, div u = -(w / cL)^2 phi: over E eps_z's mean.
+  const double stress = 2.0 * mu + lambda * w * w * cl2 * 2.0 * S1(P) / (k2 * mean);
+  return {mean / surface, stress};
+}
+
 PhaseVelocityTable::PhaseVelocityTable(double nu, double x_max, double dx)
     : nu_(nu), x_max_(x_max), dx_(dx) {
   ROCKLAB_CHECK(nu > 0.0 && nu < 0.5, "Poisson's ratio must be in (0, 0.5)");
@@ -88,6 +124,25 @@ PhaseVelocityTable::PhaseVelocityTable(double nu, double x_max, double dx)
     prev = 0.5 * (lo + hi);
     v_[i] = prev;
   }
+  force_.assign(n, 1.0);
+  force_cutoff_ = x_max;
+  for (std::size_t i = 1; i < n; ++i) {
+    const double x = static_cast<double>(i) * dx;
+    force_[i] = PochhammerFactors(x, v_[i], nu).Force();
+    if (!(force_[i] < kMaxForceFactor)) {
+      force_cutoff_ = x;
+      force_.resize(i + 1);
+      break;
+    }
+  }
+}
+
+double PhaseVelocityTable::ForceFactor(double x) const {
+  const double u = std::min(std::abs(x), force_cutoff_) / dx_;
+  const auto i = std::min(static_cast<std::size_t>(u), force_.size() - 1);
+  if (i + 1 >= force_.size()) return force_.back();
+  const double t = u - static_cast<double>(i);
+  return force_[i] + t * (force_[i + 1] - force_[i]);
 }
 
 std::shared_ptr<const PhaseVelocityTable> PhaseVelocityTable::Shared(double nu) {

@@ -19,6 +19,25 @@ namespace rocklab::shpb {
 // v = c_p / c0, for Poisson's ratio nu.
 double PochhammerResidual(double x, double v, double nu);
 
+// The first mode's cross-section at normalised frequency x and phase velocity v (Tyas and Pope
+// 2005, from the mode shape of Davies 1948): M1 = the section's mean axial strain over the
+// surface strain a gauge reads, M2 = the section's mean axial stress over E x its mean strain.
+// The force a surface strain eps_s carries is E A M1 M2 eps_s; both tend to 1 at low frequency.
+struct ModeFactors {
+  double mean_per_surface = 1.0;  // M1
+  double stress_per_strain = 1.0; // M2
+  double Force() const { return mean_per_surface * stress_per_strain; }
+};
+ModeFactors PochhammerFactors(double x, double v, double nu);
+
+// The mode at radius r / a: its axial strain and axial stress over E, both over the surface's
+// axial strain (the closed forms behind PochhammerFactors, for checking them by quadrature).
+struct ModeSection {
+  double strain = 1.0;
+  double stress = 1.0;
+};
+ModeSection PochhammerSection(double x, double v, double nu, double r);
+
 // c_p / c0 of the first mode, tabulated once for a Poisson ratio and interpolated.
 class PhaseVelocityTable {
  public:
@@ -32,12 +51,20 @@ class PhaseVelocityTable {
   double x_max() const { return x_max_; }
   // The smallest tabulated c_p / c0 (the slowest component, which lags most).
   double min() const;
+  // M1 M2 at x (PochhammerFactors on the branch), up to force_cutoff(): the frequency where it
+  // first reaches kMaxForceFactor, short of the surface strain's node (near x = 0.28 for
+  // nu = 0.29) where M1 diverges and a correction would only amplify noise.
+  static constexpr double kMaxForceFactor = 1.25;
+  double ForceFactor(double x) const;
+  double force_cutoff() const { return force_cutoff_; }
 
  private:
   double nu_;
   double x_max_;
   double dx_;
   std::vector<double> v_;
+  std::vector<double> force_;
+  double force_cutoff_ = 0.0;
 };
 
 }  // namespace rocklab::shpb

@@ -53,13 +53,13 @@ void Taper(std::vector<double>& s, std::size_t a, std::size_t b) {
 // `grid_shift_samples` away.
 std::vector<double> FaceWave(const std::vector<double>& channel, std::size_t start, std::size_t length,
                              std::size_t pad_before, std::size_t pad_after, double distance,
-                             double grid_shift_samples, double dt, const BarWave& bar) {
+                             double grid_shift_samples, double dt, const BarWave& bar, ModeShape shape = ModeShape::kNone) {
   pad_before = std::min(pad_before, start);
   pad_after = std::min(pad_after, channel.size() - (start + length));
   std::vector<double> segment(channel.begin() + static_cast<std::ptrdiff_t>(start - pad_before),
                               channel.begin() + static_cast<std::ptrdiff_t>(start + length + pad_after));
   Taper(segment, pad_before, pad_after);
-  const std::vector<double> moved = Propagate(segment, dt, distance, grid_shift_samples * dt, bar);
+  const std::vector<double> moved = Propagate(segment, dt, distance, grid_shift_samples * dt, bar, shape);
   return {moved.begin() + static_cast<std::ptrdiff_t>(pad_before),
           moved.begin() + static_cast<std::ptrdiff_t>(pad_before + length)};
 }
@@ -652,12 +652,20 @@ ReduceResult ReduceOnce(const ShpbConfig& config, const BarRecord& record, std::
   // The face grid of a wave moved back from its gauge: the travel time's whole samples, so that
   // its window's first sample lands on the face window's first, wherever the alignment put it.
   const auto grid = [&](std::size_t travel) { return static_cast<double>(n_i - static_cast<std::ptrdiff_t>(travel)); };
-  r.incident = FaceWave(inc, begin, window, spread(li, wave_i), std::min(pad, gap_after_incident), li,
-                        static_cast<double>(n_i), dt, wave_i);
   const std::vector<double> under = WithoutIncidentTail(ctx, inc, begin, r_start, bi.noise, r);
-  r.reflected = FaceWave(under.empty() ? inc : under, r_start, window, std::min(pad, gap_before_reflected), spread(li, wave_i), -li, grid(n_r), dt,
-                         wave_i);
-  r.transmitted = FaceWave(tr, t_start, window, pad, spread(lt, wave_t), -lt, grid(n_t), dt, wave_t);
+  const std::vector<double>& inc_r = under.empty() ? inc : under;
+  const ModeShape shape = analysis.dispersion_correction && analysis.amplitude_correction ? ModeShape::kGaugeToSection : ModeShape::kNone;
+  // The three face waves through bars `bi` and `bt` (each with or without its dispersion table).
+  const auto face_waves = [&](const BarWave& bi_wave, const BarWave& bt_wave, ModeShape m) {
+    return std::array<std::vector<double>, 3>{
+        FaceWave(inc, begin, window, spread(li, bi_wave), std::min(pad, gap_after_incident), li, static_cast<double>(n_i), dt, bi_wave, m),
+        FaceWave(inc_r, r_start, window, std::min(pad, gap_before_reflected), spread(li, bi_wave), -li, grid(n_r), dt, bi_wave, m),
+        FaceWave(tr, t_start, window, pad, spread(lt, bt_wave), -lt, grid(n_t), dt, bt_wave, m)};
+  };
+  std::array<std::vector<double>, 3> waves = face_waves(wave_i, wave_t, shape);
+  r.incident = std::move(waves[0]);
+  r.reflected = std::move(waves[1]);
+  r.transmitted = std::move(waves[2]);
 
   // 1D wave theory, each face on its own bar: F1 = (E A)_i (eps_i + eps_r), F2 = (E A)_t eps_t,
   // v1 = c_i (eps_i - eps_r), v2 = c_t eps_t. The 1-wave and 2-wave rates take F1 = F2 to
@@ -692,6 +700,20 @@ ReduceResult ReduceOnce(const ShpbConfig& config, const BarRecord& record, std::
   r.stress = analysis.stress == WaveAnalysis::kOneWave   ? r.stress_1wave
              : analysis.stress == WaveAnalysis::kTwoWave ? r.stress_2wave
                                                          : r.stress_3wave;
+  // What the dispersion corrections did to the peak: the same stress from waves moved at c0.
+  if (wave_i.table) {
+    const std::array<std::vector<double>, 3> plain = face_waves({c0, wave_i.radius, nullptr}, {ct, wave_t.radius, nullptr}, ModeShape::kNone);
+    double top = 0.0, top_plain = 0.0;
+    for (std::size_t j = 0; j < window; ++j) {
+      const double f1 = ea_i * (plain[0][j] + plain[1][j]), f2 = ea_t * plain[2][j];
+      const double s_plain = per_force * (analysis.stress == WaveAnalysis::kOneWave   ? f2
+                                          : analysis.stress == WaveAnalysis::kTwoWave ? f1
+                                                                                      : 0.5 * (f1 + f2));
+      top = std::max(top, r.stress[j]);
+      top_plain = std::max(top_plain, s_plain);
+    }
+    r.dispersion_peak_change = top_plain > 0 ? top / top_plain - 1.0 : 0.0;
+  }
   r.strain_rate = analysis.strain_rate == WaveAnalysis::kOneWave   ? r.strain_rate_1wave
                   : analysis.strain_rate == WaveAnalysis::kTwoWave ? r.strain_rate_2wave
                                                                    : r.strain_rate_3wave;

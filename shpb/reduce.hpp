@@ -60,9 +60,11 @@ struct ReduceResult {
   std::vector<double> stress_1wave;    // Pa
   std::vector<double> stress_2wave;
   std::vector<double> stress_3wave;
-  std::vector<double> strain_rate_1wave;  // 1/s, -2 c0 eps_r / l
-  std::vector<double> strain_rate_2wave;  // 1/s, 2 c0 (eps_i - eps_t) / l (eps_r = eps_t - eps_i in equilibrium)
-  std::vector<double> strain_rate_3wave;  // 1/s, c0 (eps_i - eps_r - eps_t) / l
+  // One bar material: 1-wave -2 c0 eps_r / l, 2-wave 2 c0 (eps_i - eps_t) / l (eps_r = eps_t -
+  // eps_i in equilibrium), 3-wave c0 (eps_i - eps_r - eps_t) / l; docs/shpb.md for two.
+  std::vector<double> strain_rate_1wave;  // 1/s
+  std::vector<double> strain_rate_2wave;  // 1/s
+  std::vector<double> strain_rate_3wave;  // 1/s
   std::vector<double> stress;          // Pa, the configured analysis
   std::vector<double> strain_rate;     // 1/s, the configured analysis
   std::vector<double> strain;          // -
@@ -82,6 +84,9 @@ struct ReduceResult {
   std::optional<double> gauge_spread_incident, gauge_spread_transmitted;
 
   double peak_stress = 0.0;            // Pa
+  // The peak of the configured stress against the same from waves moved at c0 (no dispersion
+  // correction), less 1: what the phase (and amplitude) correction did; 0 without it.
+  double dispersion_peak_change = 0.0;
   double time_of_peak = 0.0;           // s
   double strain_at_peak = 0.0;
   double strain_rate_at_peak = 0.0;    // 1/s

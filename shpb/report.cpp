@@ -43,6 +43,8 @@ nlohmann::json ReductionSummary(const ReduceResult& r, const ShpbConfig& config)
   j["stress_analysis"] = std::string(core::EnumToString(config.analysis.stress));
   j["strain_rate_analysis"] = std::string(core::EnumToString(config.analysis.strain_rate));
   j["dispersion_correction"] = config.analysis.dispersion_correction;
+  j["amplitude_correction"] = config.analysis.dispersion_correction && config.analysis.amplitude_correction;
+  j["dispersion_peak_change"] = r.dispersion_peak_change;
   j["peak_stress_Pa"] = r.peak_stress;
   j["time_of_peak_s"] = r.time_of_peak;
   j["strain_at_peak"] = r.strain_at_peak;

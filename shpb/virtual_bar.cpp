@@ -72,6 +72,8 @@ void RecorderOptions::Describe(core::Schema<RecorderOptions>& s) {
   s.Field("bits", &RecorderOptions::bits, "quantisation bits over [-range, range]; 0: none").Min(0).Max(24);
   s.Field("range", &RecorderOptions::range, "recorder full scale in file units; 0: unlimited").Min(0);
   s.Field("dispersion", &RecorderOptions::dispersion, "Pochhammer-Chree dispersion between faces and gauges");
+  s.Field("mode_shape", &RecorderOptions::mode_shape,
+          "with dispersion, the gauges read the first mode's surface strain (the section's force over E A M1 M2), not the section's mean");
   s.TableArray("gauge", &RecorderOptions::gauge, "several gauges a bar, each with its faults; none: one gauge a bar");
 }
 
@@ -87,6 +89,9 @@ void SynthConfig::Describe(core::Schema<SynthConfig>& s) {
 }
 
 void SynthConfig::Validate(core::TableChecker& check) const {
+  if (recorder.mode_shape && !recorder.dispersion) {
+    check.Fail("recorder", "recorder.mode_shape without recorder.dispersion", "dispersion = true (the mode shape is the dispersive mode's)");
+  }
   // A lab's record has 1e4 to 1e7 samples; past kMaxSamples the histories alone outgrow memory.
   constexpr double kMaxSamples = 2e7;
   const double samples = recorder.duration * recorder.sample_rate;
@@ -255,12 +260,15 @@ VirtualTest RunVirtualTest(const SynthConfig& c) {
   }
 
   // Faces to gauges; the face grid is the record grid moved by n_i samples.
-  const std::vector<double> gauge_reflected = Propagate(v.face_reflected, dt, li, -n_i * dt, wave_i);
-  const std::vector<double> gauge_transmitted = Propagate(v.face_transmitted, dt, lt, -n_i * dt, wave_t);
+  const ModeShape shape = c.recorder.mode_shape ? ModeShape::kSectionToGauge : ModeShape::kNone;
+  const std::vector<double> gauge_reflected = Propagate(v.face_reflected, dt, li, -n_i * dt, wave_i, shape);
+  const std::vector<double> gauge_transmitted = Propagate(v.face_transmitted, dt, lt, -n_i * dt, wave_t, shape);
+  const std::vector<double> surface_incident =
+      shape == ModeShape::kNone ? gauge_incident : Propagate(gauge_incident, dt, 0.0, 0.0, wave_i, shape);
 
   core::Rng root(c.seed);
   std::vector<double> bar_incident(n);
-  for (std::size_t k = 0; k < n; ++k) bar_incident[k] = gauge_incident[k] + gauge_reflected[k];
+  for (std::size_t k = 0; k < n; ++k) bar_incident[k] = surface_incident[k] + gauge_reflected[k];
   if (c.recorder.gauge.empty()) {
     VirtualGaugeOptions incident, transmitted;
     transmitted.bar = BarSide::kTransmitted;
@@ -316,6 +324,7 @@ std::string ReduceConfigToml(const SynthConfig& c, const std::string& signals_fi
     if (g.range > 0) out += fmt::format("clip_level = {}\n", g.range);
   }
   out += fmt::format("\n[analysis]\ndispersion_correction = {}\n", c.recorder.dispersion);
+  if (c.recorder.mode_shape) out += "amplitude_correction = true\n";
   return out;
 }
 

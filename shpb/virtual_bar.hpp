@@ -74,6 +74,7 @@ struct RecorderOptions {
   int bits = 0;                  // quantisation over [-range, range]; 0: none
   double range = 0.0;            // full scale in file units; 0: no range limit
   bool dispersion = true;        // Pochhammer-Chree dispersion between faces and gauges
+  bool mode_shape = false;       // with dispersion, gauges read the first mode's surface strain
   std::vector<VirtualGaugeOptions> gauge;  // several gauges a bar; none: one a bar
   static void Describe(core::Schema<RecorderOptions>& s);
 };

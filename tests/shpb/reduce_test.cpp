@@ -9,6 +9,7 @@
 
 #include "core/csv.hpp"
 #include "core/error.hpp"
+#include "shpb/dispersion.hpp"
 #include "shpb/report.hpp"
 #include "shpb/virtual_bar.hpp"
 #include "tests/support/temp_dir.hpp"
@@ -640,6 +641,57 @@ TEST(LongestPlateau, FindsTheLongestBandLimitedRun) {
   const auto [a, b] = LongestPlateau(rate, rate.size() - 1, 0.9);
   EXPECT_EQ(a, 2u);
   EXPECT_EQ(b, 6u);
+}
+
+}  // namespace
+}  // namespace rocklab::shpb
+namespace rocklab::shpb {
+namespace {
+
+// Tyas & Pope's amplitude correction on a rock lab's bars (50 mm, a 10 us rise, 40 mm
+// cylinder): the virtual gauges read the first mode's surface strain (recorder.mode_shape), and
+// the reduction with analysis.amplitude_correction reads that record as the one without the
+// mode shape reads without it (the two differ by their shared dispersion and noise errors only:
+// within 0.15 %), while without it the surface strain's record reads its peak more than 0.4 %
+// lower (0.67 % measured). summary's dispersion_peak_change is what the corrections moved the
+// peak against waves moved at c0.
+SynthConfig RockLabBars() {
+  SynthConfig c = Base(SpecimenKind::kCylinder);
+  c.bars.diameter = 0.05;
+  c.specimen.diameter = 0.04;
+  c.specimen.length = 0.04;
+  c.striker.rise_time = 10e-6;
+  return c;
+}
+
+TEST(ReduceRoundTrip, AmplitudeCorrectionUndoesTheModeShape) {
+  const SynthConfig plain = RockLabBars();
+  SynthConfig shaped = plain;
+  shaped.recorder.mode_shape = true;
+  const RoundTrip reference = VirtualRoundTrip(plain);
+  const RoundTrip corrected = VirtualRoundTrip(shaped);
+  ASSERT_TRUE(corrected.config.analysis.amplitude_correction) << "synth asks for it when its gauges read the mode shape";
+  const RoundTrip uncorrected = VirtualRoundTrip(shaped, [](ShpbConfig& c) { c.analysis.amplitude_correction = false; });
+  EXPECT_LT(Rel(corrected.result.peak_stress, reference.result.peak_stress), 0.0015)
+      << corrected.result.peak_stress << " against " << reference.result.peak_stress;
+  EXPECT_LT(uncorrected.result.peak_stress, 0.996 * reference.result.peak_stress) << uncorrected.result.peak_stress;
+  EXPECT_LT(Rel(corrected.result.peak_stress, corrected.true_scalars["peak_stress_Pa"]), 0.01);
+  const RoundTrip none = VirtualRoundTrip(shaped, [](ShpbConfig& c) {
+    c.analysis.amplitude_correction = false;
+    c.analysis.dispersion_correction = false;
+  });
+  EXPECT_GT(corrected.result.dispersion_peak_change, 0.0);
+  EXPECT_NEAR(corrected.result.dispersion_peak_change, corrected.result.peak_stress / none.result.peak_stress - 1, 0.005);
+  EXPECT_EQ(none.result.dispersion_peak_change, 0.0);
+}
+
+TEST(ReduceBadInput, AmplitudeCorrectionNeedsThePhaseCorrection) {
+  testing::TempDir dir;
+  std::ofstream(dir / "c.toml") << "[bars]\nyoungs_modulus = 2e11\ndensity = 7850\ndiameter = 0.025\n[gauges]\nincident_distance = 1\n"
+                                   "transmitted_distance = 1\n[specimen]\ndiameter = 0.01\nlength = 0.01\n[signals]\nfile = \"s.csv\"\n"
+                                   "[analysis]\ndispersion_correction = false\namplitude_correction = true\n";
+  const std::string m = ErrorText([&] { core::LoadConfig<ShpbConfig>(dir / "c.toml"); });
+  EXPECT_NE(m.find("amplitude_correction without"), std::string::npos) << m;
 }
 
 }  // namespace
