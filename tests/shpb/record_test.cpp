@@ -86,6 +86,42 @@ TEST(EpoxyRecord, ReducesFromScopeVolts) {
   EXPECT_NEAR(r.reflected_window.start - r.incident_window.start, 392.4e-6, 0.2e-6);
 }
 
+// The five 945 steel records (../shared/data/steel945_shpb/README.md: 20 mm steel bars, gauges
+// 1.020 and 0.770 m, 8 x 4 mm cylinders, microstrain with compression negative) all reduce from
+// the authors' metadata, in equilibrium, and each 1-wave peak is, within 2 %, the independent
+// estimate E (A_b / A_s) max eps_t with eps_t the transmitted microstrain less the mean of its
+// first 2,000 samples, as a 25-sample (0.8 us) running mean (numpy on the CSVs: 1199, 1131,
+// 1117, 1038, 1038 MPa; rocklab 1197, 1129, 1112, 1033, 1029).
+TEST(SteelRecords, ReduceFromTheAuthorsMetadata) {
+  for (const char* n : {"02", "03", "04", "05", "06"}) {
+    const auto file = SharedFile(std::string("steel945_shpb/945steel_compression_") + n + ".csv");
+    REQUIRE_SHARED(file);
+    testing::TempDir dir;
+    std::ofstream(dir / "steel.toml") << "[bars]\nyoungs_modulus = 210e9\ndensity = 7800\ndiameter = 0.020\n"
+                                      << "[gauges]\nincident_distance = 1.020\ntransmitted_distance = 0.770\n"
+                                      << "[specimen]\nkind = \"cylinder\"\ndiameter = 0.008\nlength = 0.004\n"
+                                      << "[signals]\nfile = \"" << file.string() << "\"\n"
+                                      << "incident_column = \"incident_microstrain\"\ntransmitted_column = \"transmitted_microstrain\"\n"
+                                      << "units = \"microstrain\"\ncompression_positive = false\n";
+    const ShpbConfig c = core::LoadConfig<ShpbConfig>(dir / "steel.toml");
+    const BarRecord record = LoadRecord(c);
+    const ReduceResult r = Reduce(c, record);
+    std::vector<double> tr = record.transmitted;
+    double base = 0.0;
+    for (std::size_t i = 0; i < 2000; ++i) base += tr[i] / 2000.0;
+    double top = 0.0, run = 0.0;
+    for (std::size_t i = 0; i < tr.size(); ++i) {
+      run += tr[i] - base;
+      if (i >= 25) run -= tr[i - 25] - base;
+      if (i >= 24) top = std::max(top, run / 25.0);
+    }
+    const double estimate = 210e9 * (20.0 / 8.0) * (20.0 / 8.0) * top;
+    EXPECT_NEAR(r.peak_stress / estimate, 1.0, 0.02) << n << ": " << r.peak_stress << " against " << estimate;
+    EXPECT_TRUE(r.equilibrium_ok) << n << ": F1/F2 " << r.equilibrium_ratio_loading;
+    EXPECT_TRUE(r.warnings.empty()) << n << ": " << r.warnings.front();
+  }
+}
+
 TEST(Record, NonUniformTimeColumnIsAnError) {
   testing::TempDir dir;
   std::ofstream csv(dir / "s.csv");
