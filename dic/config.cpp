@@ -131,10 +131,15 @@ void StrainOptions::Describe(core::Schema<StrainOptions>& s) {
 
 void CrackDetectOptions::Describe(core::Schema<CrackDetectOptions>& s) {
   s.Field("enabled", &CrackDetectOptions::enabled, "detect the crack onset");
-  s.Field("jump", &CrackDetectOptions::jump, "neighbour displacement difference off its local median that flags a crack").Unit("px").Above(0);
+  s.Field("jump", &CrackDetectOptions::jump,
+          "jump across a pair of neighbours (the quadratic extrapolations of each side to their midpoint apart) that can flag it").Unit("px").Above(0);
+  s.Field("jump_sigmas", &CrackDetectOptions::jump_sigmas,
+          "a jump flags only this many robust standard deviations above the jumps around it (a smooth field's are alike)").Above(0);
   s.Field("decorrelation", &CrackDetectOptions::decorrelation, "1 - ZNCC above this multiple of the frame's median flags a point").Above(1);
   s.Field("min_decorrelation", &CrackDetectOptions::min_decorrelation, "and 1 - ZNCC above this").Above(0).Below(1);
   s.Field("min_length", &CrackDetectOptions::min_length, "extent of a connected cluster of flagged points that makes a crack").Unit("px").Above(0);
+  s.Field("min_evidence", &CrackDetectOptions::min_evidence,
+          "points of evidence (a jump, a torn pattern) such a cluster must hold: failed points alone are not a crack").Min(1);
 }
 
 void OutputOptions::Describe(core::Schema<OutputOptions>& s) {

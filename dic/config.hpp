@@ -70,10 +70,12 @@ struct StrainOptions {
 
 struct CrackDetectOptions {
   bool enabled = true;
-  double jump = 0.1;          // px, a neighbour difference departing this far from its local median
+  double jump = 0.1;          // px, a jump across a neighbour pair (crack.hpp) that can flag it
+  double jump_sigmas = 6.0;   // -, ... when it also stands this many robust deviations above its neighbourhood's
   double decorrelation = 20;  // -, 1 - ZNCC above this multiple of the frame's median flags a point
-  double min_decorrelation = 1e-3;  // -, ... and above this (ZNCC below 0.999)
+  double min_decorrelation = 1e-2;  // -, ... and above this (ZNCC below 0.99)
   double min_length = 25.0;   // px, extent of a flagged cluster that makes a crack
+  int min_evidence = 3;       // -, ... holding at least this many jumps or torn patterns
   static void Describe(core::Schema<CrackDetectOptions>& s);
 };
 
