@@ -104,7 +104,7 @@ void RoiOptions::Describe(core::Schema<RoiOptions>& s) {
 void RoiOptions::Validate(core::TableChecker& check) const {
   if (shape == RoiShape::kCircle && !(radius > 0)) check.Fail("radius", "missing key 'roi.radius'", "a circle needs radius > 0 (px)");
   if (shape == RoiShape::kRectangle && !(size[0] > 0 && size[1] > 0)) {
-    check.Fail("size", "missing key 'roi.size'", "a rectangle needs size = [width, height] > 0 (px)");
+    check.Fail("size", fmt::format("roi.size = [{}, {}]", size[0], size[1]), "a rectangle needs size = [width, height] > 0 (px)");
   }
   if (shape == RoiShape::kPolygon && points.size() < 3) check.Fail("points", "roi.points has fewer than 3 vertices", "a polygon");
   if (shape == RoiShape::kMask && mask.empty()) check.Fail("mask", "missing key 'roi.mask'", "a mask image file for shape \"mask\"");

@@ -27,6 +27,23 @@ void CheckGeometry(const DicConfig& c, const Image& frame) {
                                                    x1, y0, y1, frame.width, frame.height),
                                        "an ROI on the specimen in the frames"});
   }
+  if (x0 < 0 || y0 < 0 || x1 > frame.width - 1 || y1 > frame.height - 1) {
+    throw core::InputError(core::Error{core::Location{{}, 0, 0, "roi"},
+                                       fmt::format("the ROI [{}, {}] x [{}, {}] px reaches past the {}x{} px frames (points there "
+                                                   "cannot be tracked)",
+                                                   x0, x1, y0, y1, frame.width, frame.height),
+                                       "an ROI inside the frames"});
+  }
+  for (const GaugeOptions& g : c.gauge) {
+    for (const auto& p : g.points) {
+      if (p[0] < x0 || p[1] < y0 || p[0] > x1 || p[1] > y1) {
+        throw core::InputError(core::Error{core::Location{{}, 0, 0, "gauge"},
+                                           fmt::format("gauge '{}': its point ({}, {}) px lies outside the ROI [{}, {}] x [{}, {}]",
+                                                       g.name, p[0], p[1], x0, x1, y0, y1),
+                                           "gauge points on the tracked region"});
+      }
+    }
+  }
   const int side = 2 * c.correlation.subset_radius + 1;
   if (side > x1 - x0 + 1 || side > y1 - y0 + 1) {
     throw core::InputError(core::Error{core::Location{{}, 0, 0, "correlation.subset_radius"},
@@ -347,6 +364,16 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
     progress.Advance();
   }
   progress.Finish();
+  for (int f = 1; f < frames_count; ++f) {
+    const auto first = r.status.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(f) * n);
+    if (std::none_of(first, first + static_cast<std::ptrdiff_t>(n), [](PointStatus s) { return s == PointStatus::kOk; })) {
+      throw core::NumericalError(
+          fmt::format("no point of the ROI was matched in frame {} of {} (correlation.tolerance = {} px, min_zncc = {}): set a "
+                      "tolerance IC-GN can reach (1e-4 px), a min_zncc the images allow, or frames whose steps the search covers",
+                      f, frames_count - 1, co.tolerance, co.min_zncc),
+          {f, std::nullopt, std::nullopt, "frame"});
+    }
+  }
 
   // Strains and gauges.
   const std::size_t total_n = total;

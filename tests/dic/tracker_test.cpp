@@ -114,6 +114,32 @@ TEST(TrackBadInput, RoiOutsideImageSubsetLargerThanRoiUntextured) {
   }
 }
 
+// Issue 21: an ROI that reaches past the frames, a gauge off the ROI, and a run in which no
+// point converges are errors naming the cause (they ran with most points invalid, a NaN
+// column, or an exit 0 with a crack reported).
+TEST(TrackBadInput, RoiPastTheFramesGaugeOffTheRoiNothingConverged) {
+  SpeckleOptions o;
+  o.width = o.height = 100;
+  const SpecklePattern pattern(o);
+  const std::vector<Image> frames = {pattern.Render(Translation(0, 0)), pattern.Render(Translation(0.5, 0), 1)};
+  core::NullProgress progress;
+  const auto message = [&](const DicConfig& c) {
+    try {
+      Track(c, frames, progress);
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_NE(message(Config(90, 50, 30)).find("reaches past the 100x100 px frames"), std::string::npos) << message(Config(90, 50, 30));
+  DicConfig gauge = Config(50, 50, 30);
+  gauge.gauge = {{"far", "line", {{{30.0, 50.0}}, {{95.0, 50.0}}}}};
+  EXPECT_NE(message(gauge).find("gauge 'far': its point (95, 50) px lies outside the ROI"), std::string::npos) << message(gauge);
+  DicConfig stuck = Config(50, 50, 30);
+  stuck.correlation.tolerance = 1e-30;
+  EXPECT_NE(message(stuck).find("no point of the ROI was matched in frame 1"), std::string::npos) << message(stuck);
+}
+
 TEST(Sequence, NaturalOrderWildcardsAndMismatchedFrames) {
   EXPECT_TRUE(NaturalLess("frame2.png", "frame10.png"));
   EXPECT_FALSE(NaturalLess("frame10.png", "frame2.png"));
