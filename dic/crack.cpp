@@ -9,7 +9,8 @@ namespace rocklab::dic {
 namespace {
 
 bool LostCorrelation(PointStatus s) {
-  return s == PointStatus::kLowCorrelation || s == PointStatus::kNotConverged || s == PointStatus::kLost;
+  return s == PointStatus::kLowCorrelation || s == PointStatus::kNotConverged || s == PointStatus::kLost ||
+         s == PointStatus::kInconsistent;
 }
 
 double Median(std::vector<double>& v) {
@@ -208,11 +209,15 @@ CrackResult DetectCrack(const TrackResult& t, const CrackDetectOptions& o) {
     FlagJumps(t, o, base, consistent.data(), jumped.data(), jump, spread);
     for (std::size_t k = 0; k < n; ++k) {
       const bool reference_ok = t.in_roi[k] && t.status[k] == PointStatus::kOk;
-      const bool torn = ok(k) && 1.0 - t.zncc[base + k] > torn_level;
+      const bool matched = ok(k) || t.status[base + k] == PointStatus::kInconsistent;
+      const bool torn = matched && 1.0 - t.zncc[base + k] > torn_level;
       const bool wrong = ok(k) && !consistent[k];
       flag[k] = reference_ok && (LostCorrelation(t.status[base + k]) || torn || jumped[k] || wrong);
     }
-    for (std::size_t k = 0; k < n; ++k) evidence[k] = flag[k] && (jumped[k] || (ok(k) && 1.0 - t.zncc[base + k] > torn_level));
+    for (std::size_t k = 0; k < n; ++k) {
+      const bool matched = ok(k) || t.status[base + k] == PointStatus::kInconsistent;
+      evidence[k] = flag[k] && (jumped[k] || (matched && 1.0 - t.zncc[base + k] > torn_level));
+    }
     const Cluster longest = LargestCrack(t, flag, evidence.data(), o.min_evidence);
     c.longest[f] = longest.extent;
     if (!c.onset_frame && longest.extent >= o.min_length) {

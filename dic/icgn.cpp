@@ -24,6 +24,8 @@ const char* ToString(PointStatus s) {
       return "correlation below min_zncc";
     case PointStatus::kLost:
       return "lost when the reference moved";
+    case PointStatus::kInconsistent:
+      return "inconsistent with its neighbours or the frame's correlation";
     case PointStatus::kNotReached:
       break;
   }

@@ -30,6 +30,7 @@ enum class PointStatus {
   kLowCorrelation,
   kNotReached,  // not reached by propagation, or outside the ROI
   kLost,        // not matched in the frame the reference moved to, so no longer followed
+  kInconsistent,  // converged, but off its neighbours' field or far below the frame's correlation, even when re-guessed
 };
 
 const char* ToString(PointStatus status);

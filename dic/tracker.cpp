@@ -19,6 +19,62 @@ namespace {
 // Matched points whose neighbours are propagated to together (in parallel).
 constexpr int kBatch = 128;
 
+double MedianOf(std::vector<double>& v) {
+  auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+// The matches of one frame that cannot be trusted: 1 - ZNCC above 10 x the frame's median and
+// above 0.01 (a right match scores what the frame's noise and texture allow; a wrong local
+// optimum, 0.80-0.87 against 0.999, does not), or a displacement that fails the normalised
+// median test of Westerweel and Scarano (2005) against what its matched 3 x 3 neighbours' warps
+// predict at its subset centre (so a steep but smooth gradient predicts itself): the departure
+// from the predictions' median over their own median departure + 0.1 px, above 2.
+std::vector<std::uint8_t> Suspicious(int cols, int rows, const std::vector<std::uint8_t>& done, const std::vector<IcgnResult>& results,
+                                     const std::vector<int>& cx, const std::vector<int>& cy) {
+  const std::size_t n = done.size();
+  std::vector<double> miss;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (done[k]) miss.push_back(1.0 - results[k].zncc);
+  }
+  std::vector<std::uint8_t> out(n, 0);
+  if (miss.empty()) return out;
+  const double limit = std::max(0.01, 10.0 * MedianOf(miss));
+  std::vector<double> pu, pv;
+  const auto normalised = [](std::vector<double>& values, double x) {
+    const double m = MedianOf(values);
+    for (double& e : values) e = std::abs(e - m);
+    return std::abs(x - m) / (MedianOf(values) + 0.1);
+  };
+  for (int j = 0; j < rows; ++j) {
+    for (int i = 0; i < cols; ++i) {
+      const std::size_t k = static_cast<std::size_t>(j) * static_cast<std::size_t>(cols) + static_cast<std::size_t>(i);
+      if (!done[k]) continue;
+      if (1.0 - results[k].zncc > limit) {
+        out[k] = 1;
+        continue;
+      }
+      pu.clear();
+      pv.clear();
+      for (int b = -1; b <= 1; ++b) {
+        for (int a = -1; a <= 1; ++a) {
+          const int ii = i + a, jj = j + b;
+          if ((a == 0 && b == 0) || ii < 0 || jj < 0 || ii >= cols || jj >= rows) continue;
+          const std::size_t q = static_cast<std::size_t>(jj) * static_cast<std::size_t>(cols) + static_cast<std::size_t>(ii);
+          if (!done[q]) continue;
+          const Warp w = Recentred(results[q].warp, cx[k] - cx[q], cy[k] - cy[q]);
+          pu.push_back(w.u);
+          pv.push_back(w.v);
+        }
+      }
+      if (pu.size() < 3) continue;
+      out[k] = normalised(pu, results[k].warp.u) > 2.0 || normalised(pv, results[k].warp.v) > 2.0;
+    }
+  }
+  return out;
+}
+
 void CheckGeometry(const DicConfig& c, const Image& frame) {
   const auto [x0, y0, x1, y1] = c.roi.BoundingBox();
   if (x1 < 0 || y1 < 0 || x0 > frame.width - 1 || y0 > frame.height - 1) {
@@ -238,6 +294,10 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
         done[k] = results[k].status == PointStatus::kOk;
       }
     }
+    // A previous warp that led a point astray (a large step) is no start: such points are
+    // matched again from their neighbours by the propagation below.
+    const std::vector<std::uint8_t> astray = Suspicious(r.cols, r.rows, done, results, cx, cy);
+    for (std::size_t k = 0; k < n; ++k) done[k] = done[k] && !astray[k];
     // Reliability-guided propagation into every point not matched yet, from seeds if needed:
     // the best-correlated matched points (a batch of them, highest ZNCC first) hand their
     // warps, re-expanded about each neighbour, to their untried neighbours, which are matched
@@ -302,6 +362,52 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
       if (results[seed].status == PointStatus::kOk) {
         done[seed] = 1;
         queue.push({results[seed].zncc, seed});
+      }
+    }
+    // The matches that still cannot be trusted get a second start from each of their trusted
+    // 4-neighbours' warps, keep the best, and are tested again; what fails three rounds is
+    // reported inconsistent.
+    std::vector<std::uint8_t> inconsistent(n, 0);
+    for (int round = 0; round < 3; ++round) {
+      const std::vector<std::uint8_t> bad = Suspicious(r.cols, r.rows, done, results, cx, cy);
+      std::vector<std::size_t> retry;
+      for (std::size_t k = 0; k < n; ++k) {
+        if (bad[k]) retry.push_back(k);
+      }
+      if (retry.empty()) break;
+#pragma omp parallel
+      {
+        ReferenceSubset local(*cur_ref, icgn);
+#pragma omp for schedule(dynamic, 4)
+        for (std::size_t b = 0; b < retry.size(); ++b) {
+          const std::size_t k = retry[b];
+          const int i = static_cast<int>(k % static_cast<std::size_t>(r.cols)), j = static_cast<int>(k / static_cast<std::size_t>(r.cols));
+          IcgnResult best = results[k];
+          best.zncc = -1.0;
+          const int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
+          for (int d = 0; d < 4; ++d) {
+            const int ni = i + di[d], nj = j + dj[d];
+            if (ni < 0 || nj < 0 || ni >= r.cols || nj >= r.rows) continue;
+            const std::size_t q = static_cast<std::size_t>(nj) * static_cast<std::size_t>(r.cols) + static_cast<std::size_t>(ni);
+            if (!done[q] || bad[q]) continue;
+            local.Reset(cx[k], cy[k]);
+            const IcgnResult again = local.Match(*spline, Recentred(results[q].warp, cx[k] - cx[q], cy[k] - cy[q]));
+            if (again.status == PointStatus::kOk && again.zncc > best.zncc) best = again;
+          }
+          if (best.zncc >= 0.0) results[k] = best;
+          inconsistent[k] = best.zncc < 0.0;
+        }
+      }
+      if (round == 2) {
+        const std::vector<std::uint8_t> still = Suspicious(r.cols, r.rows, done, results, cx, cy);
+        for (std::size_t k = 0; k < n; ++k) inconsistent[k] = inconsistent[k] || still[k];
+      }
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+      if (inconsistent[k] && done[k]) {
+        done[k] = 0;
+        results[k].status = PointStatus::kInconsistent;
+        tried[k] = 1;
       }
     }
     std::vector<double> matched_zncc;

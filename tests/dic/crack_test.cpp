@@ -27,7 +27,7 @@ DicConfig Square(int subset_radius) {
   DicConfig c;
   c.images.frame_rate = 1e5;
   c.roi.shape = RoiShape::kRectangle;
-  c.roi.center = {128, 128};
+  c.roi.corner = {28, 28};
   c.roi.size = {200, 200};
   c.correlation.subset_radius = subset_radius;
   c.correlation.step = 5;
@@ -77,5 +77,63 @@ TEST(CrackDetector, SilentOnRotationsTranslationsAndSmallSubsets) {
   EXPECT_FALSE(c.onset_frame.has_value()) << "5 % + 5 degrees in three steps: " << flagged << " flagged";
 }
 
+}  // namespace
+}  // namespace rocklab::dic
+namespace rocklab::dic {
+namespace {
+// Issue 21: every point called valid is right. 5 % strain with 5 degrees reached in three frames
+// on 512 px frames (7,921 points), and a 15 degree rotation in one: no valid point more than
+// 0.1 px off the truth (they were off by up to 51 and 68 px), none lost inside the image in the
+// stepped sequence (309 were; the rotation's points beyond the seed search still are).
+double WorstValid(const std::vector<DisplacementField>& fields, int size, int* lost) {
+  SpeckleOptions o;
+  o.width = o.height = size;
+  const SpecklePattern pattern(o);
+  std::vector<Image> frames = {pattern.Render(Translation(0, 0))};
+  for (std::size_t f = 0; f < fields.size(); ++f) frames.push_back(pattern.Render(fields[f], f + 1));
+  DicConfig c;
+  c.images.frame_rate = 1e5;
+  c.roi.shape = RoiShape::kRectangle;
+  c.roi.corner = {36, 36};
+  c.roi.size = {size - 72.0, size - 72.0};
+  c.correlation.subset_radius = 10;
+  c.correlation.step = 5;
+  core::NullProgress progress;
+  const TrackResult r = Track(c, frames, progress);
+  const std::size_t n = r.points();
+  double worst = 0.0;
+  *lost = 0;
+  for (std::size_t f = 1; f <= fields.size(); ++f) {
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!r.in_roi[k]) continue;
+      const PointStatus s = r.status[f * n + k];
+      const auto t = fields[f - 1](r.x[k], r.y[k]);
+      if (s != PointStatus::kOk) {
+        // Lost inside the image: its deformed subset (a 2 px margin on its radius) within the frame.
+        const double x = r.x[k] + t[0], y = r.y[k] + t[1], m = c.correlation.subset_radius + 2.0;
+        *lost += x >= m && y >= m && x <= size - 1 - m && y <= size - 1 - m;
+        continue;
+      }
+      worst = std::max({worst, std::abs(r.u[f * n + k] - t[0]), std::abs(r.v[f * n + k] - t[1])});
+    }
+  }
+  return worst;
+}
+
+TEST(Validity, SteppedStrainAndRotationHaveNoWrongValidPoint) {
+  const double deg = std::numbers::pi / 180;
+  std::vector<DisplacementField> stepped;
+  for (int f = 1; f <= 3; ++f) {
+    const double a = 5 * deg * f / 3.0, e = 0.05 * f / 3.0, co = std::cos(a), si = std::sin(a);
+    stepped.push_back([=](double x, double y) {
+      const double dx = (x - 256) * (1 + e), dy = (y - 256) * (1 - 0.3 * e);
+      return std::array<double, 2>{co * dx - si * dy - (x - 256), si * dx + co * dy - (y - 256)};
+    });
+  }
+  int lost = 0;
+  EXPECT_LT(WorstValid(stepped, 512, &lost), 0.1);
+  EXPECT_EQ(lost, 0);
+  EXPECT_LT(WorstValid({Rotation(15 * deg, 256, 256)}, 512, &lost), 0.1);
+}
 }  // namespace
 }  // namespace rocklab::dic
