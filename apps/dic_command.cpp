@@ -30,9 +30,10 @@ void WriteFields(const core::OutputFolder& out, const dic::TrackResult& r, const
   h5.Write<double>("/y", r.y, {n}, "px", "reference y of each point");
   h5.Write<double>("/u", r.u, {f, n}, "px", "horizontal displacement from frame 0");
   h5.Write<double>("/v", r.v, {f, n}, "px", "vertical displacement from frame 0");
-  h5.Write<double>("/exx", r.exx, {f, n}, "", "Green-Lagrange strain exx");
-  h5.Write<double>("/eyy", r.eyy, {f, n}, "", "Green-Lagrange strain eyy");
-  h5.Write<double>("/exy", r.exy, {f, n}, "", "Green-Lagrange strain exy");
+  const std::string measure(core::EnumToString(r.strain_measure));
+  h5.Write<double>("/exx", r.exx, {f, n}, "", measure + " strain exx");
+  h5.Write<double>("/eyy", r.eyy, {f, n}, "", measure + " strain eyy");
+  h5.Write<double>("/exy", r.exy, {f, n}, "", measure + " strain exy (tensor shear)");
   h5.Write<double>("/e1", r.e1, {f, n}, "", "major principal strain");
   h5.Write<double>("/e2", r.e2, {f, n}, "", "minor principal strain");
   h5.Write<std::uint8_t>("/crack", crack.flagged, {f, n}, "", "1: flagged as cracked (correlation lost or a displacement jump)");

@@ -127,6 +127,8 @@ void CorrelationOptions::Describe(core::Schema<CorrelationOptions>& s) {
 
 void StrainOptions::Describe(core::Schema<StrainOptions>& s) {
   s.Field("window", &StrainOptions::window, "points per side of the local least-squares fit").Min(1);
+  s.Field("measure", &StrainOptions::measure,
+          "the strain the fields hold: green_lagrange (E = (F^T F - I) / 2), engineering (small strain, the displacement gradient's symmetric part) or logarithmic (Hencky, ln of the stretch)");
 }
 
 void CrackDetectOptions::Describe(core::Schema<CrackDetectOptions>& s) {

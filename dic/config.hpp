@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/config.hpp"
+#include "dic/strain.hpp"
 
 namespace rocklab::dic {
 
@@ -65,6 +66,7 @@ struct CorrelationOptions {
 
 struct StrainOptions {
   int window = 5;  // points per side of the local least-squares fit
+  StrainMeasure measure = StrainMeasure::kGreenLagrange;
   static void Describe(core::Schema<StrainOptions>& s);
 };
 

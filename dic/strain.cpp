@@ -4,8 +4,20 @@
 
 namespace rocklab::dic {
 
+std::array<double, 3> StrainOf(double ux, double uy, double vx, double vy, StrainMeasure measure) {
+  if (measure == StrainMeasure::kEngineering) return {ux, vy, 0.5 * (uy + vx)};
+  const double a = (1 + ux) * (1 + ux) + vx * vx, d = uy * uy + (1 + vy) * (1 + vy), b = (1 + ux) * uy + vx * (1 + vy);  // C = F^T F
+  if (measure == StrainMeasure::kGreenLagrange) return {0.5 * (a - 1), 0.5 * (d - 1), 0.5 * b};
+  // ln(C) / 2 by Sylvester's formula over C's eigenvalues l1 > l2; near-equal ones to first order.
+  const double m = 0.5 * (a + d), r = std::sqrt(0.25 * (a - d) * (a - d) + b * b);
+  if (r < 1e-12 * m) return {0.5 * std::log(m) + 0.5 * (a - m) / m, 0.5 * std::log(m) + 0.5 * (d - m) / m, 0.5 * b / m};
+  const double l1 = m + r, l2 = m - r, f1 = 0.5 * std::log(l1), f2 = 0.5 * std::log(l2);
+  const auto f = [&](double c_ij, double delta) { return (f1 * (c_ij - l2 * delta) - f2 * (c_ij - l1 * delta)) / (l1 - l2); };
+  return {f(a, 1.0), f(d, 1.0), f(b, 0.0)};
+}
+
 StrainField LocalStrain(int cols, int rows, double step, const std::vector<double>& u, const std::vector<double>& v,
-                        const std::vector<std::uint8_t>& valid, int window) {
+                        const std::vector<std::uint8_t>& valid, int window, StrainMeasure measure) {
   const std::size_t n = static_cast<std::size_t>(cols) * rows;
   StrainField s;
   s.exx.assign(n, 0.0);
@@ -52,9 +64,10 @@ StrainField LocalStrain(int cols, int rows, double step, const std::vector<doubl
       double ux = 0, uy = 0, vx = 0, vy = 0;
       slopes(bu, ux, uy);
       slopes(bv, vx, vy);
-      s.exx[k] = ux + 0.5 * (ux * ux + vx * vx);
-      s.eyy[k] = vy + 0.5 * (uy * uy + vy * vy);
-      s.exy[k] = 0.5 * (uy + vx + ux * uy + vx * vy);
+      const std::array<double, 3> e = StrainOf(ux, uy, vx, vy, measure);
+      s.exx[k] = e[0];
+      s.eyy[k] = e[1];
+      s.exy[k] = e[2];
       const double c = 0.5 * (s.exx[k] + s.eyy[k]);
       const double r = std::sqrt(0.25 * (s.exx[k] - s.eyy[k]) * (s.exx[k] - s.eyy[k]) + s.exy[k] * s.exy[k]);
       s.e1[k] = c + r;

@@ -483,6 +483,7 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
 
   // Strains and gauges.
   const std::size_t total_n = total;
+  r.strain_measure = config.strain.measure;
   r.exx.assign(total_n, 0.0);
   r.eyy.assign(total_n, 0.0);
   r.exy.assign(total_n, 0.0);
@@ -496,7 +497,7 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
     std::vector<double> v(r.v.begin() + static_cast<std::ptrdiff_t>(base), r.v.begin() + static_cast<std::ptrdiff_t>(base + n));
     std::vector<std::uint8_t> ok(n);
     for (std::size_t k = 0; k < n; ++k) ok[k] = r.in_roi[k] && r.status[base + k] == PointStatus::kOk;
-    const StrainField s = LocalStrain(r.cols, r.rows, r.step, u, v, ok, config.strain.window);
+    const StrainField s = LocalStrain(r.cols, r.rows, r.step, u, v, ok, config.strain.window, config.strain.measure);
     for (std::size_t k = 0; k < n; ++k) {
       r.exx[base + k] = s.exx[k];
       r.eyy[base + k] = s.eyy[k];

@@ -35,6 +35,7 @@ struct TrackResult {
   std::vector<double> u, v, zncc;
   std::vector<PointStatus> status;
   std::vector<double> exx, eyy, exy, e1, e2;  // e1 >= e2 principal strains
+  StrainMeasure strain_measure = StrainMeasure::kGreenLagrange;  // what exx... hold
   std::vector<std::uint8_t> valid;    // displacement and strain both valid
   std::vector<int> reference_frame;   // F: the frame each frame was matched against
   std::vector<std::vector<double>> gauges;  // per gauge, per frame: strain

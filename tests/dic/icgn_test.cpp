@@ -159,3 +159,39 @@ TEST(Icgn, SubsetOutsideTheImageIsFlagged) {
 
 }  // namespace
 }  // namespace rocklab::dic
+
+namespace rocklab::dic {
+namespace {
+
+// The three strain measures against their definitions: a uniaxial stretch lambda gives
+// (lambda^2 - 1) / 2, lambda - 1 and ln(lambda); a rigid rotation is no strain but in the
+// small-strain measure (cos(theta) - 1 on the diagonal); a stretch along axes turned by theta,
+// F = Q diag(lambda, 1) Q^T, reads E_log = Q diag(ln lambda, 0) Q^T (Hencky: ln of the stretch U).
+TEST(StrainMeasure, DefinitionsOnStretchRotationAndRotatedStretch) {
+  const double l = 1.1;
+  auto e = StrainOf(l - 1, 0, 0, 0, StrainMeasure::kGreenLagrange);
+  EXPECT_NEAR(e[0], 0.5 * (l * l - 1), 1e-15);
+  EXPECT_NEAR(StrainOf(l - 1, 0, 0, 0, StrainMeasure::kEngineering)[0], l - 1, 1e-15);
+  e = StrainOf(l - 1, 0, 0, 0, StrainMeasure::kLogarithmic);
+  EXPECT_NEAR(e[0], std::log(l), 1e-12);
+  EXPECT_NEAR(e[1], 0.0, 1e-12);
+  const double t = 0.2, c = std::cos(t), s = std::sin(t);  // F = R: ux = c - 1, uy = -s, vx = s, vy = c - 1
+  for (StrainMeasure m : {StrainMeasure::kGreenLagrange, StrainMeasure::kLogarithmic}) {
+    e = StrainOf(c - 1, -s, s, c - 1, m);
+    EXPECT_NEAR(std::abs(e[0]) + std::abs(e[1]) + std::abs(e[2]), 0.0, 1e-12);
+  }
+  EXPECT_NEAR(StrainOf(c - 1, -s, s, c - 1, StrainMeasure::kEngineering)[0], c - 1, 1e-15);
+  // F = Q diag(l, 1) Q^T (a stretch along axes at angle t, no rotation): E_log = Q diag(ln l, 0) Q^T.
+  const double f11 = c * c * l + s * s, f22 = s * s * l + c * c, f12 = c * s * (l - 1);
+  e = StrainOf(f11 - 1, f12, f12, f22 - 1, StrainMeasure::kLogarithmic);
+  EXPECT_NEAR(e[0], c * c * std::log(l), 1e-12);
+  EXPECT_NEAR(e[1], s * s * std::log(l), 1e-12);
+  EXPECT_NEAR(e[2], c * s * std::log(l), 1e-12);
+  // Equal stretches (the near-degenerate branch): ln(l) on the diagonal.
+  e = StrainOf(l - 1, 0, 0, l - 1, StrainMeasure::kLogarithmic);
+  EXPECT_NEAR(e[0], std::log(l), 1e-9);
+  EXPECT_NEAR(e[1], std::log(l), 1e-9);
+}
+
+}  // namespace
+}  // namespace rocklab::dic
