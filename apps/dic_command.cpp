@@ -34,6 +34,9 @@ void WriteFields(const core::OutputFolder& out, const dic::TrackResult& r, const
   h5.Write<double>("/exx", r.exx, {f, n}, "", measure + " strain exx");
   h5.Write<double>("/eyy", r.eyy, {f, n}, "", measure + " strain eyy");
   h5.Write<double>("/exy", r.exy, {f, n}, "", measure + " strain exy (tensor shear)");
+  h5.Write<double>("/sigma_u", r.sigma_u, {f, n}, "px", "standard deviation of u from the image noise");
+  h5.Write<double>("/sigma_v", r.sigma_v, {f, n}, "px", "standard deviation of v from the image noise");
+  h5.Write<double>("/noise", r.noise, {f}, "grey levels", "image noise estimated from the matches' residuals");
   h5.Write<double>("/e1", r.e1, {f, n}, "", "major principal strain");
   h5.Write<double>("/e2", r.e2, {f, n}, "", "minor principal strain");
   h5.Write<std::uint8_t>("/crack", crack.flagged, {f, n}, "", "1: flagged as cracked (correlation lost or a displacement jump)");

@@ -402,6 +402,9 @@ IcgnResult ReferenceSubset::MatchWith(const Spline& target, const Warp& initial)
     }
     if (std::sqrt(step2) < o_.tolerance) {
       result.warp = p;
+      result.h_inv_u = h_inv_[0];
+      result.h_inv_v = h_inv_[static_cast<std::size_t>(kM * kN + kM)];
+      result.residual_variance = znssd * df_ * df_ / std::max(1.0, n - kN);
       result.status = result.zncc < o_.min_zncc ? PointStatus::kLowCorrelation : PointStatus::kOk;
       return result;
     }

@@ -59,6 +59,11 @@ struct IcgnResult {
   double zncc = 0.0;
   int iterations = 0;
   PointStatus status = PointStatus::kNotReached;
+  // For the uncertainty: the subset's (H^-1)_uu and (H^-1)_vv (px^2 per grey level^2), and its
+  // residual grey-level variance at convergence, sum e^2 / (pixels - parameters), with
+  // sum e^2 = ZNSSD x sum (f - f_m)^2. Both images' noise sigma^2 in e gives cov(p) = 2 sigma^2 H^-1.
+  double h_inv_u = 0.0, h_inv_v = 0.0;
+  double residual_variance = 0.0;
 };
 
 // A reference frame ready for matching: grey levels and their interpolated gradients at every

@@ -169,6 +169,47 @@ Image Prefiltered(const Image& image, double sigma) {
   return out;
 }
 
+// How much of the prefiltered noise's variance a subset's sums keep, for u (from the x
+// gradients) and v (the y ones): the frame's gradient autocorrelation A(d) weighted by the
+// noise's correlation, the kernel's autocorrelation a(dx) a(dy), over A(0): sum_x J(x) n_f(x)
+// has variance sigma^2 sum_d a(d) A_J(d). 1 without a prefilter; A over every 4th pixel.
+std::array<double, 2> CorrelationShare(const ReferenceFrame& ref, double sigma) {
+  if (sigma <= 0) return {1.0, 1.0};
+  const cv::Mat k = cv::getGaussianKernel(cvRound(sigma * 8 + 1) | 1, sigma, CV_64F);
+  const int taps = k.rows, half = taps - 1;
+  std::vector<double> a(static_cast<std::size_t>(2 * half + 1), 0.0);  // the kernel's autocorrelation
+  for (int d = -half; d <= half; ++d) {
+    for (int i = 0; i < taps; ++i) {
+      if (i + d >= 0 && i + d < taps) a[static_cast<std::size_t>(d + half)] += k.at<double>(i) * k.at<double>(i + d);
+    }
+  }
+  std::array<double, 2> share{};
+  for (int c = 0; c < 2; ++c) {
+    const std::vector<double>& g = c == 0 ? ref.gx() : ref.gy();
+    double weighted = 0.0, zero = 0.0;
+    for (int y = half; y < ref.height() - half; y += 4) {
+      for (int x = half; x < ref.width() - half; x += 4) {
+        const double g0 = g[ref.Index(x, y)];
+        zero += g0 * g0;
+        for (int dy = -half; dy <= half; ++dy) {
+          for (int dx = -half; dx <= half; ++dx) {
+            weighted += a[static_cast<std::size_t>(dx + half)] * a[static_cast<std::size_t>(dy + half)] * g0 * g[ref.Index(x + dx, y + dy)];
+          }
+        }
+      }
+    }
+    share[static_cast<std::size_t>(c)] = zero > 0 ? std::clamp(weighted / zero, 0.0, 1.0) : 1.0;
+  }
+  return share;
+}
+
+double PrefilterNoiseGain(double sigma) {
+  if (sigma <= 0) return 1.0;
+  // The kernel cv::GaussianBlur takes for Size(0, 0) on float images: 8 sigma + 1 taps, odd.
+  const cv::Mat k = cv::getGaussianKernel(cvRound(sigma * 8 + 1) | 1, sigma, CV_64F);
+  return k.dot(k);  // separable: the 2-D kernel's sqrt(sum w^2) is the 1-D one's sum w^2
+}
+
 std::unique_ptr<Interpolator> MakeInterpolator(const Image& image, Interpolation kind) {
   switch (kind) {
     case Interpolation::kBSpline3:
@@ -195,6 +236,10 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
   r.u.assign(total, 0.0);
   r.v.assign(total, 0.0);
   r.zncc.assign(total, 0.0);
+  r.sigma_u.assign(total, 0.0);
+  r.sigma_v.assign(total, 0.0);
+  r.noise.assign(raw_frames.size(), 0.0);
+  const double noise_gain = PrefilterNoiseGain(config.correlation.prefilter_sigma);
   r.status.assign(total, PointStatus::kNotReached);
   r.reference_frame.assign(raw_frames.size(), 0);
   for (std::size_t k = 0; k < n; ++k) {
@@ -213,6 +258,7 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
   Image cur_image = Prefiltered(raw_frames[0], co.prefilter_sigma);
   auto cur_spline = MakeInterpolator(cur_image, co.interpolation);
   auto cur_ref = std::make_unique<ReferenceFrame>(cur_image, *cur_spline);
+  std::array<double, 2> share = CorrelationShare(*cur_ref, co.prefilter_sigma);
   // Points whose subset cannot exist in the reference are out for good.
   {
     ReferenceSubset probe(*cur_ref, icgn);
@@ -410,6 +456,22 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
         tried[k] = 1;
       }
     }
+    // The frame's noise from its matches' residuals (2 sigma_f^2, sigma_f the prefiltered
+    // frames' noise, sigma_f = gain x the camera's white noise sigma), and each match's
+    // uncertainty: the prefilter's correlation gives back what it took, sum J e has variance
+    // sigma^2 sum J^2 for J smooth over the kernel, so cov(p) = 2 sigma^2 H^-1, less what the
+    // gradients' own correlation keeps of it (CorrelationShare).
+    std::vector<double> residuals;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (done[k]) residuals.push_back(results[k].residual_variance);
+    }
+    const double sigma = residuals.empty() ? 0.0 : std::sqrt(0.5 * MedianOf(residuals)) / noise_gain;
+    r.noise[static_cast<std::size_t>(f)] = sigma;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!done[k]) continue;
+      r.sigma_u[base + k] = sigma * std::sqrt(2.0 * share[0] * results[k].h_inv_u);
+      r.sigma_v[base + k] = sigma * std::sqrt(2.0 * share[1] * results[k].h_inv_v);
+    }
     std::vector<double> matched_zncc;
     for (std::size_t k = 0; k < n; ++k) {
       if (!r.in_roi[k]) continue;
@@ -466,6 +528,7 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
       cur_image = std::move(target);
       std::swap(cur_spline, spline);
       cur_ref = std::make_unique<ReferenceFrame>(cur_image, *cur_spline);
+      share = CorrelationShare(*cur_ref, co.prefilter_sigma);
     }
     progress.Advance();
   }

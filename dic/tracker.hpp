@@ -33,6 +33,11 @@ struct TrackResult {
   std::vector<std::uint8_t> in_roi;   // N
   // F x N, frame-major; frame 0 is the reference (zero displacement).
   std::vector<double> u, v, zncc;
+  // F x N: the standard deviation of u and v from the image noise, sqrt(2 sigma^2 (H^-1)_uu) with
+  // sigma the frame's noise (0 where not matched); F: that noise in grey levels, estimated from
+  // the matches' residuals (the median of sum e^2 / (pixels - parameters) / 2).
+  std::vector<double> sigma_u, sigma_v;
+  std::vector<double> noise;
   std::vector<PointStatus> status;
   std::vector<double> exx, eyy, exy, e1, e2;  // e1 >= e2 principal strains
   StrainMeasure strain_measure = StrainMeasure::kGreenLagrange;  // what exx... hold
@@ -46,6 +51,9 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& frames, cor
 
 // The frame smoothed by a Gaussian of `sigma` px (mirror boundaries); sigma <= 0: unchanged.
 Image Prefiltered(const Image& image, double sigma);
+// What that smoothing leaves of white noise: the prefiltered noise's standard deviation over
+// the frame's (1 for sigma <= 0).
+double PrefilterNoiseGain(double sigma);
 // The interpolator of `kind` over `image`.
 std::unique_ptr<Interpolator> MakeInterpolator(const Image& image, Interpolation kind);
 

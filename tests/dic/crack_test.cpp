@@ -137,3 +137,47 @@ TEST(Validity, SteppedStrainAndRotationHaveNoWrongValidPoint) {
 }
 }  // namespace
 }  // namespace rocklab::dic
+namespace rocklab::dic {
+namespace {
+// Issue 21: the per-point uncertainty sqrt(2 sigma^2 (H^-1)_uu), with sigma estimated from the
+// matches' residuals, against the scatter it predicts: a 12-bit pattern translated by
+// (0.3, -0.2) px (the interpolation bias there is under 1e-3 px) with grey-level noise 2 and 5;
+// the RMS of sigma_u and sigma_v over the points within 20 % of the RMS error of u and v about
+// the truth (measured 0.99 and 1.03), and the estimated noise within 10 % of the generator's
+// (2.03 and 4.77).
+TEST(Uncertainty, PredictsTheScatterAtNoiseTwoAndFive) {
+  for (double noise : {2.0, 5.0}) {
+    SpeckleOptions o;
+    o.width = o.height = 256;
+    o.bit_depth = 16;
+    o.full_scale = 4095;
+    o.noise = noise;
+    o.supersample = 3;
+    const SpecklePattern pattern(o);
+    const std::vector<Image> frames = {pattern.Render(Translation(0, 0)), pattern.Render(Translation(0.3, -0.2), 1)};
+    DicConfig c;
+    c.images.frame_rate = 1e5;
+    c.roi.shape = RoiShape::kRectangle;
+    c.roi.corner = {28, 28};
+    c.roi.size = {200, 200};
+    c.correlation.subset_radius = 10;
+    c.correlation.step = 5;
+    core::NullProgress progress;
+    const TrackResult r = Track(c, frames, progress);
+    const std::size_t n = r.points();
+    double err2 = 0.0, sig2 = 0.0;
+    int count = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!r.in_roi[k] || r.status[n + k] != PointStatus::kOk) continue;
+      err2 += (r.u[n + k] - 0.3) * (r.u[n + k] - 0.3) + (r.v[n + k] + 0.2) * (r.v[n + k] + 0.2);
+      sig2 += r.sigma_u[n + k] * r.sigma_u[n + k] + r.sigma_v[n + k] * r.sigma_v[n + k];
+      ++count;
+    }
+    ASSERT_GT(count, 1000);
+    const double measured = std::sqrt(err2 / count), predicted = std::sqrt(sig2 / count);
+    EXPECT_NEAR(predicted / measured, 1.0, 0.2) << "noise " << noise << ": predicted " << predicted << " px, measured " << measured;
+    EXPECT_NEAR(r.noise[1] / noise, 1.0, 0.1) << "noise " << noise << ": estimated " << r.noise[1];
+  }
+}
+}  // namespace
+}  // namespace rocklab::dic
