@@ -23,13 +23,21 @@ namespace rocklab::apps {
 
 namespace {
 
-void WriteFields(const core::OutputFolder& out, const dic::TrackResult& r, const dic::CrackResult& crack) {
+void WriteFields(const core::OutputFolder& out, const dic::DicConfig& config, const dic::TrackResult& r, const dic::CrackResult& crack) {
   core::H5Writer h5(out.File("fields.h5"));
   const std::size_t n = r.points(), f = static_cast<std::size_t>(r.frames);
   h5.Write<double>("/x", r.x, {n}, "px", "reference x of each point");
   h5.Write<double>("/y", r.y, {n}, "px", "reference y of each point");
   h5.Write<double>("/u", r.u, {f, n}, "px", "horizontal displacement from frame 0");
   h5.Write<double>("/v", r.v, {f, n}, "px", "vertical displacement from frame 0");
+  if (config.images.pixel_size) {
+    h5.Write<double>("/u_mm", core::Scaled(r.u, 1e3 * *config.images.pixel_size), {f, n}, "mm", "horizontal displacement from frame 0");
+    h5.Write<double>("/v_mm", core::Scaled(r.v, 1e3 * *config.images.pixel_size), {f, n}, "mm", "vertical displacement from frame 0");
+    h5.SetAttribute("/", "pixel_size_m", *config.images.pixel_size);
+  }
+  std::vector<double> time(f);
+  for (std::size_t i = 0; i < f; ++i) time[i] = config.images.time_of_first_frame + static_cast<double>(i) / config.images.frame_rate;
+  h5.Write<double>("/time", time, {f}, "s", "each frame's time on the gauge clock");
   const std::string measure(core::EnumToString(r.strain_measure));
   h5.Write<double>("/exx", r.exx, {f, n}, "", measure + " strain exx");
   h5.Write<double>("/eyy", r.eyy, {f, n}, "", measure + " strain eyy");
@@ -49,7 +57,7 @@ void WriteFields(const core::OutputFolder& out, const dic::TrackResult& r, const
   for (std::size_t i = 0; i < status.size(); ++i) status[i] = static_cast<std::int32_t>(r.status[i]);
   h5.Write<std::int32_t>("/status", status, {f, n}, "",
                          "0 ok, 1 untextured, 2 leaves the image, 3 not converged, 4 low ZNCC, 5 not reached or outside the ROI, "
-                         "6 lost when the reference moved");
+                         "6 lost when the reference moved, 7 inconsistent with its neighbours or the frame's correlation");
   h5.SetAttribute("/", "grid_cols", static_cast<double>(r.cols));
   h5.SetAttribute("/", "grid_rows", static_cast<double>(r.rows));
   h5.SetAttribute("/", "grid_step_px", r.step);
@@ -64,7 +72,7 @@ TrackOutcome TrackInto(const dic::DicConfig& config, const std::vector<dic::Imag
   outcome.crack = dic::DetectCrack(outcome.track, config.crack);
   const dic::TrackResult& r = outcome.track;
   const dic::CrackResult& crack = outcome.crack;
-  WriteFields(out, r, crack);
+  WriteFields(out, config, r, crack);
 
   const std::size_t n = r.points();
   const auto time_of = [&config](int f) { return config.images.time_of_first_frame + f / config.images.frame_rate; };
@@ -146,8 +154,9 @@ TrackOutcome TrackInto(const dic::DicConfig& config, const std::vector<dic::Imag
 
 namespace {
 
-void RunTrack(const ConfigArgs& args, const AppContext& context) {
+void RunTrack(const ConfigArgs& args, int threads, const AppContext& context) {
   auto config = core::LoadConfig<dic::DicConfig>(args.config);
+  if (threads > 0) config.correlation.threads = threads;
   std::vector<std::filesystem::path> inputs = config.Inputs();
   inputs.emplace_back(args.config);
   core::CheckOutputApart(args.out, inputs);
@@ -276,8 +285,10 @@ void RunSynth(const ConfigArgs& args, const AppContext& context) {
 void RegisterDic(CLI::App& app, AppContext& context) {
   CLI::App* dic = app.add_subcommand("dic", "Digital image correlation of high-speed frames");
   dic->require_subcommand(1)->fallthrough();
-  AddConfigCommand(*dic, "track", "Displacement and strain fields, gauges, on every frame", "dic config (TOML)",
-                   [&context](const ConfigArgs& args) { RunTrack(args, context); });
+  static int threads = 0;
+  CLI::App* track = AddConfigCommand(*dic, "track", "Displacement and strain fields, gauges, on every frame", "dic config (TOML)",
+                                     [&context](const ConfigArgs& args) { RunTrack(args, threads, context); });
+  track->add_option("--threads", threads, "matching threads (0: correlation.threads, or one per core)")->capture_default_str();
 }
 
 void RegisterSynthSpeckle(CLI::App& synth, AppContext& context) {

@@ -14,6 +14,7 @@ void ImagesOptions::Describe(core::Schema<ImagesOptions>& s) {
   s.Field("folder", &ImagesOptions::folder, "folder of the frames, relative to the config");
   s.Field("file", &ImagesOptions::file, "or one file: a multi-page TIFF or a video, relative to the config");
   s.Field("pattern", &ImagesOptions::pattern, "file name pattern (* and ?), natural sort order").NonEmpty();
+  s.Field("pixel_size", &ImagesOptions::pixel_size, "object size of a pixel (from a scale or target): fields.h5 gains /u_mm, /v_mm").Unit("m/px").Above(0);
   s.Field("frame_rate", &ImagesOptions::frame_rate, "camera frame rate").Unit("1/s").Required().Above(0);
   s.Field("time_of_first_frame", &ImagesOptions::time_of_first_frame, "time of frame 0 on the gauge clock").Unit("s");
 }
@@ -123,6 +124,7 @@ void CorrelationOptions::Describe(core::Schema<CorrelationOptions>& s) {
   s.Field("tolerance", &CorrelationOptions::tolerance, "IC-GN stops when its update (gradient terms times the subset radius) is below").Unit("px").Above(0);
   s.Field("min_zncc", &CorrelationOptions::min_zncc, "points below this ZNCC are invalid").Min(0).Max(1);
   s.Field("search_radius", &CorrelationOptions::search_radius, "integer search half width around a seed").Unit("px").Min(1);
+  s.Field("threads", &CorrelationOptions::threads, "matching threads (results do not depend on it); 0: one per core").Min(0);
 }
 
 void StrainOptions::Describe(core::Schema<StrainOptions>& s) {

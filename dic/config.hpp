@@ -23,6 +23,7 @@ struct ImagesOptions {
   std::string pattern = "*.png";         // natural sort order; frame 0 is the reference
   double frame_rate = 0.0;               // frames per second
   double time_of_first_frame = 0.0;      // s on the gauge clock
+  std::optional<double> pixel_size;      // m per px: fields in mm as well
   static void Describe(core::Schema<ImagesOptions>& s);
   void Validate(core::TableChecker& check) const;
 };
@@ -61,6 +62,7 @@ struct CorrelationOptions {
   double tolerance = 1e-4;           // px, IC-GN stops when the update is smaller
   double min_zncc = 0.8;             // -, points below are invalid
   int search_radius = 40;            // px, integer search around a seed
+  int threads = 0;                   // matching threads; 0: one per core (rocklab dic track --threads)
   static void Describe(core::Schema<CorrelationOptions>& s);
 };
 

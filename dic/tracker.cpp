@@ -5,6 +5,8 @@
 #include <memory>
 #include <queue>
 
+#include <omp.h>
+
 #include <fmt/format.h>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -240,6 +242,7 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
   r.sigma_v.assign(total, 0.0);
   r.noise.assign(raw_frames.size(), 0.0);
   const double noise_gain = PrefilterNoiseGain(config.correlation.prefilter_sigma);
+  const int threads = config.correlation.threads > 0 ? config.correlation.threads : omp_get_max_threads();
   r.status.assign(total, PointStatus::kNotReached);
   r.reference_frame.assign(raw_frames.size(), 0);
   for (std::size_t k = 0; k < n; ++k) {
@@ -329,7 +332,7 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
     }
     const auto trackable = [&](std::size_t k) { return r.in_roi[k] && r.status[k] == PointStatus::kOk && !lost[k]; };
     // Every point with a previous warp starts from it.
-#pragma omp parallel
+#pragma omp parallel num_threads(threads)
     {
       ReferenceSubset subset(*cur_ref, icgn);
 #pragma omp for schedule(dynamic, 16)
@@ -374,7 +377,7 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
             batch.push_back({q, k});
           }
         }
-#pragma omp parallel
+#pragma omp parallel num_threads(threads)
         {
           ReferenceSubset local(*cur_ref, icgn);
 #pragma omp for schedule(dynamic, 4)
@@ -421,7 +424,7 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
         if (bad[k]) retry.push_back(k);
       }
       if (retry.empty()) break;
-#pragma omp parallel
+#pragma omp parallel num_threads(threads)
       {
         ReferenceSubset local(*cur_ref, icgn);
 #pragma omp for schedule(dynamic, 4)

@@ -260,3 +260,26 @@ TEST(Track, BicubicAndBilinearInterpolationTrackWithTheirLargerBias) {
 
 }  // namespace
 }  // namespace rocklab::dic
+
+namespace rocklab::dic {
+namespace {
+
+// correlation.threads (rocklab dic track --threads) changes how the points are shared out, not
+// what they give: one thread and two give the same fields to the bit.
+TEST(Track, ThreadsDoNotChangeTheResult) {
+  SpeckleOptions o;
+  o.width = o.height = 160;
+  const SpecklePattern pattern(o);
+  const std::vector<Image> frames = {pattern.Render(Translation(0, 0)), pattern.Render(HomogeneousStrain(0.01, -0.003, 0.002, 80, 80), 1)};
+  core::NullProgress progress;
+  DicConfig one = Config(80, 80, 55), two = one;
+  one.correlation.threads = 1;
+  two.correlation.threads = 2;
+  const TrackResult a = Track(one, frames, progress), b = Track(two, frames, progress);
+  EXPECT_EQ(a.u, b.u);
+  EXPECT_EQ(a.v, b.v);
+  EXPECT_EQ(a.sigma_u, b.sigma_u);
+}
+
+}  // namespace
+}  // namespace rocklab::dic
