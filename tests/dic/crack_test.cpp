@@ -83,8 +83,8 @@ namespace rocklab::dic {
 namespace {
 // Issue 21: every point called valid is right. 5 % strain with 5 degrees reached in three frames
 // on 512 px frames (7,921 points), and a 15 degree rotation in one: no valid point more than
-// 0.1 px off the truth (they were off by up to 51 and 68 px), none lost inside the image in the
-// stepped sequence (309 were; the rotation's points beyond the seed search still are).
+// 0.1 px off the truth (they were off by up to 51 and 68 px) and none lost inside the image (309
+// were in the stepped sequence; the rotation loses only corners whose subsets leave the frame).
 double WorstValid(const std::vector<DisplacementField>& fields, int size, int* lost) {
   SpeckleOptions o;
   o.width = o.height = size;
@@ -109,8 +109,8 @@ double WorstValid(const std::vector<DisplacementField>& fields, int size, int* l
       const PointStatus s = r.status[f * n + k];
       const auto t = fields[f - 1](r.x[k], r.y[k]);
       if (s != PointStatus::kOk) {
-        // Lost inside the image: its deformed subset (a 2 px margin on its radius) within the frame.
-        const double x = r.x[k] + t[0], y = r.y[k] + t[1], m = c.correlation.subset_radius + 2.0;
+        // Lost inside the image: its deformed subset and the interpolation's 4 px border within the frame.
+        const double x = r.x[k] + t[0], y = r.y[k] + t[1], m = c.correlation.subset_radius + 4.0;
         *lost += x >= m && y >= m && x <= size - 1 - m && y <= size - 1 - m;
         continue;
       }
@@ -134,6 +134,7 @@ TEST(Validity, SteppedStrainAndRotationHaveNoWrongValidPoint) {
   EXPECT_LT(WorstValid(stepped, 512, &lost), 0.1);
   EXPECT_EQ(lost, 0);
   EXPECT_LT(WorstValid({Rotation(15 * deg, 256, 256)}, 512, &lost), 0.1);
+  EXPECT_EQ(lost, 0);
 }
 }  // namespace
 }  // namespace rocklab::dic
