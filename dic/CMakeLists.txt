@@ -1,5 +1,6 @@
 add_library(rocklab_dic
   bspline.cpp
+  cine.cpp
   config.cpp
   crack.cpp
   icgn.cpp

@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 
 #include <fmt/format.h>
 
 #include "core/error.hpp"
 #include "core/machine.hpp"
+#include "dic/cine.hpp"
 
 namespace rocklab::dic {
 
@@ -101,6 +103,22 @@ std::vector<Image> LoadFrames(const std::vector<std::filesystem::path>& files) {
 }
 
 std::vector<Image> LoadSequence(const ImagesOptions& images) {
+  std::string ext = images.file.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext == ".cine") {
+    CineMovie movie = ReadCine(images.file);
+    if (movie.frame_rate > 0 && std::abs(images.frame_rate / movie.frame_rate - 1.0) > 1e-6) {
+      throw core::InputError(core::Error{core::Location{images.file.string(), 0, 0, "images.frame_rate"},
+                                         fmt::format("images.frame_rate = {} 1/s, but the cine's SETUP says {} 1/s", images.frame_rate,
+                                                     movie.frame_rate),
+                                         "the camera's frame rate (or a cine re-timed on purpose: fix its SETUP)"});
+    }
+    if (movie.frames.size() < 2) {
+      throw core::InputError(core::Error{core::Location{images.file.string(), 0, 0, "images.file"},
+                                         fmt::format("{} frame(s) in the cine", movie.frames.size()), "a reference frame and at least one more"});
+    }
+    return std::move(movie.frames);
+  }
   if (!images.file.empty()) return LoadSequenceFile(images.file);
   return LoadFrames(ListFrames(images.folder, images.pattern));
 }

@@ -3,12 +3,14 @@
 
 #include <cmath>
 #include <fstream>
+#include <functional>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
 #include "core/config.hpp"
 #include "core/error.hpp"
+#include "dic/cine.hpp"
 #include "dic/config.hpp"
 #include "dic/sequence.hpp"
 #include "dic/speckle.hpp"
@@ -125,6 +127,57 @@ TEST(RoiMask, NonzeroPixelsAreInside) {
     EXPECT_NE(what.find("images.folder"), std::string::npos) << what;
     EXPECT_NE(what.find("roi.mask"), std::string::npos) << what;
   }
+}
+
+}  // namespace
+}  // namespace rocklab::dic
+
+namespace rocklab::dic {
+namespace {
+
+// A Phantom cine as the camera writes it (16-bit grey, bottom-up rows, SETUP, a TimeOnly
+// block): the frames read back pixel for pixel the right way up, with the SETUP's frame rate and
+// real bits and each frame's time; a frame rate that disagrees with the config, a truncated
+// copy and a file that is no cine are refused with the cause.
+TEST(Cine, ReadsTheCamerasLayout) {
+  testing::TempDir dir;
+  std::vector<Image> frames(3);
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    frames[f].width = 24;
+    frames[f].height = 16;
+    frames[f].bit_depth = 16;
+    frames[f].pixels.resize(24 * 16);
+    for (int y = 0; y < 16; ++y) {
+      for (int x = 0; x < 24; ++x) frames[f].at(x, y) = static_cast<float>(100 * f + 10 * y + x);  // rows differ: a flip shows
+    }
+  }
+  WriteCine(dir / "shot.cine", frames, 250000.0, 12);
+  const CineMovie movie = ReadCine(dir / "shot.cine");
+  ASSERT_EQ(movie.frames.size(), 3u);
+  EXPECT_EQ(movie.frames[2].pixels, frames[2].pixels);
+  EXPECT_EQ(movie.frames[0].bit_depth, 16);
+  EXPECT_EQ(movie.frame_rate, 250000.0);
+  EXPECT_EQ(movie.real_bits, 12);
+  ASSERT_EQ(movie.times.size(), 3u);
+  EXPECT_NEAR(movie.times[2], 2 / 250000.0, 1e-9);
+  ImagesOptions images;
+  images.file = dir / "shot.cine";
+  images.frame_rate = 250000.0;
+  EXPECT_EQ(LoadSequence(images).size(), 3u);
+  images.frame_rate = 100000.0;
+  const auto message = [](const std::function<void()>& f) {
+    try {
+      f();
+    } catch (const core::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_NE(message([&] { LoadSequence(images); }).find("the cine's SETUP says 250000"), std::string::npos);
+  std::filesystem::resize_file(dir / "shot.cine", std::filesystem::file_size(dir / "shot.cine") - 100);
+  EXPECT_NE(message([&] { ReadCine(dir / "shot.cine"); }).find("cut short"), std::string::npos) << message([&] { ReadCine(dir / "shot.cine"); });
+  std::ofstream(dir / "no.cine") << "not a cine file at all, but long enough to hold a header of 44 bytes";
+  EXPECT_NE(message([&] { ReadCine(dir / "no.cine"); }).find("no \"CI\""), std::string::npos);
 }
 
 }  // namespace
