@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <queue>
 
 #include <omp.h>
@@ -135,12 +136,47 @@ void BuildGrid(const DicConfig& c, const Image& frame, TrackResult& r) {
 }
 
 // Integer ZNCC search of the reference subset around (x, y) in `target`, then IC-GN.
+// The shift of the target against the reference over a block around (x, y), by phase
+// correlation (FFT, Hann-windowed): a guess that does not depend on any earlier warp, for a
+// step beyond the integer search. The block is the largest power of two up to 256 px that fits.
+std::optional<std::array<double, 2>> BlockShift(const Image& ref, const Image& target, int x, int y) {
+  int side = 256;
+  while (side > 32 && (side > ref.width || side > ref.height)) side /= 2;
+  if (side > ref.width || side > ref.height) return std::nullopt;
+  const int x0 = std::clamp(x - side / 2, 0, ref.width - side), y0 = std::clamp(y - side / 2, 0, ref.height - side);
+  const cv::Mat a(ref.height, ref.width, CV_32F, const_cast<float*>(ref.pixels.data()));
+  const cv::Mat b(target.height, target.width, CV_32F, const_cast<float*>(target.pixels.data()));
+  cv::Mat window;
+  cv::createHanningWindow(window, cv::Size(side, side), CV_32F);
+  double response = 0.0;
+  const cv::Point2d shift = cv::phaseCorrelate(a(cv::Rect(x0, y0, side, side)), b(cv::Rect(x0, y0, side, side)), window, &response);
+  if (!(response > 0.05)) return std::nullopt;
+  return std::array<double, 2>{shift.x, shift.y};
+}
+
+IcgnResult SeedAt(const Image& ref, const Image& target, const Interpolator& target_spline, int x, int y, int search, ReferenceSubset& subset,
+                  int r, double shift_x = 0.0, double shift_y = 0.0);
+
+// The seed's match: an integer ZNCC search of +-search px, and where that fails or correlates
+// poorly, the same search of +-8 px about the block's phase-correlation shift.
 IcgnResult SeedSearch(const Image& ref, const Image& target, const Interpolator& target_spline, int x, int y,
                       int search, ReferenceSubset& subset, int r) {
+  IcgnResult near = SeedAt(ref, target, target_spline, x, y, search, subset, r);
+  if (near.status == PointStatus::kOk && near.zncc > 0.9) return near;
+  const std::optional<std::array<double, 2>> shift = BlockShift(ref, target, x, y);
+  if (!shift) return near;
+  const IcgnResult far = SeedAt(ref, target, target_spline, x, y, 8, subset, r, (*shift)[0], (*shift)[1]);
+  return far.status == PointStatus::kOk && (near.status != PointStatus::kOk || far.zncc > near.zncc) ? far : near;
+}
+
+IcgnResult SeedAt(const Image& ref, const Image& target, const Interpolator& target_spline, int x, int y, int search, ReferenceSubset& subset,
+                  int r, double shift_x, double shift_y) {
   subset.Reset(x, y);
   if (subset.status() != PointStatus::kOk) return IcgnResult{{}, 0, 0, subset.status()};
-  const int sx0 = std::max(0, x - r - search), sy0 = std::max(0, y - r - search);
-  const int sx1 = std::min(target.width, x + r + search + 1), sy1 = std::min(target.height, y + r + search + 1);
+  const int tx = x + static_cast<int>(std::lround(shift_x)), ty = y + static_cast<int>(std::lround(shift_y));
+  const int sx0 = std::max(0, tx - r - search), sy0 = std::max(0, ty - r - search);
+  const int sx1 = std::min(target.width, tx + r + search + 1), sy1 = std::min(target.height, ty + r + search + 1);
+  if (sx1 <= sx0 || sy1 <= sy0) return IcgnResult{{}, 0, 0, PointStatus::kOutsideImage};
   cv::Mat templ(2 * r + 1, 2 * r + 1, CV_32F);
   for (int dy = -r; dy <= r; ++dy) {
     for (int dx = -r; dx <= r; ++dx) templ.at<float>(dy + r, dx + r) = ref.at(x + dx, y + dy);
@@ -536,15 +572,15 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
     progress.Advance();
   }
   progress.Finish();
-  for (int f = 1; f < frames_count; ++f) {
-    const auto first = r.status.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(f) * n);
-    if (std::none_of(first, first + static_cast<std::ptrdiff_t>(n), [](PointStatus s) { return s == PointStatus::kOk; })) {
-      throw core::NumericalError(
-          fmt::format("no point of the ROI was matched in frame {} of {} (correlation.tolerance = {} px, min_zncc = {}): set a "
-                      "tolerance IC-GN can reach (1e-4 px), a min_zncc the images allow, or frames whose steps the search covers",
-                      f, frames_count - 1, co.tolerance, co.min_zncc),
-          {f, std::nullopt, std::nullopt, "frame"});
-    }
+  // A run that matched nothing after the reference is an error, not fields of invalid points
+  // (a frame of none, as a shattered specimen's last ones, is not).
+  if (std::none_of(r.status.begin() + static_cast<std::ptrdiff_t>(n), r.status.end(), [](PointStatus s) { return s == PointStatus::kOk; })) {
+    throw core::NumericalError(
+        fmt::format("no point of the ROI was matched in any of the {} frames after the reference (correlation.tolerance = {} px, "
+                    "min_zncc = {}): set a tolerance IC-GN can reach (1e-4 px), a min_zncc the images allow, or frames whose steps "
+                    "the search covers",
+                    frames_count - 1, co.tolerance, co.min_zncc),
+        {1, std::nullopt, std::nullopt, "frame"});
   }
 
   // Strains and gauges.

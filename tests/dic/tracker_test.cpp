@@ -137,7 +137,7 @@ TEST(TrackBadInput, RoiPastTheFramesGaugeOffTheRoiNothingConverged) {
   EXPECT_NE(message(gauge).find("gauge 'far': its point (95, 50) px lies outside the ROI"), std::string::npos) << message(gauge);
   DicConfig stuck = Config(50, 50, 30);
   stuck.correlation.tolerance = 1e-30;
-  EXPECT_NE(message(stuck).find("no point of the ROI was matched in frame 1"), std::string::npos) << message(stuck);
+  EXPECT_NE(message(stuck).find("no point of the ROI was matched in any of the 1 frames"), std::string::npos) << message(stuck);
 }
 
 TEST(Sequence, NaturalOrderWildcardsAndMismatchedFrames) {
@@ -279,6 +279,41 @@ TEST(Track, ThreadsDoNotChangeTheResult) {
   EXPECT_EQ(a.u, b.u);
   EXPECT_EQ(a.v, b.v);
   EXPECT_EQ(a.sigma_u, b.sigma_u);
+}
+
+}  // namespace
+}  // namespace rocklab::dic
+
+namespace rocklab::dic {
+namespace {
+
+// A step beyond the seed's integer search (60 px against its 40): the block's phase correlation
+// guesses it, independently of any earlier warp, and every point is tracked to the truth.
+TEST(Track, AStepBeyondTheSearchIsGuessedByPhaseCorrelation) {
+  SpeckleOptions o;
+  o.width = o.height = 256;
+  const SpecklePattern pattern(o);
+  const std::vector<Image> frames = {pattern.Render(Translation(0, 0)), pattern.Render(Translation(60.3, -25.6), 1)};
+  DicConfig c;
+  c.images.frame_rate = 1e5;
+  c.roi.shape = RoiShape::kRectangle;
+  c.roi.corner = {20, 60};
+  c.roi.size = {130, 140};
+  c.correlation.subset_radius = 10;
+  c.correlation.step = 10;
+  core::NullProgress progress;
+  const TrackResult r = Track(c, frames, progress);
+  const std::size_t n = r.points();
+  int tracked = 0;
+  double worst = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!r.in_roi[k]) continue;
+    ASSERT_EQ(r.status[n + k], PointStatus::kOk) << r.x[k] << "," << r.y[k] << ": " << ToString(r.status[n + k]);
+    worst = std::max({worst, std::abs(r.u[n + k] - 60.3), std::abs(r.v[n + k] + 25.6)});
+    ++tracked;
+  }
+  EXPECT_GT(tracked, 150);
+  EXPECT_LT(worst, 0.02);
 }
 
 }  // namespace
