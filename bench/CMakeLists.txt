@@ -17,6 +17,11 @@ rocklab_warnings(dic_bench)
 add_executable(dic_trade dic_trade.cpp)
 target_link_libraries(dic_trade PRIVATE rocklab_dic Eigen3::Eigen OpenMP::OpenMP_CXX)
 rocklab_warnings(dic_trade)
+# The DIC Challenge 2.0 trade: the period at which 90 % of a sinusoid survives against the noise
+# floor, per subset radius and shape function; scripts/bench.sh writes docs/bench/dic_resolution.txt.
+add_executable(dic_resolution dic_resolution.cpp)
+target_link_libraries(dic_resolution PRIVATE rocklab_dic Eigen3::Eigen)
+rocklab_warnings(dic_resolution)
 
 add_executable(dem_bench dem_bench.cpp)
 target_link_libraries(dem_bench PRIVATE rocklab_dem benchmark::benchmark OpenMP::OpenMP_CXX)

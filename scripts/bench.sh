@@ -17,6 +17,10 @@ for exe in "$build"/bench/*_bench; do
          --benchmark_enable_random_interleaving=true --benchmark_min_time=0.2 "$@" | tee "$here/docs/bench/$name.txt"
 done
 # The DIC trade table (a plain program: one pass, about 6 minutes).
+if [ -x "$build/bench/dic_resolution" ]; then
+  echo "== dic_resolution"
+  "$build/bench/dic_resolution" | tee "$here/docs/bench/dic_resolution.txt"
+fi
 if [ -x "$build/bench/dic_trade" ]; then
   echo "== dic_trade"
   "$build/bench/dic_trade" | tee "$here/docs/bench/dic_trade.txt"

@@ -1,0 +1,116 @@
+// The DIC Challenge 2.0 trade (Reu et al. 2022): spatial resolution against the noise floor, for
+// subset radius and shape function. For each, the tracker runs on a sinusoidal displacement
+// u = A sin(2 pi x / P) (A = 0.5 px, the star's amplitude) at periods P from 12 to 300 px, and the
+// amplitude it returns is the least-squares fit of a sin + b cos + c over its valid points; the
+// resolution is the period at which 90 % of A survives (linear between the two periods around
+// it). The noise floor is the standard deviation of u over a 0.3 px translation with the same
+// noise. Frames: 384 px, 12-bit (noise 2 grey levels), step 4 px, the tracker's defaults else.
+// A good default sits on the front: no other setting both resolves finer and is quieter.
+// Usage: dic_resolution (a table on stdout; scripts/bench.sh writes docs/bench/dic_resolution.txt).
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "core/progress.hpp"
+#include "dic/speckle.hpp"
+#include "dic/tracker.hpp"
+
+namespace {
+
+using rocklab::dic::DicConfig;
+using rocklab::dic::Image;
+using rocklab::dic::PointStatus;
+
+DicConfig Config(int radius, int order) {
+  DicConfig c;
+  c.images.frame_rate = 1e5;
+  c.roi.shape = rocklab::dic::RoiShape::kRectangle;
+  c.roi.corner = {42, 42};
+  c.roi.size = {300, 300};
+  c.correlation.subset_radius = radius;
+  c.correlation.shape_function = order;
+  c.correlation.step = 4;
+  c.crack.enabled = false;
+  return c;
+}
+
+rocklab::dic::TrackResult Run(const DicConfig& c, const rocklab::dic::SpecklePattern& p, const rocklab::dic::DisplacementField& u) {
+  const std::vector<Image> frames = {p.Render(rocklab::dic::Translation(0, 0)), p.Render(u, 1)};
+  rocklab::core::NullProgress progress;
+  return rocklab::dic::Track(c, frames, progress);
+}
+
+// The amplitude of the period-P sinusoid in the tracked u, over A.
+double Survival(const DicConfig& c, const rocklab::dic::SpecklePattern& p, double period) {
+  const double a = 0.5;
+  const rocklab::dic::TrackResult r = Run(c, p, rocklab::dic::Sinusoid(a, period));
+  const std::size_t n = r.points();
+  Eigen::MatrixXd m(static_cast<Eigen::Index>(n), 3);
+  Eigen::VectorXd y(static_cast<Eigen::Index>(n));
+  Eigen::Index rows = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!r.in_roi[k] || r.status[n + k] != PointStatus::kOk) continue;
+    const double w = 2 * std::numbers::pi * r.x[k] / period;
+    m.row(rows) << std::sin(w), std::cos(w), 1.0;
+    y(rows++) = r.u[n + k];
+  }
+  if (rows < 10) return 0.0;
+  const Eigen::Vector3d fit = m.topRows(rows).colPivHouseholderQr().solve(y.head(rows));
+  return std::hypot(fit(0), fit(1)) / a;
+}
+
+double NoiseFloor(const DicConfig& c, const rocklab::dic::SpecklePattern& p) {
+  const rocklab::dic::TrackResult r = Run(c, p, rocklab::dic::Translation(0.3, 0.0));
+  const std::size_t n = r.points();
+  double sum = 0, sum2 = 0;
+  int count = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!r.in_roi[k] || r.status[n + k] != PointStatus::kOk) continue;
+    sum += r.u[n + k];
+    sum2 += r.u[n + k] * r.u[n + k];
+    ++count;
+  }
+  const double mean = sum / count;
+  return std::sqrt(std::max(0.0, sum2 / count - mean * mean));
+}
+
+}  // namespace
+
+int main() {
+  rocklab::dic::SpeckleOptions o;
+  o.width = o.height = 384;
+  o.bit_depth = 16;
+  o.full_scale = 4095;
+  o.noise = 2.0;
+  o.supersample = 3;
+  const rocklab::dic::SpecklePattern pattern(o);
+  const std::vector<double> periods = {12, 16, 20, 25, 30, 40, 50, 65, 80, 100, 130, 160, 200, 250, 300};
+  std::printf("DIC spatial resolution against noise floor (12-bit, noise 2, A = 0.5 px, step 4)\n");
+  std::printf("| subset radius | shape | P90 (px) | noise floor (px) | survival at 30 / 60 / 120 px |\n|---|---|---|---|---|\n");
+  for (int order : {1, 2}) {
+    for (int radius : {5, 7, 10, 15, 20}) {
+      const DicConfig c = Config(radius, order);
+      // P90: above the last period that keeps less than 90 % (short periods alias on the grid and
+      // can read anything), linear between it and the next.
+      std::vector<double> s;
+      for (double p : periods) s.push_back(Survival(c, pattern, p));
+      double p90 = -1;
+      for (std::size_t i = periods.size(); i-- > 0;) {
+        if (s[i] >= 0.9) continue;
+        if (i + 1 < periods.size()) p90 = periods[i] + (0.9 - s[i]) * (periods[i + 1] - periods[i]) / (s[i + 1] - s[i]);
+        break;
+      }
+      if (p90 < 0 && s.back() >= 0.9) p90 = periods.front();
+      std::vector<double> at;
+      for (double p : {30.0, 60.0, 120.0}) at.push_back(Survival(c, pattern, p));
+      const double floor = NoiseFloor(c, pattern);
+      std::printf("| %d | %s | %s | %.4f | %.2f / %.2f / %.2f |\n", radius, order == 1 ? "affine" : "quadratic",
+                  p90 < 0 ? "> 300" : p90 <= periods.front() ? "<= 12" : std::to_string(static_cast<int>(std::lround(p90))).c_str(), floor, at[0], at[1], at[2]);
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}
