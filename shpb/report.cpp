@@ -1,12 +1,14 @@
 #include "shpb/report.hpp"
 
 #include <algorithm>
+#include <span>
 
 #include <fmt/format.h>
 
 #include "core/atomic_file.hpp"
 #include "core/csv.hpp"
 #include "core/plot.hpp"
+#include "shpb/scope.hpp"
 
 namespace rocklab::shpb {
 
@@ -190,8 +192,50 @@ nlohmann::json TruthSummary(const VirtualTest& v, const SynthConfig& config, dou
   return j;
 }
 
+namespace {
+
+// The record as the scope of recorder.format saves it: volts, each channel on the range the
+// recorder had (recorder.range, a gauge's own), or twice its largest swing.
+void WriteScopeExport(const core::OutputFolder& out, const SynthConfig& config, const VirtualTest& v) {
+  const std::vector<core::CsvOutColumn> columns = SignalColumns(v);
+  const std::vector<ExportedChannel> channels = ExportedChannels(config);
+  const double volts = config.signals.units == "millivolt" ? 1e-3 : 1.0;
+  std::vector<ScopeTrace> traces;
+  for (std::size_t k = 0; k < channels.size(); ++k) {
+    ScopeTrace t;
+    t.name = config.recorder.format == SignalFormat::kPicoscopeCsv ? std::string(1, static_cast<char>('A' + k)) : channels[k].channel;
+    t.t0 = v.time.front();
+    t.dt = v.time[1] - v.time[0];
+    const std::span<const double> values = columns[k + 1].values;
+    double top = 0.0;
+    for (const double x : values) {
+      t.volts.push_back(x * volts);
+      top = std::max(top, std::abs(x * volts));
+    }
+    const double own = config.recorder.gauge.empty() ? 0.0 : config.recorder.gauge[k].range;
+    const double range = (own > 0 ? own : config.recorder.range) * volts;
+    t.high = range > 0 ? range : std::max(2.0 * top, 1e-3);
+    t.low = -*t.high;
+    traces.push_back(std::move(t));
+  }
+  switch (config.recorder.format) {
+    case SignalFormat::kTektronixIsf:
+      for (std::size_t k = 0; k < traces.size(); ++k) WriteTektronixIsf(out.File(channels[k].file), traces[k], 2);
+      break;
+    case SignalFormat::kLecroyTrc:
+      for (std::size_t k = 0; k < traces.size(); ++k) WriteLecroyTrc(out.File(channels[k].file), traces[k]);
+      break;
+    case SignalFormat::kTektronixCsv: WriteTektronixCsv(out.File(channels.front().file), traces); break;
+    case SignalFormat::kPicoscopeCsv: WritePicoscopeCsv(out.File(channels.front().file), traces); break;
+    default: break;
+  }
+}
+
+}  // namespace
+
 void WriteVirtualTest(const core::OutputFolder& out, const SynthConfig& config, const VirtualTest& v) {
   core::WriteCsv(out.File("signals.csv"), SignalColumns(v));
+  if (config.recorder.format != SignalFormat::kCsv) WriteScopeExport(out, config, v);
   const std::vector<core::CsvOutColumn> truth = {{"time_s", v.face_time},
                                                  {"stress_Pa", v.stress},
                                                  {"strain", v.strain},

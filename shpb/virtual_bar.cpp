@@ -75,6 +75,30 @@ void RecorderOptions::Describe(core::Schema<RecorderOptions>& s) {
   s.Field("mode_shape", &RecorderOptions::mode_shape,
           "with dispersion, the gauges read the first mode's surface strain (the section's force over E A M1 M2), not the section's mean");
   s.TableArray("gauge", &RecorderOptions::gauge, "several gauges a bar, each with its faults; none: one gauge a bar");
+  s.Field("format", &RecorderOptions::format,
+          "the record as a CSV table (csv) or as a scope exports it (tektronix_isf, tektronix_csv, lecroy_trc, picoscope_csv; volts)");
+}
+
+std::vector<ExportedChannel> ExportedChannels(const SynthConfig& c) {
+  std::vector<std::string> columns;
+  if (c.recorder.gauge.empty()) {
+    columns = {"incident", "transmitted"};
+  } else {
+    for (const VirtualGaugeOptions& g : c.recorder.gauge) columns.push_back(g.column);
+  }
+  std::vector<ExportedChannel> out;
+  for (std::size_t k = 0; k < columns.size(); ++k) {
+    ExportedChannel e{columns[k], columns[k], "signals.csv"};
+    switch (c.recorder.format) {
+      case SignalFormat::kTektronixIsf: e.channel = fmt::format("CH{}", k + 1), e.file = e.channel + ".isf"; break;
+      case SignalFormat::kTektronixCsv: e.channel = fmt::format("CH{}", k + 1), e.file = "scope.csv"; break;
+      case SignalFormat::kLecroyTrc: e.channel = fmt::format("C{}", k + 1), e.file = e.channel + ".trc"; break;
+      case SignalFormat::kPicoscopeCsv: e.channel = fmt::format("Channel {}", static_cast<char>('A' + k)), e.file = "scope.csv"; break;
+      default: break;
+    }
+    out.push_back(std::move(e));
+  }
+  return out;
 }
 
 void SynthConfig::Describe(core::Schema<SynthConfig>& s) {
@@ -89,6 +113,15 @@ void SynthConfig::Describe(core::Schema<SynthConfig>& s) {
 }
 
 void SynthConfig::Validate(core::TableChecker& check) const {
+  const SignalFormat f = recorder.format;
+  if (f == SignalFormat::kAuto || f == SignalFormat::kLanlRaw) {
+    check.Fail("recorder", fmt::format("recorder.format = \"{}\"", core::EnumToString(f)),
+               "csv, tektronix_isf, tektronix_csv, lecroy_trc or picoscope_csv");
+  }
+  if (f != SignalFormat::kCsv && !signals.Volts()) {
+    check.Fail("recorder", fmt::format("recorder.format = \"{}\" with signals.units = \"{}\"", core::EnumToString(f), signals.units),
+               "units = \"volt\" or \"millivolt\" (a scope records volts)");
+  }
   if (recorder.mode_shape && !recorder.dispersion) {
     check.Fail("recorder", "recorder.mode_shape without recorder.dispersion", "dispersion = true (the mode shape is the dispersive mode's)");
   }
@@ -309,8 +342,16 @@ std::string ReduceConfigToml(const SynthConfig& c, const std::string& signals_fi
                      c.specimen.diameter);
   if (c.specimen.length) out += fmt::format("length = {}\n", *c.specimen.length);
   if (c.specimen.thickness) out += fmt::format("thickness = {}\n", *c.specimen.thickness);
-  out += fmt::format("\n[signals]\nfile = \"{}\"\ntime_column = \"time_s\"\n", signals_file);
-  if (c.recorder.gauge.empty()) out += "incident_column = \"incident\"\ntransmitted_column = \"transmitted\"\n";
+  const std::vector<ExportedChannel> channels = ExportedChannels(c);
+  const bool scope = c.recorder.format != SignalFormat::kCsv;
+  const bool own_files = c.recorder.format == SignalFormat::kTektronixIsf || c.recorder.format == SignalFormat::kLecroyTrc;
+  out += "\n[signals]\n";
+  if (!own_files) out += fmt::format("file = \"{}\"\n", scope ? channels.front().file : signals_file);
+  out += scope ? fmt::format("format = \"{}\"\n", core::EnumToString(c.recorder.format)) : "time_column = \"time_s\"\n";
+  if (c.recorder.gauge.empty()) {
+    out += fmt::format("incident_column = \"{}\"\ntransmitted_column = \"{}\"\n", channels[0].channel, channels[1].channel);
+    if (own_files) out += fmt::format("incident_file = \"{}\"\ntransmitted_file = \"{}\"\n", channels[0].file, channels[1].file);
+  }
   out += fmt::format("units = \"{}\"\ncompression_positive = {}\n", c.signals.units, c.signals.compression_positive);
   if (c.signals.Volts()) {
     out += fmt::format("bridge = \"{}\"\ngauge_factor = {}\nexcitation_voltage = {}\namplifier_gain = {}\n",
@@ -319,8 +360,10 @@ std::string ReduceConfigToml(const SynthConfig& c, const std::string& signals_fi
     if (c.signals.bridge == Bridge::kCalibrated) out += fmt::format("strain_per_volt = {}\n", c.signals.strain_per_volt);
   }
   if (c.recorder.range > 0) out += fmt::format("clip_level = {}\n", c.recorder.range);
-  for (const VirtualGaugeOptions& g : c.recorder.gauge) {
-    out += fmt::format("\n[[signals.gauge]]\nbar = \"{}\"\ncolumn = \"{}\"\n", core::EnumToString(g.bar), g.column);
+  for (std::size_t k = 0; k < c.recorder.gauge.size(); ++k) {
+    const VirtualGaugeOptions& g = c.recorder.gauge[k];
+    out += fmt::format("\n[[signals.gauge]]\nbar = \"{}\"\ncolumn = \"{}\"\n", core::EnumToString(g.bar), channels[k].channel);
+    if (own_files) out += fmt::format("file = \"{}\"\n", channels[k].file);
     if (g.range > 0) out += fmt::format("clip_level = {}\n", g.range);
   }
   out += fmt::format("\n[analysis]\ndispersion_correction = {}\n", c.recorder.dispersion);

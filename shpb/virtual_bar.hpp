@@ -76,8 +76,10 @@ struct RecorderOptions {
   bool dispersion = true;        // Pochhammer-Chree dispersion between faces and gauges
   bool mode_shape = false;       // with dispersion, gauges read the first mode's surface strain
   std::vector<VirtualGaugeOptions> gauge;  // several gauges a bar; none: one a bar
+  SignalFormat format = SignalFormat::kCsv;  // the record as a CSV table, or as a scope exports it
   static void Describe(core::Schema<RecorderOptions>& s);
 };
+
 
 struct SynthConfig {
   std::uint64_t seed = 1;
@@ -112,7 +114,15 @@ struct VirtualTest {
 
 VirtualTest RunVirtualTest(const SynthConfig& config);
 
-// A reduce config that reads what RunVirtualTest wrote to `signals_file`.
+// One recorded channel as synth exports it: its CSV column, the scope's name for it, its file.
+struct ExportedChannel {
+  std::string column, channel, file;
+};
+// The channels of `recorder.format` (CH1... in CH1.isf or one .csv; C1... in C1.trc; Channel A...).
+std::vector<ExportedChannel> ExportedChannels(const SynthConfig& config);
+
+// A reduce config that reads what RunVirtualTest wrote to `signals_file` (or, with a scope
+// format, the files ExportedChannels names).
 std::string ReduceConfigToml(const SynthConfig& config, const std::string& signals_file);
 
 }  // namespace rocklab::shpb

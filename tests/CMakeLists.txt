@@ -69,7 +69,7 @@ rocklab_cli_test(unknown_option 2 "^rocklab: error: .*--frobnicate" --frobnicate
 rocklab_cli_test(unknown_subcommand 2 "^rocklab: error: " no-such-command)
 
 # Virtual SHPB tests through the command line, against their truth (data_synthetic/shpb).
-foreach(case cylinder disc shaped)
+foreach(case cylinder disc shaped scope)
   add_test(NAME shpb.cli.round_trip.${case}
            COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DCASE=${PROJECT_SOURCE_DIR}/data_synthetic/shpb/${case}
                    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work -DNAME=${case}

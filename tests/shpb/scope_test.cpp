@@ -9,8 +9,10 @@
 
 #include "core/config.hpp"
 #include "core/error.hpp"
+#include "core/output_folder.hpp"
 #include "shpb/record.hpp"
 #include "shpb/reduce.hpp"
+#include "shpb/report.hpp"
 #include "shpb/virtual_bar.hpp"
 #include "tests/support/temp_dir.hpp"
 
@@ -258,6 +260,60 @@ TEST(ScopeRecord, ChannelsOnDifferentTimeBasesAreRefused) {
   c.signals.transmitted_file = dir / "C2.trc";
   const std::string m = ErrorText([&] { LoadRecord(c); });
   EXPECT_NE(m.find("one acquisition"), std::string::npos) << m;
+}
+
+}  // namespace
+}  // namespace rocklab::shpb
+
+namespace rocklab::shpb {
+namespace {
+
+// `rocklab synth shpb` with recorder.format: the virtual record written as each scope exports
+// it (one file a channel for .isf and .trc, one table for the .csv formats), with the shpb.toml
+// that reads it; each reduces to the CSV route's peak within 0.1 % (the 16-bit codes over twice
+// the swing), and a two-gauge record keeps its gauges apart.
+TEST(ScopeRecord, SynthWritesEachScopeFormat) {
+  SynthConfig base = VoltRecord();
+  double csv_peak = 0.0;
+  for (const SignalFormat f : {SignalFormat::kCsv, SignalFormat::kTektronixIsf, SignalFormat::kTektronixCsv, SignalFormat::kLecroyTrc,
+                               SignalFormat::kPicoscopeCsv}) {
+    testing::TempDir dir;
+    SynthConfig c = base;
+    c.recorder.format = f;
+    const VirtualTest v = RunVirtualTest(c);
+    {
+      auto out = core::OutputFolder::Begin(dir / "v", false);
+      WriteVirtualTest(out, c, v);
+      out.Commit();
+    }
+    const ShpbConfig config = core::LoadConfig<ShpbConfig>(dir / "v" / "shpb.toml");
+    const ReduceResult r = Reduce(config, LoadRecord(config));
+    if (f == SignalFormat::kCsv) {
+      csv_peak = r.peak_stress;
+      continue;
+    }
+    EXPECT_LT(std::abs(r.peak_stress / csv_peak - 1), 1e-3) << core::EnumToString(f) << ": " << r.peak_stress << " against " << csv_peak;
+  }
+  SynthConfig two = base;
+  two.recorder.format = SignalFormat::kLecroyTrc;
+  for (const auto& [bar, column] : {std::pair{BarSide::kIncident, "a"}, std::pair{BarSide::kIncident, "b"},
+                                    std::pair{BarSide::kTransmitted, "c"}, std::pair{BarSide::kTransmitted, "d"}}) {
+    VirtualGaugeOptions g;
+    g.bar = bar;
+    g.column = column;
+    two.recorder.gauge.push_back(g);
+  }
+  testing::TempDir dir;
+  {
+    auto out = core::OutputFolder::Begin(dir / "v", false);
+    WriteVirtualTest(out, two, RunVirtualTest(two));
+    out.Commit();
+  }
+  EXPECT_TRUE(std::filesystem::exists(dir / "v" / "C4.trc"));
+  const ShpbConfig config = core::LoadConfig<ShpbConfig>(dir / "v" / "shpb.toml");
+  const ReduceResult r = Reduce(config, LoadRecord(config));
+  EXPECT_EQ(r.gauges.size(), 4u);
+  EXPECT_LT(std::abs(r.peak_stress / csv_peak - 1), 0.01);
 }
 
 }  // namespace
