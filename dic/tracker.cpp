@@ -207,13 +207,16 @@ Image Prefiltered(const Image& image, double sigma) {
   return out;
 }
 
+// The kernel cv::GaussianBlur takes for Size(0, 0) on float images: 8 sigma + 1 taps, odd.
+cv::Mat PrefilterKernel(double sigma) { return cv::getGaussianKernel(cvRound(sigma * 8 + 1) | 1, sigma, CV_64F); }
+
 // How much of the prefiltered noise's variance a subset's sums keep, for u (from the x
 // gradients) and v (the y ones): the frame's gradient autocorrelation A(d) weighted by the
 // noise's correlation, the kernel's autocorrelation a(dx) a(dy), over A(0): sum_x J(x) n_f(x)
 // has variance sigma^2 sum_d a(d) A_J(d). 1 without a prefilter; A over every 4th pixel.
 std::array<double, 2> CorrelationShare(const ReferenceFrame& ref, double sigma) {
   if (sigma <= 0) return {1.0, 1.0};
-  const cv::Mat k = cv::getGaussianKernel(cvRound(sigma * 8 + 1) | 1, sigma, CV_64F);
+  const cv::Mat k = PrefilterKernel(sigma);
   const int taps = k.rows, half = taps - 1;
   std::vector<double> a(static_cast<std::size_t>(2 * half + 1), 0.0);  // the kernel's autocorrelation
   for (int d = -half; d <= half; ++d) {
@@ -243,8 +246,7 @@ std::array<double, 2> CorrelationShare(const ReferenceFrame& ref, double sigma) 
 
 double PrefilterNoiseGain(double sigma) {
   if (sigma <= 0) return 1.0;
-  // The kernel cv::GaussianBlur takes for Size(0, 0) on float images: 8 sigma + 1 taps, odd.
-  const cv::Mat k = cv::getGaussianKernel(cvRound(sigma * 8 + 1) | 1, sigma, CV_64F);
+  const cv::Mat k = PrefilterKernel(sigma);
   return k.dot(k);  // separable: the 2-D kernel's sqrt(sum w^2) is the 1-D one's sum w^2
 }
 

@@ -42,40 +42,43 @@ double PochhammerResidual(double x, double v, double nu) {
          4.0 * k2 * P * S1(P) * C0(Q);
 }
 
+namespace {
+
+// The first mode at (x, v): its wave numbers, the free surface's ratio C of the two potentials'
+// strains (eps_z(r) ~ J0(p r) + C J0(q r)), the surface's value, and Lame's constants over E.
+struct Mode {
+  double w, k2, cl2, P, Q, C, surface, lambda, mu;
+  Mode(double x, double v, double nu)
+      : w(2.0 * std::numbers::pi * x),
+        k2((w / v) * (w / v)),
+        cl2((1.0 + nu) * (1.0 - 2.0 * nu) / (1.0 - nu)),
+        P(w * w * cl2 - k2),
+        Q(w * w * 2.0 * (1.0 + nu) - k2),
+        C(2.0 * P * S1(P) / ((k2 - Q) * S1(Q))),
+        surface(C0(P) + C * C0(Q)),
+        lambda(nu / ((1.0 + nu) * (1.0 - 2.0 * nu))),
+        mu(0.5 / (1.0 + nu)) {}
+};
+
+}  // namespace
+
 ModeSection PochhammerSection(double x, double v, double nu, double r) {
   if (x < 1e-6) return {1.0, 1.0};
-  const double w = 2.0 * std::numbers::pi * x;
-  const double k2 = (w / v) * (w / v);
-  const double cl2 = (1.0 + nu) * (1.0 - 2.0 * nu) / (1.0 - nu);
-  const double P = w * w * cl2 - k2;
-  const double Q = w * w * 2.0 * (1.0 + nu) - k2;
-  const double C = 2.0 * P * S1(P) / ((k2 - Q) * S1(Q));
+  const Mode m(x, v, nu);
   const auto c0r = [&](double p) { return C0(p * r * r); };  // J0(sqrt(p) r)
-  const double surface = C0(P) + C * C0(Q);
-  const double strain = (c0r(P) + C * c0r(Q)) / surface;
-  const double lambda = nu / ((1.0 + nu) * (1.0 - 2.0 * nu));
-  const double mu = 0.5 / (1.0 + nu);
+  const double strain = (c0r(m.P) + m.C * c0r(m.Q)) / m.surface;
   // eps_z = -k^2 (J0(p r) + C J0(q r)), div u = -(w / cL)^2 J0(p r): sigma_z / E over the surface strain.
-  const double stress = (lambda * w * w * cl2 * c0r(P) / k2) / surface + 2.0 * mu * strain;
+  const double stress = (m.lambda * m.w * m.w * m.cl2 * c0r(m.P) / m.k2) / m.surface + 2.0 * m.mu * strain;
   return {strain, stress};
 }
 
 ModeFactors PochhammerFactors(double x, double v, double nu) {
   if (x < 1e-6) return {1.0, 1.0};
-  const double w = 2.0 * std::numbers::pi * x;
-  const double k2 = (w / v) * (w / v);
-  const double cl2 = (1.0 + nu) * (1.0 - 2.0 * nu) / (1.0 - nu);
-  const double P = w * w * cl2 - k2;
-  const double Q = w * w * 2.0 * (1.0 + nu) - k2;
-  // eps_z(r) ~ J0(p r) + C J0(q r), C from the free surface's zero shear stress.
-  const double C = 2.0 * P * S1(P) / ((k2 - Q) * S1(Q));
-  const double surface = C0(P) + C * C0(Q);
-  const double mean = 2.0 * (S1(P) + C * S1(Q));  // 2 integral_0^1 eps_z r dr
-  const double lambda = nu / ((1.0 + nu) * (1.0 - 2.0 * nu));  // Lame's constants over E
-  const double mu = 0.5 / (1.0 + nu);
+  const Mode m(x, v, nu);
+  const double mean = 2.0 * (S1(m.P) + m.C * S1(m.Q));  // 2 integral_0^1 eps_z r dr
   // sigma_z = lambda div u + 2 mu eps_z, div u = -(w / cL)^2 phi: over E eps_z's mean.
-  const double stress = 2.0 * mu + lambda * w * w * cl2 * 2.0 * S1(P) / (k2 * mean);
-  return {mean / surface, stress};
+  const double stress = 2.0 * m.mu + m.lambda * m.w * m.w * m.cl2 * 2.0 * S1(m.P) / (m.k2 * mean);
+  return {mean / m.surface, stress};
 }
 
 PhaseVelocityTable::PhaseVelocityTable(double nu, double x_max, double dx)

@@ -107,15 +107,18 @@ std::optional<ClipFinding> FindClipping(const Context& c, std::size_t k, std::si
                               : g.bar == BarSide::kIncident && std::string_view(window) == "reflected" ? "reflected (incident channel) signal"
                                                                                                          : fmt::format("{} signal", window);
   to = std::min(to, raw.size());
-  if (g.clip_level) {
-    std::size_t count = 0;
-    std::size_t first = to;
+  // The samples of [from, to) at or beyond a limit: how many, and the first.
+  const auto beyond = [&](auto&& clipped) {
+    std::pair<std::size_t, std::size_t> found{0, to};
     for (std::size_t i = from; i < to; ++i) {
-      if (std::abs(raw[i]) >= *g.clip_level) {
-        ++count;
-        first = std::min(first, i);
-      }
+      if (!clipped(raw[i])) continue;
+      ++found.first;
+      found.second = std::min(found.second, i);
     }
+    return found;
+  };
+  if (g.clip_level) {
+    const auto [count, first] = beyond([&](double v) { return std::abs(v) >= *g.clip_level; });
     if (count == 0) return std::nullopt;
     return ClipFinding{k,
                        fmt::format("{} clipped: {} samples at or beyond the recorder limit {} {} from t = {:.2f} us", channel, count,
@@ -123,14 +126,8 @@ std::optional<ClipFinding> FindClipping(const Context& c, std::size_t k, std::si
                        "a recorder range that holds the whole pulse", g.named ? "signals.gauge.clip_level" : "signals.clip_level"};
   }
   if (g.range_low || g.range_high) {
-    std::size_t count = 0;
-    std::size_t first = to;
-    for (std::size_t i = from; i < to; ++i) {
-      if ((g.range_high && raw[i] >= *g.range_high) || (g.range_low && raw[i] <= *g.range_low)) {
-        ++count;
-        first = std::min(first, i);
-      }
-    }
+    const auto [count, first] =
+        beyond([&](double v) { return (g.range_high && v >= *g.range_high) || (g.range_low && v <= *g.range_low); });
     if (count == 0) return std::nullopt;
     return ClipFinding{k,
                        fmt::format("{} clipped: {} samples at the edge of the recorder's range [{:.4g}, {:.4g}] {} (from the file's header) from t = {:.2f} us",
