@@ -23,7 +23,8 @@ namespace rocklab::apps {
 
 namespace {
 
-void WriteFields(const core::OutputFolder& out, const dic::DicConfig& config, const dic::TrackResult& r, const dic::CrackResult& crack) {
+void WriteFields(const core::OutputFolder& out, const dic::DicConfig& config, const dic::Sequence& sequence, const dic::TrackResult& r,
+                 const dic::CrackResult& crack) {
   core::H5Writer h5(out.File("fields.h5"));
   const std::size_t n = r.points(), f = static_cast<std::size_t>(r.frames);
   h5.Write<double>("/x", r.x, {n}, "px", "reference x of each point");
@@ -35,9 +36,9 @@ void WriteFields(const core::OutputFolder& out, const dic::DicConfig& config, co
     h5.Write<double>("/v_mm", core::Scaled(r.v, 1e3 * *config.images.pixel_size), {f, n}, "mm", "vertical displacement from frame 0");
     h5.SetAttribute("/", "pixel_size_m", *config.images.pixel_size);
   }
-  std::vector<double> time(f);
-  for (std::size_t i = 0; i < f; ++i) time[i] = config.images.time_of_first_frame + static_cast<double>(i) / config.images.frame_rate;
-  h5.Write<double>("/time", time, {f}, "s", "each frame's time on the gauge clock");
+  h5.Write<double>("/time", sequence.times, {f}, "s",
+                   sequence.times_from_file ? "each frame's time on the gauge clock, from the file's own frame times"
+                                            : "each frame's time on the gauge clock, from images.frame_rate");
   const std::string measure(core::EnumToString(r.strain_measure));
   h5.Write<double>("/exx", r.exx, {f, n}, "", measure + " strain exx");
   h5.Write<double>("/eyy", r.eyy, {f, n}, "", measure + " strain eyy");
@@ -66,16 +67,16 @@ void WriteFields(const core::OutputFolder& out, const dic::DicConfig& config, co
 
 }  // namespace
 
-TrackOutcome TrackInto(const dic::DicConfig& config, const std::vector<dic::Image>& frames, const core::OutputFolder& out,
+TrackOutcome TrackInto(const dic::DicConfig& config, const dic::Sequence& sequence, const core::OutputFolder& out,
                        core::Progress& progress) {
-  TrackOutcome outcome{dic::Track(config, frames, progress), {}, {}};
+  TrackOutcome outcome{dic::Track(config, sequence.frames, progress), {}, {}};
   outcome.crack = dic::DetectCrack(outcome.track, config.crack);
   const dic::TrackResult& r = outcome.track;
   const dic::CrackResult& crack = outcome.crack;
-  WriteFields(out, config, r, crack);
+  WriteFields(out, config, sequence, r, crack);
 
   const std::size_t n = r.points();
-  const auto time_of = [&config](int f) { return config.images.time_of_first_frame + f / config.images.frame_rate; };
+  const auto time_of = [&sequence](int f) { return sequence.times[static_cast<std::size_t>(f)]; };
   std::vector<double> frame_index(static_cast<std::size_t>(r.frames)), time(frame_index.size());
   for (std::size_t f = 0; f < frame_index.size(); ++f) {
     frame_index[f] = static_cast<double>(f);
@@ -129,6 +130,7 @@ TrackOutcome TrackInto(const dic::DicConfig& config, const std::vector<dic::Imag
       {"u", &r.u}, {"v", &r.v}, {"exx", &r.exx}, {"eyy", &r.eyy}, {"exy", &r.exy}, {"e1", &r.e1}, {"e2", &r.e2}, {"zncc", &r.zncc}};
   const std::vector<double>& field = *fields.at(name);
   const bool displacement = name == "u" || name == "v" || name == "zncc";
+  const std::vector<dic::Image>& frames = sequence.frames;
   for (const int f : shown) {
     core::FieldOverlay overlay;
     const bool is_onset = crack.onset_frame && f == *crack.onset_frame;
@@ -161,7 +163,8 @@ void RunTrack(const ConfigArgs& args, int threads, const AppContext& context) {
   inputs.emplace_back(args.config);
   core::CheckOutputApart(args.out, inputs);
   config.roi.LoadMask();
-  const auto frames = dic::LoadSequence(config.images);
+  const dic::Sequence sequence = dic::LoadSequence(config.images);
+  const std::vector<dic::Image>& frames = sequence.frames;
   config.CheckFrames(frames.front().width, frames.front().height);
   for (const int f : config.output.frames) {
     if (f < 0 || static_cast<std::size_t>(f) >= frames.size()) {
@@ -172,11 +175,11 @@ void RunTrack(const ConfigArgs& args, int threads, const AppContext& context) {
   }
   auto out = core::OutputFolder::Begin(args.out, context.force, inputs);
   auto progress = context.MakeProgress();
-  const TrackOutcome outcome = TrackInto(config, frames, out, *progress);
+  const TrackOutcome outcome = TrackInto(config, sequence, out, *progress);
   const dic::TrackResult& r = outcome.track;
   const dic::CrackResult& crack = outcome.crack;
   const nlohmann::json& results = outcome.results;
-  const auto time_of = [&config](int f) { return config.images.time_of_first_frame + f / config.images.frame_rate; };
+  const auto time_of = [&sequence](int f) { return sequence.times[static_cast<std::size_t>(f)]; };
   out.Commit();
   if (!context.quiet) {
     std::cout << fmt::format("{} frames, {} points, {:.1f} % valid, mean ZNCC {:.4f}\n", r.frames,

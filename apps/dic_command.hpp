@@ -13,6 +13,7 @@
 #include "dic/config.hpp"
 #include "dic/crack.hpp"
 #include "dic/image.hpp"
+#include "dic/sequence.hpp"
 #include "dic/synth_config.hpp"
 #include "dic/tracker.hpp"
 
@@ -29,7 +30,7 @@ struct TrackOutcome {
 
 // Tracks the frames and writes fields.h5, gauges.csv, summary.json and the overlays into `out`
 // (not committed), as `rocklab dic track` does.
-TrackOutcome TrackInto(const dic::DicConfig& config, const std::vector<dic::Image>& frames, const core::OutputFolder& out,
+TrackOutcome TrackInto(const dic::DicConfig& config, const dic::Sequence& sequence, const core::OutputFolder& out,
                        core::Progress& progress);
 
 // Renders `c`'s frames into out/frames/frame_NNNN.png (and, with `truth_fields`, the true

@@ -218,22 +218,23 @@ void RunExperiment(const ConfigArgs& args, const AppContext& context) {
   inputs.insert(inputs.end(), {std::filesystem::path(args.config), config.shpb, config.dic});
   core::CheckOutputApart(args.out, inputs);
   std::vector<std::string> notes;
-  if (dic_config.images.frame_rate > 0 && std::abs(dic_config.images.frame_rate / config.frame_rate - 1) > 1e-9) {
-    notes.push_back(fmt::format("the dic config's frame_rate {:.6g} is replaced by the experiment's {:.6g}", dic_config.images.frame_rate,
+  if (dic_config.images.frame_rate && std::abs(*dic_config.images.frame_rate / config.frame_rate - 1) > 1e-9) {
+    notes.push_back(fmt::format("the dic config's frame_rate {:.6g} is replaced by the experiment's {:.6g}", *dic_config.images.frame_rate,
                                 config.frame_rate));
   }
   dic_config.images.frame_rate = config.frame_rate;
   dic_config.images.time_of_first_frame = config.trigger_offset;
   dic_config.roi.LoadMask();
   const shpb::BarRecord record = shpb::LoadRecord(shpb_config_in);
-  const auto frames = dic::LoadSequence(dic_config.images);
+  const dic::Sequence sequence = dic::LoadSequence(dic_config.images);
+  const std::vector<dic::Image>& frames = sequence.frames;
   try {
     dic_config.CheckFrames(frames.front().width, frames.front().height);
   } catch (const core::InputError& e) {
     throw core::LocatedIn(e, config.dic);
   }
   const int n_frames = static_cast<int>(frames.size());
-  const auto time_of = [&](int k) { return config.trigger_offset + k / config.frame_rate; };
+  const auto time_of = [&](int k) { return sequence.times[static_cast<std::size_t>(k)]; };
 
   // The bars first: their peak tells whether the frames can be on this clock.
   shpb::ShpbConfig shpb_config = shpb_config_in;
@@ -252,7 +253,7 @@ void RunExperiment(const ConfigArgs& args, const AppContext& context) {
   std::optional<TrackOutcome> dic;
   {
     auto sub = core::OutputFolder::Begin(out.File("dic"), false);
-    dic = TrackInto(dic_config, frames, sub, *progress);
+    dic = TrackInto(dic_config, sequence, sub, *progress);
     sub.Commit();
   }
   // The crack opened between the last frame without it and the first with it: its time is taken

@@ -1,6 +1,7 @@
 add_library(rocklab_dic
   bspline.cpp
   cine.cpp
+  tiff.cpp
   config.cpp
   crack.cpp
   icgn.cpp

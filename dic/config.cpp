@@ -15,7 +15,10 @@ void ImagesOptions::Describe(core::Schema<ImagesOptions>& s) {
   s.Field("file", &ImagesOptions::file, "or one file: a multi-page TIFF or a video, relative to the config");
   s.Field("pattern", &ImagesOptions::pattern, "file name pattern (* and ?), natural sort order").NonEmpty();
   s.Field("pixel_size", &ImagesOptions::pixel_size, "object size of a pixel (from a scale or target): fields.h5 gains /u_mm, /v_mm").Unit("m/px").Above(0);
-  s.Field("frame_rate", &ImagesOptions::frame_rate, "camera frame rate").Unit("1/s").Required().Above(0);
+  s.Field("frame_rate", &ImagesOptions::frame_rate,
+          "camera frame rate; a cine, OME-TIFF or ImageJ stack with frame times of its own needs none (a rate given must agree)")
+      .Unit("1/s")
+      .Above(0);
   s.Field("time_of_first_frame", &ImagesOptions::time_of_first_frame, "time of frame 0 on the gauge clock").Unit("s");
 }
 

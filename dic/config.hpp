@@ -21,7 +21,7 @@ struct ImagesOptions {
   std::filesystem::path folder;          // relative to the config
   std::filesystem::path file;            // or: a multi-page TIFF or a video
   std::string pattern = "*.png";         // natural sort order; frame 0 is the reference
-  double frame_rate = 0.0;               // frames per second
+  std::optional<double> frame_rate;      // frames per second; from the file when it has times
   double time_of_first_frame = 0.0;      // s on the gauge clock
   std::optional<double> pixel_size;      // m per px: fields in mm as well
   static void Describe(core::Schema<ImagesOptions>& s);

@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <optional>
 
 #include <fmt/format.h>
 
 #include "core/error.hpp"
 #include "core/machine.hpp"
 #include "dic/cine.hpp"
+#include "dic/tiff.hpp"
 
 namespace rocklab::dic {
 
@@ -102,25 +104,73 @@ std::vector<Image> LoadFrames(const std::vector<std::filesystem::path>& files) {
   return frames;
 }
 
-std::vector<Image> LoadSequence(const ImagesOptions& images) {
-  std::string ext = images.file.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+namespace {
+
+std::string Lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+core::Location RateKey(const ImagesOptions& images) { return core::Location{images.file.string(), 0, 0, "images.frame_rate"}; }
+
+// Seconds from frame 0 for n frames: the file's own times, checked against a given frame rate,
+// or k / rate.
+std::vector<double> FrameOffsets(const ImagesOptions& images, std::vector<double> file_times, std::optional<double> file_rate, std::size_t n) {
+  if (!file_times.empty()) {
+    if (images.frame_rate) {
+      std::vector<double> steps(file_times.size() - 1);
+      for (std::size_t i = 1; i < file_times.size(); ++i) steps[i - 1] = file_times[i] - file_times[i - 1];
+      std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2), steps.end());
+      const double rate = 1.0 / steps[steps.size() / 2];
+      if (std::abs(*images.frame_rate / rate - 1.0) > 1e-3) {
+        throw core::InputError(core::Error{RateKey(images),
+                                           fmt::format("images.frame_rate = {} 1/s, but the file's frame times step at {:.6g} 1/s", *images.frame_rate, rate),
+                                           "no frame_rate (the file's times are used) or the camera's rate"});
+      }
+    }
+    return file_times;
+  }
+  if (file_rate && images.frame_rate && std::abs(*images.frame_rate / *file_rate - 1.0) > 1e-6) {
+    throw core::InputError(core::Error{RateKey(images),
+                                       fmt::format("images.frame_rate = {} 1/s, but the cine's SETUP says {} 1/s", *images.frame_rate, *file_rate),
+                                       "the camera's frame rate (or a cine re-timed on purpose: fix its SETUP)"});
+  }
+  const std::optional<double> rate = images.frame_rate ? images.frame_rate : file_rate;
+  if (!rate) {
+    throw core::InputError(core::Error{RateKey(images), "missing key 'images.frame_rate': these frames carry no times of their own",
+                                       "the camera's frame rate in 1/s"});
+  }
+  std::vector<double> offsets(n);
+  for (std::size_t k = 0; k < n; ++k) offsets[k] = static_cast<double>(k) / *rate;
+  return offsets;
+}
+
+}  // namespace
+
+Sequence LoadSequence(const ImagesOptions& images) {
+  const std::string ext = Lower(images.file.extension().string());
+  Sequence sequence;
+  std::vector<double> file_times;
+  std::optional<double> file_rate;
   if (ext == ".cine") {
     CineMovie movie = ReadCine(images.file);
-    if (movie.frame_rate > 0 && std::abs(images.frame_rate / movie.frame_rate - 1.0) > 1e-6) {
-      throw core::InputError(core::Error{core::Location{images.file.string(), 0, 0, "images.frame_rate"},
-                                         fmt::format("images.frame_rate = {} 1/s, but the cine's SETUP says {} 1/s", images.frame_rate,
-                                                     movie.frame_rate),
-                                         "the camera's frame rate (or a cine re-timed on purpose: fix its SETUP)"});
-    }
     if (movie.frames.size() < 2) {
       throw core::InputError(core::Error{core::Location{images.file.string(), 0, 0, "images.file"},
                                          fmt::format("{} frame(s) in the cine", movie.frames.size()), "a reference frame and at least one more"});
     }
-    return std::move(movie.frames);
+    if (movie.frame_rate > 0) file_rate = movie.frame_rate;
+    if (movie.times.size() == movie.frames.size()) file_times = std::move(movie.times);
+    sequence.frames = std::move(movie.frames);
+  } else if (!images.file.empty()) {
+    sequence.frames = LoadSequenceFile(images.file);
+    if (ext == ".tif" || ext == ".tiff") file_times = ReadTiffFrameTimes(images.file, sequence.frames.size());
+  } else {
+    sequence.frames = LoadFrames(ListFrames(images.folder, images.pattern));
   }
-  if (!images.file.empty()) return LoadSequenceFile(images.file);
-  return LoadFrames(ListFrames(images.folder, images.pattern));
+  sequence.times_from_file = !file_times.empty();
+  sequence.times = FrameOffsets(images, std::move(file_times), file_rate, sequence.frames.size());
+  for (double& t : sequence.times) t += images.time_of_first_frame;
+  return sequence;
 }
 
 }  // namespace rocklab::dic

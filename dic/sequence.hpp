@@ -24,7 +24,17 @@ std::vector<std::filesystem::path> ListFrames(const std::filesystem::path& folde
 // naming it.
 std::vector<Image> LoadFrames(const std::vector<std::filesystem::path>& files);
 
-// The frames the [images] table names: a folder and pattern, or one file.
-std::vector<Image> LoadSequence(const ImagesOptions& images);
+// Frames and when each was taken.
+struct Sequence {
+  std::vector<Image> frames;
+  std::vector<double> times;  // s on the gauge clock: time_of_first_frame + each frame's own time
+  bool times_from_file = false;  // the file's own times (cine TimeOnly, OME-XML, ImageJ), not 1 / frame_rate
+};
+
+// The frames the [images] table names (a folder and pattern, or one file) with their times:
+// the file's own when it has them (a frame_rate given too must agree with their median
+// interval within 0.1 %), else frame k at k / frame_rate (from the config or a cine's SETUP).
+// InputError when neither gives times.
+Sequence LoadSequence(const ImagesOptions& images);
 
 }  // namespace rocklab::dic

@@ -14,6 +14,7 @@
 #include "dic/config.hpp"
 #include "dic/sequence.hpp"
 #include "dic/speckle.hpp"
+#include "dic/tiff.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace rocklab::dic {
@@ -44,7 +45,8 @@ TEST(SequenceFile, MultiPageTiffAtFullDepth) {
   ASSERT_TRUE(cv::imwritemulti((dir / "seq.tif").string(), pages));
   ImagesOptions images;
   images.file = dir / "seq.tif";
-  const std::vector<Image> frames = LoadSequence(images);
+  images.frame_rate = 1e5;
+  const std::vector<Image> frames = LoadSequence(images).frames;
   ASSERT_EQ(frames.size(), 3u);
   for (std::size_t f = 0; f < 3; ++f) {
     EXPECT_EQ(frames[f].bit_depth, 16);
@@ -87,7 +89,8 @@ TEST(SequenceFile, VideoFrames) {
   writer.release();
   ImagesOptions images;
   images.file = dir / "seq.avi";
-  const std::vector<Image> frames = LoadSequence(images);
+  images.frame_rate = 1e5;
+  const std::vector<Image> frames = LoadSequence(images).frames;
   ASSERT_EQ(frames.size(), 4u);
   EXPECT_EQ(frames[0].width, 64);
   EXPECT_EQ(frames[0].height, 48);
@@ -163,7 +166,11 @@ TEST(Cine, ReadsTheCamerasLayout) {
   ImagesOptions images;
   images.file = dir / "shot.cine";
   images.frame_rate = 250000.0;
-  EXPECT_EQ(LoadSequence(images).size(), 3u);
+  EXPECT_EQ(LoadSequence(images).frames.size(), 3u);
+  images.frame_rate.reset();  // the cine's own times
+  const Sequence own = LoadSequence(images);
+  EXPECT_TRUE(own.times_from_file);
+  EXPECT_NEAR(own.times[2], 2 / 250000.0, 1e-9);
   images.frame_rate = 100000.0;
   const auto message = [](const std::function<void()>& f) {
     try {
@@ -173,11 +180,94 @@ TEST(Cine, ReadsTheCamerasLayout) {
     }
     return std::string("(no error)");
   };
-  EXPECT_NE(message([&] { LoadSequence(images); }).find("the cine's SETUP says 250000"), std::string::npos);
+  EXPECT_NE(message([&] { LoadSequence(images); }).find("100000 1/s, but the file's frame times step at 2499"), std::string::npos) << message([&] { LoadSequence(images); });
   std::filesystem::resize_file(dir / "shot.cine", std::filesystem::file_size(dir / "shot.cine") - 100);
   EXPECT_NE(message([&] { ReadCine(dir / "shot.cine"); }).find("cut short"), std::string::npos) << message([&] { ReadCine(dir / "shot.cine"); });
   std::ofstream(dir / "no.cine") << "not a cine file at all, but long enough to hold a header of 44 bytes";
   EXPECT_NE(message([&] { ReadCine(dir / "no.cine"); }).find("no \"CI\""), std::string::npos);
+}
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const core::InputError& e) {
+    return std::string(e.what());
+  }
+  return "(no error)";
+}
+
+std::vector<Image> Ramps(int count, int depth) {
+  std::vector<Image> frames(static_cast<std::size_t>(count));
+  for (int f = 0; f < count; ++f) {
+    Image& m = frames[static_cast<std::size_t>(f)];
+    m.width = 20;
+    m.height = 12;
+    m.bit_depth = depth;
+    m.pixels.resize(20 * 12);
+    for (int y = 0; y < 12; ++y) {
+      for (int x = 0; x < 20; ++x) m.at(x, y) = static_cast<float>((depth == 16 ? 300 : 3) * f + 7 * y + x);
+    }
+  }
+  return frames;
+}
+
+// An OME-TIFF's Plane DeltaT are the frames' times, uneven as a camera's trigger log: OpenCV
+// (libtiff, an independent reader) decodes our pages bit for bit, the times come back to the
+// last digit, shifted by time_of_first_frame; a frame_rate that disagrees with them is refused.
+TEST(TiffTimes, OmeTiffPlanesGiveEachFramesTime) {
+  testing::TempDir dir;
+  for (const int depth : {8, 16}) {
+    const std::vector<Image> frames = Ramps(4, depth);
+    const std::vector<double> times = {1e-3, 1e-3 + 10.0e-6, 1e-3 + 20.5e-6, 1e-3 + 30.0e-6};
+    WriteOmeTiff(dir / "shot.ome.tif", frames, times);
+    ImagesOptions images;
+    images.file = dir / "shot.ome.tif";
+    images.time_of_first_frame = -5e-6;
+    const Sequence s = LoadSequence(images);
+    ASSERT_EQ(s.frames.size(), 4u);
+    EXPECT_TRUE(s.times_from_file);
+    for (std::size_t f = 0; f < 4; ++f) {
+      EXPECT_EQ(s.frames[f].pixels, frames[f].pixels) << "page " << f;
+      EXPECT_EQ(s.frames[f].bit_depth, depth);
+      EXPECT_NEAR(s.times[f], -5e-6 + times[f] - times[0], 1e-15) << "frame " << f;
+    }
+    images.frame_rate = 1e5;  // the median step is 10 us
+    EXPECT_NO_THROW(LoadSequence(images));
+    images.frame_rate = 2e5;
+    EXPECT_NE(ErrorOf([&] { LoadSequence(images); }).find("step at 100000 1/s"), std::string::npos) << ErrorOf([&] { LoadSequence(images); });
+  }
+}
+
+// ImageJ stacks space their frames by finterval in tunit; hyperstacks of slices are no time
+// series; times that do not increase, or one too few, are refused naming the frame.
+TEST(TiffTimes, ImageJIntervalsAndBadTimes) {
+  testing::TempDir dir;
+  const std::vector<Image> frames = Ramps(3, 16);
+  WriteTiffPages(dir / "ij.tif", frames, "ImageJ=1.54f\nimages=3\nframes=3\nfinterval=2\ntunit=ms\nloop=false\n");
+  const std::vector<double> t = ReadTiffFrameTimes(dir / "ij.tif", 3);
+  ASSERT_EQ(t.size(), 3u);
+  EXPECT_DOUBLE_EQ(t[2], 4e-3);
+  WriteTiffPages(dir / "stack.tif", frames, "ImageJ=1.54f\nimages=3\nslices=3\nfinterval=2\n");
+  EXPECT_NE(ErrorOf([&] { ReadTiffFrameTimes(dir / "stack.tif", 3); }).find("hyperstack of 3 slices"), std::string::npos);
+  WriteOmeTiff(dir / "back.tif", frames, {0.0, 2e-5, 1e-5});
+  EXPECT_NE(ErrorOf([&] { ReadTiffFrameTimes(dir / "back.tif", 3); }).find("frame 2 at 1e-05 s, not after frame 1"), std::string::npos)
+      << ErrorOf([&] { ReadTiffFrameTimes(dir / "back.tif", 3); });
+  WriteOmeTiff(dir / "few.tif", frames, {0.0, 1e-5, 2e-5});
+  EXPECT_NE(ErrorOf([&] { ReadTiffFrameTimes(dir / "few.tif", 4); }).find("3 frame times in the description for 4 pages"), std::string::npos);
+  // No description, no times: the frame rate is then needed, and its absence is named.
+  WriteTiffPages(dir / "plain.tif", frames, "");
+  EXPECT_TRUE(ReadTiffFrameTimes(dir / "plain.tif", 3).empty());
+  ImagesOptions images;
+  images.file = dir / "plain.tif";
+  EXPECT_NE(ErrorOf([&] { LoadSequence(images); }).find("images.frame_rate"), std::string::npos);
+  images.frame_rate = 5e4;
+  EXPECT_NEAR(LoadSequence(images).times[2], 4e-5, 1e-18);
+  // A cut file and a file that is no TIFF name the cause.
+  std::filesystem::resize_file(dir / "ij.tif", 20);
+  EXPECT_NE(ErrorOf([&] { ReadTiffFrameTimes(dir / "ij.tif", 3); }).find("the file ends at byte 20"), std::string::npos)
+      << ErrorOf([&] { ReadTiffFrameTimes(dir / "ij.tif", 3); });
+  std::ofstream(dir / "text.tif") << "plain text, not an image";
+  EXPECT_NE(ErrorOf([&] { ReadTiffFrameTimes(dir / "text.tif", 3); }).find("no \"II\" or \"MM\""), std::string::npos);
 }
 
 }  // namespace

@@ -256,7 +256,7 @@ const std::filesystem::path kCamera = kSource / "data_synthetic/experiment/disc/
 void Track(const std::filesystem::path& config) {
   auto c = core::LoadConfig<dic::DicConfig>(config);
   c.roi.LoadMask();
-  const auto frames = dic::LoadSequence(c.images);
+  const auto frames = dic::LoadSequence(c.images).frames;
   c.CheckFrames(frames.front().width, frames.front().height);
   core::NullProgress progress;
   dic::Track(c, frames, progress);
