@@ -5,10 +5,16 @@
 // resolution is the period at which 90 % of A survives (linear between the two periods around
 // it). The noise floor is the standard deviation of u over a 0.3 px translation with the same
 // noise. Frames: 384 px, 12-bit (noise 2 grey levels), step 4 px, the tracker's defaults else.
-// A good default sits on the front: no other setting both resolves finer and is quieter.
+// A good default sits on the front: no other setting both resolves finer and is quieter. The
+// cost is the third axis: CPU time per point on one thread (median of three translation runs),
+// and the table marks each setting's place on the two fronts, (P90, noise) and (P90, noise,
+// time): a setting is on a front when no other is at least as good on each axis and better on one.
 // Usage: dic_resolution (a table on stdout; scripts/bench.sh writes docs/bench/dic_resolution.txt).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
+#include <string>
 #include <numbers>
 #include <vector>
 
@@ -34,6 +40,7 @@ DicConfig Config(int radius, int order) {
   c.correlation.shape_function = order;
   c.correlation.step = 4;
   c.crack.enabled = false;
+  c.correlation.threads = 1;
   return c;
 }
 
@@ -77,6 +84,39 @@ double NoiseFloor(const DicConfig& c, const rocklab::dic::SpecklePattern& p) {
   return std::sqrt(std::max(0.0, sum2 / count - mean * mean));
 }
 
+// CPU microseconds a point of the translation run, median of three.
+double MicrosecondsPerPoint(const DicConfig& c, const rocklab::dic::SpecklePattern& p) {
+  const std::vector<Image> frames = {p.Render(rocklab::dic::Translation(0, 0)), p.Render(rocklab::dic::Translation(0.3, 0.0), 1)};
+  std::vector<double> t;
+  std::size_t points = 0;
+  for (int rep = 0; rep < 3; ++rep) {
+    rocklab::core::NullProgress progress;
+    const std::clock_t start = std::clock();
+    const rocklab::dic::TrackResult r = rocklab::dic::Track(c, frames, progress);
+    t.push_back(static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC);
+    points = static_cast<std::size_t>(std::count(r.in_roi.begin(), r.in_roi.end(), 1));
+  }
+  std::sort(t.begin(), t.end());
+  return 1e6 * t[1] / static_cast<double>(points);
+}
+
+struct Row {
+  int radius, order;
+  double p90, floor, us;
+  std::vector<double> at;
+};
+
+// Whether no other row is at least as good on every axis (P90, noise, and time when `timed`)
+// and better on one.
+bool OnFront(const std::vector<Row>& rows, const Row& r, bool timed) {
+  for (const Row& o : rows) {
+    const bool no_worse = o.p90 <= r.p90 && o.floor <= r.floor && (!timed || o.us <= r.us);
+    const bool better = o.p90 < r.p90 || o.floor < r.floor || (timed && o.us < r.us);
+    if (&o != &r && no_worse && better) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 int main() {
@@ -88,8 +128,8 @@ int main() {
   o.supersample = 3;
   const rocklab::dic::SpecklePattern pattern(o);
   const std::vector<double> periods = {12, 16, 20, 25, 30, 40, 50, 65, 80, 100, 130, 160, 200, 250, 300};
-  std::printf("DIC spatial resolution against noise floor (12-bit, noise 2, A = 0.5 px, step 4)\n");
-  std::printf("| subset radius | shape | P90 (px) | noise floor (px) | survival at 30 / 60 / 120 px |\n|---|---|---|---|---|\n");
+  std::printf("DIC spatial resolution against noise floor (12-bit, noise 2, A = 0.5 px, step 4; CPU time on one thread)\n");
+  std::vector<Row> rows;
   for (int order : {1, 2}) {
     for (int radius : {5, 7, 10, 15, 20}) {
       const DicConfig c = Config(radius, order);
@@ -104,13 +144,18 @@ int main() {
         break;
       }
       if (p90 < 0 && s.back() >= 0.9) p90 = periods.front();
-      std::vector<double> at;
-      for (double p : {30.0, 60.0, 120.0}) at.push_back(Survival(c, pattern, p));
-      const double floor = NoiseFloor(c, pattern);
-      std::printf("| %d | %s | %s | %.4f | %.2f / %.2f / %.2f |\n", radius, order == 1 ? "affine" : "quadratic",
-                  p90 < 0 ? "> 300" : p90 <= periods.front() ? "<= 12" : std::to_string(static_cast<int>(std::lround(p90))).c_str(), floor, at[0], at[1], at[2]);
-      std::fflush(stdout);
+      if (p90 < 0) p90 = 1e9;  // beyond the longest period
+      Row row{radius, order, p90, NoiseFloor(c, pattern), MicrosecondsPerPoint(c, pattern), {}};
+      for (double p : {30.0, 60.0, 120.0}) row.at.push_back(Survival(c, pattern, p));
+      rows.push_back(row);
     }
+  }
+  std::printf("| subset radius | shape | P90 (px) | noise floor (px) | survival at 30 / 60 / 120 px | CPU us/point | on the front: P90-noise / with time |\n");
+  std::printf("|---|---|---|---|---|---|---|\n");
+  for (const Row& r : rows) {
+    const std::string p90 = r.p90 > 1e8 ? "> 300" : r.p90 <= periods.front() ? "<= 12" : std::to_string(static_cast<int>(std::lround(r.p90)));
+    std::printf("| %d | %s | %s | %.4f | %.2f / %.2f / %.2f | %.1f | %s / %s |\n", r.radius, r.order == 1 ? "affine" : "quadratic", p90.c_str(),
+                r.floor, r.at[0], r.at[1], r.at[2], r.us, OnFront(rows, r, false) ? "yes" : "no", OnFront(rows, r, true) ? "yes" : "no");
   }
   return 0;
 }

@@ -4,6 +4,7 @@ add_library(rocklab_dic
   tiff.cpp
   config.cpp
   crack.cpp
+  median_test.cpp
   icgn.cpp
   image.cpp
   sequence.cpp

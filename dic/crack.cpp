@@ -4,6 +4,8 @@
 #include <cmath>
 #include <optional>
 
+#include "dic/median_test.hpp"
+
 namespace rocklab::dic {
 
 namespace {
@@ -11,12 +13,6 @@ namespace {
 bool LostCorrelation(PointStatus s) {
   return s == PointStatus::kLowCorrelation || s == PointStatus::kNotConverged || s == PointStatus::kLost ||
          s == PointStatus::kInconsistent;
-}
-
-double Median(std::vector<double>& v) {
-  auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
 }
 
 // The jump across the pair of grid points (i, j) and (i + di, j + dj): u and v extrapolated to
@@ -68,9 +64,9 @@ void FlagJumps(const TrackResult& t, const CrackDetectOptions& o, std::size_t ba
           }
         }
         if (window.size() < 9) continue;
-        const double median = Median(window);
+        const double median = MedianInPlace(window);
         for (double& v : window) v = std::abs(v - median);
-        const double sigma = 1.4826 * Median(window);
+        const double sigma = 1.4826 * MedianInPlace(window);
         raw[index(i, j)] = here - median > o.jump_sigmas * sigma;
       }
     }
@@ -100,35 +96,21 @@ void FlagJumps(const TrackResult& t, const CrackDetectOptions& o, std::size_t ba
 // their own departures plus 0.1 px; above 2 the point is no neighbour of its neighbours' field
 // (a wrong match that converged). 1: matched and consistent.
 std::vector<std::uint8_t> Consistent(const TrackResult& t, std::size_t base) {
-  const int cols = t.cols, rows = t.rows;
   std::vector<std::uint8_t> out(t.points(), 0);
   std::vector<double> nu, nv;
-  for (int j = 0; j < rows; ++j) {
-    for (int i = 0; i < cols; ++i) {
-      const std::size_t k = static_cast<std::size_t>(j) * static_cast<std::size_t>(cols) + static_cast<std::size_t>(i);
+  for (int j = 0; j < t.rows; ++j) {
+    for (int i = 0; i < t.cols; ++i) {
+      const std::size_t k = static_cast<std::size_t>(j) * static_cast<std::size_t>(t.cols) + static_cast<std::size_t>(i);
       if (t.status[base + k] != PointStatus::kOk) continue;
       nu.clear();
       nv.clear();
-      for (int b = -1; b <= 1; ++b) {
-        for (int a = -1; a <= 1; ++a) {
-          const int ii = i + a, jj = j + b;
-          if ((a == 0 && b == 0) || ii < 0 || jj < 0 || ii >= cols || jj >= rows) continue;
-          const std::size_t q = base + static_cast<std::size_t>(jj) * static_cast<std::size_t>(cols) + static_cast<std::size_t>(ii);
-          if (t.status[q] != PointStatus::kOk) continue;
-          nu.push_back(t.u[q]);
-          nv.push_back(t.v[q]);
-        }
-      }
-      if (nu.size() < 3) {
-        out[k] = 1;
-        continue;
-      }
-      const auto normalised = [](std::vector<double>& values, double x) {
-        const double m = Median(values);
-        for (double& v : values) v = std::abs(v - m);
-        return std::abs(x - m) / (Median(values) + 0.1);
-      };
-      out[k] = normalised(nu, t.u[base + k]) <= 2.0 && normalised(nv, t.v[base + k]) <= 2.0;
+      ForEachNeighbour(t.cols, t.rows, i, j, [&](std::size_t q, int, int) {
+        if (t.status[base + q] != PointStatus::kOk) return;
+        nu.push_back(t.u[base + q]);
+        nv.push_back(t.v[base + q]);
+      });
+      out[k] = nu.size() < 3 ||
+               (NormalisedMedianResidual(nu, t.u[base + k]) <= 2.0 && NormalisedMedianResidual(nv, t.v[base + k]) <= 2.0);
     }
   }
   return out;
@@ -202,7 +184,7 @@ CrackResult DetectCrack(const TrackResult& t, const CrackDetectOptions& o) {
     for (std::size_t k = 0; k < n; ++k) {
       if (t.in_roi[k] && ok(k)) residual.push_back(1.0 - t.zncc[base + k]);
     }
-    const double typical = residual.empty() ? 0.0 : Median(residual);
+    const double typical = residual.empty() ? 0.0 : MedianInPlace(residual);
     const double torn_level = std::max(o.decorrelation * typical, o.min_decorrelation);
     const std::vector<std::uint8_t> consistent = Consistent(t, base);
     std::fill(jumped.begin(), jumped.end(), 0);

@@ -14,6 +14,7 @@
 
 #include "core/error.hpp"
 #include "dic/bspline.hpp"
+#include "dic/median_test.hpp"
 
 namespace rocklab::dic {
 
@@ -21,12 +22,6 @@ namespace {
 
 // Matched points whose neighbours are propagated to together (in parallel).
 constexpr int kBatch = 128;
-
-double MedianOf(std::vector<double>& v) {
-  auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
 
 // The matches of one frame that cannot be trusted: 1 - ZNCC above 10 x the frame's median and
 // above 0.01 (a right match scores what the frame's noise and texture allow; a wrong local
@@ -43,13 +38,8 @@ std::vector<std::uint8_t> Suspicious(int cols, int rows, const std::vector<std::
   }
   std::vector<std::uint8_t> out(n, 0);
   if (miss.empty()) return out;
-  const double limit = std::max(0.01, 10.0 * MedianOf(miss));
+  const double limit = std::max(0.01, 10.0 * MedianInPlace(miss));
   std::vector<double> pu, pv;
-  const auto normalised = [](std::vector<double>& values, double x) {
-    const double m = MedianOf(values);
-    for (double& e : values) e = std::abs(e - m);
-    return std::abs(x - m) / (MedianOf(values) + 0.1);
-  };
   for (int j = 0; j < rows; ++j) {
     for (int i = 0; i < cols; ++i) {
       const std::size_t k = static_cast<std::size_t>(j) * static_cast<std::size_t>(cols) + static_cast<std::size_t>(i);
@@ -60,19 +50,14 @@ std::vector<std::uint8_t> Suspicious(int cols, int rows, const std::vector<std::
       }
       pu.clear();
       pv.clear();
-      for (int b = -1; b <= 1; ++b) {
-        for (int a = -1; a <= 1; ++a) {
-          const int ii = i + a, jj = j + b;
-          if ((a == 0 && b == 0) || ii < 0 || jj < 0 || ii >= cols || jj >= rows) continue;
-          const std::size_t q = static_cast<std::size_t>(jj) * static_cast<std::size_t>(cols) + static_cast<std::size_t>(ii);
-          if (!done[q]) continue;
-          const Warp w = Recentred(results[q].warp, cx[k] - cx[q], cy[k] - cy[q]);
-          pu.push_back(w.u);
-          pv.push_back(w.v);
-        }
-      }
+      ForEachNeighbour(cols, rows, i, j, [&](std::size_t q, int, int) {
+        if (!done[q]) return;
+        const Warp w = Recentred(results[q].warp, cx[k] - cx[q], cy[k] - cy[q]);
+        pu.push_back(w.u);
+        pv.push_back(w.v);
+      });
       if (pu.size() < 3) continue;
-      out[k] = normalised(pu, results[k].warp.u) > 2.0 || normalised(pv, results[k].warp.v) > 2.0;
+      out[k] = NormalisedMedianResidual(pu, results[k].warp.u) > 2.0 || NormalisedMedianResidual(pv, results[k].warp.v) > 2.0;
     }
   }
   return out;
@@ -506,7 +491,7 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
     for (std::size_t k = 0; k < n; ++k) {
       if (done[k]) residuals.push_back(results[k].residual_variance);
     }
-    const double sigma = residuals.empty() ? 0.0 : std::sqrt(0.5 * MedianOf(residuals)) / noise_gain;
+    const double sigma = residuals.empty() ? 0.0 : std::sqrt(0.5 * MedianInPlace(residuals)) / noise_gain;
     r.noise[static_cast<std::size_t>(f)] = sigma;
     for (std::size_t k = 0; k < n; ++k) {
       if (!done[k]) continue;
