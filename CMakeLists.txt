@@ -26,6 +26,7 @@ add_subdirectory(shpb)
 add_subdirectory(dic)
 add_subdirectory(dem)
 add_subdirectory(calibrate)
+add_subdirectory(experiment)
 add_subdirectory(apps)
 
 if(ROCKLAB_BUILD_TESTS)

@@ -7,5 +7,5 @@ add_executable(rocklab
   experiment_command.cpp
   shpb_command.cpp
 )
-target_link_libraries(rocklab PRIVATE rocklab_core rocklab_shpb rocklab_dic rocklab_dem rocklab_calibrate_dem CLI11::CLI11 fmt::fmt)
+target_link_libraries(rocklab PRIVATE rocklab_core rocklab_shpb rocklab_dic rocklab_dem rocklab_calibrate_dem rocklab_experiment CLI11::CLI11 fmt::fmt)
 rocklab_warnings(rocklab)

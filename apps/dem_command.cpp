@@ -18,6 +18,7 @@
 #include "dem/config.hpp"
 #include "dem/plan.hpp"
 #include "dem/scene.hpp"
+#include "dem/shpb_reduction.hpp"
 #include "dem/study.hpp"
 #include "dem/vtk.hpp"
 
@@ -81,7 +82,7 @@ void WriteCracks(const core::OutputFolder& out, const dem::SceneResult& r) {
 void WriteBarRecord(const core::OutputFolder& out, const dem::SceneConfig& c, const dem::BarSignals& s) {
   const std::vector<core::CsvOutColumn> columns = {{"time_s", s.time}, {"incident", s.incident}, {"transmitted", s.transmitted}};
   core::WriteCsv(out.File("signals.csv"), columns);
-  core::WriteFileAtomic(out.File("shpb.toml"), dem::ShpbReduceConfig(c, "signals.csv"));
+  core::WriteFileAtomic(out.File("shpb.toml"), core::ConfigToToml(dem::ShpbReduction(c, "signals.csv"), dem::kShpbReductionHeader));
 }
 
 // The run's cost before anything is built: refused past the machine or the limits, else told.

@@ -12,6 +12,7 @@
 #include "apps/dem_command.hpp"
 #include "apps/dic_command.hpp"
 #include "apps/experiment_command.hpp"
+#include "experiment/config.hpp"
 #include "apps/shpb_command.hpp"
 #include "core/error.hpp"
 #include "core/version.hpp"
@@ -77,8 +78,8 @@ int main(int argc, char** argv) {
                   : keys_of == "synth-speckle" ? SchemaOf<dic::SpeckleSynthConfig>().Markdown()
                   : keys_of == "dem"         ? SchemaOf<rocklab::dem::SceneConfig>().Markdown()
                   : keys_of == "calibrate"   ? SchemaOf<rocklab::calibrate::CalibrationConfig>().Markdown()
-                  : keys_of == "experiment"  ? SchemaOf<rocklab::apps::ExperimentConfig>().Markdown()
-                  : keys_of == "synth-experiment" ? SchemaOf<rocklab::apps::ExperimentSynthConfig>().Markdown()
+                  : keys_of == "experiment"  ? SchemaOf<rocklab::experiment::ExperimentConfig>().Markdown()
+                  : keys_of == "synth-experiment" ? SchemaOf<rocklab::experiment::ExperimentSynthConfig>().Markdown()
                                              : SchemaOf<shpb::SynthConfig>().Markdown());
   });
   app.footer("Exit codes: 0 ok, 2 bad input, 1 failure while running.");

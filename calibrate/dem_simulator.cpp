@@ -32,6 +32,7 @@
 #include "dem/config.hpp"
 #include "dem/plan.hpp"
 #include "dem/scene.hpp"
+#include "dem/shpb_reduction.hpp"
 #include "shpb/config.hpp"
 #include "shpb/record.hpp"
 #include "shpb/reduce.hpp"
@@ -153,7 +154,7 @@ Reading ReduceBars(const dem::SceneConfig& c, const dem::SceneResult& r) {
                                                     s.incident, s.transmitted);
   Reading reading = ReadingOf(r);
   try {
-    auto config = core::ParseConfig<shpb::ShpbConfig>(core::ConfigDocument::Parse(dem::ShpbReduceConfig(c, "signals.csv"), "virtual bar"));
+    shpb::ShpbConfig config = dem::ShpbReduction(c, "signals.csv");
     shpb::ReduceResult first = shpb::Reduce(config, record);
     reading.peak = first.peak_stress;
     reading.crack_damage = Nan();

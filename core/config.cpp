@@ -1,5 +1,7 @@
 #include "core/config.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -177,6 +179,84 @@ InputError LocatedIn(const InputError& e, const std::filesystem::path& config) {
     if (doc && error.where.line == 0 && !error.where.key.empty()) error.where.line = LineOf(doc->root(), error.where.key);
   }
   return InputError(std::move(errors));
+}
+
+}  // namespace rocklab::core
+
+namespace rocklab::core {
+
+namespace {
+
+std::string TomlKey(const std::string& key) {
+  const bool bare = !key.empty() && std::all_of(key.begin(), key.end(), [](unsigned char c) { return std::isalnum(c) || c == '_' || c == '-'; });
+  return bare ? key : nlohmann::ordered_json(key).dump();  // a JSON string is a TOML basic string
+}
+
+// A scalar or inline array: numbers in their shortest exact form, floats always with a point or
+// an exponent, strings with JSON's escapes (which TOML's basic strings share).
+std::string TomlValue(const nlohmann::ordered_json& v) {
+  if (v.is_number_float()) {
+    const double x = v.get<double>();
+    if (std::isnan(x)) return "nan";
+    if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+    std::string text = fmt::format("{}", x);
+    if (text.find_first_of(".e") == std::string::npos) text += ".0";
+    return text;
+  }
+  if (v.is_array()) {
+    std::string out = "[";
+    for (const auto& e : v) out += (out.size() > 1 ? ", " : "") + TomlValue(e);
+    return out + "]";
+  }
+  return v.dump();  // booleans, integers, strings
+}
+
+bool IsTableArray(const nlohmann::ordered_json& v) {
+  return v.is_array() && !v.empty() && std::all_of(v.begin(), v.end(), [](const nlohmann::ordered_json& e) { return e.is_object(); });
+}
+
+// The keys of `table` under `path`: its values first, then its tables and arrays of tables.
+void WriteTable(const nlohmann::ordered_json& table, const std::string& path, std::string& out) {
+  for (const auto& [key, v] : table.items()) {
+    if (!v.is_null() && !v.is_object() && !IsTableArray(v)) out += TomlKey(key) + " = " + TomlValue(v) + "\n";
+  }
+  for (const auto& [key, v] : table.items()) {
+    const std::string sub = path.empty() ? TomlKey(key) : path + "." + TomlKey(key);
+    if (v.is_object()) {
+      out += "\n[" + sub + "]\n";
+      WriteTable(v, sub, out);
+    } else if (IsTableArray(v)) {
+      for (const auto& e : v) {
+        out += "\n[[" + sub + "]]\n";
+        WriteTable(e, sub, out);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+void ShowKeys(nlohmann::ordered_json& written, const nlohmann::json& all, std::initializer_list<std::string_view> shown) {
+  for (const std::string_view key : shown) {
+    std::string pointer = "/" + std::string(key);
+    std::replace(pointer.begin(), pointer.end(), '.', '/');
+    ROCKLAB_CHECK(all.contains(nlohmann::json::json_pointer(pointer)), "ShowKeys: no key " + std::string(key));
+    written[nlohmann::ordered_json::json_pointer(pointer)] = all[nlohmann::json::json_pointer(pointer)];
+  }
+}
+
+std::string JsonToToml(const nlohmann::ordered_json& object, std::string_view header) {
+  ROCKLAB_CHECK(object.is_object(), "JsonToToml: a JSON object");
+  std::ostringstream out;
+  std::size_t at = 0;
+  while (at < header.size()) {
+    const std::size_t end = std::min(header.find('\n', at), header.size());
+    out << "# " << header.substr(at, end - at) << '\n';
+    at = end + 1;
+  }
+  std::string body;
+  WriteTable(object, "", body);
+  return out.str() + body;
 }
 
 }  // namespace rocklab::core

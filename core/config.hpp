@@ -26,6 +26,7 @@
 #include <array>
 #include <concepts>
 #include <filesystem>
+#include <initializer_list>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -337,6 +338,12 @@ class FieldBase {
   virtual void Parse(const toml::node* node, const toml::table& parent, std::string_view prefix,
                      T& obj, ParseState& state) const = 0;
   virtual nlohmann::json Encode(const T& obj) const = 0;
+  // Adds this key to `out` when a written config needs it: required, or not at its default
+  // (the value in `defaults`). Tables recurse; null (an unset optional) is never written.
+  virtual void Written(const T& obj, const T& defaults, nlohmann::ordered_json& out) const {
+    nlohmann::json v = Encode(obj);
+    if (!v.is_null() && (required_ || v != Encode(defaults))) out[name_] = v;
+  }
   // Rows of the docs key table.
   virtual void Document(std::string_view prefix, std::string& out) const = 0;
 
@@ -507,6 +514,9 @@ class Schema {
   void Parse(const toml::table& table, std::string_view prefix, T& obj, ParseState& state) const;
   // The effective values of `obj` (defaults included) as JSON, for the summary echo.
   nlohmann::json ToJson(const T& obj) const;
+  // The keys a config file of `obj` needs (required ones and those off their defaults), as JSON
+  // in the schema's order.
+  nlohmann::ordered_json WrittenJson(const T& obj, const T& defaults) const;
   // The docs key table: one row per key, nested tables flattened with dotted names.
   std::string Markdown(std::string_view prefix = {}) const;
   void DocumentRows(std::string_view prefix, std::string& out) const;
@@ -570,6 +580,13 @@ template <class T>
 nlohmann::json Schema<T>::ToJson(const T& obj) const {
   nlohmann::json out = nlohmann::json::object();
   for (const auto& field : fields_) out[field->name()] = field->Encode(obj);
+  return out;
+}
+
+template <class T>
+nlohmann::ordered_json Schema<T>::WrittenJson(const T& obj, const T& defaults) const {
+  nlohmann::ordered_json out = nlohmann::ordered_json::object();
+  for (const auto& field : fields_) field->Written(obj, defaults, out);
   return out;
 }
 
@@ -649,6 +666,16 @@ class TableField : public FieldBase<T> {
     }
   }
 
+  // A set optional table is written even when empty (its presence is the choice).
+  void Written(const T& obj, const T& defaults, nlohmann::ordered_json& out) const override {
+    if constexpr (kOptional) {
+      if (obj.*member_) out[this->name_] = SchemaOf<S>().WrittenJson(*(obj.*member_), S{});
+    } else {
+      nlohmann::ordered_json sub = SchemaOf<S>().WrittenJson(obj.*member_, defaults.*member_);
+      if (!sub.empty() || this->required_) out[this->name_] = std::move(sub);
+    }
+  }
+
   void Document(std::string_view prefix, std::string& out) const override {
     const std::string key = DottedKey(prefix, this->name_);
     out += "| `[" + key + "]` | table | " +
@@ -691,6 +718,13 @@ class TableArrayField : public FieldBase<T> {
     nlohmann::json out = nlohmann::json::array();
     for (const auto& v : obj.*member_) out.push_back(SchemaOf<S>().ToJson(v));
     return out;
+  }
+
+  void Written(const T& obj, const T&, nlohmann::ordered_json& out) const override {
+    if ((obj.*member_).empty()) return;
+    nlohmann::ordered_json array = nlohmann::ordered_json::array();
+    for (const auto& v : obj.*member_) array.push_back(SchemaOf<S>().WrittenJson(v, S{}));
+    out[this->name_] = std::move(array);
   }
 
   void Document(std::string_view prefix, std::string& out) const override {
@@ -748,6 +782,26 @@ T ParseConfig(const ConfigDocument& doc) {
 template <Described T>
 T LoadConfig(const std::filesystem::path& path) {
   return ParseConfig<T>(ConfigDocument::Load(path));
+}
+
+// TOML text of a JSON object: objects become tables, arrays of objects arrays of tables, nulls
+// are left out.
+std::string JsonToToml(const nlohmann::ordered_json& object, std::string_view header = {});
+
+// Copies each dotted key of `shown` ("roi.shape") from `all` into `written` (a table's new key
+// goes last).
+void ShowKeys(nlohmann::ordered_json& written, const nlohmann::json& all, std::initializer_list<std::string_view> shown);
+
+// The config file of `obj` as the schema that reads it defines it: the required keys and those
+// off their defaults, so that a module hands another a typed config, and a generator writes the
+// file a user would, with no key spelled twice. Paths are written as held (relative ones stay
+// relative to the file's folder). `header` is a leading comment; the dotted keys of `shown` are
+// written even at their defaults, so that the file shows the choice a reader may change.
+template <Described T>
+std::string ConfigToToml(const T& obj, std::string_view header = {}, std::initializer_list<std::string_view> shown = {}) {
+  nlohmann::ordered_json written = SchemaOf<T>().WrittenJson(obj, T{});
+  ShowKeys(written, SchemaOf<T>().ToJson(obj), shown);
+  return JsonToToml(written, header);
 }
 
 // The line of `key` (dotted: "contact.stiffness_ratio") in `table`; 0 when it is not there.

@@ -438,17 +438,4 @@ SceneResult RunScene(const SceneConfig& c, core::Progress& progress, const Scene
   return r;
 }
 
-std::string ShpbReduceConfig(const SceneConfig& c, const std::string& signals_file) {
-  const bool disc = c.Disc();
-  return fmt::format(
-      "# Reduce the virtual Split-Hopkinson test written by `rocklab dem run` (1D bars: no dispersion).\n"
-      "[bars]\nyoungs_modulus = {}\ndensity = {}\ndiameter = {}\n\n[gauges]\nincident_distance = {}\n"
-      "transmitted_distance = {}\n\n[specimen]\nkind = \"{}\"\ndiameter = {}\n{} = {}\n\n[signals]\nfile = \"{}\"\n"
-      "time_column = \"time_s\"\nincident_column = \"incident\"\ntransmitted_column = \"transmitted\"\nunits = \"strain\"\n"
-      "compression_positive = true\n# a noise-free record: its flat tops are the striker's, not a recorder's range\nclip_level = 1.0\n\n"
-      "[analysis]\ndispersion_correction = false\n",
-      c.bars.youngs_modulus, c.bars.density, c.bars.diameter, c.bars.incident_gauge, c.bars.transmitted_gauge, disc ? "disc" : "cylinder",
-      c.specimen.diameter, disc ? "thickness" : "length", disc ? c.specimen.thickness : c.specimen.length, signals_file);
-}
-
 }  // namespace rocklab::dem

@@ -108,10 +108,6 @@ using SceneObserver = std::function<void(const Engine&)>;
 
 SceneResult RunScene(const SceneConfig& config, core::Progress& progress, const SceneObserver& observe = {});
 
-// shpb: the `rocklab shpb reduce` config that reads the gauges' record written as CSV (columns
-// time_s, incident, transmitted; strains, compression positive) to `signals_file`.
-std::string ShpbReduceConfig(const SceneConfig& config, const std::string& signals_file);
-
 // Each particle's fraction of its bonds that broke (0 for a particle that had none).
 std::vector<double> BondDamage(const Engine& engine);
 

@@ -5,11 +5,13 @@ add_library(rocklab_dic
   config.cpp
   crack.cpp
   median_test.cpp
+  output.cpp
   icgn.cpp
   image.cpp
   sequence.cpp
   speckle.cpp
   strain.cpp
+  synth.cpp
   synth_config.cpp
   tracker.cpp
 )

@@ -164,7 +164,7 @@ void GaugeOptions::Validate(core::TableChecker& check) const {
   if (points.size() != 2) check.Fail("points", fmt::format("{} has {} points", check.Dotted("points"), points.size()), "2 points");
 }
 
-void DicConfig::CheckFrames(int width, int height) const {
+void DicConfig::CheckFrames(int width, int height, std::size_t count) const {
   core::ErrorList errors;
   const auto fail = [&errors](std::string key, std::string what, std::string expected) {
     errors.Add(core::Location{{}, 0, 0, std::move(key)}, std::move(what), std::move(expected));
@@ -185,6 +185,11 @@ void DicConfig::CheckFrames(int width, int height) const {
       fail(fmt::format("gauge[{}].points", g),
            fmt::format("gauge '{}' has the point [{:.1f}, {:.1f}] px outside the {} x {} px frames", gauge[g].name, x, y, width, height),
            fmt::format("points within [0, {}] x [0, {}] px", width - 1, height - 1));
+    }
+  }
+  for (const int f : output.frames) {
+    if (count > 0 && (f < 0 || static_cast<std::size_t>(f) >= count)) {
+      fail("output.frames", fmt::format("frame {} is not in the {}-frame sequence", f, count), fmt::format("frames from 0 to {}", count - 1));
     }
   }
   errors.ThrowIfAny();

@@ -107,8 +107,9 @@ struct DicConfig {
   std::vector<GaugeOptions> gauge;
   static void Describe(core::Schema<DicConfig>& s);
   // InputError (keys without a file: the caller's config) when the mask is not the frames' size,
-  // the ROI misses the frames, or a gauge point lies outside them.
-  void CheckFrames(int width, int height) const;
+  // the ROI misses the frames, a gauge point lies outside them, or output.frames names a frame
+  // past the `count` of the sequence (0: not checked).
+  void CheckFrames(int width, int height, std::size_t count = 0) const;
   // What a track reads besides its config: the frames' folder or file and the mask.
   std::vector<std::filesystem::path> Inputs() const { return {images.folder, images.file, roi.mask}; }
 };

@@ -178,8 +178,18 @@ target_link_libraries(integration_tests PRIVATE rocklab_dem rocklab_shpb rocklab
 rocklab_warnings(integration_tests)
 gtest_discover_tests(integration_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
+# The experiment pipeline as a library (experiment/).
+add_executable(experiment_tests
+  experiment/experiment_test.cpp
+)
+target_link_libraries(experiment_tests PRIVATE rocklab_experiment rocklab_test_support GTest::gtest_main fmt::fmt)
+target_compile_definitions(experiment_tests PRIVATE ROCKLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+rocklab_warnings(experiment_tests)
+gtest_discover_tests(experiment_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
 # Issue 18: mutated configs and data files through each subcommand's library path.
 add_executable(fuzz_tests
+  fuzz/config_round_trip_test.cpp
   fuzz/inputs_fuzz_test.cpp
 )
 target_link_libraries(fuzz_tests PRIVATE rocklab_calibrate_dem rocklab_dic rocklab_dem rocklab_shpb rocklab_core

@@ -293,6 +293,29 @@ TEST(Config, EchoIncludesDefaultsAndRoundTripsThroughToml) {
   EXPECT_EQ(j["crack"]["time"], 1.5e-4);
 }
 
+// ConfigToToml writes what a person would: keys off their defaults and required ones (a
+// required Crack.time of 0, its default, is still written), a set optional table even when
+// empty, arrays of tables, escaped strings, nothing of an unset optional; reading it back gives
+// the same effective configuration.
+TEST(Config, WrittenTomlHoldsOnlyWhatDiffersAndReadsBack) {
+  Config c = Parse(kValid);
+  c.crack = Crack{};  // time = 0: required, at its default
+  c.gauge[1].name = "quote \" and \\ back";
+  const std::string text = ConfigToToml(c, "two\nlines");
+  EXPECT_EQ(text.rfind("# two\n# lines\n", 0), 0u) << text;
+  EXPECT_NE(text.find("[crack]\ntime = 0.0\n"), std::string::npos) << text;
+  EXPECT_EQ(text.find("step"), std::string::npos) << text;         // at its default
+  EXPECT_EQ(text.find("wave_speed"), std::string::npos) << text;   // unset
+  EXPECT_EQ(text.find("[window]"), std::string::npos) << text;     // all defaults
+  EXPECT_NE(text.find("youngs_modulus = 190000000000.0"), std::string::npos) << text;
+  EXPECT_NE(text.find("weights = [1.0, 0.5]"), std::string::npos) << text;
+  const Config again = ParseConfig<Config>(ConfigDocument::Parse(text, "written.toml", "/cfg"));
+  EXPECT_EQ(ConfigToJson(again), ConfigToJson(c)) << text;
+  EXPECT_EQ(again.gauge[1].name, "quote \" and \\ back");
+  c.crack.reset();
+  EXPECT_EQ(ConfigToToml(c).find("[crack]"), std::string::npos);
+}
+
 TEST(Config, EnumStringsRoundTrip) {
   for (const auto& [value, name] : EnumNames<Reference>::kValues) {
     EXPECT_EQ(EnumToString(value), name);

@@ -18,6 +18,7 @@
 #include "core/progress.hpp"
 #include "dem/config.hpp"
 #include "dem/scene.hpp"
+#include "dem/shpb_reduction.hpp"
 #include "shpb/config.hpp"
 #include "shpb/record.hpp"
 #include "shpb/reduce.hpp"
@@ -64,7 +65,7 @@ Reduced RunAndReduce(const dem::SceneConfig& c) {
   const dem::BarSignals& s = *out.run.bar_signals;
   const std::vector<core::CsvOutColumn> columns = {{"time_s", s.time}, {"incident", s.incident}, {"transmitted", s.transmitted}};
   core::WriteCsv(dir / "signals.csv", columns);
-  core::WriteFileAtomic(dir / "shpb.toml", dem::ShpbReduceConfig(c, "signals.csv"));
+  core::WriteFileAtomic(dir / "shpb.toml", core::ConfigToToml(dem::ShpbReduction(c, "signals.csv")));
   const auto config = core::LoadConfig<shpb::ShpbConfig>(dir / "shpb.toml");
   out.reduced = shpb::Reduce(config, shpb::LoadRecord(config));
   std::filesystem::remove_all(dir);
