@@ -15,6 +15,7 @@ add_library(rocklab_dem
   scene.cpp
   shpb_reduction.cpp
   study.cpp
+  output.cpp
   vtk.cpp
 )
 # Ceres for the studies' Weibull fit (dem/study.hpp).

@@ -1,0 +1,453 @@
+#include "dem/output.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "core/atomic_file.hpp"
+#include "core/csv.hpp"
+#include "core/error.hpp"
+#include "core/plot.hpp"
+#include "dem/grains.hpp"
+#include "dem/shpb_reduction.hpp"
+#include "dem/vtk.hpp"
+
+namespace rocklab::dem {
+
+namespace {
+
+double MeanOf(const std::vector<double>& v) {
+  double s = 0;
+  for (const double x : v) s += x;
+  return v.empty() ? 0.0 : s / static_cast<double>(v.size());
+}
+
+// The particles of a section through the specimen (the disc's mid-plane, the cylinder's x-y
+// plane through its axis) seen along z, each with `value` and, if given, its mark.
+core::ParticleMap Section(const Particles& p, const std::vector<double>& value, const std::vector<std::uint8_t>& marks = {}) {
+  double rmax = 0;
+  for (const double r : p.radius) rmax = std::max(rmax, r);
+  core::ParticleMap m;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    if (std::abs(p.position[k].z) > rmax) continue;
+    m.x.push_back(p.position[k].x);
+    m.y.push_back(p.position[k].y);
+    m.radius.push_back(p.radius[k]);
+    m.value.push_back(value[k]);
+    if (!marks.empty()) m.marked.push_back(marks[k]);
+  }
+  return m;
+}
+
+// Mean, sample standard deviation, range and count of some values; null for none.
+nlohmann::json Stats(const std::vector<double>& v) {
+  double mean = 0, var = 0, lo = 1e300, hi = -1e300;
+  for (const double x : v) mean += x, lo = std::min(lo, x), hi = std::max(hi, x);
+  if (v.empty()) return nullptr;
+  mean /= static_cast<double>(v.size());
+  for (const double x : v) var += (x - mean) * (x - mean);
+  const double sd = v.size() > 1 ? std::sqrt(var / static_cast<double>(v.size() - 1)) : 0.0;
+  return {{"mean", mean}, {"std", sd}, {"min", lo}, {"max", hi}, {"count", v.size()}};
+}
+
+// The Weibull fit of some strengths, or null with the reason in `notes`.
+nlohmann::json Fit(const std::vector<double>& x, const std::string& what, std::vector<std::string>& notes) {
+  try {
+    const WeibullFit f = FitWeibull(x);
+    const auto finite = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+    return {{"modulus", finite(f.modulus)},
+            {"scale_Pa", f.scale},
+            {"modulus_interval", {finite(f.modulus_low), finite(f.modulus_high)}},
+            {"confidence", f.confidence},
+            {"samples", f.samples}};
+  } catch (const core::InputError& e) {
+    notes.push_back(fmt::format("no Weibull fit of the {}: {}", what, e.what()));
+    return nullptr;
+  }
+}
+
+// The Weibull probability plot of the strengths (ln(-ln(1 - F)) against ln sigma, F by the
+// median rank (i - 0.3) / (n + 0.4)) with the fitted line m (ln sigma - ln eta0).
+void WriteWeibullPlot(std::vector<double> x, const nlohmann::json& fit, const std::filesystem::path& png) {
+  std::sort(x.begin(), x.end());
+  core::PlotSeries points;
+  points.label = "realisations";
+  points.style = core::SeriesStyle::kPoints;
+  const double n = static_cast<double>(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double f = (static_cast<double>(i) + 0.7) / (n + 0.4);
+    points.x.push_back(x[i] * 1e-6);
+    points.y.push_back(std::log(-std::log1p(-f)));
+  }
+  core::LinePlot plot;
+  plot.title = "Weibull plot of the peak strengths";
+  plot.x_label = "peak stress (MPa)";
+  plot.y_label = "ln(-ln(1 - F))";
+  plot.log_x = true;
+  plot.x_range = std::pair{x.front() * 0.95e-6, x.back() * 1.05e-6};
+  plot.series.push_back(points);
+  if (!fit.is_null() && fit["modulus"].is_number()) {
+    const double m = fit["modulus"], eta = fit["scale_Pa"];
+    core::PlotSeries line;
+    line.label = fmt::format("fit: m = {:.3g}, eta0 = {:.4g} MPa", m, eta * 1e-6);
+    for (const double s : {x.front() * 0.95, x.back() * 1.05}) {
+      line.x.push_back(s * 1e-6);
+      line.y.push_back(m * (std::log(s) - std::log(eta)));
+    }
+    plot.series.push_back(line);
+  }
+  core::WriteLinePlot(plot, png);
+}
+
+// summary.json's results of a run.
+nlohmann::json RunResults(const SceneConfig& config, const SceneResult& r, double wall, std::size_t tension, std::size_t shear,
+                          std::size_t cement) {
+  const auto optional = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
+  return {{"peak_stress_Pa", r.peak_stress},
+                            {"strain_at_peak", r.strain_at_peak},
+                            {"crack_damage_stress_Pa", optional(r.crack_damage_stress)},
+                            {"crack_damage_time_s", optional(r.crack_damage_time)},
+                            {"crack_origin_m", r.crack_origin ? nlohmann::json::array({r.crack_origin->x, r.crack_origin->y, r.crack_origin->z})
+                                                              : nlohmann::json(nullptr)},
+                            {"crack_start_y_over_R", optional(r.crack_start)},
+                            {"valid_tensile_test", config.Disc() ? nlohmann::json(r.valid_split) : nlohmann::json(nullptr)},
+                            {"warnings", r.warnings},
+                            {"youngs_modulus_Pa", optional(r.youngs_modulus)},
+                            {"poisson_ratio", optional(r.poisson_ratio)},
+                            {"porosity", r.porosity},
+                            {"contact_number", r.contact_number},
+                            {"floaters_removed", r.floaters_removed},
+                            {"notes", r.notes},
+                            {"broken_bonds_tension", tension},
+                            {"broken_bonds_shear", shear},
+                            {"grains", r.grains},
+                            {"grain_bonds", r.grain_bonds},
+                            {"cement_bonds", r.cement_bonds},
+                            {"broken_cement_bonds", cement},
+                            {"broken_grain_bonds", r.grains > 0 ? tension + shear - cement : 0},
+                            {"particles", r.particles},
+                            {"bonds", r.bonds},
+                            {"slit_joints", r.slit_joints},
+                            {"steps", r.steps},
+                            {"time_step_s", r.time_step},
+                            {"wall_time_s", wall},
+                            {"quasi_static", r.quasi_static},
+                            {"strain_per_wave_crossing", r.strain_per_wave_crossing},
+                            {"stopped_by", r.stop_rule                                       ? "post-peak drop"
+                                           : config.scene.kind == SceneKind::kShpb ? "end of the pulse"
+                                                                                        : "max_strain"}};
+}
+
+}  // namespace
+
+void WriteHistory(const core::OutputFolder& out, const SceneResult& r, bool uct) {
+  const std::size_t n = r.history.size();
+  std::vector<const char*> names = {"time_s", "platen_displacement_m", "force_N", "front_force_N", "back_force_N", "stress_Pa",
+                                    "axial_strain"};
+  if (uct) {
+    names.push_back("lateral_strain");
+    names.push_back("volumetric_strain");
+  }
+  for (const char* e : {"broken_tension", "broken_shear", "kinetic_energy_J", "bond_energy_J", "contact_energy_J",
+                        "friction_work_J", "damping_work_J", "boundary_work_J"}) {
+    names.push_back(e);
+  }
+  std::vector<std::vector<double>> col(names.size(), std::vector<double>(n));
+  for (std::size_t i = 0; i < n; ++i) {
+    const HistoryRow& h = r.history[i];
+    std::vector<double> values = {h.time, h.displacement, h.force, h.front_force, h.back_force, h.stress, h.strain};
+    if (uct) {
+      values.push_back(h.lateral_strain);
+      values.push_back(h.volumetric_strain);
+    }
+    for (const double v : {static_cast<double>(h.broken_tension), static_cast<double>(h.broken_shear), h.energies.kinetic,
+                           h.energies.bond, h.energies.contact, h.energies.friction, h.energies.damping,
+                           h.energies.boundary}) {
+      values.push_back(v);
+    }
+    for (std::size_t c = 0; c < names.size(); ++c) col[c][i] = values[c];
+  }
+  std::vector<core::CsvOutColumn> columns;
+  for (std::size_t c = 0; c < names.size(); ++c) columns.push_back({names[c], col[c]});
+  core::WriteCsv(out.File("history.csv"), columns);
+}
+
+void WriteCracks(const core::OutputFolder& out, const SceneResult& r) {
+  const std::size_t n = r.breaks.size();
+  constexpr std::size_t kColumns = 12;
+  std::vector<std::vector<double>> col(kColumns, std::vector<double>(n));
+  for (std::size_t i = 0; i < n; ++i) {
+    const BreakEvent& b = r.breaks[i];
+    const double values[kColumns] = {b.time, b.position.x, b.position.y, b.position.z, b.normal.x, b.normal.y, b.normal.z,
+                                     b.mode == BreakMode::kTension ? 1.0 : 2.0, b.stress, static_cast<double>(b.grain_i),
+                                     static_cast<double>(b.grain_j), b.grain_i != b.grain_j ? 1.0 : 0.0};
+    for (std::size_t c = 0; c < kColumns; ++c) col[c][i] = values[c];
+  }
+  const char* names[kColumns] = {"time_s", "x_m", "y_m", "z_m", "nx", "ny", "nz", "mode_1tension_2shear", "stress_at_break_Pa",
+                                 "grain_i", "grain_j", "cement"};
+  std::vector<core::CsvOutColumn> columns;
+  for (std::size_t c = 0; c < kColumns; ++c) columns.push_back({names[c], col[c]});
+  core::WriteCsv(out.File("cracks.csv"), columns);
+}
+
+// shpb: the gauges' record (signals.csv, strains, compression positive) and the reduce config
+// that reads it (shpb.toml), so that the simulated test is reduced by the code that reduces a
+// measured one: `rocklab shpb reduce OUT/shpb.toml --out DIR`.
+void WriteBarRecord(const core::OutputFolder& out, const SceneConfig& c, const BarSignals& s) {
+  const std::vector<core::CsvOutColumn> columns = {{"time_s", s.time}, {"incident", s.incident}, {"transmitted", s.transmitted}};
+  core::WriteCsv(out.File("signals.csv"), columns);
+  core::WriteFileAtomic(out.File("shpb.toml"), core::ConfigToToml(ShpbReduction(c, "signals.csv"), kShpbReductionHeader));
+}
+
+RunOutcome RunAndWrite(const SceneConfig& config, const core::OutputFolder& out, core::Progress& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const bool uct = !config.Disc();
+  // VTK files as the run goes (output.vtk_every) and of the last state; the disc's damage map.
+  std::vector<std::pair<double, std::string>> vtk;
+  if (config.output.vtk) std::filesystem::create_directories(out.File("vtk"));
+  std::optional<core::ParticleMap> damage;
+  const SceneObserver observe = [&](const Engine& e) {
+    const std::vector<double> d = BondDamage(e);
+    if (config.output.vtk && (vtk.empty() || vtk.back().first != e.time())) {
+      const std::string name = fmt::format("particles_{:09d}.vtu", e.steps());
+      core::WriteFileAtomic(out.File("vtk") / name, ParticlesVtu(e.particles(), d));
+      vtk.emplace_back(e.time(), name);
+    }
+    if (!uct && config.output.damage_png) {
+      core::ParticleMap m;
+      const Particles& p = e.particles();
+      for (std::size_t k = 0; k < p.size(); ++k) {
+        m.x.push_back(p.position[k].x);
+        m.y.push_back(p.position[k].y);
+        m.radius.push_back(p.radius[k]);
+      }
+      m.value = d;
+      m.title = fmt::format("damage at t = {:.4g} ms ({} bonds broken)", e.time() * 1e3, e.breaks().size());
+      m.label = "lost bonds";
+      damage = std::move(m);
+    }
+  };
+  SceneResult r = RunScene(config, progress, observe);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  WriteHistory(out, r, uct);
+  WriteCracks(out, r);
+  if (!vtk.empty()) core::WriteFileAtomic(out.File("particles.pvd"), VtkCollection([&] {
+    auto files = vtk;
+    for (auto& f : files) f.second = "vtk/" + f.second;
+    return files;
+  }()));
+  if (damage) core::WriteParticleMap(*damage, out.File("damage.png"));
+  if (r.bar_signals) WriteBarRecord(out, config, *r.bar_signals);
+  std::size_t tension = 0, shear = 0, cement = 0;
+  for (const auto& b : r.breaks) {
+    (b.mode == BreakMode::kTension ? tension : shear)++;
+    cement += b.grain_i != b.grain_j ? 1 : 0;
+  }
+  const nlohmann::json results = RunResults(config, r, wall, tension, shear, cement);
+  core::WriteSummary(out, "dem run", results, core::ConfigToJson(config));
+  return RunOutcome{std::move(r), results, tension, shear};
+}
+
+void RequireGrains(const SceneConfig& config) {
+  if (!config.grains.enabled) {
+    throw core::InputError(core::Error{core::Location{{}, 0, 0, "grains.enabled"}, "grains.enabled is false: no grains to draw",
+                                       "[grains] enabled = true with r_min and r_max"});
+  }
+}
+
+GrainsOutcome DrawGrains(const SceneConfig& config, const core::OutputFolder& out) {
+  RequireGrains(config);
+  const auto t0 = std::chrono::steady_clock::now();
+  const Specimen sp = BuildSpecimen(config);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const Particles& p = sp.particles;
+  const GrainMap& map = *sp.grains;
+  const std::vector<GrainShape> shapes = MeasureGrains(map, p, sp.one_layer);
+  const std::vector<std::uint8_t> boundary = BoundaryParticles(map, p, sp.bonds);
+  // grains.csv: one grain a row.
+  const std::size_t g = map.grains.size();
+  const char* names[] = {"grain", "parent", "centre_x_m", "centre_y_m", "centre_z_m", "radius_x_m", "radius_y_m", "radius_z_m",
+                         "particles", "normal_stiffness_Pa_per_m", "shear_stiffness_Pa_per_m", "tensile_strength_Pa",
+                         "shear_strength_Pa", "spread_x_m", "spread_y_m", "spread_z_m", "aspect_ratio", "cement_turn"};
+  constexpr std::size_t kColumns = std::size(names);
+  std::vector<std::vector<double>> col(kColumns, std::vector<double>(g));
+  for (std::size_t k = 0; k < g; ++k) {
+    const Grain& gr = map.grains[k];
+    const GrainShape& s = shapes[k];
+    const double values[kColumns] = {static_cast<double>(k), static_cast<double>(gr.parent), gr.centre.x, gr.centre.y, gr.centre.z,
+                                     gr.radii.x, gr.radii.y, gr.radii.z, static_cast<double>(gr.particles),
+                                     gr.mean.normal_stiffness, gr.mean.shear_stiffness, gr.mean.tensile_strength,
+                                     gr.mean.shear_strength, s.spread.x, s.spread.y, s.spread.z, s.aspect,
+                                     static_cast<double>(gr.turn)};
+    for (std::size_t c = 0; c < kColumns; ++c) col[c][k] = values[c];
+  }
+  std::vector<core::CsvOutColumn> columns;
+  for (std::size_t c = 0; c < kColumns; ++c) columns.push_back({names[c], col[c]});
+  core::WriteCsv(out.File("grains.csv"), columns);
+  std::vector<double> sizes, aspects, strengths, sx, sy, sz;
+  for (std::size_t k = 0; k < g; ++k) {
+    sizes.push_back(map.grains[k].particles);
+    strengths.push_back(map.grains[k].mean.tensile_strength);
+    if (shapes[k].aspect > 0) {
+      aspects.push_back(shapes[k].aspect);
+      sx.push_back(shapes[k].spread.x);
+      sy.push_back(shapes[k].spread.y);
+      sz.push_back(shapes[k].spread.z);
+    }
+  }
+  std::size_t on_boundary = 0;
+  for (const auto b : boundary) on_boundary += b;
+  nlohmann::json results = {{"grains", g},
+                            {"particles", p.size()},
+                            {"bonds", sp.bonds.size()},
+                            {"grain_bonds", map.grain_bonds},
+                            {"cement_bonds", map.cement_bonds},
+                            {"boundary_particle_fraction", p.size() ? static_cast<double>(on_boundary) / static_cast<double>(p.size()) : 0.0},
+                            {"particles_per_grain", Stats(sizes)},
+                            {"aspect_ratio", Stats(aspects)},
+                            {"shaped_grains", aspects.size()},
+                            {"mean_spread_m", {MeanOf(sx), MeanOf(sy), MeanOf(sz)}},
+                            {"grain_tensile_strength_Pa", Stats(strengths)},
+                            {"porosity", sp.porosity},
+                            {"generation_time_s", seconds}};
+  // grains.png: the section shaded by each grain's mean tensile strength, boundaries marked.
+  std::vector<double> shade(p.size());
+  for (std::size_t k = 0; k < p.size(); ++k) shade[k] = map.grains[static_cast<std::size_t>(p.grain[k])].mean.tensile_strength;
+  std::vector<double> shade_mpa(shade);
+  for (double& v : shade_mpa) v *= 1e-6;
+  core::ParticleMap m = Section(p, shade_mpa, BoundaryParticles(map, p, sp.bonds, true));
+  const auto [lo, hi] = std::minmax_element(strengths.begin(), strengths.end());
+  m.min = *lo * 1e-6;
+  m.max = *hi > *lo ? *hi * 1e-6 : m.min + 1;
+  m.map = core::ColourMap::kGrey;
+  m.title = fmt::format("{} grains, {} particles; yellow: boundaries", g, p.size());
+  m.label = "sigma_c (MPa)";
+  core::WriteParticleMap(m, out.File("grains.png"));
+  std::vector<double> boundary_field(boundary.begin(), boundary.end());
+  core::WriteFileAtomic(out.File("grains.vtu"), ParticlesVtu(p, std::vector<double>(p.size(), 0.0),
+                                                                 {{"grain_tensile_strength", shade}, {"grain_boundary", boundary_field}}));
+  core::WriteSummary(out, "dem grains", results, core::ConfigToJson(config));
+  return GrainsOutcome{results, p.size(), g, MeanOf(sizes), MeanOf(aspects), map.grain_bonds, map.cement_bonds, seconds};
+}
+
+StudyOutcome StudyAndWrite(const SceneConfig& config, int realisations, int threads, const core::OutputFolder& out, core::Progress& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<Realisation> runs = RunStudy(config, realisations, threads, progress);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const bool disc = config.Disc();
+  // realisations.csv, and the lists for the statistics.
+  const char* names[] = {"realisation", "seed", "ok", "peak_stress_Pa", "crack_damage_stress_Pa", "crack_damage_over_peak",
+                         "crack_start_1contact_2between_3centre", "crack_start_abs_y_over_R", "tortuosity", "main_crack_breaks",
+                         "broken_tension", "broken_shear", "broken_cement", "broken_grain", "steps", "wall_time_s",
+                         "youngs_modulus_Pa", "poisson_ratio"};
+  constexpr std::size_t kColumns = std::size(names);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<std::vector<double>> col(kColumns, std::vector<double>(runs.size(), nan));
+  std::vector<double> peaks, damages, ratios, tortuosity, cement_share, valid_peaks, moduli, poisson;
+  std::map<std::string, int> starts{{"contact", 0}, {"between", 0}, {"centre", 0}, {"none", 0}};
+  nlohmann::json failed = nlohmann::json::array();
+  std::size_t tension_total = 0, shear_total = 0;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const Realisation& r = runs[k];
+    col[0][k] = static_cast<double>(k);
+    col[1][k] = static_cast<double>(r.seed);
+    col[2][k] = r.ok ? 1 : 0;
+    col[15][k] = r.wall_time;
+    if (!r.ok) {
+      failed.push_back({{"realisation", k}, {"seed", r.seed}, {"reason", r.failure}});
+      continue;
+    }
+    const SceneResult& s = r.result;
+    std::size_t tension = 0, shear = 0;
+    for (const BreakEvent& e : s.breaks) (e.mode == BreakMode::kTension ? tension : shear)++;
+    tension_total += tension;
+    shear_total += shear;
+    col[3][k] = s.peak_stress;
+    peaks.push_back(s.peak_stress);
+    if (disc && s.valid_split) valid_peaks.push_back(s.peak_stress);
+    if (s.crack_damage_stress) {
+      col[4][k] = *s.crack_damage_stress;
+      col[5][k] = *s.crack_damage_stress / s.peak_stress;
+      damages.push_back(*s.crack_damage_stress);
+      ratios.push_back(col[5][k]);
+    }
+    const char* start = "none";
+    switch (r.start) {
+      case CrackStart::kContact: start = "contact", col[6][k] = 1; break;
+      case CrackStart::kBetween: start = "between", col[6][k] = 2; break;
+      case CrackStart::kCentre: start = "centre", col[6][k] = 3; break;
+      case CrackStart::kNone: break;
+    }
+    ++starts[start];
+    if (s.crack_origin) col[7][k] = std::abs(s.crack_origin->y) / (0.5 * config.specimen.diameter);
+    col[8][k] = r.crack.tortuosity;
+    if (std::isfinite(r.crack.tortuosity)) tortuosity.push_back(r.crack.tortuosity);
+    col[9][k] = static_cast<double>(r.crack.breaks);
+    col[10][k] = static_cast<double>(tension);
+    col[11][k] = static_cast<double>(shear);
+    col[12][k] = static_cast<double>(r.broken_cement);
+    col[13][k] = static_cast<double>(r.broken_grain);
+    if (!s.breaks.empty() && s.grains > 0) cement_share.push_back(static_cast<double>(r.broken_cement) / static_cast<double>(s.breaks.size()));
+    col[14][k] = static_cast<double>(s.steps);
+    if (s.youngs_modulus) moduli.push_back(col[16][k] = *s.youngs_modulus);
+    if (s.poisson_ratio) poisson.push_back(col[17][k] = *s.poisson_ratio);
+  }
+  std::vector<core::CsvOutColumn> columns;
+  for (std::size_t c = 0; c < kColumns; ++c) columns.push_back({names[c], col[c]});
+  core::WriteCsv(out.File("realisations.csv"), columns);
+  if (peaks.empty()) {
+    throw core::RuntimeFailure(fmt::format("all {} realisations failed; the first: {}", runs.size(), runs[0].failure));
+  }
+  // The crack paths: each realisation's last state, its particles coloured by lost bonds.
+  std::filesystem::create_directories(out.File("cracks"));
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const Realisation& r = runs[k];
+    if (!r.ok || r.positions.empty()) continue;
+    Particles p;
+    for (std::size_t q = 0; q < r.positions.size(); ++q) p.Add(r.positions[q], r.radii[q], 1.0);
+    core::ParticleMap m = Section(p, r.damage);
+    m.title = fmt::format("seed {}: peak {:.3g} MPa, tortuosity {:.3g}", r.seed, r.result.peak_stress * 1e-6, r.crack.tortuosity);
+    m.label = "lost bonds";
+    m.width_px = 500;
+    core::WriteParticleMap(m, out.File("cracks") / fmt::format("realisation_{:03d}.png", k));
+  }
+  std::vector<std::string> notes;
+  const nlohmann::json peak_fit = Fit(peaks, "peak stresses", notes);
+  const double ok = static_cast<double>(peaks.size());
+  nlohmann::json start_fraction = nlohmann::json::object();
+  for (const auto& [name, n] : starts) start_fraction[name] = n / ok;
+  nlohmann::json results = {{"realisations", runs.size()},
+                            {"succeeded", peaks.size()},
+                            {"failed", failed},
+                            {"peak_stress_Pa", Stats(peaks)},
+                            {"peak_stress_weibull", peak_fit},
+                            {"crack_damage_stress_Pa", Stats(damages)},
+                            {"crack_damage_weibull", Fit(damages, "crack-damage stresses", notes)},
+                            {"crack_damage_over_peak", Stats(ratios)},
+                            {"crack_start_fraction", disc ? start_fraction : nlohmann::json(nullptr)},
+                            {"valid_tensile_tests", disc ? nlohmann::json(valid_peaks.size()) : nlohmann::json(nullptr)},
+                            {"peak_stress_valid_Pa", disc ? Stats(valid_peaks) : nlohmann::json(nullptr)},
+                            {"youngs_modulus_Pa", disc ? nlohmann::json(nullptr) : Stats(moduli)},
+                            {"poisson_ratio", disc ? nlohmann::json(nullptr) : Stats(poisson)},
+                            {"tortuosity", Stats(tortuosity)},
+                            {"broken_cement_fraction", Stats(cement_share)},
+                            {"broken_bonds_tension", tension_total},
+                            {"broken_bonds_shear", shear_total},
+                            {"wall_time_s", wall},
+                            {"notes", notes}};
+  if (peaks.size() >= 3) WriteWeibullPlot(peaks, peak_fit, out.File("weibull.png"));
+  core::WriteSummary(out, "dem study", results, core::ConfigToJson(config));
+  return StudyOutcome{results, peaks.size(), runs.size(), disc ? valid_peaks.size() : peaks.size(), starts["contact"]};
+}
+
+}  // namespace rocklab::dem
