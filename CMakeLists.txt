@@ -28,6 +28,7 @@ add_subdirectory(dem)
 add_subdirectory(calibrate)
 add_subdirectory(experiment)
 add_subdirectory(apps)
+include(cmake/Install.cmake)
 
 if(ROCKLAB_BUILD_TESTS)
   enable_testing()

@@ -284,3 +284,12 @@ add_test(NAME docs.config_keys.dem
          COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DKIND=dem
                  -DDOC=${PROJECT_SOURCE_DIR}/docs/dem.md -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/docs_keys.cmake)
 set_tests_properties(docs.config_keys.dem PROPERTIES LABELS unit)
+
+# The installed package used by a project outside the tree (cmake/Install.cmake); not in the
+# sanitizer build, whose libraries only link into sanitized programs.
+if(NOT ROCKLAB_SANITIZE)
+  add_test(NAME install.consumer
+           COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install_work
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_consumer.cmake)
+  set_tests_properties(install.consumer PROPERTIES LABELS regression)
+endif()
