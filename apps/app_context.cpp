@@ -1,20 +1,21 @@
 #include "apps/app_context.hpp"
 
-#include "core/config.hpp"
-
 #include <unistd.h>
 
 #include <iostream>
 
+#include "core/config.hpp"
+
 namespace rocklab::apps {
 
 std::unique_ptr<core::Progress> AppContext::MakeProgress() const {
-  return std::make_unique<core::StreamProgress>(
-      std::cerr, core::ChooseProgressStyle(STDERR_FILENO, quiet));
+  return std::make_unique<core::StreamProgress>(std::cerr,
+                                                core::ChooseProgressStyle(STDERR_FILENO, quiet));
 }
 
 CLI::App* AddConfigCommand(CLI::App& parent, const std::string& name, const std::string& help,
-                           const std::string& config_help, std::function<void(const ConfigArgs&)> run) {
+                           const std::string& config_help,
+                           std::function<void(const ConfigArgs&)> run) {
   auto args = std::make_shared<ConfigArgs>();
   CLI::App* cmd = parent.add_subcommand(name, help);
   cmd->fallthrough();

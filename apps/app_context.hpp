@@ -5,19 +5,18 @@
 // writes the outputs. Only apps/ writes to the terminal.
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <functional>
 #include <memory>
 #include <string>
-
-#include <CLI/CLI.hpp>
 
 #include "core/progress.hpp"
 
 namespace rocklab::apps {
 
 struct AppContext {
-  bool quiet = false;   // --quiet: no progress output
-  bool force = false;   // --force: replace an existing output folder
+  bool quiet = false;       // --quiet: no progress output
+  bool force = false;       // --force: replace an existing output folder
   bool allow_long = false;  // --allow-long: run past the step and CPU-time limits of a DEM run
 
   // Progress rendered on stderr: a bar on a terminal, plain lines otherwise, none when quiet.
@@ -33,6 +32,7 @@ struct ConfigArgs {
 // Adds `parent name CONFIG --out DIR`, which calls `run` with the parsed arguments. Global flags
 // (--quiet, --force) are accepted after the subcommand too.
 CLI::App* AddConfigCommand(CLI::App& parent, const std::string& name, const std::string& help,
-                           const std::string& config_help, std::function<void(const ConfigArgs&)> run);
+                           const std::string& config_help,
+                           std::function<void(const ConfigArgs&)> run);
 
 }  // namespace rocklab::apps

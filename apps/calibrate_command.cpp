@@ -1,5 +1,6 @@
 #include "apps/calibrate_command.hpp"
 
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -12,8 +13,6 @@
 #include <limits>
 #include <memory>
 #include <sstream>
-
-#include <fmt/format.h>
 
 #include "calibrate/config.hpp"
 #include "calibrate/dem_simulator.hpp"
@@ -45,28 +44,32 @@ struct Folder {
   std::string config_text;
 };
 
-Folder Start(const std::string& config, const calibrate::CalibrationConfig& parsed, const std::string& out, bool force) {
+Folder Start(const std::string& config, const calibrate::CalibrationConfig& parsed,
+             const std::string& out, bool force) {
   Folder f{fs::path(out), fs::absolute(config), core::ReadInputFile(config, "config file")};
   std::vector<fs::path> inputs = parsed.Inputs();
   inputs.push_back(f.config);
   core::CheckOutputApart(f.dir, inputs);
   if (fs::exists(f.dir)) {
     if (!force) {
-      throw core::InputError(core::Error{core::Location{out, 0, 0, {}}, "the output folder exists",
-                                         "a new folder, --force to replace it, or --resume to continue it"});
+      throw core::InputError(
+          core::Error{core::Location{out, 0, 0, {}}, "the output folder exists",
+                      "a new folder, --force to replace it, or --resume to continue it"});
     }
     fs::remove_all(f.dir);
   }
   fs::create_directories(f.dir);
-  core::WriteFileAtomic(f.dir / "resume.json",
-                        nlohmann::json{{"config", f.config.string()}, {"config_text", f.config_text}}.dump(2) + "\n");
+  core::WriteFileAtomic(
+      f.dir / "resume.json",
+      nlohmann::json{{"config", f.config.string()}, {"config_text", f.config_text}}.dump(2) + "\n");
   return f;
 }
 
 Folder Resume(const std::string& dir) {
   const fs::path marker = fs::path(dir) / "resume.json";
   if (!fs::exists(marker)) {
-    throw core::InputError(core::Error{core::Location{dir, 0, 0, "--resume"}, "not a calibration folder (no resume.json)",
+    throw core::InputError(core::Error{core::Location{dir, 0, 0, "--resume"},
+                                       "not a calibration folder (no resume.json)",
                                        "the --out folder of an interrupted `rocklab calibrate`"});
   }
   const std::string text = core::ReadInputFile(marker, "resume marker");
@@ -76,19 +79,23 @@ Folder Resume(const std::string& dir) {
     f.config = fs::path(j.at("config").get<std::string>());
     f.config_text = j.at("config_text").get<std::string>();
   } catch (const nlohmann::json::exception& e) {
-    throw core::InputError(core::Error{core::Location{marker.string(), 0, 0, {}}, "resume.json is damaged",
-                                       fmt::format("the JSON that rocklab calibrate wrote, with \"config\" and \"config_text\" ({})",
-                                                   e.what())});
+    throw core::InputError(core::Error{
+        core::Location{marker.string(), 0, 0, {}}, "resume.json is damaged",
+        fmt::format(
+            "the JSON that rocklab calibrate wrote, with \"config\" and \"config_text\" ({})",
+            e.what())});
   }
   if (!fs::exists(f.config) || core::ReadInputFile(f.config, "config file") != f.config_text) {
-    throw core::InputError(core::Error{core::Location{f.config.string(), 0, 0, "--resume"},
-                                       "the calibration config is gone or changed since the calibration started",
-                                       "the config as it was (its text is in resume.json)"});
+    throw core::InputError(
+        core::Error{core::Location{f.config.string(), 0, 0, "--resume"},
+                    "the calibration config is gone or changed since the calibration started",
+                    "the config as it was (its text is in resume.json)"});
   }
   return f;
 }
 
-void WriteHistory(const fs::path& path, const calibrate::SearchResult& r, const std::vector<calibrate::Parameter>& parameters,
+void WriteHistory(const fs::path& path, const calibrate::SearchResult& r,
+                  const std::vector<calibrate::Parameter>& parameters,
                   const std::vector<calibrate::Target>& targets) {
   const std::size_t n = r.evaluations.size();
   std::vector<std::string> names = {"evaluation", "stage_0design_1surrogate_2local_3global", "ok"};
@@ -101,7 +108,8 @@ void WriteHistory(const fs::path& path, const calibrate::SearchResult& r, const 
   std::vector<std::vector<double>> col(names.size(), std::vector<double>(n));
   for (std::size_t k = 0; k < n; ++k) {
     const calibrate::Evaluation& e = r.evaluations[k];
-    std::vector<double> v = {static_cast<double>(e.index), static_cast<double>(calibrate::StageCode(e.stage)), e.ok ? 1.0 : 0.0};
+    std::vector<double> v = {static_cast<double>(e.index),
+                             static_cast<double>(calibrate::StageCode(e.stage)), e.ok ? 1.0 : 0.0};
     for (const double x : e.values) v.push_back(x);
     for (std::size_t t = 0; t < targets.size(); ++t) {
       v.push_back(e.mean[t]);
@@ -117,7 +125,8 @@ void WriteHistory(const fs::path& path, const calibrate::SearchResult& r, const 
   core::WriteCsv(path, columns);
 }
 
-void WritePlots(const fs::path& dir, const calibrate::SearchResult& r, const std::vector<calibrate::Target>& targets) {
+void WritePlots(const fs::path& dir, const calibrate::SearchResult& r,
+                const std::vector<calibrate::Target>& targets) {
   core::LinePlot objective;
   objective.title = "calibration objective";
   objective.x_label = "evaluation";
@@ -152,7 +161,8 @@ void WritePlots(const fs::path& dir, const calibrate::SearchResult& r, const std
   for (std::size_t t = 0; t < targets.size(); ++t) {
     const double x = static_cast<double>(t + 1), v = targets[t].value;
     measured.x.insert(measured.x.end(), {x, x, std::nan("")});
-    measured.y.insert(measured.y.end(), {1 - targets[t].uncertainty / v, 1 + targets[t].uncertainty / v, std::nan("")});
+    measured.y.insert(measured.y.end(), {1 - targets[t].uncertainty / v,
+                                         1 + targets[t].uncertainty / v, std::nan("")});
     sim.x.push_back(x);
     sim.y.push_back(b.mean[t] / v);
   }
@@ -167,13 +177,16 @@ calibrate::DemRunOptions RunOptionsOf(const calibrate::CalibrationConfig& config
   calibrate::DemRunOptions o;
   o.allow_long = allow_long;
   o.time_limit = config.calibration.run_time_limit;
-  if (config.calibration.isolate_runs) o.worker = {fs::read_symlink("/proc/self/exe").string(), "calibrate-worker"};
+  if (config.calibration.isolate_runs)
+    o.worker = {fs::read_symlink("/proc/self/exe").string(), "calibrate-worker"};
   return o;
 }
 
-void RunCalibration(const Folder& folder, const AppContext& context, bool resumed, const calibrate::Dispatch& dispatch) {
+void RunCalibration(const Folder& folder, const AppContext& context, bool resumed,
+                    const calibrate::Dispatch& dispatch) {
   const auto t0 = std::chrono::steady_clock::now();
-  const auto doc = core::ConfigDocument::Parse(folder.config_text, folder.config.string(), folder.config.parent_path());
+  const auto doc = core::ConfigDocument::Parse(folder.config_text, folder.config.string(),
+                                               folder.config.parent_path());
   const auto config = core::ParseConfig<calibrate::CalibrationConfig>(doc);
   const std::vector<calibrate::Parameter> parameters = calibrate::ParametersOf(config);
   const std::vector<calibrate::Target> targets = calibrate::TargetsOf(config);
@@ -190,7 +203,8 @@ void RunCalibration(const Folder& folder, const AppContext& context, bool resume
   o.stop_within_uncertainty = config.calibration.stop_within_uncertainty;
   const calibrate::Journal journal(folder.dir / "journal.jsonl");
   auto progress = context.MakeProgress();
-  const calibrate::SearchResult r = calibrate::Search(parameters, targets, simulator, o, &journal, *progress);
+  const calibrate::SearchResult r =
+      calibrate::Search(parameters, targets, simulator, o, &journal, *progress);
   if (!context.quiet) {
     for (const std::string& note : r.notes) std::cerr << "rocklab: note: " << note << '\n';
   }
@@ -203,10 +217,13 @@ void RunCalibration(const Folder& folder, const AppContext& context, bool resume
     if (std::find(scenes.begin(), scenes.end(), t.scene) == scenes.end()) scenes.push_back(t.scene);
   }
   for (std::size_t s = 0; s < scenes.size(); ++s) {
-    const std::string name = s == 0 ? "best.toml" : fmt::format("best_{}.toml", scenes[s].stem().string());
-    core::WriteFileAtomic(folder.dir / name, fmt::format("# {} with the calibrated values of {} (rocklab calibrate)\n{}",
-                                                         scenes[s].string(), folder.config.string(),
-                                                         calibrate::CalibratedScene(scenes[s], values)));
+    const std::string name =
+        s == 0 ? "best.toml" : fmt::format("best_{}.toml", scenes[s].stem().string());
+    core::WriteFileAtomic(
+        folder.dir / name,
+        fmt::format("# {} with the calibrated values of {} (rocklab calibrate)\n{}",
+                    scenes[s].string(), folder.config.string(),
+                    calibrate::CalibratedScene(scenes[s], values)));
   }
   WriteHistory(folder.dir / "history.csv", r, parameters, targets);
   calibrate::WriteHistoryH5(folder.dir / "history.h5", r.evaluations, parameters, targets);
@@ -215,31 +232,35 @@ void RunCalibration(const Folder& folder, const AppContext& context, bool resume
   nlohmann::json scene_values = nlohmann::json::object();
   for (const auto& [key, value] : values) scene_values[key] = value;
   nlohmann::json intervals = nlohmann::json::object(), sensitivities = nlohmann::json::object();
-  const auto finite = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  const auto finite = [](double v) {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+  };
   for (std::size_t k = 0; k < parameters.size(); ++k) {
     best_parameters[parameters[k].Label()] = best.values[k];
     if (r.uncertainty) {
       intervals[parameters[k].Label()] = {{"sd", finite(r.uncertainty->sd[k])},
-                                      {"low", finite(r.uncertainty->low[k])},
-                                      {"high", finite(r.uncertainty->high[k])}};
+                                          {"low", finite(r.uncertainty->low[k])},
+                                          {"high", finite(r.uncertainty->high[k])}};
     }
   }
   if (r.uncertainty) {
     for (std::size_t t = 0; t < targets.size(); ++t) {
       nlohmann::json row = nlohmann::json::object();
-      for (std::size_t k = 0; k < parameters.size(); ++k) row[parameters[k].Label()] = finite(r.uncertainty->sensitivity[t][k]);
+      for (std::size_t k = 0; k < parameters.size(); ++k)
+        row[parameters[k].Label()] = finite(r.uncertainty->sensitivity[t][k]);
       sensitivities[targets[t].name] = row;
     }
   }
   for (std::size_t t = 0; t < targets.size(); ++t) {
-    achieved.push_back({{"name", targets[t].name},
-                        {"scene", targets[t].scene.string()},
-                        {"field", targets[t].field},
-                        {"measured", targets[t].value},
-                        {"uncertainty", targets[t].uncertainty},
-                        {"achieved", best.mean[t]},
-                        {"achieved_spread", best.spread[t]},
-                        {"normalised_misfit", (best.mean[t] - targets[t].value) / targets[t].uncertainty}});
+    achieved.push_back(
+        {{"name", targets[t].name},
+         {"scene", targets[t].scene.string()},
+         {"field", targets[t].field},
+         {"measured", targets[t].value},
+         {"uncertainty", targets[t].uncertainty},
+         {"achieved", best.mean[t]},
+         {"achieved_spread", best.spread[t]},
+         {"normalised_misfit", (best.mean[t] - targets[t].value) / targets[t].uncertainty}});
   }
   std::size_t failed = 0;
   for (const auto& e : r.evaluations) failed += e.ok ? 0 : 1;
@@ -264,14 +285,19 @@ void RunCalibration(const Folder& folder, const AppContext& context, bool resume
                                   {"resumed", resumed},
                                   {"stopped_by", r.stopped_by},
                                   {"wall_time_s", wall}};
-  nlohmann::json summary = {{"command", "calibrate"}, {"results", results}, {"config", core::ConfigToJson(config)}};
+  nlohmann::json summary = {
+      {"command", "calibrate"}, {"results", results}, {"config", core::ConfigToJson(config)}};
   core::WriteFileAtomic(folder.dir / "summary.json", summary.dump(2) + "\n");
   if (!context.quiet) {
-    std::cout << fmt::format("{} evaluations ({} from the journal, {} failed), stopped by {}: J = {:.4g} (scatter {:.2g})\n",
-                             r.evaluations.size(), r.reused, failed, r.stopped_by, best.objective, best.scatter);
-    for (std::size_t k = 0; k < parameters.size(); ++k) std::cout << fmt::format("  {} = {:.6g}\n", parameters[k].Label(), best.values[k]);
+    std::cout << fmt::format(
+        "{} evaluations ({} from the journal, {} failed), stopped by {}: J = {:.4g} (scatter "
+        "{:.2g})\n",
+        r.evaluations.size(), r.reused, failed, r.stopped_by, best.objective, best.scatter);
+    for (std::size_t k = 0; k < parameters.size(); ++k)
+      std::cout << fmt::format("  {} = {:.6g}\n", parameters[k].Label(), best.values[k]);
     for (const auto& a : achieved) {
-      std::cout << fmt::format("  {}: {:.5g} against {:.5g} +- {:.3g}\n", a["name"].get<std::string>(), a["achieved"].get<double>(),
+      std::cout << fmt::format("  {}: {:.5g} against {:.5g} +- {:.3g}\n",
+                               a["name"].get<std::string>(), a["achieved"].get<double>(),
                                a["measured"].get<double>(), a["uncertainty"].get<double>());
     }
     std::cout << "results in " << folder.dir.string() << '\n';
@@ -285,18 +311,23 @@ void RegisterCalibrate(CLI::App& app, AppContext& context) {
     std::string config, out, resume;
   };
   auto args = std::make_shared<Args>();
-  CLI::App* cmd = app.add_subcommand("calibrate", "Tune DEM scene keys until the simulated readings match measured ones");
+  CLI::App* cmd = app.add_subcommand(
+      "calibrate", "Tune DEM scene keys until the simulated readings match measured ones");
   cmd->fallthrough();
   cmd->add_option("config", args->config, "calibration config (TOML)");
-  cmd->add_option("--out", args->out, "calibration folder (its journal checkpoints every evaluation)");
-  cmd->add_option("--resume", args->resume, "continue the calibration in this folder after a crash or a kill");
+  cmd->add_option("--out", args->out,
+                  "calibration folder (its journal checkpoints every evaluation)");
+  cmd->add_option("--resume", args->resume,
+                  "continue the calibration in this folder after a crash or a kill");
   cmd->callback([args, &context] {
     if (!args->resume.empty() && (!args->config.empty() || !args->out.empty())) {
-      throw core::InputError(core::Error{core::Location{"--resume", 0, 0, {}}, "--resume takes the folder alone",
+      throw core::InputError(core::Error{core::Location{"--resume", 0, 0, {}},
+                                         "--resume takes the folder alone",
                                          "rocklab calibrate --resume DIR"});
     }
     if (args->resume.empty() && (args->config.empty() || args->out.empty())) {
-      throw core::InputError(core::Error{core::Location{"calibrate", 0, 0, {}}, "a config and --out are needed",
+      throw core::InputError(core::Error{core::Location{"calibrate", 0, 0, {}},
+                                         "a config and --out are needed",
                                          "rocklab calibrate CONFIG --out DIR, or --resume DIR"});
     }
     calibrate::Dispatch dispatch;
@@ -307,14 +338,17 @@ void RegisterCalibrate(CLI::App& app, AppContext& context) {
       if (mpi->size() > 1 && mpi->rank() > 0) {
         // A worker: the same problem, its evaluations from rank 0.
         const Folder f = args->resume.empty()
-                             ? Folder{fs::path(args->out), fs::absolute(args->config), core::ReadInputFile(args->config, "config file")}
-                                              : Resume(args->resume);
+                             ? Folder{fs::path(args->out), fs::absolute(args->config),
+                                      core::ReadInputFile(args->config, "config file")}
+                             : Resume(args->resume);
         const auto config = core::ParseConfig<calibrate::CalibrationConfig>(
             core::ConfigDocument::Parse(f.config_text, f.config.string(), f.config.parent_path()));
         const auto parameters = calibrate::ParametersOf(config);
         const auto targets = calibrate::TargetsOf(config);
-        calibrate::DemSimulator simulator(targets, parameters, RunOptionsOf(config, context.allow_long));
-        mpi->Serve(simulator, parameters, targets, config.calibration.realisations, config.calibration.seed);
+        calibrate::DemSimulator simulator(targets, parameters,
+                                          RunOptionsOf(config, context.allow_long));
+        mpi->Serve(simulator, parameters, targets, config.calibration.realisations,
+                   config.calibration.seed);
         return;
       }
       if (mpi->size() > 1) dispatch = mpi->Driver();
@@ -328,7 +362,9 @@ void RegisterCalibrate(CLI::App& app, AppContext& context) {
     } stop{mpi.get()};
 #endif
     const std::string& dir = args->resume.empty() ? args->out : args->resume;
-    if (dir.empty()) throw core::InputError(core::Error{core::Location{{}, 0, 0, "--out"}, "--out is empty", "a folder name"});
+    if (dir.empty())
+      throw core::InputError(
+          core::Error{core::Location{{}, 0, 0, "--out"}, "--out is empty", "a folder name"});
     if (!args->resume.empty()) {
       const core::FileLock lock = core::LockFolder(dir);
       RunCalibration(Resume(args->resume), context, true, dispatch);
@@ -336,10 +372,12 @@ void RegisterCalibrate(CLI::App& app, AppContext& context) {
     }
     // The config, its targets and its scenes are read before the folder is made, so that a bad
     // one leaves nothing.
-    const auto config = core::ParseConfig<calibrate::CalibrationConfig>(core::ConfigDocument::Load(args->config));
+    const auto config =
+        core::ParseConfig<calibrate::CalibrationConfig>(core::ConfigDocument::Load(args->config));
     calibrate::DemRunOptions checks;
     checks.allow_long = context.allow_long;
-    calibrate::DemSimulator check(calibrate::TargetsOf(config), calibrate::ParametersOf(config), checks);
+    calibrate::DemSimulator check(calibrate::TargetsOf(config), calibrate::ParametersOf(config),
+                                  checks);
     try {
       calibrate::CheckBudget(config.calibration, check, context.allow_long);
     } catch (const core::InputError& e) {
@@ -352,7 +390,8 @@ void RegisterCalibrate(CLI::App& app, AppContext& context) {
   // Hidden: a worker process of a calibration's DEM runs (calibrate/dem_simulator.hpp). Its
   // replies go to the stdout it was started with; anything else written to stdout goes to stderr.
   // It ends at the end of its input, which is also when the calibration that started it ends.
-  CLI::App* worker = app.add_subcommand("calibrate-worker", "serves the DEM runs of rocklab calibrate on stdin and stdout");
+  CLI::App* worker = app.add_subcommand(
+      "calibrate-worker", "serves the DEM runs of rocklab calibrate on stdin and stdout");
   worker->group("");
   worker->callback([] {
     const int replies = ::dup(STDOUT_FILENO);

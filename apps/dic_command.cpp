@@ -1,8 +1,8 @@
 #include "apps/dic_command.hpp"
 
-#include <iostream>
-
 #include <fmt/format.h>
+
+#include <iostream>
 
 #include "core/output_folder.hpp"
 #include "dic/config.hpp"
@@ -39,11 +39,13 @@ void RunTrack(const ConfigArgs& args, int threads, const AppContext& context) {
   out.Commit();
   if (!context.quiet) {
     std::cout << fmt::format("{} frames, {} points, {:.1f} % valid, mean ZNCC {:.4f}\n", r.frames,
-                             results["points"].get<long>(), 100.0 * results["valid_fraction"].get<double>(),
+                             results["points"].get<long>(),
+                             100.0 * results["valid_fraction"].get<double>(),
                              results["mean_zncc"].get<double>());
     if (crack.onset_frame) {
-      std::cout << fmt::format("crack onset: frame {} (t = {:.6g} s), {} points over {:.0f} px\n", *crack.onset_frame,
-                               time_of(*crack.onset_frame), crack.onset_points, crack.onset_length);
+      std::cout << fmt::format("crack onset: frame {} (t = {:.6g} s), {} points over {:.0f} px\n",
+                               *crack.onset_frame, time_of(*crack.onset_frame), crack.onset_points,
+                               crack.onset_length);
     } else {
       std::cout << "no crack detected\n";
     }
@@ -57,7 +59,8 @@ void RunSynth(const ConfigArgs& args, const AppContext& context) {
   dic::WriteSpeckleSequence(c, out);
   out.Commit();
   if (!context.quiet) {
-    std::cout << "track it with: rocklab dic track " << (out.final_path() / "dic.toml").string() << " --out DIR\n";
+    std::cout << "track it with: rocklab dic track " << (out.final_path() / "dic.toml").string()
+              << " --out DIR\n";
   }
 }
 
@@ -67,13 +70,18 @@ void RegisterDic(CLI::App& app, AppContext& context) {
   CLI::App* dic = app.add_subcommand("dic", "Digital image correlation of high-speed frames");
   dic->require_subcommand(1)->fallthrough();
   static int threads = 0;
-  CLI::App* track = AddConfigCommand(*dic, "track", "Displacement and strain fields, gauges, on every frame", "dic config (TOML)",
-                                     [&context](const ConfigArgs& args) { RunTrack(args, threads, context); });
-  track->add_option("--threads", threads, "matching threads (0: correlation.threads, or one per core)")->capture_default_str();
+  CLI::App* track = AddConfigCommand(
+      *dic, "track", "Displacement and strain fields, gauges, on every frame", "dic config (TOML)",
+      [&context](const ConfigArgs& args) { RunTrack(args, threads, context); });
+  track
+      ->add_option("--threads", threads,
+                   "matching threads (0: correlation.threads, or one per core)")
+      ->capture_default_str();
 }
 
 void RegisterSynthSpeckle(CLI::App& synth, AppContext& context) {
-  AddConfigCommand(synth, "speckle", "Speckle frames with a known displacement field", "synth config (TOML)",
+  AddConfigCommand(synth, "speckle", "Speckle frames with a known displacement field",
+                   "synth config (TOML)",
                    [&context](const ConfigArgs& args) { RunSynth(args, context); });
 }
 

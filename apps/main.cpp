@@ -1,25 +1,25 @@
 // rocklab: the command-line front end. It only dispatches subcommands to the libraries and maps
 // errors to exit codes: 0 ok, 2 bad input (a config, a data file, an option), 1 a failure while
 // running. Errors go to stderr as "rocklab: error: ...".
-#include <iostream>
-#include <string>
+#include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
-#include <fmt/format.h>
+#include <iostream>
+#include <string>
 
 #include "apps/app_context.hpp"
 #include "apps/calibrate_command.hpp"
 #include "apps/dem_command.hpp"
 #include "apps/dic_command.hpp"
 #include "apps/experiment_command.hpp"
-#include "experiment/config.hpp"
 #include "apps/shpb_command.hpp"
+#include "calibrate/config.hpp"
 #include "core/error.hpp"
 #include "core/version.hpp"
-#include "calibrate/config.hpp"
 #include "dem/config.hpp"
 #include "dic/config.hpp"
 #include "dic/synth_config.hpp"
+#include "experiment/config.hpp"
 #include "shpb/config.hpp"
 #include "shpb/static_analysis.hpp"
 #include "shpb/virtual_bar.hpp"
@@ -29,13 +29,9 @@ namespace {
 constexpr int kExitInput = 2;
 constexpr int kExitFailure = 1;
 
-void PrintError(const std::string& message) {
-  std::cerr << "rocklab: error: " << message << '\n';
-}
+void PrintError(const std::string& message) { std::cerr << "rocklab: error: " << message << '\n'; }
 
-std::string VersionText() {
-  return fmt::format("rocklab {}\n", rocklab::core::kVersion);
-}
+std::string VersionText() { return fmt::format("rocklab {}\n", rocklab::core::kVersion); }
 
 }  // namespace
 
@@ -49,7 +45,8 @@ int main(int argc, char** argv) {
   AppContext context;
   app.add_flag("-q,--quiet", context.quiet, "No progress output");
   app.add_flag("-f,--force", context.force, "Replace an existing output folder");
-  app.add_flag("--allow-long", context.allow_long, "Run a DEM scene past 1e9 steps or a day of CPU");
+  app.add_flag("--allow-long", context.allow_long,
+               "Run a DEM scene past 1e9 steps or a day of CPU");
   app.require_subcommand(0, 1);
   rocklab::apps::RegisterShpb(app, context);
   rocklab::apps::RegisterStatic(app, context);
@@ -57,30 +54,38 @@ int main(int argc, char** argv) {
   rocklab::apps::RegisterDem(app, context);
   rocklab::apps::RegisterCalibrate(app, context);
   rocklab::apps::RegisterExperiment(app, context);
-  CLI::App* synth = app.add_subcommand("synth", "Ground-truth data: virtual tests with known answers");
+  CLI::App* synth =
+      app.add_subcommand("synth", "Ground-truth data: virtual tests with known answers");
   synth->require_subcommand(1)->fallthrough();
   rocklab::apps::RegisterSynthShpb(*synth, context);
   rocklab::apps::RegisterSynthStatic(*synth, context);
   rocklab::apps::RegisterSynthSpeckle(*synth, context);
   rocklab::apps::RegisterSynthExperiment(*synth, context);
   std::string keys_of;
-  CLI::App* keys = app.add_subcommand("config-keys", "Print the key table of a config file kind (as in docs/)");
-  keys->add_option("kind", keys_of, "shpb | synth-shpb | static | dic | synth-speckle | dem | calibrate | experiment | synth-experiment")
+  CLI::App* keys =
+      app.add_subcommand("config-keys", "Print the key table of a config file kind (as in docs/)");
+  keys->add_option("kind", keys_of,
+                   "shpb | synth-shpb | static | dic | synth-speckle | dem | calibrate | "
+                   "experiment | synth-experiment")
       ->required()
-      ->check(CLI::IsMember({"shpb", "synth-shpb", "static", "dic", "synth-speckle", "dem", "calibrate", "experiment", "synth-experiment"}));
+      ->check(CLI::IsMember({"shpb", "synth-shpb", "static", "dic", "synth-speckle", "dem",
+                             "calibrate", "experiment", "synth-experiment"}));
   keys->callback([&keys_of] {
     using rocklab::core::SchemaOf;
     namespace shpb = rocklab::shpb;
     namespace dic = rocklab::dic;
-    std::cout << (keys_of == "shpb"          ? SchemaOf<shpb::ShpbConfig>().Markdown()
-                  : keys_of == "static"      ? SchemaOf<shpb::StaticConfig>().Markdown()
-                  : keys_of == "dic"         ? SchemaOf<dic::DicConfig>().Markdown()
+    std::cout << (keys_of == "shpb"            ? SchemaOf<shpb::ShpbConfig>().Markdown()
+                  : keys_of == "static"        ? SchemaOf<shpb::StaticConfig>().Markdown()
+                  : keys_of == "dic"           ? SchemaOf<dic::DicConfig>().Markdown()
                   : keys_of == "synth-speckle" ? SchemaOf<dic::SpeckleSynthConfig>().Markdown()
-                  : keys_of == "dem"         ? SchemaOf<rocklab::dem::SceneConfig>().Markdown()
-                  : keys_of == "calibrate"   ? SchemaOf<rocklab::calibrate::CalibrationConfig>().Markdown()
-                  : keys_of == "experiment"  ? SchemaOf<rocklab::experiment::ExperimentConfig>().Markdown()
-                  : keys_of == "synth-experiment" ? SchemaOf<rocklab::experiment::ExperimentSynthConfig>().Markdown()
-                                             : SchemaOf<shpb::SynthConfig>().Markdown());
+                  : keys_of == "dem"           ? SchemaOf<rocklab::dem::SceneConfig>().Markdown()
+                  : keys_of == "calibrate"
+                      ? SchemaOf<rocklab::calibrate::CalibrationConfig>().Markdown()
+                  : keys_of == "experiment"
+                      ? SchemaOf<rocklab::experiment::ExperimentConfig>().Markdown()
+                  : keys_of == "synth-experiment"
+                      ? SchemaOf<rocklab::experiment::ExperimentSynthConfig>().Markdown()
+                      : SchemaOf<shpb::SynthConfig>().Markdown());
   });
   app.footer("Exit codes: 0 ok, 2 bad input, 1 failure while running.");
 

@@ -1,18 +1,18 @@
 #include "apps/shpb_command.hpp"
 
+#include <fmt/format.h>
+
 #include <iostream>
 #include <tuple>
 
-#include <fmt/format.h>
-
+#include "core/atomic_file.hpp"
+#include "core/csv.hpp"
 #include "core/output_folder.hpp"
 #include "shpb/record.hpp"
 #include "shpb/reduce.hpp"
+#include "shpb/report.hpp"
 #include "shpb/static_analysis.hpp"
 #include "shpb/static_synth.hpp"
-#include "core/atomic_file.hpp"
-#include "core/csv.hpp"
-#include "shpb/report.hpp"
 #include "shpb/virtual_bar.hpp"
 
 namespace rocklab::apps {
@@ -39,15 +39,17 @@ void RunReduce(const ConfigArgs& args, const AppContext& context) {
   for (const auto& warning : result.warnings) std::cerr << "rocklab: warning: " << warning << '\n';
   if (!context.quiet) {
     for (const auto& note : result.notes) std::cerr << "rocklab: note: " << note << '\n';
-    std::cout << fmt::format("peak stress {:.4g} MPa at {:.2f} us, strain at peak {:.4g}, "
-                             "strain rate {:.4g} /s (mean from half the peak to the peak; plateau {:.4g} /s), "
-                             "F1/F2 {:.3f} over the loading, {:.3f} at peak\n",
-                             result.peak_stress * 1e-6, result.time_of_peak * 1e6, result.strain_at_peak,
-                             result.strain_rate_mean_loading, result.plateau.mean, result.equilibrium_ratio_loading,
-                             result.equilibrium_ratio_at_peak);
+    std::cout << fmt::format(
+        "peak stress {:.4g} MPa at {:.2f} us, strain at peak {:.4g}, "
+        "strain rate {:.4g} /s (mean from half the peak to the peak; plateau {:.4g} /s), "
+        "F1/F2 {:.3f} over the loading, {:.3f} at peak\n",
+        result.peak_stress * 1e-6, result.time_of_peak * 1e6, result.strain_at_peak,
+        result.strain_rate_mean_loading, result.plateau.mean, result.equilibrium_ratio_loading,
+        result.equilibrium_ratio_at_peak);
     if (result.crack_damage_stress) {
       std::cout << fmt::format("crack-damage stress {:.4g} MPa ({:.1f} % of the peak)\n",
-                               *result.crack_damage_stress * 1e-6, 100.0 * *result.crack_damage_ratio);
+                               *result.crack_damage_stress * 1e-6,
+                               100.0 * *result.crack_damage_ratio);
     }
     std::cout << "results in " << out.final_path().string() << '\n';
   }
@@ -61,10 +63,11 @@ void RunSynth(const ConfigArgs& args, const AppContext& context) {
   out.Commit();
   if (!context.quiet) {
     const auto truth = shpb::TruthSummary(test, config);
-    std::cout << fmt::format("virtual test: true peak stress {:.4g} MPa, plateau strain rate {:.4g} /s{}\n",
-                             truth["peak_stress_Pa"].get<double>() * 1e-6,
-                             truth["strain_rate_plateau_per_s"].get<double>(),
-                             test.clipped ? " (the recorder range clipped the signals)" : "");
+    std::cout << fmt::format(
+        "virtual test: true peak stress {:.4g} MPa, plateau strain rate {:.4g} /s{}\n",
+        truth["peak_stress_Pa"].get<double>() * 1e-6,
+        truth["strain_rate_plateau_per_s"].get<double>(),
+        test.clipped ? " (the recorder range clipped the signals)" : "");
     std::cout << "reduce it with: rocklab shpb reduce " << (out.final_path() / "shpb.toml").string()
               << " --out DIR\n";
   }
@@ -81,22 +84,24 @@ void RunStatic(shpb::StaticKind kind, const ConfigArgs& args, const AppContext& 
     out.Commit();
     if (context.quiet) return;
     for (const auto& note : r.notes) std::cerr << "rocklab: note: " << note << '\n';
-    std::cout << fmt::format("UCS {:.4g} MPa, E (tangent at 50 %) {:.4g} GPa, nu {:.3f}, crack initiation {} MPa, "
-                             "crack damage {} MPa\n",
-                             r.peak_stress * 1e-6, r.tangent_modulus * 1e-9, r.poisson_ratio,
-                             r.crack_initiation_stress ? fmt::format("{:.4g}", *r.crack_initiation_stress * 1e-6) : "-",
-                             r.crack_damage_stress ? fmt::format("{:.4g}", *r.crack_damage_stress * 1e-6) : "-");
+    std::cout << fmt::format(
+        "UCS {:.4g} MPa, E (tangent at 50 %) {:.4g} GPa, nu {:.3f}, crack initiation {} MPa, "
+        "crack damage {} MPa\n",
+        r.peak_stress * 1e-6, r.tangent_modulus * 1e-9, r.poisson_ratio,
+        r.crack_initiation_stress ? fmt::format("{:.4g}", *r.crack_initiation_stress * 1e-6) : "-",
+        r.crack_damage_stress ? fmt::format("{:.4g}", *r.crack_damage_stress * 1e-6) : "-");
   } else {
     const shpb::BdtResult r = shpb::AnalyseBdt(config);
     shpb::WriteBdt(out, config, r);
     out.Commit();
     if (context.quiet) return;
     for (const auto& note : r.notes) std::cerr << "rocklab: note: " << note << '\n';
-    std::cout << fmt::format("tensile strength {:.4g} MPa, E_s {:.4g} GPa{}\n", r.tensile_strength * 1e-6,
-                             r.indirect_modulus * 1e-9,
-                             r.tensile_modulus ? fmt::format(", A* {:.4f}, E_t {:.4g} GPa, nu_t {:.3f}", r.a_star,
-                                                             *r.tensile_modulus * 1e-9, *r.tensile_poisson_ratio)
-                                               : "");
+    std::cout << fmt::format("tensile strength {:.4g} MPa, E_s {:.4g} GPa{}\n",
+                             r.tensile_strength * 1e-6, r.indirect_modulus * 1e-9,
+                             r.tensile_modulus
+                                 ? fmt::format(", A* {:.4f}, E_t {:.4g} GPa, nu_t {:.3f}", r.a_star,
+                                               *r.tensile_modulus * 1e-9, *r.tensile_poisson_ratio)
+                                 : "");
   }
   std::cout << "results in " << out.final_path().string() << '\n';
 }
@@ -107,8 +112,9 @@ void RunSynthStatic(const ConfigArgs& args, const AppContext& context) {
   const shpb::StaticRecord record = shpb::MakeStaticRecord(config);
   nlohmann::json truth;
   if (config.kind == "uct") {
-    const std::vector<core::CsvOutColumn> cols = {
-        {"force_N", record.force}, {"axial_strain", record.strain_a}, {"lateral_strain", record.strain_b}};
+    const std::vector<core::CsvOutColumn> cols = {{"force_N", record.force},
+                                                  {"axial_strain", record.strain_a},
+                                                  {"lateral_strain", record.strain_b}};
     core::WriteCsv(out.File("data.csv"), cols);
     truth = {{"ucs_Pa", config.peak_stress},
              {"youngs_modulus_Pa", config.youngs_modulus},
@@ -119,12 +125,13 @@ void RunSynthStatic(const ConfigArgs& args, const AppContext& context) {
     // A compression-positive load-frame file: the stretching centre gauge reads negative.
     std::vector<double> gauge(record.strain_a.size());
     for (std::size_t i = 0; i < gauge.size(); ++i) gauge[i] = -record.strain_a[i];
-    const std::vector<core::CsvOutColumn> cols = {{"force_N", record.force}, {"horizontal_strain", gauge}};
+    const std::vector<core::CsvOutColumn> cols = {{"force_N", record.force},
+                                                  {"horizontal_strain", gauge}};
     core::WriteCsv(out.File("data.csv"), cols);
     truth = {{"tensile_strength_Pa", config.peak_stress},
              {"tensile_modulus_Pa", config.youngs_modulus},
-             {"tensile_poisson_ratio",
-              config.youngs_modulus * config.compression->poisson_ratio / config.compression->youngs_modulus}};
+             {"tensile_poisson_ratio", config.youngs_modulus * config.compression->poisson_ratio /
+                                           config.compression->youngs_modulus}};
   }
   core::WriteFileAtomic(out.File("static.toml"), shpb::StaticConfigToml(config, "data.csv"));
   core::WriteSummary(out, "synth static", truth, core::ConfigToJson(config));
@@ -138,31 +145,38 @@ void RunSynthStatic(const ConfigArgs& args, const AppContext& context) {
 }  // namespace
 
 void RegisterSynthStatic(CLI::App& synth, AppContext& context) {
-  AddConfigCommand(synth, "static", "A static UCT or BDT record with known E, nu, CI, CD or E_t", "synth config (TOML)",
+  AddConfigCommand(synth, "static", "A static UCT or BDT record with known E, nu, CI, CD or E_t",
+                   "synth config (TOML)",
                    [&context](const ConfigArgs& args) { RunSynthStatic(args, context); });
 }
 
 void RegisterStatic(CLI::App& app, AppContext& context) {
-  CLI::App* cmd = app.add_subcommand("static", "Static UCT and BDT: strength, moduli, Poisson's ratio, crack stresses");
+  CLI::App* cmd = app.add_subcommand(
+      "static", "Static UCT and BDT: strength, moduli, Poisson's ratio, crack stresses");
   cmd->require_subcommand(1)->fallthrough();
-  for (auto [name, kind, help] : {std::tuple{"uct", shpb::StaticKind::kUct, "uniaxial compression test"},
-                                  std::tuple{"bdt", shpb::StaticKind::kBdt, "Brazilian disc test"}}) {
-    AddConfigCommand(*cmd, name, help, "static test config (TOML)",
-                     [kind = kind, &context](const ConfigArgs& args) { RunStatic(kind, args, context); });
+  for (auto [name, kind, help] :
+       {std::tuple{"uct", shpb::StaticKind::kUct, "uniaxial compression test"},
+        std::tuple{"bdt", shpb::StaticKind::kBdt, "Brazilian disc test"}}) {
+    AddConfigCommand(
+        *cmd, name, help, "static test config (TOML)",
+        [kind = kind, &context](const ConfigArgs& args) { RunStatic(kind, args, context); });
   }
 }
 
 void RegisterShpb(CLI::App& app, AppContext& context) {
-  CLI::App* shpb = app.add_subcommand("shpb", "Split-Hopkinson bar: reduce gauge signals to specimen histories");
+  CLI::App* shpb =
+      app.add_subcommand("shpb", "Split-Hopkinson bar: reduce gauge signals to specimen histories");
   shpb->require_subcommand(1)->fallthrough();
-  AddConfigCommand(*shpb, "reduce",
-                   "Stress, strain rate and strain of the specimen from incident and transmitted gauge signals",
-                   "reduce config (TOML), or a LANL .raw file with its own metadata",
-                   [&context](const ConfigArgs& args) { RunReduce(args, context); });
+  AddConfigCommand(
+      *shpb, "reduce",
+      "Stress, strain rate and strain of the specimen from incident and transmitted gauge signals",
+      "reduce config (TOML), or a LANL .raw file with its own metadata",
+      [&context](const ConfigArgs& args) { RunReduce(args, context); });
 }
 
 void RegisterSynthShpb(CLI::App& synth, AppContext& context) {
-  AddConfigCommand(synth, "shpb", "A virtual bar test with known specimen histories (ground truth)", "synth config (TOML)",
+  AddConfigCommand(synth, "shpb", "A virtual bar test with known specimen histories (ground truth)",
+                   "synth config (TOML)",
                    [&context](const ConfigArgs& args) { RunSynth(args, context); });
 }
 

@@ -31,7 +31,8 @@ using Clock = std::chrono::steady_clock;
 class Timed final : public Simulator {
  public:
   Timed(DemSimulator& inner, Clock::time_point start) : inner_(inner), start_(start) {}
-  std::vector<std::vector<double>> Run(const Overrides& values, int realisations, std::uint64_t seed) override {
+  std::vector<std::vector<double>> Run(const Overrides& values, int realisations,
+                                       std::uint64_t seed) override {
     auto out = inner_.Run(values, realisations, seed);
     const std::lock_guard<std::mutex> lock(mutex_);
     std::vector<double> key;
@@ -54,15 +55,18 @@ class Timed final : public Simulator {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::filesystem::path data = argc > 1 ? argv[1] : std::filesystem::path(ROCKLAB_SOURCE_DIR) / "data_synthetic/calibrate/bench";
+  const std::filesystem::path data =
+      argc > 1 ? argv[1]
+               : std::filesystem::path(ROCKLAB_SOURCE_DIR) / "data_synthetic/calibrate/bench";
   // Bounds that put the truth off the cube's centre (at 0.22-0.38 of each range), where the
   // plain local searches start.
-  const std::vector<Parameter> parameters{{"weibull.tensile_strength.scale", 5e6, 40e6, Scaling::kLog},
-                                          {"weibull.shear_strength.scale", 10e6, 100e6, Scaling::kLog},
-                                          {"grains.cement_factor", 0.2, 1.0, Scaling::kLinear},
-                                          {"weibull.normal_stiffness.scale", 1e13, 3e14, Scaling::kLog},
-                                          {"weibull.tensile_strength.shape", 2, 40, Scaling::kLog},
-                                          {"contact.friction", 0.3, 1.2, Scaling::kLinear}};
+  const std::vector<Parameter> parameters{
+      {"weibull.tensile_strength.scale", 5e6, 40e6, Scaling::kLog},
+      {"weibull.shear_strength.scale", 10e6, 100e6, Scaling::kLog},
+      {"grains.cement_factor", 0.2, 1.0, Scaling::kLinear},
+      {"weibull.normal_stiffness.scale", 1e13, 3e14, Scaling::kLog},
+      {"weibull.tensile_strength.shape", 2, 40, Scaling::kLog},
+      {"contact.friction", 0.3, 1.2, Scaling::kLinear}};
   const std::vector<double> truth{10e6, 20e6, 0.5, 3e13, 5, 0.5};
   std::vector<Target> targets;
   for (const char* scene : {"bdt.toml", "uct.toml"}) {
@@ -74,7 +78,8 @@ int main(int argc, char** argv) {
   {
     DemSimulator sim(targets, parameters);
     Overrides at;
-    for (std::size_t k = 0; k < parameters.size(); ++k) at.emplace_back(parameters[k].key, truth[k]);
+    for (std::size_t k = 0; k < parameters.size(); ++k)
+      at.emplace_back(parameters[k].key, truth[k]);
     const auto runs = sim.Run(at, 4, 7);
     for (std::size_t t = 0; t < targets.size(); ++t) {
       double mean = 0, sq = 0;
@@ -83,13 +88,17 @@ int main(int argc, char** argv) {
       for (const double v : runs[t]) sq += (v - mean) * (v - mean);
       targets[t].value = mean;
       targets[t].uncertainty = std::sqrt(sq / 3);
-      std::printf("target %s: %.4g +- %.3g\n", targets[t].name.c_str(), mean, targets[t].uncertainty);
+      std::printf("target %s: %.4g +- %.3g\n", targets[t].name.c_str(), mean,
+                  targets[t].uncertainty);
     }
   }
-  std::printf("\n| strategy | evaluations to the targets' scatter | DEM runs | wall s | evaluations run | stopped by | best J | misfits at the best (in uncertainties) |\n");
+  std::printf(
+      "\n| strategy | evaluations to the targets' scatter | DEM runs | wall s | evaluations run | "
+      "stopped by | best J | misfits at the best (in uncertainties) |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
-  for (const auto& [name, strategy] : {std::pair{"staged", Strategy::kStaged}, std::pair{"bobyqa", Strategy::kBobyqa},
-                                       std::pair{"crs2", Strategy::kCrs2}}) {
+  for (const auto& [name, strategy] :
+       {std::pair{"staged", Strategy::kStaged}, std::pair{"bobyqa", Strategy::kBobyqa},
+        std::pair{"crs2", Strategy::kCrs2}}) {
     DemSimulator dem(targets, parameters);
     const Clock::time_point start = Clock::now();
     Timed timed(dem, start);
@@ -105,7 +114,8 @@ int main(int argc, char** argv) {
     for (const Evaluation& e : r.evaluations) {
       if (!e.ok) continue;
       bool within = true;
-      for (std::size_t t = 0; t < targets.size(); ++t) within = within && std::abs(e.mean[t] - targets[t].value) <= targets[t].uncertainty;
+      for (std::size_t t = 0; t < targets.size(); ++t)
+        within = within && std::abs(e.mean[t] - targets[t].value) <= targets[t].uncertainty;
       if (within) {
         reached = static_cast<long>(e.index);
         break;
@@ -114,15 +124,18 @@ int main(int argc, char** argv) {
     const Evaluation& best = r.evaluations[r.best];
     std::string misfits;
     for (std::size_t t = 0; t < targets.size(); ++t) {
-      misfits += (t ? ", " : "") + std::to_string((best.mean[t] - targets[t].value) / targets[t].uncertainty).substr(0, 5);
+      misfits +=
+          (t ? ", " : "") +
+          std::to_string((best.mean[t] - targets[t].value) / targets[t].uncertainty).substr(0, 5);
     }
     if (reached >= 0) {
       const Evaluation& e = r.evaluations[static_cast<std::size_t>(reached)];
-      std::printf("| %s | %ld | %ld | %.0f | %zu | %s | %.3g | %s |\n", name, reached + 1, (reached + 1) * 2 * 2,
-                  timed.FinishedAt(e.values), r.evaluations.size(), r.stopped_by.c_str(), best.objective, misfits.c_str());
+      std::printf("| %s | %ld | %ld | %.0f | %zu | %s | %.3g | %s |\n", name, reached + 1,
+                  (reached + 1) * 2 * 2, timed.FinishedAt(e.values), r.evaluations.size(),
+                  r.stopped_by.c_str(), best.objective, misfits.c_str());
     } else {
-      std::printf("| %s | not reached | - | - | %zu | %s | %.3g | %s |\n", name, r.evaluations.size(), r.stopped_by.c_str(),
-                  best.objective, misfits.c_str());
+      std::printf("| %s | not reached | - | - | %zu | %s | %.3g | %s |\n", name,
+                  r.evaluations.size(), r.stopped_by.c_str(), best.objective, misfits.c_str());
     }
     std::fflush(stdout);
   }

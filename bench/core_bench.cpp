@@ -1,15 +1,13 @@
 // Costs of the core pieces every reduction pays: reading a bar record (1e6-row CSV), writing a
 // history, HDF5 round trips of a DIC-sized field, and random draws for the DEM's grains.
 #include <benchmark/benchmark.h>
-
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <string>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "core/csv.hpp"
 #include "core/hdf5_io.hpp"
@@ -65,7 +63,8 @@ void BM_Hdf5Field(benchmark::State& state) {
   // One frame of a dense DIC field on a 1280 x 800 camera at step 1.
   const std::size_t rows = 800, cols = 1280;
   std::vector<double> field(rows * cols);
-  for (std::size_t i = 0; i < field.size(); ++i) field[i] = 1e-3 * std::sin(static_cast<double>(i) * 1e-3);
+  for (std::size_t i = 0; i < field.size(); ++i)
+    field[i] = 1e-3 * std::sin(static_cast<double>(i) * 1e-3);
   const auto dir = BenchDir();
   for (auto _ : state) {
     rocklab::core::H5Writer w(dir / "f.h5");
@@ -75,7 +74,8 @@ void BM_Hdf5Field(benchmark::State& state) {
     benchmark::DoNotOptimize(r.Read<double>("/u_x").data.data());
   }
   std::filesystem::remove_all(dir);
-  state.SetBytesProcessed(state.iterations() * static_cast<std::int64_t>(field.size() * sizeof(double)));
+  state.SetBytesProcessed(state.iterations() *
+                          static_cast<std::int64_t>(field.size() * sizeof(double)));
 }
 BENCHMARK(BM_Hdf5Field)->Unit(benchmark::kMillisecond);
 

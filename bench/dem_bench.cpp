@@ -46,9 +46,12 @@ Disc MakeDisc(int spheres_across) {
   // Neighbours by a coarse hash of cells of size d.
   std::map<std::tuple<long, long, long>, std::vector<std::uint32_t>> cells;
   const auto key = [d](const Vec3& p) {
-    return std::tuple<long, long, long>{std::lround(std::floor(p.x / d)), std::lround(std::floor(p.y / d)), std::lround(std::floor(p.z / d))};
+    return std::tuple<long, long, long>{std::lround(std::floor(p.x / d)),
+                                        std::lround(std::floor(p.y / d)),
+                                        std::lround(std::floor(p.z / d))};
   };
-  for (std::uint32_t q = 0; q < disc.particles.size(); ++q) cells[key(disc.particles.position[q])].push_back(q);
+  for (std::uint32_t q = 0; q < disc.particles.size(); ++q)
+    cells[key(disc.particles.position[q])].push_back(q);
   for (std::uint32_t a = 0; a < disc.particles.size(); ++a) {
     const auto [ci, cj, ck] = key(disc.particles.position[a]);
     for (long dk = -1; dk <= 1; ++dk) {
@@ -68,7 +71,8 @@ Disc MakeDisc(int spheres_across) {
   }
   for (std::size_t q = 0; q < disc.particles.size(); ++q) {
     const double s = static_cast<double>(q);
-    disc.particles.velocity[q] = {1e-3 * std::sin(s), 1e-3 * std::cos(1.3 * s), 1e-3 * std::sin(0.7 * s)};
+    disc.particles.velocity[q] = {1e-3 * std::sin(s), 1e-3 * std::cos(1.3 * s),
+                                  1e-3 * std::sin(0.7 * s)};
   }
   return disc;
 }
@@ -76,8 +80,8 @@ Disc MakeDisc(int spheres_across) {
 // Advances the disc 100 steps a run on `threads` threads (after 100 steps of warm-up: the engine
 // checks its energy book every step for its first 64 steps, then every 64th, and the first steps
 // warm the caches) and reports the rates and the memory per sphere.
-void Advance(benchmark::State& state, Particles particles, std::vector<Bond> bonds, const ContactProperties& c, int threads,
-             const BondLawChoice& law = {}) {
+void Advance(benchmark::State& state, Particles particles, std::vector<Bond> bonds,
+             const ContactProperties& c, int threads, const BondLawChoice& law = {}) {
   EngineOptions o;
   o.local_damping = 0.7;
   o.bond_law = law;
@@ -89,27 +93,43 @@ void Advance(benchmark::State& state, Particles particles, std::vector<Bond> bon
   omp_set_num_threads(2);
   const auto runs = state.iterations() * steps;
   state.counters["spheres"] = static_cast<double>(e.particles().size());
-  state.counters["bonds_per_sphere"] = static_cast<double>(e.bond_count()) / static_cast<double>(e.particles().size());
-  state.counters["bond_steps_per_s"] = benchmark::Counter(static_cast<double>(runs * e.bond_count()), benchmark::Counter::kIsRate);
-  state.counters["particle_steps_per_s"] = benchmark::Counter(static_cast<double>(runs * e.particles().size()), benchmark::Counter::kIsRate);
-  state.counters["bytes_per_sphere"] = static_cast<double>(e.MemoryBytes()) / static_cast<double>(e.particles().size());
-  state.counters["contact_pairs_per_sphere"] = static_cast<double>(e.candidate_pairs()) / static_cast<double>(e.particles().size());
-  state.counters["bond_bytes"] = static_cast<double>(e.bond_law().MemoryBytes()) / static_cast<double>(e.bond_count());
+  state.counters["bonds_per_sphere"] =
+      static_cast<double>(e.bond_count()) / static_cast<double>(e.particles().size());
+  state.counters["bond_steps_per_s"] =
+      benchmark::Counter(static_cast<double>(runs * e.bond_count()), benchmark::Counter::kIsRate);
+  state.counters["particle_steps_per_s"] = benchmark::Counter(
+      static_cast<double>(runs * e.particles().size()), benchmark::Counter::kIsRate);
+  state.counters["bytes_per_sphere"] =
+      static_cast<double>(e.MemoryBytes()) / static_cast<double>(e.particles().size());
+  state.counters["contact_pairs_per_sphere"] =
+      static_cast<double>(e.candidate_pairs()) / static_cast<double>(e.particles().size());
+  state.counters["bond_bytes"] =
+      static_cast<double>(e.bond_law().MemoryBytes()) / static_cast<double>(e.bond_count());
   if (law.model == "flat_joint") {
-    const double elements = static_cast<double>(law.flat_joint.radial_elements * law.flat_joint.angular_elements);
-    state.counters["element_steps_per_s"] =
-        benchmark::Counter(static_cast<double>(runs) * static_cast<double>(e.bond_count()) * elements, benchmark::Counter::kIsRate);
+    const double elements =
+        static_cast<double>(law.flat_joint.radial_elements * law.flat_joint.angular_elements);
+    state.counters["element_steps_per_s"] = benchmark::Counter(
+        static_cast<double>(runs) * static_cast<double>(e.bond_count()) * elements,
+        benchmark::Counter::kIsRate);
   }
 }
 
 void BM_DiscSteps(benchmark::State& state) {
   Disc disc = MakeDisc(static_cast<int>(state.range(0)));
   const ContactProperties c{1.5e13 * 3.14159 * 0.04e-6, 0.6e13 * 3.14159 * 0.04e-6, 0.5, 0.05};
-  Advance(state, std::move(disc.particles), std::move(disc.bonds), c, static_cast<int>(state.range(1)));
+  Advance(state, std::move(disc.particles), std::move(disc.bonds), c,
+          static_cast<int>(state.range(1)));
 }
-BENCHMARK(BM_DiscSteps)->Name("DiscSteps/spheres_across/threads")
-    ->Args({26, 1})->Args({26, 2})->Args({41, 1})->Args({41, 2})->Args({56, 1})->Args({56, 2})
-    ->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DiscSteps)
+    ->Name("DiscSteps/spheres_across/threads")
+    ->Args({26, 1})
+    ->Args({26, 2})
+    ->Args({41, 1})
+    ->Args({41, 2})
+    ->Args({56, 1})
+    ->Args({56, 2})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 // The same disc under flat joints of one ring of four elements (the default) and two rings of
 // eight (16 elements).
@@ -120,11 +140,19 @@ void BM_FlatJointDiscSteps(benchmark::State& state) {
   law.model = "flat_joint";
   law.flat_joint.radial_elements = static_cast<int>(state.range(2));
   law.flat_joint.angular_elements = state.range(2) == 1 ? 4 : 8;
-  Advance(state, std::move(disc.particles), std::move(disc.bonds), c, static_cast<int>(state.range(1)), law);
+  Advance(state, std::move(disc.particles), std::move(disc.bonds), c,
+          static_cast<int>(state.range(1)), law);
 }
-BENCHMARK(BM_FlatJointDiscSteps)->Name("FlatJointDiscSteps/spheres_across/threads/rings")
-    ->Args({26, 1, 1})->Args({26, 2, 1})->Args({56, 1, 1})->Args({56, 2, 1})->Args({26, 1, 2})->Args({56, 2, 2})
-    ->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FlatJointDiscSteps)
+    ->Name("FlatJointDiscSteps/spheres_across/threads/rings")
+    ->Args({26, 1, 1})
+    ->Args({26, 2, 1})
+    ->Args({56, 1, 1})
+    ->Args({56, 2, 1})
+    ->Args({26, 1, 2})
+    ->Args({56, 2, 2})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 // The set-up of the Yade figures: a random packing of a disc D 40 mm x T 10 mm (radius
 // expansion, size ratio 1.5, porosity 0.4), bonds across gaps up to half the smaller radius
@@ -146,7 +174,8 @@ const Disc& RandomDisc(double mean_radius) {
   disc.bonds = BondNeighbours(disc.particles, BondProperties{1.5e13, 0.6e13, 20e6, 40e6, 1.0}, 0.5);
   for (std::size_t q = 0; q < disc.particles.size(); ++q) {
     const double s = static_cast<double>(q);
-    disc.particles.velocity[q] = {1e-3 * std::sin(s), 1e-3 * std::cos(1.3 * s), 1e-3 * std::sin(0.7 * s)};
+    disc.particles.velocity[q] = {1e-3 * std::sin(s), 1e-3 * std::cos(1.3 * s),
+                                  1e-3 * std::sin(0.7 * s)};
   }
   return made.emplace(mean_radius, std::move(disc)).first->second;
 }
@@ -158,9 +187,14 @@ void BM_RandomDiscSteps(benchmark::State& state) {
   Advance(state, disc.particles, disc.bonds, c, static_cast<int>(state.range(1)));
 }
 // Mean radii 720 and 335 um: about 5,000 and 50,000 spheres.
-BENCHMARK(BM_RandomDiscSteps)->Name("RandomDiscSteps/mean_radius_um/threads")
-    ->Args({720, 1})->Args({720, 2})->Args({335, 1})->Args({335, 2})
-    ->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RandomDiscSteps)
+    ->Name("RandomDiscSteps/mean_radius_um/threads")
+    ->Args({720, 1})
+    ->Args({720, 2})
+    ->Args({335, 1})
+    ->Args({335, 2})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

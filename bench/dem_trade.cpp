@@ -84,11 +84,12 @@ void Row(const std::string& knob, const std::string& value, const Setting& s, in
   const Stats p = Of(peak), d = Of(damage), o = Of(origin), t = Of(seconds);
   const auto shown = [](const std::vector<double>& v, const Stats& st, bool spread) {
     if (v.empty()) return std::string("-");
-    return spread ? fmt::format("{:.2f} +- {:.2f}", st.mean, st.sd) : fmt::format("{:.2f}", st.mean);
+    return spread ? fmt::format("{:.2f} +- {:.2f}", st.mean, st.sd)
+                  : fmt::format("{:.2f}", st.mean);
   };
-  fmt::print("| {} | {} | {:.0f} | {:.0f} | {} | {} ({}/{}) | {} | {:.1f} |\n", knob, value, Of(particles).mean,
-             Of(steps).mean, shown(peak, p, true), shown(damage, d, true), damage.size(), seeds, shown(origin, o, false),
-             t.mean);
+  fmt::print("| {} | {} | {:.0f} | {:.0f} | {} | {} ({}/{}) | {} | {:.1f} |\n", knob, value,
+             Of(particles).mean, Of(steps).mean, shown(peak, p, true), shown(damage, d, true),
+             damage.size(), seeds, shown(origin, o, false), t.mean);
   std::fflush(stdout);
 }
 
@@ -96,10 +97,13 @@ void Row(const std::string& knob, const std::string& value, const Setting& s, in
 
 int main(int argc, char** argv) {
   const int seeds = argc > 1 && std::strcmp(argv[1], "quick") == 0 ? 1 : 3;
-  fmt::print("| knob | value | particles | steps | peak (MPa) | crack damage (MPa) (runs with a macro crack) | crack start abs(y)/R | CPU s per run |\n");
+  fmt::print(
+      "| knob | value | particles | steps | peak (MPa) | crack damage (MPa) (runs with a macro "
+      "crack) | crack start abs(y)/R | CPU s per run |\n");
   fmt::print("|---|---|---|---|---|---|---|---|\n");
   // One knob at a time from the reference.
-  const auto sweep = [seeds](const char* knob, std::initializer_list<double> values, double Setting::*field) {
+  const auto sweep = [seeds](const char* knob, std::initializer_list<double> values,
+                             double Setting::*field) {
     for (const double v : values) {
       Setting s;
       s.*field = v;

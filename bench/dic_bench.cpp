@@ -64,7 +64,8 @@ void BM_MatchPoints(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(points.size()));
   state.counters["iterations_per_point"] =
-      static_cast<double>(iterations) / static_cast<double>(state.iterations() * static_cast<std::int64_t>(points.size()));
+      static_cast<double>(iterations) /
+      static_cast<double>(state.iterations() * static_cast<std::int64_t>(points.size()));
 }
 // The whole tracker with the default config (cubic B-spline, 0.8 px prefilter, fixed reference)
 // on 6 frames of 512 x 512 under growing strain: points x frames per second, including the
@@ -75,7 +76,9 @@ void BM_TrackSequence(benchmark::State& state) {
   o.noise = 2.0;
   const SpecklePattern p(o);
   std::vector<Image> frames;
-  for (int f = 0; f < 6; ++f) frames.push_back(p.Render(HomogeneousStrain(4e-4 * f, -1.2e-4 * f, 0, 256, 256), static_cast<std::uint64_t>(f)));
+  for (int f = 0; f < 6; ++f)
+    frames.push_back(p.Render(HomogeneousStrain(4e-4 * f, -1.2e-4 * f, 0, 256, 256),
+                              static_cast<std::uint64_t>(f)));
   DicConfig c;
   c.images.frame_rate = 1e5;
   c.roi.shape = RoiShape::kRectangle;
@@ -92,10 +95,25 @@ void BM_TrackSequence(benchmark::State& state) {
   omp_set_num_threads(2);
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(points * 5));
 }
-BENCHMARK(BM_TrackSequence)->Name("TrackSequence/default/threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TrackSequence)
+    ->Name("TrackSequence/default/threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
-BENCHMARK(BM_MatchPoints<BSpline3>)->Name("MatchPoints/bspline3/threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_MatchPoints<BSpline5>)->Name("MatchPoints/bspline5/threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MatchPoints<BSpline3>)
+    ->Name("MatchPoints/bspline3/threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MatchPoints<BSpline5>)
+    ->Name("MatchPoints/bspline5/threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -10,15 +10,14 @@
 // and the table marks each setting's place on the two fronts, (P90, noise) and (P90, noise,
 // time): a setting is on a front when no other is at least as good on each axis and better on one.
 // Usage: dic_resolution (a table on stdout; scripts/bench.sh writes docs/bench/dic_resolution.txt).
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
-#include <string>
 #include <numbers>
+#include <string>
 #include <vector>
-
-#include <Eigen/Dense>
 
 #include "core/progress.hpp"
 #include "dic/speckle.hpp"
@@ -44,7 +43,8 @@ DicConfig Config(int radius, int order) {
   return c;
 }
 
-rocklab::dic::TrackResult Run(const DicConfig& c, const rocklab::dic::SpecklePattern& p, const rocklab::dic::DisplacementField& u) {
+rocklab::dic::TrackResult Run(const DicConfig& c, const rocklab::dic::SpecklePattern& p,
+                              const rocklab::dic::DisplacementField& u) {
   const std::vector<Image> frames = {p.Render(rocklab::dic::Translation(0, 0)), p.Render(u, 1)};
   rocklab::core::NullProgress progress;
   return rocklab::dic::Track(c, frames, progress);
@@ -86,7 +86,8 @@ double NoiseFloor(const DicConfig& c, const rocklab::dic::SpecklePattern& p) {
 
 // CPU microseconds a point of the translation run, median of three.
 double MicrosecondsPerPoint(const DicConfig& c, const rocklab::dic::SpecklePattern& p) {
-  const std::vector<Image> frames = {p.Render(rocklab::dic::Translation(0, 0)), p.Render(rocklab::dic::Translation(0.3, 0.0), 1)};
+  const std::vector<Image> frames = {p.Render(rocklab::dic::Translation(0, 0)),
+                                     p.Render(rocklab::dic::Translation(0.3, 0.0), 1)};
   std::vector<double> t;
   std::size_t points = 0;
   for (int rep = 0; rep < 3; ++rep) {
@@ -127,8 +128,11 @@ int main() {
   o.noise = 2.0;
   o.supersample = 3;
   const rocklab::dic::SpecklePattern pattern(o);
-  const std::vector<double> periods = {12, 16, 20, 25, 30, 40, 50, 65, 80, 100, 130, 160, 200, 250, 300};
-  std::printf("DIC spatial resolution against noise floor (12-bit, noise 2, A = 0.5 px, step 4; CPU time on one thread)\n");
+  const std::vector<double> periods = {12, 16,  20,  25,  30,  40,  50, 65,
+                                       80, 100, 130, 160, 200, 250, 300};
+  std::printf(
+      "DIC spatial resolution against noise floor (12-bit, noise 2, A = 0.5 px, step 4; CPU time "
+      "on one thread)\n");
   std::vector<Row> rows;
   for (int order : {1, 2}) {
     for (int radius : {5, 7, 10, 15, 20}) {
@@ -140,7 +144,8 @@ int main() {
       double p90 = -1;
       for (std::size_t i = periods.size(); i-- > 0;) {
         if (s[i] >= 0.9) continue;
-        if (i + 1 < periods.size()) p90 = periods[i] + (0.9 - s[i]) * (periods[i + 1] - periods[i]) / (s[i + 1] - s[i]);
+        if (i + 1 < periods.size())
+          p90 = periods[i] + (0.9 - s[i]) * (periods[i + 1] - periods[i]) / (s[i + 1] - s[i]);
         break;
       }
       if (p90 < 0 && s.back() >= 0.9) p90 = periods.front();
@@ -150,12 +155,19 @@ int main() {
       rows.push_back(row);
     }
   }
-  std::printf("| subset radius | shape | P90 (px) | noise floor (px) | survival at 30 / 60 / 120 px | CPU us/point | on the front: P90-noise / with time |\n");
+  std::printf(
+      "| subset radius | shape | P90 (px) | noise floor (px) | survival at 30 / 60 / 120 px | CPU "
+      "us/point | on the front: P90-noise / with time |\n");
   std::printf("|---|---|---|---|---|---|---|\n");
   for (const Row& r : rows) {
-    const std::string p90 = r.p90 > 1e8 ? "> 300" : r.p90 <= periods.front() ? "<= 12" : std::to_string(static_cast<int>(std::lround(r.p90)));
-    std::printf("| %d | %s | %s | %.4f | %.2f / %.2f / %.2f | %.1f | %s / %s |\n", r.radius, r.order == 1 ? "affine" : "quadratic", p90.c_str(),
-                r.floor, r.at[0], r.at[1], r.at[2], r.us, OnFront(rows, r, false) ? "yes" : "no", OnFront(rows, r, true) ? "yes" : "no");
+    const std::string p90 = r.p90 > 1e8 ? "> 300"
+                            : r.p90 <= periods.front()
+                                ? "<= 12"
+                                : std::to_string(static_cast<int>(std::lround(r.p90)));
+    std::printf("| %d | %s | %s | %.4f | %.2f / %.2f / %.2f | %.1f | %s / %s |\n", r.radius,
+                r.order == 1 ? "affine" : "quadratic", p90.c_str(), r.floor, r.at[0], r.at[1],
+                r.at[2], r.us, OnFront(rows, r, false) ? "yes" : "no",
+                OnFront(rows, r, true) ? "yes" : "no");
   }
   return 0;
 }

@@ -4,8 +4,8 @@
 //
 // Frames: 8-bit, rendered exactly by the analytic speckle generator (dot sigma 1.6 px).
 //  - bias: noise-free frames shifted by 0, 0.1, ..., 1.0 px in x and y; for each shift the mean
-//    error over every point of a 384 x 384 frame (step 6, 2916 points), the worst |mean| over the shifts
-//    and components;
+//    error over every point of a 384 x 384 frame (step 6, 2916 points), the worst |mean| over the
+//    shifts and components;
 //  - random error: the same shifts with independent Gaussian noise of 2 grey levels in both
 //    frames; the standard deviation of the errors about their mean, pooled over the shifts,
 //    against the theoretical sigma_u = sqrt(2) sigma_noise / sqrt(sum over the subset of the
@@ -23,6 +23,7 @@
 // (--quick: radius 10 only; SIGMA: the "on" prefilter, 0.8 px by default).
 #include <omp.h>
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -32,8 +33,6 @@
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <Eigen/Dense>
 
 #include "dic/bspline.hpp"
 #include "dic/config.hpp"
@@ -45,7 +44,7 @@ namespace {
 
 using namespace rocklab::dic;
 
-constexpr double kNoise = 2.0;      // grey levels
+constexpr double kNoise = 2.0;  // grey levels
 
 const char* Name(Interpolation kind) {
   switch (kind) {
@@ -102,7 +101,12 @@ std::pair<double, double> ExactVariances(const ReferenceFrame& ref, int x, int y
   for (int dy = -r; dy <= r; ++dy) {
     for (int dx = -r; dx <= r; ++dx) {
       const std::size_t k = ref.Index(x + dx, y + dy);
-      double m[6] = {1, static_cast<double>(dx), static_cast<double>(dy), 0.5 * dx * dx, static_cast<double>(dx) * dy, 0.5 * dy * dy};
+      double m[6] = {1,
+                     static_cast<double>(dx),
+                     static_cast<double>(dy),
+                     0.5 * dx * dx,
+                     static_cast<double>(dx) * dy,
+                     0.5 * dy * dy};
       Eigen::Matrix<double, kN, 1> j;
       for (int a = 0; a < kM; ++a) {
         j(a) = ref.gx()[k] * m[a];
@@ -147,7 +151,8 @@ Accuracy Measure(const Frames& fr, int radius, int order, Interpolation kind, do
     a.theory = std::sqrt(sum / (2.0 * static_cast<double>(points.size())));
     double exact = 0;
     for (const auto& [x, y] : points) {
-      const auto [vu, vv] = order == 1 ? ExactVariances<1>(ref, x, y, radius) : ExactVariances<2>(ref, x, y, radius);
+      const auto [vu, vv] =
+          order == 1 ? ExactVariances<1>(ref, x, y, radius) : ExactVariances<2>(ref, x, y, radius);
       exact += 2 * kNoise * kNoise * (vu + vv);
     }
     a.exact = std::sqrt(exact / (2.0 * static_cast<double>(points.size())));
@@ -200,11 +205,13 @@ struct SpeedScene {
 };
 
 // Points per second, median of 3 runs.
-double Speed(const SpeedScene& sc, int radius, int step, int order, Interpolation kind, double prefilter, int threads) {
+double Speed(const SpeedScene& sc, int radius, int step, int order, Interpolation kind,
+             double prefilter, int threads) {
   IcgnOptions o;
   o.subset_radius = radius;
   o.shape_order = order;
-  const Image ref_image = Prefiltered(sc.ref, prefilter), def_image = Prefiltered(sc.def, prefilter);
+  const Image ref_image = Prefiltered(sc.ref, prefilter),
+              def_image = Prefiltered(sc.def, prefilter);
   const auto rs = MakeInterpolator(ref_image, kind);
   const auto ds = MakeInterpolator(def_image, kind);
   const ReferenceFrame ref(ref_image, *rs);
@@ -255,18 +262,21 @@ int main(int argc, char** argv) {
     speed.def = p.Render(HomogeneousStrain(2e-3, -6e-4, 0, 256, 256), 1);
   }
   const std::vector<int> radii = quick ? std::vector<int>{10} : std::vector<int>{7, 10, 15, 20};
-  std::printf("| radius | order | interpolation | prefilter | max bias (px) | random (px) | theory (px) | ratio |"
-              " exact (px) | ratio | step 1: 1 / 2 threads (points/s) | step 5 | step 10 |\n");
+  std::printf(
+      "| radius | order | interpolation | prefilter | max bias (px) | random (px) | theory (px) | "
+      "ratio |"
+      " exact (px) | ratio | step 1: 1 / 2 threads (points/s) | step 5 | step 10 |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const int radius : radii) {
     for (const int order : {1, 2}) {
-      for (const Interpolation kind :
-           {Interpolation::kBilinear, Interpolation::kBicubic, Interpolation::kBSpline3, Interpolation::kBSpline5}) {
+      for (const Interpolation kind : {Interpolation::kBilinear, Interpolation::kBicubic,
+                                       Interpolation::kBSpline3, Interpolation::kBSpline5}) {
         for (const double prefilter : {0.0, on}) {
           const Accuracy a = Measure(frames, radius, order, kind, prefilter);
-          std::printf("| %d | %d | %s | %s | %.5f | %.5f | %.5f | %.2f | %.5f | %.2f |", radius, order, Name(kind),
-                      prefilter > 0 ? std::to_string(prefilter).substr(0, 4).c_str() : "off", a.bias, a.random, a.theory,
-                      a.random / a.theory, a.exact, a.random / a.exact);
+          std::printf("| %d | %d | %s | %s | %.5f | %.5f | %.5f | %.2f | %.5f | %.2f |", radius,
+                      order, Name(kind),
+                      prefilter > 0 ? std::to_string(prefilter).substr(0, 4).c_str() : "off",
+                      a.bias, a.random, a.theory, a.random / a.theory, a.exact, a.random / a.exact);
           for (const int step : {1, 5, 10}) {
             const double one = Speed(speed, radius, step, order, kind, prefilter, 1);
             const double two = Speed(speed, radius, step, order, kind, prefilter, 2);

@@ -68,9 +68,17 @@ void BM_Grains(benchmark::State& state) {
   state.counters["ns_per_particle"] = per_run / static_cast<double>(packing.size()) * 1e9;
   state.counters["step_equivalents"] = per_run / dt_seconds;
 }
-BENCHMARK(BM_Grains)->Name("Grains/spheres_across/one_layer")
-    ->Args({40, 1})->Args({80, 1})->Args({160, 1})->Args({320, 1})->Args({26, 0})->Args({41, 0})->Args({56, 0})
-    ->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Grains)
+    ->Name("Grains/spheres_across/one_layer")
+    ->Args({40, 1})
+    ->Args({80, 1})
+    ->Args({160, 1})
+    ->Args({320, 1})
+    ->Args({26, 0})
+    ->Args({41, 0})
+    ->Args({56, 0})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -2,7 +2,7 @@
 // without the Pochhammer-Chree correction, and the error each leaves on a dispersive virtual
 // test (cylinder of data_synthetic/shpb/cylinder, five noise seeds).
 #include <benchmark/benchmark.h>
-
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -10,8 +10,6 @@
 #include <filesystem>
 #include <fstream>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "core/csv.hpp"
 #include "core/output_folder.hpp"
@@ -64,7 +62,8 @@ void BM_Reduce1e6(benchmark::State& state) {
   const shpb::BarRecord record = shpb::LoadRecord(config);
   for (auto _ : state) benchmark::DoNotOptimize(shpb::Reduce(config, record).peak_stress);
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(record.size()));
-  state.SetLabel(config.analysis.dispersion_correction ? "dispersion correction" : "time shift only");
+  state.SetLabel(config.analysis.dispersion_correction ? "dispersion correction"
+                                                       : "time shift only");
 }
 BENCHMARK(BM_Reduce1e6)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
@@ -75,7 +74,8 @@ void BM_LoadAndReduce1e6(benchmark::State& state) {
     const shpb::BarRecord record = shpb::LoadRecord(config);
     benchmark::DoNotOptimize(shpb::Reduce(config, record).peak_stress);
   }
-  state.SetLabel(config.analysis.dispersion_correction ? "CSV + dispersion correction" : "CSV + time shift only");
+  state.SetLabel(config.analysis.dispersion_correction ? "CSV + dispersion correction"
+                                                       : "CSV + time shift only");
 }
 BENCHMARK(BM_LoadAndReduce1e6)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
@@ -84,7 +84,8 @@ BENCHMARK(BM_LoadAndReduce1e6)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 struct TenMillionRowRecord {
   std::filesystem::path dir;
   TenMillionRowRecord() {
-    dir = std::filesystem::temp_directory_path() / fmt::format("rocklab-shpb-bench-1e7-{}", ::getpid());
+    dir = std::filesystem::temp_directory_path() /
+          fmt::format("rocklab-shpb-bench-1e7-{}", ::getpid());
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     const auto synth = Cylinder(10e6, 1.2e-3, 1);
@@ -96,7 +97,8 @@ struct TenMillionRowRecord {
       test.incident.push_back(test.incident[k % 1000]);  // the pre-trigger's noise again
       test.transmitted.push_back(test.transmitted[k % 1000]);
     }
-    const std::vector<core::CsvOutColumn> cols = {{"time_s", test.time}, {"incident", test.incident}, {"transmitted", test.transmitted}};
+    const std::vector<core::CsvOutColumn> cols = {
+        {"time_s", test.time}, {"incident", test.incident}, {"transmitted", test.transmitted}};
     core::WriteCsv(dir / "signals.csv", cols);
     std::ofstream(dir / "shpb.toml") << shpb::ReduceConfigToml(synth, "signals.csv");
   }
@@ -133,11 +135,15 @@ void BM_AccuracyOnDispersiveTest(benchmark::State& state) {
       config.gauges = synth.gauges;
       config.specimen = synth.specimen;
       config.analysis.dispersion_correction = correct;
-      const shpb::BarRecord record = shpb::StrainRecord("virtual", test.time.front(), test.time[1] - test.time[0], test.incident, test.transmitted);
+      const shpb::BarRecord record =
+          shpb::StrainRecord("virtual", test.time.front(), test.time[1] - test.time[0],
+                             test.incident, test.transmitted);
       const auto r = shpb::Reduce(config, record);
       peak.push_back(100 * std::abs(r.peak_stress / truth["peak_stress_Pa"].get<double>() - 1));
-      strain.push_back(100 * std::abs(r.strain_at_peak / truth["strain_at_peak"].get<double>() - 1));
-      rate.push_back(100 * std::abs(r.plateau.mean / truth["strain_rate_plateau_per_s"].get<double>() - 1));
+      strain.push_back(100 *
+                       std::abs(r.strain_at_peak / truth["strain_at_peak"].get<double>() - 1));
+      rate.push_back(
+          100 * std::abs(r.plateau.mean / truth["strain_rate_plateau_per_s"].get<double>() - 1));
     }
   }
   const auto median = [](std::vector<double> v) {
@@ -149,7 +155,11 @@ void BM_AccuracyOnDispersiveTest(benchmark::State& state) {
   state.counters["plateau_rate_err_pct"] = median(rate);
   state.SetLabel(correct ? "dispersion correction" : "time shift only");
 }
-BENCHMARK(BM_AccuracyOnDispersiveTest)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AccuracyOnDispersiveTest)
+    ->Arg(0)
+    ->Arg(1)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -15,7 +15,8 @@ namespace rocklab::dem {
 namespace {
 
 SceneConfig Scene() {
-  const std::filesystem::path path = std::filesystem::path(ROCKLAB_SOURCE_DIR) / "data_synthetic/dem/shpb_uct/scene.toml";
+  const std::filesystem::path path =
+      std::filesystem::path(ROCKLAB_SOURCE_DIR) / "data_synthetic/dem/shpb_uct/scene.toml";
   return core::LoadConfig<SceneConfig>(path);
 }
 
@@ -47,7 +48,9 @@ void BM_SpecimenStep(benchmark::State& state) {
     top = std::max(top, sp.particles.position[q].y + sp.particles.radius[q]);
     bottom = std::min(bottom, sp.particles.position[q].y - sp.particles.radius[q]);
   }
-  ContactProperties cp{c.contact.normal_stiffness, c.contact.normal_stiffness / c.contact.stiffness_ratio, c.contact.friction, 0.0};
+  ContactProperties cp{c.contact.normal_stiffness,
+                       c.contact.normal_stiffness / c.contact.stiffness_ratio, c.contact.friction,
+                       0.0};
   EngineOptions o;
   o.local_damping = c.contact.damping;
   Engine e(std::move(sp.particles), std::move(sp.bonds), cp, o);

@@ -18,36 +18,40 @@ enum class Scaling { kLinear, kLog };
 enum class Strategy { kStaged, kBobyqa, kCrs2 };
 
 struct ParameterOptions {
-  std::string key;                 // a scene-file key, e.g. "weibull.tensile_strength.scale"
+  std::string key;  // a scene-file key, e.g. "weibull.tensile_strength.scale"
   double min = 0.0, max = 0.0;
   Scaling scaling = Scaling::kLinear;
-  std::string relative_to;         // an earlier parameter's key: searched as a multiple of its value
+  std::string relative_to;  // an earlier parameter's key: searched as a multiple of its value
   static void Describe(core::Schema<ParameterOptions>& s);
 };
 
 struct TargetOptions {
-  std::string name;                // for the tables; default: scene stem and field
-  std::filesystem::path scene;     // the scene file the target is simulated with
-  std::string field;               // peak_stress_Pa, crack_damage_stress_Pa, crack_damage_over_peak, youngs_modulus_Pa, poisson_ratio, peak_stress_std_Pa
-  std::optional<double> value;     // measured; or read from `summary`
-  std::filesystem::path summary;   // a summary.json of rocklab shpb / static / dem to read `value` from
-  std::string summary_field;       // its results field (default: `field`)
-  double uncertainty = 0.0;        // one standard deviation of the measurement, same unit
+  std::string name;             // for the tables; default: scene stem and field
+  std::filesystem::path scene;  // the scene file the target is simulated with
+  std::string field;            // peak_stress_Pa, crack_damage_stress_Pa, crack_damage_over_peak,
+                                // youngs_modulus_Pa, poisson_ratio, peak_stress_std_Pa
+  std::optional<double> value;  // measured; or read from `summary`
+  std::filesystem::path
+      summary;                // a summary.json of rocklab shpb / static / dem to read `value` from
+  std::string summary_field;  // its results field (default: `field`)
+  double uncertainty = 0.0;   // one standard deviation of the measurement, same unit
   double weight = 1.0;
   static void Describe(core::Schema<TargetOptions>& s);
 };
 
 struct CalibrationOptions {
-  int realisations = 3;            // seeds per evaluation (the same seeds for every parameter vector)
-  std::uint64_t seed = 1;          // of the design and of the realisations: seed, seed + 1, ...
-  int budget = 60;                 // DEM evaluations at most
-  double time_budget = 0.0;        // s of wall time at most; 0: none
+  int realisations = 3;      // seeds per evaluation (the same seeds for every parameter vector)
+  std::uint64_t seed = 1;    // of the design and of the realisations: seed, seed + 1, ...
+  int budget = 60;           // DEM evaluations at most
+  double time_budget = 0.0;  // s of wall time at most; 0: none
   Strategy strategy = Strategy::kStaged;
-  int design_points = 0;           // staged: space-filling points first; 0: 2 n + 1 for n parameters
-  int threads = 0;                 // evaluations at a time; 0: the machine's cores
-  double run_time_limit = 0.0;     // s a DEM run may take before it counts as failed; 0: none
-  bool stop_within_uncertainty = true;  // staged: stop once the best point has every target within its uncertainty
-  bool isolate_runs = true;        // each DEM run in a child process, so that a crash fails one evaluation
+  int design_points = 0;        // staged: space-filling points first; 0: 2 n + 1 for n parameters
+  int threads = 0;              // evaluations at a time; 0: the machine's cores
+  double run_time_limit = 0.0;  // s a DEM run may take before it counts as failed; 0: none
+  bool stop_within_uncertainty =
+      true;  // staged: stop once the best point has every target within its uncertainty
+  bool isolate_runs =
+      true;  // each DEM run in a child process, so that a crash fails one evaluation
   static void Describe(core::Schema<CalibrationOptions>& s);
 };
 
@@ -66,7 +70,8 @@ struct CalibrationConfig {
 template <>
 struct rocklab::core::EnumNames<rocklab::calibrate::Scaling> {
   static constexpr std::array<std::pair<rocklab::calibrate::Scaling, std::string_view>, 2> kValues{
-      {{rocklab::calibrate::Scaling::kLinear, "linear"}, {rocklab::calibrate::Scaling::kLog, "log"}}};
+      {{rocklab::calibrate::Scaling::kLinear, "linear"},
+       {rocklab::calibrate::Scaling::kLog, "log"}}};
 };
 
 template <>

@@ -1,10 +1,11 @@
 #include "calibrate/dem_simulator.hpp"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <omp.h>
+#include <poll.h>
 #include <signal.h>
 #include <spawn.h>
-#include <poll.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -19,11 +20,9 @@
 #include <limits>
 #include <map>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <system_error>
 #include <thread>
-
-#include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
 #include "core/atomic_file.hpp"
 #include "core/config.hpp"
@@ -42,13 +41,16 @@ namespace rocklab::calibrate {
 namespace {
 
 dem::SceneConfig ParseScene(const std::filesystem::path& scene, const std::string& text) {
-  const std::filesystem::path dir = scene.parent_path().empty() ? std::filesystem::path(".") : scene.parent_path();
-  return core::ParseConfig<dem::SceneConfig>(core::ConfigDocument::Parse(text, scene.string() + " (with the calibrated keys)", dir));
+  const std::filesystem::path dir =
+      scene.parent_path().empty() ? std::filesystem::path(".") : scene.parent_path();
+  return core::ParseConfig<dem::SceneConfig>(
+      core::ConfigDocument::Parse(text, scene.string() + " (with the calibrated keys)", dir));
 }
 
 // The calibrated text is laid out anew, so its lines are not the scene file's: each problem is
 // put back at its key's line in the scene file, and a calibrated key says the value it was given.
-core::InputError AtSceneLines(const core::InputError& e, const std::filesystem::path& scene, const Overrides& values) {
+core::InputError AtSceneLines(const core::InputError& e, const std::filesystem::path& scene,
+                              const Overrides& values) {
   const core::ConfigDocument original = core::ConfigDocument::Load(scene);
   std::vector<core::Error> errors;
   for (core::Error error : e.errors()) {
@@ -56,7 +58,8 @@ core::InputError AtSceneLines(const core::InputError& e, const std::filesystem::
     error.where.line = 0;
     error.where.column = 0;
     const std::string& key = error.where.key;
-    const auto set = std::find_if(values.begin(), values.end(), [&](const auto& v) { return v.first == key; });
+    const auto set =
+        std::find_if(values.begin(), values.end(), [&](const auto& v) { return v.first == key; });
     if (set != values.end()) {
       error.what += fmt::format(" (the calibration set {} = {:.6g})", key, set->second);
     } else if (!key.empty()) {
@@ -67,7 +70,8 @@ core::InputError AtSceneLines(const core::InputError& e, const std::filesystem::
   return core::InputError(std::move(errors));
 }
 
-dem::SceneConfig ParseCalibrated(const std::filesystem::path& scene, const std::string& text, const Overrides& values) {
+dem::SceneConfig ParseCalibrated(const std::filesystem::path& scene, const std::string& text,
+                                 const Overrides& values) {
   try {
     return ParseScene(scene, text);
   } catch (const core::InputError& e) {
@@ -87,7 +91,8 @@ void CheckBudget(const CalibrationOptions& o, const DemSimulator& simulator, boo
   if (allow_long || total <= kDay) return;
   throw core::InputError(core::Error{
       core::Location{{}, 0, 0, "calibration.budget"},
-      fmt::format("calibration.budget = {} evaluations of {} realisations, each planned at {:.3g} s of CPU: {:.3g} days in all",
+      fmt::format("calibration.budget = {} evaluations of {} realisations, each planned at {:.3g} "
+                  "s of CPU: {:.3g} days in all",
                   o.budget, o.realisations, simulator.PlannedCpuSeconds(), total / kDay),
       "a smaller budget or fewer realisations, or --allow-long to run it anyway"});
 }
@@ -107,8 +112,11 @@ class Deadline final : public core::Progress {
   void Start(std::string, std::uint64_t) override {}
   void Advance(std::uint64_t) override {
     if (limit_ <= 0) return;
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    if (s > limit_) throw core::RuntimeFailure(fmt::format("the DEM run passed its time limit of {:.4g} s", limit_));
+    const double s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    if (s > limit_)
+      throw core::RuntimeFailure(
+          fmt::format("the DEM run passed its time limit of {:.4g} s", limit_));
   }
   void Finish() override {}
 
@@ -129,11 +137,14 @@ struct Reading {
 double Nan() { return std::numeric_limits<double>::quiet_NaN(); }
 
 Reading ReadingOf(const dem::SceneResult& r) {
-  return {r.peak_stress, r.crack_damage_stress.value_or(Nan()), r.youngs_modulus.value_or(Nan()), r.poisson_ratio.value_or(Nan())};
+  return {r.peak_stress, r.crack_damage_stress.value_or(Nan()), r.youngs_modulus.value_or(Nan()),
+          r.poisson_ratio.value_or(Nan())};
 }
 
 nlohmann::json ToJson(const Reading& r) {
-  const auto value = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  const auto value = [](double v) {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+  };
   return {{"peak_stress_Pa", value(r.peak)},
           {"crack_damage_stress_Pa", value(r.crack_damage)},
           {"youngs_modulus_Pa", value(r.youngs_modulus)},
@@ -141,8 +152,11 @@ nlohmann::json ToJson(const Reading& r) {
 }
 
 Reading ReadingFromJson(const nlohmann::json& j) {
-  const auto value = [&j](const char* key) { return j.at(key).is_null() ? Nan() : j.at(key).get<double>(); };
-  return {value("peak_stress_Pa"), value("crack_damage_stress_Pa"), value("youngs_modulus_Pa"), value("poisson_ratio")};
+  const auto value = [&j](const char* key) {
+    return j.at(key).is_null() ? Nan() : j.at(key).get<double>();
+  };
+  return {value("peak_stress_Pa"), value("crack_damage_stress_Pa"), value("youngs_modulus_Pa"),
+          value("poisson_ratio")};
 }
 
 // A virtual Split-Hopkinson test is read as the lab's is: its gauges' record reduced by
@@ -150,7 +164,8 @@ Reading ReadingFromJson(const nlohmann::json& j) {
 // macro crack as the crack time; the cylinder's E and nu stay the DEM's.
 Reading ReduceBars(const dem::SceneConfig& c, const dem::SceneResult& r) {
   const dem::BarSignals& s = *r.bar_signals;
-  const shpb::BarRecord record = shpb::StrainRecord("the virtual bar's gauges", s.time.front(), s.time.size() > 1 ? s.time[1] - s.time[0] : 1.0,
+  const shpb::BarRecord record = shpb::StrainRecord("the virtual bar's gauges", s.time.front(),
+                                                    s.time.size() > 1 ? s.time[1] - s.time[0] : 1.0,
                                                     s.incident, s.transmitted);
   Reading reading = ReadingOf(r);
   try {
@@ -158,17 +173,20 @@ Reading ReduceBars(const dem::SceneConfig& c, const dem::SceneResult& r) {
     shpb::ReduceResult first = shpb::Reduce(config, record);
     reading.peak = first.peak_stress;
     reading.crack_damage = Nan();
-    if (r.crack_damage_time && *r.crack_damage_time >= first.time.front() && *r.crack_damage_time <= first.time.back()) {
+    if (r.crack_damage_time && *r.crack_damage_time >= first.time.front() &&
+        *r.crack_damage_time <= first.time.back()) {
       config.crack = shpb::CrackOptions{*r.crack_damage_time};
       reading.crack_damage = shpb::Reduce(config, record).crack_damage_stress.value_or(Nan());
     }
   } catch (const core::InputError& e) {
-    throw core::RuntimeFailure(fmt::format("the virtual bar's gauges cannot be reduced: {}", e.what()));
+    throw core::RuntimeFailure(
+        fmt::format("the virtual bar's gauges cannot be reduced: {}", e.what()));
   }
   return reading;
 }
 
-Reading RunHere(const std::filesystem::path& scene, const std::string& text, std::uint64_t seed, double time_limit) {
+Reading RunHere(const std::filesystem::path& scene, const std::string& text, std::uint64_t seed,
+                double time_limit) {
   dem::SceneConfig c = ParseScene(scene, text);
   c.output.vtk_every = 0;
   c.specimen.seed = seed;
@@ -180,10 +198,12 @@ Reading RunHere(const std::filesystem::path& scene, const std::string& text, std
 // One worker process and its end of the socket.
 class Worker {
  public:
-  Worker(const std::vector<std::string>& command, std::filesystem::path log) : log_(std::move(log)) {
+  Worker(const std::vector<std::string>& command, std::filesystem::path log)
+      : log_(std::move(log)) {
     int sv[2];
     if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sv) != 0) {
-      throw core::RuntimeFailure(fmt::format("cannot make a socket for a DEM worker: {}", std::strerror(errno)));
+      throw core::RuntimeFailure(
+          fmt::format("cannot make a socket for a DEM worker: {}", std::strerror(errno)));
     }
     std::vector<std::string> args = command;
     std::vector<char*> argv;
@@ -194,15 +214,17 @@ class Worker {
     posix_spawn_file_actions_init(&files);
     posix_spawn_file_actions_adddup2(&files, sv[1], STDIN_FILENO);
     posix_spawn_file_actions_adddup2(&files, sv[1], STDOUT_FILENO);
-    posix_spawn_file_actions_addopen(&files, STDERR_FILENO, log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_APPEND, 0644);
+    posix_spawn_file_actions_addopen(&files, STDERR_FILENO, log_path.c_str(),
+                                     O_WRONLY | O_CREAT | O_TRUNC | O_APPEND, 0644);
     const int spawned = posix_spawnp(&pid_, argv[0], &files, nullptr, argv.data(), environ);
     posix_spawn_file_actions_destroy(&files);
     ::close(sv[1]);
     fd_ = sv[0];
     if (spawned != 0) {
       pid_ = 0;
-      throw core::RuntimeFailure(fmt::format("cannot start a DEM worker {}: {}", args[0],
-                                             std::error_code(spawned, std::generic_category()).message()));
+      throw core::RuntimeFailure(
+          fmt::format("cannot start a DEM worker {}: {}", args[0],
+                      std::error_code(spawned, std::generic_category()).message()));
     }
   }
   Worker(const Worker&) = delete;
@@ -241,12 +263,16 @@ class Worker {
       }
       int wait_ms = -1;
       if (patience > 0) {
-        const double left = patience - std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        const double left =
+            patience -
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         if (left <= 0) {
           ::kill(pid_, SIGKILL);
           Wait(-1);
-          throw core::RuntimeFailure(fmt::format("the DEM run did not stop at its time limit: its worker was killed after {:.3g} s ({})",
-                                                 patience, what));
+          throw core::RuntimeFailure(
+              fmt::format("the DEM run did not stop at its time limit: its worker was killed after "
+                          "{:.3g} s ({})",
+                          patience, what));
         }
         wait_ms = static_cast<int>(std::ceil(1e3 * left));
       }
@@ -272,7 +298,9 @@ class Worker {
         pid_ = 0;
         return true;
       }
-      if (seconds >= 0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > seconds) return false;
+      if (seconds >= 0 &&
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > seconds)
+        return false;
       std::this_thread::sleep_for(pause);
       pause = std::min(2 * pause, std::chrono::microseconds(20000));
     }
@@ -289,11 +317,12 @@ class Worker {
     if (WIFSIGNALED(status_)) {
       const int sig = WTERMSIG(status_);
       const char* name = sigdescr_np(sig);
-      throw core::RuntimeFailure(
-          fmt::format("the DEM run's process died of signal {} ({}) ({}){}", sig, name != nullptr ? name : "unknown", what, said));
+      throw core::RuntimeFailure(fmt::format("the DEM run's process died of signal {} ({}) ({}){}",
+                                             sig, name != nullptr ? name : "unknown", what, said));
     }
-    throw core::RuntimeFailure(fmt::format("the DEM run's process exited with status {} without its readings ({}){}",
-                                           WIFEXITED(status_) ? WEXITSTATUS(status_) : -1, what, said));
+    throw core::RuntimeFailure(
+        fmt::format("the DEM run's process exited with status {} without its readings ({}){}",
+                    WIFEXITED(status_) ? WEXITSTATUS(status_) : -1, what, said));
   }
 
   // The last line the worker wrote to stderr since the request began.
@@ -324,7 +353,8 @@ class WorkerPool {
  public:
   explicit WorkerPool(std::vector<std::string> command) : command_(std::move(command)) {}
 
-  Reading Run(const std::filesystem::path& scene, const std::string& text, std::uint64_t seed, double time_limit) {
+  Reading Run(const std::filesystem::path& scene, const std::string& text, std::uint64_t seed,
+              double time_limit) {
     std::unique_ptr<Worker> w = Take();
     const nlohmann::json q = {{"scene", std::filesystem::absolute(scene).string()},
                               {"text", text},
@@ -334,19 +364,24 @@ class WorkerPool {
     const std::string what = fmt::format("seed {}", seed);
     // The worker checks the time limit itself at every history row; one that has not replied
     // well past it is stuck inside a step.
-    const std::string line = w->Ask(q.dump() + "\n", time_limit > 0 ? 1.1 * time_limit + 2.0 : 0.0, what);
+    const std::string line =
+        w->Ask(q.dump() + "\n", time_limit > 0 ? 1.1 * time_limit + 2.0 : 0.0, what);
     nlohmann::json reply;
     try {
       reply = nlohmann::json::parse(line);
     } catch (const nlohmann::json::exception&) {
-      throw core::RuntimeFailure(fmt::format("the DEM worker replied with something else than readings ({}): {:.200}", what, line));
+      throw core::RuntimeFailure(fmt::format(
+          "the DEM worker replied with something else than readings ({}): {:.200}", what, line));
     }
     Give(std::move(w));
-    if (reply.contains("error")) throw core::RuntimeFailure(fmt::format("{} ({})", reply.at("error").get<std::string>(), what));
+    if (reply.contains("error"))
+      throw core::RuntimeFailure(
+          fmt::format("{} ({})", reply.at("error").get<std::string>(), what));
     try {
       return ReadingFromJson(reply.at("readings"));
     } catch (const nlohmann::json::exception&) {
-      throw core::RuntimeFailure(fmt::format("the DEM worker replied with something else than readings ({}): {:.200}", what, line));
+      throw core::RuntimeFailure(fmt::format(
+          "the DEM worker replied with something else than readings ({}): {:.200}", what, line));
     }
   }
 
@@ -361,7 +396,8 @@ class WorkerPool {
       }
     }
     const std::filesystem::path log =
-        std::filesystem::temp_directory_path() / fmt::format("rocklab-worker-{}-{}.log", ::getpid(), started_++);
+        std::filesystem::temp_directory_path() /
+        fmt::format("rocklab-worker-{}-{}.log", ::getpid(), started_++);
     return std::make_unique<Worker>(command_, log);
   }
   void Give(std::unique_ptr<Worker> w) {
@@ -375,7 +411,8 @@ class WorkerPool {
   std::atomic<std::uint64_t> started_{0};
 };
 
-DemSimulator::DemSimulator(std::vector<Target> targets, const std::vector<Parameter>& parameters, DemRunOptions options)
+DemSimulator::DemSimulator(std::vector<Target> targets, const std::vector<Parameter>& parameters,
+                           DemRunOptions options)
     : targets_(std::move(targets)), options_(std::move(options)) {
   if (!options_.worker.empty()) workers_ = std::make_unique<WorkerPool>(options_.worker);
   std::vector<double> centre;
@@ -400,7 +437,8 @@ DemSimulator::DemSimulator(std::vector<Target> targets, const std::vector<Parame
 
 DemSimulator::~DemSimulator() = default;
 
-std::vector<std::vector<double>> DemSimulator::Run(const Overrides& values, int realisations, std::uint64_t seed) {
+std::vector<std::vector<double>> DemSimulator::Run(const Overrides& values, int realisations,
+                                                   std::uint64_t seed) {
   // Each scene once per seed.
   std::map<std::filesystem::path, std::vector<Reading>> runs;
   for (const Target& t : targets_) {
@@ -409,8 +447,9 @@ std::vector<std::vector<double>> DemSimulator::Run(const Overrides& values, int 
     std::vector<Reading>& readings = runs[t.scene];
     for (int r = 0; r < realisations; ++r) {
       const std::uint64_t s = seed + static_cast<std::uint64_t>(r);
-      readings.push_back(options_.worker.empty() ? RunHere(t.scene, text, s, options_.time_limit)
-                                                 : workers_->Run(t.scene, text, s, options_.time_limit));
+      readings.push_back(options_.worker.empty()
+                             ? RunHere(t.scene, text, s, options_.time_limit)
+                             : workers_->Run(t.scene, text, s, options_.time_limit));
     }
   }
   std::vector<std::vector<double>> out;
@@ -423,7 +462,8 @@ std::vector<std::vector<double>> DemSimulator::Run(const Overrides& values, int 
       for (const Reading& r : readings) mean += r.peak;
       mean /= static_cast<double>(readings.size());
       for (const Reading& r : readings) sq += (r.peak - mean) * (r.peak - mean);
-      v.push_back(readings.size() > 1 ? std::sqrt(sq / static_cast<double>(readings.size() - 1)) : Nan());
+      v.push_back(readings.size() > 1 ? std::sqrt(sq / static_cast<double>(readings.size() - 1))
+                                      : Nan());
     } else {
       for (const Reading& r : readings) {
         if (t.field == "peak_stress_Pa") {
@@ -431,7 +471,8 @@ std::vector<std::vector<double>> DemSimulator::Run(const Overrides& values, int 
         } else if (t.field == "crack_damage_stress_Pa") {
           v.push_back(r.crack_damage);
         } else if (t.field == "crack_damage_over_peak") {
-          v.push_back(std::isfinite(r.crack_damage) && r.peak > 0 ? r.crack_damage / r.peak : Nan());
+          v.push_back(std::isfinite(r.crack_damage) && r.peak > 0 ? r.crack_damage / r.peak
+                                                                  : Nan());
         } else if (t.field == "youngs_modulus_Pa") {
           v.push_back(r.youngs_modulus);
         } else if (t.field == "poisson_ratio") {
@@ -459,16 +500,20 @@ void ServeDemRuns(std::istream& in, const std::function<void(const std::string&)
       q.at("seed").get<std::uint64_t>();
       q.at("time_limit_s").get<double>();
     } catch (const nlohmann::json::exception& e) {
-      throw core::InputError(core::Error{core::Location{"calibrate-worker input", static_cast<int>(k), 0, {}},
-                                         fmt::format("not a DEM run request ({})", e.what()), "the request lines rocklab calibrate sends"});
+      throw core::InputError(
+          core::Error{core::Location{"calibrate-worker input", static_cast<int>(k), 0, {}},
+                      fmt::format("not a DEM run request ({})", e.what()),
+                      "the request lines rocklab calibrate sends"});
     }
     nlohmann::json reply;
     try {
-      reply["readings"] = ToJson(RunHere(q["scene"].get<std::string>(), q["text"].get<std::string>(), q["seed"].get<std::uint64_t>(),
-                                         q["time_limit_s"].get<double>()));
+      reply["readings"] =
+          ToJson(RunHere(q["scene"].get<std::string>(), q["text"].get<std::string>(),
+                         q["seed"].get<std::uint64_t>(), q["time_limit_s"].get<double>()));
     } catch (const core::InputError& e) {
       std::string message;
-      for (const auto& error : e.errors()) message += (message.empty() ? "" : "; ") + error.ToString();
+      for (const auto& error : e.errors())
+        message += (message.empty() ? "" : "; ") + error.ToString();
       reply["error"] = message;
     } catch (const std::exception& e) {
       reply["error"] = e.what();

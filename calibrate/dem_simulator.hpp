@@ -42,11 +42,13 @@ class DemSimulator final : public Simulator {
  public:
   // Reads every target's scene once with the parameters at their bounds' middle, so that a
   // parameter key the scene does not know is an InputError before anything runs.
-  DemSimulator(std::vector<Target> targets, const std::vector<Parameter>& parameters, DemRunOptions options = {});
+  DemSimulator(std::vector<Target> targets, const std::vector<Parameter>& parameters,
+               DemRunOptions options = {});
   ~DemSimulator() override;  // ends the workers (they exit at the end of their input)
   // A failed run (the DEM's own diagnostic, the time limit, a child's death by a signal or an
   // exit without readings) throws a RuntimeFailure that says which and why.
-  std::vector<std::vector<double>> Run(const Overrides& values, int realisations, std::uint64_t seed) override;
+  std::vector<std::vector<double>> Run(const Overrides& values, int realisations,
+                                       std::uint64_t seed) override;
   // The planned CPU time of one realisation of every scene at the middle point (dem/plan.hpp).
   double PlannedCpuSeconds() const { return planned_cpu_; }
 

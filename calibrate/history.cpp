@@ -33,21 +33,29 @@ void WriteHistoryH5(const std::filesystem::path& path, const std::vector<Evaluat
     uncertainty.push_back(g.uncertainty);
   }
   core::H5Writer h5(path);
-  h5.Write<std::int64_t>("/evaluations/index", index, {n}, "", "in the order the search asked for them");
-  h5.Write<std::uint8_t>("/evaluations/stage", stage, {n}, "", "0 design, 1 surrogate, 2 local, 3 global");
+  h5.Write<std::int64_t>("/evaluations/index", index, {n}, "",
+                         "in the order the search asked for them");
+  h5.Write<std::uint8_t>("/evaluations/stage", stage, {n}, "",
+                         "0 design, 1 surrogate, 2 local, 3 global");
   h5.Write<std::uint8_t>("/evaluations/ok", ok, {n}, "", "1: the DEM runs succeeded");
-  h5.Write<double>("/evaluations/parameters", values, {n, p}, "", "parameter values, one column per key (attribute columns)");
+  h5.Write<double>("/evaluations/parameters", values, {n, p}, "",
+                   "parameter values, one column per key (attribute columns)");
   h5.SetAttribute("/evaluations/parameters", "columns", keys);
-  h5.Write<double>("/evaluations/mean", mean, {n, t}, "", "each target's mean over the realisations (SI)");
+  h5.Write<double>("/evaluations/mean", mean, {n, t}, "",
+                   "each target's mean over the realisations (SI)");
   h5.SetAttribute("/evaluations/mean", "columns", names);
-  h5.Write<double>("/evaluations/spread", spread, {n, t}, "", "each target's standard deviation over the realisations (SI)");
+  h5.Write<double>("/evaluations/spread", spread, {n, t}, "",
+                   "each target's standard deviation over the realisations (SI)");
   h5.SetAttribute("/evaluations/spread", "columns", names);
-  h5.Write<double>("/evaluations/objective", objective, {n}, "", "sum of squared normalised misfits");
-  h5.Write<double>("/evaluations/objective_scatter", scatter, {n}, "", "what seed noise leaves in the objective");
+  h5.Write<double>("/evaluations/objective", objective, {n}, "",
+                   "sum of squared normalised misfits");
+  h5.Write<double>("/evaluations/objective_scatter", scatter, {n}, "",
+                   "what seed noise leaves in the objective");
   h5.Write<double>("/evaluations/wall_time", wall, {n}, "s", "wall time of the evaluation");
   h5.Write<double>("/targets/value", value, {t}, "", "measured values (SI)");
   h5.SetAttribute("/targets/value", "columns", names);
-  h5.Write<double>("/targets/uncertainty", uncertainty, {t}, "", "one standard deviation of each (SI)");
+  h5.Write<double>("/targets/uncertainty", uncertainty, {t}, "",
+                   "one standard deviation of each (SI)");
   h5.Commit();
 }
 

@@ -31,7 +31,8 @@ std::string ReceiveText(int from, int tag, MPI_Status& status) {
   int count = 0;
   MPI_Get_count(&status, MPI_CHAR, &count);
   std::string text(static_cast<std::size_t>(count), '\0');
-  MPI_Recv(text.data(), count, MPI_CHAR, status.MPI_SOURCE, status.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  MPI_Recv(text.data(), count, MPI_CHAR, status.MPI_SOURCE, status.MPI_TAG, MPI_COMM_WORLD,
+           MPI_STATUS_IGNORE);
   return text;
 }
 
@@ -54,12 +55,15 @@ MpiSession::MpiSession() {
 MpiSession::~MpiSession() { MPI_Finalize(); }
 
 Dispatch MpiSession::Driver() const {
-  ROCKLAB_CHECK(size_ >= 2, "an MPI calibration needs a rank to drive and at least one to evaluate");
+  ROCKLAB_CHECK(size_ >= 2,
+                "an MPI calibration needs a rank to drive and at least one to evaluate");
   const int workers = size_ - 1;
-  return [workers](const std::vector<Evaluation*>& pending, const std::function<void(Evaluation&)>& done) {
+  return [workers](const std::vector<Evaluation*>& pending,
+                   const std::function<void(Evaluation&)>& done) {
     std::deque<std::size_t> queue;
     for (std::size_t k = 0; k < pending.size(); ++k) queue.push_back(k);
-    std::vector<long> busy(static_cast<std::size_t>(workers) + 1, -1);  // per rank: the evaluation it runs
+    std::vector<long> busy(static_cast<std::size_t>(workers) + 1,
+                           -1);  // per rank: the evaluation it runs
     std::size_t running = 0;
     while (!queue.empty() || running > 0) {
       for (int r = 1; r <= workers && !queue.empty(); ++r) {
@@ -86,8 +90,9 @@ void MpiSession::StopWorkers() const {
   for (int r = 1; r < size_; ++r) SendText("", r, kStop);
 }
 
-void MpiSession::Serve(Simulator& simulator, const std::vector<Parameter>& parameters, const std::vector<Target>& targets,
-                       int realisations, std::uint64_t seed) const {
+void MpiSession::Serve(Simulator& simulator, const std::vector<Parameter>& parameters,
+                       const std::vector<Target>& targets, int realisations,
+                       std::uint64_t seed) const {
   while (true) {
     MPI_Status status;
     const std::string text = ReceiveText(0, MPI_ANY_TAG, status);

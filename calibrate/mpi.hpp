@@ -26,8 +26,8 @@ class MpiSession {
   // Rank 0, at the end (also on an error): tells the other ranks to stop.
   void StopWorkers() const;
   // Ranks > 0: serves evaluations until rank 0 says stop.
-  void Serve(Simulator& simulator, const std::vector<Parameter>& parameters, const std::vector<Target>& targets,
-             int realisations, std::uint64_t seed) const;
+  void Serve(Simulator& simulator, const std::vector<Parameter>& parameters,
+             const std::vector<Target>& targets, int realisations, std::uint64_t seed) const;
 
  private:
   int rank_ = 0, size_ = 1;

@@ -1,9 +1,9 @@
 #include "calibrate/overrides.hpp"
 
-#include <sstream>
-
 #include <fmt/format.h>
 #include <toml++/toml.h>
+
+#include <sstream>
 
 #include "core/config.hpp"
 #include "core/error.hpp"
@@ -23,9 +23,10 @@ std::string OverrideScene(const std::filesystem::path& scene, const Overrides& v
         n = t->get(part);
       }
       if (!n->is_table()) {
-        throw core::InputError(core::Error{core::Location{scene.string(), 0, 0, key},
-                                           fmt::format("{} is a value in the scene, not a table", key.substr(0, dot)),
-                                           "a parameter key that names a number of the scene"});
+        throw core::InputError(
+            core::Error{core::Location{scene.string(), 0, 0, key},
+                        fmt::format("{} is a value in the scene, not a table", key.substr(0, dot)),
+                        "a parameter key that names a number of the scene"});
       }
       t = n->as_table();
       start = dot + 1;

@@ -13,11 +13,10 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "calibrate/config.hpp"
 #include "calibrate/overrides.hpp"
@@ -29,10 +28,11 @@ struct Parameter {
   std::string key;
   double min = 0, max = 1;
   Scaling scaling = Scaling::kLinear;
-  std::string relative_to = {};     // empty, or an earlier parameter's key: the value is a multiple of it
+  std::string relative_to =
+      {};  // empty, or an earlier parameter's key: the value is a multiple of it
   double FromUnit(double u) const;  // u in [0, 1] to the value
   double ToUnit(double value) const;
-  std::string Label() const;        // the key, or "key/relative_to" for a ratio
+  std::string Label() const;  // the key, or "key/relative_to" for a ratio
 };
 
 struct Target {
@@ -56,19 +56,21 @@ Overrides SceneValues(const std::vector<Parameter>& parameters, const std::vecto
 class Simulator {
  public:
   virtual ~Simulator() = default;
-  virtual std::vector<std::vector<double>> Run(const Overrides& values, int realisations, std::uint64_t seed) = 0;
+  virtual std::vector<std::vector<double>> Run(const Overrides& values, int realisations,
+                                               std::uint64_t seed) = 0;
 };
 
 struct Evaluation {
-  std::size_t index = 0;         // in the order the strategy asked for it
-  std::string stage;             // design, surrogate, local
-  std::vector<double> unit;      // the point in [0, 1]^n
-  std::vector<double> values;    // the parameter values
+  std::size_t index = 0;       // in the order the strategy asked for it
+  std::string stage;           // design, surrogate, local
+  std::vector<double> unit;    // the point in [0, 1]^n
+  std::vector<double> values;  // the parameter values
   bool ok = false;
   std::string failure;
-  std::vector<double> mean, spread;  // per target: mean and standard deviation over the realisations
+  std::vector<double> mean,
+      spread;  // per target: mean and standard deviation over the realisations
   double objective = 0, scatter = 0;
-  double wall_time = 0;          // s
+  double wall_time = 0;  // s
 };
 
 // The stage as a number, for tables: 0 design, 1 surrogate, 2 local, 3 global.

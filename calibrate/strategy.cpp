@@ -1,5 +1,6 @@
 #include "calibrate/strategy.hpp"
 
+#include <fmt/format.h>
 #include <omp.h>
 
 #include <algorithm>
@@ -9,10 +10,8 @@
 #include <limits>
 #include <map>
 #include <mutex>
-#include <thread>
-
-#include <fmt/format.h>
 #include <nlopt.hpp>
+#include <thread>
 
 #include "calibrate/surrogate.hpp"
 #include "core/error.hpp"
@@ -23,9 +22,15 @@ namespace {
 
 class Runner {
  public:
-  Runner(const std::vector<Parameter>& parameters, const std::vector<Target>& targets, Simulator& simulator,
-         const SearchOptions& o, const Journal* journal, core::Progress& progress)
-      : parameters_(parameters), targets_(targets), simulator_(simulator), o_(o), journal_(journal), progress_(progress),
+  Runner(const std::vector<Parameter>& parameters, const std::vector<Target>& targets,
+         Simulator& simulator, const SearchOptions& o, const Journal* journal,
+         core::Progress& progress)
+      : parameters_(parameters),
+        targets_(targets),
+        simulator_(simulator),
+        o_(o),
+        journal_(journal),
+        progress_(progress),
         start_(std::chrono::steady_clock::now()) {
     if (journal_ != nullptr) {
       for (Evaluation& e : journal_->Load(&notes_)) done_[e.index] = std::move(e);
@@ -44,7 +49,8 @@ class Runner {
 
   // Evaluates the points (unit cube) at once, as many in parallel as there are threads; returns
   // their objectives. Stops short (fewer results) when the budget runs out.
-  std::vector<double> Batch(const std::vector<std::vector<double>>& points, const std::string& stage) {
+  std::vector<double> Batch(const std::vector<std::vector<double>>& points,
+                            const std::string& stage) {
     std::vector<Evaluation> batch;
     for (const auto& u : points) {
       if (static_cast<int>(evaluations_.size() + batch.size()) >= o_.budget) break;
@@ -52,7 +58,8 @@ class Runner {
       e.index = evaluations_.size() + batch.size();
       e.stage = stage;
       e.unit = u;
-      for (std::size_t k = 0; k < parameters_.size(); ++k) e.values.push_back(parameters_[k].FromUnit(u[k]));
+      for (std::size_t k = 0; k < parameters_.size(); ++k)
+        e.values.push_back(parameters_[k].FromUnit(u[k]));
       batch.push_back(std::move(e));
     }
     std::vector<std::size_t> pending;
@@ -106,7 +113,9 @@ class Runner {
   std::size_t Best() const {
     std::size_t best = evaluations_.size();
     for (std::size_t k = 0; k < evaluations_.size(); ++k) {
-      if (evaluations_[k].ok && (best == evaluations_.size() || evaluations_[k].objective < evaluations_[best].objective)) best = k;
+      if (evaluations_[k].ok &&
+          (best == evaluations_.size() || evaluations_[k].objective < evaluations_[best].objective))
+        best = k;
     }
     return best;
   }
@@ -128,7 +137,9 @@ class Runner {
   const std::vector<std::string>& notes() const { return notes_; }
 
  private:
-  double Elapsed() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+  double Elapsed() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
 
   double Penalty() const {
     double worst = 0;
@@ -155,8 +166,9 @@ class Runner {
 
 }  // namespace
 
-void Evaluate(Simulator& simulator, const std::vector<Parameter>& parameters, const std::vector<Target>& targets,
-              int realisations, std::uint64_t seed, Evaluation& e) {
+void Evaluate(Simulator& simulator, const std::vector<Parameter>& parameters,
+              const std::vector<Target>& targets, int realisations, std::uint64_t seed,
+              Evaluation& e) {
   const auto t0 = std::chrono::steady_clock::now();
   e.mean.clear();
   e.spread.clear();
@@ -173,7 +185,8 @@ void Evaluate(Simulator& simulator, const std::vector<Parameter>& parameters, co
         sq += v * v;
         ++n;
       }
-      if (n == 0) throw core::RuntimeFailure(fmt::format("no realisation gave {}", targets[t].name));
+      if (n == 0)
+        throw core::RuntimeFailure(fmt::format("no realisation gave {}", targets[t].name));
       const double mean = sum / n;
       e.mean.push_back(mean);
       e.spread.push_back(n > 1 ? std::sqrt(std::max(0.0, (sq - n * mean * mean) / (n - 1))) : 0.0);
@@ -196,8 +209,8 @@ namespace {
 // `noise_stop`, it stops once the best objective is within its own scatter (what seed noise
 // leaves in J there: no evaluation could tell a better point from it), or once `patience`
 // evaluations in a row have not improved it by 0.1 %.
-std::string Local(Runner& runner, nlopt::algorithm algorithm, std::vector<double> x0, double step, const std::string& stage,
-                  bool noise_stop, int patience) {
+std::string Local(Runner& runner, nlopt::algorithm algorithm, std::vector<double> x0, double step,
+                  const std::string& stage, bool noise_stop, int patience) {
   const unsigned n = static_cast<unsigned>(x0.size());
   nlopt::opt opt(algorithm, n);
   opt.set_lower_bounds(std::vector<double>(n, 0.0));
@@ -221,7 +234,8 @@ std::string Local(Runner& runner, nlopt::algorithm algorithm, std::vector<double
         }
         const std::size_t before = ctx->runner->Best();
         const bool had = before < ctx->runner->evaluations().size();
-        const double best = had ? ctx->runner->evaluations()[before].objective : std::numeric_limits<double>::infinity();
+        const double best = had ? ctx->runner->evaluations()[before].objective
+                                : std::numeric_limits<double>::infinity();
         const double f = ctx->runner->Batch({x}, *ctx->stage).at(0);
         ctx->stale = f < best - 1e-3 * std::abs(best) ? 0 : ctx->stale + 1;
         if (ctx->noise_stop) {
@@ -247,9 +261,11 @@ std::string Local(Runner& runner, nlopt::algorithm algorithm, std::vector<double
 
 }  // namespace
 
-SearchResult Search(const std::vector<Parameter>& parameters, const std::vector<Target>& targets, Simulator& simulator,
-                    const SearchOptions& o, const Journal* journal, core::Progress& progress) {
-  ROCKLAB_CHECK(!parameters.empty() && !targets.empty(), "a calibration needs parameters and targets");
+SearchResult Search(const std::vector<Parameter>& parameters, const std::vector<Target>& targets,
+                    Simulator& simulator, const SearchOptions& o, const Journal* journal,
+                    core::Progress& progress) {
+  ROCKLAB_CHECK(!parameters.empty() && !targets.empty(),
+                "a calibration needs parameters and targets");
   const int n = static_cast<int>(parameters.size());
   progress.Start("calibrate", static_cast<std::uint64_t>(o.budget));
   Runner runner(parameters, targets, simulator, o, journal, progress);
@@ -257,9 +273,11 @@ SearchResult Search(const std::vector<Parameter>& parameters, const std::vector<
   switch (o.strategy) {
     case Strategy::kStaged: {
       const int points = o.design_points > 0 ? o.design_points : 2 * n + 1;
-      runner.Batch(LatinHypercube(points, n, core::Rng(o.seed).Stream("calibration design")), "design");
+      runner.Batch(LatinHypercube(points, n, core::Rng(o.seed).Stream("calibration design")),
+                   "design");
       if (runner.Exhausted() || runner.Best() == runner.evaluations().size()) {
-        result.stopped_by = runner.Exhausted() ? runner.WhyExhausted() : "every design point failed";
+        result.stopped_by =
+            runner.Exhausted() ? runner.WhyExhausted() : "every design point failed";
         break;
       }
       // Stage 2, a trust region on response surfaces: the surfaces of the evaluations nearest
@@ -278,7 +296,8 @@ SearchResult Search(const std::vector<Parameter>& parameters, const std::vector<
           lo[k] = std::max(0.0, best.unit[k] - radius);
           hi[k] = std::min(1.0, best.unit[k] + radius);
         }
-        const Surrogate s = FitSurrogate(Nearest(runner.evaluations(), best.unit, fit_points), targets, o.realisations);
+        const Surrogate s = FitSurrogate(Nearest(runner.evaluations(), best.unit, fit_points),
+                                         targets, o.realisations);
         const std::vector<double> x = MinimiseSurrogate(s, targets, best.unit, lo, hi);
         bool repeat = false;
         for (const Evaluation& e : runner.evaluations()) {
@@ -304,15 +323,19 @@ SearchResult Search(const std::vector<Parameter>& parameters, const std::vector<
       }
       // Stage 3: BOBYQA on the true objective from the best point, with a trust radius that the
       // surrogate's work has already narrowed.
-      result.stopped_by = Local(runner, nlopt::LN_BOBYQA, runner.evaluations()[runner.Best()].unit, std::max(radius, 0.02), "local",
-                                true, 3 * (n + 1));
+      result.stopped_by = Local(runner, nlopt::LN_BOBYQA, runner.evaluations()[runner.Best()].unit,
+                                std::max(radius, 0.02), "local", true, 3 * (n + 1));
       break;
     }
     case Strategy::kBobyqa:
-      result.stopped_by = Local(runner, nlopt::LN_BOBYQA, std::vector<double>(static_cast<std::size_t>(n), 0.5), 0.25, "local", false, 0);
+      result.stopped_by =
+          Local(runner, nlopt::LN_BOBYQA, std::vector<double>(static_cast<std::size_t>(n), 0.5),
+                0.25, "local", false, 0);
       break;
     case Strategy::kCrs2: {
-      result.stopped_by = Local(runner, nlopt::GN_CRS2_LM, std::vector<double>(static_cast<std::size_t>(n), 0.5), 0.25, "global", false, 0);
+      result.stopped_by =
+          Local(runner, nlopt::GN_CRS2_LM, std::vector<double>(static_cast<std::size_t>(n), 0.5),
+                0.25, "global", false, 0);
       break;
     }
   }
@@ -322,15 +345,18 @@ SearchResult Search(const std::vector<Parameter>& parameters, const std::vector<
   result.reused = runner.reused();
   result.notes = runner.notes();
   if (result.best == result.evaluations.size()) {
-    throw core::RuntimeFailure(fmt::format("no evaluation of the calibration succeeded ({} tried){}", result.evaluations.size(),
-                                           result.evaluations.empty() ? "" : ": " + result.evaluations[0].failure));
+    throw core::RuntimeFailure(fmt::format(
+        "no evaluation of the calibration succeeded ({} tried){}", result.evaluations.size(),
+        result.evaluations.empty() ? "" : ": " + result.evaluations[0].failure));
   }
   // Confidence intervals and sensitivities from a response surface of every evaluation, fitted
   // about the best point (the evaluations nearest it, enough for the full quadratic if there are).
   const std::vector<double>& b = result.evaluations[result.best].unit;
   const std::vector<Evaluation> near =
       Nearest(result.evaluations, b, static_cast<std::size_t>(2 * Quadratic::Terms(n, true)));
-  if (near.size() >= 3) result.uncertainty = UncertaintyAt(FitSurrogate(near, targets, o.realisations), targets, parameters, b);
+  if (near.size() >= 3)
+    result.uncertainty =
+        UncertaintyAt(FitSurrogate(near, targets, o.realisations), targets, parameters, b);
   return result;
 }
 

@@ -35,35 +35,38 @@ namespace rocklab::calibrate {
 
 // Runs the evaluations of a batch somewhere (the default: a thread pool here; calibrate/mpi.hpp:
 // OpenMPI ranks), calling `done` on this thread for each as it finishes, in any order.
-using Dispatch = std::function<void(const std::vector<Evaluation*>& pending, const std::function<void(Evaluation&)>& done)>;
+using Dispatch = std::function<void(const std::vector<Evaluation*>& pending,
+                                    const std::function<void(Evaluation&)>& done)>;
 
 struct SearchOptions {
   Strategy strategy = Strategy::kStaged;
   int budget = 60;
-  double time_budget = 0;   // s; 0: none
-  int design_points = 0;    // 0: 2 n + 1
-  int threads = 0;          // evaluations at a time; 0: the machine's
+  double time_budget = 0;  // s; 0: none
+  int design_points = 0;   // 0: 2 n + 1
+  int threads = 0;         // evaluations at a time; 0: the machine's
   int realisations = 3;
   std::uint64_t seed = 1;
   bool stop_within_uncertainty = true;  // staged: stop once every target is within its uncertainty
-  Dispatch dispatch;        // empty: `threads` threads here
+  Dispatch dispatch;                    // empty: `threads` threads here
 };
 
 // One evaluation: the simulator's realisations at e.values, their means and spreads, and the
 // objective; a run that throws makes a failed evaluation with its reason.
-void Evaluate(Simulator& simulator, const std::vector<Parameter>& parameters, const std::vector<Target>& targets,
-              int realisations, std::uint64_t seed, Evaluation& e);
+void Evaluate(Simulator& simulator, const std::vector<Parameter>& parameters,
+              const std::vector<Target>& targets, int realisations, std::uint64_t seed,
+              Evaluation& e);
 
 struct SearchResult {
-  std::vector<Evaluation> evaluations;  // in index order
-  std::size_t best = 0;                 // index of the best successful evaluation
-  std::size_t reused = 0;               // taken from the journal
-  std::string stopped_by;               // budget, time budget, converged, design only
+  std::vector<Evaluation> evaluations;     // in index order
+  std::size_t best = 0;                    // index of the best successful evaluation
+  std::size_t reused = 0;                  // taken from the journal
+  std::string stopped_by;                  // budget, time budget, converged, design only
   std::optional<Uncertainty> uncertainty;  // from the response surface about the best point
-  std::vector<std::string> notes;       // records of the journal that were torn or unreadable
+  std::vector<std::string> notes;          // records of the journal that were torn or unreadable
 };
 
-SearchResult Search(const std::vector<Parameter>& parameters, const std::vector<Target>& targets, Simulator& simulator,
-                    const SearchOptions& options, const Journal* journal, core::Progress& progress);
+SearchResult Search(const std::vector<Parameter>& parameters, const std::vector<Target>& targets,
+                    Simulator& simulator, const SearchOptions& options, const Journal* journal,
+                    core::Progress& progress);
 
 }  // namespace rocklab::calibrate

@@ -1,11 +1,11 @@
 #include "calibrate/surrogate.hpp"
 
+#include <ceres/ceres.h>
+
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <limits>
-
-#include <Eigen/Dense>
-#include <ceres/ceres.h>
 #include <nlopt.hpp>
 
 #include "core/error.hpp"
@@ -17,7 +17,8 @@ namespace {
 // (basis . c - y) / sigma, linear in the coefficients c.
 class PointResidual final : public ceres::CostFunction {
  public:
-  PointResidual(std::vector<double> basis, double y, double sigma) : basis_(std::move(basis)), y_(y), sigma_(sigma) {
+  PointResidual(std::vector<double> basis, double y, double sigma)
+      : basis_(std::move(basis)), y_(y), sigma_(sigma) {
     set_num_residuals(1);
     mutable_parameter_block_sizes()->push_back(static_cast<int>(basis_.size()));
   }
@@ -64,10 +65,12 @@ std::vector<double> Quadratic::Basis(const std::vector<double>& x) const {
   b.reserve(c_.size());
   b.push_back(1.0);
   for (int i = 0; i < n_; ++i) b.push_back(x[static_cast<std::size_t>(i)]);
-  for (int i = 0; i < n_; ++i) b.push_back(x[static_cast<std::size_t>(i)] * x[static_cast<std::size_t>(i)]);
+  for (int i = 0; i < n_; ++i)
+    b.push_back(x[static_cast<std::size_t>(i)] * x[static_cast<std::size_t>(i)]);
   if (cross_) {
     for (int i = 0; i < n_; ++i) {
-      for (int j = i + 1; j < n_; ++j) b.push_back(x[static_cast<std::size_t>(i)] * x[static_cast<std::size_t>(j)]);
+      for (int j = i + 1; j < n_; ++j)
+        b.push_back(x[static_cast<std::size_t>(i)] * x[static_cast<std::size_t>(j)]);
     }
   }
   return b;
@@ -109,8 +112,10 @@ std::vector<std::vector<double>> Quadratic::Hessian() const {
   return h;
 }
 
-Quadratic FitQuadratic(const std::vector<std::vector<double>>& x, const std::vector<double>& y, const std::vector<double>& sigma) {
-  ROCKLAB_CHECK(!x.empty() && x.size() == y.size() && y.size() == sigma.size(), "a fit needs points, values and weights");
+Quadratic FitQuadratic(const std::vector<std::vector<double>>& x, const std::vector<double>& y,
+                       const std::vector<double>& sigma) {
+  ROCKLAB_CHECK(!x.empty() && x.size() == y.size() && y.size() == sigma.size(),
+                "a fit needs points, values and weights");
   const int n = static_cast<int>(x[0].size());
   const int points = static_cast<int>(x.size());
   const bool cross = points >= Quadratic::Terms(n, true);
@@ -123,17 +128,22 @@ Quadratic FitQuadratic(const std::vector<std::vector<double>>& x, const std::vec
   po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
   ceres::Problem problem(po);
   for (int k = 0; k < points; ++k) {
-    problem.AddResidualBlock(new PointResidual(q.Basis(x[static_cast<std::size_t>(k)]), y[static_cast<std::size_t>(k)],
-                                               sigma[static_cast<std::size_t>(k)]),
-                             nullptr, c.data());
+    problem.AddResidualBlock(
+        new PointResidual(q.Basis(x[static_cast<std::size_t>(k)]), y[static_cast<std::size_t>(k)],
+                          sigma[static_cast<std::size_t>(k)]),
+        nullptr, c.data());
   }
   const int terms = Quadratic::Terms(n, cross);
   if (points < terms) {
     // The ridge's scale: the data's spread in units of their weights.
     double spread = 0;
-    for (int k = 0; k < points; ++k) spread = std::max(spread, std::abs(y[static_cast<std::size_t>(k)] - c[0]) / sigma[static_cast<std::size_t>(k)]);
-    problem.AddResidualBlock(new Ridge(terms, 1 + n, 1e-3 / std::max(spread, 1e-12) * std::sqrt(static_cast<double>(points))), nullptr,
-                             c.data());
+    for (int k = 0; k < points; ++k)
+      spread = std::max(spread, std::abs(y[static_cast<std::size_t>(k)] - c[0]) /
+                                    sigma[static_cast<std::size_t>(k)]);
+    problem.AddResidualBlock(
+        new Ridge(terms, 1 + n,
+                  1e-3 / std::max(spread, 1e-12) * std::sqrt(static_cast<double>(points))),
+        nullptr, c.data());
   }
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::DENSE_QR;
@@ -141,7 +151,8 @@ Quadratic FitQuadratic(const std::vector<std::vector<double>>& x, const std::vec
   options.max_num_iterations = 10;
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);
-  ROCKLAB_CHECK(summary.IsSolutionUsable(), "the response surface fit failed: " + summary.BriefReport());
+  ROCKLAB_CHECK(summary.IsSolutionUsable(),
+                "the response surface fit failed: " + summary.BriefReport());
   return q;
 }
 
@@ -154,7 +165,8 @@ double Surrogate::Objective(const std::vector<Target>& t, const std::vector<doub
   return j;
 }
 
-Surrogate FitSurrogate(const std::vector<Evaluation>& evaluations, const std::vector<Target>& targets, int realisations) {
+Surrogate FitSurrogate(const std::vector<Evaluation>& evaluations,
+                       const std::vector<Target>& targets, int realisations) {
   std::vector<std::vector<double>> x;
   std::vector<const Evaluation*> ok;
   for (const Evaluation& e : evaluations) {
@@ -177,7 +189,8 @@ Surrogate FitSurrogate(const std::vector<Evaluation>& evaluations, const std::ve
   return s;
 }
 
-std::vector<Evaluation> Nearest(const std::vector<Evaluation>& evaluations, const std::vector<double>& at, std::size_t count) {
+std::vector<Evaluation> Nearest(const std::vector<Evaluation>& evaluations,
+                                const std::vector<double>& at, std::size_t count) {
   std::vector<Evaluation> near;
   for (const Evaluation& e : evaluations) {
     if (e.ok) near.push_back(e);
@@ -187,13 +200,16 @@ std::vector<Evaluation> Nearest(const std::vector<Evaluation>& evaluations, cons
     for (std::size_t k = 0; k < at.size(); ++k) d += (e.unit[k] - at[k]) * (e.unit[k] - at[k]);
     return d;
   };
-  std::stable_sort(near.begin(), near.end(), [&d2](const Evaluation& a, const Evaluation& b) { return d2(a) < d2(b); });
+  std::stable_sort(near.begin(), near.end(),
+                   [&d2](const Evaluation& a, const Evaluation& b) { return d2(a) < d2(b); });
   if (near.size() > count) near.resize(count);
   return near;
 }
 
-std::vector<double> MinimiseSurrogate(const Surrogate& s, const std::vector<Target>& targets, const std::vector<double>& start,
-                                      const std::vector<double>& lo, const std::vector<double>& hi) {
+std::vector<double> MinimiseSurrogate(const Surrogate& s, const std::vector<Target>& targets,
+                                      const std::vector<double>& start,
+                                      const std::vector<double>& lo,
+                                      const std::vector<double>& hi) {
   const unsigned n = static_cast<unsigned>(start.size());
   std::vector<double> centre(n);
   for (unsigned k = 0; k < n; ++k) centre[k] = 0.5 * (lo[k] + hi[k]);
@@ -233,10 +249,12 @@ std::vector<double> MinimiseSurrogate(const Surrogate& s, const std::vector<Targ
   return best;
 }
 
-Uncertainty UncertaintyAt(const Surrogate& s, const std::vector<Target>& targets, const std::vector<Parameter>& parameters,
+Uncertainty UncertaintyAt(const Surrogate& s, const std::vector<Target>& targets,
+                          const std::vector<Parameter>& parameters,
                           const std::vector<double>& best) {
   const auto n = static_cast<Eigen::Index>(best.size());
-  // The Gauss-Newton Hessian of J_s (positive semi-definite): sum_t 2 w_t grad s_t grad s_t^T / u_t^2.
+  // The Gauss-Newton Hessian of J_s (positive semi-definite): sum_t 2 w_t grad s_t grad s_t^T /
+  // u_t^2.
   Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n, n);
   std::vector<std::vector<double>> grads;
   for (std::size_t t = 0; t < targets.size(); ++t) {
@@ -244,7 +262,8 @@ Uncertainty UncertaintyAt(const Surrogate& s, const std::vector<Target>& targets
     grads.push_back(g);
     for (Eigen::Index i = 0; i < n; ++i) {
       for (Eigen::Index j = 0; j < n; ++j) {
-        h(i, j) += 2 * targets[t].weight * g[static_cast<std::size_t>(i)] * g[static_cast<std::size_t>(j)] /
+        h(i, j) += 2 * targets[t].weight * g[static_cast<std::size_t>(i)] *
+                   g[static_cast<std::size_t>(j)] /
                    (targets[t].uncertainty * targets[t].uncertainty);
       }
     }
@@ -283,7 +302,8 @@ Uncertainty UncertaintyAt(const Surrogate& s, const std::vector<Target>& targets
       // d s / d u, and d u / d ln p = 1 / ln(max / min) (log) or d u / d p = 1 / (max - min).
       const double dsdu = grads[t][k];
       const double value = p.FromUnit(best[k]);
-      const double dlnp = p.scaling == Scaling::kLog ? dsdu / std::log(p.max / p.min) : dsdu / (p.max - p.min) * value;
+      const double dlnp = p.scaling == Scaling::kLog ? dsdu / std::log(p.max / p.min)
+                                                     : dsdu / (p.max - p.min) * value;
       row.push_back(st != 0 ? dlnp / st : nan);
     }
     u.sensitivity.push_back(row);

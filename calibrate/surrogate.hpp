@@ -23,7 +23,9 @@ class Quadratic {
  public:
   Quadratic() = default;
   Quadratic(int dims, bool cross) : n_(dims), cross_(cross), c_(Terms(dims, cross), 0.0) {}
-  static int Terms(int dims, bool cross) { return 1 + 2 * dims + (cross ? dims * (dims - 1) / 2 : 0); }
+  static int Terms(int dims, bool cross) {
+    return 1 + 2 * dims + (cross ? dims * (dims - 1) / 2 : 0);
+  }
   // The basis at x: 1, x_i, x_i^2, then x_i x_j (i < j) with cross terms.
   std::vector<double> Basis(const std::vector<double>& x) const;
   double Value(const std::vector<double>& x) const;
@@ -41,7 +43,8 @@ class Quadratic {
 };
 
 // Weighted least squares by Ceres: minimises sum ((q(x_k) - y_k) / sigma_k)^2 (+ the ridge).
-Quadratic FitQuadratic(const std::vector<std::vector<double>>& x, const std::vector<double>& y, const std::vector<double>& sigma);
+Quadratic FitQuadratic(const std::vector<std::vector<double>>& x, const std::vector<double>& y,
+                       const std::vector<double>& sigma);
 
 struct Surrogate {
   std::vector<Quadratic> targets;  // one per target
@@ -49,23 +52,29 @@ struct Surrogate {
 };
 
 // The surrogate of the successful evaluations (at least 2 needed).
-Surrogate FitSurrogate(const std::vector<Evaluation>& evaluations, const std::vector<Target>& targets, int realisations);
+Surrogate FitSurrogate(const std::vector<Evaluation>& evaluations,
+                       const std::vector<Target>& targets, int realisations);
 
-// The surrogate's minimum over the box [lo, hi] (inside the cube), from `start` and the box's centre.
-std::vector<double> MinimiseSurrogate(const Surrogate& s, const std::vector<Target>& targets, const std::vector<double>& start,
+// The surrogate's minimum over the box [lo, hi] (inside the cube), from `start` and the box's
+// centre.
+std::vector<double> MinimiseSurrogate(const Surrogate& s, const std::vector<Target>& targets,
+                                      const std::vector<double>& start,
                                       const std::vector<double>& lo, const std::vector<double>& hi);
 
 // The successful evaluations nearest `at`, at most `count` of them.
-std::vector<Evaluation> Nearest(const std::vector<Evaluation>& evaluations, const std::vector<double>& at, std::size_t count);
+std::vector<Evaluation> Nearest(const std::vector<Evaluation>& evaluations,
+                                const std::vector<double>& at, std::size_t count);
 
 struct Uncertainty {
-  std::vector<double> sd;                        // per parameter, in its units (NaN: not determined)
-  std::vector<double> low, high;                 // best -+ 1.96 sd (log parameters: in ln value)
-  std::vector<std::vector<double>> sensitivity;  // [target][parameter]: d ln s_t / d ln p (linear: d s / d p times p / s)
+  std::vector<double> sd;         // per parameter, in its units (NaN: not determined)
+  std::vector<double> low, high;  // best -+ 1.96 sd (log parameters: in ln value)
+  std::vector<std::vector<double>>
+      sensitivity;  // [target][parameter]: d ln s_t / d ln p (linear: d s / d p times p / s)
 };
 
 // From the surrogate's curvature and slopes at `best` (unit coordinates).
-Uncertainty UncertaintyAt(const Surrogate& s, const std::vector<Target>& targets, const std::vector<Parameter>& parameters,
+Uncertainty UncertaintyAt(const Surrogate& s, const std::vector<Target>& targets,
+                          const std::vector<Parameter>& parameters,
                           const std::vector<double>& best);
 
 }  // namespace rocklab::calibrate

@@ -1,5 +1,6 @@
 #include "core/atomic_file.hpp"
 
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -7,8 +8,6 @@
 #include <cstdio>
 #include <cstring>
 #include <system_error>
-
-#include <fmt/format.h>
 
 #include "core/error.hpp"
 
@@ -40,8 +39,8 @@ void AtomicFile::Commit() {
   std::error_code ec;
   std::filesystem::rename(temp_, target_, ec);
   if (ec) {
-    throw RuntimeFailure(fmt::format("cannot rename {} to {}: {}", temp_.string(),
-                                     target_.string(), ec.message()));
+    throw RuntimeFailure(
+        fmt::format("cannot rename {} to {}: {}", temp_.string(), target_.string(), ec.message()));
   }
   committed_ = true;
 }

@@ -1,12 +1,12 @@
 #include "core/config.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <fstream>
 #include <sstream>
-
-#include <fmt/format.h>
 
 #include "core/input_file.hpp"
 #include "core/suggest.hpp"
@@ -18,8 +18,10 @@ std::shared_ptr<const toml::table> ParseOrThrow(std::string_view text, const std
   try {
     return std::make_shared<const toml::table>(toml::parse(text, name));
   } catch (const toml::parse_error& e) {
-    Location where{name, static_cast<int>(e.source().begin.line),
-                   static_cast<int>(e.source().begin.column), {}};
+    Location where{name,
+                   static_cast<int>(e.source().begin.line),
+                   static_cast<int>(e.source().begin.column),
+                   {}};
     throw InputError(Error{where, "TOML syntax error", std::string(e.description())});
   }
 }
@@ -84,8 +86,7 @@ std::optional<std::string> ValueCodec<double>::Decode(const toml::node& n, doubl
   return std::nullopt;
 }
 
-std::optional<std::string> ValueCodec<std::int64_t>::Decode(const toml::node& n,
-                                                            std::int64_t& out,
+std::optional<std::string> ValueCodec<std::int64_t>::Decode(const toml::node& n, std::int64_t& out,
                                                             const DecodeContext&) {
   if (const auto* i = n.as_integer()) {
     out = i->get();
@@ -176,7 +177,8 @@ InputError LocatedIn(const InputError& e, const std::filesystem::path& config) {
   for (Error& error : errors) {
     if (!error.where.file.empty()) continue;
     error.where.file = config.string();
-    if (doc && error.where.line == 0 && !error.where.key.empty()) error.where.line = LineOf(doc->root(), error.where.key);
+    if (doc && error.where.line == 0 && !error.where.key.empty())
+      error.where.line = LineOf(doc->root(), error.where.key);
   }
   return InputError(std::move(errors));
 }
@@ -188,7 +190,9 @@ namespace rocklab::core {
 namespace {
 
 std::string TomlKey(const std::string& key) {
-  const bool bare = !key.empty() && std::all_of(key.begin(), key.end(), [](unsigned char c) { return std::isalnum(c) || c == '_' || c == '-'; });
+  const bool bare = !key.empty() && std::all_of(key.begin(), key.end(), [](unsigned char c) {
+    return std::isalnum(c) || c == '_' || c == '-';
+  });
   return bare ? key : nlohmann::ordered_json(key).dump();  // a JSON string is a TOML basic string
 }
 
@@ -212,13 +216,16 @@ std::string TomlValue(const nlohmann::ordered_json& v) {
 }
 
 bool IsTableArray(const nlohmann::ordered_json& v) {
-  return v.is_array() && !v.empty() && std::all_of(v.begin(), v.end(), [](const nlohmann::ordered_json& e) { return e.is_object(); });
+  return v.is_array() && !v.empty() &&
+         std::all_of(v.begin(), v.end(),
+                     [](const nlohmann::ordered_json& e) { return e.is_object(); });
 }
 
 // The keys of `table` under `path`: its values first, then its tables and arrays of tables.
 void WriteTable(const nlohmann::ordered_json& table, const std::string& path, std::string& out) {
   for (const auto& [key, v] : table.items()) {
-    if (!v.is_null() && !v.is_object() && !IsTableArray(v)) out += TomlKey(key) + " = " + TomlValue(v) + "\n";
+    if (!v.is_null() && !v.is_object() && !IsTableArray(v))
+      out += TomlKey(key) + " = " + TomlValue(v) + "\n";
   }
   for (const auto& [key, v] : table.items()) {
     const std::string sub = path.empty() ? TomlKey(key) : path + "." + TomlKey(key);
@@ -236,12 +243,15 @@ void WriteTable(const nlohmann::ordered_json& table, const std::string& path, st
 
 }  // namespace
 
-void ShowKeys(nlohmann::ordered_json& written, const nlohmann::json& all, std::initializer_list<std::string_view> shown) {
+void ShowKeys(nlohmann::ordered_json& written, const nlohmann::json& all,
+              std::initializer_list<std::string_view> shown) {
   for (const std::string_view key : shown) {
     std::string pointer = "/" + std::string(key);
     std::replace(pointer.begin(), pointer.end(), '.', '/');
-    ROCKLAB_CHECK(all.contains(nlohmann::json::json_pointer(pointer)), "ShowKeys: no key " + std::string(key));
-    written[nlohmann::ordered_json::json_pointer(pointer)] = all[nlohmann::json::json_pointer(pointer)];
+    ROCKLAB_CHECK(all.contains(nlohmann::json::json_pointer(pointer)),
+                  "ShowKeys: no key " + std::string(key));
+    written[nlohmann::ordered_json::json_pointer(pointer)] =
+        all[nlohmann::json::json_pointer(pointer)];
   }
 }
 

@@ -22,23 +22,23 @@
 // "scene.toml:14: bond.tensile_strength = -1: must be > 0".
 #pragma once
 
+#include <toml++/toml.h>
+
 #include <algorithm>
 #include <array>
 #include <concepts>
 #include <filesystem>
-#include <initializer_list>
 #include <functional>
+#include <initializer_list>
 #include <limits>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <type_traits>
 #include <utility>
 #include <vector>
-
-#include <nlohmann/json.hpp>
-#include <toml++/toml.h>
 
 #include "core/error.hpp"
 #include "core/suggest.hpp"
@@ -75,7 +75,9 @@ template <class E>
 struct EnumNames;
 
 template <class E>
-concept NamedEnum = std::is_enum_v<E> && requires { EnumNames<E>::kValues; };
+concept NamedEnum = std::is_enum_v<E> && requires {
+  EnumNames<E>::kValues;
+};
 
 template <NamedEnum E>
 std::string_view EnumToString(E value) {
@@ -116,7 +118,9 @@ template <class V>
 struct ValueCodec;
 
 template <class V>
-concept Codec = requires { ValueCodec<V>::TypeName(); };
+concept Codec = requires {
+  ValueCodec<V>::TypeName();
+};
 
 template <>
 struct ValueCodec<bool> {
@@ -142,8 +146,7 @@ struct ValueCodec<std::int64_t> {
 
 // Every other integer type goes through int64 with a range check.
 template <std::integral I>
-  requires(!std::same_as<I, bool> && !std::same_as<I, std::int64_t>)
-struct ValueCodec<I> {
+requires(!std::same_as<I, bool> && !std::same_as<I, std::int64_t>) struct ValueCodec<I> {
   static std::optional<std::string> Decode(const toml::node& n, I& out, const DecodeContext& c) {
     std::int64_t wide = 0;
     if (auto err = ValueCodec<std::int64_t>::Decode(n, wide, c)) return err;
@@ -268,7 +271,9 @@ template <class T>
 class Schema;
 
 template <class T>
-concept Described = requires(Schema<T>& s) { T::Describe(s); };
+concept Described = requires(Schema<T>& s) {
+  T::Describe(s);
+};
 
 // The schema of T, built once from T::Describe.
 template <Described T>
@@ -309,16 +314,25 @@ template <class V>
 void ForEachNumber(const V& v, const std::function<void(double)>& fn) {
   if constexpr (std::is_arithmetic_v<V> && !std::is_same_v<V, bool>) {
     fn(static_cast<double>(v));
-  } else if constexpr (requires { v.has_value(); *v; }) {
+  } else if constexpr (requires {
+                         v.has_value();
+                         *v;
+                       }) {
     if (v.has_value()) ForEachNumber(*v, fn);
-  } else if constexpr (requires { v.begin(); v.end(); } && !std::is_same_v<V, std::string>) {
+  } else if constexpr (requires {
+                         v.begin();
+                         v.end();
+                       } &&
+                       !std::is_same_v<V, std::string>) {
     for (const auto& x : v) ForEachNumber(x, fn);
   }
 }
 
 template <class V>
-concept NumericValue = requires(const V& v) { ForEachNumber(v, [](double) {}); } &&
-                       !std::is_same_v<V, std::string> && !std::is_same_v<V, bool>;
+concept NumericValue = requires(const V& v) {
+  ForEachNumber(v, [](double) {});
+}
+&&!std::is_same_v<V, std::string> && !std::is_same_v<V, bool>;
 
 std::string FormatNumber(double v);
 
@@ -373,34 +387,27 @@ class ValueField : public FieldBase<T> {
     checks_.push_back({std::move(ok), std::move(rule)});
     return *this;
   }
-  ValueField& Min(double bound)
-    requires internal::NumericValue<V>
-  {
-    return NumberRule([bound](double x) { return x >= bound; }, ">= " + internal::FormatNumber(bound));
+  ValueField& Min(double bound) requires internal::NumericValue<V> {
+    return NumberRule([bound](double x) { return x >= bound; },
+                      ">= " + internal::FormatNumber(bound));
   }
-  ValueField& Max(double bound)
-    requires internal::NumericValue<V>
-  {
-    return NumberRule([bound](double x) { return x <= bound; }, "<= " + internal::FormatNumber(bound));
+  ValueField& Max(double bound) requires internal::NumericValue<V> {
+    return NumberRule([bound](double x) { return x <= bound; },
+                      "<= " + internal::FormatNumber(bound));
   }
-  ValueField& Above(double bound)
-    requires internal::NumericValue<V>
-  {
-    return NumberRule([bound](double x) { return x > bound; }, "> " + internal::FormatNumber(bound));
+  ValueField& Above(double bound) requires internal::NumericValue<V> {
+    return NumberRule([bound](double x) { return x > bound; },
+                      "> " + internal::FormatNumber(bound));
   }
-  ValueField& Below(double bound)
-    requires internal::NumericValue<V>
-  {
-    return NumberRule([bound](double x) { return x < bound; }, "< " + internal::FormatNumber(bound));
+  ValueField& Below(double bound) requires internal::NumericValue<V> {
+    return NumberRule([bound](double x) { return x < bound; },
+                      "< " + internal::FormatNumber(bound));
   }
-  ValueField& OneOf(std::vector<std::string> choices)
-    requires std::same_as<V, std::string>
-  {
+  ValueField& OneOf(std::vector<std::string> choices) requires std::same_as<V, std::string> {
     choices_ = std::move(choices);
     return *this;
   }
-  ValueField& NonEmpty()
-    requires requires(const V& v) { v.empty(); }
+  ValueField& NonEmpty() requires requires(const V& v) { v.empty(); }
   {
     return Check([](const V& v) { return !v.empty(); }, "must not be empty");
   }
@@ -411,8 +418,7 @@ class ValueField : public FieldBase<T> {
     if (node == nullptr) {
       if (this->required_) {
         Location where{state.doc.name(), static_cast<int>(parent.source().begin.line), 0, key};
-        state.errors.Add(where, "missing required key '" + key + "'",
-                         "expected " + Describe());
+        state.errors.Add(where, "missing required key '" + key + "'", "expected " + Describe());
       }
       return;
     }
@@ -538,7 +544,9 @@ class Schema {
 };
 
 template <class T>
-concept Validated = requires(const T& t, TableChecker& c) { t.Validate(c); };
+concept Validated = requires(const T& t, TableChecker& c) {
+  t.Validate(c);
+};
 
 template <class T>
 void Schema<T>::Parse(const toml::table& table, std::string_view prefix, T& obj,
@@ -771,9 +779,8 @@ T ParseConfig(const ConfigDocument& doc) {
   if (!errors.empty()) {
     // Reported in file order, as a user reads the file.
     std::vector<Error> sorted = errors.errors();
-    std::stable_sort(sorted.begin(), sorted.end(), [](const Error& a, const Error& b) {
-      return a.where.line < b.where.line;
-    });
+    std::stable_sort(sorted.begin(), sorted.end(),
+                     [](const Error& a, const Error& b) { return a.where.line < b.where.line; });
     throw InputError(std::move(sorted));
   }
   return value;
@@ -790,7 +797,8 @@ std::string JsonToToml(const nlohmann::ordered_json& object, std::string_view he
 
 // Copies each dotted key of `shown` ("roi.shape") from `all` into `written` (a table's new key
 // goes last).
-void ShowKeys(nlohmann::ordered_json& written, const nlohmann::json& all, std::initializer_list<std::string_view> shown);
+void ShowKeys(nlohmann::ordered_json& written, const nlohmann::json& all,
+              std::initializer_list<std::string_view> shown);
 
 // The config file of `obj` as the schema that reads it defines it: the required keys and those
 // off their defaults, so that a module hands another a typed config, and a generator writes the
@@ -798,7 +806,8 @@ void ShowKeys(nlohmann::ordered_json& written, const nlohmann::json& all, std::i
 // relative to the file's folder). `header` is a leading comment; the dotted keys of `shown` are
 // written even at their defaults, so that the file shows the choice a reader may change.
 template <Described T>
-std::string ConfigToToml(const T& obj, std::string_view header = {}, std::initializer_list<std::string_view> shown = {}) {
+std::string ConfigToToml(const T& obj, std::string_view header = {},
+                         std::initializer_list<std::string_view> shown = {}) {
   nlohmann::ordered_json written = SchemaOf<T>().WrittenJson(obj, T{});
   ShowKeys(written, SchemaOf<T>().ToJson(obj), shown);
   return JsonToToml(written, header);

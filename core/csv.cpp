@@ -1,5 +1,7 @@
 #include "core/csv.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <array>
 #include <charconv>
@@ -7,8 +9,6 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
-
-#include <fmt/format.h>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -21,13 +21,15 @@ namespace {
 
 // Units recognised after a final underscore ("time_s"). Longer lab spellings first.
 constexpr std::array<std::string_view, 34> kKnownUnits = {
-    "s",  "ms", "us", "ns",  "Pa",  "kPa", "MPa", "GPa", "N",  "kN",   "m",   "mm",
-    "um", "V",  "mV", "uV",  "J",   "kg",  "K",   "px",  "deg", "rad", "Hz",  "kHz",
-    "MHz", "W", "A",  "mA",  "kg_m3", "m_s", "N_m", "fps", "pct", "ohm"};
+    "s",   "ms", "us", "ns", "Pa",    "kPa", "MPa", "GPa", "N",   "kN",  "m",  "mm",
+    "um",  "V",  "mV", "uV", "J",     "kg",  "K",   "px",  "deg", "rad", "Hz", "kHz",
+    "MHz", "W",  "A",  "mA", "kg_m3", "m_s", "N_m", "fps", "pct", "ohm"};
 
 std::string_view Trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r'))
+    s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
   if (s.size() >= 2 && s.front() == '"' && s.back() == '"') s = s.substr(1, s.size() - 2);
   return s;
 }
@@ -157,8 +159,8 @@ CsvTable ParseCsv(std::string_view text, std::string source_name, const CsvReadO
   }
 
   std::size_t first_data = options.has_header ? 1 : 0;
-  const std::string_view probe_row = lines.size() > first_data ? lines[first_data].second
-                                                                : lines[0].second;
+  const std::string_view probe_row =
+      lines.size() > first_data ? lines[first_data].second : lines[0].second;
   table.delimiter_ = options.delimiter.value_or(DetectDelimiter(lines[0].second, probe_row));
 
   std::vector<std::string_view> cells;
@@ -184,14 +186,15 @@ CsvTable ParseCsv(std::string_view text, std::string source_name, const CsvReadO
     }
   } else {
     for (std::size_t c = 0; c < ncols; ++c) {
-      table.columns_.push_back(CsvColumn{fmt::format("col{}", c + 1), fmt::format("col{}", c + 1), ""});
+      table.columns_.push_back(
+          CsvColumn{fmt::format("col{}", c + 1), fmt::format("col{}", c + 1), ""});
     }
   }
 
   if (table.delimiter_ != ',' && lines.size() > first_data) {
     const std::string_view row = lines[first_data].second;
-    table.decimal_comma_ = row.find(',') != std::string_view::npos &&
-                           row.find('.') == std::string_view::npos;
+    table.decimal_comma_ =
+        row.find(',') != std::string_view::npos && row.find('.') == std::string_view::npos;
   }
 
   const std::size_t nrows = lines.size() - first_data;
@@ -228,13 +231,15 @@ CsvTable ParseCsv(std::string_view text, std::string source_name, const CsvReadO
     table.lines_.push_back(ln);
   }
   if (bad_cells > options.max_reported_errors) {
-    errors.Add(Location{table.source_, 0, 0, {}},
-               fmt::format("{} more bad cells not listed", bad_cells - options.max_reported_errors));
+    errors.Add(
+        Location{table.source_, 0, 0, {}},
+        fmt::format("{} more bad cells not listed", bad_cells - options.max_reported_errors));
   }
   errors.ThrowIfAny();
   if (table.lines_.empty()) {
     throw InputError(Error{Location{table.source_, lines[0].first, 0, {}},
-                           "the file has a header but no data rows", "at least one row of numbers"});
+                           "the file has a header but no data rows",
+                           "at least one row of numbers"});
   }
   return table;
 }
@@ -267,8 +272,8 @@ std::size_t CsvTable::Require(std::string_view name) const {
   for (const auto& c : columns_) headers.push_back(c.header);
   std::string expected = "one of the columns " + QuotedList(headers);
   if (auto near = ClosestName(name, headers)) expected += "; did you mean '" + *near + "'?";
-  throw InputError(Error{Location{source_, 0, 0, {}},
-                         fmt::format("no column '{}'", name), expected});
+  throw InputError(
+      Error{Location{source_, 0, 0, {}}, fmt::format("no column '{}'", name), expected});
 }
 
 const std::vector<double>& CsvTable::Column(std::string_view name) const {

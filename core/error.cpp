@@ -65,7 +65,8 @@ NumericalError::NumericalError(std::string what, NumericalContext context)
 
 void ThrowCheckFailure(const char* condition, const char* file, int line,
                        const std::string& message) {
-  throw std::logic_error(fmt::format("{}:{}: check '{}' failed: {}", file, line, condition, message));
+  throw std::logic_error(
+      fmt::format("{}:{}: check '{}' failed: {}", file, line, condition, message));
 }
 
 }  // namespace rocklab::core

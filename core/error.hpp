@@ -18,10 +18,10 @@ namespace rocklab::core {
 
 // Where a problem is. Every field is optional; the formatted message shows the ones that are set.
 struct Location {
-  std::string file;    // input file as the user named it
-  int line = 0;        // 1-based line in `file`; 0 when not known
-  int column = 0;      // 1-based column (CSV column index, TOML column); 0 when not known
-  std::string key;     // dotted config key ("bond.tensile_strength") or CSV column name
+  std::string file;  // input file as the user named it
+  int line = 0;      // 1-based line in `file`; 0 when not known
+  int column = 0;    // 1-based column (CSV column index, TOML column); 0 when not known
+  std::string key;   // dotted config key ("bond.tensile_strength") or CSV column name
 };
 
 // One problem with the input.
@@ -91,9 +91,9 @@ class RuntimeFailure : public std::runtime_error {
 }  // namespace rocklab::core
 
 // Precondition check for programmer errors; throws std::logic_error with the failed condition.
-#define ROCKLAB_CHECK(condition, message)                                               \
-  do {                                                                                  \
-    if (!(condition)) {                                                                 \
-      ::rocklab::core::ThrowCheckFailure(#condition, __FILE__, __LINE__, (message));    \
-    }                                                                                   \
+#define ROCKLAB_CHECK(condition, message)                                            \
+  do {                                                                               \
+    if (!(condition)) {                                                              \
+      ::rocklab::core::ThrowCheckFailure(#condition, __FILE__, __LINE__, (message)); \
+    }                                                                                \
   } while (false)

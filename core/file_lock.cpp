@@ -1,14 +1,13 @@
 #include "core/file_lock.hpp"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
-
-#include <fmt/format.h>
 
 #include "core/error.hpp"
 
@@ -26,18 +25,21 @@ std::string ReadHolder(int fd) {
 
 // True when `fd` is still the file at `path` (no holder removed it between open and flock).
 bool StillLinked(int fd, const std::filesystem::path& path) {
-  struct stat held {}, named {};
+  struct stat held {
+  }, named{};
   if (::fstat(fd, &held) != 0 || ::stat(path.c_str(), &named) != 0) return false;
   return held.st_dev == named.st_dev && held.st_ino == named.st_ino;
 }
 
 }  // namespace
 
-std::optional<FileLock> FileLock::TryAcquire(const std::filesystem::path& path, std::string* holder) {
+std::optional<FileLock> FileLock::TryAcquire(const std::filesystem::path& path,
+                                             std::string* holder) {
   for (int attempt = 0; attempt < 16; ++attempt) {
     const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
     if (fd < 0) {
-      throw RuntimeFailure(fmt::format("cannot create the lock file {}: {}", path.string(), std::strerror(errno)));
+      throw RuntimeFailure(
+          fmt::format("cannot create the lock file {}: {}", path.string(), std::strerror(errno)));
     }
     if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
       if (holder != nullptr) *holder = ReadHolder(fd);
@@ -49,16 +51,20 @@ std::optional<FileLock> FileLock::TryAcquire(const std::filesystem::path& path, 
       continue;
     }
     const std::string pid = fmt::format("{}\n", ::getpid());
-    if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size())) {
+    if (::ftruncate(fd, 0) != 0 ||
+        ::pwrite(fd, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size())) {
       ::close(fd);
       throw RuntimeFailure(fmt::format("cannot write the lock file {}", path.string()));
     }
     return FileLock(path, fd);
   }
-  throw RuntimeFailure(fmt::format("cannot take the lock {}: it keeps being replaced", path.string()));
+  throw RuntimeFailure(
+      fmt::format("cannot take the lock {}: it keeps being replaced", path.string()));
 }
 
-FileLock::FileLock(FileLock&& other) noexcept : path_(std::move(other.path_)), fd_(other.fd_) { other.fd_ = -1; }
+FileLock::FileLock(FileLock&& other) noexcept : path_(std::move(other.path_)), fd_(other.fd_) {
+  other.fd_ = -1;
+}
 
 FileLock::~FileLock() {
   if (fd_ < 0) return;

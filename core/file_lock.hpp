@@ -18,7 +18,8 @@ class FileLock {
  public:
   // The lock, or nullopt when another process holds it (`holder` then says which, if known).
   // RuntimeFailure when the lock file cannot be created.
-  static std::optional<FileLock> TryAcquire(const std::filesystem::path& path, std::string* holder = nullptr);
+  static std::optional<FileLock> TryAcquire(const std::filesystem::path& path,
+                                            std::string* holder = nullptr);
 
   FileLock(FileLock&& other) noexcept;
   FileLock& operator=(FileLock&&) = delete;

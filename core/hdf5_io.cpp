@@ -1,14 +1,14 @@
 #include "core/hdf5_io.hpp"
 
+#include <fmt/format.h>
 #include <hdf5.h>
 
 #include <algorithm>
 
-#include <fmt/format.h>
-
 namespace rocklab::core {
 
-static_assert(sizeof(hid_t) == sizeof(std::int64_t), "hid_t is expected to be 64-bit (HDF5 >= 1.10)");
+static_assert(sizeof(hid_t) == sizeof(std::int64_t),
+              "hid_t is expected to be 64-bit (HDF5 >= 1.10)");
 
 namespace {
 
@@ -70,19 +70,33 @@ void WriteStringAttribute(hid_t object, std::string_view name, std::string_view 
 }  // namespace
 
 template <>
-std::int64_t H5NativeType<double>() { return H5T_NATIVE_DOUBLE; }
+std::int64_t H5NativeType<double>() {
+  return H5T_NATIVE_DOUBLE;
+}
 template <>
-std::int64_t H5NativeType<float>() { return H5T_NATIVE_FLOAT; }
+std::int64_t H5NativeType<float>() {
+  return H5T_NATIVE_FLOAT;
+}
 template <>
-std::int64_t H5NativeType<std::int32_t>() { return H5T_NATIVE_INT32; }
+std::int64_t H5NativeType<std::int32_t>() {
+  return H5T_NATIVE_INT32;
+}
 template <>
-std::int64_t H5NativeType<std::int64_t>() { return H5T_NATIVE_INT64; }
+std::int64_t H5NativeType<std::int64_t>() {
+  return H5T_NATIVE_INT64;
+}
 template <>
-std::int64_t H5NativeType<std::uint8_t>() { return H5T_NATIVE_UINT8; }
+std::int64_t H5NativeType<std::uint8_t>() {
+  return H5T_NATIVE_UINT8;
+}
 template <>
-std::int64_t H5NativeType<std::uint16_t>() { return H5T_NATIVE_UINT16; }
+std::int64_t H5NativeType<std::uint16_t>() {
+  return H5T_NATIVE_UINT16;
+}
 template <>
-std::int64_t H5NativeType<std::uint32_t>() { return H5T_NATIVE_UINT32; }
+std::int64_t H5NativeType<std::uint32_t>() {
+  return H5T_NATIVE_UINT32;
+}
 
 H5Writer::H5Writer(std::filesystem::path target) : file_(std::move(target)) {
   SilenceHdf5();
@@ -113,16 +127,17 @@ void H5Writer::WriteRaw(std::string_view path, const void* data, std::int64_t ty
     chunk[0] = std::clamp<hsize_t>(kChunkElements / std::max<hsize_t>(inner, 1), 1, shape[0]);
     for (std::size_t i = 1; i < chunk.size() && inner > kChunkElements; ++i) {
       inner /= chunk[i];
-      chunk[i] = std::max<hsize_t>(1, std::min<hsize_t>(chunk[i], kChunkElements / std::max<hsize_t>(inner, 1)));
+      chunk[i] = std::max<hsize_t>(
+          1, std::min<hsize_t>(chunk[i], kChunkElements / std::max<hsize_t>(inner, 1)));
       inner *= chunk[i];
     }
     H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data());
     H5Pset_deflate(dcpl.get(), 4);
   }
   Handle lcpl(LinkCreationList(), H5Pclose);
-  Handle set(H5Dcreate2(handle_, name.c_str(), type, space.get(), lcpl.get(), dcpl.get(),
-                        H5P_DEFAULT),
-             H5Dclose);
+  Handle set(
+      H5Dcreate2(handle_, name.c_str(), type, space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT),
+      H5Dclose);
   if (!set.ok()) Fail(file_.target().string(), fmt::format("cannot create dataset '{}'", name));
   if (total > 0 && H5Dwrite(set.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) {
     Fail(file_.target().string(), fmt::format("cannot write dataset '{}'", name));
@@ -220,7 +235,8 @@ void H5Reader::ReadRaw(std::string_view path, std::int64_t type, void* buffer) c
 
 namespace {
 // The attribute `name` of the object at `path` and its type; nullopt when either is absent.
-std::optional<std::pair<Handle, Handle>> OpenAttribute(hid_t file, const std::string& path, const std::string& name) {
+std::optional<std::pair<Handle, Handle>> OpenAttribute(hid_t file, const std::string& path,
+                                                       const std::string& name) {
   Handle object(H5Oopen(file, path.c_str(), H5P_DEFAULT), H5Oclose);
   if (!object.ok() || H5Aexists(object.get(), name.c_str()) <= 0) return std::nullopt;
   Handle attr(H5Aopen(object.get(), name.c_str(), H5P_DEFAULT), H5Aclose);
@@ -278,8 +294,8 @@ std::vector<std::string> H5Reader::List(std::string_view group) const {
   H5G_info_t info;
   H5Gget_info(g.get(), &info);
   for (hsize_t i = 0; i < info.nlinks; ++i) {
-    const ssize_t len = H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0,
-                                           H5P_DEFAULT);
+    const ssize_t len =
+        H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
     if (len < 0) continue;
     std::string member(static_cast<std::size_t>(len) + 1, '\0');
     H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i, member.data(), member.size(),

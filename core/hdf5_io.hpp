@@ -23,17 +23,17 @@ namespace rocklab::core {
 
 // Element types that datasets may hold.
 template <class T>
-concept H5Element = std::is_same_v<T, double> || std::is_same_v<T, float> ||
-                    std::is_same_v<T, std::int32_t> || std::is_same_v<T, std::int64_t> ||
-                    std::is_same_v<T, std::uint8_t> || std::is_same_v<T, std::uint16_t> ||
-                    std::is_same_v<T, std::uint32_t>;
+concept H5Element =
+    std::is_same_v<T, double> || std::is_same_v<T, float> || std::is_same_v<T, std::int32_t> ||
+    std::is_same_v<T, std::int64_t> || std::is_same_v<T, std::uint8_t> ||
+    std::is_same_v<T, std::uint16_t> || std::is_same_v<T, std::uint32_t>;
 
 template <class T>
 struct H5Dataset {
-  std::vector<T> data;             // row-major
-  std::vector<std::size_t> dims;   // e.g. {frames, rows, cols}
-  std::string units;               // the "units" attribute; empty when absent
-  std::string description;         // the "description" attribute; empty when absent
+  std::vector<T> data;            // row-major
+  std::vector<std::size_t> dims;  // e.g. {frames, rows, cols}
+  std::string units;              // the "units" attribute; empty when absent
+  std::string description;        // the "description" attribute; empty when absent
 };
 
 class H5Writer {
@@ -88,13 +88,20 @@ class H5Reader {
 // The HDF5 native type id for T (an hid_t), used by the templates above.
 template <H5Element T>
 std::int64_t H5NativeType();
-template <> std::int64_t H5NativeType<double>();
-template <> std::int64_t H5NativeType<float>();
-template <> std::int64_t H5NativeType<std::int32_t>();
-template <> std::int64_t H5NativeType<std::int64_t>();
-template <> std::int64_t H5NativeType<std::uint8_t>();
-template <> std::int64_t H5NativeType<std::uint16_t>();
-template <> std::int64_t H5NativeType<std::uint32_t>();
+template <>
+std::int64_t H5NativeType<double>();
+template <>
+std::int64_t H5NativeType<float>();
+template <>
+std::int64_t H5NativeType<std::int32_t>();
+template <>
+std::int64_t H5NativeType<std::int64_t>();
+template <>
+std::int64_t H5NativeType<std::uint8_t>();
+template <>
+std::int64_t H5NativeType<std::uint16_t>();
+template <>
+std::int64_t H5NativeType<std::uint32_t>();
 
 template <H5Element T>
 void H5Writer::Write(std::string_view path, std::span<const T> data, std::vector<std::size_t> dims,

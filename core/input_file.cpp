@@ -1,13 +1,12 @@
 #include "core/input_file.hpp"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <sys/mman.h>
 #include <unistd.h>
 
 #include <fstream>
 #include <system_error>
-
-#include <fmt/format.h>
 
 #include "core/error.hpp"
 
@@ -19,20 +18,24 @@ void CheckInputFile(const std::filesystem::path& path, std::string_view what) {
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
   if (ec || !std::filesystem::exists(status)) {
-    throw InputError(Error{where, fmt::format("cannot open {}: no such file", what), "an existing file"});
+    throw InputError(
+        Error{where, fmt::format("cannot open {}: no such file", what), "an existing file"});
   }
   if (std::filesystem::is_directory(status)) {
-    throw InputError(Error{where, fmt::format("the {} is a folder", what), "a file (not a folder)"});
+    throw InputError(
+        Error{where, fmt::format("the {} is a folder", what), "a file (not a folder)"});
   }
   if (!std::filesystem::is_regular_file(status)) {
-    throw InputError(Error{where, fmt::format("the {} is not a regular file", what), "a plain file"});
+    throw InputError(
+        Error{where, fmt::format("the {} is not a regular file", what), "a plain file"});
   }
 }
 
 std::string ReadInputFile(const std::filesystem::path& path, std::string_view what) {
   CheckInputFile(path, what);
   const auto fail = [&] {
-    return InputError(Error{Location{path.string(), 0, 0, {}}, fmt::format("cannot read {}", what), "a readable file"});
+    return InputError(Error{Location{path.string(), 0, 0, {}}, fmt::format("cannot read {}", what),
+                            "a readable file"});
   };
   std::error_code ec;
   const std::uintmax_t size = std::filesystem::file_size(path, ec);
@@ -51,7 +54,8 @@ MappedInput::MappedInput(const std::filesystem::path& path, std::string_view wha
   size_ = static_cast<std::size_t>(std::filesystem::file_size(path, ec));
   const int fd = ec ? -1 : ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) {
-    throw InputError(Error{Location{path.string(), 0, 0, {}}, fmt::format("cannot read {}", what), "a readable file"});
+    throw InputError(Error{Location{path.string(), 0, 0, {}}, fmt::format("cannot read {}", what),
+                           "a readable file"});
   }
   if (size_ > 0) {
     map_ = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, fd, 0);
@@ -60,7 +64,8 @@ MappedInput::MappedInput(const std::filesystem::path& path, std::string_view wha
   }
   ::close(fd);
   if (size_ > 0 && map_ == nullptr) {
-    throw InputError(Error{Location{path.string(), 0, 0, {}}, fmt::format("cannot map {}", what), "a readable file"});
+    throw InputError(Error{Location{path.string(), 0, 0, {}}, fmt::format("cannot map {}", what),
+                           "a readable file"});
   }
 }
 

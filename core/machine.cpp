@@ -1,8 +1,7 @@
 #include "core/machine.hpp"
 
-#include <unistd.h>
-
 #include <fmt/format.h>
+#include <unistd.h>
 
 namespace rocklab::core {
 

@@ -1,13 +1,12 @@
 #include "core/output_folder.hpp"
 
+#include <fmt/format.h>
 #include <signal.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <charconv>
 #include <system_error>
-
-#include <fmt/format.h>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -38,7 +37,8 @@ void RemoveStaleStaging(const std::filesystem::path& final_path) {
 
 std::filesystem::path Resolved(const std::filesystem::path& path) {
   std::error_code ec;
-  std::filesystem::path r = std::filesystem::weakly_canonical(std::filesystem::absolute(path, ec), ec);
+  std::filesystem::path r =
+      std::filesystem::weakly_canonical(std::filesystem::absolute(path, ec), ec);
   return ec ? std::filesystem::absolute(path).lexically_normal() : r;
 }
 
@@ -64,8 +64,9 @@ void CheckOutputApart(const std::filesystem::path& out,
     if (in == o) {
       what = fmt::format("--out {} is the input {}", out.string(), input.string());
     } else if (Within(in, o)) {
-      what = fmt::format("--out {} holds the input {} (--force would delete it with the old folder)",
-                         out.string(), input.string());
+      what =
+          fmt::format("--out {} holds the input {} (--force would delete it with the old folder)",
+                      out.string(), input.string());
     } else if (std::filesystem::is_directory(in) && Within(o, in)) {
       what = fmt::format("--out {} lies inside the input folder {}", out.string(), input.string());
     } else {
@@ -102,8 +103,9 @@ OutputFolder OutputFolder::Begin(const std::filesystem::path& final_path, bool f
   CheckOutputApart(final_path, inputs);
   if (std::filesystem::exists(target)) {
     if (!std::filesystem::is_directory(target)) {
-      throw InputError(Error{Location{shown, 0, 0, {}}, "the output path is a file",
-                             "a folder name that is free, or an existing result folder with --force"});
+      throw InputError(
+          Error{Location{shown, 0, 0, {}}, "the output path is a file",
+                "a folder name that is free, or an existing result folder with --force"});
     }
     if (!force) {
       throw InputError(Error{Location{shown, 0, 0, {}}, "the output folder exists",
@@ -171,8 +173,8 @@ void OutputFolder::Commit() {
     old = PartialName(final_);
     std::filesystem::rename(final_, old, ec);
     if (ec) {
-      throw RuntimeFailure(fmt::format("cannot move the old {} aside: {}", final_.string(),
-                                       ec.message()));
+      throw RuntimeFailure(
+          fmt::format("cannot move the old {} aside: {}", final_.string(), ec.message()));
     }
   }
   std::filesystem::rename(staging_, final_, ec);

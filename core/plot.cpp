@@ -1,19 +1,18 @@
 #include "core/plot.hpp"
 
+#include <fcntl.h>
+#include <fmt/format.h>
 #include <spawn.h>
 #include <sys/wait.h>
-#include <fcntl.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
-#include <sstream>
-
-#include <fmt/format.h>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <sstream>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -86,12 +85,15 @@ std::string GnuplotScript(const LinePlot& plot, const std::filesystem::path& out
   s += "set grid lc rgb '#d0d0d0'\nset key top right box opaque\nset mxtics\nset mytics\n";
   if (plot.log_x) s += "set logscale x\n";
   if (plot.log_y) s += "set logscale y\n";
-  if (plot.x_range) s += fmt::format("set xrange [{}:{}]\n", Num(plot.x_range->first), Num(plot.x_range->second));
-  if (plot.y_range) s += fmt::format("set yrange [{}:{}]\n", Num(plot.y_range->first), Num(plot.y_range->second));
+  if (plot.x_range)
+    s += fmt::format("set xrange [{}:{}]\n", Num(plot.x_range->first), Num(plot.x_range->second));
+  if (plot.y_range)
+    s += fmt::format("set yrange [{}:{}]\n", Num(plot.y_range->first), Num(plot.y_range->second));
   for (std::size_t b = 0; b < plot.bands.size(); ++b) {
     const PlotBand& band = plot.bands[b];
     s += fmt::format(
-        "set object rect from {}, graph 0 to {}, graph 1 fc rgb '#e8e8e8' fs solid 0.6 noborder behind\n",
+        "set object rect from {}, graph 0 to {}, graph 1 fc rgb '#e8e8e8' fs solid 0.6 noborder "
+        "behind\n",
         Num(band.x0), Num(band.x1));
     if (!band.label.empty()) {
       // Staggered heights keep the labels of neighbouring bands apart.
@@ -100,8 +102,9 @@ std::string GnuplotScript(const LinePlot& plot, const std::filesystem::path& out
     }
   }
   for (const auto& m : plot.markers) {
-    s += fmt::format("set arrow from {}, graph 0 to {}, graph 1 nohead dt 2 lw 1.5 lc rgb '#444444'\n",
-                     Num(m.x), Num(m.x));
+    s += fmt::format(
+        "set arrow from {}, graph 0 to {}, graph 1 nohead dt 2 lw 1.5 lc rgb '#444444'\n", Num(m.x),
+        Num(m.x));
     if (!m.label.empty()) {
       s += fmt::format("set label {} at {}, graph 0.96 left offset 0.5,0 tc rgb '#444444'\n",
                        Quote(m.label), Num(m.x));
@@ -116,7 +119,9 @@ std::string GnuplotScript(const LinePlot& plot, const std::filesystem::path& out
     // A point with NaN is a blank line: gnuplot breaks the line there (a missing value alone
     // would be skipped and the line drawn across it).
     for (std::size_t k = 0; k < reduced.x.size(); ++k) {
-      s += std::isfinite(reduced.x[k]) && std::isfinite(reduced.y[k]) ? Num(reduced.x[k]) + " " + Num(reduced.y[k]) + "\n" : "\n";
+      s += std::isfinite(reduced.x[k]) && std::isfinite(reduced.y[k])
+               ? Num(reduced.x[k]) + " " + Num(reduced.y[k]) + "\n"
+               : "\n";
     }
     s += "EOD\n";
     const std::string colour = reduced.colour.empty()
@@ -148,7 +153,8 @@ std::vector<double> Scaled(const std::vector<double>& v, double k) {
   return out;
 }
 
-PlotSeries Series(std::string label, std::vector<double> x, std::vector<double> y, SeriesStyle style, bool right_axis) {
+PlotSeries Series(std::string label, std::vector<double> x, std::vector<double> y,
+                  SeriesStyle style, bool right_axis) {
   PlotSeries s;
   s.label = std::move(label);
   s.x = std::move(x);
@@ -168,8 +174,8 @@ PlotSeries Decimate(const PlotSeries& series, std::size_t buckets) {
   return out;
 }
 
-PlotSeries DecimatedSeries(std::string label, const std::vector<double>& x, const std::vector<double>& y,
-                           std::size_t buckets) {
+PlotSeries DecimatedSeries(std::string label, const std::vector<double>& x,
+                           const std::vector<double>& y, std::size_t buckets) {
   PlotSeries out;
   out.label = std::move(label);
   const std::size_t n = std::min(x.size(), y.size());
@@ -208,8 +214,8 @@ PlotSeries DecimatedSeries(std::string label, const std::vector<double>& x, cons
 
 void WriteLinePlot(const LinePlot& plot, const std::filesystem::path& png) {
   for (const auto& s : plot.series) {
-    ROCKLAB_CHECK(s.x.size() == s.y.size(),
-                  fmt::format("series '{}' has {} x and {} y values", s.label, s.x.size(), s.y.size()));
+    ROCKLAB_CHECK(s.x.size() == s.y.size(), fmt::format("series '{}' has {} x and {} y values",
+                                                        s.label, s.x.size(), s.y.size()));
   }
   const char* env = std::getenv("ROCKLAB_GNUPLOT");
   const std::string program = (env != nullptr && *env != '\0') ? env : "gnuplot";
@@ -219,13 +225,15 @@ void WriteLinePlot(const LinePlot& plot, const std::filesystem::path& png) {
   {
     std::ofstream out(script.temp_path());
     out << GnuplotScript(plot, image.temp_path());
-    if (!out) throw RuntimeFailure(fmt::format("cannot write the plot script for {}", png.string()));
+    if (!out)
+      throw RuntimeFailure(fmt::format("cannot write the plot script for {}", png.string()));
   }
   const int status = RunProgram(program, script.temp_path(), log.temp_path());
   if (status == -1) {
     throw RuntimeFailure(fmt::format(
         "cannot run '{}' to draw {}: install gnuplot (apt-get install gnuplot-nox) or set "
-        "ROCKLAB_GNUPLOT", program, png.string()));
+        "ROCKLAB_GNUPLOT",
+        program, png.string()));
   }
   if (status != 0 || !std::filesystem::exists(image.temp_path())) {
     throw RuntimeFailure(fmt::format("gnuplot failed (status {}) drawing {}: {}", status,
@@ -272,8 +280,9 @@ cv::Mat ColourTable(ColourMap map) {
 }
 
 std::pair<double, double> Percentiles(std::vector<double> values) {
-  values.erase(std::remove_if(values.begin(), values.end(), [](double v) { return !std::isfinite(v); }),
-               values.end());
+  values.erase(
+      std::remove_if(values.begin(), values.end(), [](double v) { return !std::isfinite(v); }),
+      values.end());
   if (values.empty()) return {0.0, 1.0};
   std::sort(values.begin(), values.end());
   const auto at = [&](double q) {
@@ -291,8 +300,8 @@ std::pair<double, double> Percentiles(std::vector<double> values) {
 
 // The picture with a title above and a labelled colour bar (lut over lo..hi) on its right,
 // written atomically as PNG.
-void WriteFramed(const cv::Mat& base, const std::string& title, const std::string& label, const cv::Mat& lut, double lo,
-                 double hi, const std::filesystem::path& png) {
+void WriteFramed(const cv::Mat& base, const std::string& title, const std::string& label,
+                 const cv::Mat& lut, double lo, double hi, const std::filesystem::path& png) {
   // Small frames are enlarged (nearest neighbour) so the labels stay legible.
   const int scale = std::max(1, 640 / std::max(base.cols, base.rows));
   cv::Mat shown;
@@ -331,16 +340,20 @@ void WriteFramed(const cv::Mat& base, const std::string& title, const std::strin
 
 }  // namespace
 
-void WritePage(const std::string& title, const std::vector<std::filesystem::path>& panels, int columns, int panel_width,
-               const std::filesystem::path& png) {
-  ROCKLAB_CHECK(!panels.empty() && columns > 0 && panel_width > 0, "a page needs panels, columns and a width");
+void WritePage(const std::string& title, const std::vector<std::filesystem::path>& panels,
+               int columns, int panel_width, const std::filesystem::path& png) {
+  ROCKLAB_CHECK(!panels.empty() && columns > 0 && panel_width > 0,
+                "a page needs panels, columns and a width");
   std::vector<cv::Mat> shown;
   for (const auto& panel : panels) {
     const cv::Mat picture = cv::imread(panel.string(), cv::IMREAD_COLOR);
-    if (picture.empty()) throw RuntimeFailure(fmt::format("cannot read the figure {} for the page {}", panel.string(), png.string()));
+    if (picture.empty())
+      throw RuntimeFailure(
+          fmt::format("cannot read the figure {} for the page {}", panel.string(), png.string()));
     cv::Mat scaled;
     const double f = static_cast<double>(panel_width) / picture.cols;
-    cv::resize(picture, scaled, cv::Size(panel_width, static_cast<int>(std::lround(picture.rows * f))), 0, 0,
+    cv::resize(picture, scaled,
+               cv::Size(panel_width, static_cast<int>(std::lround(picture.rows * f))), 0, 0,
                f < 1 ? cv::INTER_AREA : cv::INTER_CUBIC);
     shown.push_back(scaled);
   }
@@ -360,19 +373,21 @@ void WritePage(const std::string& title, const std::vector<std::filesystem::path
     for (int c = 0; c < columns; ++c) {
       const std::size_t k = static_cast<std::size_t>(r * columns + c);
       if (k >= shown.size()) break;
-      shown[k].copyTo(page(cv::Rect(kPad + c * (panel_width + kPad), y, shown[k].cols, shown[k].rows)));
+      shown[k].copyTo(
+          page(cv::Rect(kPad + c * (panel_width + kPad), y, shown[k].cols, shown[k].rows)));
     }
     y += row_height[static_cast<std::size_t>(r)] + kPad;
   }
-  cv::putText(page, title, {kPad, 34}, cv::FONT_HERSHEY_SIMPLEX, 0.9, cv::Scalar(0, 0, 0), 2, cv::LINE_AA);
+  cv::putText(page, title, {kPad, 34}, cv::FONT_HERSHEY_SIMPLEX, 0.9, cv::Scalar(0, 0, 0), 2,
+              cv::LINE_AA);
   WritePng(page, png);
 }
 
 void WriteFieldOverlay(const FieldOverlay& o, const std::filesystem::path& png) {
   ROCKLAB_CHECK(o.width > 0 && o.height > 0, "field overlay needs an image size");
-  ROCKLAB_CHECK(o.background.empty() ||
-                    o.background.size() == static_cast<std::size_t>(o.width) * o.height,
-                "background size does not match width*height");
+  ROCKLAB_CHECK(
+      o.background.empty() || o.background.size() == static_cast<std::size_t>(o.width) * o.height,
+      "background size does not match width*height");
   ROCKLAB_CHECK(o.field.size() == static_cast<std::size_t>(o.field_cols) * o.field_rows,
                 "field size does not match field_cols*field_rows");
   // Grey background normalised to its own range.
@@ -419,7 +434,8 @@ void WriteFieldOverlay(const FieldOverlay& o, const std::filesystem::path& png) 
 
 void WriteParticleMap(const ParticleMap& m, const std::filesystem::path& png) {
   const std::size_t n = m.x.size();
-  ROCKLAB_CHECK(m.y.size() == n && m.radius.size() == n && m.value.size() == n, "particle map arrays differ in length");
+  ROCKLAB_CHECK(m.y.size() == n && m.radius.size() == n && m.value.size() == n,
+                "particle map arrays differ in length");
   ROCKLAB_CHECK(m.width_px > 0, "particle map needs a width");
   double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
   for (std::size_t k = 0; k < n; ++k) {
@@ -438,7 +454,8 @@ void WriteParticleMap(const ParticleMap& m, const std::filesystem::path& png) {
   // Lowest values first, so the highest stay on top where particles hide each other.
   std::vector<std::size_t> order(n);
   for (std::size_t k = 0; k < n; ++k) order[k] = k;
-  std::stable_sort(order.begin(), order.end(), [&m](std::size_t a, std::size_t b) { return m.value[a] < m.value[b]; });
+  std::stable_sort(order.begin(), order.end(),
+                   [&m](std::size_t a, std::size_t b) { return m.value[a] < m.value[b]; });
   constexpr int kShift = 4;  // sub-pixel centres
   for (const std::size_t k : order) {
     const double v = m.value[k];
@@ -448,14 +465,17 @@ void WriteParticleMap(const ParticleMap& m, const std::filesystem::path& png) {
     // y up in the picture.
     const cv::Point centre(static_cast<int>(std::lround((m.x[k] - x0) * scale * (1 << kShift))),
                            static_cast<int>(std::lround((y1 - m.y[k]) * scale * (1 << kShift))));
-    const int r = std::max(1 << kShift, static_cast<int>(std::lround(m.radius[k] * scale * (1 << kShift))));
+    const int r =
+        std::max(1 << kShift, static_cast<int>(std::lround(m.radius[k] * scale * (1 << kShift))));
     cv::circle(base, centre, r, cv::Scalar(c[0], c[1], c[2]), cv::FILLED, cv::LINE_AA, kShift);
   }
   for (std::size_t k = 0; k < m.marked.size(); ++k) {
     if (m.marked[k] == 0 || !std::isfinite(m.value[k])) continue;
     const cv::Point centre(static_cast<int>(std::lround((m.x[k] - x0) * scale * (1 << kShift))),
                            static_cast<int>(std::lround((y1 - m.y[k]) * scale * (1 << kShift))));
-    const int r = std::max(1 << (kShift - 1), static_cast<int>(std::lround(0.5 * m.radius[k] * scale * (1 << kShift))));
+    const int r =
+        std::max(1 << (kShift - 1),
+                 static_cast<int>(std::lround(0.5 * m.radius[k] * scale * (1 << kShift))));
     cv::circle(base, centre, r, cv::Scalar(0, 215, 255), cv::FILLED, cv::LINE_AA, kShift);
   }
   WriteFramed(base, m.title, m.label, lut, m.min, m.max, png);

@@ -1,11 +1,10 @@
 #include "core/progress.hpp"
 
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
-
-#include <fmt/format.h>
 
 namespace rocklab::core {
 
@@ -41,8 +40,7 @@ void StreamProgress::Start(std::string label, std::uint64_t total) {
   last_render_ = start_;
   active_ = true;
   if (style_ == ProgressStyle::kLines) {
-    out_ << label_ << ": started" << (total_ > 0 ? fmt::format(" ({} steps)", total_) : "")
-         << '\n'
+    out_ << label_ << ": started" << (total_ > 0 ? fmt::format(" ({} steps)", total_) : "") << '\n'
          << std::flush;
   } else if (style_ == ProgressStyle::kBar) {
     Render(start_, false);

@@ -1,9 +1,9 @@
 #include "core/uct_curve.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <fmt/format.h>
 
 #include "core/error.hpp"
 
@@ -26,8 +26,8 @@ std::vector<double> RunningMean(const std::vector<double>& v, std::size_t last, 
 
 }  // namespace
 
-WindowFit WindowSlope(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& stress,
-                      std::size_t last, double lo, double hi) {
+WindowFit WindowSlope(const std::vector<double>& x, const std::vector<double>& y,
+                      const std::vector<double>& stress, std::size_t last, double lo, double hi) {
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
   std::size_t n = 0;
   for (std::size_t i = 0; i <= last; ++i) {
@@ -48,16 +48,19 @@ WindowFit WindowSlope(const std::vector<double>& x, const std::vector<double>& y
 
 void RequireWindowPoints(const WindowFit& f, const char* what, double lo, double hi) {
   if (f.points < 3) {
-    throw InputError(Error{Location{}, fmt::format("only {} samples between {:.4g} and {:.4g} MPa for {}", f.points,
-                                                   lo * 1e-6, hi * 1e-6, what),
+    throw InputError(Error{Location{},
+                           fmt::format("only {} samples between {:.4g} and {:.4g} MPa for {}",
+                                       f.points, lo * 1e-6, hi * 1e-6, what),
                            "a denser record on the loading branch, or a wider analysis range"});
   }
 }
 
 std::size_t LoadingPeak(const std::vector<double>& stress, const char* test) {
-  const auto ip = static_cast<std::size_t>(std::max_element(stress.begin(), stress.end()) - stress.begin());
+  const auto ip =
+      static_cast<std::size_t>(std::max_element(stress.begin(), stress.end()) - stress.begin());
   if (stress.size() < 10) {
-    throw InputError(Error{Location{}, fmt::format("{} record of {} samples", test, stress.size()), "at least 10 samples"});
+    throw InputError(Error{Location{}, fmt::format("{} record of {} samples", test, stress.size()),
+                           "at least 10 samples"});
   }
   if (ip < 5) {
     throw InputError(Error{Location{}, fmt::format("the {} load peaks at sample {}", test, ip),
@@ -66,8 +69,8 @@ std::size_t LoadingPeak(const std::vector<double>& stress, const char* test) {
   return ip;
 }
 
-UctCurve AnalyseUctCurve(std::vector<double> stress, std::vector<double> axial, std::vector<double> lateral,
-                         const CurveWindows& a) {
+UctCurve AnalyseUctCurve(std::vector<double> stress, std::vector<double> axial,
+                         std::vector<double> lateral, const CurveWindows& a) {
   UctCurve r;
   const std::size_t n = stress.size();
   r.stress = std::move(stress);
@@ -100,7 +103,8 @@ UctCurve AnalyseUctCurve(std::vector<double> stress, std::vector<double> axial, 
   r.crack_volumetric_strain.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     r.volumetric_strain[i] = ax[i] + 2.0 * r.lateral_strain[i];
-    r.crack_volumetric_strain[i] = r.volumetric_strain[i] - (1.0 - 2.0 * r.poisson_ratio) * s[i] / r.average_modulus;
+    r.crack_volumetric_strain[i] =
+        r.volumetric_strain[i] - (1.0 - 2.0 * r.poisson_ratio) * s[i] / r.average_modulus;
   }
   // Gauge noise moves a maximum and a threshold crossing: both are found on running means over
   // the samples within 1 % of the peak stress on either side.
@@ -113,7 +117,8 @@ UctCurve AnalyseUctCurve(std::vector<double> stress, std::vector<double> axial, 
   if (iv < ip) {
     r.crack_damage_stress = s[iv];
   } else {
-    r.notes.push_back("the volumetric strain does not reverse before the peak: no crack-damage stress");
+    r.notes.push_back(
+        "the volumetric strain does not reverse before the peak: no crack-damage stress");
   }
   // Crack initiation: where eps_cv leaves its linear-range level (by 3 x its scatter there, at
   // least 2e-7) for the last time before the crack damage.
@@ -147,7 +152,9 @@ UctCurve AnalyseUctCurve(std::vector<double> stress, std::vector<double> axial, 
         break;
       }
     }
-    r.notes.push_back("crack volumetric strain departs inside analysis.linear_range: narrow it for a better E and nu");
+    r.notes.push_back(
+        "crack volumetric strain departs inside analysis.linear_range: narrow it for a better E "
+        "and nu");
   }
   if (ci && *ci < limit) r.crack_initiation_stress = s[*ci];
   return r;

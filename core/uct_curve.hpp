@@ -23,16 +23,17 @@ namespace rocklab::core {
 
 struct CurveWindows {
   std::array<double, 2> linear_range = {0.3, 0.6};  // fractions of the peak: average modulus, nu
-  double tangent_width = 0.1;                        // fraction of the peak around 50 %
+  double tangent_width = 0.1;                       // fraction of the peak around 50 %
 };
 
 struct UctCurve {
-  std::vector<double> stress, axial_strain, lateral_strain, volumetric_strain, crack_volumetric_strain;
-  double peak_stress = 0.0;              // Pa, sigma_c
+  std::vector<double> stress, axial_strain, lateral_strain, volumetric_strain,
+      crack_volumetric_strain;
+  double peak_stress = 0.0;  // Pa, sigma_c
   double strain_at_peak = 0.0;
-  double tangent_modulus = 0.0;          // Pa, at 50 % of the peak
-  double secant_modulus = 0.0;           // Pa, to 50 % of the peak
-  double average_modulus = 0.0;          // Pa, over linear_range
+  double tangent_modulus = 0.0;  // Pa, at 50 % of the peak
+  double secant_modulus = 0.0;   // Pa, to 50 % of the peak
+  double average_modulus = 0.0;  // Pa, over linear_range
   double poisson_ratio = 0.0;
   std::optional<double> crack_initiation_stress;  // Pa
   std::optional<double> crack_damage_stress;      // Pa
@@ -45,15 +46,15 @@ struct WindowFit {
 };
 
 // Least-squares slope of y on x over the samples 0..last whose stress lies in [lo, hi].
-WindowFit WindowSlope(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& stress,
-                      std::size_t last, double lo, double hi);
+WindowFit WindowSlope(const std::vector<double>& x, const std::vector<double>& y,
+                      const std::vector<double>& stress, std::size_t last, double lo, double hi);
 // InputError unless the fit had at least 3 samples (`what` names the reading).
 void RequireWindowPoints(const WindowFit& fit, const char* what, double lo, double hi);
 // Index of the largest stress; InputError for a record of under 10 samples or a peak within its
 // first 5 (`test` names the test in the message).
 std::size_t LoadingPeak(const std::vector<double>& stress, const char* test);
 
-UctCurve AnalyseUctCurve(std::vector<double> stress, std::vector<double> axial, std::vector<double> lateral,
-                         const CurveWindows& windows);
+UctCurve AnalyseUctCurve(std::vector<double> stress, std::vector<double> axial,
+                         std::vector<double> lateral, const CurveWindows& windows);
 
 }  // namespace rocklab::core

@@ -9,31 +9,58 @@ double BarOptions::WaveSpeed() const { return std::sqrt(youngs_modulus / density
 double BarOptions::Area() const { return 0.25 * std::numbers::pi * diameter * diameter; }
 
 void BarOptions::Describe(core::Schema<BarOptions>& s) {
-  s.Field("youngs_modulus", &BarOptions::youngs_modulus, "Young's modulus of the bars").Unit("Pa").Above(0);
+  s.Field("youngs_modulus", &BarOptions::youngs_modulus, "Young's modulus of the bars")
+      .Unit("Pa")
+      .Above(0);
   s.Field("density", &BarOptions::density, "density of the bars").Unit("kg/m^3").Above(0);
   s.Field("diameter", &BarOptions::diameter, "bar diameter").Unit("m").Above(0);
-  s.Field("incident_length", &BarOptions::incident_length, "length of the incident bar").Unit("m").Above(0);
-  s.Field("transmitted_length", &BarOptions::transmitted_length, "length of the transmitted bar").Unit("m").Above(0);
-  s.Field("incident_gauge", &BarOptions::incident_gauge, "incident gauge's distance from the specimen face").Unit("m").Above(0);
-  s.Field("transmitted_gauge", &BarOptions::transmitted_gauge, "transmitted gauge's distance from the specimen face").Unit("m").Above(0);
+  s.Field("incident_length", &BarOptions::incident_length, "length of the incident bar")
+      .Unit("m")
+      .Above(0);
+  s.Field("transmitted_length", &BarOptions::transmitted_length, "length of the transmitted bar")
+      .Unit("m")
+      .Above(0);
+  s.Field("incident_gauge", &BarOptions::incident_gauge,
+          "incident gauge's distance from the specimen face")
+      .Unit("m")
+      .Above(0);
+  s.Field("transmitted_gauge", &BarOptions::transmitted_gauge,
+          "transmitted gauge's distance from the specimen face")
+      .Unit("m")
+      .Above(0);
 }
 
 void StrikerOptions::Describe(core::Schema<StrikerOptions>& s) {
-  s.Field("length", &StrikerOptions::length, "striker length (of the bars' material)").Unit("m").Above(0);
+  s.Field("length", &StrikerOptions::length, "striker length (of the bars' material)")
+      .Unit("m")
+      .Above(0);
   s.Field("velocity", &StrikerOptions::velocity, "impact velocity").Unit("m/s").Above(0);
-  s.Field("rise_time", &StrikerOptions::rise_time, "raised-cosine rise and fall of the incident pulse (a pulse shaper's)").Unit("s").Min(0);
+  s.Field("rise_time", &StrikerOptions::rise_time,
+          "raised-cosine rise and fall of the incident pulse (a pulse shaper's)")
+      .Unit("s")
+      .Min(0);
 }
 
 void RecorderOptions::Describe(core::Schema<RecorderOptions>& s) {
-  s.Field("sample_rate", &RecorderOptions::sample_rate, "samples per second of the gauge record").Unit("Hz").Above(0);
-  s.Field("pre_trigger", &RecorderOptions::pre_trigger, "record before the incident front reaches its gauge").Unit("s").Min(0);
-  s.Field("duration", &RecorderOptions::duration, "whole record; 0: until the reflected and transmitted pulses have passed")
+  s.Field("sample_rate", &RecorderOptions::sample_rate, "samples per second of the gauge record")
+      .Unit("Hz")
+      .Above(0);
+  s.Field("pre_trigger", &RecorderOptions::pre_trigger,
+          "record before the incident front reaches its gauge")
+      .Unit("s")
+      .Min(0);
+  s.Field("duration", &RecorderOptions::duration,
+          "whole record; 0: until the reflected and transmitted pulses have passed")
       .Unit("s")
       .Min(0);
 }
 
 SplitBar::SplitBar(const BarOptions& bars, const StrikerOptions& striker, double dt)
-    : bars_(bars), striker_(striker), dt_(dt), c_(bars.WaveSpeed()), ea_(bars.youngs_modulus * bars.Area()) {
+    : bars_(bars),
+      striker_(striker),
+      dt_(dt),
+      c_(bars.WaveSpeed()),
+      ea_(bars.youngs_modulus * bars.Area()) {
   amplitude_ = striker.velocity / (2.0 * c_);
   duration_ = striker.PulseDuration(bars);
 }
@@ -43,7 +70,8 @@ double SplitBar::Pulse(double t) const {
   const double rise = striker_.rise_time;
   double shape = 1.0;
   if (rise > 0 && t < rise) shape = 0.5 * (1.0 - std::cos(std::numbers::pi * t / rise));
-  if (rise > 0 && t > duration_ - rise) shape = 0.5 * (1.0 - std::cos(std::numbers::pi * (duration_ - t) / rise));
+  if (rise > 0 && t > duration_ - rise)
+    shape = 0.5 * (1.0 - std::cos(std::numbers::pi * (duration_ - t) / rise));
   return amplitude_ * shape;
 }
 
@@ -56,7 +84,9 @@ double SplitBar::At(const std::vector<double>& h, double t) const {
   return (1.0 - f) * h[i] + f * h[i + 1];
 }
 
-double SplitBar::IncidentAtFace(double t) const { return Pulse(t) - ReflectedAtFace(t - 2.0 * bars_.incident_length / c_); }
+double SplitBar::IncidentAtFace(double t) const {
+  return Pulse(t) - ReflectedAtFace(t - 2.0 * bars_.incident_length / c_);
+}
 
 double SplitBar::ReflectedAtFace(double t) const {
   if (t <= 0) return 0.0;
@@ -72,7 +102,9 @@ double SplitBar::TransmittedAtFace(double t) const {
   return At(f2_, t);
 }
 
-double SplitBar::TransmittedBack(double t) const { return -TransmittedAtFace(t - 2.0 * bars_.transmitted_length / c_); }
+double SplitBar::TransmittedBack(double t) const {
+  return -TransmittedAtFace(t - 2.0 * bars_.transmitted_length / c_);
+}
 
 void SplitBar::Step(double front_force, double back_force) {
   const double t = time();
@@ -89,7 +121,8 @@ void SplitBar::Step(double front_force, double back_force) {
 BarSignals SplitBar::Gauges(const RecorderOptions& recorder) const {
   const double d1 = bars_.incident_gauge, d2 = bars_.transmitted_gauge;
   const double duration =
-      recorder.duration > 0 ? recorder.duration : recorder.pre_trigger + 1.2 * duration_ + 2.0 * std::max(d1, d2) / c_;
+      recorder.duration > 0 ? recorder.duration
+                            : recorder.pre_trigger + 1.2 * duration_ + 2.0 * std::max(d1, d2) / c_;
   const auto n = static_cast<std::size_t>(std::ceil(duration * recorder.sample_rate));
   BarSignals s;
   s.time.resize(n);

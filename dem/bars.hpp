@@ -8,13 +8,14 @@
 // clock (t = 0: the incident front reaches the specimen), with the faces' forces F1 (incident
 // side) and F2 (transmitted side) from the specimen's contacts:
 //   incident bar, length L1:     f1(t) = P(t) - g1(t - 2 L1 / c)   (a free striker end reflects)
-//                                g1(t) = F1(t) / (E A) - f1(t),     v1 = c (f1 - g1) into the specimen
+//                                g1(t) = F1(t) / (E A) - f1(t),     v1 = c (f1 - g1) into the
+//                                specimen
 //   transmitted bar, length L2:  g2(t) = -f2(t - 2 L2 / c)          (a free far end reflects)
 //                                f2(t) = F2(t) / (E A) - g2(t),     v2 = c (f2 - g2) away from it
 // P is the striker's pulse: amplitude V / (2 c) for 2 Ls / c (a striker of the bars' material),
 // with raised-cosine rise and fall of `rise_time` (the pulse shape a pulse shaper gives). A gauge
-// d from the face reads f(t + d / c) + g(t - d / c) on the incident bar, f(t - d / c) + g(t + d / c)
-// on the transmitted one. The histories are kept once a step (O(1) a step: the bars cost nothing
+// d from the face reads f(t + d / c) + g(t - d / c) on the incident bar, f(t - d / c) + g(t + d /
+// c) on the transmitted one. The histories are kept once a step (O(1) a step: the bars cost nothing
 // beside the specimen); after the run the faces are free (a failed specimen carries nothing), so
 // the record can run on past the simulation.
 #pragma once
@@ -26,22 +27,22 @@
 namespace rocklab::dem {
 
 struct BarOptions {
-  double youngs_modulus = 200e9;     // Pa
-  double density = 7850.0;           // kg/m^3
-  double diameter = 0.025;           // m
-  double incident_length = 2.0;      // m
-  double transmitted_length = 2.0;   // m
-  double incident_gauge = 1.0;       // m from the specimen face
-  double transmitted_gauge = 0.5;    // m from the specimen face
+  double youngs_modulus = 200e9;    // Pa
+  double density = 7850.0;          // kg/m^3
+  double diameter = 0.025;          // m
+  double incident_length = 2.0;     // m
+  double transmitted_length = 2.0;  // m
+  double incident_gauge = 1.0;      // m from the specimen face
+  double transmitted_gauge = 0.5;   // m from the specimen face
   double WaveSpeed() const;
   double Area() const;
   static void Describe(core::Schema<BarOptions>& s);
 };
 
 struct StrikerOptions {
-  double length = 0.3;      // m, of the bars' material
-  double velocity = 10.0;   // m/s
-  double rise_time = 0.0;   // s, raised-cosine rise and fall of the pulse (a pulse shaper's)
+  double length = 0.3;     // m, of the bars' material
+  double velocity = 10.0;  // m/s
+  double rise_time = 0.0;  // s, raised-cosine rise and fall of the pulse (a pulse shaper's)
   double PulseDuration(const BarOptions& bars) const { return 2.0 * length / bars.WaveSpeed(); }
   static void Describe(core::Schema<StrikerOptions>& s);
 };

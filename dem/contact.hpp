@@ -49,9 +49,11 @@ decltype(auto) WithContactLaw(int model, F&& f) {
 // the force on j; where not `on` the force, the spring and the energies are zero. Branch-free
 // but for the sliding lanes' root.
 template <class Law, class T, class M>
-[[gnu::always_inline]] inline Vec3T<T> ContactForce(Vec3T<T>& shear, const M& was, const M& on, const PairFrameT<T>& f,
-                                                     const T& overlap, const PairKinematicsT<T>& k, const ContactProperties& p,
-                                                     double dt, PairWorkT<T>& work) {
+[[gnu::always_inline]] inline Vec3T<T> ContactForce(Vec3T<T>& shear, const M& was, const M& on,
+                                                    const PairFrameT<T>& f, const T& overlap,
+                                                    const PairKinematicsT<T>& k,
+                                                    const ContactProperties& p, double dt,
+                                                    PairWorkT<T>& work) {
   const Vec3T<T>& n = f.n;
   const Vec3T<T> zero{};
   Vec3T<T> s = TurnSmall(shear, f.turn);
@@ -73,7 +75,8 @@ template <class Law, class T, class M>
     fn -= law.normal_damping * vn;
     fn = Select(fn < 0, T(0), fn);
     dashpot = -law.shear_damping * vs;
-    work.damping += Select(on, ((law.force - fn) * vn + law.shear_damping * Dot(vs, vs)) * dt, T(0));
+    work.damping +=
+        Select(on, ((law.force - fn) * vn + law.shear_damping * Dot(vs, vs)) * dt, T(0));
   }
   fn = Select(fn < 0, T(0), fn);
   s -= (law.shear_stiffness * dt) * vs;
@@ -94,7 +97,9 @@ template <class Law, class T, class M>
 
 // Advances a candidate pair by dt; a pair that does not overlap loses its history.
 template <class Law>
-[[gnu::always_inline]] inline void UpdateContact(Contact& c, const PairKinematics& k, const ContactProperties& p, double dt, PairWork& work) {
+[[gnu::always_inline]] inline void UpdateContact(Contact& c, const PairKinematics& k,
+                                                 const ContactProperties& p, double dt,
+                                                 PairWork& work) {
   const Vec3 d = k.xj - k.xi;
   const double reach = k.ri + k.rj, d2 = Dot(d, d);
   if (d2 >= reach * reach || d2 <= 0.0) {

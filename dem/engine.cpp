@@ -1,13 +1,13 @@
 #include "dem/engine.hpp"
 
+#include <fmt/format.h>
+#include <omp.h>
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
 #include <limits>
 #include <numbers>
-
-#include <fmt/format.h>
-#include <omp.h>
 
 #include "core/error.hpp"
 
@@ -22,15 +22,22 @@ double SmallestRadius(const Particles& p) {
 }
 
 PairKinematics Kinematics(const Particles& p, std::uint32_t i, std::uint32_t j) {
-  return {p.position[i], p.position[j], p.velocity[i], p.velocity[j], p.angular_velocity[i], p.angular_velocity[j],
-          p.radius[i],   p.radius[j],   std::sqrt(p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]))};
+  return {p.position[i],
+          p.position[j],
+          p.velocity[i],
+          p.velocity[j],
+          p.angular_velocity[i],
+          p.angular_velocity[j],
+          p.radius[i],
+          p.radius[j],
+          std::sqrt(p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]))};
 }
 
 // For each particle, its pairs (index << 1 | 1 when it is the pair's j) in pair order: the
 // order in which it sums their loads, the same on any number of threads.
 template <class Pair>
-void Incidence(std::size_t particles, const std::vector<Pair>& pairs, std::vector<std::uint32_t>& start,
-               std::vector<std::uint32_t>& ends) {
+void Incidence(std::size_t particles, const std::vector<Pair>& pairs,
+               std::vector<std::uint32_t>& start, std::vector<std::uint32_t>& ends) {
   start.assign(particles + 1, 0);
   for (const Pair& q : pairs) {
     ++start[q.i + 1];
@@ -47,8 +54,8 @@ void Incidence(std::size_t particles, const std::vector<Pair>& pairs, std::vecto
 
 // The load and moment a contact puts on particle `end` refers to (j when its low bit is set):
 // the force L on j (-L on i) acts at the middle of the overlap on the line of centres.
-inline void AddContactLoad(const Particles& p, std::uint32_t i, std::uint32_t j, bool on_j, const Vec3& load, Vec3& force,
-                           Vec3& moment) {
+inline void AddContactLoad(const Particles& p, std::uint32_t i, std::uint32_t j, bool on_j,
+                           const Vec3& load, Vec3& force, Vec3& moment) {
   const Vec3 d = p.position[j] - p.position[i];
   const double dist = Norm(d);
   const Vec3 n = (1.0 / dist) * d;
@@ -64,25 +71,32 @@ inline void AddContactLoad(const Particles& p, std::uint32_t i, std::uint32_t j,
 }
 
 // -alpha |f| sign(v), the local damping force of one component (none where v = 0).
-double Damping(double alpha, double f, double v) { return -alpha * std::abs(f) * ((v > 0 ? 1.0 : 0.0) - (v < 0 ? 1.0 : 0.0)); }
+double Damping(double alpha, double f, double v) {
+  return -alpha * std::abs(f) * ((v > 0 ? 1.0 : 0.0) - (v < 0 ? 1.0 : 0.0));
+}
 
 // Bonds ordered by pair (i < j): the contact search skips them by one merge, the loop over them
 // walks the particles in order, and each particle's bonds as i are one run.
 std::vector<Bond> PairOrder(std::vector<Bond> bonds, std::size_t particles) {
   for (Bond& b : bonds) {
-    ROCKLAB_CHECK(b.i < particles && b.j < particles && b.i != b.j, "bond between unknown particles");
+    ROCKLAB_CHECK(b.i < particles && b.j < particles && b.i != b.j,
+                  "bond between unknown particles");
     if (b.i > b.j) std::swap(b.i, b.j);
   }
-  std::stable_sort(bonds.begin(), bonds.end(), [](const Bond& a, const Bond& b) { return std::pair{a.i, a.j} < std::pair{b.i, b.j}; });
+  std::stable_sort(bonds.begin(), bonds.end(), [](const Bond& a, const Bond& b) {
+    return std::pair{a.i, a.j} < std::pair{b.i, b.j};
+  });
   for (std::size_t b = 1; b < bonds.size(); ++b) {
-    ROCKLAB_CHECK(bonds[b].i != bonds[b - 1].i || bonds[b].j != bonds[b - 1].j, "two bonds between one pair");
+    ROCKLAB_CHECK(bonds[b].i != bonds[b - 1].i || bonds[b].j != bonds[b - 1].j,
+                  "two bonds between one pair");
   }
   return bonds;
 }
 
 }  // namespace
 
-Engine::Engine(Particles particles, std::vector<Bond> bonds, const ContactProperties& contact, const EngineOptions& options)
+Engine::Engine(Particles particles, std::vector<Bond> bonds, const ContactProperties& contact,
+               const EngineOptions& options)
     : p_(std::move(particles)),
       law_(MakeBondLaw(PairOrder(std::move(bonds), p_.size()), p_, options.bond_law)),
       bonds_(law_->view()),
@@ -91,9 +105,10 @@ Engine::Engine(Particles particles, std::vector<Bond> bonds, const ContactProper
       neighbours_(options.skin > 0 ? options.skin : 0.1 * SmallestRadius(p_)) {
   for (std::size_t k = 0; k < p_.size(); ++k) {
     if (!(p_.mass[k] > 0) || !(p_.radius[k] > 0)) {
-      throw core::InputError(core::Error{core::Location{{}, 0, 0, "specimen"},
-                                         fmt::format("particle {} has radius {} m and mass {} kg", k, p_.radius[k], p_.mass[k]),
-                                         "positive radius and density"});
+      throw core::InputError(core::Error{
+          core::Location{{}, 0, 0, "specimen"},
+          fmt::format("particle {} has radius {} m and mass {} kg", k, p_.radius[k], p_.mass[k]),
+          "positive radius and density"});
     }
   }
   const std::size_t nb = bonds_.count;
@@ -109,9 +124,12 @@ Engine::Engine(Particles particles, std::vector<Bond> bonds, const ContactProper
   }
   bond_ends_.resize(nb);
   std::vector<std::uint32_t> fill(bond_j_start_.begin(), bond_j_start_.end() - 1);
-  for (std::size_t b = 0; b < nb; ++b) bond_ends_[fill[bonds_.j[b]]++] = static_cast<std::uint32_t>(b);
+  for (std::size_t b = 0; b < nb; ++b)
+    bond_ends_[fill[bonds_.j[b]]++] = static_cast<std::uint32_t>(b);
   // The arrays were grown by appends: give back their slack.
-  for (auto* v : {&p_.position, &p_.velocity, &p_.angular_velocity, &p_.force, &p_.moment, &p_.external}) v->shrink_to_fit();
+  for (auto* v :
+       {&p_.position, &p_.velocity, &p_.angular_velocity, &p_.force, &p_.moment, &p_.external})
+    v->shrink_to_fit();
   for (auto* v : {&p_.radius, &p_.mass, &p_.inertia}) v->shrink_to_fit();
   p_.grain.shrink_to_fit();
   p_.flags.shrink_to_fit();
@@ -124,14 +142,16 @@ Engine::Engine(Particles particles, std::vector<Bond> bonds, const ContactProper
   }
   // Particles that overlap at the start hold the contact springs' energy.
   const auto overlap_energy = [this](std::uint32_t i, std::uint32_t j) {
-    const double ri = p_.radius[i], rj = p_.radius[j], overlap = ri + rj - Norm(p_.position[j] - p_.position[i]);
+    const double ri = p_.radius[i], rj = p_.radius[j],
+                 overlap = ri + rj - Norm(p_.position[j] - p_.position[i]);
     if (!(overlap > 0)) return 0.0;
     return WithContactLaw(contact_props_.model, [&]<class Law>(Law) {
       return Law::Response(overlap, ri * rj / (ri + rj), 1.0, contact_props_).energy;
     });
   };
   for (const Contact& c : contacts_) energy_.contact += overlap_energy(c.i, c.j);
-  for (std::size_t b = 0; b < bonds_.count; ++b) energy_.contact += overlap_energy(bonds_.i[b], bonds_.j[b]);
+  for (std::size_t b = 0; b < bonds_.count; ++b)
+    energy_.contact += overlap_energy(bonds_.i[b], bonds_.j[b]);
   initial_ = energy_.kinetic + energy_.bond + energy_.contact;
   // What round-off alone can store: every pair's springs stretched by a few ulps of the
   // specimen's coordinates (at rest, the forces are nothing but that), so that a still assembly
@@ -141,10 +161,13 @@ Engine::Engine(Particles particles, std::vector<Bond> bonds, const ContactProper
     lo = {std::min(lo.x, x.x), std::min(lo.y, x.y), std::min(lo.z, x.z)};
     hi = {std::max(hi.x, x.x), std::max(hi.y, x.y), std::max(hi.z, x.z)};
   }
-  const double stiffest = std::max({contact_props_.normal_stiffness, contact_props_.shear_stiffness, law_->Stiffest()});
-  const double reach = std::max({std::abs(lo.x), std::abs(lo.y), std::abs(lo.z), std::abs(hi.x), std::abs(hi.y), std::abs(hi.z)});
+  const double stiffest =
+      std::max({contact_props_.normal_stiffness, contact_props_.shear_stiffness, law_->Stiffest()});
+  const double reach = std::max({std::abs(lo.x), std::abs(lo.y), std::abs(lo.z), std::abs(hi.x),
+                                 std::abs(hi.y), std::abs(hi.z)});
   const double ulps = p_.size() > 0 ? 16 * std::numeric_limits<double>::epsilon() * reach : 0.0;
-  round_off_ = static_cast<double>(bonds_.count + contacts_.size() + p_.size()) * stiffest * ulps * ulps;
+  round_off_ =
+      static_cast<double>(bonds_.count + contacts_.size() + p_.size()) * stiffest * ulps * ulps;
 }
 
 double Engine::CriticalTimeStep() const {
@@ -167,9 +190,11 @@ double Engine::CriticalTimeStep() const {
   double dt = std::numeric_limits<double>::infinity();
   for (std::size_t q = 0; q < n; ++q) {
     if (p_.flags[q] & kFixed) continue;
-    const auto [kc, kcs] =
-        WithContactLaw(contact_props_.model, [&]<class Law>(Law) { return Law::StepStiffness(contact_props_, p_.radius[q]); });
-    const double contacts = (o_.contacts ? std::max(1, pairs[q]) : 0) + static_cast<double>(walls_.size());
+    const auto [kc, kcs] = WithContactLaw(contact_props_.model, [&]<class Law>(Law) {
+      return Law::StepStiffness(contact_props_, p_.radius[q]);
+    });
+    const double contacts =
+        (o_.contacts ? std::max(1, pairs[q]) : 0) + static_cast<double>(walls_.size());
     const double kt = k_t[q] + contacts * kc;
     const double kr = k_r[q] + contacts * kcs * p_.radius[q] * p_.radius[q];
     if (kt > 0) dt = std::min(dt, std::sqrt(p_.mass[q] / kt));
@@ -181,11 +206,12 @@ double Engine::CriticalTimeStep() const {
 void Engine::SetTimeStep(double dt) {
   const double critical = CriticalTimeStep();
   if (!(dt > 0) || dt > critical) {
-    throw core::InputError(core::Error{core::Location{{}, 0, 0, "time"},
-                                       fmt::format("time step {:.4g} s is not stable: the critical step of this assembly "
-                                                   "is {:.4g} s (stiffest particle: sqrt(m / sum k))",
-                                                   dt, critical),
-                                       "a step of at most the critical one (time.safety_factor <= 1)"});
+    throw core::InputError(core::Error{
+        core::Location{{}, 0, 0, "time"},
+        fmt::format("time step {:.4g} s is not stable: the critical step of this assembly "
+                    "is {:.4g} s (stiffest particle: sqrt(m / sum k))",
+                    dt, critical),
+        "a step of at most the critical one (time.safety_factor <= 1)"});
   }
   dt_ = dt;
   user_time_step_ = true;
@@ -223,9 +249,10 @@ void Engine::RefreshContacts() {
 void Engine::Step() {
   const double dt = dt_;
   if (!std::isfinite(dt)) {
-    throw core::InputError(core::Error{core::Location{{}, 0, 0, "scene"},
-                                       "nothing in the scene limits the time step (no bond, contact or wall)",
-                                       "particles that interact, or a time step set explicitly"});
+    throw core::InputError(
+        core::Error{core::Location{{}, 0, 0, "scene"},
+                    "nothing in the scene limits the time step (no bond, contact or wall)",
+                    "particles that interact, or a time step set explicitly"});
   }
   RefreshContacts();
   const std::size_t blocks = bonds_.padded / kLanes;
@@ -234,8 +261,13 @@ void Engine::Step() {
   const auto np = static_cast<std::ptrdiff_t>(p_.size());
   double strain = 0, friction = 0, damping = 0;
   BondWork bond_work;
-  const BondStep bond_step{p_.position.data(), p_.velocity.data(), p_.angular_velocity.data(), p_.radius.data(),
-                           contact_props_,     o_.contacts,         dt};
+  const BondStep bond_step{p_.position.data(),
+                           p_.velocity.data(),
+                           p_.angular_velocity.data(),
+                           p_.radius.data(),
+                           contact_props_,
+                           o_.contacts,
+                           dt};
   const bool use_contacts = o_.contacts;
   // Threads only where there is work for them (a fork costs microseconds).
   const bool parallel = nb + nc + np > kParallelWork;
@@ -243,7 +275,8 @@ void Engine::Step() {
   {
     // Each pair advances its own record: the bonds in one call of their law per thread (its
     // share of the blocks, as a static schedule gives them)...
-    const auto threads = static_cast<std::size_t>(omp_get_num_threads()), me = static_cast<std::size_t>(omp_get_thread_num());
+    const auto threads = static_cast<std::size_t>(omp_get_num_threads()),
+               me = static_cast<std::size_t>(omp_get_thread_num());
     BondWork mine;
     law_->Advance(bond_step, blocks * me / threads, blocks * (me + 1) / threads, mine);
 #pragma omp critical(rocklab_dem_bond_work)
@@ -328,7 +361,8 @@ void Engine::Step() {
     for (WallState& ws : walls_) {
       const Vec3 moved = ws.wall.point - ws.searched_at;
       RefreshWall(ws, stale || Dot(moved, moved) > limit);
-      WithContactLaw(contact_props_.model, [&]<class Law>(Law) { WallContacts<Law>(ws, dt, wall_sums); });
+      WithContactLaw(contact_props_.model,
+                     [&]<class Law>(Law) { WallContacts<Law>(ws, dt, wall_sums); });
     }
     walls_stale_ = false;
   }
@@ -356,7 +390,8 @@ void Engine::Step() {
       dw -= (Dot(fd, vm) + Dot(md, wm)) * dt;
       bw += Dot(p_.external[k], vm) * dt;
       ke += 0.5 * p_.mass[k] * Dot(vm, vm) + 0.5 * p_.inertia[k] * Dot(wm, wm);
-      if (!std::isfinite(v.x + v.y + v.z + w.x + w.y + w.z)) worst = std::max(worst, static_cast<std::ptrdiff_t>(k));
+      if (!std::isfinite(v.x + v.y + v.z + w.x + w.y + w.z))
+        worst = std::max(worst, static_cast<std::ptrdiff_t>(k));
     }
     p_.position[k] += dt * v;
   };
@@ -389,12 +424,16 @@ void Engine::Step() {
     const auto chunk = [&]<std::size_t C>(std::integral_constant<std::size_t, C>) {
       const std::size_t at = 3 * k0 + C * kLanes;
       // The particle of lane l of this chunk: (C kLanes + l) / 3.
-      const auto per = [](const double* a) { return Lanes([a](auto l) { return a[(C * kLanes + l) / 3]; }); };
+      const auto per = [](const double* a) {
+        return Lanes([a](auto l) { return a[(C * kLanes + l) / 3]; });
+      };
       const Lanes f(force + at, stdx::element_aligned), m(moment + at, stdx::element_aligned);
       const Lanes v(velocity + at, stdx::element_aligned), w(spin + at, stdx::element_aligned);
       Lanes fd = 0, md = 0;
       if (alpha > 0) {
-        const auto sign = [](const Lanes& x) { return Select(x > 0, Lanes(1), Lanes(0)) - Select(x < 0, Lanes(1), Lanes(0)); };
+        const auto sign = [](const Lanes& x) {
+          return Select(x > 0, Lanes(1), Lanes(0)) - Select(x < 0, Lanes(1), Lanes(0));
+        };
         fd = -alpha * Abs(f) * sign(v);
         md = -alpha * Abs(m) * sign(w);
       }
@@ -406,7 +445,8 @@ void Engine::Step() {
       finite = finite && stdx::isfinite(vn) && stdx::isfinite(wn);
       vn.copy_to(velocity + at, stdx::element_aligned);
       wn.copy_to(spin + at, stdx::element_aligned);
-      (Lanes(position + at, stdx::element_aligned) + dt * vn).copy_to(position + at, stdx::element_aligned);
+      (Lanes(position + at, stdx::element_aligned) + dt * vn)
+          .copy_to(position + at, stdx::element_aligned);
     };
     chunk(std::integral_constant<std::size_t, 0>{});
     chunk(std::integral_constant<std::size_t, 1>{});
@@ -417,18 +457,23 @@ void Engine::Step() {
     if (!stdx::all_of(finite)) {
       for (std::size_t l = 0; l < kLanes; ++l) {
         const Vec3 &v = p_.velocity[k0 + l], &w = p_.angular_velocity[k0 + l];
-        if (!std::isfinite(v.x + v.y + v.z + w.x + w.y + w.z)) bad = std::max(bad, static_cast<std::ptrdiff_t>(k0 + l));
+        if (!std::isfinite(v.x + v.y + v.z + w.x + w.y + w.z))
+          bad = std::max(bad, static_cast<std::ptrdiff_t>(k0 + l));
       }
     }
   }
-  for (std::size_t k = static_cast<std::size_t>(groups) * kLanes; k < p_.size(); ++k) one(k, kinetic, damp_work, boundary, bad);
+  for (std::size_t k = static_cast<std::size_t>(groups) * kLanes; k < p_.size(); ++k)
+    one(k, kinetic, damp_work, boundary, bad);
   if (bad >= 0) {
-    throw core::NumericalError(fmt::format(
-        "DEM state not finite at step {} (t = {:.6g} s): particle {} at ({:.4g}, {:.4g}, {:.4g}) m; the time step "
-        "{:.4g} s against the critical {:.4g} s, or a stiffness or load out of range",
-        steps_, time_, bad, p_.position[static_cast<std::size_t>(bad)].x, p_.position[static_cast<std::size_t>(bad)].y,
-        p_.position[static_cast<std::size_t>(bad)].z, dt_, CriticalTimeStep()),
-        core::NumericalContext{static_cast<std::int64_t>(steps_), time_, static_cast<std::int64_t>(bad), "particle"});
+    throw core::NumericalError(
+        fmt::format("DEM state not finite at step {} (t = {:.6g} s): particle {} at ({:.4g}, "
+                    "{:.4g}, {:.4g}) m; the time step "
+                    "{:.4g} s against the critical {:.4g} s, or a stiffness or load out of range",
+                    steps_, time_, bad, p_.position[static_cast<std::size_t>(bad)].x,
+                    p_.position[static_cast<std::size_t>(bad)].y,
+                    p_.position[static_cast<std::size_t>(bad)].z, dt_, CriticalTimeStep()),
+        core::NumericalContext{static_cast<std::int64_t>(steps_), time_,
+                               static_cast<std::int64_t>(bad), "particle"});
   }
   for (WallState& ws : walls_) ws.wall.point += dt * ws.wall.velocity;
   energy_.kinetic = kinetic;
@@ -451,10 +496,11 @@ void Engine::CheckEnergy() {
   const double budget = initial_ + std::max(0.0, energy_.boundary);
   const double held = energy_.kinetic + energy_.bond + energy_.contact;
   if (held > 2.0 * budget + round_off_ && held > 1e-300) {
-    throw core::NumericalError(fmt::format(
-        "DEM energy grows at step {} (t = {:.6g} s): {:.4g} J held against {:.4g} J available; the time step {:.4g} s "
-        "(critical {:.4g} s) is not stable for this assembly",
-        steps_, time_, held, budget, dt_, CriticalTimeStep()),
+    throw core::NumericalError(
+        fmt::format("DEM energy grows at step {} (t = {:.6g} s): {:.4g} J held against {:.4g} J "
+                    "available; the time step {:.4g} s "
+                    "(critical {:.4g} s) is not stable for this assembly",
+                    steps_, time_, held, budget, dt_, CriticalTimeStep()),
         core::NumericalContext{static_cast<std::int64_t>(steps_), time_, {}, {}});
   }
 }
@@ -471,7 +517,8 @@ std::size_t Engine::AddWall(const Wall& wall) {
   ws.wall = wall;
   const double len = Norm(wall.normal), axis = Norm(wall.axis);
   ROCKLAB_CHECK(len > 0, "a wall needs a normal");
-  ROCKLAB_CHECK(wall.radius >= 0 && (wall.radius == 0 || axis > 0), "a curved wall needs a radius and an axis");
+  ROCKLAB_CHECK(wall.radius >= 0 && (wall.radius == 0 || axis > 0),
+                "a curved wall needs a radius and an axis");
   ws.wall.normal = (1.0 / len) * wall.normal;
   if (wall.radius > 0) ws.wall.axis = (1.0 / axis) * wall.axis;
   walls_.push_back(std::move(ws));
@@ -554,12 +601,15 @@ void Engine::WallContacts(WallState& ws, double dt, WallSums& sums) {
       continue;
     }
     const Vec3 arm = -(r - 0.5 * overlap) * n;  // particle centre to contact point
-    const Vec3 vc = p_.velocity[k] + Cross(p_.angular_velocity[k], arm) - w.velocity;  // particle against wall
+    const Vec3 vc =
+        p_.velocity[k] + Cross(p_.angular_velocity[k], arm) - w.velocity;  // particle against wall
     const double vn = Dot(vc, n);
     const Vec3 vs = vc - vn * n;
     // The wall as a half-space of the particles' material: r* = r, m* = m.
-    const NormalResponseT<double> law = Law::Response(overlap, r, std::sqrt(p_.mass[k]), contact_props_);
-    const double cn = law.damped ? law.normal_damping : 0.0, cs = law.damped ? law.shear_damping : 0.0;
+    const NormalResponseT<double> law =
+        Law::Response(overlap, r, std::sqrt(p_.mass[k]), contact_props_);
+    const double cn = law.damped ? law.normal_damping : 0.0,
+                 cs = law.damped ? law.shear_damping : 0.0;
     const double fn = std::max(0.0, law.force - cn * vn);
     fs -= Dot(fs, n) * n;
     fs -= (law.shear_stiffness * dt) * vs;
@@ -588,7 +638,8 @@ void Engine::WallContacts(WallState& ws, double dt, WallSums& sums) {
 
 std::size_t Engine::touching_pairs() const {
   const auto touching = [](const auto& v) {
-    return static_cast<std::size_t>(std::count_if(v.begin(), v.end(), [](const auto& c) { return c.touching; }));
+    return static_cast<std::size_t>(
+        std::count_if(v.begin(), v.end(), [](const auto& c) { return c.touching; }));
   };
   std::size_t bonded = 0;
   for (std::size_t b = 0; b < bonds_.count; ++b) bonded += bonds_.Touching(b) ? 1 : 0;
@@ -629,7 +680,8 @@ std::vector<std::array<double, 6>> Engine::StressVolumes() const {
       const std::uint32_t k = ws.near[q];
       Vec3 n;
       double depth = 0;
-      if (Dot(ws.load[q], ws.load[q]) == 0 || !WallGeometry(ws.wall, p_.position[k], n, depth)) continue;
+      if (Dot(ws.load[q], ws.load[q]) == 0 || !WallGeometry(ws.wall, p_.position[k], n, depth))
+        continue;
       add(k, -(0.5 * (p_.radius[k] + depth)) * n, ws.load[q]);
     }
   }
@@ -638,10 +690,11 @@ std::vector<std::array<double, 6>> Engine::StressVolumes() const {
 
 std::size_t Engine::MemoryBytes() const {
   const auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  return bytes(p_.position) + bytes(p_.velocity) + bytes(p_.angular_velocity) + bytes(p_.force) + bytes(p_.moment) +
-         bytes(p_.external) + bytes(p_.radius) + bytes(p_.mass) + bytes(p_.inertia) + bytes(p_.grain) + bytes(p_.flags) +
-         law_->MemoryBytes() + bytes(contacts_) + bytes(bond_first_) + bytes(bond_j_start_) + bytes(bond_ends_) + bytes(contact_start_) +
-         bytes(contact_ends_) + neighbours_.MemoryBytes();
+  return bytes(p_.position) + bytes(p_.velocity) + bytes(p_.angular_velocity) + bytes(p_.force) +
+         bytes(p_.moment) + bytes(p_.external) + bytes(p_.radius) + bytes(p_.mass) +
+         bytes(p_.inertia) + bytes(p_.grain) + bytes(p_.flags) + law_->MemoryBytes() +
+         bytes(contacts_) + bytes(bond_first_) + bytes(bond_j_start_) + bytes(bond_ends_) +
+         bytes(contact_start_) + bytes(contact_ends_) + neighbours_.MemoryBytes();
 }
 
 }  // namespace rocklab::dem

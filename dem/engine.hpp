@@ -1,12 +1,13 @@
 // The bonded-particle DEM engine: rigid spheres (4.1), (4.3) under a bond law of the registry
-// (dem/bond/law.hpp: parallel bonds (4.4)-(4.6) or flat joints) and linear spring-dashpot contacts, local non-viscous damping, explicit central differences.
+// (dem/bond/law.hpp: parallel bonds (4.4)-(4.6) or flat joints) and linear spring-dashpot contacts,
+// local non-viscous damping, explicit central differences.
 //
 // Per step: every pair (bond, or candidate contact) advances its own record from its two
 // particles' motion and stores its load and moment, each pair on any thread (the bond law is
-// called once per thread with its share of the blocks of kLanes bonds); then every particle sums the loads of its pairs in a
-// fixed order (pair order, as i and then as j), so a run gives the same result on any number of
-// threads. A bonded pair's contact is computed with its bond, in the same pass. Then every free
-// particle is integrated,
+// called once per thread with its share of the blocks of kLanes bonds); then every particle sums
+// the loads of its pairs in a fixed order (pair order, as i and then as j), so a run gives the same
+// result on any number of threads. A bonded pair's contact is computed with its bond, in the same
+// pass. Then every free particle is integrated,
 //   v(t + dt/2) = v(t - dt/2) + dt (F + F_damp) / m,  x(t + dt) = x(t) + dt v(t + dt/2),
 // likewise the angular velocity with the moments, with the local damping of Cundall
 // F_damp = -alpha |F| sign(v) per component. Fixed particles keep their prescribed velocity
@@ -19,22 +20,22 @@
 #include <memory>
 #include <vector>
 
+#include "dem/bond/law.hpp"
 #include "dem/contact.hpp"
 #include "dem/neighbours.hpp"
-#include "dem/bond/law.hpp"
 #include "dem/particles.hpp"
 
 namespace rocklab::dem {
 
 struct EngineOptions {
-  double local_damping = 0.0;   // alpha
-  double safety_factor = 0.5;   // of the critical time step
-  double skin = 0.0;            // m, Verlet skin; 0: a tenth of the smallest radius
-  bool contacts = true;         // false: bonds only (no contact search)
+  double local_damping = 0.0;  // alpha
+  double safety_factor = 0.5;  // of the critical time step
+  double skin = 0.0;           // m, Verlet skin; 0: a tenth of the smallest radius
+  bool contacts = true;        // false: bonds only (no contact search)
   // false: no energy-growth check (radius expansion puts in energy that no boundary books);
   // non-finite states are still caught.
   bool check_energy = true;
-  BondLawChoice bond_law;       // the bonds' law and its settings
+  BondLawChoice bond_law;  // the bonds' law and its settings
 };
 
 // A rigid platen: a plane, or a concave cylindrical surface (a curved jaw, or a container's
@@ -44,37 +45,40 @@ struct EngineOptions {
 // (pi: the whole mantle); beyond its span a jaw goes on as a flat shoulder through the arc's
 // ends, normal to `normal` (the jaw's body: nothing slips past its edges).
 struct Wall {
-  Vec3 point;          // m, a point of the surface (a curved wall's apex)
-  Vec3 normal;         // unit, pointing into the specimen at `point`
-  Vec3 velocity;       // m/s, prescribed
+  Vec3 point;     // m, a point of the surface (a curved wall's apex)
+  Vec3 normal;    // unit, pointing into the specimen at `point`
+  Vec3 velocity;  // m/s, prescribed
   double friction = 0.5;
-  double radius = 0.0;  // m, 0: a plane
-  Vec3 axis{0, 0, 1};   // a curved wall's axis
+  double radius = 0.0;                    // m, 0: a plane
+  Vec3 axis{0, 0, 1};                     // a curved wall's axis
   double half_angle = 3.141592653589793;  // rad, a curved wall's half span
 };
 
 struct Energies {
-  double kinetic = 0, bond = 0, contact = 0;     // J, stored now
-  double friction = 0, damping = 0;              // J, dissipated so far
-  double boundary = 0;                           // J, put in by external loads and fixed particles
-  double broken = 0;                             // J, strain energy lost with broken bonds
+  double kinetic = 0, bond = 0, contact = 0;  // J, stored now
+  double friction = 0, damping = 0;           // J, dissipated so far
+  double boundary = 0;                        // J, put in by external loads and fixed particles
+  double broken = 0;                          // J, strain energy lost with broken bonds
   // Stored + dissipated - put in: constant in an exact integration (the balance).
-  double Balance() const { return kinetic + bond + contact + friction + damping + broken - boundary; }
+  double Balance() const {
+    return kinetic + bond + contact + friction + damping + broken - boundary;
+  }
 };
 
 struct BreakEvent {
-  double time = 0;       // s
-  Vec3 position;         // m, bond centre
+  double time = 0;  // s
+  Vec3 position;    // m, bond centre
   Vec3 normal;
   BreakMode mode = BreakMode::kNone;
-  double stress = 0;     // Pa, sigma_max (tension) or tau_max (shear) at the break
+  double stress = 0;  // Pa, sigma_max (tension) or tau_max (shear) at the break
   std::uint32_t particle_i = 0, particle_j = 0;
   std::int32_t grain_i = -1, grain_j = -1;
 };
 
 class Engine {
  public:
-  Engine(Particles particles, std::vector<Bond> bonds, const ContactProperties& contact, const EngineOptions& options);
+  Engine(Particles particles, std::vector<Bond> bonds, const ContactProperties& contact,
+         const EngineOptions& options);
 
   // The critical time step: min over particles of sqrt(m / k) and sqrt(I / k_rot), with k the
   // sum of the translational stiffnesses of its bonds and contact springs, k_rot that of the
@@ -114,8 +118,8 @@ class Engine {
   // Pairs in contact (overlapping) at the last step.
   std::size_t touching_pairs() const;
   // Each particle's stress times its volume (Love-Weber), sigma V = sum over its bonds, contacts
-  // and walls of (contact point - centre) (x) force on it, symmetrised; tension positive, Pa m^3, as
-  // [xx, yy, zz, xy, yz, zx]. Divide by the volume a particle stands for.
+  // and walls of (contact point - centre) (x) force on it, symmetrised; tension positive, Pa m^3,
+  // as [xx, yy, zz, xy, yz, zx]. Divide by the volume a particle stands for.
   std::vector<std::array<double, 6>> StressVolumes() const;
   // Bytes held by the particle arrays, bonds, contacts and neighbour list.
   std::size_t MemoryBytes() const;
@@ -165,7 +169,7 @@ class Engine {
   double time_ = 0.0;
   std::uint64_t steps_ = 0;
   Energies energy_;
-  double initial_ = 0.0;  // energy at the start
+  double initial_ = 0.0;    // energy at the start
   double round_off_ = 0.0;  // J, energy the springs can hold from round-off alone
   std::vector<BreakEvent> breaks_;
 };

@@ -20,7 +20,8 @@ class CellGrid {
       lo_ = {std::min(lo_.x, x.x), std::min(lo_.y, x.y), std::min(lo_.z, x.z)};
       hi = {std::max(hi.x, x.x), std::max(hi.y, x.y), std::max(hi.z, x.z)};
     }
-    for (int a = 0; a < 3; ++a) n_[a] = static_cast<int>(std::floor((Axis(hi, a) - Axis(lo_, a)) / cell_)) + 1;
+    for (int a = 0; a < 3; ++a)
+      n_[a] = static_cast<int>(std::floor((Axis(hi, a) - Axis(lo_, a)) / cell_)) + 1;
     start_.assign(static_cast<std::size_t>(n_[0]) * n_[1] * n_[2] + 1, 0);
     std::vector<std::size_t> of(p.size());
     for (std::size_t k = 0; k < p.size(); ++k) {
@@ -30,7 +31,8 @@ class CellGrid {
     for (std::size_t c = 0; c + 1 < start_.size(); ++c) start_[c + 1] += start_[c];
     items_.resize(p.size());
     std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
-    for (std::size_t k = 0; k < p.size(); ++k) items_[fill[of[k]]++] = static_cast<std::uint32_t>(k);
+    for (std::size_t k = 0; k < p.size(); ++k)
+      items_[fill[of[k]]++] = static_cast<std::uint32_t>(k);
   }
 
   // Calls f(k) for every particle in the cells that the box [lo, hi] meets.
@@ -58,7 +60,8 @@ class CellGrid {
     return std::clamp(c, 0, n_[a] - 1);
   }
   std::size_t Index(int x, int y, int z) const {
-    return (static_cast<std::size_t>(z) * static_cast<std::size_t>(n_[1]) + static_cast<std::size_t>(y)) *
+    return (static_cast<std::size_t>(z) * static_cast<std::size_t>(n_[1]) +
+            static_cast<std::size_t>(y)) *
                static_cast<std::size_t>(n_[0]) +
            static_cast<std::size_t>(x);
   }
@@ -71,9 +74,11 @@ class CellGrid {
 
 // A rotation uniform over SO(3), from a uniform unit quaternion (Shoemake 1992).
 std::array<Vec3, 3> RandomAxes(core::Rng& rng) {
-  const double u1 = rng.Uniform(), u2 = 2 * std::numbers::pi * rng.Uniform(), u3 = 2 * std::numbers::pi * rng.Uniform();
+  const double u1 = rng.Uniform(), u2 = 2 * std::numbers::pi * rng.Uniform(),
+               u3 = 2 * std::numbers::pi * rng.Uniform();
   const double a = std::sqrt(1 - u1), b = std::sqrt(u1);
-  const double w = a * std::sin(u2), x = a * std::cos(u2), y = b * std::sin(u3), z = b * std::cos(u3);
+  const double w = a * std::sin(u2), x = a * std::cos(u2), y = b * std::sin(u3),
+               z = b * std::cos(u3);
   // The columns of the quaternion's rotation matrix: the images of the specimen's axes.
   return {Vec3{1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y)},
           Vec3{2 * (x * y - w * z), 1 - 2 * (x * x + z * z), 2 * (y * z + w * x)},
@@ -87,24 +92,29 @@ void CheckSettings(const GrainSettings& s, const GrainLaws& laws) {
   }
   ROCKLAB_CHECK(s.spread >= 0 && s.spread < 1, "grain spread must lie in [0, 1)");
   ROCKLAB_CHECK(s.cement_factor > 0, "the cement factor must be positive");
-  for (const WeibullLaw* w : {&laws.normal_stiffness, &laws.shear_stiffness, &laws.tensile_strength, &laws.shear_strength}) {
+  for (const WeibullLaw* w : {&laws.normal_stiffness, &laws.shear_stiffness, &laws.tensile_strength,
+                              &laws.shear_strength}) {
     ROCKLAB_CHECK(w->scale >= 0 && w->shape > 0, "a Weibull law needs scale >= 0 and shape > 0");
   }
 }
 
 }  // namespace
 
-double WeibullLaw::Cdf(double eta) const { return eta <= 0 ? 0.0 : -std::expm1(-std::pow(eta / scale, shape)); }
+double WeibullLaw::Cdf(double eta) const {
+  return eta <= 0 ? 0.0 : -std::expm1(-std::pow(eta / scale, shape));
+}
 
 double WeibullLaw::Mean() const { return scale * std::tgamma(1 + 1 / shape); }
 
 bool Grain::Contains(const Vec3& x) const {
   const Vec3 d = x - centre;
-  const double a = Dot(d, axes[0]) / radii.x, b = Dot(d, axes[1]) / radii.y, c = Dot(d, axes[2]) / radii.z;
+  const double a = Dot(d, axes[0]) / radii.x, b = Dot(d, axes[1]) / radii.y,
+               c = Dot(d, axes[2]) / radii.z;
   return a * a + b * b + c * c <= 1.0;
 }
 
-GrainMap DrawGrains(Particles& p, const GrainSettings& s, const GrainLaws& laws, const core::Rng& rng) {
+GrainMap DrawGrains(Particles& p, const GrainSettings& s, const GrainLaws& laws,
+                    const core::Rng& rng) {
   CheckSettings(s, laws);
   GrainMap map;
   const std::size_t n = p.size();
@@ -134,10 +144,12 @@ GrainMap DrawGrains(Particles& p, const GrainSettings& s, const GrainLaws& laws,
     grain.mean.shear_stiffness = laws.shear_stiffness.Sample(g);
     grain.mean.tensile_strength = laws.tensile_strength.Sample(g);
     grain.mean.shear_strength = laws.shear_strength.Sample(g);
-    grain.radii = {g.Uniform(s.r_min.x, s.r_max.x), g.Uniform(s.r_min.y, s.r_max.y), g.Uniform(s.r_min.z, s.r_max.z)};
+    grain.radii = {g.Uniform(s.r_min.x, s.r_max.x), g.Uniform(s.r_min.y, s.r_max.y),
+                   g.Uniform(s.r_min.z, s.r_max.z)};
     if (s.random_orientation && s.one_layer) {
       const double t = 2 * std::numbers::pi * g.Uniform();
-      grain.axes = {Vec3{std::cos(t), std::sin(t), 0}, Vec3{-std::sin(t), std::cos(t), 0}, Vec3{0, 0, 1}};
+      grain.axes = {Vec3{std::cos(t), std::sin(t), 0}, Vec3{-std::sin(t), std::cos(t), 0},
+                    Vec3{0, 0, 1}};
     } else if (s.random_orientation) {
       grain.axes = RandomAxes(g);
     }
@@ -165,13 +177,17 @@ GrainMap DrawGrains(Particles& p, const GrainSettings& s, const GrainLaws& laws,
   for (std::size_t k = 0; k < order.size(); ++k) order[k] = static_cast<std::uint32_t>(k);
   core::Rng shuffle = rng.Stream("cement order");
   for (std::size_t k = order.size(); k > 1; --k) std::swap(order[k - 1], order[shuffle.Below(k)]);
-  for (std::size_t t = 0; t < order.size(); ++t) map.grains[order[t]].turn = static_cast<std::uint32_t>(t);
+  for (std::size_t t = 0; t < order.size(); ++t)
+    map.grains[order[t]].turn = static_cast<std::uint32_t>(t);
   return map;
 }
 
-void BondGrains(GrainMap& map, const Particles& p, std::vector<Bond>& bonds, const GrainSettings& s, const core::Rng& rng) {
+void BondGrains(GrainMap& map, const Particles& p, std::vector<Bond>& bonds, const GrainSettings& s,
+                const core::Rng& rng) {
   core::Rng spread = rng.Stream("grain bond spread");
-  const auto vary = [&](double mean) { return static_cast<float>(mean * spread.Uniform(1 - s.spread, 1 + s.spread)); };
+  const auto vary = [&](double mean) {
+    return static_cast<float>(mean * spread.Uniform(1 - s.spread, 1 + s.spread));
+  };
   map.grain_bonds = map.cement_bonds = 0;
   for (Bond& b : bonds) {
     const std::int32_t gi = p.grain[b.i], gj = p.grain[b.j];
@@ -207,11 +223,15 @@ std::array<double, 3> SymmetricEigenvalues(const double a[3][3]) {
   const double p2 = d0 * d0 + d1 * d1 + d2 * d2 + 2 * off;
   if (p2 <= 1e-300) return {q, q, q};
   const double p = std::sqrt(p2 / 6);
-  const double b[3][3] = {{d0 / p, a[0][1] / p, a[0][2] / p}, {a[0][1] / p, d1 / p, a[1][2] / p}, {a[0][2] / p, a[1][2] / p, d2 / p}};
-  const double det = b[0][0] * (b[1][1] * b[2][2] - b[1][2] * b[2][1]) - b[0][1] * (b[1][0] * b[2][2] - b[1][2] * b[2][0]) +
+  const double b[3][3] = {{d0 / p, a[0][1] / p, a[0][2] / p},
+                          {a[0][1] / p, d1 / p, a[1][2] / p},
+                          {a[0][2] / p, a[1][2] / p, d2 / p}};
+  const double det = b[0][0] * (b[1][1] * b[2][2] - b[1][2] * b[2][1]) -
+                     b[0][1] * (b[1][0] * b[2][2] - b[1][2] * b[2][0]) +
                      b[0][2] * (b[1][0] * b[2][1] - b[1][1] * b[2][0]);
   const double phi = std::acos(std::clamp(det / 2, -1.0, 1.0)) / 3;
-  const double e1 = q + 2 * p * std::cos(phi), e3 = q + 2 * p * std::cos(phi + 2 * std::numbers::pi / 3);
+  const double e1 = q + 2 * p * std::cos(phi),
+               e3 = q + 2 * p * std::cos(phi + 2 * std::numbers::pi / 3);
   return {e1, 3 * q - e1 - e3, e3};
 }
 
@@ -221,13 +241,15 @@ std::vector<GrainShape> MeasureGrains(const GrainMap& map, const Particles& p, b
   const std::size_t g = map.grains.size();
   std::vector<GrainShape> shapes(g);
   std::vector<Vec3> sum(g);
-  std::vector<std::array<double, 6>> second(g, std::array<double, 6>{});  // xx yy zz xy xz yz about the parent
+  std::vector<std::array<double, 6>> second(
+      g, std::array<double, 6>{});  // xx yy zz xy xz yz about the parent
   for (std::size_t k = 0; k < p.size(); ++k) {
     const auto id = static_cast<std::size_t>(p.grain[k]);
     const Vec3 d = p.position[k] - map.grains[id].centre;
     sum[id] += d;
     auto& s = second[id];
-    s[0] += d.x * d.x, s[1] += d.y * d.y, s[2] += d.z * d.z, s[3] += d.x * d.y, s[4] += d.x * d.z, s[5] += d.y * d.z;
+    s[0] += d.x * d.x, s[1] += d.y * d.y, s[2] += d.z * d.z, s[3] += d.x * d.y, s[4] += d.x * d.z,
+        s[5] += d.y * d.z;
   }
   for (std::size_t id = 0; id < g; ++id) {
     const double n = map.grains[id].particles;
@@ -242,16 +264,19 @@ std::vector<GrainShape> MeasureGrains(const GrainMap& map, const Particles& p, b
     if (one_layer) c[0][2] = c[2][0] = c[1][2] = c[2][1] = c[2][2] = 0;
     GrainShape& shape = shapes[id];
     shape.centroid = map.grains[id].centre + m;
-    shape.spread = {std::sqrt(std::max(0.0, c[0][0])), std::sqrt(std::max(0.0, c[1][1])), std::sqrt(std::max(0.0, c[2][2]))};
+    shape.spread = {std::sqrt(std::max(0.0, c[0][0])), std::sqrt(std::max(0.0, c[1][1])),
+                    std::sqrt(std::max(0.0, c[2][2]))};
     const std::array<double, 3> e = SymmetricEigenvalues(c);
-    shape.principal = {std::sqrt(std::max(0.0, e[0])), std::sqrt(std::max(0.0, e[1])), std::sqrt(std::max(0.0, e[2]))};
-    if (map.grains[id].particles >= kShapeParticles && shape.principal.y > 0) shape.aspect = shape.principal.x / shape.principal.y;
+    shape.principal = {std::sqrt(std::max(0.0, e[0])), std::sqrt(std::max(0.0, e[1])),
+                       std::sqrt(std::max(0.0, e[2]))};
+    if (map.grains[id].particles >= kShapeParticles && shape.principal.y > 0)
+      shape.aspect = shape.principal.x / shape.principal.y;
   }
   return shapes;
 }
 
-std::vector<std::uint8_t> BoundaryParticles(const GrainMap& map, const Particles& p, const std::vector<Bond>& bonds,
-                                            bool cemented_side) {
+std::vector<std::uint8_t> BoundaryParticles(const GrainMap& map, const Particles& p,
+                                            const std::vector<Bond>& bonds, bool cemented_side) {
   std::vector<std::uint8_t> boundary(p.size(), 0);
   for (const Bond& b : bonds) {
     const std::int32_t gi = p.grain[b.i], gj = p.grain[b.j];
@@ -259,7 +284,8 @@ std::vector<std::uint8_t> BoundaryParticles(const GrainMap& map, const Particles
     if (!cemented_side) {
       boundary[b.i] = boundary[b.j] = 1;
     } else {
-      const bool j_cemented = map.grains[static_cast<std::size_t>(gi)].turn < map.grains[static_cast<std::size_t>(gj)].turn;
+      const bool j_cemented = map.grains[static_cast<std::size_t>(gi)].turn <
+                              map.grains[static_cast<std::size_t>(gj)].turn;
       boundary[j_cemented ? b.j : b.i] = 1;
     }
   }

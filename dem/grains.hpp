@@ -51,21 +51,21 @@ struct GrainLaws {
 };
 
 struct GrainSettings {
-  Vec3 r_min, r_max;             // m, per axis of the grain (before any turn)
+  Vec3 r_min, r_max;  // m, per axis of the grain (before any turn)
   bool random_orientation = false;
-  bool one_layer = false;        // the packing is one layer in z: turns about z only
-  double spread = 0.1;           // a grain bond's properties within +-spread of the grain's mean
-  double cement_factor = 0.5;    // C_f
+  bool one_layer = false;      // the packing is one layer in z: turns about z only
+  double spread = 0.1;         // a grain bond's properties within +-spread of the grain's mean
+  double cement_factor = 0.5;  // C_f
 };
 
 struct Grain {
   std::uint32_t parent = 0;
-  Vec3 centre;                   // m, the parent's centre
-  Vec3 radii;                    // m, the ellipsoid's radii along its axes (4.8)
+  Vec3 centre;  // m, the parent's centre
+  Vec3 radii;   // m, the ellipsoid's radii along its axes (4.8)
   std::array<Vec3, 3> axes{Vec3{1, 0, 0}, Vec3{0, 1, 0}, Vec3{0, 0, 1}};  // unit, in the specimen
-  BondProperties mean;           // the grain's mean bond properties (4.7); radius_multiplier unused
+  BondProperties mean;  // the grain's mean bond properties (4.7); radius_multiplier unused
   std::uint32_t particles = 0;
-  std::uint32_t turn = 0;        // its place in the cementing order
+  std::uint32_t turn = 0;  // its place in the cementing order
 
   // Whether x lies inside the ellipsoid.
   bool Contains(const Vec3& x) const;
@@ -77,11 +77,12 @@ struct GrainMap {
 };
 
 // Partitions the particles into grains, setting p.grain; `rng` is the scene's root generator.
-GrainMap DrawGrains(Particles& p, const GrainSettings& settings, const GrainLaws& laws, const core::Rng& rng);
+GrainMap DrawGrains(Particles& p, const GrainSettings& settings, const GrainLaws& laws,
+                    const core::Rng& rng);
 
 // Gives every bond between grain particles its properties (the bond radius stays as made).
-void BondGrains(GrainMap& map, const Particles& p, std::vector<Bond>& bonds, const GrainSettings& settings,
-                const core::Rng& rng);
+void BondGrains(GrainMap& map, const Particles& p, std::vector<Bond>& bonds,
+                const GrainSettings& settings, const core::Rng& rng);
 
 // A grain's shape as its particles give it: the spread (standard deviation) of their centres
 // along the specimen's x, y and z, and along its principal axes (largest first; a one-layer
@@ -101,7 +102,8 @@ std::vector<GrainShape> MeasureGrains(const GrainMap& map, const Particles& p, b
 // The particles on grain boundaries: those a cement bond holds. With `cemented_side`, only the
 // bond's particle in the grain that was cemented (the later turn): one line of particles along
 // each boundary, as the thesis draws them.
-std::vector<std::uint8_t> BoundaryParticles(const GrainMap& map, const Particles& p, const std::vector<Bond>& bonds,
+std::vector<std::uint8_t> BoundaryParticles(const GrainMap& map, const Particles& p,
+                                            const std::vector<Bond>& bonds,
                                             bool cemented_side = false);
 
 }  // namespace rocklab::dem

@@ -25,14 +25,19 @@ void NeighbourList::Build(const Particles& p) {
   Vec3 lo = p.position[0], hi = p.position[0];
   for (std::size_t k = 0; k < n; ++k) {
     rmax = std::max(rmax, p.radius[k]);
-    lo = {std::min(lo.x, p.position[k].x), std::min(lo.y, p.position[k].y), std::min(lo.z, p.position[k].z)};
-    hi = {std::max(hi.x, p.position[k].x), std::max(hi.y, p.position[k].y), std::max(hi.z, p.position[k].z)};
+    lo = {std::min(lo.x, p.position[k].x), std::min(lo.y, p.position[k].y),
+          std::min(lo.z, p.position[k].z)};
+    hi = {std::max(hi.x, p.position[k].x), std::max(hi.y, p.position[k].y),
+          std::max(hi.z, p.position[k].z)};
   }
   // Cells of at least the largest reach; coarser when the particles are spread thin (a sparse
   // box must not cost more cells than a few per particle).
   double cell = 2 * rmax + skin_;
-  const auto cells = [&](double a, double b) { return std::max(1L, static_cast<long>(std::floor((b - a) / cell)) + 1); };
-  while (static_cast<double>(cells(lo.x, hi.x)) * static_cast<double>(cells(lo.y, hi.y)) * static_cast<double>(cells(lo.z, hi.z)) >
+  const auto cells = [&](double a, double b) {
+    return std::max(1L, static_cast<long>(std::floor((b - a) / cell)) + 1);
+  };
+  while (static_cast<double>(cells(lo.x, hi.x)) * static_cast<double>(cells(lo.y, hi.y)) *
+             static_cast<double>(cells(lo.z, hi.z)) >
          8.0 * static_cast<double>(n) + 64.0) {
     cell *= 2;
   }

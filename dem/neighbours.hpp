@@ -24,7 +24,9 @@ class NeighbourList {
   void Invalidate() { built_at_.clear(); }
   // Gives back the pairs' memory once the caller has taken what it needs of them.
   void ReleasePairs() { std::vector<std::pair<std::uint32_t, std::uint32_t>>().swap(pairs_); }
-  std::size_t MemoryBytes() const { return built_at_.capacity() * sizeof(Vec3) + pairs_.capacity() * sizeof(pairs_[0]); }
+  std::size_t MemoryBytes() const {
+    return built_at_.capacity() * sizeof(Vec3) + pairs_.capacity() * sizeof(pairs_[0]);
+  }
 
  private:
   double skin_;

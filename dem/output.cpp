@@ -1,5 +1,7 @@
 #include "dem/output.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -11,8 +13,6 @@
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "core/atomic_file.hpp"
 #include "core/csv.hpp"
@@ -34,7 +34,8 @@ double MeanOf(const std::vector<double>& v) {
 
 // The particles of a section through the specimen (the disc's mid-plane, the cylinder's x-y
 // plane through its axis) seen along z, each with `value` and, if given, its mark.
-core::ParticleMap Section(const Particles& p, const std::vector<double>& value, const std::vector<std::uint8_t>& marks = {}) {
+core::ParticleMap Section(const Particles& p, const std::vector<double>& value,
+                          const std::vector<std::uint8_t>& marks = {}) {
   double rmax = 0;
   for (const double r : p.radius) rmax = std::max(rmax, r);
   core::ParticleMap m;
@@ -61,10 +62,13 @@ nlohmann::json Stats(const std::vector<double>& v) {
 }
 
 // The Weibull fit of some strengths, or null with the reason in `notes`.
-nlohmann::json Fit(const std::vector<double>& x, const std::string& what, std::vector<std::string>& notes) {
+nlohmann::json Fit(const std::vector<double>& x, const std::string& what,
+                   std::vector<std::string>& notes) {
   try {
     const WeibullFit f = FitWeibull(x);
-    const auto finite = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+    const auto finite = [](double v) {
+      return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+    };
     return {{"modulus", finite(f.modulus)},
             {"scale_Pa", f.scale},
             {"modulus_interval", {finite(f.modulus_low), finite(f.modulus_high)}},
@@ -78,7 +82,8 @@ nlohmann::json Fit(const std::vector<double>& x, const std::string& what, std::v
 
 // The Weibull probability plot of the strengths (ln(-ln(1 - F)) against ln sigma, F by the
 // median rank (i - 0.3) / (n + 0.4)) with the fitted line m (ln sigma - ln eta0).
-void WriteWeibullPlot(std::vector<double> x, const nlohmann::json& fit, const std::filesystem::path& png) {
+void WriteWeibullPlot(std::vector<double> x, const nlohmann::json& fit,
+                      const std::filesystem::path& png) {
   std::sort(x.begin(), x.end());
   core::PlotSeries points;
   points.label = "realisations";
@@ -110,69 +115,78 @@ void WriteWeibullPlot(std::vector<double> x, const nlohmann::json& fit, const st
 }
 
 // summary.json's results of a run.
-nlohmann::json RunResults(const SceneConfig& config, const SceneResult& r, double wall, std::size_t tension, std::size_t shear,
-                          std::size_t cement) {
-  const auto optional = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
+nlohmann::json RunResults(const SceneConfig& config, const SceneResult& r, double wall,
+                          std::size_t tension, std::size_t shear, std::size_t cement) {
+  const auto optional = [](const std::optional<double>& v) {
+    return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+  };
   return {{"peak_stress_Pa", r.peak_stress},
-                            {"strain_at_peak", r.strain_at_peak},
-                            {"crack_damage_stress_Pa", optional(r.crack_damage_stress)},
-                            {"crack_damage_time_s", optional(r.crack_damage_time)},
-                            {"crack_origin_m", r.crack_origin ? nlohmann::json::array({r.crack_origin->x, r.crack_origin->y, r.crack_origin->z})
-                                                              : nlohmann::json(nullptr)},
-                            {"crack_start_y_over_R", optional(r.crack_start)},
-                            {"valid_tensile_test", config.Disc() ? nlohmann::json(r.valid_split) : nlohmann::json(nullptr)},
-                            {"warnings", r.warnings},
-                            {"youngs_modulus_Pa", optional(r.youngs_modulus)},
-                            {"poisson_ratio", optional(r.poisson_ratio)},
-                            {"porosity", r.porosity},
-                            {"contact_number", r.contact_number},
-                            {"floaters_removed", r.floaters_removed},
-                            {"notes", r.notes},
-                            {"broken_bonds_tension", tension},
-                            {"broken_bonds_shear", shear},
-                            {"grains", r.grains},
-                            {"grain_bonds", r.grain_bonds},
-                            {"cement_bonds", r.cement_bonds},
-                            {"broken_cement_bonds", cement},
-                            {"broken_grain_bonds", r.grains > 0 ? tension + shear - cement : 0},
-                            {"particles", r.particles},
-                            {"bonds", r.bonds},
-                            {"slit_joints", r.slit_joints},
-                            {"steps", r.steps},
-                            {"time_step_s", r.time_step},
-                            {"wall_time_s", wall},
-                            {"quasi_static", r.quasi_static},
-                            {"strain_per_wave_crossing", r.strain_per_wave_crossing},
-                            {"stopped_by", r.stop_rule                                       ? "post-peak drop"
-                                           : config.scene.kind == SceneKind::kShpb ? "end of the pulse"
-                                                                                        : "max_strain"}};
+          {"strain_at_peak", r.strain_at_peak},
+          {"crack_damage_stress_Pa", optional(r.crack_damage_stress)},
+          {"crack_damage_time_s", optional(r.crack_damage_time)},
+          {"crack_origin_m",
+           r.crack_origin
+               ? nlohmann::json::array({r.crack_origin->x, r.crack_origin->y, r.crack_origin->z})
+               : nlohmann::json(nullptr)},
+          {"crack_start_y_over_R", optional(r.crack_start)},
+          {"valid_tensile_test",
+           config.Disc() ? nlohmann::json(r.valid_split) : nlohmann::json(nullptr)},
+          {"warnings", r.warnings},
+          {"youngs_modulus_Pa", optional(r.youngs_modulus)},
+          {"poisson_ratio", optional(r.poisson_ratio)},
+          {"porosity", r.porosity},
+          {"contact_number", r.contact_number},
+          {"floaters_removed", r.floaters_removed},
+          {"notes", r.notes},
+          {"broken_bonds_tension", tension},
+          {"broken_bonds_shear", shear},
+          {"grains", r.grains},
+          {"grain_bonds", r.grain_bonds},
+          {"cement_bonds", r.cement_bonds},
+          {"broken_cement_bonds", cement},
+          {"broken_grain_bonds", r.grains > 0 ? tension + shear - cement : 0},
+          {"particles", r.particles},
+          {"bonds", r.bonds},
+          {"slit_joints", r.slit_joints},
+          {"steps", r.steps},
+          {"time_step_s", r.time_step},
+          {"wall_time_s", wall},
+          {"quasi_static", r.quasi_static},
+          {"strain_per_wave_crossing", r.strain_per_wave_crossing},
+          {"stopped_by", r.stop_rule                             ? "post-peak drop"
+                         : config.scene.kind == SceneKind::kShpb ? "end of the pulse"
+                                                                 : "max_strain"}};
 }
 
 }  // namespace
 
 void WriteHistory(const core::OutputFolder& out, const SceneResult& r, bool uct) {
   const std::size_t n = r.history.size();
-  std::vector<const char*> names = {"time_s", "platen_displacement_m", "force_N", "front_force_N", "back_force_N", "stress_Pa",
+  std::vector<const char*> names = {"time_s",        "platen_displacement_m", "force_N",
+                                    "front_force_N", "back_force_N",          "stress_Pa",
                                     "axial_strain"};
   if (uct) {
     names.push_back("lateral_strain");
     names.push_back("volumetric_strain");
   }
-  for (const char* e : {"broken_tension", "broken_shear", "kinetic_energy_J", "bond_energy_J", "contact_energy_J",
-                        "friction_work_J", "damping_work_J", "boundary_work_J"}) {
+  for (const char* e :
+       {"broken_tension", "broken_shear", "kinetic_energy_J", "bond_energy_J", "contact_energy_J",
+        "friction_work_J", "damping_work_J", "boundary_work_J"}) {
     names.push_back(e);
   }
   std::vector<std::vector<double>> col(names.size(), std::vector<double>(n));
   for (std::size_t i = 0; i < n; ++i) {
     const HistoryRow& h = r.history[i];
-    std::vector<double> values = {h.time, h.displacement, h.force, h.front_force, h.back_force, h.stress, h.strain};
+    std::vector<double> values = {h.time,       h.displacement, h.force, h.front_force,
+                                  h.back_force, h.stress,       h.strain};
     if (uct) {
       values.push_back(h.lateral_strain);
       values.push_back(h.volumetric_strain);
     }
-    for (const double v : {static_cast<double>(h.broken_tension), static_cast<double>(h.broken_shear), h.energies.kinetic,
-                           h.energies.bond, h.energies.contact, h.energies.friction, h.energies.damping,
-                           h.energies.boundary}) {
+    for (const double v :
+         {static_cast<double>(h.broken_tension), static_cast<double>(h.broken_shear),
+          h.energies.kinetic, h.energies.bond, h.energies.contact, h.energies.friction,
+          h.energies.damping, h.energies.boundary}) {
       values.push_back(v);
     }
     for (std::size_t c = 0; c < names.size(); ++c) col[c][i] = values[c];
@@ -188,13 +202,32 @@ void WriteCracks(const core::OutputFolder& out, const SceneResult& r) {
   std::vector<std::vector<double>> col(kColumns, std::vector<double>(n));
   for (std::size_t i = 0; i < n; ++i) {
     const BreakEvent& b = r.breaks[i];
-    const double values[kColumns] = {b.time, b.position.x, b.position.y, b.position.z, b.normal.x, b.normal.y, b.normal.z,
-                                     b.mode == BreakMode::kTension ? 1.0 : 2.0, b.stress, static_cast<double>(b.grain_i),
-                                     static_cast<double>(b.grain_j), b.grain_i != b.grain_j ? 1.0 : 0.0};
+    const double values[kColumns] = {b.time,
+                                     b.position.x,
+                                     b.position.y,
+                                     b.position.z,
+                                     b.normal.x,
+                                     b.normal.y,
+                                     b.normal.z,
+                                     b.mode == BreakMode::kTension ? 1.0 : 2.0,
+                                     b.stress,
+                                     static_cast<double>(b.grain_i),
+                                     static_cast<double>(b.grain_j),
+                                     b.grain_i != b.grain_j ? 1.0 : 0.0};
     for (std::size_t c = 0; c < kColumns; ++c) col[c][i] = values[c];
   }
-  const char* names[kColumns] = {"time_s", "x_m", "y_m", "z_m", "nx", "ny", "nz", "mode_1tension_2shear", "stress_at_break_Pa",
-                                 "grain_i", "grain_j", "cement"};
+  const char* names[kColumns] = {"time_s",
+                                 "x_m",
+                                 "y_m",
+                                 "z_m",
+                                 "nx",
+                                 "ny",
+                                 "nz",
+                                 "mode_1tension_2shear",
+                                 "stress_at_break_Pa",
+                                 "grain_i",
+                                 "grain_j",
+                                 "cement"};
   std::vector<core::CsvOutColumn> columns;
   for (std::size_t c = 0; c < kColumns; ++c) columns.push_back({names[c], col[c]});
   core::WriteCsv(out.File("cracks.csv"), columns);
@@ -204,12 +237,15 @@ void WriteCracks(const core::OutputFolder& out, const SceneResult& r) {
 // that reads it (shpb.toml), so that the simulated test is reduced by the code that reduces a
 // measured one: `rocklab shpb reduce OUT/shpb.toml --out DIR`.
 void WriteBarRecord(const core::OutputFolder& out, const SceneConfig& c, const BarSignals& s) {
-  const std::vector<core::CsvOutColumn> columns = {{"time_s", s.time}, {"incident", s.incident}, {"transmitted", s.transmitted}};
+  const std::vector<core::CsvOutColumn> columns = {
+      {"time_s", s.time}, {"incident", s.incident}, {"transmitted", s.transmitted}};
   core::WriteCsv(out.File("signals.csv"), columns);
-  core::WriteFileAtomic(out.File("shpb.toml"), core::ConfigToToml(ShpbReduction(c, "signals.csv"), kShpbReductionHeader));
+  core::WriteFileAtomic(out.File("shpb.toml"),
+                        core::ConfigToToml(ShpbReduction(c, "signals.csv"), kShpbReductionHeader));
 }
 
-RunOutcome RunAndWrite(const SceneConfig& config, const core::OutputFolder& out, core::Progress& progress) {
+RunOutcome RunAndWrite(const SceneConfig& config, const core::OutputFolder& out,
+                       core::Progress& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   const bool uct = !config.Disc();
   // VTK files as the run goes (output.vtk_every) and of the last state; the disc's damage map.
@@ -232,7 +268,8 @@ RunOutcome RunAndWrite(const SceneConfig& config, const core::OutputFolder& out,
         m.radius.push_back(p.radius[k]);
       }
       m.value = d;
-      m.title = fmt::format("damage at t = {:.4g} ms ({} bonds broken)", e.time() * 1e3, e.breaks().size());
+      m.title = fmt::format("damage at t = {:.4g} ms ({} bonds broken)", e.time() * 1e3,
+                            e.breaks().size());
       m.label = "lost bonds";
       damage = std::move(m);
     }
@@ -241,11 +278,12 @@ RunOutcome RunAndWrite(const SceneConfig& config, const core::OutputFolder& out,
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   WriteHistory(out, r, uct);
   WriteCracks(out, r);
-  if (!vtk.empty()) core::WriteFileAtomic(out.File("particles.pvd"), VtkCollection([&] {
-    auto files = vtk;
-    for (auto& f : files) f.second = "vtk/" + f.second;
-    return files;
-  }()));
+  if (!vtk.empty())
+    core::WriteFileAtomic(out.File("particles.pvd"), VtkCollection([&] {
+                            auto files = vtk;
+                            for (auto& f : files) f.second = "vtk/" + f.second;
+                            return files;
+                          }()));
   if (damage) core::WriteParticleMap(*damage, out.File("damage.png"));
   if (r.bar_signals) WriteBarRecord(out, config, *r.bar_signals);
   std::size_t tension = 0, shear = 0, cement = 0;
@@ -260,7 +298,8 @@ RunOutcome RunAndWrite(const SceneConfig& config, const core::OutputFolder& out,
 
 void RequireGrains(const SceneConfig& config) {
   if (!config.grains.enabled) {
-    throw core::InputError(core::Error{core::Location{{}, 0, 0, "grains.enabled"}, "grains.enabled is false: no grains to draw",
+    throw core::InputError(core::Error{core::Location{{}, 0, 0, "grains.enabled"},
+                                       "grains.enabled is false: no grains to draw",
                                        "[grains] enabled = true with r_min and r_max"});
   }
 }
@@ -269,25 +308,54 @@ GrainsOutcome DrawGrains(const SceneConfig& config, const core::OutputFolder& ou
   RequireGrains(config);
   const auto t0 = std::chrono::steady_clock::now();
   const Specimen sp = BuildSpecimen(config);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const Particles& p = sp.particles;
   const GrainMap& map = *sp.grains;
   const std::vector<GrainShape> shapes = MeasureGrains(map, p, sp.one_layer);
   const std::vector<std::uint8_t> boundary = BoundaryParticles(map, p, sp.bonds);
   // grains.csv: one grain a row.
   const std::size_t g = map.grains.size();
-  const char* names[] = {"grain", "parent", "centre_x_m", "centre_y_m", "centre_z_m", "radius_x_m", "radius_y_m", "radius_z_m",
-                         "particles", "normal_stiffness_Pa_per_m", "shear_stiffness_Pa_per_m", "tensile_strength_Pa",
-                         "shear_strength_Pa", "spread_x_m", "spread_y_m", "spread_z_m", "aspect_ratio", "cement_turn"};
+  const char* names[] = {"grain",
+                         "parent",
+                         "centre_x_m",
+                         "centre_y_m",
+                         "centre_z_m",
+                         "radius_x_m",
+                         "radius_y_m",
+                         "radius_z_m",
+                         "particles",
+                         "normal_stiffness_Pa_per_m",
+                         "shear_stiffness_Pa_per_m",
+                         "tensile_strength_Pa",
+                         "shear_strength_Pa",
+                         "spread_x_m",
+                         "spread_y_m",
+                         "spread_z_m",
+                         "aspect_ratio",
+                         "cement_turn"};
   constexpr std::size_t kColumns = std::size(names);
   std::vector<std::vector<double>> col(kColumns, std::vector<double>(g));
   for (std::size_t k = 0; k < g; ++k) {
     const Grain& gr = map.grains[k];
     const GrainShape& s = shapes[k];
-    const double values[kColumns] = {static_cast<double>(k), static_cast<double>(gr.parent), gr.centre.x, gr.centre.y, gr.centre.z,
-                                     gr.radii.x, gr.radii.y, gr.radii.z, static_cast<double>(gr.particles),
-                                     gr.mean.normal_stiffness, gr.mean.shear_stiffness, gr.mean.tensile_strength,
-                                     gr.mean.shear_strength, s.spread.x, s.spread.y, s.spread.z, s.aspect,
+    const double values[kColumns] = {static_cast<double>(k),
+                                     static_cast<double>(gr.parent),
+                                     gr.centre.x,
+                                     gr.centre.y,
+                                     gr.centre.z,
+                                     gr.radii.x,
+                                     gr.radii.y,
+                                     gr.radii.z,
+                                     static_cast<double>(gr.particles),
+                                     gr.mean.normal_stiffness,
+                                     gr.mean.shear_stiffness,
+                                     gr.mean.tensile_strength,
+                                     gr.mean.shear_strength,
+                                     s.spread.x,
+                                     s.spread.y,
+                                     s.spread.z,
+                                     s.aspect,
                                      static_cast<double>(gr.turn)};
     for (std::size_t c = 0; c < kColumns; ++c) col[c][k] = values[c];
   }
@@ -307,22 +375,25 @@ GrainsOutcome DrawGrains(const SceneConfig& config, const core::OutputFolder& ou
   }
   std::size_t on_boundary = 0;
   for (const auto b : boundary) on_boundary += b;
-  nlohmann::json results = {{"grains", g},
-                            {"particles", p.size()},
-                            {"bonds", sp.bonds.size()},
-                            {"grain_bonds", map.grain_bonds},
-                            {"cement_bonds", map.cement_bonds},
-                            {"boundary_particle_fraction", p.size() ? static_cast<double>(on_boundary) / static_cast<double>(p.size()) : 0.0},
-                            {"particles_per_grain", Stats(sizes)},
-                            {"aspect_ratio", Stats(aspects)},
-                            {"shaped_grains", aspects.size()},
-                            {"mean_spread_m", {MeanOf(sx), MeanOf(sy), MeanOf(sz)}},
-                            {"grain_tensile_strength_Pa", Stats(strengths)},
-                            {"porosity", sp.porosity},
-                            {"generation_time_s", seconds}};
+  nlohmann::json results = {
+      {"grains", g},
+      {"particles", p.size()},
+      {"bonds", sp.bonds.size()},
+      {"grain_bonds", map.grain_bonds},
+      {"cement_bonds", map.cement_bonds},
+      {"boundary_particle_fraction",
+       p.size() ? static_cast<double>(on_boundary) / static_cast<double>(p.size()) : 0.0},
+      {"particles_per_grain", Stats(sizes)},
+      {"aspect_ratio", Stats(aspects)},
+      {"shaped_grains", aspects.size()},
+      {"mean_spread_m", {MeanOf(sx), MeanOf(sy), MeanOf(sz)}},
+      {"grain_tensile_strength_Pa", Stats(strengths)},
+      {"porosity", sp.porosity},
+      {"generation_time_s", seconds}};
   // grains.png: the section shaded by each grain's mean tensile strength, boundaries marked.
   std::vector<double> shade(p.size());
-  for (std::size_t k = 0; k < p.size(); ++k) shade[k] = map.grains[static_cast<std::size_t>(p.grain[k])].mean.tensile_strength;
+  for (std::size_t k = 0; k < p.size(); ++k)
+    shade[k] = map.grains[static_cast<std::size_t>(p.grain[k])].mean.tensile_strength;
   std::vector<double> shade_mpa(shade);
   for (double& v : shade_mpa) v *= 1e-6;
   core::ParticleMap m = Section(p, shade_mpa, BoundaryParticles(map, p, sp.bonds, true));
@@ -335,25 +406,43 @@ GrainsOutcome DrawGrains(const SceneConfig& config, const core::OutputFolder& ou
   core::WriteParticleMap(m, out.File("grains.png"));
   std::vector<double> boundary_field(boundary.begin(), boundary.end());
   core::WriteFileAtomic(out.File("grains.vtu"), ParticlesVtu(p, std::vector<double>(p.size(), 0.0),
-                                                                 {{"grain_tensile_strength", shade}, {"grain_boundary", boundary_field}}));
+                                                             {{"grain_tensile_strength", shade},
+                                                              {"grain_boundary", boundary_field}}));
   core::WriteSummary(out, "dem grains", results, core::ConfigToJson(config));
-  return GrainsOutcome{results, p.size(), g, MeanOf(sizes), MeanOf(aspects), map.grain_bonds, map.cement_bonds, seconds};
+  return GrainsOutcome{results,         p.size(),         g,      MeanOf(sizes), MeanOf(aspects),
+                       map.grain_bonds, map.cement_bonds, seconds};
 }
 
-StudyOutcome StudyAndWrite(const SceneConfig& config, int realisations, int threads, const core::OutputFolder& out, core::Progress& progress) {
+StudyOutcome StudyAndWrite(const SceneConfig& config, int realisations, int threads,
+                           const core::OutputFolder& out, core::Progress& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<Realisation> runs = RunStudy(config, realisations, threads, progress);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const bool disc = config.Disc();
   // realisations.csv, and the lists for the statistics.
-  const char* names[] = {"realisation", "seed", "ok", "peak_stress_Pa", "crack_damage_stress_Pa", "crack_damage_over_peak",
-                         "crack_start_1contact_2between_3centre", "crack_start_abs_y_over_R", "tortuosity", "main_crack_breaks",
-                         "broken_tension", "broken_shear", "broken_cement", "broken_grain", "steps", "wall_time_s",
-                         "youngs_modulus_Pa", "poisson_ratio"};
+  const char* names[] = {"realisation",
+                         "seed",
+                         "ok",
+                         "peak_stress_Pa",
+                         "crack_damage_stress_Pa",
+                         "crack_damage_over_peak",
+                         "crack_start_1contact_2between_3centre",
+                         "crack_start_abs_y_over_R",
+                         "tortuosity",
+                         "main_crack_breaks",
+                         "broken_tension",
+                         "broken_shear",
+                         "broken_cement",
+                         "broken_grain",
+                         "steps",
+                         "wall_time_s",
+                         "youngs_modulus_Pa",
+                         "poisson_ratio"};
   constexpr std::size_t kColumns = std::size(names);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   std::vector<std::vector<double>> col(kColumns, std::vector<double>(runs.size(), nan));
-  std::vector<double> peaks, damages, ratios, tortuosity, cement_share, valid_peaks, moduli, poisson;
+  std::vector<double> peaks, damages, ratios, tortuosity, cement_share, valid_peaks, moduli,
+      poisson;
   std::map<std::string, int> starts{{"contact", 0}, {"between", 0}, {"centre", 0}, {"none", 0}};
   nlohmann::json failed = nlohmann::json::array();
   std::size_t tension_total = 0, shear_total = 0;
@@ -383,10 +472,17 @@ StudyOutcome StudyAndWrite(const SceneConfig& config, int realisations, int thre
     }
     const char* start = "none";
     switch (r.start) {
-      case CrackStart::kContact: start = "contact", col[6][k] = 1; break;
-      case CrackStart::kBetween: start = "between", col[6][k] = 2; break;
-      case CrackStart::kCentre: start = "centre", col[6][k] = 3; break;
-      case CrackStart::kNone: break;
+      case CrackStart::kContact:
+        start = "contact", col[6][k] = 1;
+        break;
+      case CrackStart::kBetween:
+        start = "between", col[6][k] = 2;
+        break;
+      case CrackStart::kCentre:
+        start = "centre", col[6][k] = 3;
+        break;
+      case CrackStart::kNone:
+        break;
     }
     ++starts[start];
     if (s.crack_origin) col[7][k] = std::abs(s.crack_origin->y) / (0.5 * config.specimen.diameter);
@@ -397,7 +493,9 @@ StudyOutcome StudyAndWrite(const SceneConfig& config, int realisations, int thre
     col[11][k] = static_cast<double>(shear);
     col[12][k] = static_cast<double>(r.broken_cement);
     col[13][k] = static_cast<double>(r.broken_grain);
-    if (!s.breaks.empty() && s.grains > 0) cement_share.push_back(static_cast<double>(r.broken_cement) / static_cast<double>(s.breaks.size()));
+    if (!s.breaks.empty() && s.grains > 0)
+      cement_share.push_back(static_cast<double>(r.broken_cement) /
+                             static_cast<double>(s.breaks.size()));
     col[14][k] = static_cast<double>(s.steps);
     if (s.youngs_modulus) moduli.push_back(col[16][k] = *s.youngs_modulus);
     if (s.poisson_ratio) poisson.push_back(col[17][k] = *s.poisson_ratio);
@@ -406,7 +504,8 @@ StudyOutcome StudyAndWrite(const SceneConfig& config, int realisations, int thre
   for (std::size_t c = 0; c < kColumns; ++c) columns.push_back({names[c], col[c]});
   core::WriteCsv(out.File("realisations.csv"), columns);
   if (peaks.empty()) {
-    throw core::RuntimeFailure(fmt::format("all {} realisations failed; the first: {}", runs.size(), runs[0].failure));
+    throw core::RuntimeFailure(
+        fmt::format("all {} realisations failed; the first: {}", runs.size(), runs[0].failure));
   }
   // The crack paths: each realisation's last state, its particles coloured by lost bonds.
   std::filesystem::create_directories(out.File("cracks"));
@@ -416,7 +515,8 @@ StudyOutcome StudyAndWrite(const SceneConfig& config, int realisations, int thre
     Particles p;
     for (std::size_t q = 0; q < r.positions.size(); ++q) p.Add(r.positions[q], r.radii[q], 1.0);
     core::ParticleMap m = Section(p, r.damage);
-    m.title = fmt::format("seed {}: peak {:.3g} MPa, tortuosity {:.3g}", r.seed, r.result.peak_stress * 1e-6, r.crack.tortuosity);
+    m.title = fmt::format("seed {}: peak {:.3g} MPa, tortuosity {:.3g}", r.seed,
+                          r.result.peak_stress * 1e-6, r.crack.tortuosity);
     m.label = "lost bonds";
     m.width_px = 500;
     core::WriteParticleMap(m, out.File("cracks") / fmt::format("realisation_{:03d}.png", k));
@@ -426,28 +526,30 @@ StudyOutcome StudyAndWrite(const SceneConfig& config, int realisations, int thre
   const double ok = static_cast<double>(peaks.size());
   nlohmann::json start_fraction = nlohmann::json::object();
   for (const auto& [name, n] : starts) start_fraction[name] = n / ok;
-  nlohmann::json results = {{"realisations", runs.size()},
-                            {"succeeded", peaks.size()},
-                            {"failed", failed},
-                            {"peak_stress_Pa", Stats(peaks)},
-                            {"peak_stress_weibull", peak_fit},
-                            {"crack_damage_stress_Pa", Stats(damages)},
-                            {"crack_damage_weibull", Fit(damages, "crack-damage stresses", notes)},
-                            {"crack_damage_over_peak", Stats(ratios)},
-                            {"crack_start_fraction", disc ? start_fraction : nlohmann::json(nullptr)},
-                            {"valid_tensile_tests", disc ? nlohmann::json(valid_peaks.size()) : nlohmann::json(nullptr)},
-                            {"peak_stress_valid_Pa", disc ? Stats(valid_peaks) : nlohmann::json(nullptr)},
-                            {"youngs_modulus_Pa", disc ? nlohmann::json(nullptr) : Stats(moduli)},
-                            {"poisson_ratio", disc ? nlohmann::json(nullptr) : Stats(poisson)},
-                            {"tortuosity", Stats(tortuosity)},
-                            {"broken_cement_fraction", Stats(cement_share)},
-                            {"broken_bonds_tension", tension_total},
-                            {"broken_bonds_shear", shear_total},
-                            {"wall_time_s", wall},
-                            {"notes", notes}};
+  nlohmann::json results = {
+      {"realisations", runs.size()},
+      {"succeeded", peaks.size()},
+      {"failed", failed},
+      {"peak_stress_Pa", Stats(peaks)},
+      {"peak_stress_weibull", peak_fit},
+      {"crack_damage_stress_Pa", Stats(damages)},
+      {"crack_damage_weibull", Fit(damages, "crack-damage stresses", notes)},
+      {"crack_damage_over_peak", Stats(ratios)},
+      {"crack_start_fraction", disc ? start_fraction : nlohmann::json(nullptr)},
+      {"valid_tensile_tests", disc ? nlohmann::json(valid_peaks.size()) : nlohmann::json(nullptr)},
+      {"peak_stress_valid_Pa", disc ? Stats(valid_peaks) : nlohmann::json(nullptr)},
+      {"youngs_modulus_Pa", disc ? nlohmann::json(nullptr) : Stats(moduli)},
+      {"poisson_ratio", disc ? nlohmann::json(nullptr) : Stats(poisson)},
+      {"tortuosity", Stats(tortuosity)},
+      {"broken_cement_fraction", Stats(cement_share)},
+      {"broken_bonds_tension", tension_total},
+      {"broken_bonds_shear", shear_total},
+      {"wall_time_s", wall},
+      {"notes", notes}};
   if (peaks.size() >= 3) WriteWeibullPlot(peaks, peak_fit, out.File("weibull.png"));
   core::WriteSummary(out, "dem study", results, core::ConfigToJson(config));
-  return StudyOutcome{results, peaks.size(), runs.size(), disc ? valid_peaks.size() : peaks.size(), starts["contact"]};
+  return StudyOutcome{results, peaks.size(), runs.size(), disc ? valid_peaks.size() : peaks.size(),
+                      starts["contact"]};
 }
 
 }  // namespace rocklab::dem

@@ -5,9 +5,8 @@
 #pragma once
 
 #include <cstddef>
-#include <vector>
-
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "core/output_folder.hpp"
 #include "core/progress.hpp"
@@ -32,7 +31,8 @@ struct RunOutcome {
 };
 
 // Runs the scene and writes every output of `rocklab dem run` into `out` (not committed).
-RunOutcome RunAndWrite(const SceneConfig& config, const core::OutputFolder& out, core::Progress& progress);
+RunOutcome RunAndWrite(const SceneConfig& config, const core::OutputFolder& out,
+                       core::Progress& progress);
 
 // InputError (key grains.enabled, no file) when the scene has no grains to draw.
 void RequireGrains(const SceneConfig& config);
@@ -51,12 +51,14 @@ GrainsOutcome DrawGrains(const SceneConfig& config, const core::OutputFolder& ou
 struct StudyOutcome {
   nlohmann::json results;
   std::size_t succeeded = 0, realisations = 0;
-  std::size_t valid_tests = 0;  // discs whose first macro crack started in the central third (all, for cylinders)
-  int contact_starts = 0;       // discs whose first macro crack started at a loading contact
+  std::size_t valid_tests =
+      0;  // discs whose first macro crack started in the central third (all, for cylinders)
+  int contact_starts = 0;  // discs whose first macro crack started at a loading contact
 };
 
 // Runs `realisations` seeds and writes what `rocklab dem study` writes into `out` (not
 // committed); RuntimeFailure when every realisation failed.
-StudyOutcome StudyAndWrite(const SceneConfig& config, int realisations, int threads, const core::OutputFolder& out, core::Progress& progress);
+StudyOutcome StudyAndWrite(const SceneConfig& config, int realisations, int threads,
+                           const core::OutputFolder& out, core::Progress& progress);
 
 }  // namespace rocklab::dem

@@ -1,12 +1,12 @@
 #include "dem/packing.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <numbers>
 #include <numeric>
-
-#include <fmt/format.h>
 
 #include "core/error.hpp"
 #include "core/rng.hpp"
@@ -26,7 +26,8 @@ Particles Hcp(double r, double density, const Vec3& h, int axis, Keep keep) {
   // Lattice coordinates (a, b, c): a along the first in-layer axis, b the second, c across.
   const int u = (axis + 1) % 3, v = (axis + 2) % 3;
   const double hs[3] = {h.x, h.y, h.z};
-  const int na = static_cast<int>(std::ceil(hs[u] / d)) + 1, nb = static_cast<int>(std::ceil(hs[v] / row)) + 1,
+  const int na = static_cast<int>(std::ceil(hs[u] / d)) + 1,
+            nb = static_cast<int>(std::ceil(hs[v] / row)) + 1,
             nc = static_cast<int>(std::ceil(hs[axis] / layer)) + 1;
   Particles p;
   for (int c = -nc; c <= nc; ++c) {
@@ -54,9 +55,13 @@ struct Domain {
 
   double Volume() const {
     switch (region) {
-      case Region::kDisc: return one_layer ? std::numbers::pi * radius * radius : std::numbers::pi * radius * radius * 2 * half;
-      case Region::kCylinder: return std::numbers::pi * radius * radius * 2 * half;
-      case Region::kBlock: return 8 * box.x * box.y * box.z;
+      case Region::kDisc:
+        return one_layer ? std::numbers::pi * radius * radius
+                         : std::numbers::pi * radius * radius * 2 * half;
+      case Region::kCylinder:
+        return std::numbers::pi * radius * radius * 2 * half;
+      case Region::kBlock:
+        return 8 * box.x * box.y * box.z;
     }
     return 0;
   }
@@ -81,8 +86,10 @@ struct Domain {
     switch (region) {
       case Region::kDisc:
         round(x.x, x.y, radius - r);
-        if (one_layer) x.z = 0;
-        else clamp(x.z, half - r);
+        if (one_layer)
+          x.z = 0;
+        else
+          clamp(x.z, half - r);
         break;
       case Region::kCylinder:
         round(x.x, x.z, radius - r);
@@ -101,13 +108,16 @@ struct Domain {
     switch (region) {
       case Region::kDisc:
       case Region::kCylinder: {
-        const double a = 2 * std::numbers::pi * rng.Uniform(), s = (radius - r) * std::sqrt(rng.Uniform());
+        const double a = 2 * std::numbers::pi * rng.Uniform(),
+                     s = (radius - r) * std::sqrt(rng.Uniform());
         const double along = (one_layer ? 0.0 : rng.Uniform(-1, 1) * std::max(0.0, half - r));
-        x = region == Region::kDisc ? Vec3{s * std::cos(a), s * std::sin(a), along} : Vec3{s * std::cos(a), along, s * std::sin(a)};
+        x = region == Region::kDisc ? Vec3{s * std::cos(a), s * std::sin(a), along}
+                                    : Vec3{s * std::cos(a), along, s * std::sin(a)};
         break;
       }
       case Region::kBlock:
-        x = {rng.Uniform(-1, 1) * (box.x - r), rng.Uniform(-1, 1) * (box.y - r), rng.Uniform(-1, 1) * (box.z - r)};
+        x = {rng.Uniform(-1, 1) * (box.x - r), rng.Uniform(-1, 1) * (box.y - r),
+             rng.Uniform(-1, 1) * (box.z - r)};
         break;
     }
     return x;
@@ -123,7 +133,8 @@ constexpr double kShrinkLimit = 0.99;
 // Gauss-Seidel sweeps at the present radii until no overlap (pair or boundary) exceeds `tol` or
 // `limit` sweeps, each pair parted by push_factor x its overlap; returns the largest overlap of
 // the last sweep.
-double Relax(Particles& p, const Domain& domain, NeighbourList& list, double tol, int limit, int& sweeps, double push_factor) {
+double Relax(Particles& p, const Domain& domain, NeighbourList& list, double tol, int limit,
+             int& sweeps, double push_factor) {
   double worst = 0;
   for (int s = 0; s < limit; ++s) {
     if (list.Stale(p)) list.Build(p);
@@ -139,7 +150,8 @@ double Relax(Particles& p, const Domain& domain, NeighbourList& list, double tol
       p.position[i] -= push;
       p.position[j] += push;
     }
-    for (std::size_t k = 0; k < p.size(); ++k) worst = std::max(worst, domain.Confine(p.position[k], p.radius[k]));
+    for (std::size_t k = 0; k < p.size(); ++k)
+      worst = std::max(worst, domain.Confine(p.position[k], p.radius[k]));
     ++sweeps;
     if (worst <= tol) break;
   }
@@ -149,7 +161,8 @@ double Relax(Particles& p, const Domain& domain, NeighbourList& list, double tol
 }  // namespace
 
 Particles RandomPacking(const RandomPackingOptions& o, PackingReport* report) {
-  ROCKLAB_CHECK(o.mean_radius > 0 && o.size_ratio >= 1, "random packing needs a positive radius and size_ratio >= 1");
+  ROCKLAB_CHECK(o.mean_radius > 0 && o.size_ratio >= 1,
+                "random packing needs a positive radius and size_ratio >= 1");
   const double rmin = 2 * o.mean_radius / (1 + o.size_ratio), rmax = o.size_ratio * rmin;
   Domain domain;
   domain.region = o.region;
@@ -163,20 +176,25 @@ Particles RandomPacking(const RandomPackingOptions& o, PackingReport* report) {
       domain.radius = 0.5 * o.size.x;
       domain.half = 0.5 * o.size.y;
       break;
-    case Region::kBlock: domain.box = 0.5 * o.size; break;
+    case Region::kBlock:
+      domain.box = 0.5 * o.size;
+      break;
   }
   const bool planar = domain.one_layer;
   // Sphere count from the target solid volume (area for one layer) and the radii's moments.
   const double solid = (1 - o.porosity) * domain.Volume();
   const double span = rmax - rmin;
-  const double moment = planar ? (span > 0 ? (rmax * rmax * rmax - rmin * rmin * rmin) / (3 * span) : rmin * rmin)
-                               : (span > 0 ? (std::pow(rmax, 4) - std::pow(rmin, 4)) / (4 * span) : std::pow(rmin, 3));
+  const double moment =
+      planar
+          ? (span > 0 ? (rmax * rmax * rmax - rmin * rmin * rmin) / (3 * span) : rmin * rmin)
+          : (span > 0 ? (std::pow(rmax, 4) - std::pow(rmin, 4)) / (4 * span) : std::pow(rmin, 3));
   const double each = planar ? std::numbers::pi * moment : 4.0 / 3.0 * std::numbers::pi * moment;
   const auto n = static_cast<std::size_t>(std::llround(solid / each));
   if (n == 0) {
-    throw core::InputError(core::Error{core::Location{{}, 0, 0, "specimen"},
-                                       "no sphere of particle_radius fits in the specimen at this porosity",
-                                       "a specimen larger than its particles"});
+    throw core::InputError(
+        core::Error{core::Location{{}, 0, 0, "specimen"},
+                    "no sphere of particle_radius fits in the specimen at this porosity",
+                    "a specimen larger than its particles"});
   }
   core::Rng rng = core::Rng(o.seed).Stream("packing");
   std::vector<double> radii(n);
@@ -205,18 +223,28 @@ Particles RandomPacking(const RandomPackingOptions& o, PackingReport* report) {
     list.Build(p);  // the radii grew: pairs may have come within reach
     const bool last = stage == kStages;
     // Pushed a little past contact, so that the sweeps do not crawl towards it.
-    worst = Relax(p, domain, list, (last ? 1e-3 : 1e-2) * o.mean_radius, last ? 5000 : 200, sweeps, 1.02);
+    worst = Relax(p, domain, list, (last ? 1e-3 : 1e-2) * o.mean_radius, last ? 5000 : 200, sweeps,
+                  1.02);
   }
   if (!(worst <= 1e-3 * o.mean_radius)) {
     // The spheres do not fit at this density: a specimen only a few of them across.
-    const double thinnest = o.region == Region::kBlock ? std::min({o.size.x, o.size.y, o.size.z}) : std::min(o.size.x, o.size.y);
+    const double thinnest = o.region == Region::kBlock ? std::min({o.size.x, o.size.y, o.size.z})
+                                                       : std::min(o.size.x, o.size.y);
     const bool across = o.region != Region::kBlock && o.size.x <= o.size.y;
     throw core::InputError(core::Error{
-        core::Location{{}, 0, 0, o.region == Region::kBlock ? "specimen" : across ? "specimen.diameter" : o.region == Region::kDisc ? "specimen.thickness" : "specimen.length"},
-        fmt::format("the random packing cannot place {} spheres of up to {:.3g} m in a specimen {:.3g} m across its thinnest side "
+        core::Location{{},
+                       0,
+                       0,
+                       o.region == Region::kBlock  ? "specimen"
+                       : across                    ? "specimen.diameter"
+                       : o.region == Region::kDisc ? "specimen.thickness"
+                                                   : "specimen.length"},
+        fmt::format("the random packing cannot place {} spheres of up to {:.3g} m in a specimen "
+                    "{:.3g} m across its thinnest side "
                     "(overlaps of {:.2g} radii left): {:.2g} of the largest spheres there",
                     n, rmax, thinnest, worst / o.mean_radius, thinnest / (2 * rmax)),
-        "a specimen at least 4 of its largest spheres across, a smaller particle_radius, or a larger specimen.porosity"});
+        "a specimen at least 4 of its largest spheres across, a smaller particle_radius, or a "
+        "larger specimen.porosity"});
   }
   // ... then to the target by DEM: frictionless contacts in the specimen's container while the
   // radii grow, and relaxation under local damping.
@@ -252,7 +280,11 @@ Particles RandomPacking(const RandomPackingOptions& o, PackingReport* report) {
         for (int axis = 0; axis < 3; ++axis) {
           for (const double side : {-1.0, 1.0}) {
             Vec3 at, normal;
-            (axis == 0 ? at.x : axis == 1 ? at.y : at.z) = side * (axis == 0 ? domain.box.x : axis == 1 ? domain.box.y : domain.box.z);
+            (axis == 0   ? at.x
+             : axis == 1 ? at.y
+                         : at.z) = side * (axis == 0   ? domain.box.x
+                                           : axis == 1 ? domain.box.y
+                                                       : domain.box.z);
             (axis == 0 ? normal.x : axis == 1 ? normal.y : normal.z) = -side;
             flat(at, normal);
           }
@@ -278,10 +310,12 @@ Particles RandomPacking(const RandomPackingOptions& o, PackingReport* report) {
       }
     }
     if (by_contacts && report_contacts < o.contact_number) {
-      throw core::InputError(core::Error{core::Location{{}, 0, 0, "specimen.contact_number"},
-                                         fmt::format("specimen.contact_number = {}: the packing reached {:.3g} contacts per sphere",
-                                                     o.contact_number, report_contacts),
-                                         planar ? "at most about 3.8 for one layer" : "at most about 5.8 in 3-D"});
+      throw core::InputError(core::Error{
+          core::Location{{}, 0, 0, "specimen.contact_number"},
+          fmt::format(
+              "specimen.contact_number = {}: the packing reached {:.3g} contacts per sphere",
+              o.contact_number, report_contacts),
+          planar ? "at most about 3.8 for one layer" : "at most about 5.8 in 3-D"});
     }
     if (by_contacts) {
       for (double& r : radii) r *= f;
@@ -293,7 +327,8 @@ Particles RandomPacking(const RandomPackingOptions& o, PackingReport* report) {
       const Energies& en = e.energies();
       if (s > 100 && en.kinetic < 1e-4 * en.contact) break;
     }
-    if (!by_contacts) report_contacts = 2.0 * static_cast<double>(e.touching_pairs()) / static_cast<double>(n);
+    if (!by_contacts)
+      report_contacts = 2.0 * static_cast<double>(e.touching_pairs()) / static_cast<double>(n);
     // The overlaps left (the locked-in stress) go by shrinking each sphere by half its largest
     // overlap (and by all of its overlap with a wall): no pair overlaps after, and the pairs that
     // touched are left within that much of contact, where the bonds find them.
@@ -322,16 +357,22 @@ Particles RandomPacking(const RandomPackingOptions& o, PackingReport* report) {
     shrink = 1 - lost / before;
     if (shrink < kShrinkLimit) {
       throw core::InputError(core::Error{
-          core::Location{{}, 0, 0, o.contact_number > 0 ? "specimen.contact_number" : "specimen.porosity"},
-          fmt::format("{}: the packing is compressed past jamming: taking its overlaps away shrinks the radii by {:.3g} "
+          core::Location{
+              {}, 0, 0, o.contact_number > 0 ? "specimen.contact_number" : "specimen.porosity"},
+          fmt::format("{}: the packing is compressed past jamming: taking its overlaps away "
+                      "shrinks the radii by {:.3g} "
                       "on average after {} steps",
-                      o.contact_number > 0 ? fmt::format("specimen.contact_number = {}", o.contact_number)
-                                           : fmt::format("specimen.porosity = {}", o.porosity),
+                      o.contact_number > 0
+                          ? fmt::format("specimen.contact_number = {}", o.contact_number)
+                          : fmt::format("specimen.porosity = {}", o.porosity),
                       1 - shrink, steps),
-          planar ? "a larger porosity or a smaller contact number (one layer of size_ratio 1.5 jams near porosity 0.16 away "
+          planar ? "a larger porosity or a smaller contact number (one layer of size_ratio 1.5 "
+                   "jams near porosity 0.16 away "
                    "from its rim; a small disc, whose rim leaves a looser ring, higher)"
-                 : "a larger porosity or a smaller contact number (3-D of size_ratio 1.5 jams near porosity 0.37 in the bulk; "
-                   "its walls leave looser layers: a disc 7 spheres thick jammed between 0.38 and 0.39)"});
+                 : "a larger porosity or a smaller contact number (3-D of size_ratio 1.5 jams near "
+                   "porosity 0.37 in the bulk; "
+                   "its walls leave looser layers: a disc 7 spheres thick jammed between 0.38 and "
+                   "0.39)"});
     }
   }
   // Masses at the final radii, and the spheres ordered by a cell grid of one mean diameter.
@@ -341,14 +382,17 @@ Particles RandomPacking(const RandomPackingOptions& o, PackingReport* report) {
   std::vector<std::array<long, 3>> key(n);
   for (std::size_t k = 0; k < n; ++k) {
     const Vec3& x = p.position[k];
-    key[k] = {std::lround(std::floor(x.z / cell)), std::lround(std::floor(x.y / cell)), std::lround(std::floor(x.x / cell))};
+    key[k] = {std::lround(std::floor(x.z / cell)), std::lround(std::floor(x.y / cell)),
+              std::lround(std::floor(x.x / cell))};
   }
-  std::stable_sort(order.begin(), order.end(), [&key](std::size_t a, std::size_t b) { return key[a] < key[b]; });
+  std::stable_sort(order.begin(), order.end(),
+                   [&key](std::size_t a, std::size_t b) { return key[a] < key[b]; });
   Particles out;
   for (const std::size_t k : order) out.Add(p.position[k], radii[k], o.density);
   if (report) {
     double filled = 0;
-    for (const double r : radii) filled += planar ? std::numbers::pi * r * r : 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    for (const double r : radii)
+      filled += planar ? std::numbers::pi * r * r : 4.0 / 3.0 * std::numbers::pi * r * r * r;
     report->porosity = 1 - filled / domain.Volume();
     report->shrink = shrink;
     report->sweeps = sweeps;
@@ -373,7 +417,8 @@ Particles HcpCylinder(double diameter, double length, double r, double density) 
   });
 }
 
-std::vector<Bond> BondNeighbours(const Particles& p, const BondProperties& props, double interlocking_range, double slit_range) {
+std::vector<Bond> BondNeighbours(const Particles& p, const BondProperties& props,
+                                 double interlocking_range, double slit_range) {
   double rmin = 1e300;
   for (const double r : p.radius) rmin = std::min(rmin, r);
   NeighbourList list(std::max(interlocking_range, slit_range) * rmin + 1e-9 * rmin);

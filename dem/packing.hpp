@@ -45,16 +45,16 @@ struct RandomPackingOptions {
   double porosity = 0.4;     // target: 1 - solid volume / specimen volume (area for one layer)
   // > 0: grow instead until this many contacts per sphere (porosity then only sets the count).
   double contact_number = 0.0;
-  double density = 2650.0;   // kg/m^3
+  double density = 2650.0;  // kg/m^3
   std::uint64_t seed = 1;
 };
 
 struct PackingReport {
-  double porosity = 0.0;     // reached
-  double shrink = 1.0;       // mean radius factor that took away the overlaps the DEM stage left
-  int sweeps = 0;            // Gauss-Seidel sweeps, all stages
-  int steps = 0;             // DEM steps
-  double contact_number = 0; // contacts per sphere at the end of the DEM stage
+  double porosity = 0.0;      // reached
+  double shrink = 1.0;        // mean radius factor that took away the overlaps the DEM stage left
+  int sweeps = 0;             // Gauss-Seidel sweeps, all stages
+  int steps = 0;              // DEM steps
+  double contact_number = 0;  // contacts per sphere at the end of the DEM stage
   bool one_layer = false;
 };
 
@@ -63,6 +63,7 @@ Particles RandomPacking(const RandomPackingOptions& options, PackingReport* repo
 // A bond between every pair whose surfaces are at most interlocking_range x the smaller radius
 // apart, and (flat joints) a slit between every further pair up to slit_range x that radius: an
 // unbonded joint whose faces start as far apart as the surfaces.
-std::vector<Bond> BondNeighbours(const Particles& p, const BondProperties& props, double interlocking_range, double slit_range = 0.0);
+std::vector<Bond> BondNeighbours(const Particles& p, const BondProperties& props,
+                                 double interlocking_range, double slit_range = 0.0);
 
 }  // namespace rocklab::dem

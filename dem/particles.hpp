@@ -12,7 +12,7 @@
 namespace rocklab::dem {
 
 enum ParticleFlag : std::uint8_t {
-  kFixed = 1,      // velocity prescribed (a platen's particle or a clamp): not integrated
+  kFixed = 1,  // velocity prescribed (a platen's particle or a clamp): not integrated
 };
 
 struct Particles {

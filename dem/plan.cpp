@@ -1,10 +1,10 @@
 #include "dem/plan.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-
-#include <fmt/format.h>
 
 #include "core/error.hpp"
 #include "core/machine.hpp"
@@ -16,15 +16,15 @@ namespace rocklab::dem {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-constexpr double kBondStepsPerSecond = 35e6;   // one core, docs/benchmarks.md
+constexpr double kBondStepsPerSecond = 35e6;     // one core, docs/benchmarks.md
 constexpr double kElementStepsPerSecond = 37e6;  // one core, flat-joint elements
-constexpr double kBytesPerSphere = 300.0;      // with the bonds below: 970 B a sphere on the hcp disc
+constexpr double kBytesPerSphere = 300.0;  // with the bonds below: 970 B a sphere on the hcp disc
 constexpr double kBytesPerBond = 120.0;
-constexpr double kBytesPerRow = 160.0;         // a history row with its energies
-constexpr double kPackSecondsPerSphere = 2e-3; // random packing: 46,037 spheres in about 2 minutes
-constexpr double kMinCrossings = 10.0;         // a loading shorter than this is an impact, not a test
-constexpr double kMinShpbSteps = 100.0;        // steps of the pulse
-constexpr double kMinSamples = 20.0;           // uct: the modulus and Poisson fit's samples
+constexpr double kBytesPerRow = 160.0;          // a history row with its energies
+constexpr double kPackSecondsPerSphere = 2e-3;  // random packing: 46,037 spheres in about 2 minutes
+constexpr double kMinCrossings = 10.0;   // a loading shorter than this is an impact, not a test
+constexpr double kMinShpbSteps = 100.0;  // steps of the pulse
+constexpr double kMinSamples = 20.0;     // uct: the modulus and Poisson fit's samples
 constexpr double kWaveSpeedMin = 1.0, kWaveSpeedMax = 1e6;  // m/s: beyond, no material
 
 // A bond's bytes under the scene's law (a flat joint: 97 + 32 a element, dem/bond/flat_joint.hpp).
@@ -37,17 +37,21 @@ double BytesPerBond(const SceneConfig& c) {
 // at 37 M element-steps a second on one core (bench/dem_bench FlatJointDiscSteps).
 double BondStepCost(const SceneConfig& c) {
   if (c.bond.model != "flat_joint") return 1.0;
-  return kBondStepsPerSecond / kElementStepsPerSecond * c.flat_joint.radial_elements * c.flat_joint.angular_elements;
+  return kBondStepsPerSecond / kElementStepsPerSecond * c.flat_joint.radial_elements *
+         c.flat_joint.angular_elements;
 }
 
 double Gauge(const SceneConfig& c) { return c.Disc() ? c.specimen.diameter : c.specimen.length; }
 
-bool OneLayer(const SceneConfig& c, double rmax) { return c.Disc() && c.specimen.thickness <= 2 * rmax * (1 + 1e-9); }
+bool OneLayer(const SceneConfig& c, double rmax) {
+  return c.Disc() && c.specimen.thickness <= 2 * rmax * (1 + 1e-9);
+}
 
 double BondsPerSphere(const SceneConfig& c, bool one_layer) {
   const bool hcp = c.specimen.packing == "hcp";
   if (hcp) return one_layer ? 3.0 : 5.7;  // measured on the hcp packings
-  const double z = c.specimen.contact_number > 0 ? c.specimen.contact_number : (one_layer ? 3.5 : 5.0);
+  const double z =
+      c.specimen.contact_number > 0 ? c.specimen.contact_number : (one_layer ? 3.5 : 5.0);
   return 0.5 * z * (1 + c.bond.interlocking_range);
 }
 
@@ -63,13 +67,17 @@ double SphereCount(const SceneConfig& c, double r, bool one_layer) {
 // A pair's springs: the bond's (over its area) and the contact's.
 double PairStiffness(const SceneConfig& c, double r) {
   const double lambda_r = c.bond.radius_multiplier * r;
-  const double bond = std::max(c.bond.normal_stiffness, c.bond.shear_stiffness) * kPi * lambda_r * lambda_r;
+  const double bond =
+      std::max(c.bond.normal_stiffness, c.bond.shear_stiffness) * kPi * lambda_r * lambda_r;
   const ContactProperties cp = ContactPropertiesOf(c);
-  const double contact = WithContactLaw(cp.model, [&]<class Law>(Law) { return Law::StepStiffness(cp, r).first; });
+  const double contact =
+      WithContactLaw(cp.model, [&]<class Law>(Law) { return Law::StepStiffness(cp, r).first; });
   return bond + contact;
 }
 
-double SphereMass(const SceneConfig& c, double r) { return c.specimen.density * 4.0 / 3.0 * kPi * r * r * r; }
+double SphereMass(const SceneConfig& c, double r) {
+  return c.specimen.density * 4.0 / 3.0 * kPi * r * r * r;
+}
 
 std::string Seconds(double s) {
   if (s >= 86400 * 365) return fmt::format("{:.3g} years", s / (86400 * 365));
@@ -79,12 +87,14 @@ std::string Seconds(double s) {
 }
 
 std::string LoadingKey(const SceneConfig& c) {
-  return c.loading.platen_velocity > 0 ? fmt::format("loading.platen_velocity = {:.4g} m/s", c.loading.platen_velocity)
-                                       : fmt::format("loading.strain_rate = {:.4g} /s", c.loading.strain_rate);
+  return c.loading.platen_velocity > 0
+             ? fmt::format("loading.platen_velocity = {:.4g} m/s", c.loading.platen_velocity)
+             : fmt::format("loading.strain_rate = {:.4g} /s", c.loading.strain_rate);
 }
 
 [[noreturn]] void Refuse(std::string key, std::string what, std::string expected) {
-  throw core::InputError(core::Error{core::Location{{}, 0, 0, std::move(key)}, std::move(what), std::move(expected)});
+  throw core::InputError(
+      core::Error{core::Location{{}, 0, 0, std::move(key)}, std::move(what), std::move(expected)});
 }
 
 // The key whose value makes the sphere count: the radius, or a dimension far out of proportion.
@@ -98,24 +108,30 @@ std::string CountKey(const SceneConfig& c) {
 
 // The key that makes the step count: the loading's length, the safety factor, or the step.
 std::string StepKey(const SceneConfig& c, const ScenePlan& plan) {
-  if (c.scene.kind != SceneKind::kShpb && plan.loading_time > 1.0) return c.loading.platen_velocity > 0 ? "loading.platen_velocity" : "loading.strain_rate";
+  if (c.scene.kind != SceneKind::kShpb && plan.loading_time > 1.0)
+    return c.loading.platen_velocity > 0 ? "loading.platen_velocity" : "loading.strain_rate";
   if (c.time.safety_factor < 0.05) return "time.safety_factor";
   return "specimen.particle_radius";
 }
 
 std::string StepCause(const SceneConfig& c, const ScenePlan& plan) {
-  return fmt::format("the loading lasts {} ({}{}) and the time step is {:.3g} s (time.safety_factor = {:.3g} of sqrt(m / k) "
-                     "for spheres of {:.3g} m, specimen.density = {:.4g} kg/m^3)",
-                     Seconds(plan.loading_time), c.scene.kind == SceneKind::kShpb ? "the striker's pulse" : LoadingKey(c),
-                     c.scene.kind == SceneKind::kShpb ? "" : fmt::format(", loading.max_strain = {:.3g}", c.loading.max_strain),
-                     plan.time_step, c.time.safety_factor, c.specimen.particle_radius, c.specimen.density);
+  return fmt::format(
+      "the loading lasts {} ({}{}) and the time step is {:.3g} s (time.safety_factor = {:.3g} of "
+      "sqrt(m / k) "
+      "for spheres of {:.3g} m, specimen.density = {:.4g} kg/m^3)",
+      Seconds(plan.loading_time),
+      c.scene.kind == SceneKind::kShpb ? "the striker's pulse" : LoadingKey(c),
+      c.scene.kind == SceneKind::kShpb
+          ? ""
+          : fmt::format(", loading.max_strain = {:.3g}", c.loading.max_strain),
+      plan.time_step, c.time.safety_factor, c.specimen.particle_radius, c.specimen.density);
 }
 
 }  // namespace
 
 std::string ScenePlan::Describe() const {
-  return fmt::format("about {:.3g} spheres, {:.3g} bonds, {:.3g} steps of {:.3g} s, {}, {} of CPU", spheres, bonds, steps, time_step,
-                     core::ByteText(bytes), Seconds(cpu_seconds));
+  return fmt::format("about {:.3g} spheres, {:.3g} bonds, {:.3g} steps of {:.3g} s, {}, {} of CPU",
+                     spheres, bonds, steps, time_step, core::ByteText(bytes), Seconds(cpu_seconds));
 }
 
 ScenePlan PlanScene(const SceneConfig& c) {
@@ -129,13 +145,15 @@ ScenePlan PlanScene(const SceneConfig& c) {
   plan.bonds = plan.spheres * per_sphere;
   // The critical step of the smallest sphere with all its springs, as the engine takes it.
   const double pairs = std::max(1.0, 2 * per_sphere);
-  plan.time_step = c.time.safety_factor * std::sqrt(SphereMass(c, rmin) / (pairs * PairStiffness(c, rmin)));
+  plan.time_step =
+      c.time.safety_factor * std::sqrt(SphereMass(c, rmin) / (pairs * PairStiffness(c, rmin)));
   plan.crossing_time = Gauge(c) / (2 * r) * std::sqrt(SphereMass(c, r) / PairStiffness(c, r));
   const bool shpb = c.scene.kind == SceneKind::kShpb;
   if (shpb) {
     plan.loading_time = 1.25 * c.striker.PulseDuration(c.bars);
   } else {
-    const double velocity = c.loading.platen_velocity > 0 ? c.loading.platen_velocity : c.loading.strain_rate * Gauge(c);
+    const double velocity = c.loading.platen_velocity > 0 ? c.loading.platen_velocity
+                                                          : c.loading.strain_rate * Gauge(c);
     plan.loading_time = c.loading.max_strain * Gauge(c) / velocity;
     plan.strain_per_crossing = velocity * plan.crossing_time / Gauge(c);
     plan.quasi_static = plan.strain_per_crossing <= kMaxStrainPerCrossing;
@@ -143,9 +161,11 @@ ScenePlan PlanScene(const SceneConfig& c) {
   plan.steps = std::ceil(plan.loading_time / plan.time_step);
   const double rows = plan.steps / std::max(1, c.output.history_every);
   const double samples = c.Disc() ? 0.0 : plan.steps / std::max(1, c.measure.every);
-  plan.bytes = plan.spheres * kBytesPerSphere + plan.bonds * BytesPerBond(c) + rows * kBytesPerRow + samples * 24.0;
-  plan.cpu_seconds = plan.steps * (plan.bonds * BondStepCost(c) + plan.spheres) / kBondStepsPerSecond +
-                     (c.specimen.packing == "hcp" ? 0.0 : plan.spheres * kPackSecondsPerSphere);
+  plan.bytes = plan.spheres * kBytesPerSphere + plan.bonds * BytesPerBond(c) + rows * kBytesPerRow +
+               samples * 24.0;
+  plan.cpu_seconds =
+      plan.steps * (plan.bonds * BondStepCost(c) + plan.spheres) / kBondStepsPerSecond +
+      (c.specimen.packing == "hcp" ? 0.0 : plan.spheres * kPackSecondsPerSphere);
   return plan;
 }
 
@@ -154,47 +174,61 @@ void CheckLoading(const SceneConfig& c, const ScenePlan& plan) {
   if (!(speed >= kWaveSpeedMin && speed <= kWaveSpeedMax)) {
     const bool density = c.specimen.density < 100 || c.specimen.density > 1e5;
     const double r = c.specimen.particle_radius * c.bond.radius_multiplier;
-    const bool contact = c.contact.normal_stiffness > c.bond.normal_stiffness * std::numbers::pi * r * r;
-    Refuse(density ? "specimen.density" : contact ? "contact.normal_stiffness" : "bond.normal_stiffness",
-           fmt::format("a stress wave would run through these spheres at {:.3g} m/s (specimen.density = {:.4g} kg/m^3, "
-                       "contact.normal_stiffness = {:.4g} N/m, bond.normal_stiffness = {:.4g} Pa/m): no material does",
-                       speed, c.specimen.density, c.contact.normal_stiffness, c.bond.normal_stiffness),
-           "a density and stiffnesses of a rock (its P-wave speed is 1,000-7,000 m/s)");
+    const bool contact =
+        c.contact.normal_stiffness > c.bond.normal_stiffness * std::numbers::pi * r * r;
+    Refuse(
+        density   ? "specimen.density"
+        : contact ? "contact.normal_stiffness"
+                  : "bond.normal_stiffness",
+        fmt::format("a stress wave would run through these spheres at {:.3g} m/s (specimen.density "
+                    "= {:.4g} kg/m^3, "
+                    "contact.normal_stiffness = {:.4g} N/m, bond.normal_stiffness = {:.4g} Pa/m): "
+                    "no material does",
+                    speed, c.specimen.density, c.contact.normal_stiffness, c.bond.normal_stiffness),
+        "a density and stiffnesses of a rock (its P-wave speed is 1,000-7,000 m/s)");
   }
   if (c.scene.kind == SceneKind::kShpb) {
     if (plan.steps < kMinShpbSteps) {
-      Refuse("striker.length", fmt::format("the striker's pulse lasts {:.3g} s, {:.3g} time steps of {:.3g} s", plan.loading_time,
-                                           plan.steps, plan.time_step),
+      Refuse("striker.length",
+             fmt::format("the striker's pulse lasts {:.3g} s, {:.3g} time steps of {:.3g} s",
+                         plan.loading_time, plan.steps, plan.time_step),
              fmt::format("a pulse of at least {:.0f} steps", kMinShpbSteps));
     }
     return;
   }
-  const std::string key = c.loading.platen_velocity > 0 ? "loading.platen_velocity" : "loading.strain_rate";
+  const std::string key =
+      c.loading.platen_velocity > 0 ? "loading.platen_velocity" : "loading.strain_rate";
   if (plan.loading_time < kMinCrossings * plan.crossing_time) {
-    Refuse(key,
-           fmt::format("{}: the platens reach loading.max_strain = {:.3g} in {:.3g} s, {:.3g} times the {:.3g} s a stress wave takes "
-                       "to cross the specimen: an impact, not a quasi-static test",
-                       LoadingKey(c), c.loading.max_strain, plan.loading_time, plan.loading_time / plan.crossing_time,
-                       plan.crossing_time),
-           fmt::format("a platen speed of at most {:.3g} m/s (quasi-static: {:.0e} strain a wave crossing); a dynamic test between "
-                       "virtual bars is scene.kind = \"shpb\"",
-                       kMaxStrainPerCrossing * Gauge(c) / plan.crossing_time, kMaxStrainPerCrossing));
+    Refuse(
+        key,
+        fmt::format("{}: the platens reach loading.max_strain = {:.3g} in {:.3g} s, {:.3g} times "
+                    "the {:.3g} s a stress wave takes "
+                    "to cross the specimen: an impact, not a quasi-static test",
+                    LoadingKey(c), c.loading.max_strain, plan.loading_time,
+                    plan.loading_time / plan.crossing_time, plan.crossing_time),
+        fmt::format("a platen speed of at most {:.3g} m/s (quasi-static: {:.0e} strain a wave "
+                    "crossing); a dynamic test between "
+                    "virtual bars is scene.kind = \"shpb\"",
+                    kMaxStrainPerCrossing * Gauge(c) / plan.crossing_time, kMaxStrainPerCrossing));
   }
   if (plan.steps < 2.0 * c.output.history_every) {
-    Refuse("output.history_every", fmt::format("the loading ends in {:.3g} steps, output.history_every = {}", plan.steps,
-                                               c.output.history_every),
+    Refuse("output.history_every",
+           fmt::format("the loading ends in {:.3g} steps, output.history_every = {}", plan.steps,
+                       c.output.history_every),
            "a history row at least every half of the run");
   }
   if (!c.Disc() && plan.steps < kMinSamples * c.measure.every) {
-    Refuse("measure.every", fmt::format("the loading ends in {:.3g} steps: {:.3g} samples at measure.every = {}", plan.steps,
-                                        plan.steps / c.measure.every, c.measure.every),
+    Refuse("measure.every",
+           fmt::format("the loading ends in {:.3g} steps: {:.3g} samples at measure.every = {}",
+                       plan.steps, plan.steps / c.measure.every, c.measure.every),
            fmt::format("at least {:.0f} samples for the modulus and Poisson's ratio", kMinSamples));
   }
 }
 
 void CheckCost(const SceneConfig& c, const ScenePlan& plan, const CostLimits& limits) {
   if (!limits.allow_long && !(plan.steps <= limits.max_steps)) {
-    Refuse(StepKey(c, plan), fmt::format("the run would take {:.3g} steps: {}", plan.steps, StepCause(c, plan)),
+    Refuse(StepKey(c, plan),
+           fmt::format("the run would take {:.3g} steps: {}", plan.steps, StepCause(c, plan)),
            fmt::format("at most {:.0e} steps, or --allow-long to run it anyway", limits.max_steps));
   }
   const double memory = limits.max_bytes > 0 ? limits.max_bytes : 0.8 * core::PhysicalMemoryBytes();
@@ -202,19 +236,26 @@ void CheckCost(const SceneConfig& c, const ScenePlan& plan, const CostLimits& li
     const double specimen = plan.spheres * kBytesPerSphere + plan.bonds * BytesPerBond(c);
     const bool history = specimen < 0.5 * plan.bytes;
     Refuse(history ? "output.history_every" : CountKey(c),
-           fmt::format("the run needs about {}, more than the {} this machine can give: {:.3g} spheres of specimen.particle_radius = "
-                       "{:.3g} m in a specimen of {:.3g} x {:.3g} m take {}, {:.3g} history rows (output.history_every = {}) {}",
-                       core::ByteText(plan.bytes), core::ByteText(memory), plan.spheres, c.specimen.particle_radius, c.specimen.diameter,
-                       c.Disc() ? c.specimen.thickness : c.specimen.length, core::ByteText(specimen),
-                       plan.steps / std::max(1, c.output.history_every), c.output.history_every, core::ByteText(plan.bytes - specimen)),
-           history ? "fewer history rows (a larger output.history_every) or fewer steps"
-                   : "a specimen of fewer spheres (a larger particle_radius or a smaller specimen)");
+           fmt::format("the run needs about {}, more than the {} this machine can give: {:.3g} "
+                       "spheres of specimen.particle_radius = "
+                       "{:.3g} m in a specimen of {:.3g} x {:.3g} m take {}, {:.3g} history rows "
+                       "(output.history_every = {}) {}",
+                       core::ByteText(plan.bytes), core::ByteText(memory), plan.spheres,
+                       c.specimen.particle_radius, c.specimen.diameter,
+                       c.Disc() ? c.specimen.thickness : c.specimen.length,
+                       core::ByteText(specimen), plan.steps / std::max(1, c.output.history_every),
+                       c.output.history_every, core::ByteText(plan.bytes - specimen)),
+           history
+               ? "fewer history rows (a larger output.history_every) or fewer steps"
+               : "a specimen of fewer spheres (a larger particle_radius or a smaller specimen)");
   }
   if (!limits.allow_long && !(plan.cpu_seconds <= limits.max_cpu_seconds)) {
     const std::string key = plan.spheres > 1e6 ? CountKey(c) : StepKey(c, plan);
-    Refuse(key, fmt::format("the run would take about {} of CPU ({:.3g} spheres, {:.3g} steps)", Seconds(plan.cpu_seconds), plan.spheres,
-                            plan.steps),
-           fmt::format("at most {} of CPU, or --allow-long to run it anyway", Seconds(limits.max_cpu_seconds)));
+    Refuse(key,
+           fmt::format("the run would take about {} of CPU ({:.3g} spheres, {:.3g} steps)",
+                       Seconds(plan.cpu_seconds), plan.spheres, plan.steps),
+           fmt::format("at most {} of CPU, or --allow-long to run it anyway",
+                       Seconds(limits.max_cpu_seconds)));
   }
 }
 

@@ -13,7 +13,8 @@
 // cross the specimen, gauge / (2 r) x sqrt(m / k) (a chain of spheres 2 r apart), against the
 // loading's duration; a loading that ends within a few wave crossings (or within fewer steps than
 // one history row, or the UCT's modulus fit needs) is no test at all. A loading that adds more
-// than kMaxStrainPerCrossing of strain in one crossing is kept but reported (ScenePlan::quasi_static).
+// than kMaxStrainPerCrossing of strain in one crossing is kept but reported
+// (ScenePlan::quasi_static).
 //
 // CheckCost refuses a run beyond the machine's memory, and one past a step or CPU-time limit
 // unless it is allowed to be long, naming the keys that drive the figure.
@@ -26,19 +27,20 @@
 
 namespace rocklab::dem {
 
-inline constexpr double kMaxStrainPerCrossing = 1e-4;  // quasi-static: 10 crossings per 0.1 % strain
+inline constexpr double kMaxStrainPerCrossing =
+    1e-4;  // quasi-static: 10 crossings per 0.1 % strain
 
 struct ScenePlan {
-  double spheres = 0;         // estimated
+  double spheres = 0;  // estimated
   double bonds = 0;
-  double time_step = 0;       // s
-  double steps = 0;           // to max_strain (shpb: to the end of the pulse)
-  double loading_time = 0;    // s, the loading's duration
-  double crossing_time = 0;   // s, a stress wave across the specimen
+  double time_step = 0;            // s
+  double steps = 0;                // to max_strain (shpb: to the end of the pulse)
+  double loading_time = 0;         // s, the loading's duration
+  double crossing_time = 0;        // s, a stress wave across the specimen
   double strain_per_crossing = 0;  // the platens' strain while a wave crosses once
-  double bytes = 0;           // memory of the run
-  double cpu_seconds = 0;     // stepping on one core (and the random packing)
-  bool quasi_static = true;   // strain_per_crossing <= kMaxStrainPerCrossing (always for shpb)
+  double bytes = 0;                // memory of the run
+  double cpu_seconds = 0;          // stepping on one core (and the random packing)
+  bool quasi_static = true;        // strain_per_crossing <= kMaxStrainPerCrossing (always for shpb)
   // "about 6,600 spheres, 25,700 bonds, 62,000 steps of 2.1e-08 s, 6 MB, 20 s of CPU"
   std::string Describe() const;
 };

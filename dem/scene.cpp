@@ -1,11 +1,11 @@
 #include "dem/scene.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <numeric>
-
-#include <fmt/format.h>
 
 #include "core/error.hpp"
 #include "core/uct_curve.hpp"
@@ -78,7 +78,11 @@ std::size_t RemoveFloaters(Particles& p, std::vector<Bond>& bonds) {
 class CrackClusters {
  public:
   explicit CrackClusters(std::size_t n)
-      : parent_(n), lo_(n, Vec3{1e300, 1e300, 0}), hi_(n, Vec3{-1e300, -1e300, 0}), first_(n, kNone), origin_(n) {
+      : parent_(n),
+        lo_(n, Vec3{1e300, 1e300, 0}),
+        hi_(n, Vec3{-1e300, -1e300, 0}),
+        first_(n, kNone),
+        origin_(n) {
     std::iota(parent_.begin(), parent_.end(), 0u);
   }
   // Adds a break (in time order); returns the diagonal of its cluster's extent.
@@ -125,7 +129,8 @@ class CrackClusters {
 // (rj (1 - cos alpha) below the apex) those beyond.
 double JawApex(const Particles& p, double rj, double half_angle, double sign) {
   double apex = 0;
-  for (std::size_t k = 0; k < p.size(); ++k) apex = std::max(apex, sign * p.position[k].y + p.radius[k]);
+  for (std::size_t k = 0; k < p.size(); ++k)
+    apex = std::max(apex, sign * p.position[k].y + p.radius[k]);
   const double drop = rj * (1 - std::cos(half_angle));
   for (int it = 0; it < 50; ++it) {
     const double cy = apex - rj;  // the jaw's axis, along sign y
@@ -148,17 +153,22 @@ double JawApex(const Particles& p, double rj, double half_angle, double sign) {
 // Where the disc's first macro crack started, and whether that makes its peak a tensile strength.
 void JudgeSplit(SceneResult& r, double radius) {
   if (!r.crack_origin) {
-    r.warnings.push_back("not a valid Brazilian test: no macro crack formed, so the peak stress is no tensile strength");
+    r.warnings.push_back(
+        "not a valid Brazilian test: no macro crack formed, so the peak stress is no tensile "
+        "strength");
     return;
   }
   r.crack_start = std::abs(r.crack_origin->y) / radius;
   r.valid_split = *r.crack_start <= kCentralThird;
   if (!r.valid_split) {
     const bool contact = *r.crack_start >= 2 * kCentralThird;
-    r.warnings.push_back(fmt::format("not a valid Brazilian test: the first macro crack started at |y|/R = {:.2f}, {} (a tensile split "
-                                     "starts in the central third, |y|/R <= 1/3); the peak stress {}",
-                                     *r.crack_start, contact ? "under a jaw" : "between the centre and a jaw",
-                                     contact ? "reads the crushing of the contacts" : "is not the tensile strength 2F / (pi D t) assumes"));
+    r.warnings.push_back(
+        fmt::format("not a valid Brazilian test: the first macro crack started at |y|/R = {:.2f}, "
+                    "{} (a tensile split "
+                    "starts in the central third, |y|/R <= 1/3); the peak stress {}",
+                    *r.crack_start, contact ? "under a jaw" : "between the centre and a jaw",
+                    contact ? "reads the crushing of the contacts"
+                            : "is not the tensile strength 2F / (pi D t) assumes"));
   }
 }
 
@@ -182,9 +192,13 @@ std::vector<double> BondDamage(const Engine& engine) {
 }
 
 GrainLaws GrainLawsOf(const SceneConfig& c) {
-  const auto law = [](const WeibullOptions& w, double bond) { return WeibullLaw{w.scale > 0 ? w.scale : bond, w.shape}; };
-  return {law(c.weibull.normal_stiffness, c.bond.normal_stiffness), law(c.weibull.shear_stiffness, c.bond.shear_stiffness),
-          law(c.weibull.tensile_strength, c.bond.tensile_strength), law(c.weibull.shear_strength, c.bond.shear_strength)};
+  const auto law = [](const WeibullOptions& w, double bond) {
+    return WeibullLaw{w.scale > 0 ? w.scale : bond, w.shape};
+  };
+  return {law(c.weibull.normal_stiffness, c.bond.normal_stiffness),
+          law(c.weibull.shear_stiffness, c.bond.shear_stiffness),
+          law(c.weibull.tensile_strength, c.bond.tensile_strength),
+          law(c.weibull.shear_strength, c.bond.shear_strength)};
 }
 
 GrainSettings GrainSettingsOf(const SceneConfig& c) {
@@ -200,7 +214,8 @@ GrainSettings GrainSettingsOf(const SceneConfig& c) {
 
 ContactProperties ContactPropertiesOf(const SceneConfig& c) {
   const ContactOptions& o = c.contact;
-  ContactProperties p{o.normal_stiffness, o.normal_stiffness / o.stiffness_ratio, o.friction, o.viscous_damping};
+  ContactProperties p{o.normal_stiffness, o.normal_stiffness / o.stiffness_ratio, o.friction,
+                      o.viscous_damping};
   p.model = ContactModelIndex(o.model);
   p.youngs_modulus = o.youngs_modulus;
   p.poisson_ratio = o.poisson_ratio;
@@ -212,8 +227,9 @@ BondLawChoice BondLawOf(const SceneConfig& c) {
   BondLawChoice law;
   law.model = c.bond.model;
   const FlatJointOptions& fj = c.flat_joint;
-  law.flat_joint = {fj.radial_elements, fj.angular_elements, fj.friction_angle * std::numbers::pi / 180.0, fj.residual_friction,
-                    fj.slit_fraction, c.specimen.seed};
+  law.flat_joint = {
+      fj.radial_elements,   fj.angular_elements, fj.friction_angle * std::numbers::pi / 180.0,
+      fj.residual_friction, fj.slit_fraction,    c.specimen.seed};
   return law;
 }
 
@@ -224,18 +240,21 @@ Specimen BuildSpecimen(const SceneConfig& c) {
   sp.particles = BuildPacking(c, sp.porosity);
   Particles& particles = sp.particles;
   if (particles.size() == 0) {
-    throw core::InputError(core::Error{core::Location{{}, 0, 0, "specimen"},
-                                       "no sphere of particle_radius fits in the specimen",
-                                       "a diameter and a thickness (bdt) or length (uct) of at least 2 particle_radius"});
+    throw core::InputError(core::Error{
+        core::Location{{}, 0, 0, "specimen"}, "no sphere of particle_radius fits in the specimen",
+        "a diameter and a thickness (bdt) or length (uct) of at least 2 particle_radius"});
   }
-  BondProperties bp{c.bond.normal_stiffness, c.bond.shear_stiffness, c.bond.tensile_strength, c.bond.shear_strength,
-                    c.bond.radius_multiplier};
-  sp.bonds = BondNeighbours(particles, bp, c.bond.interlocking_range, c.bond.model == "flat_joint" ? c.flat_joint.slit_range : 0.0);
+  BondProperties bp{c.bond.normal_stiffness, c.bond.shear_stiffness, c.bond.tensile_strength,
+                    c.bond.shear_strength, c.bond.radius_multiplier};
+  sp.bonds = BondNeighbours(particles, bp, c.bond.interlocking_range,
+                            c.bond.model == "flat_joint" ? c.flat_joint.slit_range : 0.0);
   if (s.packing != "hcp") sp.floaters_removed = RemoveFloaters(particles, sp.bonds);
   if (s.packing == "hcp") {
     double solid = 0;
-    for (const double rad : particles.radius) solid += 4.0 / 3.0 * std::numbers::pi * rad * rad * rad;
-    const double volume = std::numbers::pi * s.diameter * s.diameter / 4 * (disc ? s.thickness : s.length);
+    for (const double rad : particles.radius)
+      solid += 4.0 / 3.0 * std::numbers::pi * rad * rad * rad;
+    const double volume =
+        std::numbers::pi * s.diameter * s.diameter / 4 * (disc ? s.thickness : s.length);
     sp.porosity = 1 - solid / volume;
   }
   double rmax = 0;
@@ -260,9 +279,11 @@ SceneResult RunScene(const SceneConfig& c, core::Progress& progress, const Scene
   r.quasi_static = plan.quasi_static;
   r.strain_per_wave_crossing = plan.strain_per_crossing;
   if (!plan.quasi_static) {
-    r.notes.push_back(fmt::format("not quasi-static: the platens add {:.2g} strain while a stress wave crosses the specimen once "
-                                  "(at most {:.0e} for a quasi-static reading); the strength reads high",
-                                  plan.strain_per_crossing, kMaxStrainPerCrossing));
+    r.notes.push_back(
+        fmt::format("not quasi-static: the platens add {:.2g} strain while a stress wave crosses "
+                    "the specimen once "
+                    "(at most {:.0e} for a quasi-static reading); the strength reads high",
+                    plan.strain_per_crossing, kMaxStrainPerCrossing));
   }
   Specimen sp = BuildSpecimen(c);
   Particles& particles = sp.particles;
@@ -275,7 +296,8 @@ SceneResult RunScene(const SceneConfig& c, core::Progress& progress, const Scene
     r.cement_bonds = sp.grains->cement_bonds;
   }
   const double gauge = disc ? s.diameter : s.length;
-  const double area = disc ? std::numbers::pi * s.diameter * s.thickness / 2.0 : std::numbers::pi * s.diameter * s.diameter / 4.0;
+  const double area = disc ? std::numbers::pi * s.diameter * s.thickness / 2.0
+                           : std::numbers::pi * s.diameter * s.diameter / 4.0;
   const ContactProperties cp = ContactPropertiesOf(c);
   EngineOptions eo;
   eo.local_damping = c.contact.damping;
@@ -291,7 +313,8 @@ SceneResult RunScene(const SceneConfig& c, core::Progress& progress, const Scene
     for (std::size_t k = 0; k < particles.size(); ++k) {
       const Vec3& x = particles.position[k];
       const double rho = std::hypot(x.x, x.z);
-      if (std::abs(x.y) <= 0.5 * c.measure.lateral_band * s.length && rho >= 0.5 * s.diameter - 3 * rmax) {
+      if (std::abs(x.y) <= 0.5 * c.measure.lateral_band * s.length &&
+          rho >= 0.5 * s.diameter - 3 * rmax) {
         band.push_back(static_cast<std::uint32_t>(k));
         band_r0.push_back(rho);
       }
@@ -299,20 +322,27 @@ SceneResult RunScene(const SceneConfig& c, core::Progress& progress, const Scene
   }
   // The platens close at a set speed, or (shpb) are the bars' faces, moved by the bars.
   const bool shpb = c.scene.kind == SceneKind::kShpb;
-  const double velocity = shpb ? 0.0 : c.loading.platen_velocity > 0 ? c.loading.platen_velocity : c.loading.strain_rate * gauge;
+  const double velocity = shpb                            ? 0.0
+                          : c.loading.platen_velocity > 0 ? c.loading.platen_velocity
+                                                          : c.loading.strain_rate * gauge;
   const double half = 0.5 * velocity;
   Engine engine(std::move(particles), std::move(bonds), cp, eo);
   // The bond law decides which pairs are slits (flat_joint.slit_fraction): counted from it.
-  for (std::size_t k = 0; k < engine.bond_count(); ++k) r.slit_joints += engine.bond(k).slit ? 1 : 0;
+  for (std::size_t k = 0; k < engine.bond_count(); ++k)
+    r.slit_joints += engine.bond(k).slit ? 1 : 0;
   r.bonds = engine.bond_count() - r.slit_joints;
-  r.contact_number = r.particles > 0 ? 2.0 * static_cast<double>(r.bonds) / static_cast<double>(r.particles) : 0;
+  r.contact_number =
+      r.particles > 0 ? 2.0 * static_cast<double>(r.bonds) / static_cast<double>(r.particles) : 0;
   const Particles& p = engine.particles();
   std::size_t upper = 0, lower = 0;
   if (c.loading.jaws == Jaws::kCurved) {
-    const double rj = c.loading.jaw_radius * 0.5 * s.diameter, alpha = 0.5 * c.loading.jaw_angle * std::numbers::pi / 180.0;
+    const double rj = c.loading.jaw_radius * 0.5 * s.diameter,
+                 alpha = 0.5 * c.loading.jaw_angle * std::numbers::pi / 180.0;
     const double top = JawApex(p, rj, alpha, 1.0), bottom = -JawApex(p, rj, alpha, -1.0);
-    upper = engine.AddWall(Wall{{0, top, 0}, {0, -1, 0}, {0, -half, 0}, c.loading.platen_friction, rj, {0, 0, 1}, alpha});
-    lower = engine.AddWall(Wall{{0, bottom, 0}, {0, 1, 0}, {0, half, 0}, c.loading.platen_friction, rj, {0, 0, 1}, alpha});
+    upper = engine.AddWall(Wall{
+        {0, top, 0}, {0, -1, 0}, {0, -half, 0}, c.loading.platen_friction, rj, {0, 0, 1}, alpha});
+    lower = engine.AddWall(Wall{
+        {0, bottom, 0}, {0, 1, 0}, {0, half, 0}, c.loading.platen_friction, rj, {0, 0, 1}, alpha});
   } else {
     // Flat platens touch the outermost spheres along y.
     double top = -1e300, bottom = 1e300;
@@ -321,7 +351,8 @@ SceneResult RunScene(const SceneConfig& c, core::Progress& progress, const Scene
       bottom = std::min(bottom, p.position[q].y - p.radius[q]);
     }
     upper = engine.AddWall(Wall{{0, top, 0}, {0, -1, 0}, {0, -half, 0}, c.loading.platen_friction});
-    lower = engine.AddWall(Wall{{0, bottom, 0}, {0, 1, 0}, {0, half, 0}, c.loading.platen_friction});
+    lower =
+        engine.AddWall(Wall{{0, bottom, 0}, {0, 1, 0}, {0, half, 0}, c.loading.platen_friction});
   }
   r.time_step = engine.time_step();
   // shpb: the bars run on the engine's step; the test lasts the pulse and a quarter more (the
@@ -333,8 +364,12 @@ SceneResult RunScene(const SceneConfig& c, core::Progress& progress, const Scene
     clock = c.bars.incident_gauge / c.bars.WaveSpeed();
   }
   const auto max_steps = static_cast<std::uint64_t>(
-      std::ceil(shpb ? 1.25 * c.striker.PulseDuration(c.bars) / r.time_step : c.loading.max_strain * gauge / velocity / r.time_step));
-  progress.Start(shpb ? (disc ? "dem shpb disc" : "dem shpb cylinder") : disc ? "dem bdt" : "dem uct", max_steps);
+      std::ceil(shpb ? 1.25 * c.striker.PulseDuration(c.bars) / r.time_step
+                     : c.loading.max_strain * gauge / velocity / r.time_step));
+  progress.Start(shpb   ? (disc ? "dem shpb disc" : "dem shpb cylinder")
+                 : disc ? "dem bdt"
+                        : "dem uct",
+                 max_steps);
   const auto lateral_strain = [&]() {
     if (band.empty()) return 0.0;
     double sum = 0;
@@ -368,7 +403,8 @@ SceneResult RunScene(const SceneConfig& c, core::Progress& progress, const Scene
     for (; seen < breaks.size(); ++seen) {
       const BreakEvent& e = breaks[seen];
       (e.mode == BreakMode::kTension ? tension : shear)++;
-      if (disc && !r.crack_damage_stress && clusters.Add(e.particle_i, e.particle_j, e.position) >= macro) {
+      if (disc && !r.crack_damage_stress &&
+          clusters.Add(e.particle_i, e.particle_j, e.position) >= macro) {
         r.crack_damage_stress = stress;
         r.crack_damage_time = e.time + clock;
         r.crack_origin = clusters.Origin();
@@ -407,7 +443,9 @@ SceneResult RunScene(const SceneConfig& c, core::Progress& progress, const Scene
       r.history.push_back(h);
       progress.Advance(static_cast<std::uint64_t>(c.output.history_every));
     }
-    if (observe && c.output.vtk_every > 0 && engine.steps() % static_cast<std::uint64_t>(c.output.vtk_every) == 0) observe(engine);
+    if (observe && c.output.vtk_every > 0 &&
+        engine.steps() % static_cast<std::uint64_t>(c.output.vtk_every) == 0)
+      observe(engine);
     if (stop) {
       r.stop_rule = true;
       break;
@@ -421,12 +459,16 @@ SceneResult RunScene(const SceneConfig& c, core::Progress& progress, const Scene
   r.breaks = engine.breaks();
   if (disc) {
     if (!r.crack_damage_stress) {
-      r.notes.push_back(fmt::format("no cluster of broken bonds reached {:.3g} m (measure.crack_length x D): no crack-damage stress", macro));
+      r.notes.push_back(
+          fmt::format("no cluster of broken bonds reached {:.3g} m (measure.crack_length x D): no "
+                      "crack-damage stress",
+                      macro));
     }
     JudgeSplit(r, 0.5 * s.diameter);
   } else {
     try {
-      const core::UctCurve u = core::AnalyseUctCurve(m_stress, m_axial, m_lateral, core::CurveWindows{});
+      const core::UctCurve u =
+          core::AnalyseUctCurve(m_stress, m_axial, m_lateral, core::CurveWindows{});
       r.youngs_modulus = u.tangent_modulus;
       r.poisson_ratio = u.poisson_ratio;
       r.crack_damage_stress = u.crack_damage_stress;

@@ -40,9 +40,10 @@ struct HistoryRow {
   double time = 0;          // s
   double displacement = 0;  // m, platen closing
   double force = 0;         // N, the mean of the two faces'
-  double front_force = 0, back_force = 0;  // N: the upper platen (shpb: incident bar), the lower one
-  double stress = 0;        // Pa
-  double strain = 0;        // -, axial (closing over D or L)
+  double front_force = 0,
+         back_force = 0;         // N: the upper platen (shpb: incident bar), the lower one
+  double stress = 0;             // Pa
+  double strain = 0;             // -, axial (closing over D or L)
   double lateral_strain = 0;     // -, uct (compression positive)
   double volumetric_strain = 0;  // -, uct: axial + 2 lateral
   std::size_t broken_tension = 0, broken_shear = 0;
@@ -55,7 +56,7 @@ struct Specimen {
   Particles particles;
   std::vector<Bond> bonds;
   std::optional<GrainMap> grains;
-  bool one_layer = false;            // a disc no thicker than two of its largest spheres
+  bool one_layer = false;  // a disc no thicker than two of its largest spheres
   double porosity = 0;
   std::size_t floaters_removed = 0;  // random packing: spheres left without a bond
 };
@@ -76,37 +77,42 @@ GrainSettings GrainSettingsOf(const SceneConfig& config);
 struct SceneResult {
   std::vector<HistoryRow> history;
   std::vector<BreakEvent> breaks;
-  double peak_stress = 0;   // Pa
+  double peak_stress = 0;  // Pa
   double strain_at_peak = 0;
   std::optional<double> crack_damage_stress;  // Pa
   std::optional<double> crack_damage_time;    // s
   std::optional<Vec3> crack_origin;           // m, bdt: the first break of the first macro crack
-  std::optional<double> crack_start;          // disc: |y| / R of crack_origin along the loading axis
+  std::optional<double> crack_start;  // disc: |y| / R of crack_origin along the loading axis
   // disc: a valid indirect tensile test, its first macro crack started in the central third of the
   // loaded diameter (crack_start <= kCentralThird); else the peak is crushing at the contacts.
   bool valid_split = false;
-  std::optional<double> youngs_modulus;       // Pa, uct: tangent at 50 % of the peak
-  std::optional<double> poisson_ratio;        // uct
-  bool quasi_static = true;          // the loading adds at most kMaxStrainPerCrossing a wave crossing (dem/plan.hpp)
-  double strain_per_wave_crossing = 0;  // the platens' strain while a stress wave crosses the specimen once
+  std::optional<double> youngs_modulus;  // Pa, uct: tangent at 50 % of the peak
+  std::optional<double> poisson_ratio;   // uct
+  bool quasi_static =
+      true;  // the loading adds at most kMaxStrainPerCrossing a wave crossing (dem/plan.hpp)
+  double strain_per_wave_crossing =
+      0;  // the platens' strain while a stress wave crosses the specimen once
   std::vector<std::string> notes;
   std::vector<std::string> warnings;  // readings the lab must not take as they stand
   std::size_t particles = 0, bonds = 0;
-  std::size_t slit_joints = 0;       // flat joints installed without a bonded element (flat_joint.slit_range)
+  std::size_t slit_joints =
+      0;  // flat joints installed without a bonded element (flat_joint.slit_range)
   std::size_t floaters_removed = 0;  // random packing: spheres left without a bond
   std::size_t grains = 0, grain_bonds = 0, cement_bonds = 0;  // with [grains]
-  double porosity = 0;               // of the packing
-  double contact_number = 0;         // bonds per sphere x 2
+  double porosity = 0;                                        // of the packing
+  double contact_number = 0;                                  // bonds per sphere x 2
   std::uint64_t steps = 0;
-  double time_step = 0;     // s
-  bool stop_rule = false;   // ended by the post-peak drop (else by max_strain, shpb: the pulse's end)
+  double time_step = 0;  // s
+  bool stop_rule =
+      false;  // ended by the post-peak drop (else by max_strain, shpb: the pulse's end)
   std::optional<BarSignals> bar_signals;  // shpb: the gauges' record
 };
 
 // Called with the engine every output.vtk_every steps (when > 0) and once at the end.
 using SceneObserver = std::function<void(const Engine&)>;
 
-SceneResult RunScene(const SceneConfig& config, core::Progress& progress, const SceneObserver& observe = {});
+SceneResult RunScene(const SceneConfig& config, core::Progress& progress,
+                     const SceneObserver& observe = {});
 
 // Each particle's fraction of its bonds that broke (0 for a particle that had none).
 std::vector<double> BondDamage(const Engine& engine);

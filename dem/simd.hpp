@@ -50,12 +50,15 @@ template <class T, class M>
 // Loads kLanes consecutive values from `at` (single or double precision) as doubles, and
 // stores them back.
 [[gnu::always_inline]] inline Lanes LoadLanes(const float* at) {
-  return stdx::static_simd_cast<Lanes>(stdx::rebind_simd_t<float, Lanes>(at, stdx::element_aligned));
+  return stdx::static_simd_cast<Lanes>(
+      stdx::rebind_simd_t<float, Lanes>(at, stdx::element_aligned));
 }
 [[gnu::always_inline]] inline void StoreLanes(const Lanes& v, float* at) {
   stdx::static_simd_cast<stdx::rebind_simd_t<float, Lanes>>(v).copy_to(at, stdx::element_aligned);
 }
-[[gnu::always_inline]] inline void StoreLanes(const Lanes& v, double* at) { v.copy_to(at, stdx::element_aligned); }
+[[gnu::always_inline]] inline void StoreLanes(const Lanes& v, double* at) {
+  v.copy_to(at, stdx::element_aligned);
+}
 
 // The vectors v[index[l]] of the kLanes pairs (a gather from an array of Vec3): with AVX-512 one
 // hardware gather per component (the index times 3 fits an int32 for the engine's particle
@@ -65,8 +68,12 @@ static_assert(kLanes == 8);
 [[gnu::always_inline]] inline __m256i LaneIndex(const std::uint32_t* index) {
   return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(index));
 }
-[[gnu::always_inline]] inline Lanes GatherAt(const double* base, __m256i at) { return Lanes(_mm512_i32gather_pd(at, base, 8)); }
-[[gnu::always_inline]] inline __m256i Times3(__m256i at) { return _mm256_mullo_epi32(at, _mm256_set1_epi32(3)); }
+[[gnu::always_inline]] inline Lanes GatherAt(const double* base, __m256i at) {
+  return Lanes(_mm512_i32gather_pd(at, base, 8));
+}
+[[gnu::always_inline]] inline __m256i Times3(__m256i at) {
+  return _mm256_mullo_epi32(at, _mm256_set1_epi32(3));
+}
 #endif
 
 [[gnu::always_inline]] inline Vec3T<Lanes> GatherLanes(const Vec3* v, const std::uint32_t* index) {
@@ -75,7 +82,8 @@ static_assert(kLanes == 8);
   const auto at = Times3(LaneIndex(index));
   return {GatherAt(base, at), GatherAt(base + 1, at), GatherAt(base + 2, at)};
 #else
-  return {Lanes([&](auto l) { return base[3 * index[l]]; }), Lanes([&](auto l) { return base[3 * index[l] + 1]; }),
+  return {Lanes([&](auto l) { return base[3 * index[l]]; }),
+          Lanes([&](auto l) { return base[3 * index[l] + 1]; }),
           Lanes([&](auto l) { return base[3 * index[l] + 2]; })};
 #endif
 }

@@ -1,5 +1,9 @@
 #include "dem/study.hpp"
 
+#include <ceres/first_order_function.h>
+#include <ceres/gradient_problem.h>
+#include <ceres/gradient_problem_solver.h>
+#include <fmt/format.h>
 #include <omp.h>
 
 #include <algorithm>
@@ -11,11 +15,6 @@
 #include <numbers>
 #include <numeric>
 #include <thread>
-
-#include <ceres/gradient_problem.h>
-#include <ceres/gradient_problem_solver.h>
-#include <ceres/first_order_function.h>
-#include <fmt/format.h>
 
 #include "core/error.hpp"
 
@@ -84,9 +83,10 @@ WeibullFit FitWeibull(const std::vector<double>& x, double confidence) {
     if (std::isfinite(v) && v > 0) good.push_back(v);
   }
   if (good.size() < 3) {
-    throw core::InputError(core::Error{core::Location{{}, 0, 0, "weibull fit"},
-                                       fmt::format("{} positive strengths of {} values", good.size(), x.size()),
-                                       "at least 3 positive strengths for a Weibull fit"});
+    throw core::InputError(
+        core::Error{core::Location{{}, 0, 0, "weibull fit"},
+                    fmt::format("{} positive strengths of {} values", good.size(), x.size()),
+                    "at least 3 positive strengths for a Weibull fit"});
   }
   ROCKLAB_CHECK(confidence > 0 && confidence < 1, "confidence must lie in (0, 1)");
   const double n = static_cast<double>(good.size());
@@ -119,11 +119,13 @@ WeibullFit FitWeibull(const std::vector<double>& x, double confidence) {
   options.max_num_iterations = 200;
   ceres::GradientProblemSolver::Summary summary;
   ceres::Solve(options, problem, p, &summary);
-  ROCKLAB_CHECK(summary.IsSolutionUsable(), "the Weibull likelihood did not converge: " + summary.BriefReport());
+  ROCKLAB_CHECK(summary.IsSolutionUsable(),
+                "the Weibull likelihood did not converge: " + summary.BriefReport());
   fit.modulus = std::exp(p[0]);
   fit.scale = std::exp(p[1] + log_g);
   // The profile interval: l_p falls by chi2 / 2 from its maximum at m on either side.
-  const double drop = 0.5 * ChiSquare1(confidence), top = WeibullProfileLogLikelihood(y, fit.modulus);
+  const double drop = 0.5 * ChiSquare1(confidence),
+               top = WeibullProfileLogLikelihood(y, fit.modulus);
   const auto bound = [&](double inside, double outside) {
     for (int it = 0; it < 200; ++it) {
       const double mid = std::sqrt(inside * outside);
@@ -163,7 +165,8 @@ CrackPath MainCrack(const std::vector<BreakEvent>& breaks, std::size_t particles
   }
   std::map<std::uint32_t, std::size_t> size;
   for (const BreakEvent& e : breaks) ++size[find(e.particle_i)];
-  const auto largest = std::max_element(size.begin(), size.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
+  const auto largest = std::max_element(
+      size.begin(), size.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
   const std::uint32_t root = largest->first;
   path.breaks = largest->second;
   struct Bin {
@@ -182,13 +185,16 @@ CrackPath MainCrack(const std::vector<BreakEvent>& breaks, std::size_t particles
   std::vector<std::pair<double, double>> line;
   for (const auto& [key, b] : bins) line.emplace_back(b.x / b.n, b.y / b.n);
   double length = 0;
-  for (std::size_t k = 1; k < line.size(); ++k) length += std::hypot(line[k].first - line[k - 1].first, line[k].second - line[k - 1].second);
-  const double chord = std::hypot(line.back().first - line.front().first, line.back().second - line.front().second);
+  for (std::size_t k = 1; k < line.size(); ++k)
+    length += std::hypot(line[k].first - line[k - 1].first, line[k].second - line[k - 1].second);
+  const double chord =
+      std::hypot(line.back().first - line.front().first, line.back().second - line.front().second);
   if (chord > 0) path.tortuosity = length / chord;
   return path;
 }
 
-std::vector<Realisation> RunStudy(const SceneConfig& config, int count, int threads, core::Progress& progress) {
+std::vector<Realisation> RunStudy(const SceneConfig& config, int count, int threads,
+                                  core::Progress& progress) {
   ROCKLAB_CHECK(count > 0, "a study needs at least one realisation");
   const int hardware = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   const int total = threads > 0 ? threads : hardware;
@@ -221,12 +227,14 @@ std::vector<Realisation> RunStudy(const SceneConfig& config, int count, int thre
       r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       if (r.ok) {
         const bool disc = c.Disc();
-        r.start = disc ? ClassifyCrackStart(r.result.crack_origin, 0.5 * c.specimen.diameter) : CrackStart::kNone;
+        r.start = disc ? ClassifyCrackStart(r.result.crack_origin, 0.5 * c.specimen.diameter)
+                       : CrackStart::kNone;
         double mean_d = 0;
         for (const double rad : r.radii) mean_d += 2 * rad;
         mean_d /= static_cast<double>(std::max<std::size_t>(1, r.radii.size()));
         r.crack = MainCrack(r.result.breaks, r.result.particles, mean_d);
-        for (const BreakEvent& e : r.result.breaks) (e.grain_i != e.grain_j ? r.broken_cement : r.broken_grain)++;
+        for (const BreakEvent& e : r.result.breaks)
+          (e.grain_i != e.grain_j ? r.broken_cement : r.broken_grain)++;
       }
       progress.Advance();
     }

@@ -32,8 +32,8 @@
 namespace rocklab::dem {
 
 struct WeibullFit {
-  double modulus = 0;    // m
-  double scale = 0;      // eta0
+  double modulus = 0;                        // m
+  double scale = 0;                          // eta0
   double modulus_low = 0, modulus_high = 0;  // the profile-likelihood interval of m
   double confidence = 0.95;
   std::size_t samples = 0;
@@ -59,12 +59,12 @@ CrackPath MainCrack(const std::vector<BreakEvent>& breaks, std::size_t particles
 struct Realisation {
   std::uint64_t seed = 0;
   bool ok = false;
-  std::string failure;             // why the run failed
+  std::string failure;  // why the run failed
   SceneResult result;
   CrackStart start = CrackStart::kNone;
   CrackPath crack;
   std::size_t broken_cement = 0, broken_grain = 0;
-  double wall_time = 0;            // s
+  double wall_time = 0;  // s
   // The last state, for the crack-path pictures: centres, radii, each particle's lost bonds.
   std::vector<Vec3> positions;
   std::vector<double> radii, damage;
@@ -73,6 +73,7 @@ struct Realisation {
 // Runs `count` realisations of `config`, seeds config.specimen.seed + k, `threads` at a time
 // (0: the machine's; each run on one thread when there are several runs, else on all). A run that
 // throws is kept as failed with its reason; progress counts finished runs.
-std::vector<Realisation> RunStudy(const SceneConfig& config, int count, int threads, core::Progress& progress);
+std::vector<Realisation> RunStudy(const SceneConfig& config, int count, int threads,
+                                  core::Progress& progress);
 
 }  // namespace rocklab::dem

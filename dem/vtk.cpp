@@ -15,7 +15,8 @@ void Scalars(std::string& out, const char* type, const char* name, std::size_t n
 }
 
 void Vectors(std::string& out, const char* name, const std::vector<Vec3>& v) {
-  out += fmt::format("<DataArray type=\"Float64\" Name=\"{}\" NumberOfComponents=\"3\" format=\"ascii\">\n", name);
+  out += fmt::format(
+      "<DataArray type=\"Float64\" Name=\"{}\" NumberOfComponents=\"3\" format=\"ascii\">\n", name);
   for (const Vec3& x : v) out += fmt::format("{:.9g} {:.9g} {:.9g}\n", x.x, x.y, x.z);
   out += "</DataArray>\n";
 }
@@ -26,19 +27,26 @@ std::string ParticlesVtu(const Particles& p, const std::vector<double>& damage,
                          const std::vector<std::pair<std::string, std::vector<double>>>& fields) {
   const std::size_t n = p.size();
   ROCKLAB_CHECK(damage.size() == n, "damage array does not match the particles");
-  for (const auto& f : fields) ROCKLAB_CHECK(f.second.size() == n, "a particle field does not match the particles");
+  for (const auto& f : fields)
+    ROCKLAB_CHECK(f.second.size() == n, "a particle field does not match the particles");
   std::string out;
   out.reserve(200 * n + 1024);
-  out += "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n";
-  out += fmt::format("<UnstructuredGrid>\n<Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">\n", n, n);
+  out +=
+      "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" "
+      "byte_order=\"LittleEndian\">\n";
+  out +=
+      fmt::format("<UnstructuredGrid>\n<Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">\n", n, n);
   out += "<PointData Scalars=\"damage\" Vectors=\"velocity\">\n";
-  Scalars(out, "Float64", "radius", n, [&](std::size_t k) { return fmt::format("{:.9g}", p.radius[k]); });
+  Scalars(out, "Float64", "radius", n,
+          [&](std::size_t k) { return fmt::format("{:.9g}", p.radius[k]); });
   Vectors(out, "velocity", p.velocity);
   Vectors(out, "angular_velocity", p.angular_velocity);
   Scalars(out, "Int32", "grain", n, [&](std::size_t k) { return p.grain[k]; });
-  Scalars(out, "Float64", "damage", n, [&](std::size_t k) { return fmt::format("{:.6g}", damage[k]); });
+  Scalars(out, "Float64", "damage", n,
+          [&](std::size_t k) { return fmt::format("{:.6g}", damage[k]); });
   for (const auto& [name, values] : fields) {
-    Scalars(out, "Float64", name.c_str(), n, [&values](std::size_t k) { return fmt::format("{:.9g}", values[k]); });
+    Scalars(out, "Float64", name.c_str(), n,
+            [&values](std::size_t k) { return fmt::format("{:.9g}", values[k]); });
   }
   out += "</PointData>\n<Points>\n";
   Vectors(out, "position", p.position);
@@ -51,8 +59,10 @@ std::string ParticlesVtu(const Particles& p, const std::vector<double>& damage,
 }
 
 std::string VtkCollection(const std::vector<std::pair<double, std::string>>& files) {
-  std::string out = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
-  for (const auto& [time, file] : files) out += fmt::format("<DataSet timestep=\"{:.9g}\" file=\"{}\"/>\n", time, file);
+  std::string out =
+      "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
+  for (const auto& [time, file] : files)
+    out += fmt::format("<DataSet timestep=\"{:.9g}\" file=\"{}\"/>\n", time, file);
   out += "</Collection>\n</VTKFile>\n";
   return out;
 }

@@ -12,8 +12,9 @@
 namespace rocklab::dem {
 
 // `fields`: more per-particle scalars by name (e.g. a grain map's mean strengths).
-std::string ParticlesVtu(const Particles& particles, const std::vector<double>& damage,
-                         const std::vector<std::pair<std::string, std::vector<double>>>& fields = {});
+std::string ParticlesVtu(
+    const Particles& particles, const std::vector<double>& damage,
+    const std::vector<std::pair<std::string, std::vector<double>>>& fields = {});
 // (time s, file name relative to the .pvd) per entry.
 std::string VtkCollection(const std::vector<std::pair<double, std::string>>& files);
 

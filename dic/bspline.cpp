@@ -32,7 +32,8 @@ void PrefilterPole(double* c, int n, int stride, double z) {
   for (int i = n - 2; i >= 0; --i) c[i * stride] = z * (c[(i + 1) * stride] - c[i * stride]);
 }
 
-// The same pole pass on the columns x0 .. x0 + count - 1 of n rows `width` apart at once, as sweeps along the rows (contiguous in memory, vectorised across the columns).
+// The same pole pass on the columns x0 .. x0 + count - 1 of n rows `width` apart at once, as sweeps
+// along the rows (contiguous in memory, vectorised across the columns).
 void PrefilterPoleColumns(double* c, int width, int n, double z, int x0, int count) {
   const std::size_t w = static_cast<std::size_t>(count);
   const auto row = [c, width, x0](int i) { return c + static_cast<std::size_t>(i) * width + x0; };
@@ -74,7 +75,8 @@ double Beta4(double s) {
   s = std::abs(s);
   const double s2 = s * s;
   if (s < 0.5) return 115.0 / 192.0 - 0.625 * s2 + 0.25 * s2 * s2;
-  if (s < 1.5) return 55.0 / 96.0 + (5.0 / 24.0) * s - 1.25 * s2 + (5.0 / 6.0) * s2 * s - s2 * s2 / 6.0;
+  if (s < 1.5)
+    return 55.0 / 96.0 + (5.0 / 24.0) * s - 1.25 * s2 + (5.0 / 6.0) * s2 * s - s2 * s2 / 6.0;
   if (s < 2.5) {
     const double t = 2.5 - s;
     const double t2 = t * t;
@@ -85,7 +87,10 @@ double Beta4(double s) {
 
 }  // namespace
 
-Interpolator::Interpolator(const Image& image, std::vector<double> poles) : poles_(std::move(poles)) { Assign(image); }
+Interpolator::Interpolator(const Image& image, std::vector<double> poles)
+    : poles_(std::move(poles)) {
+  Assign(image);
+}
 
 void Interpolator::Assign(const Image& image) {
   width_ = image.width;
@@ -127,13 +132,17 @@ void Interpolator::Assign(const Image& image) {
       for (int x = width_; x < width_ + kPad; ++x) r[x] = r[Mirror(x, width_)];
     }
   }
-  for (int y = -kPad; y < 0; ++y) std::copy(row(Mirror(y, height_)) - kPad, row(Mirror(y, height_)) + width_ + kPad, row(y) - kPad);
+  for (int y = -kPad; y < 0; ++y)
+    std::copy(row(Mirror(y, height_)) - kPad, row(Mirror(y, height_)) + width_ + kPad,
+              row(y) - kPad);
   for (int y = height_; y < height_ + kPad; ++y) {
-    std::copy(row(Mirror(y, height_)) - kPad, row(Mirror(y, height_)) + width_ + kPad, row(y) - kPad);
+    std::copy(row(Mirror(y, height_)) - kPad, row(Mirror(y, height_)) + width_ + kPad,
+              row(y) - kPad);
   }
 }
 
-double Interpolator::SumMirrored(int taps, int ix0, int iy0, const double* wx, const double* wy) const {
+double Interpolator::SumMirrored(int taps, int ix0, int iy0, const double* wx,
+                                 const double* wy) const {
   double v = 0;
   for (int j = 0; j < taps; ++j) {
     const double* row = Row(Mirror(iy0 + j, height_));
@@ -153,10 +162,10 @@ double BSpline3::ValueGradient(double x, double y, double& gx, double& gy) const
   Weights(tx, wx);
   Weights(ty, wy);
   // Derivative weights: the quadratic B-spline differences.
-  const double dx[4] = {-0.5 * (1 - tx) * (1 - tx), (-4 * tx + 3 * tx * tx) / 2, (1 + 2 * tx - 3 * tx * tx) / 2,
-                        tx * tx / 2};
-  const double dy[4] = {-0.5 * (1 - ty) * (1 - ty), (-4 * ty + 3 * ty * ty) / 2, (1 + 2 * ty - 3 * ty * ty) / 2,
-                        ty * ty / 2};
+  const double dx[4] = {-0.5 * (1 - tx) * (1 - tx), (-4 * tx + 3 * tx * tx) / 2,
+                        (1 + 2 * tx - 3 * tx * tx) / 2, tx * tx / 2};
+  const double dy[4] = {-0.5 * (1 - ty) * (1 - ty), (-4 * ty + 3 * ty * ty) / 2,
+                        (1 + 2 * ty - 3 * ty * ty) / 2, ty * ty / 2};
   return SumGradient<4>(ix - 1, iy - 1, wx, dx, wy, dy, gx, gy);
 }
 

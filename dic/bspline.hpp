@@ -103,7 +103,8 @@ class Interpolator {
       for (int j = 1; j < kTaps; ++j) {
         const double* cj = c + static_cast<std::ptrdiff_t>(j) * stride_;
         acc = _mm256_fmadd_pd(_mm256_broadcast_sd(wy + j), _mm256_loadu_pd(cj), acc);
-        if constexpr (kTaps == 6) acc2 = _mm_fmadd_pd(_mm_set1_pd(wy[j]), _mm_loadu_pd(cj + 4), acc2);
+        if constexpr (kTaps == 6)
+          acc2 = _mm_fmadd_pd(_mm_set1_pd(wy[j]), _mm_loadu_pd(cj + 4), acc2);
       }
       const __m256d prod = _mm256_mul_pd(acc, _mm256_loadu_pd(wx));
       __m128d s = _mm_add_pd(_mm256_castpd256_pd128(prod), _mm256_extractf128_pd(prod, 1));
@@ -122,8 +123,8 @@ class Interpolator {
   }
   // The same sum and its x and y derivatives with derivative weights dx, dy.
   template <int kTaps>
-  double SumGradient(int ix0, int iy0, const double* wx, const double* dx, const double* wy, const double* dy,
-                     double& gx, double& gy) const {
+  double SumGradient(int ix0, int iy0, const double* wx, const double* dx, const double* wy,
+                     const double* dy, double& gx, double& gy) const {
     gx = Sum<kTaps>(ix0, iy0, dx, wy);
     gy = Sum<kTaps>(ix0, iy0, wx, dy);
     return Sum<kTaps>(ix0, iy0, wx, wy);
@@ -131,7 +132,8 @@ class Interpolator {
 
  private:
   bool Padded(int ix0, int iy0, int taps) const {
-    return ix0 >= -kPad && iy0 >= -kPad && ix0 + taps <= width_ + kPad && iy0 + taps <= height_ + kPad;
+    return ix0 >= -kPad && iy0 >= -kPad && ix0 + taps <= width_ + kPad &&
+           iy0 + taps <= height_ + kPad;
   }
   const double* Row(int iy) const {
     return coef_.data() + static_cast<std::ptrdiff_t>(iy + kPad) * stride_ + kPad;

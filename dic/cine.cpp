@@ -1,5 +1,7 @@
 #include "dic/cine.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -7,8 +9,6 @@
 #include <cstring>
 #include <fstream>
 #include <string>
-
-#include <fmt/format.h>
 
 #include "core/error.hpp"
 #include "core/input_file.hpp"
@@ -23,16 +23,20 @@ constexpr std::size_t kHeader = 44, kBitmap = 40, kSetup = 5800;  // SETUP's len
 constexpr std::uint16_t kTimeOnly = 1002;
 
 [[noreturn]] void Bad(const std::filesystem::path& path, std::string what, std::string expected) {
-  throw core::InputError(core::Error{core::Location{path.string(), 0, 0, "images.file"}, std::move(what), std::move(expected)});
+  throw core::InputError(core::Error{core::Location{path.string(), 0, 0, "images.file"},
+                                     std::move(what), std::move(expected)});
 }
 
 class Bytes {
  public:
-  Bytes(const std::filesystem::path& path, std::string data) : path_(path), data_(std::move(data)) {}
+  Bytes(const std::filesystem::path& path, std::string data)
+      : path_(path), data_(std::move(data)) {}
   template <class T>
   T Get(std::size_t at) const {
     if (at + sizeof(T) > data_.size()) {
-      Bad(path_, fmt::format("the file ends at byte {}, before a field at byte {}", data_.size(), at), "a whole .cine file");
+      Bad(path_,
+          fmt::format("the file ends at byte {}, before a field at byte {}", data_.size(), at),
+          "a whole .cine file");
     }
     T v;
     std::memcpy(&v, data_.data() + at, sizeof(T));
@@ -56,21 +60,31 @@ void Put(std::string& b, std::size_t at, T v) {
 
 CineMovie ReadCine(const std::filesystem::path& path) {
   const Bytes b(path, core::ReadInputFile(path, "Phantom .cine file"));
-  if (b.size() < kHeader || b.Get<std::uint16_t>(0) != 0x4943) Bad(path, "no \"CI\" at the start", "a Phantom .cine file");
+  if (b.size() < kHeader || b.Get<std::uint16_t>(0) != 0x4943)
+    Bad(path, "no \"CI\" at the start", "a Phantom .cine file");
   const auto compression = b.Get<std::uint16_t>(4);
   const auto count = b.Get<std::uint32_t>(20);
-  const std::size_t off_bitmap = b.Get<std::uint32_t>(24), off_setup = b.Get<std::uint32_t>(28), off_images = b.Get<std::uint32_t>(32);
-  if (compression != 0) Bad(path, fmt::format("compression {} (colour or JPEG)", compression), "an uncompressed grey cine (compression 0)");
-  const auto width = b.Get<std::int32_t>(off_bitmap + 4), height = b.Get<std::int32_t>(off_bitmap + 8);
+  const std::size_t off_bitmap = b.Get<std::uint32_t>(24), off_setup = b.Get<std::uint32_t>(28),
+                    off_images = b.Get<std::uint32_t>(32);
+  if (compression != 0)
+    Bad(path, fmt::format("compression {} (colour or JPEG)", compression),
+        "an uncompressed grey cine (compression 0)");
+  const auto width = b.Get<std::int32_t>(off_bitmap + 4),
+             height = b.Get<std::int32_t>(off_bitmap + 8);
   const auto bits = b.Get<std::uint16_t>(off_bitmap + 14);
   const auto bitmap_compression = b.Get<std::uint32_t>(off_bitmap + 16);
-  if (bits != 8 && bits != 16) Bad(path, fmt::format("{} bits a pixel", bits), "8- or 16-bit grey images (colour is refused)");
-  if (bitmap_compression != 0) Bad(path, fmt::format("bitmap compression {:#x} (packed pixels)", bitmap_compression), "unpacked 8- or 16-bit pixels");
+  if (bits != 8 && bits != 16)
+    Bad(path, fmt::format("{} bits a pixel", bits), "8- or 16-bit grey images (colour is refused)");
+  if (bitmap_compression != 0)
+    Bad(path, fmt::format("bitmap compression {:#x} (packed pixels)", bitmap_compression),
+        "unpacked 8- or 16-bit pixels");
   const int rows = height < 0 ? -height : height;
-  if (width <= 0 || rows <= 0 || static_cast<std::uint64_t>(width) * static_cast<std::uint64_t>(rows) > kMaxFramePixels) {
+  if (width <= 0 || rows <= 0 ||
+      static_cast<std::uint64_t>(width) * static_cast<std::uint64_t>(rows) > kMaxFramePixels) {
     Bad(path, fmt::format("images of {} x {} px", width, height), "a frame size the camera writes");
   }
-  if (b.Get<std::uint16_t>(off_setup + 140) != 0x5453) Bad(path, "no \"TS\" in the SETUP block", "a SETUP block of cine version 1");
+  if (b.Get<std::uint16_t>(off_setup + 140) != 0x5453)
+    Bad(path, "no \"TS\" in the SETUP block", "a SETUP block of cine version 1");
   const std::size_t setup_length = b.Get<std::uint16_t>(off_setup + 142);
   const bool flip = b.Get<std::uint32_t>(off_setup + 760) != 0;
   CineMovie movie;
@@ -83,7 +97,8 @@ CineMovie ReadCine(const std::filesystem::path& path) {
     if (b.Get<std::uint16_t>(at + 4) == kTimeOnly && size >= 8 + 8ull * count) {
       double first = 0.0;
       for (std::uint32_t i = 0; i < count; ++i) {
-        const double t = b.Get<std::uint32_t>(at + 8 + 8 * i + 4) + b.Get<std::uint32_t>(at + 8 + 8 * i) / 4294967296.0;
+        const double t = b.Get<std::uint32_t>(at + 8 + 8 * i + 4) +
+                         b.Get<std::uint32_t>(at + 8 + 8 * i) / 4294967296.0;
         if (i == 0) first = t;
         movie.times.push_back(t - first);
       }
@@ -96,8 +111,11 @@ CineMovie ReadCine(const std::filesystem::path& path) {
     const std::size_t annotation = b.Get<std::uint32_t>(offset);
     const std::size_t image_size = b.Get<std::uint32_t>(offset + annotation - 4);
     const std::size_t pixels = offset + annotation;
-    if (image_size < row_bytes * static_cast<std::size_t>(rows) || pixels + row_bytes * static_cast<std::size_t>(rows) > b.size()) {
-      Bad(path, fmt::format("image {} is cut short ({} bytes of {})", i, image_size, row_bytes * static_cast<std::size_t>(rows)),
+    if (image_size < row_bytes * static_cast<std::size_t>(rows) ||
+        pixels + row_bytes * static_cast<std::size_t>(rows) > b.size()) {
+      Bad(path,
+          fmt::format("image {} is cut short ({} bytes of {})", i, image_size,
+                      row_bytes * static_cast<std::size_t>(rows)),
           "a whole .cine file (was the copy cut?)");
     }
     Image frame;
@@ -107,7 +125,8 @@ CineMovie ReadCine(const std::filesystem::path& path) {
     frame.pixels.resize(static_cast<std::size_t>(width) * static_cast<std::size_t>(rows));
     const bool bottom_up = height > 0 && !flip;
     for (int y = 0; y < rows; ++y) {
-      const char* row = b.at(pixels + row_bytes * static_cast<std::size_t>(bottom_up ? rows - 1 - y : y));
+      const char* row =
+          b.at(pixels + row_bytes * static_cast<std::size_t>(bottom_up ? rows - 1 - y : y));
       for (int x = 0; x < width; ++x) {
         std::uint16_t v = 0;
         if (bits == 8) {
@@ -123,7 +142,8 @@ CineMovie ReadCine(const std::filesystem::path& path) {
   return movie;
 }
 
-void WriteCine(const std::filesystem::path& path, const std::vector<Image>& frames, double frame_rate, int real_bits) {
+void WriteCine(const std::filesystem::path& path, const std::vector<Image>& frames,
+               double frame_rate, int real_bits) {
   const Image& first = frames.front();
   const auto count = static_cast<std::uint32_t>(frames.size());
   const std::size_t off_bitmap = kHeader, off_setup = kHeader + kBitmap;
@@ -145,7 +165,8 @@ void WriteCine(const std::filesystem::path& path, const std::vector<Image>& fram
   Put<std::int32_t>(b, off_bitmap + 8, first.height);  // positive: bottom-up rows
   Put<std::uint16_t>(b, off_bitmap + 12, 1);
   Put<std::uint16_t>(b, off_bitmap + 14, static_cast<std::uint16_t>(8 * bytes));
-  Put<std::uint32_t>(b, off_bitmap + 20, static_cast<std::uint32_t>(first.width * first.height * bytes));
+  Put<std::uint32_t>(b, off_bitmap + 20,
+                     static_cast<std::uint32_t>(first.width * first.height * bytes));
   Put<std::uint16_t>(b, off_setup + 140, 0x5453);
   Put<std::uint16_t>(b, off_setup + 142, static_cast<std::uint16_t>(kSetup));
   Put<std::uint32_t>(b, off_setup + 768, static_cast<std::uint32_t>(frame_rate));
@@ -154,7 +175,8 @@ void WriteCine(const std::filesystem::path& path, const std::vector<Image>& fram
   Put<std::uint16_t>(b, tagged + 4, kTimeOnly);
   for (std::uint32_t i = 0; i < count; ++i) {
     const double t = 1000.0 + i / frame_rate;  // a trigger's clock: seconds and 1/2^32 fractions
-    Put<std::uint32_t>(b, tagged + 8 + 8 * i, static_cast<std::uint32_t>((t - std::floor(t)) * 4294967296.0));
+    Put<std::uint32_t>(b, tagged + 8 + 8 * i,
+                       static_cast<std::uint32_t>((t - std::floor(t)) * 4294967296.0));
     Put<std::uint32_t>(b, tagged + 8 + 8 * i + 4, static_cast<std::uint32_t>(std::floor(t)));
   }
   std::size_t at = off_images + 8ull * count;
@@ -166,9 +188,12 @@ void WriteCine(const std::filesystem::path& path, const std::vector<Image>& fram
     const Image& f = frames[i];
     for (int y = 0; y < f.height; ++y) {
       for (int x = 0; x < f.width; ++x) {
-        const std::size_t p = at + 12 + static_cast<std::size_t>((f.height - 1 - y) * f.width + x) * static_cast<std::size_t>(bytes);
+        const std::size_t p = at + 12 +
+                              static_cast<std::size_t>((f.height - 1 - y) * f.width + x) *
+                                  static_cast<std::size_t>(bytes);
         const double top = bytes == 2 ? 65535.0 : 255.0;
-        const auto v = static_cast<std::uint16_t>(std::clamp(std::round(static_cast<double>(f.at(x, y))), 0.0, top));
+        const auto v = static_cast<std::uint16_t>(
+            std::clamp(std::round(static_cast<double>(f.at(x, y))), 0.0, top));
         if (bytes == 2) {
           Put<std::uint16_t>(b, p, v);
         } else {
@@ -180,7 +205,9 @@ void WriteCine(const std::filesystem::path& path, const std::vector<Image>& fram
   }
   std::ofstream out(path, std::ios::binary);
   out.write(b.data(), static_cast<std::streamsize>(b.size()));
-  if (!out) throw core::InputError(core::Error{core::Location{path.string(), 0, 0, {}}, "cannot write the cine file", "a writable folder"});
+  if (!out)
+    throw core::InputError(core::Error{core::Location{path.string(), 0, 0, {}},
+                                       "cannot write the cine file", "a writable folder"});
 }
 
 }  // namespace rocklab::dic

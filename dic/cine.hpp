@@ -27,6 +27,7 @@ CineMovie ReadCine(const std::filesystem::path& path);
 
 // A grey 16-bit (or 8-bit) cine of `frames`, bottom-up, with the SETUP fields above and a
 // TimeOnly block at 1 / frame_rate: what a camera writes, for tests and virtual sequences.
-void WriteCine(const std::filesystem::path& path, const std::vector<Image>& frames, double frame_rate, int real_bits);
+void WriteCine(const std::filesystem::path& path, const std::vector<Image>& frames,
+               double frame_rate, int real_bits);
 
 }  // namespace rocklab::dic

@@ -11,8 +11,8 @@ namespace rocklab::dic {
 namespace {
 
 bool LostCorrelation(PointStatus s) {
-  return s == PointStatus::kLowCorrelation || s == PointStatus::kNotConverged || s == PointStatus::kLost ||
-         s == PointStatus::kInconsistent;
+  return s == PointStatus::kLowCorrelation || s == PointStatus::kNotConverged ||
+         s == PointStatus::kLost || s == PointStatus::kInconsistent;
 }
 
 // The jump across the pair of grid points (i, j) and (i + di, j + dj): u and v extrapolated to
@@ -20,15 +20,18 @@ bool LostCorrelation(PointStatus s) {
 // less the right. A field smooth to its third derivative gives (noise and a third-order
 // remainder) alike across the whole neighbourhood; a crack between the two gives its opening.
 // Weights of f(-2), f(-1), f(0) at +1/2: 3/8, -5/4, 15/8 (Lagrange), mirrored on the right.
-std::optional<double> Jump(const TrackResult& t, std::size_t base, const std::uint8_t* usable, int i, int j, int di, int dj) {
+std::optional<double> Jump(const TrackResult& t, std::size_t base, const std::uint8_t* usable,
+                           int i, int j, int di, int dj) {
   constexpr double w[3] = {0.375, -1.25, 1.875};
   double du = 0.0, dv = 0.0;
   for (int s = 0; s < 3; ++s) {
     const int li = i - (2 - s) * di, lj = j - (2 - s) * dj;  // left: i-2, i-1, i
     const int ri = i + (3 - s) * di, rj = j + (3 - s) * dj;  // right: i+3, i+2, i+1
     if (li < 0 || lj < 0 || ri >= t.cols || rj >= t.rows) return std::nullopt;
-    const std::size_t l = base + static_cast<std::size_t>(lj) * static_cast<std::size_t>(t.cols) + static_cast<std::size_t>(li);
-    const std::size_t r = base + static_cast<std::size_t>(rj) * static_cast<std::size_t>(t.cols) + static_cast<std::size_t>(ri);
+    const std::size_t l = base + static_cast<std::size_t>(lj) * static_cast<std::size_t>(t.cols) +
+                          static_cast<std::size_t>(li);
+    const std::size_t r = base + static_cast<std::size_t>(rj) * static_cast<std::size_t>(t.cols) +
+                          static_cast<std::size_t>(ri);
     if (!usable[l - base] || !usable[r - base]) return std::nullopt;
     du += w[s] * (t.u[l] - t.u[r]);
     dv += w[s] * (t.v[l] - t.v[r]);
@@ -40,15 +43,20 @@ std::optional<double> Jump(const TrackResult& t, std::size_t base, const std::ui
 // deviations (1.4826 x the median absolute deviation) of the jumps over the 11 x 5 pairs
 // around it along the pair's direction, with a pair beside it that does too. Both ends of such
 // a pair are flagged.
-void FlagJumps(const TrackResult& t, const CrackDetectOptions& o, std::size_t base, const std::uint8_t* usable, std::uint8_t* flag,
-               std::vector<double>& jump, std::vector<double>& window) {
+void FlagJumps(const TrackResult& t, const CrackDetectOptions& o, std::size_t base,
+               const std::uint8_t* usable, std::uint8_t* flag, std::vector<double>& jump,
+               std::vector<double>& window) {
   const int cols = t.cols, rows = t.rows;
-  const auto index = [cols](int i, int j) { return static_cast<std::size_t>(j) * static_cast<std::size_t>(cols) + static_cast<std::size_t>(i); };
+  const auto index = [cols](int i, int j) {
+    return static_cast<std::size_t>(j) * static_cast<std::size_t>(cols) +
+           static_cast<std::size_t>(i);
+  };
   for (int dir = 0; dir < 2; ++dir) {
     const int di = dir == 0 ? 1 : 0, dj = 1 - di;
     std::vector<std::uint8_t> raw(jump.size(), 0);
     for (int j = 0; j < rows; ++j) {
-      for (int i = 0; i < cols; ++i) jump[index(i, j)] = Jump(t, base, usable, i, j, di, dj).value_or(-1.0);
+      for (int i = 0; i < cols; ++i)
+        jump[index(i, j)] = Jump(t, base, usable, i, j, di, dj).value_or(-1.0);
     }
     const int along = 5, across = 2;
     for (int j = 0; j < rows; ++j) {
@@ -100,7 +108,8 @@ std::vector<std::uint8_t> Consistent(const TrackResult& t, std::size_t base) {
   std::vector<double> nu, nv;
   for (int j = 0; j < t.rows; ++j) {
     for (int i = 0; i < t.cols; ++i) {
-      const std::size_t k = static_cast<std::size_t>(j) * static_cast<std::size_t>(t.cols) + static_cast<std::size_t>(i);
+      const std::size_t k = static_cast<std::size_t>(j) * static_cast<std::size_t>(t.cols) +
+                            static_cast<std::size_t>(i);
       if (t.status[base + k] != PointStatus::kOk) continue;
       nu.clear();
       nv.clear();
@@ -109,8 +118,8 @@ std::vector<std::uint8_t> Consistent(const TrackResult& t, std::size_t base) {
         nu.push_back(t.u[base + q]);
         nv.push_back(t.v[base + q]);
       });
-      out[k] = nu.size() < 3 ||
-               (NormalisedMedianResidual(nu, t.u[base + k]) <= 2.0 && NormalisedMedianResidual(nv, t.v[base + k]) <= 2.0);
+      out[k] = nu.size() < 3 || (NormalisedMedianResidual(nu, t.u[base + k]) <= 2.0 &&
+                                 NormalisedMedianResidual(nv, t.v[base + k]) <= 2.0);
     }
   }
   return out;
@@ -124,7 +133,8 @@ struct Cluster {
 // The largest 8-connected cluster of flagged points, by extent, among those that hold at least
 // `min_evidence` points of evidence (a jump or a torn pattern): failed points join a crack's
 // cluster, but alone (noise at small subsets, the image's edge) they are not one.
-Cluster LargestCrack(const TrackResult& t, const std::uint8_t* flag, const std::uint8_t* evidence, int min_evidence) {
+Cluster LargestCrack(const TrackResult& t, const std::uint8_t* flag, const std::uint8_t* evidence,
+                     int min_evidence) {
   const int cols = t.cols, rows = t.rows;
   const std::size_t n = t.points();
   std::vector<std::uint8_t> seen(n, 0);
@@ -146,12 +156,14 @@ Cluster LargestCrack(const TrackResult& t, const std::uint8_t* flag, const std::
       x1 = std::max(x1, t.x[k]);
       y0 = std::min(y0, t.y[k]);
       y1 = std::max(y1, t.y[k]);
-      const int i = static_cast<int>(k % static_cast<std::size_t>(cols)), j = static_cast<int>(k / static_cast<std::size_t>(cols));
+      const int i = static_cast<int>(k % static_cast<std::size_t>(cols)),
+                j = static_cast<int>(k / static_cast<std::size_t>(cols));
       for (int b = -1; b <= 1; ++b) {
         for (int a = -1; a <= 1; ++a) {
           const int ii = i + a, jj = j + b;
           if (ii < 0 || jj < 0 || ii >= cols || jj >= rows) continue;
-          const std::size_t q = static_cast<std::size_t>(jj) * static_cast<std::size_t>(cols) + static_cast<std::size_t>(ii);
+          const std::size_t q = static_cast<std::size_t>(jj) * static_cast<std::size_t>(cols) +
+                                static_cast<std::size_t>(ii);
           if (flag[q] && !seen[q]) {
             seen[q] = 1;
             stack.push_back(q);

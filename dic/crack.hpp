@@ -31,9 +31,9 @@ namespace rocklab::dic {
 struct CrackResult {
   std::vector<std::uint8_t> flagged;  // F x N, frame-major
   std::optional<int> onset_frame;
-  std::size_t onset_points = 0;       // flagged points in the onset cluster
-  double onset_length = 0.0;          // px, extent of that cluster
-  std::vector<double> longest;        // F: px, extent of the largest flagged cluster per frame
+  std::size_t onset_points = 0;  // flagged points in the onset cluster
+  double onset_length = 0.0;     // px, extent of that cluster
+  std::vector<double> longest;   // F: px, extent of the largest flagged cluster per frame
 };
 
 CrackResult DetectCrack(const TrackResult& track, const CrackDetectOptions& options);

@@ -1,10 +1,9 @@
 #include "dic/icgn.hpp"
 
-#include <algorithm>
-#include <cmath>
-
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 
 #include "core/error.hpp"
 
@@ -34,8 +33,10 @@ const char* ToString(PointStatus s) {
 
 Warp Recentred(const Warp& w, double dx, double dy) {
   Warp q = w;
-  q.u = w.u + w.ux * dx + w.uy * dy + 0.5 * w.uxx * dx * dx + w.uxy * dx * dy + 0.5 * w.uyy * dy * dy;
-  q.v = w.v + w.vx * dx + w.vy * dy + 0.5 * w.vxx * dx * dx + w.vxy * dx * dy + 0.5 * w.vyy * dy * dy;
+  q.u =
+      w.u + w.ux * dx + w.uy * dy + 0.5 * w.uxx * dx * dx + w.uxy * dx * dy + 0.5 * w.uyy * dy * dy;
+  q.v =
+      w.v + w.vx * dx + w.vy * dy + 0.5 * w.vxx * dx * dx + w.vxy * dx * dy + 0.5 * w.vyy * dy * dy;
   q.ux = w.ux + w.uxx * dx + w.uxy * dy;
   q.uy = w.uy + w.uxy * dx + w.uyy * dy;
   q.vx = w.vx + w.vxx * dx + w.vxy * dy;
@@ -52,13 +53,19 @@ constexpr int kParams = kOrder == 1 ? 6 : 12;
 // A quadratic c + x xi + y eta + xx xi^2 + xy xi eta + yy eta^2 in monomial coefficients.
 struct Quadratic {
   double c = 0, x = 0, y = 0, xx = 0, xy = 0, yy = 0;
-  Quadratic operator-(const Quadratic& o) const { return {c - o.c, x - o.x, y - o.y, xx - o.xx, xy - o.xy, yy - o.yy}; }
+  Quadratic operator-(const Quadratic& o) const {
+    return {c - o.c, x - o.x, y - o.y, xx - o.xx, xy - o.xy, yy - o.yy};
+  }
 };
 
 // The product of a linear (c + x xi + y eta) and a quadratic, truncated to degree two.
 Quadratic TruncatedProduct(double c, double x, double y, const Quadratic& q) {
-  return {c * q.c,          c * q.x + x * q.c,          c * q.y + y * q.c,
-          c * q.xx + x * q.x, c * q.xy + x * q.y + y * q.x, c * q.yy + y * q.y};
+  return {c * q.c,
+          c * q.x + x * q.c,
+          c * q.y + y * q.c,
+          c * q.xx + x * q.x,
+          c * q.xy + x * q.y + y * q.x,
+          c * q.yy + y * q.y};
 }
 
 Quadratic U(const Warp& w) { return {w.u, w.ux, w.uy, 0.5 * w.uxx, w.uxy, 0.5 * w.uyy}; }
@@ -87,8 +94,10 @@ Warp Compose(const Warp& p, const double* d) {
     dw.u = d[0], dw.ux = d[1], dw.uy = d[2], dw.uxx = d[3], dw.uxy = d[4], dw.uyy = d[5];
     dw.v = d[6], dw.vx = d[7], dw.vy = d[8], dw.vxx = d[9], dw.vxy = d[10], dw.vyy = d[11];
     const Quadratic du = U(dw), dv = V(dw);
-    const Quadratic nu = U(p) - du - TruncatedProduct(p.ux, p.uxx, p.uxy, du) - TruncatedProduct(p.uy, p.uxy, p.uyy, dv);
-    const Quadratic nv = V(p) - dv - TruncatedProduct(p.vx, p.vxx, p.vxy, du) - TruncatedProduct(p.vy, p.vxy, p.vyy, dv);
+    const Quadratic nu = U(p) - du - TruncatedProduct(p.ux, p.uxx, p.uxy, du) -
+                         TruncatedProduct(p.uy, p.uxy, p.uyy, dv);
+    const Quadratic nv = V(p) - dv - TruncatedProduct(p.vx, p.vxx, p.vxy, du) -
+                         TruncatedProduct(p.vy, p.vxy, p.vyy, dv);
     q.u = nu.c, q.ux = nu.x, q.uy = nu.y, q.uxx = 2 * nu.xx, q.uxy = nu.xy, q.uyy = 2 * nu.yy;
     q.v = nv.c, q.vx = nv.x, q.vy = nv.y, q.vxx = 2 * nv.xx, q.vxy = nv.xy, q.vyy = 2 * nv.yy;
   }
@@ -149,7 +158,8 @@ ReferenceFrame::ReferenceFrame(const Image& image, const Interpolator& spline)
 
 ReferenceSubset::ReferenceSubset(const ReferenceFrame& reference, const IcgnOptions& options)
     : ref_(reference), o_(options) {
-  const std::size_t n = static_cast<std::size_t>(2 * o_.subset_radius + 1) * (2 * o_.subset_radius + 1);
+  const std::size_t n =
+      static_cast<std::size_t>(2 * o_.subset_radius + 1) * (2 * o_.subset_radius + 1);
   f_.resize(n);
   gx_.resize(n);
   gy_.resize(n);
@@ -212,7 +222,8 @@ void ReferenceSubset::Prepare() {
   for (int dy = -r, k = 0; dy <= r; ++dy, k += side) {
     double sxx[kPow] = {}, sxy[kPow] = {}, syy[kPow] = {};
     for (int i = 0; i < side; ++i) {
-      const double gx = gx_[static_cast<std::size_t>(k + i)], gy = gy_[static_cast<std::size_t>(k + i)];
+      const double gx = gx_[static_cast<std::size_t>(k + i)],
+                   gy = gy_[static_cast<std::size_t>(k + i)];
       const double xx = gx * gx, xy = gx * gy, yy = gy * gy;
       double pw = 1.0;
       for (int a = 0; a < kPow; ++a, pw *= i - r) {

@@ -28,9 +28,10 @@ enum class PointStatus {
   kOutsideImage,
   kNotConverged,
   kLowCorrelation,
-  kNotReached,  // not reached by propagation, or outside the ROI
-  kLost,        // not matched in the frame the reference moved to, so no longer followed
-  kInconsistent,  // converged, but off its neighbours' field or far below the frame's correlation, even when re-guessed
+  kNotReached,    // not reached by propagation, or outside the ROI
+  kLost,          // not matched in the frame the reference moved to, so no longer followed
+  kInconsistent,  // converged, but off its neighbours' field or far below the frame's correlation,
+                  // even when re-guessed
 };
 
 const char* ToString(PointStatus status);
@@ -47,11 +48,11 @@ struct Warp {
 Warp Recentred(const Warp& w, double dx, double dy);
 
 struct IcgnOptions {
-  int subset_radius = 10;       // px, subsets of (2 r + 1)^2 pixels
-  int shape_order = 1;          // 1: affine, 2: quadratic
+  int subset_radius = 10;  // px, subsets of (2 r + 1)^2 pixels
+  int shape_order = 1;     // 1: affine, 2: quadratic
   int max_iterations = 40;
-  double tolerance = 1e-4;      // px: stop when |dp| (gradient terms scaled by r) is below
-  double min_zncc = 0.8;        // below: kLowCorrelation
+  double tolerance = 1e-4;  // px: stop when |dp| (gradient terms scaled by r) is below
+  double min_zncc = 0.8;    // below: kLowCorrelation
 };
 
 struct IcgnResult {
@@ -61,7 +62,8 @@ struct IcgnResult {
   PointStatus status = PointStatus::kNotReached;
   // For the uncertainty: the subset's (H^-1)_uu and (H^-1)_vv (px^2 per grey level^2), and its
   // residual grey-level variance at convergence, sum e^2 / (pixels - parameters), with
-  // sum e^2 = ZNSSD x sum (f - f_m)^2. Both images' noise sigma^2 in e gives cov(p) = 2 sigma^2 H^-1.
+  // sum e^2 = ZNSSD x sum (f - f_m)^2. Both images' noise sigma^2 in e gives cov(p) = 2 sigma^2
+  // H^-1.
   double h_inv_u = 0.0, h_inv_v = 0.0;
   double residual_variance = 0.0;
 };
@@ -103,11 +105,11 @@ class ReferenceSubset {
   IcgnOptions o_;
   int x0_ = 0, y0_ = 0;
   PointStatus status_ = PointStatus::kNotReached;
-  std::vector<double> f_;                    // f - f_m
-  std::vector<double> gx_, gy_;              // reference gradients over the subset
-  std::array<double, 144> h_inv_{};          // H^-1, row-major, 6 x 6 or 12 x 12
-  double df_ = 0.0;                          // sqrt(sum (f - f_m)^2)
-  std::vector<double> g_;                    // scratch: target values
+  std::vector<double> f_;            // f - f_m
+  std::vector<double> gx_, gy_;      // reference gradients over the subset
+  std::array<double, 144> h_inv_{};  // H^-1, row-major, 6 x 6 or 12 x 12
+  double df_ = 0.0;                  // sqrt(sum (f - f_m)^2)
+  std::vector<double> g_;            // scratch: target values
 };
 
 }  // namespace rocklab::dic

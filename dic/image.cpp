@@ -1,13 +1,13 @@
 #include "dic/image.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
-
-#include <fmt/format.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
@@ -23,7 +23,8 @@ namespace {
 // An 8- or 16-bit, grey or colour matrix as a full-depth grey Image; `where` names it in errors.
 Image FromMat(cv::Mat m, const std::string& where) {
   if (m.depth() != CV_8U && m.depth() != CV_16U) {
-    throw core::InputError(core::Error{core::Location{where, 0, 0, {}}, "frame with floating-point or signed samples",
+    throw core::InputError(core::Error{core::Location{where, 0, 0, {}},
+                                       "frame with floating-point or signed samples",
                                        "8- or 16-bit unsigned samples"});
   }
   Image image;
@@ -42,7 +43,8 @@ Image FromMat(cv::Mat m, const std::string& where) {
 }
 
 std::uint32_t BigEndian32(const unsigned char* b) {
-  return (std::uint32_t{b[0]} << 24) | (std::uint32_t{b[1]} << 16) | (std::uint32_t{b[2]} << 8) | std::uint32_t{b[3]};
+  return (std::uint32_t{b[0]} << 24) | (std::uint32_t{b[1]} << 16) | (std::uint32_t{b[2]} << 8) |
+         std::uint32_t{b[3]};
 }
 
 // A PNG's or BMP's size from its header, before any decoding: refused past kMaxFramePixels, and
@@ -62,23 +64,28 @@ void CheckHeader(const std::filesystem::path& path) {
     const int colour = h[25] <= 6 ? kChannels[h[25]] : 1;
     bytes_per_pixel = static_cast<std::uint64_t>(std::max(1, colour) * std::max(1, h[24] / 8));
   } else if (h[0] == 'B' && h[1] == 'M') {
-    w = static_cast<std::uint64_t>(std::abs(static_cast<std::int32_t>(h[18] | h[19] << 8 | h[20] << 16 | static_cast<std::uint32_t>(h[21]) << 24)));
-    ht = static_cast<std::uint64_t>(std::abs(static_cast<std::int32_t>(h[22] | h[23] << 8 | h[24] << 16 | static_cast<std::uint32_t>(h[25]) << 24)));
+    w = static_cast<std::uint64_t>(std::abs(static_cast<std::int32_t>(
+        h[18] | h[19] << 8 | h[20] << 16 | static_cast<std::uint32_t>(h[21]) << 24)));
+    ht = static_cast<std::uint64_t>(std::abs(static_cast<std::int32_t>(
+        h[22] | h[23] << 8 | h[24] << 16 | static_cast<std::uint32_t>(h[25]) << 24)));
   } else {
     return;
   }
   const std::string name = path.string();
   if (w == 0 || ht == 0 || w * ht > kMaxFramePixels) {
-    throw core::InputError(core::Error{core::Location{name, 0, 0, {}}, fmt::format("the image header claims {} x {} px", w, ht),
+    throw core::InputError(core::Error{core::Location{name, 0, 0, {}},
+                                       fmt::format("the image header claims {} x {} px", w, ht),
                                        fmt::format("a frame of 1 to {} pixels", kMaxFramePixels)});
   }
   std::error_code ec;
   const std::uintmax_t size = std::filesystem::file_size(path, ec);
   const std::uint64_t least = png ? w * ht * bytes_per_pixel / 1032 : w * ht;
   if (!ec && size < least) {
-    throw core::InputError(core::Error{core::Location{name, 0, 0, {}},
-                                       fmt::format("the image header claims {} x {} px, which no {}-byte file can hold", w, ht, size),
-                                       "a whole image file (this one is cut short or corrupt)"});
+    throw core::InputError(core::Error{
+        core::Location{name, 0, 0, {}},
+        fmt::format("the image header claims {} x {} px, which no {}-byte file can hold", w, ht,
+                    size),
+        "a whole image file (this one is cut short or corrupt)"});
   }
 }
 
@@ -92,7 +99,8 @@ Image LoadImage(const std::filesystem::path& path) {
   try {
     m = cv::imread(name, cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception& e) {
-    throw core::InputError(core::Error{core::Location{name, 0, 0, {}}, fmt::format("undecodable frame ({})", e.err),
+    throw core::InputError(core::Error{core::Location{name, 0, 0, {}},
+                                       fmt::format("undecodable frame ({})", e.err),
                                        "an 8- or 16-bit PNG, TIFF or BMP image"});
   }
   if (m.empty()) {
@@ -105,11 +113,13 @@ Image LoadImage(const std::filesystem::path& path) {
 std::vector<Image> LoadSequenceFile(const std::filesystem::path& path) {
   const std::string name = path.string();
   if (!std::filesystem::exists(path)) {
-    throw core::InputError(core::Error{core::Location{name, 0, 0, "images.file"}, "missing sequence file",
+    throw core::InputError(core::Error{core::Location{name, 0, 0, "images.file"},
+                                       "missing sequence file",
                                        "an existing multi-page TIFF or video"});
   }
   std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   std::vector<Image> frames;
   if (ext == ".tif" || ext == ".tiff") {
     std::vector<cv::Mat> pages;
@@ -120,21 +130,26 @@ std::vector<Image> LoadSequenceFile(const std::filesystem::path& path) {
       read = false;
     }
     if (!read || pages.empty()) {
-      throw core::InputError(core::Error{core::Location{name, 0, 0, "images.file"}, "unreadable TIFF", "a multi-page 8- or 16-bit TIFF"});
+      throw core::InputError(core::Error{core::Location{name, 0, 0, "images.file"},
+                                         "unreadable TIFF", "a multi-page 8- or 16-bit TIFF"});
     }
-    for (std::size_t i = 0; i < pages.size(); ++i) frames.push_back(FromMat(pages[i], fmt::format("{} page {}", name, i)));
+    for (std::size_t i = 0; i < pages.size(); ++i)
+      frames.push_back(FromMat(pages[i], fmt::format("{} page {}", name, i)));
   } else {
     cv::VideoCapture video(name);
     if (!video.isOpened()) {
-      throw core::InputError(core::Error{core::Location{name, 0, 0, "images.file"}, "unreadable video",
-                                         "a video OpenCV can decode (AVI, MP4, ...) or a multi-page TIFF"});
+      throw core::InputError(
+          core::Error{core::Location{name, 0, 0, "images.file"}, "unreadable video",
+                      "a video OpenCV can decode (AVI, MP4, ...) or a multi-page TIFF"});
     }
     cv::Mat m;
-    while (video.read(m)) frames.push_back(FromMat(m.clone(), fmt::format("{} frame {}", name, frames.size())));
+    while (video.read(m))
+      frames.push_back(FromMat(m.clone(), fmt::format("{} frame {}", name, frames.size())));
   }
   if (frames.size() < 2) {
     throw core::InputError(core::Error{core::Location{name, 0, 0, "images.file"},
-                                       fmt::format("{} frame(s) in the file", frames.size()), "a reference frame and at least one more"});
+                                       fmt::format("{} frame(s) in the file", frames.size()),
+                                       "a reference frame and at least one more"});
   }
   for (std::size_t i = 1; i < frames.size(); ++i) {
     const Image& a = frames.front();
@@ -143,7 +158,8 @@ std::vector<Image> LoadSequenceFile(const std::filesystem::path& path) {
       throw core::InputError(core::Error{
           core::Location{name, 0, 0, "images.file"},
           fmt::format("frame {} of {}x{} px, {} bit", i, b.width, b.height, b.bit_depth),
-          fmt::format("the size and depth of frame 0 ({}x{} px, {} bit)", a.width, a.height, a.bit_depth)});
+          fmt::format("the size and depth of frame 0 ({}x{} px, {} bit)", a.width, a.height,
+                      a.bit_depth)});
     }
   }
   return frames;
@@ -163,8 +179,10 @@ void SaveImage(const Image& image, const std::filesystem::path& path) {
     }
   }
   std::vector<unsigned char> bytes;
-  if (!cv::imencode(".png", m, bytes)) throw core::RuntimeFailure(fmt::format("cannot encode {}", path.string()));
-  core::WriteFileAtomic(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  if (!cv::imencode(".png", m, bytes))
+    throw core::RuntimeFailure(fmt::format("cannot encode {}", path.string()));
+  core::WriteFileAtomic(
+      path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 }  // namespace rocklab::dic

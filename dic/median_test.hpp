@@ -22,7 +22,9 @@ void ForEachNeighbour(int cols, int rows, int i, int j, F&& f) {
     for (int a = -1; a <= 1; ++a) {
       const int ii = i + a, jj = j + b;
       if ((a == 0 && b == 0) || ii < 0 || jj < 0 || ii >= cols || jj >= rows) continue;
-      f(static_cast<std::size_t>(jj) * static_cast<std::size_t>(cols) + static_cast<std::size_t>(ii), a, b);
+      f(static_cast<std::size_t>(jj) * static_cast<std::size_t>(cols) +
+            static_cast<std::size_t>(ii),
+        a, b);
     }
   }
 }

@@ -22,14 +22,16 @@ struct TrackOutcome {
 
 // Tracks the sequence, finds the crack onset and writes every output file into `out` (not
 // committed): what `rocklab dic track` does between reading the config and printing.
-TrackOutcome TrackAndWrite(const DicConfig& config, const Sequence& sequence, const core::OutputFolder& out, core::Progress& progress);
+TrackOutcome TrackAndWrite(const DicConfig& config, const Sequence& sequence,
+                           const core::OutputFolder& out, core::Progress& progress);
 
 // fields.h5: positions, displacements (px, and mm with images.pixel_size), strains in the
 // configured measure, uncertainties, noise, ZNCC, validity, status, crack flags, frame times.
-void WriteFields(const core::OutputFolder& out, const DicConfig& config, const Sequence& sequence, const TrackResult& r,
-                 const CrackResult& crack);
+void WriteFields(const core::OutputFolder& out, const DicConfig& config, const Sequence& sequence,
+                 const TrackResult& r, const CrackResult& crack);
 
 // summary.json's results: frames, points, valid fraction, mean ZNCC, reference updates, onset.
-nlohmann::json TrackResults(const Sequence& sequence, const TrackResult& r, const CrackResult& crack);
+nlohmann::json TrackResults(const Sequence& sequence, const TrackResult& r,
+                            const CrackResult& crack);
 
 }  // namespace rocklab::dic

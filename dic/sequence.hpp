@@ -18,7 +18,8 @@ bool WildcardMatch(std::string_view pattern, std::string_view name);
 bool NaturalLess(const std::string& a, const std::string& b);
 
 // The matching files, in natural order; InputError when the folder is missing or nothing matches.
-std::vector<std::filesystem::path> ListFrames(const std::filesystem::path& folder, const std::string& pattern);
+std::vector<std::filesystem::path> ListFrames(const std::filesystem::path& folder,
+                                              const std::string& pattern);
 
 // Loads every frame; a frame that differs in size or bit depth from frame 0 is an InputError
 // naming it.
@@ -28,7 +29,8 @@ std::vector<Image> LoadFrames(const std::vector<std::filesystem::path>& files);
 struct Sequence {
   std::vector<Image> frames;
   std::vector<double> times;  // s on the gauge clock: time_of_first_frame + each frame's own time
-  bool times_from_file = false;  // the file's own times (cine TimeOnly, OME-XML, ImageJ), not 1 / frame_rate
+  bool times_from_file =
+      false;  // the file's own times (cine TimeOnly, OME-XML, ImageJ), not 1 / frame_rate
 };
 
 // The frames the [images] table names (a folder and pattern, or one file) with their times:

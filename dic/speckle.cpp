@@ -43,7 +43,8 @@ double SpecklePattern::Intensity(double x, double y) const {
   return o_.background + o_.contrast * (1.0 - std::exp(-sum));
 }
 
-Image SpecklePattern::Render(const DisplacementField& u, std::uint64_t frame, const CrackOpening* crack) const {
+Image SpecklePattern::Render(const DisplacementField& u, std::uint64_t frame,
+                             const CrackOpening* crack) const {
   Image image;
   image.width = o_.width;
   image.height = o_.height;
@@ -66,7 +67,8 @@ Image SpecklePattern::Render(const DisplacementField& u, std::uint64_t frame, co
   };
 #pragma omp parallel for schedule(static)
   for (int y = 0; y < o_.height; ++y) {
-    core::Rng noise = core::Rng(o_.seed).Stream("noise", frame).Stream("row", static_cast<std::uint64_t>(y));
+    core::Rng noise =
+        core::Rng(o_.seed).Stream("noise", frame).Stream("row", static_cast<std::uint64_t>(y));
     for (int x = 0; x < o_.width; ++x) {
       double sum = 0.0;
       for (int j = 0; j < s; ++j) {
@@ -89,7 +91,8 @@ Image SpecklePattern::Render(const DisplacementField& u, std::uint64_t frame, co
       }
       double v = o_.full_scale * sum / (s * s);
       if (o_.noise > 0) v += o_.noise * noise.Normal();
-      image.pixels[static_cast<std::size_t>(y) * o_.width + x] = static_cast<float>(std::clamp(std::round(v), 0.0, top));
+      image.pixels[static_cast<std::size_t>(y) * o_.width + x] =
+          static_cast<float>(std::clamp(std::round(v), 0.0, top));
     }
   }
   return image;
@@ -116,12 +119,13 @@ DisplacementField HomogeneousStrain(double exx, double eyy, double exy, double c
 
 DisplacementField Sinusoid(double amplitude, double wavelength) {
   return [=](double x, double) {
-    return std::array<double, 2>{amplitude * std::sin(2 * 3.14159265358979323846 * x / wavelength), 0.0};
+    return std::array<double, 2>{amplitude * std::sin(2 * 3.14159265358979323846 * x / wavelength),
+                                 0.0};
   };
 }
 
-
-DisplacementField BrazilianDisc(double cx, double cy, double radius, double tensile_strain, double nu) {
+DisplacementField BrazilianDisc(double cx, double cy, double radius, double tensile_strain,
+                                double nu) {
   // sigma_t = 2P / (pi D) = P / (pi R) per unit thickness, so k = P / (pi E) = eps_t R (px).
   const double k = tensile_strain * radius;
   const double uniform = (1 - nu) * k / radius;  // sigma_0 (1 - nu) / E with sigma_0 = P / (pi R)

@@ -19,16 +19,16 @@
 namespace rocklab::dic {
 
 struct SpeckleOptions {
-  int width = 256;               // px
-  int height = 256;              // px
-  int bit_depth = 8;             // 8 or 16 bits per sample in the written file
-  double full_scale = 255.0;     // grey level of intensity 1 (4095 for a 12-bit camera)
-  double dot_sigma = 1.6;        // px, Gaussian dot size s
-  double density = 0.45;         // dots per area of a (3 s)^2 square
-  double background = 0.85;      // intensity between dots (0..1)
-  double contrast = -0.7;        // intensity change under a dot (dark dots: negative)
-  int supersample = 4;           // sub-samples per pixel side
-  double noise = 0.0;            // grey levels, standard deviation
+  int width = 256;            // px
+  int height = 256;           // px
+  int bit_depth = 8;          // 8 or 16 bits per sample in the written file
+  double full_scale = 255.0;  // grey level of intensity 1 (4095 for a 12-bit camera)
+  double dot_sigma = 1.6;     // px, Gaussian dot size s
+  double density = 0.45;      // dots per area of a (3 s)^2 square
+  double background = 0.85;   // intensity between dots (0..1)
+  double contrast = -0.7;     // intensity change under a dot (dark dots: negative)
+  int supersample = 4;        // sub-samples per pixel side
+  double noise = 0.0;         // grey levels, standard deviation
   std::uint64_t seed = 1;
 };
 
@@ -39,10 +39,10 @@ using DisplacementField = std::function<std::array<double, 2>(double x, double y
 // whose faces have moved `opening` px apart: material left of the line moves by -opening/2,
 // right of it by +opening/2 (on top of the continuous field); the gap shows `intensity`.
 struct CrackOpening {
-  double x = 0.0;          // px
+  double x = 0.0;             // px
   double y0 = 0.0, y1 = 0.0;  // px
-  double opening = 0.0;    // px
-  double intensity = 0.1;  // 0..1, what the camera sees in the gap (a dark crack)
+  double opening = 0.0;       // px
+  double intensity = 0.1;     // 0..1, what the camera sees in the gap (a dark crack)
   // The jump of the material at reference position (X, Y): -opening/2, 0 or +opening/2.
   double Jump(double x_ref, double y_ref) const {
     if (opening <= 0.0 || y_ref < y0 || y_ref > y1) return 0.0;
@@ -57,7 +57,8 @@ class SpecklePattern {
   double Intensity(double x, double y) const;
   // The frame showing the pattern displaced by u (and split by `crack` if given); `frame`
   // selects the noise stream.
-  Image Render(const DisplacementField& u, std::uint64_t frame = 0, const CrackOpening* crack = nullptr) const;
+  Image Render(const DisplacementField& u, std::uint64_t frame = 0,
+               const CrackOpening* crack = nullptr) const;
 
  private:
   SpeckleOptions o_;
@@ -83,6 +84,7 @@ DisplacementField Sinusoid(double amplitude, double wavelength);
 //   u_theta = k [2 sin(theta) ln(r / R) - (1 - nu) theta cos(theta) + (1 + nu) sin(theta)].
 // The load is given as the strain sigma_t / E of the centre's tensile stress
 // sigma_t = 2 P / (pi D t); the centre does not move.
-DisplacementField BrazilianDisc(double cx, double cy, double radius, double tensile_strain, double poisson);
+DisplacementField BrazilianDisc(double cx, double cy, double radius, double tensile_strain,
+                                double poisson);
 
 }  // namespace rocklab::dic

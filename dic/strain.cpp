@@ -6,18 +6,24 @@ namespace rocklab::dic {
 
 std::array<double, 3> StrainOf(double ux, double uy, double vx, double vy, StrainMeasure measure) {
   if (measure == StrainMeasure::kEngineering) return {ux, vy, 0.5 * (uy + vx)};
-  const double a = (1 + ux) * (1 + ux) + vx * vx, d = uy * uy + (1 + vy) * (1 + vy), b = (1 + ux) * uy + vx * (1 + vy);  // C = F^T F
+  const double a = (1 + ux) * (1 + ux) + vx * vx, d = uy * uy + (1 + vy) * (1 + vy),
+               b = (1 + ux) * uy + vx * (1 + vy);  // C = F^T F
   if (measure == StrainMeasure::kGreenLagrange) return {0.5 * (a - 1), 0.5 * (d - 1), 0.5 * b};
   // ln(C) / 2 by Sylvester's formula over C's eigenvalues l1 > l2; near-equal ones to first order.
   const double m = 0.5 * (a + d), r = std::sqrt(0.25 * (a - d) * (a - d) + b * b);
-  if (r < 1e-12 * m) return {0.5 * std::log(m) + 0.5 * (a - m) / m, 0.5 * std::log(m) + 0.5 * (d - m) / m, 0.5 * b / m};
+  if (r < 1e-12 * m)
+    return {0.5 * std::log(m) + 0.5 * (a - m) / m, 0.5 * std::log(m) + 0.5 * (d - m) / m,
+            0.5 * b / m};
   const double l1 = m + r, l2 = m - r, f1 = 0.5 * std::log(l1), f2 = 0.5 * std::log(l2);
-  const auto f = [&](double c_ij, double delta) { return (f1 * (c_ij - l2 * delta) - f2 * (c_ij - l1 * delta)) / (l1 - l2); };
+  const auto f = [&](double c_ij, double delta) {
+    return (f1 * (c_ij - l2 * delta) - f2 * (c_ij - l1 * delta)) / (l1 - l2);
+  };
   return {f(a, 1.0), f(d, 1.0), f(b, 0.0)};
 }
 
-StrainField LocalStrain(int cols, int rows, double step, const std::vector<double>& u, const std::vector<double>& v,
-                        const std::vector<std::uint8_t>& valid, int window, StrainMeasure measure) {
+StrainField LocalStrain(int cols, int rows, double step, const std::vector<double>& u,
+                        const std::vector<double>& v, const std::vector<std::uint8_t>& valid,
+                        int window, StrainMeasure measure) {
   const std::size_t n = static_cast<std::size_t>(cols) * rows;
   StrainField s;
   s.exx.assign(n, 0.0);
@@ -55,11 +61,16 @@ StrainField LocalStrain(int cols, int rows, double step, const std::vector<doubl
       }
       if (m < 6) continue;
       // Solve [[m sx sy][sx sxx sxy][sy sxy syy]] [a b c] = rhs by Cramer's rule for b, c.
-      const double det = m * (sxx * syy - sxy * sxy) - sx * (sx * syy - sxy * sy) + sy * (sx * sxy - sxx * sy);
+      const double det =
+          m * (sxx * syy - sxy * sxy) - sx * (sx * syy - sxy * sy) + sy * (sx * sxy - sxx * sy);
       if (std::abs(det) < 1e-12) continue;
       const auto slopes = [&](const double r[3], double& gx, double& gy) {
-        gx = (m * (r[1] * syy - sxy * r[2]) - r[0] * (sx * syy - sxy * sy) + sy * (sx * r[2] - r[1] * sy)) / det;
-        gy = (m * (sxx * r[2] - r[1] * sxy) - sx * (sx * r[2] - r[1] * sy) + r[0] * (sx * sxy - sxx * sy)) / det;
+        gx = (m * (r[1] * syy - sxy * r[2]) - r[0] * (sx * syy - sxy * sy) +
+              sy * (sx * r[2] - r[1] * sy)) /
+             det;
+        gy = (m * (sxx * r[2] - r[1] * sxy) - sx * (sx * r[2] - r[1] * sy) +
+              r[0] * (sx * sxy - sxx * sy)) /
+             det;
       };
       double ux = 0, uy = 0, vx = 0, vy = 0;
       slopes(bu, ux, uy);
@@ -69,7 +80,8 @@ StrainField LocalStrain(int cols, int rows, double step, const std::vector<doubl
       s.eyy[k] = e[1];
       s.exy[k] = e[2];
       const double c = 0.5 * (s.exx[k] + s.eyy[k]);
-      const double r = std::sqrt(0.25 * (s.exx[k] - s.eyy[k]) * (s.exx[k] - s.eyy[k]) + s.exy[k] * s.exy[k]);
+      const double r =
+          std::sqrt(0.25 * (s.exx[k] - s.eyy[k]) * (s.exx[k] - s.eyy[k]) + s.exy[k] * s.exy[k]);
       s.e1[k] = c + r;
       s.e2[k] = c - r;
       s.valid[k] = 1;

@@ -32,8 +32,9 @@ struct StrainField {
   std::vector<std::uint8_t> valid;
 };
 
-StrainField LocalStrain(int cols, int rows, double step, const std::vector<double>& u, const std::vector<double>& v,
-                        const std::vector<std::uint8_t>& valid, int window, StrainMeasure measure = StrainMeasure::kGreenLagrange);
+StrainField LocalStrain(int cols, int rows, double step, const std::vector<double>& u,
+                        const std::vector<double>& v, const std::vector<std::uint8_t>& valid,
+                        int window, StrainMeasure measure = StrainMeasure::kGreenLagrange);
 
 }  // namespace rocklab::dic
 
@@ -45,6 +46,4 @@ struct rocklab::core::EnumNames<rocklab::dic::StrainMeasure> {
        {rocklab::dic::StrainMeasure::kLogarithmic, "logarithmic"}}};
 };
 
-namespace rocklab::dic {
-
-}  // namespace rocklab::dic
+namespace rocklab::dic {}  // namespace rocklab::dic

@@ -1,9 +1,9 @@
 #include "dic/synth.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cstddef>
-
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "core/atomic_file.hpp"
@@ -28,11 +28,13 @@ DicConfig TrackingConfig(const SpeckleSynthConfig& c) {
   const auto [cx, cy] = c.Centre();
   t.roi.shape = RoiShape::kCircle;
   t.roi.center = {cx, cy};
-  t.roi.radius = c.field.kind == "brazilian" ? 0.85 * c.field.radius : 0.4 * std::min(c.camera.width, c.camera.height);
+  t.roi.radius = c.field.kind == "brazilian" ? 0.85 * c.field.radius
+                                             : 0.4 * std::min(c.camera.width, c.camera.height);
   return t;
 }
 
-std::array<double, 2> RenderSpeckle(const SpeckleSynthConfig& c, const std::vector<double>& scale, const std::vector<double>& opening,
+std::array<double, 2> RenderSpeckle(const SpeckleSynthConfig& c, const std::vector<double>& scale,
+                                    const std::vector<double>& opening,
                                     const core::OutputFolder& out, bool truth_fields) {
   SpeckleOptions o;
   o.width = c.camera.width;
@@ -48,7 +50,8 @@ std::array<double, 2> RenderSpeckle(const SpeckleSynthConfig& c, const std::vect
   std::filesystem::create_directories(out.File("frames"));
   const auto [cx, cy] = c.Centre();
   const auto frames = static_cast<std::size_t>(c.frames);
-  ROCKLAB_CHECK(scale.size() == frames && opening.size() == frames, "one scale and one opening per frame");
+  ROCKLAB_CHECK(scale.size() == frames && opening.size() == frames,
+                "one scale and one opening per frame");
   const std::size_t w = static_cast<std::size_t>(o.width), h = static_cast<std::size_t>(o.height);
   std::vector<float> tu(truth_fields ? frames * w * h : 0), tv(tu.size());
   CrackOpening crack;
@@ -60,12 +63,14 @@ std::array<double, 2> RenderSpeckle(const SpeckleSynthConfig& c, const std::vect
   for (std::size_t f = 0; f < frames; ++f) {
     const auto field = c.field.At(scale[f], cx, cy);
     crack.opening = opening[f];
-    SaveImage(pattern.Render(field, f, &crack), out.File(fmt::format("frames/frame_{:04d}.png", f)));
+    SaveImage(pattern.Render(field, f, &crack),
+              out.File(fmt::format("frames/frame_{:04d}.png", f)));
     for (std::size_t y = 0; truth_fields && y < h; ++y) {
       for (std::size_t x = 0; x < w; ++x) {
         const auto d = field(static_cast<double>(x), static_cast<double>(y));
         const std::size_t i = (f * h + y) * w + x;
-        tu[i] = static_cast<float>(d[0] + crack.Jump(static_cast<double>(x), static_cast<double>(y)));
+        tu[i] =
+            static_cast<float>(d[0] + crack.Jump(static_cast<double>(x), static_cast<double>(y)));
         tv[i] = static_cast<float>(d[1]);
       }
     }
@@ -76,7 +81,8 @@ std::array<double, 2> RenderSpeckle(const SpeckleSynthConfig& c, const std::vect
     h5.Write<float>("/u", tu, {frames, h, w}, "px",
                     "true horizontal displacement of the material point at each reference pixel");
     h5.Write<float>("/v", tv, {frames, h, w}, "px", "true vertical displacement");
-    h5.Write<double>("/crack_opening", opening, {frames}, "px", "crack opening per frame (0: closed or no crack)");
+    h5.Write<double>("/crack_opening", opening, {frames}, "px",
+                     "crack opening per frame (0: closed or no crack)");
     h5.Commit();
   }
   return {crack.y0, crack.y1};

@@ -16,7 +16,8 @@ namespace rocklab::dic {
 // Renders `c`'s frames into out/frames/frame_NNNN.png (and, with `truth_fields`, the true
 // displacement of every pixel into out/truth.h5): frame f shows the field at fraction scale[f]
 // of its full size and a crack opening[f] px wide. Returns the crack line's ends [y0, y1] (px).
-std::array<double, 2> RenderSpeckle(const SpeckleSynthConfig& c, const std::vector<double>& scale, const std::vector<double>& opening,
+std::array<double, 2> RenderSpeckle(const SpeckleSynthConfig& c, const std::vector<double>& scale,
+                                    const std::vector<double>& opening,
                                     const core::OutputFolder& out, bool truth_fields = true);
 
 // The track config of what RenderSpeckle wrote: the frames folder, the camera's frame rate and a

@@ -25,11 +25,13 @@ std::vector<double> ReadTiffFrameTimes(const std::filesystem::path& path, std::s
 
 // Writes `frames` (8- or 16-bit grey, one size) as an uncompressed little-endian multi-page
 // TIFF, `description` (when not empty) as the first page's ImageDescription.
-void WriteTiffPages(const std::filesystem::path& path, const std::vector<Image>& frames, const std::string& description);
+void WriteTiffPages(const std::filesystem::path& path, const std::vector<Image>& frames,
+                    const std::string& description);
 
 // Writes `frames` (8- or 16-bit grey, one size) as an uncompressed little-endian multi-page
 // TIFF whose first page carries an OME-XML description with each frame's DeltaT in seconds
 // (`times`: empty for none): what a camera's export gives, for tests and virtual sequences.
-void WriteOmeTiff(const std::filesystem::path& path, const std::vector<Image>& frames, const std::vector<double>& times);
+void WriteOmeTiff(const std::filesystem::path& path, const std::vector<Image>& frames,
+                  const std::vector<double>& times);
 
 }  // namespace rocklab::dic

@@ -1,16 +1,15 @@
 #include "dic/tracker.hpp"
 
+#include <fmt/format.h>
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <memory>
-#include <optional>
-#include <queue>
-
-#include <omp.h>
-
-#include <fmt/format.h>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
+#include <optional>
+#include <queue>
 
 #include "core/error.hpp"
 #include "dic/bspline.hpp"
@@ -29,7 +28,8 @@ constexpr int kBatch = 128;
 // median test of Westerweel and Scarano (2005) against what its matched 3 x 3 neighbours' warps
 // predict at its subset centre (so a steep but smooth gradient predicts itself): the departure
 // from the predictions' median over their own median departure + 0.1 px, above 2.
-std::vector<std::uint8_t> Suspicious(int cols, int rows, const std::vector<std::uint8_t>& done, const std::vector<IcgnResult>& results,
+std::vector<std::uint8_t> Suspicious(int cols, int rows, const std::vector<std::uint8_t>& done,
+                                     const std::vector<IcgnResult>& results,
                                      const std::vector<int>& cx, const std::vector<int>& cy) {
   const std::size_t n = done.size();
   std::vector<double> miss;
@@ -42,7 +42,8 @@ std::vector<std::uint8_t> Suspicious(int cols, int rows, const std::vector<std::
   std::vector<double> pu, pv;
   for (int j = 0; j < rows; ++j) {
     for (int i = 0; i < cols; ++i) {
-      const std::size_t k = static_cast<std::size_t>(j) * static_cast<std::size_t>(cols) + static_cast<std::size_t>(i);
+      const std::size_t k = static_cast<std::size_t>(j) * static_cast<std::size_t>(cols) +
+                            static_cast<std::size_t>(i);
       if (!done[k]) continue;
       if (1.0 - results[k].zncc > limit) {
         out[k] = 1;
@@ -57,7 +58,8 @@ std::vector<std::uint8_t> Suspicious(int cols, int rows, const std::vector<std::
         pv.push_back(w.v);
       });
       if (pu.size() < 3) continue;
-      out[k] = NormalisedMedianResidual(pu, results[k].warp.u) > 2.0 || NormalisedMedianResidual(pv, results[k].warp.v) > 2.0;
+      out[k] = NormalisedMedianResidual(pu, results[k].warp.u) > 2.0 ||
+               NormalisedMedianResidual(pv, results[k].warp.v) > 2.0;
     }
   }
   return out;
@@ -66,34 +68,39 @@ std::vector<std::uint8_t> Suspicious(int cols, int rows, const std::vector<std::
 void CheckGeometry(const DicConfig& c, const Image& frame) {
   const auto [x0, y0, x1, y1] = c.roi.BoundingBox();
   if (x1 < 0 || y1 < 0 || x0 > frame.width - 1 || y0 > frame.height - 1) {
-    throw core::InputError(core::Error{core::Location{{}, 0, 0, "roi"},
-                                       fmt::format("the ROI [{}, {}] x [{}, {}] px lies outside the {}x{} px frames", x0,
-                                                   x1, y0, y1, frame.width, frame.height),
-                                       "an ROI on the specimen in the frames"});
+    throw core::InputError(
+        core::Error{core::Location{{}, 0, 0, "roi"},
+                    fmt::format("the ROI [{}, {}] x [{}, {}] px lies outside the {}x{} px frames",
+                                x0, x1, y0, y1, frame.width, frame.height),
+                    "an ROI on the specimen in the frames"});
   }
   if (x0 < 0 || y0 < 0 || x1 > frame.width - 1 || y1 > frame.height - 1) {
-    throw core::InputError(core::Error{core::Location{{}, 0, 0, "roi"},
-                                       fmt::format("the ROI [{}, {}] x [{}, {}] px reaches past the {}x{} px frames (points there "
-                                                   "cannot be tracked)",
-                                                   x0, x1, y0, y1, frame.width, frame.height),
-                                       "an ROI inside the frames"});
+    throw core::InputError(core::Error{
+        core::Location{{}, 0, 0, "roi"},
+        fmt::format("the ROI [{}, {}] x [{}, {}] px reaches past the {}x{} px frames (points there "
+                    "cannot be tracked)",
+                    x0, x1, y0, y1, frame.width, frame.height),
+        "an ROI inside the frames"});
   }
   for (const GaugeOptions& g : c.gauge) {
     for (const auto& p : g.points) {
       if (p[0] < x0 || p[1] < y0 || p[0] > x1 || p[1] > y1) {
-        throw core::InputError(core::Error{core::Location{{}, 0, 0, "gauge"},
-                                           fmt::format("gauge '{}': its point ({}, {}) px lies outside the ROI [{}, {}] x [{}, {}]",
-                                                       g.name, p[0], p[1], x0, x1, y0, y1),
-                                           "gauge points on the tracked region"});
+        throw core::InputError(core::Error{
+            core::Location{{}, 0, 0, "gauge"},
+            fmt::format(
+                "gauge '{}': its point ({}, {}) px lies outside the ROI [{}, {}] x [{}, {}]",
+                g.name, p[0], p[1], x0, x1, y0, y1),
+            "gauge points on the tracked region"});
       }
     }
   }
   const int side = 2 * c.correlation.subset_radius + 1;
   if (side > x1 - x0 + 1 || side > y1 - y0 + 1) {
-    throw core::InputError(core::Error{core::Location{{}, 0, 0, "correlation.subset_radius"},
-                                       fmt::format("subsets of {} px are larger than the ROI ({:.0f} x {:.0f} px)", side,
-                                                   x1 - x0 + 1, y1 - y0 + 1),
-                                       "a smaller subset_radius or a larger ROI"});
+    throw core::InputError(
+        core::Error{core::Location{{}, 0, 0, "correlation.subset_radius"},
+                    fmt::format("subsets of {} px are larger than the ROI ({:.0f} x {:.0f} px)",
+                                side, x1 - x0 + 1, y1 - y0 + 1),
+                    "a smaller subset_radius or a larger ROI"});
   }
 }
 
@@ -124,43 +131,53 @@ void BuildGrid(const DicConfig& c, const Image& frame, TrackResult& r) {
 // The shift of the target against the reference over a block around (x, y), by phase
 // correlation (FFT, Hann-windowed): a guess that does not depend on any earlier warp, for a
 // step beyond the integer search. The block is the largest power of two up to 256 px that fits.
-std::optional<std::array<double, 2>> BlockShift(const Image& ref, const Image& target, int x, int y) {
+std::optional<std::array<double, 2>> BlockShift(const Image& ref, const Image& target, int x,
+                                                int y) {
   int side = 256;
   while (side > 32 && (side > ref.width || side > ref.height)) side /= 2;
   if (side > ref.width || side > ref.height) return std::nullopt;
-  const int x0 = std::clamp(x - side / 2, 0, ref.width - side), y0 = std::clamp(y - side / 2, 0, ref.height - side);
+  const int x0 = std::clamp(x - side / 2, 0, ref.width - side),
+            y0 = std::clamp(y - side / 2, 0, ref.height - side);
   const cv::Mat a(ref.height, ref.width, CV_32F, const_cast<float*>(ref.pixels.data()));
   const cv::Mat b(target.height, target.width, CV_32F, const_cast<float*>(target.pixels.data()));
   cv::Mat window;
   cv::createHanningWindow(window, cv::Size(side, side), CV_32F);
   double response = 0.0;
-  const cv::Point2d shift = cv::phaseCorrelate(a(cv::Rect(x0, y0, side, side)), b(cv::Rect(x0, y0, side, side)), window, &response);
+  const cv::Point2d shift = cv::phaseCorrelate(a(cv::Rect(x0, y0, side, side)),
+                                               b(cv::Rect(x0, y0, side, side)), window, &response);
   if (!(response > 0.05)) return std::nullopt;
   return std::array<double, 2>{shift.x, shift.y};
 }
 
-IcgnResult SeedAt(const Image& ref, const Image& target, const Interpolator& target_spline, int x, int y, int search, ReferenceSubset& subset,
-                  int r, double shift_x = 0.0, double shift_y = 0.0);
+IcgnResult SeedAt(const Image& ref, const Image& target, const Interpolator& target_spline, int x,
+                  int y, int search, ReferenceSubset& subset, int r, double shift_x = 0.0,
+                  double shift_y = 0.0);
 
 // The seed's match: an integer ZNCC search of +-search px, and where that fails or correlates
 // poorly, the same search of +-8 px about the block's phase-correlation shift.
-IcgnResult SeedSearch(const Image& ref, const Image& target, const Interpolator& target_spline, int x, int y,
-                      int search, ReferenceSubset& subset, int r) {
+IcgnResult SeedSearch(const Image& ref, const Image& target, const Interpolator& target_spline,
+                      int x, int y, int search, ReferenceSubset& subset, int r) {
   IcgnResult near = SeedAt(ref, target, target_spline, x, y, search, subset, r);
   if (near.status == PointStatus::kOk && near.zncc > 0.9) return near;
   const std::optional<std::array<double, 2>> shift = BlockShift(ref, target, x, y);
   if (!shift) return near;
-  const IcgnResult far = SeedAt(ref, target, target_spline, x, y, 8, subset, r, (*shift)[0], (*shift)[1]);
-  return far.status == PointStatus::kOk && (near.status != PointStatus::kOk || far.zncc > near.zncc) ? far : near;
+  const IcgnResult far =
+      SeedAt(ref, target, target_spline, x, y, 8, subset, r, (*shift)[0], (*shift)[1]);
+  return far.status == PointStatus::kOk && (near.status != PointStatus::kOk || far.zncc > near.zncc)
+             ? far
+             : near;
 }
 
-IcgnResult SeedAt(const Image& ref, const Image& target, const Interpolator& target_spline, int x, int y, int search, ReferenceSubset& subset,
-                  int r, double shift_x, double shift_y) {
+IcgnResult SeedAt(const Image& ref, const Image& target, const Interpolator& target_spline, int x,
+                  int y, int search, ReferenceSubset& subset, int r, double shift_x,
+                  double shift_y) {
   subset.Reset(x, y);
   if (subset.status() != PointStatus::kOk) return IcgnResult{{}, 0, 0, subset.status()};
-  const int tx = x + static_cast<int>(std::lround(shift_x)), ty = y + static_cast<int>(std::lround(shift_y));
+  const int tx = x + static_cast<int>(std::lround(shift_x)),
+            ty = y + static_cast<int>(std::lround(shift_y));
   const int sx0 = std::max(0, tx - r - search), sy0 = std::max(0, ty - r - search);
-  const int sx1 = std::min(target.width, tx + r + search + 1), sy1 = std::min(target.height, ty + r + search + 1);
+  const int sx1 = std::min(target.width, tx + r + search + 1),
+            sy1 = std::min(target.height, ty + r + search + 1);
   if (sx1 <= sx0 || sy1 <= sy0) return IcgnResult{{}, 0, 0, PointStatus::kOutsideImage};
   cv::Mat templ(2 * r + 1, 2 * r + 1, CV_32F);
   for (int dy = -r; dy <= r; ++dy) {
@@ -170,7 +187,8 @@ IcgnResult SeedAt(const Image& ref, const Image& target, const Interpolator& tar
   for (int yy = sy0; yy < sy1; ++yy) {
     for (int xx = sx0; xx < sx1; ++xx) area.at<float>(yy - sy0, xx - sx0) = target.at(xx, yy);
   }
-  if (area.cols < templ.cols || area.rows < templ.rows) return IcgnResult{{}, 0, 0, PointStatus::kOutsideImage};
+  if (area.cols < templ.cols || area.rows < templ.rows)
+    return IcgnResult{{}, 0, 0, PointStatus::kOutsideImage};
   cv::Mat score;
   cv::matchTemplate(area, templ, score, cv::TM_CCOEFF_NORMED);
   cv::Point best;
@@ -193,7 +211,9 @@ Image Prefiltered(const Image& image, double sigma) {
 }
 
 // The kernel cv::GaussianBlur takes for Size(0, 0) on float images: 8 sigma + 1 taps, odd.
-cv::Mat PrefilterKernel(double sigma) { return cv::getGaussianKernel(cvRound(sigma * 8 + 1) | 1, sigma, CV_64F); }
+cv::Mat PrefilterKernel(double sigma) {
+  return cv::getGaussianKernel(cvRound(sigma * 8 + 1) | 1, sigma, CV_64F);
+}
 
 // How much of the prefiltered noise's variance a subset's sums keep, for u (from the x
 // gradients) and v (the y ones): the frame's gradient autocorrelation A(d) weighted by the
@@ -203,10 +223,12 @@ std::array<double, 2> CorrelationShare(const ReferenceFrame& ref, double sigma) 
   if (sigma <= 0) return {1.0, 1.0};
   const cv::Mat k = PrefilterKernel(sigma);
   const int taps = k.rows, half = taps - 1;
-  std::vector<double> a(static_cast<std::size_t>(2 * half + 1), 0.0);  // the kernel's autocorrelation
+  std::vector<double> a(static_cast<std::size_t>(2 * half + 1),
+                        0.0);  // the kernel's autocorrelation
   for (int d = -half; d <= half; ++d) {
     for (int i = 0; i < taps; ++i) {
-      if (i + d >= 0 && i + d < taps) a[static_cast<std::size_t>(d + half)] += k.at<double>(i) * k.at<double>(i + d);
+      if (i + d >= 0 && i + d < taps)
+        a[static_cast<std::size_t>(d + half)] += k.at<double>(i) * k.at<double>(i + d);
     }
   }
   std::array<double, 2> share{};
@@ -219,7 +241,8 @@ std::array<double, 2> CorrelationShare(const ReferenceFrame& ref, double sigma) 
         zero += g0 * g0;
         for (int dy = -half; dy <= half; ++dy) {
           for (int dx = -half; dx <= half; ++dx) {
-            weighted += a[static_cast<std::size_t>(dx + half)] * a[static_cast<std::size_t>(dy + half)] * g0 * g[ref.Index(x + dx, y + dy)];
+            weighted += a[static_cast<std::size_t>(dx + half)] *
+                        a[static_cast<std::size_t>(dy + half)] * g0 * g[ref.Index(x + dx, y + dy)];
           }
         }
       }
@@ -249,7 +272,8 @@ std::unique_ptr<Interpolator> MakeInterpolator(const Image& image, Interpolation
   return std::make_unique<BSpline5>(image);
 }
 
-TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames, core::Progress& progress) {
+TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
+                  core::Progress& progress) {
   ROCKLAB_CHECK(raw_frames.size() >= 2, "Track needs a reference and one more frame");
   CheckGeometry(config, raw_frames[0]);
   TrackResult r;
@@ -265,7 +289,8 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
   r.sigma_v.assign(total, 0.0);
   r.noise.assign(raw_frames.size(), 0.0);
   const double noise_gain = PrefilterNoiseGain(config.correlation.prefilter_sigma);
-  const int threads = config.correlation.threads > 0 ? config.correlation.threads : omp_get_max_threads();
+  const int threads =
+      config.correlation.threads > 0 ? config.correlation.threads : omp_get_max_threads();
   r.status.assign(total, PointStatus::kNotReached);
   r.reference_frame.assign(raw_frames.size(), 0);
   for (std::size_t k = 0; k < n; ++k) {
@@ -300,21 +325,25 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
       outside += r.in_roi[k] && r.status[k] == PointStatus::kOutsideImage;
     }
     if (in_roi == 0) {
-      throw core::InputError(core::Error{core::Location{{}, 0, 0, "correlation.step"},
-                                         fmt::format("correlation.step = {} px puts no grid point inside the ROI", co.step),
-                                         "a step smaller than the ROI"});
+      throw core::InputError(core::Error{
+          core::Location{{}, 0, 0, "correlation.step"},
+          fmt::format("correlation.step = {} px puts no grid point inside the ROI", co.step),
+          "a step smaller than the ROI"});
     }
     if (usable == 0 && outside == in_roi) {
-      throw core::InputError(core::Error{core::Location{{}, 0, 0, "correlation.subset_radius"},
-                                         fmt::format("no subset of correlation.subset_radius = {} px about the ROI's {} points fits "
-                                                     "inside the {} x {} px frame",
-                                                     co.subset_radius, in_roi, raw_frames[0].width, raw_frames[0].height),
-                                         "a smaller subset, or an ROI away from the frame's edges"});
+      throw core::InputError(core::Error{
+          core::Location{{}, 0, 0, "correlation.subset_radius"},
+          fmt::format(
+              "no subset of correlation.subset_radius = {} px about the ROI's {} points fits "
+              "inside the {} x {} px frame",
+              co.subset_radius, in_roi, raw_frames[0].width, raw_frames[0].height),
+          "a smaller subset, or an ROI away from the frame's edges"});
     }
     if (usable == 0) {
-      throw core::InputError(core::Error{core::Location{{}, 0, 0, "roi"},
-                                         "no point of the ROI has a textured subset inside the reference frame",
-                                         "a speckled specimen in the ROI (an untextured image cannot be correlated)"});
+      throw core::InputError(
+          core::Error{core::Location{{}, 0, 0, "roi"},
+                      "no point of the ROI has a textured subset inside the reference frame",
+                      "a speckled specimen in the ROI (an untextured image cannot be correlated)"});
     }
   }
   progress.Start("dic", static_cast<std::uint64_t>(frames_count - 1));
@@ -353,7 +382,9 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
       ox[k] = px - cx[k];
       oy[k] = py - cy[k];
     }
-    const auto trackable = [&](std::size_t k) { return r.in_roi[k] && r.status[k] == PointStatus::kOk && !lost[k]; };
+    const auto trackable = [&](std::size_t k) {
+      return r.in_roi[k] && r.status[k] == PointStatus::kOk && !lost[k];
+    };
     // Every point with a previous warp starts from it.
 #pragma omp parallel num_threads(threads)
     {
@@ -380,7 +411,8 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
     for (std::size_t k = 0; k < n; ++k) {
       if (done[k]) queue.push({results[k].zncc, k});
     }
-    const double gx = r.origin_x + 0.5 * (r.cols - 1) * r.step, gy = r.origin_y + 0.5 * (r.rows - 1) * r.step;
+    const double gx = r.origin_x + 0.5 * (r.cols - 1) * r.step,
+                 gy = r.origin_y + 0.5 * (r.rows - 1) * r.step;
     std::vector<std::pair<std::size_t, std::size_t>> batch;  // (point, parent)
     for (int seeds = 0; seeds < 64; ++seeds) {
       while (!queue.empty()) {
@@ -407,7 +439,8 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
           for (std::size_t b = 0; b < batch.size(); ++b) {
             const auto [q, k] = batch[b];
             local.Reset(cx[q], cy[q]);
-            results[q] = local.Match(*spline, Recentred(results[k].warp, cx[q] - cx[k], cy[q] - cy[k]));
+            results[q] =
+                local.Match(*spline, Recentred(results[k].warp, cx[q] - cx[k], cy[q] - cy[k]));
           }
         }
         for (const auto& [q, k] : batch) {
@@ -429,8 +462,8 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
       }
       if (seed == n) break;
       tried[seed] = 1;
-      results[seed] = SeedSearch(cur_image, target, *spline, cx[seed], cy[seed], co.search_radius, subset,
-                                 co.subset_radius);
+      results[seed] = SeedSearch(cur_image, target, *spline, cx[seed], cy[seed], co.search_radius,
+                                 subset, co.subset_radius);
       if (results[seed].status == PointStatus::kOk) {
         done[seed] = 1;
         queue.push({results[seed].zncc, seed});
@@ -453,17 +486,20 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
 #pragma omp for schedule(dynamic, 4)
         for (std::size_t b = 0; b < retry.size(); ++b) {
           const std::size_t k = retry[b];
-          const int i = static_cast<int>(k % static_cast<std::size_t>(r.cols)), j = static_cast<int>(k / static_cast<std::size_t>(r.cols));
+          const int i = static_cast<int>(k % static_cast<std::size_t>(r.cols)),
+                    j = static_cast<int>(k / static_cast<std::size_t>(r.cols));
           IcgnResult best = results[k];
           best.zncc = -1.0;
           const int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
           for (int d = 0; d < 4; ++d) {
             const int ni = i + di[d], nj = j + dj[d];
             if (ni < 0 || nj < 0 || ni >= r.cols || nj >= r.rows) continue;
-            const std::size_t q = static_cast<std::size_t>(nj) * static_cast<std::size_t>(r.cols) + static_cast<std::size_t>(ni);
+            const std::size_t q = static_cast<std::size_t>(nj) * static_cast<std::size_t>(r.cols) +
+                                  static_cast<std::size_t>(ni);
             if (!done[q] || bad[q]) continue;
             local.Reset(cx[k], cy[k]);
-            const IcgnResult again = local.Match(*spline, Recentred(results[q].warp, cx[k] - cx[q], cy[k] - cy[q]));
+            const IcgnResult again =
+                local.Match(*spline, Recentred(results[q].warp, cx[k] - cx[q], cy[k] - cy[q]));
             if (again.status == PointStatus::kOk && again.zncc > best.zncc) best = again;
           }
           if (best.zncc >= 0.0) results[k] = best;
@@ -491,7 +527,8 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
     for (std::size_t k = 0; k < n; ++k) {
       if (done[k]) residuals.push_back(results[k].residual_variance);
     }
-    const double sigma = residuals.empty() ? 0.0 : std::sqrt(0.5 * MedianInPlace(residuals)) / noise_gain;
+    const double sigma =
+        residuals.empty() ? 0.0 : std::sqrt(0.5 * MedianInPlace(residuals)) / noise_gain;
     r.noise[static_cast<std::size_t>(f)] = sigma;
     for (std::size_t k = 0; k < n; ++k) {
       if (!done[k]) continue;
@@ -506,7 +543,9 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
         continue;
       }
       r.status[base + k] = done[k] ? PointStatus::kOk
-                                   : (lost[k] ? PointStatus::kLost : (tried[k] || have[k]) ? results[k].status : PointStatus::kNotReached);
+                                   : (lost[k]                 ? PointStatus::kLost
+                                      : (tried[k] || have[k]) ? results[k].status
+                                                              : PointStatus::kNotReached);
       r.zncc[base + k] = results[k].zncc;
       if (!done[k]) continue;
       // The displacement of the material point itself, at its offset inside the subset.
@@ -561,10 +600,13 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
   progress.Finish();
   // A run that matched nothing after the reference is an error, not fields of invalid points
   // (a frame of none, as a shattered specimen's last ones, is not).
-  if (std::none_of(r.status.begin() + static_cast<std::ptrdiff_t>(n), r.status.end(), [](PointStatus s) { return s == PointStatus::kOk; })) {
+  if (std::none_of(r.status.begin() + static_cast<std::ptrdiff_t>(n), r.status.end(),
+                   [](PointStatus s) { return s == PointStatus::kOk; })) {
     throw core::NumericalError(
-        fmt::format("no point of the ROI was matched in any of the {} frames after the reference (correlation.tolerance = {} px, "
-                    "min_zncc = {}): set a tolerance IC-GN can reach (1e-4 px), a min_zncc the images allow, or frames whose steps "
+        fmt::format("no point of the ROI was matched in any of the {} frames after the reference "
+                    "(correlation.tolerance = {} px, "
+                    "min_zncc = {}): set a tolerance IC-GN can reach (1e-4 px), a min_zncc the "
+                    "images allow, or frames whose steps "
                     "the search covers",
                     frames_count - 1, co.tolerance, co.min_zncc),
         {1, std::nullopt, std::nullopt, "frame"});
@@ -582,11 +624,15 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
   r.gauges.assign(config.gauge.size(), std::vector<double>(raw_frames.size(), 0.0));
   for (int f = 0; f < frames_count; ++f) {
     const std::size_t base = static_cast<std::size_t>(f) * n;
-    std::vector<double> u(r.u.begin() + static_cast<std::ptrdiff_t>(base), r.u.begin() + static_cast<std::ptrdiff_t>(base + n));
-    std::vector<double> v(r.v.begin() + static_cast<std::ptrdiff_t>(base), r.v.begin() + static_cast<std::ptrdiff_t>(base + n));
+    std::vector<double> u(r.u.begin() + static_cast<std::ptrdiff_t>(base),
+                          r.u.begin() + static_cast<std::ptrdiff_t>(base + n));
+    std::vector<double> v(r.v.begin() + static_cast<std::ptrdiff_t>(base),
+                          r.v.begin() + static_cast<std::ptrdiff_t>(base + n));
     std::vector<std::uint8_t> ok(n);
-    for (std::size_t k = 0; k < n; ++k) ok[k] = r.in_roi[k] && r.status[base + k] == PointStatus::kOk;
-    const StrainField s = LocalStrain(r.cols, r.rows, r.step, u, v, ok, config.strain.window, config.strain.measure);
+    for (std::size_t k = 0; k < n; ++k)
+      ok[k] = r.in_roi[k] && r.status[base + k] == PointStatus::kOk;
+    const StrainField s =
+        LocalStrain(r.cols, r.rows, r.step, u, v, ok, config.strain.window, config.strain.measure);
     for (std::size_t k = 0; k < n; ++k) {
       r.exx[base + k] = s.exx[k];
       r.eyy[base + k] = s.eyy[k];
@@ -599,8 +645,10 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
       const GaugeOptions& gauge = config.gauge[g];
       if (gauge.kind == "area") {
         // Mean strain along the gauge's longer side over the valid points inside the rectangle.
-        const double ax = std::min(gauge.points[0][0], gauge.points[1][0]), bx = std::max(gauge.points[0][0], gauge.points[1][0]);
-        const double ay = std::min(gauge.points[0][1], gauge.points[1][1]), by = std::max(gauge.points[0][1], gauge.points[1][1]);
+        const double ax = std::min(gauge.points[0][0], gauge.points[1][0]),
+                     bx = std::max(gauge.points[0][0], gauge.points[1][0]);
+        const double ay = std::min(gauge.points[0][1], gauge.points[1][1]),
+                     by = std::max(gauge.points[0][1], gauge.points[1][1]);
         const bool along_x = bx - ax >= by - ay;
         double sum = 0;
         int count = 0;

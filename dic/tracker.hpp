@@ -26,11 +26,11 @@ namespace rocklab::dic {
 struct TrackResult {
   int cols = 0;
   int rows = 0;
-  double step = 0.0;                  // px
+  double step = 0.0;                      // px
   double origin_x = 0.0, origin_y = 0.0;  // px, grid point (0, 0)
   int frames = 0;
-  std::vector<double> x, y;           // px, reference positions of the N grid points
-  std::vector<std::uint8_t> in_roi;   // N
+  std::vector<double> x, y;          // px, reference positions of the N grid points
+  std::vector<std::uint8_t> in_roi;  // N
   // F x N, frame-major; frame 0 is the reference (zero displacement).
   std::vector<double> u, v, zncc;
   // F x N: the standard deviation of u and v from the image noise, sqrt(2 sigma^2 (H^-1)_uu) with
@@ -39,15 +39,16 @@ struct TrackResult {
   std::vector<double> sigma_u, sigma_v;
   std::vector<double> noise;
   std::vector<PointStatus> status;
-  std::vector<double> exx, eyy, exy, e1, e2;  // e1 >= e2 principal strains
+  std::vector<double> exx, eyy, exy, e1, e2;                     // e1 >= e2 principal strains
   StrainMeasure strain_measure = StrainMeasure::kGreenLagrange;  // what exx... hold
-  std::vector<std::uint8_t> valid;    // displacement and strain both valid
-  std::vector<int> reference_frame;   // F: the frame each frame was matched against
+  std::vector<std::uint8_t> valid;          // displacement and strain both valid
+  std::vector<int> reference_frame;         // F: the frame each frame was matched against
   std::vector<std::vector<double>> gauges;  // per gauge, per frame: strain
   std::size_t points() const { return x.size(); }
 };
 
-TrackResult Track(const DicConfig& config, const std::vector<Image>& frames, core::Progress& progress);
+TrackResult Track(const DicConfig& config, const std::vector<Image>& frames,
+                  core::Progress& progress);
 
 // The frame smoothed by a Gaussian of `sigma` px (mirror boundaries); sigma <= 0: unchanged.
 Image Prefiltered(const Image& image, double sigma);

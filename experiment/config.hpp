@@ -17,10 +17,12 @@ struct ExperimentConfig {
 };
 
 struct ExperimentSynthConfig {
-  std::filesystem::path bar;             // a `rocklab synth shpb` config
-  std::filesystem::path speckle;         // a `rocklab synth speckle` config: camera, pattern, field at the peak, crack
-  double trigger_offset = 0.0;           // s, time of frame 0 on the gauge clock
-  double crack_stress_fraction = 0.9;    // the crack opens when the stress first reaches this fraction of its peak
+  std::filesystem::path bar;  // a `rocklab synth shpb` config
+  std::filesystem::path
+      speckle;  // a `rocklab synth speckle` config: camera, pattern, field at the peak, crack
+  double trigger_offset = 0.0;  // s, time of frame 0 on the gauge clock
+  double crack_stress_fraction =
+      0.9;  // the crack opens when the stress first reaches this fraction of its peak
   static void Describe(core::Schema<ExperimentSynthConfig>& s);
 };
 

@@ -4,11 +4,10 @@
 #pragma once
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "core/output_folder.hpp"
 #include "core/progress.hpp"
@@ -26,10 +25,10 @@ struct PreparedExperiment {
   std::filesystem::path config_path;
   ExperimentConfig config;
   shpb::ShpbConfig shpb;
-  dic::DicConfig dic;                       // with the experiment's frame rate and trigger offset
+  dic::DicConfig dic;  // with the experiment's frame rate and trigger offset
   shpb::BarRecord record;
   dic::Sequence sequence;
-  shpb::ReduceResult bars;                  // the reduction without a crack time
+  shpb::ReduceResult bars;  // the reduction without a crack time
   std::vector<std::string> notes;
   std::vector<std::filesystem::path> inputs;  // every file read, for the output folder's checks
 };
@@ -39,15 +38,16 @@ struct PreparedExperiment {
 PreparedExperiment PrepareExperiment(const std::filesystem::path& config_path);
 
 struct ExperimentOutcome {
-  shpb::ReduceResult bars;        // with the DIC's crack time when it found one
+  shpb::ReduceResult bars;  // with the DIC's crack time when it found one
   std::optional<int> crack_onset_frame;
-  nlohmann::json results;         // summary.json's results
+  nlohmann::json results;  // summary.json's results
   std::vector<std::string> notes;
 };
 
 // Tracks the frames (out/dic), reduces the bars with the crack time (out/shpb), and writes
 // experiment.csv, summary.json, history.png, stress_strain.png and report.png into `out` (not
 // committed). InputError when the crack comes before the specimen is loaded.
-ExperimentOutcome RunExperiment(const PreparedExperiment& prepared, const core::OutputFolder& out, core::Progress& progress);
+ExperimentOutcome RunExperiment(const PreparedExperiment& prepared, const core::OutputFolder& out,
+                                core::Progress& progress);
 
 }  // namespace rocklab::experiment

@@ -27,7 +27,8 @@ double Slope(const std::vector<double>& t, const std::vector<double>& y) {
   mt /= static_cast<double>(n);
   my /= static_cast<double>(n);
   double sty = 0, stt = 0;
-  for (std::size_t i = 0; i < n; ++i) sty += (t[i] - mt) * (y[i] - my), stt += (t[i] - mt) * (t[i] - mt);
+  for (std::size_t i = 0; i < n; ++i)
+    sty += (t[i] - mt) * (y[i] - my), stt += (t[i] - mt) * (t[i] - mt);
   return stt > 0 ? sty / stt : kNan;
 }
 

@@ -1,12 +1,12 @@
 #include "experiment/synth.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
-#include <vector>
-
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -21,7 +21,8 @@ namespace rocklab::experiment {
 
 namespace {
 
-core::InputError KeyError(const std::string& config, const std::string& key, const std::string& what, const std::string& expected) {
+core::InputError KeyError(const std::string& config, const std::string& key,
+                          const std::string& what, const std::string& expected) {
   return core::InputError(core::Error{core::Location{config, 0, 0, key}, what, expected});
 }
 
@@ -34,7 +35,8 @@ struct TrueHistory {
 
 TrueHistory HistoryOf(const shpb::VirtualTest& test, double fraction) {
   TrueHistory h;
-  h.peak_index = static_cast<std::size_t>(std::max_element(test.stress.begin(), test.stress.end()) - test.stress.begin());
+  h.peak_index = static_cast<std::size_t>(std::max_element(test.stress.begin(), test.stress.end()) -
+                                          test.stress.begin());
   h.peak = test.stress[h.peak_index];
   h.time_of_peak = test.face_time[h.peak_index];
   h.strain_at_peak = test.strain[h.peak_index];
@@ -43,38 +45,46 @@ TrueHistory HistoryOf(const shpb::VirtualTest& test, double fraction) {
   while (test.stress[ic] < h.crack_stress) ++ic;
   h.crack_time = test.face_time[ic];
   if (ic > 0) {
-    const double f = (h.crack_stress - test.stress[ic - 1]) / (test.stress[ic] - test.stress[ic - 1]);
+    const double f =
+        (h.crack_stress - test.stress[ic - 1]) / (test.stress[ic] - test.stress[ic - 1]);
     h.crack_time = test.face_time[ic - 1] + f * (test.face_time[ic] - test.face_time[ic - 1]);
   }
   return h;
 }
 
-void CheckSpeckleShows(const ExperimentSynthConfig& config, const dic::SpeckleSynthConfig& speckle, bool disc) {
+void CheckSpeckleShows(const ExperimentSynthConfig& config, const dic::SpeckleSynthConfig& speckle,
+                       bool disc) {
   const std::string field_kind = disc ? "brazilian" : "strain";
   if (speckle.field.kind != field_kind) {
     throw KeyError(config.speckle.string(), "field.kind",
-                   fmt::format("field.kind = \"{}\" does not show a {} (the bar config's specimen)", speckle.field.kind, disc ? "disc" : "cylinder"),
+                   fmt::format("field.kind = \"{}\" does not show a {} (the bar config's specimen)",
+                               speckle.field.kind, disc ? "disc" : "cylinder"),
                    fmt::format("field.kind = \"{}\"", field_kind));
   }
   if (!speckle.crack.enabled) {
-    throw KeyError(config.speckle.string(), "crack.enabled", "a virtual experiment needs its crack", "crack.enabled = true");
+    throw KeyError(config.speckle.string(), "crack.enabled", "a virtual experiment needs its crack",
+                   "crack.enabled = true");
   }
 }
 
 // The first frame at or after the crack; InputError when the frames miss the peak or the crack.
-int OnsetFrame(const ExperimentSynthConfig& config, const std::string& name, const TrueHistory& h, int frames, double rate) {
+int OnsetFrame(const ExperimentSynthConfig& config, const std::string& name, const TrueHistory& h,
+               int frames, double rate) {
   const auto time_of = [&](int k) { return config.trigger_offset + k / rate; };
   if (time_of(frames - 1) < std::max(h.time_of_peak, h.crack_time)) {
-    throw KeyError(name, "trigger_offset",
-                   fmt::format("the {} frames at {:.6g} fps end at {:.4g} us, before the stress peak at {:.4g} us", frames, rate,
-                               1e6 * time_of(frames - 1), 1e6 * h.time_of_peak),
-                   "more frames, or an earlier trigger_offset");
+    throw KeyError(
+        name, "trigger_offset",
+        fmt::format(
+            "the {} frames at {:.6g} fps end at {:.4g} us, before the stress peak at {:.4g} us",
+            frames, rate, 1e6 * time_of(frames - 1), 1e6 * h.time_of_peak),
+        "more frames, or an earlier trigger_offset");
   }
   int onset = 0;
   while (time_of(onset) < h.crack_time) ++onset;
   if (onset < 1) {
     throw KeyError(name, "trigger_offset",
-                   fmt::format("frame 0 at {:.4g} us comes after the crack at {:.4g} us", 1e6 * time_of(0), 1e6 * h.crack_time),
+                   fmt::format("frame 0 at {:.4g} us comes after the crack at {:.4g} us",
+                               1e6 * time_of(0), 1e6 * h.crack_time),
                    "a trigger_offset before the crack, so that frame 0 shows the specimen whole");
   }
   return onset;
@@ -86,18 +96,23 @@ int OnsetFrame(const ExperimentSynthConfig& config, const std::string& name, con
 dic::DicConfig CameraConfig(const dic::SpeckleSynthConfig& speckle, bool disc) {
   dic::DicConfig c = dic::TrackingConfig(speckle);
   const auto [cx, cy] = speckle.Centre();
-  const double r = disc ? speckle.field.radius : 0.4 * std::min(speckle.camera.width, speckle.camera.height);
+  const double r =
+      disc ? speckle.field.radius : 0.4 * std::min(speckle.camera.width, speckle.camera.height);
   const auto gauge = [](const std::string& name, double x0, double y0, double x1, double y1) {
-    const auto tenth = [](double v) { return std::round(10 * v) / 10; };  // the 0.1 px a person would write
+    const auto tenth = [](double v) {
+      return std::round(10 * v) / 10;
+    };  // the 0.1 px a person would write
     dic::GaugeOptions g;
     g.name = name;
     g.points = {{tenth(x0), tenth(y0)}, {tenth(x1), tenth(y1)}};
     return g;
   };
   if (disc) {
-    c.gauge = {gauge("horizontal", cx - 0.4 * r, cy, cx + 0.4 * r, cy), gauge("vertical", cx + 0.1 * r, cy - 0.4 * r, cx + 0.1 * r, cy + 0.4 * r)};
+    c.gauge = {gauge("horizontal", cx - 0.4 * r, cy, cx + 0.4 * r, cy),
+               gauge("vertical", cx + 0.1 * r, cy - 0.4 * r, cx + 0.1 * r, cy + 0.4 * r)};
   } else {
-    c.gauge = {gauge("axial", cx + 0.2 * r, cy - 0.6 * r, cx + 0.2 * r, cy + 0.6 * r), gauge("lateral", cx - 0.6 * r, cy + 0.3 * r, cx + 0.6 * r, cy + 0.3 * r)};
+    c.gauge = {gauge("axial", cx + 0.2 * r, cy - 0.6 * r, cx + 0.2 * r, cy + 0.6 * r),
+               gauge("lateral", cx - 0.6 * r, cy + 0.3 * r, cx + 0.6 * r, cy + 0.3 * r)};
   }
   c.output.field = disc ? "exx" : "eyy";
   return c;
@@ -105,7 +120,8 @@ dic::DicConfig CameraConfig(const dic::SpeckleSynthConfig& speckle, bool disc) {
 
 }  // namespace
 
-VirtualTruth WriteVirtualExperiment(const ExperimentSynthConfig& config, const std::string& config_name, const core::OutputFolder& out) {
+VirtualTruth WriteVirtualExperiment(const ExperimentSynthConfig& config,
+                                    const std::string& config_name, const core::OutputFolder& out) {
   const auto bar = core::LoadConfig<shpb::SynthConfig>(config.bar);
   auto speckle = core::LoadConfig<dic::SpeckleSynthConfig>(config.speckle);
   const bool disc = bar.specimen.kind == shpb::SpecimenKind::kDisc;
@@ -129,8 +145,10 @@ VirtualTruth WriteVirtualExperiment(const ExperimentSynthConfig& config, const s
   std::vector<double> scale(static_cast<std::size_t>(frames)), opening(scale.size());
   for (int k = 0; k < frames; ++k) {
     const double t = time_of(k);
-    const double s = disc ? Interpolate(test.face_time, test.stress, t) / h.peak : Interpolate(test.face_time, test.strain, t) / h.strain_at_peak;
-    scale[static_cast<std::size_t>(k)] = std::isfinite(s) ? std::max(0.0, s) : (t < test.face_time.front() ? 0.0 : 1.0);
+    const double s = disc ? Interpolate(test.face_time, test.stress, t) / h.peak
+                          : Interpolate(test.face_time, test.strain, t) / h.strain_at_peak;
+    scale[static_cast<std::size_t>(k)] =
+        std::isfinite(s) ? std::max(0.0, s) : (t < test.face_time.front() ? 0.0 : 1.0);
     opening[static_cast<std::size_t>(k)] = crack.OpeningAt(k, frames);
   }
 
@@ -146,10 +164,12 @@ VirtualTruth WriteVirtualExperiment(const ExperimentSynthConfig& config, const s
     sub.Commit();
   }
   ExperimentConfig run{"bar/shpb.toml", "camera/dic.toml", rate, config.trigger_offset};
-  core::WriteFileAtomic(out.File("experiment.toml"),
-                        core::ConfigToToml(run, fmt::format("The virtual experiment written by `rocklab synth experiment {}`.\n"
-                                                            "Run it: rocklab experiment experiment.toml --out DIR",
-                                                            config_name)));
+  core::WriteFileAtomic(
+      out.File("experiment.toml"),
+      core::ConfigToToml(
+          run, fmt::format("The virtual experiment written by `rocklab synth experiment {}`.\n"
+                           "Run it: rocklab experiment experiment.toml --out DIR",
+                           config_name)));
   const nlohmann::json bar_truth = shpb::TruthSummary(test, bar);
   nlohmann::json truth = {{"specimen", disc ? "disc" : "cylinder"},
                           {"peak_stress_Pa", h.peak},

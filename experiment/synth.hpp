@@ -12,11 +12,11 @@ namespace rocklab::experiment {
 
 // The specimen's true history as the camera's frames sample it.
 struct VirtualTruth {
-  double peak_stress = 0.0;       // Pa
-  double time_of_peak = 0.0;      // s, gauge clock
-  double crack_time = 0.0;        // s
-  double crack_stress = 0.0;      // Pa
-  int crack_onset_frame = 0;      // the first frame that shows the crack
+  double peak_stress = 0.0;   // Pa
+  double time_of_peak = 0.0;  // s, gauge clock
+  double crack_time = 0.0;    // s
+  double crack_stress = 0.0;  // Pa
+  int crack_onset_frame = 0;  // the first frame that shows the crack
   int frames = 0;
 };
 
@@ -25,6 +25,7 @@ struct VirtualTruth {
 // specimen), then writes bar/ (the record and its shpb.toml), camera/ (frames and dic.toml with
 // the lab's virtual gauges), experiment.toml and summary.json into `out` (not committed).
 // `config_name` is the config's file name, quoted in experiment.toml's comment.
-VirtualTruth WriteVirtualExperiment(const ExperimentSynthConfig& config, const std::string& config_name, const core::OutputFolder& out);
+VirtualTruth WriteVirtualExperiment(const ExperimentSynthConfig& config,
+                                    const std::string& config_name, const core::OutputFolder& out);
 
 }  // namespace rocklab::experiment

@@ -20,7 +20,15 @@ enum class WaveAnalysis { kOneWave, kTwoWave, kThreeWave };
 enum class Alignment { kGeometry, kOnset, kFoot };
 enum class BarSide { kIncident, kTransmitted };
 // What a signal file is: found from its extension and first lines (auto), or named.
-enum class SignalFormat { kAuto, kCsv, kLanlRaw, kTektronixIsf, kTektronixCsv, kLecroyTrc, kPicoscopeCsv };
+enum class SignalFormat {
+  kAuto,
+  kCsv,
+  kLanlRaw,
+  kTektronixIsf,
+  kTektronixCsv,
+  kLecroyTrc,
+  kPicoscopeCsv
+};
 
 // The transmitted bar where it differs from the incident one ([bars.transmitted]): each key
 // unset is the incident bar's. A new material (E or rho) without its own wave_speed takes
@@ -35,19 +43,21 @@ struct BarOverride {
 };
 
 struct BarOptions {
-  double youngs_modulus = 0.0;       // Pa
-  double density = 0.0;              // kg/m^3
-  double diameter = 0.0;             // m
-  double poisson_ratio = 0.29;       // -, for dispersion correction and full bridges
-  std::optional<double> wave_speed;  // m/s; sqrt(E / rho) when unset
+  double youngs_modulus = 0.0;             // Pa
+  double density = 0.0;                    // kg/m^3
+  double diameter = 0.0;                   // m
+  double poisson_ratio = 0.29;             // -, for dispersion correction and full bridges
+  std::optional<double> wave_speed;        // m/s; sqrt(E / rho) when unset
   std::optional<BarOverride> transmitted;  // the transmitted bar, where it differs
-  double WaveSpeed() const;          // m/s
-  double Area() const;               // m^2
+  double WaveSpeed() const;                // m/s
+  double Area() const;                     // m^2
   double AxialStiffness() const { return youngs_modulus * Area(); }  // E A, N
   // Each bar on its own (without `transmitted`): the incident bar is [bars] itself.
   BarOptions Incident() const;
   BarOptions Transmitted() const;
-  BarOptions Of(BarSide side) const { return side == BarSide::kIncident ? Incident() : Transmitted(); }
+  BarOptions Of(BarSide side) const {
+    return side == BarSide::kIncident ? Incident() : Transmitted();
+  }
   static void Describe(core::Schema<BarOptions>& s);
 };
 
@@ -59,9 +69,9 @@ struct GaugeOptions {
 
 struct SpecimenOptions {
   SpecimenKind kind = SpecimenKind::kCylinder;
-  double diameter = 0.0;               // m
-  std::optional<double> length;        // m, cylinder
-  std::optional<double> thickness;     // m, disc
+  double diameter = 0.0;            // m
+  std::optional<double> length;     // m, cylinder
+  std::optional<double> thickness;  // m, disc
   // Length over which strain is measured: the cylinder length, or the disc diameter (nominal
   // diametral strain = platen approach / D).
   double GaugeLength() const;
@@ -82,36 +92,38 @@ struct GaugeChannelOptions {
   std::optional<double> gauge_factor;
   std::optional<double> excitation_voltage;  // V
   std::optional<double> amplifier_gain;
-  std::optional<double> strain_per_volt;     // 1/V
-  std::optional<double> clip_level;          // recorder limit in file units
+  std::optional<double> strain_per_volt;  // 1/V
+  std::optional<double> clip_level;       // recorder limit in file units
   bool use = true;
   static void Describe(core::Schema<GaugeChannelOptions>& s);
 };
 
 struct SignalOptions {
-  std::filesystem::path file;            // CSV, LANL .raw or scope export, relative to the config
+  std::filesystem::path file;  // CSV, LANL .raw or scope export, relative to the config
   SignalFormat format = SignalFormat::kAuto;
   std::optional<std::filesystem::path> incident_file;     // the incident channel's own file
   std::optional<std::filesystem::path> transmitted_file;  // the transmitted channel's own file
   std::string time_column = "time_s";
   std::string incident_column = "incident";
   std::string transmitted_column = "transmitted";
-  std::string units = "strain";          // "strain", "microstrain", "volt" or "millivolt"
-  Bridge bridge = Bridge::kHalf;         // for volts
-  double gauge_factor = 2.0;             // -
-  double excitation_voltage = 0.0;       // V
-  double amplifier_gain = 1.0;           // -
-  double strain_per_volt = 0.0;          // 1/V, bridge = "calibrated"
-  std::optional<double> transmitted_gauge_factor;      // overrides for the transmitted channel
+  std::string units = "strain";                    // "strain", "microstrain", "volt" or "millivolt"
+  Bridge bridge = Bridge::kHalf;                   // for volts
+  double gauge_factor = 2.0;                       // -
+  double excitation_voltage = 0.0;                 // V
+  double amplifier_gain = 1.0;                     // -
+  double strain_per_volt = 0.0;                    // 1/V, bridge = "calibrated"
+  std::optional<double> transmitted_gauge_factor;  // overrides for the transmitted channel
   std::optional<double> transmitted_excitation_voltage;  // V
   std::optional<double> transmitted_amplifier_gain;
-  bool compression_positive = true;      // sign of compression in the file
-  std::optional<double> clip_level;      // recorder limit in file units; none: auto-detect
-  double time_scale = 1.0;               // multiplies the time column (1e-6 for microseconds)
+  bool compression_positive = true;        // sign of compression in the file
+  std::optional<double> clip_level;        // recorder limit in file units; none: auto-detect
+  double time_scale = 1.0;                 // multiplies the time column (1e-6 for microseconds)
   std::vector<GaugeChannelOptions> gauge;  // several gauges a bar, instead of the two columns
   bool Volts() const { return units == "volt" || units == "millivolt"; }
   // A file unit in strain or volts: 1e-6 for microstrain, 1e-3 for millivolts, else 1.
-  double UnitScale() const { return units == "microstrain" ? 1e-6 : units == "millivolt" ? 1e-3 : 1.0; }
+  double UnitScale() const {
+    return units == "microstrain" ? 1e-6 : units == "millivolt" ? 1e-3 : 1.0;
+  }
   GaugeChain IncidentChain(double poisson_ratio) const;
   GaugeChain TransmittedChain(double poisson_ratio) const;
   GaugeChain ChainOf(const GaugeChannelOptions& g, double poisson_ratio) const;
@@ -133,15 +145,18 @@ struct WindowOptions {
 
 struct AnalysisOptions {
   bool dispersion_correction = true;
-  bool amplitude_correction = false;  // Tyas & Pope's M1 M2 besides the phases (needs dispersion_correction)
+  bool amplitude_correction =
+      false;  // Tyas & Pope's M1 M2 besides the phases (needs dispersion_correction)
   WaveAnalysis stress = WaveAnalysis::kOneWave;       // which face force gives the stress
   WaveAnalysis strain_rate = WaveAnalysis::kOneWave;  // 1-wave: -2 c0 eps_r / l
   Alignment alignment = Alignment::kGeometry;
   double threshold_fraction = 0.1;  // -, pulse detection level as a fraction of the peak
   double plateau_fraction = 0.9;    // -, strain-rate plateau: where rate >= this x its maximum
-  double equilibrium_tolerance = 0.2;  // -, |F1/F2 - 1| the loading branch may show before a warning
-  double gauge_spread_tolerance = 0.05;  // -, gauges of one bar may differ by this of the pulse before a warning
-  double baseline_duration = 0.0;   // s of pre-trigger for the baseline; 0: automatic
+  double equilibrium_tolerance =
+      0.2;  // -, |F1/F2 - 1| the loading branch may show before a warning
+  double gauge_spread_tolerance =
+      0.05;  // -, gauges of one bar may differ by this of the pulse before a warning
+  double baseline_duration = 0.0;  // s of pre-trigger for the baseline; 0: automatic
   static void Describe(core::Schema<AnalysisOptions>& s);
 };
 

@@ -32,7 +32,8 @@ std::vector<double> Propagate(std::span<const double> signal, double dt, double 
     if (bar.table != nullptr) c = bar.c0 * (*bar.table)(f * bar.radius / bar.c0);
     const double delay = distance / c - grid_shift;
     const double phase = -2.0 * std::numbers::pi * f * delay;
-    const double gain = bar.table != nullptr ? ModeShapeFactor(*bar.table, f * bar.radius / bar.c0, shape) : 1.0;
+    const double gain =
+        bar.table != nullptr ? ModeShapeFactor(*bar.table, f * bar.radius / bar.c0, shape) : 1.0;
     bins[k] *= gain * std::complex<double>(std::cos(phase), std::sin(phase));
   }
   // The Nyquist bin of an even length must stay real: keep its real part.

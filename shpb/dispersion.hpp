@@ -30,13 +30,14 @@ namespace rocklab::shpb {
 enum class ModeShape { kNone, kGaugeToSection, kSectionToGauge };
 
 struct BarWave {
-  double c0 = 0.0;       // m/s, bar wave speed
-  double radius = 0.0;   // m
+  double c0 = 0.0;                            // m/s, bar wave speed
+  double radius = 0.0;                        // m
   const PhaseVelocityTable* table = nullptr;  // nullptr: no dispersion
 };
 
 std::vector<double> Propagate(std::span<const double> signal, double dt, double distance,
-                              double grid_shift, const BarWave& bar, ModeShape shape = ModeShape::kNone);
+                              double grid_shift, const BarWave& bar,
+                              ModeShape shape = ModeShape::kNone);
 
 // The factor kGaugeToSection / kSectionToGauge applies at x = f a / c0 (1 for kNone).
 double ModeShapeFactor(const PhaseVelocityTable& table, double x, ModeShape shape);

@@ -1,12 +1,12 @@
 #include "shpb/pochhammer_chree.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <mutex>
 #include <numbers>
-
-#include <fmt/format.h>
 
 #include "core/error.hpp"
 
@@ -31,10 +31,10 @@ double S1(double P) {
 }  // namespace
 
 double PochhammerResidual(double x, double v, double nu) {
-  const double w = 2.0 * std::numbers::pi * x;          // w a / c0
-  const double k = w / v;                                // k a
+  const double w = 2.0 * std::numbers::pi * x;                    // w a / c0
+  const double k = w / v;                                         // k a
   const double cl2 = (1.0 + nu) * (1.0 - 2.0 * nu) / (1.0 - nu);  // (c0/cL)^2
-  const double cs2 = 2.0 * (1.0 + nu);                   // (c0/cS)^2
+  const double cs2 = 2.0 * (1.0 + nu);                            // (c0/cS)^2
   const double P = w * w * cl2 - k * k;
   const double Q = w * w * cs2 - k * k;
   const double k2 = k * k;
@@ -67,8 +67,10 @@ ModeSection PochhammerSection(double x, double v, double nu, double r) {
   const Mode m(x, v, nu);
   const auto c0r = [&](double p) { return C0(p * r * r); };  // J0(sqrt(p) r)
   const double strain = (c0r(m.P) + m.C * c0r(m.Q)) / m.surface;
-  // eps_z = -k^2 (J0(p r) + C J0(q r)), div u = -(w / cL)^2 J0(p r): sigma_z / E over the surface strain.
-  const double stress = (m.lambda * m.w * m.w * m.cl2 * c0r(m.P) / m.k2) / m.surface + 2.0 * m.mu * strain;
+  // eps_z = -k^2 (J0(p r) + C J0(q r)), div u = -(w / cL)^2 J0(p r): sigma_z / E over the surface
+  // strain.
+  const double stress =
+      (m.lambda * m.w * m.w * m.cl2 * c0r(m.P) / m.k2) / m.surface + 2.0 * m.mu * strain;
   return {strain, stress};
 }
 
@@ -111,7 +113,8 @@ PhaseVelocityTable::PhaseVelocityTable(double nu, double x_max, double dx)
     }
     if (!found) {
       throw core::NumericalError(
-          fmt::format("Pochhammer-Chree first mode not found at f a / c0 = {:.4g} (nu = {})", x, nu),
+          fmt::format("Pochhammer-Chree first mode not found at f a / c0 = {:.4g} (nu = {})", x,
+                      nu),
           {});
     }
     for (int it = 0; it < 60 && hi - lo > 1e-13; ++it) {
@@ -169,7 +172,8 @@ double PhaseVelocityTable::operator()(double x) const {
   const double t = u - static_cast<double>(i);
   if (i == 0 || i + 2 >= v_.size()) return v_[i] + t * (v_[i + 1] - v_[i]);
   const double p0 = v_[i - 1], p1 = v_[i], p2 = v_[i + 1], p3 = v_[i + 2];
-  return p1 + 0.5 * t * (p2 - p0 + t * (2 * p0 - 5 * p1 + 4 * p2 - p3 + t * (3 * (p1 - p2) + p3 - p0)));
+  return p1 +
+         0.5 * t * (p2 - p0 + t * (2 * p0 - 5 * p1 + 4 * p2 - p3 + t * (3 * (p1 - p2) + p3 - p0)));
 }
 
 }  // namespace rocklab::shpb

@@ -24,8 +24,8 @@ double PochhammerResidual(double x, double v, double nu);
 // surface strain a gauge reads, M2 = the section's mean axial stress over E x its mean strain.
 // The force a surface strain eps_s carries is E A M1 M2 eps_s; both tend to 1 at low frequency.
 struct ModeFactors {
-  double mean_per_surface = 1.0;  // M1
-  double stress_per_strain = 1.0; // M2
+  double mean_per_surface = 1.0;   // M1
+  double stress_per_strain = 1.0;  // M2
   double Force() const { return mean_per_surface * stress_per_strain; }
 };
 ModeFactors PochhammerFactors(double x, double v, double nu);

@@ -1,9 +1,9 @@
 #include "shpb/pulse.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <fmt/format.h>
 
 namespace rocklab::shpb {
 
@@ -66,12 +66,14 @@ std::optional<Pulse> DetectPulse(std::span<const double> s, std::size_t from, st
     if (held > peak) peak = held, ip = i;
   }
   if (!(peak > options.min_snr * noise) || peak <= 0) {
-    reason = fmt::format("the largest compressive value {:.3g} is {:.1f} times the noise level {:.3g}, "
-                         "below the {:g} needed",
-                         peak, noise > 0 ? peak / noise : 0.0, noise, options.min_snr);
+    reason = fmt::format(
+        "the largest compressive value {:.3g} is {:.1f} times the noise level {:.3g}, "
+        "below the {:g} needed",
+        peak, noise > 0 ? peak / noise : 0.0, noise, options.min_snr);
     return std::nullopt;
   }
-  const double threshold = std::max(options.threshold_fraction * peak, options.noise_factor * noise);
+  const double threshold =
+      std::max(options.threshold_fraction * peak, options.noise_factor * noise);
   const double floor = std::max(2.0 * noise, 0.02 * peak);
   // The excursions above the threshold (each ends once the signal has stayed below it for a
   // while); the pulse is the first of at least a quarter of the longest one's length, so that a
@@ -130,14 +132,17 @@ namespace {
 
 // The first crossing of |s| above the threshold in [from, to) that holds for a few samples (a lone
 // noise spike is not one), with the largest |s| there; nullopt when there is none.
-std::optional<std::pair<std::size_t, double>> FirstHeldCrossing(std::span<const double> s, std::size_t from, std::size_t to,
-                                                                double noise, const DetectOptions& options) {
+std::optional<std::pair<std::size_t, double>> FirstHeldCrossing(std::span<const double> s,
+                                                                std::size_t from, std::size_t to,
+                                                                double noise,
+                                                                const DetectOptions& options) {
   to = std::min(to, s.size());
   if (from >= to) return std::nullopt;
   double largest = 0.0;
   for (std::size_t i = from; i < to; ++i) largest = std::max(largest, std::abs(s[i]));
   if (!(largest > options.min_snr * noise)) return std::nullopt;
-  const double threshold = std::max(options.threshold_fraction * largest, options.noise_factor * noise);
+  const double threshold =
+      std::max(options.threshold_fraction * largest, options.noise_factor * noise);
   const std::size_t hold = std::max<std::size_t>(3, (to - from) / 100);
   std::size_t run = 0;
   for (std::size_t i = from; i < to; ++i) {
@@ -156,13 +161,14 @@ std::optional<double> DetectOnset(std::span<const double> s, std::size_t from, s
   if (!crossing) return std::nullopt;
   const auto [c, largest] = *crossing;
   const double sign = s[c] < 0 ? -1.0 : 1.0;
-  std::vector<double> local(s.begin() + static_cast<std::ptrdiff_t>(from), s.begin() + static_cast<std::ptrdiff_t>(to));
+  std::vector<double> local(s.begin() + static_cast<std::ptrdiff_t>(from),
+                            s.begin() + static_cast<std::ptrdiff_t>(to));
   for (auto& v : local) v *= sign;
   return static_cast<double>(from) + ExtrapolatedOnset(local, c - from, local.size(), largest);
 }
 
-std::optional<double> DetectFoot(std::span<const double> s, std::size_t from, std::size_t to, double noise,
-                                 const DetectOptions& options) {
+std::optional<double> DetectFoot(std::span<const double> s, std::size_t from, std::size_t to,
+                                 double noise, const DetectOptions& options) {
   const auto crossing = FirstHeldCrossing(s, from, to, noise, options);
   if (!crossing) return std::nullopt;
   const auto [c, largest] = *crossing;
@@ -175,7 +181,8 @@ std::optional<double> DetectFoot(std::span<const double> s, std::size_t from, st
   return static_cast<double>(i - 1) + (b > a ? (level - a) / (b - a) : 1.0);
 }
 
-std::size_t LongestRunAt(std::span<const double> raw, std::size_t from, std::size_t to, double level) {
+std::size_t LongestRunAt(std::span<const double> raw, std::size_t from, std::size_t to,
+                         double level) {
   std::size_t best = 0;
   std::size_t run = 0;
   to = std::min(to, raw.size());

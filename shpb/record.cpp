@@ -1,13 +1,13 @@
 #include "shpb/record.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 #include <tuple>
-
-#include <fmt/format.h>
 
 #include "core/csv.hpp"
 #include "core/error.hpp"
@@ -22,11 +22,13 @@ namespace {
 constexpr std::size_t kMinSamples = 64;
 
 [[noreturn]] void Bad(const std::string& file, int line, std::string what, std::string expected) {
-  throw core::InputError(core::Error{core::Location{file, line, 0, {}}, std::move(what), std::move(expected)});
+  throw core::InputError(
+      core::Error{core::Location{file, line, 0, {}}, std::move(what), std::move(expected)});
 }
 
 // Uniform sampling check: every time within half a sample of t0 + i dt.
-void CheckUniform(const std::vector<double>& time, const core::CsvTable& table, const std::string& column) {
+void CheckUniform(const std::vector<double>& time, const core::CsvTable& table,
+                  const std::string& column) {
   const std::size_t n = time.size();
   const double dt = (time.back() - time.front()) / static_cast<double>(n - 1);
   if (!(dt > 0)) {
@@ -37,8 +39,8 @@ void CheckUniform(const std::vector<double>& time, const core::CsvTable& table, 
     const double expected = time.front() + dt * static_cast<double>(i);
     if (std::abs(time[i] - expected) > 0.5 * dt) {
       Bad(table.source(), table.LineOfRow(i),
-          fmt::format("column '{}': time {:.9g} s is {:.3g} samples off a uniform {:.6g} s grid", column,
-                      time[i], (time[i] - expected) / dt, dt),
+          fmt::format("column '{}': time {:.9g} s is {:.3g} samples off a uniform {:.6g} s grid",
+                      column, time[i], (time[i] - expected) / dt, dt),
           "uniformly sampled times (a gap or a repeated row?)");
     }
   }
@@ -75,8 +77,8 @@ std::vector<std::string> SplitTabs(const std::string& line) {
 constexpr double kMaxBarStress = 5e9;   // Pa
 constexpr double kMaxBarStrain = 0.05;  // -
 
-void CheckElastic(const std::vector<double>& strain, const char* channel, const ShpbConfig& config, BarSide bar,
-                  const std::string& file) {
+void CheckElastic(const std::vector<double>& strain, const char* channel, const ShpbConfig& config,
+                  BarSide bar, const std::string& file) {
   // The record's swing (at most twice the largest departure from its baseline).
   const auto [lo, hi] = std::minmax_element(strain.begin(), strain.end());
   const double largest = strain.empty() ? 0.0 : *hi - *lo;
@@ -84,14 +86,18 @@ void CheckElastic(const std::vector<double>& strain, const char* channel, const 
   const double stress = largest * modulus;
   if (largest <= kMaxBarStrain && stress <= kMaxBarStress) return;
   const SignalOptions& s = config.signals;
-  const std::string cause = s.Volts() ? "signals.units (millivolts read as volts?), gauge_factor, excitation_voltage or amplifier_gain"
-                                      : s.units == "strain" ? "signals.units (a record in microstrain read as strain?)"
-                                                            : "signals.units";
-  throw core::InputError(core::Error{
-      core::Location{file, 0, 0, "signals.units"},
-      fmt::format("the {} gauge swings through a bar strain of {:.3g} ({:.3g} Pa at the bar's Young's modulus {:.3g} Pa), which no elastic bar carries",
-                  channel, largest, stress, modulus),
-      fmt::format("bar strains below {} and {:.0e} Pa: check {}", kMaxBarStrain, kMaxBarStress, cause)});
+  const std::string cause = s.Volts() ? "signals.units (millivolts read as volts?), gauge_factor, "
+                                        "excitation_voltage or amplifier_gain"
+                            : s.units == "strain"
+                                ? "signals.units (a record in microstrain read as strain?)"
+                                : "signals.units";
+  throw core::InputError(
+      core::Error{core::Location{file, 0, 0, "signals.units"},
+                  fmt::format("the {} gauge swings through a bar strain of {:.3g} ({:.3g} Pa at "
+                              "the bar's Young's modulus {:.3g} Pa), which no elastic bar carries",
+                              channel, largest, stress, modulus),
+                  fmt::format("bar strains below {} and {:.0e} Pa: check {}", kMaxBarStrain,
+                              kMaxBarStress, cause)});
 }
 
 }  // namespace
@@ -108,10 +114,12 @@ LanlRaw ReadLanlRaw(const std::filesystem::path& path) {
   while (std::getline(in, line)) {
     ++line_no;
     const auto cells = SplitTabs(line);
-    if (!cells.empty() && !cells[0].empty() && cells.size() >= 2) raw.properties[cells[0]] = cells[1];
+    if (!cells.empty() && !cells[0].empty() && cells.size() >= 2)
+      raw.properties[cells[0]] = cells[1];
     if (line_no == 1) {
       if (cells.size() < 4 || cells[2].find("Waveform") == std::string::npos) {
-        Bad(file, 1, "not a LANL .raw file", "a tab-separated header with waveform columns 3 and 4");
+        Bad(file, 1, "not a LANL .raw file",
+            "a tab-separated header with waveform columns 3 and 4");
       }
       continue;
     }
@@ -133,14 +141,18 @@ LanlRaw ReadLanlRaw(const std::filesystem::path& path) {
     }
   }
   errors.ThrowIfAny();
-  if (line_no == 0) Bad(file, 0, "the .raw file is empty", "a LANL .raw header and two waveform columns");
-  if (line_no < 3) Bad(file, line_no, "the .raw file ends inside its header", "rows 2 and 3 with t0 and dt, then samples");
+  if (line_no == 0)
+    Bad(file, 0, "the .raw file is empty", "a LANL .raw header and two waveform columns");
+  if (line_no < 3)
+    Bad(file, line_no, "the .raw file ends inside its header",
+        "rows 2 and 3 with t0 and dt, then samples");
   if (raw.incident.empty() || raw.transmitted.empty()) {
     Bad(file, line_no, "the .raw file holds no samples", "waveform samples from row 4 on");
   }
   if (raw.incident.size() != raw.transmitted.size()) {
-    Bad(file, 0, fmt::format("waveform columns differ in length ({} and {} samples)", raw.incident.size(),
-                             raw.transmitted.size()),
+    Bad(file, 0,
+        fmt::format("waveform columns differ in length ({} and {} samples)", raw.incident.size(),
+                    raw.transmitted.size()),
         "two waveforms of equal length");
   }
   if (header[0][1] <= 0 || header[0][0] != header[1][0] || header[0][1] != header[1][1]) {
@@ -165,8 +177,8 @@ ShpbConfig ConfigFromLanlRaw(const std::filesystem::path& path, std::vector<std:
     bool ok = false;
     const double v = Parse(it->second, ok);
     if (!ok || v <= 0) {
-      errors.Add(core::Location{file, 0, 0, key}, fmt::format("property '{}' = '{}'", key, it->second),
-                 "a positive number");
+      errors.Add(core::Location{file, 0, 0, key},
+                 fmt::format("property '{}' = '{}'", key, it->second), "a positive number");
     }
     return v;
   };
@@ -178,8 +190,9 @@ ShpbConfig ConfigFromLanlRaw(const std::filesystem::path& path, std::vector<std:
     b.wave_speed = number(name + " Bar Rod Sound Speed(m/s)");
     b.density = number(name + " Bar Density(kg/m^3)");
     if (b.density > 0 && b.density < 100) {
-      notes.push_back(fmt::format("{}: {} bar density {} under a kg/m^3 label read as g/cm^3 ({} kg/m^3)", file, name,
-                                  b.density, b.density * 1000));
+      notes.push_back(
+          fmt::format("{}: {} bar density {} under a kg/m^3 label read as g/cm^3 ({} kg/m^3)", file,
+                      name, b.density, b.density * 1000));
       b.density *= 1000;
     }
     return b;
@@ -187,9 +200,12 @@ ShpbConfig ConfigFromLanlRaw(const std::filesystem::path& path, std::vector<std:
   ShpbConfig c;
   c.bars = bar("Incident");
   const BarOptions t = bar("Transmitted");
-  const auto differs = [](double a, double b) { return a != b ? std::optional<double>(b) : std::nullopt; };
-  BarOverride o{differs(c.bars.youngs_modulus, t.youngs_modulus), differs(c.bars.density, t.density),
-                differs(c.bars.diameter, t.diameter), differs(c.bars.poisson_ratio, t.poisson_ratio),
+  const auto differs = [](double a, double b) {
+    return a != b ? std::optional<double>(b) : std::nullopt;
+  };
+  BarOverride o{differs(c.bars.youngs_modulus, t.youngs_modulus),
+                differs(c.bars.density, t.density), differs(c.bars.diameter, t.diameter),
+                differs(c.bars.poisson_ratio, t.poisson_ratio),
                 differs(*c.bars.wave_speed, *t.wave_speed)};
   if (o.youngs_modulus || o.density || o.diameter || o.poisson_ratio || o.wave_speed) {
     o.wave_speed = t.wave_speed;  // the header's measured speed, not sqrt(E / rho)
@@ -211,9 +227,10 @@ ShpbConfig ConfigFromLanlRaw(const std::filesystem::path& path, std::vector<std:
   c.signals.transmitted_amplifier_gain = number("Transmitted Bar Gain");
   c.signals.compression_positive = true;
   errors.ThrowIfAny();
-  notes.push_back(fmt::format("{}: gains from 'Incident/Reflected Bar Gain' ({}) and 'Transmitted Bar Gain' ({}), "
-                              "half bridge: strain = V (2/GF) / (gain x excitation)",
-                              file, c.signals.amplifier_gain, *c.signals.transmitted_amplifier_gain));
+  notes.push_back(fmt::format(
+      "{}: gains from 'Incident/Reflected Bar Gain' ({}) and 'Transmitted Bar Gain' ({}), "
+      "half bridge: strain = V (2/GF) / (gain x excitation)",
+      file, c.signals.amplifier_gain, *c.signals.transmitted_amplifier_gain));
   const auto loading = raw.properties.find("Test Loading");
   if (loading != raw.properties.end() && loading->second != "Compression") {
     throw core::InputError(core::Error{core::Location{file, 0, 0, "Test Loading"},
@@ -223,13 +240,16 @@ ShpbConfig ConfigFromLanlRaw(const std::filesystem::path& path, std::vector<std:
   return c;
 }
 
-BarRecord StrainRecord(std::string source, double t0, double dt, std::vector<double> incident, std::vector<double> transmitted) {
+BarRecord StrainRecord(std::string source, double t0, double dt, std::vector<double> incident,
+                       std::vector<double> transmitted) {
   BarRecord r;
   r.source = std::move(source);
   r.t0 = t0;
   r.dt = dt;
   r.raw_unit = "strain";
-  for (auto [bar, name, values] : {std::tuple{BarSide::kIncident, "incident", &incident}, std::tuple{BarSide::kTransmitted, "transmitted", &transmitted}}) {
+  for (auto [bar, name, values] :
+       {std::tuple{BarSide::kIncident, "incident", &incident},
+        std::tuple{BarSide::kTransmitted, "transmitted", &transmitted}}) {
     GaugeSignal g;
     g.column = name;
     g.bar = bar;
@@ -257,7 +277,9 @@ void BarRecord::Average() {
 }
 
 std::size_t BarRecord::Averaged(BarSide bar) const {
-  return static_cast<std::size_t>(std::count_if(gauges.begin(), gauges.end(), [&](const GaugeSignal& g) { return g.bar == bar && g.Averaged(); }));
+  return static_cast<std::size_t>(
+      std::count_if(gauges.begin(), gauges.end(),
+                    [&](const GaugeSignal& g) { return g.bar == bar && g.Averaged(); }));
 }
 
 namespace {
@@ -292,22 +314,29 @@ std::string Key(std::string_view name) {
 
 // The channels of a scope export: the trace a gauge's column names (any one of a one-trace
 // file), in volts or millivolts as signals.units says.
-std::vector<Channel> ScopeChannels(const SignalOptions& s, const std::filesystem::path& file, ScopeFormat format,
+std::vector<Channel> ScopeChannels(const SignalOptions& s, const std::filesystem::path& file,
+                                   ScopeFormat format,
                                    const std::vector<const GaugeChannelOptions*>& gauges) {
   const std::string source = file.string();
   if (!s.Volts()) {
-    Bad(source, 0, fmt::format("signals.units = \"{}\" for a scope file", s.units), "units = \"volt\" or \"millivolt\" (a scope records volts)");
+    Bad(source, 0, fmt::format("signals.units = \"{}\" for a scope file", s.units),
+        "units = \"volt\" or \"millivolt\" (a scope records volts)");
   }
-  if (s.time_scale != 1.0) Bad(source, 0, "signals.time_scale for a scope file", "no time_scale: the scope's header gives seconds");
+  if (s.time_scale != 1.0)
+    Bad(source, 0, "signals.time_scale for a scope file",
+        "no time_scale: the scope's header gives seconds");
   const std::vector<ScopeTrace> traces = ReadScopeFile(file, format);
   const double unit = s.units == "millivolt" ? 1e3 : 1.0;
   std::vector<Channel> out;
   for (const GaugeChannelOptions* g : gauges) {
-    const auto it = std::find_if(traces.begin(), traces.end(), [&](const ScopeTrace& t) { return Key(t.name) == Key(g->column); });
+    const auto it = std::find_if(traces.begin(), traces.end(), [&](const ScopeTrace& t) {
+      return Key(t.name) == Key(g->column);
+    });
     if (it == traces.end() && traces.size() > 1) {
       std::string names;
       for (const ScopeTrace& t : traces) names += (names.empty() ? "'" : ", '") + t.name + "'";
-      Bad(source, 0, fmt::format("no channel '{}' in the scope file", g->column), "one of " + names);
+      Bad(source, 0, fmt::format("no channel '{}' in the scope file", g->column),
+          "one of " + names);
     }
     const ScopeTrace& t = it == traces.end() ? traces.front() : *it;
     Channel c{t.t0, t.dt, t.volts, {}, {}};
@@ -324,9 +353,11 @@ std::vector<Channel> CsvChannels(const SignalOptions& s, const std::filesystem::
   core::CsvTable table = core::ReadCsv(file);
   std::vector<double> time = table.TakeColumn(s.time_column);
   std::vector<Channel> out;
-  for (const GaugeChannelOptions* g : gauges) out.push_back(Channel{0, 0, table.TakeColumn(g->column), {}, {}});
+  for (const GaugeChannelOptions* g : gauges)
+    out.push_back(Channel{0, 0, table.TakeColumn(g->column), {}, {}});
   if (time.size() < kMinSamples) {
-    Bad(file.string(), 0, fmt::format("only {} samples", time.size()), fmt::format("a record of at least {} samples", kMinSamples));
+    Bad(file.string(), 0, fmt::format("only {} samples", time.size()),
+        fmt::format("a record of at least {} samples", kMinSamples));
   }
   for (auto& t : time) t *= s.time_scale;
   CheckUniform(time, table, s.time_column);
@@ -337,38 +368,50 @@ std::vector<Channel> CsvChannels(const SignalOptions& s, const std::filesystem::
   return out;
 }
 
-std::vector<Channel> RawChannels(const SignalOptions& s, const std::filesystem::path& file, std::size_t gauges) {
+std::vector<Channel> RawChannels(const SignalOptions& s, const std::filesystem::path& file,
+                                 std::size_t gauges) {
   if (!s.gauge.empty() || gauges != 2) {
     Bad(file.string(), 0, "[[signals.gauge]] or a channel file of its own for a .raw file",
         "the .raw file's own two channels (no [[signals.gauge]])");
   }
   if (s.units != "volt") {
-    Bad(file.string(), 0, "signals.units = \"" + s.units + "\" for a .raw file", "units = \"volt\" (.raw files hold volts)");
+    Bad(file.string(), 0, "signals.units = \"" + s.units + "\" for a .raw file",
+        "units = \"volt\" (.raw files hold volts)");
   }
   LanlRaw raw = ReadLanlRaw(file);
-  return {Channel{raw.t0, raw.dt, std::move(raw.incident), {}, {}}, Channel{raw.t0, raw.dt, std::move(raw.transmitted), {}, {}}};
+  return {Channel{raw.t0, raw.dt, std::move(raw.incident), {}, {}},
+          Channel{raw.t0, raw.dt, std::move(raw.transmitted), {}, {}}};
 }
 
 // The channels of one file, in the order of `gauges` (the gauges that read it).
 std::vector<Channel> FileChannels(const SignalOptions& s, const std::filesystem::path& file,
                                   const std::vector<const GaugeChannelOptions*>& gauges) {
   switch (s.format) {
-    case SignalFormat::kCsv: return CsvChannels(s, file, gauges);
-    case SignalFormat::kLanlRaw: return RawChannels(s, file, gauges.size());
-    case SignalFormat::kTektronixIsf: return ScopeChannels(s, file, ScopeFormat::kTektronixIsf, gauges);
-    case SignalFormat::kTektronixCsv: return ScopeChannels(s, file, ScopeFormat::kTektronixCsv, gauges);
-    case SignalFormat::kLecroyTrc: return ScopeChannels(s, file, ScopeFormat::kLecroyTrc, gauges);
-    case SignalFormat::kPicoscopeCsv: return ScopeChannels(s, file, ScopeFormat::kPicoscopeCsv, gauges);
-    case SignalFormat::kAuto: break;
+    case SignalFormat::kCsv:
+      return CsvChannels(s, file, gauges);
+    case SignalFormat::kLanlRaw:
+      return RawChannels(s, file, gauges.size());
+    case SignalFormat::kTektronixIsf:
+      return ScopeChannels(s, file, ScopeFormat::kTektronixIsf, gauges);
+    case SignalFormat::kTektronixCsv:
+      return ScopeChannels(s, file, ScopeFormat::kTektronixCsv, gauges);
+    case SignalFormat::kLecroyTrc:
+      return ScopeChannels(s, file, ScopeFormat::kLecroyTrc, gauges);
+    case SignalFormat::kPicoscopeCsv:
+      return ScopeChannels(s, file, ScopeFormat::kPicoscopeCsv, gauges);
+    case SignalFormat::kAuto:
+      break;
   }
-  if (const std::optional<ScopeFormat> scope = SniffScopeFormat(file)) return ScopeChannels(s, file, *scope, gauges);
+  if (const std::optional<ScopeFormat> scope = SniffScopeFormat(file))
+    return ScopeChannels(s, file, *scope, gauges);
   if (file.extension() == ".raw") return RawChannels(s, file, gauges.size());
   return CsvChannels(s, file, gauges);
 }
 
 // The gauges' channels on one time base: the same sample interval, starts a whole number of
 // samples apart (channels of one acquisition in files of their own), cut to the time all cover.
-void CommonTimeBase(const std::vector<std::filesystem::path>& files, std::vector<Channel>& channels, BarRecord& record) {
+void CommonTimeBase(const std::vector<std::filesystem::path>& files, std::vector<Channel>& channels,
+                    BarRecord& record) {
   const Channel& ref = channels.front();
   double start = ref.t0, end = ref.t0 + ref.dt * static_cast<double>(ref.raw.size());
   for (std::size_t k = 0; k < channels.size(); ++k) {
@@ -376,8 +419,9 @@ void CommonTimeBase(const std::vector<std::filesystem::path>& files, std::vector
     const double shift = (c.t0 - ref.t0) / ref.dt;
     if (std::abs(c.dt / ref.dt - 1.0) > 1e-6 || std::abs(shift - std::round(shift)) > 0.01) {
       Bad(files[k].string(), 0,
-          fmt::format("its channel samples every {:.6g} s from t = {:.9g} s, the first one's every {:.6g} s from {:.9g} s", c.dt, c.t0,
-                      ref.dt, ref.t0),
+          fmt::format("its channel samples every {:.6g} s from t = {:.9g} s, the first one's every "
+                      "{:.6g} s from {:.9g} s",
+                      c.dt, c.t0, ref.dt, ref.t0),
           "channels of one acquisition (one sample interval, starts whole samples apart)");
     }
     start = std::max(start, c.t0);
@@ -408,8 +452,9 @@ void ToStrain(const ShpbConfig& config, BarRecord& record) {
     if (s.Volts()) factor *= StrainPerVolt(s.ChainOf(c, config.bars.Of(c.bar).poisson_ratio));
     g.strain.resize(g.raw.size());
     for (std::size_t i = 0; i < g.raw.size(); ++i) g.strain[i] = factor * g.raw[i];
-    const std::string name = g.named ? fmt::format("{} gauge '{}'", core::EnumToString(g.bar), g.column)
-                                     : std::string(core::EnumToString(g.bar));
+    const std::string name = g.named
+                                 ? fmt::format("{} gauge '{}'", core::EnumToString(g.bar), g.column)
+                                 : std::string(core::EnumToString(g.bar));
     CheckElastic(g.strain, name.c_str(), config, g.bar, record.source);
   }
 }

@@ -14,15 +14,16 @@
 namespace rocklab::shpb {
 
 struct GaugeSignal {
-  std::string column;               // its column in the file (the bar's name for a .raw file)
+  std::string column;  // its column in the file (the bar's name for a .raw file)
   BarSide bar = BarSide::kIncident;
-  bool use = true;                  // the config's: averaged into its bar's signal
-  std::string dropped;              // why the reduction left a gauge in use out (clipped); empty: kept
-  std::optional<double> clip_level; // recorder limit in file units
-  std::optional<double> range_low, range_high;  // the recorder's range from a scope file's header, file units
-  bool named = false;               // one of [[signals.gauge]] (messages name it)
-  std::vector<double> raw;          // file units, for the clipping check
-  std::vector<double> strain;       // compression positive
+  bool use = true;      // the config's: averaged into its bar's signal
+  std::string dropped;  // why the reduction left a gauge in use out (clipped); empty: kept
+  std::optional<double> clip_level;  // recorder limit in file units
+  std::optional<double> range_low,
+      range_high;              // the recorder's range from a scope file's header, file units
+  bool named = false;          // one of [[signals.gauge]] (messages name it)
+  std::vector<double> raw;     // file units, for the clipping check
+  std::vector<double> strain;  // compression positive
   bool Averaged() const { return use && dropped.empty(); }
 };
 
@@ -33,7 +34,7 @@ struct BarRecord {
   std::vector<double> incident;     // strain, compression positive: the mean of the bar's gauges
   std::vector<double> transmitted;  // strain, compression positive
   std::vector<GaugeSignal> gauges;
-  std::string raw_unit;             // "strain" or "V"
+  std::string raw_unit;  // "strain" or "V"
   std::size_t size() const { return incident.size(); }
   double Time(std::size_t i) const { return t0 + dt * static_cast<double>(i); }
   // incident and transmitted as the means of each bar's averaged gauges.
@@ -44,7 +45,8 @@ struct BarRecord {
 
 // A record of strains already (a virtual bar's, a test's): one gauge a bar, its raw values the
 // strains, on the time base t0 + i dt.
-BarRecord StrainRecord(std::string source, double t0, double dt, std::vector<double> incident, std::vector<double> transmitted);
+BarRecord StrainRecord(std::string source, double t0, double dt, std::vector<double> incident,
+                       std::vector<double> transmitted);
 
 // Reads the signals the config names (CSV, or .raw by extension) and converts them to strain.
 // A time column that is not uniformly sampled, too short a record, or a bad cell is an
@@ -55,10 +57,10 @@ BarRecord LoadRecord(const ShpbConfig& config);
 // 1-2, the incident/reflected and transmitted waveforms (t0, dt, then volts) in columns 3-4.
 struct LanlRaw {
   std::map<std::string, std::string> properties;  // names as written, e.g. "Incident Bar Gain"
-  double t0 = 0.0;                 // s
-  double dt = 0.0;                 // s
-  std::vector<double> incident;    // V
-  std::vector<double> transmitted; // V
+  double t0 = 0.0;                                // s
+  double dt = 0.0;                                // s
+  std::vector<double> incident;                   // V
+  std::vector<double> transmitted;                // V
 };
 
 LanlRaw ReadLanlRaw(const std::filesystem::path& path);

@@ -1,11 +1,11 @@
 #include "shpb/reduce.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <deque>
 #include <numbers>
-
-#include <fmt/format.h>
 
 #include "core/error.hpp"
 #include "shpb/dispersion.hpp"
@@ -23,8 +23,8 @@ struct Context {
   const BarRecord& record;
 
   [[noreturn]] void Bad(std::string what, std::string expected, std::string key = {}) const {
-    throw core::InputError(
-        core::Error{core::Location{record.source, 0, 0, std::move(key)}, std::move(what), std::move(expected)});
+    throw core::InputError(core::Error{core::Location{record.source, 0, 0, std::move(key)},
+                                       std::move(what), std::move(expected)});
   }
   double Us(std::size_t i) const { return record.Time(i) * 1e6; }
   std::size_t Index(double t) const {
@@ -41,25 +41,30 @@ std::vector<double> Minus(const std::vector<double>& v, double level) {
 // Cosine ramps over the first `a` and last `b` samples, so a segment starts and ends at zero.
 void Taper(std::vector<double>& s, std::size_t a, std::size_t b) {
   for (std::size_t k = 0; k < a && k < s.size(); ++k) {
-    s[k] *= 0.5 * (1.0 - std::cos(std::numbers::pi * static_cast<double>(k) / static_cast<double>(a)));
+    s[k] *=
+        0.5 * (1.0 - std::cos(std::numbers::pi * static_cast<double>(k) / static_cast<double>(a)));
   }
   for (std::size_t k = 0; k < b && k < s.size(); ++k) {
-    s[s.size() - 1 - k] *= 0.5 * (1.0 - std::cos(std::numbers::pi * static_cast<double>(k) / static_cast<double>(b)));
+    s[s.size() - 1 - k] *=
+        0.5 * (1.0 - std::cos(std::numbers::pi * static_cast<double>(k) / static_cast<double>(b)));
   }
 }
 
 // The face wave from the gauge samples [start, start + length) of `channel`, with pads of up to
 // `pad_before` and `pad_after` samples of context, moved by `distance` and re-sampled on a grid
 // `grid_shift_samples` away.
-std::vector<double> FaceWave(const std::vector<double>& channel, std::size_t start, std::size_t length,
-                             std::size_t pad_before, std::size_t pad_after, double distance,
-                             double grid_shift_samples, double dt, const BarWave& bar, ModeShape shape = ModeShape::kNone) {
+std::vector<double> FaceWave(const std::vector<double>& channel, std::size_t start,
+                             std::size_t length, std::size_t pad_before, std::size_t pad_after,
+                             double distance, double grid_shift_samples, double dt,
+                             const BarWave& bar, ModeShape shape = ModeShape::kNone) {
   pad_before = std::min(pad_before, start);
   pad_after = std::min(pad_after, channel.size() - (start + length));
-  std::vector<double> segment(channel.begin() + static_cast<std::ptrdiff_t>(start - pad_before),
-                              channel.begin() + static_cast<std::ptrdiff_t>(start + length + pad_after));
+  std::vector<double> segment(
+      channel.begin() + static_cast<std::ptrdiff_t>(start - pad_before),
+      channel.begin() + static_cast<std::ptrdiff_t>(start + length + pad_after));
   Taper(segment, pad_before, pad_after);
-  const std::vector<double> moved = Propagate(segment, dt, distance, grid_shift_samples * dt, bar, shape);
+  const std::vector<double> moved =
+      Propagate(segment, dt, distance, grid_shift_samples * dt, bar, shape);
   return {moved.begin() + static_cast<std::ptrdiff_t>(pad_before),
           moved.begin() + static_cast<std::ptrdiff_t>(pad_before + length)};
 }
@@ -71,7 +76,8 @@ std::vector<double> FaceWave(const std::vector<double>& channel, std::size_t sta
 // a vanishing slope (a raised-cosine rise of N samples ends with pi / 2N of its steepest step).
 bool CutByLimit(const std::vector<double>& raw, std::size_t from, std::size_t to, double level) {
   const std::size_t quiet = std::min<std::size_t>(from, 256);
-  const bool noisy = std::any_of(raw.begin(), raw.begin() + static_cast<std::ptrdiff_t>(quiet), [&](double v) { return v != raw.front(); });
+  const bool noisy = std::any_of(raw.begin(), raw.begin() + static_cast<std::ptrdiff_t>(quiet),
+                                 [&](double v) { return v != raw.front(); });
   if (noisy || quiet == 0) return true;
   double steepest = 0.0, onto = 0.0;
   std::size_t run = 0, best = 0, start = 0;
@@ -100,12 +106,16 @@ struct ClipFinding {
 // Whether `window` ([from, to), "incident", "reflected" or "transmitted") of gauge g is clipped:
 // samples at or beyond its recorder limit, or (without one) a run at the record's extreme that a
 // limit cut.
-std::optional<ClipFinding> FindClipping(const Context& c, std::size_t k, std::size_t from, std::size_t to, const char* window) {
+std::optional<ClipFinding> FindClipping(const Context& c, std::size_t k, std::size_t from,
+                                        std::size_t to, const char* window) {
   const GaugeSignal& g = c.record.gauges[k];
   const std::vector<double>& raw = g.raw;
-  const std::string channel = g.named ? fmt::format("{} pulse on the {} gauge '{}'", window, core::EnumToString(g.bar), g.column)
-                              : g.bar == BarSide::kIncident && std::string_view(window) == "reflected" ? "reflected (incident channel) signal"
-                                                                                                         : fmt::format("{} signal", window);
+  const std::string channel =
+      g.named ? fmt::format("{} pulse on the {} gauge '{}'", window, core::EnumToString(g.bar),
+                            g.column)
+      : g.bar == BarSide::kIncident && std::string_view(window) == "reflected"
+          ? "reflected (incident channel) signal"
+          : fmt::format("{} signal", window);
   to = std::min(to, raw.size());
   // The samples of [from, to) at or beyond a limit: how many, and the first.
   const auto beyond = [&](auto&& clipped) {
@@ -120,20 +130,26 @@ std::optional<ClipFinding> FindClipping(const Context& c, std::size_t k, std::si
   if (g.clip_level) {
     const auto [count, first] = beyond([&](double v) { return std::abs(v) >= *g.clip_level; });
     if (count == 0) return std::nullopt;
-    return ClipFinding{k,
-                       fmt::format("{} clipped: {} samples at or beyond the recorder limit {} {} from t = {:.2f} us", channel, count,
-                                   *g.clip_level, c.record.raw_unit, c.Us(first)),
-                       "a recorder range that holds the whole pulse", g.named ? "signals.gauge.clip_level" : "signals.clip_level"};
+    return ClipFinding{
+        k,
+        fmt::format(
+            "{} clipped: {} samples at or beyond the recorder limit {} {} from t = {:.2f} us",
+            channel, count, *g.clip_level, c.record.raw_unit, c.Us(first)),
+        "a recorder range that holds the whole pulse",
+        g.named ? "signals.gauge.clip_level" : "signals.clip_level"};
   }
   if (g.range_low || g.range_high) {
-    const auto [count, first] =
-        beyond([&](double v) { return (g.range_high && v >= *g.range_high) || (g.range_low && v <= *g.range_low); });
+    const auto [count, first] = beyond([&](double v) {
+      return (g.range_high && v >= *g.range_high) || (g.range_low && v <= *g.range_low);
+    });
     if (count == 0) return std::nullopt;
-    return ClipFinding{k,
-                       fmt::format("{} clipped: {} samples at the edge of the recorder's range [{:.4g}, {:.4g}] {} (from the file's header) from t = {:.2f} us",
-                                   channel, count, g.range_low.value_or(-INFINITY), g.range_high.value_or(INFINITY), c.record.raw_unit,
-                                   c.Us(first)),
-                       "a recorder range that holds the whole pulse (a larger volts/div)", ""};
+    return ClipFinding{
+        k,
+        fmt::format("{} clipped: {} samples at the edge of the recorder's range [{:.4g}, {:.4g}] "
+                    "{} (from the file's header) from t = {:.2f} us",
+                    channel, count, g.range_low.value_or(-INFINITY),
+                    g.range_high.value_or(INFINITY), c.record.raw_unit, c.Us(first)),
+        "a recorder range that holds the whole pulse (a larger volts/div)", ""};
   }
   const std::size_t length = to - from;
   const std::size_t limit = std::max<std::size_t>(8, length / 50);
@@ -142,9 +158,11 @@ std::optional<ClipFinding> FindClipping(const Context& c, std::size_t k, std::si
     const std::size_t run = LongestRunAt(raw, from, to, level);
     if (run >= limit && level != 0.0 && CutByLimit(raw, from, to, level)) {
       return ClipFinding{k,
-                         fmt::format("{} clipped: {} consecutive samples sit at {} {}, the extreme of the record, inside the pulse window",
+                         fmt::format("{} clipped: {} consecutive samples sit at {} {}, the extreme "
+                                     "of the record, inside the pulse window",
                                      channel, run, level, c.record.raw_unit),
-                         "a recorder range that holds the whole pulse (if this flat top is real, set signals.clip_level above it)",
+                         "a recorder range that holds the whole pulse (if this flat top is real, "
+                         "set signals.clip_level above it)",
                          ""};
     }
   }
@@ -152,8 +170,9 @@ std::optional<ClipFinding> FindClipping(const Context& c, std::size_t k, std::si
 }
 
 // Every averaged gauge's pulse windows checked for clipping; the first finding of each gauge.
-std::vector<ClipFinding> FindClippedGauges(const Context& c, std::size_t begin, std::size_t end, std::size_t r_start,
-                                           std::size_t t_start, std::size_t length) {
+std::vector<ClipFinding> FindClippedGauges(const Context& c, std::size_t begin, std::size_t end,
+                                           std::size_t r_start, std::size_t t_start,
+                                           std::size_t length) {
   std::vector<ClipFinding> found;
   for (std::size_t k = 0; k < c.record.gauges.size(); ++k) {
     const GaugeSignal& g = c.record.gauges[k];
@@ -174,12 +193,14 @@ std::vector<ClipFinding> FindClippedGauges(const Context& c, std::size_t begin, 
 // pre-trigger mean removed), and the spread, the largest RMS departure of a gauge in the average
 // from that average over the window, over the average's peak. Above the tolerance it is warned,
 // naming the gauge farthest from the others' median peak.
-void GaugeSpread(const Context& c, BarSide bar, std::size_t pre, std::size_t from, std::size_t to, ReduceResult& r) {
+void GaugeSpread(const Context& c, BarSide bar, std::size_t pre, std::size_t from, std::size_t to,
+                 ReduceResult& r) {
   const BarRecord& rec = c.record;
   const std::vector<double>& mean = bar == BarSide::kIncident ? rec.incident : rec.transmitted;
   const double mean_level = MeasureBaseline(mean, pre).level;
   double mean_peak = 0.0;
-  for (std::size_t i = from; i < to; ++i) mean_peak = std::max(mean_peak, std::abs(mean[i] - mean_level));
+  for (std::size_t i = from; i < to; ++i)
+    mean_peak = std::max(mean_peak, std::abs(mean[i] - mean_level));
   double spread = 0.0;
   std::vector<double> peaks;
   std::vector<std::string> names;
@@ -194,7 +215,8 @@ void GaugeSpread(const Context& c, BarSide bar, std::size_t pre, std::size_t fro
     }
     r.gauges.push_back({g.column, bar, g.use, g.dropped, peak});
     if (!g.Averaged()) continue;
-    spread = std::max(spread, std::sqrt(sq / static_cast<double>(std::max<std::size_t>(1, to - from))));
+    spread =
+        std::max(spread, std::sqrt(sq / static_cast<double>(std::max<std::size_t>(1, to - from))));
     peaks.push_back(peak);
     names.push_back(g.column);
   }
@@ -208,18 +230,23 @@ void GaugeSpread(const Context& c, BarSide bar, std::size_t pre, std::size_t fro
   // Of two, the lower (a gauge that lost its bond reads low); of more, the odd one out.
   std::size_t worst = 0;
   for (std::size_t k = 1; k < peaks.size(); ++k) {
-    const bool further = peaks.size() == 2 ? peaks[k] < peaks[worst] : std::abs(peaks[k] - median) > std::abs(peaks[worst] - median);
+    const bool further = peaks.size() == 2
+                             ? peaks[k] < peaks[worst]
+                             : std::abs(peaks[k] - median) > std::abs(peaks[worst] - median);
     if (further) worst = k;
   }
   r.warnings.push_back(fmt::format(
-      "the {} bar's gauges disagree by {:.1f} % of the pulse (tolerance {:.1f} %): '{}' peaks at {:.3g} against a median of {:.3g}; "
+      "the {} bar's gauges disagree by {:.1f} % of the pulse (tolerance {:.1f} %): '{}' peaks at "
+      "{:.3g} against a median of {:.3g}; "
       "a loose or misread gauge? (leave it out with use = false in its [[signals.gauge]])",
-      core::EnumToString(bar), 100 * relative, 100 * c.config.analysis.gauge_spread_tolerance, names[worst], peaks[worst], median));
+      core::EnumToString(bar), 100 * relative, 100 * c.config.analysis.gauge_spread_tolerance,
+      names[worst], peaks[worst], median));
 }
 
 // The first sustained excursion of `v` from `level`: 5 samples in a row beyond half the largest
 // departure (a single spike is not one); its index and sign, or nullopt for a flat record.
-std::optional<std::pair<std::size_t, double>> FirstExcursion(const std::vector<double>& v, double level) {
+std::optional<std::pair<std::size_t, double>> FirstExcursion(const std::vector<double>& v,
+                                                             double level) {
   double largest = 0.0;
   for (const double x : v) largest = std::max(largest, std::abs(x - level));
   if (!(largest > 0)) return std::nullopt;
@@ -237,17 +264,23 @@ std::optional<std::pair<std::size_t, double>> FirstExcursion(const std::vector<d
 void CheckPolarityAndOrder(const Context& c, const Baseline& incident, std::size_t baseline_count) {
   const auto first_i = FirstExcursion(c.record.incident, incident.level);
   if (first_i && first_i->second < 0) {
-    c.Bad(fmt::format("the incident gauge's first pulse (at t = {:.2f} us) is tensile: the polarity is reversed", c.Us(first_i->first)),
-          fmt::format("signals.compression_positive = {} (the file's compression has the other sign)",
-                      c.config.signals.compression_positive ? "false" : "true"),
-          "signals.compression_positive");
+    c.Bad(
+        fmt::format("the incident gauge's first pulse (at t = {:.2f} us) is tensile: the polarity "
+                    "is reversed",
+                    c.Us(first_i->first)),
+        fmt::format("signals.compression_positive = {} (the file's compression has the other sign)",
+                    c.config.signals.compression_positive ? "false" : "true"),
+        "signals.compression_positive");
   }
   const Baseline tr = MeasureBaseline(c.record.transmitted, baseline_count);
   const auto first_t = FirstExcursion(c.record.transmitted, tr.level);
   if (first_i && first_t && first_t->first + 5 < first_i->first) {
-    c.Bad(fmt::format("the column '{}' moves at t = {:.2f} us, before the incident column '{}' at {:.2f} us: the columns look swapped",
-                      c.config.signals.transmitted_column, c.Us(first_t->first), c.config.signals.incident_column, c.Us(first_i->first)),
-          "signals.incident_column and signals.transmitted_column the other way round", "signals.incident_column");
+    c.Bad(fmt::format("the column '{}' moves at t = {:.2f} us, before the incident column '{}' at "
+                      "{:.2f} us: the columns look swapped",
+                      c.config.signals.transmitted_column, c.Us(first_t->first),
+                      c.config.signals.incident_column, c.Us(first_i->first)),
+          "signals.incident_column and signals.transmitted_column the other way round",
+          "signals.incident_column");
   }
 }
 
@@ -269,12 +302,15 @@ void LoadingBranch(const AnalysisOptions& analysis, std::size_t ip, ReduceResult
   r.loading_start = r.time[a];
   r.strain_rate_mean_loading = rate / static_cast<double>(ip - a + 1);
   r.equilibrium_ratio_loading = ratios > 0 ? ratio / static_cast<double>(ratios) : 0.0;
-  r.equilibrium_ok = ratios > 0 && std::abs(r.equilibrium_ratio_loading - 1.0) <= analysis.equilibrium_tolerance;
+  r.equilibrium_ok =
+      ratios > 0 && std::abs(r.equilibrium_ratio_loading - 1.0) <= analysis.equilibrium_tolerance;
   if (!r.equilibrium_ok) {
-    r.warnings.push_back(fmt::format(
-        "the specimen is not in equilibrium while loaded: F1/F2 averages {:.3g} from half the peak to the peak (tolerance "
-        "+-{:.2g}); the 1-wave stress reads the back face only (check the pulse windows, the gauge distances and the bars)",
-        r.equilibrium_ratio_loading, analysis.equilibrium_tolerance));
+    r.warnings.push_back(
+        fmt::format("the specimen is not in equilibrium while loaded: F1/F2 averages {:.3g} from "
+                    "half the peak to the peak (tolerance "
+                    "+-{:.2g}); the 1-wave stress reads the back face only (check the pulse "
+                    "windows, the gauge distances and the bars)",
+                    r.equilibrium_ratio_loading, analysis.equilibrium_tolerance));
   }
 }
 
@@ -293,13 +329,15 @@ std::pair<std::size_t, std::size_t> PeakWindow(std::span<const double> v) {
     while (a + m < j) sum -= v[a++];
     mean[j] = sum / static_cast<double>(b - a);
   }
-  const auto centre = static_cast<std::size_t>(std::max_element(mean.begin(), mean.end()) - mean.begin());
+  const auto centre =
+      static_cast<std::size_t>(std::max_element(mean.begin(), mean.end()) - mean.begin());
   const double top = mean[centre];
   std::size_t left = 0;
   while (left < centre && mean[centre - left - 1] >= 0.95 * top) ++left;
   std::size_t right = 0;
   while (centre + right + 1 < n && mean[centre + right + 1] >= 0.95 * top) ++right;
-  return {centre, std::clamp<std::size_t>(std::min(left, right), 3, std::max<std::size_t>(3, n / 10))};
+  return {centre,
+          std::clamp<std::size_t>(std::min(left, right), 3, std::max<std::size_t>(3, n / 10))};
 }
 
 PeakEstimate RefinePeak(std::span<const double> v, std::size_t ip, std::size_t half_width) {
@@ -419,7 +457,8 @@ void WaveEnergies(const ShpbConfig& config, double dt, double peak, ReduceResult
   r.energy_reflected = k_i * squares(r.reflected, all);
   r.energy_transmitted = k_t * squares(r.transmitted, all);
   r.energy_absorbed = r.energy_incident - r.energy_reflected - r.energy_transmitted;
-  r.energy_absorbed_to_peak = k_i * (squares(r.incident, peak) - squares(r.reflected, peak)) - k_t * squares(r.transmitted, peak);
+  r.energy_absorbed_to_peak = k_i * (squares(r.incident, peak) - squares(r.reflected, peak)) -
+                              k_t * squares(r.transmitted, peak);
   r.specific_energy_to_peak = r.energy_absorbed_to_peak / config.specimen.Volume();
 }
 
@@ -428,15 +467,18 @@ void WaveEnergies(const ShpbConfig& config, double dt, double peak, ReduceResult
 // tail by then (below half the pulse's peak over the last tenth before the return), the window
 // ends at the return, and a note says how much of the pulse was left; else `end` stays and the
 // overlap is refused by the caller.
-std::size_t TailCut(const Context& c, const std::vector<double>& inc, std::size_t begin, std::size_t end, std::size_t n_r,
-                    ReduceResult& r) {
+std::size_t TailCut(const Context& c, const std::vector<double>& inc, std::size_t begin,
+                    std::size_t end, std::size_t n_r, ReduceResult& r) {
   double peak = 0.0, late = 0.0;
   for (std::size_t i = begin; i < end; ++i) peak = std::max(peak, inc[i]);
-  for (std::size_t i = begin + n_r - n_r / 10; i < begin + n_r; ++i) late = std::max(late, std::abs(inc[i]));
+  for (std::size_t i = begin + n_r - n_r / 10; i < begin + n_r; ++i)
+    late = std::max(late, std::abs(inc[i]));
   if (!(late < 0.5 * peak)) return end;
-  r.notes.push_back(fmt::format("the incident pulse's tail (up to {:.0f} % of its peak at t = {:.2f} us) runs on past the return of "
-                                "its reflection at {:.2f} us: the incident window ends there",
-                                100 * late / peak, c.Us(begin + n_r - 1), c.Us(begin + n_r)));
+  r.notes.push_back(
+      fmt::format("the incident pulse's tail (up to {:.0f} % of its peak at t = {:.2f} us) runs on "
+                  "past the return of "
+                  "its reflection at {:.2f} us: the incident window ends there",
+                  100 * late / peak, c.Us(begin + n_r - 1), c.Us(begin + n_r)));
   return begin + n_r;
 }
 
@@ -446,8 +488,9 @@ std::size_t TailCut(const Context& c, const std::vector<double>& inc, std::size_
 // and falling) is fitted by an exponential, A exp(-t / tau) in least squares on
 // ln eps, and that continued under the reflected pulse is taken off a copy of the channel; empty
 // when there is no such tail.
-std::vector<double> WithoutIncidentTail(const Context& c, const std::vector<double>& inc, std::size_t begin, std::size_t r_start,
-                                        double noise, ReduceResult& r) {
+std::vector<double> WithoutIncidentTail(const Context& c, const std::vector<double>& inc,
+                                        std::size_t begin, std::size_t r_start, double noise,
+                                        ReduceResult& r) {
   const std::size_t m = std::max<std::size_t>(16, (r_start - begin) / 10);
   if (r_start < begin + 2 * m) return {};
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
@@ -461,16 +504,20 @@ std::vector<double> WithoutIncidentTail(const Context& c, const std::vector<doub
   if (!(slope < 0)) return {};
   const double level = std::exp((sy - slope * sx) / n);  // the tail's value at r_start
   std::vector<double> out = inc;
-  for (std::size_t i = r_start; i < out.size(); ++i) out[i] -= level * std::exp(slope * static_cast<double>(i - r_start));
-  r.notes.push_back(fmt::format("the incident pulse's tail ({:.3g} at t = {:.2f} us, decaying over {:.3g} us) runs under the reflected pulse: "
-                                "its exponential fit is taken off it",
-                                level, c.Us(r_start), -1e6 * c.record.dt / slope));
+  for (std::size_t i = r_start; i < out.size(); ++i)
+    out[i] -= level * std::exp(slope * static_cast<double>(i - r_start));
+  r.notes.push_back(
+      fmt::format("the incident pulse's tail ({:.3g} at t = {:.2f} us, decaying over {:.3g} us) "
+                  "runs under the reflected pulse: "
+                  "its exponential fit is taken off it",
+                  level, c.Us(r_start), -1e6 * c.record.dt / slope));
   return out;
 }
 
 // One pass of the reduction over the gauges the record averages; when some of them are clipped
 // it stops there and returns them in `clipped`.
-ReduceResult ReduceOnce(const ShpbConfig& config, const BarRecord& record, std::vector<ClipFinding>& clipped) {
+ReduceResult ReduceOnce(const ShpbConfig& config, const BarRecord& record,
+                        std::vector<ClipFinding>& clipped) {
   const Context ctx{config, record};
   const AnalysisOptions& analysis = config.analysis;
   const std::size_t n = record.size();
@@ -489,28 +536,36 @@ ReduceResult ReduceOnce(const ShpbConfig& config, const BarRecord& record, std::
   if (analysis.baseline_duration > 0) {
     baseline_count = static_cast<std::size_t>(analysis.baseline_duration / dt);
     if (baseline_count < kMinBaseline || baseline_count >= n) {
-      ctx.Bad(fmt::format("analysis.baseline_duration = {} s is {} samples", analysis.baseline_duration, baseline_count),
-              fmt::format("between {} samples and the record length", kMinBaseline), "analysis.baseline_duration");
+      ctx.Bad(fmt::format("analysis.baseline_duration = {} s is {} samples",
+                          analysis.baseline_duration, baseline_count),
+              fmt::format("between {} samples and the record length", kMinBaseline),
+              "analysis.baseline_duration");
     }
   }
   const Baseline rough = MeasureBaseline(record.incident, baseline_count);
   CheckPolarityAndOrder(ctx, rough, baseline_count);
   std::string reason;
-  std::optional<Pulse> pulse = DetectPulse(Minus(record.incident, rough.level), 0, n, rough.noise, detect, reason);
+  std::optional<Pulse> pulse =
+      DetectPulse(Minus(record.incident, rough.level), 0, n, rough.noise, detect, reason);
   if (!pulse && !config.windows.incident) {
     ctx.Bad("no incident pulse found: " + reason,
-            "a compressive incident pulse (check signals.compression_positive, the columns and the units)");
+            "a compressive incident pulse (check signals.compression_positive, the columns and the "
+            "units)");
   }
   std::size_t begin = pulse ? pulse->begin : 0;
   if (config.windows.incident) begin = ctx.Index((*config.windows.incident)[0]);
-  std::size_t pre = analysis.baseline_duration > 0 ? baseline_count
-                                                   : (begin > 8 ? begin - std::max<std::size_t>(4, begin / 50) : 0);
+  std::size_t pre = analysis.baseline_duration > 0
+                        ? baseline_count
+                        : (begin > 8 ? begin - std::max<std::size_t>(4, begin / 50) : 0);
   if (pre < kMinBaseline) {
-    ctx.Bad(fmt::format("the incident pulse starts at t = {:.2f} us, {} samples into the record", ctx.Us(begin), begin),
-            fmt::format("a pre-trigger part of at least {} samples for the baseline", kMinBaseline));
+    ctx.Bad(
+        fmt::format("the incident pulse starts at t = {:.2f} us, {} samples into the record",
+                    ctx.Us(begin), begin),
+        fmt::format("a pre-trigger part of at least {} samples for the baseline", kMinBaseline));
   }
   if (pre > begin) {
-    ctx.Bad(fmt::format("analysis.baseline_duration reaches t = {:.2f} us, past the incident pulse start at {:.2f} us",
+    ctx.Bad(fmt::format("analysis.baseline_duration reaches t = {:.2f} us, past the incident pulse "
+                        "start at {:.2f} us",
                         ctx.Us(pre), ctx.Us(begin)),
             "a baseline that ends before the pulse", "analysis.baseline_duration");
   }
@@ -526,9 +581,10 @@ ReduceResult ReduceOnce(const ShpbConfig& config, const BarRecord& record, std::
   if (config.windows.incident) {
     end = ctx.Index((*config.windows.incident)[1]);
     if (end <= begin + 8 || end > n) {
-      ctx.Bad(fmt::format("windows.incident = [{}, {}] s", (*config.windows.incident)[0], (*config.windows.incident)[1]),
-              fmt::format("a window of more than 8 samples inside the record [{:.6g}, {:.6g}] s", record.Time(0),
-                          record.Time(n - 1)),
+      ctx.Bad(fmt::format("windows.incident = [{}, {}] s", (*config.windows.incident)[0],
+                          (*config.windows.incident)[1]),
+              fmt::format("a window of more than 8 samples inside the record [{:.6g}, {:.6g}] s",
+                          record.Time(0), record.Time(n - 1)),
               "windows.incident");
     }
     onset_i = static_cast<double>(begin);
@@ -541,7 +597,8 @@ ReduceResult ReduceOnce(const ShpbConfig& config, const BarRecord& record, std::
     end = pulse->end;
     onset_i = pulse->onset;
     if (end >= n) {
-      ctx.Bad(fmt::format("the incident pulse is cut by the record end: it starts at t = {:.2f} us and is still on "
+      ctx.Bad(fmt::format("the incident pulse is cut by the record end: it starts at t = {:.2f} us "
+                          "and is still on "
                           "at the last sample ({:.2f} us)",
                           ctx.Us(begin), ctx.Us(n - 1)),
               "a record that holds the whole incident pulse");
@@ -558,36 +615,51 @@ ReduceResult ReduceOnce(const ShpbConfig& config, const BarRecord& record, std::
   r.incident_window = {record.Time(begin), record.Time(end), record.Time(0) + onset_i * dt};
 
   if (n_r < length) {
-    ctx.Bad(fmt::format("the reflected pulse returns to the incident gauge {:.1f} us after the incident pulse starts, "
-                        "before that {:.1f} us pulse has passed",
-                        static_cast<double>(n_r) * dt * 1e6, static_cast<double>(length) * dt * 1e6),
-            fmt::format("gauges.incident_distance of at least c0 x pulse length / 2 = {:.3f} m (or a shorter striker)",
-                        0.5 * c0 * static_cast<double>(length) * dt),
-            "gauges.incident_distance");
+    ctx.Bad(
+        fmt::format("the reflected pulse returns to the incident gauge {:.1f} us after the "
+                    "incident pulse starts, "
+                    "before that {:.1f} us pulse has passed",
+                    static_cast<double>(n_r) * dt * 1e6, static_cast<double>(length) * dt * 1e6),
+        fmt::format("gauges.incident_distance of at least c0 x pulse length / 2 = {:.3f} m (or a "
+                    "shorter striker)",
+                    0.5 * c0 * static_cast<double>(length) * dt),
+        "gauges.incident_distance");
   }
   std::size_t r_start = begin + n_r;
   std::size_t t_start = begin + n_t;
   const auto search_from = [&](std::size_t s) { return s > length / 4 ? s - length / 4 : 0; };
-  const std::optional<double> onset_r = DetectOnset(inc, std::max(search_from(r_start), end), r_start + length / 2, bi.noise, detect);
-  const std::optional<double> onset_t = DetectOnset(tr, search_from(t_start), t_start + length / 2, bt.noise, detect);
+  const std::optional<double> onset_r =
+      DetectOnset(inc, std::max(search_from(r_start), end), r_start + length / 2, bi.noise, detect);
+  const std::optional<double> onset_t =
+      DetectOnset(tr, search_from(t_start), t_start + length / 2, bt.noise, detect);
   if (analysis.alignment == Alignment::kOnset) {
     if (!onset_r || !onset_t) {
-      ctx.Bad("analysis.alignment = \"onset\" but the reflected or transmitted pulse has no clear onset",
-              "alignment = \"geometry\", or pulses that rise clearly above the noise", "analysis.alignment");
+      ctx.Bad(
+          "analysis.alignment = \"onset\" but the reflected or transmitted pulse has no clear "
+          "onset",
+          "alignment = \"geometry\", or pulses that rise clearly above the noise",
+          "analysis.alignment");
     }
-    r_start = static_cast<std::size_t>(std::llround(static_cast<double>(begin) + *onset_r - onset_i));
-    t_start = static_cast<std::size_t>(std::llround(static_cast<double>(begin) + *onset_t - onset_i));
+    r_start =
+        static_cast<std::size_t>(std::llround(static_cast<double>(begin) + *onset_r - onset_i));
+    t_start =
+        static_cast<std::size_t>(std::llround(static_cast<double>(begin) + *onset_t - onset_i));
   }
   if (analysis.alignment == Alignment::kFoot) {
     const std::optional<double> foot_i = DetectFoot(inc, begin, end, bi.noise, detect);
-    const std::optional<double> foot_r = DetectFoot(inc, std::max(search_from(r_start), end), r_start + length / 2, bi.noise, detect);
-    const std::optional<double> foot_t = DetectFoot(tr, search_from(t_start), t_start + length / 2, bt.noise, detect);
+    const std::optional<double> foot_r = DetectFoot(inc, std::max(search_from(r_start), end),
+                                                    r_start + length / 2, bi.noise, detect);
+    const std::optional<double> foot_t =
+        DetectFoot(tr, search_from(t_start), t_start + length / 2, bt.noise, detect);
     if (!foot_i || !foot_r || !foot_t) {
       ctx.Bad("analysis.alignment = \"foot\" but a pulse has no clear foot",
-              "alignment = \"geometry\", or pulses that rise clearly above the noise", "analysis.alignment");
+              "alignment = \"geometry\", or pulses that rise clearly above the noise",
+              "analysis.alignment");
     }
-    r_start = static_cast<std::size_t>(std::llround(static_cast<double>(begin) + *foot_r - *foot_i));
-    t_start = static_cast<std::size_t>(std::llround(static_cast<double>(begin) + *foot_t - *foot_i));
+    r_start =
+        static_cast<std::size_t>(std::llround(static_cast<double>(begin) + *foot_r - *foot_i));
+    t_start =
+        static_cast<std::size_t>(std::llround(static_cast<double>(begin) + *foot_t - *foot_i));
   }
   if (config.windows.reflected_start) r_start = ctx.Index(*config.windows.reflected_start);
   if (config.windows.transmitted_start) t_start = ctx.Index(*config.windows.transmitted_start);
@@ -595,37 +667,48 @@ ReduceResult ReduceOnce(const ShpbConfig& config, const BarRecord& record, std::
   r.transmitted_shift = (static_cast<double>(t_start) - static_cast<double>(begin + n_t)) * dt;
 
   // The analysis window: the incident pulse plus a fifth for the specimen's response to end.
-  // (never past the reflection's return to the incident gauge, which would enter the incident's window).
+  // (never past the reflection's return to the incident gauge, which would enter the incident's
+  // window).
   std::size_t window = std::min(length + length / 5, n_r);
   const std::size_t last = std::max(r_start, t_start);
   if (last + length > n) {
     const bool reflected = r_start >= t_start;
-    ctx.Bad(fmt::format("the {} pulse is cut by the record end: its window runs to t = {:.2f} us, the record to "
-                        "{:.2f} us",
-                        reflected ? "reflected" : "transmitted", ctx.Us(last + length), ctx.Us(n - 1)),
-            "a record with more time after the trigger (or a shorter pulse)");
+    ctx.Bad(
+        fmt::format("the {} pulse is cut by the record end: its window runs to t = {:.2f} us, the "
+                    "record to "
+                    "{:.2f} us",
+                    reflected ? "reflected" : "transmitted", ctx.Us(last + length), ctx.Us(n - 1)),
+        "a record with more time after the trigger (or a shorter pulse)");
   }
   window = std::min(window, n - last);
-  r.reflected_window = {record.Time(r_start), record.Time(r_start + length),
-                        onset_r ? std::optional<double>(record.Time(0) + *onset_r * dt) : std::nullopt};
-  r.transmitted_window = {record.Time(t_start), record.Time(t_start + length),
-                          onset_t ? std::optional<double>(record.Time(0) + *onset_t * dt) : std::nullopt};
+  r.reflected_window = {
+      record.Time(r_start), record.Time(r_start + length),
+      onset_r ? std::optional<double>(record.Time(0) + *onset_r * dt) : std::nullopt};
+  r.transmitted_window = {
+      record.Time(t_start), record.Time(t_start + length),
+      onset_t ? std::optional<double>(record.Time(0) + *onset_t * dt) : std::nullopt};
 
   double tr_peak = 0.0;
-  for (std::size_t i = t_start; i < t_start + length; ++i) tr_peak = std::max(tr_peak, std::abs(tr[i]));
+  for (std::size_t i = t_start; i < t_start + length; ++i)
+    tr_peak = std::max(tr_peak, std::abs(tr[i]));
   if (!(tr_peak > detect.min_snr * bt.noise)) {
-    ctx.Bad(fmt::format("no transmitted pulse between t = {:.2f} and {:.2f} us: its largest value {:.3g} is {:.1f} "
+    ctx.Bad(fmt::format("no transmitted pulse between t = {:.2f} and {:.2f} us: its largest value "
+                        "{:.3g} is {:.1f} "
                         "times the noise",
-                        ctx.Us(t_start), ctx.Us(t_start + length), tr_peak, bt.noise > 0 ? tr_peak / bt.noise : 0.0),
-            "a transmitted pulse where the bar geometry puts it (check gauges.* and signals.transmitted_column)");
+                        ctx.Us(t_start), ctx.Us(t_start + length), tr_peak,
+                        bt.noise > 0 ? tr_peak / bt.noise : 0.0),
+            "a transmitted pulse where the bar geometry puts it (check gauges.* and "
+            "signals.transmitted_column)");
   }
   clipped = FindClippedGauges(ctx, begin, end, r_start, t_start, length);
   if (!clipped.empty()) return r;
   GaugeSpread(ctx, BarSide::kIncident, pre, begin, end, r);
   GaugeSpread(ctx, BarSide::kTransmitted, pre, t_start, t_start + length, r);
   if (onset_t) {
-    r.notes.push_back(fmt::format("transmitted pulse onset {:+.2f} us from its travel-time position",
-                                  (*onset_t - static_cast<double>(begin + n_t) - (onset_i - static_cast<double>(begin))) * dt * 1e6));
+    r.notes.push_back(fmt::format(
+        "transmitted pulse onset {:+.2f} us from its travel-time position",
+        (*onset_t - static_cast<double>(begin + n_t) - (onset_i - static_cast<double>(begin))) *
+            dt * 1e6));
   }
 
   // Gauges to faces.
@@ -648,15 +731,21 @@ ReduceResult ReduceOnce(const ShpbConfig& config, const BarRecord& record, std::
   const std::size_t gap_before_reflected = r_start > end ? r_start - end : 0;
   // The face grid of a wave moved back from its gauge: the travel time's whole samples, so that
   // its window's first sample lands on the face window's first, wherever the alignment put it.
-  const auto grid = [&](std::size_t travel) { return static_cast<double>(n_i - static_cast<std::ptrdiff_t>(travel)); };
+  const auto grid = [&](std::size_t travel) {
+    return static_cast<double>(n_i - static_cast<std::ptrdiff_t>(travel));
+  };
   const std::vector<double> under = WithoutIncidentTail(ctx, inc, begin, r_start, bi.noise, r);
   const std::vector<double>& inc_r = under.empty() ? inc : under;
-  const ModeShape shape = analysis.dispersion_correction && analysis.amplitude_correction ? ModeShape::kGaugeToSection : ModeShape::kNone;
+  const ModeShape shape = analysis.dispersion_correction && analysis.amplitude_correction
+                              ? ModeShape::kGaugeToSection
+                              : ModeShape::kNone;
   // The three face waves through bars `bi` and `bt` (each with or without its dispersion table).
   const auto face_waves = [&](const BarWave& bi_wave, const BarWave& bt_wave, ModeShape m) {
     return std::array<std::vector<double>, 3>{
-        FaceWave(inc, begin, window, spread(li, bi_wave), std::min(pad, gap_after_incident), li, static_cast<double>(n_i), dt, bi_wave, m),
-        FaceWave(inc_r, r_start, window, std::min(pad, gap_before_reflected), spread(li, bi_wave), -li, grid(n_r), dt, bi_wave, m),
+        FaceWave(inc, begin, window, spread(li, bi_wave), std::min(pad, gap_after_incident), li,
+                 static_cast<double>(n_i), dt, bi_wave, m),
+        FaceWave(inc_r, r_start, window, std::min(pad, gap_before_reflected), spread(li, bi_wave),
+                 -li, grid(n_r), dt, bi_wave, m),
         FaceWave(tr, t_start, window, pad, spread(lt, bt_wave), -lt, grid(n_t), dt, bt_wave, m)};
   };
   std::array<std::vector<double>, 3> waves = face_waves(wave_i, wave_t, shape);
@@ -667,7 +756,8 @@ ReduceResult ReduceOnce(const ShpbConfig& config, const BarRecord& record, std::
   // 1D wave theory, each face on its own bar: F1 = (E A)_i (eps_i + eps_r), F2 = (E A)_t eps_t,
   // v1 = c_i (eps_i - eps_r), v2 = c_t eps_t. The 1-wave and 2-wave rates take F1 = F2 to
   // eliminate the transmitted or the reflected wave: with m = (E A)_t / (E A)_i,
-  // 1-wave l e' = -2 c_i eps_r + (m c_i - c_t) eps_t, 2-wave l e' = 2 c_i eps_i - (m c_i + c_t) eps_t
+  // 1-wave l e' = -2 c_i eps_r + (m c_i - c_t) eps_t, 2-wave l e' = 2 c_i eps_i - (m c_i + c_t)
+  // eps_t
   // (-2 c0 eps_r and 2 c0 (eps_i - eps_t) for one bar material).
   const double ea_i = bar_i.AxialStiffness(), ea_t = bar_t.AxialStiffness();
   const double m = ea_t / ea_i;
@@ -699,13 +789,15 @@ ReduceResult ReduceOnce(const ShpbConfig& config, const BarRecord& record, std::
                                                          : r.stress_3wave;
   // What the dispersion corrections did to the peak: the same stress from waves moved at c0.
   if (wave_i.table) {
-    const std::array<std::vector<double>, 3> plain = face_waves({c0, wave_i.radius, nullptr}, {ct, wave_t.radius, nullptr}, ModeShape::kNone);
+    const std::array<std::vector<double>, 3> plain =
+        face_waves({c0, wave_i.radius, nullptr}, {ct, wave_t.radius, nullptr}, ModeShape::kNone);
     double top = 0.0, top_plain = 0.0;
     for (std::size_t j = 0; j < window; ++j) {
       const double f1 = ea_i * (plain[0][j] + plain[1][j]), f2 = ea_t * plain[2][j];
-      const double s_plain = per_force * (analysis.stress == WaveAnalysis::kOneWave   ? f2
-                                          : analysis.stress == WaveAnalysis::kTwoWave ? f1
-                                                                                      : 0.5 * (f1 + f2));
+      const double s_plain =
+          per_force * (analysis.stress == WaveAnalysis::kOneWave   ? f2
+                       : analysis.stress == WaveAnalysis::kTwoWave ? f1
+                                                                   : 0.5 * (f1 + f2));
       top = std::max(top, r.stress[j]);
       top_plain = std::max(top_plain, s_plain);
     }
@@ -732,7 +824,8 @@ ReduceResult ReduceOnce(const ShpbConfig& config, const BarRecord& record, std::
   r.time_of_peak = t_face0 + peak.index * dt;
   r.strain_at_peak = at(r.strain);
   r.strain_rate_at_peak = at(r.strain_rate);
-  r.equilibrium_ratio_at_peak = r.back_force[ip] != 0.0 ? r.front_force[ip] / r.back_force[ip] : 0.0;
+  r.equilibrium_ratio_at_peak =
+      r.back_force[ip] != 0.0 ? r.front_force[ip] / r.back_force[ip] : 0.0;
   const auto [best_a, best_b] = LongestPlateau(r.strain_rate, ip, analysis.plateau_fraction);
   if (best_b > best_a) {
     double sum = 0.0, lo = r.strain_rate[best_a], hi = lo, ratio_sum = 0.0;
@@ -747,8 +840,10 @@ ReduceResult ReduceOnce(const ShpbConfig& config, const BarRecord& record, std::
         ++ratio_count;
       }
     }
-    r.plateau = {sum / static_cast<double>(best_b - best_a), lo, hi, r.time[best_a], r.time[best_b - 1]};
-    r.equilibrium_ratio_plateau = ratio_count > 0 ? ratio_sum / static_cast<double>(ratio_count) : 0.0;
+    r.plateau = {sum / static_cast<double>(best_b - best_a), lo, hi, r.time[best_a],
+                 r.time[best_b - 1]};
+    r.equilibrium_ratio_plateau =
+        ratio_count > 0 ? ratio_sum / static_cast<double>(ratio_count) : 0.0;
   } else {
     r.notes.push_back("the strain rate never rises above zero before the peak: no plateau");
   }
@@ -759,11 +854,12 @@ ReduceResult ReduceOnce(const ShpbConfig& config, const BarRecord& record, std::
   if (config.crack) {
     const double t = config.crack->time;
     if (t < r.time.front() || t > r.time.back()) {
-      throw core::InputError(core::Error{
-          core::Location{record.source, 0, 0, "crack.time"},
-          fmt::format("crack.time = {:.6g} s is outside the analysed window [{:.6g}, {:.6g}] s (specimen clock)", t,
-                      r.time.front(), r.time.back()),
-          "a crack time while the specimen is loaded"});
+      throw core::InputError(
+          core::Error{core::Location{record.source, 0, 0, "crack.time"},
+                      fmt::format("crack.time = {:.6g} s is outside the analysed window [{:.6g}, "
+                                  "{:.6g}] s (specimen clock)",
+                                  t, r.time.front(), r.time.back()),
+                      "a crack time while the specimen is loaded"});
     }
     const double u = (t - r.time.front()) / dt;
     const auto j = std::min(static_cast<std::size_t>(u), window - 2);
@@ -791,11 +887,12 @@ ReduceResult Reduce(const ShpbConfig& config, const BarRecord& record) {
     for (const ClipFinding& f : clipped) {
       GaugeSignal& g = edited->gauges[f.gauge];
       if (edited->Averaged(g.bar) < 2) {
-        throw core::InputError(core::Error{core::Location{record.source, 0, 0, f.key}, f.what, f.expected});
+        throw core::InputError(
+            core::Error{core::Location{record.source, 0, 0, f.key}, f.what, f.expected});
       }
       g.dropped = f.what;
-      dropped.push_back(fmt::format("{}: the gauge is left out of the {} bar's average ({} remain)", f.what,
-                                    core::EnumToString(g.bar), edited->Averaged(g.bar)));
+      dropped.push_back(fmt::format("{}: the gauge is left out of the {} bar's average ({} remain)",
+                                    f.what, core::EnumToString(g.bar), edited->Averaged(g.bar)));
     }
     edited->Average();
   }

@@ -16,8 +16,8 @@
 
 #include <optional>
 #include <span>
-#include <utility>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "shpb/config.hpp"
@@ -27,8 +27,8 @@ namespace rocklab::shpb {
 
 // A pulse window at its gauge, in recorder time.
 struct GaugeWindow {
-  double start = 0.0;  // s
-  double end = 0.0;    // s
+  double start = 0.0;                    // s
+  double end = 0.0;                      // s
   std::optional<double> detected_onset;  // s, where the signal itself starts rising
 };
 
@@ -44,20 +44,20 @@ struct StrainRatePlateau {
 struct GaugeReport {
   std::string column;
   BarSide bar = BarSide::kIncident;
-  bool use = true;            // the config's
-  std::string dropped;        // why it was left out of the average (clipped); empty: averaged when in use
-  double peak = 0.0;          // strain, its largest value in its bar's pulse window
+  bool use = true;      // the config's
+  std::string dropped;  // why it was left out of the average (clipped); empty: averaged when in use
+  double peak = 0.0;    // strain, its largest value in its bar's pulse window
 };
 
 struct ReduceResult {
   // Histories on the specimen clock, one value per sample of the analysis window.
-  std::vector<double> time;            // s
-  std::vector<double> incident;        // strain at the face, compression positive
+  std::vector<double> time;      // s
+  std::vector<double> incident;  // strain at the face, compression positive
   std::vector<double> reflected;
   std::vector<double> transmitted;
-  std::vector<double> front_force;     // N
-  std::vector<double> back_force;      // N
-  std::vector<double> stress_1wave;    // Pa
+  std::vector<double> front_force;   // N
+  std::vector<double> back_force;    // N
+  std::vector<double> stress_1wave;  // Pa
   std::vector<double> stress_2wave;
   std::vector<double> stress_3wave;
   // One bar material: 1-wave -2 c0 eps_r / l, 2-wave 2 c0 (eps_i - eps_t) / l (eps_r = eps_t -
@@ -65,9 +65,9 @@ struct ReduceResult {
   std::vector<double> strain_rate_1wave;  // 1/s
   std::vector<double> strain_rate_2wave;  // 1/s
   std::vector<double> strain_rate_3wave;  // 1/s
-  std::vector<double> stress;          // Pa, the configured analysis
-  std::vector<double> strain_rate;     // 1/s, the configured analysis
-  std::vector<double> strain;          // -
+  std::vector<double> stress;             // Pa, the configured analysis
+  std::vector<double> strain_rate;        // 1/s, the configured analysis
+  std::vector<double> strain;             // -
 
   GaugeWindow incident_window;
   GaugeWindow reflected_window;
@@ -76,38 +76,39 @@ struct ReduceResult {
   // windows from where the bars' travel times put them; 0 with alignment = "geometry".
   double reflected_shift = 0.0;    // s
   double transmitted_shift = 0.0;  // s
-  double incident_noise = 0.0;         // strain, pre-trigger standard deviation
+  double incident_noise = 0.0;     // strain, pre-trigger standard deviation
   double transmitted_noise = 0.0;
-  std::vector<GaugeReport> gauges;     // every gauge of the record
+  std::vector<GaugeReport> gauges;  // every gauge of the record
   // Several gauges on a bar: the largest RMS departure of one from their mean over the pulse,
   // over the mean's peak (unset with one gauge).
   std::optional<double> gauge_spread_incident, gauge_spread_transmitted;
 
-  double peak_stress = 0.0;            // Pa
+  double peak_stress = 0.0;  // Pa
   // The peak of the configured stress against the same from waves moved at c0 (no dispersion
   // correction), less 1: what the phase (and amplitude) correction did; 0 without it.
   double dispersion_peak_change = 0.0;
-  double time_of_peak = 0.0;           // s
+  double time_of_peak = 0.0;  // s
   double strain_at_peak = 0.0;
-  double strain_rate_at_peak = 0.0;    // 1/s
+  double strain_rate_at_peak = 0.0;        // 1/s
   double equilibrium_ratio_at_peak = 0.0;  // F1 / F2
   double equilibrium_ratio_plateau = 0.0;  // mean F1 / F2 over the strain-rate plateau
   StrainRatePlateau plateau;
   // The loading branch: from where the stress last rises through half its peak to the peak.
-  double loading_start = 0.0;               // s, specimen clock
-  double strain_rate_mean_loading = 0.0;    // 1/s, mean over the loading branch (the rate rock labs report)
-  double equilibrium_ratio_loading = 0.0;   // mean F1 / F2 over the loading branch
-  bool equilibrium_ok = true;               // |that - 1| <= analysis.equilibrium_tolerance
-  std::vector<std::string> warnings;        // readings that cannot be trusted as they stand
+  double loading_start = 0.0;  // s, specimen clock
+  double strain_rate_mean_loading =
+      0.0;  // 1/s, mean over the loading branch (the rate rock labs report)
+  double equilibrium_ratio_loading = 0.0;  // mean F1 / F2 over the loading branch
+  bool equilibrium_ok = true;              // |that - 1| <= analysis.equilibrium_tolerance
+  std::vector<std::string> warnings;       // readings that cannot be trusted as they stand
   // The waves' energies over the analysis window, W = E A c0 integral eps^2 dt (J), and what the
   // specimen took: W_i - W_r - W_t, over the window and up to the peak, and that per volume.
   double energy_incident = 0.0, energy_reflected = 0.0, energy_transmitted = 0.0;
   double energy_absorbed = 0.0, energy_absorbed_to_peak = 0.0;
-  double specific_energy_to_peak = 0.0;     // J/m^3
-  std::optional<double> crack_time;            // s
-  std::optional<double> crack_damage_stress;   // Pa
-  std::optional<double> crack_damage_ratio;    // crack-damage stress / peak stress
-  std::vector<std::string> notes;      // interpretations worth telling the user
+  double specific_energy_to_peak = 0.0;       // J/m^3
+  std::optional<double> crack_time;           // s
+  std::optional<double> crack_damage_stress;  // Pa
+  std::optional<double> crack_damage_ratio;   // crack-damage stress / peak stress
+  std::vector<std::string> notes;             // interpretations worth telling the user
 };
 
 ReduceResult Reduce(const ShpbConfig& config, const BarRecord& record);

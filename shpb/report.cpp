@@ -1,9 +1,9 @@
 #include "shpb/report.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <span>
-
-#include <fmt/format.h>
 
 #include "core/atomic_file.hpp"
 #include "core/csv.hpp"
@@ -14,17 +14,21 @@ namespace rocklab::shpb {
 
 namespace {
 
-nlohmann::json Optional(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+nlohmann::json Optional(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
 
 // Peak and plateau of a history by the reduction's definitions.
 struct Scalars {
   double peak = 0, time = 0, strain = 0, plateau = 0;
 };
 
-Scalars Measure(const std::vector<double>& time, const std::vector<double>& stress, const std::vector<double>& strain,
-                const std::vector<double>& rate, double fraction) {
+Scalars Measure(const std::vector<double>& time, const std::vector<double>& stress,
+                const std::vector<double>& strain, const std::vector<double>& rate,
+                double fraction) {
   Scalars s;
-  const auto ip = static_cast<std::size_t>(std::max_element(stress.begin(), stress.end()) - stress.begin());
+  const auto ip =
+      static_cast<std::size_t>(std::max_element(stress.begin(), stress.end()) - stress.begin());
   s.peak = stress[ip];
   s.time = time[ip];
   s.strain = strain[ip];
@@ -40,12 +44,14 @@ Scalars Measure(const std::vector<double>& time, const std::vector<double>& stre
 nlohmann::json ReductionSummary(const ReduceResult& r, const ShpbConfig& config) {
   nlohmann::json j;
   j["specimen_kind"] = std::string(core::EnumToString(config.specimen.kind));
-  j["stress_measure"] = config.specimen.kind == SpecimenKind::kDisc ? "indirect tensile stress 2F/(pi D t)"
-                                                                      : "axial stress F/A_s";
+  j["stress_measure"] = config.specimen.kind == SpecimenKind::kDisc
+                            ? "indirect tensile stress 2F/(pi D t)"
+                            : "axial stress F/A_s";
   j["stress_analysis"] = std::string(core::EnumToString(config.analysis.stress));
   j["strain_rate_analysis"] = std::string(core::EnumToString(config.analysis.strain_rate));
   j["dispersion_correction"] = config.analysis.dispersion_correction;
-  j["amplitude_correction"] = config.analysis.dispersion_correction && config.analysis.amplitude_correction;
+  j["amplitude_correction"] =
+      config.analysis.dispersion_correction && config.analysis.amplitude_correction;
   j["dispersion_peak_change"] = r.dispersion_peak_change;
   j["peak_stress_Pa"] = r.peak_stress;
   j["time_of_peak_s"] = r.time_of_peak;
@@ -73,8 +79,9 @@ nlohmann::json ReductionSummary(const ReduceResult& r, const ShpbConfig& config)
   j["crack_damage_stress_Pa"] = Optional(r.crack_damage_stress);
   j["crack_damage_ratio"] = Optional(r.crack_damage_ratio);
   if (config.specimen.kind == SpecimenKind::kDisc) j["tensile_strength_Pa"] = r.peak_stress;
-  for (const auto& [name, w] : {std::pair{"incident", &r.incident_window}, std::pair{"reflected", &r.reflected_window},
-                                std::pair{"transmitted", &r.transmitted_window}}) {
+  for (const auto& [name, w] :
+       {std::pair{"incident", &r.incident_window}, std::pair{"reflected", &r.reflected_window},
+        std::pair{"transmitted", &r.transmitted_window}}) {
     j[std::string(name) + "_window_start_s"] = w->start;
     j[std::string(name) + "_window_end_s"] = w->end;
     j[std::string(name) + "_onset_s"] = Optional(w->detected_onset);
@@ -86,12 +93,13 @@ nlohmann::json ReductionSummary(const ReduceResult& r, const ShpbConfig& config)
   j["transmitted_noise_strain"] = r.transmitted_noise;
   nlohmann::json gauges = nlohmann::json::array();
   for (const GaugeReport& g : r.gauges) {
-    gauges.push_back({{"column", g.column},
-                      {"bar", std::string(core::EnumToString(g.bar))},
-                      {"use", g.use},
-                      {"averaged", g.use && g.dropped.empty()},
-                      {"dropped", g.dropped.empty() ? nlohmann::json(nullptr) : nlohmann::json(g.dropped)},
-                      {"pulse_peak_strain", g.peak}});
+    gauges.push_back(
+        {{"column", g.column},
+         {"bar", std::string(core::EnumToString(g.bar))},
+         {"use", g.use},
+         {"averaged", g.use && g.dropped.empty()},
+         {"dropped", g.dropped.empty() ? nlohmann::json(nullptr) : nlohmann::json(g.dropped)},
+         {"pulse_peak_strain", g.peak}});
   }
   j["gauges"] = gauges;
   j["gauge_spread_incident"] = Optional(r.gauge_spread_incident);
@@ -100,8 +108,8 @@ nlohmann::json ReductionSummary(const ReduceResult& r, const ShpbConfig& config)
   return j;
 }
 
-void WriteReduction(const core::OutputFolder& out, const ShpbConfig& config, const BarRecord& record,
-                    const ReduceResult& r) {
+void WriteReduction(const core::OutputFolder& out, const ShpbConfig& config,
+                    const BarRecord& record, const ReduceResult& r) {
   core::WriteSummary(out, "shpb reduce", ReductionSummary(r, config), core::ConfigToJson(config));
   const std::vector<core::CsvOutColumn> history = {
       {"time_s", r.time},
@@ -133,9 +141,10 @@ void WriteReduction(const core::OutputFolder& out, const ShpbConfig& config, con
   const auto columns = static_cast<std::size_t>(signals.width_px);
   signals.series = {core::DecimatedSeries("incident bar", t_us, record.incident, columns),
                     core::DecimatedSeries("transmitted bar", t_us, record.transmitted, columns)};
-  signals.bands = {{r.incident_window.start * 1e6, r.incident_window.end * 1e6, "incident"},
-                   {r.reflected_window.start * 1e6, r.reflected_window.end * 1e6, "reflected"},
-                   {r.transmitted_window.start * 1e6, r.transmitted_window.end * 1e6, "transmitted"}};
+  signals.bands = {
+      {r.incident_window.start * 1e6, r.incident_window.end * 1e6, "incident"},
+      {r.reflected_window.start * 1e6, r.reflected_window.end * 1e6, "reflected"},
+      {r.transmitted_window.start * 1e6, r.transmitted_window.end * 1e6, "transmitted"}};
   core::WriteLinePlot(signals, out.File("signals.png"));
 
   const std::vector<double> time_us = core::Scaled(r.time, 1e6);
@@ -145,14 +154,16 @@ void WriteReduction(const core::OutputFolder& out, const ShpbConfig& config, con
   history_plot.x_label = "time at the specimen (us)";
   history_plot.y_label = disc ? "tensile stress 2F/(pi D t) (MPa)" : "stress (MPa)";
   history_plot.y2_label = "strain rate (1/s)";
-  history_plot.series = {core::Series("stress", time_us, core::Scaled(r.stress, 1e-6)),
-                         core::Series("strain rate", time_us, r.strain_rate, core::SeriesStyle::kLines, true)};
+  history_plot.series = {
+      core::Series("stress", time_us, core::Scaled(r.stress, 1e-6)),
+      core::Series("strain rate", time_us, r.strain_rate, core::SeriesStyle::kLines, true)};
   if (r.crack_time) history_plot.markers.push_back({*r.crack_time * 1e6, "crack"});
   history_plot.markers.push_back({r.time_of_peak * 1e6, "peak"});
   core::WriteLinePlot(history_plot, out.File("stress_strain_rate.png"));
 
   core::LinePlot curve;
-  curve.title = disc ? "indirect tensile stress against nominal diametral strain" : "stress against strain";
+  curve.title =
+      disc ? "indirect tensile stress against nominal diametral strain" : "stress against strain";
   curve.x_label = disc ? "nominal diametral strain (-)" : "strain (-)";
   curve.y_label = history_plot.y_label;
   curve.series = {core::Series("1-wave", r.strain, core::Scaled(r.stress_1wave, 1e-6)),
@@ -161,11 +172,13 @@ void WriteReduction(const core::OutputFolder& out, const ShpbConfig& config, con
   core::WriteLinePlot(curve, out.File("stress_strain.png"));
 
   core::LinePlot forces;
-  forces.title = fmt::format("specimen face forces (F1/F2 = {:.3f} at the peak)", r.equilibrium_ratio_at_peak);
+  forces.title =
+      fmt::format("specimen face forces (F1/F2 = {:.3f} at the peak)", r.equilibrium_ratio_at_peak);
   forces.x_label = "time at the specimen (us)";
   forces.y_label = "force (kN)";
-  forces.series = {core::Series("front F1 = EA(eps_i + eps_r)", time_us, core::Scaled(r.front_force, 1e-3)),
-                   core::Series("back F2 = EA eps_t", time_us, core::Scaled(r.back_force, 1e-3))};
+  forces.series = {
+      core::Series("front F1 = EA(eps_i + eps_r)", time_us, core::Scaled(r.front_force, 1e-3)),
+      core::Series("back F2 = EA eps_t", time_us, core::Scaled(r.back_force, 1e-3))};
   core::WriteLinePlot(forces, out.File("forces.png"));
 }
 
@@ -179,7 +192,8 @@ std::vector<core::CsvOutColumn> SignalColumns(const VirtualTest& v) {
   return columns;
 }
 
-nlohmann::json TruthSummary(const VirtualTest& v, const SynthConfig& config, double plateau_fraction) {
+nlohmann::json TruthSummary(const VirtualTest& v, const SynthConfig& config,
+                            double plateau_fraction) {
   const Scalars s = Measure(v.face_time, v.stress, v.strain, v.strain_rate, plateau_fraction);
   nlohmann::json j;
   j["peak_stress_Pa"] = s.peak;
@@ -196,14 +210,17 @@ namespace {
 
 // The record as the scope of recorder.format saves it: volts, each channel on the range the
 // recorder had (recorder.range, a gauge's own), or twice its largest swing.
-void WriteScopeExport(const core::OutputFolder& out, const SynthConfig& config, const VirtualTest& v) {
+void WriteScopeExport(const core::OutputFolder& out, const SynthConfig& config,
+                      const VirtualTest& v) {
   const std::vector<core::CsvOutColumn> columns = SignalColumns(v);
   const std::vector<ExportedChannel> channels = ExportedChannels(config);
   const double volts = config.signals.units == "millivolt" ? 1e-3 : 1.0;
   std::vector<ScopeTrace> traces;
   for (std::size_t k = 0; k < channels.size(); ++k) {
     ScopeTrace t;
-    t.name = config.recorder.format == SignalFormat::kPicoscopeCsv ? std::string(1, static_cast<char>('A' + k)) : channels[k].channel;
+    t.name = config.recorder.format == SignalFormat::kPicoscopeCsv
+                 ? std::string(1, static_cast<char>('A' + k))
+                 : channels[k].channel;
     t.t0 = v.time.front();
     t.dt = v.time[1] - v.time[0];
     const std::span<const double> values = columns[k + 1].values;
@@ -220,20 +237,28 @@ void WriteScopeExport(const core::OutputFolder& out, const SynthConfig& config, 
   }
   switch (config.recorder.format) {
     case SignalFormat::kTektronixIsf:
-      for (std::size_t k = 0; k < traces.size(); ++k) WriteTektronixIsf(out.File(channels[k].file), traces[k], 2);
+      for (std::size_t k = 0; k < traces.size(); ++k)
+        WriteTektronixIsf(out.File(channels[k].file), traces[k], 2);
       break;
     case SignalFormat::kLecroyTrc:
-      for (std::size_t k = 0; k < traces.size(); ++k) WriteLecroyTrc(out.File(channels[k].file), traces[k]);
+      for (std::size_t k = 0; k < traces.size(); ++k)
+        WriteLecroyTrc(out.File(channels[k].file), traces[k]);
       break;
-    case SignalFormat::kTektronixCsv: WriteTektronixCsv(out.File(channels.front().file), traces); break;
-    case SignalFormat::kPicoscopeCsv: WritePicoscopeCsv(out.File(channels.front().file), traces); break;
-    default: break;
+    case SignalFormat::kTektronixCsv:
+      WriteTektronixCsv(out.File(channels.front().file), traces);
+      break;
+    case SignalFormat::kPicoscopeCsv:
+      WritePicoscopeCsv(out.File(channels.front().file), traces);
+      break;
+    default:
+      break;
   }
 }
 
 }  // namespace
 
-void WriteVirtualTest(const core::OutputFolder& out, const SynthConfig& config, const VirtualTest& v) {
+void WriteVirtualTest(const core::OutputFolder& out, const SynthConfig& config,
+                      const VirtualTest& v) {
   core::WriteCsv(out.File("signals.csv"), SignalColumns(v));
   if (config.recorder.format != SignalFormat::kCsv) WriteScopeExport(out, config, v);
   const std::vector<core::CsvOutColumn> truth = {{"time_s", v.face_time},
@@ -251,14 +276,16 @@ void WriteVirtualTest(const core::OutputFolder& out, const SynthConfig& config, 
   core::LinePlot plot;
   plot.title = "virtual bar: recorded signals";
   plot.x_label = "time (us)";
-  plot.y_label = config.signals.units == "volt"        ? "gauge signal (V)"
-                 : config.signals.units == "millivolt" ? "gauge signal (mV)"
+  plot.y_label = config.signals.units == "volt"          ? "gauge signal (V)"
+                 : config.signals.units == "millivolt"   ? "gauge signal (mV)"
                  : config.signals.units == "microstrain" ? "gauge strain (microstrain)"
                                                          : "gauge strain (-)";
   const std::vector<double> t_us = core::Scaled(v.time, 1e6);
   const std::vector<core::CsvOutColumn> columns = SignalColumns(v);
   for (std::size_t c = 1; c < columns.size(); ++c) {
-    plot.series.push_back(core::Series(columns[c].header, t_us, std::vector<double>(columns[c].values.begin(), columns[c].values.end())));
+    plot.series.push_back(
+        core::Series(columns[c].header, t_us,
+                     std::vector<double>(columns[c].values.begin(), columns[c].values.end())));
   }
   core::WriteLinePlot(plot, out.File("signals.png"));
 }
@@ -274,22 +301,27 @@ void WriteUct(const core::OutputFolder& out, const StaticConfig& config, const U
   j["poisson_ratio"] = r.poisson_ratio;
   j["crack_initiation_stress_Pa"] = Optional(r.crack_initiation_stress);
   j["crack_damage_stress_Pa"] = Optional(r.crack_damage_stress);
-  j["crack_initiation_ratio"] = r.crack_initiation_stress ? nlohmann::json(*r.crack_initiation_stress / r.peak_stress) : nullptr;
-  j["crack_damage_ratio"] = r.crack_damage_stress ? nlohmann::json(*r.crack_damage_stress / r.peak_stress) : nullptr;
+  j["crack_initiation_ratio"] = r.crack_initiation_stress
+                                    ? nlohmann::json(*r.crack_initiation_stress / r.peak_stress)
+                                    : nullptr;
+  j["crack_damage_ratio"] =
+      r.crack_damage_stress ? nlohmann::json(*r.crack_damage_stress / r.peak_stress) : nullptr;
   j["notes"] = r.notes;
   core::WriteSummary(out, "static uct", j, core::ConfigToJson(config));
-  const std::vector<core::CsvOutColumn> history = {{"stress_Pa", r.stress},
-                                                   {"axial_strain", r.axial_strain},
-                                                   {"lateral_strain", r.lateral_strain},
-                                                   {"volumetric_strain", r.volumetric_strain},
-                                                   {"crack_volumetric_strain", r.crack_volumetric_strain}};
+  const std::vector<core::CsvOutColumn> history = {
+      {"stress_Pa", r.stress},
+      {"axial_strain", r.axial_strain},
+      {"lateral_strain", r.lateral_strain},
+      {"volumetric_strain", r.volumetric_strain},
+      {"crack_volumetric_strain", r.crack_volumetric_strain}};
   core::WriteCsv(out.File("history.csv"), history);
   core::LinePlot plot;
   plot.title = "uniaxial compression: stress against axial, lateral and volumetric strain";
   plot.x_label = "strain (-), compression positive";
   plot.y_label = "stress (MPa)";
   const std::vector<double> mpa = core::Scaled(r.stress, 1e-6);
-  plot.series = {core::Series("axial", r.axial_strain, mpa), core::Series("lateral", r.lateral_strain, mpa),
+  plot.series = {core::Series("axial", r.axial_strain, mpa),
+                 core::Series("lateral", r.lateral_strain, mpa),
                  core::Series("volumetric", r.volumetric_strain, mpa),
                  core::Series("crack volumetric", r.crack_volumetric_strain, mpa)};
   core::WriteLinePlot(plot, out.File("stress_strain.png"));

@@ -1,5 +1,7 @@
 #include "shpb/scope.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -11,8 +13,6 @@
 #include <fstream>
 #include <map>
 
-#include <fmt/format.h>
-
 #include "core/error.hpp"
 #include "core/input_file.hpp"
 
@@ -20,8 +20,10 @@ namespace rocklab::shpb {
 
 namespace {
 
-[[noreturn]] void Bad(const std::filesystem::path& file, int line, std::string what, std::string expected) {
-  throw core::InputError(core::Error{core::Location{file.string(), line, 0, {}}, std::move(what), std::move(expected)});
+[[noreturn]] void Bad(const std::filesystem::path& file, int line, std::string what,
+                      std::string expected) {
+  throw core::InputError(core::Error{core::Location{file.string(), line, 0, {}}, std::move(what),
+                                     std::move(expected)});
 }
 
 std::string Upper(std::string_view s) {
@@ -31,8 +33,11 @@ std::string Upper(std::string_view s) {
 }
 
 std::string_view Trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '"' || s.front() == '\r')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '"' || s.back() == '\r' || s.back() == '\n')) {
+  while (!s.empty() &&
+         (s.front() == ' ' || s.front() == '\t' || s.front() == '"' || s.front() == '\r'))
+    s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '"' ||
+                        s.back() == '\r' || s.back() == '\n')) {
     s.remove_suffix(1);
   }
   return s;
@@ -69,7 +74,8 @@ std::vector<std::string_view> Cells(std::string_view line, char delimiter) {
   std::size_t start = 0;
   while (true) {
     const std::size_t pos = line.find(delimiter, start);
-    out.push_back(Trim(line.substr(start, pos == std::string_view::npos ? std::string_view::npos : pos - start)));
+    out.push_back(Trim(
+        line.substr(start, pos == std::string_view::npos ? std::string_view::npos : pos - start)));
     if (pos == std::string_view::npos) break;
     start = pos + 1;
   }
@@ -77,14 +83,17 @@ std::vector<std::string_view> Cells(std::string_view line, char delimiter) {
 }
 
 // A uniform time column: t0 and dt, every sample within half a sample of the grid.
-void TimeBase(const std::filesystem::path& file, const std::vector<double>& time, int first_line, ScopeTrace& t) {
+void TimeBase(const std::filesystem::path& file, const std::vector<double>& time, int first_line,
+              ScopeTrace& t) {
   if (time.size() < 2) Bad(file, first_line, "fewer than two samples", "a waveform of samples");
   t.t0 = time.front();
   t.dt = (time.back() - time.front()) / static_cast<double>(time.size() - 1);
-  if (!(t.dt > 0)) Bad(file, first_line, "the time column does not increase", "times in increasing order");
+  if (!(t.dt > 0))
+    Bad(file, first_line, "the time column does not increase", "times in increasing order");
   for (std::size_t i = 0; i < time.size(); ++i) {
     if (std::abs(time[i] - (t.t0 + t.dt * static_cast<double>(i))) > 0.5 * t.dt) {
-      Bad(file, first_line + static_cast<int>(i), fmt::format("time {:.9g} s is off the uniform {:.6g} s grid", time[i], t.dt),
+      Bad(file, first_line + static_cast<int>(i),
+          fmt::format("time {:.9g} s is off the uniform {:.6g} s grid", time[i], t.dt),
           "uniformly sampled times (a gap or a repeated row?)");
     }
   }
@@ -95,10 +104,10 @@ void TimeBase(const std::filesystem::path& file, const std::vector<double>& time
 // The preamble's fields by their long names; the short forms (YMU for YMULT) map onto them.
 std::map<std::string, std::string> IsfPreamble(std::string_view text) {
   static const std::map<std::string, std::string> kShort = {
-      {"BYT_N", "BYT_NR"}, {"BIT_N", "BIT_NR"}, {"ENC", "ENCDG"},  {"BN_F", "BN_FMT"}, {"BYT_O", "BYT_OR"},
-      {"NR_P", "NR_PT"},   {"XIN", "XINCR"},    {"PT_O", "PT_OFF"}, {"XZE", "XZERO"},   {"YMU", "YMULT"},
-      {"YOF", "YOFF"},     {"YZE", "YZERO"},    {"XUN", "XUNIT"},  {"YUN", "YUNIT"},   {"WFI", "WFID"},
-      {"PT_F", "PT_FMT"}};
+      {"BYT_N", "BYT_NR"}, {"BIT_N", "BIT_NR"}, {"ENC", "ENCDG"}, {"BN_F", "BN_FMT"},
+      {"BYT_O", "BYT_OR"}, {"NR_P", "NR_PT"},   {"XIN", "XINCR"}, {"PT_O", "PT_OFF"},
+      {"XZE", "XZERO"},    {"YMU", "YMULT"},    {"YOF", "YOFF"},  {"YZE", "YZERO"},
+      {"XUN", "XUNIT"},    {"YUN", "YUNIT"},    {"WFI", "WFID"},  {"PT_F", "PT_FMT"}};
   std::map<std::string, std::string> fields;
   std::size_t start = 0;
   bool quoted = false;
@@ -118,7 +127,8 @@ std::map<std::string, std::string> IsfPreamble(std::string_view text) {
 }
 
 // The trace's name from WFID ("Ch1, DC coupling, ..."): its first part, upper case, no spaces.
-std::string IsfName(const std::map<std::string, std::string>& f, const std::filesystem::path& path) {
+std::string IsfName(const std::map<std::string, std::string>& f,
+                    const std::filesystem::path& path) {
   const auto it = f.find("WFID");
   if (it == f.end() || it->second.empty()) return path.stem().string();
   std::string name = Upper(Trim(it->second.substr(0, it->second.find(','))));
@@ -126,33 +136,41 @@ std::string IsfName(const std::map<std::string, std::string>& f, const std::file
   return name;
 }
 
-std::vector<double> IsfCodes(const std::filesystem::path& path, std::string_view text, std::size_t curve,
-                             const std::map<std::string, std::string>& f, int bytes) {
+std::vector<double> IsfCodes(const std::filesystem::path& path, std::string_view text,
+                             std::size_t curve, const std::map<std::string, std::string>& f,
+                             int bytes) {
   const std::string encoding = Upper(f.count("ENCDG") ? f.at("ENCDG") : "BIN");
   std::vector<double> codes;
   std::size_t at = text.find_first_not_of(' ', text.find(' ', curve));
-  if (at == std::string_view::npos) Bad(path, 0, "the CURVE block is empty", "samples after :CURVE");
+  if (at == std::string_view::npos)
+    Bad(path, 0, "the CURVE block is empty", "samples after :CURVE");
   if (encoding.rfind("ASC", 0) == 0) {
     for (std::string_view cell : Cells(Trim(text.substr(at)), ',')) {
       const std::optional<double> v = Number(cell);
-      if (!v) Bad(path, 0, fmt::format("ASCII CURVE value '{}'", cell), "integers separated by commas");
+      if (!v)
+        Bad(path, 0, fmt::format("ASCII CURVE value '{}'", cell), "integers separated by commas");
       codes.push_back(*v);
     }
     return codes;
   }
-  if (text[at] != '#' || at + 2 > text.size() || !std::isdigit(static_cast<unsigned char>(text[at + 1]))) {
-    Bad(path, 0, "the CURVE block does not start with #<digits><byte count>", "a binary block as the scope writes it");
+  if (text[at] != '#' || at + 2 > text.size() ||
+      !std::isdigit(static_cast<unsigned char>(text[at + 1]))) {
+    Bad(path, 0, "the CURVE block does not start with #<digits><byte count>",
+        "a binary block as the scope writes it");
   }
   const int digits = text[at + 1] - '0';
   std::size_t count = text.size() - (at + 2);
   if (digits > 0) {
     const std::optional<double> n = Number(text.substr(at + 2, static_cast<std::size_t>(digits)));
-    if (!n || *n < 0) Bad(path, 0, "the CURVE block's byte count is not a number", "#<digits><byte count>");
+    if (!n || *n < 0)
+      Bad(path, 0, "the CURVE block's byte count is not a number", "#<digits><byte count>");
     count = static_cast<std::size_t>(*n);
   }
   const std::size_t begin = at + 2 + static_cast<std::size_t>(digits);
   if (begin + count > text.size()) {
-    Bad(path, 0, fmt::format("the CURVE block announces {} bytes, the file holds {}", count, text.size() - std::min(begin, text.size())),
+    Bad(path, 0,
+        fmt::format("the CURVE block announces {} bytes, the file holds {}", count,
+                    text.size() - std::min(begin, text.size())),
         "a whole file (was the transfer cut?)");
   }
   const bool msb = Upper(f.count("BYT_OR") ? f.at("BYT_OR") : "MSB") == "MSB";
@@ -163,10 +181,12 @@ std::vector<double> IsfCodes(const std::filesystem::path& path, std::string_view
   for (std::size_t i = 0; i < n; ++i) {
     const unsigned char* s = p + i * static_cast<std::size_t>(bytes);
     if (bytes == 1) {
-      codes[i] = is_signed ? static_cast<double>(static_cast<std::int8_t>(s[0])) : static_cast<double>(s[0]);
+      codes[i] = is_signed ? static_cast<double>(static_cast<std::int8_t>(s[0]))
+                           : static_cast<double>(s[0]);
     } else {
       const auto u = static_cast<std::uint16_t>(msb ? (s[0] << 8) | s[1] : (s[1] << 8) | s[0]);
-      codes[i] = is_signed ? static_cast<double>(static_cast<std::int16_t>(u)) : static_cast<double>(u);
+      codes[i] =
+          is_signed ? static_cast<double>(static_cast<std::int16_t>(u)) : static_cast<double>(u);
     }
   }
   return codes;
@@ -176,12 +196,14 @@ std::vector<double> IsfCodes(const std::filesystem::path& path, std::string_view
 
 class TrcDescriptor {
  public:
-  TrcDescriptor(std::string_view bytes, std::size_t at, bool little) : b_(bytes), at_(at), little_(little) {}
+  TrcDescriptor(std::string_view bytes, std::size_t at, bool little)
+      : b_(bytes), at_(at), little_(little) {}
   template <class T>
   T Get(std::size_t offset) const {
     std::array<unsigned char, sizeof(T)> raw{};
     std::memcpy(raw.data(), b_.data() + at_ + offset, sizeof(T));
-    if (little_ != (std::endian::native == std::endian::little)) std::reverse(raw.begin(), raw.end());
+    if (little_ != (std::endian::native == std::endian::little))
+      std::reverse(raw.begin(), raw.end());
     T v;
     std::memcpy(&v, raw.data(), sizeof(T));
     return v;
@@ -240,25 +262,32 @@ char Delimiter(std::string_view line) {
 std::vector<ScopeTrace> ReadTektronixIsf(const std::filesystem::path& path) {
   const std::string text = core::ReadInputFile(path, "Tektronix .isf file");
   std::size_t curve = Upper(text.substr(0, std::min<std::size_t>(text.size(), 4096))).find(":CURV");
-  if (curve == std::string::npos) Bad(path, 0, "no :CURVE block in the first 4 kB", "a Tektronix .isf file (WFMPRE preamble, then :CURVE)");
+  if (curve == std::string::npos)
+    Bad(path, 0, "no :CURVE block in the first 4 kB",
+        "a Tektronix .isf file (WFMPRE preamble, then :CURVE)");
   const std::map<std::string, std::string> f = IsfPreamble(std::string_view(text).substr(0, curve));
   const auto number = [&](const char* key, std::optional<double> fallback = std::nullopt) {
     const auto it = f.find(key);
     const std::optional<double> v = it == f.end() ? fallback : Number(it->second);
-    if (!v || !std::isfinite(*v)) Bad(path, 0, fmt::format("preamble field {} missing or not a number", key), "the WFMPRE fields a scope writes");
+    if (!v || !std::isfinite(*v))
+      Bad(path, 0, fmt::format("preamble field {} missing or not a number", key),
+          "the WFMPRE fields a scope writes");
     return *v;
   };
   const auto unit = [&](const char* key, const char* expected) {
     const auto it = f.find(key);
     if (it != f.end() && Upper(it->second) != expected) {
-      Bad(path, 0, fmt::format("{} \"{}\"", key, it->second), fmt::format("\"{}\" (gauge channels in volts on a time axis)", expected));
+      Bad(path, 0, fmt::format("{} \"{}\"", key, it->second),
+          fmt::format("\"{}\" (gauge channels in volts on a time axis)", expected));
     }
   };
   unit("XUNIT", "S");
   unit("YUNIT", "V");
-  if (f.count("PT_FMT") && Upper(f.at("PT_FMT")) == "ENV") Bad(path, 0, "an envelope trace (PT_FMT ENV)", "a sampled trace (PT_FMT Y)");
+  if (f.count("PT_FMT") && Upper(f.at("PT_FMT")) == "ENV")
+    Bad(path, 0, "an envelope trace (PT_FMT ENV)", "a sampled trace (PT_FMT Y)");
   const int bytes = static_cast<int>(number("BYT_NR", 1.0));
-  if (bytes != 1 && bytes != 2) Bad(path, 0, fmt::format("BYT_NR {}", bytes), "1 or 2 bytes a sample");
+  if (bytes != 1 && bytes != 2)
+    Bad(path, 0, fmt::format("BYT_NR {}", bytes), "1 or 2 bytes a sample");
   const std::vector<double> codes = IsfCodes(path, text, curve, f, bytes);
   const double ymult = number("YMULT"), yoff = number("YOFF", 0.0), yzero = number("YZERO", 0.0);
   ScopeTrace t;
@@ -267,7 +296,9 @@ std::vector<ScopeTrace> ReadTektronixIsf(const std::filesystem::path& path) {
   t.t0 = number("XZERO", 0.0) - number("PT_OFF", 0.0) * t.dt;
   if (!(t.dt > 0)) Bad(path, 0, fmt::format("XINCR {}", t.dt), "a positive sample interval");
   if (f.count("NR_PT") && number("NR_PT") != static_cast<double>(codes.size())) {
-    Bad(path, 0, fmt::format("NR_PT {} but the CURVE block holds {} samples", f.at("NR_PT"), codes.size()), "a whole file");
+    Bad(path, 0,
+        fmt::format("NR_PT {} but the CURVE block holds {} samples", f.at("NR_PT"), codes.size()),
+        "a whole file");
   }
   t.volts.resize(codes.size());
   for (std::size_t i = 0; i < codes.size(); ++i) t.volts[i] = (codes[i] - yoff) * ymult + yzero;
@@ -284,38 +315,50 @@ std::vector<ScopeTrace> ReadTektronixIsf(const std::filesystem::path& path) {
 std::vector<ScopeTrace> ReadLecroyTrc(const std::filesystem::path& path) {
   const std::string bytes = core::ReadInputFile(path, "LeCroy .trc file");
   const std::size_t at = bytes.substr(0, std::min<std::size_t>(bytes.size(), 64)).find("WAVEDESC");
-  if (at == std::string::npos || at + 346 > bytes.size()) Bad(path, 0, "no WAVEDESC block at the start", "a LeCroy .trc file");
+  if (at == std::string::npos || at + 346 > bytes.size())
+    Bad(path, 0, "no WAVEDESC block at the start", "a LeCroy .trc file");
   const bool little = bytes[at + 34] == 1 || bytes[at + 35] == 1;  // COMM_ORDER: 1 = LOFIRST
   const TrcDescriptor d(bytes, at, little);
   const std::string tmpl = d.Text(16, 16);
-  if (tmpl.rfind("LECROY_2", 0) != 0) Bad(path, 0, fmt::format("template '{}'", tmpl), "LECROY_2_x (LECROY_2_3 and its kin)");
+  if (tmpl.rfind("LECROY_2", 0) != 0)
+    Bad(path, 0, fmt::format("template '{}'", tmpl), "LECROY_2_x (LECROY_2_3 and its kin)");
   const int comm_type = d.Get<std::int16_t>(32);
-  const auto len = [&](std::size_t offset) { return static_cast<std::size_t>(std::max<std::int32_t>(0, d.Get<std::int32_t>(offset))); };
+  const auto len = [&](std::size_t offset) {
+    return static_cast<std::size_t>(std::max<std::int32_t>(0, d.Get<std::int32_t>(offset)));
+  };
   const std::size_t data = at + len(36) + len(40) + len(44) + len(48) + len(52) + len(56);
   const std::size_t array = len(60);
   const int record_type = d.Get<std::int16_t>(316);
   if (record_type != 0 && record_type != 1 && record_type != 8) {
-    Bad(path, 0, fmt::format("record type {} (not a single sweep)", record_type), "a single-sweep or RIS trace (not sequence, extrema or peak detect)");
+    Bad(path, 0, fmt::format("record type {} (not a single sweep)", record_type),
+        "a single-sweep or RIS trace (not sequence, extrema or peak detect)");
   }
-  if (d.Get<std::int32_t>(144) > 1) Bad(path, 0, "a sequence of several segments", "one segment a file");
+  if (d.Get<std::int32_t>(144) > 1)
+    Bad(path, 0, "a sequence of several segments", "one segment a file");
   if (data + array > bytes.size()) {
-    Bad(path, 0, fmt::format("the data array announces {} bytes, the file holds {}", array, bytes.size() - std::min(data, bytes.size())),
+    Bad(path, 0,
+        fmt::format("the data array announces {} bytes, the file holds {}", array,
+                    bytes.size() - std::min(data, bytes.size())),
         "a whole file (was the transfer cut?)");
   }
   const std::string vunit = Upper(d.Text(196, 48));
-  if (!vunit.empty() && vunit != "V") Bad(path, 0, fmt::format("vertical unit '{}'", vunit), "volts (V)");
+  if (!vunit.empty() && vunit != "V")
+    Bad(path, 0, fmt::format("vertical unit '{}'", vunit), "volts (V)");
   const double gain = d.Get<float>(156), offset = d.Get<float>(160);
   ScopeTrace t;
   t.name = d.Text(96, 16);
   if (t.name.empty()) t.name = fmt::format("C{}", d.Get<std::int16_t>(344) + 1);
   t.dt = d.Get<float>(176);
   t.t0 = d.Get<double>(180);
-  if (!(t.dt > 0)) Bad(path, 0, fmt::format("HORIZ_INTERVAL {}", t.dt), "a positive sample interval");
+  if (!(t.dt > 0))
+    Bad(path, 0, fmt::format("HORIZ_INTERVAL {}", t.dt), "a positive sample interval");
   const std::size_t width = comm_type == 1 ? 2 : 1;
   t.volts.resize(array / width);
   for (std::size_t i = 0; i < t.volts.size(); ++i) {
-    const double code = width == 1 ? static_cast<double>(static_cast<std::int8_t>(bytes[data + i]))
-                                   : static_cast<double>(TrcDescriptor(bytes, data + 2 * i, little).Get<std::int16_t>(0));
+    const double code =
+        width == 1
+            ? static_cast<double>(static_cast<std::int8_t>(bytes[data + i]))
+            : static_cast<double>(TrcDescriptor(bytes, data + 2 * i, little).Get<std::int16_t>(0));
     t.volts[i] = gain * code - offset;
   }
   // MAX_VALUE and MIN_VALUE are the grid's edges in ADC codes.
@@ -330,20 +373,26 @@ std::vector<ScopeTrace> ReadLecroyTrc(const std::filesystem::path& path) {
 std::vector<ScopeTrace> ReadPicoscopeCsv(const std::filesystem::path& path) {
   const std::string text = core::ReadInputFile(path, "PicoScope .csv file");
   const std::vector<std::string_view> lines = Lines(text);
-  if (lines.size() < 4) Bad(path, static_cast<int>(lines.size()), "the file ends in its header", "a channel row, a units row, then samples");
+  if (lines.size() < 4)
+    Bad(path, static_cast<int>(lines.size()), "the file ends in its header",
+        "a channel row, a units row, then samples");
   const char delim = Delimiter(lines[0]);
-  const std::vector<std::string_view> names = Cells(lines[0], delim), units = Cells(lines[1], delim);
+  const std::vector<std::string_view> names = Cells(lines[0], delim),
+                                      units = Cells(lines[1], delim);
   if (names.size() < 2 || units.size() != names.size()) {
-    Bad(path, 2, "the units row does not match the channel row", "Time,Channel A,... over (ms),(V),...");
+    Bad(path, 2, "the units row does not match the channel row",
+        "Time,Channel A,... over (ms),(V),...");
   }
   const double time_unit = TimeUnit(units[0]);
-  if (time_unit == 0.0) Bad(path, 2, fmt::format("time unit '{}'", units[0]), "(s), (ms), (us) or (ns)");
+  if (time_unit == 0.0)
+    Bad(path, 2, fmt::format("time unit '{}'", units[0]), "(s), (ms), (us) or (ns)");
   std::vector<ScopeTrace> traces(names.size() - 1);
   std::vector<double> scale(traces.size());
   for (std::size_t c = 0; c < traces.size(); ++c) {
     traces[c].name = std::string(names[c + 1]);
     scale[c] = VoltUnit(units[c + 1]);
-    if (scale[c] == 0.0) Bad(path, 2, fmt::format("unit '{}' of {}", units[c + 1], names[c + 1]), "(V), (mV) or (uV)");
+    if (scale[c] == 0.0)
+      Bad(path, 2, fmt::format("unit '{}' of {}", units[c + 1], names[c + 1]), "(V), (mV) or (uV)");
   }
   std::vector<double> time;
   std::vector<std::vector<int>> over(traces.size());
@@ -353,14 +402,19 @@ std::vector<ScopeTrace> ReadPicoscopeCsv(const std::filesystem::path& path) {
     if (first == 0) first = static_cast<int>(l) + 1;
     const bool comma = delim != ',' && lines[l].find(',') != std::string_view::npos;
     const std::vector<std::string_view> cells = Cells(lines[l], delim);
-    if (cells.size() != names.size()) Bad(path, static_cast<int>(l) + 1, fmt::format("{} cells", cells.size()), fmt::format("{}", names.size()));
+    if (cells.size() != names.size())
+      Bad(path, static_cast<int>(l) + 1, fmt::format("{} cells", cells.size()),
+          fmt::format("{}", names.size()));
     const std::optional<double> tv = Number(cells[0], comma);
     if (!tv) Bad(path, static_cast<int>(l) + 1, fmt::format("time '{}'", cells[0]), "a number");
     time.push_back(*tv * time_unit);
     for (std::size_t c = 0; c < traces.size(); ++c) {
       const int mark = OverRange(cells[c + 1]);
-      const std::optional<double> v = mark ? std::optional<double>(0.0) : Number(cells[c + 1], comma);
-      if (!v) Bad(path, static_cast<int>(l) + 1, fmt::format("{} value '{}'", names[c + 1], cells[c + 1]), "a number or an over-range mark");
+      const std::optional<double> v =
+          mark ? std::optional<double>(0.0) : Number(cells[c + 1], comma);
+      if (!v)
+        Bad(path, static_cast<int>(l) + 1, fmt::format("{} value '{}'", names[c + 1], cells[c + 1]),
+            "a number or an over-range mark");
       traces[c].volts.push_back(*v * scale[c]);
       over[c].push_back(mark);
     }
@@ -391,7 +445,8 @@ std::vector<ScopeTrace> ReadTektronixCsv(const std::filesystem::path& path) {
   std::vector<double> time;
   std::vector<ScopeTrace> traces;
   std::size_t table = lines.size();
-  for (std::size_t l = 0; l < std::min<std::size_t>(lines.size(), 40) && table == lines.size(); ++l) {
+  for (std::size_t l = 0; l < std::min<std::size_t>(lines.size(), 40) && table == lines.size();
+       ++l) {
     const std::vector<std::string_view> cells = Cells(lines[l], ',');
     if (Upper(cells[0]) == "TIME" && l > 0) table = l;
   }
@@ -410,23 +465,31 @@ std::vector<ScopeTrace> ReadTektronixCsv(const std::filesystem::path& path) {
       if (first == 0) first = static_cast<int>(l) + 1;
       const std::vector<std::string_view> cells = Cells(lines[l], ',');
       const std::optional<double> tv = Number(cells[0]);
-      if (!tv || cells.size() < traces.size() + 1) Bad(path, static_cast<int>(l) + 1, "a row that is not time and samples", "numbers");
+      if (!tv || cells.size() < traces.size() + 1)
+        Bad(path, static_cast<int>(l) + 1, "a row that is not time and samples", "numbers");
       time.push_back(*tv);
       for (std::size_t c = 0; c < traces.size(); ++c) {
         const std::optional<double> v = Number(cells[c + 1]);
-        if (!v) Bad(path, static_cast<int>(l) + 1, fmt::format("{} value '{}'", traces[c].name, cells[c + 1]), "a number");
+        if (!v)
+          Bad(path, static_cast<int>(l) + 1,
+              fmt::format("{} value '{}'", traces[c].name, cells[c + 1]), "a number");
         traces[c].volts.push_back(*v);
       }
     }
-  } else {  // the TDS layout: label, value, unit in columns 1-3 of the first rows; time, volts in 4-5
+  } else {  // the TDS layout: label, value, unit in columns 1-3 of the first rows; time, volts in
+            // 4-5
     traces.push_back(ScopeTrace{path.stem().string(), 0, 0, {}, {}, {}});
     for (std::size_t l = 0; l < lines.size(); ++l) {
       if (Trim(lines[l]).empty()) continue;
       const std::vector<std::string_view> cells = Cells(lines[l], ',');
-      if (cells.size() < 5) Bad(path, static_cast<int>(l) + 1, fmt::format("{} cells", cells.size()), "at least 5 (label, value, unit, time, volts)");
+      if (cells.size() < 5)
+        Bad(path, static_cast<int>(l) + 1, fmt::format("{} cells", cells.size()),
+            "at least 5 (label, value, unit, time, volts)");
       if (!cells[0].empty()) header[Upper(cells[0])] = Upper(cells[1]);
       const std::optional<double> tv = Number(cells[3]), v = Number(cells[4]);
-      if (!tv || !v) Bad(path, static_cast<int>(l) + 1, fmt::format("time '{}', value '{}'", cells[3], cells[4]), "numbers in columns 4 and 5");
+      if (!tv || !v)
+        Bad(path, static_cast<int>(l) + 1, fmt::format("time '{}', value '{}'", cells[3], cells[4]),
+            "numbers in columns 4 and 5");
       if (first == 0) first = static_cast<int>(l) + 1;
       time.push_back(*tv);
       traces[0].volts.push_back(*v);
@@ -457,7 +520,8 @@ std::optional<ScopeFormat> SniffScopeFormat(const std::filesystem::path& path) {
   if (lines.size() < 2) return std::nullopt;
   const std::vector<std::string_view> first = Cells(lines[0], Delimiter(lines[0]));
   const std::vector<std::string_view> second = Cells(lines[1], Delimiter(lines[0]));
-  if (Upper(first[0]) == "TIME" && !second.empty() && !second[0].empty() && second[0][0] == '(') return ScopeFormat::kPicoscopeCsv;
+  if (Upper(first[0]) == "TIME" && !second.empty() && !second[0].empty() && second[0][0] == '(')
+    return ScopeFormat::kPicoscopeCsv;
   if (Upper(first[0]) == "RECORD LENGTH") return ScopeFormat::kTektronixCsv;
   if (Upper(first[0]) == "MODEL") return ScopeFormat::kTektronixCsv;
   return std::nullopt;
@@ -466,15 +530,27 @@ std::optional<ScopeFormat> SniffScopeFormat(const std::filesystem::path& path) {
 std::vector<ScopeTrace> ReadScopeFile(const std::filesystem::path& path, ScopeFormat format) {
   std::vector<ScopeTrace> traces;
   switch (format) {
-    case ScopeFormat::kTektronixIsf: traces = ReadTektronixIsf(path); break;
-    case ScopeFormat::kTektronixCsv: traces = ReadTektronixCsv(path); break;
-    case ScopeFormat::kLecroyTrc: traces = ReadLecroyTrc(path); break;
-    case ScopeFormat::kPicoscopeCsv: traces = ReadPicoscopeCsv(path); break;
+    case ScopeFormat::kTektronixIsf:
+      traces = ReadTektronixIsf(path);
+      break;
+    case ScopeFormat::kTektronixCsv:
+      traces = ReadTektronixCsv(path);
+      break;
+    case ScopeFormat::kLecroyTrc:
+      traces = ReadLecroyTrc(path);
+      break;
+    case ScopeFormat::kPicoscopeCsv:
+      traces = ReadPicoscopeCsv(path);
+      break;
   }
   for (const ScopeTrace& t : traces) {
-    if (t.volts.size() < 2) Bad(path, 0, fmt::format("trace '{}' holds {} samples", t.name, t.volts.size()), "a waveform");
+    if (t.volts.size() < 2)
+      Bad(path, 0, fmt::format("trace '{}' holds {} samples", t.name, t.volts.size()),
+          "a waveform");
     for (std::size_t i = 0; i < t.volts.size(); ++i) {
-      if (!std::isfinite(t.volts[i])) Bad(path, 0, fmt::format("trace '{}' sample {} is not finite", t.name, i), "finite samples");
+      if (!std::isfinite(t.volts[i]))
+        Bad(path, 0, fmt::format("trace '{}' sample {} is not finite", t.name, i),
+            "finite samples");
     }
   }
   return traces;
@@ -491,20 +567,26 @@ namespace {
 struct Quantiser {
   double low = 0.0, lsb = 0.0;
   long bottom = 0, top = 0;
-  Quantiser(const ScopeTrace& t, long bottom_code, long top_code) : bottom(bottom_code), top(top_code) {
+  Quantiser(const ScopeTrace& t, long bottom_code, long top_code)
+      : bottom(bottom_code), top(top_code) {
     if (!t.low || !t.high || !(*t.high > *t.low)) {
-      throw core::InputError(core::Error{core::Location{}, "a scope trace written without its range", "low < high"});
+      throw core::InputError(
+          core::Error{core::Location{}, "a scope trace written without its range", "low < high"});
     }
     low = *t.low;
     lsb = (*t.high - *t.low) / static_cast<double>(top - bottom);
   }
-  long Code(double v) const { return std::clamp(std::lround((v - low) / lsb) + bottom, bottom, top); }
+  long Code(double v) const {
+    return std::clamp(std::lround((v - low) / lsb) + bottom, bottom, top);
+  }
 };
 
 void WriteBytes(const std::filesystem::path& path, const std::string& bytes) {
   std::ofstream out(path, std::ios::binary);
   out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  if (!out) throw core::InputError(core::Error{core::Location{path.string(), 0, 0, {}}, "cannot write the scope file", "a writable folder"});
+  if (!out)
+    throw core::InputError(core::Error{core::Location{path.string(), 0, 0, {}},
+                                       "cannot write the scope file", "a writable folder"});
 }
 
 template <class T>
@@ -519,13 +601,21 @@ void WriteTektronixIsf(const std::filesystem::path& path, const ScopeTrace& t, i
   // An 8-bit ADC's codes, or 16-bit data whose top is the 8-bit ADC's top in the high byte.
   const Quantiser q(t, bytes == 2 ? -32768 : -128, bytes == 2 ? 32512 : 127);
   const bool long_keys = bytes == 2;
-  std::string head = long_keys ? fmt::format(":WFMPRE:BYT_NR 2;BIT_NR 16;ENCDG BIN;BN_FMT RI;BYT_OR MSB;NR_PT {};WFID \"{}, DC coupling, "
-                                             "1.0E0 V/div, 1.0E-4 s/div, {} points, Sample mode\";PT_FMT Y;XINCR {:.10E};PT_OFF 0;"
-                                             "XZERO {:.10E};XUNIT \"s\";YMULT {:.10E};YZERO {:.10E};YOFF {};YUNIT \"V\";:CURVE ",
-                                             t.volts.size(), t.name, t.volts.size(), t.dt, t.t0, q.lsb, q.low, q.bottom)
-                               : fmt::format(":WFMP:BYT_N 1;BIT_N 8;ENC BIN;BN_F RI;BYT_O MSB;WFI \"{}, DC coupling\";NR_P {};PT_F Y;"
-                                             "XUN \"s\";XIN {:.10E};XZE {:.10E};PT_O 0;YUN \"V\";YMU {:.10E};YOF {};YZE {:.10E};:CURV ",
-                                             t.name, t.volts.size(), t.dt, t.t0, q.lsb, q.bottom, q.low);
+  std::string head =
+      long_keys
+          ? fmt::format(
+                ":WFMPRE:BYT_NR 2;BIT_NR 16;ENCDG BIN;BN_FMT RI;BYT_OR MSB;NR_PT {};WFID \"{}, DC "
+                "coupling, "
+                "1.0E0 V/div, 1.0E-4 s/div, {} points, Sample mode\";PT_FMT Y;XINCR {:.10E};PT_OFF "
+                "0;"
+                "XZERO {:.10E};XUNIT \"s\";YMULT {:.10E};YZERO {:.10E};YOFF {};YUNIT \"V\";:CURVE ",
+                t.volts.size(), t.name, t.volts.size(), t.dt, t.t0, q.lsb, q.low, q.bottom)
+          : fmt::format(
+                ":WFMP:BYT_N 1;BIT_N 8;ENC BIN;BN_F RI;BYT_O MSB;WFI \"{}, DC coupling\";NR_P "
+                "{};PT_F Y;"
+                "XUN \"s\";XIN {:.10E};XZE {:.10E};PT_O 0;YUN \"V\";YMU {:.10E};YOF {};YZE "
+                "{:.10E};:CURV ",
+                t.name, t.volts.size(), t.dt, t.t0, q.lsb, q.bottom, q.low);
   const std::string count = std::to_string(t.volts.size() * static_cast<std::size_t>(bytes));
   std::string out = head + "#" + std::to_string(count.size()) + count;
   for (const double v : t.volts) {
@@ -550,7 +640,9 @@ void WriteLecroyTrc(const std::filesystem::path& path, const ScopeTrace& t) {
   Put<std::int32_t>(d, 116, static_cast<std::int32_t>(t.volts.size()));
   Put<std::int32_t>(d, 144, 1);
   Put<float>(d, 156, static_cast<float>(q.lsb));
-  Put<float>(d, 160, static_cast<float>(static_cast<double>(q.bottom) * q.lsb - q.low));  // value = gain x code - offset
+  Put<float>(d, 160,
+             static_cast<float>(static_cast<double>(q.bottom) * q.lsb -
+                                q.low));  // value = gain x code - offset
   Put<float>(d, 164, static_cast<float>(q.top));
   Put<float>(d, 168, static_cast<float>(q.bottom));
   Put<std::int16_t>(d, 172, 16);
@@ -559,7 +651,8 @@ void WriteLecroyTrc(const std::filesystem::path& path, const ScopeTrace& t) {
   std::memcpy(d.data() + 196, "V", 1);
   std::memcpy(d.data() + 244, "S", 1);
   std::string data(2 * t.volts.size(), '\0');
-  for (std::size_t i = 0; i < t.volts.size(); ++i) Put<std::int16_t>(data, 2 * i, static_cast<std::int16_t>(q.Code(t.volts[i])));
+  for (std::size_t i = 0; i < t.volts.size(); ++i)
+    Put<std::int16_t>(data, 2 * i, static_cast<std::int16_t>(q.Code(t.volts[i])));
   WriteBytes(path, fmt::format("#9{:09d}", d.size() + data.size()) + d + data);
 }
 
@@ -587,8 +680,11 @@ void WritePicoscopeCsv(const std::filesystem::path& path, const std::vector<Scop
 }
 
 void WriteTektronixCsv(const std::filesystem::path& path, const std::vector<ScopeTrace>& traces) {
-  std::string out = "Model,MSO44\nFirmware Version,1.40\n\nWaveform Type,ANALOG\nHorizontal Units,s\nVertical Units,V\n";
-  out += fmt::format("Sample Interval,{:.6E}\nRecord Length,{}\n\nTIME", traces.front().dt, traces.front().volts.size());
+  std::string out =
+      "Model,MSO44\nFirmware Version,1.40\n\nWaveform Type,ANALOG\nHorizontal Units,s\nVertical "
+      "Units,V\n";
+  out += fmt::format("Sample Interval,{:.6E}\nRecord Length,{}\n\nTIME", traces.front().dt,
+                     traces.front().volts.size());
   for (const ScopeTrace& t : traces) out += "," + t.name;
   out += "\n";
   const ScopeTrace& ref = traces.front();

@@ -19,10 +19,10 @@ namespace rocklab::shpb {
 enum class ScopeFormat { kTektronixIsf, kTektronixCsv, kLecroyTrc, kPicoscopeCsv };
 
 struct ScopeTrace {
-  std::string name;              // "CH1", "Channel A", the trace label or the file's stem
-  double t0 = 0.0;               // s, time of sample 0 (from the trigger)
-  double dt = 0.0;               // s
-  std::vector<double> volts;     // V
+  std::string name;           // "CH1", "Channel A", the trace label or the file's stem
+  double t0 = 0.0;            // s, time of sample 0 (from the trigger)
+  double dt = 0.0;            // s
+  std::vector<double> volts;  // V
   // The recorder's range in volts: samples at or beyond an edge were clipped by it. Unset when
   // the file does not tell it.
   std::optional<double> low, high;

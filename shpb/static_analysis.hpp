@@ -32,20 +32,21 @@ struct StaticSpecimen {
 };
 
 struct StaticData {
-  std::filesystem::path file;                    // CSV, relative to the config
+  std::filesystem::path file;  // CSV, relative to the config
   std::string force_column = "force_N";
-  double force_scale = 1.0;                      // N per file unit (1000 for kN)
+  double force_scale = 1.0;                              // N per file unit (1000 for kN)
   std::string axial_strain_column = "axial_strain";      // UCT
   std::string lateral_strain_column = "lateral_strain";  // UCT
-  std::string strain_column = "horizontal_strain";       // BDT: centre gauge, along the unloaded diameter
-  double strain_scale = 1.0;                     // strain per file unit (1e-6 for microstrain)
-  bool compression_positive = true;              // sign of the axial force and strain in the file
+  std::string strain_column =
+      "horizontal_strain";           // BDT: centre gauge, along the unloaded diameter
+  double strain_scale = 1.0;         // strain per file unit (1e-6 for microstrain)
+  bool compression_positive = true;  // sign of the axial force and strain in the file
   static void Describe(core::Schema<StaticData>& s);
 };
 
 struct StaticAnalysis {
   std::array<double, 2> linear_range = {0.3, 0.6};  // fractions of the peak: average modulus, nu
-  double tangent_width = 0.1;                        // fraction of the peak around 50 %
+  double tangent_width = 0.1;                       // fraction of the peak around 50 %
   static void Describe(core::Schema<StaticAnalysis>& s);
   void Validate(core::TableChecker& check) const;
 };
@@ -61,7 +62,7 @@ struct StaticConfig {
   StaticSpecimen specimen;
   StaticData data;
   StaticAnalysis analysis;
-  double gauge_half_length = 0.0;                 // m, BDT centre gauge half-length L
+  double gauge_half_length = 0.0;                    // m, BDT centre gauge half-length L
   std::optional<CompressiveProperties> compression;  // BDT
   static void Describe(core::Schema<StaticConfig>& s);
   void Validate(core::TableChecker& check) const;
@@ -73,12 +74,12 @@ struct StaticConfig {
 using UctResult = core::UctCurve;
 
 struct BdtResult {
-  std::vector<double> stress, strain;    // indirect tensile stress (Pa), centre gauge strain
-  double tensile_strength = 0.0;         // Pa
-  double indirect_modulus = 0.0;         // Pa, E_s over linear_range
-  double a_star = 0.0;                   // -
-  std::optional<double> tensile_modulus;       // Pa, E_t = E_s A*
-  std::optional<double> tensile_poisson_ratio; // nu_t = E_t nu_c / E_c
+  std::vector<double> stress, strain;           // indirect tensile stress (Pa), centre gauge strain
+  double tensile_strength = 0.0;                // Pa
+  double indirect_modulus = 0.0;                // Pa, E_s over linear_range
+  double a_star = 0.0;                          // -
+  std::optional<double> tensile_modulus;        // Pa, E_t = E_s A*
+  std::optional<double> tensile_poisson_ratio;  // nu_t = E_t nu_c / E_c
   std::vector<std::string> notes;
 };
 
@@ -90,9 +91,10 @@ BdtResult AnalyseBdt(const StaticConfig& config);
 
 // The analyses on arrays (compression positive, SI), for tests and other callers.
 UctResult AnalyseUct(const std::vector<double>& force, const std::vector<double>& axial,
-                     const std::vector<double>& lateral, double area, const StaticAnalysis& analysis);
-BdtResult AnalyseBdt(const std::vector<double>& force, const std::vector<double>& strain, double diameter,
-                     double thickness, double half_length, const std::optional<CompressiveProperties>& c,
+                     const std::vector<double>& lateral, double area,
                      const StaticAnalysis& analysis);
+BdtResult AnalyseBdt(const std::vector<double>& force, const std::vector<double>& strain,
+                     double diameter, double thickness, double half_length,
+                     const std::optional<CompressiveProperties>& c, const StaticAnalysis& analysis);
 
 }  // namespace rocklab::shpb

@@ -1,10 +1,10 @@
 #include "shpb/static_synth.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-
-#include <fmt/format.h>
 
 #include "core/rng.hpp"
 
@@ -14,27 +14,45 @@ void StaticSynthConfig::Describe(core::Schema<StaticSynthConfig>& s) {
   s.Field("seed", &StaticSynthConfig::seed, "random seed (gauge noise)");
   s.Field("kind", &StaticSynthConfig::kind, "test").OneOf({"uct", "bdt"});
   s.Table("specimen", &StaticSynthConfig::specimen, "specimen geometry", true);
-  s.Field("youngs_modulus", &StaticSynthConfig::youngs_modulus, "E (uct) or E_t (bdt)").Unit("Pa").Above(0);
+  s.Field("youngs_modulus", &StaticSynthConfig::youngs_modulus, "E (uct) or E_t (bdt)")
+      .Unit("Pa")
+      .Above(0);
   s.Field("poisson_ratio", &StaticSynthConfig::poisson_ratio, "nu (uct)").Above(0).Below(0.5);
-  s.Field("peak_stress", &StaticSynthConfig::peak_stress, "UCS (uct) or tensile strength (bdt)").Unit("Pa").Above(0);
-  s.Field("crack_initiation_stress", &StaticSynthConfig::crack_initiation_stress, "uct: CI").Unit("Pa").Above(0);
-  s.Field("crack_damage_stress", &StaticSynthConfig::crack_damage_stress, "uct: CD").Unit("Pa").Above(0);
+  s.Field("peak_stress", &StaticSynthConfig::peak_stress, "UCS (uct) or tensile strength (bdt)")
+      .Unit("Pa")
+      .Above(0);
+  s.Field("crack_initiation_stress", &StaticSynthConfig::crack_initiation_stress, "uct: CI")
+      .Unit("Pa")
+      .Above(0);
+  s.Field("crack_damage_stress", &StaticSynthConfig::crack_damage_stress, "uct: CD")
+      .Unit("Pa")
+      .Above(0);
   s.Field("toe_strain", &StaticSynthConfig::toe_strain, "uct: crack-closure strain").Min(0);
-  s.Field("toe_stress", &StaticSynthConfig::toe_stress, "uct: crack-closure stress scale").Unit("Pa").Above(0);
-  s.Field("gauge_half_length", &StaticSynthConfig::gauge_half_length, "bdt: centre gauge half-length L").Unit("m").Above(0);
+  s.Field("toe_stress", &StaticSynthConfig::toe_stress, "uct: crack-closure stress scale")
+      .Unit("Pa")
+      .Above(0);
+  s.Field("gauge_half_length", &StaticSynthConfig::gauge_half_length,
+          "bdt: centre gauge half-length L")
+      .Unit("m")
+      .Above(0);
   s.Table("compression", &StaticSynthConfig::compression, "bdt: E_c and nu_c");
   s.Field("samples", &StaticSynthConfig::samples, "samples on the loading branch").Min(20);
   s.Field("noise", &StaticSynthConfig::noise, "gauge noise, standard deviation").Min(0);
 }
 
 void StaticSynthConfig::Validate(core::TableChecker& check) const {
-  if (kind == "uct" && !(crack_initiation_stress < crack_damage_stress && crack_damage_stress < peak_stress)) {
-    check.Fail("crack_damage_stress", "crack_initiation_stress < crack_damage_stress < peak_stress does not hold",
+  if (kind == "uct" &&
+      !(crack_initiation_stress < crack_damage_stress && crack_damage_stress < peak_stress)) {
+    check.Fail("crack_damage_stress",
+               "crack_initiation_stress < crack_damage_stress < peak_stress does not hold",
                "CI < CD < UCS");
   }
-  if (kind == "bdt" && !compression) check.Fail("compression", "missing table [compression]", "E_c and nu_c of the rock");
-  if (kind == "uct" && !specimen.length) check.Fail("specimen", "missing key 'specimen.length'", "the cylinder length (m)");
-  if (kind == "bdt" && !specimen.thickness) check.Fail("specimen", "missing key 'specimen.thickness'", "the disc thickness (m)");
+  if (kind == "bdt" && !compression)
+    check.Fail("compression", "missing table [compression]", "E_c and nu_c of the rock");
+  if (kind == "uct" && !specimen.length)
+    check.Fail("specimen", "missing key 'specimen.length'", "the cylinder length (m)");
+  if (kind == "bdt" && !specimen.thickness)
+    check.Fail("specimen", "missing key 'specimen.thickness'", "the disc thickness (m)");
 }
 
 StaticRecord MakeStaticRecord(const StaticSynthConfig& c) {
@@ -46,8 +64,11 @@ StaticRecord MakeStaticRecord(const StaticSynthConfig& c) {
   const double d = c.specimen.diameter;
   if (c.kind == "uct") {
     const double area = 0.25 * std::numbers::pi * d * d;
-    const double a = (1 - 2 * c.poisson_ratio) / (4 * c.youngs_modulus * (c.crack_damage_stress - c.crack_initiation_stress));
-    const auto axial = [&](double s) { return s / c.youngs_modulus + c.toe_strain * (1 - std::exp(-s / c.toe_stress)); };
+    const double a = (1 - 2 * c.poisson_ratio) /
+                     (4 * c.youngs_modulus * (c.crack_damage_stress - c.crack_initiation_stress));
+    const auto axial = [&](double s) {
+      return s / c.youngs_modulus + c.toe_strain * (1 - std::exp(-s / c.toe_stress));
+    };
     const auto lateral = [&](double s) {
       const double over = std::max(0.0, s - c.crack_initiation_stress);
       return -c.poisson_ratio * s / c.youngs_modulus - a * over * over;
@@ -75,7 +96,8 @@ StaticRecord MakeStaticRecord(const StaticSynthConfig& c) {
       r.strain_a.push_back(st * astar / c.youngs_modulus + noise(na));
     }
     for (int i = 1; i <= c.samples / 20; ++i) {
-      r.force.push_back(r.force[static_cast<std::size_t>(c.samples)] * (1 - 0.5 * i / (c.samples / 20.0)));
+      r.force.push_back(r.force[static_cast<std::size_t>(c.samples)] *
+                        (1 - 0.5 * i / (c.samples / 20.0)));
       r.strain_a.push_back(r.strain_a.back() + 1e-6);
     }
   }
@@ -83,22 +105,25 @@ StaticRecord MakeStaticRecord(const StaticSynthConfig& c) {
 }
 
 std::string StaticConfigToml(const StaticSynthConfig& c, const std::string& data_file) {
-  std::string out = fmt::format("# Analyse the {} record written by `rocklab synth static`.\n", c.kind);
+  std::string out =
+      fmt::format("# Analyse the {} record written by `rocklab synth static`.\n", c.kind);
   if (c.kind == "bdt") out += fmt::format("gauge_half_length = {}\n", c.gauge_half_length);
   out += fmt::format("\n[specimen]\ndiameter = {}\n", c.specimen.diameter);
   if (c.kind == "uct") {
-    out += fmt::format("length = {}\n\n[data]\nfile = \"{}\"\nforce_column = \"force_N\"\n"
-                       "axial_strain_column = \"axial_strain\"\nlateral_strain_column = \"lateral_strain\"\n",
-                       *c.specimen.length, data_file);
+    out += fmt::format(
+        "length = {}\n\n[data]\nfile = \"{}\"\nforce_column = \"force_N\"\n"
+        "axial_strain_column = \"axial_strain\"\nlateral_strain_column = \"lateral_strain\"\n",
+        *c.specimen.length, data_file);
     // The linear range ends below the crack initiation, as a user picks it from the plot.
     out += fmt::format("\n[analysis]\nlinear_range = [0.2, {}]\n",
                        std::min(0.6, 0.95 * c.crack_initiation_stress / c.peak_stress));
   } else {
-    out += fmt::format("thickness = {}\n\n[data]\nfile = \"{}\"\nforce_column = \"force_N\"\n"
-                       "strain_column = \"horizontal_strain\"\n",
-                       *c.specimen.thickness, data_file);
-    out += fmt::format("\n[compression]\nyoungs_modulus = {}\npoisson_ratio = {}\n", c.compression->youngs_modulus,
-                       c.compression->poisson_ratio);
+    out += fmt::format(
+        "thickness = {}\n\n[data]\nfile = \"{}\"\nforce_column = \"force_N\"\n"
+        "strain_column = \"horizontal_strain\"\n",
+        *c.specimen.thickness, data_file);
+    out += fmt::format("\n[compression]\nyoungs_modulus = {}\npoisson_ratio = {}\n",
+                       c.compression->youngs_modulus, c.compression->poisson_ratio);
   }
   return out;
 }

@@ -21,27 +21,27 @@ namespace rocklab::shpb {
 
 struct StaticSynthConfig {
   std::uint64_t seed = 1;
-  std::string kind = "uct";              // "uct" or "bdt"
+  std::string kind = "uct";  // "uct" or "bdt"
   StaticSpecimen specimen;
-  double youngs_modulus = 50e9;          // Pa, E (uct) or E_t (bdt)
-  double poisson_ratio = 0.25;           // -, nu (uct)
-  double peak_stress = 150e6;            // Pa, UCS (uct) or tensile strength (bdt)
-  double crack_initiation_stress = 60e6; // Pa, uct
-  double crack_damage_stress = 120e6;    // Pa, uct
-  double toe_strain = 2e-4;              // -, uct crack closure
-  double toe_stress = 5e6;               // Pa
-  double gauge_half_length = 0.005;      // m, bdt
+  double youngs_modulus = 50e9;                      // Pa, E (uct) or E_t (bdt)
+  double poisson_ratio = 0.25;                       // -, nu (uct)
+  double peak_stress = 150e6;                        // Pa, UCS (uct) or tensile strength (bdt)
+  double crack_initiation_stress = 60e6;             // Pa, uct
+  double crack_damage_stress = 120e6;                // Pa, uct
+  double toe_strain = 2e-4;                          // -, uct crack closure
+  double toe_stress = 5e6;                           // Pa
+  double gauge_half_length = 0.005;                  // m, bdt
   std::optional<CompressiveProperties> compression;  // bdt: E_c, nu_c
-  int samples = 2000;                    // on the loading branch
-  double noise = 0.0;                    // strain, standard deviation
+  int samples = 2000;                                // on the loading branch
+  double noise = 0.0;                                // strain, standard deviation
   static void Describe(core::Schema<StaticSynthConfig>& s);
   void Validate(core::TableChecker& check) const;
 };
 
 struct StaticRecord {
-  std::vector<double> force;        // N, compression positive
-  std::vector<double> strain_a;     // uct axial / bdt centre (tension positive)
-  std::vector<double> strain_b;     // uct lateral; empty for bdt
+  std::vector<double> force;     // N, compression positive
+  std::vector<double> strain_a;  // uct axial / bdt centre (tension positive)
+  std::vector<double> strain_b;  // uct lateral; empty for bdt
 };
 
 StaticRecord MakeStaticRecord(const StaticSynthConfig& config);

@@ -1,10 +1,10 @@
 #include "shpb/virtual_bar.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-
-#include <fmt/format.h>
 
 #include "core/error.hpp"
 #include "core/rng.hpp"
@@ -16,20 +16,34 @@ namespace rocklab::shpb {
 void StrikerOptions::Describe(core::Schema<StrikerOptions>& s) {
   s.Field("length", &StrikerOptions::length, "striker length").Unit("m").Above(0);
   s.Field("velocity", &StrikerOptions::velocity, "striker impact speed").Unit("m/s").Above(0);
-  s.Field("rise_time", &StrikerOptions::rise_time, "raised-cosine rise of the incident pulse").Unit("s").Min(0);
-  s.Field("tail_fraction", &StrikerOptions::tail_fraction, "pulse shaper: the tail after the pulse, fraction of its amplitude")
+  s.Field("rise_time", &StrikerOptions::rise_time, "raised-cosine rise of the incident pulse")
+      .Unit("s")
+      .Min(0);
+  s.Field("tail_fraction", &StrikerOptions::tail_fraction,
+          "pulse shaper: the tail after the pulse, fraction of its amplitude")
       .Min(0)
       .Below(1);
-  s.Field("tail_time", &StrikerOptions::tail_time, "pulse shaper: the tail's exponential decay time").Unit("s").Above(0);
+  s.Field("tail_time", &StrikerOptions::tail_time,
+          "pulse shaper: the tail's exponential decay time")
+      .Unit("s")
+      .Above(0);
 }
 
 void VirtualGaugeOptions::Describe(core::Schema<VirtualGaugeOptions>& s) {
   s.Field("bar", &VirtualGaugeOptions::bar, "the bar the gauge is on").Required();
   s.Field("column", &VirtualGaugeOptions::column, "its column in signals.csv").Required();
-  s.Field("sensitivity", &VirtualGaugeOptions::sensitivity, "what it reads of the bar's strain (a loose gauge: below 1)").Above(0);
-  s.Field("bending", &VirtualGaugeOptions::bending, "bending strain over the axial one at the gauge, signed (opposite gauges: opposite signs)");
-  s.Field("range", &VirtualGaugeOptions::range, "its recorder full scale in file units; 0: recorder.range").Min(0);
-  s.Field("delay", &VirtualGaugeOptions::delay, "its channel's lag behind the others").Unit("s").Min(0);
+  s.Field("sensitivity", &VirtualGaugeOptions::sensitivity,
+          "what it reads of the bar's strain (a loose gauge: below 1)")
+      .Above(0);
+  s.Field(
+      "bending", &VirtualGaugeOptions::bending,
+      "bending strain over the axial one at the gauge, signed (opposite gauges: opposite signs)");
+  s.Field("range", &VirtualGaugeOptions::range,
+          "its recorder full scale in file units; 0: recorder.range")
+      .Min(0);
+  s.Field("delay", &VirtualGaugeOptions::delay, "its channel's lag behind the others")
+      .Unit("s")
+      .Min(0);
 }
 
 double MaterialOptions::Stress(double e) const {
@@ -58,25 +72,41 @@ double MaterialOptions::MaxSlope() const {
 
 void MaterialOptions::Describe(core::Schema<MaterialOptions>& s) {
   s.Field("law", &MaterialOptions::law, "specimen stress-strain law");
-  s.Field("youngs_modulus", &MaterialOptions::youngs_modulus, "initial slope of the law").Unit("Pa").Above(0);
-  s.Field("peak_stress", &MaterialOptions::peak_stress, "peak of elastic_damage and brittle laws").Unit("Pa").Above(0);
+  s.Field("youngs_modulus", &MaterialOptions::youngs_modulus, "initial slope of the law")
+      .Unit("Pa")
+      .Above(0);
+  s.Field("peak_stress", &MaterialOptions::peak_stress, "peak of elastic_damage and brittle laws")
+      .Unit("Pa")
+      .Above(0);
   s.Field("damage_exponent", &MaterialOptions::damage_exponent, "m of elastic_damage").Above(0);
-  s.Field("softening_strain", &MaterialOptions::softening_strain, "brittle: strain from peak to zero stress").Above(0);
+  s.Field("softening_strain", &MaterialOptions::softening_strain,
+          "brittle: strain from peak to zero stress")
+      .Above(0);
 }
 
 void RecorderOptions::Describe(core::Schema<RecorderOptions>& s) {
   s.Field("sample_rate", &RecorderOptions::sample_rate, "sampling frequency").Unit("Hz").Above(0);
-  s.Field("pre_trigger", &RecorderOptions::pre_trigger, "record time before the pulse reaches its gauge").Unit("s").Min(0);
+  s.Field("pre_trigger", &RecorderOptions::pre_trigger,
+          "record time before the pulse reaches its gauge")
+      .Unit("s")
+      .Min(0);
   s.Field("duration", &RecorderOptions::duration, "record length").Unit("s").Above(0);
   s.Field("noise", &RecorderOptions::noise, "gauge noise, standard deviation in strain").Min(0);
-  s.Field("bits", &RecorderOptions::bits, "quantisation bits over [-range, range]; 0: none").Min(0).Max(24);
-  s.Field("range", &RecorderOptions::range, "recorder full scale in file units; 0: unlimited").Min(0);
-  s.Field("dispersion", &RecorderOptions::dispersion, "Pochhammer-Chree dispersion between faces and gauges");
+  s.Field("bits", &RecorderOptions::bits, "quantisation bits over [-range, range]; 0: none")
+      .Min(0)
+      .Max(24);
+  s.Field("range", &RecorderOptions::range, "recorder full scale in file units; 0: unlimited")
+      .Min(0);
+  s.Field("dispersion", &RecorderOptions::dispersion,
+          "Pochhammer-Chree dispersion between faces and gauges");
   s.Field("mode_shape", &RecorderOptions::mode_shape,
-          "with dispersion, the gauges read the first mode's surface strain (the section's force over E A M1 M2), not the section's mean");
-  s.TableArray("gauge", &RecorderOptions::gauge, "several gauges a bar, each with its faults; none: one gauge a bar");
+          "with dispersion, the gauges read the first mode's surface strain (the section's force "
+          "over E A M1 M2), not the section's mean");
+  s.TableArray("gauge", &RecorderOptions::gauge,
+               "several gauges a bar, each with its faults; none: one gauge a bar");
   s.Field("format", &RecorderOptions::format,
-          "the record as a CSV table (csv) or as a scope exports it (tektronix_isf, tektronix_csv, lecroy_trc, picoscope_csv; volts)");
+          "the record as a CSV table (csv) or as a scope exports it (tektronix_isf, tektronix_csv, "
+          "lecroy_trc, picoscope_csv; volts)");
 }
 
 std::vector<ExportedChannel> ExportedChannels(const SynthConfig& c) {
@@ -90,11 +120,20 @@ std::vector<ExportedChannel> ExportedChannels(const SynthConfig& c) {
   for (std::size_t k = 0; k < columns.size(); ++k) {
     ExportedChannel e{columns[k], columns[k], "signals.csv"};
     switch (c.recorder.format) {
-      case SignalFormat::kTektronixIsf: e.channel = fmt::format("CH{}", k + 1), e.file = e.channel + ".isf"; break;
-      case SignalFormat::kTektronixCsv: e.channel = fmt::format("CH{}", k + 1), e.file = "scope.csv"; break;
-      case SignalFormat::kLecroyTrc: e.channel = fmt::format("C{}", k + 1), e.file = e.channel + ".trc"; break;
-      case SignalFormat::kPicoscopeCsv: e.channel = fmt::format("Channel {}", static_cast<char>('A' + k)), e.file = "scope.csv"; break;
-      default: break;
+      case SignalFormat::kTektronixIsf:
+        e.channel = fmt::format("CH{}", k + 1), e.file = e.channel + ".isf";
+        break;
+      case SignalFormat::kTektronixCsv:
+        e.channel = fmt::format("CH{}", k + 1), e.file = "scope.csv";
+        break;
+      case SignalFormat::kLecroyTrc:
+        e.channel = fmt::format("C{}", k + 1), e.file = e.channel + ".trc";
+        break;
+      case SignalFormat::kPicoscopeCsv:
+        e.channel = fmt::format("Channel {}", static_cast<char>('A' + k)), e.file = "scope.csv";
+        break;
+      default:
+        break;
     }
     out.push_back(std::move(e));
   }
@@ -119,30 +158,40 @@ void SynthConfig::Validate(core::TableChecker& check) const {
                "csv, tektronix_isf, tektronix_csv, lecroy_trc or picoscope_csv");
   }
   if (f != SignalFormat::kCsv && !signals.Volts()) {
-    check.Fail("recorder", fmt::format("recorder.format = \"{}\" with signals.units = \"{}\"", core::EnumToString(f), signals.units),
+    check.Fail("recorder",
+               fmt::format("recorder.format = \"{}\" with signals.units = \"{}\"",
+                           core::EnumToString(f), signals.units),
                "units = \"volt\" or \"millivolt\" (a scope records volts)");
   }
   if (recorder.mode_shape && !recorder.dispersion) {
-    check.Fail("recorder", "recorder.mode_shape without recorder.dispersion", "dispersion = true (the mode shape is the dispersive mode's)");
+    check.Fail("recorder", "recorder.mode_shape without recorder.dispersion",
+               "dispersion = true (the mode shape is the dispersive mode's)");
   }
   // A lab's record has 1e4 to 1e7 samples; past kMaxSamples the histories alone outgrow memory.
   constexpr double kMaxSamples = 2e7;
   const double samples = recorder.duration * recorder.sample_rate;
   if (!(samples <= kMaxSamples)) {
-    check.Fail("recorder.duration", fmt::format("recorder.duration = {} s at recorder.sample_rate = {} Hz: {:.3g} samples",
-                                                recorder.duration, recorder.sample_rate, samples),
-               fmt::format("a record of at most {:.0e} samples", kMaxSamples));
+    check.Fail(
+        "recorder.duration",
+        fmt::format("recorder.duration = {} s at recorder.sample_rate = {} Hz: {:.3g} samples",
+                    recorder.duration, recorder.sample_rate, samples),
+        fmt::format("a record of at most {:.0e} samples", kMaxSamples));
   }
   if (!signals.file.empty()) {
-    check.Fail("signals", "signals.file is set", "no file: synth writes signals.csv into its output folder");
+    check.Fail("signals", "signals.file is set",
+               "no file: synth writes signals.csv into its output folder");
   }
   if (!signals.gauge.empty()) {
-    check.Fail("signals", "[[signals.gauge]] in a synth config", "[[recorder.gauge]]: the gauges synth records (it writes their [[signals.gauge]])");
+    check.Fail("signals", "[[signals.gauge]] in a synth config",
+               "[[recorder.gauge]]: the gauges synth records (it writes their [[signals.gauge]])");
   }
   if (!recorder.gauge.empty()) {
     for (const BarSide bar : {BarSide::kIncident, BarSide::kTransmitted}) {
-      if (std::none_of(recorder.gauge.begin(), recorder.gauge.end(), [&](const VirtualGaugeOptions& g) { return g.bar == bar; })) {
-        check.Fail("recorder", fmt::format("no [[recorder.gauge]] on the {} bar", core::EnumToString(bar)), "at least one gauge a bar");
+      if (std::none_of(recorder.gauge.begin(), recorder.gauge.end(),
+                       [&](const VirtualGaugeOptions& g) { return g.bar == bar; })) {
+        check.Fail("recorder",
+                   fmt::format("no [[recorder.gauge]] on the {} bar", core::EnumToString(bar)),
+                   "at least one gauge a bar");
       }
     }
   }
@@ -161,15 +210,18 @@ std::vector<double> IncidentAtGauge(const SynthConfig& c, const std::vector<doub
     if (s <= 0 || s >= duration) continue;
     double shape = 1.0;
     if (rise > 0 && s < rise) shape = 0.5 * (1.0 - std::cos(std::numbers::pi * s / rise));
-    if (rise > 0 && s > duration - rise) shape = 0.5 * (1.0 - std::cos(std::numbers::pi * (duration - s) / rise));
+    if (rise > 0 && s > duration - rise)
+      shape = 0.5 * (1.0 - std::cos(std::numbers::pi * (duration - s) / rise));
     out[k] = amplitude * shape;
   }
   // The shaper's tail: from where the main pulse falls through the tail's level on.
   const double f = c.striker.tail_fraction;
   if (f > 0) {
-    const double from = rise > 0 ? duration - rise * std::acos(2.0 * f - 1.0) / std::numbers::pi : duration;
+    const double from =
+        rise > 0 ? duration - rise * std::acos(2.0 * f - 1.0) / std::numbers::pi : duration;
     for (std::size_t k = 0; k < t.size(); ++k) {
-      if (t[k] > from) out[k] = std::max(out[k], amplitude * f * std::exp(-(t[k] - from) / c.striker.tail_time));
+      if (t[k] > from)
+        out[k] = std::max(out[k], amplitude * f * std::exp(-(t[k] - from) / c.striker.tail_time));
     }
   }
   return out;
@@ -177,18 +229,20 @@ std::vector<double> IncidentAtGauge(const SynthConfig& c, const std::vector<doub
 
 // What one of several gauges records of its bar's strain: sensitivity x (1 + bending) x the
 // strain `delay` earlier (linear between samples), its own noise, the bridge, the range, the bits.
-std::vector<double> RecordGauge(const SynthConfig& c, const VirtualGaugeOptions& g, const std::vector<double>& strain, core::Rng rng,
-                                bool& clipped) {
+std::vector<double> RecordGauge(const SynthConfig& c, const VirtualGaugeOptions& g,
+                                const std::vector<double>& strain, core::Rng rng, bool& clipped) {
   const std::size_t n = strain.size();
   const double dt = 1.0 / c.recorder.sample_rate;
   const double sign = c.signals.compression_positive ? 1.0 : -1.0;
   double k = c.signals.UnitScale();
   if (c.signals.Volts()) {
     const double nu = c.bars.Of(g.bar).poisson_ratio;
-    k *= StrainPerVolt(g.bar == BarSide::kIncident ? c.signals.IncidentChain(nu) : c.signals.TransmittedChain(nu));
+    k *= StrainPerVolt(g.bar == BarSide::kIncident ? c.signals.IncidentChain(nu)
+                                                   : c.signals.TransmittedChain(nu));
   }
   const double range = g.range > 0 ? g.range : c.recorder.range;
-  const double q = c.recorder.bits > 0 && range > 0 ? 2.0 * range / std::ldexp(1.0, c.recorder.bits) : 0.0;
+  const double q =
+      c.recorder.bits > 0 && range > 0 ? 2.0 * range / std::ldexp(1.0, c.recorder.bits) : 0.0;
   const double lag = g.delay / dt;
   std::vector<double> out(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -219,21 +273,25 @@ VirtualTest RunVirtualTest(const SynthConfig& c) {
   const auto n = static_cast<std::size_t>(std::llround(c.recorder.duration / dt));
   const double pulse = 2.0 * c.striker.length / c0;
   core::ErrorList errors;
-  if (n < 64) errors.Add(core::Location{"", 0, 0, "recorder"}, fmt::format("the record has {} samples", n), "at least 64");
+  if (n < 64)
+    errors.Add(core::Location{"", 0, 0, "recorder"}, fmt::format("the record has {} samples", n),
+               "at least 64");
   if (2.0 * c.striker.rise_time > pulse) {
-    errors.Add(core::Location{"", 0, 0, "striker.rise_time"},
-               fmt::format("striker.rise_time = {} s with a {:.3g} s pulse", c.striker.rise_time, pulse),
-               "at most half the pulse duration 2 L / c0");
+    errors.Add(
+        core::Location{"", 0, 0, "striker.rise_time"},
+        fmt::format("striker.rise_time = {} s with a {:.3g} s pulse", c.striker.rise_time, pulse),
+        "at most half the pulse duration 2 L / c0");
   }
   if (c.recorder.bits > 0 && !(c.recorder.range > 0)) {
-    errors.Add(core::Location{"", 0, 0, "recorder.range"}, "recorder.bits set without recorder.range",
-               "the full scale that the bits divide");
+    errors.Add(core::Location{"", 0, 0, "recorder.range"},
+               "recorder.bits set without recorder.range", "the full scale that the bits divide");
   }
   errors.ThrowIfAny();
 
   VirtualTest v;
   v.time.resize(n);
-  for (std::size_t k = 0; k < n; ++k) v.time[k] = -c.recorder.pre_trigger + static_cast<double>(k) * dt;
+  for (std::size_t k = 0; k < n; ++k)
+    v.time[k] = -c.recorder.pre_trigger + static_cast<double>(k) * dt;
   const std::vector<double> gauge_incident = IncidentAtGauge(c, v.time);
 
   const BarOptions bar_i = c.bars.Incident(), bar_t = c.bars.Transmitted();
@@ -250,8 +308,8 @@ VirtualTest RunVirtualTest(const SynthConfig& c) {
   const double n_i = std::round(li / (c0 * dt));
   v.face_incident = Propagate(gauge_incident, dt, li, n_i * dt, wave_i);
 
-  // Specimen between the faces, F1 = F2 = F(e): v1 = c_i (2 eps_i - F / (E A)_i), v2 = c_t F / (E A)_t,
-  // so l de/dt = 2 c_i eps_i - F (c_i / (E A)_i + c_t / (E A)_t), by RK4 on sub-steps.
+  // Specimen between the faces, F1 = F2 = F(e): v1 = c_i (2 eps_i - F / (E A)_i), v2 = c_t F / (E
+  // A)_t, so l de/dt = 2 c_i eps_i - F (c_i / (E A)_i + c_t / (E A)_t), by RK4 on sub-steps.
   const double ea_i = bar_i.AxialStiffness(), ea_t = bar_t.AxialStiffness();
   const double compliance = c0 / ea_i + ct / ea_t;  // m/s per N
   const double per_force = c.specimen.StressPerForce();
@@ -294,10 +352,13 @@ VirtualTest RunVirtualTest(const SynthConfig& c) {
 
   // Faces to gauges; the face grid is the record grid moved by n_i samples.
   const ModeShape shape = c.recorder.mode_shape ? ModeShape::kSectionToGauge : ModeShape::kNone;
-  const std::vector<double> gauge_reflected = Propagate(v.face_reflected, dt, li, -n_i * dt, wave_i, shape);
-  const std::vector<double> gauge_transmitted = Propagate(v.face_transmitted, dt, lt, -n_i * dt, wave_t, shape);
+  const std::vector<double> gauge_reflected =
+      Propagate(v.face_reflected, dt, li, -n_i * dt, wave_i, shape);
+  const std::vector<double> gauge_transmitted =
+      Propagate(v.face_transmitted, dt, lt, -n_i * dt, wave_t, shape);
   const std::vector<double> surface_incident =
-      shape == ModeShape::kNone ? gauge_incident : Propagate(gauge_incident, dt, 0.0, 0.0, wave_i, shape);
+      shape == ModeShape::kNone ? gauge_incident
+                                : Propagate(gauge_incident, dt, 0.0, 0.0, wave_i, shape);
 
   core::Rng root(c.seed);
   std::vector<double> bar_incident(n);
@@ -306,12 +367,15 @@ VirtualTest RunVirtualTest(const SynthConfig& c) {
     VirtualGaugeOptions incident, transmitted;
     transmitted.bar = BarSide::kTransmitted;
     v.incident = RecordGauge(c, incident, bar_incident, root.Stream("noise", 0), v.clipped);
-    v.transmitted = RecordGauge(c, transmitted, gauge_transmitted, root.Stream("noise", 1), v.clipped);
+    v.transmitted =
+        RecordGauge(c, transmitted, gauge_transmitted, root.Stream("noise", 1), v.clipped);
   } else {
     for (std::size_t g = 0; g < c.recorder.gauge.size(); ++g) {
       const VirtualGaugeOptions& gauge = c.recorder.gauge[g];
-      v.gauges.emplace_back(gauge.column, RecordGauge(c, gauge, gauge.bar == BarSide::kIncident ? bar_incident : gauge_transmitted,
-                                                      root.Stream("gauge noise", g), v.clipped));
+      v.gauges.emplace_back(
+          gauge.column,
+          RecordGauge(c, gauge, gauge.bar == BarSide::kIncident ? bar_incident : gauge_transmitted,
+                      root.Stream("gauge noise", g), v.clipped));
     }
   }
   v.face_time.resize(n);
@@ -321,8 +385,9 @@ VirtualTest RunVirtualTest(const SynthConfig& c) {
 
 std::string ReduceConfigToml(const SynthConfig& c, const std::string& signals_file) {
   std::string out = "# Reduce the virtual test written by `rocklab synth shpb`.\n";
-  out += fmt::format("[bars]\nyoungs_modulus = {}\ndensity = {}\ndiameter = {}\npoisson_ratio = {}\n",
-                     c.bars.youngs_modulus, c.bars.density, c.bars.diameter, c.bars.poisson_ratio);
+  out +=
+      fmt::format("[bars]\nyoungs_modulus = {}\ndensity = {}\ndiameter = {}\npoisson_ratio = {}\n",
+                  c.bars.youngs_modulus, c.bars.density, c.bars.diameter, c.bars.poisson_ratio);
   if (c.bars.wave_speed) out += fmt::format("wave_speed = {}\n", *c.bars.wave_speed);
   if (c.bars.transmitted) {
     const BarOverride& o = *c.bars.transmitted;
@@ -336,33 +401,43 @@ std::string ReduceConfigToml(const SynthConfig& c, const std::string& signals_fi
     key("poisson_ratio", o.poisson_ratio);
     key("wave_speed", o.wave_speed);
   }
-  out += fmt::format("\n[gauges]\nincident_distance = {}\ntransmitted_distance = {}\n", c.gauges.incident_distance,
-                     c.gauges.transmitted_distance);
-  out += fmt::format("\n[specimen]\nkind = \"{}\"\ndiameter = {}\n", core::EnumToString(c.specimen.kind),
-                     c.specimen.diameter);
+  out += fmt::format("\n[gauges]\nincident_distance = {}\ntransmitted_distance = {}\n",
+                     c.gauges.incident_distance, c.gauges.transmitted_distance);
+  out += fmt::format("\n[specimen]\nkind = \"{}\"\ndiameter = {}\n",
+                     core::EnumToString(c.specimen.kind), c.specimen.diameter);
   if (c.specimen.length) out += fmt::format("length = {}\n", *c.specimen.length);
   if (c.specimen.thickness) out += fmt::format("thickness = {}\n", *c.specimen.thickness);
   const std::vector<ExportedChannel> channels = ExportedChannels(c);
   const bool scope = c.recorder.format != SignalFormat::kCsv;
-  const bool own_files = c.recorder.format == SignalFormat::kTektronixIsf || c.recorder.format == SignalFormat::kLecroyTrc;
+  const bool own_files = c.recorder.format == SignalFormat::kTektronixIsf ||
+                         c.recorder.format == SignalFormat::kLecroyTrc;
   out += "\n[signals]\n";
-  if (!own_files) out += fmt::format("file = \"{}\"\n", scope ? channels.front().file : signals_file);
-  out += scope ? fmt::format("format = \"{}\"\n", core::EnumToString(c.recorder.format)) : "time_column = \"time_s\"\n";
+  if (!own_files)
+    out += fmt::format("file = \"{}\"\n", scope ? channels.front().file : signals_file);
+  out += scope ? fmt::format("format = \"{}\"\n", core::EnumToString(c.recorder.format))
+               : "time_column = \"time_s\"\n";
   if (c.recorder.gauge.empty()) {
-    out += fmt::format("incident_column = \"{}\"\ntransmitted_column = \"{}\"\n", channels[0].channel, channels[1].channel);
-    if (own_files) out += fmt::format("incident_file = \"{}\"\ntransmitted_file = \"{}\"\n", channels[0].file, channels[1].file);
+    out += fmt::format("incident_column = \"{}\"\ntransmitted_column = \"{}\"\n",
+                       channels[0].channel, channels[1].channel);
+    if (own_files)
+      out += fmt::format("incident_file = \"{}\"\ntransmitted_file = \"{}\"\n", channels[0].file,
+                         channels[1].file);
   }
-  out += fmt::format("units = \"{}\"\ncompression_positive = {}\n", c.signals.units, c.signals.compression_positive);
+  out += fmt::format("units = \"{}\"\ncompression_positive = {}\n", c.signals.units,
+                     c.signals.compression_positive);
   if (c.signals.Volts()) {
-    out += fmt::format("bridge = \"{}\"\ngauge_factor = {}\nexcitation_voltage = {}\namplifier_gain = {}\n",
-                       core::EnumToString(c.signals.bridge), c.signals.gauge_factor, c.signals.excitation_voltage,
-                       c.signals.amplifier_gain);
-    if (c.signals.bridge == Bridge::kCalibrated) out += fmt::format("strain_per_volt = {}\n", c.signals.strain_per_volt);
+    out += fmt::format(
+        "bridge = \"{}\"\ngauge_factor = {}\nexcitation_voltage = {}\namplifier_gain = {}\n",
+        core::EnumToString(c.signals.bridge), c.signals.gauge_factor, c.signals.excitation_voltage,
+        c.signals.amplifier_gain);
+    if (c.signals.bridge == Bridge::kCalibrated)
+      out += fmt::format("strain_per_volt = {}\n", c.signals.strain_per_volt);
   }
   if (c.recorder.range > 0) out += fmt::format("clip_level = {}\n", c.recorder.range);
   for (std::size_t k = 0; k < c.recorder.gauge.size(); ++k) {
     const VirtualGaugeOptions& g = c.recorder.gauge[k];
-    out += fmt::format("\n[[signals.gauge]]\nbar = \"{}\"\ncolumn = \"{}\"\n", core::EnumToString(g.bar), channels[k].channel);
+    out += fmt::format("\n[[signals.gauge]]\nbar = \"{}\"\ncolumn = \"{}\"\n",
+                       core::EnumToString(g.bar), channels[k].channel);
     if (own_files) out += fmt::format("file = \"{}\"\n", channels[k].file);
     if (g.range > 0) out += fmt::format("clip_level = {}\n", g.range);
   }

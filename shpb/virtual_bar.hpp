@@ -36,20 +36,20 @@ namespace rocklab::shpb {
 enum class MaterialLaw { kElastic, kElasticDamage, kBrittle };
 
 struct StrikerOptions {
-  double length = 0.2;        // m
-  double velocity = 10.0;     // m/s
-  double rise_time = 20e-6;   // s, raised-cosine rise (and fall) of the incident pulse
-  double tail_fraction = 0.0; // pulse shaper: the tail's start, fraction of the amplitude
-  double tail_time = 100e-6;  // s, pulse shaper: the tail's decay time
+  double length = 0.2;         // m
+  double velocity = 10.0;      // m/s
+  double rise_time = 20e-6;    // s, raised-cosine rise (and fall) of the incident pulse
+  double tail_fraction = 0.0;  // pulse shaper: the tail's start, fraction of the amplitude
+  double tail_time = 100e-6;   // s, pulse shaper: the tail's decay time
   static void Describe(core::Schema<StrikerOptions>& s);
 };
 
 struct MaterialOptions {
   MaterialLaw law = MaterialLaw::kElastic;
-  double youngs_modulus = 30e9;      // Pa, initial slope of stress against strain
-  double peak_stress = 150e6;        // Pa, elastic_damage and brittle
-  double damage_exponent = 4.0;      // -, elastic_damage: sigma = E e exp(-(e/e0)^m / m)
-  double softening_strain = 0.001;   // -, brittle: strain over which the stress falls to zero
+  double youngs_modulus = 30e9;     // Pa, initial slope of stress against strain
+  double peak_stress = 150e6;       // Pa, elastic_damage and brittle
+  double damage_exponent = 4.0;     // -, elastic_damage: sigma = E e exp(-(e/e0)^m / m)
+  double softening_strain = 0.001;  // -, brittle: strain over which the stress falls to zero
   // Stress at strain e (compression positive), and the largest slope for the step size.
   double Stress(double strain) const;
   double MaxSlope() const;
@@ -59,27 +59,26 @@ struct MaterialOptions {
 struct VirtualGaugeOptions {
   BarSide bar = BarSide::kIncident;
   std::string column;
-  double sensitivity = 1.0;   // what the gauge reads of the bar's strain
-  double bending = 0.0;       // bending strain over the axial one at this gauge (signed)
-  double range = 0.0;         // its recorder full scale in file units; 0: recorder.range
-  double delay = 0.0;         // s, its channel lags the others by this
+  double sensitivity = 1.0;  // what the gauge reads of the bar's strain
+  double bending = 0.0;      // bending strain over the axial one at this gauge (signed)
+  double range = 0.0;        // its recorder full scale in file units; 0: recorder.range
+  double delay = 0.0;        // s, its channel lags the others by this
   static void Describe(core::Schema<VirtualGaugeOptions>& s);
 };
 
 struct RecorderOptions {
-  double sample_rate = 10e6;     // Hz
-  double pre_trigger = 100e-6;   // s before the incident pulse reaches its gauge
-  double duration = 1e-3;        // s, whole record
-  double noise = 0.0;            // strain, standard deviation of white gauge noise
-  int bits = 0;                  // quantisation over [-range, range]; 0: none
-  double range = 0.0;            // full scale in file units; 0: no range limit
-  bool dispersion = true;        // Pochhammer-Chree dispersion between faces and gauges
-  bool mode_shape = false;       // with dispersion, gauges read the first mode's surface strain
-  std::vector<VirtualGaugeOptions> gauge;  // several gauges a bar; none: one a bar
+  double sample_rate = 10e6;    // Hz
+  double pre_trigger = 100e-6;  // s before the incident pulse reaches its gauge
+  double duration = 1e-3;       // s, whole record
+  double noise = 0.0;           // strain, standard deviation of white gauge noise
+  int bits = 0;                 // quantisation over [-range, range]; 0: none
+  double range = 0.0;           // full scale in file units; 0: no range limit
+  bool dispersion = true;       // Pochhammer-Chree dispersion between faces and gauges
+  bool mode_shape = false;      // with dispersion, gauges read the first mode's surface strain
+  std::vector<VirtualGaugeOptions> gauge;    // several gauges a bar; none: one a bar
   SignalFormat format = SignalFormat::kCsv;  // the record as a CSV table, or as a scope exports it
   static void Describe(core::Schema<RecorderOptions>& s);
 };
-
 
 struct SynthConfig {
   std::uint64_t seed = 1;
@@ -96,20 +95,21 @@ struct SynthConfig {
 
 struct VirtualTest {
   // The record as an oscilloscope stores it.
-  std::vector<double> time;          // s, recorder clock (0: incident front at its gauge)
-  std::vector<double> incident;      // file units (one gauge a bar)
+  std::vector<double> time;      // s, recorder clock (0: incident front at its gauge)
+  std::vector<double> incident;  // file units (one gauge a bar)
   std::vector<double> transmitted;
-  std::vector<std::pair<std::string, std::vector<double>>> gauges;  // [[recorder.gauge]]: column, file units
+  std::vector<std::pair<std::string, std::vector<double>>>
+      gauges;  // [[recorder.gauge]]: column, file units
   // The truth, on the specimen clock (the recorder time at which the specimen is in that state).
-  std::vector<double> face_time;        // s
-  std::vector<double> face_incident;    // strain
+  std::vector<double> face_time;      // s
+  std::vector<double> face_incident;  // strain
   std::vector<double> face_reflected;
   std::vector<double> face_transmitted;
-  std::vector<double> stress;           // Pa (indirect tensile stress for a disc)
-  std::vector<double> strain;           // -
-  std::vector<double> strain_rate;      // 1/s
-  std::vector<double> force;            // N, equal on both faces
-  bool clipped = false;                 // some sample hit the recorder range
+  std::vector<double> stress;       // Pa (indirect tensile stress for a disc)
+  std::vector<double> strain;       // -
+  std::vector<double> strain_rate;  // 1/s
+  std::vector<double> force;        // N, equal on both faces
+  bool clipped = false;             // some sample hit the recorder range
 };
 
 VirtualTest RunVirtualTest(const SynthConfig& config);

@@ -29,9 +29,11 @@ struct BondProperties {
 // and J = 2 I.
 // Written for T = double (one bond) and T = Lanes (a block; the engine's sum over its bonds).
 template <class T>
-[[gnu::always_inline]] inline T BondStrainEnergy(const Vec3T<T>& force, const Vec3T<T>& couple, const T& kn, const T& ks,
-                                                 const T& radius, const Vec3T<T>& n) {
-  const T fn = Dot(force, n), mn = Dot(couple, n), r2 = radius * radius, area = std::numbers::pi * r2;
+[[gnu::always_inline]] inline T BondStrainEnergy(const Vec3T<T>& force, const Vec3T<T>& couple,
+                                                 const T& kn, const T& ks, const T& radius,
+                                                 const Vec3T<T>& n) {
+  const T fn = Dot(force, n), mn = Dot(couple, n), r2 = radius * radius,
+          area = std::numbers::pi * r2;
   const Vec3T<T> fs = force - fn * n, ms = couple - mn * n;
   const T zero(0);
   // A lane without stiffness holds nothing (its division is masked, not avoided).
@@ -45,17 +47,18 @@ struct Bond {
   float kn = 0, ks = 0, sigma_c = 0, tau_c = 0;  // Pa/m, Pa/m, Pa, Pa
   float radius = 0;                              // m, R
   BreakMode broken = BreakMode::kNone;
-  bool slit = false;       // installed without a bonded element (flat joint): faces that only press and rub
-  float gap = 0;           // m, the surfaces' gap at installation (a slit's faces start that far apart)
-  bool touching = false;   // the pair's surfaces overlapped in the last step
-  Vec3 force;              // N, the bond's force on j: Fn n (Fn > 0 in compression) + Fs
-  Vec3 couple;             // N m, the bond's moment on j: Mn n + Ms
-  Vec3 shear;              // N, the pair's contact shear spring (history)
-  Vec3 load;               // N, this step's total force on j (bond and contact)
+  bool slit =
+      false;      // installed without a bonded element (flat joint): faces that only press and rub
+  float gap = 0;  // m, the surfaces' gap at installation (a slit's faces start that far apart)
+  bool touching = false;  // the pair's surfaces overlapped in the last step
+  Vec3 force;             // N, the bond's force on j: Fn n (Fn > 0 in compression) + Fs
+  Vec3 couple;            // N m, the bond's moment on j: Mn n + Ms
+  Vec3 shear;             // N, the pair's contact shear spring (history)
+  Vec3 load;              // N, this step's total force on j (bond and contact)
 
-  double Area() const { return std::numbers::pi * double(radius) * radius; }                   // A
-  double Inertia() const { return 0.25 * Area() * double(radius) * radius; }                    // I
-  double Polar() const { return 2.0 * Inertia(); }                                              // J
+  double Area() const { return std::numbers::pi * double(radius) * radius; }  // A
+  double Inertia() const { return 0.25 * Area() * double(radius) * radius; }  // I
+  double Polar() const { return 2.0 * Inertia(); }                            // J
   // The bond's normal force (compression positive) and its parts along the unit normal n.
   double Fn(const Vec3& n) const { return Dot(force, n); }
   Vec3 Fs(const Vec3& n) const { return force - Dot(force, n) * n; }
@@ -65,10 +68,16 @@ struct Bond {
   // A bond between spheres of radii ri and rj.
   static Bond Make(std::uint32_t i, std::uint32_t j, double ri, double rj, const BondProperties& p);
   // Strain energy held by the bond at normal n, J.
-  double Energy(const Vec3& n) const { return BondStrainEnergy<double>(force, couple, kn, ks, radius, n); }
+  double Energy(const Vec3& n) const {
+    return BondStrainEnergy<double>(force, couple, kn, ks, radius, n);
+  }
   // sigma_max (4.4) and tau_max (4.5) at the present forces, Pa.
-  double TensileStress(const Vec3& n) const { return -Fn(n) / Area() + Norm(Ms(n)) * radius / Inertia(); }
-  double ShearStress(const Vec3& n) const { return Norm(Fs(n)) / Area() + std::abs(Mn(n)) * radius / Polar(); }
+  double TensileStress(const Vec3& n) const {
+    return -Fn(n) / Area() + Norm(Ms(n)) * radius / Inertia();
+  }
+  double ShearStress(const Vec3& n) const {
+    return Norm(Fs(n)) / Area() + std::abs(Mn(n)) * radius / Polar();
+  }
 };
 
 }  // namespace rocklab::dem

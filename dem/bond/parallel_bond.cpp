@@ -6,7 +6,8 @@
 
 namespace rocklab::dem {
 
-BondStore::BondStore(const std::vector<Bond>& bonds, const std::vector<double>& mass) : count(bonds.size()) {
+BondStore::BondStore(const std::vector<Bond>& bonds, const std::vector<double>& mass)
+    : count(bonds.size()) {
   static_assert(std::has_single_bit(kLanes));
   lane_bits = static_cast<std::size_t>(std::countr_zero(kLanes));
   lane_mask = kLanes - 1;
@@ -23,7 +24,8 @@ BondStore::BondStore(const std::vector<Bond>& bonds, const std::vector<double>& 
     sigma_c.push_back(b.sigma_c);
     tau_c.push_back(b.tau_c);
     radius.push_back(b.radius);
-    root_mass.push_back(static_cast<float>(std::sqrt(mass[b.i] * mass[b.j] / (mass[b.i] + mass[b.j]))));
+    root_mass.push_back(
+        static_cast<float>(std::sqrt(mass[b.i] * mass[b.j] / (mass[b.i] + mass[b.j]))));
     std::uint8_t st = static_cast<std::uint8_t>(b.broken) | (b.touching ? kTouching : 0);
     if (k >= count) st = static_cast<std::uint8_t>(BreakMode::kTension) | kReported | kPad;
     state.push_back(st);
@@ -70,14 +72,16 @@ std::size_t BondStore::MemoryBytes() const {
   return total;
 }
 
-void ParallelBondLaw::Advance(const BondStep& step, std::size_t first, std::size_t last, BondWork& work) {
+void ParallelBondLaw::Advance(const BondStep& step, std::size_t first, std::size_t last,
+                              BondWork& work) {
   PairWorkT<Lanes> lanes;
   int broke = 0;
   WithContactLaw(step.contact.model, [&]<class Law>(Law) {
     for (std::size_t blk = first; blk < last; ++blk) {
       const std::size_t q = blk * kLanes;
       if (q + kPrefetchBonds < s_.padded()) s_.Prefetch(q + kPrefetchBonds);
-      broke += UpdateBondBlock<Law>(s_, q, step.x, step.v, step.w, step.radius, step.contact, step.contacts, step.dt, lanes);
+      broke += UpdateBondBlock<Law>(s_, q, step.x, step.v, step.w, step.radius, step.contact,
+                                    step.contacts, step.dt, lanes);
     }
   });
   work.strain += Sum(lanes.strain);
@@ -99,20 +103,26 @@ double ParallelBondLaw::Energy(const Vec3* x) const {
     const std::size_t q = static_cast<std::size_t>(blk) * kLanes;
     if (q + kPrefetchBonds < s_.padded()) s_.Prefetch(q + kPrefetchBonds);
     using Bits = stdx::rebind_simd_t<std::int32_t, Lanes>;
-    const Bits bits = stdx::static_simd_cast<Bits>(stdx::rebind_simd_t<std::uint8_t, Lanes>(&s_.state[q], stdx::element_aligned));
+    const Bits bits = stdx::static_simd_cast<Bits>(
+        stdx::rebind_simd_t<std::uint8_t, Lanes>(&s_.state[q], stdx::element_aligned));
     const LaneMask intact = stdx::static_simd_cast<Lanes>(bits & BondStore::kModeBits) == 0;
     if (stdx::none_of(intact)) continue;
     const Vec3T<Lanes> d = GatherLanes(x, &s_.j[q]) - GatherLanes(x, &s_.i[q]);
-    const auto at = [q](const std::vector<double>& a) { return Lanes(&a[q], stdx::element_aligned); };
-    const Vec3T<Lanes> force{at(s_.fx), at(s_.fy), at(s_.fz)}, couple{at(s_.cx), at(s_.cy), at(s_.cz)};
-    const Lanes held = BondStrainEnergy<Lanes>(force, couple, LoadLanes(&s_.kn[q]), LoadLanes(&s_.ks[q]), LoadLanes(&s_.radius[q]),
-                                               (1.0 / Sqrt(Dot(d, d))) * d);
+    const auto at = [q](const std::vector<double>& a) {
+      return Lanes(&a[q], stdx::element_aligned);
+    };
+    const Vec3T<Lanes> force{at(s_.fx), at(s_.fy), at(s_.fz)},
+        couple{at(s_.cx), at(s_.cy), at(s_.cz)};
+    const Lanes held =
+        BondStrainEnergy<Lanes>(force, couple, LoadLanes(&s_.kn[q]), LoadLanes(&s_.ks[q]),
+                                LoadLanes(&s_.radius[q]), (1.0 / Sqrt(Dot(d, d))) * d);
     e += Sum(Select(intact, held, Lanes(0)));
   }
   return e;
 }
 
-void ParallelBondLaw::AddStiffness(const double* radius, std::vector<double>& k_t, std::vector<double>& k_r) const {
+void ParallelBondLaw::AddStiffness(const double* radius, std::vector<double>& k_t,
+                                   std::vector<double>& k_r) const {
   for (std::size_t k = 0; k < s_.count; ++k) {
     if (s_.Mode(k) != BreakMode::kNone) continue;
     const Bond b = s_.Get(k);

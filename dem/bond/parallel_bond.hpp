@@ -47,14 +47,14 @@ struct BondStore {
   };
   std::vector<std::uint32_t> i, j;
   std::vector<float> kn, ks, sigma_c, tau_c, radius;
-  std::vector<float> root_mass;                             // sqrt of the pair's reduced mass
-  std::vector<std::uint8_t> state;                          // BreakMode in the low bits, State flags
-  std::vector<double> fx, fy, fz, cx, cy, cz, sx, sy, sz;   // force, couple, contact spring (Bond's)
+  std::vector<float> root_mass;                            // sqrt of the pair's reduced mass
+  std::vector<std::uint8_t> state;                         // BreakMode in the low bits, State flags
+  std::vector<double> fx, fy, fz, cx, cy, cz, sx, sy, sz;  // force, couple, contact spring (Bond's)
   // This step's load and moment on j, per block of kLanes bonds: the block's kLanes x loads,
   // then y, z, and the moments' x, y, z (the gather finds a bond's six in three cache lines).
   std::vector<float> out;
-  std::size_t count = 0;                                    // bonds, without the padding
-  std::size_t lane_bits = 0, lane_mask = 0;                 // kLanes = 1 << lane_bits
+  std::size_t count = 0;                     // bonds, without the padding
+  std::size_t lane_bits = 0, lane_mask = 0;  // kLanes = 1 << lane_bits
 
   // The bonds between particles of masses `mass`.
   BondStore(const std::vector<Bond>& bonds, const std::vector<double>& mass);
@@ -65,7 +65,9 @@ struct BondStore {
   Vec3 Couple(std::size_t k) const { return {cx[k], cy[k], cz[k]}; }
   // Where bond k's component c is in `out`. The block width is the DEM library's (kept here so
   // that code built for another instruction set reads the same layout).
-  std::size_t Out(std::size_t k, std::size_t c) const { return (((k >> lane_bits) * 6 + c) << lane_bits) | (k & lane_mask); }
+  std::size_t Out(std::size_t k, std::size_t c) const {
+    return (((k >> lane_bits) * 6 + c) << lane_bits) | (k & lane_mask);
+  }
   Vec3 Load(std::size_t k) const { return {out[Out(k, 0)], out[Out(k, 1)], out[Out(k, 2)]}; }
   Vec3 Moment(std::size_t k) const { return {out[Out(k, 3)], out[Out(k, 4)], out[Out(k, 5)]}; }
   // Asks the memory for the block of bonds from q (a multiple of kLanes) ahead of its update: a
@@ -73,12 +75,14 @@ struct BondStore {
   // every 8 bonds, the others' every 16.
   [[gnu::always_inline]] void Prefetch(std::size_t q) const {
     if (q % 8 == 0) {
-      for (const double* a : {fx.data(), fy.data(), fz.data(), cx.data(), cy.data(), cz.data(), sx.data(), sy.data(), sz.data()}) {
+      for (const double* a : {fx.data(), fy.data(), fz.data(), cx.data(), cy.data(), cz.data(),
+                              sx.data(), sy.data(), sz.data()}) {
         __builtin_prefetch(a + q, 1);
       }
     }
     if (q % 16 == 0) {
-      for (const float* a : {kn.data(), ks.data(), sigma_c.data(), tau_c.data(), radius.data(), root_mass.data()}) {
+      for (const float* a :
+           {kn.data(), ks.data(), sigma_c.data(), tau_c.data(), radius.data(), root_mass.data()}) {
         __builtin_prefetch(a + q);
       }
       __builtin_prefetch(i.data() + q);
@@ -93,7 +97,9 @@ struct BondStore {
   // Forgets a broken bond's force and couple once its break is reported.
   void Retire(std::size_t k);
   std::size_t MemoryBytes() const;
-  BondView View() const { return {i.data(), j.data(), state.data(), out.data(), count, padded(), lane_bits, lane_mask}; }
+  BondView View() const {
+    return {i.data(), j.data(), state.data(), out.data(), count, padded(), lane_bits, lane_mask};
+  }
 };
 
 // Advances the kLanes bonded pairs from `q` (a multiple of kLanes) by dt: each bond (while
@@ -102,26 +108,33 @@ struct BondStore {
 // then stay as they were at the break for the engine to read, and no longer act); returns how
 // many broke.
 template <class ContactLaw>
-[[gnu::always_inline]] inline int UpdateBondBlock(BondStore& s, std::size_t q, const Vec3* x, const Vec3* v, const Vec3* w,
-                                                  const double* radius, const ContactProperties& contact,
-                                                  bool contacts, double dt, PairWorkT<Lanes>& work) {
+[[gnu::always_inline]] inline int UpdateBondBlock(BondStore& s, std::size_t q, const Vec3* x,
+                                                  const Vec3* v, const Vec3* w,
+                                                  const double* radius,
+                                                  const ContactProperties& contact, bool contacts,
+                                                  double dt, PairWorkT<Lanes>& work) {
   using V = Lanes;
   using V3 = Vec3T<Lanes>;
   const std::uint32_t* I = &s.i[q];
   const std::uint32_t* J = &s.j[q];
-  const PairKinematicsT<V> k{GatherLanes(x, I),      GatherLanes(x, J),      GatherLanes(v, I),    GatherLanes(v, J),
-                             GatherLanes(w, I),      GatherLanes(w, J),      GatherLanes(radius, I), GatherLanes(radius, J),
-                             LoadLanes(&s.root_mass[q])};
+  const PairKinematicsT<V> k{
+      GatherLanes(x, I),      GatherLanes(x, J),      GatherLanes(v, I),
+      GatherLanes(v, J),      GatherLanes(w, I),      GatherLanes(w, J),
+      GatherLanes(radius, I), GatherLanes(radius, J), LoadLanes(&s.root_mass[q])};
   // The lanes' states as small integers, tested and updated in the lanes.
   using Bits = stdx::rebind_simd_t<std::int32_t, Lanes>;
-  const Bits bits = stdx::static_simd_cast<Bits>(stdx::rebind_simd_t<std::uint8_t, Lanes>(&s.state[q], stdx::element_aligned));
+  const Bits bits = stdx::static_simd_cast<Bits>(
+      stdx::rebind_simd_t<std::uint8_t, Lanes>(&s.state[q], stdx::element_aligned));
   const auto test = [&bits](int mask) { return stdx::static_simd_cast<Lanes>(bits & mask) != 0; };
   const LaneMask intact = !test(BondStore::kModeBits), was = test(BondStore::kTouching);
   const LaneMask real = contacts ? !test(BondStore::kPad) : LaneMask(false);
-  const auto load3 = [q](const std::vector<double>& a, const std::vector<double>& b, const std::vector<double>& c) {
-    return V3{V(&a[q], stdx::element_aligned), V(&b[q], stdx::element_aligned), V(&c[q], stdx::element_aligned)};
+  const auto load3 = [q](const std::vector<double>& a, const std::vector<double>& b,
+                         const std::vector<double>& c) {
+    return V3{V(&a[q], stdx::element_aligned), V(&b[q], stdx::element_aligned),
+              V(&c[q], stdx::element_aligned)};
   };
-  const auto store3 = [q](const V3& val, std::vector<double>& a, std::vector<double>& b, std::vector<double>& c) {
+  const auto store3 = [q](const V3& val, std::vector<double>& a, std::vector<double>& b,
+                          std::vector<double>& c) {
     StoreLanes(val.x, &a[q]);
     StoreLanes(val.y, &b[q]);
     StoreLanes(val.z, &c[q]);
@@ -160,9 +173,11 @@ template <class ContactLaw>
   store3(Select(intact, new_force, force), s.fx, s.fy, s.fz);
   store3(Select(intact, new_couple, couple), s.cx, s.cy, s.cz);
   // (4.4) and (4.5) without roots: |Ms| R / I >= sigma_c + Fn / A, |Fs| / A >= tau_c - |Mn| R / J.
-  const V inv_r = 1.0 / r, inv_area = std::numbers::inv_pi * inv_r * inv_r, arm = 4.0 * inv_area * inv_r;  // R / I = 4 / (pi R^3); R / J = arm / 2
+  const V inv_r = 1.0 / r, inv_area = std::numbers::inv_pi * inv_r * inv_r,
+          arm = 4.0 * inv_area * inv_r;  // R / I = 4 / (pi R^3); R / J = arm / 2
   const V tension = LoadLanes(&s.sigma_c[q]) + fn * inv_area, bend2 = Dot(ms, ms) * arm * arm;
-  const V shear_margin = LoadLanes(&s.tau_c[q]) - Abs(mn) * (0.5 * arm), slide2 = Dot(fs, fs) * inv_area * inv_area;
+  const V shear_margin = LoadLanes(&s.tau_c[q]) - Abs(mn) * (0.5 * arm),
+          slide2 = Dot(fs, fs) * inv_area * inv_area;
   const LaneMask tensile = tension <= 0 || bend2 >= tension * tension;
   const LaneMask sheared = shear_margin <= 0 || slide2 >= shear_margin * shear_margin;
   const LaneMask live = intact && !(tensile || sheared);
@@ -177,16 +192,22 @@ template <class ContactLaw>
   StoreLanes(moment.y, out + 4 * kLanes);
   StoreLanes(moment.z, out + 5 * kLanes);
   const LaneMask broke = intact && !live;
-  const Lanes state = stdx::static_simd_cast<Lanes>(bits & ~BondStore::kTouching) + Select(on, Lanes(BondStore::kTouching), Lanes(0)) +
-                      Select(broke, Select(tensile, Lanes(double(BreakMode::kTension)), Lanes(double(BreakMode::kShear))), Lanes(0));
-  stdx::static_simd_cast<stdx::rebind_simd_t<std::uint8_t, Lanes>>(state).copy_to(&s.state[q], stdx::element_aligned);
+  const Lanes state =
+      stdx::static_simd_cast<Lanes>(bits & ~BondStore::kTouching) +
+      Select(on, Lanes(BondStore::kTouching), Lanes(0)) +
+      Select(broke,
+             Select(tensile, Lanes(double(BreakMode::kTension)), Lanes(double(BreakMode::kShear))),
+             Lanes(0));
+  stdx::static_simd_cast<stdx::rebind_simd_t<std::uint8_t, Lanes>>(state).copy_to(
+      &s.state[q], stdx::element_aligned);
   return stdx::popcount(broke);
 }
 
 // The parallel bond as a law of the registry ("parallel"): its BondStore advanced block by block.
 class ParallelBondLaw final : public BondLaw {
  public:
-  ParallelBondLaw(const std::vector<Bond>& bonds, const std::vector<double>& mass) : s_(bonds, mass) {}
+  ParallelBondLaw(const std::vector<Bond>& bonds, const std::vector<double>& mass)
+      : s_(bonds, mass) {}
   std::string_view name() const override { return "parallel"; }
   BondView view() const override { return s_.View(); }
   void Advance(const BondStep& step, std::size_t first, std::size_t last, BondWork& work) override;
@@ -194,7 +215,8 @@ class ParallelBondLaw final : public BondLaw {
   BrokenBond Break(std::size_t k, const Vec3& n) const override;
   void Retire(std::size_t k) override { s_.Retire(k); }
   double Energy(const Vec3* x) const override;
-  void AddStiffness(const double* radius, std::vector<double>& k_t, std::vector<double>& k_r) const override;
+  void AddStiffness(const double* radius, std::vector<double>& k_t,
+                    std::vector<double>& k_r) const override;
   double Stiffest() const override;
   std::size_t MemoryBytes() const override { return s_.MemoryBytes(); }
 

@@ -1,35 +1,34 @@
 // The calibration problem and search (issue 7), against analytic simulators with known answers.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
-
+#include <toml++/toml.h>
 #include <unistd.h>
 
 #include <atomic>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
-
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
-#include <toml++/toml.h>
+#include <sstream>
 
 #include "calibrate/config.hpp"
 #include "calibrate/dem_simulator.hpp"
 #include "calibrate/history.hpp"
 #include "calibrate/overrides.hpp"
-#include "core/hdf5_io.hpp"
 #include "calibrate/problem.hpp"
 #include "calibrate/strategy.hpp"
 #include "core/config.hpp"
 #include "core/error.hpp"
+#include "core/hdf5_io.hpp"
 #include "core/progress.hpp"
 
 namespace rocklab::calibrate {
 namespace {
 
 std::filesystem::path Scratch(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("rocklab_calibrate_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("rocklab_calibrate_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   return dir / name;
 }
@@ -46,10 +45,11 @@ TEST(Calibrate, ParametersMapTheUnitCube) {
 TEST(Calibrate, OverridesSetAnyKey) {
   const auto scene = Scratch("scene.toml");
   std::ofstream(scene) << "[bond]\nnormal_stiffness = 1e13\ntensile_strength = 5e6\n";
-  const std::string text = OverrideScene(scene, {{"bond.tensile_strength", 8e6}, {"weibull.tensile_strength.shape", 3.5}});
+  const std::string text = OverrideScene(
+      scene, {{"bond.tensile_strength", 8e6}, {"weibull.tensile_strength.shape", 3.5}});
   const toml::table t = toml::parse(text);
   EXPECT_DOUBLE_EQ(t["bond"]["tensile_strength"].value_or(0.0), 8e6);
-  EXPECT_DOUBLE_EQ(t["bond"]["normal_stiffness"].value_or(0.0), 1e13);  // untouched
+  EXPECT_DOUBLE_EQ(t["bond"]["normal_stiffness"].value_or(0.0), 1e13);             // untouched
   EXPECT_DOUBLE_EQ(t["weibull"]["tensile_strength"]["shape"].value_or(0.0), 3.5);  // tables made
   EXPECT_THROW(OverrideScene(scene, {{"bond.tensile_strength.x", 1.0}}), core::InputError);
   EXPECT_THROW(OverrideScene(Scratch("missing.toml"), {{"a", 1.0}}), core::InputError);
@@ -58,33 +58,42 @@ TEST(Calibrate, OverridesSetAnyKey) {
 // A ratio as a parameter: ks = 2.5 x kn goes to the scene as the product, its own key; a
 // relative_to naming no earlier parameter is refused by the config's check.
 TEST(Calibrate, RelativeParametersAreMultiplesOfAnother) {
-  const std::vector<Parameter> p{{"bond.normal_stiffness", 1e13, 1e14, Scaling::kLog, ""},
-                                 {"bond.shear_stiffness", 0.5, 4, Scaling::kLog, "bond.normal_stiffness"}};
+  const std::vector<Parameter> p{
+      {"bond.normal_stiffness", 1e13, 1e14, Scaling::kLog, ""},
+      {"bond.shear_stiffness", 0.5, 4, Scaling::kLog, "bond.normal_stiffness"}};
   const Overrides v = SceneValues(p, {4e13, 2.5});
   ASSERT_EQ(v.size(), 2u);
   EXPECT_EQ(v[1].first, "bond.shear_stiffness");
   EXPECT_DOUBLE_EQ(v[1].second, 1e14);
   EXPECT_EQ(p[1].Label(), "bond.shear_stiffness/bond.normal_stiffness");
   const auto parse = [](const std::string& text) {
-    return core::ParseConfig<CalibrationConfig>(core::ConfigDocument::Parse(text, "calibrate.toml", "/cfg"));
+    return core::ParseConfig<CalibrationConfig>(
+        core::ConfigDocument::Parse(text, "calibrate.toml", "/cfg"));
   };
-  const std::string target = "[[target]]\nscene = \"s.toml\"\nfield = \"peak_stress_Pa\"\nvalue = 1\nuncertainty = 1\n";
+  const std::string target =
+      "[[target]]\nscene = \"s.toml\"\nfield = \"peak_stress_Pa\"\nvalue = 1\nuncertainty = 1\n";
   const std::string kn = "[[parameter]]\nkey = \"bond.normal_stiffness\"\nmin = 1\nmax = 2\n";
-  const std::string ks = "[[parameter]]\nkey = \"bond.shear_stiffness\"\nmin = 1\nmax = 2\nrelative_to = \"bond.normal_stiffness\"\n";
+  const std::string ks =
+      "[[parameter]]\nkey = \"bond.shear_stiffness\"\nmin = 1\nmax = 2\nrelative_to = "
+      "\"bond.normal_stiffness\"\n";
   EXPECT_EQ(parse(kn + ks + target).parameter[1].relative_to, "bond.normal_stiffness");
   EXPECT_THROW(parse(ks + kn + target), core::InputError);  // the base comes after it
 }
 
 // J = sum w r^2 and its scatter sqrt(sum (2 w r e)^2) + sum w e^2, e = sd / sqrt(R) / u.
 TEST(Calibrate, ObjectiveAndItsScatter) {
-  const std::vector<Target> targets{{"a", "peak_stress_Pa", {}, 10.0, 2.0, 1.0}, {"b", "peak_stress_Pa", {}, 1.0, 0.1, 2.0}};
+  const std::vector<Target> targets{{"a", "peak_stress_Pa", {}, 10.0, 2.0, 1.0},
+                                    {"b", "peak_stress_Pa", {}, 1.0, 0.1, 2.0}};
   Evaluation e;
   e.mean = {12.0, 0.9};
   e.spread = {1.0, 0.2};
   Score(targets, 4, e);
   EXPECT_DOUBLE_EQ(e.objective, 1.0 + 2.0 * 1.0);
   const double e1 = 1.0 / 2 / 2, e2 = 0.2 / 2 / 0.1;
-  EXPECT_NEAR(e.scatter, std::sqrt(std::pow(2 * 1 * 1.0 * e1, 2) + std::pow(2 * 2 * -1.0 * e2, 2)) + e1 * e1 + 2 * e2 * e2, 1e-12);
+  EXPECT_NEAR(e.scatter,
+              std::sqrt(std::pow(2 * 1 * 1.0 * e1, 2) + std::pow(2 * 2 * -1.0 * e2, 2)) + e1 * e1 +
+                  2 * e2 * e2,
+              1e-12);
 }
 
 // A Latin hypercube: in every dimension, one point in each of the n strata.
@@ -124,12 +133,15 @@ TEST(Calibrate, JournalRoundTripDropsATornLine) {
 
 // history.h5 holds every evaluation as history.csv does, with the keys and names as columns.
 TEST(Calibrate, HistoryH5RoundTrip) {
-  const std::vector<Parameter> parameters{{"a", 1, 2, Scaling::kLinear}, {"b.c", 1, 10, Scaling::kLog}};
+  const std::vector<Parameter> parameters{{"a", 1, 2, Scaling::kLinear},
+                                          {"b.c", 1, 10, Scaling::kLog}};
   const std::vector<Target> targets{{"peak", "peak_stress_Pa", {}, 5e6, 1e5, 1}};
   std::vector<Evaluation> ev(2);
-  ev[0].index = 0, ev[0].stage = "design", ev[0].ok = true, ev[0].values = {1.5, 3}, ev[0].mean = {4.9e6}, ev[0].spread = {1e5};
+  ev[0].index = 0, ev[0].stage = "design", ev[0].ok = true, ev[0].values = {1.5, 3},
+  ev[0].mean = {4.9e6}, ev[0].spread = {1e5};
   ev[0].objective = 1, ev[0].scatter = 0.5, ev[0].wall_time = 2;
-  ev[1].index = 1, ev[1].stage = "surrogate", ev[1].ok = false, ev[1].values = {1.2, 8}, ev[1].mean = {std::nan("")};
+  ev[1].index = 1, ev[1].stage = "surrogate", ev[1].ok = false, ev[1].values = {1.2, 8},
+  ev[1].mean = {std::nan("")};
   ev[1].spread = {std::nan("")}, ev[1].objective = std::nan(""), ev[1].scatter = std::nan("");
   const auto path = Scratch("history.h5");
   WriteHistoryH5(path, ev, parameters, targets);
@@ -152,10 +164,12 @@ class Model final : public Simulator {
  public:
   std::atomic<int> runs{0};
   double fail_below_a = 0;  // runs with a below this fail (a blow-up)
-  std::vector<std::vector<double>> Run(const Overrides& v, int realisations, std::uint64_t seed) override {
+  std::vector<std::vector<double>> Run(const Overrides& v, int realisations,
+                                       std::uint64_t seed) override {
     ++runs;
     const double a = v[0].second, b = v[1].second, c = v[2].second;
-    if (a < fail_below_a) throw core::NumericalError("DEM energy grows (a stand-in)", core::NumericalContext{});
+    if (a < fail_below_a)
+      throw core::NumericalError("DEM energy grows (a stand-in)", core::NumericalContext{});
     std::vector<std::vector<double>> out(3);
     for (int r = 0; r < realisations; ++r) {
       core::Rng rng(seed + static_cast<std::uint64_t>(r));
@@ -171,13 +185,15 @@ class Model final : public Simulator {
 };
 
 struct Case {
-  std::vector<Parameter> parameters{{"a", 5, 100, Scaling::kLog}, {"b", 1, 9, Scaling::kLinear}, {"c", 0.5, 4, Scaling::kLinear}};
+  std::vector<Parameter> parameters{
+      {"a", 5, 100, Scaling::kLog}, {"b", 1, 9, Scaling::kLinear}, {"c", 0.5, 4, Scaling::kLinear}};
   std::vector<Target> targets;
   Case() {
     const double a = 30, b = 4, c = 2;  // the truth
-    targets = {{"peak", "peak_stress_Pa", {}, Model::Peak(a, b), 0.02 * Model::Peak(a, b), 1},
-               {"modulus", "youngs_modulus_Pa", {}, Model::Modulus(b, c), 0.02 * Model::Modulus(b, c), 1},
-               {"ratio", "crack_damage_over_peak", {}, Model::Ratio(a, c), 0.02 * Model::Ratio(a, c), 1}};
+    targets = {
+        {"peak", "peak_stress_Pa", {}, Model::Peak(a, b), 0.02 * Model::Peak(a, b), 1},
+        {"modulus", "youngs_modulus_Pa", {}, Model::Modulus(b, c), 0.02 * Model::Modulus(b, c), 1},
+        {"ratio", "crack_damage_over_peak", {}, Model::Ratio(a, c), 0.02 * Model::Ratio(a, c), 1}};
   }
 };
 
@@ -193,11 +209,12 @@ TEST(Calibrate, StagedSearchRecoversKnownParameters) {
   o.realisations = 3;
   const SearchResult r = Search(k.parameters, k.targets, model, o, nullptr, progress);
   const Evaluation& best = r.evaluations[r.best];
-  std::printf("staged: %zu evaluations, best J = %.3g (scatter %.3g) at %zu, stopped by %s\n", r.evaluations.size(), best.objective,
-              best.scatter, r.best, r.stopped_by.c_str());
+  std::printf("staged: %zu evaluations, best J = %.3g (scatter %.3g) at %zu, stopped by %s\n",
+              r.evaluations.size(), best.objective, best.scatter, r.best, r.stopped_by.c_str());
   EXPECT_LE(r.evaluations.size(), 60u);
   EXPECT_EQ(model.runs.load(), static_cast<int>(r.evaluations.size()));
-  for (std::size_t t = 0; t < 3; ++t) EXPECT_NEAR(best.mean[t], k.targets[t].value, k.targets[t].uncertainty) << k.targets[t].name;
+  for (std::size_t t = 0; t < 3; ++t)
+    EXPECT_NEAR(best.mean[t], k.targets[t].value, k.targets[t].uncertainty) << k.targets[t].name;
   EXPECT_NEAR(best.values[0] / 30, 1, 0.05);
   EXPECT_NEAR(best.values[1] / 4, 1, 0.05);
   EXPECT_NEAR(best.values[2] / 2, 1, 0.05);
@@ -225,7 +242,8 @@ TEST(Calibrate, StagedSearchStopsWithinTheUncertainties) {
   const SearchResult r = Search(k.parameters, k.targets, model, o, nullptr, progress);
   EXPECT_EQ(r.stopped_by, "converged (every target within its uncertainty)");
   const Evaluation& best = r.evaluations[r.best];
-  for (std::size_t t = 0; t < 3; ++t) EXPECT_LE(std::abs(best.mean[t] - k.targets[t].value), k.targets[t].uncertainty) << t;
+  for (std::size_t t = 0; t < 3; ++t)
+    EXPECT_LE(std::abs(best.mean[t] - k.targets[t].value), k.targets[t].uncertainty) << t;
   o.stop_within_uncertainty = false;
   Model on;
   const SearchResult longer = Search(k.parameters, k.targets, on, o, nullptr, progress);
@@ -280,7 +298,8 @@ TEST(Calibrate, ResumeEndsWhereAnUninterruptedRunEnds) {
   EXPECT_EQ(resumed.reused, 8u);
   EXPECT_EQ(second.runs.load(), static_cast<int>(full.evaluations.size()) - 8);
   ASSERT_EQ(resumed.evaluations.size(), full.evaluations.size());
-  for (std::size_t q = 0; q < full.evaluations.size(); ++q) EXPECT_EQ(resumed.evaluations[q].unit, full.evaluations[q].unit);
+  for (std::size_t q = 0; q < full.evaluations.size(); ++q)
+    EXPECT_EQ(resumed.evaluations[q].unit, full.evaluations[q].unit);
   EXPECT_EQ(resumed.best, full.best);
   EXPECT_EQ(resumed.evaluations[resumed.best].values, full.evaluations[full.best].values);
   EXPECT_EQ(journal.Load().size(), full.evaluations.size());
@@ -289,7 +308,8 @@ TEST(Calibrate, ResumeEndsWhereAnUninterruptedRunEnds) {
 // The DEM behind the interface: a run past its time limit fails saying so (the search then keeps
 // it as a failed evaluation), and a key the scene does not know is refused before any run.
 TEST(Calibrate, DemRunsStopAtTheirTimeLimit) {
-  const std::filesystem::path scene = std::filesystem::path(ROCKLAB_SOURCE_DIR) / "data_synthetic/calibrate/bdt/scene.toml";
+  const std::filesystem::path scene =
+      std::filesystem::path(ROCKLAB_SOURCE_DIR) / "data_synthetic/calibrate/bdt/scene.toml";
   const std::vector<Parameter> parameters{{"grains.cement_factor", 0.2, 1.0, Scaling::kLinear}};
   const std::vector<Target> targets{{"peak", "peak_stress_Pa", scene, 6e6, 1e6, 1}};
   DemRunOptions limited;
@@ -308,7 +328,8 @@ TEST(Calibrate, DemRunsStopAtTheirTimeLimit) {
 // Runs in child processes (the default of `rocklab calibrate`) give the very readings of runs in
 // this process: the child is the same DEM, and its readings cross as 17-digit JSON.
 TEST(Calibrate, ChildRunsGiveTheInProcessReadings) {
-  const std::filesystem::path scene = std::filesystem::path(ROCKLAB_SOURCE_DIR) / "data_synthetic/calibrate/bdt/scene.toml";
+  const std::filesystem::path scene =
+      std::filesystem::path(ROCKLAB_SOURCE_DIR) / "data_synthetic/calibrate/bdt/scene.toml";
   const std::vector<Parameter> parameters{{"grains.cement_factor", 0.2, 1.0, Scaling::kLinear}};
   const std::vector<Target> targets{{"peak", "peak_stress_Pa", scene, 6e6, 1e6, 1},
                                     {"cd", "crack_damage_stress_Pa", scene, 4e6, 1e6, 1}};
@@ -328,7 +349,8 @@ TEST(Calibrate, ChildRunsGiveTheInProcessReadings) {
 // readings and a hang past the time limit (killed) each fail the run saying which. The scripts
 // stand in for workers: they read the request line on stdin and reply (or not) on stdout.
 TEST(Calibrate, AWorkersEndIsItsRunsFailure) {
-  const std::filesystem::path scene = std::filesystem::path(ROCKLAB_SOURCE_DIR) / "data_synthetic/calibrate/bdt/scene.toml";
+  const std::filesystem::path scene =
+      std::filesystem::path(ROCKLAB_SOURCE_DIR) / "data_synthetic/calibrate/bdt/scene.toml";
   const std::vector<Parameter> parameters{{"grains.cement_factor", 0.2, 1.0, Scaling::kLinear}};
   const std::vector<Target> targets{{"peak", "peak_stress_Pa", scene, 6e6, 1e6, 1}};
   const auto failure = [&](const std::string& script, double time_limit) {
@@ -347,16 +369,23 @@ TEST(Calibrate, AWorkersEndIsItsRunsFailure) {
   EXPECT_NE(crash.find("signal 11 (Segmentation fault)"), std::string::npos) << crash;
   EXPECT_NE(crash.find("about to fall"), std::string::npos) << crash;
   EXPECT_NE(crash.find("seed 7"), std::string::npos) << crash;
-  EXPECT_EQ(failure("echo '{\"error\": \"energy grows at step 12\"}'", 0), "energy grows at step 12 (seed 7)");
-  EXPECT_NE(failure("exit 3", 0).find("exited with status 3 without its readings"), std::string::npos);
+  EXPECT_EQ(failure("echo '{\"error\": \"energy grows at step 12\"}'", 0),
+            "energy grows at step 12 (seed 7)");
+  EXPECT_NE(failure("exit 3", 0).find("exited with status 3 without its readings"),
+            std::string::npos);
   EXPECT_NE(failure("echo 'hello'", 0).find("something else than readings"), std::string::npos);
   const std::string hang = failure("exec sleep 30", 0.05);
   EXPECT_NE(hang.find("was killed"), std::string::npos) << hang;
   // A line that is not a request is bad input for the worker; a run that fails is its reply.
   std::istringstream bad("{\"scene\": 3}\n");
   EXPECT_THROW(ServeDemRuns(bad, [](const std::string&) {}), core::InputError);
-  std::istringstream unknown(nlohmann::json{{"scene", scene.string()}, {"text", "[bond]\ntensile_strenght = 1\n"}, {"seed", 1},
-                                            {"threads", 1}, {"time_limit_s", 0}}.dump() + "\n");
+  std::istringstream unknown(nlohmann::json{{"scene", scene.string()},
+                                            {"text", "[bond]\ntensile_strenght = 1\n"},
+                                            {"seed", 1},
+                                            {"threads", 1},
+                                            {"time_limit_s", 0}}
+                                 .dump() +
+                             "\n");
   std::string reply;
   ServeDemRuns(unknown, [&reply](const std::string& line) { reply += line; });
   EXPECT_NE(reply.find("\"error\""), std::string::npos) << reply;
@@ -368,7 +397,8 @@ TEST(Calibrate, AWorkersEndIsItsRunsFailure) {
 // passes each request to a real one and dies by SIGSEGV at its second request, so with one
 // thread evaluations 1 and 3 crash (a new worker serves each after a crash).
 TEST(Calibrate, CrashedRunsDoNotStopTheCalibration) {
-  const std::filesystem::path scene = std::filesystem::path(ROCKLAB_SOURCE_DIR) / "data_synthetic/calibrate/bdt/scene.toml";
+  const std::filesystem::path scene =
+      std::filesystem::path(ROCKLAB_SOURCE_DIR) / "data_synthetic/calibrate/bdt/scene.toml";
   const std::vector<Parameter> parameters{{"grains.cement_factor", 0.2, 1.0, Scaling::kLinear}};
   const std::vector<Target> targets{{"peak", "peak_stress_Pa", scene, 6.857e6, 0.455e6, 1}};
   const std::string script = fmt::format(
@@ -405,8 +435,10 @@ TEST(Calibrate, CrashedRunsDoNotStopTheCalibration) {
 // (3.5 m/s, a 170 /s plateau) at its own grains' strength scale of 10 MPa gives the reading; a
 // search over 5-20 MPa finds that scale again within 10 %.
 TEST(Calibrate, DynamicTargetsNameTheVirtualBar) {
-  const std::filesystem::path scene = std::filesystem::path(ROCKLAB_SOURCE_DIR) / "data_synthetic/dem/shpb_bdt/scene.toml";
-  const std::vector<Parameter> parameters{{"weibull.tensile_strength.scale", 5e6, 20e6, Scaling::kLog}};
+  const std::filesystem::path scene =
+      std::filesystem::path(ROCKLAB_SOURCE_DIR) / "data_synthetic/dem/shpb_bdt/scene.toml";
+  const std::vector<Parameter> parameters{
+      {"weibull.tensile_strength.scale", 5e6, 20e6, Scaling::kLog}};
   std::vector<Target> targets{{"dynamic peak", "peak_stress_Pa", scene, 0, 1, 1}};
   DemSimulator truth(targets, parameters);
   const double measured = truth.Run({{"weibull.tensile_strength.scale", 10e6}}, 1, 7)[0][0];

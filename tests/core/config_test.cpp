@@ -13,14 +13,16 @@ enum class Reference { kFixed, kIncremental, kAuto };
 template <>
 struct EnumNames<Reference> {
   static constexpr std::array<std::pair<Reference, std::string_view>, 3> kValues{
-      {{Reference::kFixed, "fixed"}, {Reference::kIncremental, "incremental"}, {Reference::kAuto, "auto"}}};
+      {{Reference::kFixed, "fixed"},
+       {Reference::kIncremental, "incremental"},
+       {Reference::kAuto, "auto"}}};
 };
 
 namespace {
 
 struct Grid {
-  int subset_radius = 10;   // px
-  double step = 5.0;        // px
+  int subset_radius = 10;  // px
+  double step = 5.0;       // px
   Reference reference = Reference::kIncremental;
   std::vector<double> weights;
   static void Describe(Schema<Grid>& s) {
@@ -32,11 +34,14 @@ struct Grid {
 };
 
 struct Bars {
-  double youngs_modulus = 0.0;  // Pa
-  double density = 0.0;         // kg/m^3
+  double youngs_modulus = 0.0;       // Pa
+  double density = 0.0;              // kg/m^3
   std::optional<double> wave_speed;  // m/s
   static void Describe(Schema<Bars>& s) {
-    s.Field("youngs_modulus", &Bars::youngs_modulus, "Young's modulus").Unit("Pa").Required().Above(0);
+    s.Field("youngs_modulus", &Bars::youngs_modulus, "Young's modulus")
+        .Unit("Pa")
+        .Required()
+        .Above(0);
     s.Field("density", &Bars::density, "density").Unit("kg/m^3").Required().Above(0);
     s.Field("wave_speed", &Bars::wave_speed, "bar wave speed").Unit("m/s").Above(0);
   }
@@ -166,7 +171,9 @@ TEST(Config, AbsentOptionalTableStaysUnset) {
 TEST(Config, MissingRequiredKeyNamesKeyUnitAndLine) {
   const auto m = Messages("kind = \"disc\"\n\n[bars]\nyoungs_modulus = 1e9\n");
   ASSERT_EQ(m.size(), 1u) << Joined(m);
-  EXPECT_EQ(m[0], "test.toml:3: missing required key 'bars.density': expected number in kg/m^3 (density)");
+  EXPECT_EQ(
+      m[0],
+      "test.toml:3: missing required key 'bars.density': expected number in kg/m^3 (density)");
 }
 
 TEST(Config, MissingRequiredTable) {
@@ -182,7 +189,8 @@ TEST(Config, WrongTypeNamesValueAndExpectation) {
 }
 
 TEST(Config, OutOfRangeNamesRule) {
-  const auto m = Messages("[bars]\nyoungs_modulus = -1\ndensity = 8000\n[grid]\nsubset_radius = 0\n");
+  const auto m =
+      Messages("[bars]\nyoungs_modulus = -1\ndensity = 8000\n[grid]\nsubset_radius = 0\n");
   ASSERT_EQ(m.size(), 2u) << Joined(m);
   EXPECT_EQ(m[0], "test.toml:2: bars.youngs_modulus = -1: must be > 0");
   EXPECT_EQ(m[1], "test.toml:5: grid.subset_radius = 0: must be >= 1");
@@ -197,7 +205,8 @@ TEST(Config, RangeRuleAppliesToEveryArrayElement) {
 TEST(Config, UnknownKeySuggestsNearestName) {
   const auto m = Messages("[grid]\nsbset_radius = 10\n[bars]\nyoungs_modulus = 1\ndensity = 1\n");
   ASSERT_EQ(m.size(), 1u) << Joined(m);
-  EXPECT_EQ(m[0], "test.toml:2: unknown key 'sbset_radius' in [grid]; did you mean 'subset_radius'?");
+  EXPECT_EQ(m[0],
+            "test.toml:2: unknown key 'sbset_radius' in [grid]; did you mean 'subset_radius'?");
 }
 
 TEST(Config, UnknownKeyFarFromEveryNameListsValidKeys) {
@@ -216,10 +225,13 @@ TEST(Config, UnknownTableSuggestsNearestTable) {
 
 TEST(Config, EnumAndChoiceErrorsListChoicesAndSuggest) {
   const auto m = Messages(
-      "kind = \"disk\"\n[grid]\nreference = \"incremntal\"\n[bars]\nyoungs_modulus = 1\ndensity = 1\n");
+      "kind = \"disk\"\n[grid]\nreference = \"incremntal\"\n[bars]\nyoungs_modulus = 1\ndensity = "
+      "1\n");
   ASSERT_EQ(m.size(), 2u) << Joined(m);
-  EXPECT_NE(m[0].find("kind = \"disk\": expected one of \"cylinder\" \"disc\"; did you mean \"disc\"?"),
-            std::string::npos) << m[0];
+  EXPECT_NE(
+      m[0].find("kind = \"disk\": expected one of \"cylinder\" \"disc\"; did you mean \"disc\"?"),
+      std::string::npos)
+      << m[0];
   EXPECT_NE(m[1].find("did you mean \"incremental\"?"), std::string::npos) << m[1];
 }
 
@@ -238,11 +250,13 @@ start = [1.0]
   // missing, gauge start length.
   EXPECT_EQ(m.size(), 7u) << Joined(m);
   EXPECT_TRUE(AnyContains(m, "gauge[0].name")) << Joined(m);
-  EXPECT_TRUE(AnyContains(m, "gauge[0].start = [ 1.0 ]: expected array of 2 number (px)")) << Joined(m);
+  EXPECT_TRUE(AnyContains(m, "gauge[0].start = [ 1.0 ]: expected array of 2 number (px)"))
+      << Joined(m);
 }
 
 TEST(Config, CrossKeyValidationRunsAfterKeysAreValid) {
-  const auto m = Messages("[bars]\nyoungs_modulus = 1\ndensity = 1\n[window]\nstart = 2.0\nend = 1.0\n");
+  const auto m =
+      Messages("[bars]\nyoungs_modulus = 1\ndensity = 1\n[window]\nstart = 2.0\nend = 1.0\n");
   ASSERT_EQ(m.size(), 1u) << Joined(m);
   EXPECT_EQ(m[0], "test.toml:6: window.end <= start: must be after start");
 }
@@ -304,9 +318,9 @@ TEST(Config, WrittenTomlHoldsOnlyWhatDiffersAndReadsBack) {
   const std::string text = ConfigToToml(c, "two\nlines");
   EXPECT_EQ(text.rfind("# two\n# lines\n", 0), 0u) << text;
   EXPECT_NE(text.find("[crack]\ntime = 0.0\n"), std::string::npos) << text;
-  EXPECT_EQ(text.find("step"), std::string::npos) << text;         // at its default
-  EXPECT_EQ(text.find("wave_speed"), std::string::npos) << text;   // unset
-  EXPECT_EQ(text.find("[window]"), std::string::npos) << text;     // all defaults
+  EXPECT_EQ(text.find("step"), std::string::npos) << text;        // at its default
+  EXPECT_EQ(text.find("wave_speed"), std::string::npos) << text;  // unset
+  EXPECT_EQ(text.find("[window]"), std::string::npos) << text;    // all defaults
   EXPECT_NE(text.find("youngs_modulus = 190000000000.0"), std::string::npos) << text;
   EXPECT_NE(text.find("weights = [1.0, 0.5]"), std::string::npos) << text;
   const Config again = ParseConfig<Config>(ConfigDocument::Parse(text, "written.toml", "/cfg"));
@@ -326,9 +340,13 @@ TEST(Config, EnumStringsRoundTrip) {
 
 TEST(Config, MarkdownDocumentsEveryKeyWithUnitAndDefault) {
   const std::string md = SchemaOf<Config>().Markdown();
-  EXPECT_NE(md.find("| `grid.subset_radius` | integer | `10` | px | must be >= 1 | half width of a subset |"),
-            std::string::npos) << md;
-  EXPECT_NE(md.find("| `bars.youngs_modulus` | number | required | Pa | must be > 0 |"), std::string::npos);
+  EXPECT_NE(
+      md.find(
+          "| `grid.subset_radius` | integer | `10` | px | must be >= 1 | half width of a subset |"),
+      std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| `bars.youngs_modulus` | number | required | Pa | must be > 0 |"),
+            std::string::npos);
   EXPECT_NE(md.find("| `[[gauge]]` |"), std::string::npos);
   EXPECT_NE(md.find("`gauge[].name`"), std::string::npos);
   EXPECT_NE(md.find("one of \"fixed\" \"incremental\" \"auto\""), std::string::npos);

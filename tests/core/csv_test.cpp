@@ -57,7 +57,8 @@ TEST(Csv, ReadsDecimalCommaInSemicolonFiles) {
 }
 
 TEST(Csv, SkipsCommentsBlankLinesAndCrLf) {
-  const CsvTable t = ParseCsv("# scope export\r\ntime_s,v\r\n\r\n0,1\r\n# marker\r\n1,+2\r\n", "x.csv");
+  const CsvTable t =
+      ParseCsv("# scope export\r\ntime_s,v\r\n\r\n0,1\r\n# marker\r\n1,+2\r\n", "x.csv");
   ASSERT_EQ(t.rows(), 2u);
   EXPECT_EQ(t.LineOfRow(0), 4);
   EXPECT_EQ(t.LineOfRow(1), 6);
@@ -154,8 +155,9 @@ TEST(Csv, WriteThenReadRoundTripsExactly) {
 
 // The epoxy SHPB record of ../shared/data (see its README): 20000 rows, 80 ns sampling.
 TEST(Csv, ReadsRealScopeExport) {
-  const std::filesystem::path file = std::filesystem::path(ROCKLAB_SHARED_DIR) /
-                                     "data/epoxy_shpb_sample01/scope_ch1_incident_ch3_transmitted.csv";
+  const std::filesystem::path file =
+      std::filesystem::path(ROCKLAB_SHARED_DIR) /
+      "data/epoxy_shpb_sample01/scope_ch1_incident_ch3_transmitted.csv";
   if (!std::filesystem::exists(file)) GTEST_SKIP() << "../shared/data is absent: " << file;
   const CsvTable t = ReadCsv(file);
   ASSERT_EQ(t.rows(), 20000u);

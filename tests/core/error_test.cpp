@@ -32,8 +32,7 @@ TEST(ErrorList, ThrowsAllCollectedProblemsAtOnce) {
 
 TEST(NumericalError, NamesStepTimeAndEntity) {
   NumericalError e("kinetic energy grew without bound", {12, 3.5e-6, 42, "particle"});
-  EXPECT_STREQ(e.what(),
-               "kinetic energy grew without bound (step 12, t = 3.5e-06 s, particle 42)");
+  EXPECT_STREQ(e.what(), "kinetic energy grew without bound (step 12, t = 3.5e-06 s, particle 42)");
   EXPECT_EQ(e.context().entity, 42);
 }
 
@@ -42,7 +41,8 @@ TEST(Check, ThrowsLogicErrorNamingCondition) {
     ROCKLAB_CHECK(1 + 1 == 3, "arithmetic");
     FAIL() << "expected a logic_error";
   } catch (const std::logic_error& e) {
-    EXPECT_NE(std::string(e.what()).find("check '1 + 1 == 3' failed: arithmetic"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("check '1 + 1 == 3' failed: arithmetic"),
+              std::string::npos);
   }
 }
 

@@ -12,7 +12,8 @@ namespace {
 TEST(Fft, CosinePutsItsAmplitudeInItsBin) {
   const std::size_t n = 360;
   std::vector<double> s(n);
-  for (std::size_t i = 0; i < n; ++i) s[i] = std::cos(2 * std::numbers::pi * 7.0 * static_cast<double>(i) / n);
+  for (std::size_t i = 0; i < n; ++i)
+    s[i] = std::cos(2 * std::numbers::pi * 7.0 * static_cast<double>(i) / n);
   const auto bins = ForwardReal(s);
   ASSERT_EQ(bins.size(), n / 2 + 1);
   EXPECT_NEAR(bins[7].real(), n / 2.0, 1e-9);

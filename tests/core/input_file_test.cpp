@@ -25,7 +25,8 @@ TEST(InputFile, MissingFolderAndFileAreToldApart) {
   std::filesystem::create_directory(dir / "folder");
   std::ofstream(dir / "a.toml") << "x = 1\n";
   EXPECT_EQ(ReadInputFile(dir / "a.toml", "config file"), "x = 1\n");
-  EXPECT_NE(Message(dir / "folder").find("the config file is a folder"), std::string::npos) << Message(dir / "folder");
+  EXPECT_NE(Message(dir / "folder").find("the config file is a folder"), std::string::npos)
+      << Message(dir / "folder");
   EXPECT_NE(Message(dir / "none.toml").find("no such file"), std::string::npos);
   EXPECT_NE(Message(dir / "none.toml").find((dir / "none.toml").string()), std::string::npos);
   EXPECT_NE(Message("/dev/null").find("not a regular file"), std::string::npos);

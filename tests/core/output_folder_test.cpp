@@ -111,7 +111,8 @@ TEST(OutputFolder, KilledRunLeavesNoCompleteLookingFolder) {
   EXPECT_EQ(left[0], ".run.lock");
   EXPECT_EQ(left[1].rfind(".run.partial-" + std::to_string(child), 0), 0u) << left[1];
 
-  auto again = OutputFolder::Begin(dir / "run", false);  // takes the lock, clears the dead run's staging
+  auto again =
+      OutputFolder::Begin(dir / "run", false);  // takes the lock, clears the dead run's staging
   again.Commit();
   EXPECT_EQ(Names(dir.path()), (std::vector<std::string>{"run"}));
 }
@@ -121,8 +122,10 @@ TEST(OutputFolder, RefusesAFolderThatIsHoldsOrLiesInsideAnInput) {
   testing::TempDir dir;
   std::filesystem::create_directories(dir / "test" / "frames");
   std::ofstream(dir / "test" / "shpb.toml") << "x";
-  const std::vector<std::filesystem::path> inputs = {dir / "test" / "shpb.toml", dir / "test" / "frames"};
-  for (const auto& out : {dir / "test", dir.path(), dir / "test" / "shpb.toml", dir / "test" / "frames" / "r"}) {
+  const std::vector<std::filesystem::path> inputs = {dir / "test" / "shpb.toml",
+                                                     dir / "test" / "frames"};
+  for (const auto& out :
+       {dir / "test", dir.path(), dir / "test" / "shpb.toml", dir / "test" / "frames" / "r"}) {
     try {
       OutputFolder::Begin(out, true, inputs);
       ADD_FAILURE() << out << " was accepted";
@@ -157,7 +160,8 @@ TEST(OutputFolder, SecondRunToTheSameFolderIsRefused) {
     OutputFolder::Begin(dir / "run", false);
     FAIL() << "expected an InputError";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("being written by rocklab process"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("being written by rocklab process"), std::string::npos)
+        << e.what();
   }
   WriteFileAtomic(first.File("a.txt"), "a");
   first.Commit();

@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <cstdlib>
-
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/error.hpp"
@@ -104,7 +103,8 @@ TEST(FieldOverlay, DrawsFieldOverImageWithColourBar) {
   o.origin_y = 20;
   o.step = 8;
   for (int j = 0; j < o.field_rows; ++j) {
-    for (int i = 0; i < o.field_cols; ++i) o.field.push_back(j == 0 && i == 0 ? std::nan("") : i * 1e-3);
+    for (int i = 0; i < o.field_cols; ++i)
+      o.field.push_back(j == 0 && i == 0 ? std::nan("") : i * 1e-3);
   }
   WriteFieldOverlay(o, dir / "f.png");
   const cv::Mat img = cv::imread((dir / "f.png").string(), cv::IMREAD_COLOR);

@@ -40,7 +40,7 @@ TEST(Progress, NonTerminalPrintsPlainPeriodicLines) {
   // 160 steps in 10 s: 16/s, 640 steps left: 40 s.
   EXPECT_EQ(lines[1], "dem:  20% 160/800  16/s  ETA 40 s");
   EXPECT_EQ(lines.back(), "dem: 100% 800/800  16/s  done in 50 s");
-  EXPECT_EQ(out.str().find('\r'), std::string::npos);      // no bar control characters
+  EXPECT_EQ(out.str().find('\r'), std::string::npos);  // no bar control characters
   EXPECT_EQ(out.str().find("\x1b["), std::string::npos);
 }
 

@@ -89,7 +89,8 @@ TEST(Rng, DistributionsHaveTheirMoments) {
   EXPECT_NEAR(sum_n2 / kN, 1.0, 5 * se * std::sqrt(2.0));
   // Weibull mean eta0 Gamma(1 + 1/m), variance eta0^2 (Gamma(1 + 2/m) - Gamma(1 + 1/m)^2).
   const double mean = scale * std::tgamma(1.0 + 1.0 / shape);
-  const double sd = scale * std::sqrt(std::tgamma(1.0 + 2.0 / shape) - std::pow(std::tgamma(1.0 + 1.0 / shape), 2));
+  const double sd = scale * std::sqrt(std::tgamma(1.0 + 2.0 / shape) -
+                                      std::pow(std::tgamma(1.0 + 1.0 / shape), 2));
   EXPECT_NEAR(sum_w / kN, mean, 5 * se * sd);
 }
 

@@ -1,10 +1,10 @@
 // The virtual Split-Hopkinson bar's 1D rods (dem/bars.hpp) against the wave theory they solve.
+#include "dem/bars.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
-
-#include "dem/bars.hpp"
 
 namespace rocklab::dem {
 namespace {
@@ -22,7 +22,8 @@ BarOptions Bars() {
 }
 
 // A face pair joined by a spring of stiffness k: F = k (u1 - u2) while in contact.
-BarSignals Joined(const BarOptions& bars, const StrikerOptions& striker, double k, double dt, double& peak_force) {
+BarSignals Joined(const BarOptions& bars, const StrikerOptions& striker, double k, double dt,
+                  double& peak_force) {
   SplitBar bar(bars, striker, dt);
   double u1 = 0, u2 = 0, force = 0;
   peak_force = 0;
@@ -61,10 +62,12 @@ TEST(SplitBar, BarsInContactPassTheWaveThrough) {
     // Incident gauge: the pulse alone until it comes back from the far end of the transmitted
     // bar; the transmitted gauge: the same pulse, later.
     const auto j = static_cast<std::ptrdiff_t>(k) + shift;
-    if (j < static_cast<std::ptrdiff_t>(s.time.size()) && s.time[k] < 2 * bars.incident_gauge / c + 1e-6) {
+    if (j < static_cast<std::ptrdiff_t>(s.time.size()) &&
+        s.time[k] < 2 * bars.incident_gauge / c + 1e-6) {
       worst = std::max(worst, std::abs(s.transmitted[static_cast<std::size_t>(j)] - s.incident[k]));
     }
-    if (s.time[k] > striker.PulseDuration(bars) && s.time[k] < 2 * bars.incident_gauge / c + striker.PulseDuration(bars)) {
+    if (s.time[k] > striker.PulseDuration(bars) &&
+        s.time[k] < 2 * bars.incident_gauge / c + striker.PulseDuration(bars)) {
       reflected = std::max(reflected, std::abs(s.incident[k]));
     }
   }
@@ -95,7 +98,8 @@ TEST(SplitBar, AFreeFaceReflectsThePulseInTension) {
   const BarSignals s = bar.Gauges(r);
   const double amplitude = striker.velocity / (2 * c);
   const double t_reflected = 2 * bars.incident_gauge / c + 0.5 * striker.PulseDuration(bars);
-  const auto k = static_cast<std::size_t>(std::lround((t_reflected + r.pre_trigger) * r.sample_rate));
+  const auto k =
+      static_cast<std::size_t>(std::lround((t_reflected + r.pre_trigger) * r.sample_rate));
   EXPECT_NEAR(s.incident[k] / amplitude, -1.0, 1e-9);
   EXPECT_EQ(*std::max_element(s.transmitted.begin(), s.transmitted.end()), 0.0);
 }

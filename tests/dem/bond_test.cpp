@@ -1,6 +1,4 @@
 // The parallel bond and the engine against analytic answers (issue 5).
-#include "dem/bond/parallel_bond.hpp"
-
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -8,6 +6,7 @@
 #include <numbers>
 
 #include "core/error.hpp"
+#include "dem/bond/parallel_bond.hpp"
 #include "dem/engine.hpp"
 
 namespace rocklab::dem {
@@ -70,8 +69,10 @@ TEST(ParallelBond, TensionStiffnessAndBreak) {
   const double v = 0.1, dt = e.time_step(), area = std::numbers::pi * kR * kR;
   e.particles().velocity[1] = {v, 0, 0};
   e.Run(100);
-  EXPECT_NEAR(e.particles().force[1].x, -kKn * area * v * 100 * dt, 5e-7 * kKn * area * v * 100 * dt);
-  EXPECT_NEAR(e.particles().force[0].x, kKn * area * v * 100 * dt, 5e-7 * kKn * area * v * 100 * dt);
+  EXPECT_NEAR(e.particles().force[1].x, -kKn * area * v * 100 * dt,
+              5e-7 * kKn * area * v * 100 * dt);
+  EXPECT_NEAR(e.particles().force[0].x, kKn * area * v * 100 * dt,
+              5e-7 * kKn * area * v * 100 * dt);
   const int expected = static_cast<int>(std::ceil(props.tensile_strength / (kKn * v * dt) - 1e-9));
   const int steps = 100 + StepsToBreak(e, 1000000);
   EXPECT_NEAR(steps, expected, 1);
@@ -89,7 +90,8 @@ TEST(ParallelBond, ShearStiffnessAndBreak) {
   e.particles().velocity[1] = {0, v, 0};
   e.Run(100);
   // The normal turns by v t / 2R (5e-6 rad here): the shear force follows it to that order.
-  EXPECT_NEAR(e.particles().force[1].y, -kKs * area * v * 100 * dt, 1e-5 * kKs * area * v * 100 * dt);
+  EXPECT_NEAR(e.particles().force[1].y, -kKs * area * v * 100 * dt,
+              1e-5 * kKs * area * v * 100 * dt);
   const int expected = static_cast<int>(std::ceil(props.shear_strength / (kKs * v * dt)));
   const int steps = 100 + StepsToBreak(e, 1000000);
   EXPECT_NEAR(steps, expected, 0.002 * expected);
@@ -110,7 +112,8 @@ TEST(ParallelBond, BendingStiffnessAndBreak) {
   const double expect = -kKn * inertia * 2 * w * 100 * dt;
   EXPECT_NEAR(e.particles().moment[1].z, expect, 5e-7 * std::abs(expect));
   EXPECT_NEAR(e.particles().force[1].y, 0.0, 1e-12);
-  const int expected = static_cast<int>(std::ceil(props.tensile_strength / (kKn * 2 * w * dt * kR)));
+  const int expected =
+      static_cast<int>(std::ceil(props.tensile_strength / (kKn * 2 * w * dt * kR)));
   const int steps = 100 + StepsToBreak(e, 1000000);
   EXPECT_NEAR(steps, expected, 1);
   EXPECT_EQ(e.breaks().at(0).mode, BreakMode::kTension);
@@ -143,7 +146,9 @@ TEST(Engine, ChainCarriesAWaveAtTheLatticeSpeed) {
   const int n = 120;
   std::vector<Bond> bonds;
   for (int q = 0; q < n; ++q) p.Add({2 * kR * q, 0, 0}, kR, kDensity);
-  for (int q = 0; q + 1 < n; ++q) bonds.push_back(Bond::Make(static_cast<std::uint32_t>(q), static_cast<std::uint32_t>(q + 1), kR, kR, props));
+  for (int q = 0; q + 1 < n; ++q)
+    bonds.push_back(Bond::Make(static_cast<std::uint32_t>(q), static_cast<std::uint32_t>(q + 1), kR,
+                               kR, props));
   p.flags[0] = kFixed;
   const double v0 = 0.01;
   p.velocity[0] = {v0, 0, 0};
@@ -157,7 +162,8 @@ TEST(Engine, ChainCarriesAWaveAtTheLatticeSpeed) {
   while (arrival[90] < 0) {
     e.Step();
     for (int q = 1; q < n; ++q) {
-      if (arrival[q] < 0 && e.particles().velocity[static_cast<std::size_t>(q)].x >= 0.5 * v0) arrival[q] = e.time();
+      if (arrival[q] < 0 && e.particles().velocity[static_cast<std::size_t>(q)].x >= 0.5 * v0)
+        arrival[q] = e.time();
     }
     ASSERT_LT(e.steps(), 2000000u);
   }
@@ -179,7 +185,9 @@ TEST(Engine, UndampedVibrationConservesEnergy) {
       for (int x = 0; x < side; ++x) p.Add({2 * kR * x, 2 * kR * y, 2 * kR * z}, kR, kDensity);
     }
   }
-  const auto at = [side](int x, int y, int z) { return static_cast<std::uint32_t>((z * side + y) * side + x); };
+  const auto at = [side](int x, int y, int z) {
+    return static_cast<std::uint32_t>((z * side + y) * side + x);
+  };
   for (int z = 0; z < side; ++z) {
     for (int y = 0; y < side; ++y) {
       for (int x = 0; x < side; ++x) {
@@ -250,10 +258,13 @@ TEST(Engine, SameResultOnOneAndTwoThreads) {
     const int side = 15;
     for (int z = 0; z < side; ++z) {
       for (int y = 0; y < side; ++y) {
-        for (int x = 0; x < side; ++x) p.Add({1.98 * kR * x, 1.98 * kR * y, 1.98 * kR * z}, kR, kDensity);
+        for (int x = 0; x < side; ++x)
+          p.Add({1.98 * kR * x, 1.98 * kR * y, 1.98 * kR * z}, kR, kDensity);
       }
     }
-    const auto at = [side](int x, int y, int z) { return static_cast<std::uint32_t>((z * side + y) * side + x); };
+    const auto at = [side](int x, int y, int z) {
+      return static_cast<std::uint32_t>((z * side + y) * side + x);
+    };
     for (int z = 0; z < side; ++z) {
       for (int y = 0; y < side; ++y) {
         for (int x = 0; x < side; ++x) {

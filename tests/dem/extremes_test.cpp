@@ -46,12 +46,28 @@ TEST(Extremes, EachRunsStablyOrStopsClearly) {
   core::NullProgress progress;
   const std::vector<std::pair<const char*, std::function<void(SceneConfig&)>>> cases = {
       {"zero damping", [](SceneConfig& c) { c.contact.damping = 0.0; }},
-      {"zero friction", [](SceneConfig& c) { c.contact.friction = 0.0; c.loading.platen_friction = 0.0; }},
-      {"very stiff bonds", [](SceneConfig& c) { c.bond.normal_stiffness = 1.5e16; c.bond.shear_stiffness = 6e15; }},
-      {"very soft bonds", [](SceneConfig& c) { c.bond.normal_stiffness = 1.5e9; c.bond.shear_stiffness = 6e8; }},
+      {"zero friction",
+       [](SceneConfig& c) {
+         c.contact.friction = 0.0;
+         c.loading.platen_friction = 0.0;
+       }},
+      {"very stiff bonds",
+       [](SceneConfig& c) {
+         c.bond.normal_stiffness = 1.5e16;
+         c.bond.shear_stiffness = 6e15;
+       }},
+      {"very soft bonds",
+       [](SceneConfig& c) {
+         c.bond.normal_stiffness = 1.5e9;
+         c.bond.shear_stiffness = 6e8;
+       }},
       // 10 times the quasi-static limit (about 0.4 m/s here, dem/plan.hpp), a dozen wave crossings.
       {"fast loading", [](SceneConfig& c) { c.loading.platen_velocity = 3.0; }},
-      {"zero strength", [](SceneConfig& c) { c.bond.tensile_strength = 0.0; c.bond.shear_strength = 0.0; }},
+      {"zero strength",
+       [](SceneConfig& c) {
+         c.bond.tensile_strength = 0.0;
+         c.bond.shear_strength = 0.0;
+       }},
   };
   for (const auto& [what, change] : cases) {
     SceneConfig c = Small();
@@ -59,7 +75,8 @@ TEST(Extremes, EachRunsStablyOrStopsClearly) {
     try {
       ExpectStable(RunScene(c, progress), what);
     } catch (const core::NumericalError& e) {
-      ADD_FAILURE() << what << ": " << e.what();  // a blow-up would be a bug here: all are stable set-ups
+      ADD_FAILURE() << what << ": "
+                    << e.what();  // a blow-up would be a bug here: all are stable set-ups
     }
   }
 }

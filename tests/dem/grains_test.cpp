@@ -75,8 +75,8 @@ TEST(Grains, HugeShapeGivesTheScale) {
   int beyond = 0;
   std::vector<double> deviation;
   for (const Grain& g : map.grains) {
-    for (const double f : {g.mean.normal_stiffness / 3e13, g.mean.shear_stiffness / 1.2e13, g.mean.tensile_strength / 10e6,
-                           g.mean.shear_strength / 20e6}) {
+    for (const double f : {g.mean.normal_stiffness / 3e13, g.mean.shear_stiffness / 1.2e13,
+                           g.mean.tensile_strength / 10e6, g.mean.shear_strength / 20e6}) {
       EXPECT_NEAR(f, 1.0, 3.7e-5);
       beyond += std::abs(f - 1) > 1e-5 ? 1 : 0;
       deviation.push_back(std::abs(f - 1));
@@ -116,7 +116,8 @@ TEST(Grains, EveryParticleInOneGrainInsideItsEllipsoid) {
   for (const Grain& g : map.grains) {
     for (int a = 0; a < 3; ++a) {
       for (int b = 0; b < 3; ++b) {
-        EXPECT_NEAR(Dot(g.axes[static_cast<std::size_t>(a)], g.axes[static_cast<std::size_t>(b)]), a == b ? 1.0 : 0.0, 1e-12);
+        EXPECT_NEAR(Dot(g.axes[static_cast<std::size_t>(a)], g.axes[static_cast<std::size_t>(b)]),
+                    a == b ? 1.0 : 0.0, 1e-12);
       }
     }
   }
@@ -166,8 +167,10 @@ TEST(Grains, GrainBondsWithinSpreadCementScaled) {
     const Grain& gi = map.grains[static_cast<std::size_t>(p.grain[b.i])];
     const Grain& gj = map.grains[static_cast<std::size_t>(p.grain[b.j])];
     if (p.grain[b.i] == p.grain[b.j]) {
-      for (const auto& [value, mean] : {std::pair{b.kn, gi.mean.normal_stiffness}, std::pair{b.ks, gi.mean.shear_stiffness},
-                                        std::pair{b.sigma_c, gi.mean.tensile_strength}, std::pair{b.tau_c, gi.mean.shear_strength}}) {
+      for (const auto& [value, mean] :
+           {std::pair{b.kn, gi.mean.normal_stiffness}, std::pair{b.ks, gi.mean.shear_stiffness},
+            std::pair{b.sigma_c, gi.mean.tensile_strength},
+            std::pair{b.tau_c, gi.mean.shear_strength}}) {
         const double f = double(value) / mean;
         EXPECT_GE(f, 0.9 - tol);
         EXPECT_LE(f, 1.1 + tol);
@@ -218,7 +221,8 @@ TEST(Grains, AnisotropicRadiiElongateAlongTheirAxis) {
   aniso.r_min.x = 6 * kR;
   aniso.r_max.x = 8 * kR;
   double iso_aspect = 0, aniso_aspect = 0;
-  const double iso_ratio = mean_ratio(iso, &iso_aspect), aniso_ratio = mean_ratio(aniso, &aniso_aspect);
+  const double iso_ratio = mean_ratio(iso, &iso_aspect),
+               aniso_ratio = mean_ratio(aniso, &aniso_aspect);
   EXPECT_NEAR(iso_ratio, 1.0, 0.15);
   EXPECT_GT(aniso_ratio, 1.5);
   EXPECT_LT(aniso_ratio, 2.1);
@@ -235,7 +239,8 @@ TEST(Grains, SameSeedSameGrains) {
   EXPECT_EQ(a.grain, b.grain);
   EXPECT_NE(a.grain, c.grain);
   ASSERT_EQ(ma.grains.size(), mb.grains.size());
-  for (std::size_t g = 0; g < ma.grains.size(); ++g) EXPECT_EQ(ma.grains[g].mean.tensile_strength, mb.grains[g].mean.tensile_strength);
+  for (std::size_t g = 0; g < ma.grains.size(); ++g)
+    EXPECT_EQ(ma.grains[g].mean.tensile_strength, mb.grains[g].mean.tensile_strength);
 }
 
 // The Weibull law's CDF and mean against closed forms: F(eta0) = 1 - 1/e; m = 1 is the

@@ -22,7 +22,8 @@ TEST(Packing, HcpDiscFillsTheDiscWithoutOverlap) {
   const Particles p = HcpDisc(D, t, kR, 2650);
   const double d = 2 * kR;
   const double layers = 2 * std::floor((0.5 * t - kR) / (d * std::sqrt(2.0 / 3.0)) + 1e-9) + 1;
-  const double expected = layers * std::numbers::pi * (0.5 * D - kR) * (0.5 * D - kR) / (d * d * std::sqrt(0.75));
+  const double expected =
+      layers * std::numbers::pi * (0.5 * D - kR) * (0.5 * D - kR) / (d * d * std::sqrt(0.75));
   EXPECT_NEAR(static_cast<double>(p.size()), expected, 0.05 * expected);
   for (std::size_t q = 0; q < p.size(); ++q) {
     const Vec3& x = p.position[q];
@@ -54,7 +55,8 @@ TEST(Packing, HcpCylinderAlongY) {
   const double D = 20 * kR, L = 40 * kR;
   const Particles p = HcpCylinder(D, L, kR, 2650);
   const double d = 2 * kR;
-  const double expected = std::sqrt(2.0) / (d * d * d) * std::numbers::pi * (0.5 * D - kR) * (0.5 * D - kR) * (L - 2 * kR);
+  const double expected = std::sqrt(2.0) / (d * d * d) * std::numbers::pi * (0.5 * D - kR) *
+                          (0.5 * D - kR) * (L - 2 * kR);
   EXPECT_NEAR(static_cast<double>(p.size()), expected, 0.08 * expected);
   for (std::size_t q = 0; q < p.size(); ++q) {
     EXPECT_LE(std::hypot(p.position[q].x, p.position[q].z), 0.5 * D - kR + 1e-12);
@@ -80,7 +82,8 @@ TEST(Walls, PlatenForceAndWork) {
   e.Run(1000);
   const double travel = v * 1e-7 * 999;  // the force is read before the last move
   EXPECT_NEAR(e.WallForce(top), c.normal_stiffness * travel, 1e-6 * c.normal_stiffness * travel);
-  EXPECT_NEAR(e.particles().force[0].y, -c.normal_stiffness * travel, 1e-6 * c.normal_stiffness * travel);
+  EXPECT_NEAR(e.particles().force[0].y, -c.normal_stiffness * travel,
+              1e-6 * c.normal_stiffness * travel);
 }
 
 // A free sphere thrown at a fixed wall bounces back with its speed (no damping), and the energy
@@ -101,7 +104,9 @@ TEST(Walls, ElasticBounceConservesEnergy) {
   e.AddWall(Wall{{0, 1.1 * kR, 0}, {0, -1, 0}, {0, 0, 0}, 0.0});
   const double e0 = e.energies().kinetic;
   // Until well after the bounce: back at the start, moving away.
-  for (int s = 0; s < 1000000 && !(e.particles().velocity[0].y < 0 && e.particles().position[0].y < 0); ++s) e.Step();
+  for (int s = 0;
+       s < 1000000 && !(e.particles().velocity[0].y < 0 && e.particles().position[0].y < 0); ++s)
+    e.Step();
   EXPECT_NEAR(e.particles().velocity[0].y, -0.1, 1e-3);
   EXPECT_NEAR(e.energies().kinetic, e0, 1e-3 * e0);
   EXPECT_NEAR(e.energies().Balance(), e0, 1e-3 * e0);
@@ -161,8 +166,9 @@ TEST(Scenes, ElasticDiscHorizontalStressOnTheLoadedDiameter) {
     ++n;
   }
   ASSERT_GT(n, 10);
-  std::printf("central-third sigma_xx %.4g Pa over %d particles, 2F/(pi D t) = %.4g Pa (ratio %.3f)\n", sum / n, n,
-              expected, sum / n / expected);
+  std::printf(
+      "central-third sigma_xx %.4g Pa over %d particles, 2F/(pi D t) = %.4g Pa (ratio %.3f)\n",
+      sum / n, n, expected, sum / n / expected);
   EXPECT_NEAR(sum / n, expected, 0.1 * expected) << n << " particles, platen force " << F << " N";
 }
 

@@ -1,4 +1,6 @@
 // Random packing, curved jaws, the scenes' readings and the VTK output (issue 5).
+#include "dem/scene.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,7 +13,6 @@
 #include "core/progress.hpp"
 #include "dem/engine.hpp"
 #include "dem/packing.hpp"
-#include "dem/scene.hpp"
 #include "dem/vtk.hpp"
 
 namespace rocklab::dem {
@@ -20,7 +21,8 @@ namespace {
 constexpr double kR = 0.4e-3;
 
 // Every sphere wholly inside the disc, no two overlapping (to 1e-9 of a radius).
-void ExpectInsideWithoutOverlap(const Particles& p, double R, double half_thickness, bool one_layer) {
+void ExpectInsideWithoutOverlap(const Particles& p, double R, double half_thickness,
+                                bool one_layer) {
   for (std::size_t k = 0; k < p.size(); ++k) {
     const Vec3& x = p.position[k];
     EXPECT_LE(std::hypot(x.x, x.y) + p.radius[k], R * (1 + 1e-9)) << k;
@@ -32,7 +34,8 @@ void ExpectInsideWithoutOverlap(const Particles& p, double R, double half_thickn
   }
   const std::vector<Bond> touching = BondNeighbours(p, BondProperties{1, 1, 1, 1, 1}, 0.0);
   for (const Bond& b : touching) {
-    EXPECT_GE(Norm(p.position[b.j] - p.position[b.i]), (p.radius[b.i] + p.radius[b.j]) * (1 - 1e-9));
+    EXPECT_GE(Norm(p.position[b.j] - p.position[b.i]),
+              (p.radius[b.i] + p.radius[b.j]) * (1 - 1e-9));
   }
 }
 
@@ -195,8 +198,8 @@ TEST(Scenes, DiscCrackDamageAtTheFirstMacroCrack) {
         for (std::size_t t = 0; t < upto; ++t) {
           const BreakEvent& b = r.breaks[t];
           if (component[t] >= 0) continue;
-          if (a.particle_i == b.particle_i || a.particle_i == b.particle_j || a.particle_j == b.particle_i ||
-              a.particle_j == b.particle_j) {
+          if (a.particle_i == b.particle_i || a.particle_i == b.particle_j ||
+              a.particle_j == b.particle_i || a.particle_j == b.particle_j) {
             component[t] = static_cast<int>(s);
             members.push_back(t);
             stack.push_back(t);
@@ -244,7 +247,8 @@ TEST(Scenes, CylinderModulusPoissonAndVolumetricReversal) {
   c.output.history_every = 20;
   core::NullProgress progress;
   const SceneResult r = RunScene(c, progress);
-  ASSERT_TRUE(r.youngs_modulus && r.poisson_ratio && r.crack_damage_stress) << (r.notes.empty() ? "" : r.notes[0]);
+  ASSERT_TRUE(r.youngs_modulus && r.poisson_ratio && r.crack_damage_stress)
+      << (r.notes.empty() ? "" : r.notes[0]);
   EXPECT_GT(*r.poisson_ratio, 0.0);
   EXPECT_LT(*r.poisson_ratio, 0.5);
   EXPECT_LT(*r.crack_damage_stress, r.peak_stress);
@@ -297,7 +301,8 @@ TEST(Vtk, ParticlesRoundTrip) {
         broken_ends += 2;
       }
     }
-    for (std::size_t k = 0; k < n; ++k) EXPECT_DOUBLE_EQ(damage[k], total[k] ? double(lost[k]) / total[k] : 0.0);
+    for (std::size_t k = 0; k < n; ++k)
+      EXPECT_DOUBLE_EQ(damage[k], total[k] ? double(lost[k]) / total[k] : 0.0);
   });
   ASSERT_GT(broken_ends, 0u);
   EXPECT_NE(vtu.find("NumberOfPoints=\"" + std::to_string(n) + "\""), std::string::npos);

@@ -14,7 +14,9 @@ TEST(BSpline3, ReproducesCubicPolynomialsInside) {
   Image img;
   img.width = 64;
   img.height = 48;
-  const auto f = [](double x, double y) { return 10 + 2 * x - 0.5 * y + 0.03 * x * y + 0.002 * x * x * x - 0.001 * y * y * y; };
+  const auto f = [](double x, double y) {
+    return 10 + 2 * x - 0.5 * y + 0.03 * x * y + 0.002 * x * x * x - 0.001 * y * y * y;
+  };
   for (int y = 0; y < img.height; ++y) {
     for (int x = 0; x < img.width; ++x) img.pixels.push_back(static_cast<float>(f(x, y)));
   }
@@ -87,7 +89,9 @@ TEST(Bicubic, ReproducesQuadraticsAndInterpolates) {
   Image img;
   img.width = 40;
   img.height = 30;
-  const auto f = [](double x, double y) { return 50 + 3 * x - 2 * y + 0.05 * x * x + 0.02 * x * y - 0.03 * y * y; };
+  const auto f = [](double x, double y) {
+    return 50 + 3 * x - 2 * y + 0.05 * x * x + 0.02 * x * y - 0.03 * y * y;
+  };
   for (int y = 0; y < img.height; ++y) {
     for (int x = 0; x < img.width; ++x) img.pixels.push_back(static_cast<float>(f(x, y)));
   }

@@ -35,14 +35,17 @@ DicConfig Square(int subset_radius) {
 }
 
 // The frames of `fields` (frame 0 undeformed) tracked and searched for a crack.
-CrackResult CrackOf(const std::vector<DisplacementField>& fields, const DicConfig& config, std::size_t* flagged = nullptr) {
+CrackResult CrackOf(const std::vector<DisplacementField>& fields, const DicConfig& config,
+                    std::size_t* flagged = nullptr) {
   const SpecklePattern pattern = Pattern();
   std::vector<Image> frames = {pattern.Render(Translation(0, 0))};
-  for (std::size_t f = 0; f < fields.size(); ++f) frames.push_back(pattern.Render(fields[f], f + 1));
+  for (std::size_t f = 0; f < fields.size(); ++f)
+    frames.push_back(pattern.Render(fields[f], f + 1));
   core::NullProgress progress;
   const TrackResult r = Track(config, frames, progress);
   const CrackResult c = DetectCrack(r, config.crack);
-  if (flagged) *flagged = static_cast<std::size_t>(std::count(c.flagged.begin(), c.flagged.end(), 1));
+  if (flagged)
+    *flagged = static_cast<std::size_t>(std::count(c.flagged.begin(), c.flagged.end(), 1));
   return c;
 }
 
@@ -52,7 +55,8 @@ TEST(CrackDetector, SilentOnSinusoids) {
   for (double period : {10.0, 20.0, 30.0, 50.0, 100.0, 200.0}) {
     std::size_t flagged = 0;
     const CrackResult c = CrackOf({Sinusoid(0.5, period)}, Square(10), &flagged);
-    EXPECT_FALSE(c.onset_frame.has_value()) << "period " << period << " px: " << flagged << " points flagged, longest " << c.longest[1];
+    EXPECT_FALSE(c.onset_frame.has_value())
+        << "period " << period << " px: " << flagged << " points flagged, longest " << c.longest[1];
   }
 }
 
@@ -60,11 +64,14 @@ TEST(CrackDetector, SilentOnRotationsTranslationsAndSmallSubsets) {
   std::size_t flagged = 0;
   const double deg = std::numbers::pi / 180;
   CrackResult c = CrackOf({Rotation(15 * deg, 128, 128)}, Square(10), &flagged);
-  EXPECT_FALSE(c.onset_frame.has_value()) << "15 degrees: " << flagged << " flagged, longest " << c.longest[1];
+  EXPECT_FALSE(c.onset_frame.has_value())
+      << "15 degrees: " << flagged << " flagged, longest " << c.longest[1];
   c = CrackOf({Translation(3.3, -1.7)}, Square(3), &flagged);
-  EXPECT_FALSE(c.onset_frame.has_value()) << "translation, r = 3: " << flagged << " flagged, longest " << c.longest[1];
+  EXPECT_FALSE(c.onset_frame.has_value())
+      << "translation, r = 3: " << flagged << " flagged, longest " << c.longest[1];
   c = CrackOf({Sinusoid(0.5, 60.0)}, Square(3), &flagged);
-  EXPECT_FALSE(c.onset_frame.has_value()) << "sinusoid, r = 3: " << flagged << " flagged, longest " << c.longest[1];
+  EXPECT_FALSE(c.onset_frame.has_value())
+      << "sinusoid, r = 3: " << flagged << " flagged, longest " << c.longest[1];
   std::vector<DisplacementField> stepped;
   for (int f = 1; f <= 3; ++f) {
     const double a = 5 * deg * f / 3.0, e = 0.05 * f / 3.0, co = std::cos(a), si = std::sin(a);
@@ -74,7 +81,8 @@ TEST(CrackDetector, SilentOnRotationsTranslationsAndSmallSubsets) {
     });
   }
   c = CrackOf(stepped, Square(10), &flagged);
-  EXPECT_FALSE(c.onset_frame.has_value()) << "5 % + 5 degrees in three steps: " << flagged << " flagged";
+  EXPECT_FALSE(c.onset_frame.has_value())
+      << "5 % + 5 degrees in three steps: " << flagged << " flagged";
 }
 
 }  // namespace
@@ -90,7 +98,8 @@ double WorstValid(const std::vector<DisplacementField>& fields, int size, int* l
   o.width = o.height = size;
   const SpecklePattern pattern(o);
   std::vector<Image> frames = {pattern.Render(Translation(0, 0))};
-  for (std::size_t f = 0; f < fields.size(); ++f) frames.push_back(pattern.Render(fields[f], f + 1));
+  for (std::size_t f = 0; f < fields.size(); ++f)
+    frames.push_back(pattern.Render(fields[f], f + 1));
   DicConfig c;
   c.images.frame_rate = 1e5;
   c.roi.shape = RoiShape::kRectangle;
@@ -109,7 +118,8 @@ double WorstValid(const std::vector<DisplacementField>& fields, int size, int* l
       const PointStatus s = r.status[f * n + k];
       const auto t = fields[f - 1](r.x[k], r.y[k]);
       if (s != PointStatus::kOk) {
-        // Lost inside the image: its deformed subset and the interpolation's 4 px border within the frame.
+        // Lost inside the image: its deformed subset and the interpolation's 4 px border within the
+        // frame.
         const double x = r.x[k] + t[0], y = r.y[k] + t[1], m = c.correlation.subset_radius + 4.0;
         *lost += x >= m && y >= m && x <= size - 1 - m && y <= size - 1 - m;
         continue;
@@ -155,7 +165,8 @@ TEST(Uncertainty, PredictsTheScatterAtNoiseTwoAndFive) {
     o.noise = noise;
     o.supersample = 3;
     const SpecklePattern pattern(o);
-    const std::vector<Image> frames = {pattern.Render(Translation(0, 0)), pattern.Render(Translation(0.3, -0.2), 1)};
+    const std::vector<Image> frames = {pattern.Render(Translation(0, 0)),
+                                       pattern.Render(Translation(0.3, -0.2), 1)};
     DicConfig c;
     c.images.frame_rate = 1e5;
     c.roi.shape = RoiShape::kRectangle;
@@ -176,7 +187,8 @@ TEST(Uncertainty, PredictsTheScatterAtNoiseTwoAndFive) {
     }
     ASSERT_GT(count, 1000);
     const double measured = std::sqrt(err2 / count), predicted = std::sqrt(sig2 / count);
-    EXPECT_NEAR(predicted / measured, 1.0, 0.2) << "noise " << noise << ": predicted " << predicted << " px, measured " << measured;
+    EXPECT_NEAR(predicted / measured, 1.0, 0.2)
+        << "noise " << noise << ": predicted " << predicted << " px, measured " << measured;
     EXPECT_NEAR(r.noise[1] / noise, 1.0, 0.1) << "noise " << noise << ": estimated " << r.noise[1];
   }
 }

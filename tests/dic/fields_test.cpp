@@ -33,7 +33,8 @@ DicConfig DiscConfig(double cx, double cy, double radius) {
 }
 
 // Worst |measured - true| displacement over the valid points of frame f.
-double WorstError(const TrackResult& r, int f, const DisplacementField& truth, int* valid = nullptr) {
+double WorstError(const TrackResult& r, int f, const DisplacementField& truth,
+                  int* valid = nullptr) {
   const std::size_t n = r.points();
   double worst = 0;
   int count = 0;
@@ -82,7 +83,8 @@ TEST(Fields, SecondOrderShapeFunctionFollowsCurvature) {
   const SpecklePattern pattern(o);
   const double kappa = 1e-3;
   const DisplacementField truth = [kappa](double x, double y) {
-    return std::array<double, 2>{0.5 * kappa * (x - 100) * (x - 100), 0.5 * kappa * (y - 100) * (y - 100)};
+    return std::array<double, 2>{0.5 * kappa * (x - 100) * (x - 100),
+                                 0.5 * kappa * (y - 100) * (y - 100)};
   };
   const std::vector<Image> frames = {pattern.Render(Translation(0, 0)), pattern.Render(truth, 1)};
   core::NullProgress progress;
@@ -106,7 +108,8 @@ TEST(Fields, SecondOrderShapeFunctionFollowsCurvature) {
     if (order == 1) {
       EXPECT_NEAR(mean, kappa * 10 * 11 / 6.0, 0.003);
     } else {
-      EXPECT_LT(worst, 0.005);  // 12-bit quantisation and interpolation: a fifth of the affine error
+      EXPECT_LT(worst,
+                0.005);  // 12-bit quantisation and interpolation: a fifth of the affine error
     }
   }
 }
@@ -125,8 +128,9 @@ TEST(Fields, CrackFlaggedAndOnsetWithinOneFrame) {
   crack.y1 = 256;
   for (int f = 0; f < frames_count; ++f) {
     crack.opening = f < onset ? 0.0 : 0.5 + 1.5 * (f - onset) / (frames_count - 1 - onset);
-    frames.push_back(pattern.Render(BrazilianDisc(128, 128, 110, 1.5e-3 * f / (frames_count - 1), 0.25),
-                                    static_cast<std::uint64_t>(f), &crack));
+    frames.push_back(
+        pattern.Render(BrazilianDisc(128, 128, 110, 1.5e-3 * f / (frames_count - 1), 0.25),
+                       static_cast<std::uint64_t>(f), &crack));
   }
   const DicConfig c = DiscConfig(128, 128, 0.85 * 110);
   core::NullProgress progress;
@@ -153,7 +157,9 @@ TEST(Fields, CrackFlaggedAndOnsetWithinOneFrame) {
   // No crack, no flags: the same loading without the crack.
   std::vector<Image> intact;
   for (int f = 0; f < frames_count; ++f) {
-    intact.push_back(pattern.Render(BrazilianDisc(128, 128, 110, 1.5e-3 * f / (frames_count - 1), 0.25), static_cast<std::uint64_t>(f)));
+    intact.push_back(
+        pattern.Render(BrazilianDisc(128, 128, 110, 1.5e-3 * f / (frames_count - 1), 0.25),
+                       static_cast<std::uint64_t>(f)));
   }
   const CrackResult none = DetectCrack(Track(c, intact, progress), c.crack);
   EXPECT_FALSE(none.onset_frame.has_value());
@@ -180,13 +186,16 @@ TEST(Fields, AutoReferenceFollowsADecorrelatingPattern) {
     const DisplacementField move = Translation(0.2 * f, -0.1 * f);
     Image i = first.Render(move, 0);
     const Image j = second.Render(move, 0);
-    for (std::size_t p = 0; p < i.pixels.size(); ++p) i.pixels[p] = std::round((1 - a) * i.pixels[p] + a * j.pixels[p]);
+    for (std::size_t p = 0; p < i.pixels.size(); ++p)
+      i.pixels[p] = std::round((1 - a) * i.pixels[p] + a * j.pixels[p]);
     frames.push_back(std::move(i));
   }
   DicConfig c = DiscConfig(60, 60, 30);
   c.correlation.step = 6;
   core::NullProgress progress;
-  const auto roi_points = [](const TrackResult& r) { return std::count(r.in_roi.begin(), r.in_roi.end(), 1); };
+  const auto roi_points = [](const TrackResult& r) {
+    return std::count(r.in_roi.begin(), r.in_roi.end(), 1);
+  };
   c.correlation.reference = ReferencePolicy::kFixed;
   const TrackResult fixed = Track(c, frames, progress);
   int fixed_valid = 0;
@@ -237,7 +246,8 @@ TEST(Fields, AutoReferenceAccumulatesLikeIncremental) {
   const SpecklePattern pattern(TwelveBitCamera(120));
   std::vector<Image> frames;
   const int count = 31;
-  for (int f = 0; f < count; ++f) frames.push_back(pattern.Render(Translation(0.4 * f, 0.15 * f), static_cast<std::uint64_t>(f)));
+  for (int f = 0; f < count; ++f)
+    frames.push_back(pattern.Render(Translation(0.4 * f, 0.15 * f), static_cast<std::uint64_t>(f)));
   DicConfig c = DiscConfig(45, 50, 20);
   c.correlation.step = 8;
   core::NullProgress progress;

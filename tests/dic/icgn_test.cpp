@@ -22,7 +22,8 @@ struct Points {
 // Matches a grid of subsets (step 12, 24 px from the edges) of `ref` in `def`, starting from
 // the true displacement rounded to whole pixels, and averages the errors against the truth.
 template <class Spline = BSpline3>
-Points MatchGrid(const Image& ref, const Image& def, const DisplacementField& truth, const IcgnOptions& o) {
+Points MatchGrid(const Image& ref, const Image& def, const DisplacementField& truth,
+                 const IcgnOptions& o) {
   const Spline rs(ref), ds(def);
   const ReferenceFrame frame(ref, rs);
   ReferenceSubset subset(frame, o);
@@ -54,7 +55,8 @@ Points MatchGrid(const Image& ref, const Image& def, const DisplacementField& tr
       ++p.n;
     }
   }
-  for (double* v : {&p.mean_u, &p.mean_v, &p.mean_ux, &p.mean_uy, &p.mean_vx, &p.mean_vy}) *v /= p.n;
+  for (double* v : {&p.mean_u, &p.mean_v, &p.mean_ux, &p.mean_uy, &p.mean_vx, &p.mean_vy})
+    *v /= p.n;
   return p;
 }
 
@@ -175,13 +177,15 @@ TEST(StrainMeasure, DefinitionsOnStretchRotationAndRotatedStretch) {
   e = StrainOf(l - 1, 0, 0, 0, StrainMeasure::kLogarithmic);
   EXPECT_NEAR(e[0], std::log(l), 1e-12);
   EXPECT_NEAR(e[1], 0.0, 1e-12);
-  const double t = 0.2, c = std::cos(t), s = std::sin(t);  // F = R: ux = c - 1, uy = -s, vx = s, vy = c - 1
+  const double t = 0.2, c = std::cos(t),
+               s = std::sin(t);  // F = R: ux = c - 1, uy = -s, vx = s, vy = c - 1
   for (StrainMeasure m : {StrainMeasure::kGreenLagrange, StrainMeasure::kLogarithmic}) {
     e = StrainOf(c - 1, -s, s, c - 1, m);
     EXPECT_NEAR(std::abs(e[0]) + std::abs(e[1]) + std::abs(e[2]), 0.0, 1e-12);
   }
   EXPECT_NEAR(StrainOf(c - 1, -s, s, c - 1, StrainMeasure::kEngineering)[0], c - 1, 1e-15);
-  // F = Q diag(l, 1) Q^T (a stretch along axes at angle t, no rotation): E_log = Q diag(ln l, 0) Q^T.
+  // F = Q diag(l, 1) Q^T (a stretch along axes at angle t, no rotation): E_log = Q diag(ln l, 0)
+  // Q^T.
   const double f11 = c * c * l + s * s, f22 = s * s * l + c * c, f12 = c * s * (l - 1);
   e = StrainOf(f11 - 1, f12, f12, f22 - 1, StrainMeasure::kLogarithmic);
   EXPECT_NEAR(e[0], c * c * std::log(l), 1e-12);

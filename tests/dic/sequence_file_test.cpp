@@ -4,7 +4,6 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
-
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
@@ -23,7 +22,8 @@ namespace {
 cv::Mat ToMat16(const Image& image) {
   cv::Mat m(image.height, image.width, CV_16UC1);
   for (int y = 0; y < image.height; ++y) {
-    for (int x = 0; x < image.width; ++x) m.at<std::uint16_t>(y, x) = static_cast<std::uint16_t>(image.at(x, y));
+    for (int x = 0; x < image.width; ++x)
+      m.at<std::uint16_t>(y, x) = static_cast<std::uint16_t>(image.at(x, y));
   }
   return m;
 }
@@ -72,7 +72,8 @@ TEST(SequenceFile, MultiPageTiffAtFullDepth) {
 TEST(SequenceFile, VideoFrames) {
   testing::TempDir dir;
   const std::string path = (dir / "seq.avi").string();
-  cv::VideoWriter writer(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10.0, cv::Size(64, 48), false);
+  cv::VideoWriter writer(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10.0, cv::Size(64, 48),
+                         false);
   if (!writer.isOpened()) GTEST_SKIP() << "this OpenCV build cannot write Motion-JPEG AVI files";
   SpeckleOptions o;
   o.width = 64;
@@ -82,7 +83,8 @@ TEST(SequenceFile, VideoFrames) {
     const Image image = pattern.Render(Translation(0.5 * f, 0), static_cast<std::uint64_t>(f));
     cv::Mat m(image.height, image.width, CV_8UC1);
     for (int y = 0; y < image.height; ++y) {
-      for (int x = 0; x < image.width; ++x) m.at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(image.at(x, y));
+      for (int x = 0; x < image.width; ++x)
+        m.at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(image.at(x, y));
     }
     writer.write(m);
   }
@@ -108,7 +110,8 @@ TEST(RoiMask, NonzeroPixelsAreInside) {
     for (int x = 10; x <= 30; ++x) mask.at(x, y) = 255.0f;
   }
   SaveImage(mask, dir / "mask.png");
-  std::ofstream(dir / "dic.toml") << "[images]\nfolder = \"frames\"\nframe_rate = 1e5\n[roi]\nshape = \"mask\"\nmask = \"mask.png\"\n";
+  std::ofstream(dir / "dic.toml") << "[images]\nfolder = \"frames\"\nframe_rate = "
+                                     "1e5\n[roi]\nshape = \"mask\"\nmask = \"mask.png\"\n";
   DicConfig c = core::LoadConfig<DicConfig>(dir / "dic.toml");
   c.roi.LoadMask();
   EXPECT_TRUE(c.roi.Contains(10, 5));
@@ -151,7 +154,8 @@ TEST(Cine, ReadsTheCamerasLayout) {
     frames[f].bit_depth = 16;
     frames[f].pixels.resize(24 * 16);
     for (int y = 0; y < 16; ++y) {
-      for (int x = 0; x < 24; ++x) frames[f].at(x, y) = static_cast<float>(100 * f + 10 * y + x);  // rows differ: a flip shows
+      for (int x = 0; x < 24; ++x)
+        frames[f].at(x, y) = static_cast<float>(100 * f + 10 * y + x);  // rows differ: a flip shows
     }
   }
   WriteCine(dir / "shot.cine", frames, 250000.0, 12);
@@ -180,10 +184,17 @@ TEST(Cine, ReadsTheCamerasLayout) {
     }
     return std::string("(no error)");
   };
-  EXPECT_NE(message([&] { LoadSequence(images); }).find("100000 1/s, but the file's frame times step at 2499"), std::string::npos) << message([&] { LoadSequence(images); });
-  std::filesystem::resize_file(dir / "shot.cine", std::filesystem::file_size(dir / "shot.cine") - 100);
-  EXPECT_NE(message([&] { ReadCine(dir / "shot.cine"); }).find("cut short"), std::string::npos) << message([&] { ReadCine(dir / "shot.cine"); });
-  std::ofstream(dir / "no.cine") << "not a cine file at all, but long enough to hold a header of 44 bytes";
+  EXPECT_NE(message([&] {
+              LoadSequence(images);
+            }).find("100000 1/s, but the file's frame times step at 2499"),
+            std::string::npos)
+      << message([&] { LoadSequence(images); });
+  std::filesystem::resize_file(dir / "shot.cine",
+                               std::filesystem::file_size(dir / "shot.cine") - 100);
+  EXPECT_NE(message([&] { ReadCine(dir / "shot.cine"); }).find("cut short"), std::string::npos)
+      << message([&] { ReadCine(dir / "shot.cine"); });
+  std::ofstream(dir / "no.cine")
+      << "not a cine file at all, but long enough to hold a header of 44 bytes";
   EXPECT_NE(message([&] { ReadCine(dir / "no.cine"); }).find("no \"CI\""), std::string::npos);
 }
 
@@ -205,7 +216,8 @@ std::vector<Image> Ramps(int count, int depth) {
     m.bit_depth = depth;
     m.pixels.resize(20 * 12);
     for (int y = 0; y < 12; ++y) {
-      for (int x = 0; x < 20; ++x) m.at(x, y) = static_cast<float>((depth == 16 ? 300 : 3) * f + 7 * y + x);
+      for (int x = 0; x < 20; ++x)
+        m.at(x, y) = static_cast<float>((depth == 16 ? 300 : 3) * f + 7 * y + x);
     }
   }
   return frames;
@@ -234,7 +246,8 @@ TEST(TiffTimes, OmeTiffPlanesGiveEachFramesTime) {
     images.frame_rate = 1e5;  // the median step is 10 us
     EXPECT_NO_THROW(LoadSequence(images));
     images.frame_rate = 2e5;
-    EXPECT_NE(ErrorOf([&] { LoadSequence(images); }).find("step at 100000 1/s"), std::string::npos) << ErrorOf([&] { LoadSequence(images); });
+    EXPECT_NE(ErrorOf([&] { LoadSequence(images); }).find("step at 100000 1/s"), std::string::npos)
+        << ErrorOf([&] { LoadSequence(images); });
   }
 }
 
@@ -243,17 +256,26 @@ TEST(TiffTimes, OmeTiffPlanesGiveEachFramesTime) {
 TEST(TiffTimes, ImageJIntervalsAndBadTimes) {
   testing::TempDir dir;
   const std::vector<Image> frames = Ramps(3, 16);
-  WriteTiffPages(dir / "ij.tif", frames, "ImageJ=1.54f\nimages=3\nframes=3\nfinterval=2\ntunit=ms\nloop=false\n");
+  WriteTiffPages(dir / "ij.tif", frames,
+                 "ImageJ=1.54f\nimages=3\nframes=3\nfinterval=2\ntunit=ms\nloop=false\n");
   const std::vector<double> t = ReadTiffFrameTimes(dir / "ij.tif", 3);
   ASSERT_EQ(t.size(), 3u);
   EXPECT_DOUBLE_EQ(t[2], 4e-3);
   WriteTiffPages(dir / "stack.tif", frames, "ImageJ=1.54f\nimages=3\nslices=3\nfinterval=2\n");
-  EXPECT_NE(ErrorOf([&] { ReadTiffFrameTimes(dir / "stack.tif", 3); }).find("hyperstack of 3 slices"), std::string::npos);
+  EXPECT_NE(
+      ErrorOf([&] { ReadTiffFrameTimes(dir / "stack.tif", 3); }).find("hyperstack of 3 slices"),
+      std::string::npos);
   WriteOmeTiff(dir / "back.tif", frames, {0.0, 2e-5, 1e-5});
-  EXPECT_NE(ErrorOf([&] { ReadTiffFrameTimes(dir / "back.tif", 3); }).find("frame 2 at 1e-05 s, not after frame 1"), std::string::npos)
+  EXPECT_NE(ErrorOf([&] {
+              ReadTiffFrameTimes(dir / "back.tif", 3);
+            }).find("frame 2 at 1e-05 s, not after frame 1"),
+            std::string::npos)
       << ErrorOf([&] { ReadTiffFrameTimes(dir / "back.tif", 3); });
   WriteOmeTiff(dir / "few.tif", frames, {0.0, 1e-5, 2e-5});
-  EXPECT_NE(ErrorOf([&] { ReadTiffFrameTimes(dir / "few.tif", 4); }).find("3 frame times in the description for 4 pages"), std::string::npos);
+  EXPECT_NE(ErrorOf([&] {
+              ReadTiffFrameTimes(dir / "few.tif", 4);
+            }).find("3 frame times in the description for 4 pages"),
+            std::string::npos);
   // No description, no times: the frame rate is then needed, and its absence is named.
   WriteTiffPages(dir / "plain.tif", frames, "");
   EXPECT_TRUE(ReadTiffFrameTimes(dir / "plain.tif", 3).empty());
@@ -264,10 +286,13 @@ TEST(TiffTimes, ImageJIntervalsAndBadTimes) {
   EXPECT_NEAR(LoadSequence(images).times[2], 4e-5, 1e-18);
   // A cut file and a file that is no TIFF name the cause.
   std::filesystem::resize_file(dir / "ij.tif", 20);
-  EXPECT_NE(ErrorOf([&] { ReadTiffFrameTimes(dir / "ij.tif", 3); }).find("the file ends at byte 20"), std::string::npos)
+  EXPECT_NE(
+      ErrorOf([&] { ReadTiffFrameTimes(dir / "ij.tif", 3); }).find("the file ends at byte 20"),
+      std::string::npos)
       << ErrorOf([&] { ReadTiffFrameTimes(dir / "ij.tif", 3); });
   std::ofstream(dir / "text.tif") << "plain text, not an image";
-  EXPECT_NE(ErrorOf([&] { ReadTiffFrameTimes(dir / "text.tif", 3); }).find("no \"II\" or \"MM\""), std::string::npos);
+  EXPECT_NE(ErrorOf([&] { ReadTiffFrameTimes(dir / "text.tif", 3); }).find("no \"II\" or \"MM\""),
+            std::string::npos);
 }
 
 }  // namespace

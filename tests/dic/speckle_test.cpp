@@ -11,7 +11,8 @@ namespace {
 std::array<double, 3> Strains(const DisplacementField& u, double x, double y) {
   const double h = 0.01;
   const auto xp = u(x + h, y), xm = u(x - h, y), yp = u(x, y + h), ym = u(x, y - h);
-  return {(xp[0] - xm[0]) / (2 * h), (yp[1] - ym[1]) / (2 * h), 0.5 * ((yp[0] - ym[0]) + (xp[1] - xm[1])) / (2 * h)};
+  return {(xp[0] - xm[0]) / (2 * h), (yp[1] - ym[1]) / (2 * h),
+          0.5 * ((yp[0] - ym[0]) + (xp[1] - xm[1])) / (2 * h)};
 }
 
 // The disc field against the closed-form stresses of the Brazilian test on the horizontal

@@ -40,7 +40,8 @@ TEST(Track, LargeStrainAndRotationWithoutUserSeed) {
     const double c = std::cos(a), s = std::sin(a);
     DisplacementField truth = [=](double x, double y) {
       const double dx = (x - 100) * (1 + e), dy = (y - 100) * (1 - 0.3 * e);
-      return std::array<double, 2>{c * dx - s * dy - (x - 100) + 0.7 * f, s * dx + c * dy - (y - 100) - 0.4 * f};
+      return std::array<double, 2>{c * dx - s * dy - (x - 100) + 0.7 * f,
+                                   s * dx + c * dy - (y - 100) - 0.4 * f};
     };
     truths.push_back(truth);
     frames.push_back(pattern.Render(truth, static_cast<std::uint64_t>(f)));
@@ -55,8 +56,8 @@ TEST(Track, LargeStrainAndRotationWithoutUserSeed) {
     for (std::size_t k = 0; k < n; ++k) {
       if (!r.in_roi[k]) continue;
       const std::size_t i = static_cast<std::size_t>(f) * n + k;
-      ASSERT_EQ(r.status[i], PointStatus::kOk) << "frame " << f << " point " << r.x[k] << "," << r.y[k] << ": "
-                                               << ToString(r.status[i]);
+      ASSERT_EQ(r.status[i], PointStatus::kOk)
+          << "frame " << f << " point " << r.x[k] << "," << r.y[k] << ": " << ToString(r.status[i]);
       const auto t = truths[static_cast<std::size_t>(f - 1)](r.x[k], r.y[k]);
       worst = std::max({worst, std::abs(r.u[i] - t[0]), std::abs(r.v[i] - t[1])});
       ++tracked;
@@ -90,13 +91,15 @@ TEST(TrackBadInput, RoiOutsideImageSubsetLargerThanRoiUntextured) {
   SpeckleOptions o;
   o.width = o.height = 100;
   const SpecklePattern pattern(o);
-  const std::vector<Image> frames = {pattern.Render(Translation(0, 0)), pattern.Render(Translation(0.5, 0), 1)};
+  const std::vector<Image> frames = {pattern.Render(Translation(0, 0)),
+                                     pattern.Render(Translation(0.5, 0), 1)};
   core::NullProgress progress;
   try {
     Track(Config(300, 300, 20), frames, progress);
     FAIL();
   } catch (const core::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("outside the 100x100 px frames"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("outside the 100x100 px frames"), std::string::npos)
+        << e.what();
   }
   try {
     Track(Config(50, 50, 8), frames, progress);
@@ -121,7 +124,8 @@ TEST(TrackBadInput, RoiPastTheFramesGaugeOffTheRoiNothingConverged) {
   SpeckleOptions o;
   o.width = o.height = 100;
   const SpecklePattern pattern(o);
-  const std::vector<Image> frames = {pattern.Render(Translation(0, 0)), pattern.Render(Translation(0.5, 0), 1)};
+  const std::vector<Image> frames = {pattern.Render(Translation(0, 0)),
+                                     pattern.Render(Translation(0.5, 0), 1)};
   core::NullProgress progress;
   const auto message = [&](const DicConfig& c) {
     try {
@@ -131,13 +135,19 @@ TEST(TrackBadInput, RoiPastTheFramesGaugeOffTheRoiNothingConverged) {
     }
     return std::string("(no error)");
   };
-  EXPECT_NE(message(Config(90, 50, 30)).find("reaches past the 100x100 px frames"), std::string::npos) << message(Config(90, 50, 30));
+  EXPECT_NE(message(Config(90, 50, 30)).find("reaches past the 100x100 px frames"),
+            std::string::npos)
+      << message(Config(90, 50, 30));
   DicConfig gauge = Config(50, 50, 30);
   gauge.gauge = {{"far", "line", {{{30.0, 50.0}}, {{95.0, 50.0}}}}};
-  EXPECT_NE(message(gauge).find("gauge 'far': its point (95, 50) px lies outside the ROI"), std::string::npos) << message(gauge);
+  EXPECT_NE(message(gauge).find("gauge 'far': its point (95, 50) px lies outside the ROI"),
+            std::string::npos)
+      << message(gauge);
   DicConfig stuck = Config(50, 50, 30);
   stuck.correlation.tolerance = 1e-30;
-  EXPECT_NE(message(stuck).find("no point of the ROI was matched in any of the 1 frames"), std::string::npos) << message(stuck);
+  EXPECT_NE(message(stuck).find("no point of the ROI was matched in any of the 1 frames"),
+            std::string::npos)
+      << message(stuck);
 }
 
 TEST(Sequence, NaturalOrderWildcardsAndMismatchedFrames) {
@@ -201,14 +211,17 @@ TEST(Track, IncrementalReferenceOver100FramesDriftsLessThanFiveHundredthsOfAPixe
   o.supersample = 2;
   const SpecklePattern pattern(o);
   std::vector<Image> frames;
-  for (int f = 0; f <= 100; ++f) frames.push_back(pattern.Render(Translation(0.37 * f, 0.11 * f), static_cast<std::uint64_t>(f)));
+  for (int f = 0; f <= 100; ++f)
+    frames.push_back(
+        pattern.Render(Translation(0.37 * f, 0.11 * f), static_cast<std::uint64_t>(f)));
   DicConfig c = Config(50, 50, 20);
   c.roi.shape = RoiShape::kRectangle;
   c.roi.corner = {30, 30};
   c.roi.size = {40, 40};
   c.correlation.step = 10;
   c.correlation.reference = ReferencePolicy::kIncremental;
-  c.correlation.interpolation = Interpolation::kBSpline5;  // the cubic's 0.0004-0.0006 px a step add up to 0.04-0.06
+  c.correlation.interpolation =
+      Interpolation::kBSpline5;  // the cubic's 0.0004-0.0006 px a step add up to 0.04-0.06
   c.correlation.prefilter_sigma = 0.0;
   core::NullProgress progress;
   const TrackResult r = Track(c, frames, progress);
@@ -239,9 +252,11 @@ TEST(Track, BicubicAndBilinearInterpolationTrackWithTheirLargerBias) {
   SpeckleOptions o;
   o.width = o.height = 120;
   const SpecklePattern pattern(o);
-  const std::vector<Image> frames = {pattern.Render(Translation(0, 0)), pattern.Render(Translation(0.3, 0.3), 1)};
+  const std::vector<Image> frames = {pattern.Render(Translation(0, 0)),
+                                     pattern.Render(Translation(0.3, 0.3), 1)};
   core::NullProgress progress;
-  for (auto [kind, tol] : {std::pair{Interpolation::kBicubic, 0.015}, std::pair{Interpolation::kBilinear, 0.04}}) {
+  for (auto [kind, tol] :
+       {std::pair{Interpolation::kBicubic, 0.015}, std::pair{Interpolation::kBilinear, 0.04}}) {
     DicConfig c = Config(60, 60, 30);
     c.correlation.interpolation = kind;
     const TrackResult r = Track(c, frames, progress);
@@ -270,7 +285,9 @@ TEST(Track, ThreadsDoNotChangeTheResult) {
   SpeckleOptions o;
   o.width = o.height = 160;
   const SpecklePattern pattern(o);
-  const std::vector<Image> frames = {pattern.Render(Translation(0, 0)), pattern.Render(HomogeneousStrain(0.01, -0.003, 0.002, 80, 80), 1)};
+  const std::vector<Image> frames = {
+      pattern.Render(Translation(0, 0)),
+      pattern.Render(HomogeneousStrain(0.01, -0.003, 0.002, 80, 80), 1)};
   core::NullProgress progress;
   DicConfig one = Config(80, 80, 55), two = one;
   one.correlation.threads = 1;
@@ -293,7 +310,8 @@ TEST(Track, AStepBeyondTheSearchIsGuessedByPhaseCorrelation) {
   SpeckleOptions o;
   o.width = o.height = 256;
   const SpecklePattern pattern(o);
-  const std::vector<Image> frames = {pattern.Render(Translation(0, 0)), pattern.Render(Translation(60.3, -25.6), 1)};
+  const std::vector<Image> frames = {pattern.Render(Translation(0, 0)),
+                                     pattern.Render(Translation(60.3, -25.6), 1)};
   DicConfig c;
   c.images.frame_rate = 1e5;
   c.roi.shape = RoiShape::kRectangle;
@@ -308,7 +326,8 @@ TEST(Track, AStepBeyondTheSearchIsGuessedByPhaseCorrelation) {
   double worst = 0.0;
   for (std::size_t k = 0; k < n; ++k) {
     if (!r.in_roi[k]) continue;
-    ASSERT_EQ(r.status[n + k], PointStatus::kOk) << r.x[k] << "," << r.y[k] << ": " << ToString(r.status[n + k]);
+    ASSERT_EQ(r.status[n + k], PointStatus::kOk)
+        << r.x[k] << "," << r.y[k] << ": " << ToString(r.status[n + k]);
     worst = std::max({worst, std::abs(r.u[n + k] - 60.3), std::abs(r.v[n + k] + 25.6)});
     ++tracked;
   }

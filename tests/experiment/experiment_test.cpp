@@ -20,7 +20,8 @@
 namespace rocklab::experiment {
 namespace {
 
-const std::filesystem::path kData = std::filesystem::path(ROCKLAB_SOURCE_DIR) / "data_synthetic/experiment";
+const std::filesystem::path kData =
+    std::filesystem::path(ROCKLAB_SOURCE_DIR) / "data_synthetic/experiment";
 
 // Linear interpolation and the least-squares slope against values worked by hand.
 TEST(Series, InterpolateAndSlope) {
@@ -60,8 +61,9 @@ TEST(VirtualExperiment, WritesConfigsThatReadBack) {
 TEST(Experiment, FramesBeforeThePeakAreRefused) {
   testing::TempDir dir;
   const std::filesystem::path virt = kData / "disc/virtual";
-  std::ofstream(dir / "early.toml") << "shpb = \"" << (virt / "bar/shpb.toml").string() << "\"\ndic = \""
-                                     << (virt / "camera/dic.toml").string() << "\"\nframe_rate = 663000.0\ntrigger_offset = 0.0\n";
+  std::ofstream(dir / "early.toml")
+      << "shpb = \"" << (virt / "bar/shpb.toml").string() << "\"\ndic = \""
+      << (virt / "camera/dic.toml").string() << "\"\nframe_rate = 663000.0\ntrigger_offset = 0.0\n";
   try {
     PrepareExperiment(dir / "early.toml");
     FAIL() << "no error";

@@ -29,7 +29,9 @@ void RoundTrip(const std::filesystem::path& relative) {
   const T loaded = core::LoadConfig<T>(file);
   const std::string text = core::ConfigToToml(loaded, "written back");
   T again;
-  ASSERT_NO_THROW(again = core::ParseConfig<T>(core::ConfigDocument::Parse(text, "written", file.parent_path()))) << text;
+  ASSERT_NO_THROW(again = core::ParseConfig<T>(
+                      core::ConfigDocument::Parse(text, "written", file.parent_path())))
+      << text;
   EXPECT_EQ(core::ConfigToJson(again), core::ConfigToJson(loaded)) << text;
 }
 
@@ -41,15 +43,18 @@ TEST(ConfigRoundTrip, EveryShippedConfig) {
   RoundTrip<dic::DicConfig>("experiment/cylinder/virtual/camera/dic.toml");
   RoundTrip<shpb::ShpbConfig>("experiment/disc/virtual/bar/shpb.toml");
   RoundTrip<shpb::ShpbConfig>("experiment/cylinder/virtual/bar/shpb.toml");
-  for (const char* f : {"shpb/cylinder/synth.toml", "shpb/shaped/synth.toml", "shpb/disc/synth.toml", "shpb/scope/synth.toml",
-                        "experiment/disc/bar.toml", "experiment/cylinder/bar.toml"}) {
+  for (const char* f :
+       {"shpb/cylinder/synth.toml", "shpb/shaped/synth.toml", "shpb/disc/synth.toml",
+        "shpb/scope/synth.toml", "experiment/disc/bar.toml", "experiment/cylinder/bar.toml"}) {
     RoundTrip<shpb::SynthConfig>(f);
   }
   RoundTrip<shpb::StaticSynthConfig>("static/uct/synth.toml");
   RoundTrip<shpb::StaticSynthConfig>("static/bdt/synth.toml");
-  for (const char* f : {"dem/bdt_grains/scene.toml", "dem/bdt_random/scene.toml", "dem/shpb_bdt/scene.toml", "dem/uct/scene.toml",
-                        "dem/shpb_uct/scene.toml", "dem/rock/bdt.toml", "dem/rock/uct.toml", "dem/bdt/scene.toml",
-                        "calibrate/bdt/scene.toml", "calibrate/rock/bdt.toml", "calibrate/bench/bdt.toml", "calibrate/bench/uct.toml"}) {
+  for (const char* f :
+       {"dem/bdt_grains/scene.toml", "dem/bdt_random/scene.toml", "dem/shpb_bdt/scene.toml",
+        "dem/uct/scene.toml", "dem/shpb_uct/scene.toml", "dem/rock/bdt.toml", "dem/rock/uct.toml",
+        "dem/bdt/scene.toml", "calibrate/bdt/scene.toml", "calibrate/rock/bdt.toml",
+        "calibrate/bench/bdt.toml", "calibrate/bench/uct.toml"}) {
     RoundTrip<dem::SceneConfig>(f);
   }
   RoundTrip<calibrate::CalibrationConfig>("calibrate/rock/calibrate.toml");

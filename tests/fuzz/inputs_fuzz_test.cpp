@@ -5,6 +5,7 @@
 // logic_error, a parser's own exception, bad_alloc) leaked an internal check to the user, and a
 // signal ends the test. ROCKLAB_FUZZ_INPUTS sets the inputs per format (default 500; the ASan
 // preset takes fewer). The unmutated input of each format runs first and must end in 0.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -16,8 +17,6 @@
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "calibrate/config.hpp"
 #include "calibrate/dem_simulator.hpp"
@@ -61,17 +60,63 @@ void Write(const std::filesystem::path& p, const std::string& text) {
 }
 
 // What a user could type or a broken tool could leave: values of every wrong kind and extreme.
-const std::vector<std::string> kTokens = {
-    "0", "-1", "1", "-0.0", "1e300", "-1e300", "1e-300", "nan", "inf", "-inf", "2147483648", "-2147483649",
-    "9223372036854775807", "0.5", "1e6", "1e-6", "\"\"", "\"x\"", "\"/\"", "\"/dev/null\"", "\"../../nowhere\"",
-    "0.001", "100", "-5", "1e3", "2", "1e-3", "10000", "3", "0.9",
-    "[]", "[1, 2]", "[[1, 2], [3]]", "{}", "{ a = 1 }", "true", "false", "1979-05-27", "\"\\u0000\"", "3.0e",
-    ",", ";", "\t", "NaN", "1,5", "0x10", "=", "[", "\"", "#"};
+const std::vector<std::string> kTokens = {"0",
+                                          "-1",
+                                          "1",
+                                          "-0.0",
+                                          "1e300",
+                                          "-1e300",
+                                          "1e-300",
+                                          "nan",
+                                          "inf",
+                                          "-inf",
+                                          "2147483648",
+                                          "-2147483649",
+                                          "9223372036854775807",
+                                          "0.5",
+                                          "1e6",
+                                          "1e-6",
+                                          "\"\"",
+                                          "\"x\"",
+                                          "\"/\"",
+                                          "\"/dev/null\"",
+                                          "\"../../nowhere\"",
+                                          "0.001",
+                                          "100",
+                                          "-5",
+                                          "1e3",
+                                          "2",
+                                          "1e-3",
+                                          "10000",
+                                          "3",
+                                          "0.9",
+                                          "[]",
+                                          "[1, 2]",
+                                          "[[1, 2], [3]]",
+                                          "{}",
+                                          "{ a = 1 }",
+                                          "true",
+                                          "false",
+                                          "1979-05-27",
+                                          "\"\\u0000\"",
+                                          "3.0e",
+                                          ",",
+                                          ";",
+                                          "\t",
+                                          "NaN",
+                                          "1,5",
+                                          "0x10",
+                                          "=",
+                                          "[",
+                                          "\"",
+                                          "#"};
 
 // One mutation of `text`: a byte changed, a line dropped or doubled, a value or cell replaced,
 // a number scaled by a power of ten, the text cut short or garbage inserted.
 std::string Mutate(std::string text, std::mt19937_64& rng) {
-  const auto pick = [&rng](std::size_t n) { return n == 0 ? 0 : static_cast<std::size_t>(rng() % n); };
+  const auto pick = [&rng](std::size_t n) {
+    return n == 0 ? 0 : static_cast<std::size_t>(rng() % n);
+  };
   if (text.empty()) return kTokens[pick(kTokens.size())];
   std::vector<std::size_t> starts = {0};
   for (std::size_t i = 0; i + 1 < text.size(); ++i) {
@@ -80,7 +125,8 @@ std::string Mutate(std::string text, std::mt19937_64& rng) {
   const std::size_t line = starts[pick(starts.size())];
   std::size_t end = text.find('\n', line);
   if (end == std::string::npos) end = text.size();
-  // Mostly values a reader must judge (replaced, scaled, dropped); now and then bytes that break the syntax.
+  // Mostly values a reader must judge (replaced, scaled, dropped); now and then bytes that break
+  // the syntax.
   constexpr int kWeights[8] = {7, 12, 8, 35, 25, 4, 4, 5};
   int draw = static_cast<int>(rng() % 100), op = 0;
   while (draw >= kWeights[op]) draw -= kWeights[op++];
@@ -113,7 +159,9 @@ std::string Mutate(std::string text, std::mt19937_64& rng) {
       std::size_t at = text.find_first_of("0123456789", line);
       if (at == std::string::npos || at >= end) break;
       std::size_t stop = at;
-      while (stop < text.size() && std::string_view("0123456789.eE-+_").find(text[stop]) != std::string_view::npos) ++stop;
+      while (stop < text.size() &&
+             std::string_view("0123456789.eE-+_").find(text[stop]) != std::string_view::npos)
+        ++stop;
       text.insert(stop, fmt::format("e{}", static_cast<int>(pick(25)) - 12));
       break;
     }
@@ -155,7 +203,8 @@ int ExitCodeOf(const std::function<void()>& run, std::string& message) {
 
 // Feeds `inputs` mutations of `original` (file `name` in `dir`) to `run`; the original must pass.
 void Fuzz(const testing::TempDir& dir, const std::string& name, const std::string& original,
-          const std::function<void(const std::filesystem::path&)>& run, std::uint64_t seed, int inputs = Inputs()) {
+          const std::function<void(const std::filesystem::path&)>& run, std::uint64_t seed,
+          int inputs = Inputs()) {
   std::mt19937_64 rng(seed);
   const std::filesystem::path file = dir / name;
   std::map<int, int> codes;
@@ -173,8 +222,9 @@ void Fuzz(const testing::TempDir& dir, const std::string& name, const std::strin
       ASSERT_EQ(code, 0) << name << " as made: " << message;
       continue;
     }
-    EXPECT_TRUE(code == 0 || code == 2) << name << " mutation " << k << " ended with " << code << ": " << message
-                                        << "\n--- input ---\n" << text.substr(0, 2000);
+    EXPECT_TRUE(code == 0 || code == 2) << name << " mutation " << k << " ended with " << code
+                                        << ": " << message << "\n--- input ---\n"
+                                        << text.substr(0, 2000);
     if (code != 0 && code != 2) Write(dir / fmt::format("{}.failed-{}", name, k), text);
   }
   std::string tally;
@@ -199,35 +249,46 @@ TEST(Fuzz, ShpbConfig) {
 TEST(Fuzz, GaugeRecordCsv) {
   testing::TempDir dir;
   Write(dir / "shpb.toml", Read(kBar / "shpb.toml"));
-  Fuzz(dir, "signals.csv", Read(kBar / "signals.csv"), [&](const std::filesystem::path&) { Reduce(dir / "shpb.toml"); }, 2);
+  Fuzz(
+      dir, "signals.csv", Read(kBar / "signals.csv"),
+      [&](const std::filesystem::path&) { Reduce(dir / "shpb.toml"); }, 2);
 }
 
 // The virtual bar simulates the specimen at every sample: a fifth of the inputs.
 TEST(Fuzz, SynthShpbConfig) {
   testing::TempDir dir;
-  Fuzz(dir, "synth.toml", Read(kSource / "data_synthetic/shpb/cylinder/synth.toml"), [](const std::filesystem::path& f) {
-    shpb::RunVirtualTest(core::LoadConfig<shpb::SynthConfig>(f));
-  }, 11, std::max(1, Inputs() / 5));
+  Fuzz(
+      dir, "synth.toml", Read(kSource / "data_synthetic/shpb/cylinder/synth.toml"),
+      [](const std::filesystem::path& f) {
+        shpb::RunVirtualTest(core::LoadConfig<shpb::SynthConfig>(f));
+      },
+      11, std::max(1, Inputs() / 5));
 }
 
 TEST(Fuzz, LanlRaw) {
-  const std::filesystem::path raw = kShared / "data/lanl_hoppybar_cu/20061201_1148HE_CuOFE_273K.raw";
+  const std::filesystem::path raw =
+      kShared / "data/lanl_hoppybar_cu/20061201_1148HE_CuOFE_273K.raw";
   if (!std::filesystem::exists(raw)) GTEST_SKIP() << "../shared/data is absent: " << raw;
   testing::TempDir dir;
-  Fuzz(dir, "record.raw", Read(raw), [](const std::filesystem::path& f) {
-    std::vector<std::string> notes;
-    const shpb::ShpbConfig c = shpb::ConfigFromLanlRaw(f, notes);
-    shpb::Reduce(c, shpb::LoadRecord(c));
-  }, 3);
+  Fuzz(
+      dir, "record.raw", Read(raw),
+      [](const std::filesystem::path& f) {
+        std::vector<std::string> notes;
+        const shpb::ShpbConfig c = shpb::ConfigFromLanlRaw(f, notes);
+        shpb::Reduce(c, shpb::LoadRecord(c));
+      },
+      3);
 }
 
 // A static record made by the synthetic generator, as `rocklab synth static` writes it.
 void MakeStatic(const testing::TempDir& dir, const std::string& kind) {
-  const auto synth = core::LoadConfig<shpb::StaticSynthConfig>(kSource / "data_synthetic/static" / kind / "synth.toml");
+  const auto synth = core::LoadConfig<shpb::StaticSynthConfig>(kSource / "data_synthetic/static" /
+                                                               kind / "synth.toml");
   const shpb::StaticRecord r = shpb::MakeStaticRecord(synth);
   std::vector<double> gauge(r.strain_a.size());
   for (std::size_t i = 0; i < gauge.size(); ++i) gauge[i] = -r.strain_a[i];
-  const std::vector<core::CsvOutColumn> uct = {{"force_N", r.force}, {"axial_strain", r.strain_a}, {"lateral_strain", r.strain_b}};
+  const std::vector<core::CsvOutColumn> uct = {
+      {"force_N", r.force}, {"axial_strain", r.strain_a}, {"lateral_strain", r.strain_b}};
   const std::vector<core::CsvOutColumn> bdt = {{"force_N", r.force}, {"horizontal_strain", gauge}};
   core::WriteCsv(dir / "data.csv", kind == "uct" ? uct : bdt);
   Write(dir / "static.toml", shpb::StaticConfigToml(synth, "data.csv"));
@@ -247,7 +308,9 @@ TEST(Fuzz, StaticConfigsAndRecords) {
     };
     Fuzz(dir, "static.toml", Read(dir / "static.toml"), analyse, 4);
     MakeStatic(dir, kind);
-    Fuzz(dir, "data.csv", Read(dir / "data.csv"), [&](const std::filesystem::path&) { analyse(dir / "static.toml"); }, 5);
+    Fuzz(
+        dir, "data.csv", Read(dir / "data.csv"),
+        [&](const std::filesystem::path&) { analyse(dir / "static.toml"); }, 5);
   }
 }
 
@@ -265,7 +328,8 @@ void Track(const std::filesystem::path& config) {
 void TwoFrames(const testing::TempDir& dir) {
   std::filesystem::create_directory(dir / "frames");
   for (const char* f : {"frame_0000.png", "frame_0030.png"}) {
-    std::filesystem::copy_file(kCamera / "frames" / f, dir / "frames" / f, std::filesystem::copy_options::overwrite_existing);
+    std::filesystem::copy_file(kCamera / "frames" / f, dir / "frames" / f,
+                               std::filesystem::copy_options::overwrite_existing);
   }
 }
 
@@ -279,8 +343,9 @@ TEST(Fuzz, PngFrames) {
   testing::TempDir dir;
   TwoFrames(dir);
   Write(dir / "dic.toml", Read(kCamera / "dic.toml"));
-  Fuzz(dir, "frames/frame_0030.png", Read(kCamera / "frames/frame_0030.png"),
-       [&](const std::filesystem::path&) { Track(dir / "dic.toml"); }, 7);
+  Fuzz(
+      dir, "frames/frame_0030.png", Read(kCamera / "frames/frame_0030.png"),
+      [&](const std::filesystem::path&) { Track(dir / "dic.toml"); }, 7);
 }
 
 // A one-layer disc of some 80 spheres: a whole run to its post-peak drop in a few ms.
@@ -314,24 +379,32 @@ vtk = false
 
 TEST(Fuzz, DemScene) {
   testing::TempDir dir;
-  Fuzz(dir, "scene.toml", kScene, [](const std::filesystem::path& f) {
-    const auto c = core::LoadConfig<dem::SceneConfig>(f);
-    dem::CostLimits limits;
-    limits.max_cpu_seconds = 0.5;  // the fuzz's budget: a dearer valid scene is refused as `rocklab dem run` refuses a long one
-    dem::CheckedPlan(c, limits);
-    core::NullProgress progress;
-    dem::RunScene(c, progress);
-  }, 8);
+  Fuzz(
+      dir, "scene.toml", kScene,
+      [](const std::filesystem::path& f) {
+        const auto c = core::LoadConfig<dem::SceneConfig>(f);
+        dem::CostLimits limits;
+        limits.max_cpu_seconds = 0.5;  // the fuzz's budget: a dearer valid scene is refused as
+                                       // `rocklab dem run` refuses a long one
+        dem::CheckedPlan(c, limits);
+        core::NullProgress progress;
+        dem::RunScene(c, progress);
+      },
+      8);
 }
 
 TEST(Fuzz, CalibrationConfig) {
   testing::TempDir dir;
   const std::filesystem::path cal = kSource / "data_synthetic/calibrate/bdt";
   std::filesystem::copy_file(cal / "scene.toml", dir / "scene.toml");
-  Fuzz(dir, "calibrate.toml", Read(cal / "calibrate.toml"), [](const std::filesystem::path& f) {
-    const auto c = core::ParseConfig<calibrate::CalibrationConfig>(core::ConfigDocument::Load(f));
-    calibrate::DemSimulator check(calibrate::TargetsOf(c), calibrate::ParametersOf(c));
-  }, 9);
+  Fuzz(
+      dir, "calibrate.toml", Read(cal / "calibrate.toml"),
+      [](const std::filesystem::path& f) {
+        const auto c =
+            core::ParseConfig<calibrate::CalibrationConfig>(core::ConfigDocument::Load(f));
+        calibrate::DemSimulator check(calibrate::TargetsOf(c), calibrate::ParametersOf(c));
+      },
+      9);
 }
 
 TEST(Fuzz, CalibrationJournal) {
@@ -351,10 +424,13 @@ TEST(Fuzz, CalibrationJournal) {
     e.wall_time = 0.2;
     journal.Append(e);
   }
-  Fuzz(dir, "journal.jsonl", Read(dir / "journal.jsonl"), [](const std::filesystem::path& f) {
-    std::vector<std::string> notes;
-    calibrate::Journal(f).Load(&notes);
-  }, 10);
+  Fuzz(
+      dir, "journal.jsonl", Read(dir / "journal.jsonl"),
+      [](const std::filesystem::path& f) {
+        std::vector<std::string> notes;
+        calibrate::Journal(f).Load(&notes);
+      },
+      10);
 }
 
 }  // namespace

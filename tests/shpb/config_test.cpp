@@ -24,7 +24,8 @@ file = "signals.csv"
 )";
 
 ShpbConfig Parse(const std::string& extra) {
-  return core::ParseConfig<ShpbConfig>(core::ConfigDocument::Parse(std::string(kBase) + extra, "shpb.toml", "/d"));
+  return core::ParseConfig<ShpbConfig>(
+      core::ConfigDocument::Parse(std::string(kBase) + extra, "shpb.toml", "/d"));
 }
 
 std::string Error(const std::string& extra) {
@@ -53,9 +54,11 @@ TEST(ShpbConfig, DiscStressIsIndirectTensile) {
 }
 
 TEST(ShpbConfig, GeometryThatDoesNotFitTheKindIsAnError) {
-  EXPECT_NE(Error("[specimen]\nkind = \"disc\"\ndiameter = 0.04\nlength = 0.02\n").find("a disc needs its thickness"),
+  EXPECT_NE(Error("[specimen]\nkind = \"disc\"\ndiameter = 0.04\nlength = 0.02\n")
+                .find("a disc needs its thickness"),
             std::string::npos);
-  EXPECT_NE(Error("[specimen]\nkind = \"cylinder\"\ndiameter = 0.04\n").find("a cylinder needs its length"),
+  EXPECT_NE(Error("[specimen]\nkind = \"cylinder\"\ndiameter = 0.04\n")
+                .find("a cylinder needs its length"),
             std::string::npos);
 }
 
@@ -75,7 +78,8 @@ length = 0.02
 file = "s.csv"
 units = "volt"
 bridge = "calibrated"
-)", "shpb.toml"));
+)",
+                                                              "shpb.toml"));
     FAIL() << "expected an InputError";
   } catch (const core::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("strain per volt"), std::string::npos) << e.what();
@@ -94,7 +98,8 @@ length = 0.02
 [signals]
 file = "s.csv"
 units = "volts"
-)", "shpb.toml"));
+)",
+                                                              "shpb.toml"));
     FAIL() << "expected an InputError";
   } catch (const core::InputError& e) {
     const std::string m = e.what();

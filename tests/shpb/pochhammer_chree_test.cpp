@@ -42,7 +42,8 @@ TEST(PochhammerChree, TableValuesAreRootsOfTheFrequencyEquation) {
   for (double x : {0.1, 0.3, 0.6, 1.0}) {
     const double v = table(x);
     // A sign change within 1e-5 around the interpolated root.
-    EXPECT_LE(PochhammerResidual(x, v - 1e-5, 0.3) * PochhammerResidual(x, v + 1e-5, 0.3), 0.0) << x;
+    EXPECT_LE(PochhammerResidual(x, v - 1e-5, 0.3) * PochhammerResidual(x, v + 1e-5, 0.3), 0.0)
+        << x;
   }
 }
 

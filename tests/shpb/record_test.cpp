@@ -14,7 +14,9 @@ namespace {
 
 const std::filesystem::path kShared(ROCKLAB_SHARED_DIR);
 
-std::filesystem::path SharedFile(const std::string& relative) { return kShared / "data" / relative; }
+std::filesystem::path SharedFile(const std::string& relative) {
+  return kShared / "data" / relative;
+}
 
 #define REQUIRE_SHARED(path) \
   if (!std::filesystem::exists(path)) GTEST_SKIP() << "../shared/data is absent: " << (path)
@@ -51,7 +53,8 @@ TEST(LanlRaw, CopperRecordReducesFromItsOwnMetadata) {
   const ShpbConfig c = ConfigFromLanlRaw(file, notes);
   const ReduceResult r = Reduce(c, LoadRecord(c));
   std::vector<double> inc = r.incident;
-  std::nth_element(inc.begin(), inc.begin() + static_cast<std::ptrdiff_t>(inc.size() * 3 / 5), inc.end());
+  std::nth_element(inc.begin(), inc.begin() + static_cast<std::ptrdiff_t>(inc.size() * 3 / 5),
+                   inc.end());
   EXPECT_NEAR(inc[inc.size() * 3 / 5], 1.9e-3, 0.15e-3);
   EXPECT_NEAR(r.plateau.mean, 3.4e3, 0.5e3);
   EXPECT_NEAR(r.peak_stress, 330e6, 25e6);
@@ -68,17 +71,19 @@ TEST(EpoxyRecord, ReducesFromScopeVolts) {
   const auto file = SharedFile("epoxy_shpb_sample01/scope_ch1_incident_ch3_transmitted.csv");
   REQUIRE_SHARED(file);
   testing::TempDir dir;
-  std::ofstream(dir / "epoxy.toml") << "[bars]\nyoungs_modulus = 210e9\ndensity = 7800\ndiameter = 0.020\n"
-                                    << "[gauges]\nincident_distance = 1.018\ntransmitted_distance = 0.741\n"
-                                    << "[specimen]\nkind = \"cylinder\"\ndiameter = 0.010\nlength = 0.004\n"
-                                    << "[signals]\nfile = \"" << file.string() << "\"\n"
-                                    << "incident_column = \"incident_bar_V\"\ntransmitted_column = \"transmitted_bar_V\"\n"
-                                    << "units = \"volt\"\nbridge = \"calibrated\"\nstrain_per_volt = 5.01e-4\n"
-                                    << "compression_positive = false\n";
+  std::ofstream(dir / "epoxy.toml")
+      << "[bars]\nyoungs_modulus = 210e9\ndensity = 7800\ndiameter = 0.020\n"
+      << "[gauges]\nincident_distance = 1.018\ntransmitted_distance = 0.741\n"
+      << "[specimen]\nkind = \"cylinder\"\ndiameter = 0.010\nlength = 0.004\n"
+      << "[signals]\nfile = \"" << file.string() << "\"\n"
+      << "incident_column = \"incident_bar_V\"\ntransmitted_column = \"transmitted_bar_V\"\n"
+      << "units = \"volt\"\nbridge = \"calibrated\"\nstrain_per_volt = 5.01e-4\n"
+      << "compression_positive = false\n";
   const ShpbConfig c = core::LoadConfig<ShpbConfig>(dir / "epoxy.toml");
   const ReduceResult r = Reduce(c, LoadRecord(c));
   std::vector<double> inc = r.incident;
-  std::nth_element(inc.begin(), inc.begin() + static_cast<std::ptrdiff_t>(inc.size() / 2), inc.end());
+  std::nth_element(inc.begin(), inc.begin() + static_cast<std::ptrdiff_t>(inc.size() / 2),
+                   inc.end());
   EXPECT_NEAR(inc[inc.size() / 2], 9.3e-4, 0.5e-4);
   EXPECT_NEAR(r.peak_stress, 273e6, 8e6);
   EXPECT_NEAR(r.equilibrium_ratio_at_peak, 1.0, 0.2);
@@ -97,12 +102,14 @@ TEST(SteelRecords, ReduceFromTheAuthorsMetadata) {
     const auto file = SharedFile(std::string("steel945_shpb/945steel_compression_") + n + ".csv");
     REQUIRE_SHARED(file);
     testing::TempDir dir;
-    std::ofstream(dir / "steel.toml") << "[bars]\nyoungs_modulus = 210e9\ndensity = 7800\ndiameter = 0.020\n"
-                                      << "[gauges]\nincident_distance = 1.020\ntransmitted_distance = 0.770\n"
-                                      << "[specimen]\nkind = \"cylinder\"\ndiameter = 0.008\nlength = 0.004\n"
-                                      << "[signals]\nfile = \"" << file.string() << "\"\n"
-                                      << "incident_column = \"incident_microstrain\"\ntransmitted_column = \"transmitted_microstrain\"\n"
-                                      << "units = \"microstrain\"\ncompression_positive = false\n";
+    std::ofstream(dir / "steel.toml")
+        << "[bars]\nyoungs_modulus = 210e9\ndensity = 7800\ndiameter = 0.020\n"
+        << "[gauges]\nincident_distance = 1.020\ntransmitted_distance = 0.770\n"
+        << "[specimen]\nkind = \"cylinder\"\ndiameter = 0.008\nlength = 0.004\n"
+        << "[signals]\nfile = \"" << file.string() << "\"\n"
+        << "incident_column = \"incident_microstrain\"\ntransmitted_column = "
+           "\"transmitted_microstrain\"\n"
+        << "units = \"microstrain\"\ncompression_positive = false\n";
     const ShpbConfig c = core::LoadConfig<ShpbConfig>(dir / "steel.toml");
     const BarRecord record = LoadRecord(c);
     const ReduceResult r = Reduce(c, record);
@@ -116,7 +123,8 @@ TEST(SteelRecords, ReduceFromTheAuthorsMetadata) {
       if (i >= 24) top = std::max(top, run / 25.0);
     }
     const double estimate = 210e9 * (20.0 / 8.0) * (20.0 / 8.0) * top;
-    EXPECT_NEAR(r.peak_stress / estimate, 1.0, 0.02) << n << ": " << r.peak_stress << " against " << estimate;
+    EXPECT_NEAR(r.peak_stress / estimate, 1.0, 0.02)
+        << n << ": " << r.peak_stress << " against " << estimate;
     EXPECT_TRUE(r.equilibrium_ok) << n << ": F1/F2 " << r.equilibrium_ratio_loading;
     EXPECT_TRUE(r.warnings.empty()) << n << ": " << r.warnings.front();
   }

@@ -59,7 +59,8 @@ struct RoundTrip {
 
 // Runs the virtual test, lets `alter` add a lab's artefacts to what it recorded, writes it as
 // `rocklab synth shpb` does, and reduces what was written with the config `edit` changes.
-RoundTrip VirtualRoundTrip(const SynthConfig& synth, const std::function<void(ShpbConfig&)>& edit = {},
+RoundTrip VirtualRoundTrip(const SynthConfig& synth,
+                           const std::function<void(ShpbConfig&)>& edit = {},
                            const std::function<void(VirtualTest&)>& alter = {}) {
   testing::TempDir dir;
   RoundTrip run;
@@ -87,7 +88,8 @@ double TruthWorkUpTo(const RoundTrip& r, double t) {
   const VirtualTest& v = r.truth;
   double work = 0.0;
   for (std::size_t k = 1; k < v.face_time.size() && v.face_time[k - 1] < t; ++k) {
-    const double f = std::min(1.0, (t - v.face_time[k - 1]) / (v.face_time[k] - v.face_time[k - 1]));
+    const double f =
+        std::min(1.0, (t - v.face_time[k - 1]) / (v.face_time[k] - v.face_time[k - 1]));
     const double stress = v.stress[k - 1] + f * (v.stress[k] - v.stress[k - 1]);
     work += 0.5 * (v.stress[k - 1] + stress) * f * (v.strain[k] - v.strain[k - 1]);
   }
@@ -106,7 +108,9 @@ void ExpectRoundTrip(const RoundTrip& r) {
 
 // The round trips: peak within 1 %, plateau strain rate within 2 %, strain at peak
 // within 3 %, for cylinder and disc, strain and volt inputs, with dispersion and noise.
-TEST(ReduceRoundTrip, CylinderStrainInput) { ExpectRoundTrip(VirtualRoundTrip(Base(SpecimenKind::kCylinder))); }
+TEST(ReduceRoundTrip, CylinderStrainInput) {
+  ExpectRoundTrip(VirtualRoundTrip(Base(SpecimenKind::kCylinder)));
+}
 
 TEST(ReduceRoundTrip, CylinderVoltsQuarterBridge12BitCompressionNegative) {
   SynthConfig c = Base(SpecimenKind::kCylinder);
@@ -121,7 +125,9 @@ TEST(ReduceRoundTrip, CylinderVoltsQuarterBridge12BitCompressionNegative) {
   ExpectRoundTrip(VirtualRoundTrip(c));
 }
 
-TEST(ReduceRoundTrip, DiscStrainInput) { ExpectRoundTrip(VirtualRoundTrip(Base(SpecimenKind::kDisc))); }
+TEST(ReduceRoundTrip, DiscStrainInput) {
+  ExpectRoundTrip(VirtualRoundTrip(Base(SpecimenKind::kDisc)));
+}
 
 TEST(ReduceRoundTrip, DiscVoltsHalfBridge) {
   SynthConfig c = Base(SpecimenKind::kDisc);
@@ -164,7 +170,9 @@ TEST(Reduce, OneTwoThreeWaveAgreeAndMatchTrueForce) {
   c.recorder.noise = 0.0;
   c.recorder.dispersion = false;
   const RoundTrip r = VirtualRoundTrip(c);
-  const auto peak = [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); };
+  const auto peak = [](const std::vector<double>& v) {
+    return *std::max_element(v.begin(), v.end());
+  };
   const double p1 = peak(r.result.stress_1wave);
   EXPECT_LT(Rel(peak(r.result.stress_2wave), p1), 0.005);
   EXPECT_LT(Rel(peak(r.result.stress_3wave), p1), 0.005);
@@ -172,8 +180,8 @@ TEST(Reduce, OneTwoThreeWaveAgreeAndMatchTrueForce) {
   EXPECT_LT(Rel(p1, *std::max_element(r.truth.stress.begin(), r.truth.stress.end())), 1e-3);
   // 1-, 2- and 3-wave strain rates agree too (in equilibrium eps_r = eps_t - eps_i makes the
   // 2-wave rate 2 c0 (eps_i - eps_t) / l the 1-wave one), and the configured one is the one asked.
-  const auto ip = static_cast<std::size_t>(std::max_element(r.result.stress.begin(), r.result.stress.end()) -
-                                           r.result.stress.begin());
+  const auto ip = static_cast<std::size_t>(
+      std::max_element(r.result.stress.begin(), r.result.stress.end()) - r.result.stress.begin());
   EXPECT_LT(Rel(r.result.strain_rate_3wave[ip], r.result.strain_rate_1wave[ip]), 0.01);
   EXPECT_LT(Rel(r.result.strain_rate_2wave[ip], r.result.strain_rate_1wave[ip]), 0.01);
   EXPECT_EQ(r.result.strain_rate, r.result.strain_rate_1wave);
@@ -181,7 +189,8 @@ TEST(Reduce, OneTwoThreeWaveAgreeAndMatchTrueForce) {
     ShpbConfig config = r.config;
     config.analysis.strain_rate = w;
     const ReduceResult again = Reduce(config, r.record);
-    EXPECT_EQ(again.strain_rate, w == WaveAnalysis::kTwoWave ? again.strain_rate_2wave : again.strain_rate_3wave);
+    EXPECT_EQ(again.strain_rate,
+              w == WaveAnalysis::kTwoWave ? again.strain_rate_2wave : again.strain_rate_3wave);
   }
 }
 
@@ -190,12 +199,13 @@ TEST(Reduce, OneTwoThreeWaveAgreeAndMatchTrueForce) {
 TEST(Reduce, CrackDamageStressIsStressAtCrackTime) {
   SynthConfig c = Base(SpecimenKind::kCylinder);
   const VirtualTest truth = RunVirtualTest(c);
-  const auto ip = static_cast<std::size_t>(std::max_element(truth.stress.begin(), truth.stress.end()) -
-                                           truth.stress.begin());
+  const auto ip = static_cast<std::size_t>(
+      std::max_element(truth.stress.begin(), truth.stress.end()) - truth.stress.begin());
   std::size_t k = ip;
   while (k > 0 && truth.stress[k] > 0.8 * truth.stress[ip]) --k;
   const double crack = truth.face_time[k];
-  const RoundTrip r = VirtualRoundTrip(c, [&](ShpbConfig& cfg) { cfg.crack = CrackOptions{crack}; });
+  const RoundTrip r =
+      VirtualRoundTrip(c, [&](ShpbConfig& cfg) { cfg.crack = CrackOptions{crack}; });
   ASSERT_TRUE(r.result.crack_damage_ratio.has_value());
   EXPECT_NEAR(*r.result.crack_damage_ratio, 0.8, 0.02);
   EXPECT_NEAR(*r.result.crack_damage_stress / truth.stress[k], 1.0, 0.02);
@@ -213,14 +223,16 @@ std::string ErrorText(const std::function<void()>& f) {
 
 TEST(ReduceBadInput, CrackTimeOutsideTheWindow) {
   const std::string m = ErrorText([] {
-    VirtualRoundTrip(Base(SpecimenKind::kCylinder), [](ShpbConfig& cfg) { cfg.crack = CrackOptions{5e-3}; });
+    VirtualRoundTrip(Base(SpecimenKind::kCylinder),
+                     [](ShpbConfig& cfg) { cfg.crack = CrackOptions{5e-3}; });
   });
   EXPECT_NE(m.find("crack.time"), std::string::npos) << m;
 }
 
 TEST(ReduceBadInput, MissingColumn) {
   const std::string m = ErrorText([] {
-    VirtualRoundTrip(Base(SpecimenKind::kCylinder), [](ShpbConfig& cfg) { cfg.signals.incident_column = "incidnet"; });
+    VirtualRoundTrip(Base(SpecimenKind::kCylinder),
+                     [](ShpbConfig& cfg) { cfg.signals.incident_column = "incidnet"; });
   });
   EXPECT_NE(m.find("no column 'incidnet'"), std::string::npos) << m;
   EXPECT_NE(m.find("did you mean 'incident'?"), std::string::npos) << m;
@@ -255,7 +267,8 @@ TEST(ReduceBadInput, MicrostrainReadAsStrainIsRefused) {
     FAIL() << "expected an InputError";
   } catch (const core::InputError& e) {
     EXPECT_EQ(e.errors()[0].where.key, "signals.units");
-    EXPECT_NE(std::string(e.what()).find("microstrain read as strain"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("microstrain read as strain"), std::string::npos)
+        << e.what();
   }
 }
 
@@ -264,11 +277,16 @@ TEST(ReduceBadInput, NaNCellNamesLineAndColumn) {
   const VirtualTest v = RunVirtualTest(Base(SpecimenKind::kCylinder));
   std::vector<double> inc = v.incident;
   inc[100] = std::nan("");
-  const std::vector<core::CsvOutColumn> cols = {{"time_s", v.time}, {"incident", inc}, {"transmitted", v.transmitted}};
+  const std::vector<core::CsvOutColumn> cols = {
+      {"time_s", v.time}, {"incident", inc}, {"transmitted", v.transmitted}};
   core::WriteCsv(dir / "signals.csv", cols);
-  std::ofstream(dir / "shpb.toml") << ReduceConfigToml(Base(SpecimenKind::kCylinder), "signals.csv");
-  const std::string m = ErrorText([&] { LoadRecord(core::LoadConfig<ShpbConfig>(dir / "shpb.toml")); });
-  EXPECT_NE(m.find("signals.csv:102: column 2 'incident': 'nan': a finite number"), std::string::npos) << m;
+  std::ofstream(dir / "shpb.toml")
+      << ReduceConfigToml(Base(SpecimenKind::kCylinder), "signals.csv");
+  const std::string m =
+      ErrorText([&] { LoadRecord(core::LoadConfig<ShpbConfig>(dir / "shpb.toml")); });
+  EXPECT_NE(m.find("signals.csv:102: column 2 'incident': 'nan': a finite number"),
+            std::string::npos)
+      << m;
 }
 
 TEST(ReduceBadInput, NoPulseFound) {
@@ -301,16 +319,16 @@ TEST(ReduceBadInput, ClippedSignalAtRecorderLimit) {
 TEST(ReduceBadInput, ClippingDetectedWithoutAClipLevel) {
   SynthConfig c = Base(SpecimenKind::kCylinder);
   c.recorder.range = 1.0e-3;  // strain; the plateau is 1.19e-3
-  const std::string m = ErrorText([&] {
-    VirtualRoundTrip(c, [](ShpbConfig& cfg) { cfg.signals.clip_level.reset(); });
-  });
+  const std::string m = ErrorText(
+      [&] { VirtualRoundTrip(c, [](ShpbConfig& cfg) { cfg.signals.clip_level.reset(); }); });
   EXPECT_NE(m.find("consecutive samples sit at"), std::string::npos) << m;
 }
 
 // A noise-free trapezoid record written by hand, as a user's model makes one: raised-cosine
 // rise and fall of 100 samples and a flat top of 300 at 10 MS/s, the reflected and transmitted
 // pulses where the steel bars of Base put them (1.5 m and 0.5 m of gauge distance), in
-// equilibrium (eps_t = eps_i + eps_r). `top` caps the incident channel, as a recorder's range would.
+// equilibrium (eps_t = eps_i + eps_r). `top` caps the incident channel, as a recorder's range
+// would.
 BarRecord HandMadeRecord(double top, double transmitted_fraction = 0.4) {
   constexpr double kAmplitude = 1.2e-3;
   const double dt = 1e-7, c0 = std::sqrt(200e9 / 7850.0);
@@ -354,13 +372,15 @@ TEST(ReduceRoundTrip, MeanLoadingStrainRateMatchesTheTruth) {
   for (const SpecimenKind kind : {SpecimenKind::kCylinder, SpecimenKind::kDisc}) {
     const RoundTrip r = VirtualRoundTrip(Base(kind));
     const std::vector<double>& stress = r.truth.stress;
-    const auto ip = static_cast<std::size_t>(std::max_element(stress.begin(), stress.end()) - stress.begin());
+    const auto ip =
+        static_cast<std::size_t>(std::max_element(stress.begin(), stress.end()) - stress.begin());
     std::size_t a = ip;
     while (a > 0 && stress[a - 1] >= 0.5 * stress[ip]) --a;
     double truth = 0;
     for (std::size_t j = a; j <= ip; ++j) truth += r.truth.strain_rate[j];
     truth /= static_cast<double>(ip - a + 1);
-    EXPECT_LT(Rel(r.result.strain_rate_mean_loading, truth), 0.03) << r.result.strain_rate_mean_loading << " against " << truth;
+    EXPECT_LT(Rel(r.result.strain_rate_mean_loading, truth), 0.03)
+        << r.result.strain_rate_mean_loading << " against " << truth;
     EXPECT_TRUE(r.result.equilibrium_ok);
     EXPECT_TRUE(r.result.warnings.empty());
   }
@@ -391,10 +411,12 @@ TEST(ReduceBadInput, ReversedPolarityAndSwappedChannelsAreNamed) {
     }
     return std::string("no error");
   };
-  const std::string polarity = key_of([](ShpbConfig& c) { c.signals.compression_positive = !c.signals.compression_positive; });
+  const std::string polarity = key_of(
+      [](ShpbConfig& c) { c.signals.compression_positive = !c.signals.compression_positive; });
   EXPECT_EQ(polarity.rfind("signals.compression_positive: ", 0), 0u) << polarity;
   EXPECT_NE(polarity.find("polarity is reversed"), std::string::npos) << polarity;
-  const std::string swapped = key_of([](ShpbConfig& c) { std::swap(c.signals.incident_column, c.signals.transmitted_column); });
+  const std::string swapped = key_of(
+      [](ShpbConfig& c) { std::swap(c.signals.incident_column, c.signals.transmitted_column); });
   EXPECT_EQ(swapped.rfind("signals.incident_column: ", 0), 0u) << swapped;
   EXPECT_NE(swapped.find("columns look swapped"), std::string::npos) << swapped;
 }
@@ -410,7 +432,8 @@ TEST(ReduceBadInput, GaugeTooCloseForThePulse) {
 // The mean strain rate over the loading branch of the truth (stress from half its peak to it).
 double TruthLoadingRate(const VirtualTest& truth) {
   const std::vector<double>& stress = truth.stress;
-  const auto ip = static_cast<std::size_t>(std::max_element(stress.begin(), stress.end()) - stress.begin());
+  const auto ip =
+      static_cast<std::size_t>(std::max_element(stress.begin(), stress.end()) - stress.begin());
   std::size_t a = ip;
   while (a > 0 && stress[a - 1] >= 0.5 * stress[ip]) --a;
   double sum = 0;
@@ -433,8 +456,9 @@ SynthConfig ShapedTwoGauges() {
     g.bending = bending;
     return g;
   };
-  c.recorder.gauge = {gauge(BarSide::kIncident, "inc_a", 0.03), gauge(BarSide::kIncident, "inc_b", -0.03),
-                      gauge(BarSide::kTransmitted, "tr_a", 0.04), gauge(BarSide::kTransmitted, "tr_b", -0.04)};
+  c.recorder.gauge = {
+      gauge(BarSide::kIncident, "inc_a", 0.03), gauge(BarSide::kIncident, "inc_b", -0.03),
+      gauge(BarSide::kTransmitted, "tr_a", 0.04), gauge(BarSide::kTransmitted, "tr_b", -0.04)};
   return c;
 }
 
@@ -443,8 +467,10 @@ SynthConfig ShapedTwoGauges() {
 // mean, and the spread between the gauges is reported without a warning.
 TEST(ReduceRoundTrip, ShapedPulseWithTwoGaugesABar) {
   const RoundTrip r = VirtualRoundTrip(ShapedTwoGauges());
-  EXPECT_LT(Rel(r.result.peak_stress, r.true_scalars["peak_stress_Pa"]), 0.01) << r.result.peak_stress;
-  EXPECT_LT(Rel(r.result.strain_rate_mean_loading, TruthLoadingRate(r.truth)), 0.03) << r.result.strain_rate_mean_loading;
+  EXPECT_LT(Rel(r.result.peak_stress, r.true_scalars["peak_stress_Pa"]), 0.01)
+      << r.result.peak_stress;
+  EXPECT_LT(Rel(r.result.strain_rate_mean_loading, TruthLoadingRate(r.truth)), 0.03)
+      << r.result.strain_rate_mean_loading;
   ASSERT_EQ(r.result.gauges.size(), 4u);
   ASSERT_TRUE(r.result.gauge_spread_incident && r.result.gauge_spread_transmitted);
   // Each gauge departs from the mean by its bending, 3 % and 4 % of the strain: an RMS over the
@@ -462,8 +488,11 @@ TEST(ReduceRoundTrip, AShapersTailPastTheReflectionIsCutThere) {
   SynthConfig c = ShapedTwoGauges();
   c.gauges.incident_distance = 0.6;
   const RoundTrip r = VirtualRoundTrip(c);
-  EXPECT_LT(Rel(r.result.peak_stress, r.true_scalars["peak_stress_Pa"]), 0.01) << r.result.peak_stress;
-  const bool noted = std::any_of(r.result.notes.begin(), r.result.notes.end(), [](const std::string& n) { return n.find("tail") != std::string::npos; });
+  EXPECT_LT(Rel(r.result.peak_stress, r.true_scalars["peak_stress_Pa"]), 0.01)
+      << r.result.peak_stress;
+  const bool noted =
+      std::any_of(r.result.notes.begin(), r.result.notes.end(),
+                  [](const std::string& n) { return n.find("tail") != std::string::npos; });
   EXPECT_TRUE(noted);
 }
 
@@ -477,7 +506,8 @@ TEST(ReduceRoundTrip, AClippedGaugeIsLeftOutWhileAnotherRemains) {
   const double limit = 0.6 * *std::max_element(tr_a.begin(), tr_a.end());
   c.recorder.gauge[3].range = limit;
   const RoundTrip r = VirtualRoundTrip(c);
-  EXPECT_LT(Rel(r.result.peak_stress, r.true_scalars["peak_stress_Pa"]), 0.01) << r.result.peak_stress;
+  EXPECT_LT(Rel(r.result.peak_stress, r.true_scalars["peak_stress_Pa"]), 0.01)
+      << r.result.peak_stress;
   ASSERT_FALSE(r.result.warnings.empty());
   EXPECT_NE(r.result.warnings[0].find("'tr_b' clipped"), std::string::npos) << r.result.warnings[0];
   EXPECT_NE(r.result.warnings[0].find("left out"), std::string::npos) << r.result.warnings[0];
@@ -495,10 +525,13 @@ TEST(ReduceRoundTrip, ALooseGaugeIsWarnedAndCanBeMasked) {
   c.recorder.gauge[1].sensitivity = 0.6;
   const RoundTrip loose = VirtualRoundTrip(c);
   ASSERT_FALSE(loose.result.warnings.empty());
-  EXPECT_NE(loose.result.warnings[0].find("'inc_b'"), std::string::npos) << loose.result.warnings[0];
-  const RoundTrip masked = VirtualRoundTrip(c, [](ShpbConfig& cfg) { cfg.signals.gauge[1].use = false; });
+  EXPECT_NE(loose.result.warnings[0].find("'inc_b'"), std::string::npos)
+      << loose.result.warnings[0];
+  const RoundTrip masked =
+      VirtualRoundTrip(c, [](ShpbConfig& cfg) { cfg.signals.gauge[1].use = false; });
   EXPECT_TRUE(masked.result.warnings.empty()) << masked.result.warnings[0];
-  EXPECT_LT(Rel(masked.result.peak_stress, masked.true_scalars["peak_stress_Pa"]), 0.01) << masked.result.peak_stress;
+  EXPECT_LT(Rel(masked.result.peak_stress, masked.true_scalars["peak_stress_Pa"]), 0.01)
+      << masked.result.peak_stress;
 }
 
 // A trigger spike in the pre-trigger (one sample at twice the pulse) and a noise burst of 8
@@ -507,12 +540,16 @@ TEST(ReduceRoundTrip, ALooseGaugeIsWarnedAndCanBeMasked) {
 TEST(ReduceRoundTrip, ASpikeAndABurstBeforeTheFootAreNotThePulse) {
   const SynthConfig c = Base(SpecimenKind::kCylinder);
   const double amplitude = c.striker.velocity / (2.0 * c.bars.WaveSpeed());
-  const auto at = [&](double t) { return static_cast<std::size_t>(std::llround((t + c.recorder.pre_trigger) * c.recorder.sample_rate)); };
+  const auto at = [&](double t) {
+    return static_cast<std::size_t>(
+        std::llround((t + c.recorder.pre_trigger) * c.recorder.sample_rate));
+  };
   const RoundTrip r = VirtualRoundTrip(c, {}, [&](VirtualTest& v) {
     v.incident[at(-70e-6)] += 2 * amplitude;
     for (std::size_t k = 0; k < 8; ++k) v.incident[at(-20e-6) + k] += 0.3 * amplitude;
   });
-  EXPECT_LT(Rel(r.result.peak_stress, r.true_scalars["peak_stress_Pa"]), 0.01) << r.result.peak_stress;
+  EXPECT_LT(Rel(r.result.peak_stress, r.true_scalars["peak_stress_Pa"]), 0.01)
+      << r.result.peak_stress;
   EXPECT_LT(r.result.incident_noise, 3 * c.recorder.noise);
   EXPECT_GT(r.result.incident_window.start, -20e-6);
 }
@@ -535,17 +572,21 @@ TEST(ReduceRoundTrip, OnsetAlignmentRecoversAChannelDelay) {
   const RoundTrip delayed = VirtualRoundTrip(c, onset);
   const double dt = 1.0 / c.recorder.sample_rate;
   EXPECT_NEAR(delayed.result.transmitted_shift - plain.result.transmitted_shift, 20e-6, dt);
-  EXPECT_LT(Rel(delayed.result.peak_stress, plain.result.peak_stress), 0.005) << delayed.result.peak_stress;
-  EXPECT_LT(Rel(delayed.result.strain_at_peak, plain.result.strain_at_peak), 0.01) << delayed.result.strain_at_peak;
+  EXPECT_LT(Rel(delayed.result.peak_stress, plain.result.peak_stress), 0.005)
+      << delayed.result.peak_stress;
+  EXPECT_LT(Rel(delayed.result.strain_at_peak, plain.result.strain_at_peak), 0.01)
+      << delayed.result.strain_at_peak;
   EXPECT_TRUE(delayed.result.equilibrium_ok);
   const auto foot = [](ShpbConfig& cfg) { cfg.analysis.alignment = Alignment::kFoot; };
   const double by_foot = VirtualRoundTrip(c, foot).result.transmitted_shift;
   c.recorder.gauge[1].delay = 0;
-  EXPECT_NEAR(by_foot - VirtualRoundTrip(c, foot).result.transmitted_shift, 20e-6, 3 * dt);  // a noise-band crossing: noisier
+  EXPECT_NEAR(by_foot - VirtualRoundTrip(c, foot).result.transmitted_shift, 20e-6,
+              3 * dt);  // a noise-band crossing: noisier
   c.recorder.gauge[1].delay = 20e-6;
   const RoundTrip geometry = VirtualRoundTrip(c);
   EXPECT_FALSE(geometry.result.equilibrium_ok) << geometry.result.equilibrium_ratio_loading;
-  EXPECT_GT(Rel(geometry.result.strain_at_peak, geometry.true_scalars["strain_at_peak"]), 0.05) << "a 20 us delay unaligned";
+  EXPECT_GT(Rel(geometry.result.strain_at_peak, geometry.true_scalars["strain_at_peak"]), 0.05)
+      << "a 20 us delay unaligned";
 }
 
 // The energy the specimen takes up to its peak, W_i - W_r - W_t from the face waves, is the work
@@ -559,12 +600,15 @@ TEST(Reduce, AbsorbedEnergyIsTheSpecimensWork) {
   const RoundTrip r = VirtualRoundTrip(c);
   const double work = TruthWorkUpTo(r, r.result.time_of_peak);
   const double area = 0.25 * 3.14159265358979323846 * c.specimen.diameter * c.specimen.diameter;
-  EXPECT_LT(Rel(r.result.energy_absorbed_to_peak, work), 0.03) << r.result.energy_absorbed_to_peak << " J against " << work;
-  EXPECT_NEAR(r.result.specific_energy_to_peak, r.result.energy_absorbed_to_peak / (area * *c.specimen.length), 1e-9 * work);
+  EXPECT_LT(Rel(r.result.energy_absorbed_to_peak, work), 0.03)
+      << r.result.energy_absorbed_to_peak << " J against " << work;
+  EXPECT_NEAR(r.result.specific_energy_to_peak,
+              r.result.energy_absorbed_to_peak / (area * *c.specimen.length), 1e-9 * work);
   SynthConfig elastic = c;
   elastic.material.law = MaterialLaw::kElastic;
   const RoundTrip e = VirtualRoundTrip(elastic);
-  EXPECT_LT(std::abs(e.result.energy_absorbed), 0.02 * e.result.energy_incident) << e.result.energy_absorbed;
+  EXPECT_LT(std::abs(e.result.energy_absorbed), 0.02 * e.result.energy_incident)
+      << e.result.energy_absorbed;
 }
 
 // A transmitted bar of another material and diameter than the incident one (aluminium 7075,
@@ -587,31 +631,37 @@ TEST(Reduce, TransmittedBarOfItsOwnMaterialAndDiameter) {
   c.recorder.noise = 0.0;
   c.recorder.dispersion = false;
   const RoundTrip r = VirtualRoundTrip(c);
-  ASSERT_TRUE(r.config.bars.transmitted.has_value()) << "the reduce config synth writes names the transmitted bar";
+  ASSERT_TRUE(r.config.bars.transmitted.has_value())
+      << "the reduce config synth writes names the transmitted bar";
   EXPECT_NEAR(r.config.bars.Transmitted().WaveSpeed(), std::sqrt(71.7e9 / 2810.0), 1e-9);
-  const auto peak = [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); };
+  const auto peak = [](const std::vector<double>& v) {
+    return *std::max_element(v.begin(), v.end());
+  };
   const double p1 = peak(r.result.stress_1wave);
   EXPECT_LT(Rel(p1, peak(r.truth.stress)), 1e-3) << p1;
   EXPECT_LT(Rel(peak(r.result.stress_2wave), p1), 0.005);
   EXPECT_LT(Rel(peak(r.result.stress_3wave), p1), 0.005);
-  const auto ip = static_cast<std::size_t>(std::max_element(r.result.stress.begin(), r.result.stress.end()) -
-                                           r.result.stress.begin());
+  const auto ip = static_cast<std::size_t>(
+      std::max_element(r.result.stress.begin(), r.result.stress.end()) - r.result.stress.begin());
   EXPECT_LT(Rel(r.result.strain_rate_2wave[ip], r.result.strain_rate_1wave[ip]), 0.01);
   EXPECT_LT(Rel(r.result.strain_rate_3wave[ip], r.result.strain_rate_1wave[ip]), 0.01);
   EXPECT_LT(Rel(r.result.strain_at_peak, r.true_scalars["strain_at_peak"]), 0.01);
   const double work = TruthWorkUpTo(r, r.result.time_of_peak);
-  EXPECT_LT(Rel(r.result.energy_absorbed_to_peak, work), 0.005) << r.result.energy_absorbed_to_peak << " J against " << work;
+  EXPECT_LT(Rel(r.result.energy_absorbed_to_peak, work), 0.005)
+      << r.result.energy_absorbed_to_peak << " J against " << work;
   ShpbConfig steel = r.config;
   steel.bars.transmitted.reset();
   const ReduceResult wrong = Reduce(steel, r.record);
-  EXPECT_NEAR(peak(wrong.stress_1wave) / p1, 200e9 * 0.025 * 0.025 / (71.7e9 * 0.020 * 0.020), 0.05);
+  EXPECT_NEAR(peak(wrong.stress_1wave) / p1, 200e9 * 0.025 * 0.025 / (71.7e9 * 0.020 * 0.020),
+              0.05);
 }
 
 TEST(ReduceRoundTrip, TransmittedBarOfItsOwnMaterialWithDispersionAndNoise) {
   const RoundTrip r = VirtualRoundTrip(AluminiumTransmittedBar());
   ExpectRoundTrip(r);
   const double work = TruthWorkUpTo(r, r.result.time_of_peak);
-  EXPECT_LT(Rel(r.result.energy_absorbed_to_peak, work), 0.03) << r.result.energy_absorbed_to_peak << " J against " << work;
+  EXPECT_LT(Rel(r.result.energy_absorbed_to_peak, work), 0.03)
+      << r.result.energy_absorbed_to_peak << " J against " << work;
 }
 
 // [bars.transmitted] keys each replace the incident bar's; a new material without its own wave
@@ -670,26 +720,33 @@ TEST(ReduceRoundTrip, AmplitudeCorrectionUndoesTheModeShape) {
   shaped.recorder.mode_shape = true;
   const RoundTrip reference = VirtualRoundTrip(plain);
   const RoundTrip corrected = VirtualRoundTrip(shaped);
-  ASSERT_TRUE(corrected.config.analysis.amplitude_correction) << "synth asks for it when its gauges read the mode shape";
-  const RoundTrip uncorrected = VirtualRoundTrip(shaped, [](ShpbConfig& c) { c.analysis.amplitude_correction = false; });
+  ASSERT_TRUE(corrected.config.analysis.amplitude_correction)
+      << "synth asks for it when its gauges read the mode shape";
+  const RoundTrip uncorrected =
+      VirtualRoundTrip(shaped, [](ShpbConfig& c) { c.analysis.amplitude_correction = false; });
   EXPECT_LT(Rel(corrected.result.peak_stress, reference.result.peak_stress), 0.0015)
       << corrected.result.peak_stress << " against " << reference.result.peak_stress;
-  EXPECT_LT(uncorrected.result.peak_stress, 0.996 * reference.result.peak_stress) << uncorrected.result.peak_stress;
+  EXPECT_LT(uncorrected.result.peak_stress, 0.996 * reference.result.peak_stress)
+      << uncorrected.result.peak_stress;
   EXPECT_LT(Rel(corrected.result.peak_stress, corrected.true_scalars["peak_stress_Pa"]), 0.01);
   const RoundTrip none = VirtualRoundTrip(shaped, [](ShpbConfig& c) {
     c.analysis.amplitude_correction = false;
     c.analysis.dispersion_correction = false;
   });
   EXPECT_GT(corrected.result.dispersion_peak_change, 0.0);
-  EXPECT_NEAR(corrected.result.dispersion_peak_change, corrected.result.peak_stress / none.result.peak_stress - 1, 0.005);
+  EXPECT_NEAR(corrected.result.dispersion_peak_change,
+              corrected.result.peak_stress / none.result.peak_stress - 1, 0.005);
   EXPECT_EQ(none.result.dispersion_peak_change, 0.0);
 }
 
 TEST(ReduceBadInput, AmplitudeCorrectionNeedsThePhaseCorrection) {
   testing::TempDir dir;
-  std::ofstream(dir / "c.toml") << "[bars]\nyoungs_modulus = 2e11\ndensity = 7850\ndiameter = 0.025\n[gauges]\nincident_distance = 1\n"
-                                   "transmitted_distance = 1\n[specimen]\ndiameter = 0.01\nlength = 0.01\n[signals]\nfile = \"s.csv\"\n"
-                                   "[analysis]\ndispersion_correction = false\namplitude_correction = true\n";
+  std::ofstream(dir / "c.toml")
+      << "[bars]\nyoungs_modulus = 2e11\ndensity = 7850\ndiameter = "
+         "0.025\n[gauges]\nincident_distance = 1\n"
+         "transmitted_distance = 1\n[specimen]\ndiameter = 0.01\nlength = 0.01\n[signals]\nfile = "
+         "\"s.csv\"\n"
+         "[analysis]\ndispersion_correction = false\namplitude_correction = true\n";
   const std::string m = ErrorText([&] { core::LoadConfig<ShpbConfig>(dir / "c.toml"); });
   EXPECT_NE(m.find("amplitude_correction without"), std::string::npos) << m;
 }

@@ -40,20 +40,24 @@ ScopeTrace Pulse(const std::string& name, double amplitude = 0.6) {
   t.volts.resize(4000);
   for (std::size_t i = 0; i < t.volts.size(); ++i) {
     const double s = static_cast<double>(i) / 4000.0;
-    t.volts[i] = 0.002 + (s > 0.25 && s < 0.75 ? amplitude * 0.5 * (1 - std::cos(2 * M_PI * (s - 0.25) / 0.5)) : 0.0);
+    t.volts[i] = 0.002 + (s > 0.25 && s < 0.75
+                              ? amplitude * 0.5 * (1 - std::cos(2 * M_PI * (s - 0.25) / 0.5))
+                              : 0.0);
   }
   return t;
 }
 
 // The written trace read back: the same name, time base and values to half a code (plus the
 // float32 rounding of LeCroy's gain and interval), and the range the header tells.
-void ExpectSameTrace(const ScopeTrace& got, const ScopeTrace& want, double lsb, double dt_tolerance) {
+void ExpectSameTrace(const ScopeTrace& got, const ScopeTrace& want, double lsb,
+                     double dt_tolerance) {
   EXPECT_EQ(got.name, want.name);
   EXPECT_NEAR(got.t0, want.t0, 1e-12);
   EXPECT_NEAR(got.dt, want.dt, dt_tolerance * want.dt);
   ASSERT_EQ(got.volts.size(), want.volts.size());
   double worst = 0.0;
-  for (std::size_t i = 0; i < got.volts.size(); ++i) worst = std::max(worst, std::abs(got.volts[i] - want.volts[i]));
+  for (std::size_t i = 0; i < got.volts.size(); ++i)
+    worst = std::max(worst, std::abs(got.volts[i] - want.volts[i]));
   EXPECT_LE(worst, 0.5 * lsb * 1.001 + 1e-6) << "lsb " << lsb;
   ASSERT_TRUE(got.low && got.high);
   EXPECT_NEAR(*got.low, *want.low, 1e-5);
@@ -131,7 +135,8 @@ TEST(Scope, PicoscopeCsvUnitsAndOverRange) {
 // A locale with decimal commas writes semicolons between the cells, and the µ of microseconds.
 TEST(Scope, PicoscopeCsvSemicolonsAndDecimalCommas) {
   testing::TempDir dir;
-  std::ofstream(dir / "p.csv") << "Time;Channel A\n(\xC2\xB5s);(V)\n\n-1,0;0,5\n0,0;-\xE2\x88\x9E\n1,0;0,25\n";
+  std::ofstream(dir / "p.csv")
+      << "Time;Channel A\n(\xC2\xB5s);(V)\n\n-1,0;0,5\n0,0;-\xE2\x88\x9E\n1,0;0,25\n";
   const std::vector<ScopeTrace> got = ReadPicoscopeCsv(dir / "p.csv");
   ASSERT_EQ(got.size(), 1u);
   EXPECT_NEAR(got[0].t0, -1e-6, 1e-15);
@@ -146,16 +151,21 @@ TEST(ScopeBadInput, TruncatedUnknownAndWrongUnits) {
   const ScopeTrace t = Pulse("CH1");
   WriteTektronixIsf(dir / "a.isf", t, 2);
   std::filesystem::resize_file(dir / "a.isf", std::filesystem::file_size(dir / "a.isf") - 100);
-  EXPECT_NE(ErrorText([&] { ReadTektronixIsf(dir / "a.isf"); }).find("announces 8000 bytes"), std::string::npos);
+  EXPECT_NE(ErrorText([&] { ReadTektronixIsf(dir / "a.isf"); }).find("announces 8000 bytes"),
+            std::string::npos);
   WriteLecroyTrc(dir / "c.trc", t);
   std::filesystem::resize_file(dir / "c.trc", 300);
-  EXPECT_NE(ErrorText([&] { ReadLecroyTrc(dir / "c.trc"); }).find("no WAVEDESC"), std::string::npos);
+  EXPECT_NE(ErrorText([&] { ReadLecroyTrc(dir / "c.trc"); }).find("no WAVEDESC"),
+            std::string::npos);
   std::ofstream(dir / "x.trc") << "not a trace";
-  EXPECT_NE(ErrorText([&] { ReadLecroyTrc(dir / "x.trc"); }).find("no WAVEDESC"), std::string::npos);
+  EXPECT_NE(ErrorText([&] { ReadLecroyTrc(dir / "x.trc"); }).find("no WAVEDESC"),
+            std::string::npos);
   std::ofstream(dir / "p.csv") << "Time,Channel A\n(ms),(A)\n\n0,1\n1,2\n";
-  EXPECT_NE(ErrorText([&] { ReadPicoscopeCsv(dir / "p.csv"); }).find("unit '(A)'"), std::string::npos);
+  EXPECT_NE(ErrorText([&] { ReadPicoscopeCsv(dir / "p.csv"); }).find("unit '(A)'"),
+            std::string::npos);
   std::ofstream(dir / "q.isf") << ":WFMPRE:BYT_NR 1;XUNIT \"Hz\";YUNIT \"V\";:CURVE #14abcd";
-  EXPECT_NE(ErrorText([&] { ReadTektronixIsf(dir / "q.isf"); }).find("XUNIT \"Hz\""), std::string::npos);
+  EXPECT_NE(ErrorText([&] { ReadTektronixIsf(dir / "q.isf"); }).find("XUNIT \"Hz\""),
+            std::string::npos);
 }
 
 // The virtual bar's record (half-bridge volts, dispersion and noise) exported as a LeCroy scope
@@ -189,7 +199,8 @@ SynthConfig VoltRecord() {
   return c;
 }
 
-ShpbConfig ReduceConfig(const SynthConfig& synth, const testing::TempDir& dir, const std::string& extra) {
+ShpbConfig ReduceConfig(const SynthConfig& synth, const testing::TempDir& dir,
+                        const std::string& extra) {
   std::ofstream(dir / "shpb.toml") << ReduceConfigToml(synth, "unused.csv") << extra;
   ShpbConfig c = core::LoadConfig<ShpbConfig>(dir / "shpb.toml");
   return c;
@@ -201,14 +212,16 @@ TEST(ScopeRecord, LecroyFilesReduceAsTheirCsvDoes) {
   const VirtualTest v = RunVirtualTest(synth);
   const double dt = 1.0 / synth.recorder.sample_rate;
   ShpbConfig csv = ReduceConfig(synth, dir, "");
-  ScopeTrace inc{"C1", v.time.front(), dt, v.incident, -1.0, 1.0}, tr{"C2", v.time.front(), dt, v.transmitted, -1.0, 1.0};
+  ScopeTrace inc{"C1", v.time.front(), dt, v.incident, -1.0, 1.0},
+      tr{"C2", v.time.front(), dt, v.transmitted, -1.0, 1.0};
   WriteLecroyTrc(dir / "C1--shot--00001.trc", inc);
   WriteLecroyTrc(dir / "C2--shot--00001.trc", tr);
   std::ofstream(dir / "signals.csv") << "time_s,incident,transmitted\n";
   {
     std::ofstream out(dir / "signals.csv", std::ios::app);
     out.precision(17);
-    for (std::size_t i = 0; i < v.time.size(); ++i) out << v.time[i] << "," << v.incident[i] << "," << v.transmitted[i] << "\n";
+    for (std::size_t i = 0; i < v.time.size(); ++i)
+      out << v.time[i] << "," << v.incident[i] << "," << v.transmitted[i] << "\n";
   }
   ShpbConfig from_csv = csv;
   from_csv.signals.file = dir / "signals.csv";
@@ -218,7 +231,8 @@ TEST(ScopeRecord, LecroyFilesReduceAsTheirCsvDoes) {
   from_trc.signals.incident_file = dir / "C1--shot--00001.trc";
   from_trc.signals.transmitted_file = dir / "C2--shot--00001.trc";
   const ReduceResult b = Reduce(from_trc, LoadRecord(from_trc));
-  EXPECT_LT(std::abs(b.peak_stress / a.peak_stress - 1), 1e-3) << b.peak_stress << " against " << a.peak_stress;
+  EXPECT_LT(std::abs(b.peak_stress / a.peak_stress - 1), 1e-3)
+      << b.peak_stress << " against " << a.peak_stress;
   EXPECT_LT(std::abs(b.strain_rate_mean_loading / a.strain_rate_mean_loading - 1), 2e-3);
   EXPECT_EQ(from_trc.Inputs().size(), 2u);
 }
@@ -229,7 +243,8 @@ TEST(ScopeRecord, APicoscopeChannelPastItsRangeIsRefusedNamingIt) {
   const VirtualTest v = RunVirtualTest(synth);
   const double dt = 1.0 / synth.recorder.sample_rate;
   const double top = *std::max_element(v.transmitted.begin(), v.transmitted.end());
-  ScopeTrace inc{"A", v.time.front(), dt, v.incident, -1.0, 1.0}, tr{"B", v.time.front(), dt, v.transmitted, -1.0, 0.6 * top};
+  ScopeTrace inc{"A", v.time.front(), dt, v.incident, -1.0, 1.0},
+      tr{"B", v.time.front(), dt, v.transmitted, -1.0, 0.6 * top};
   WritePicoscopeCsv(dir / "shot.csv", {inc, tr});
   ShpbConfig c = ReduceConfig(synth, dir, "");
   c.signals.file = dir / "shot.csv";
@@ -275,8 +290,9 @@ namespace {
 TEST(ScopeRecord, SynthWritesEachScopeFormat) {
   SynthConfig base = VoltRecord();
   double csv_peak = 0.0;
-  for (const SignalFormat f : {SignalFormat::kCsv, SignalFormat::kTektronixIsf, SignalFormat::kTektronixCsv, SignalFormat::kLecroyTrc,
-                               SignalFormat::kPicoscopeCsv}) {
+  for (const SignalFormat f :
+       {SignalFormat::kCsv, SignalFormat::kTektronixIsf, SignalFormat::kTektronixCsv,
+        SignalFormat::kLecroyTrc, SignalFormat::kPicoscopeCsv}) {
     testing::TempDir dir;
     SynthConfig c = base;
     c.recorder.format = f;
@@ -292,12 +308,14 @@ TEST(ScopeRecord, SynthWritesEachScopeFormat) {
       csv_peak = r.peak_stress;
       continue;
     }
-    EXPECT_LT(std::abs(r.peak_stress / csv_peak - 1), 1e-3) << core::EnumToString(f) << ": " << r.peak_stress << " against " << csv_peak;
+    EXPECT_LT(std::abs(r.peak_stress / csv_peak - 1), 1e-3)
+        << core::EnumToString(f) << ": " << r.peak_stress << " against " << csv_peak;
   }
   SynthConfig two = base;
   two.recorder.format = SignalFormat::kLecroyTrc;
-  for (const auto& [bar, column] : {std::pair{BarSide::kIncident, "a"}, std::pair{BarSide::kIncident, "b"},
-                                    std::pair{BarSide::kTransmitted, "c"}, std::pair{BarSide::kTransmitted, "d"}}) {
+  for (const auto& [bar, column] :
+       {std::pair{BarSide::kIncident, "a"}, std::pair{BarSide::kIncident, "b"},
+        std::pair{BarSide::kTransmitted, "c"}, std::pair{BarSide::kTransmitted, "d"}}) {
     VirtualGaugeOptions g;
     g.bar = bar;
     g.column = column;

@@ -38,7 +38,8 @@ TEST(AStar, MatchesNumericalIntegrationOfTheElasticField) {
     for (double ratio : {0.05, 0.1, 0.2, 0.3, 0.5}) {
       for (double nu : {0.1, 0.25, 0.35}) {
         const double l = ratio * d;
-        EXPECT_NEAR(AStar(d, l, nu), AStarBySimpson(d, l, nu), 1e-10) << d << " " << ratio << " " << nu;
+        EXPECT_NEAR(AStar(d, l, nu), AStarBySimpson(d, l, nu), 1e-10)
+            << d << " " << ratio << " " << nu;
       }
     }
   }
@@ -85,7 +86,8 @@ TEST(Uct, RecoversModuliPoissonAndCrackStresses) {
   EXPECT_NEAR(r.tangent_modulus / Uct::kE, 1.0, 1e-3);
   EXPECT_NEAR(r.average_modulus / Uct::kE, 1.0, 1e-3);
   // Secant to 75 MPa includes the closed toe: 75 MPa / (1.5e-3 + 2e-4 (1 - e^-15)).
-  EXPECT_NEAR(r.secant_modulus / (75e6 / (75e6 / Uct::kE + Uct::kToe * (1 - std::exp(-15.0)))), 1.0, 1e-3);
+  EXPECT_NEAR(r.secant_modulus / (75e6 / (75e6 / Uct::kE + Uct::kToe * (1 - std::exp(-15.0)))), 1.0,
+              1e-3);
   EXPECT_NEAR(r.poisson_ratio, Uct::kNu, 1e-3);
   ASSERT_TRUE(r.crack_damage_stress.has_value());
   EXPECT_NEAR(*r.crack_damage_stress / Uct::kCd, 1.0, 0.005);
@@ -132,12 +134,14 @@ TEST(StaticConfig, ReadsFilesWithUnitsAndSigns) {
     micro_axial.push_back(-u.axial[i] * 1e6);
     micro_lateral.push_back(-u.lateral[i] * 1e6);
   }
-  const std::vector<core::CsvOutColumn> cols = {{"force_kN", kn}, {"axial", micro_axial}, {"lateral", micro_lateral}};
+  const std::vector<core::CsvOutColumn> cols = {
+      {"force_kN", kn}, {"axial", micro_axial}, {"lateral", micro_lateral}};
   core::WriteCsv(dir / "uct.csv", cols);
-  std::ofstream(dir / "uct.toml") << "[specimen]\ndiameter = 0.05\nlength = 0.1\n[data]\nfile = \"uct.csv\"\n"
-                                  << "force_column = \"force_kN\"\nforce_scale = 1000\naxial_strain_column = \"axial\"\n"
-                                  << "lateral_strain_column = \"lateral\"\nstrain_scale = 1e-6\ncompression_positive = false\n"
-                                  << "[analysis]\nlinear_range = [0.2, 0.4]\n";
+  std::ofstream(dir / "uct.toml")
+      << "[specimen]\ndiameter = 0.05\nlength = 0.1\n[data]\nfile = \"uct.csv\"\n"
+      << "force_column = \"force_kN\"\nforce_scale = 1000\naxial_strain_column = \"axial\"\n"
+      << "lateral_strain_column = \"lateral\"\nstrain_scale = 1e-6\ncompression_positive = false\n"
+      << "[analysis]\nlinear_range = [0.2, 0.4]\n";
   const UctResult r = AnalyseUct(core::LoadConfig<StaticConfig>(dir / "uct.toml"));
   EXPECT_NEAR(r.peak_stress / Uct::kPeak, 1.0, 1e-6);
   EXPECT_NEAR(r.tangent_modulus / Uct::kE, 1.0, 1e-3);

@@ -19,8 +19,10 @@ int main() {
   dic.roi.radius = 40;
   const auto again = rocklab::core::ParseConfig<rocklab::dic::DicConfig>(
       rocklab::core::ConfigDocument::Parse(rocklab::core::ConfigToToml(dic), "written", "/data"));
-  const bool ok = std::abs(bar.WaveSpeed() - c0) < 1e-9 * c0 && again.roi.radius == 40 && again.images.folder == "/data/frames";
-  std::printf("rocklab %s: wave speed %.2f m/s, dic config read back %s\n", std::string(rocklab::core::kVersion).c_str(), bar.WaveSpeed(),
+  const bool ok = std::abs(bar.WaveSpeed() - c0) < 1e-9 * c0 && again.roi.radius == 40 &&
+                  again.images.folder == "/data/frames";
+  std::printf("rocklab %s: wave speed %.2f m/s, dic config read back %s\n",
+              std::string(rocklab::core::kVersion).c_str(), bar.WaveSpeed(),
               ok ? "whole" : "changed");
   return ok ? 0 : 1;
 }
