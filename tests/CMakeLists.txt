@@ -293,3 +293,8 @@ if(NOT ROCKLAB_SANITIZE)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_consumer.cmake)
   set_tests_properties(install.consumer PROPERTIES LABELS regression)
 endif()
+
+# The style: every C++ file follows .clang-format (scripts/check_format.sh names the ones that do not).
+find_program(ROCKLAB_CLANG_FORMAT NAMES clang-format-14 clang-format REQUIRED)
+add_test(NAME style.clang_format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_format.sh ${ROCKLAB_CLANG_FORMAT})
+set_tests_properties(style.clang_format PROPERTIES LABELS unit)
