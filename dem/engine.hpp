@@ -85,7 +85,8 @@ class Engine {
   // bonds' bending and twisting plus the shear springs' lever arms.
   double CriticalTimeStep() const;
   double time_step() const { return dt_; }
-  // Sets the step; a step above the critical one is a NumericalError.
+  // Sets the step; a step that is not positive or above the critical one is an InputError
+  // (key "time": the scene's safety factor or stiffnesses chose it).
   void SetTimeStep(double dt);
   void Step();
   void Run(std::uint64_t steps);

@@ -217,6 +217,7 @@ add_executable(dem_tests
   dem/extremes_test.cpp
   dem/grains_test.cpp
   dem/study_test.cpp
+  dem/neighbours_test.cpp
   dem/scene_test.cpp
 )
 target_link_libraries(dem_tests PRIVATE rocklab_dem GTest::gtest_main fmt::fmt OpenMP::OpenMP_CXX)
@@ -237,9 +238,9 @@ add_test(NAME dem.cli.rock
          COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DCASE=${PROJECT_SOURCE_DIR}/data_synthetic/dem/rock
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/dem_rock.cmake)
 set_tests_properties(dem.cli.rock PROPERTIES LABELS slow TIMEOUT 3600)
-rocklab_cli_test(dem_bad_scene 2 "thinner than one particle|platen_speed"
+rocklab_cli_test(dem_bad_scene 2 "thin_disc.toml:4: specimen.thickness = 0.0005 m is thinner than one particle"
                  --quiet dem run ${CMAKE_CURRENT_SOURCE_DIR}/dem/data/thin_disc.toml --out ${CMAKE_CURRENT_BINARY_DIR}/cli_work/dem_bad)
-rocklab_cli_test(dem_two_speeds 2 "give one of loading.platen_velocity and loading.strain_rate.*\n.*curved jaws on a cylinder.*\n.*hcp packing of equal spheres|curved jaws on a cylinder"
+rocklab_cli_test(dem_two_speeds 2 "hcp packing of equal spheres.*\n.*give one of loading.platen_velocity and loading.strain_rate.*\n.*curved jaws on a cylinder"
                  --quiet dem run ${CMAKE_CURRENT_SOURCE_DIR}/dem/data/two_speeds.toml --out ${CMAKE_CURRENT_BINARY_DIR}/cli_work/dem_two)
 rocklab_cli_test(dem_too_dense 2 "specimen.porosity.*jamming"
                  --quiet dem run ${CMAKE_CURRENT_SOURCE_DIR}/dem/data/too_dense.toml --out ${CMAKE_CURRENT_BINARY_DIR}/cli_work/dem_dense)
