@@ -36,7 +36,8 @@ DicConfig Config(int radius, int order) {
   c.roi.corner = {42, 42};
   c.roi.size = {300, 300};
   c.correlation.subset_radius = radius;
-  c.correlation.shape_function = order;
+  c.correlation.shape_function =
+      order == 2 ? rocklab::dic::ShapeFunction::kQuadratic : rocklab::dic::ShapeFunction::kAffine;
   c.correlation.step = 4;
   c.crack.enabled = false;
   c.correlation.threads = 1;

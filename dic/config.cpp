@@ -141,9 +141,8 @@ void CorrelationOptions::Describe(core::Schema<CorrelationOptions>& s) {
       .Max(100);
   s.Field("step", &CorrelationOptions::step, "distance between points").Unit("px").Min(1);
   s.Field("shape_function", &CorrelationOptions::shape_function,
-          "shape function order (1: affine, 2: quadratic)")
-      .Min(1)
-      .Max(2);
+          "subset shape function: affine (6 parameters) or quadratic (12; finer resolution, "
+          "twice the noise)");
   s.Field("interpolation", &CorrelationOptions::interpolation, "sub-pixel interpolation");
   s.Field("prefilter_sigma", &CorrelationOptions::prefilter_sigma,
           "Gaussian prefilter of the frames; 0: none")
@@ -210,16 +209,14 @@ void CrackDetectOptions::Describe(core::Schema<CrackDetectOptions>& s) {
 }
 
 void OutputOptions::Describe(core::Schema<OutputOptions>& s) {
-  s.Field("field", &OutputOptions::field, "field of the PNG overlays")
-      .OneOf({"u", "v", "exx", "eyy", "exy", "e1", "e2", "zncc"});
+  s.Field("field", &OutputOptions::field, "field of the PNG overlays");
   s.Field("frames", &OutputOptions::frames,
           "frames to overlay; empty: the last, and the frames before and at the crack onset");
 }
 
 void GaugeOptions::Describe(core::Schema<GaugeOptions>& s) {
   s.Field("name", &GaugeOptions::name, "gauge name (the gauges.csv column)").Required().NonEmpty();
-  s.Field("kind", &GaugeOptions::kind, "virtual extensometer or area average")
-      .OneOf({"line", "area"});
+  s.Field("kind", &GaugeOptions::kind, "virtual extensometer (line) or area average (area)");
   s.Field("points", &GaugeOptions::points, "line ends, or area corner and opposite corner")
       .Unit("px")
       .Required();

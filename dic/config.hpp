@@ -16,6 +16,9 @@ namespace rocklab::dic {
 enum class RoiShape { kCircle, kRectangle, kPolygon, kMask };
 enum class ReferencePolicy { kFixed, kIncremental, kAuto };
 enum class Interpolation { kBSpline5, kBSpline3, kBicubic, kBilinear };
+enum class ShapeFunction { kAffine, kQuadratic };
+enum class OverlayField { kU, kV, kExx, kEyy, kExy, kE1, kE2, kZncc };
+enum class GaugeKind { kLine, kArea };
 
 struct ImagesOptions {
   std::filesystem::path folder;      // relative to the config
@@ -54,7 +57,7 @@ struct RoiOptions {
 struct CorrelationOptions {
   int subset_radius = 10;  // px (21 x 21 subsets)
   int step = 5;            // px between points
-  int shape_function = 1;  // 1: affine, 2: quadratic
+  ShapeFunction shape_function = ShapeFunction::kAffine;
   Interpolation interpolation =
       Interpolation::kBSpline3;  // on the trade table's Pareto front (docs/dic.md)
   double prefilter_sigma = 0.8;  // px, Gaussian prefilter of the frames; 0: none
@@ -86,14 +89,14 @@ struct CrackDetectOptions {
 };
 
 struct OutputOptions {
-  std::string field = "eyy";  // overlay field: u, v, exx, eyy, exy, e1, e2, zncc
+  OverlayField field = OverlayField::kEyy;
   std::vector<int> frames;  // frames to overlay; empty: the last (and the crack onset's neighbours)
   static void Describe(core::Schema<OutputOptions>& s);
 };
 
 struct GaugeOptions {
   std::string name;
-  std::string kind = "line";                  // "line" (two points) or "area" (rectangle)
+  GaugeKind kind = GaugeKind::kLine;          // two points, or a rectangle
   std::vector<std::array<double, 2>> points;  // px: line ends, or area corner and opposite corner
   static void Describe(core::Schema<GaugeOptions>& s);
   void Validate(core::TableChecker& check) const;
@@ -134,6 +137,29 @@ struct rocklab::core::EnumNames<rocklab::dic::ReferencePolicy> {
       kValues{{{rocklab::dic::ReferencePolicy::kFixed, "fixed"},
                {rocklab::dic::ReferencePolicy::kIncremental, "incremental"},
                {rocklab::dic::ReferencePolicy::kAuto, "auto"}}};
+};
+template <>
+struct rocklab::core::EnumNames<rocklab::dic::ShapeFunction> {
+  static constexpr std::array<std::pair<rocklab::dic::ShapeFunction, std::string_view>, 2> kValues{
+      {{rocklab::dic::ShapeFunction::kAffine, "affine"},
+       {rocklab::dic::ShapeFunction::kQuadratic, "quadratic"}}};
+};
+template <>
+struct rocklab::core::EnumNames<rocklab::dic::OverlayField> {
+  static constexpr std::array<std::pair<rocklab::dic::OverlayField, std::string_view>, 8> kValues{
+      {{rocklab::dic::OverlayField::kU, "u"},
+       {rocklab::dic::OverlayField::kV, "v"},
+       {rocklab::dic::OverlayField::kExx, "exx"},
+       {rocklab::dic::OverlayField::kEyy, "eyy"},
+       {rocklab::dic::OverlayField::kExy, "exy"},
+       {rocklab::dic::OverlayField::kE1, "e1"},
+       {rocklab::dic::OverlayField::kE2, "e2"},
+       {rocklab::dic::OverlayField::kZncc, "zncc"}}};
+};
+template <>
+struct rocklab::core::EnumNames<rocklab::dic::GaugeKind> {
+  static constexpr std::array<std::pair<rocklab::dic::GaugeKind, std::string_view>, 2> kValues{
+      {{rocklab::dic::GaugeKind::kLine, "line"}, {rocklab::dic::GaugeKind::kArea, "area"}}};
 };
 template <>
 struct rocklab::core::EnumNames<rocklab::dic::Interpolation> {

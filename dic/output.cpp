@@ -46,7 +46,7 @@ std::vector<int> ShownFrames(const DicConfig& config, const TrackResult& r,
 void WriteOverlays(const core::OutputFolder& out, const DicConfig& config, const Sequence& sequence,
                    const TrackResult& r, const CrackResult& crack) {
   const std::size_t n = r.points();
-  const std::string& name = config.output.field;
+  const std::string name(core::EnumToString(config.output.field));
   const std::map<std::string, const std::vector<double>*> fields = {
       {"u", &r.u},     {"v", &r.v},   {"exx", &r.exx}, {"eyy", &r.eyy},
       {"exy", &r.exy}, {"e1", &r.e1}, {"e2", &r.e2},   {"zncc", &r.zncc}};

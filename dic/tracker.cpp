@@ -302,7 +302,7 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
   const CorrelationOptions& co = config.correlation;
   IcgnOptions icgn;
   icgn.subset_radius = co.subset_radius;
-  icgn.shape_order = co.shape_function;
+  icgn.shape_order = co.shape_function == ShapeFunction::kQuadratic ? 2 : 1;
   icgn.tolerance = co.tolerance;
   icgn.min_zncc = co.min_zncc;
   // The current reference: frame 0 until an update moves it to a later frame.
@@ -643,7 +643,7 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
     }
     for (std::size_t g = 0; g < config.gauge.size(); ++g) {
       const GaugeOptions& gauge = config.gauge[g];
-      if (gauge.kind == "area") {
+      if (gauge.kind == GaugeKind::kArea) {
         // Mean strain along the gauge's longer side over the valid points inside the rectangle.
         const double ax = std::min(gauge.points[0][0], gauge.points[1][0]),
                      bx = std::max(gauge.points[0][0], gauge.points[1][0]);

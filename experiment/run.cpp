@@ -184,7 +184,8 @@ void WriteReport(const core::OutputFolder& out, const PreparedExperiment& p,
   std::vector<std::filesystem::path> panels = {out.File("history.png"),
                                                out.File("stress_strain.png")};
   const auto overlay = [&](int k) {
-    return out.File("dic") / fmt::format("{}_frame_{:04d}.png", p.dic.output.field, k);
+    return out.File("dic") /
+           fmt::format("{}_frame_{:04d}.png", core::EnumToString(p.dic.output.field), k);
   };
   if (onset && std::filesystem::exists(overlay(*onset - 1))) panels.push_back(overlay(*onset - 1));
   if (std::filesystem::exists(overlay(n_frames - 1))) panels.push_back(overlay(n_frames - 1));

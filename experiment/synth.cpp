@@ -114,7 +114,7 @@ dic::DicConfig CameraConfig(const dic::SpeckleSynthConfig& speckle, bool disc) {
     c.gauge = {gauge("axial", cx + 0.2 * r, cy - 0.6 * r, cx + 0.2 * r, cy + 0.6 * r),
                gauge("lateral", cx - 0.6 * r, cy + 0.3 * r, cx + 0.6 * r, cy + 0.3 * r)};
   }
-  c.output.field = disc ? "exx" : "eyy";
+  c.output.field = disc ? dic::OverlayField::kExx : dic::OverlayField::kEyy;
   return c;
 }
 

@@ -61,7 +61,8 @@ TEST(Fields, BrazilianDiscFieldWithinTwoHundredthsOfAPixel) {
   core::NullProgress progress;
   for (const auto& [order, roi] : {std::pair{1, 0.8}, std::pair{2, 0.85}}) {
     DicConfig c = DiscConfig(128, 128, roi * 110);
-    c.correlation.shape_function = order;
+    c.correlation.shape_function =
+        order == 2 ? rocklab::dic::ShapeFunction::kQuadratic : rocklab::dic::ShapeFunction::kAffine;
     const TrackResult r = Track(c, frames, progress);
     int valid = 0;
     const double worst = WorstError(r, 1, truth, &valid);
@@ -90,7 +91,8 @@ TEST(Fields, SecondOrderShapeFunctionFollowsCurvature) {
   core::NullProgress progress;
   for (const int order : {1, 2}) {
     DicConfig c = DiscConfig(100, 100, 70);
-    c.correlation.shape_function = order;
+    c.correlation.shape_function =
+        order == 2 ? rocklab::dic::ShapeFunction::kQuadratic : rocklab::dic::ShapeFunction::kAffine;
     c.correlation.prefilter_sigma = 0.0;
     const TrackResult r = Track(c, frames, progress);
     const std::size_t n = r.points();

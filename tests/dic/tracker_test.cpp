@@ -76,8 +76,8 @@ TEST(Track, GaugesReadTheStrain) {
   const auto truth = HomogeneousStrain(2e-3, -6e-4, 0.0, 80, 80);
   const std::vector<Image> frames = {pattern.Render(Translation(0, 0)), pattern.Render(truth, 1)};
   DicConfig config = Config(80, 80, 55);
-  config.gauge = {{"line", "line", {{{40.0, 80.0}}, {{120.0, 80.0}}}},
-                  {"area", "area", {{{50.0, 60.0}}, {{110.0, 100.0}}}}};
+  config.gauge = {{"line", GaugeKind::kLine, {{{40.0, 80.0}}, {{120.0, 80.0}}}},
+                  {"area", GaugeKind::kArea, {{{50.0, 60.0}}, {{110.0, 100.0}}}}};
   core::NullProgress progress;
   const TrackResult r = Track(config, frames, progress);
   // The extensometer reads the engineering strain e = 2e-3; the area average the Green-Lagrange
@@ -139,7 +139,7 @@ TEST(TrackBadInput, RoiPastTheFramesGaugeOffTheRoiNothingConverged) {
             std::string::npos)
       << message(Config(90, 50, 30));
   DicConfig gauge = Config(50, 50, 30);
-  gauge.gauge = {{"far", "line", {{{30.0, 50.0}}, {{95.0, 50.0}}}}};
+  gauge.gauge = {{"far", GaugeKind::kLine, {{{30.0, 50.0}}, {{95.0, 50.0}}}}};
   EXPECT_NE(message(gauge).find("gauge 'far': its point (95, 50) px lies outside the ROI"),
             std::string::npos)
       << message(gauge);

@@ -50,7 +50,7 @@ TEST(VirtualExperiment, WritesConfigsThatReadBack) {
   const auto camera = core::LoadConfig<dic::DicConfig>(dir / "virtual/camera/dic.toml");
   ASSERT_EQ(camera.gauge.size(), 2u);
   EXPECT_EQ(camera.gauge[0].name, "horizontal");
-  EXPECT_EQ(camera.output.field, "exx");
+  EXPECT_EQ(camera.output.field, dic::OverlayField::kExx);
   const auto run = core::LoadConfig<ExperimentConfig>(dir / "virtual/experiment.toml");
   EXPECT_EQ(run.shpb, dir / "virtual/bar/shpb.toml");
   EXPECT_DOUBLE_EQ(run.trigger_offset, config.trigger_offset);
