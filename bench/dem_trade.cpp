@@ -37,7 +37,7 @@ SceneConfig Scene(const Setting& s, std::uint64_t seed) {
   c.specimen.diameter = kDiameter;
   c.specimen.particle_radius = r;
   c.specimen.size_ratio = 1.5;
-  c.specimen.packing = "random";
+  c.specimen.packing = rocklab::dem::Packing::kRandom;
   c.specimen.seed = seed;
   const double rmax = 2 * r * 1.5 / 2.5;
   c.specimen.thickness = s.thickness_diameters > 0 ? s.thickness_diameters * 2 * r : 2 * rmax;

@@ -31,8 +31,7 @@ void SpecimenOptions::Describe(core::Schema<SpecimenOptions>& s) {
       .Above(0);
   s.Field("density", &SpecimenOptions::density, "particle density").Unit("kg/m^3").Above(0);
   s.Field("packing", &SpecimenOptions::packing,
-          "hcp: equal spheres on a lattice; random: radius expansion")
-      .OneOf({"hcp", "random"});
+          "hcp: equal spheres on a lattice; random: radius expansion");
   s.Field("size_ratio", &SpecimenOptions::size_ratio,
           "random: largest over smallest radius (uniform between)")
       .Min(1);
@@ -309,7 +308,7 @@ void SceneConfig::Validate(core::TableChecker& check) const {
                            striker.PulseDuration(bars)),
                "a rise and a fall that fit in the pulse (2 L / c)");
   }
-  if (specimen.packing == "hcp" && specimen.size_ratio != 1.0) {
+  if (specimen.packing == Packing::kHcp && specimen.size_ratio != 1.0) {
     check.Fail("specimen",
                fmt::format("specimen.size_ratio = {} with an hcp packing of equal spheres",
                            specimen.size_ratio),

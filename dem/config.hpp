@@ -14,6 +14,7 @@ enum class SceneKind { kBdt, kUct, kShpb };
 enum class BarSpecimen { kDisc, kCylinder };
 enum class Jaws { kFlat, kCurved };
 enum class GrainOrientation { kAligned, kRandom };
+enum class Packing { kHcp, kRandom };
 
 struct SceneOptions {
   SceneKind kind = SceneKind::kBdt;  // bdt: disc loaded across a diameter; uct: cylinder along its
@@ -29,10 +30,10 @@ struct SpecimenOptions {
   double length = 0.0;           // m, uct
   double particle_radius = 0.0;  // m
   double density = 2650.0;       // kg/m^3
-  std::string packing = "hcp";   // hcp | random
-  double size_ratio = 1.0;       // random: r_max / r_min
-  double porosity = 0.0;         // random: target; 0: by contact_number
-  double contact_number = 0.0;   // random: target contacts per sphere; 0: 3.5 one layer, 5 in 3-D
+  Packing packing = Packing::kHcp;
+  double size_ratio = 1.0;      // random: r_max / r_min
+  double porosity = 0.0;        // random: target; 0: by contact_number
+  double contact_number = 0.0;  // random: target contacts per sphere; 0: 3.5 one layer, 5 in 3-D
   std::uint64_t seed = 1;
   static void Describe(core::Schema<SpecimenOptions>& s);
 };
@@ -154,6 +155,11 @@ struct SceneConfig {
 
 }  // namespace rocklab::dem
 
+template <>
+struct rocklab::core::EnumNames<rocklab::dem::Packing> {
+  static constexpr std::array<std::pair<rocklab::dem::Packing, std::string_view>, 2> kValues{
+      {{rocklab::dem::Packing::kHcp, "hcp"}, {rocklab::dem::Packing::kRandom, "random"}}};
+};
 template <>
 struct rocklab::core::EnumNames<rocklab::dem::Jaws> {
   static constexpr std::array<std::pair<rocklab::dem::Jaws, std::string_view>, 2> kValues{

@@ -48,7 +48,7 @@ bool OneLayer(const SceneConfig& c, double rmax) {
 }
 
 double BondsPerSphere(const SceneConfig& c, bool one_layer) {
-  const bool hcp = c.specimen.packing == "hcp";
+  const bool hcp = c.specimen.packing == Packing::kHcp;
   if (hcp) return one_layer ? 3.0 : 5.7;  // measured on the hcp packings
   const double z =
       c.specimen.contact_number > 0 ? c.specimen.contact_number : (one_layer ? 3.5 : 5.0);
@@ -57,7 +57,7 @@ double BondsPerSphere(const SceneConfig& c, bool one_layer) {
 
 double SphereCount(const SceneConfig& c, double r, bool one_layer) {
   const SpecimenOptions& s = c.specimen;
-  const bool hcp = s.packing == "hcp";
+  const bool hcp = s.packing == Packing::kHcp;
   const double face = 0.25 * kPi * s.diameter * s.diameter;
   if (one_layer) return face * (hcp ? 0.9069 : 0.81) / (kPi * r * r);
   const double solid = hcp ? 0.74 : 1.0 - (s.porosity > 0 ? s.porosity : 0.4);
@@ -165,7 +165,7 @@ ScenePlan PlanScene(const SceneConfig& c) {
                samples * 24.0;
   plan.cpu_seconds =
       plan.steps * (plan.bonds * BondStepCost(c) + plan.spheres) / kBondStepsPerSecond +
-      (c.specimen.packing == "hcp" ? 0.0 : plan.spheres * kPackSecondsPerSphere);
+      (c.specimen.packing == Packing::kHcp ? 0.0 : plan.spheres * kPackSecondsPerSphere);
   return plan;
 }
 

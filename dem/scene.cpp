@@ -19,7 +19,7 @@ namespace {
 Particles BuildPacking(const SceneConfig& c, double& porosity) {
   const bool disc = c.Disc();
   const SpecimenOptions& s = c.specimen;
-  if (s.packing == "hcp") {
+  if (s.packing == Packing::kHcp) {
     return disc ? HcpDisc(s.diameter, s.thickness, s.particle_radius, s.density)
                 : HcpCylinder(s.diameter, s.length, s.particle_radius, s.density);
   }
@@ -248,8 +248,8 @@ Specimen BuildSpecimen(const SceneConfig& c) {
                     c.bond.shear_strength, c.bond.radius_multiplier};
   sp.bonds = BondNeighbours(particles, bp, c.bond.interlocking_range,
                             c.bond.model == "flat_joint" ? c.flat_joint.slit_range : 0.0);
-  if (s.packing != "hcp") sp.floaters_removed = RemoveFloaters(particles, sp.bonds);
-  if (s.packing == "hcp") {
+  if (s.packing != Packing::kHcp) sp.floaters_removed = RemoveFloaters(particles, sp.bonds);
+  if (s.packing == Packing::kHcp) {
     double solid = 0;
     for (const double rad : particles.radius)
       solid += 4.0 / 3.0 * std::numbers::pi * rad * rad * rad;

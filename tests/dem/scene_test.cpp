@@ -160,7 +160,7 @@ SceneConfig SmallDisc() {
   c.specimen.diameter = 16e-3;
   c.specimen.thickness = 2 * kR * 1.2;
   c.specimen.particle_radius = kR;
-  c.specimen.packing = "random";
+  c.specimen.packing = rocklab::dem::Packing::kRandom;
   c.specimen.size_ratio = 1.5;
   c.contact.normal_stiffness = 7.5e6;
   c.bond = {1.5e13, 6e12, 10e6, 20e6, 1.0, 0.01};
@@ -238,7 +238,7 @@ TEST(Scenes, CylinderModulusPoissonAndVolumetricReversal) {
   c.specimen.diameter = 8e-3;
   c.specimen.length = 16e-3;
   c.specimen.particle_radius = kR;
-  c.specimen.packing = "random";
+  c.specimen.packing = rocklab::dem::Packing::kRandom;
   c.specimen.size_ratio = 1.5;
   c.contact.normal_stiffness = 7.5e6;
   c.bond = {1.5e13, 6e12, 10e6, 20e6, 1.0, 0.01};
