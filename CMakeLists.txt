@@ -22,6 +22,7 @@ if(ROCKLAB_SANITIZE)
 endif()
 
 add_subdirectory(core)
+add_subdirectory(rock)
 add_subdirectory(shpb)
 add_subdirectory(dic)
 add_subdirectory(dem)

@@ -4,7 +4,7 @@
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-set(ROCKLAB_EXPORTED core shpb dic dem calibrate calibrate_dem experiment)
+set(ROCKLAB_EXPORTED core rock shpb dic dem calibrate calibrate_dem experiment)
 foreach(name IN LISTS ROCKLAB_EXPORTED)
   set_target_properties(rocklab_${name} PROPERTIES EXPORT_NAME ${name})
   add_library(rocklab::${name} ALIAS rocklab_${name})
@@ -16,7 +16,7 @@ install(TARGETS ${_rocklab_targets} EXPORT rocklabTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS rocklab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-foreach(dir core shpb dic dem calibrate experiment)
+foreach(dir core rock shpb dic dem calibrate experiment)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/rocklab/${dir}
           FILES_MATCHING PATTERN "*.hpp")
 endforeach()

@@ -15,7 +15,6 @@ add_library(rocklab_core
   progress.cpp
   rng.cpp
   suggest.cpp
-  uct_curve.cpp
 )
 target_include_directories(rocklab_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>

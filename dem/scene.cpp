@@ -8,9 +8,9 @@
 #include <numeric>
 
 #include "core/error.hpp"
-#include "core/uct_curve.hpp"
 #include "dem/packing.hpp"
 #include "dem/plan.hpp"
+#include "rock/uct_curve.hpp"
 
 namespace rocklab::dem {
 
@@ -467,8 +467,8 @@ SceneResult RunScene(const SceneConfig& c, core::Progress& progress, const Scene
     JudgeSplit(r, 0.5 * s.diameter);
   } else {
     try {
-      const core::UctCurve u =
-          core::AnalyseUctCurve(m_stress, m_axial, m_lateral, core::CurveWindows{});
+      const rock::UctCurve u =
+          rock::AnalyseUctCurve(m_stress, m_axial, m_lateral, rock::CurveWindows{});
       r.youngs_modulus = u.tangent_modulus;
       r.poisson_ratio = u.poisson_ratio;
       r.crack_damage_stress = u.crack_damage_stress;

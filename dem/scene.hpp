@@ -8,7 +8,7 @@
 //   uct: cylinder axis y; axial stress F / A0 (3.1), axial strain closing / L; lateral strain
 //        from the outer spheres of the mid-height band (their mean radial contraction over
 //        their radius, compression positive); E, nu and the crack-damage stress (volumetric
-//        strain reversal) read by core/uct_curve.hpp, as the lab's UCT is.
+//        strain reversal) read by rock/uct_curve.hpp, as the lab's UCT is.
 //   shpb: the bdt disc or the uct cylinder between the faces of the virtual Split-Hopkinson bar
 //        (dem/bars.hpp): the faces move as the bars' waves say, their forces are the specimen's
 //        contacts with them; the readings are the ones above from the true face forces, the clock

@@ -12,5 +12,5 @@ add_library(rocklab_shpb
   static_synth.cpp
   virtual_bar.cpp
 )
-target_link_libraries(rocklab_shpb PUBLIC rocklab_core PRIVATE fmt::fmt)
+target_link_libraries(rocklab_shpb PUBLIC rocklab_core rocklab_rock PRIVATE fmt::fmt)
 rocklab_warnings(rocklab_shpb)

@@ -8,7 +8,7 @@
 
 #include "core/csv.hpp"
 #include "core/error.hpp"
-#include "core/uct_curve.hpp"
+#include "rock/uct_curve.hpp"
 
 namespace rocklab::shpb {
 
@@ -98,8 +98,8 @@ UctResult AnalyseUct(const std::vector<double>& force, const std::vector<double>
                      const std::vector<double>& lateral, double area, const StaticAnalysis& a) {
   std::vector<double> stress(force.size());
   for (std::size_t i = 0; i < force.size(); ++i) stress[i] = force[i] / area;
-  return core::AnalyseUctCurve(std::move(stress), axial, lateral,
-                               core::CurveWindows{a.linear_range, a.tangent_width});
+  return rock::AnalyseUctCurve(std::move(stress), axial, lateral,
+                               rock::CurveWindows{a.linear_range, a.tangent_width});
 }
 
 BdtResult AnalyseBdt(const std::vector<double>& force, const std::vector<double>& strain,
@@ -111,12 +111,12 @@ BdtResult AnalyseBdt(const std::vector<double>& force, const std::vector<double>
   for (std::size_t i = 0; i < n; ++i)
     r.stress[i] = 2.0 * force[i] / (std::numbers::pi * diameter * thickness);
   r.strain = strain;
-  const std::size_t ip = core::LoadingPeak(r.stress, "bdt");
+  const std::size_t ip = rock::LoadingPeak(r.stress, "bdt");
   r.tensile_strength = r.stress[ip];
   const double llo = a.linear_range[0] * r.tensile_strength,
                lhi = a.linear_range[1] * r.tensile_strength;
-  const core::WindowFit fit = core::WindowSlope(strain, r.stress, r.stress, ip, llo, lhi);
-  core::RequireWindowPoints(fit, "the indirect tensile modulus", llo, lhi);
+  const rock::WindowFit fit = rock::WindowSlope(strain, r.stress, r.stress, ip, llo, lhi);
+  rock::RequireWindowPoints(fit, "the indirect tensile modulus", llo, lhi);
   r.indirect_modulus = fit.slope;
   if (c && half_length > 0) {
     r.a_star = AStar(diameter, half_length, c->poisson_ratio);

@@ -1,7 +1,7 @@
 // Static (quasi-static) rock tests: uniaxial compression (UCT) and Brazilian disc (BDT).
 //
 // UCT (ISRM suggested method): compressive strength sigma_c = F_max / A_0 (thesis eq. 3.1), read
-// by core/uct_curve.hpp (tangent, secant and average modulus, Poisson's ratio, crack-damage
+// by rock/uct_curve.hpp (tangent, secant and average modulus, Poisson's ratio, crack-damage
 // stress at the volumetric strain's reversal, crack-initiation stress), as the DEM's UCT is.
 // BDT: indirect tensile strength sigma_t = 2 F_max / (pi D t) (3.2); the modulus E_s from the
 // indirect tensile stress against the centre gauge's horizontal strain, E_t = E_s A* (3.3) with
@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "core/config.hpp"
-#include "core/uct_curve.hpp"
+#include "rock/uct_curve.hpp"
 
 namespace rocklab::shpb {
 
@@ -70,8 +70,8 @@ struct StaticConfig {
   std::vector<std::filesystem::path> Inputs() const { return {data.file}; }
 };
 
-// The UCT readings (definitions in core/uct_curve.hpp, shared with the DEM scenes).
-using UctResult = core::UctCurve;
+// The UCT readings (definitions in rock/uct_curve.hpp, shared with the DEM scenes).
+using UctResult = rock::UctCurve;
 
 struct BdtResult {
   std::vector<double> stress, strain;           // indirect tensile stress (Pa), centre gauge strain

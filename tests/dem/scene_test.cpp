@@ -228,7 +228,7 @@ TEST(Scenes, DiscCrackDamageAtTheFirstMacroCrack) {
 }
 
 // The cylinder's readings: E, nu and the crack-damage stress from the mid-height band's lateral
-// strain by core/uct_curve.hpp. The volumetric strain eps_ax + 2 eps_lat of the history peaks
+// strain by rock/uct_curve.hpp. The volumetric strain eps_ax + 2 eps_lat of the history peaks
 // (its reversal) at the crack-damage stress, before the peak stress; nu of a bonded packing lies
 // between 0 and 0.5; E equals the history's own slope of stress over axial strain between 45 %
 // and 55 % of the peak within 10 % (a second estimate from the coarser history samples).

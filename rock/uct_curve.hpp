@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-namespace rocklab::core {
+namespace rocklab::rock {
 
 struct CurveWindows {
   std::array<double, 2> linear_range = {0.3, 0.6};  // fractions of the peak: average modulus, nu
@@ -57,4 +57,4 @@ std::size_t LoadingPeak(const std::vector<double>& stress, const char* test);
 UctCurve AnalyseUctCurve(std::vector<double> stress, std::vector<double> axial,
                          std::vector<double> lateral, const CurveWindows& windows);
 
-}  // namespace rocklab::core
+}  // namespace rocklab::rock

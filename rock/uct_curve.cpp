@@ -1,4 +1,4 @@
-#include "core/uct_curve.hpp"
+#include "rock/uct_curve.hpp"
 
 #include <fmt/format.h>
 
@@ -7,7 +7,7 @@
 
 #include "core/error.hpp"
 
-namespace rocklab::core {
+namespace rocklab::rock {
 
 namespace {
 
@@ -48,10 +48,11 @@ WindowFit WindowSlope(const std::vector<double>& x, const std::vector<double>& y
 
 void RequireWindowPoints(const WindowFit& f, const char* what, double lo, double hi) {
   if (f.points < 3) {
-    throw InputError(Error{Location{},
-                           fmt::format("only {} samples between {:.4g} and {:.4g} MPa for {}",
-                                       f.points, lo * 1e-6, hi * 1e-6, what),
-                           "a denser record on the loading branch, or a wider analysis range"});
+    throw core::InputError(
+        core::Error{core::Location{},
+                    fmt::format("only {} samples between {:.4g} and {:.4g} MPa for {}", f.points,
+                                lo * 1e-6, hi * 1e-6, what),
+                    "a denser record on the loading branch, or a wider analysis range"});
   }
 }
 
@@ -59,12 +60,14 @@ std::size_t LoadingPeak(const std::vector<double>& stress, const char* test) {
   const auto ip =
       static_cast<std::size_t>(std::max_element(stress.begin(), stress.end()) - stress.begin());
   if (stress.size() < 10) {
-    throw InputError(Error{Location{}, fmt::format("{} record of {} samples", test, stress.size()),
-                           "at least 10 samples"});
+    throw core::InputError(core::Error{core::Location{},
+                                       fmt::format("{} record of {} samples", test, stress.size()),
+                                       "at least 10 samples"});
   }
   if (ip < 5) {
-    throw InputError(Error{Location{}, fmt::format("the {} load peaks at sample {}", test, ip),
-                           "a loading branch (check data.compression_positive and the columns)"});
+    throw core::InputError(
+        core::Error{core::Location{}, fmt::format("the {} load peaks at sample {}", test, ip),
+                    "a loading branch (check data.compression_positive and the columns)"});
   }
   return ip;
 }
@@ -160,4 +163,4 @@ UctCurve AnalyseUctCurve(std::vector<double> stress, std::vector<double> axial,
   return r;
 }
 
-}  // namespace rocklab::core
+}  // namespace rocklab::rock
