@@ -43,6 +43,9 @@ void SpecimenOptions::Describe(core::Schema<SpecimenOptions>& s) {
           "random: target contacts per sphere; 0: 3.5 one layer, 5 in 3-D")
       .Min(0);
   s.Field("seed", &SpecimenOptions::seed, "random seed");
+  s.Field("packing_cache", &SpecimenOptions::packing_cache,
+          "random: a folder that keeps each packing (by its geometry, sizes, porosity, density and "
+          "seed) for the next run or process; within a process packings are always reused");
 }
 
 void ContactOptions::Describe(core::Schema<ContactOptions>& s) {

@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cstdint>
+#include <filesystem>
 #include <string>
 
 #include "core/config.hpp"
@@ -35,6 +36,8 @@ struct SpecimenOptions {
   double porosity = 0.0;        // random: target; 0: by contact_number
   double contact_number = 0.0;  // random: target contacts per sphere; 0: 3.5 one layer, 5 in 3-D
   std::uint64_t seed = 1;
+  std::filesystem::path
+      packing_cache;  // random: a folder keeping packings across runs; empty: none
   static void Describe(core::Schema<SpecimenOptions>& s);
 };
 

@@ -9,6 +9,7 @@
 
 #include "core/error.hpp"
 #include "dem/packing.hpp"
+#include "dem/packing_cache.hpp"
 #include "dem/plan.hpp"
 #include "rock/uct_curve.hpp"
 
@@ -40,7 +41,7 @@ Particles BuildPacking(const SceneConfig& c, double& porosity) {
     o.porosity = one_layer ? 0.19 : 0.40;
   }
   PackingReport report;
-  Particles p = RandomPacking(o, &report);
+  Particles p = CachedRandomPacking(o, &report, s.packing_cache);
   porosity = report.porosity;
   return p;
 }
