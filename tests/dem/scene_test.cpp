@@ -5,9 +5,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <regex>
 #include <set>
+#include <sstream>
 
 #include "core/error.hpp"
 #include "core/progress.hpp"
@@ -286,7 +288,9 @@ TEST(Vtk, ParticlesRoundTrip) {
   std::string vtu;
   std::vector<double> damage;
   std::size_t n = 0, broken_ends = 0;
+  Particles last;
   RunScene(c, progress, [&](const Engine& e) {
+    last = e.particles();
     damage = BondDamage(e);
     vtu = ParticlesVtu(e.particles(), damage);
     n = e.particles().size();
@@ -305,18 +309,44 @@ TEST(Vtk, ParticlesRoundTrip) {
       EXPECT_DOUBLE_EQ(damage[k], total[k] ? double(lost[k]) / total[k] : 0.0);
   });
   ASSERT_GT(broken_ends, 0u);
-  EXPECT_NE(vtu.find("NumberOfPoints=\"" + std::to_string(n) + "\""), std::string::npos);
-  const std::size_t at = vtu.find("Name=\"damage\"");
-  ASSERT_NE(at, std::string::npos);
-  const std::size_t begin = vtu.find('\n', at) + 1, end = vtu.find("</DataArray>", at);
-  std::vector<double> read;
-  for (std::size_t k = begin; k < end;) {
-    const std::size_t e = vtu.find('\n', k);
-    read.push_back(std::stod(vtu.substr(k, e - k)));
-    k = e + 1;
+  // Read back as a VTK reader would: the piece's counts, then every DataArray by its Name, with
+  // as many values as points times components.
+  const auto attribute = [](const std::string& tag, const std::string& name) {
+    const std::size_t at = tag.find(" " + name + "=\"");
+    if (at == std::string::npos) return std::string();
+    const std::size_t from = at + name.size() + 3;
+    return tag.substr(from, tag.find('"', from) - from);
+  };
+  const std::size_t piece = vtu.find("<Piece ");
+  ASSERT_NE(piece, std::string::npos);
+  const std::string piece_tag = vtu.substr(piece, vtu.find('>', piece) - piece);
+  EXPECT_EQ(attribute(piece_tag, "NumberOfPoints"), std::to_string(n));
+  EXPECT_EQ(attribute(piece_tag, "NumberOfCells"), std::to_string(n));
+  std::map<std::string, std::vector<double>> arrays;
+  for (std::size_t at = vtu.find("<DataArray "); at != std::string::npos;
+       at = vtu.find("<DataArray ", at + 1)) {
+    const std::string tag = vtu.substr(at, vtu.find('>', at) - at);
+    const std::string components = attribute(tag, "NumberOfComponents");
+    std::istringstream values(
+        vtu.substr(vtu.find('>', at) + 1, vtu.find("</DataArray>", at) - vtu.find('>', at) - 1));
+    std::vector<double>& a = arrays[attribute(tag, "Name")];
+    for (double v; values >> v;) a.push_back(v);
+    EXPECT_EQ(a.size(), n * (components.empty() ? 1 : std::stoul(components)))
+        << attribute(tag, "Name");
   }
-  ASSERT_EQ(read.size(), n);
-  for (std::size_t k = 0; k < n; ++k) EXPECT_NEAR(read[k], damage[k], 1e-6);
+  for (const char* name : {"radius", "velocity", "angular_velocity", "grain", "damage", "position",
+                           "connectivity", "offsets", "types"}) {
+    EXPECT_EQ(arrays.count(name), 1u) << name;
+  }
+  ASSERT_EQ(last.size(), n);
+  for (std::size_t k = 0; k < n; ++k) {
+    EXPECT_NEAR(arrays["damage"][k], damage[k], 1e-6);
+    EXPECT_NEAR(arrays["radius"][k], last.radius[k], 1e-8 * last.radius[k]);  // 9 digits written
+    EXPECT_NEAR(arrays["position"][3 * k + 1], last.position[k].y, 1e-8 * c.specimen.diameter);
+    EXPECT_EQ(arrays["connectivity"][k], static_cast<double>(k));
+    EXPECT_EQ(arrays["offsets"][k], static_cast<double>(k + 1));
+    EXPECT_EQ(arrays["types"][k], 1.0);  // VTK_VERTEX
+  }
   const std::string pvd = VtkCollection({{0.5, "a.vtu"}, {1.0, "b.vtu"}});
   EXPECT_NE(pvd.find("timestep=\"1\" file=\"b.vtu\""), std::string::npos);
 }
