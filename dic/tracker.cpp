@@ -272,6 +272,151 @@ std::unique_ptr<Interpolator> MakeInterpolator(const Image& image, Interpolation
   return std::make_unique<BSpline5>(image);
 }
 
+// Marks the points whose subset cannot exist in the reference (out for good); InputError, naming
+// the key to change, when no point of the ROI is left.
+void ProbeReference(const CorrelationOptions& co, const Image& frame, const ReferenceFrame& ref,
+                    const IcgnOptions& icgn, TrackResult& r) {
+  const std::size_t n = r.points();
+  ReferenceSubset probe(ref, icgn);
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!r.in_roi[k]) continue;
+    probe.Reset(static_cast<int>(r.x[k]), static_cast<int>(r.y[k]));
+    if (probe.status() != PointStatus::kOk) r.status[k] = probe.status();
+  }
+  std::size_t usable = 0, in_roi = 0, outside = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    in_roi += r.in_roi[k];
+    usable += r.in_roi[k] && r.status[k] == PointStatus::kOk;
+    outside += r.in_roi[k] && r.status[k] == PointStatus::kOutsideImage;
+  }
+  if (in_roi == 0) {
+    throw core::InputError(core::Error{
+        core::Location{{}, 0, 0, "correlation.step"},
+        fmt::format("correlation.step = {} px puts no grid point inside the ROI", co.step),
+        "a step smaller than the ROI"});
+  }
+  if (usable == 0 && outside == in_roi) {
+    throw core::InputError(core::Error{
+        core::Location{{}, 0, 0, "correlation.subset_radius"},
+        fmt::format("no subset of correlation.subset_radius = {} px about the ROI's {} points fits "
+                    "inside the {} x {} px frame",
+                    co.subset_radius, in_roi, frame.width, frame.height),
+        "a smaller subset, or an ROI away from the frame's edges"});
+  }
+  if (usable == 0) {
+    throw core::InputError(
+        core::Error{core::Location{{}, 0, 0, "roi"},
+                    "no point of the ROI has a textured subset inside the reference frame",
+                    "a speckled specimen in the ROI (an untextured image cannot be correlated)"});
+  }
+}
+
+// A gauge's strain in one frame: the mean strain along an area's longer side over its valid
+// points, or a line's change of length between the matched grid points nearest its ends (NaN
+// when there are none).
+double GaugeReading(const GaugeOptions& gauge, const TrackResult& r, const StrainField& s,
+                    const std::vector<double>& u, const std::vector<double>& v,
+                    const std::vector<std::uint8_t>& ok) {
+  const std::size_t n = r.points();
+  if (gauge.kind == GaugeKind::kArea) {
+    // Mean strain along the gauge's longer side over the valid points inside the rectangle.
+    const double ax = std::min(gauge.points[0][0], gauge.points[1][0]),
+                 bx = std::max(gauge.points[0][0], gauge.points[1][0]);
+    const double ay = std::min(gauge.points[0][1], gauge.points[1][1]),
+                 by = std::max(gauge.points[0][1], gauge.points[1][1]);
+    const bool along_x = bx - ax >= by - ay;
+    double sum = 0;
+    int count = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!s.valid[k] || r.x[k] < ax || r.x[k] > bx || r.y[k] < ay || r.y[k] > by) continue;
+      sum += along_x ? s.exx[k] : s.eyy[k];
+      ++count;
+    }
+    return count > 0 ? sum / count : std::nan("");
+  } else {
+    // Virtual extensometer: change of length between the grid points nearest the two ends.
+    std::size_t ends[2] = {n, n};
+    for (int e = 0; e < 2; ++e) {
+      double best = 1e300;
+      for (std::size_t k = 0; k < n; ++k) {
+        if (!ok[k]) continue;
+        const double d = std::hypot(r.x[k] - gauge.points[static_cast<std::size_t>(e)][0],
+                                    r.y[k] - gauge.points[static_cast<std::size_t>(e)][1]);
+        if (d < best) {
+          best = d;
+          ends[e] = k;
+        }
+      }
+    }
+    if (ends[0] == n || ends[1] == n || ends[0] == ends[1]) return std::nan("");
+    const double l0 = std::hypot(r.x[ends[1]] - r.x[ends[0]], r.y[ends[1]] - r.y[ends[0]]);
+    const double l = std::hypot(r.x[ends[1]] + u[ends[1]] - r.x[ends[0]] - u[ends[0]],
+                                r.y[ends[1]] + v[ends[1]] - r.y[ends[0]] - v[ends[0]]);
+    return (l - l0) / l0;
+  }
+}
+
+// Each frame's strains (config.strain) from its matched points, and the gauges' readings.
+void StrainsAndGauges(const DicConfig& config, TrackResult& r) {
+  const std::size_t n = r.points();
+  const std::size_t total = n * static_cast<std::size_t>(r.frames);
+  r.strain_measure = config.strain.measure;
+  r.exx.assign(total, 0.0);
+  r.eyy.assign(total, 0.0);
+  r.exy.assign(total, 0.0);
+  r.e1.assign(total, 0.0);
+  r.e2.assign(total, 0.0);
+  r.valid.assign(total, 0);
+  r.gauges.assign(config.gauge.size(),
+                  std::vector<double>(static_cast<std::size_t>(r.frames), 0.0));
+  for (int f = 0; f < r.frames; ++f) {
+    const std::size_t base = static_cast<std::size_t>(f) * n;
+    std::vector<double> u(r.u.begin() + static_cast<std::ptrdiff_t>(base),
+                          r.u.begin() + static_cast<std::ptrdiff_t>(base + n));
+    std::vector<double> v(r.v.begin() + static_cast<std::ptrdiff_t>(base),
+                          r.v.begin() + static_cast<std::ptrdiff_t>(base + n));
+    std::vector<std::uint8_t> ok(n);
+    for (std::size_t k = 0; k < n; ++k)
+      ok[k] = r.in_roi[k] && r.status[base + k] == PointStatus::kOk;
+    const StrainField s =
+        LocalStrain(r.cols, r.rows, r.step, u, v, ok, config.strain.window, config.strain.measure);
+    for (std::size_t k = 0; k < n; ++k) {
+      r.exx[base + k] = s.exx[k];
+      r.eyy[base + k] = s.eyy[k];
+      r.exy[base + k] = s.exy[k];
+      r.e1[base + k] = s.e1[k];
+      r.e2[base + k] = s.e2[k];
+      r.valid[base + k] = s.valid[k];
+    }
+    for (std::size_t g = 0; g < config.gauge.size(); ++g) {
+      r.gauges[g][static_cast<std::size_t>(f)] = GaugeReading(config.gauge[g], r, s, u, v, ok);
+    }
+  }
+}
+
+// The frame's noise from its matches' residuals (2 sigma_f^2, sigma_f the prefiltered
+// frames' noise, sigma_f = gain x the camera's white noise sigma), and each match's
+// uncertainty: the prefilter's correlation gives back what it took, sum J e has variance
+// sigma^2 sum J^2 for J smooth over the kernel, so cov(p) = 2 sigma^2 H^-1, less what the
+// gradients' own correlation keeps of it (CorrelationShare).
+void NoiseAndUncertainty(int f, const std::vector<std::uint8_t>& done,
+                         const std::vector<IcgnResult>& results, double noise_gain,
+                         const std::array<double, 2>& share, TrackResult& r) {
+  const std::size_t n = r.points(), base = static_cast<std::size_t>(f) * n;
+  std::vector<double> residuals;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (done[k]) residuals.push_back(results[k].residual_variance);
+  }
+  const double sigma =
+      residuals.empty() ? 0.0 : std::sqrt(0.5 * MedianInPlace(residuals)) / noise_gain;
+  r.noise[static_cast<std::size_t>(f)] = sigma;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!done[k]) continue;
+    r.sigma_u[base + k] = sigma * std::sqrt(2.0 * share[0] * results[k].h_inv_u);
+    r.sigma_v[base + k] = sigma * std::sqrt(2.0 * share[1] * results[k].h_inv_v);
+  }
+}
+
 TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
                   core::Progress& progress) {
   ROCKLAB_CHECK(raw_frames.size() >= 2, "Track needs a reference and one more frame");
@@ -310,42 +455,7 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
   auto cur_spline = MakeInterpolator(cur_image, co.interpolation);
   auto cur_ref = std::make_unique<ReferenceFrame>(cur_image, *cur_spline);
   std::array<double, 2> share = CorrelationShare(*cur_ref, co.prefilter_sigma);
-  // Points whose subset cannot exist in the reference are out for good.
-  {
-    ReferenceSubset probe(*cur_ref, icgn);
-    for (std::size_t k = 0; k < n; ++k) {
-      if (!r.in_roi[k]) continue;
-      probe.Reset(static_cast<int>(r.x[k]), static_cast<int>(r.y[k]));
-      if (probe.status() != PointStatus::kOk) r.status[k] = probe.status();
-    }
-    std::size_t usable = 0, in_roi = 0, outside = 0;
-    for (std::size_t k = 0; k < n; ++k) {
-      in_roi += r.in_roi[k];
-      usable += r.in_roi[k] && r.status[k] == PointStatus::kOk;
-      outside += r.in_roi[k] && r.status[k] == PointStatus::kOutsideImage;
-    }
-    if (in_roi == 0) {
-      throw core::InputError(core::Error{
-          core::Location{{}, 0, 0, "correlation.step"},
-          fmt::format("correlation.step = {} px puts no grid point inside the ROI", co.step),
-          "a step smaller than the ROI"});
-    }
-    if (usable == 0 && outside == in_roi) {
-      throw core::InputError(core::Error{
-          core::Location{{}, 0, 0, "correlation.subset_radius"},
-          fmt::format(
-              "no subset of correlation.subset_radius = {} px about the ROI's {} points fits "
-              "inside the {} x {} px frame",
-              co.subset_radius, in_roi, raw_frames[0].width, raw_frames[0].height),
-          "a smaller subset, or an ROI away from the frame's edges"});
-    }
-    if (usable == 0) {
-      throw core::InputError(
-          core::Error{core::Location{{}, 0, 0, "roi"},
-                      "no point of the ROI has a textured subset inside the reference frame",
-                      "a speckled specimen in the ROI (an untextured image cannot be correlated)"});
-    }
-  }
+  ProbeReference(co, raw_frames[0], *cur_ref, icgn, r);
   progress.Start("dic", static_cast<std::uint64_t>(frames_count - 1));
   // Per point: the warp found last against the current reference (the next frame's start) and
   // whether there is one; the displacement from frame 0 to the current reference; lost points
@@ -518,23 +628,7 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
         tried[k] = 1;
       }
     }
-    // The frame's noise from its matches' residuals (2 sigma_f^2, sigma_f the prefiltered
-    // frames' noise, sigma_f = gain x the camera's white noise sigma), and each match's
-    // uncertainty: the prefilter's correlation gives back what it took, sum J e has variance
-    // sigma^2 sum J^2 for J smooth over the kernel, so cov(p) = 2 sigma^2 H^-1, less what the
-    // gradients' own correlation keeps of it (CorrelationShare).
-    std::vector<double> residuals;
-    for (std::size_t k = 0; k < n; ++k) {
-      if (done[k]) residuals.push_back(results[k].residual_variance);
-    }
-    const double sigma =
-        residuals.empty() ? 0.0 : std::sqrt(0.5 * MedianInPlace(residuals)) / noise_gain;
-    r.noise[static_cast<std::size_t>(f)] = sigma;
-    for (std::size_t k = 0; k < n; ++k) {
-      if (!done[k]) continue;
-      r.sigma_u[base + k] = sigma * std::sqrt(2.0 * share[0] * results[k].h_inv_u);
-      r.sigma_v[base + k] = sigma * std::sqrt(2.0 * share[1] * results[k].h_inv_v);
-    }
+    NoiseAndUncertainty(f, done, results, noise_gain, share, r);
     std::vector<double> matched_zncc;
     for (std::size_t k = 0; k < n; ++k) {
       if (!r.in_roi[k]) continue;
@@ -612,78 +706,7 @@ TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
         {1, std::nullopt, std::nullopt, "frame"});
   }
 
-  // Strains and gauges.
-  const std::size_t total_n = total;
-  r.strain_measure = config.strain.measure;
-  r.exx.assign(total_n, 0.0);
-  r.eyy.assign(total_n, 0.0);
-  r.exy.assign(total_n, 0.0);
-  r.e1.assign(total_n, 0.0);
-  r.e2.assign(total_n, 0.0);
-  r.valid.assign(total_n, 0);
-  r.gauges.assign(config.gauge.size(), std::vector<double>(raw_frames.size(), 0.0));
-  for (int f = 0; f < frames_count; ++f) {
-    const std::size_t base = static_cast<std::size_t>(f) * n;
-    std::vector<double> u(r.u.begin() + static_cast<std::ptrdiff_t>(base),
-                          r.u.begin() + static_cast<std::ptrdiff_t>(base + n));
-    std::vector<double> v(r.v.begin() + static_cast<std::ptrdiff_t>(base),
-                          r.v.begin() + static_cast<std::ptrdiff_t>(base + n));
-    std::vector<std::uint8_t> ok(n);
-    for (std::size_t k = 0; k < n; ++k)
-      ok[k] = r.in_roi[k] && r.status[base + k] == PointStatus::kOk;
-    const StrainField s =
-        LocalStrain(r.cols, r.rows, r.step, u, v, ok, config.strain.window, config.strain.measure);
-    for (std::size_t k = 0; k < n; ++k) {
-      r.exx[base + k] = s.exx[k];
-      r.eyy[base + k] = s.eyy[k];
-      r.exy[base + k] = s.exy[k];
-      r.e1[base + k] = s.e1[k];
-      r.e2[base + k] = s.e2[k];
-      r.valid[base + k] = s.valid[k];
-    }
-    for (std::size_t g = 0; g < config.gauge.size(); ++g) {
-      const GaugeOptions& gauge = config.gauge[g];
-      if (gauge.kind == GaugeKind::kArea) {
-        // Mean strain along the gauge's longer side over the valid points inside the rectangle.
-        const double ax = std::min(gauge.points[0][0], gauge.points[1][0]),
-                     bx = std::max(gauge.points[0][0], gauge.points[1][0]);
-        const double ay = std::min(gauge.points[0][1], gauge.points[1][1]),
-                     by = std::max(gauge.points[0][1], gauge.points[1][1]);
-        const bool along_x = bx - ax >= by - ay;
-        double sum = 0;
-        int count = 0;
-        for (std::size_t k = 0; k < n; ++k) {
-          if (!s.valid[k] || r.x[k] < ax || r.x[k] > bx || r.y[k] < ay || r.y[k] > by) continue;
-          sum += along_x ? s.exx[k] : s.eyy[k];
-          ++count;
-        }
-        r.gauges[g][static_cast<std::size_t>(f)] = count > 0 ? sum / count : std::nan("");
-      } else {
-        // Virtual extensometer: change of length between the grid points nearest the two ends.
-        std::size_t ends[2] = {n, n};
-        for (int e = 0; e < 2; ++e) {
-          double best = 1e300;
-          for (std::size_t k = 0; k < n; ++k) {
-            if (!ok[k]) continue;
-            const double d = std::hypot(r.x[k] - gauge.points[static_cast<std::size_t>(e)][0],
-                                        r.y[k] - gauge.points[static_cast<std::size_t>(e)][1]);
-            if (d < best) {
-              best = d;
-              ends[e] = k;
-            }
-          }
-        }
-        if (ends[0] == n || ends[1] == n || ends[0] == ends[1]) {
-          r.gauges[g][static_cast<std::size_t>(f)] = std::nan("");
-          continue;
-        }
-        const double l0 = std::hypot(r.x[ends[1]] - r.x[ends[0]], r.y[ends[1]] - r.y[ends[0]]);
-        const double l = std::hypot(r.x[ends[1]] + u[ends[1]] - r.x[ends[0]] - u[ends[0]],
-                                    r.y[ends[1]] + v[ends[1]] - r.y[ends[0]] - v[ends[0]]);
-        r.gauges[g][static_cast<std::size_t>(f)] = (l - l0) / l0;
-      }
-    }
-  }
+  StrainsAndGauges(config, r);
   return r;
 }
 
