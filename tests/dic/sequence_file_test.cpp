@@ -295,5 +295,48 @@ TEST(TiffTimes, ImageJIntervalsAndBadTimes) {
             std::string::npos);
 }
 
+// The description read from a big-endian TIFF and from a BigTIFF (8-byte offsets), each laid
+// out byte by byte here from the TIFF 6.0 and BigTIFF layouts, one IFD with only tag 270.
+TEST(TiffTimes, BigEndianAndBigTiff) {
+  testing::TempDir dir;
+  const std::string text = "ImageJ=1.54f\nimages=3\nframes=3\nfinterval=0.5\ntunit=ms\n";
+  const auto be = [](std::string& b, std::uint64_t v, int bytes) {
+    for (int i = bytes - 1; i >= 0; --i) b.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
+  };
+  const auto le = [](std::string& b, std::uint64_t v, int bytes) {
+    for (int i = 0; i < bytes; ++i) b.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
+  };
+  std::string mm = "MM";
+  be(mm, 42, 2);
+  be(mm, 8, 4);                // IFD at byte 8
+  be(mm, 1, 2);                // one entry
+  be(mm, 270, 2);              // ImageDescription
+  be(mm, 2, 2);                // ASCII
+  be(mm, text.size() + 1, 4);  // count with the NUL
+  be(mm, 26, 4);               // its offset: after the IFD's 2 + 12 + 4 bytes
+  be(mm, 0, 4);                // no next IFD
+  mm += text + '\0';
+  std::ofstream(dir / "mm.tif", std::ios::binary) << mm;
+  std::string big = "II";
+  le(big, 43, 2);
+  le(big, 8, 2);  // offset size
+  le(big, 0, 2);
+  le(big, 16, 8);  // IFD at byte 16
+  le(big, 1, 8);   // one entry
+  le(big, 270, 2);
+  le(big, 2, 2);
+  le(big, text.size() + 1, 8);
+  le(big, 16 + 8 + 20 + 8, 8);  // after the IFD
+  le(big, 0, 8);
+  big += text + '\0';
+  std::ofstream(dir / "big.tif", std::ios::binary) << big;
+  for (const char* f : {"mm.tif", "big.tif"}) {
+    const std::vector<double> t = ReadTiffFrameTimes(dir / f, 3);
+    ASSERT_EQ(t.size(), 3u) << f;
+    EXPECT_DOUBLE_EQ(t[1], 0.5e-3) << f;
+    EXPECT_DOUBLE_EQ(t[2], 1e-3) << f;
+  }
+}
+
 }  // namespace
 }  // namespace rocklab::dic
