@@ -192,7 +192,7 @@ add_executable(fuzz_tests
   fuzz/config_round_trip_test.cpp
   fuzz/inputs_fuzz_test.cpp
 )
-target_link_libraries(fuzz_tests PRIVATE rocklab_calibrate_dem rocklab_dic rocklab_dem rocklab_shpb rocklab_core
+target_link_libraries(fuzz_tests PRIVATE rocklab_calibrate_dem rocklab_experiment rocklab_dic rocklab_dem rocklab_shpb rocklab_core
                                          rocklab_test_support GTest::gtest_main fmt::fmt)
 target_compile_definitions(fuzz_tests PRIVATE ROCKLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 rocklab_warnings(fuzz_tests)

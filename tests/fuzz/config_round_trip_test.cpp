@@ -1,7 +1,7 @@
-// Every config the project ships survives the schema's own writer: LoadConfig, ConfigToToml,
-// parse again, and the effective configuration (the summary.json echo, defaults included) is
-// the same, value for value. This is what lets one module hand another a typed config and a
-// generator write the file a user would, without a key spelled twice.
+// Every config the project ships (all 34 in data_synthetic/) survives the schema's own writer:
+// LoadConfig, ConfigToToml, parse again, and the effective configuration (the summary.json echo,
+// defaults included) is the same, value for value. This is what lets one module hand another a
+// typed config and a generator write the file a user would, without a key spelled twice.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -12,6 +12,7 @@
 #include "dem/config.hpp"
 #include "dic/config.hpp"
 #include "dic/synth_config.hpp"
+#include "experiment/config.hpp"
 #include "shpb/config.hpp"
 #include "shpb/static_analysis.hpp"
 #include "shpb/static_synth.hpp"
@@ -39,6 +40,12 @@ TEST(ConfigRoundTrip, EveryShippedConfig) {
   RoundTrip<dic::SpeckleSynthConfig>("dic/disc/synth.toml");
   RoundTrip<dic::SpeckleSynthConfig>("dic/strain/synth.toml");
   RoundTrip<dic::SpeckleSynthConfig>("experiment/disc/speckle.toml");
+  RoundTrip<dic::SpeckleSynthConfig>("experiment/cylinder/speckle.toml");
+  for (const char* c : {"disc", "cylinder"}) {
+    RoundTrip<experiment::ExperimentSynthConfig>(std::string("experiment/") + c + "/synth.toml");
+    RoundTrip<experiment::ExperimentConfig>(std::string("experiment/") + c +
+                                            "/virtual/experiment.toml");
+  }
   RoundTrip<dic::DicConfig>("experiment/disc/virtual/camera/dic.toml");
   RoundTrip<dic::DicConfig>("experiment/cylinder/virtual/camera/dic.toml");
   RoundTrip<shpb::ShpbConfig>("experiment/disc/virtual/bar/shpb.toml");
