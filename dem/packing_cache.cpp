@@ -20,7 +20,7 @@ namespace {
 
 // Bump when RandomPacking changes what it returns for the same options.
 constexpr int kPackingVersion = 1;
-constexpr char kMagic[8] = {'R', 'L', 'P', 'A', 'C', 'K', '0', '1'};
+constexpr char kMagic[8] = {'R', 'L', 'P', 'A', 'C', 'K', '0', '2'};
 
 struct Stored {
   std::vector<Vec3> position;
@@ -80,7 +80,11 @@ std::string Serialise(const std::string& key, const Stored& s) {
   Put<std::uint64_t>(out, s.position.size());
   for (const Vec3& x : s.position) Put(out, x);
   for (const double r : s.radius) Put(out, r);
-  Put(out, s.report);
+  const PackingReport& r = s.report;
+  for (const double v : {r.porosity, r.shrink, r.contact_number}) Put(out, v);
+  Put<std::int64_t>(out, r.sweeps);
+  Put<std::int64_t>(out, r.steps);
+  Put<std::uint8_t>(out, r.one_layer ? 1 : 0);
   return out;
 }
 
@@ -105,7 +109,16 @@ bool Load(const std::filesystem::path& file, const std::string& key, Stored& s) 
   for (auto& r : s.radius) {
     if (!Take(data, at, r)) return false;
   }
-  return Take(data, at, s.report) && at == data.size();
+  PackingReport& r = s.report;
+  std::int64_t sweeps = 0, steps = 0;
+  std::uint8_t one_layer = 0;
+  const bool whole = Take(data, at, r.porosity) && Take(data, at, r.shrink) &&
+                     Take(data, at, r.contact_number) && Take(data, at, sweeps) &&
+                     Take(data, at, steps) && Take(data, at, one_layer) && at == data.size();
+  r.sweeps = static_cast<int>(sweeps);
+  r.steps = static_cast<int>(steps);
+  r.one_layer = one_layer != 0;
+  return whole;
 }
 
 void Keep(Cache& cache, const std::string& key, Stored s) {
