@@ -12,6 +12,7 @@
 
 #include "core/error.hpp"
 #include "core/input_file.hpp"
+#include "dic/bytes.hpp"
 
 namespace rocklab::dic {
 
@@ -49,12 +50,6 @@ class Bytes {
   const std::filesystem::path& path_;
   std::string data_;
 };
-
-template <class T>
-void Put(std::string& b, std::size_t at, T v) {
-  if (b.size() < at + sizeof(T)) b.resize(at + sizeof(T), '\0');
-  std::memcpy(b.data() + at, &v, sizeof(T));
-}
 
 }  // namespace
 
@@ -150,54 +145,52 @@ void WriteCine(const std::filesystem::path& path, const std::vector<Image>& fram
   const std::size_t tagged = off_setup + kSetup, time_block = 8 + 8ull * count;
   const std::size_t off_images = tagged + time_block;
   std::string b;
-  Put<std::uint16_t>(b, 0, 0x4943);
-  Put<std::uint16_t>(b, 2, static_cast<std::uint16_t>(kHeader));
-  Put<std::uint16_t>(b, 4, 0);
-  Put<std::uint16_t>(b, 6, 1);
-  Put<std::uint32_t>(b, 12, count);
-  Put<std::uint32_t>(b, 20, count);
-  Put<std::uint32_t>(b, 24, static_cast<std::uint32_t>(off_bitmap));
-  Put<std::uint32_t>(b, 28, static_cast<std::uint32_t>(off_setup));
-  Put<std::uint32_t>(b, 32, static_cast<std::uint32_t>(off_images));
+  PutAt<std::uint16_t>(b, 0, 0x4943);
+  PutAt<std::uint16_t>(b, 2, static_cast<std::uint16_t>(kHeader));
+  PutAt<std::uint16_t>(b, 4, 0);
+  PutAt<std::uint16_t>(b, 6, 1);
+  PutAt<std::uint32_t>(b, 12, count);
+  PutAt<std::uint32_t>(b, 20, count);
+  PutAt<std::uint32_t>(b, 24, static_cast<std::uint32_t>(off_bitmap));
+  PutAt<std::uint32_t>(b, 28, static_cast<std::uint32_t>(off_setup));
+  PutAt<std::uint32_t>(b, 32, static_cast<std::uint32_t>(off_images));
   const int bytes = first.bit_depth == 16 ? 2 : 1;
-  Put<std::uint32_t>(b, off_bitmap, kBitmap);
-  Put<std::int32_t>(b, off_bitmap + 4, first.width);
-  Put<std::int32_t>(b, off_bitmap + 8, first.height);  // positive: bottom-up rows
-  Put<std::uint16_t>(b, off_bitmap + 12, 1);
-  Put<std::uint16_t>(b, off_bitmap + 14, static_cast<std::uint16_t>(8 * bytes));
-  Put<std::uint32_t>(b, off_bitmap + 20,
-                     static_cast<std::uint32_t>(first.width * first.height * bytes));
-  Put<std::uint16_t>(b, off_setup + 140, 0x5453);
-  Put<std::uint16_t>(b, off_setup + 142, static_cast<std::uint16_t>(kSetup));
-  Put<std::uint32_t>(b, off_setup + 768, static_cast<std::uint32_t>(frame_rate));
-  Put<std::uint32_t>(b, off_setup + 896, static_cast<std::uint32_t>(real_bits));
-  Put<std::uint32_t>(b, tagged, static_cast<std::uint32_t>(time_block));
-  Put<std::uint16_t>(b, tagged + 4, kTimeOnly);
+  PutAt<std::uint32_t>(b, off_bitmap, kBitmap);
+  PutAt<std::int32_t>(b, off_bitmap + 4, first.width);
+  PutAt<std::int32_t>(b, off_bitmap + 8, first.height);  // positive: bottom-up rows
+  PutAt<std::uint16_t>(b, off_bitmap + 12, 1);
+  PutAt<std::uint16_t>(b, off_bitmap + 14, static_cast<std::uint16_t>(8 * bytes));
+  PutAt<std::uint32_t>(b, off_bitmap + 20,
+                       static_cast<std::uint32_t>(first.width * first.height * bytes));
+  PutAt<std::uint16_t>(b, off_setup + 140, 0x5453);
+  PutAt<std::uint16_t>(b, off_setup + 142, static_cast<std::uint16_t>(kSetup));
+  PutAt<std::uint32_t>(b, off_setup + 768, static_cast<std::uint32_t>(frame_rate));
+  PutAt<std::uint32_t>(b, off_setup + 896, static_cast<std::uint32_t>(real_bits));
+  PutAt<std::uint32_t>(b, tagged, static_cast<std::uint32_t>(time_block));
+  PutAt<std::uint16_t>(b, tagged + 4, kTimeOnly);
   for (std::uint32_t i = 0; i < count; ++i) {
     const double t = 1000.0 + i / frame_rate;  // a trigger's clock: seconds and 1/2^32 fractions
-    Put<std::uint32_t>(b, tagged + 8 + 8 * i,
-                       static_cast<std::uint32_t>((t - std::floor(t)) * 4294967296.0));
-    Put<std::uint32_t>(b, tagged + 8 + 8 * i + 4, static_cast<std::uint32_t>(std::floor(t)));
+    PutAt<std::uint32_t>(b, tagged + 8 + 8 * i,
+                         static_cast<std::uint32_t>((t - std::floor(t)) * 4294967296.0));
+    PutAt<std::uint32_t>(b, tagged + 8 + 8 * i + 4, static_cast<std::uint32_t>(std::floor(t)));
   }
   std::size_t at = off_images + 8ull * count;
   const std::size_t image_bytes = static_cast<std::size_t>(first.width * first.height * bytes);
   for (std::uint32_t i = 0; i < count; ++i) {
-    Put<std::int64_t>(b, off_images + 8 * i, static_cast<std::int64_t>(at));
-    Put<std::uint32_t>(b, at, 12);  // AnnotationSize: itself, 4 bytes of annotation, ImageSize
-    Put<std::uint32_t>(b, at + 8, static_cast<std::uint32_t>(image_bytes));
+    PutAt<std::int64_t>(b, off_images + 8 * i, static_cast<std::int64_t>(at));
+    PutAt<std::uint32_t>(b, at, 12);  // AnnotationSize: itself, 4 bytes of annotation, ImageSize
+    PutAt<std::uint32_t>(b, at + 8, static_cast<std::uint32_t>(image_bytes));
     const Image& f = frames[i];
     for (int y = 0; y < f.height; ++y) {
       for (int x = 0; x < f.width; ++x) {
         const std::size_t p = at + 12 +
                               static_cast<std::size_t>((f.height - 1 - y) * f.width + x) *
                                   static_cast<std::size_t>(bytes);
-        const double top = bytes == 2 ? 65535.0 : 255.0;
-        const auto v = static_cast<std::uint16_t>(
-            std::clamp(std::round(static_cast<double>(f.at(x, y))), 0.0, top));
+        const auto v = static_cast<std::uint16_t>(StoredLevel(f.at(x, y), 8 * bytes));
         if (bytes == 2) {
-          Put<std::uint16_t>(b, p, v);
+          PutAt<std::uint16_t>(b, p, v);
         } else {
-          Put<std::uint8_t>(b, p, static_cast<std::uint8_t>(v));
+          PutAt<std::uint8_t>(b, p, static_cast<std::uint8_t>(v));
         }
       }
     }

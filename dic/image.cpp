@@ -165,12 +165,15 @@ std::vector<Image> LoadSequenceFile(const std::filesystem::path& path) {
   return frames;
 }
 
+double StoredLevel(float v, int bit_depth) {
+  return std::clamp(std::round(static_cast<double>(v)), 0.0, bit_depth == 16 ? 65535.0 : 255.0);
+}
+
 void SaveImage(const Image& image, const std::filesystem::path& path) {
-  const double top = image.bit_depth == 16 ? 65535.0 : 255.0;
   cv::Mat m(image.height, image.width, image.bit_depth == 16 ? CV_16UC1 : CV_8UC1);
   for (int y = 0; y < image.height; ++y) {
     for (int x = 0; x < image.width; ++x) {
-      const double v = std::clamp(std::round(static_cast<double>(image.at(x, y))), 0.0, top);
+      const double v = StoredLevel(image.at(x, y), image.bit_depth);
       if (image.bit_depth == 16) {
         m.at<std::uint16_t>(y, x) = static_cast<std::uint16_t>(v);
       } else {

@@ -33,6 +33,10 @@ Image LoadImage(const std::filesystem::path& path);
 // frames, or when a page differs in size or depth from the first.
 std::vector<Image> LoadSequenceFile(const std::filesystem::path& path);
 
+// The grey level a file of `bit_depth` (8 or 16) stores for value v: rounded, clamped to
+// 0..255 or 0..65535.
+double StoredLevel(float v, int bit_depth);
+
 // Writes an image as 8- or 16-bit PNG (values rounded and clamped to the depth's range).
 void SaveImage(const Image& image, const std::filesystem::path& path);
 

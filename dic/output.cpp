@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <map>
 #include <set>
 #include <string>
 #include <vector>
@@ -43,15 +42,37 @@ std::vector<int> ShownFrames(const DicConfig& config, const TrackResult& r,
   return shown;
 }
 
+const std::vector<double>& FieldOf(const TrackResult& r, OverlayField field) {
+  switch (field) {
+    case OverlayField::kU:
+      return r.u;
+    case OverlayField::kV:
+      return r.v;
+    case OverlayField::kExx:
+      return r.exx;
+    case OverlayField::kEyy:
+      return r.eyy;
+    case OverlayField::kExy:
+      return r.exy;
+    case OverlayField::kE1:
+      return r.e1;
+    case OverlayField::kE2:
+      return r.e2;
+    case OverlayField::kZncc:
+      return r.zncc;
+  }
+  return r.u;
+}
+
 void WriteOverlays(const core::OutputFolder& out, const DicConfig& config, const Sequence& sequence,
                    const TrackResult& r, const CrackResult& crack) {
   const std::size_t n = r.points();
-  const std::string name(core::EnumToString(config.output.field));
-  const std::map<std::string, const std::vector<double>*> fields = {
-      {"u", &r.u},     {"v", &r.v},   {"exx", &r.exx}, {"eyy", &r.eyy},
-      {"exy", &r.exy}, {"e1", &r.e1}, {"e2", &r.e2},   {"zncc", &r.zncc}};
-  const std::vector<double>& field = *fields.at(name);
-  const bool displacement = name == "u" || name == "v" || name == "zncc";
+  const OverlayField which = config.output.field;
+  const std::string name(core::EnumToString(which));
+  const std::vector<double>& field = FieldOf(r, which);
+  // Displacements and ZNCC show where the match held; strains where their fit is valid.
+  const bool displacement =
+      which == OverlayField::kU || which == OverlayField::kV || which == OverlayField::kZncc;
   const std::vector<Image>& frames = sequence.frames;
   for (const int f : ShownFrames(config, r, crack)) {
     core::FieldOverlay overlay;
@@ -59,7 +80,8 @@ void WriteOverlays(const core::OutputFolder& out, const DicConfig& config, const
     overlay.title = fmt::format("{}, frame {} (t = {:.3g} us){}", name, f,
                                 1e6 * sequence.times[static_cast<std::size_t>(f)],
                                 is_onset ? ", crack onset" : "");
-    overlay.label = displacement ? (name == "zncc" ? "ZNCC (-)" : name + " (px)") : name + " (-)";
+    overlay.label =
+        which == OverlayField::kZncc ? "ZNCC (-)" : name + (displacement ? " (px)" : " (-)");
     overlay.width = frames[0].width;
     overlay.height = frames[0].height;
     overlay.background.assign(frames[static_cast<std::size_t>(f)].pixels.begin(),

@@ -10,6 +10,7 @@
 #include "core/error.hpp"
 #include "core/machine.hpp"
 #include "dic/cine.hpp"
+#include "dic/median_test.hpp"
 #include "dic/tiff.hpp"
 
 namespace rocklab::dic {
@@ -131,9 +132,7 @@ std::vector<double> FrameOffsets(const ImagesOptions& images, std::vector<double
       std::vector<double> steps(file_times.size() - 1);
       for (std::size_t i = 1; i < file_times.size(); ++i)
         steps[i - 1] = file_times[i] - file_times[i - 1];
-      std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2),
-                       steps.end());
-      const double rate = 1.0 / steps[steps.size() / 2];
+      const double rate = 1.0 / MedianInPlace(steps);
       if (std::abs(*images.frame_rate / rate - 1.0) > 1e-3) {
         throw core::InputError(core::Error{
             RateKey(images),

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -11,9 +12,11 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "dic/bytes.hpp"
 
 namespace rocklab::dic {
 
@@ -187,16 +190,12 @@ std::vector<double> ImageJTimes(const std::filesystem::path& path, std::string_v
   return times;
 }
 
-template <class T>
-void Put(std::string& b, std::size_t at, T v) {
-  if (b.size() < at + sizeof(T)) b.resize(at + sizeof(T), '\0');
-  std::memcpy(b.data() + at, &v, sizeof(T));
-}
-
-// One page's IFD at `at`: uncompressed grey, one strip at `pixels`; the description (when
-// `text` is not zero) at `text`; `next` the following IFD (0: the last).
-void PutIfd(std::string& b, std::size_t at, const Image& frame, std::uint32_t pixels,
-            std::uint32_t text, std::uint32_t text_count, std::uint32_t next) {
+// Appends one page's IFD (uncompressed grey, one strip at `pixels`; the description, when
+// `text_count` is not zero, at `text`; no next IFD) on a word boundary. Returns where it starts
+// and where its next-IFD offset sits.
+std::pair<std::uint32_t, std::size_t> AppendIfd(std::string& b, const Image& frame,
+                                                std::uint32_t pixels, std::uint32_t text,
+                                                std::uint32_t text_count) {
   struct Entry {
     std::uint16_t tag, type;
     std::uint32_t count, value;
@@ -213,15 +212,19 @@ void PutIfd(std::string& b, std::size_t at, const Image& frame, std::uint32_t pi
                                  {277, 3, 1, 1},
                                  {278, 4, 1, static_cast<std::uint32_t>(frame.height)},
                                  {279, 4, 1, bytes}});
-  Put<std::uint16_t>(b, at, static_cast<std::uint16_t>(entries.size()));
+  if (b.size() % 2) b.push_back('\0');
+  const std::size_t at = b.size();
+  PutAt<std::uint16_t>(b, at, static_cast<std::uint16_t>(entries.size()));
   for (std::size_t e = 0; e < entries.size(); ++e) {
     const std::size_t o = at + 2 + 12 * e;
-    Put(b, o, entries[e].tag);
-    Put(b, o + 2, entries[e].type);
-    Put(b, o + 4, entries[e].count);
-    Put(b, o + 8, entries[e].value);  // SHORT values sit in the low bytes: little-endian
+    PutAt(b, o, entries[e].tag);
+    PutAt(b, o + 2, entries[e].type);
+    PutAt(b, o + 4, entries[e].count);
+    PutAt(b, o + 8, entries[e].value);  // SHORT values sit in the low bytes: little-endian
   }
-  Put<std::uint32_t>(b, at + 2 + 12 * entries.size(), next);
+  const std::size_t next = at + 2 + 12 * entries.size();
+  PutAt<std::uint32_t>(b, next, 0);
+  return {static_cast<std::uint32_t>(at), next};
 }
 
 std::string OmeXml(const std::vector<Image>& frames, const std::vector<double>& times) {
@@ -250,8 +253,8 @@ void WriteTiffPages(const std::filesystem::path& path, const std::vector<Image>&
     throw core::InputError(core::Error{core::Location{path.string(), 0, 0, {}}, "no frame to write",
                                        "at least one frame"});
   std::string b = "II";
-  Put<std::uint16_t>(b, 2, 42);
-  Put<std::uint32_t>(b, 4, 0);
+  PutAt<std::uint16_t>(b, 2, 42);
+  PutAt<std::uint32_t>(b, 4, 0);
   const std::uint32_t text = 8,
                       text_count = description.empty()
                                        ? 0
@@ -266,23 +269,19 @@ void WriteTiffPages(const std::filesystem::path& path, const std::vector<Image>&
                                          fmt::format("frame {} differs in size or depth", i),
                                          "frames of one size and depth"});
     }
-    if (b.size() % 2) b.push_back('\0');  // IFDs start on a word boundary
-    const auto ifd = static_cast<std::uint32_t>(b.size());
-    const std::uint32_t count = i == 0 && text_count > 0 ? 10 : 9;
-    Put<std::uint32_t>(b, previous_next, ifd);
-    b.resize(ifd + 2 + 12 * count + 4, '\0');
+    if (b.size() % 2) b.push_back('\0');  // strips and IFDs on word boundaries
     const auto pixels = static_cast<std::uint32_t>(b.size());
-    const double top = f.bit_depth == 16 ? 65535.0 : 255.0;
     for (const float v : f.pixels) {
-      const double q = std::clamp(std::round(static_cast<double>(v)), 0.0, top);
+      const double q = StoredLevel(v, f.bit_depth);
       if (f.bit_depth == 16) {
-        Put<std::uint16_t>(b, b.size(), static_cast<std::uint16_t>(q));
+        PutAt<std::uint16_t>(b, b.size(), static_cast<std::uint16_t>(q));
       } else {
         b.push_back(static_cast<char>(static_cast<std::uint8_t>(q)));
       }
     }
-    PutIfd(b, ifd, f, pixels, text, i == 0 ? text_count : 0, 0);
-    previous_next = ifd + 2 + 12 * count;
+    const auto [ifd, next] = AppendIfd(b, f, pixels, text, i == 0 ? text_count : 0);
+    PutAt<std::uint32_t>(b, previous_next, ifd);
+    previous_next = next;
   }
   core::WriteFileAtomic(path, b);
 }
