@@ -2,6 +2,7 @@ add_library(rocklab_dem
   bars.cpp
   config.cpp
   engine.cpp
+  engine_step.cpp
   grains.cpp
   neighbours.cpp
   packing.cpp

@@ -21,18 +21,6 @@ double SmallestRadius(const Particles& p) {
   return r;
 }
 
-PairKinematics Kinematics(const Particles& p, std::uint32_t i, std::uint32_t j) {
-  return {p.position[i],
-          p.position[j],
-          p.velocity[i],
-          p.velocity[j],
-          p.angular_velocity[i],
-          p.angular_velocity[j],
-          p.radius[i],
-          p.radius[j],
-          std::sqrt(p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]))};
-}
-
 // For each particle, its pairs (index << 1 | 1 when it is the pair's j) in pair order: the
 // order in which it sums their loads, the same on any number of threads.
 template <class Pair>
@@ -50,29 +38,6 @@ void Incidence(std::size_t particles, const std::vector<Pair>& pairs,
     ends[fill[pairs[b].i]++] = static_cast<std::uint32_t>(b << 1);
     ends[fill[pairs[b].j]++] = static_cast<std::uint32_t>(b << 1 | 1);
   }
-}
-
-// The load and moment a contact puts on particle `end` refers to (j when its low bit is set):
-// the force L on j (-L on i) acts at the middle of the overlap on the line of centres.
-inline void AddContactLoad(const Particles& p, std::uint32_t i, std::uint32_t j, bool on_j,
-                           const Vec3& load, Vec3& force, Vec3& moment) {
-  const Vec3 d = p.position[j] - p.position[i];
-  const double dist = Norm(d);
-  const Vec3 n = (1.0 / dist) * d;
-  const double ai = 0.5 * (dist + p.radius[i] - p.radius[j]);
-  const Vec3 t = Cross(n, load);
-  if (on_j) {
-    force += load;
-    moment -= (dist - ai) * t;
-  } else {
-    force -= load;
-    moment -= ai * t;
-  }
-}
-
-// -alpha |f| sign(v), the local damping force of one component (none where v = 0).
-double Damping(double alpha, double f, double v) {
-  return -alpha * std::abs(f) * ((v > 0 ? 1.0 : 0.0) - (v < 0 ? 1.0 : 0.0));
 }
 
 // Bonds ordered by pair (i < j): the contact search skips them by one merge, the loop over them
@@ -246,251 +211,6 @@ void Engine::RefreshContacts() {
   Incidence(p_.size(), contacts_, contact_start_, contact_ends_);
 }
 
-void Engine::Step() {
-  const double dt = dt_;
-  if (!std::isfinite(dt)) {
-    throw core::InputError(
-        core::Error{core::Location{{}, 0, 0, "scene"},
-                    "nothing in the scene limits the time step (no bond, contact or wall)",
-                    "particles that interact, or a time step set explicitly"});
-  }
-  RefreshContacts();
-  const std::size_t blocks = bonds_.padded / kLanes;
-  const auto nb = static_cast<std::ptrdiff_t>(bonds_.count);
-  const auto nc = static_cast<std::ptrdiff_t>(contacts_.size());
-  const auto np = static_cast<std::ptrdiff_t>(p_.size());
-  double strain = 0, friction = 0, damping = 0;
-  BondWork bond_work;
-  const BondStep bond_step{p_.position.data(),
-                           p_.velocity.data(),
-                           p_.angular_velocity.data(),
-                           p_.radius.data(),
-                           contact_props_,
-                           o_.contacts,
-                           dt};
-  const bool use_contacts = o_.contacts;
-  // Threads only where there is work for them (a fork costs microseconds).
-  const bool parallel = nb + nc + np > kParallelWork;
-#pragma omp parallel if (parallel)
-  {
-    // Each pair advances its own record: the bonds in one call of their law per thread (its
-    // share of the blocks, as a static schedule gives them)...
-    const auto threads = static_cast<std::size_t>(omp_get_num_threads()),
-               me = static_cast<std::size_t>(omp_get_thread_num());
-    BondWork mine;
-    law_->Advance(bond_step, blocks * me / threads, blocks * (me + 1) / threads, mine);
-#pragma omp critical(rocklab_dem_bond_work)
-    {
-      bond_work.strain += mine.strain;
-      bond_work.friction += mine.friction;
-      bond_work.damping += mine.damping;
-      bond_work.broken += mine.broken;
-      bond_work.broke += mine.broke;
-    }
-    WithContactLaw(contact_props_.model, [&]<class Law>(Law) {
-#pragma omp for schedule(static) reduction(+ : strain, friction, damping)
-      for (std::ptrdiff_t q = 0; q < nc; ++q) {
-        Contact& c = contacts_[static_cast<std::size_t>(q)];
-        PairWork work;
-        UpdateContact<Law>(c, Kinematics(p_, c.i, c.j), contact_props_, dt, work);
-        strain += work.strain;
-        friction += work.friction;
-        damping += work.damping;
-      }
-    });
-    // ... then each particle sums its pairs' loads in pair order.
-#pragma omp for schedule(static)
-    for (std::ptrdiff_t q = 0; q < np; ++q) {
-      const auto k = static_cast<std::size_t>(q);
-      Vec3 f = p_.external[k], m;
-      // As i: the load L on j is -L on k, and the moment G on j is -G - (x_j - x_k) x L on k.
-      for (std::uint32_t b = bond_first_[k]; b < bond_first_[k + 1]; ++b) {
-        const Vec3 load = bonds_.Load(b);
-        f -= load;
-        m -= bonds_.Moment(b) + Cross(p_.position[bonds_.j[b]] - p_.position[k], load);
-      }
-      for (std::uint32_t e = bond_j_start_[k]; e < bond_j_start_[k + 1]; ++e) {
-        f += bonds_.Load(bond_ends_[e]);
-        m += bonds_.Moment(bond_ends_[e]);
-      }
-      if (use_contacts) {
-        for (std::uint32_t e = contact_start_[k]; e < contact_start_[k + 1]; ++e) {
-          const Contact& c = contacts_[contact_ends_[e] >> 1];
-          if (c.touching) AddContactLoad(p_, c.i, c.j, contact_ends_[e] & 1, c.load, f, m);
-        }
-      }
-      p_.force[k] = f;
-      p_.moment[k] = m;
-    }
-  }
-  // Breaks of this step, in bond order.
-  energy_.broken += bond_work.broken;
-  for (std::size_t q = 0, broke = bond_work.broke; broke > 0 && q < bonds_.count; ++q) {
-    if (bonds_.Mode(q) == BreakMode::kNone || bonds_.Reported(q)) continue;
-    --broke;
-    const std::uint32_t i = bonds_.i[q], j = bonds_.j[q];
-    const Vec3 d = p_.position[j] - p_.position[i];
-    const Vec3 n = (1.0 / Norm(d)) * d;
-    const BrokenBond report = law_->Break(q, n);
-    BreakEvent e;
-    e.time = time_;
-    e.mode = bonds_.Mode(q);
-    e.position = 0.5 * (p_.position[i] + p_.position[j]);
-    e.normal = n;
-    e.stress = report.stress;
-    e.particle_i = i;
-    e.particle_j = j;
-    e.grain_i = p_.grain[i];
-    e.grain_j = p_.grain[j];
-    energy_.broken += report.energy;
-    breaks_.push_back(e);
-    law_->Retire(q);
-  }
-  const double contact_energy = strain + bond_work.strain;
-  // The walls, one after the other (a particle may touch two): each adds its loads after the
-  // pairs', in wall order.
-  WallSums wall_sums;
-  if (!walls_.empty()) {
-    bool stale = walls_stale_ || wall_search_at_.size() != p_.size();
-    const double limit = 0.0625 * neighbours_.skin() * neighbours_.skin();
-    for (std::size_t k = 0; !stale && k < p_.size(); ++k) {
-      const Vec3 d = p_.position[k] - wall_search_at_[k];
-      stale = Dot(d, d) > limit;
-    }
-    if (stale) wall_search_at_ = p_.position;
-    for (WallState& ws : walls_) {
-      const Vec3 moved = ws.wall.point - ws.searched_at;
-      RefreshWall(ws, stale || Dot(moved, moved) > limit);
-      WithContactLaw(contact_props_.model,
-                     [&]<class Law>(Law) { WallContacts<Law>(ws, dt, wall_sums); });
-    }
-    walls_stale_ = false;
-  }
-  double kinetic = 0, damp_work = 0, boundary = 0;
-  std::ptrdiff_t bad = -1;
-  const double alpha = o_.local_damping;
-  // One particle: leapfrog with local damping, booking its energies.
-  const auto one = [&](std::size_t k, double& ke, double& dw, double& bw, std::ptrdiff_t& worst) {
-    const Vec3 f = p_.force[k], m = p_.moment[k];
-    Vec3& v = p_.velocity[k];
-    Vec3& w = p_.angular_velocity[k];
-    if (p_.flags[k] & kFixed) {
-      // A prescribed particle: what the assembly pushes on it, it pushes back, doing work.
-      bw -= (Dot(f - p_.external[k], v) + Dot(m, w)) * dt;
-    } else {
-      const Vec3 v0 = v, w0 = w;
-      Vec3 fd, md;
-      if (alpha > 0) {
-        fd = {Damping(alpha, f.x, v.x), Damping(alpha, f.y, v.y), Damping(alpha, f.z, v.z)};
-        md = {Damping(alpha, m.x, w.x), Damping(alpha, m.y, w.y), Damping(alpha, m.z, w.z)};
-      }
-      v += (dt / p_.mass[k]) * (f + fd);
-      w += (dt / p_.inertia[k]) * (m + md);
-      const Vec3 vm = 0.5 * (v0 + v), wm = 0.5 * (w0 + w);
-      dw -= (Dot(fd, vm) + Dot(md, wm)) * dt;
-      bw += Dot(p_.external[k], vm) * dt;
-      ke += 0.5 * p_.mass[k] * Dot(vm, vm) + 0.5 * p_.inertia[k] * Dot(wm, wm);
-      if (!std::isfinite(v.x + v.y + v.z + w.x + w.y + w.z))
-        worst = std::max(worst, static_cast<std::ptrdiff_t>(k));
-    }
-    p_.position[k] += dt * v;
-  };
-  // kLanes free particles at once: their 3 kLanes components of each array are contiguous, so
-  // the same updates run on three packs of lanes (each component as `one` computes it).
-  const auto groups = static_cast<std::ptrdiff_t>(p_.size() / kLanes);
-  double* const force = reinterpret_cast<double*>(p_.force.data());
-  double* const moment = reinterpret_cast<double*>(p_.moment.data());
-  double* const velocity = reinterpret_cast<double*>(p_.velocity.data());
-  double* const spin = reinterpret_cast<double*>(p_.angular_velocity.data());
-  double* const position = reinterpret_cast<double*>(p_.position.data());
-  const double* const external = reinterpret_cast<const double*>(p_.external.data());
-#pragma omp parallel for if (parallel) schedule(static) reduction(+ : kinetic, damp_work, boundary) reduction(max : bad)
-  for (std::ptrdiff_t g = 0; g < groups; ++g) {
-    const std::size_t k0 = static_cast<std::size_t>(g) * kLanes;
-    bool fixed = false;
-    for (std::size_t l = 0; l < kLanes; ++l) fixed |= (p_.flags[k0 + l] & kFixed) != 0;
-    if (fixed) {
-      for (std::size_t l = 0; l < kLanes; ++l) one(k0 + l, kinetic, damp_work, boundary, bad);
-      continue;
-    }
-    alignas(64) double mass[kLanes], inertia[kLanes], rate_v[kLanes], rate_w[kLanes];
-    const Lanes mv(&p_.mass[k0], stdx::element_aligned), iv(&p_.inertia[k0], stdx::element_aligned);
-    mv.copy_to(mass, stdx::vector_aligned);
-    iv.copy_to(inertia, stdx::vector_aligned);
-    (dt / mv).copy_to(rate_v, stdx::vector_aligned);
-    (dt / iv).copy_to(rate_w, stdx::vector_aligned);
-    Lanes ke = 0, dw = 0, bw = 0;
-    LaneMask finite(true);
-    const auto chunk = [&]<std::size_t C>(std::integral_constant<std::size_t, C>) {
-      const std::size_t at = 3 * k0 + C * kLanes;
-      // The particle of lane l of this chunk: (C kLanes + l) / 3.
-      const auto per = [](const double* a) {
-        return Lanes([a](auto l) { return a[(C * kLanes + l) / 3]; });
-      };
-      const Lanes f(force + at, stdx::element_aligned), m(moment + at, stdx::element_aligned);
-      const Lanes v(velocity + at, stdx::element_aligned), w(spin + at, stdx::element_aligned);
-      Lanes fd = 0, md = 0;
-      if (alpha > 0) {
-        const auto sign = [](const Lanes& x) {
-          return Select(x > 0, Lanes(1), Lanes(0)) - Select(x < 0, Lanes(1), Lanes(0));
-        };
-        fd = -alpha * Abs(f) * sign(v);
-        md = -alpha * Abs(m) * sign(w);
-      }
-      const Lanes vn = v + per(rate_v) * (f + fd), wn = w + per(rate_w) * (m + md);
-      const Lanes vm = 0.5 * (v + vn), wm = 0.5 * (w + wn);
-      dw -= (fd * vm + md * wm) * dt;
-      bw += Lanes(external + at, stdx::element_aligned) * vm * dt;
-      ke += 0.5 * per(mass) * (vm * vm) + 0.5 * per(inertia) * (wm * wm);
-      finite = finite && stdx::isfinite(vn) && stdx::isfinite(wn);
-      vn.copy_to(velocity + at, stdx::element_aligned);
-      wn.copy_to(spin + at, stdx::element_aligned);
-      (Lanes(position + at, stdx::element_aligned) + dt * vn)
-          .copy_to(position + at, stdx::element_aligned);
-    };
-    chunk(std::integral_constant<std::size_t, 0>{});
-    chunk(std::integral_constant<std::size_t, 1>{});
-    chunk(std::integral_constant<std::size_t, 2>{});
-    kinetic += Sum(ke);
-    damp_work += Sum(dw);
-    boundary += Sum(bw);
-    if (!stdx::all_of(finite)) {
-      for (std::size_t l = 0; l < kLanes; ++l) {
-        const Vec3 &v = p_.velocity[k0 + l], &w = p_.angular_velocity[k0 + l];
-        if (!std::isfinite(v.x + v.y + v.z + w.x + w.y + w.z))
-          bad = std::max(bad, static_cast<std::ptrdiff_t>(k0 + l));
-      }
-    }
-  }
-  for (std::size_t k = static_cast<std::size_t>(groups) * kLanes; k < p_.size(); ++k)
-    one(k, kinetic, damp_work, boundary, bad);
-  if (bad >= 0) {
-    throw core::NumericalError(
-        fmt::format("DEM state not finite at step {} (t = {:.6g} s): particle {} at ({:.4g}, "
-                    "{:.4g}, {:.4g}) m; the time step "
-                    "{:.4g} s against the critical {:.4g} s, or a stiffness or load out of range",
-                    steps_, time_, bad, p_.position[static_cast<std::size_t>(bad)].x,
-                    p_.position[static_cast<std::size_t>(bad)].y,
-                    p_.position[static_cast<std::size_t>(bad)].z, dt_, CriticalTimeStep()),
-        core::NumericalContext{static_cast<std::int64_t>(steps_), time_,
-                               static_cast<std::int64_t>(bad), "particle"});
-  }
-  for (WallState& ws : walls_) ws.wall.point += dt * ws.wall.velocity;
-  energy_.kinetic = kinetic;
-  energy_.contact = contact_energy + wall_sums.energy;
-  energy_.friction += wall_sums.friction;
-  energy_.damping += wall_sums.damping;
-  energy_.boundary += wall_sums.work;
-  energy_.friction += friction + bond_work.friction;
-  energy_.damping += damping + bond_work.damping + damp_work;
-  energy_.boundary += boundary;
-  // Energy growth: more stored than was there and was put in (checked every kEnergyEvery steps,
-  // when the bonds' strain energy is summed).
-  time_ += dt;
-  ++steps_;
-  if (o_.check_energy && (steps_ % kEnergyEvery == 0 || steps_ < kEnergyEvery)) CheckEnergy();
-}
-
 void Engine::CheckEnergy() {
   energy_.bond = BondEnergy();
   const double budget = initial_ + std::max(0.0, energy_.boundary);
@@ -634,6 +354,27 @@ void Engine::WallContacts(WallState& ws, double dt, WallSums& sums) {
   sums.friction += friction;
   sums.damping += damping;
   sums.work += work;
+}
+
+// The walls, one after the other (a particle may touch two): each adds its loads after the
+// pairs', in wall order.
+Engine::WallSums Engine::WallLoads() {
+  WallSums sums;
+  if (walls_.empty()) return sums;
+  bool stale = walls_stale_ || wall_search_at_.size() != p_.size();
+  const double limit = 0.0625 * neighbours_.skin() * neighbours_.skin();
+  for (std::size_t k = 0; !stale && k < p_.size(); ++k) {
+    const Vec3 d = p_.position[k] - wall_search_at_[k];
+    stale = Dot(d, d) > limit;
+  }
+  if (stale) wall_search_at_ = p_.position;
+  for (WallState& ws : walls_) {
+    const Vec3 moved = ws.wall.point - ws.searched_at;
+    RefreshWall(ws, stale || Dot(moved, moved) > limit);
+    WithContactLaw(contact_props_.model, [&]<class Law>(Law) { WallContacts<Law>(ws, dt_, sums); });
+  }
+  walls_stale_ = false;
+  return sums;
 }
 
 std::size_t Engine::touching_pairs() const {

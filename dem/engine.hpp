@@ -135,6 +135,22 @@ class Engine {
   void RefreshWall(WallState& ws, bool rebuilt);
   template <class Law>
   void WallContacts(WallState& ws, double dt, WallSums& sums);
+  // One step's parts (dem/engine_step.cpp), in order.
+  struct StepWork {
+    BondWork bonds, contacts;  // the pairs' energies (contacts.damping: the particles' damping)
+    double kinetic = 0, boundary = 0;
+  };
+  StepWork PairLoads(bool parallel);
+  template <class Law>
+  void AdvanceContacts(BondWork& mine);
+  void SumParticleLoads();
+  void ReportBreaks(std::size_t broke);
+  WallSums WallLoads();
+  StepWork Integrate(bool parallel);
+  void IntegrateOne(std::size_t k, double& ke, double& dw, double& bw, std::ptrdiff_t& worst);
+  void IntegrateGroup(std::size_t k0, double& kinetic, double& damp_work, double& boundary,
+                      std::ptrdiff_t& bad);
+  [[noreturn]] void ThrowNotFinite(std::size_t particle) const;
   static constexpr std::uint64_t kEnergyEvery = 64;  // steps between energy-growth checks
   // Pairs plus particles below which a step runs on one thread (a fork and its barriers cost
   // microseconds).

@@ -14,6 +14,7 @@ add_library(rocklab_dic
   synth.cpp
   synth_config.cpp
   tracker.cpp
+  propagation.cpp
 )
 target_link_libraries(rocklab_dic PUBLIC rocklab_core PRIVATE fmt::fmt Eigen3::Eigen ${OpenCV_LIBS} OpenMP::OpenMP_CXX)
 target_include_directories(rocklab_dic SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -14,56 +14,11 @@
 #include "core/error.hpp"
 #include "dic/bspline.hpp"
 #include "dic/median_test.hpp"
+#include "dic/propagation.hpp"
 
 namespace rocklab::dic {
 
 namespace {
-
-// Matched points whose neighbours are propagated to together (in parallel).
-constexpr int kBatch = 128;
-
-// The matches of one frame that cannot be trusted: 1 - ZNCC above 10 x the frame's median and
-// above 0.01 (a right match scores what the frame's noise and texture allow; a wrong local
-// optimum, 0.80-0.87 against 0.999, does not), or a displacement that fails the normalised
-// median test of Westerweel and Scarano (2005) against what its matched 3 x 3 neighbours' warps
-// predict at its subset centre (so a steep but smooth gradient predicts itself): the departure
-// from the predictions' median over their own median departure + 0.1 px, above 2.
-std::vector<std::uint8_t> Suspicious(int cols, int rows, const std::vector<std::uint8_t>& done,
-                                     const std::vector<IcgnResult>& results,
-                                     const std::vector<int>& cx, const std::vector<int>& cy) {
-  const std::size_t n = done.size();
-  std::vector<double> miss;
-  for (std::size_t k = 0; k < n; ++k) {
-    if (done[k]) miss.push_back(1.0 - results[k].zncc);
-  }
-  std::vector<std::uint8_t> out(n, 0);
-  if (miss.empty()) return out;
-  const double limit = std::max(0.01, 10.0 * MedianInPlace(miss));
-  std::vector<double> pu, pv;
-  for (int j = 0; j < rows; ++j) {
-    for (int i = 0; i < cols; ++i) {
-      const std::size_t k = static_cast<std::size_t>(j) * static_cast<std::size_t>(cols) +
-                            static_cast<std::size_t>(i);
-      if (!done[k]) continue;
-      if (1.0 - results[k].zncc > limit) {
-        out[k] = 1;
-        continue;
-      }
-      pu.clear();
-      pv.clear();
-      ForEachNeighbour(cols, rows, i, j, [&](std::size_t q, int, int) {
-        if (!done[q]) return;
-        const Warp w = Recentred(results[q].warp, cx[k] - cx[q], cy[k] - cy[q]);
-        pu.push_back(w.u);
-        pv.push_back(w.v);
-      });
-      if (pu.size() < 3) continue;
-      out[k] = NormalisedMedianResidual(pu, results[k].warp.u) > 2.0 ||
-               NormalisedMedianResidual(pv, results[k].warp.v) > 2.0;
-    }
-  }
-  return out;
-}
 
 void CheckGeometry(const DicConfig& c, const Image& frame) {
   const auto [x0, y0, x1, y1] = c.roi.BoundingBox();
@@ -125,78 +80,6 @@ void BuildGrid(const DicConfig& c, const Image& frame, TrackResult& r) {
       r.in_roi.push_back(roi.Contains(x, y));
     }
   }
-}
-
-// Integer ZNCC search of the reference subset around (x, y) in `target`, then IC-GN.
-// The shift of the target against the reference over a block around (x, y), by phase
-// correlation (FFT, Hann-windowed): a guess that does not depend on any earlier warp, for a
-// step beyond the integer search. The block is the largest power of two up to 256 px that fits.
-std::optional<std::array<double, 2>> BlockShift(const Image& ref, const Image& target, int x,
-                                                int y) {
-  int side = 256;
-  while (side > 32 && (side > ref.width || side > ref.height)) side /= 2;
-  if (side > ref.width || side > ref.height) return std::nullopt;
-  const int x0 = std::clamp(x - side / 2, 0, ref.width - side),
-            y0 = std::clamp(y - side / 2, 0, ref.height - side);
-  const cv::Mat a(ref.height, ref.width, CV_32F, const_cast<float*>(ref.pixels.data()));
-  const cv::Mat b(target.height, target.width, CV_32F, const_cast<float*>(target.pixels.data()));
-  cv::Mat window;
-  cv::createHanningWindow(window, cv::Size(side, side), CV_32F);
-  double response = 0.0;
-  const cv::Point2d shift = cv::phaseCorrelate(a(cv::Rect(x0, y0, side, side)),
-                                               b(cv::Rect(x0, y0, side, side)), window, &response);
-  if (!(response > 0.05)) return std::nullopt;
-  return std::array<double, 2>{shift.x, shift.y};
-}
-
-IcgnResult SeedAt(const Image& ref, const Image& target, const Interpolator& target_spline, int x,
-                  int y, int search, ReferenceSubset& subset, int r, double shift_x = 0.0,
-                  double shift_y = 0.0);
-
-// The seed's match: an integer ZNCC search of +-search px, and where that fails or correlates
-// poorly, the same search of +-8 px about the block's phase-correlation shift.
-IcgnResult SeedSearch(const Image& ref, const Image& target, const Interpolator& target_spline,
-                      int x, int y, int search, ReferenceSubset& subset, int r) {
-  IcgnResult near = SeedAt(ref, target, target_spline, x, y, search, subset, r);
-  if (near.status == PointStatus::kOk && near.zncc > 0.9) return near;
-  const std::optional<std::array<double, 2>> shift = BlockShift(ref, target, x, y);
-  if (!shift) return near;
-  const IcgnResult far =
-      SeedAt(ref, target, target_spline, x, y, 8, subset, r, (*shift)[0], (*shift)[1]);
-  return far.status == PointStatus::kOk && (near.status != PointStatus::kOk || far.zncc > near.zncc)
-             ? far
-             : near;
-}
-
-IcgnResult SeedAt(const Image& ref, const Image& target, const Interpolator& target_spline, int x,
-                  int y, int search, ReferenceSubset& subset, int r, double shift_x,
-                  double shift_y) {
-  subset.Reset(x, y);
-  if (subset.status() != PointStatus::kOk) return IcgnResult{{}, 0, 0, subset.status()};
-  const int tx = x + static_cast<int>(std::lround(shift_x)),
-            ty = y + static_cast<int>(std::lround(shift_y));
-  const int sx0 = std::max(0, tx - r - search), sy0 = std::max(0, ty - r - search);
-  const int sx1 = std::min(target.width, tx + r + search + 1),
-            sy1 = std::min(target.height, ty + r + search + 1);
-  if (sx1 <= sx0 || sy1 <= sy0) return IcgnResult{{}, 0, 0, PointStatus::kOutsideImage};
-  cv::Mat templ(2 * r + 1, 2 * r + 1, CV_32F);
-  for (int dy = -r; dy <= r; ++dy) {
-    for (int dx = -r; dx <= r; ++dx) templ.at<float>(dy + r, dx + r) = ref.at(x + dx, y + dy);
-  }
-  cv::Mat area(sy1 - sy0, sx1 - sx0, CV_32F);
-  for (int yy = sy0; yy < sy1; ++yy) {
-    for (int xx = sx0; xx < sx1; ++xx) area.at<float>(yy - sy0, xx - sx0) = target.at(xx, yy);
-  }
-  if (area.cols < templ.cols || area.rows < templ.rows)
-    return IcgnResult{{}, 0, 0, PointStatus::kOutsideImage};
-  cv::Mat score;
-  cv::matchTemplate(area, templ, score, cv::TM_CCOEFF_NORMED);
-  cv::Point best;
-  cv::minMaxLoc(score, nullptr, nullptr, nullptr, &best);
-  Warp guess;
-  guess.u = sx0 + best.x + r - x;
-  guess.v = sy0 + best.y + r - y;
-  return subset.Match(target_spline, guess);
 }
 
 }  // namespace
@@ -417,295 +300,206 @@ void NoiseAndUncertainty(int f, const std::vector<std::uint8_t>& done,
   }
 }
 
-TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
-                  core::Progress& progress) {
-  ROCKLAB_CHECK(raw_frames.size() >= 2, "Track needs a reference and one more frame");
-  CheckGeometry(config, raw_frames[0]);
-  TrackResult r;
-  BuildGrid(config, raw_frames[0], r);
-  const std::size_t n = r.points();
-  const auto frames_count = static_cast<int>(raw_frames.size());
-  r.frames = frames_count;
-  const std::size_t total = n * raw_frames.size();
-  r.u.assign(total, 0.0);
-  r.v.assign(total, 0.0);
-  r.zncc.assign(total, 0.0);
-  r.sigma_u.assign(total, 0.0);
-  r.sigma_v.assign(total, 0.0);
-  r.noise.assign(raw_frames.size(), 0.0);
-  const double noise_gain = PrefilterNoiseGain(config.correlation.prefilter_sigma);
-  const int threads =
-      config.correlation.threads > 0 ? config.correlation.threads : omp_get_max_threads();
+namespace {
+
+// A run of Track: the current reference (frame 0 until an update moves it to a later frame) and,
+// per point, the warp found last against it (the next frame's start) and whether there is one,
+// the displacement from frame 0 to the current reference, and whether it is lost (not matched
+// when the reference moved: it cannot be followed any more).
+class Tracking {
+ public:
+  Tracking(const DicConfig& config, const std::vector<Image>& frames, TrackResult& r)
+      : co_(config.correlation), frames_(frames), r_(r), n_(r.points()) {
+    icgn_.subset_radius = co_.subset_radius;
+    icgn_.shape_order = co_.shape_function == ShapeFunction::kQuadratic ? 2 : 1;
+    icgn_.tolerance = co_.tolerance;
+    icgn_.min_zncc = co_.min_zncc;
+    threads_ = co_.threads > 0 ? co_.threads : omp_get_max_threads();
+    noise_gain_ = PrefilterNoiseGain(co_.prefilter_sigma);
+    ref_image_ = Prefiltered(frames[0], co_.prefilter_sigma);
+    ref_spline_ = MakeInterpolator(ref_image_, co_.interpolation);
+    ref_ = std::make_unique<ReferenceFrame>(ref_image_, *ref_spline_);
+    share_ = CorrelationShare(*ref_, co_.prefilter_sigma);
+    ProbeReference(co_, frames[0], *ref_, icgn_, r);
+    for (auto* v : {&warps_, &previous_}) v->assign(n_, Warp{});
+    for (auto* v : {&have_, &had_previous_, &lost_, &trackable_, &m_.done, &m_.tried})
+      v->assign(n_, 0);
+    for (auto* v : {&acc_u_, &acc_v_, &ox_, &oy_}) v->assign(n_, 0.0);
+    m_.results.resize(n_);
+    m_.cx.resize(n_);
+    m_.cy.resize(n_);
+  }
+
+  // Frame f matched against the current reference, written into the result, and the reference
+  // moved to it when the policy says so.
+  void Frame(int f) {
+    Image target = Prefiltered(frames_[static_cast<std::size_t>(f)], co_.prefilter_sigma);
+    if (spline_) {
+      spline_->Assign(target);
+    } else {
+      spline_ = MakeInterpolator(target, co_.interpolation);
+    }
+    r_.reference_frame[static_cast<std::size_t>(f)] = reference_index_;
+    Place();
+    const FrameInputs in{*ref_, ref_image_, target, *spline_, icgn_, co_, threads_, r_, trackable_};
+    MatchFrame(in, warps_, have_, m_);
+    NoiseAndUncertainty(f, m_.done, m_.results, noise_gain_, share_, r_);
+    const bool update = Record(f);
+    Carry(f, update);
+    if (update) {
+      reference_index_ = f;
+      ref_image_ = std::move(target);
+      std::swap(ref_spline_, spline_);
+      ref_ = std::make_unique<ReferenceFrame>(ref_image_, *ref_spline_);
+      share_ = CorrelationShare(*ref_, co_.prefilter_sigma);
+    }
+  }
+
+ private:
+  // Where point k's subset sits in the current reference: its position there rounded to a
+  // pixel, with the remainder carried by the warp; and whether it can be tracked.
+  void Place() {
+    for (std::size_t k = 0; k < n_; ++k) {
+      const double px = r_.x[k] + acc_u_[k], py = r_.y[k] + acc_v_[k];
+      m_.cx[k] = static_cast<int>(std::lround(px));
+      m_.cy[k] = static_cast<int>(std::lround(py));
+      ox_[k] = px - m_.cx[k];
+      oy_[k] = py - m_.cy[k];
+      trackable_[k] = r_.in_roi[k] && r_.status[k] == PointStatus::kOk && !lost_[k];
+    }
+  }
+
+  // Frame f's statuses, ZNCC and displacements; whether the reference moves to it: every frame
+  // (incremental), or when the median ZNCC against the current reference fell below the
+  // threshold (auto).
+  bool Record(int f) {
+    const std::size_t base = static_cast<std::size_t>(f) * n_;
+    std::vector<double> matched_zncc;
+    for (std::size_t k = 0; k < n_; ++k) {
+      if (!r_.in_roi[k]) continue;
+      if (r_.status[k] != PointStatus::kOk) {
+        r_.status[base + k] = r_.status[k];
+        continue;
+      }
+      const bool done = m_.done[k];
+      r_.status[base + k] = done ? PointStatus::kOk
+                                 : (lost_[k]                    ? PointStatus::kLost
+                                    : (m_.tried[k] || have_[k]) ? m_.results[k].status
+                                                                : PointStatus::kNotReached);
+      r_.zncc[base + k] = m_.results[k].zncc;
+      if (!done) continue;
+      // The displacement of the material point itself, at its offset inside the subset.
+      const Warp at = Recentred(m_.results[k].warp, ox_[k], oy_[k]);
+      r_.u[base + k] = acc_u_[k] + at.u;
+      r_.v[base + k] = acc_v_[k] + at.v;
+      matched_zncc.push_back(m_.results[k].zncc);
+    }
+    if (co_.reference == ReferencePolicy::kIncremental) return true;
+    if (co_.reference != ReferencePolicy::kAuto || matched_zncc.empty() || f + 1 >= r_.frames)
+      return false;
+    auto mid = matched_zncc.begin() + static_cast<std::ptrdiff_t>(matched_zncc.size() / 2);
+    std::nth_element(matched_zncc.begin(), mid, matched_zncc.end());
+    return *mid < co_.update_zncc;
+  }
+
+  // Each point's start for the next frame; on an update, its displacement to the new reference
+  // and the last frame-to-frame change as the start (the points not matched are lost).
+  void Carry(int f, bool update) {
+    const std::size_t base = static_cast<std::size_t>(f) * n_;
+    for (std::size_t k = 0; k < n_; ++k) {
+      if (!m_.done[k]) {
+        if (update) lost_[k] = 1;
+        continue;
+      }
+      const Warp& w = m_.results[k].warp;
+      if (update) {
+        acc_u_[k] = r_.u[base + k];
+        acc_v_[k] = r_.v[base + k];
+        Warp step;
+        if (co_.reference == ReferencePolicy::kIncremental) {
+          step = w;
+        } else if (had_previous_[k]) {
+          step.u = w.u - previous_[k].u;
+          step.v = w.v - previous_[k].v;
+        }
+        warps_[k] = step;
+        had_previous_[k] = 0;
+      } else {
+        previous_[k] = w;
+        had_previous_[k] = 1;
+        warps_[k] = w;
+      }
+      have_[k] = 1;
+    }
+  }
+
+  const CorrelationOptions& co_;
+  const std::vector<Image>& frames_;
+  TrackResult& r_;
+  std::size_t n_;
+  IcgnOptions icgn_;
+  int threads_ = 1;
+  double noise_gain_ = 1.0;
+  Image ref_image_;
+  std::unique_ptr<Interpolator> ref_spline_, spline_;  // spline_: the target's, reused
+  std::unique_ptr<ReferenceFrame> ref_;
+  std::array<double, 2> share_{};
+  int reference_index_ = 0;
+  std::vector<Warp> warps_, previous_;
+  std::vector<std::uint8_t> have_, had_previous_, lost_, trackable_;
+  std::vector<double> acc_u_, acc_v_, ox_, oy_;
+  FrameMatch m_;
+};
+
+// The result's arrays for every point of every frame, frame 0 matched to itself.
+void AllocateResult(std::size_t frames, TrackResult& r) {
+  const std::size_t n = r.points(), total = n * frames;
+  r.frames = static_cast<int>(frames);
+  for (auto* v : {&r.u, &r.v, &r.zncc, &r.sigma_u, &r.sigma_v}) v->assign(total, 0.0);
+  r.noise.assign(frames, 0.0);
   r.status.assign(total, PointStatus::kNotReached);
-  r.reference_frame.assign(raw_frames.size(), 0);
+  r.reference_frame.assign(frames, 0);
   for (std::size_t k = 0; k < n; ++k) {
     if (r.in_roi[k]) {
       r.status[k] = PointStatus::kOk;
       r.zncc[k] = 1.0;
     }
   }
-  const CorrelationOptions& co = config.correlation;
-  IcgnOptions icgn;
-  icgn.subset_radius = co.subset_radius;
-  icgn.shape_order = co.shape_function == ShapeFunction::kQuadratic ? 2 : 1;
-  icgn.tolerance = co.tolerance;
-  icgn.min_zncc = co.min_zncc;
-  // The current reference: frame 0 until an update moves it to a later frame.
-  Image cur_image = Prefiltered(raw_frames[0], co.prefilter_sigma);
-  auto cur_spline = MakeInterpolator(cur_image, co.interpolation);
-  auto cur_ref = std::make_unique<ReferenceFrame>(cur_image, *cur_spline);
-  std::array<double, 2> share = CorrelationShare(*cur_ref, co.prefilter_sigma);
-  ProbeReference(co, raw_frames[0], *cur_ref, icgn, r);
-  progress.Start("dic", static_cast<std::uint64_t>(frames_count - 1));
-  // Per point: the warp found last against the current reference (the next frame's start) and
-  // whether there is one; the displacement from frame 0 to the current reference; lost points
-  // (not matched when the reference moved) cannot be followed any more.
-  std::vector<Warp> warps(n), previous(n);
-  std::vector<std::uint8_t> have(n, 0), had_previous(n, 0), lost(n, 0);
-  std::vector<double> acc_u(n, 0.0), acc_v(n, 0.0);
-  int reference_index = 0;
-  std::vector<IcgnResult> results(n);
-  std::vector<std::uint8_t> done(n), tried(n);
-  std::vector<int> cx(n), cy(n);
-  std::vector<double> ox(n), oy(n);
-  // The target's spline, recomputed in place every frame (swapped with the reference's when the
-  // reference moves).
-  std::unique_ptr<Interpolator> spline;
-  for (int f = 1; f < frames_count; ++f) {
-    Image target = Prefiltered(raw_frames[static_cast<std::size_t>(f)], co.prefilter_sigma);
-    if (spline) {
-      spline->Assign(target);
-    } else {
-      spline = MakeInterpolator(target, co.interpolation);
-    }
-    const std::size_t base = static_cast<std::size_t>(f) * n;
-    r.reference_frame[static_cast<std::size_t>(f)] = reference_index;
-    std::fill(results.begin(), results.end(), IcgnResult{});
-    std::fill(done.begin(), done.end(), 0);
-    std::fill(tried.begin(), tried.end(), 0);
-    // Where point k's subset sits in the current reference: its position there rounded to a
-    // pixel, with the remainder carried by the warp.
-    for (std::size_t k = 0; k < n; ++k) {
-      const double px = r.x[k] + acc_u[k], py = r.y[k] + acc_v[k];
-      cx[k] = static_cast<int>(std::lround(px));
-      cy[k] = static_cast<int>(std::lround(py));
-      ox[k] = px - cx[k];
-      oy[k] = py - cy[k];
-    }
-    const auto trackable = [&](std::size_t k) {
-      return r.in_roi[k] && r.status[k] == PointStatus::kOk && !lost[k];
-    };
-    // Every point with a previous warp starts from it.
-#pragma omp parallel num_threads(threads)
-    {
-      ReferenceSubset subset(*cur_ref, icgn);
-#pragma omp for schedule(dynamic, 16)
-      for (std::size_t k = 0; k < n; ++k) {
-        if (!have[k] || !trackable(k)) continue;
-        subset.Reset(cx[k], cy[k]);
-        results[k] = subset.Match(*spline, warps[k]);
-        done[k] = results[k].status == PointStatus::kOk;
-      }
-    }
-    // A previous warp that led a point astray (a large step) is no start: such points are
-    // matched again from their neighbours by the propagation below.
-    const std::vector<std::uint8_t> astray = Suspicious(r.cols, r.rows, done, results, cx, cy);
-    for (std::size_t k = 0; k < n; ++k) done[k] = done[k] && !astray[k];
-    // Reliability-guided propagation into every point not matched yet, from seeds if needed:
-    // the best-correlated matched points (a batch of them, highest ZNCC first) hand their
-    // warps, re-expanded about each neighbour, to their untried neighbours, which are matched
-    // in parallel and join the queue.
-    ReferenceSubset subset(*cur_ref, icgn);
-    using Entry = std::pair<double, std::size_t>;
-    std::priority_queue<Entry> queue;
-    for (std::size_t k = 0; k < n; ++k) {
-      if (done[k]) queue.push({results[k].zncc, k});
-    }
-    const double gx = r.origin_x + 0.5 * (r.cols - 1) * r.step,
-                 gy = r.origin_y + 0.5 * (r.rows - 1) * r.step;
-    std::vector<std::pair<std::size_t, std::size_t>> batch;  // (point, parent)
-    for (int seeds = 0; seeds < 64; ++seeds) {
-      while (!queue.empty()) {
-        batch.clear();
-        for (int popped = 0; popped < kBatch && !queue.empty(); ++popped) {
-          const std::size_t k = queue.top().second;
-          queue.pop();
-          const int i = static_cast<int>(k % static_cast<std::size_t>(r.cols));
-          const int j = static_cast<int>(k / static_cast<std::size_t>(r.cols));
-          const int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
-          for (int d = 0; d < 4; ++d) {
-            const int ni = i + di[d], nj = j + dj[d];
-            if (ni < 0 || nj < 0 || ni >= r.cols || nj >= r.rows) continue;
-            const std::size_t q = static_cast<std::size_t>(nj) * r.cols + ni;
-            if (done[q] || tried[q] || !trackable(q)) continue;
-            tried[q] = 1;
-            batch.push_back({q, k});
-          }
-        }
-#pragma omp parallel num_threads(threads)
-        {
-          ReferenceSubset local(*cur_ref, icgn);
-#pragma omp for schedule(dynamic, 4)
-          for (std::size_t b = 0; b < batch.size(); ++b) {
-            const auto [q, k] = batch[b];
-            local.Reset(cx[q], cy[q]);
-            results[q] =
-                local.Match(*spline, Recentred(results[k].warp, cx[q] - cx[k], cy[q] - cy[k]));
-          }
-        }
-        for (const auto& [q, k] : batch) {
-          if (results[q].status != PointStatus::kOk) continue;
-          done[q] = 1;
-          queue.push({results[q].zncc, q});
-        }
-      }
-      // A new seed: the untried trackable point nearest the grid centre.
-      std::size_t seed = n;
-      double best = 1e300;
-      for (std::size_t k = 0; k < n; ++k) {
-        if (done[k] || tried[k] || !trackable(k)) continue;
-        const double d = (r.x[k] - gx) * (r.x[k] - gx) + (r.y[k] - gy) * (r.y[k] - gy);
-        if (d < best) {
-          best = d;
-          seed = k;
-        }
-      }
-      if (seed == n) break;
-      tried[seed] = 1;
-      results[seed] = SeedSearch(cur_image, target, *spline, cx[seed], cy[seed], co.search_radius,
-                                 subset, co.subset_radius);
-      if (results[seed].status == PointStatus::kOk) {
-        done[seed] = 1;
-        queue.push({results[seed].zncc, seed});
-      }
-    }
-    // The matches that still cannot be trusted get a second start from each of their trusted
-    // 4-neighbours' warps, keep the best, and are tested again; what fails three rounds is
-    // reported inconsistent.
-    std::vector<std::uint8_t> inconsistent(n, 0);
-    for (int round = 0; round < 3; ++round) {
-      const std::vector<std::uint8_t> bad = Suspicious(r.cols, r.rows, done, results, cx, cy);
-      std::vector<std::size_t> retry;
-      for (std::size_t k = 0; k < n; ++k) {
-        if (bad[k]) retry.push_back(k);
-      }
-      if (retry.empty()) break;
-#pragma omp parallel num_threads(threads)
-      {
-        ReferenceSubset local(*cur_ref, icgn);
-#pragma omp for schedule(dynamic, 4)
-        for (std::size_t b = 0; b < retry.size(); ++b) {
-          const std::size_t k = retry[b];
-          const int i = static_cast<int>(k % static_cast<std::size_t>(r.cols)),
-                    j = static_cast<int>(k / static_cast<std::size_t>(r.cols));
-          IcgnResult best = results[k];
-          best.zncc = -1.0;
-          const int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
-          for (int d = 0; d < 4; ++d) {
-            const int ni = i + di[d], nj = j + dj[d];
-            if (ni < 0 || nj < 0 || ni >= r.cols || nj >= r.rows) continue;
-            const std::size_t q = static_cast<std::size_t>(nj) * static_cast<std::size_t>(r.cols) +
-                                  static_cast<std::size_t>(ni);
-            if (!done[q] || bad[q]) continue;
-            local.Reset(cx[k], cy[k]);
-            const IcgnResult again =
-                local.Match(*spline, Recentred(results[q].warp, cx[k] - cx[q], cy[k] - cy[q]));
-            if (again.status == PointStatus::kOk && again.zncc > best.zncc) best = again;
-          }
-          if (best.zncc >= 0.0) results[k] = best;
-          inconsistent[k] = best.zncc < 0.0;
-        }
-      }
-      if (round == 2) {
-        const std::vector<std::uint8_t> still = Suspicious(r.cols, r.rows, done, results, cx, cy);
-        for (std::size_t k = 0; k < n; ++k) inconsistent[k] = inconsistent[k] || still[k];
-      }
-    }
-    for (std::size_t k = 0; k < n; ++k) {
-      if (inconsistent[k] && done[k]) {
-        done[k] = 0;
-        results[k].status = PointStatus::kInconsistent;
-        tried[k] = 1;
-      }
-    }
-    NoiseAndUncertainty(f, done, results, noise_gain, share, r);
-    std::vector<double> matched_zncc;
-    for (std::size_t k = 0; k < n; ++k) {
-      if (!r.in_roi[k]) continue;
-      if (r.status[k] != PointStatus::kOk) {
-        r.status[base + k] = r.status[k];
-        continue;
-      }
-      r.status[base + k] = done[k] ? PointStatus::kOk
-                                   : (lost[k]                 ? PointStatus::kLost
-                                      : (tried[k] || have[k]) ? results[k].status
-                                                              : PointStatus::kNotReached);
-      r.zncc[base + k] = results[k].zncc;
-      if (!done[k]) continue;
-      // The displacement of the material point itself, at its offset inside the subset.
-      const Warp at = Recentred(results[k].warp, ox[k], oy[k]);
-      r.u[base + k] = acc_u[k] + at.u;
-      r.v[base + k] = acc_v[k] + at.v;
-      matched_zncc.push_back(results[k].zncc);
-    }
-    // Move the reference to this frame: every frame (incremental), or when the median ZNCC
-    // against the current reference fell below the threshold (auto).
-    bool update = co.reference == ReferencePolicy::kIncremental;
-    if (co.reference == ReferencePolicy::kAuto && !matched_zncc.empty() && f + 1 < frames_count) {
-      auto mid = matched_zncc.begin() + static_cast<std::ptrdiff_t>(matched_zncc.size() / 2);
-      std::nth_element(matched_zncc.begin(), mid, matched_zncc.end());
-      update = *mid < co.update_zncc;
-    }
-    for (std::size_t k = 0; k < n; ++k) {
-      if (!done[k]) {
-        if (update) lost[k] = 1;
-        continue;
-      }
-      const Warp& w = results[k].warp;
-      if (update) {
-        acc_u[k] = r.u[base + k];
-        acc_v[k] = r.v[base + k];
-        // The next frame against this one starts from the last frame-to-frame change.
-        Warp step;
-        if (co.reference == ReferencePolicy::kIncremental) {
-          step = w;
-        } else if (had_previous[k]) {
-          step.u = w.u - previous[k].u;
-          step.v = w.v - previous[k].v;
-        }
-        warps[k] = step;
-        had_previous[k] = 0;
-      } else {
-        previous[k] = w;
-        had_previous[k] = 1;
-        warps[k] = w;
-      }
-      have[k] = 1;
-    }
-    if (update) {
-      reference_index = f;
-      cur_image = std::move(target);
-      std::swap(cur_spline, spline);
-      cur_ref = std::make_unique<ReferenceFrame>(cur_image, *cur_spline);
-      share = CorrelationShare(*cur_ref, co.prefilter_sigma);
-    }
+}
+
+// A run that matched nothing after the reference is an error, not fields of invalid points (a
+// frame of none, as a shattered specimen's last ones, is not).
+void RequireAMatch(const CorrelationOptions& co, const TrackResult& r) {
+  if (std::any_of(r.status.begin() + static_cast<std::ptrdiff_t>(r.points()), r.status.end(),
+                  [](PointStatus s) { return s == PointStatus::kOk; }))
+    return;
+  throw core::NumericalError(
+      fmt::format("no point of the ROI was matched in any of the {} frames after the reference "
+                  "(correlation.tolerance = {} px, "
+                  "min_zncc = {}): set a tolerance IC-GN can reach (1e-4 px), a min_zncc the "
+                  "images allow, or frames whose steps "
+                  "the search covers",
+                  r.frames - 1, co.tolerance, co.min_zncc),
+      {1, std::nullopt, std::nullopt, "frame"});
+}
+
+}  // namespace
+
+TrackResult Track(const DicConfig& config, const std::vector<Image>& raw_frames,
+                  core::Progress& progress) {
+  ROCKLAB_CHECK(raw_frames.size() >= 2, "Track needs a reference and one more frame");
+  CheckGeometry(config, raw_frames[0]);
+  TrackResult r;
+  BuildGrid(config, raw_frames[0], r);
+  AllocateResult(raw_frames.size(), r);
+  Tracking tracking(config, raw_frames, r);
+  progress.Start("dic", static_cast<std::uint64_t>(r.frames - 1));
+  for (int f = 1; f < r.frames; ++f) {
+    tracking.Frame(f);
     progress.Advance();
   }
   progress.Finish();
-  // A run that matched nothing after the reference is an error, not fields of invalid points
-  // (a frame of none, as a shattered specimen's last ones, is not).
-  if (std::none_of(r.status.begin() + static_cast<std::ptrdiff_t>(n), r.status.end(),
-                   [](PointStatus s) { return s == PointStatus::kOk; })) {
-    throw core::NumericalError(
-        fmt::format("no point of the ROI was matched in any of the {} frames after the reference "
-                    "(correlation.tolerance = {} px, "
-                    "min_zncc = {}): set a tolerance IC-GN can reach (1e-4 px), a min_zncc the "
-                    "images allow, or frames whose steps "
-                    "the search covers",
-                    frames_count - 1, co.tolerance, co.min_zncc),
-        {1, std::nullopt, std::nullopt, "frame"});
-  }
-
+  RequireAMatch(config.correlation, r);
   StrainsAndGauges(config, r);
   return r;
 }

@@ -6,6 +6,8 @@ add_library(rocklab_shpb
   pulse.cpp
   record.cpp
   reduce.cpp
+  gauge_checks.cpp
+  readings.cpp
   report.cpp
   scope.cpp
   static_analysis.cpp

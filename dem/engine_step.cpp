@@ -1,0 +1,321 @@
+// Engine::Step: the pairs' loads (bonds, then candidate contacts, then each particle's sum), the
+// breaks of the step, the walls, and the leapfrog integration with its energy books.
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.hpp"
+#include "dem/engine.hpp"
+
+namespace rocklab::dem {
+
+namespace {
+
+PairKinematics Kinematics(const Particles& p, std::uint32_t i, std::uint32_t j) {
+  return {p.position[i],
+          p.position[j],
+          p.velocity[i],
+          p.velocity[j],
+          p.angular_velocity[i],
+          p.angular_velocity[j],
+          p.radius[i],
+          p.radius[j],
+          std::sqrt(p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]))};
+}
+
+// The load and moment a contact puts on particle `end` refers to (j when its low bit is set):
+// the force L on j (-L on i) acts at the middle of the overlap on the line of centres.
+inline void AddContactLoad(const Particles& p, std::uint32_t i, std::uint32_t j, bool on_j,
+                           const Vec3& load, Vec3& force, Vec3& moment) {
+  const Vec3 d = p.position[j] - p.position[i];
+  const double dist = Norm(d);
+  const Vec3 n = (1.0 / dist) * d;
+  const double ai = 0.5 * (dist + p.radius[i] - p.radius[j]);
+  const Vec3 t = Cross(n, load);
+  if (on_j) {
+    force += load;
+    moment -= (dist - ai) * t;
+  } else {
+    force -= load;
+    moment -= ai * t;
+  }
+}
+
+// -alpha |f| sign(v), the local damping force of one component (none where v = 0).
+double Damping(double alpha, double f, double v) {
+  return -alpha * std::abs(f) * ((v > 0 ? 1.0 : 0.0) - (v < 0 ? 1.0 : 0.0));
+}
+
+void Add(BondWork& to, const BondWork& from) {
+  to.strain += from.strain;
+  to.friction += from.friction;
+  to.damping += from.damping;
+  to.broken += from.broken;
+  to.broke += from.broke;
+}
+
+}  // namespace
+
+void Engine::Step() {
+  const double dt = dt_;
+  if (!std::isfinite(dt)) {
+    throw core::InputError(
+        core::Error{core::Location{{}, 0, 0, "scene"},
+                    "nothing in the scene limits the time step (no bond, contact or wall)",
+                    "particles that interact, or a time step set explicitly"});
+  }
+  RefreshContacts();
+  // Threads only where there is work for them (a fork costs microseconds).
+  const bool parallel =
+      static_cast<std::ptrdiff_t>(bonds_.count + contacts_.size() + p_.size()) > kParallelWork;
+  const StepWork pairs = PairLoads(parallel);
+  energy_.broken += pairs.bonds.broken;
+  ReportBreaks(pairs.bonds.broke);
+  const WallSums walls = WallLoads();
+  const StepWork motion = Integrate(parallel);
+  for (WallState& ws : walls_) ws.wall.point += dt * ws.wall.velocity;
+  energy_.kinetic = motion.kinetic;
+  energy_.contact = pairs.contacts.strain + pairs.bonds.strain + walls.energy;
+  energy_.friction += walls.friction;
+  energy_.damping += walls.damping;
+  energy_.boundary += walls.work;
+  energy_.friction += pairs.contacts.friction + pairs.bonds.friction;
+  energy_.damping += pairs.contacts.damping + pairs.bonds.damping + motion.contacts.damping;
+  energy_.boundary += motion.boundary;
+  // Energy growth: more stored than was there and was put in (checked every kEnergyEvery steps,
+  // when the bonds' strain energy is summed).
+  time_ += dt;
+  ++steps_;
+  if (o_.check_energy && (steps_ % kEnergyEvery == 0 || steps_ < kEnergyEvery)) CheckEnergy();
+}
+
+Engine::StepWork Engine::PairLoads(bool parallel) {
+  const std::size_t blocks = bonds_.padded / kLanes;
+  StepWork sum;
+  const BondStep bond_step{p_.position.data(),
+                           p_.velocity.data(),
+                           p_.angular_velocity.data(),
+                           p_.radius.data(),
+                           contact_props_,
+                           o_.contacts,
+                           dt_};
+#pragma omp parallel if (parallel)
+  {
+    // Each pair advances its own record: the bonds in one call of their law per thread (its
+    // share of the blocks, as a static schedule gives them)...
+    const auto threads = static_cast<std::size_t>(omp_get_num_threads()),
+               me = static_cast<std::size_t>(omp_get_thread_num());
+    BondWork bonds, contacts;
+    law_->Advance(bond_step, blocks * me / threads, blocks * (me + 1) / threads, bonds);
+    WithContactLaw(contact_props_.model, [&]<class Law>(Law) { AdvanceContacts<Law>(contacts); });
+#pragma omp critical(rocklab_dem_pair_work)
+    {
+      Add(sum.bonds, bonds);
+      Add(sum.contacts, contacts);
+    }
+    // ... then each particle sums its pairs' loads in pair order.
+    SumParticleLoads();
+  }
+  return sum;
+}
+
+// Inside the parallel region: this thread's share of the candidate contacts (a static schedule).
+template <class Law>
+void Engine::AdvanceContacts(BondWork& mine) {
+  const auto nc = static_cast<std::ptrdiff_t>(contacts_.size());
+#pragma omp for schedule(static)
+  for (std::ptrdiff_t q = 0; q < nc; ++q) {
+    Contact& c = contacts_[static_cast<std::size_t>(q)];
+    PairWork work;
+    UpdateContact<Law>(c, Kinematics(p_, c.i, c.j), contact_props_, dt_, work);
+    mine.strain += work.strain;
+    mine.friction += work.friction;
+    mine.damping += work.damping;
+  }
+}
+
+// Inside the parallel region: every particle's force and moment from its pairs, in pair order.
+void Engine::SumParticleLoads() {
+  const auto np = static_cast<std::ptrdiff_t>(p_.size());
+  const bool use_contacts = o_.contacts;
+#pragma omp for schedule(static)
+  for (std::ptrdiff_t q = 0; q < np; ++q) {
+    const auto k = static_cast<std::size_t>(q);
+    Vec3 f = p_.external[k], m;
+    // As i: the load L on j is -L on k, and the moment G on j is -G - (x_j - x_k) x L on k.
+    for (std::uint32_t b = bond_first_[k]; b < bond_first_[k + 1]; ++b) {
+      const Vec3 load = bonds_.Load(b);
+      f -= load;
+      m -= bonds_.Moment(b) + Cross(p_.position[bonds_.j[b]] - p_.position[k], load);
+    }
+    for (std::uint32_t e = bond_j_start_[k]; e < bond_j_start_[k + 1]; ++e) {
+      f += bonds_.Load(bond_ends_[e]);
+      m += bonds_.Moment(bond_ends_[e]);
+    }
+    if (use_contacts) {
+      for (std::uint32_t e = contact_start_[k]; e < contact_start_[k + 1]; ++e) {
+        const Contact& c = contacts_[contact_ends_[e] >> 1];
+        if (c.touching) AddContactLoad(p_, c.i, c.j, contact_ends_[e] & 1, c.load, f, m);
+      }
+    }
+    p_.force[k] = f;
+    p_.moment[k] = m;
+  }
+}
+
+// The breaks of this step, in bond order, each reported once.
+void Engine::ReportBreaks(std::size_t broke) {
+  for (std::size_t q = 0; broke > 0 && q < bonds_.count; ++q) {
+    if (bonds_.Mode(q) == BreakMode::kNone || bonds_.Reported(q)) continue;
+    --broke;
+    const std::uint32_t i = bonds_.i[q], j = bonds_.j[q];
+    const Vec3 d = p_.position[j] - p_.position[i];
+    const Vec3 n = (1.0 / Norm(d)) * d;
+    const BrokenBond report = law_->Break(q, n);
+    BreakEvent e;
+    e.time = time_;
+    e.mode = bonds_.Mode(q);
+    e.position = 0.5 * (p_.position[i] + p_.position[j]);
+    e.normal = n;
+    e.stress = report.stress;
+    e.particle_i = i;
+    e.particle_j = j;
+    e.grain_i = p_.grain[i];
+    e.grain_j = p_.grain[j];
+    energy_.broken += report.energy;
+    breaks_.push_back(e);
+    law_->Retire(q);
+  }
+}
+
+// One particle: leapfrog with local damping, booking its energies.
+void Engine::IntegrateOne(std::size_t k, double& ke, double& dw, double& bw,
+                          std::ptrdiff_t& worst) {
+  const double dt = dt_, alpha = o_.local_damping;
+  const Vec3 f = p_.force[k], m = p_.moment[k];
+  Vec3& v = p_.velocity[k];
+  Vec3& w = p_.angular_velocity[k];
+  if (p_.flags[k] & kFixed) {
+    // A prescribed particle: what the assembly pushes on it, it pushes back, doing work.
+    bw -= (Dot(f - p_.external[k], v) + Dot(m, w)) * dt;
+  } else {
+    const Vec3 v0 = v, w0 = w;
+    Vec3 fd, md;
+    if (alpha > 0) {
+      fd = {Damping(alpha, f.x, v.x), Damping(alpha, f.y, v.y), Damping(alpha, f.z, v.z)};
+      md = {Damping(alpha, m.x, w.x), Damping(alpha, m.y, w.y), Damping(alpha, m.z, w.z)};
+    }
+    v += (dt / p_.mass[k]) * (f + fd);
+    w += (dt / p_.inertia[k]) * (m + md);
+    const Vec3 vm = 0.5 * (v0 + v), wm = 0.5 * (w0 + w);
+    dw -= (Dot(fd, vm) + Dot(md, wm)) * dt;
+    bw += Dot(p_.external[k], vm) * dt;
+    ke += 0.5 * p_.mass[k] * Dot(vm, vm) + 0.5 * p_.inertia[k] * Dot(wm, wm);
+    if (!std::isfinite(v.x + v.y + v.z + w.x + w.y + w.z))
+      worst = std::max(worst, static_cast<std::ptrdiff_t>(k));
+  }
+  p_.position[k] += dt * v;
+}
+
+// kLanes free particles from k0 at once: their 3 kLanes components of each array are contiguous,
+// so the same updates run on three packs of lanes (each component as IntegrateOne computes it).
+void Engine::IntegrateGroup(std::size_t k0, double& kinetic, double& damp_work, double& boundary,
+                            std::ptrdiff_t& bad) {
+  const double dt = dt_, alpha = o_.local_damping;
+  double* const force = reinterpret_cast<double*>(p_.force.data());
+  double* const moment = reinterpret_cast<double*>(p_.moment.data());
+  double* const velocity = reinterpret_cast<double*>(p_.velocity.data());
+  double* const spin = reinterpret_cast<double*>(p_.angular_velocity.data());
+  double* const position = reinterpret_cast<double*>(p_.position.data());
+  const double* const external = reinterpret_cast<const double*>(p_.external.data());
+  alignas(64) double mass[kLanes], inertia[kLanes], rate_v[kLanes], rate_w[kLanes];
+  const Lanes mv(&p_.mass[k0], stdx::element_aligned), iv(&p_.inertia[k0], stdx::element_aligned);
+  mv.copy_to(mass, stdx::vector_aligned);
+  iv.copy_to(inertia, stdx::vector_aligned);
+  (dt / mv).copy_to(rate_v, stdx::vector_aligned);
+  (dt / iv).copy_to(rate_w, stdx::vector_aligned);
+  Lanes ke = 0, dw = 0, bw = 0;
+  LaneMask finite(true);
+  const auto chunk = [&]<std::size_t C>(std::integral_constant<std::size_t, C>) {
+    const std::size_t at = 3 * k0 + C * kLanes;
+    // The particle of lane l of this chunk: (C kLanes + l) / 3.
+    const auto per = [](const double* a) {
+      return Lanes([a](auto l) { return a[(C * kLanes + l) / 3]; });
+    };
+    const Lanes f(force + at, stdx::element_aligned), m(moment + at, stdx::element_aligned);
+    const Lanes v(velocity + at, stdx::element_aligned), w(spin + at, stdx::element_aligned);
+    Lanes fd = 0, md = 0;
+    if (alpha > 0) {
+      const auto sign = [](const Lanes& x) {
+        return Select(x > 0, Lanes(1), Lanes(0)) - Select(x < 0, Lanes(1), Lanes(0));
+      };
+      fd = -alpha * Abs(f) * sign(v);
+      md = -alpha * Abs(m) * sign(w);
+    }
+    const Lanes vn = v + per(rate_v) * (f + fd), wn = w + per(rate_w) * (m + md);
+    const Lanes vm = 0.5 * (v + vn), wm = 0.5 * (w + wn);
+    dw -= (fd * vm + md * wm) * dt;
+    bw += Lanes(external + at, stdx::element_aligned) * vm * dt;
+    ke += 0.5 * per(mass) * (vm * vm) + 0.5 * per(inertia) * (wm * wm);
+    finite = finite && stdx::isfinite(vn) && stdx::isfinite(wn);
+    vn.copy_to(velocity + at, stdx::element_aligned);
+    wn.copy_to(spin + at, stdx::element_aligned);
+    (Lanes(position + at, stdx::element_aligned) + dt * vn)
+        .copy_to(position + at, stdx::element_aligned);
+  };
+  chunk(std::integral_constant<std::size_t, 0>{});
+  chunk(std::integral_constant<std::size_t, 1>{});
+  chunk(std::integral_constant<std::size_t, 2>{});
+  kinetic += Sum(ke);
+  damp_work += Sum(dw);
+  boundary += Sum(bw);
+  if (stdx::all_of(finite)) return;
+  for (std::size_t l = 0; l < kLanes; ++l) {
+    const Vec3 &v = p_.velocity[k0 + l], &w = p_.angular_velocity[k0 + l];
+    if (!std::isfinite(v.x + v.y + v.z + w.x + w.y + w.z))
+      bad = std::max(bad, static_cast<std::ptrdiff_t>(k0 + l));
+  }
+}
+
+// Every particle moved one step; the kinetic energy at mid-step, the damping's and the external
+// loads' work (in `contacts.damping` and `boundary`).
+Engine::StepWork Engine::Integrate(bool parallel) {
+  double kinetic = 0, damp_work = 0, boundary = 0;
+  std::ptrdiff_t bad = -1;
+  const auto groups = static_cast<std::ptrdiff_t>(p_.size() / kLanes);
+#pragma omp parallel for if (parallel) schedule(static) reduction(+ : kinetic, damp_work, boundary) reduction(max : bad)
+  for (std::ptrdiff_t g = 0; g < groups; ++g) {
+    const std::size_t k0 = static_cast<std::size_t>(g) * kLanes;
+    bool fixed = false;
+    for (std::size_t l = 0; l < kLanes; ++l) fixed |= (p_.flags[k0 + l] & kFixed) != 0;
+    if (fixed) {
+      for (std::size_t l = 0; l < kLanes; ++l)
+        IntegrateOne(k0 + l, kinetic, damp_work, boundary, bad);
+    } else {
+      IntegrateGroup(k0, kinetic, damp_work, boundary, bad);
+    }
+  }
+  for (std::size_t k = static_cast<std::size_t>(groups) * kLanes; k < p_.size(); ++k)
+    IntegrateOne(k, kinetic, damp_work, boundary, bad);
+  if (bad >= 0) ThrowNotFinite(static_cast<std::size_t>(bad));
+  StepWork out;
+  out.kinetic = kinetic;
+  out.contacts.damping = damp_work;
+  out.boundary = boundary;
+  return out;
+}
+
+void Engine::ThrowNotFinite(std::size_t particle) const {
+  const Vec3& x = p_.position[particle];
+  throw core::NumericalError(
+      fmt::format("DEM state not finite at step {} (t = {:.6g} s): particle {} at ({:.4g}, "
+                  "{:.4g}, {:.4g}) m; the time step "
+                  "{:.4g} s against the critical {:.4g} s, or a stiffness or load out of range",
+                  steps_, time_, particle, x.x, x.y, x.z, dt_, CriticalTimeStep()),
+      core::NumericalContext{static_cast<std::int64_t>(steps_), time_,
+                             static_cast<std::int64_t>(particle), "particle"});
+}
+
+}  // namespace rocklab::dem
