@@ -191,8 +191,8 @@ void Engine::ReportBreaks(std::size_t broke) {
 }
 
 // One particle: leapfrog with local damping, booking its energies.
-void Engine::IntegrateOne(std::size_t k, double& ke, double& dw, double& bw,
-                          std::ptrdiff_t& worst) {
+[[gnu::always_inline]] inline void Engine::IntegrateOne(std::size_t k, double& ke, double& dw,
+                                                        double& bw, std::ptrdiff_t& worst) {
   const double dt = dt_, alpha = o_.local_damping;
   const Vec3 f = p_.force[k], m = p_.moment[k];
   Vec3& v = p_.velocity[k];
@@ -221,8 +221,9 @@ void Engine::IntegrateOne(std::size_t k, double& ke, double& dw, double& bw,
 
 // kLanes free particles from k0 at once: their 3 kLanes components of each array are contiguous,
 // so the same updates run on three packs of lanes (each component as IntegrateOne computes it).
-void Engine::IntegrateGroup(std::size_t k0, double& kinetic, double& damp_work, double& boundary,
-                            std::ptrdiff_t& bad) {
+[[gnu::always_inline]] inline void Engine::IntegrateGroup(std::size_t k0, double& kinetic,
+                                                          double& damp_work, double& boundary,
+                                                          std::ptrdiff_t& bad) {
   const double dt = dt_, alpha = o_.local_damping;
   double* const force = reinterpret_cast<double*>(p_.force.data());
   double* const moment = reinterpret_cast<double*>(p_.moment.data());
