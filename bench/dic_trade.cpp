@@ -78,7 +78,7 @@ Frames RenderShifts(int size) {
   for (int i = 0; i <= 10; ++i) {
     const double s = 0.1 * i;
     f.clean.push_back(pattern.Render(Translation(s, s), static_cast<std::uint64_t>(i)));
-    f.noisy.push_back(noisy.Render(Translation(s, s), static_cast<std::uint64_t>(i + 1)));
+    f.noisy.push_back(noisy.Render(Translation(s, s), static_cast<std::uint64_t>(i) + 1));
   }
   return f;
 }

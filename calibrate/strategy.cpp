@@ -284,7 +284,7 @@ SearchResult Search(const std::vector<Parameter>& parameters, const std::vector<
       // the best point, minimised within a box of half-width `radius` about it; the minimum is
       // evaluated, and the box grows by half after a gain and halves after none, until it is
       // smaller than 0.02 of the cube or the best J is within its scatter.
-      const std::size_t fit_points = static_cast<std::size_t>(2 * Quadratic::Terms(n, true));
+      const std::size_t fit_points = 2 * static_cast<std::size_t>(Quadratic::Terms(n, true));
       double radius = 0.25;
       std::string converged;
       while (!runner.Exhausted() && radius >= 0.02) {
@@ -353,7 +353,7 @@ SearchResult Search(const std::vector<Parameter>& parameters, const std::vector<
   // about the best point (the evaluations nearest it, enough for the full quadratic if there are).
   const std::vector<double>& b = result.evaluations[result.best].unit;
   const std::vector<Evaluation> near =
-      Nearest(result.evaluations, b, static_cast<std::size_t>(2 * Quadratic::Terms(n, true)));
+      Nearest(result.evaluations, b, 2 * static_cast<std::size_t>(Quadratic::Terms(n, true)));
   if (near.size() >= 3)
     result.uncertainty =
         UncertaintyAt(FitSurrogate(near, targets, o.realisations), targets, parameters, b);

@@ -124,21 +124,13 @@ CsvColumn ParseHeaderCell(std::string_view cell) {
   return col;
 }
 
-CsvTable ParseCsv(std::string_view text, std::string source_name, const CsvReadOptions& options) {
-  CsvTable table;
-  table.source_ = std::move(source_name);
-  ErrorList errors;
-  std::size_t bad_cells = 0;
-  auto report = [&](int line, int column, std::string key, std::string what, std::string expected) {
-    ++bad_cells;
-    if (bad_cells <= options.max_reported_errors) {
-      errors.Add(Location{table.source_, line, column, std::move(key)}, std::move(what),
-                 std::move(expected));
-    }
-  };
+namespace {
 
-  // Collect the non-comment, non-blank lines with their line numbers.
-  std::vector<std::pair<int, std::string_view>> lines;
+using Lines = std::vector<std::pair<int, std::string_view>>;
+
+// The non-comment, non-blank lines with their line numbers.
+Lines DataLines(std::string_view text, char comment) {
+  Lines lines;
   lines.reserve(static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) + 1);
   int line_no = 0;
   std::size_t start = 0;
@@ -149,92 +141,144 @@ CsvTable ParseCsv(std::string_view text, std::string source_name, const CsvReadO
     std::string_view line = text.substr(start, end - start);
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
     const std::string_view trimmed = Trim(line);
-    if (!trimmed.empty() && trimmed.front() != options.comment) lines.emplace_back(line_no, line);
+    if (!trimmed.empty() && trimmed.front() != comment) lines.emplace_back(line_no, line);
     if (end == text.size()) break;
     start = end + 1;
   }
+  return lines;
+}
+
+// The columns named by the header cells (at file line `line`), or col1, col2, ... without one.
+std::vector<CsvColumn> HeaderColumns(const std::vector<std::string_view>& cells, int line,
+                                     bool has_header, const std::string& source,
+                                     ErrorList& errors) {
+  std::vector<CsvColumn> columns;
+  if (!has_header) {
+    for (std::size_t c = 0; c < cells.size(); ++c)
+      columns.push_back(CsvColumn{fmt::format("col{}", c + 1), fmt::format("col{}", c + 1), ""});
+    return columns;
+  }
+  std::string scratch;
+  double unused = 0.0;
+  bool all_numeric = true;
+  for (std::size_t c = 0; c < cells.size(); ++c) {
+    all_numeric = all_numeric && ParseNumber(cells[c], false, scratch, unused);
+    columns.push_back(ParseHeaderCell(cells[c]));
+    if (columns.back().header.empty()) {
+      errors.Add(Location{source, line, static_cast<int>(c + 1), {}}, "empty header cell",
+                 "a column name");
+    }
+  }
+  if (all_numeric) {
+    throw InputError(Error{Location{source, line, 0, {}},
+                           "the first row holds numbers, not column names",
+                           "a header row such as 'time_s,incident,transmitted'"});
+  }
+  return columns;
+}
+
+// The data rows read into columns, each bad cell reported (up to options.max_reported_errors).
+class RowReader {
+ public:
+  RowReader(const CsvReadOptions& options, const std::string& source,
+            const std::vector<CsvColumn>& columns, char delimiter, bool decimal_comma,
+            ErrorList& errors)
+      : options_(options),
+        source_(source),
+        columns_(columns),
+        delimiter_(delimiter),
+        decimal_comma_(decimal_comma),
+        errors_(errors) {}
+
+  void Read(const Lines& lines, std::size_t first, std::vector<std::vector<double>>& values,
+            std::vector<int>& line_numbers) {
+    const std::size_t ncols = columns_.size(), nrows = lines.size() - first;
+    values.assign(ncols, std::vector<double>());
+    for (auto& v : values) v.reserve(nrows);
+    line_numbers.reserve(nrows);
+    for (std::size_t r = first; r < lines.size(); ++r) {
+      const int ln = lines[r].first;
+      Split(lines[r].second, delimiter_, cells_);
+      while (cells_.size() > ncols && cells_.back().empty()) cells_.pop_back();
+      if (cells_.size() != ncols) {
+        Report(ln, 0, {}, fmt::format("row has {} cells", cells_.size()),
+               fmt::format("{} cells, as the header has", ncols));
+        continue;
+      }
+      for (std::size_t c = 0; c < ncols; ++c) Cell(ln, c, values[c]);
+      line_numbers.push_back(ln);
+    }
+    if (bad_cells_ > options_.max_reported_errors) {
+      errors_.Add(
+          Location{source_, 0, 0, {}},
+          fmt::format("{} more bad cells not listed", bad_cells_ - options_.max_reported_errors));
+    }
+  }
+
+ private:
+  // Cell c of the row at file line ln appended to its column, or reported.
+  void Cell(int ln, std::size_t c, std::vector<double>& column) {
+    double v = 0.0;
+    const std::string_view cell = cells_[c];
+    const bool parsed = ParseNumber(cell, decimal_comma_, scratch_, v);
+    if (!parsed || !std::isfinite(v)) {
+      const bool missing = cell.empty() || (parsed && std::isnan(v));
+      if (!(options_.allow_nan && missing)) {
+        Report(ln, static_cast<int>(c + 1), columns_[c].header,
+               cell.empty() ? std::string("empty cell") : fmt::format("'{}'", cell),
+               parsed ? "a finite number" : "a number");
+        return;
+      }
+      v = std::numeric_limits<double>::quiet_NaN();
+    }
+    column.push_back(v);
+  }
+
+  void Report(int line, int column, std::string key, std::string what, std::string expected) {
+    ++bad_cells_;
+    if (bad_cells_ <= options_.max_reported_errors) {
+      errors_.Add(Location{source_, line, column, std::move(key)}, std::move(what),
+                  std::move(expected));
+    }
+  }
+
+  const CsvReadOptions& options_;
+  const std::string& source_;
+  const std::vector<CsvColumn>& columns_;
+  char delimiter_;
+  bool decimal_comma_;
+  ErrorList& errors_;
+  std::size_t bad_cells_ = 0;
+  std::vector<std::string_view> cells_;
+  std::string scratch_;
+};
+
+}  // namespace
+
+CsvTable ParseCsv(std::string_view text, std::string source_name, const CsvReadOptions& options) {
+  CsvTable table;
+  table.source_ = std::move(source_name);
+  ErrorList errors;
+  const Lines lines = DataLines(text, options.comment);
   if (lines.empty()) {
     throw InputError(Error{Location{table.source_, 0, 0, {}}, "the file holds no data",
                            "a header row and at least one row of numbers"});
   }
-
-  std::size_t first_data = options.has_header ? 1 : 0;
+  const std::size_t first_data = options.has_header ? 1 : 0;
   const std::string_view probe_row =
       lines.size() > first_data ? lines[first_data].second : lines[0].second;
   table.delimiter_ = options.delimiter.value_or(DetectDelimiter(lines[0].second, probe_row));
-
   std::vector<std::string_view> cells;
   Split(lines[0].second, table.delimiter_, cells);
   while (cells.size() > 1 && cells.back().empty()) cells.pop_back();
-  std::size_t ncols = cells.size();
-  if (options.has_header) {
-    std::string scratch;
-    double unused = 0.0;
-    bool all_numeric = true;
-    for (std::size_t c = 0; c < ncols; ++c) {
-      all_numeric = all_numeric && ParseNumber(cells[c], false, scratch, unused);
-      table.columns_.push_back(ParseHeaderCell(cells[c]));
-      if (table.columns_.back().header.empty()) {
-        errors.Add(Location{table.source_, lines[0].first, static_cast<int>(c + 1), {}},
-                   "empty header cell", "a column name");
-      }
-    }
-    if (all_numeric) {
-      throw InputError(Error{Location{table.source_, lines[0].first, 0, {}},
-                             "the first row holds numbers, not column names",
-                             "a header row such as 'time_s,incident,transmitted'"});
-    }
-  } else {
-    for (std::size_t c = 0; c < ncols; ++c) {
-      table.columns_.push_back(
-          CsvColumn{fmt::format("col{}", c + 1), fmt::format("col{}", c + 1), ""});
-    }
-  }
-
+  table.columns_ = HeaderColumns(cells, lines[0].first, options.has_header, table.source_, errors);
   if (table.delimiter_ != ',' && lines.size() > first_data) {
     const std::string_view row = lines[first_data].second;
     table.decimal_comma_ =
         row.find(',') != std::string_view::npos && row.find('.') == std::string_view::npos;
   }
-
-  const std::size_t nrows = lines.size() - first_data;
-  table.values_.assign(ncols, std::vector<double>());
-  for (auto& v : table.values_) v.reserve(nrows);
-  table.lines_.reserve(nrows);
-  std::string scratch;
-  for (std::size_t r = first_data; r < lines.size(); ++r) {
-    const int ln = lines[r].first;
-    Split(lines[r].second, table.delimiter_, cells);
-    while (cells.size() > ncols && cells.back().empty()) cells.pop_back();
-    if (cells.size() != ncols) {
-      report(ln, 0, {}, fmt::format("row has {} cells", cells.size()),
-             fmt::format("{} cells, as the header has", ncols));
-      continue;
-    }
-    for (std::size_t c = 0; c < ncols; ++c) {
-      double v = 0.0;
-      const std::string_view cell = cells[c];
-      const bool parsed = ParseNumber(cell, table.decimal_comma_, scratch, v);
-      if (!parsed || !std::isfinite(v)) {
-        const bool missing = cell.empty() || (parsed && std::isnan(v));
-        if (options.allow_nan && missing) {
-          v = std::numeric_limits<double>::quiet_NaN();
-        } else {
-          report(ln, static_cast<int>(c + 1), table.columns_[c].header,
-                 cell.empty() ? std::string("empty cell") : fmt::format("'{}'", cell),
-                 parsed ? "a finite number" : "a number");
-          continue;
-        }
-      }
-      table.values_[c].push_back(v);
-    }
-    table.lines_.push_back(ln);
-  }
-  if (bad_cells > options.max_reported_errors) {
-    errors.Add(
-        Location{table.source_, 0, 0, {}},
-        fmt::format("{} more bad cells not listed", bad_cells - options.max_reported_errors));
-  }
+  RowReader(options, table.source_, table.columns_, table.delimiter_, table.decimal_comma_, errors)
+      .Read(lines, first_data, table.values_, table.lines_);
   errors.ThrowIfAny();
   if (table.lines_.empty()) {
     throw InputError(Error{Location{table.source_, lines[0].first, 0, {}},

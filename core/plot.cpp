@@ -371,7 +371,8 @@ void WritePage(const std::string& title, const std::vector<std::filesystem::path
   int y = kTop;
   for (int r = 0; r < rows; ++r) {
     for (int c = 0; c < columns; ++c) {
-      const std::size_t k = static_cast<std::size_t>(r * columns + c);
+      const std::size_t k = static_cast<std::size_t>(r) * static_cast<std::size_t>(columns) +
+                            static_cast<std::size_t>(c);
       if (k >= shown.size()) break;
       shown[k].copyTo(
           page(cv::Rect(kPad + c * (panel_width + kPad), y, shown[k].cols, shown[k].rows)));
@@ -411,7 +412,7 @@ void WriteFieldOverlay(const FieldOverlay& o, const std::filesystem::path& png) 
       const double v = o.field[static_cast<std::size_t>(j) * o.field_cols + i];
       if (!std::isfinite(v)) continue;
       const int level = static_cast<int>(std::clamp((v - lo) / span, 0.0, 1.0) * 255.0 + 0.5);
-      const cv::Vec3b c = lut.at<cv::Vec3b>(0, level);
+      const cv::Vec3b& c = lut.at<cv::Vec3b>(0, level);
       const double cx = o.origin_x + i * o.step;
       const double cy = o.origin_y + j * o.step;
       const int x0 = std::max(0, static_cast<int>(std::floor(cx - half + 0.5)));
@@ -461,7 +462,7 @@ void WriteParticleMap(const ParticleMap& m, const std::filesystem::path& png) {
     const double v = m.value[k];
     if (!std::isfinite(v)) continue;
     const int level = static_cast<int>(std::clamp((v - m.min) / span, 0.0, 1.0) * 255.0 + 0.5);
-    const cv::Vec3b c = lut.at<cv::Vec3b>(0, level);
+    const cv::Vec3b& c = lut.at<cv::Vec3b>(0, level);
     // y up in the picture.
     const cv::Point centre(static_cast<int>(std::lround((m.x[k] - x0) * scale * (1 << kShift))),
                            static_cast<int>(std::lround((y1 - m.y[k]) * scale * (1 << kShift))));

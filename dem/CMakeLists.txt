@@ -18,6 +18,7 @@ add_library(rocklab_dem
   shpb_reduction.cpp
   study.cpp
   output.cpp
+  study_output.cpp
   vtk.cpp
 )
 # Ceres for the studies' Weibull fit (dem/study.hpp).

@@ -242,115 +242,140 @@ void SceneConfig::Describe(core::Schema<SceneConfig>& s) {
   s.Table("recorder", &SceneConfig::recorder, "shpb: the gauge record");
 }
 
-void SceneConfig::Validate(core::TableChecker& check) const {
-  const double r = specimen.particle_radius;
-  const bool shpb = scene.kind == SceneKind::kShpb;
-  if (Disc() && specimen.thickness < 2 * r * (1 - 1e-9)) {
+namespace {
+
+// Validate: the specimen holds particles.
+void ValidateSize(const SceneConfig& c, core::TableChecker& check) {
+  const double r = c.specimen.particle_radius;
+  if (c.Disc() && c.specimen.thickness < 2 * r * (1 - 1e-9)) {
     check.Fail("specimen",
                fmt::format("specimen.thickness = {} m is thinner than one particle ({} m)",
-                           specimen.thickness, 2 * r),
+                           c.specimen.thickness, 2 * r),
                "thickness >= 2 particle_radius for a disc");
   }
-  if (!Disc() && specimen.length < 2 * r) {
+  if (!c.Disc() && c.specimen.length < 2 * r) {
     check.Fail("specimen", "missing or too small specimen.length",
                "length >= 2 particle_radius for a cylinder");
   }
-  if (contact.model == "linear" && !(contact.normal_stiffness > 0)) {
+}
+
+// Validate: the contact and bond springs.
+void ValidateSprings(const SceneConfig& c, core::TableChecker& check) {
+  if (c.contact.model == "linear" && !(c.contact.normal_stiffness > 0)) {
     check.Fail("contact.normal_stiffness",
                "missing contact.normal_stiffness (the linear contact's spring)",
                "a stiffness > 0 N/m");
   }
-  if (contact.model == "hertz_mindlin" && !(contact.youngs_modulus > 0)) {
+  if (c.contact.model == "hertz_mindlin" && !(c.contact.youngs_modulus > 0)) {
     check.Fail("contact.youngs_modulus",
                "missing contact.youngs_modulus (the Hertz-Mindlin contact's material)",
                "the grains' Young's modulus > 0 Pa");
   }
   // Springs a thousand times apart or more: the soft one's force is swamped by the stiff one's
   // round-off as the pair rotates, and its strain energy (F^2 / 2 k A) with it.
-  if (bond.normal_stiffness > 0 && !(bond.shear_stiffness >= 1e-3 * bond.normal_stiffness &&
-                                     bond.shear_stiffness <= 1e3 * bond.normal_stiffness)) {
+  if (c.bond.normal_stiffness > 0 && !(c.bond.shear_stiffness >= 1e-3 * c.bond.normal_stiffness &&
+                                       c.bond.shear_stiffness <= 1e3 * c.bond.normal_stiffness)) {
     check.Fail(
         "bond.shear_stiffness",
         fmt::format("bond.shear_stiffness = {} Pa/m against bond.normal_stiffness = {} Pa/m",
-                    bond.shear_stiffness, bond.normal_stiffness),
+                    c.bond.shear_stiffness, c.bond.normal_stiffness),
         "a shear stiffness within a factor of 1000 of the normal one (rock: kn / ks of 1 to 4)");
   }
-  if (!(contact.stiffness_ratio >= 1e-3 && contact.stiffness_ratio <= 1e3)) {
+  if (!(c.contact.stiffness_ratio >= 1e-3 && c.contact.stiffness_ratio <= 1e3)) {
     check.Fail("contact.stiffness_ratio",
-               fmt::format("contact.stiffness_ratio = {}", contact.stiffness_ratio),
+               fmt::format("contact.stiffness_ratio = {}", c.contact.stiffness_ratio),
                "kn / ks between 0.001 and 1000 (rock: 1 to 4)");
   }
-  if (!shpb && (loading.platen_velocity > 0) == (loading.strain_rate > 0)) {
+}
+
+// Validate: the platens, or the bars and the striker of a shpb scene.
+void ValidateLoading(const SceneConfig& c, core::TableChecker& check) {
+  const bool shpb = c.scene.kind == SceneKind::kShpb;
+  if (!shpb && (c.loading.platen_velocity > 0) == (c.loading.strain_rate > 0)) {
     check.Fail("loading", "give one of loading.platen_velocity and loading.strain_rate",
                "one of the two, > 0");
   }
-  if (shpb && (loading.platen_velocity > 0 || loading.strain_rate > 0)) {
+  if (shpb && (c.loading.platen_velocity > 0 || c.loading.strain_rate > 0)) {
     check.Fail("loading", "a platen speed in a shpb scene, where the bars load the specimen",
                "no loading.platen_velocity or strain_rate: [striker] velocity sets the load");
   }
-  if (shpb && (bars.incident_gauge >= bars.incident_length ||
-               bars.transmitted_gauge >= bars.transmitted_length)) {
+  if (shpb && (c.bars.incident_gauge >= c.bars.incident_length ||
+               c.bars.transmitted_gauge >= c.bars.transmitted_length)) {
     check.Fail(
         "bars",
         fmt::format("a gauge beyond its bar (incident {} m of {} m, transmitted {} m of {} m)",
-                    bars.incident_gauge, bars.incident_length, bars.transmitted_gauge,
-                    bars.transmitted_length),
+                    c.bars.incident_gauge, c.bars.incident_length, c.bars.transmitted_gauge,
+                    c.bars.transmitted_length),
         "gauges closer to the specimen than the bars are long");
   }
-  if (shpb && bars.incident_gauge < striker.length) {
+  if (shpb && c.bars.incident_gauge < c.striker.length) {
     check.Fail("bars",
                fmt::format("bars.incident_gauge = {} m is closer to the specimen than the striker "
                            "is long ({} m): the "
                            "incident and reflected pulses overlap at the gauge",
-                           bars.incident_gauge, striker.length),
+                           c.bars.incident_gauge, c.striker.length),
                "incident_gauge >= striker.length");
   }
-  if (shpb && 2 * striker.rise_time > striker.PulseDuration(bars)) {
+  if (shpb && 2 * c.striker.rise_time > c.striker.PulseDuration(c.bars)) {
     check.Fail("striker",
-               fmt::format("striker.rise_time = {} s with a {:.3g} s pulse", striker.rise_time,
-                           striker.PulseDuration(bars)),
+               fmt::format("striker.rise_time = {} s with a {:.3g} s pulse", c.striker.rise_time,
+                           c.striker.PulseDuration(c.bars)),
                "a rise and a fall that fit in the pulse (2 L / c)");
   }
-  if (specimen.packing == Packing::kHcp && specimen.size_ratio != 1.0) {
+}
+
+// Validate: the packing, jaws, grains and flat joints chosen, and the particles across.
+void ValidateChoices(const SceneConfig& c, core::TableChecker& check) {
+  const double r = c.specimen.particle_radius;
+  if (c.specimen.packing == Packing::kHcp && c.specimen.size_ratio != 1.0) {
     check.Fail("specimen",
                fmt::format("specimen.size_ratio = {} with an hcp packing of equal spheres",
-                           specimen.size_ratio),
+                           c.specimen.size_ratio),
                "packing = \"random\" for unequal spheres");
   }
-  if (!Disc() && loading.jaws == Jaws::kCurved) {
+  if (!c.Disc() && c.loading.jaws == Jaws::kCurved) {
     check.Fail("loading", "curved jaws on a cylinder", "loading.jaws = \"flat\" for a cylinder");
   }
-  if (grains.enabled) {
+  if (c.grains.enabled) {
     const char* axis[3] = {"x", "y", "z"};
     for (int a = 0; a < 3; ++a) {
       const auto k = static_cast<std::size_t>(a);
-      if (!(grains.r_min[k] > 0) || grains.r_max[k] < grains.r_min[k]) {
+      if (!(c.grains.r_min[k] > 0) || c.grains.r_max[k] < c.grains.r_min[k]) {
         check.Fail("grains",
                    fmt::format("grains.r_min[{}] = {} m and grains.r_max[{}] = {} m ({})", a,
-                               grains.r_min[k], a, grains.r_max[k], axis[a]),
+                               c.grains.r_min[k], a, c.grains.r_max[k], axis[a]),
                    "0 < r_min <= r_max on each axis");
       }
     }
   }
-  if (bond.model != "flat_joint" && flat_joint.slit_range > 0) {
+  if (c.bond.model != "flat_joint" && c.flat_joint.slit_range > 0) {
     check.Fail("flat_joint.slit_range",
                fmt::format("flat_joint.slit_range = {} with bond.model = \"{}\"",
-                           flat_joint.slit_range, bond.model),
+                           c.flat_joint.slit_range, c.bond.model),
                "slits are flat joints: bond.model = \"flat_joint\"");
   }
-  if (flat_joint.radial_elements * flat_joint.angular_elements > FlatJointLaw::kMaxElements) {
+  if (c.flat_joint.radial_elements * c.flat_joint.angular_elements > FlatJointLaw::kMaxElements) {
     check.Fail("flat_joint.angular_elements",
-               fmt::format("{} rings of {} sectors: {} elements", flat_joint.radial_elements,
-                           flat_joint.angular_elements,
-                           flat_joint.radial_elements * flat_joint.angular_elements),
+               fmt::format("{} rings of {} sectors: {} elements", c.flat_joint.radial_elements,
+                           c.flat_joint.angular_elements,
+                           c.flat_joint.radial_elements * c.flat_joint.angular_elements),
                fmt::format("at most {} elements a joint", FlatJointLaw::kMaxElements));
   }
-  if (specimen.diameter < 4 * r) {
+  if (c.specimen.diameter < 4 * r) {
     check.Fail("specimen",
                fmt::format("specimen.diameter = {} m holds fewer than 2 particles across",
-                           specimen.diameter),
+                           c.specimen.diameter),
                "diameter >= 4 particle_radius");
   }
+}
+
+}  // namespace
+
+void SceneConfig::Validate(core::TableChecker& check) const {
+  ValidateSize(*this, check);
+  ValidateSprings(*this, check);
+  ValidateLoading(*this, check);
+  ValidateChoices(*this, check);
 }
 
 }  // namespace rocklab::dem

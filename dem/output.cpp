@@ -19,6 +19,7 @@
 #include "core/error.hpp"
 #include "core/plot.hpp"
 #include "dem/grains.hpp"
+#include "dem/output_detail.hpp"
 #include "dem/shpb_reduction.hpp"
 #include "dem/vtk.hpp"
 
@@ -30,88 +31,6 @@ double MeanOf(const std::vector<double>& v) {
   double s = 0;
   for (const double x : v) s += x;
   return v.empty() ? 0.0 : s / static_cast<double>(v.size());
-}
-
-// The particles of a section through the specimen (the disc's mid-plane, the cylinder's x-y
-// plane through its axis) seen along z, each with `value` and, if given, its mark.
-core::ParticleMap Section(const Particles& p, const std::vector<double>& value,
-                          const std::vector<std::uint8_t>& marks = {}) {
-  double rmax = 0;
-  for (const double r : p.radius) rmax = std::max(rmax, r);
-  core::ParticleMap m;
-  for (std::size_t k = 0; k < p.size(); ++k) {
-    if (std::abs(p.position[k].z) > rmax) continue;
-    m.x.push_back(p.position[k].x);
-    m.y.push_back(p.position[k].y);
-    m.radius.push_back(p.radius[k]);
-    m.value.push_back(value[k]);
-    if (!marks.empty()) m.marked.push_back(marks[k]);
-  }
-  return m;
-}
-
-// Mean, sample standard deviation, range and count of some values; null for none.
-nlohmann::json Stats(const std::vector<double>& v) {
-  double mean = 0, var = 0, lo = 1e300, hi = -1e300;
-  for (const double x : v) mean += x, lo = std::min(lo, x), hi = std::max(hi, x);
-  if (v.empty()) return nullptr;
-  mean /= static_cast<double>(v.size());
-  for (const double x : v) var += (x - mean) * (x - mean);
-  const double sd = v.size() > 1 ? std::sqrt(var / static_cast<double>(v.size() - 1)) : 0.0;
-  return {{"mean", mean}, {"std", sd}, {"min", lo}, {"max", hi}, {"count", v.size()}};
-}
-
-// The Weibull fit of some strengths, or null with the reason in `notes`.
-nlohmann::json Fit(const std::vector<double>& x, const std::string& what,
-                   std::vector<std::string>& notes) {
-  try {
-    const WeibullFit f = FitWeibull(x);
-    const auto finite = [](double v) {
-      return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-    };
-    return {{"modulus", finite(f.modulus)},
-            {"scale_Pa", f.scale},
-            {"modulus_interval", {finite(f.modulus_low), finite(f.modulus_high)}},
-            {"confidence", f.confidence},
-            {"samples", f.samples}};
-  } catch (const core::InputError& e) {
-    notes.push_back(fmt::format("no Weibull fit of the {}: {}", what, e.what()));
-    return nullptr;
-  }
-}
-
-// The Weibull probability plot of the strengths (ln(-ln(1 - F)) against ln sigma, F by the
-// median rank (i - 0.3) / (n + 0.4)) with the fitted line m (ln sigma - ln eta0).
-void WriteWeibullPlot(std::vector<double> x, const nlohmann::json& fit,
-                      const std::filesystem::path& png) {
-  std::sort(x.begin(), x.end());
-  core::PlotSeries points;
-  points.label = "realisations";
-  points.style = core::SeriesStyle::kPoints;
-  const double n = static_cast<double>(x.size());
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    const double f = (static_cast<double>(i) + 0.7) / (n + 0.4);
-    points.x.push_back(x[i] * 1e-6);
-    points.y.push_back(std::log(-std::log1p(-f)));
-  }
-  core::LinePlot plot;
-  plot.title = "Weibull plot of the peak strengths";
-  plot.x_label = "peak stress (MPa)";
-  plot.y_label = "ln(-ln(1 - F))";
-  plot.log_x = true;
-  plot.x_range = std::pair{x.front() * 0.95e-6, x.back() * 1.05e-6};
-  plot.series.push_back(points);
-  if (!fit.is_null() && fit["modulus"].is_number()) {
-    const double m = fit["modulus"], eta = fit["scale_Pa"];
-    core::PlotSeries line;
-    line.label = fmt::format("fit: m = {:.3g}, eta0 = {:.4g} MPa", m, eta * 1e-6);
-    for (const double s : {x.front() * 0.95, x.back() * 1.05}) {
-      line.x.push_back(s * 1e-6);
-      line.y.push_back(m * (std::log(s) - std::log(eta)));
-    }
-    plot.series.push_back(line);
-  }
-  core::WriteLinePlot(plot, png);
 }
 
 // summary.json's results of a run.
@@ -159,6 +78,42 @@ nlohmann::json RunResults(const SceneConfig& config, const SceneResult& r, doubl
 }
 
 }  // namespace
+
+namespace detail {
+
+// The particles of a section through the specimen (the disc's mid-plane, the cylinder's x-y
+// plane through its axis) seen along z, each with `value` and, if given, its mark.
+core::ParticleMap Section(const Particles& p, const std::vector<double>& value,
+                          const std::vector<std::uint8_t>& marks) {
+  double rmax = 0;
+  for (const double r : p.radius) rmax = std::max(rmax, r);
+  core::ParticleMap m;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    if (std::abs(p.position[k].z) > rmax) continue;
+    m.x.push_back(p.position[k].x);
+    m.y.push_back(p.position[k].y);
+    m.radius.push_back(p.radius[k]);
+    m.value.push_back(value[k]);
+    if (!marks.empty()) m.marked.push_back(marks[k]);
+  }
+  return m;
+}
+
+// Mean, sample standard deviation, range and count of some values; null for none.
+nlohmann::json Stats(const std::vector<double>& v) {
+  double mean = 0, var = 0, lo = 1e300, hi = -1e300;
+  for (const double x : v) mean += x, lo = std::min(lo, x), hi = std::max(hi, x);
+  if (v.empty()) return nullptr;
+  mean /= static_cast<double>(v.size());
+  for (const double x : v) var += (x - mean) * (x - mean);
+  const double sd = v.size() > 1 ? std::sqrt(var / static_cast<double>(v.size() - 1)) : 0.0;
+  return {{"mean", mean}, {"std", sd}, {"min", lo}, {"max", hi}, {"count", v.size()}};
+}
+
+}  // namespace detail
+
+using detail::Section;
+using detail::Stats;
 
 void WriteHistory(const core::OutputFolder& out, const SceneResult& r, bool uct) {
   const std::size_t n = r.history.size();
@@ -304,18 +259,11 @@ void RequireGrains(const SceneConfig& config) {
   }
 }
 
-GrainsOutcome DrawGrains(const SceneConfig& config, const core::OutputFolder& out) {
-  RequireGrains(config);
-  const auto t0 = std::chrono::steady_clock::now();
-  const Specimen sp = BuildSpecimen(config);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const Particles& p = sp.particles;
-  const GrainMap& map = *sp.grains;
-  const std::vector<GrainShape> shapes = MeasureGrains(map, p, sp.one_layer);
-  const std::vector<std::uint8_t> boundary = BoundaryParticles(map, p, sp.bonds);
-  // grains.csv: one grain a row.
-  const std::size_t g = map.grains.size();
+namespace {
+
+// grains.csv: one grain a row.
+void WriteGrainTable(const GrainMap& map, const std::vector<GrainShape>& shapes,
+                     const std::filesystem::path& file) {
   const char* names[] = {"grain",
                          "parent",
                          "centre_x_m",
@@ -335,6 +283,7 @@ GrainsOutcome DrawGrains(const SceneConfig& config, const core::OutputFolder& ou
                          "aspect_ratio",
                          "cement_turn"};
   constexpr std::size_t kColumns = std::size(names);
+  const std::size_t g = map.grains.size();
   std::vector<std::vector<double>> col(kColumns, std::vector<double>(g));
   for (std::size_t k = 0; k < g; ++k) {
     const Grain& gr = map.grains[k];
@@ -361,7 +310,15 @@ GrainsOutcome DrawGrains(const SceneConfig& config, const core::OutputFolder& ou
   }
   std::vector<core::CsvOutColumn> columns;
   for (std::size_t c = 0; c < kColumns; ++c) columns.push_back({names[c], col[c]});
-  core::WriteCsv(out.File("grains.csv"), columns);
+  core::WriteCsv(file, columns);
+}
+
+// The grain statistics of summary.json.
+nlohmann::json GrainResults(const Specimen& sp, const std::vector<GrainShape>& shapes,
+                            const std::vector<std::uint8_t>& boundary, double seconds) {
+  const GrainMap& map = *sp.grains;
+  const Particles& p = sp.particles;
+  const std::size_t g = map.grains.size();
   std::vector<double> sizes, aspects, strengths, sx, sy, sz;
   for (std::size_t k = 0; k < g; ++k) {
     sizes.push_back(map.grains[k].particles);
@@ -375,25 +332,32 @@ GrainsOutcome DrawGrains(const SceneConfig& config, const core::OutputFolder& ou
   }
   std::size_t on_boundary = 0;
   for (const auto b : boundary) on_boundary += b;
-  nlohmann::json results = {
-      {"grains", g},
-      {"particles", p.size()},
-      {"bonds", sp.bonds.size()},
-      {"grain_bonds", map.grain_bonds},
-      {"cement_bonds", map.cement_bonds},
-      {"boundary_particle_fraction",
-       p.size() ? static_cast<double>(on_boundary) / static_cast<double>(p.size()) : 0.0},
-      {"particles_per_grain", Stats(sizes)},
-      {"aspect_ratio", Stats(aspects)},
-      {"shaped_grains", aspects.size()},
-      {"mean_spread_m", {MeanOf(sx), MeanOf(sy), MeanOf(sz)}},
-      {"grain_tensile_strength_Pa", Stats(strengths)},
-      {"porosity", sp.porosity},
-      {"generation_time_s", seconds}};
-  // grains.png: the section shaded by each grain's mean tensile strength, boundaries marked.
-  std::vector<double> shade(p.size());
+  return {{"grains", g},
+          {"particles", p.size()},
+          {"bonds", sp.bonds.size()},
+          {"grain_bonds", map.grain_bonds},
+          {"cement_bonds", map.cement_bonds},
+          {"boundary_particle_fraction",
+           p.size() ? static_cast<double>(on_boundary) / static_cast<double>(p.size()) : 0.0},
+          {"particles_per_grain", Stats(sizes)},
+          {"aspect_ratio", Stats(aspects)},
+          {"shaped_grains", aspects.size()},
+          {"mean_spread_m", {MeanOf(sx), MeanOf(sy), MeanOf(sz)}},
+          {"grain_tensile_strength_Pa", Stats(strengths)},
+          {"porosity", sp.porosity},
+          {"generation_time_s", seconds}};
+}
+
+// grains.png: the section shaded by each grain's mean tensile strength, boundaries marked; and
+// grains.vtu with the strengths and the boundary flags.
+void WriteGrainPictures(const Specimen& sp, const std::vector<std::uint8_t>& boundary,
+                        const core::OutputFolder& out) {
+  const GrainMap& map = *sp.grains;
+  const Particles& p = sp.particles;
+  std::vector<double> shade(p.size()), strengths;
   for (std::size_t k = 0; k < p.size(); ++k)
     shade[k] = map.grains[static_cast<std::size_t>(p.grain[k])].mean.tensile_strength;
+  for (const Grain& g : map.grains) strengths.push_back(g.mean.tensile_strength);
   std::vector<double> shade_mpa(shade);
   for (double& v : shade_mpa) v *= 1e-6;
   core::ParticleMap m = Section(p, shade_mpa, BoundaryParticles(map, p, sp.bonds, true));
@@ -401,155 +365,43 @@ GrainsOutcome DrawGrains(const SceneConfig& config, const core::OutputFolder& ou
   m.min = *lo * 1e-6;
   m.max = *hi > *lo ? *hi * 1e-6 : m.min + 1;
   m.map = core::ColourMap::kGrey;
-  m.title = fmt::format("{} grains, {} particles; yellow: boundaries", g, p.size());
+  m.title = fmt::format("{} grains, {} particles; yellow: boundaries", map.grains.size(), p.size());
   m.label = "sigma_c (MPa)";
   core::WriteParticleMap(m, out.File("grains.png"));
   std::vector<double> boundary_field(boundary.begin(), boundary.end());
   core::WriteFileAtomic(out.File("grains.vtu"), ParticlesVtu(p, std::vector<double>(p.size(), 0.0),
                                                              {{"grain_tensile_strength", shade},
                                                               {"grain_boundary", boundary_field}}));
-  core::WriteSummary(out, "dem grains", results, core::ConfigToJson(config));
-  return GrainsOutcome{results,         p.size(),         g,      MeanOf(sizes), MeanOf(aspects),
-                       map.grain_bonds, map.cement_bonds, seconds};
 }
 
-StudyOutcome StudyAndWrite(const SceneConfig& config, int realisations, int threads,
-                           const core::OutputFolder& out, core::Progress& progress) {
+}  // namespace
+
+GrainsOutcome DrawGrains(const SceneConfig& config, const core::OutputFolder& out) {
+  RequireGrains(config);
   const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<Realisation> runs = RunStudy(config, realisations, threads, progress);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const bool disc = config.Disc();
-  // realisations.csv, and the lists for the statistics.
-  const char* names[] = {"realisation",
-                         "seed",
-                         "ok",
-                         "peak_stress_Pa",
-                         "crack_damage_stress_Pa",
-                         "crack_damage_over_peak",
-                         "crack_start_1contact_2between_3centre",
-                         "crack_start_abs_y_over_R",
-                         "tortuosity",
-                         "main_crack_breaks",
-                         "broken_tension",
-                         "broken_shear",
-                         "broken_cement",
-                         "broken_grain",
-                         "steps",
-                         "wall_time_s",
-                         "youngs_modulus_Pa",
-                         "poisson_ratio"};
-  constexpr std::size_t kColumns = std::size(names);
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  std::vector<std::vector<double>> col(kColumns, std::vector<double>(runs.size(), nan));
-  std::vector<double> peaks, damages, ratios, tortuosity, cement_share, valid_peaks, moduli,
-      poisson;
-  std::map<std::string, int> starts{{"contact", 0}, {"between", 0}, {"centre", 0}, {"none", 0}};
-  nlohmann::json failed = nlohmann::json::array();
-  std::size_t tension_total = 0, shear_total = 0;
-  for (std::size_t k = 0; k < runs.size(); ++k) {
-    const Realisation& r = runs[k];
-    col[0][k] = static_cast<double>(k);
-    col[1][k] = static_cast<double>(r.seed);
-    col[2][k] = r.ok ? 1 : 0;
-    col[15][k] = r.wall_time;
-    if (!r.ok) {
-      failed.push_back({{"realisation", k}, {"seed", r.seed}, {"reason", r.failure}});
-      continue;
-    }
-    const SceneResult& s = r.result;
-    std::size_t tension = 0, shear = 0;
-    for (const BreakEvent& e : s.breaks) (e.mode == BreakMode::kTension ? tension : shear)++;
-    tension_total += tension;
-    shear_total += shear;
-    col[3][k] = s.peak_stress;
-    peaks.push_back(s.peak_stress);
-    if (disc && s.valid_split) valid_peaks.push_back(s.peak_stress);
-    if (s.crack_damage_stress) {
-      col[4][k] = *s.crack_damage_stress;
-      col[5][k] = *s.crack_damage_stress / s.peak_stress;
-      damages.push_back(*s.crack_damage_stress);
-      ratios.push_back(col[5][k]);
-    }
-    const char* start = "none";
-    switch (r.start) {
-      case CrackStart::kContact:
-        start = "contact", col[6][k] = 1;
-        break;
-      case CrackStart::kBetween:
-        start = "between", col[6][k] = 2;
-        break;
-      case CrackStart::kCentre:
-        start = "centre", col[6][k] = 3;
-        break;
-      case CrackStart::kNone:
-        break;
-    }
-    ++starts[start];
-    if (s.crack_origin) col[7][k] = std::abs(s.crack_origin->y) / (0.5 * config.specimen.diameter);
-    col[8][k] = r.crack.tortuosity;
-    if (std::isfinite(r.crack.tortuosity)) tortuosity.push_back(r.crack.tortuosity);
-    col[9][k] = static_cast<double>(r.crack.breaks);
-    col[10][k] = static_cast<double>(tension);
-    col[11][k] = static_cast<double>(shear);
-    col[12][k] = static_cast<double>(r.broken_cement);
-    col[13][k] = static_cast<double>(r.broken_grain);
-    if (!s.breaks.empty() && s.grains > 0)
-      cement_share.push_back(static_cast<double>(r.broken_cement) /
-                             static_cast<double>(s.breaks.size()));
-    col[14][k] = static_cast<double>(s.steps);
-    if (s.youngs_modulus) moduli.push_back(col[16][k] = *s.youngs_modulus);
-    if (s.poisson_ratio) poisson.push_back(col[17][k] = *s.poisson_ratio);
-  }
-  std::vector<core::CsvOutColumn> columns;
-  for (std::size_t c = 0; c < kColumns; ++c) columns.push_back({names[c], col[c]});
-  core::WriteCsv(out.File("realisations.csv"), columns);
-  if (peaks.empty()) {
-    throw core::RuntimeFailure(
-        fmt::format("all {} realisations failed; the first: {}", runs.size(), runs[0].failure));
-  }
-  // The crack paths: each realisation's last state, its particles coloured by lost bonds.
-  std::filesystem::create_directories(out.File("cracks"));
-  for (std::size_t k = 0; k < runs.size(); ++k) {
-    const Realisation& r = runs[k];
-    if (!r.ok || r.positions.empty()) continue;
-    Particles p;
-    for (std::size_t q = 0; q < r.positions.size(); ++q) p.Add(r.positions[q], r.radii[q], 1.0);
-    core::ParticleMap m = Section(p, r.damage);
-    m.title = fmt::format("seed {}: peak {:.3g} MPa, tortuosity {:.3g}", r.seed,
-                          r.result.peak_stress * 1e-6, r.crack.tortuosity);
-    m.label = "lost bonds";
-    m.width_px = 500;
-    core::WriteParticleMap(m, out.File("cracks") / fmt::format("realisation_{:03d}.png", k));
-  }
-  std::vector<std::string> notes;
-  const nlohmann::json peak_fit = Fit(peaks, "peak stresses", notes);
-  const double ok = static_cast<double>(peaks.size());
-  nlohmann::json start_fraction = nlohmann::json::object();
-  for (const auto& [name, n] : starts) start_fraction[name] = n / ok;
-  nlohmann::json results = {
-      {"realisations", runs.size()},
-      {"succeeded", peaks.size()},
-      {"failed", failed},
-      {"peak_stress_Pa", Stats(peaks)},
-      {"peak_stress_weibull", peak_fit},
-      {"crack_damage_stress_Pa", Stats(damages)},
-      {"crack_damage_weibull", Fit(damages, "crack-damage stresses", notes)},
-      {"crack_damage_over_peak", Stats(ratios)},
-      {"crack_start_fraction", disc ? start_fraction : nlohmann::json(nullptr)},
-      {"valid_tensile_tests", disc ? nlohmann::json(valid_peaks.size()) : nlohmann::json(nullptr)},
-      {"peak_stress_valid_Pa", disc ? Stats(valid_peaks) : nlohmann::json(nullptr)},
-      {"youngs_modulus_Pa", disc ? nlohmann::json(nullptr) : Stats(moduli)},
-      {"poisson_ratio", disc ? nlohmann::json(nullptr) : Stats(poisson)},
-      {"tortuosity", Stats(tortuosity)},
-      {"broken_cement_fraction", Stats(cement_share)},
-      {"broken_bonds_tension", tension_total},
-      {"broken_bonds_shear", shear_total},
-      {"wall_time_s", wall},
-      {"notes", notes}};
-  if (peaks.size() >= 3) WriteWeibullPlot(peaks, peak_fit, out.File("weibull.png"));
-  core::WriteSummary(out, "dem study", results, core::ConfigToJson(config));
-  return StudyOutcome{results, peaks.size(), runs.size(), disc ? valid_peaks.size() : peaks.size(),
-                      starts["contact"]};
+  const Specimen sp = BuildSpecimen(config);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const GrainMap& map = *sp.grains;
+  const std::vector<GrainShape> shapes = MeasureGrains(map, sp.particles, sp.one_layer);
+  const std::vector<std::uint8_t> boundary = BoundaryParticles(map, sp.particles, sp.bonds);
+  WriteGrainTable(map, shapes, out.File("grains.csv"));
+  const nlohmann::json results = GrainResults(sp, shapes, boundary, seconds);
+  WriteGrainPictures(sp, boundary, out);
+  core::WriteSummary(out, "dem grains", results, core::ConfigToJson(config));
+  // The means of the statistics (Stats sums as MeanOf does; none: 0).
+  const auto mean = [&results](const char* key) {
+    const nlohmann::json& stats = results[key];
+    return stats.is_null() ? 0.0 : stats["mean"].get<double>();
+  };
+  return GrainsOutcome{results,
+                       sp.particles.size(),
+                       map.grains.size(),
+                       mean("particles_per_grain"),
+                       mean("aspect_ratio"),
+                       map.grain_bonds,
+                       map.cement_bonds,
+                       seconds};
 }
 
 }  // namespace rocklab::dem

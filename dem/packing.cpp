@@ -158,12 +158,7 @@ double Relax(Particles& p, const Domain& domain, NeighbourList& list, double tol
   return worst;
 }
 
-}  // namespace
-
-Particles RandomPacking(const RandomPackingOptions& o, PackingReport* report) {
-  ROCKLAB_CHECK(o.mean_radius > 0 && o.size_ratio >= 1,
-                "random packing needs a positive radius and size_ratio >= 1");
-  const double rmin = 2 * o.mean_radius / (1 + o.size_ratio), rmax = o.size_ratio * rmin;
+Domain MakeDomain(const RandomPackingOptions& o, double rmax) {
   Domain domain;
   domain.region = o.region;
   switch (o.region) {
@@ -180,8 +175,18 @@ Particles RandomPacking(const RandomPackingOptions& o, PackingReport* report) {
       domain.box = 0.5 * o.size;
       break;
   }
+  return domain;
+}
+
+double SphereVolume(double r, bool planar) {
+  return planar ? std::numbers::pi * r * r : 4.0 / 3.0 * std::numbers::pi * r * r * r;
+}
+
+// The radii, uniform in [rmin, rmax], as many as the target solid volume (area for one layer)
+// holds by the radii's moments, scaled to fill it exactly.
+std::vector<double> DrawRadii(const RandomPackingOptions& o, const Domain& domain, double rmin,
+                              double rmax, core::Rng& rng) {
   const bool planar = domain.one_layer;
-  // Sphere count from the target solid volume (area for one layer) and the radii's moments.
   const double solid = (1 - o.porosity) * domain.Volume();
   const double span = rmax - rmin;
   const double moment =
@@ -196,187 +201,214 @@ Particles RandomPacking(const RandomPackingOptions& o, PackingReport* report) {
                     "no sphere of particle_radius fits in the specimen at this porosity",
                     "a specimen larger than its particles"});
   }
-  core::Rng rng = core::Rng(o.seed).Stream("packing");
   std::vector<double> radii(n);
   double sum = 0;
   for (double& r : radii) {
     r = rmin + span * rng.Uniform();
-    sum += planar ? std::numbers::pi * r * r : 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    sum += SphereVolume(r, planar);
   }
   const double scale = std::pow(solid / sum, planar ? 0.5 : 1.0 / 3.0);
   for (double& r : radii) r *= scale;
-  // Dropped at random at half size, grown by Gauss-Seidel relaxation up to a loose porosity
-  // (below which the sweeps crawl)...
-  const double dim = planar ? 2.0 : 3.0;
-  const double loose = std::max(o.porosity, planar ? kLooseOneLayer : kLoose3d);
-  const double g0 = std::pow((1 - loose) / (1 - o.porosity), 1.0 / dim);
+  return radii;
+}
+
+[[noreturn]] void ThrowDoesNotFit(const RandomPackingOptions& o, std::size_t n, double rmax,
+                                  double worst) {
+  const double thinnest = o.region == Region::kBlock ? std::min({o.size.x, o.size.y, o.size.z})
+                                                     : std::min(o.size.x, o.size.y);
+  const bool across = o.region != Region::kBlock && o.size.x <= o.size.y;
+  throw core::InputError(core::Error{
+      core::Location{{},
+                     0,
+                     0,
+                     o.region == Region::kBlock  ? "specimen"
+                     : across                    ? "specimen.diameter"
+                     : o.region == Region::kDisc ? "specimen.thickness"
+                                                 : "specimen.length"},
+      fmt::format("the random packing cannot place {} spheres of up to {:.3g} m in a specimen "
+                  "{:.3g} m across its thinnest side "
+                  "(overlaps of {:.2g} radii left): {:.2g} of the largest spheres there",
+                  n, rmax, thinnest, worst / o.mean_radius, thinnest / (2 * rmax)),
+      "a specimen at least 4 of its largest spheres across, a smaller particle_radius, or a "
+      "larger specimen.porosity"});
+}
+
+// Dropped at random at half size, grown by Gauss-Seidel relaxation up to the radius factor g0
+// (a loose porosity, below which the sweeps crawl); the spheres do not fit when overlaps stay.
+Particles GrowByRelaxation(const RandomPackingOptions& o, const Domain& domain,
+                           const std::vector<double>& radii, double g0, double rmax, core::Rng& rng,
+                           int& sweeps) {
   Particles p;
   constexpr double kStart = 0.5;
   for (const double r : radii) p.Add(domain.Sample(rng, r), kStart * g0 * r, o.density);
   NeighbourList list(0.3 * o.mean_radius);
-  int sweeps = 0;
   constexpr int kStages = 16;
   double worst = 0;
   for (int stage = 1; stage <= kStages; ++stage) {
     const double f = g0 * (kStart + (1 - kStart) * stage / kStages);
-    for (std::size_t k = 0; k < n; ++k) p.radius[k] = f * radii[k];
+    for (std::size_t k = 0; k < radii.size(); ++k) p.radius[k] = f * radii[k];
     list.Build(p);  // the radii grew: pairs may have come within reach
     const bool last = stage == kStages;
     // Pushed a little past contact, so that the sweeps do not crawl towards it.
     worst = Relax(p, domain, list, (last ? 1e-3 : 1e-2) * o.mean_radius, last ? 5000 : 200, sweeps,
                   1.02);
   }
-  if (!(worst <= 1e-3 * o.mean_radius)) {
-    // The spheres do not fit at this density: a specimen only a few of them across.
-    const double thinnest = o.region == Region::kBlock ? std::min({o.size.x, o.size.y, o.size.z})
-                                                       : std::min(o.size.x, o.size.y);
-    const bool across = o.region != Region::kBlock && o.size.x <= o.size.y;
-    throw core::InputError(core::Error{
-        core::Location{{},
-                       0,
-                       0,
-                       o.region == Region::kBlock  ? "specimen"
-                       : across                    ? "specimen.diameter"
-                       : o.region == Region::kDisc ? "specimen.thickness"
-                                                   : "specimen.length"},
-        fmt::format("the random packing cannot place {} spheres of up to {:.3g} m in a specimen "
-                    "{:.3g} m across its thinnest side "
-                    "(overlaps of {:.2g} radii left): {:.2g} of the largest spheres there",
-                    n, rmax, thinnest, worst / o.mean_radius, thinnest / (2 * rmax)),
-        "a specimen at least 4 of its largest spheres across, a smaller particle_radius, or a "
-        "larger specimen.porosity"});
+  if (!(worst <= 1e-3 * o.mean_radius)) ThrowDoesNotFit(o, radii.size(), rmax, worst);
+  return p;
+}
+
+// The specimen's container as frictionless walls.
+void AddContainer(Engine& e, const Domain& domain) {
+  const auto flat = [&e](Vec3 at, Vec3 normal) { e.AddWall(Wall{at, normal, {}, 0.0}); };
+  switch (domain.region) {
+    case Region::kDisc:
+      e.AddWall(Wall{{domain.radius, 0, 0}, {-1, 0, 0}, {}, 0.0, domain.radius, {0, 0, 1}});
+      if (!domain.one_layer) {
+        flat({0, 0, domain.half}, {0, 0, -1});
+        flat({0, 0, -domain.half}, {0, 0, 1});
+      }
+      break;
+    case Region::kCylinder:
+      e.AddWall(Wall{{domain.radius, 0, 0}, {-1, 0, 0}, {}, 0.0, domain.radius, {0, 1, 0}});
+      flat({0, domain.half, 0}, {0, -1, 0});
+      flat({0, -domain.half, 0}, {0, 1, 0});
+      break;
+    case Region::kBlock:
+      for (int axis = 0; axis < 3; ++axis) {
+        const auto component = [axis](Vec3& v) -> double& {
+          return axis == 0 ? v.x : axis == 1 ? v.y : v.z;
+        };
+        for (const double side : {-1.0, 1.0}) {
+          Vec3 at, normal, box = domain.box;
+          component(at) = side * component(box);
+          component(normal) = -side;
+          flat(at, normal);
+        }
+      }
+      break;
   }
-  // ... then to the target by DEM: frictionless contacts in the specimen's container while the
-  // radii grow, and relaxation under local damping.
-  double shrink = 1.0, report_contacts = 0;
+}
+
+// What the DEM stage reached.
+struct DemStage {
+  double shrink = 1.0, contacts = 0.0;
   int steps = 0;
-  if (o.porosity < loose || o.contact_number > 0) {
-    Particles q;
-    for (std::size_t k = 0; k < n; ++k) {
-      q.Add(p.position[k], radii[k], o.density);
-      q.radius[k] = p.radius[k];
+};
+
+// The radii grown in the DEM from g0 to 1 (or until contact_number contacts per sphere, the
+// radii then scaled to the factor reached), then relaxed until the motion has died down against
+// the springs' energy. Returns the contacts per sphere; `p` gets the positions.
+double GrowByDem(const RandomPackingOptions& o, const Domain& domain, std::vector<double>& radii,
+                 double g0, Particles& p, int& steps) {
+  const std::size_t n = radii.size();
+  Particles q;
+  for (std::size_t k = 0; k < n; ++k) {
+    q.Add(p.position[k], radii[k], o.density);
+    q.radius[k] = p.radius[k];
+  }
+  const double kn = 1e7;  // N/m; the packing's geometry does not depend on it
+  EngineOptions eo;
+  eo.local_damping = 0.7;
+  eo.skin = 0.2 * o.mean_radius;
+  eo.check_energy = false;
+  Engine e(std::move(q), {}, ContactProperties{kn, 0.0, 0.0, 0.0}, eo);
+  AddContainer(e, domain);
+  Particles& ep = e.particles();
+  double grown = 0, f = g0, contacts = 0;
+  const double rate = (1 - g0) / kGrowSteps;  // radius factor per step
+  const bool by_contacts = o.contact_number > 0;
+  for (int s = 1; by_contacts ? s <= kGrowLimit : s <= kGrowSteps; ++s, ++steps) {
+    f = by_contacts ? g0 + rate * s : g0 + (1 - g0) * s / kGrowSteps;
+    for (std::size_t k = 0; k < n; ++k) ep.radius[k] = f * radii[k];
+    grown += rate * o.mean_radius * o.size_ratio;
+    if (grown > 0.2 * eo.skin) {
+      e.RadiiChanged();
+      grown = 0;
     }
-    const double kn = 1e7;  // N/m; the packing's geometry does not depend on it
-    EngineOptions eo;
-    eo.local_damping = 0.7;
-    eo.skin = 0.2 * o.mean_radius;
-    eo.check_energy = false;
-    Engine e(std::move(q), {}, ContactProperties{kn, 0.0, 0.0, 0.0}, eo);
-    const auto flat = [&e](Vec3 at, Vec3 normal) { e.AddWall(Wall{at, normal, {}, 0.0}); };
-    switch (o.region) {
-      case Region::kDisc:
-        e.AddWall(Wall{{domain.radius, 0, 0}, {-1, 0, 0}, {}, 0.0, domain.radius, {0, 0, 1}});
-        if (!planar) {
-          flat({0, 0, domain.half}, {0, 0, -1});
-          flat({0, 0, -domain.half}, {0, 0, 1});
-        }
-        break;
-      case Region::kCylinder:
-        e.AddWall(Wall{{domain.radius, 0, 0}, {-1, 0, 0}, {}, 0.0, domain.radius, {0, 1, 0}});
-        flat({0, domain.half, 0}, {0, -1, 0});
-        flat({0, -domain.half, 0}, {0, 1, 0});
-        break;
-      case Region::kBlock:
-        for (int axis = 0; axis < 3; ++axis) {
-          for (const double side : {-1.0, 1.0}) {
-            Vec3 at, normal;
-            (axis == 0   ? at.x
-             : axis == 1 ? at.y
-                         : at.z) = side * (axis == 0   ? domain.box.x
-                                           : axis == 1 ? domain.box.y
-                                                       : domain.box.z);
-            (axis == 0 ? normal.x : axis == 1 ? normal.y : normal.z) = -side;
-            flat(at, normal);
-          }
-        }
-        break;
-    }
-    Particles& ep = e.particles();
-    double grown = 0, f = g0;
-    const double rate = (1 - g0) / kGrowSteps;  // radius factor per step
-    const bool by_contacts = o.contact_number > 0;
-    for (int s = 1; by_contacts ? s <= kGrowLimit : s <= kGrowSteps; ++s, ++steps) {
-      f = by_contacts ? g0 + rate * s : g0 + (1 - g0) * s / kGrowSteps;
-      for (std::size_t k = 0; k < n; ++k) ep.radius[k] = f * radii[k];
-      grown += rate * o.mean_radius * o.size_ratio;
-      if (grown > 0.2 * eo.skin) {
-        e.RadiiChanged();
-        grown = 0;
-      }
-      e.Step();
-      if (by_contacts && s % 50 == 0) {
-        report_contacts = 2.0 * static_cast<double>(e.touching_pairs()) / static_cast<double>(n);
-        if (report_contacts >= o.contact_number) break;
-      }
-    }
-    if (by_contacts && report_contacts < o.contact_number) {
-      throw core::InputError(core::Error{
-          core::Location{{}, 0, 0, "specimen.contact_number"},
-          fmt::format(
-              "specimen.contact_number = {}: the packing reached {:.3g} contacts per sphere",
-              o.contact_number, report_contacts),
-          planar ? "at most about 3.8 for one layer" : "at most about 5.8 in 3-D"});
-    }
-    if (by_contacts) {
-      for (double& r : radii) r *= f;
-    }
-    e.RadiiChanged();
-    // Relaxed once the motion has died down against the springs' energy.
-    for (int s = 0; s < kRelaxSteps; ++s, ++steps) {
-      e.Step();
-      const Energies& en = e.energies();
-      if (s > 100 && en.kinetic < 1e-4 * en.contact) break;
-    }
-    if (!by_contacts)
-      report_contacts = 2.0 * static_cast<double>(e.touching_pairs()) / static_cast<double>(n);
-    // The overlaps left (the locked-in stress) go by shrinking each sphere by half its largest
-    // overlap (and by all of its overlap with a wall): no pair overlaps after, and the pairs that
-    // touched are left within that much of contact, where the bonds find them.
-    for (std::size_t k = 0; k < n; ++k) {
-      p.position[k] = ep.position[k];
-      p.radius[k] = radii[k];
-    }
-    NeighbourList touching(0.0);
-    touching.Build(p);
-    std::vector<double> cut(n, 0.0);
-    for (std::size_t k = 0; k < n; ++k) {
-      Vec3 x = p.position[k];
-      cut[k] = domain.Confine(x, radii[k]);
-    }
-    for (const auto& [i, j] : touching.pairs()) {
-      const double overlap = radii[i] + radii[j] - Norm(p.position[j] - p.position[i]);
-      cut[i] = std::max(cut[i], 0.5 * overlap);
-      cut[j] = std::max(cut[j], 0.5 * overlap);
-    }
-    double lost = 0, before = 0;
-    for (std::size_t k = 0; k < n; ++k) {
-      before += radii[k];
-      radii[k] -= cut[k] * (1 + 1e-9);
-      lost += cut[k];
-    }
-    shrink = 1 - lost / before;
-    if (shrink < kShrinkLimit) {
-      throw core::InputError(core::Error{
-          core::Location{
-              {}, 0, 0, o.contact_number > 0 ? "specimen.contact_number" : "specimen.porosity"},
-          fmt::format("{}: the packing is compressed past jamming: taking its overlaps away "
-                      "shrinks the radii by {:.3g} "
-                      "on average after {} steps",
-                      o.contact_number > 0
-                          ? fmt::format("specimen.contact_number = {}", o.contact_number)
-                          : fmt::format("specimen.porosity = {}", o.porosity),
-                      1 - shrink, steps),
-          planar ? "a larger porosity or a smaller contact number (one layer of size_ratio 1.5 "
-                   "jams near porosity 0.16 away "
-                   "from its rim; a small disc, whose rim leaves a looser ring, higher)"
-                 : "a larger porosity or a smaller contact number (3-D of size_ratio 1.5 jams near "
-                   "porosity 0.37 in the bulk; "
-                   "its walls leave looser layers: a disc 7 spheres thick jammed between 0.38 and "
-                   "0.39)"});
+    e.Step();
+    if (by_contacts && s % 50 == 0) {
+      contacts = 2.0 * static_cast<double>(e.touching_pairs()) / static_cast<double>(n);
+      if (contacts >= o.contact_number) break;
     }
   }
-  // Masses at the final radii, and the spheres ordered by a cell grid of one mean diameter.
-  const double cell = 2 * o.mean_radius;
+  if (by_contacts && contacts < o.contact_number) {
+    throw core::InputError(core::Error{
+        core::Location{{}, 0, 0, "specimen.contact_number"},
+        fmt::format("specimen.contact_number = {}: the packing reached {:.3g} contacts per sphere",
+                    o.contact_number, contacts),
+        domain.one_layer ? "at most about 3.8 for one layer" : "at most about 5.8 in 3-D"});
+  }
+  if (by_contacts) {
+    for (double& r : radii) r *= f;
+  }
+  e.RadiiChanged();
+  for (int s = 0; s < kRelaxSteps; ++s, ++steps) {
+    e.Step();
+    const Energies& en = e.energies();
+    if (s > 100 && en.kinetic < 1e-4 * en.contact) break;
+  }
+  if (!by_contacts)
+    contacts = 2.0 * static_cast<double>(e.touching_pairs()) / static_cast<double>(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    p.position[k] = ep.position[k];
+    p.radius[k] = radii[k];
+  }
+  return contacts;
+}
+
+[[noreturn]] void ThrowJammed(const RandomPackingOptions& o, bool planar, double shrink,
+                              int steps) {
+  throw core::InputError(core::Error{
+      core::Location{
+          {}, 0, 0, o.contact_number > 0 ? "specimen.contact_number" : "specimen.porosity"},
+      fmt::format("{}: the packing is compressed past jamming: taking its overlaps away "
+                  "shrinks the radii by {:.3g} "
+                  "on average after {} steps",
+                  o.contact_number > 0
+                      ? fmt::format("specimen.contact_number = {}", o.contact_number)
+                      : fmt::format("specimen.porosity = {}", o.porosity),
+                  1 - shrink, steps),
+      planar ? "a larger porosity or a smaller contact number (one layer of size_ratio 1.5 "
+               "jams near porosity 0.16 away "
+               "from its rim; a small disc, whose rim leaves a looser ring, higher)"
+             : "a larger porosity or a smaller contact number (3-D of size_ratio 1.5 jams near "
+               "porosity 0.37 in the bulk; "
+               "its walls leave looser layers: a disc 7 spheres thick jammed between 0.38 and "
+               "0.39)"});
+}
+
+// The overlaps left (the locked-in stress) go by shrinking each sphere by half its largest
+// overlap (and by all of its overlap with a wall): no pair overlaps after, and the pairs that
+// touched are left within that much of contact, where the bonds find them. Returns the mean
+// radius factor.
+double ShrinkOverlaps(const Domain& domain, const Particles& p, std::vector<double>& radii) {
+  const std::size_t n = radii.size();
+  NeighbourList touching(0.0);
+  touching.Build(p);
+  std::vector<double> cut(n, 0.0);
+  for (std::size_t k = 0; k < n; ++k) {
+    Vec3 x = p.position[k];
+    cut[k] = domain.Confine(x, radii[k]);
+  }
+  for (const auto& [i, j] : touching.pairs()) {
+    const double overlap = radii[i] + radii[j] - Norm(p.position[j] - p.position[i]);
+    cut[i] = std::max(cut[i], 0.5 * overlap);
+    cut[j] = std::max(cut[j], 0.5 * overlap);
+  }
+  double lost = 0, before = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    before += radii[k];
+    radii[k] -= cut[k] * (1 + 1e-9);
+    lost += cut[k];
+  }
+  return 1 - lost / before;
+}
+
+// Masses at the final radii, and the spheres ordered by a cell grid of one mean diameter.
+Particles CellOrdered(const Particles& p, const std::vector<double>& radii, double mean_radius,
+                      double density) {
+  const std::size_t n = radii.size();
+  const double cell = 2 * mean_radius;
   std::vector<std::size_t> order(n);
   std::iota(order.begin(), order.end(), 0);
   std::vector<std::array<long, 3>> key(n);
@@ -388,19 +420,43 @@ Particles RandomPacking(const RandomPackingOptions& o, PackingReport* report) {
   std::stable_sort(order.begin(), order.end(),
                    [&key](std::size_t a, std::size_t b) { return key[a] < key[b]; });
   Particles out;
-  for (const std::size_t k : order) out.Add(p.position[k], radii[k], o.density);
+  for (const std::size_t k : order) out.Add(p.position[k], radii[k], density);
+  return out;
+}
+
+}  // namespace
+
+Particles RandomPacking(const RandomPackingOptions& o, PackingReport* report) {
+  ROCKLAB_CHECK(o.mean_radius > 0 && o.size_ratio >= 1,
+                "random packing needs a positive radius and size_ratio >= 1");
+  const double rmin = 2 * o.mean_radius / (1 + o.size_ratio), rmax = o.size_ratio * rmin;
+  const Domain domain = MakeDomain(o, rmax);
+  const bool planar = domain.one_layer;
+  core::Rng rng = core::Rng(o.seed).Stream("packing");
+  std::vector<double> radii = DrawRadii(o, domain, rmin, rmax, rng);
+  // Grown by relaxation to a loose porosity, then to the target by DEM: frictionless contacts
+  // in the specimen's container while the radii grow, and relaxation under local damping.
+  const double loose = std::max(o.porosity, planar ? kLooseOneLayer : kLoose3d);
+  const double g0 = std::pow((1 - loose) / (1 - o.porosity), 1.0 / (planar ? 2.0 : 3.0));
+  int sweeps = 0;
+  Particles p = GrowByRelaxation(o, domain, radii, g0, rmax, rng, sweeps);
+  DemStage dem;
+  if (o.porosity < loose || o.contact_number > 0) {
+    dem.contacts = GrowByDem(o, domain, radii, g0, p, dem.steps);
+    dem.shrink = ShrinkOverlaps(domain, p, radii);
+    if (dem.shrink < kShrinkLimit) ThrowJammed(o, planar, dem.shrink, dem.steps);
+  }
   if (report) {
     double filled = 0;
-    for (const double r : radii)
-      filled += planar ? std::numbers::pi * r * r : 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    for (const double r : radii) filled += SphereVolume(r, planar);
     report->porosity = 1 - filled / domain.Volume();
-    report->shrink = shrink;
+    report->shrink = dem.shrink;
     report->sweeps = sweeps;
-    report->steps = steps;
-    report->contact_number = report_contacts;
+    report->steps = dem.steps;
+    report->contact_number = dem.contacts;
     report->one_layer = planar;
   }
-  return out;
+  return CellOrdered(p, radii, o.mean_radius, o.density);
 }
 
 Particles HcpDisc(double diameter, double thickness, double r, double density) {

@@ -271,9 +271,241 @@ Specimen BuildSpecimen(const SceneConfig& c) {
   return sp;
 }
 
+namespace {
+
+// A cylinder's outer spheres of the mid-height band (measure.lateral_band), whose mean radial
+// strain is the lateral strain.
+struct LateralBand {
+  std::vector<std::uint32_t> spheres;
+  std::vector<double> r0;  // their radii from the axis at the start
+
+  static LateralBand Of(const SceneConfig& c, const Particles& particles) {
+    LateralBand band;
+    double rmax = 0;
+    for (const double rad : particles.radius) rmax = std::max(rmax, rad);
+    for (std::size_t k = 0; k < particles.size(); ++k) {
+      const Vec3& x = particles.position[k];
+      const double rho = std::hypot(x.x, x.z);
+      if (std::abs(x.y) <= 0.5 * c.measure.lateral_band * c.specimen.length &&
+          rho >= 0.5 * c.specimen.diameter - 3 * rmax) {
+        band.spheres.push_back(static_cast<std::uint32_t>(k));
+        band.r0.push_back(rho);
+      }
+    }
+    return band;
+  }
+  double Strain(const Particles& p) const {
+    if (spheres.empty()) return 0.0;
+    double sum = 0;
+    for (std::size_t q = 0; q < spheres.size(); ++q) {
+      const Vec3& x = p.position[spheres[q]];
+      sum += (r0[q] - std::hypot(x.x, x.z)) / r0[q];
+    }
+    return sum / static_cast<double>(spheres.size());
+  }
+};
+
+// The platens: curved jaws at their apex over the disc, or flat platens touching the outermost
+// spheres along y; each closes at half the closing speed.
+std::array<std::size_t, 2> AddPlatens(const SceneConfig& c, double half, Engine& engine) {
+  const Particles& p = engine.particles();
+  const double mu = c.loading.platen_friction;
+  if (c.loading.jaws == Jaws::kCurved) {
+    const double rj = c.loading.jaw_radius * 0.5 * c.specimen.diameter,
+                 alpha = 0.5 * c.loading.jaw_angle * std::numbers::pi / 180.0;
+    const double top = JawApex(p, rj, alpha, 1.0), bottom = -JawApex(p, rj, alpha, -1.0);
+    return {
+        engine.AddWall(Wall{{0, top, 0}, {0, -1, 0}, {0, -half, 0}, mu, rj, {0, 0, 1}, alpha}),
+        engine.AddWall(Wall{{0, bottom, 0}, {0, 1, 0}, {0, half, 0}, mu, rj, {0, 0, 1}, alpha})};
+  }
+  double top = -1e300, bottom = 1e300;
+  for (std::size_t q = 0; q < p.size(); ++q) {
+    top = std::max(top, p.position[q].y + p.radius[q]);
+    bottom = std::min(bottom, p.position[q].y - p.radius[q]);
+  }
+  return {engine.AddWall(Wall{{0, top, 0}, {0, -1, 0}, {0, -half, 0}, mu}),
+          engine.AddWall(Wall{{0, bottom, 0}, {0, 1, 0}, {0, half, 0}, mu})};
+}
+
+// The test as it runs: the platens close at a set speed, or (shpb) are the bars' faces, moved by
+// the bars; each step's breaks, peak, measurement samples and history rows.
+class Loading {
+ public:
+  Loading(const SceneConfig& c, Engine& engine, LateralBand band, SceneResult& r)
+      : c_(c),
+        engine_(engine),
+        r_(r),
+        band_(std::move(band)),
+        disc_(c.Disc()),
+        gauge_(disc_ ? c.specimen.diameter : c.specimen.length),
+        area_(disc_ ? std::numbers::pi * c.specimen.diameter * c.specimen.thickness / 2.0
+                    : std::numbers::pi * c.specimen.diameter * c.specimen.diameter / 4.0),
+        macro_(c.measure.crack_length * c.specimen.diameter),
+        clusters_(engine.particles().size()) {
+    const bool shpb = c.scene.kind == SceneKind::kShpb;
+    velocity_ = shpb                            ? 0.0
+                : c.loading.platen_velocity > 0 ? c.loading.platen_velocity
+                                                : c.loading.strain_rate * gauge_;
+    const auto [upper, lower] = AddPlatens(c, 0.5 * velocity_, engine);
+    upper_ = upper;
+    lower_ = lower;
+    r.time_step = engine.time_step();
+    // shpb: the bars run on the engine's step; the test lasts the pulse and a quarter more (the
+    // specimen's unloading), and its clock is the recorder's (the incident gauge's travel time
+    // on).
+    if (shpb) {
+      bar_.emplace(c.bars, c.striker, r.time_step);
+      clock_ = c.bars.incident_gauge / c.bars.WaveSpeed();
+    }
+    max_steps_ = static_cast<std::uint64_t>(
+        std::ceil(shpb ? 1.25 * c.striker.PulseDuration(c.bars) / r.time_step
+                       : c.loading.max_strain * gauge_ / velocity_ / r.time_step));
+  }
+
+  std::uint64_t max_steps() const { return max_steps_; }
+
+  // One step of the test; whether a history row was written and whether the stop rule ends it.
+  std::pair<bool, bool> Step() {
+    if (bar_) {
+      // The faces' forces of the last step set the bars' face velocities for this one.
+      bar_->Step(front_, back_);
+      engine_.SetWallVelocity(upper_, {0, -bar_->front_velocity(), 0});
+      engine_.SetWallVelocity(lower_, {0, -bar_->back_velocity(), 0});
+      closing_ += (bar_->front_velocity() - bar_->back_velocity()) * r_.time_step;
+    }
+    engine_.Step();
+    if (!bar_) closing_ = engine_.time() * velocity_;
+    front_ = engine_.WallForce(upper_);
+    back_ = engine_.WallForce(lower_);
+    const double force = 0.5 * (front_ + back_);
+    const double stress = force / area_;
+    CountBreaks(stress);
+    if (force > peak_force_) {
+      peak_force_ = force;
+      r_.strain_at_peak = closing_ / gauge_;
+    }
+    // Failed: the load fell after bonds broke (a disc: after its first macro crack, so that the
+    // seating of the jaws, a few bonds crushed under them, does not end the test).
+    const bool failed = disc_ ? r_.crack_damage_stress.has_value() : tension_ + shear_ > 0;
+    const bool stop = failed && peak_force_ > 0 && force < c_.loading.stop_fraction * peak_force_;
+    const double strain = closing_ / gauge_;
+    if (!disc_ && (engine_.steps() % static_cast<std::uint64_t>(c_.measure.every) == 0)) {
+      m_stress_.push_back(stress);
+      m_axial_.push_back(strain);
+      m_lateral_.push_back(band_.Strain(engine_.particles()));
+    }
+    const bool row = engine_.steps() % static_cast<std::uint64_t>(c_.output.history_every) == 0;
+    if (row || stop) r_.history.push_back(Row(force, stress, strain));
+    return {row || stop, stop};
+  }
+
+  // The readings at the end: the peak, and a disc's split or a cylinder's moduli and crack
+  // damage from its stress-strain record.
+  void Finish() {
+    if (bar_) r_.bar_signals = bar_->Gauges(c_.recorder);
+    r_.peak_stress = peak_force_ / area_;
+    r_.steps = engine_.steps();
+    r_.breaks = engine_.breaks();
+    if (disc_) {
+      if (!r_.crack_damage_stress) {
+        r_.notes.push_back(fmt::format(
+            "no cluster of broken bonds reached {:.3g} m (measure.crack_length x D): no "
+            "crack-damage stress",
+            macro_));
+      }
+      JudgeSplit(r_, 0.5 * c_.specimen.diameter);
+      return;
+    }
+    try {
+      const rock::UctCurve u =
+          rock::AnalyseUctCurve(m_stress_, m_axial_, m_lateral_, rock::CurveWindows{});
+      r_.youngs_modulus = u.tangent_modulus;
+      r_.poisson_ratio = u.poisson_ratio;
+      r_.crack_damage_stress = u.crack_damage_stress;
+      r_.notes.insert(r_.notes.end(), u.notes.begin(), u.notes.end());
+    } catch (const core::InputError& e) {
+      r_.notes.push_back(fmt::format("the stress-strain record cannot be read: {}", e.what()));
+    }
+  }
+
+ private:
+  // The step's breaks by mode; a disc's first cluster of them as long as measure.crack_length
+  // x D is its first macro crack (the crack-damage stress).
+  void CountBreaks(double stress) {
+    const auto& breaks = engine_.breaks();
+    for (; seen_ < breaks.size(); ++seen_) {
+      const BreakEvent& e = breaks[seen_];
+      (e.mode == BreakMode::kTension ? tension_ : shear_)++;
+      if (disc_ && !r_.crack_damage_stress &&
+          clusters_.Add(e.particle_i, e.particle_j, e.position) >= macro_) {
+        r_.crack_damage_stress = stress;
+        r_.crack_damage_time = e.time + clock_;
+        r_.crack_origin = clusters_.Origin();
+      }
+    }
+  }
+
+  HistoryRow Row(double force, double stress, double strain) const {
+    HistoryRow h;
+    h.time = engine_.time() + clock_;
+    h.displacement = closing_;
+    h.force = force;
+    h.front_force = front_;
+    h.back_force = back_;
+    h.stress = stress;
+    h.strain = strain;
+    if (!disc_) {
+      h.lateral_strain = band_.Strain(engine_.particles());
+      h.volumetric_strain = h.strain + 2 * h.lateral_strain;
+    }
+    h.broken_tension = tension_;
+    h.broken_shear = shear_;
+    h.energies = engine_.energies();
+    return h;
+  }
+
+  const SceneConfig& c_;
+  Engine& engine_;
+  SceneResult& r_;
+  LateralBand band_;
+  bool disc_;
+  double gauge_, area_, macro_;
+  CrackClusters clusters_;
+  double velocity_ = 0.0, clock_ = 0.0;
+  std::size_t upper_ = 0, lower_ = 0;
+  std::optional<SplitBar> bar_;
+  std::uint64_t max_steps_ = 0;
+  std::vector<double> m_stress_, m_axial_, m_lateral_;  // the measurement samples
+  double peak_force_ = 0.0, closing_ = 0.0, front_ = 0.0, back_ = 0.0;
+  std::size_t tension_ = 0, shear_ = 0, seen_ = 0;
+};
+
+// What the specimen is made of: floaters, porosity, grains, bonds and slits.
+void Describe(const Specimen& sp, const Engine& engine, SceneResult& r) {
+  r.floaters_removed = sp.floaters_removed;
+  r.porosity = sp.porosity;
+  if (sp.grains) {
+    r.grains = sp.grains->grains.size();
+    r.grain_bonds = sp.grains->grain_bonds;
+    r.cement_bonds = sp.grains->cement_bonds;
+  }
+  r.particles = engine.particles().size();
+  // The bond law decides which pairs are slits (flat_joint.slit_fraction): counted from it.
+  for (std::size_t k = 0; k < engine.bond_count(); ++k)
+    r.slit_joints += engine.bond(k).slit ? 1 : 0;
+  r.bonds = engine.bond_count() - r.slit_joints;
+  r.contact_number =
+      r.particles > 0 ? 2.0 * static_cast<double>(r.bonds) / static_cast<double>(r.particles) : 0;
+}
+
+const char* ProgressName(const SceneConfig& c) {
+  if (c.scene.kind == SceneKind::kShpb) return c.Disc() ? "dem shpb disc" : "dem shpb cylinder";
+  return c.Disc() ? "dem bdt" : "dem uct";
+}
+
+}  // namespace
+
 SceneResult RunScene(const SceneConfig& c, core::Progress& progress, const SceneObserver& observe) {
-  const bool disc = c.Disc();
-  const SpecimenOptions& s = c.specimen;
   SceneResult r;
   const ScenePlan plan = PlanScene(c);
   CheckLoading(c, plan);
@@ -287,163 +519,18 @@ SceneResult RunScene(const SceneConfig& c, core::Progress& progress, const Scene
                     plan.strain_per_crossing, kMaxStrainPerCrossing));
   }
   Specimen sp = BuildSpecimen(c);
-  Particles& particles = sp.particles;
-  std::vector<Bond>& bonds = sp.bonds;
-  r.floaters_removed = sp.floaters_removed;
-  r.porosity = sp.porosity;
-  if (sp.grains) {
-    r.grains = sp.grains->grains.size();
-    r.grain_bonds = sp.grains->grain_bonds;
-    r.cement_bonds = sp.grains->cement_bonds;
-  }
-  const double gauge = disc ? s.diameter : s.length;
-  const double area = disc ? std::numbers::pi * s.diameter * s.thickness / 2.0
-                           : std::numbers::pi * s.diameter * s.diameter / 4.0;
-  const ContactProperties cp = ContactPropertiesOf(c);
+  LateralBand band = c.Disc() ? LateralBand{} : LateralBand::Of(c, sp.particles);
   EngineOptions eo;
   eo.local_damping = c.contact.damping;
   eo.safety_factor = c.time.safety_factor;
   eo.bond_law = BondLawOf(c);
-  r.particles = particles.size();
-  // uct: the outer spheres of the mid-height band, and their radii from the axis at the start.
-  std::vector<std::uint32_t> band;
-  std::vector<double> band_r0;
-  if (!disc) {
-    double rmax = 0;
-    for (const double rad : particles.radius) rmax = std::max(rmax, rad);
-    for (std::size_t k = 0; k < particles.size(); ++k) {
-      const Vec3& x = particles.position[k];
-      const double rho = std::hypot(x.x, x.z);
-      if (std::abs(x.y) <= 0.5 * c.measure.lateral_band * s.length &&
-          rho >= 0.5 * s.diameter - 3 * rmax) {
-        band.push_back(static_cast<std::uint32_t>(k));
-        band_r0.push_back(rho);
-      }
-    }
-  }
-  // The platens close at a set speed, or (shpb) are the bars' faces, moved by the bars.
-  const bool shpb = c.scene.kind == SceneKind::kShpb;
-  const double velocity = shpb                            ? 0.0
-                          : c.loading.platen_velocity > 0 ? c.loading.platen_velocity
-                                                          : c.loading.strain_rate * gauge;
-  const double half = 0.5 * velocity;
-  Engine engine(std::move(particles), std::move(bonds), cp, eo);
-  // The bond law decides which pairs are slits (flat_joint.slit_fraction): counted from it.
-  for (std::size_t k = 0; k < engine.bond_count(); ++k)
-    r.slit_joints += engine.bond(k).slit ? 1 : 0;
-  r.bonds = engine.bond_count() - r.slit_joints;
-  r.contact_number =
-      r.particles > 0 ? 2.0 * static_cast<double>(r.bonds) / static_cast<double>(r.particles) : 0;
-  const Particles& p = engine.particles();
-  std::size_t upper = 0, lower = 0;
-  if (c.loading.jaws == Jaws::kCurved) {
-    const double rj = c.loading.jaw_radius * 0.5 * s.diameter,
-                 alpha = 0.5 * c.loading.jaw_angle * std::numbers::pi / 180.0;
-    const double top = JawApex(p, rj, alpha, 1.0), bottom = -JawApex(p, rj, alpha, -1.0);
-    upper = engine.AddWall(Wall{
-        {0, top, 0}, {0, -1, 0}, {0, -half, 0}, c.loading.platen_friction, rj, {0, 0, 1}, alpha});
-    lower = engine.AddWall(Wall{
-        {0, bottom, 0}, {0, 1, 0}, {0, half, 0}, c.loading.platen_friction, rj, {0, 0, 1}, alpha});
-  } else {
-    // Flat platens touch the outermost spheres along y.
-    double top = -1e300, bottom = 1e300;
-    for (std::size_t q = 0; q < p.size(); ++q) {
-      top = std::max(top, p.position[q].y + p.radius[q]);
-      bottom = std::min(bottom, p.position[q].y - p.radius[q]);
-    }
-    upper = engine.AddWall(Wall{{0, top, 0}, {0, -1, 0}, {0, -half, 0}, c.loading.platen_friction});
-    lower =
-        engine.AddWall(Wall{{0, bottom, 0}, {0, 1, 0}, {0, half, 0}, c.loading.platen_friction});
-  }
-  r.time_step = engine.time_step();
-  // shpb: the bars run on the engine's step; the test lasts the pulse and a quarter more (the
-  // specimen's unloading), and its clock is the recorder's (the incident gauge's travel time on).
-  std::optional<SplitBar> bar;
-  double clock = 0.0;
-  if (shpb) {
-    bar.emplace(c.bars, c.striker, r.time_step);
-    clock = c.bars.incident_gauge / c.bars.WaveSpeed();
-  }
-  const auto max_steps = static_cast<std::uint64_t>(
-      std::ceil(shpb ? 1.25 * c.striker.PulseDuration(c.bars) / r.time_step
-                     : c.loading.max_strain * gauge / velocity / r.time_step));
-  progress.Start(shpb   ? (disc ? "dem shpb disc" : "dem shpb cylinder")
-                 : disc ? "dem bdt"
-                        : "dem uct",
-                 max_steps);
-  const auto lateral_strain = [&]() {
-    if (band.empty()) return 0.0;
-    double sum = 0;
-    for (std::size_t q = 0; q < band.size(); ++q) {
-      const Vec3& x = p.position[band[q]];
-      sum += (band_r0[q] - std::hypot(x.x, x.z)) / band_r0[q];
-    }
-    return sum / static_cast<double>(band.size());
-  };
-  std::vector<double> m_stress, m_axial, m_lateral;  // the measurement samples
-  CrackClusters clusters(p.size());
-  const double macro = c.measure.crack_length * s.diameter;
-  double peak_force = 0.0;
-  std::size_t tension = 0, shear = 0, seen = 0;
-  double closing = 0.0, front = 0.0, back = 0.0;
-  while (engine.steps() < max_steps) {
-    if (bar) {
-      // The faces' forces of the last step set the bars' face velocities for this one.
-      bar->Step(front, back);
-      engine.SetWallVelocity(upper, {0, -bar->front_velocity(), 0});
-      engine.SetWallVelocity(lower, {0, -bar->back_velocity(), 0});
-      closing += (bar->front_velocity() - bar->back_velocity()) * r.time_step;
-    }
-    engine.Step();
-    if (!bar) closing = engine.time() * velocity;
-    front = engine.WallForce(upper);
-    back = engine.WallForce(lower);
-    const double force = 0.5 * (front + back);
-    const double stress = force / area;
-    const auto& breaks = engine.breaks();
-    for (; seen < breaks.size(); ++seen) {
-      const BreakEvent& e = breaks[seen];
-      (e.mode == BreakMode::kTension ? tension : shear)++;
-      if (disc && !r.crack_damage_stress &&
-          clusters.Add(e.particle_i, e.particle_j, e.position) >= macro) {
-        r.crack_damage_stress = stress;
-        r.crack_damage_time = e.time + clock;
-        r.crack_origin = clusters.Origin();
-      }
-    }
-    if (force > peak_force) {
-      peak_force = force;
-      r.strain_at_peak = closing / gauge;
-    }
-    // Failed: the load fell after bonds broke (a disc: after its first macro crack, so that the
-    // seating of the jaws, a few bonds crushed under them, does not end the test).
-    const bool failed = disc ? r.crack_damage_stress.has_value() : tension + shear > 0;
-    const bool stop = failed && peak_force > 0 && force < c.loading.stop_fraction * peak_force;
-    const double strain = closing / gauge;
-    if (!disc && (engine.steps() % static_cast<std::uint64_t>(c.measure.every) == 0)) {
-      m_stress.push_back(stress);
-      m_axial.push_back(strain);
-      m_lateral.push_back(lateral_strain());
-    }
-    if (engine.steps() % static_cast<std::uint64_t>(c.output.history_every) == 0 || stop) {
-      HistoryRow h;
-      h.time = engine.time() + clock;
-      h.displacement = closing;
-      h.force = force;
-      h.front_force = front;
-      h.back_force = back;
-      h.stress = stress;
-      h.strain = strain;
-      if (!disc) {
-        h.lateral_strain = lateral_strain();
-        h.volumetric_strain = h.strain + 2 * h.lateral_strain;
-      }
-      h.broken_tension = tension;
-      h.broken_shear = shear;
-      h.energies = engine.energies();
-      r.history.push_back(h);
-      progress.Advance(static_cast<std::uint64_t>(c.output.history_every));
-    }
+  Engine engine(std::move(sp.particles), std::move(sp.bonds), ContactPropertiesOf(c), eo);
+  Describe(sp, engine, r);
+  Loading loading(c, engine, std::move(band), r);
+  progress.Start(ProgressName(c), loading.max_steps());
+  while (engine.steps() < loading.max_steps()) {
+    const auto [row, stop] = loading.Step();
+    if (row) progress.Advance(static_cast<std::uint64_t>(c.output.history_every));
     if (observe && c.output.vtk_every > 0 &&
         engine.steps() % static_cast<std::uint64_t>(c.output.vtk_every) == 0)
       observe(engine);
@@ -453,31 +540,8 @@ SceneResult RunScene(const SceneConfig& c, core::Progress& progress, const Scene
     }
   }
   progress.Finish();
-  if (bar) r.bar_signals = bar->Gauges(c.recorder);
   if (observe) observe(engine);
-  r.peak_stress = peak_force / area;
-  r.steps = engine.steps();
-  r.breaks = engine.breaks();
-  if (disc) {
-    if (!r.crack_damage_stress) {
-      r.notes.push_back(
-          fmt::format("no cluster of broken bonds reached {:.3g} m (measure.crack_length x D): no "
-                      "crack-damage stress",
-                      macro));
-    }
-    JudgeSplit(r, 0.5 * s.diameter);
-  } else {
-    try {
-      const rock::UctCurve u =
-          rock::AnalyseUctCurve(m_stress, m_axial, m_lateral, rock::CurveWindows{});
-      r.youngs_modulus = u.tangent_modulus;
-      r.poisson_ratio = u.poisson_ratio;
-      r.crack_damage_stress = u.crack_damage_stress;
-      r.notes.insert(r.notes.end(), u.notes.begin(), u.notes.end());
-    } catch (const core::InputError& e) {
-      r.notes.push_back(fmt::format("the stress-strain record cannot be read: {}", e.what()));
-    }
-  }
+  loading.Finish();
   return r;
 }
 

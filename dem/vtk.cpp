@@ -44,8 +44,9 @@ std::string ParticlesVtu(const Particles& p, const std::vector<double>& damage,
   Scalars(out, "Int32", "grain", n, [&](std::size_t k) { return p.grain[k]; });
   Scalars(out, "Float64", "damage", n,
           [&](std::size_t k) { return fmt::format("{:.6g}", damage[k]); });
-  for (const auto& [name, values] : fields) {
-    Scalars(out, "Float64", name.c_str(), n,
+  for (const auto& field : fields) {
+    const auto& values = field.second;
+    Scalars(out, "Float64", field.first.c_str(), n,
             [&values](std::size_t k) { return fmt::format("{:.9g}", values[k]); });
   }
   out += "</PointData>\n<Points>\n";

@@ -175,7 +175,9 @@ void WriteCine(const std::filesystem::path& path, const std::vector<Image>& fram
     PutAt<std::uint32_t>(b, tagged + 8 + 8 * i + 4, static_cast<std::uint32_t>(std::floor(t)));
   }
   std::size_t at = off_images + 8ull * count;
-  const std::size_t image_bytes = static_cast<std::size_t>(first.width * first.height * bytes);
+  const std::size_t image_bytes = static_cast<std::size_t>(first.width) *
+                                  static_cast<std::size_t>(first.height) *
+                                  static_cast<std::size_t>(bytes);
   for (std::uint32_t i = 0; i < count; ++i) {
     PutAt<std::int64_t>(b, off_images + 8 * i, static_cast<std::int64_t>(at));
     PutAt<std::uint32_t>(b, at, 12);  // AnnotationSize: itself, 4 bytes of annotation, ImageSize

@@ -60,7 +60,8 @@ bool RoiOptions::Contains(double x, double y) const {
       ROCKLAB_CHECK(!mask_pixels_.empty(), "RoiOptions::LoadMask was not called");
       const auto i = static_cast<long>(std::lround(x)), j = static_cast<long>(std::lround(y));
       if (i < 0 || j < 0 || i >= mask_width_ || j >= mask_height_) return false;
-      return mask_pixels_[static_cast<std::size_t>(j * mask_width_ + i)] != 0;
+      return mask_pixels_[static_cast<std::size_t>(j) * static_cast<std::size_t>(mask_width_) +
+                          static_cast<std::size_t>(i)] != 0;
     }
     case RoiShape::kCircle:
       return (x - center[0]) * (x - center[0]) + (y - center[1]) * (y - center[1]) <=
@@ -93,7 +94,9 @@ std::array<double, 4> RoiOptions::BoundingBox() const {
     std::array<double, 4> b = {1e300, 1e300, -1e300, -1e300};
     for (int j = 0; j < mask_height_; ++j) {
       for (int i = 0; i < mask_width_; ++i) {
-        if (!mask_pixels_[static_cast<std::size_t>(j * mask_width_ + i)]) continue;
+        if (!mask_pixels_[static_cast<std::size_t>(j) * static_cast<std::size_t>(mask_width_) +
+                          static_cast<std::size_t>(i)])
+          continue;
         b = {std::min(b[0], 1.0 * i), std::min(b[1], 1.0 * j), std::max(b[2], 1.0 * i),
              std::max(b[3], 1.0 * j)};
       }

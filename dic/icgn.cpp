@@ -222,8 +222,8 @@ void ReferenceSubset::Prepare() {
   for (int dy = -r, k = 0; dy <= r; ++dy, k += side) {
     double sxx[kPow] = {}, sxy[kPow] = {}, syy[kPow] = {};
     for (int i = 0; i < side; ++i) {
-      const double gx = gx_[static_cast<std::size_t>(k + i)],
-                   gy = gy_[static_cast<std::size_t>(k + i)];
+      const double gx = gx_[static_cast<std::size_t>(k) + static_cast<std::size_t>(i)],
+                   gy = gy_[static_cast<std::size_t>(k) + static_cast<std::size_t>(i)];
       const double xx = gx * gx, xy = gx * gy, yy = gy * gy;
       double pw = 1.0;
       for (int a = 0; a < kPow; ++a, pw *= i - r) {
@@ -274,7 +274,9 @@ void ReferenceSubset::Prepare() {
     return;
   }
   for (int i = 0; i < kN; ++i) {
-    for (int j = 0; j < kN; ++j) h_inv_[static_cast<std::size_t>(i * kN + j)] = inv(i, j);
+    for (int j = 0; j < kN; ++j)
+      h_inv_[static_cast<std::size_t>(i) * std::size_t{kN} + static_cast<std::size_t>(j)] =
+          inv(i, j);
   }
 }
 
@@ -398,7 +400,9 @@ IcgnResult ReferenceSubset::MatchWith(const Spline& target, const Warp& initial)
     double d[kN];
     for (int a = 0; a < kN; ++a) {
       double s = 0;
-      for (int c = 0; c < kN; ++c) s += h_inv_[static_cast<std::size_t>(a * kN + c)] * b[c];
+      for (int c = 0; c < kN; ++c)
+        s += h_inv_[static_cast<std::size_t>(a) * std::size_t{kN} + static_cast<std::size_t>(c)] *
+             b[c];
       d[a] = -s;
     }
     p = Compose<kOrder>(p, d);
@@ -414,7 +418,7 @@ IcgnResult ReferenceSubset::MatchWith(const Spline& target, const Warp& initial)
     if (std::sqrt(step2) < o_.tolerance) {
       result.warp = p;
       result.h_inv_u = h_inv_[0];
-      result.h_inv_v = h_inv_[static_cast<std::size_t>(kM * kN + kM)];
+      result.h_inv_v = h_inv_[std::size_t{kM} * std::size_t{kN} + std::size_t{kM}];
       result.residual_variance = znssd * df_ * df_ / std::max(1.0, n - kN);
       result.status = result.zncc < o_.min_zncc ? PointStatus::kLowCorrelation : PointStatus::kOk;
       return result;

@@ -62,7 +62,8 @@ void CheckHeader(const std::filesystem::path& path) {
     ht = BigEndian32(h + 20);
     constexpr int kChannels[7] = {1, 0, 3, 1, 2, 0, 4};
     const int colour = h[25] <= 6 ? kChannels[h[25]] : 1;
-    bytes_per_pixel = static_cast<std::uint64_t>(std::max(1, colour) * std::max(1, h[24] / 8));
+    bytes_per_pixel = static_cast<std::uint64_t>(std::max(1, colour)) *
+                      static_cast<std::uint64_t>(std::max(1, h[24] / 8));
   } else if (h[0] == 'B' && h[1] == 'M') {
     w = static_cast<std::uint64_t>(std::abs(static_cast<std::int32_t>(
         h[18] | h[19] << 8 | h[20] << 16 | static_cast<std::uint32_t>(h[21]) << 24)));

@@ -20,7 +20,7 @@ int CountColour(const cv::Mat& bgr, const std::string& hex, int tol = 40) {
   int n = 0;
   for (int y = 0; y < bgr.rows; ++y) {
     for (int x = 0; x < bgr.cols; ++x) {
-      const cv::Vec3b p = bgr.at<cv::Vec3b>(y, x);
+      const cv::Vec3b& p = bgr.at<cv::Vec3b>(y, x);
       if (std::abs(p[0] - b) + std::abs(p[1] - g) + std::abs(p[2] - r) <= tol) ++n;
     }
   }
@@ -117,7 +117,7 @@ TEST(FieldOverlay, DrawsFieldOverImageWithColourBar) {
   int coloured = 0;
   for (int y = 0; y < img.rows; ++y) {
     for (int x = 0; x < img.cols; ++x) {
-      const cv::Vec3b p = img.at<cv::Vec3b>(y, x);
+      const cv::Vec3b& p = img.at<cv::Vec3b>(y, x);
       const int spread = std::max({p[0], p[1], p[2]}) - std::min({p[0], p[1], p[2]});
       if (spread > 60) ++coloured;
     }
