@@ -299,6 +299,120 @@ IcgnResult ReferenceSubset::Match(const Interpolator& target, const Warp& initia
   return {};
 }
 
+// The warped subset must lie inside the target: per row, x and y are quadratics in dx (lines for
+// the affine warp), whose extremes are at the row's ends or the vertex.
+template <int kOrder>
+[[gnu::always_inline]] inline bool ReferenceSubset::WarpedInside(const Warp& p, double width,
+                                                                 double height) const {
+  const int r = o_.subset_radius;
+  for (int dy = -r; dy <= r; ++dy) {
+    const Row row = RowOf<kOrder>(p, x0_, y0_, dy);
+    if (!InRange(row.bx, row.sx, row.qx, r, width) || !InRange(row.by, row.sy, row.qy, r, height))
+      return false;
+  }
+  return true;
+}
+
+// The target at the warped points into g_; returns their mean.
+template <int kOrder, class Spline>
+[[gnu::always_inline]] inline double ReferenceSubset::SampleTarget(const Spline& target,
+                                                                   const Warp& p) {
+  const int r = o_.subset_radius, side = 2 * r + 1;
+  double sum = 0.0;
+  double* g = g_.data();
+  for (int dy = -r; dy <= r; ++dy, g += side) {
+    const Row row = RowOf<kOrder>(p, x0_, y0_, dy);
+#pragma omp simd reduction(+ : sum)
+    for (int i = 0; i < side; ++i) {
+      const double dx = i - r;
+      double x = row.bx + row.sx * dx, y = row.by + row.sy * dx;
+      if constexpr (kOrder == 2) {
+        x += row.qx * dx * dx;
+        y += row.qy * dx * dx;
+      }
+      const double v = target.ValueIn(x, y);
+      g[i] = v;
+      sum += v;
+    }
+  }
+  return sum / static_cast<double>(g_.size());
+}
+
+// b = sum J e, accumulated per row over the powers of dx, then spread over the dy powers; returns
+// the ZNSSD (not yet normalised by df^2).
+template <int kOrder>
+[[gnu::always_inline]] inline double ReferenceSubset::Residuals(double mean, double ratio,
+                                                                double* b) const {
+  constexpr int kM = kParams<kOrder> / 2;
+  const int r = o_.subset_radius, side = 2 * r + 1;
+  double znssd = 0.0;
+  std::size_t k = 0;
+  for (int dy = -r; dy <= r; ++dy, k += static_cast<std::size_t>(side)) {
+    double p0 = 0, p1 = 0, p2 = 0, q0 = 0, q1 = 0, q2 = 0;
+    const double* fr = f_.data() + k;
+    const double* gr = g_.data() + k;
+    const double* gxr = gx_.data() + k;
+    const double* gyr = gy_.data() + k;
+#pragma omp simd reduction(+ : znssd, p0, p1, p2, q0, q1, q2)
+    for (int i = 0; i < side; ++i) {
+      const double dx = i - r;
+      const double e = fr[i] - ratio * (gr[i] - mean);
+      znssd += e * e;
+      const double pe = gxr[i] * e, qe = gyr[i] * e;
+      p0 += pe;
+      p1 += pe * dx;
+      q0 += qe;
+      q1 += qe * dx;
+      if constexpr (kOrder == 2) {
+        p2 += pe * dx * dx;
+        q2 += qe * dx * dx;
+      }
+    }
+    const double fy = dy;
+    b[0] += p0;
+    b[1] += p1;
+    b[2] += p0 * fy;
+    b[kM] += q0;
+    b[kM + 1] += q1;
+    b[kM + 2] += q0 * fy;
+    if constexpr (kOrder == 2) {
+      b[3] += 0.5 * p2;
+      b[4] += p1 * fy;
+      b[5] += 0.5 * p0 * fy * fy;
+      b[kM + 3] += 0.5 * q2;
+      b[kM + 4] += q1 * fy;
+      b[kM + 5] += 0.5 * q0 * fy * fy;
+    }
+  }
+  return znssd;
+}
+
+// d = -H^-1 b.
+template <int kOrder>
+[[gnu::always_inline]] inline void ReferenceSubset::Solve(const double* b, double* d) const {
+  constexpr int kN = kParams<kOrder>;
+  for (int a = 0; a < kN; ++a) {
+    double s = 0;
+    for (int c = 0; c < kN; ++c)
+      s += h_inv_[static_cast<std::size_t>(a) * std::size_t{kN} + static_cast<std::size_t>(c)] *
+           b[c];
+    d[a] = -s;
+  }
+}
+
+// |dp| in px at the subset's edge: gradient terms times r, second derivatives times r^2/2.
+template <int kOrder>
+double StepLength(const double* d, int r) {
+  constexpr int kM = kParams<kOrder> / 2;
+  double step2 = d[0] * d[0] + d[kM] * d[kM];
+  for (int a = 1; a < 3; ++a) step2 += r * r * (d[a] * d[a] + d[kM + a] * d[kM + a]);
+  if constexpr (kOrder == 2) {
+    const double s2 = 0.25 * r * r * r * r;
+    for (int a = 3; a < 6; ++a) step2 += s2 * (d[a] * d[a] + d[kM + a] * d[kM + a]);
+  }
+  return std::sqrt(step2);
+}
+
 template <int kOrder, class Spline>
 IcgnResult ReferenceSubset::MatchWith(const Spline& target, const Warp& initial) {
   constexpr int kN = kParams<kOrder>;
@@ -308,44 +422,17 @@ IcgnResult ReferenceSubset::MatchWith(const Spline& target, const Warp& initial)
     result.status = status_;
     return result;
   }
-  const int r = o_.subset_radius;
   const auto n = static_cast<double>(g_.size());
   Warp p = initial;
   if constexpr (kOrder == 1) p.uxx = p.uxy = p.uyy = p.vxx = p.vxy = p.vyy = 0;
   const double w = target.width() - 1.0, hgt = target.height() - 1.0;
   for (int it = 1; it <= o_.max_iterations; ++it) {
-    // The warped subset must lie inside the target: per row, x and y are quadratics in dx
-    // (lines for the affine warp), whose extremes are at the row's ends or the vertex.
-    const int side = 2 * r + 1;
-    bool outside = false;
-    for (int dy = -r; dy <= r && !outside; ++dy) {
-      const Row row = RowOf<kOrder>(p, x0_, y0_, dy);
-      outside = !InRange(row.bx, row.sx, row.qx, r, w) || !InRange(row.by, row.sy, row.qy, r, hgt);
-    }
-    if (outside) {
+    if (!WarpedInside<kOrder>(p, w, hgt)) {
       result.status = PointStatus::kOutsideImage;
       result.warp = p;
       return result;
     }
-    // Target at the warped points.
-    double sum = 0.0;
-    double* g = g_.data();
-    for (int dy = -r; dy <= r; ++dy, g += side) {
-      const Row row = RowOf<kOrder>(p, x0_, y0_, dy);
-#pragma omp simd reduction(+ : sum)
-      for (int i = 0; i < side; ++i) {
-        const double dx = i - r;
-        double x = row.bx + row.sx * dx, y = row.by + row.sy * dx;
-        if constexpr (kOrder == 2) {
-          x += row.qx * dx * dx;
-          y += row.qy * dx * dx;
-        }
-        const double v = target.ValueIn(x, y);
-        g[i] = v;
-        sum += v;
-      }
-    }
-    const double mean = sum / n;
+    const double mean = SampleTarget<kOrder>(target, p);
     double ss = 0.0;
 #pragma omp simd reduction(+ : ss)
     for (std::size_t i = 0; i < g_.size(); ++i) ss += (g_[i] - mean) * (g_[i] - mean);
@@ -354,68 +441,14 @@ IcgnResult ReferenceSubset::MatchWith(const Spline& target, const Warp& initial)
       result.status = PointStatus::kUntextured;
       return result;
     }
-    const double ratio = df_ / dg;
-    // b = sum J e, accumulated per row over the powers of dx, then spread over the dy powers.
     double b[kN] = {};
-    double znssd = 0.0;
-    std::size_t k = 0;
-    for (int dy = -r; dy <= r; ++dy, k += static_cast<std::size_t>(side)) {
-      double p0 = 0, p1 = 0, p2 = 0, q0 = 0, q1 = 0, q2 = 0;
-      const double* fr = f_.data() + k;
-      const double* gr = g_.data() + k;
-      const double* gxr = gx_.data() + k;
-      const double* gyr = gy_.data() + k;
-#pragma omp simd reduction(+ : znssd, p0, p1, p2, q0, q1, q2)
-      for (int i = 0; i < side; ++i) {
-        const double dx = i - r;
-        const double e = fr[i] - ratio * (gr[i] - mean);
-        znssd += e * e;
-        const double pe = gxr[i] * e, qe = gyr[i] * e;
-        p0 += pe;
-        p1 += pe * dx;
-        q0 += qe;
-        q1 += qe * dx;
-        if constexpr (kOrder == 2) {
-          p2 += pe * dx * dx;
-          q2 += qe * dx * dx;
-        }
-      }
-      const double fy = dy;
-      b[0] += p0;
-      b[1] += p1;
-      b[2] += p0 * fy;
-      b[kM] += q0;
-      b[kM + 1] += q1;
-      b[kM + 2] += q0 * fy;
-      if constexpr (kOrder == 2) {
-        b[3] += 0.5 * p2;
-        b[4] += p1 * fy;
-        b[5] += 0.5 * p0 * fy * fy;
-        b[kM + 3] += 0.5 * q2;
-        b[kM + 4] += q1 * fy;
-        b[kM + 5] += 0.5 * q0 * fy * fy;
-      }
-    }
-    znssd /= df_ * df_;
+    const double znssd = Residuals<kOrder>(mean, df_ / dg, b) / (df_ * df_);
     double d[kN];
-    for (int a = 0; a < kN; ++a) {
-      double s = 0;
-      for (int c = 0; c < kN; ++c)
-        s += h_inv_[static_cast<std::size_t>(a) * std::size_t{kN} + static_cast<std::size_t>(c)] *
-             b[c];
-      d[a] = -s;
-    }
+    Solve<kOrder>(b, d);
     p = Compose<kOrder>(p, d);
     result.iterations = it;
     result.zncc = 1.0 - 0.5 * znssd;
-    // |dp| in px at the subset's edge: gradient terms times r, second derivatives times r^2/2.
-    double step2 = d[0] * d[0] + d[kM] * d[kM];
-    for (int a = 1; a < 3; ++a) step2 += r * r * (d[a] * d[a] + d[kM + a] * d[kM + a]);
-    if constexpr (kOrder == 2) {
-      const double s2 = 0.25 * r * r * r * r;
-      for (int a = 3; a < 6; ++a) step2 += s2 * (d[a] * d[a] + d[kM + a] * d[kM + a]);
-    }
-    if (std::sqrt(step2) < o_.tolerance) {
+    if (StepLength<kOrder>(d, o_.subset_radius) < o_.tolerance) {
       result.warp = p;
       result.h_inv_u = h_inv_[0];
       result.h_inv_v = h_inv_[std::size_t{kM} * std::size_t{kN} + std::size_t{kM}];

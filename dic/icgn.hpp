@@ -100,6 +100,15 @@ class ReferenceSubset {
   IcgnResult MatchWith(const Spline& target, const Warp& initial);
   template <int kOrder>
   void Prepare();
+  // The parts of one IC-GN iteration (dic/icgn.cpp).
+  template <int kOrder>
+  bool WarpedInside(const Warp& p, double width, double height) const;
+  template <int kOrder, class Spline>
+  double SampleTarget(const Spline& target, const Warp& p);
+  template <int kOrder>
+  double Residuals(double mean, double ratio, double* b) const;
+  template <int kOrder>
+  void Solve(const double* b, double* d) const;
 
   const ReferenceFrame& ref_;
   IcgnOptions o_;

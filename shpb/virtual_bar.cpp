@@ -265,13 +265,7 @@ std::vector<double> RecordGauge(const SynthConfig& c, const VirtualGaugeOptions&
   return out;
 }
 
-}  // namespace
-
-VirtualTest RunVirtualTest(const SynthConfig& c) {
-  const double c0 = c.bars.WaveSpeed();
-  const double dt = 1.0 / c.recorder.sample_rate;
-  const auto n = static_cast<std::size_t>(std::llround(c.recorder.duration / dt));
-  const double pulse = 2.0 * c.striker.length / c0;
+void CheckSynth(const SynthConfig& c, std::size_t n, double pulse) {
   core::ErrorList errors;
   if (n < 64)
     errors.Add(core::Location{"", 0, 0, "recorder"}, fmt::format("the record has {} samples", n),
@@ -287,29 +281,15 @@ VirtualTest RunVirtualTest(const SynthConfig& c) {
                "recorder.bits set without recorder.range", "the full scale that the bits divide");
   }
   errors.ThrowIfAny();
+}
 
-  VirtualTest v;
-  v.time.resize(n);
-  for (std::size_t k = 0; k < n; ++k)
-    v.time[k] = -c.recorder.pre_trigger + static_cast<double>(k) * dt;
-  const std::vector<double> gauge_incident = IncidentAtGauge(c, v.time);
-
+// Specimen between the faces, F1 = F2 = F(e): v1 = c_i (2 eps_i - F / (E A)_i), v2 = c_t F / (E
+// A)_t, so l de/dt = 2 c_i eps_i - F (c_i / (E A)_i + c_t / (E A)_t), by RK4 on sub-steps; then
+// its stress, force and the face waves it sends back and on.
+void SpecimenResponse(const SynthConfig& c, double dt, VirtualTest& v) {
+  const std::size_t n = v.time.size();
   const BarOptions bar_i = c.bars.Incident(), bar_t = c.bars.Transmitted();
-  const double ct = bar_t.WaveSpeed();
-  std::shared_ptr<const PhaseVelocityTable> table_i, table_t;
-  if (c.recorder.dispersion) {
-    table_i = PhaseVelocityTable::Shared(bar_i.poisson_ratio);
-    table_t = PhaseVelocityTable::Shared(bar_t.poisson_ratio);
-  }
-  const BarWave wave_i{c0, 0.5 * bar_i.diameter, table_i.get()};
-  const BarWave wave_t{ct, 0.5 * bar_t.diameter, table_t.get()};
-  const double li = c.gauges.incident_distance;
-  const double lt = c.gauges.transmitted_distance;
-  const double n_i = std::round(li / (c0 * dt));
-  v.face_incident = Propagate(gauge_incident, dt, li, n_i * dt, wave_i);
-
-  // Specimen between the faces, F1 = F2 = F(e): v1 = c_i (2 eps_i - F / (E A)_i), v2 = c_t F / (E
-  // A)_t, so l de/dt = 2 c_i eps_i - F (c_i / (E A)_i + c_t / (E A)_t), by RK4 on sub-steps.
+  const double c0 = c.bars.WaveSpeed(), ct = bar_t.WaveSpeed();
   const double ea_i = bar_i.AxialStiffness(), ea_t = bar_t.AxialStiffness();
   const double compliance = c0 / ea_i + ct / ea_t;  // m/s per N
   const double per_force = c.specimen.StressPerForce();
@@ -338,10 +318,7 @@ VirtualTest RunVirtualTest(const SynthConfig& c) {
     }
     v.strain[k + 1] = e;
   }
-  v.stress.resize(n);
-  v.force.resize(n);
-  v.face_transmitted.resize(n);
-  v.face_reflected.resize(n);
+  for (auto* x : {&v.stress, &v.force, &v.face_transmitted, &v.face_reflected}) x->resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     v.stress[k] = c.material.Stress(v.strain[k]);
     v.force[k] = v.stress[k] / per_force;
@@ -349,7 +326,55 @@ VirtualTest RunVirtualTest(const SynthConfig& c) {
     v.face_reflected[k] = v.force[k] / ea_i - v.face_incident[k];
     v.strain_rate[k] = (2.0 * c0 * v.face_incident[k] - compliance * v.force[k]) / l;
   }
+}
 
+// The gauges' records: the incident gauge sees the incident and the reflected wave, the
+// transmitted one the transmitted wave; each recorded with its noise stream.
+void RecordGauges(const SynthConfig& c, const std::vector<double>& bar_incident,
+                  const std::vector<double>& gauge_transmitted, VirtualTest& v) {
+  core::Rng root(c.seed);
+  if (c.recorder.gauge.empty()) {
+    VirtualGaugeOptions incident, transmitted;
+    transmitted.bar = BarSide::kTransmitted;
+    v.incident = RecordGauge(c, incident, bar_incident, root.Stream("noise", 0), v.clipped);
+    v.transmitted =
+        RecordGauge(c, transmitted, gauge_transmitted, root.Stream("noise", 1), v.clipped);
+    return;
+  }
+  for (std::size_t g = 0; g < c.recorder.gauge.size(); ++g) {
+    const VirtualGaugeOptions& gauge = c.recorder.gauge[g];
+    v.gauges.emplace_back(
+        gauge.column,
+        RecordGauge(c, gauge, gauge.bar == BarSide::kIncident ? bar_incident : gauge_transmitted,
+                    root.Stream("gauge noise", g), v.clipped));
+  }
+}
+
+}  // namespace
+
+VirtualTest RunVirtualTest(const SynthConfig& c) {
+  const double c0 = c.bars.WaveSpeed();
+  const double dt = 1.0 / c.recorder.sample_rate;
+  const auto n = static_cast<std::size_t>(std::llround(c.recorder.duration / dt));
+  CheckSynth(c, n, 2.0 * c.striker.length / c0);
+  VirtualTest v;
+  v.time.resize(n);
+  for (std::size_t k = 0; k < n; ++k)
+    v.time[k] = -c.recorder.pre_trigger + static_cast<double>(k) * dt;
+  const std::vector<double> gauge_incident = IncidentAtGauge(c, v.time);
+  const BarOptions bar_i = c.bars.Incident(), bar_t = c.bars.Transmitted();
+  std::shared_ptr<const PhaseVelocityTable> table_i, table_t;
+  if (c.recorder.dispersion) {
+    table_i = PhaseVelocityTable::Shared(bar_i.poisson_ratio);
+    table_t = PhaseVelocityTable::Shared(bar_t.poisson_ratio);
+  }
+  const BarWave wave_i{c0, 0.5 * bar_i.diameter, table_i.get()};
+  const BarWave wave_t{bar_t.WaveSpeed(), 0.5 * bar_t.diameter, table_t.get()};
+  const double li = c.gauges.incident_distance;
+  const double lt = c.gauges.transmitted_distance;
+  const double n_i = std::round(li / (c0 * dt));
+  v.face_incident = Propagate(gauge_incident, dt, li, n_i * dt, wave_i);
+  SpecimenResponse(c, dt, v);
   // Faces to gauges; the face grid is the record grid moved by n_i samples.
   const ModeShape shape = c.recorder.mode_shape ? ModeShape::kSectionToGauge : ModeShape::kNone;
   const std::vector<double> gauge_reflected =
@@ -359,25 +384,9 @@ VirtualTest RunVirtualTest(const SynthConfig& c) {
   const std::vector<double> surface_incident =
       shape == ModeShape::kNone ? gauge_incident
                                 : Propagate(gauge_incident, dt, 0.0, 0.0, wave_i, shape);
-
-  core::Rng root(c.seed);
   std::vector<double> bar_incident(n);
   for (std::size_t k = 0; k < n; ++k) bar_incident[k] = surface_incident[k] + gauge_reflected[k];
-  if (c.recorder.gauge.empty()) {
-    VirtualGaugeOptions incident, transmitted;
-    transmitted.bar = BarSide::kTransmitted;
-    v.incident = RecordGauge(c, incident, bar_incident, root.Stream("noise", 0), v.clipped);
-    v.transmitted =
-        RecordGauge(c, transmitted, gauge_transmitted, root.Stream("noise", 1), v.clipped);
-  } else {
-    for (std::size_t g = 0; g < c.recorder.gauge.size(); ++g) {
-      const VirtualGaugeOptions& gauge = c.recorder.gauge[g];
-      v.gauges.emplace_back(
-          gauge.column,
-          RecordGauge(c, gauge, gauge.bar == BarSide::kIncident ? bar_incident : gauge_transmitted,
-                      root.Stream("gauge noise", g), v.clipped));
-    }
-  }
+  RecordGauges(c, bar_incident, gauge_transmitted, v);
   v.face_time.resize(n);
   for (std::size_t k = 0; k < n; ++k) v.face_time[k] = v.time[k] + n_i * dt;
   return v;
