@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <memory>
 #include <string>
 
 #include "apps/app_context.hpp"
@@ -33,21 +34,36 @@ void PrintError(const std::string& message) { std::cerr << "rocklab: error: " <<
 
 std::string VersionText() { return fmt::format("rocklab {}\n", rocklab::core::kVersion); }
 
-}  // namespace
+// `rocklab config-keys KIND`: the key table of a config file kind, as docs/ shows it.
+void RegisterConfigKeys(CLI::App& app) {
+  auto kind = std::make_shared<std::string>();
+  CLI::App* keys =
+      app.add_subcommand("config-keys", "Print the key table of a config file kind (as in docs/)");
+  keys->add_option("kind", *kind,
+                   "shpb | synth-shpb | static | dic | synth-speckle | dem | calibrate | "
+                   "experiment | synth-experiment")
+      ->required()
+      ->check(CLI::IsMember({"shpb", "synth-shpb", "static", "dic", "synth-speckle", "dem",
+                             "calibrate", "experiment", "synth-experiment"}));
+  keys->callback([kind] {
+    using rocklab::core::SchemaOf;
+    namespace shpb = rocklab::shpb;
+    namespace dic = rocklab::dic;
+    const std::string& k = *kind;
+    std::cout << (k == "shpb"            ? SchemaOf<shpb::ShpbConfig>().Markdown()
+                  : k == "static"        ? SchemaOf<shpb::StaticConfig>().Markdown()
+                  : k == "dic"           ? SchemaOf<dic::DicConfig>().Markdown()
+                  : k == "synth-speckle" ? SchemaOf<dic::SpeckleSynthConfig>().Markdown()
+                  : k == "dem"           ? SchemaOf<rocklab::dem::SceneConfig>().Markdown()
+                  : k == "calibrate"  ? SchemaOf<rocklab::calibrate::CalibrationConfig>().Markdown()
+                  : k == "experiment" ? SchemaOf<rocklab::experiment::ExperimentConfig>().Markdown()
+                  : k == "synth-experiment"
+                      ? SchemaOf<rocklab::experiment::ExperimentSynthConfig>().Markdown()
+                      : SchemaOf<shpb::SynthConfig>().Markdown());
+  });
+}
 
-int main(int argc, char** argv) {
-  using rocklab::apps::AppContext;
-  CLI::App app{
-      "rocklab: reduce Split-Hopkinson bar and high-speed camera records, simulate rock tests "
-      "with a heterogeneous bonded-particle DEM, and calibrate the DEM to the lab.",
-      "rocklab"};
-  app.set_version_flag("--version", VersionText(), "Print the version and exit");
-  AppContext context;
-  app.add_flag("-q,--quiet", context.quiet, "No progress output");
-  app.add_flag("-f,--force", context.force, "Replace an existing output folder");
-  app.add_flag("--allow-long", context.allow_long,
-               "Run a DEM scene past 1e9 steps or a day of CPU");
-  app.require_subcommand(0, 1);
+void RegisterCommands(CLI::App& app, rocklab::apps::AppContext& context) {
   rocklab::apps::RegisterShpb(app, context);
   rocklab::apps::RegisterStatic(app, context);
   rocklab::apps::RegisterDic(app, context);
@@ -61,34 +77,11 @@ int main(int argc, char** argv) {
   rocklab::apps::RegisterSynthStatic(*synth, context);
   rocklab::apps::RegisterSynthSpeckle(*synth, context);
   rocklab::apps::RegisterSynthExperiment(*synth, context);
-  std::string keys_of;
-  CLI::App* keys =
-      app.add_subcommand("config-keys", "Print the key table of a config file kind (as in docs/)");
-  keys->add_option("kind", keys_of,
-                   "shpb | synth-shpb | static | dic | synth-speckle | dem | calibrate | "
-                   "experiment | synth-experiment")
-      ->required()
-      ->check(CLI::IsMember({"shpb", "synth-shpb", "static", "dic", "synth-speckle", "dem",
-                             "calibrate", "experiment", "synth-experiment"}));
-  keys->callback([&keys_of] {
-    using rocklab::core::SchemaOf;
-    namespace shpb = rocklab::shpb;
-    namespace dic = rocklab::dic;
-    std::cout << (keys_of == "shpb"            ? SchemaOf<shpb::ShpbConfig>().Markdown()
-                  : keys_of == "static"        ? SchemaOf<shpb::StaticConfig>().Markdown()
-                  : keys_of == "dic"           ? SchemaOf<dic::DicConfig>().Markdown()
-                  : keys_of == "synth-speckle" ? SchemaOf<dic::SpeckleSynthConfig>().Markdown()
-                  : keys_of == "dem"           ? SchemaOf<rocklab::dem::SceneConfig>().Markdown()
-                  : keys_of == "calibrate"
-                      ? SchemaOf<rocklab::calibrate::CalibrationConfig>().Markdown()
-                  : keys_of == "experiment"
-                      ? SchemaOf<rocklab::experiment::ExperimentConfig>().Markdown()
-                  : keys_of == "synth-experiment"
-                      ? SchemaOf<rocklab::experiment::ExperimentSynthConfig>().Markdown()
-                      : SchemaOf<shpb::SynthConfig>().Markdown());
-  });
-  app.footer("Exit codes: 0 ok, 2 bad input, 1 failure while running.");
+  RegisterConfigKeys(app);
+}
 
+// The parse (which runs the subcommand) with every error mapped to its message and exit code.
+int ParseAndRun(CLI::App& app, int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -113,8 +106,26 @@ int main(int argc, char** argv) {
     PrintError(e.what());
     return kExitFailure;
   }
-  if (argc == 1) {
-    std::cout << app.help();
-  }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "rocklab: reduce Split-Hopkinson bar and high-speed camera records, simulate rock tests "
+      "with a heterogeneous bonded-particle DEM, and calibrate the DEM to the lab.",
+      "rocklab"};
+  app.set_version_flag("--version", VersionText(), "Print the version and exit");
+  rocklab::apps::AppContext context;
+  app.add_flag("-q,--quiet", context.quiet, "No progress output");
+  app.add_flag("-f,--force", context.force, "Replace an existing output folder");
+  app.add_flag("--allow-long", context.allow_long,
+               "Run a DEM scene past 1e9 steps or a day of CPU");
+  app.require_subcommand(0, 1);
+  RegisterCommands(app, context);
+  app.footer("Exit codes: 0 ok, 2 bad input, 1 failure while running.");
+  const int code = ParseAndRun(app, argc, argv);
+  if (code == 0 && argc == 1) std::cout << app.help();
+  return code;
 }

@@ -52,6 +52,70 @@ class Timed final : public Simulator {
   std::map<std::vector<double>, double> finished_;
 };
 
+// The readings at the truth over seeds 7-10 become the targets' values and uncertainties.
+void TargetsAtTruth(const std::vector<Parameter>& parameters, const std::vector<double>& truth,
+                    std::vector<Target>& targets) {
+  DemSimulator sim(targets, parameters);
+  Overrides at;
+  for (std::size_t k = 0; k < parameters.size(); ++k) at.emplace_back(parameters[k].key, truth[k]);
+  const auto runs = sim.Run(at, 4, 7);
+  for (std::size_t t = 0; t < targets.size(); ++t) {
+    double mean = 0, sq = 0;
+    for (const double v : runs[t]) mean += v;
+    mean /= 4;
+    for (const double v : runs[t]) sq += (v - mean) * (v - mean);
+    targets[t].value = mean;
+    targets[t].uncertainty = std::sqrt(sq / 3);
+    std::printf("target %s: %.4g +- %.3g\n", targets[t].name.c_str(), mean, targets[t].uncertainty);
+  }
+}
+
+// The first evaluation with every target within its uncertainty, or -1.
+long FirstWithin(const SearchResult& r, const std::vector<Target>& targets) {
+  for (const Evaluation& e : r.evaluations) {
+    if (!e.ok) continue;
+    bool within = true;
+    for (std::size_t t = 0; t < targets.size(); ++t)
+      within = within && std::abs(e.mean[t] - targets[t].value) <= targets[t].uncertainty;
+    if (within) return static_cast<long>(e.index);
+  }
+  return -1;
+}
+
+// One strategy's row of the table.
+void RunStrategy(const char* name, Strategy strategy, const std::vector<Parameter>& parameters,
+                 const std::vector<Target>& targets) {
+  DemSimulator dem(targets, parameters);
+  const Clock::time_point start = Clock::now();
+  Timed timed(dem, start);
+  SearchOptions o;
+  o.strategy = strategy;
+  o.budget = 60;
+  o.realisations = 2;
+  o.seed = 7;
+  o.threads = 2;
+  rocklab::core::NullProgress progress;
+  const SearchResult r = Search(parameters, targets, timed, o, nullptr, progress);
+  const long reached = FirstWithin(r, targets);
+  const Evaluation& best = r.evaluations[r.best];
+  std::string misfits;
+  for (std::size_t t = 0; t < targets.size(); ++t) {
+    misfits +=
+        (t ? ", " : "") +
+        std::to_string((best.mean[t] - targets[t].value) / targets[t].uncertainty).substr(0, 5);
+  }
+  if (reached >= 0) {
+    const Evaluation& e = r.evaluations[static_cast<std::size_t>(reached)];
+    std::printf("| %s | %ld | %ld | %.0f | %zu | %s | %.3g | %s |\n", name, reached + 1,
+                (reached + 1) * 2 * 2, timed.FinishedAt(e.values), r.evaluations.size(),
+                r.stopped_by.c_str(), best.objective, misfits.c_str());
+  } else {
+    std::printf("| %s | not reached | - | - | %zu | %s | %.3g | %s |\n", name, r.evaluations.size(),
+                r.stopped_by.c_str(), best.objective, misfits.c_str());
+  }
+  std::fflush(stdout);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -74,70 +138,13 @@ int main(int argc, char** argv) {
       targets.push_back({std::string(scene) + ":" + field, field, data / scene, 0, 1, 1});
     }
   }
-  // The readings at the truth over seeds 7-10.
-  {
-    DemSimulator sim(targets, parameters);
-    Overrides at;
-    for (std::size_t k = 0; k < parameters.size(); ++k)
-      at.emplace_back(parameters[k].key, truth[k]);
-    const auto runs = sim.Run(at, 4, 7);
-    for (std::size_t t = 0; t < targets.size(); ++t) {
-      double mean = 0, sq = 0;
-      for (const double v : runs[t]) mean += v;
-      mean /= 4;
-      for (const double v : runs[t]) sq += (v - mean) * (v - mean);
-      targets[t].value = mean;
-      targets[t].uncertainty = std::sqrt(sq / 3);
-      std::printf("target %s: %.4g +- %.3g\n", targets[t].name.c_str(), mean,
-                  targets[t].uncertainty);
-    }
-  }
+  TargetsAtTruth(parameters, truth, targets);
   std::printf(
       "\n| strategy | evaluations to the targets' scatter | DEM runs | wall s | evaluations run | "
       "stopped by | best J | misfits at the best (in uncertainties) |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
-  for (const auto& [name, strategy] :
-       {std::pair{"staged", Strategy::kStaged}, std::pair{"bobyqa", Strategy::kBobyqa},
-        std::pair{"crs2", Strategy::kCrs2}}) {
-    DemSimulator dem(targets, parameters);
-    const Clock::time_point start = Clock::now();
-    Timed timed(dem, start);
-    SearchOptions o;
-    o.strategy = strategy;
-    o.budget = 60;
-    o.realisations = 2;
-    o.seed = 7;
-    o.threads = 2;
-    rocklab::core::NullProgress progress;
-    const SearchResult r = Search(parameters, targets, timed, o, nullptr, progress);
-    long reached = -1;
-    for (const Evaluation& e : r.evaluations) {
-      if (!e.ok) continue;
-      bool within = true;
-      for (std::size_t t = 0; t < targets.size(); ++t)
-        within = within && std::abs(e.mean[t] - targets[t].value) <= targets[t].uncertainty;
-      if (within) {
-        reached = static_cast<long>(e.index);
-        break;
-      }
-    }
-    const Evaluation& best = r.evaluations[r.best];
-    std::string misfits;
-    for (std::size_t t = 0; t < targets.size(); ++t) {
-      misfits +=
-          (t ? ", " : "") +
-          std::to_string((best.mean[t] - targets[t].value) / targets[t].uncertainty).substr(0, 5);
-    }
-    if (reached >= 0) {
-      const Evaluation& e = r.evaluations[static_cast<std::size_t>(reached)];
-      std::printf("| %s | %ld | %ld | %.0f | %zu | %s | %.3g | %s |\n", name, reached + 1,
-                  (reached + 1) * 2 * 2, timed.FinishedAt(e.values), r.evaluations.size(),
-                  r.stopped_by.c_str(), best.objective, misfits.c_str());
-    } else {
-      std::printf("| %s | not reached | - | - | %zu | %s | %.3g | %s |\n", name,
-                  r.evaluations.size(), r.stopped_by.c_str(), best.objective, misfits.c_str());
-    }
-    std::fflush(stdout);
-  }
+  RunStrategy("staged", Strategy::kStaged, parameters, targets);
+  RunStrategy("bobyqa", Strategy::kBobyqa, parameters, targets);
+  RunStrategy("crs2", Strategy::kCrs2, parameters, targets);
   return 0;
 }

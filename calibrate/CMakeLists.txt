@@ -11,7 +11,7 @@ rocklab_warnings(rocklab_calibrate)
 
 # The DEM behind the Simulator interface: the only part of calibrate/ that sees dem/ (and shpb/,
 # which reads a virtual Split-Hopkinson test's gauges as the lab's).
-add_library(rocklab_calibrate_dem dem_simulator.cpp)
+add_library(rocklab_calibrate_dem dem_simulator.cpp run.cpp)
 target_link_libraries(rocklab_calibrate_dem PUBLIC rocklab_calibrate PRIVATE rocklab_dem rocklab_shpb fmt::fmt OpenMP::OpenMP_CXX)
 rocklab_warnings(rocklab_calibrate_dem)
 

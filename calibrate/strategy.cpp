@@ -259,6 +259,61 @@ std::string Local(Runner& runner, nlopt::algorithm algorithm, std::vector<double
   return c.why.empty() ? "converged (NLopt's tolerances)" : c.why;
 }
 
+// Stage 2 of the staged search, a trust region on response surfaces: the surfaces of the
+// evaluations nearest the best point, minimised within a box of half-width `radius` about it; the
+// minimum is evaluated, and the box grows by half after a gain and halves after none, until it is
+// smaller than 0.02 of the cube or the best J is within its scatter (then `converged` says so).
+// Returns the radius reached.
+double TrustRegion(Runner& runner, const std::vector<Target>& targets, int realisations, int n,
+                   std::string& converged) {
+  const std::size_t fit_points = 2 * static_cast<std::size_t>(Quadratic::Terms(n, true));
+  double radius = 0.25;
+  while (!runner.Exhausted() && radius >= 0.02) {
+    const Evaluation& best = runner.evaluations()[runner.Best()];
+    converged = runner.Converged();
+    if (!converged.empty()) break;
+    std::vector<double> lo(static_cast<std::size_t>(n)), hi(static_cast<std::size_t>(n));
+    for (std::size_t k = 0; k < lo.size(); ++k) {
+      lo[k] = std::max(0.0, best.unit[k] - radius);
+      hi[k] = std::min(1.0, best.unit[k] + radius);
+    }
+    const Surrogate s =
+        FitSurrogate(Nearest(runner.evaluations(), best.unit, fit_points), targets, realisations);
+    const std::vector<double> x = MinimiseSurrogate(s, targets, best.unit, lo, hi);
+    bool repeat = false;
+    for (const Evaluation& e : runner.evaluations()) {
+      double d2 = 0;
+      for (std::size_t k = 0; k < x.size(); ++k) d2 += (x[k] - e.unit[k]) * (x[k] - e.unit[k]);
+      repeat = repeat || d2 < 1e-8;
+    }
+    if (repeat) {
+      radius *= 0.5;
+      continue;
+    }
+    const double before = best.objective;
+    const double f = runner.Batch({x}, "surrogate").at(0);
+    radius = f < before - 1e-3 * before ? std::min(0.5, 1.5 * radius) : 0.5 * radius;
+  }
+  return radius;
+}
+
+// The staged search: a Latin-hypercube design, the trust region on its response surfaces, then
+// BOBYQA on the true objective from the best point, with a trust radius that the surrogate's work
+// has already narrowed. Returns why it stopped.
+std::string Staged(Runner& runner, const std::vector<Target>& targets, const SearchOptions& o,
+                   int n) {
+  const int points = o.design_points > 0 ? o.design_points : 2 * n + 1;
+  runner.Batch(LatinHypercube(points, n, core::Rng(o.seed).Stream("calibration design")), "design");
+  if (runner.Exhausted() || runner.Best() == runner.evaluations().size())
+    return runner.Exhausted() ? runner.WhyExhausted() : "every design point failed";
+  std::string converged;
+  const double radius = TrustRegion(runner, targets, o.realisations, n, converged);
+  if (!converged.empty()) return converged;
+  if (runner.Exhausted()) return runner.WhyExhausted();
+  return Local(runner, nlopt::LN_BOBYQA, runner.evaluations()[runner.Best()].unit,
+               std::max(radius, 0.02), "local", true, 3 * (n + 1));
+}
+
 }  // namespace
 
 SearchResult Search(const std::vector<Parameter>& parameters, const std::vector<Target>& targets,
@@ -270,74 +325,17 @@ SearchResult Search(const std::vector<Parameter>& parameters, const std::vector<
   progress.Start("calibrate", static_cast<std::uint64_t>(o.budget));
   Runner runner(parameters, targets, simulator, o, journal, progress);
   SearchResult result;
+  const std::vector<double> centre(static_cast<std::size_t>(n), 0.5);
   switch (o.strategy) {
-    case Strategy::kStaged: {
-      const int points = o.design_points > 0 ? o.design_points : 2 * n + 1;
-      runner.Batch(LatinHypercube(points, n, core::Rng(o.seed).Stream("calibration design")),
-                   "design");
-      if (runner.Exhausted() || runner.Best() == runner.evaluations().size()) {
-        result.stopped_by =
-            runner.Exhausted() ? runner.WhyExhausted() : "every design point failed";
-        break;
-      }
-      // Stage 2, a trust region on response surfaces: the surfaces of the evaluations nearest
-      // the best point, minimised within a box of half-width `radius` about it; the minimum is
-      // evaluated, and the box grows by half after a gain and halves after none, until it is
-      // smaller than 0.02 of the cube or the best J is within its scatter.
-      const std::size_t fit_points = 2 * static_cast<std::size_t>(Quadratic::Terms(n, true));
-      double radius = 0.25;
-      std::string converged;
-      while (!runner.Exhausted() && radius >= 0.02) {
-        const Evaluation& best = runner.evaluations()[runner.Best()];
-        converged = runner.Converged();
-        if (!converged.empty()) break;
-        std::vector<double> lo(static_cast<std::size_t>(n)), hi(static_cast<std::size_t>(n));
-        for (std::size_t k = 0; k < lo.size(); ++k) {
-          lo[k] = std::max(0.0, best.unit[k] - radius);
-          hi[k] = std::min(1.0, best.unit[k] + radius);
-        }
-        const Surrogate s = FitSurrogate(Nearest(runner.evaluations(), best.unit, fit_points),
-                                         targets, o.realisations);
-        const std::vector<double> x = MinimiseSurrogate(s, targets, best.unit, lo, hi);
-        bool repeat = false;
-        for (const Evaluation& e : runner.evaluations()) {
-          double d2 = 0;
-          for (std::size_t k = 0; k < x.size(); ++k) d2 += (x[k] - e.unit[k]) * (x[k] - e.unit[k]);
-          repeat = repeat || d2 < 1e-8;
-        }
-        if (repeat) {
-          radius *= 0.5;
-          continue;
-        }
-        const double before = best.objective;
-        const double f = runner.Batch({x}, "surrogate").at(0);
-        radius = f < before - 1e-3 * before ? std::min(0.5, 1.5 * radius) : 0.5 * radius;
-      }
-      if (!converged.empty()) {
-        result.stopped_by = converged;
-        break;
-      }
-      if (runner.Exhausted()) {
-        result.stopped_by = runner.WhyExhausted();
-        break;
-      }
-      // Stage 3: BOBYQA on the true objective from the best point, with a trust radius that the
-      // surrogate's work has already narrowed.
-      result.stopped_by = Local(runner, nlopt::LN_BOBYQA, runner.evaluations()[runner.Best()].unit,
-                                std::max(radius, 0.02), "local", true, 3 * (n + 1));
+    case Strategy::kStaged:
+      result.stopped_by = Staged(runner, targets, o, n);
       break;
-    }
     case Strategy::kBobyqa:
-      result.stopped_by =
-          Local(runner, nlopt::LN_BOBYQA, std::vector<double>(static_cast<std::size_t>(n), 0.5),
-                0.25, "local", false, 0);
+      result.stopped_by = Local(runner, nlopt::LN_BOBYQA, centre, 0.25, "local", false, 0);
       break;
-    case Strategy::kCrs2: {
-      result.stopped_by =
-          Local(runner, nlopt::GN_CRS2_LM, std::vector<double>(static_cast<std::size_t>(n), 0.5),
-                0.25, "global", false, 0);
+    case Strategy::kCrs2:
+      result.stopped_by = Local(runner, nlopt::GN_CRS2_LM, centre, 0.25, "global", false, 0);
       break;
-    }
   }
   progress.Finish();
   result.best = runner.Best();

@@ -51,6 +51,28 @@ class Bytes {
   std::string data_;
 };
 
+// Each image's time from the TimeOnly block among the tagged blocks between SETUP (which ends at
+// `from`) and the image offsets (at `to`), from the first image's; none when there is no block.
+std::vector<double> FrameTimes(const Bytes& b, std::size_t from, std::size_t to,
+                               std::uint32_t count) {
+  std::vector<double> times;
+  for (std::size_t at = from; at + 8 <= to;) {
+    const auto size = b.Get<std::uint32_t>(at);
+    if (size < 8) break;
+    if (b.Get<std::uint16_t>(at + 4) == kTimeOnly && size >= 8 + 8ull * count) {
+      double first = 0.0;
+      for (std::uint32_t i = 0; i < count; ++i) {
+        const double t = b.Get<std::uint32_t>(at + 8 + 8 * i + 4) +
+                         b.Get<std::uint32_t>(at + 8 + 8 * i) / 4294967296.0;
+        if (i == 0) first = t;
+        times.push_back(t - first);
+      }
+    }
+    at += size;
+  }
+  return times;
+}
+
 }  // namespace
 
 CineMovie ReadCine(const std::filesystem::path& path) {
@@ -85,21 +107,7 @@ CineMovie ReadCine(const std::filesystem::path& path) {
   CineMovie movie;
   movie.frame_rate = b.Get<std::uint32_t>(off_setup + 768);
   movie.real_bits = static_cast<int>(b.Get<std::uint32_t>(off_setup + 896));
-  // Tagged blocks between SETUP and the image offsets; the TimeOnly one gives each image's time.
-  for (std::size_t at = off_setup + setup_length; at + 8 <= off_images;) {
-    const auto size = b.Get<std::uint32_t>(at);
-    if (size < 8) break;
-    if (b.Get<std::uint16_t>(at + 4) == kTimeOnly && size >= 8 + 8ull * count) {
-      double first = 0.0;
-      for (std::uint32_t i = 0; i < count; ++i) {
-        const double t = b.Get<std::uint32_t>(at + 8 + 8 * i + 4) +
-                         b.Get<std::uint32_t>(at + 8 + 8 * i) / 4294967296.0;
-        if (i == 0) first = t;
-        movie.times.push_back(t - first);
-      }
-    }
-    at += size;
-  }
+  movie.times = FrameTimes(b, off_setup + setup_length, off_images, count);
   const std::size_t row_bytes = static_cast<std::size_t>(width) * (bits / 8);
   for (std::uint32_t i = 0; i < count; ++i) {
     const auto offset = static_cast<std::size_t>(b.Get<std::int64_t>(off_images + 8 * i));

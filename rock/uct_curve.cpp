@@ -72,25 +72,18 @@ std::size_t LoadingPeak(const std::vector<double>& stress, const char* test) {
   return ip;
 }
 
-UctCurve AnalyseUctCurve(std::vector<double> stress, std::vector<double> axial,
-                         std::vector<double> lateral, const CurveWindows& a) {
-  UctCurve r;
-  const std::size_t n = stress.size();
-  r.stress = std::move(stress);
-  r.axial_strain = std::move(axial);
-  r.lateral_strain = std::move(lateral);
+namespace {
+
+// The moduli and Poisson's ratio: the tangent modulus at half the peak, the secant to the first
+// crossing of half the peak, the average modulus and nu over the linear range.
+void Moduli(const CurveWindows& a, std::size_t ip, UctCurve& r) {
   const std::vector<double>& s = r.stress;
   const std::vector<double>& ax = r.axial_strain;
-  const std::size_t ip = LoadingPeak(s, "uct");
-  r.peak_stress = s[ip];
-  r.strain_at_peak = ax[ip];
   const double p = r.peak_stress;
-
   const double tlo = (0.5 - 0.5 * a.tangent_width) * p, thi = (0.5 + 0.5 * a.tangent_width) * p;
   const WindowFit tangent = WindowSlope(ax, s, s, ip, tlo, thi);
   RequireWindowPoints(tangent, "the tangent modulus", tlo, thi);
   r.tangent_modulus = tangent.slope;
-  // Secant to the first crossing of 50 % of the peak.
   std::size_t k = 1;
   while (k < ip && s[k] < 0.5 * p) ++k;
   const double f = (0.5 * p - s[k - 1]) / (s[k] - s[k - 1]);
@@ -101,30 +94,14 @@ UctCurve AnalyseUctCurve(std::vector<double> stress, std::vector<double> axial,
   RequireWindowPoints(average, "the average modulus", llo, lhi);
   r.average_modulus = average.slope;
   r.poisson_ratio = -WindowSlope(ax, r.lateral_strain, s, ip, llo, lhi).slope;
+}
 
-  r.volumetric_strain.resize(n);
-  r.crack_volumetric_strain.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    r.volumetric_strain[i] = ax[i] + 2.0 * r.lateral_strain[i];
-    r.crack_volumetric_strain[i] =
-        r.volumetric_strain[i] - (1.0 - 2.0 * r.poisson_ratio) * s[i] / r.average_modulus;
-  }
-  // Gauge noise moves a maximum and a threshold crossing: both are found on running means over
-  // the samples within 1 % of the peak stress on either side.
-  std::size_t half = 0;
-  while (half < ip / 4 && s[ip / 2 + half] - s[ip / 2] < 0.01 * p) ++half;
-  const std::vector<double> ev = RunningMean(r.volumetric_strain, ip, half);
-  const std::vector<double> ecv = RunningMean(r.crack_volumetric_strain, ip, half);
-  // Crack damage: the volumetric strain's reversal on the loading branch.
-  const auto iv = static_cast<std::size_t>(std::max_element(ev.begin(), ev.end()) - ev.begin());
-  if (iv < ip) {
-    r.crack_damage_stress = s[iv];
-  } else {
-    r.notes.push_back(
-        "the volumetric strain does not reverse before the peak: no crack-damage stress");
-  }
-  // Crack initiation: where eps_cv leaves its linear-range level (by 3 x its scatter there, at
-  // least 2e-7) for the last time before the crack damage.
+// Crack initiation: where eps_cv (its running mean `ecv`) leaves its linear-range level (by 3 x
+// its scatter there, at least 2e-7) for the last time before the crack damage (sample `limit`).
+void CrackInitiation(const CurveWindows& a, std::size_t ip, std::size_t limit,
+                     const std::vector<double>& ecv, UctCurve& r) {
+  const std::vector<double>& s = r.stress;
+  const double llo = a.linear_range[0] * r.peak_stress, lhi = a.linear_range[1] * r.peak_stress;
   double mean = 0, count = 0;
   for (std::size_t i = 0; i <= ip; ++i) {
     if (s[i] >= llo && s[i] <= lhi) {
@@ -138,7 +115,6 @@ UctCurve AnalyseUctCurve(std::vector<double> stress, std::vector<double> axial,
     if (s[i] >= llo && s[i] <= lhi) var += std::pow(ecv[i] - mean, 2);
   }
   const double tol = std::max(3.0 * std::sqrt(var / count), 2e-7);
-  const std::size_t limit = r.crack_damage_stress ? iv : ip;
   std::optional<std::size_t> ci;
   for (std::size_t i = limit + 1; i-- > 0;) {
     if (s[i] < lhi) break;
@@ -160,6 +136,46 @@ UctCurve AnalyseUctCurve(std::vector<double> stress, std::vector<double> axial,
         "and nu");
   }
   if (ci && *ci < limit) r.crack_initiation_stress = s[*ci];
+}
+
+}  // namespace
+
+UctCurve AnalyseUctCurve(std::vector<double> stress, std::vector<double> axial,
+                         std::vector<double> lateral, const CurveWindows& a) {
+  UctCurve r;
+  const std::size_t n = stress.size();
+  r.stress = std::move(stress);
+  r.axial_strain = std::move(axial);
+  r.lateral_strain = std::move(lateral);
+  const std::vector<double>& s = r.stress;
+  const std::vector<double>& ax = r.axial_strain;
+  const std::size_t ip = LoadingPeak(s, "uct");
+  r.peak_stress = s[ip];
+  r.strain_at_peak = ax[ip];
+  const double p = r.peak_stress;
+  Moduli(a, ip, r);
+  r.volumetric_strain.resize(n);
+  r.crack_volumetric_strain.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    r.volumetric_strain[i] = ax[i] + 2.0 * r.lateral_strain[i];
+    r.crack_volumetric_strain[i] =
+        r.volumetric_strain[i] - (1.0 - 2.0 * r.poisson_ratio) * s[i] / r.average_modulus;
+  }
+  // Gauge noise moves a maximum and a threshold crossing: both are found on running means over
+  // the samples within 1 % of the peak stress on either side.
+  std::size_t half = 0;
+  while (half < ip / 4 && s[ip / 2 + half] - s[ip / 2] < 0.01 * p) ++half;
+  const std::vector<double> ev = RunningMean(r.volumetric_strain, ip, half);
+  const std::vector<double> ecv = RunningMean(r.crack_volumetric_strain, ip, half);
+  // Crack damage: the volumetric strain's reversal on the loading branch.
+  const auto iv = static_cast<std::size_t>(std::max_element(ev.begin(), ev.end()) - ev.begin());
+  if (iv < ip) {
+    r.crack_damage_stress = s[iv];
+  } else {
+    r.notes.push_back(
+        "the volumetric strain does not reverse before the peak: no crack-damage stress");
+  }
+  CrackInitiation(a, ip, r.crack_damage_stress ? iv : ip, ecv, r);
   return r;
 }
 

@@ -121,6 +121,22 @@ void FlatJointLaw::Advance(const BondStep& step, std::size_t first, std::size_t 
   for (std::size_t k = first * kLanes; k < end; ++k) AdvanceJoint(step, k, work);
 }
 
+// An unbonded element (or one that broke this step, whose energy just before was `lost` >= 0):
+// no tension, and its shear spring gives way to the Coulomb limit, the excess stretch slipping at
+// the limit (friction work); a break books the energy it released.
+[[gnu::always_inline]] inline void Frictional(double mu, double kna, double ksa, double lost,
+                                              double& fn, Vec3& fs, BondWork& work) {
+  fn = std::max(0.0, fn);
+  const double limit = mu * fn, norm2 = Dot(fs, fs);
+  if (norm2 > limit * limit) {
+    const double norm = std::sqrt(norm2);
+    if (lost < 0 && ksa > 0) work.friction += limit * (norm - limit) / ksa;
+    fs = (norm > 0 ? limit / norm : 0.0) * fs;
+  }
+  if (lost >= 0)
+    work.broken += lost - (0.5 * fn * fn / kna + (ksa > 0 ? 0.5 * Dot(fs, fs) / ksa : 0.0));
+}
+
 void FlatJointLaw::AdvanceJoint(const BondStep& step, std::size_t k, BondWork& work) {
   const std::uint32_t bi = i_[k], bj = j_[k];
   const double dt = step.dt;
@@ -176,18 +192,7 @@ void FlatJointLaw::AdvanceJoint(const BondStep& step, std::size_t k, BondWork& w
               static_cast<std::uint8_t>((state_[k] & ~BondState::kModeBits) | (tensile ? 1 : 2));
       }
     }
-    if (!(mask & bit)) {
-      fn = std::max(0.0, fn);
-      const double limit = mu * fn, norm2 = Dot(fs, fs);
-      if (norm2 > limit * limit) {
-        // The spring gives way to the Coulomb limit: the excess stretch slips at the limit.
-        const double norm = std::sqrt(norm2);
-        if (lost < 0 && ksa > 0) work.friction += limit * (norm - limit) / ksa;
-        fs = (norm > 0 ? limit / norm : 0.0) * fs;
-      }
-      if (lost >= 0)
-        work.broken += lost - (0.5 * fn * fn / kna + (ksa > 0 ? 0.5 * Dot(fs, fs) / ksa : 0.0));
-    }
+    if (!(mask & bit)) Frictional(mu, kna, ksa, lost, fn, fs, work);
     touching |= gap > 0;
     g[e] = gap;
     fx[e] = fs.x, fy[e] = fs.y, fz[e] = fs.z;
