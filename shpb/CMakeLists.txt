@@ -10,6 +10,7 @@ add_library(rocklab_shpb
   readings.cpp
   report.cpp
   scope.cpp
+  scope_writers.cpp
   static_analysis.cpp
   static_synth.cpp
   virtual_bar.cpp

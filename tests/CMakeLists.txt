@@ -33,6 +33,7 @@ add_executable(shpb_tests
   shpb/pulse_test.cpp
   shpb/record_test.cpp
   shpb/reduce_test.cpp
+  shpb/reduce_bars_test.cpp
   shpb/scope_test.cpp
   shpb/static_analysis_test.cpp
 )
