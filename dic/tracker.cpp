@@ -110,8 +110,9 @@ std::array<double, 2> CorrelationShare(const ReferenceFrame& ref, double sigma) 
                         0.0);  // the kernel's autocorrelation
   for (int d = -half; d <= half; ++d) {
     for (int i = 0; i < taps; ++i) {
+      const int lag = d + half;  // the index of lag d
       if (i + d >= 0 && i + d < taps)
-        a[static_cast<std::size_t>(d + half)] += k.at<double>(i) * k.at<double>(i + d);
+        a[static_cast<std::size_t>(lag)] += k.at<double>(i) * k.at<double>(i + d);
     }
   }
   std::array<double, 2> share{};
@@ -124,8 +125,9 @@ std::array<double, 2> CorrelationShare(const ReferenceFrame& ref, double sigma) 
         zero += g0 * g0;
         for (int dy = -half; dy <= half; ++dy) {
           for (int dx = -half; dx <= half; ++dx) {
-            weighted += a[static_cast<std::size_t>(dx + half)] *
-                        a[static_cast<std::size_t>(dy + half)] * g0 * g[ref.Index(x + dx, y + dy)];
+            const int lx = dx + half, ly = dy + half;
+            weighted += a[static_cast<std::size_t>(lx)] * a[static_cast<std::size_t>(ly)] * g0 *
+                        g[ref.Index(x + dx, y + dy)];
           }
         }
       }

@@ -4,8 +4,8 @@
 # Each package is checked with dpkg-query and installed only when missing.
 
 ROCKLAB_PACKAGES=(
-  # toolchain (clang-format: the style check among the tests)
-  cmake ninja-build g++ pkg-config clang-format
+  # toolchain (clang-format: the style check among the tests; clang-tidy: CI's checks)
+  cmake ninja-build g++ pkg-config clang-format clang-tidy
   # numerics and optimisation
   libeigen3-dev libceres-dev libnlopt-cxx-dev
   # images, bulk data, plotting

@@ -186,5 +186,66 @@ void WaveEnergies(const ShpbConfig& config, double dt, double peak, ReduceResult
   r.specific_energy_to_peak = r.energy_absorbed_to_peak / config.specimen.Volume();
 }
 
+// 1D wave theory, each face on its own bar: F1 = (E A)_i (eps_i + eps_r), F2 = (E A)_t eps_t,
+// v1 = c_i (eps_i - eps_r), v2 = c_t eps_t. The 1-wave and 2-wave rates take F1 = F2 to
+// eliminate the transmitted or the reflected wave: with m = (E A)_t / (E A)_i,
+// 1-wave l e' = -2 c_i eps_r + (m c_i - c_t) eps_t, 2-wave l e' = 2 c_i eps_i - (m c_i + c_t)
+// eps_t (-2 c0 eps_r and 2 c0 (eps_i - eps_t) for one bar material).
+void SpecimenHistories(const ShpbConfig& config, double t_face0, double dt, ReduceResult& r) {
+  const BarOptions bar_i = config.bars.Incident(), bar_t = config.bars.Transmitted();
+  const double c0 = bar_i.WaveSpeed(), ct = bar_t.WaveSpeed();
+  const double ea_i = bar_i.AxialStiffness(), ea_t = bar_t.AxialStiffness();
+  const double m = ea_t / ea_i;
+  const double per_force = config.specimen.StressPerForce();
+  const double l = config.specimen.GaugeLength();
+  const std::size_t window = r.incident.size();
+  for (auto* v :
+       {&r.time, &r.front_force, &r.back_force, &r.stress_1wave, &r.stress_2wave, &r.stress_3wave,
+        &r.strain_rate_1wave, &r.strain_rate_2wave, &r.strain_rate_3wave})
+    v->resize(window);
+  for (std::size_t j = 0; j < window; ++j) {
+    r.time[j] = t_face0 + static_cast<double>(j) * dt;
+    r.front_force[j] = ea_i * (r.incident[j] + r.reflected[j]);
+    r.back_force[j] = ea_t * r.transmitted[j];
+    r.stress_1wave[j] = per_force * r.back_force[j];
+    r.stress_2wave[j] = per_force * r.front_force[j];
+    r.stress_3wave[j] = 0.5 * per_force * (r.front_force[j] + r.back_force[j]);
+    r.strain_rate_1wave[j] = (-2.0 * c0 * r.reflected[j] + (m * c0 - ct) * r.transmitted[j]) / l;
+    r.strain_rate_2wave[j] = (2.0 * c0 * r.incident[j] - (m * c0 + ct) * r.transmitted[j]) / l;
+    r.strain_rate_3wave[j] = (c0 * (r.incident[j] - r.reflected[j]) - ct * r.transmitted[j]) / l;
+  }
+  const WaveAnalysis stress = config.analysis.stress, rate = config.analysis.strain_rate;
+  r.stress = stress == WaveAnalysis::kOneWave   ? r.stress_1wave
+             : stress == WaveAnalysis::kTwoWave ? r.stress_2wave
+                                                : r.stress_3wave;
+  r.strain_rate = rate == WaveAnalysis::kOneWave   ? r.strain_rate_1wave
+                  : rate == WaveAnalysis::kTwoWave ? r.strain_rate_2wave
+                                                   : r.strain_rate_3wave;
+  r.strain.assign(window, 0.0);
+  for (std::size_t j = 1; j < window; ++j) {
+    r.strain[j] = r.strain[j - 1] + 0.5 * dt * (r.strain_rate[j - 1] + r.strain_rate[j]);
+  }
+}
+
+// What the dispersion corrections did to the peak: the same stress from waves moved at c0.
+double DispersionPeakChange(const ShpbConfig& config,
+                            const std::array<std::vector<double>, 3>& plain,
+                            const std::vector<double>& stress) {
+  const double ea_i = config.bars.Incident().AxialStiffness();
+  const double ea_t = config.bars.Transmitted().AxialStiffness();
+  const double per_force = config.specimen.StressPerForce();
+  const WaveAnalysis analysis = config.analysis.stress;
+  double top = 0.0, top_plain = 0.0;
+  for (std::size_t j = 0; j < stress.size(); ++j) {
+    const double f1 = ea_i * (plain[0][j] + plain[1][j]), f2 = ea_t * plain[2][j];
+    const double s_plain = per_force * (analysis == WaveAnalysis::kOneWave   ? f2
+                                        : analysis == WaveAnalysis::kTwoWave ? f1
+                                                                             : 0.5 * (f1 + f2));
+    top = std::max(top, stress[j]);
+    top_plain = std::max(top_plain, s_plain);
+  }
+  return top_plain > 0 ? top / top_plain - 1.0 : 0.0;
+}
+
 }  // namespace detail
 }  // namespace rocklab::shpb

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -57,5 +58,15 @@ void LoadingBranch(const AnalysisOptions& analysis, std::size_t ip, ReduceResult
 
 // The face waves' energies over the window and up to the (fractional) peak sample.
 void WaveEnergies(const ShpbConfig& config, double dt, double peak, ReduceResult& r);
+
+// The specimen's forces, stresses, strain rates (1-, 2- and 3-wave) and strain from the face waves
+// r.incident, r.reflected and r.transmitted, on the face clock from t_face0.
+void SpecimenHistories(const ShpbConfig& config, double t_face0, double dt, ReduceResult& r);
+
+// What the dispersion corrections did to the peak stress: against the stress of the face waves
+// moved at c0 (`plain`).
+double DispersionPeakChange(const ShpbConfig& config,
+                            const std::array<std::vector<double>, 3>& plain,
+                            const std::vector<double>& stress);
 
 }  // namespace rocklab::shpb::detail

@@ -81,8 +81,9 @@ StaticRecord MakeStaticRecord(const StaticSynthConfig& c) {
     }
     // After the peak the load falls by 20 % while the specimen keeps shortening and dilating.
     const double ea = axial(c.peak_stress), el = lateral(c.peak_stress);
-    for (int i = 1; i <= c.samples / 20; ++i) {
-      const double f = static_cast<double>(i) / static_cast<double>(c.samples / 20);
+    const int falling = c.samples / 20;  // samples after the peak
+    for (int i = 1; i <= falling; ++i) {
+      const double f = static_cast<double>(i) / static_cast<double>(falling);
       r.force.push_back(c.peak_stress * (1 - 0.2 * f) * area);
       r.strain_a.push_back(ea * (1 + 0.05 * f) + noise(na));
       r.strain_b.push_back(el * (1 + 0.5 * f) + noise(nb));
