@@ -24,7 +24,8 @@ namespace {
 void WriteHistory(const fs::path& path, const SearchResult& r,
                   const std::vector<Parameter>& parameters, const std::vector<Target>& targets) {
   const std::size_t n = r.evaluations.size();
-  std::vector<std::string> names = {"evaluation", "stage_0design_1surrogate_2local_3global", "ok"};
+  std::vector<std::string> names = {"evaluation", "stage", "ok"};
+  std::vector<std::string> stages(n);  // design, surrogate, local or global
   for (const auto& p : parameters) names.push_back(p.Label());
   for (const auto& t : targets) {
     names.push_back(t.name + "_mean");
@@ -34,8 +35,8 @@ void WriteHistory(const fs::path& path, const SearchResult& r,
   std::vector<std::vector<double>> col(names.size(), std::vector<double>(n));
   for (std::size_t k = 0; k < n; ++k) {
     const Evaluation& e = r.evaluations[k];
-    std::vector<double> v = {static_cast<double>(e.index), static_cast<double>(StageCode(e.stage)),
-                             e.ok ? 1.0 : 0.0};
+    stages[k] = e.stage;
+    std::vector<double> v = {static_cast<double>(e.index), 0.0, e.ok ? 1.0 : 0.0};
     for (const double x : e.values) v.push_back(x);
     for (std::size_t t = 0; t < targets.size(); ++t) {
       v.push_back(e.mean[t]);
@@ -47,7 +48,10 @@ void WriteHistory(const fs::path& path, const SearchResult& r,
     for (std::size_t c = 0; c < names.size(); ++c) col[c][k] = v[c];
   }
   std::vector<core::CsvOutColumn> columns;
-  for (std::size_t c = 0; c < names.size(); ++c) columns.push_back({names[c], col[c]});
+  for (std::size_t c = 0; c < names.size(); ++c) {
+    columns.push_back(c == 1 ? core::CsvOutColumn{names[c], {}, stages}
+                             : core::CsvOutColumn{names[c], col[c]});
+  }
   core::WriteCsv(path, columns);
 }
 

@@ -333,13 +333,13 @@ const CsvColumn& CsvTable::Info(std::string_view name) const { return columns_[R
 
 void WriteCsv(const std::filesystem::path& path, std::span<const CsvOutColumn> columns) {
   ROCKLAB_CHECK(!columns.empty(), "WriteCsv needs at least one column");
-  const std::size_t rows = columns[0].values.size();
+  const std::size_t rows = columns[0].size();
   std::string out;
   out.reserve((rows + 1) * columns.size() * 16);
   for (std::size_t c = 0; c < columns.size(); ++c) {
-    ROCKLAB_CHECK(columns[c].values.size() == rows,
+    ROCKLAB_CHECK(columns[c].size() == rows,
                   fmt::format("column '{}' has {} values, the first has {}", columns[c].header,
-                              columns[c].values.size(), rows));
+                              columns[c].size(), rows));
     if (c > 0) out += ',';
     out += columns[c].header;
   }
@@ -347,7 +347,11 @@ void WriteCsv(const std::filesystem::path& path, std::span<const CsvOutColumn> c
   for (std::size_t r = 0; r < rows; ++r) {
     for (std::size_t c = 0; c < columns.size(); ++c) {
       if (c > 0) out += ',';
-      fmt::format_to(std::back_inserter(out), "{}", columns[c].values[r]);
+      if (columns[c].text.empty()) {
+        fmt::format_to(std::back_inserter(out), "{}", columns[c].values[r]);
+      } else {
+        out += columns[c].text[r];
+      }
     }
     out += '\n';
   }

@@ -79,9 +79,14 @@ CsvTable ParseCsv(std::string_view text, std::string source_name,
 CsvTable ReadCsv(const std::filesystem::path& path, const CsvReadOptions& options = {});
 
 // One column to write: header cell (with unit, e.g. "time_s") and its values.
+// A column of numbers, or (`text` given, `values` empty) of names: a closed choice written as the
+// name its enum has in the configs (EnumToString), never as a code.
 struct CsvOutColumn {
   std::string header;
   std::span<const double> values;
+  std::span<const std::string> text = {};
+
+  std::size_t size() const { return text.empty() ? values.size() : text.size(); }
 };
 
 // Writes the columns (all of one length) to `path` atomically.

@@ -153,7 +153,7 @@ void WriteHistory(const core::OutputFolder& out, const SceneResult& r, bool uct)
 
 void WriteCracks(const core::OutputFolder& out, const SceneResult& r) {
   const std::size_t n = r.breaks.size();
-  constexpr std::size_t kColumns = 12;
+  constexpr std::size_t kColumns = 12, kModeColumn = 7;
   std::vector<std::vector<double>> col(kColumns, std::vector<double>(n));
   for (std::size_t i = 0; i < n; ++i) {
     const BreakEvent& b = r.breaks[i];
@@ -164,27 +164,23 @@ void WriteCracks(const core::OutputFolder& out, const SceneResult& r) {
                                      b.normal.x,
                                      b.normal.y,
                                      b.normal.z,
-                                     b.mode == BreakMode::kTension ? 1.0 : 2.0,
+                                     0.0,  // the mode: a column of names
                                      b.stress,
                                      static_cast<double>(b.grain_i),
                                      static_cast<double>(b.grain_j),
                                      b.grain_i != b.grain_j ? 1.0 : 0.0};
     for (std::size_t c = 0; c < kColumns; ++c) col[c][i] = values[c];
   }
-  const char* names[kColumns] = {"time_s",
-                                 "x_m",
-                                 "y_m",
-                                 "z_m",
-                                 "nx",
-                                 "ny",
-                                 "nz",
-                                 "mode_1tension_2shear",
-                                 "stress_at_break_Pa",
-                                 "grain_i",
-                                 "grain_j",
-                                 "cement"};
+  const char* names[kColumns] = {
+      "time_s",  "x_m",     "y_m",   "z_m", "nx", "ny", "nz", "mode", "stress_at_break_Pa",
+      "grain_i", "grain_j", "cement"};
+  std::vector<std::string> modes(n);
+  for (std::size_t i = 0; i < n; ++i) modes[i] = core::EnumToString(r.breaks[i].mode);
   std::vector<core::CsvOutColumn> columns;
-  for (std::size_t c = 0; c < kColumns; ++c) columns.push_back({names[c], col[c]});
+  for (std::size_t c = 0; c < kColumns; ++c) {
+    columns.push_back(c == kModeColumn ? core::CsvOutColumn{names[c], {}, modes}
+                                       : core::CsvOutColumn{names[c], col[c]});
+  }
   core::WriteCsv(out.File("cracks.csv"), columns);
 }
 

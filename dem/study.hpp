@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "core/enum_names.hpp"
 #include "core/progress.hpp"
 #include "dem/config.hpp"
 #include "dem/scene.hpp"
@@ -45,7 +46,21 @@ WeibullFit FitWeibull(const std::vector<double>& x, double confidence = 0.95);
 // The profile log-likelihood l_p(m) (eta0 at its optimum for m).
 double WeibullProfileLogLikelihood(const std::vector<double>& x, double m);
 
+// Where a disc's first macro crack started: under a loading contact, between, or in the central
+// third (a valid indirect tensile test); none without a macro crack.
 enum class CrackStart { kNone, kContact, kBetween, kCentre };
+}  // namespace rocklab::dem
+
+template <>
+struct rocklab::core::EnumNames<rocklab::dem::CrackStart> {
+  static constexpr std::array<std::pair<rocklab::dem::CrackStart, std::string_view>, 4> kValues{
+      {{rocklab::dem::CrackStart::kNone, "none"},
+       {rocklab::dem::CrackStart::kContact, "contact"},
+       {rocklab::dem::CrackStart::kBetween, "between"},
+       {rocklab::dem::CrackStart::kCentre, "centre"}}};
+};
+
+namespace rocklab::dem {
 
 struct CrackPath {
   double tortuosity = std::numeric_limits<double>::quiet_NaN();

@@ -91,7 +91,7 @@ struct StudyTable {
                                            "peak_stress_Pa",
                                            "crack_damage_stress_Pa",
                                            "crack_damage_over_peak",
-                                           "crack_start_1contact_2between_3centre",
+                                           "crack_start",
                                            "crack_start_abs_y_over_R",
                                            "tortuosity",
                                            "main_crack_breaks",
@@ -103,8 +103,9 @@ struct StudyTable {
                                            "wall_time_s",
                                            "youngs_modulus_Pa",
                                            "poisson_ratio"};
-  static constexpr std::size_t kColumns = std::size(kNames);
+  static constexpr std::size_t kColumns = std::size(kNames), kStartColumn = 6;
   std::vector<std::vector<double>> col;
+  std::vector<std::string> start_names;  // the crack_start column (empty: the run failed)
   std::vector<double> peaks, damages, ratios, tortuosity, cement_share, valid_peaks, moduli,
       poisson;
   std::map<std::string, int> starts{{"contact", 0}, {"between", 0}, {"centre", 0}, {"none", 0}};
@@ -112,7 +113,8 @@ struct StudyTable {
   std::size_t tension_total = 0, shear_total = 0;
 
   StudyTable(const SceneConfig& config, const std::vector<Realisation>& runs)
-      : col(kColumns, std::vector<double>(runs.size(), std::numeric_limits<double>::quiet_NaN())) {
+      : col(kColumns, std::vector<double>(runs.size(), std::numeric_limits<double>::quiet_NaN())),
+        start_names(runs.size()) {
     for (std::size_t k = 0; k < runs.size(); ++k) {
       const Realisation& r = runs[k];
       col[0][k] = static_cast<double>(k);
@@ -129,7 +131,10 @@ struct StudyTable {
 
   void Write(const std::filesystem::path& file) const {
     std::vector<core::CsvOutColumn> columns;
-    for (std::size_t c = 0; c < kColumns; ++c) columns.push_back({kNames[c], col[c]});
+    for (std::size_t c = 0; c < kColumns; ++c) {
+      columns.push_back(c == kStartColumn ? core::CsvOutColumn{kNames[c], {}, start_names}
+                                          : core::CsvOutColumn{kNames[c], col[c]});
+    }
     core::WriteCsv(file, columns);
   }
 
@@ -168,20 +173,8 @@ struct StudyTable {
   }
 
   void AddStart(std::size_t k, CrackStart start) {
-    const char* name = "none";
-    switch (start) {
-      case CrackStart::kContact:
-        name = "contact", col[6][k] = 1;
-        break;
-      case CrackStart::kBetween:
-        name = "between", col[6][k] = 2;
-        break;
-      case CrackStart::kCentre:
-        name = "centre", col[6][k] = 3;
-        break;
-      case CrackStart::kNone:
-        break;
-    }
+    const std::string name(core::EnumToString(start));
+    start_names[k] = name;
     ++starts[name];
   }
 };

@@ -105,28 +105,33 @@ StaticRecord MakeStaticRecord(const StaticSynthConfig& c) {
   return r;
 }
 
-std::string StaticConfigToml(const StaticSynthConfig& c, const std::string& data_file) {
-  std::string out =
-      fmt::format("# Analyse the {} record written by `rocklab synth static`.\n", c.kind);
-  if (c.kind == "bdt") out += fmt::format("gauge_half_length = {}\n", c.gauge_half_length);
-  out += fmt::format("\n[specimen]\ndiameter = {}\n", c.specimen.diameter);
+StaticConfig StaticConfigOf(const StaticSynthConfig& c, const std::string& data_file) {
+  StaticConfig r;
+  r.specimen = c.specimen;
+  r.data.file = data_file;
   if (c.kind == "uct") {
-    out += fmt::format(
-        "length = {}\n\n[data]\nfile = \"{}\"\nforce_column = \"force_N\"\n"
-        "axial_strain_column = \"axial_strain\"\nlateral_strain_column = \"lateral_strain\"\n",
-        *c.specimen.length, data_file);
+    r.specimen.thickness.reset();
     // The linear range ends below the crack initiation, as a user picks it from the plot.
-    out += fmt::format("\n[analysis]\nlinear_range = [0.2, {}]\n",
-                       std::min(0.6, 0.95 * c.crack_initiation_stress / c.peak_stress));
+    r.analysis.linear_range = {0.2,
+                               std::min(0.6, 0.95 * c.crack_initiation_stress / c.peak_stress)};
   } else {
-    out += fmt::format(
-        "thickness = {}\n\n[data]\nfile = \"{}\"\nforce_column = \"force_N\"\n"
-        "strain_column = \"horizontal_strain\"\n",
-        *c.specimen.thickness, data_file);
-    out += fmt::format("\n[compression]\nyoungs_modulus = {}\npoisson_ratio = {}\n",
-                       c.compression->youngs_modulus, c.compression->poisson_ratio);
+    r.specimen.length.reset();
+    r.gauge_half_length = c.gauge_half_length;
+    r.compression = c.compression;
   }
-  return out;
+  return r;
+}
+
+std::string StaticConfigToml(const StaticSynthConfig& c, const std::string& data_file) {
+  const StaticConfig config = StaticConfigOf(c, data_file);
+  const std::string header =
+      fmt::format("Analyse the {} record written by `rocklab synth static`.", c.kind);
+  if (c.kind == "uct") {
+    return core::ConfigToToml(
+        config, header,
+        {"data.force_column", "data.axial_strain_column", "data.lateral_strain_column"});
+  }
+  return core::ConfigToToml(config, header, {"data.force_column", "data.strain_column"});
 }
 
 }  // namespace rocklab::shpb

@@ -45,7 +45,8 @@ struct StaticRecord {
 };
 
 StaticRecord MakeStaticRecord(const StaticSynthConfig& config);
-// The analysis config for the CSV that `rocklab synth static` writes beside it.
+// The analysis config for the CSV that `rocklab synth static` writes beside it, and its file.
+StaticConfig StaticConfigOf(const StaticSynthConfig& config, const std::string& data_file);
 std::string StaticConfigToml(const StaticSynthConfig& config, const std::string& data_file);
 
 }  // namespace rocklab::shpb

@@ -392,67 +392,66 @@ VirtualTest RunVirtualTest(const SynthConfig& c) {
   return v;
 }
 
-std::string ReduceConfigToml(const SynthConfig& c, const std::string& signals_file) {
-  std::string out = "# Reduce the virtual test written by `rocklab synth shpb`.\n";
-  out +=
-      fmt::format("[bars]\nyoungs_modulus = {}\ndensity = {}\ndiameter = {}\npoisson_ratio = {}\n",
-                  c.bars.youngs_modulus, c.bars.density, c.bars.diameter, c.bars.poisson_ratio);
-  if (c.bars.wave_speed) out += fmt::format("wave_speed = {}\n", *c.bars.wave_speed);
-  if (c.bars.transmitted) {
-    const BarOverride& o = *c.bars.transmitted;
-    out += "\n[bars.transmitted]\n";
-    const auto key = [&](const char* name, const std::optional<double>& v) {
-      if (v) out += fmt::format("{} = {}\n", name, *v);
-    };
-    key("youngs_modulus", o.youngs_modulus);
-    key("density", o.density);
-    key("diameter", o.diameter);
-    key("poisson_ratio", o.poisson_ratio);
-    key("wave_speed", o.wave_speed);
-  }
-  out += fmt::format("\n[gauges]\nincident_distance = {}\ntransmitted_distance = {}\n",
-                     c.gauges.incident_distance, c.gauges.transmitted_distance);
-  out += fmt::format("\n[specimen]\nkind = \"{}\"\ndiameter = {}\n",
-                     core::EnumToString(c.specimen.kind), c.specimen.diameter);
-  if (c.specimen.length) out += fmt::format("length = {}\n", *c.specimen.length);
-  if (c.specimen.thickness) out += fmt::format("thickness = {}\n", *c.specimen.thickness);
+namespace {
+
+// The signals block of the reduce config: the file (or a scope's own files), the columns, the
+// units and bridge of the written record, its recorder range.
+SignalOptions ReduceSignals(const SynthConfig& c, const std::string& signals_file) {
   const std::vector<ExportedChannel> channels = ExportedChannels(c);
   const bool scope = c.recorder.format != SignalFormat::kCsv;
   const bool own_files = c.recorder.format == SignalFormat::kTektronixIsf ||
                          c.recorder.format == SignalFormat::kLecroyTrc;
-  out += "\n[signals]\n";
-  if (!own_files)
-    out += fmt::format("file = \"{}\"\n", scope ? channels.front().file : signals_file);
-  out += scope ? fmt::format("format = \"{}\"\n", core::EnumToString(c.recorder.format))
-               : "time_column = \"time_s\"\n";
+  SignalOptions s;
+  if (!own_files) s.file = scope ? channels.front().file : signals_file;
+  if (scope) s.format = c.recorder.format;
   if (c.recorder.gauge.empty()) {
-    out += fmt::format("incident_column = \"{}\"\ntransmitted_column = \"{}\"\n",
-                       channels[0].channel, channels[1].channel);
-    if (own_files)
-      out += fmt::format("incident_file = \"{}\"\ntransmitted_file = \"{}\"\n", channels[0].file,
-                         channels[1].file);
+    s.incident_column = channels[0].channel;
+    s.transmitted_column = channels[1].channel;
+    if (own_files) {
+      s.incident_file = channels[0].file;
+      s.transmitted_file = channels[1].file;
+    }
   }
-  out += fmt::format("units = \"{}\"\ncompression_positive = {}\n", c.signals.units,
-                     c.signals.compression_positive);
+  s.units = c.signals.units;
+  s.compression_positive = c.signals.compression_positive;
   if (c.signals.Volts()) {
-    out += fmt::format(
-        "bridge = \"{}\"\ngauge_factor = {}\nexcitation_voltage = {}\namplifier_gain = {}\n",
-        core::EnumToString(c.signals.bridge), c.signals.gauge_factor, c.signals.excitation_voltage,
-        c.signals.amplifier_gain);
-    if (c.signals.bridge == Bridge::kCalibrated)
-      out += fmt::format("strain_per_volt = {}\n", c.signals.strain_per_volt);
+    s.bridge = c.signals.bridge;
+    s.gauge_factor = c.signals.gauge_factor;
+    s.excitation_voltage = c.signals.excitation_voltage;
+    s.amplifier_gain = c.signals.amplifier_gain;
+    if (c.signals.bridge == Bridge::kCalibrated) s.strain_per_volt = c.signals.strain_per_volt;
   }
-  if (c.recorder.range > 0) out += fmt::format("clip_level = {}\n", c.recorder.range);
+  if (c.recorder.range > 0) s.clip_level = c.recorder.range;
   for (std::size_t k = 0; k < c.recorder.gauge.size(); ++k) {
     const VirtualGaugeOptions& g = c.recorder.gauge[k];
-    out += fmt::format("\n[[signals.gauge]]\nbar = \"{}\"\ncolumn = \"{}\"\n",
-                       core::EnumToString(g.bar), channels[k].channel);
-    if (own_files) out += fmt::format("file = \"{}\"\n", channels[k].file);
-    if (g.range > 0) out += fmt::format("clip_level = {}\n", g.range);
+    GaugeChannelOptions out;
+    out.bar = g.bar;
+    out.column = channels[k].channel;
+    if (own_files) out.file = channels[k].file;
+    if (g.range > 0) out.clip_level = g.range;
+    s.gauge.push_back(out);
   }
-  out += fmt::format("\n[analysis]\ndispersion_correction = {}\n", c.recorder.dispersion);
-  if (c.recorder.mode_shape) out += "amplitude_correction = true\n";
-  return out;
+  return s;
+}
+
+}  // namespace
+
+ShpbConfig ReduceConfigOf(const SynthConfig& c, const std::string& signals_file) {
+  ShpbConfig r;
+  r.bars = c.bars;
+  r.gauges = c.gauges;
+  r.specimen = c.specimen;
+  r.signals = ReduceSignals(c, signals_file);
+  r.analysis.dispersion_correction = c.recorder.dispersion;
+  r.analysis.amplitude_correction = c.recorder.mode_shape;
+  return r;
+}
+
+std::string ReduceConfigToml(const SynthConfig& c, const std::string& signals_file) {
+  return core::ConfigToToml(ReduceConfigOf(c, signals_file),
+                            "Reduce the virtual test written by `rocklab synth shpb`.",
+                            {"bars.poisson_ratio", "specimen.kind", "signals.units",
+                             "signals.compression_positive", "analysis.dispersion_correction"});
 }
 
 }  // namespace rocklab::shpb

@@ -123,6 +123,7 @@ std::vector<ExportedChannel> ExportedChannels(const SynthConfig& config);
 
 // A reduce config that reads what RunVirtualTest wrote to `signals_file` (or, with a scope
 // format, the files ExportedChannels names).
+ShpbConfig ReduceConfigOf(const SynthConfig& config, const std::string& signals_file);
 std::string ReduceConfigToml(const SynthConfig& config, const std::string& signals_file);
 
 }  // namespace rocklab::shpb

@@ -9,12 +9,24 @@
 #include <cstdint>
 #include <numbers>
 
+#include "core/enum_names.hpp"
 #include "dem/simd.hpp"
 #include "dem/vec3.hpp"
 
 namespace rocklab::dem {
 
 enum class BreakMode : std::uint8_t { kNone, kTension, kShear };
+}  // namespace rocklab::dem
+
+template <>
+struct rocklab::core::EnumNames<rocklab::dem::BreakMode> {
+  static constexpr std::array<std::pair<rocklab::dem::BreakMode, std::string_view>, 3> kValues{
+      {{rocklab::dem::BreakMode::kNone, "none"},
+       {rocklab::dem::BreakMode::kTension, "tension"},
+       {rocklab::dem::BreakMode::kShear, "shear"}}};
+};
+
+namespace rocklab::dem {
 
 struct BondProperties {
   double normal_stiffness = 0.0;   // kn, Pa/m (stiffness per area)
