@@ -163,6 +163,7 @@ foreach(case uct bdt)
   add_test(NAME dem.cli.shpb_round_trip.${case}
            COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DCASE=${PROJECT_SOURCE_DIR}/data_synthetic/dem/shpb_${case}
                    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work -DNAME=${case} -DTOLERANCE=${tolerance}
+                   -DGOLDENS=${CMAKE_CURRENT_SOURCE_DIR}/apps/data/dem_goldens.json
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/dem_shpb_round_trip.cmake)
   set_tests_properties(dem.cli.shpb_round_trip.${case} PROPERTIES LABELS regression)
 endforeach()
@@ -226,14 +227,14 @@ target_link_libraries(dem_tests PRIVATE rocklab_dem GTest::gtest_main fmt::fmt O
 rocklab_warnings(dem_tests)
 gtest_discover_tests(dem_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 add_test(NAME dem.cli.round_trip.bdt
-         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DCASE=${PROJECT_SOURCE_DIR}/data_synthetic/dem/bdt -DEXPECT_VALID=ON
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DCASE=${PROJECT_SOURCE_DIR}/data_synthetic/dem/bdt -DEXPECT_VALID=ON -DGOLDEN=bdt -DGOLDENS=${CMAKE_CURRENT_SOURCE_DIR}/apps/data/dem_goldens.json
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/dem_round_trip.cmake)
 set_tests_properties(dem.cli.round_trip.bdt PROPERTIES LABELS regression)
 # The random disc's crack start is chaotic in the last bits of its arithmetic: 0.55 R (invalid,
 # warned) in the -O3 AVX2 release build, 0.04 R in the -O1 sanitizer build; either way the
 # verdict must follow the start.
 add_test(NAME dem.cli.round_trip.bdt_random
-         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DCASE=${PROJECT_SOURCE_DIR}/data_synthetic/dem/bdt_random -DEXPECT_VALID=ANY
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -DCASE=${PROJECT_SOURCE_DIR}/data_synthetic/dem/bdt_random -DEXPECT_VALID=ANY -DGOLDEN=bdt_random -DGOLDENS=${CMAKE_CURRENT_SOURCE_DIR}/apps/data/dem_goldens.json
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work/random -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/dem_round_trip.cmake)
 set_tests_properties(dem.cli.round_trip.bdt_random PROPERTIES LABELS regression)
 add_test(NAME dem.cli.rock

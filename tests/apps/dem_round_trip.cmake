@@ -4,7 +4,8 @@
 # first macro crack) is reached at or before the peak; the disc's crack start |y|/R says whether
 # it is a valid Brazilian test (at most 1/3: the central third), as EXPECT_VALID says it is for
 # this case (ANY: whichever it is, the verdict must follow the start), with a warning when it is
-# not.
+# not; and its readings in their golden bands (tests/apps/goldens.cmake, case GOLDEN).
+include(${CMAKE_CURRENT_LIST_DIR}/goldens.cmake)
 set(work ${WORK}/dem)
 file(REMOVE_RECURSE ${work})
 execute_process(COMMAND ${EXE} --quiet dem run ${CASE}/scene.toml --out ${work} RESULT_VARIABLE rc ERROR_VARIABLE err)
@@ -51,4 +52,5 @@ if(valid AND NOT warnings EQUAL 0 OR NOT valid AND NOT err MATCHES "warning: not
   message(FATAL_ERROR "valid ${valid} with ${warnings} warnings; stderr: ${err}")
 endif()
 message("peak stress ${peak} Pa, ${tension} bonds broken in tension, crack start ${start} R")
+check_goldens("${summary}" ${GOLDEN})
 file(REMOVE_RECURSE ${work})

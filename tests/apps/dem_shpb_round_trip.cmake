@@ -1,6 +1,7 @@
 # `rocklab dem run` on a virtual Split-Hopkinson scene (CASE/scene.toml), then `rocklab shpb
 # reduce` on the gauges' record it wrote: the reduction's peak stress within 3 % of the true
-# one (the mean of the specimen's face forces; issue 9), and every output there.
+# one (the mean of the specimen's face forces; issue 9), and every output there; the run's peak
+# stress in its golden band (tests/apps/goldens.cmake).
 set(work ${WORK}/dem_shpb_${NAME})
 file(REMOVE_RECURSE ${work})
 execute_process(COMMAND ${EXE} --quiet dem run ${CASE}/scene.toml --out ${work}/run RESULT_VARIABLE rc ERROR_VARIABLE err)
@@ -16,6 +17,9 @@ execute_process(COMMAND ${EXE} --quiet shpb reduce ${work}/run/shpb.toml --out $
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "shpb reduce failed: ${rc} ${err}")
 endif()
+include(${CMAKE_CURRENT_LIST_DIR}/goldens.cmake)
+file(READ ${work}/run/summary.json summary)
+check_goldens("${summary}" shpb_${NAME})
 if(TOLERANCE)
   include(${CMAKE_CURRENT_LIST_DIR}/compare_summaries.cmake)
   compare_summaries(${work}/run/summary.json ${work}/reduced/summary.json peak_stress_Pa ${TOLERANCE})
