@@ -244,7 +244,7 @@ void WriteTable(const nlohmann::ordered_json& table, const std::string& path, st
 }  // namespace
 
 void ShowKeys(nlohmann::ordered_json& written, const nlohmann::json& all,
-              std::initializer_list<std::string_view> shown) {
+              const std::vector<std::string_view>& shown) {
   for (const std::string_view key : shown) {
     std::string pointer = "/" + std::string(key);
     std::replace(pointer.begin(), pointer.end(), '.', '/');

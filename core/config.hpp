@@ -547,7 +547,7 @@ std::string JsonToToml(const nlohmann::ordered_json& object, std::string_view he
 // Copies each dotted key of `shown` ("roi.shape") from `all` into `written` (a table's new key
 // goes last).
 void ShowKeys(nlohmann::ordered_json& written, const nlohmann::json& all,
-              std::initializer_list<std::string_view> shown);
+              const std::vector<std::string_view>& shown);
 
 // The config file of `obj` as the schema that reads it defines it: the required keys and those
 // off their defaults, so that a module hands another a typed config, and a generator writes the
@@ -556,7 +556,7 @@ void ShowKeys(nlohmann::ordered_json& written, const nlohmann::json& all,
 // written even at their defaults, so that the file shows the choice a reader may change.
 template <Described T>
 std::string ConfigToToml(const T& obj, std::string_view header = {},
-                         std::initializer_list<std::string_view> shown = {}) {
+                         const std::vector<std::string_view>& shown = {}) {
   nlohmann::ordered_json written = SchemaOf<T>().WrittenJson(obj, T{});
   ShowKeys(written, SchemaOf<T>().ToJson(obj), shown);
   return JsonToToml(written, header);

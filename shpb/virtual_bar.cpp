@@ -448,10 +448,17 @@ ShpbConfig ReduceConfigOf(const SynthConfig& c, const std::string& signals_file)
 }
 
 std::string ReduceConfigToml(const SynthConfig& c, const std::string& signals_file) {
+  // The choices a reader may change, shown even at their defaults.
+  std::vector<std::string_view> shown = {"bars.poisson_ratio", "specimen.kind"};
+  if (c.recorder.format == SignalFormat::kCsv) {
+    shown.insert(shown.end(),
+                 {"signals.time_column", "signals.incident_column", "signals.transmitted_column"});
+  }
+  shown.push_back("signals.units");
+  if (c.signals.Volts()) shown.insert(shown.end(), {"signals.bridge", "signals.gauge_factor"});
+  shown.insert(shown.end(), {"signals.compression_positive", "analysis.dispersion_correction"});
   return core::ConfigToToml(ReduceConfigOf(c, signals_file),
-                            "Reduce the virtual test written by `rocklab synth shpb`.",
-                            {"bars.poisson_ratio", "specimen.kind", "signals.units",
-                             "signals.compression_positive", "analysis.dispersion_correction"});
+                            "Reduce the virtual test written by `rocklab synth shpb`.", shown);
 }
 
 }  // namespace rocklab::shpb
