@@ -15,7 +15,7 @@ void WriteHistoryH5(const std::filesystem::path& path, const std::vector<Evaluat
   std::vector<double> values, mean, spread, objective, scatter, wall;
   for (const Evaluation& e : evaluations) {
     index.push_back(static_cast<std::int64_t>(e.index));
-    stage.push_back(static_cast<std::uint8_t>(StageCode(e.stage)));
+    stage.push_back(static_cast<std::uint8_t>(e.stage));
     ok.push_back(e.ok ? 1 : 0);
     values.insert(values.end(), e.values.begin(), e.values.end());
     mean.insert(mean.end(), e.mean.begin(), e.mean.end());

@@ -98,10 +98,6 @@ std::vector<Target> TargetsOf(const CalibrationConfig& c) {
   return out;
 }
 
-int StageCode(const std::string& stage) {
-  return stage == "design" ? 0 : stage == "surrogate" ? 1 : stage == "local" ? 2 : 3;
-}
-
 nlohmann::json ToJson(const Evaluation& e) {
   const auto finite = [](const std::vector<double>& v) {
     nlohmann::json a = nlohmann::json::array();
@@ -111,7 +107,7 @@ nlohmann::json ToJson(const Evaluation& e) {
   };
   return {
       {"index", e.index},
-      {"stage", e.stage},
+      {"stage", std::string(core::EnumToString(e.stage))},
       {"unit", e.unit},
       {"values", e.values},
       {"ok", e.ok},
@@ -136,7 +132,10 @@ Evaluation EvaluationFromJson(const nlohmann::json& j) {
   };
   Evaluation e;
   e.index = j.at("index").get<std::size_t>();
-  e.stage = j.at("stage").get<std::string>();
+  const std::string stage = j.at("stage").get<std::string>();
+  const std::optional<Stage> known = core::EnumFromString<Stage>(stage);
+  if (!known) throw std::invalid_argument("an evaluation of the unknown stage '" + stage + "'");
+  e.stage = *known;
   e.unit = numbers(j.at("unit"));
   e.values = numbers(j.at("values"));
   e.ok = j.at("ok").get<bool>();
@@ -217,6 +216,8 @@ std::optional<Evaluation> ParseRecord(const std::string& line) {
   try {
     return EvaluationFromJson(nlohmann::json::parse(line));
   } catch (const nlohmann::json::exception&) {
+    return std::nullopt;
+  } catch (const std::invalid_argument&) {
     return std::nullopt;
   }
 }

@@ -20,6 +20,7 @@
 
 #include "calibrate/config.hpp"
 #include "calibrate/overrides.hpp"
+#include "core/enum_names.hpp"
 #include "core/rng.hpp"
 
 namespace rocklab::calibrate {
@@ -60,9 +61,13 @@ class Simulator {
                                                std::uint64_t seed) = 0;
 };
 
+// The search stage that asked for an evaluation: the space-filling design, the surrogate's
+// trust region, a local search (BOBYQA) or a global one (CRS2).
+enum class Stage : std::uint8_t { kDesign, kSurrogate, kLocal, kGlobal };
+
 struct Evaluation {
-  std::size_t index = 0;       // in the order the strategy asked for it
-  std::string stage;           // design, surrogate, local
+  std::size_t index = 0;  // in the order the strategy asked for it
+  Stage stage = Stage::kDesign;
   std::vector<double> unit;    // the point in [0, 1]^n
   std::vector<double> values;  // the parameter values
   bool ok = false;
@@ -72,9 +77,6 @@ struct Evaluation {
   double objective = 0, scatter = 0;
   double wall_time = 0;  // s
 };
-
-// The stage as a number, for tables: 0 design, 1 surrogate, 2 local, 3 global.
-int StageCode(const std::string& stage);
 
 nlohmann::json ToJson(const Evaluation& e);
 Evaluation EvaluationFromJson(const nlohmann::json& j);
@@ -104,3 +106,12 @@ class Journal {
 };
 
 }  // namespace rocklab::calibrate
+
+template <>
+struct rocklab::core::EnumNames<rocklab::calibrate::Stage> {
+  static constexpr std::array<std::pair<rocklab::calibrate::Stage, std::string_view>, 4> kValues{
+      {{rocklab::calibrate::Stage::kDesign, "design"},
+       {rocklab::calibrate::Stage::kSurrogate, "surrogate"},
+       {rocklab::calibrate::Stage::kLocal, "local"},
+       {rocklab::calibrate::Stage::kGlobal, "global"}}};
+};

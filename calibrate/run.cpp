@@ -35,7 +35,7 @@ void WriteHistory(const fs::path& path, const SearchResult& r,
   std::vector<std::vector<double>> col(names.size(), std::vector<double>(n));
   for (std::size_t k = 0; k < n; ++k) {
     const Evaluation& e = r.evaluations[k];
-    stages[k] = e.stage;
+    stages[k] = core::EnumToString(e.stage);
     std::vector<double> v = {static_cast<double>(e.index), 0.0, e.ok ? 1.0 : 0.0};
     for (const double x : e.values) v.push_back(x);
     for (std::size_t t = 0; t < targets.size(); ++t) {

@@ -49,8 +49,7 @@ class Runner {
 
   // Evaluates the points (unit cube) at once, as many in parallel as there are threads; returns
   // their objectives. Stops short (fewer results) when the budget runs out.
-  std::vector<double> Batch(const std::vector<std::vector<double>>& points,
-                            const std::string& stage) {
+  std::vector<double> Batch(const std::vector<std::vector<double>>& points, Stage stage) {
     std::vector<Evaluation> batch;
     for (const auto& u : points) {
       if (static_cast<int>(evaluations_.size() + batch.size()) >= o_.budget) break;
@@ -210,7 +209,7 @@ namespace {
 // leaves in J there: no evaluation could tell a better point from it), or once `patience`
 // evaluations in a row have not improved it by 0.1 %.
 std::string Local(Runner& runner, nlopt::algorithm algorithm, std::vector<double> x0, double step,
-                  const std::string& stage, bool noise_stop, int patience) {
+                  Stage stage, bool noise_stop, int patience) {
   const unsigned n = static_cast<unsigned>(x0.size());
   nlopt::opt opt(algorithm, n);
   opt.set_lower_bounds(std::vector<double>(n, 0.0));
@@ -219,12 +218,12 @@ std::string Local(Runner& runner, nlopt::algorithm algorithm, std::vector<double
   opt.set_xtol_abs(std::vector<double>(n, 1e-5));
   struct Context {
     Runner* runner;
-    const std::string* stage;
+    Stage stage;
     bool noise_stop;
     int patience;
     int stale = 0;
     std::string why;
-  } c{&runner, &stage, noise_stop, patience, 0, {}};
+  } c{&runner, stage, noise_stop, patience, 0, {}};
   opt.set_min_objective(
       [](const std::vector<double>& x, std::vector<double>&, void* data) {
         auto* ctx = static_cast<Context*>(data);
@@ -236,7 +235,7 @@ std::string Local(Runner& runner, nlopt::algorithm algorithm, std::vector<double
         const bool had = before < ctx->runner->evaluations().size();
         const double best = had ? ctx->runner->evaluations()[before].objective
                                 : std::numeric_limits<double>::infinity();
-        const double f = ctx->runner->Batch({x}, *ctx->stage).at(0);
+        const double f = ctx->runner->Batch({x}, ctx->stage).at(0);
         ctx->stale = f < best - 1e-3 * std::abs(best) ? 0 : ctx->stale + 1;
         if (ctx->noise_stop) {
           ctx->why = ctx->runner->Converged();
@@ -291,7 +290,7 @@ double TrustRegion(Runner& runner, const std::vector<Target>& targets, int reali
       continue;
     }
     const double before = best.objective;
-    const double f = runner.Batch({x}, "surrogate").at(0);
+    const double f = runner.Batch({x}, Stage::kSurrogate).at(0);
     radius = f < before - 1e-3 * before ? std::min(0.5, 1.5 * radius) : 0.5 * radius;
   }
   return radius;
@@ -303,7 +302,8 @@ double TrustRegion(Runner& runner, const std::vector<Target>& targets, int reali
 std::string Staged(Runner& runner, const std::vector<Target>& targets, const SearchOptions& o,
                    int n) {
   const int points = o.design_points > 0 ? o.design_points : 2 * n + 1;
-  runner.Batch(LatinHypercube(points, n, core::Rng(o.seed).Stream("calibration design")), "design");
+  runner.Batch(LatinHypercube(points, n, core::Rng(o.seed).Stream("calibration design")),
+               Stage::kDesign);
   if (runner.Exhausted() || runner.Best() == runner.evaluations().size())
     return runner.Exhausted() ? runner.WhyExhausted() : "every design point failed";
   std::string converged;
@@ -311,7 +311,7 @@ std::string Staged(Runner& runner, const std::vector<Target>& targets, const Sea
   if (!converged.empty()) return converged;
   if (runner.Exhausted()) return runner.WhyExhausted();
   return Local(runner, nlopt::LN_BOBYQA, runner.evaluations()[runner.Best()].unit,
-               std::max(radius, 0.02), "local", true, 3 * (n + 1));
+               std::max(radius, 0.02), Stage::kLocal, true, 3 * (n + 1));
 }
 
 }  // namespace
@@ -331,10 +331,10 @@ SearchResult Search(const std::vector<Parameter>& parameters, const std::vector<
       result.stopped_by = Staged(runner, targets, o, n);
       break;
     case Strategy::kBobyqa:
-      result.stopped_by = Local(runner, nlopt::LN_BOBYQA, centre, 0.25, "local", false, 0);
+      result.stopped_by = Local(runner, nlopt::LN_BOBYQA, centre, 0.25, Stage::kLocal, false, 0);
       break;
     case Strategy::kCrs2:
-      result.stopped_by = Local(runner, nlopt::GN_CRS2_LM, centre, 0.25, "global", false, 0);
+      result.stopped_by = Local(runner, nlopt::GN_CRS2_LM, centre, 0.25, Stage::kGlobal, false, 0);
       break;
   }
   progress.Finish();

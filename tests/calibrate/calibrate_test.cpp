@@ -21,6 +21,7 @@
 #include "core/config.hpp"
 #include "core/error.hpp"
 #include "core/hdf5_io.hpp"
+#include "core/input_file.hpp"
 #include "core/progress.hpp"
 
 namespace rocklab::calibrate {
@@ -113,7 +114,7 @@ TEST(Calibrate, JournalRoundTripDropsATornLine) {
   const Journal j(path);
   Evaluation e;
   e.index = 4;
-  e.stage = "design";
+  e.stage = Stage::kDesign;
   e.unit = {0.25, 0.5};
   e.values = {3, 4};
   e.ok = true;
@@ -129,6 +130,29 @@ TEST(Calibrate, JournalRoundTripDropsATornLine) {
   EXPECT_EQ(back[0].unit, e.unit);
   EXPECT_DOUBLE_EQ(back[0].objective, 2.5);
   EXPECT_TRUE(std::isnan(back[0].mean[1]));
+  EXPECT_EQ(back[0].stage, Stage::kDesign);
+}
+
+// The stage is a closed choice: a record of a stage no search has is damaged, and skipped with a
+// note like a torn one.
+TEST(Calibrate, JournalSkipsAnUnknownStage) {
+  const auto path = Scratch("journal_stage.jsonl");
+  std::filesystem::remove(path);
+  const Journal j(path);
+  Evaluation e;
+  e.stage = Stage::kLocal;
+  e.unit = {0.5};
+  e.values = {1};
+  j.Append(e);
+  std::string text = core::ReadInputFile(path, "journal");
+  const std::size_t at = text.find("\"local\"");
+  ASSERT_NE(at, std::string::npos) << text;
+  std::ofstream(path, std::ios::app) << text.replace(at, 7, "\"newton\"");
+  std::vector<std::string> notes;
+  const std::vector<Evaluation> back = j.Load(&notes);
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_EQ(back[0].stage, Stage::kLocal);
+  EXPECT_EQ(notes.size(), 1u);
 }
 
 // history.h5 holds every evaluation as history.csv does, with the keys and names as columns.
@@ -137,10 +161,10 @@ TEST(Calibrate, HistoryH5RoundTrip) {
                                           {"b.c", 1, 10, Scaling::kLog}};
   const std::vector<Target> targets{{"peak", "peak_stress_Pa", {}, 5e6, 1e5, 1}};
   std::vector<Evaluation> ev(2);
-  ev[0].index = 0, ev[0].stage = "design", ev[0].ok = true, ev[0].values = {1.5, 3},
+  ev[0].index = 0, ev[0].stage = Stage::kDesign, ev[0].ok = true, ev[0].values = {1.5, 3},
   ev[0].mean = {4.9e6}, ev[0].spread = {1e5};
   ev[0].objective = 1, ev[0].scatter = 0.5, ev[0].wall_time = 2;
-  ev[1].index = 1, ev[1].stage = "surrogate", ev[1].ok = false, ev[1].values = {1.2, 8},
+  ev[1].index = 1, ev[1].stage = Stage::kSurrogate, ev[1].ok = false, ev[1].values = {1.2, 8},
   ev[1].mean = {std::nan("")};
   ev[1].spread = {std::nan("")}, ev[1].objective = std::nan(""), ev[1].scatter = std::nan("");
   const auto path = Scratch("history.h5");
@@ -218,8 +242,8 @@ TEST(Calibrate, StagedSearchRecoversKnownParameters) {
   EXPECT_NEAR(best.values[0] / 30, 1, 0.05);
   EXPECT_NEAR(best.values[1] / 4, 1, 0.05);
   EXPECT_NEAR(best.values[2] / 2, 1, 0.05);
-  EXPECT_EQ(r.evaluations[0].stage, "design");
-  EXPECT_NE(r.evaluations.back().stage, "design");
+  EXPECT_EQ(r.evaluations[0].stage, Stage::kDesign);
+  EXPECT_NE(r.evaluations.back().stage, Stage::kDesign);
   // The truth lies within the reported 95 % intervals.
   ASSERT_TRUE(r.uncertainty.has_value());
   const double truth[3] = {30, 4, 2};

@@ -413,7 +413,7 @@ TEST(Fuzz, CalibrationJournal) {
   for (std::size_t k = 0; k < 6; ++k) {
     calibrate::Evaluation e;
     e.index = k;
-    e.stage = "design";
+    e.stage = calibrate::Stage::kDesign;
     e.unit = {0.1 * static_cast<double>(k), 0.5};
     e.values = {1e6 * static_cast<double>(k + 1), 0.5};
     e.ok = k != 3;
