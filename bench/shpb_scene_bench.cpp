@@ -24,7 +24,8 @@ SceneConfig Scene() {
 void BM_BarsStep(benchmark::State& state) {
   const SceneConfig c = Scene();
   const double dt = 2.3e-8;
-  const std::int64_t steps = static_cast<std::int64_t>(1.25 * c.striker.PulseDuration(c.bars) / dt);
+  const std::int64_t steps =
+      static_cast<std::int64_t>(1.25 * c.striker.PulseDuration(c.bars.WaveSpeed()) / dt);
   for (auto _ : state) {
     SplitBar bar(c.bars, c.striker, dt);
     double closing = 0, force = 0;

@@ -30,17 +30,6 @@ void BarOptions::Describe(core::Schema<BarOptions>& s) {
       .Above(0);
 }
 
-void StrikerOptions::Describe(core::Schema<StrikerOptions>& s) {
-  s.Field("length", &StrikerOptions::length, "striker length (of the bars' material)")
-      .Unit("m")
-      .Above(0);
-  s.Field("velocity", &StrikerOptions::velocity, "impact velocity").Unit("m/s").Above(0);
-  s.Field("rise_time", &StrikerOptions::rise_time,
-          "raised-cosine rise and fall of the incident pulse (a pulse shaper's)")
-      .Unit("s")
-      .Min(0);
-}
-
 void RecorderOptions::Describe(core::Schema<RecorderOptions>& s) {
   s.Field("sample_rate", &RecorderOptions::sample_rate, "samples per second of the gauge record")
       .Unit("Hz")
@@ -57,22 +46,11 @@ void RecorderOptions::Describe(core::Schema<RecorderOptions>& s) {
 
 SplitBar::SplitBar(const BarOptions& bars, const StrikerOptions& striker, double dt)
     : bars_(bars),
-      striker_(striker),
+      pulse_(striker, bars.WaveSpeed()),
       dt_(dt),
       c_(bars.WaveSpeed()),
       ea_(bars.youngs_modulus * bars.Area()) {
-  amplitude_ = striker.velocity / (2.0 * c_);
-  duration_ = striker.PulseDuration(bars);
-}
-
-double SplitBar::Pulse(double t) const {
-  if (t <= 0 || t >= duration_) return 0.0;
-  const double rise = striker_.rise_time;
-  double shape = 1.0;
-  if (rise > 0 && t < rise) shape = 0.5 * (1.0 - std::cos(std::numbers::pi * t / rise));
-  if (rise > 0 && t > duration_ - rise)
-    shape = 0.5 * (1.0 - std::cos(std::numbers::pi * (duration_ - t) / rise));
-  return amplitude_ * shape;
+  duration_ = pulse_.duration();
 }
 
 double SplitBar::At(const std::vector<double>& h, double t) const {
@@ -85,7 +63,7 @@ double SplitBar::At(const std::vector<double>& h, double t) const {
 }
 
 double SplitBar::IncidentAtFace(double t) const {
-  return Pulse(t) - ReflectedAtFace(t - 2.0 * bars_.incident_length / c_);
+  return pulse_(t) - ReflectedAtFace(t - 2.0 * bars_.incident_length / c_);
 }
 
 double SplitBar::ReflectedAtFace(double t) const {

@@ -12,8 +12,8 @@
 //                                specimen
 //   transmitted bar, length L2:  g2(t) = -f2(t - 2 L2 / c)          (a free far end reflects)
 //                                f2(t) = F2(t) / (E A) - g2(t),     v2 = c (f2 - g2) away from it
-// P is the striker's pulse: amplitude V / (2 c) for 2 Ls / c (a striker of the bars' material),
-// with raised-cosine rise and fall of `rise_time` (the pulse shape a pulse shaper gives). A gauge
+// P is the striker's pulse (shpb/striker.hpp): amplitude V / (2 c) for 2 Ls / c (a striker of the
+// bars' material), with raised-cosine rise and fall of `rise_time` and a shaper's tail. A gauge
 // d from the face reads f(t + d / c) + g(t - d / c) on the incident bar, f(t - d / c) + g(t + d /
 // c) on the transmitted one. The histories are kept once a step (O(1) a step: the bars cost nothing
 // beside the specimen); after the run the faces are free (a failed specimen carries nothing), so
@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "core/config.hpp"
+#include "shpb/striker.hpp"
 
 namespace rocklab::dem {
 
@@ -39,13 +40,8 @@ struct BarOptions {
   static void Describe(core::Schema<BarOptions>& s);
 };
 
-struct StrikerOptions {
-  double length = 0.3;     // m, of the bars' material
-  double velocity = 10.0;  // m/s
-  double rise_time = 0.0;  // s, raised-cosine rise and fall of the pulse (a pulse shaper's)
-  double PulseDuration(const BarOptions& bars) const { return 2.0 * length / bars.WaveSpeed(); }
-  static void Describe(core::Schema<StrikerOptions>& s);
-};
+// The striker and its pulse: one model with the virtual bar of shpb/ (shpb/striker.hpp).
+using shpb::StrikerOptions;
 
 struct RecorderOptions {
   double sample_rate = 10e6;   // Hz
@@ -78,14 +74,13 @@ class SplitBar {
   double TransmittedAtFace(double t) const;
 
  private:
-  double Pulse(double t) const;
   double TransmittedBack(double t) const;  // g2 at the face
   // A per-step history at time t (linear between steps; 0 before the start).
   double At(const std::vector<double>& h, double t) const;
 
   BarOptions bars_;
-  StrikerOptions striker_;
-  double dt_ = 0, c_ = 0, ea_ = 0, amplitude_ = 0, duration_ = 0;
+  shpb::StrikerPulse pulse_;
+  double dt_ = 0, c_ = 0, ea_ = 0, duration_ = 0;
   std::vector<double> g1_, f2_;  // per step
   double v1_ = 0, v2_ = 0;
 };

@@ -316,10 +316,10 @@ void ValidateLoading(const SceneConfig& c, core::TableChecker& check) {
                            c.bars.incident_gauge, c.striker.length),
                "incident_gauge >= striker.length");
   }
-  if (shpb && 2 * c.striker.rise_time > c.striker.PulseDuration(c.bars)) {
+  if (shpb && 2 * c.striker.rise_time > c.striker.PulseDuration(c.bars.WaveSpeed())) {
     check.Fail("striker",
                fmt::format("striker.rise_time = {} s with a {:.3g} s pulse", c.striker.rise_time,
-                           c.striker.PulseDuration(c.bars)),
+                           c.striker.PulseDuration(c.bars.WaveSpeed())),
                "a rise and a fall that fit in the pulse (2 L / c)");
   }
 }

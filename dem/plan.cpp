@@ -150,7 +150,7 @@ ScenePlan PlanScene(const SceneConfig& c) {
   plan.crossing_time = Gauge(c) / (2 * r) * std::sqrt(SphereMass(c, r) / PairStiffness(c, r));
   const bool shpb = c.scene.kind == SceneKind::kShpb;
   if (shpb) {
-    plan.loading_time = 1.25 * c.striker.PulseDuration(c.bars);
+    plan.loading_time = 1.25 * c.striker.PulseDuration(c.bars.WaveSpeed());
   } else {
     const double velocity = c.loading.platen_velocity > 0 ? c.loading.platen_velocity
                                                           : c.loading.strain_rate * Gauge(c);

@@ -358,7 +358,7 @@ class Loading {
       clock_ = c.bars.incident_gauge / c.bars.WaveSpeed();
     }
     max_steps_ = static_cast<std::uint64_t>(
-        std::ceil(shpb ? 1.25 * c.striker.PulseDuration(c.bars) / r.time_step
+        std::ceil(shpb ? 1.25 * c.striker.PulseDuration(c.bars.WaveSpeed()) / r.time_step
                        : c.loading.max_strain * gauge_ / velocity_ / r.time_step));
   }
 

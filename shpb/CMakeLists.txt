@@ -14,6 +14,7 @@ add_library(rocklab_shpb
   static_analysis.cpp
   static_synth.cpp
   virtual_bar.cpp
+  striker.cpp
 )
 target_link_libraries(rocklab_shpb PUBLIC rocklab_core rocklab_rock PRIVATE fmt::fmt)
 rocklab_warnings(rocklab_shpb)

@@ -13,22 +13,6 @@
 
 namespace rocklab::shpb {
 
-void StrikerOptions::Describe(core::Schema<StrikerOptions>& s) {
-  s.Field("length", &StrikerOptions::length, "striker length").Unit("m").Above(0);
-  s.Field("velocity", &StrikerOptions::velocity, "striker impact speed").Unit("m/s").Above(0);
-  s.Field("rise_time", &StrikerOptions::rise_time, "raised-cosine rise of the incident pulse")
-      .Unit("s")
-      .Min(0);
-  s.Field("tail_fraction", &StrikerOptions::tail_fraction,
-          "pulse shaper: the tail after the pulse, fraction of its amplitude")
-      .Min(0)
-      .Below(1);
-  s.Field("tail_time", &StrikerOptions::tail_time,
-          "pulse shaper: the tail's exponential decay time")
-      .Unit("s")
-      .Above(0);
-}
-
 void VirtualGaugeOptions::Describe(core::Schema<VirtualGaugeOptions>& s) {
   s.Field("bar", &VirtualGaugeOptions::bar, "the bar the gauge is on").Required();
   s.Field("column", &VirtualGaugeOptions::column, "its column in signals.csv").Required();
@@ -200,30 +184,9 @@ void SynthConfig::Validate(core::TableChecker& check) const {
 namespace {
 
 std::vector<double> IncidentAtGauge(const SynthConfig& c, const std::vector<double>& t) {
-  const double c0 = c.bars.WaveSpeed();
-  const double amplitude = c.striker.velocity / (2.0 * c0);
-  const double duration = 2.0 * c.striker.length / c0;
-  const double rise = c.striker.rise_time;
-  std::vector<double> out(t.size(), 0.0);
-  for (std::size_t k = 0; k < t.size(); ++k) {
-    const double s = t[k];
-    if (s <= 0 || s >= duration) continue;
-    double shape = 1.0;
-    if (rise > 0 && s < rise) shape = 0.5 * (1.0 - std::cos(std::numbers::pi * s / rise));
-    if (rise > 0 && s > duration - rise)
-      shape = 0.5 * (1.0 - std::cos(std::numbers::pi * (duration - s) / rise));
-    out[k] = amplitude * shape;
-  }
-  // The shaper's tail: from where the main pulse falls through the tail's level on.
-  const double f = c.striker.tail_fraction;
-  if (f > 0) {
-    const double from =
-        rise > 0 ? duration - rise * std::acos(2.0 * f - 1.0) / std::numbers::pi : duration;
-    for (std::size_t k = 0; k < t.size(); ++k) {
-      if (t[k] > from)
-        out[k] = std::max(out[k], amplitude * f * std::exp(-(t[k] - from) / c.striker.tail_time));
-    }
-  }
+  const StrikerPulse pulse(c.striker, c.bars.WaveSpeed());
+  std::vector<double> out(t.size());
+  for (std::size_t k = 0; k < t.size(); ++k) out[k] = pulse(t[k]);
   return out;
 }
 

@@ -30,19 +30,11 @@
 
 #include "core/config.hpp"
 #include "shpb/config.hpp"
+#include "shpb/striker.hpp"
 
 namespace rocklab::shpb {
 
 enum class MaterialLaw { kElastic, kElasticDamage, kBrittle };
-
-struct StrikerOptions {
-  double length = 0.2;         // m
-  double velocity = 10.0;      // m/s
-  double rise_time = 20e-6;    // s, raised-cosine rise (and fall) of the incident pulse
-  double tail_fraction = 0.0;  // pulse shaper: the tail's start, fraction of the amplitude
-  double tail_time = 100e-6;   // s, pulse shaper: the tail's decay time
-  static void Describe(core::Schema<StrikerOptions>& s);
-};
 
 struct MaterialOptions {
   MaterialLaw law = MaterialLaw::kElastic;

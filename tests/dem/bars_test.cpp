@@ -27,7 +27,7 @@ BarSignals Joined(const BarOptions& bars, const StrikerOptions& striker, double 
   SplitBar bar(bars, striker, dt);
   double u1 = 0, u2 = 0, force = 0;
   peak_force = 0;
-  const double end = 1.5 * striker.PulseDuration(bars);
+  const double end = 1.5 * striker.PulseDuration(bars.WaveSpeed());
   while (bar.time() < end) {
     bar.Step(force, force);
     u1 += bar.front_velocity() * dt;
@@ -66,15 +66,15 @@ TEST(SplitBar, BarsInContactPassTheWaveThrough) {
         s.time[k] < 2 * bars.incident_gauge / c + 1e-6) {
       worst = std::max(worst, std::abs(s.transmitted[static_cast<std::size_t>(j)] - s.incident[k]));
     }
-    if (s.time[k] > striker.PulseDuration(bars) &&
-        s.time[k] < 2 * bars.incident_gauge / c + striker.PulseDuration(bars)) {
+    if (s.time[k] > striker.PulseDuration(bars.WaveSpeed()) &&
+        s.time[k] < 2 * bars.incident_gauge / c + striker.PulseDuration(bars.WaveSpeed())) {
       reflected = std::max(reflected, std::abs(s.incident[k]));
     }
   }
   EXPECT_LT(worst / amplitude, 2e-3);
   EXPECT_LT(reflected / amplitude, 2e-3);
   // The first-pass pulse at the incident gauge is the striker's: flat at V / 2c.
-  const double t_mid = 0.5 * striker.PulseDuration(bars);
+  const double t_mid = 0.5 * striker.PulseDuration(bars.WaveSpeed());
   const auto mid = static_cast<std::size_t>(std::lround((t_mid + 50e-6) / dt));
   EXPECT_NEAR(s.incident[mid] / amplitude, 1.0, 1e-12);
 }
@@ -88,7 +88,7 @@ TEST(SplitBar, AFreeFaceReflectsThePulseInTension) {
   const double c = bars.WaveSpeed(), dt = 2e-8;
   SplitBar bar(bars, striker, dt);
   double fastest = 0;
-  while (bar.time() < striker.PulseDuration(bars)) {
+  while (bar.time() < striker.PulseDuration(bars.WaveSpeed())) {
     bar.Step(0, 0);
     fastest = std::max(fastest, bar.front_velocity());
   }
@@ -97,7 +97,8 @@ TEST(SplitBar, AFreeFaceReflectsThePulseInTension) {
   r.sample_rate = 5e6;
   const BarSignals s = bar.Gauges(r);
   const double amplitude = striker.velocity / (2 * c);
-  const double t_reflected = 2 * bars.incident_gauge / c + 0.5 * striker.PulseDuration(bars);
+  const double t_reflected =
+      2 * bars.incident_gauge / c + 0.5 * striker.PulseDuration(bars.WaveSpeed());
   const auto k =
       static_cast<std::size_t>(std::lround((t_reflected + r.pre_trigger) * r.sample_rate));
   EXPECT_NEAR(s.incident[k] / amplitude, -1.0, 1e-9);
