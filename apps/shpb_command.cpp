@@ -111,7 +111,7 @@ void RunSynthStatic(const ConfigArgs& args, const AppContext& context) {
   auto out = core::OutputFolder::Begin(args.out, context.force, {args.config});
   const shpb::StaticRecord record = shpb::MakeStaticRecord(config);
   nlohmann::json truth;
-  if (config.kind == "uct") {
+  if (config.kind == shpb::StaticKind::kUct) {
     const std::vector<core::CsvOutColumn> cols = {{"force_N", record.force},
                                                   {"axial_strain", record.strain_a},
                                                   {"lateral_strain", record.strain_b}};
@@ -137,7 +137,7 @@ void RunSynthStatic(const ConfigArgs& args, const AppContext& context) {
   core::WriteSummary(out, "synth static", truth, core::ConfigToJson(config));
   out.Commit();
   if (!context.quiet) {
-    std::cout << "analyse it with: rocklab static " << config.kind << " "
+    std::cout << "analyse it with: rocklab static " << core::EnumToString(config.kind) << " "
               << (out.final_path() / "static.toml").string() << " --out DIR\n";
   }
 }

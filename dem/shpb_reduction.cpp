@@ -21,7 +21,7 @@ shpb::ShpbConfig ShpbReduction(const SceneConfig& c, const std::filesystem::path
   r.signals.time_column = "time_s";
   r.signals.incident_column = "incident";
   r.signals.transmitted_column = "transmitted";
-  r.signals.units = "strain";
+  r.signals.units = shpb::SignalUnit::kStrain;
   r.signals.compression_positive = true;
   r.signals.clip_level = 1.0;
   r.analysis.dispersion_correction = false;

@@ -28,8 +28,9 @@ DicConfig TrackingConfig(const SpeckleSynthConfig& c) {
   const auto [cx, cy] = c.Centre();
   t.roi.shape = RoiShape::kCircle;
   t.roi.center = {cx, cy};
-  t.roi.radius = c.field.kind == "brazilian" ? 0.85 * c.field.radius
-                                             : 0.4 * std::min(c.camera.width, c.camera.height);
+  t.roi.radius = c.field.kind == FieldKind::kBrazilian
+                     ? 0.85 * c.field.radius
+                     : 0.4 * std::min(c.camera.width, c.camera.height);
   return t;
 }
 

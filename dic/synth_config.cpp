@@ -25,17 +25,23 @@ void CameraOptions::Describe(core::Schema<CameraOptions>& s) {
 }
 
 DisplacementField FieldOptions::At(double s, double cx, double cy) const {
-  if (kind == "rotation") return Rotation(s * angle, cx, cy);
-  if (kind == "strain")
-    return HomogeneousStrain(s * strain[0], s * strain[1], s * strain[2], cx, cy);
-  if (kind == "sinusoid") return Sinusoid(s * amplitude, wavelength);
-  if (kind == "brazilian") return BrazilianDisc(cx, cy, radius, s * tensile_strain, poisson);
+  switch (kind) {
+    case FieldKind::kRotation:
+      return Rotation(s * angle, cx, cy);
+    case FieldKind::kStrain:
+      return HomogeneousStrain(s * strain[0], s * strain[1], s * strain[2], cx, cy);
+    case FieldKind::kSinusoid:
+      return Sinusoid(s * amplitude, wavelength);
+    case FieldKind::kBrazilian:
+      return BrazilianDisc(cx, cy, radius, s * tensile_strain, poisson);
+    case FieldKind::kTranslation:
+      break;
+  }
   return Translation(s * translation[0], s * translation[1]);
 }
 
 void FieldOptions::Describe(core::Schema<FieldOptions>& s) {
-  s.Field("kind", &FieldOptions::kind, "displacement field")
-      .OneOf({"translation", "rotation", "strain", "sinusoid", "brazilian"});
+  s.Field("kind", &FieldOptions::kind, "displacement field");
   s.Field("translation", &FieldOptions::translation, "rigid translation at the last frame")
       .Unit("px");
   s.Field("angle", &FieldOptions::angle, "rotation at the last frame").Unit("rad");

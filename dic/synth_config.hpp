@@ -25,8 +25,11 @@ struct CameraOptions {
   static void Describe(core::Schema<CameraOptions>& s);
 };
 
+// The displacement field a synthetic sequence applies.
+enum class FieldKind { kTranslation, kRotation, kStrain, kSinusoid, kBrazilian };
+
 struct FieldOptions {
-  std::string kind = "translation";     // translation, rotation, strain, sinusoid, brazilian
+  FieldKind kind = FieldKind::kTranslation;
   std::array<double, 2> translation{};  // px at the last frame
   double angle = 0.0;                   // rad at the last frame
   std::array<double, 3> strain{};       // exx, eyy, exy at the last frame
@@ -69,3 +72,13 @@ struct SpeckleSynthConfig {
 };
 
 }  // namespace rocklab::dic
+
+template <>
+struct rocklab::core::EnumNames<rocklab::dic::FieldKind> {
+  static constexpr std::array<std::pair<rocklab::dic::FieldKind, std::string_view>, 5> kValues{
+      {{rocklab::dic::FieldKind::kTranslation, "translation"},
+       {rocklab::dic::FieldKind::kRotation, "rotation"},
+       {rocklab::dic::FieldKind::kStrain, "strain"},
+       {rocklab::dic::FieldKind::kSinusoid, "sinusoid"},
+       {rocklab::dic::FieldKind::kBrazilian, "brazilian"}}};
+};

@@ -54,12 +54,12 @@ TrueHistory HistoryOf(const shpb::VirtualTest& test, double fraction) {
 
 void CheckSpeckleShows(const ExperimentSynthConfig& config, const dic::SpeckleSynthConfig& speckle,
                        bool disc) {
-  const std::string field_kind = disc ? "brazilian" : "strain";
+  const dic::FieldKind field_kind = disc ? dic::FieldKind::kBrazilian : dic::FieldKind::kStrain;
   if (speckle.field.kind != field_kind) {
     throw KeyError(config.speckle.string(), "field.kind",
                    fmt::format("field.kind = \"{}\" does not show a {} (the bar config's specimen)",
-                               speckle.field.kind, disc ? "disc" : "cylinder"),
-                   fmt::format("field.kind = \"{}\"", field_kind));
+                               core::EnumToString(speckle.field.kind), disc ? "disc" : "cylinder"),
+                   fmt::format("field.kind = \"{}\"", core::EnumToString(field_kind)));
   }
   if (!speckle.crack.enabled) {
     throw KeyError(config.speckle.string(), "crack.enabled", "a virtual experiment needs its crack",

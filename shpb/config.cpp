@@ -194,8 +194,7 @@ void SignalOptions::Describe(core::Schema<SignalOptions>& s) {
   s.Field("time_column", &SignalOptions::time_column, "time column");
   s.Field("incident_column", &SignalOptions::incident_column, "incident-bar gauge column");
   s.Field("transmitted_column", &SignalOptions::transmitted_column, "transmitted-bar gauge column");
-  s.Field("units", &SignalOptions::units, "what the gauge columns hold")
-      .OneOf({"strain", "microstrain", "volt", "millivolt"});
+  s.Field("units", &SignalOptions::units, "what the gauge columns hold");
   s.Field("bridge", &SignalOptions::bridge, "bridge of the gauges, for volts");
   s.Field("gauge_factor", &SignalOptions::gauge_factor, "gauge factor").Above(0);
   s.Field("excitation_voltage", &SignalOptions::excitation_voltage, "bridge excitation")

@@ -98,6 +98,9 @@ struct GaugeChannelOptions {
   static void Describe(core::Schema<GaugeChannelOptions>& s);
 };
 
+// What a record's gauge columns hold: strain (or microstrain), or bridge volts (or millivolts).
+enum class SignalUnit { kStrain, kMicrostrain, kVolt, kMillivolt };
+
 struct SignalOptions {
   std::filesystem::path file;  // CSV, LANL .raw or scope export, relative to the config
   SignalFormat format = SignalFormat::kAuto;
@@ -106,23 +109,23 @@ struct SignalOptions {
   std::string time_column = "time_s";
   std::string incident_column = "incident";
   std::string transmitted_column = "transmitted";
-  std::string units = "strain";                    // "strain", "microstrain", "volt" or "millivolt"
-  Bridge bridge = Bridge::kHalf;                   // for volts
-  double gauge_factor = 2.0;                       // -
-  double excitation_voltage = 0.0;                 // V
-  double amplifier_gain = 1.0;                     // -
-  double strain_per_volt = 0.0;                    // 1/V, bridge = "calibrated"
-  std::optional<double> transmitted_gauge_factor;  // overrides for the transmitted channel
+  SignalUnit units = SignalUnit::kStrain;
+  Bridge bridge = Bridge::kHalf;                         // for volts
+  double gauge_factor = 2.0;                             // -
+  double excitation_voltage = 0.0;                       // V
+  double amplifier_gain = 1.0;                           // -
+  double strain_per_volt = 0.0;                          // 1/V, bridge = "calibrated"
+  std::optional<double> transmitted_gauge_factor;        // overrides for the transmitted channel
   std::optional<double> transmitted_excitation_voltage;  // V
   std::optional<double> transmitted_amplifier_gain;
   bool compression_positive = true;        // sign of compression in the file
   std::optional<double> clip_level;        // recorder limit in file units; none: auto-detect
   double time_scale = 1.0;                 // multiplies the time column (1e-6 for microseconds)
   std::vector<GaugeChannelOptions> gauge;  // several gauges a bar, instead of the two columns
-  bool Volts() const { return units == "volt" || units == "millivolt"; }
+  bool Volts() const { return units == SignalUnit::kVolt || units == SignalUnit::kMillivolt; }
   // A file unit in strain or volts: 1e-6 for microstrain, 1e-3 for millivolts, else 1.
   double UnitScale() const {
-    return units == "microstrain" ? 1e-6 : units == "millivolt" ? 1e-3 : 1.0;
+    return units == SignalUnit::kMicrostrain ? 1e-6 : units == SignalUnit::kMillivolt ? 1e-3 : 1.0;
   }
   GaugeChain IncidentChain(double poisson_ratio) const;
   GaugeChain TransmittedChain(double poisson_ratio) const;
@@ -212,4 +215,13 @@ struct rocklab::core::EnumNames<rocklab::shpb::Alignment> {
       {{rocklab::shpb::Alignment::kGeometry, "geometry"},
        {rocklab::shpb::Alignment::kOnset, "onset"},
        {rocklab::shpb::Alignment::kFoot, "foot"}}};
+};
+
+template <>
+struct rocklab::core::EnumNames<rocklab::shpb::SignalUnit> {
+  static constexpr std::array<std::pair<rocklab::shpb::SignalUnit, std::string_view>, 4> kValues{
+      {{rocklab::shpb::SignalUnit::kStrain, "strain"},
+       {rocklab::shpb::SignalUnit::kMicrostrain, "microstrain"},
+       {rocklab::shpb::SignalUnit::kVolt, "volt"},
+       {rocklab::shpb::SignalUnit::kMillivolt, "millivolt"}}};
 };

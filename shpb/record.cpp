@@ -88,7 +88,7 @@ void CheckElastic(const std::vector<double>& strain, const char* channel, const 
   const SignalOptions& s = config.signals;
   const std::string cause = s.Volts() ? "signals.units (millivolts read as volts?), gauge_factor, "
                                         "excitation_voltage or amplifier_gain"
-                            : s.units == "strain"
+                            : s.units == SignalUnit::kStrain
                                 ? "signals.units (a record in microstrain read as strain?)"
                                 : "signals.units";
   throw core::InputError(
@@ -217,7 +217,7 @@ ShpbConfig ConfigFromLanlRaw(const std::filesystem::path& path, std::vector<std:
   c.specimen.diameter = number("Initial Sample Diameter(mm)") * 1e-3;
   c.specimen.length = number("Initial Sample Length(mm)") * 1e-3;
   c.signals.file = path;
-  c.signals.units = "volt";
+  c.signals.units = SignalUnit::kVolt;
   c.signals.bridge = Bridge::kHalf;
   c.signals.gauge_factor = number("Incident Bar Calibrated Gage Factor");
   c.signals.excitation_voltage = number("Incident Bar Excitation Voltage(V)");
@@ -319,14 +319,15 @@ std::vector<Channel> ScopeChannels(const SignalOptions& s, const std::filesystem
                                    const std::vector<const GaugeChannelOptions*>& gauges) {
   const std::string source = file.string();
   if (!s.Volts()) {
-    Bad(source, 0, fmt::format("signals.units = \"{}\" for a scope file", s.units),
+    Bad(source, 0,
+        fmt::format("signals.units = \"{}\" for a scope file", core::EnumToString(s.units)),
         "units = \"volt\" or \"millivolt\" (a scope records volts)");
   }
   if (s.time_scale != 1.0)
     Bad(source, 0, "signals.time_scale for a scope file",
         "no time_scale: the scope's header gives seconds");
   const std::vector<ScopeTrace> traces = ReadScopeFile(file, format);
-  const double unit = s.units == "millivolt" ? 1e3 : 1.0;
+  const double unit = s.units == SignalUnit::kMillivolt ? 1e3 : 1.0;
   std::vector<Channel> out;
   for (const GaugeChannelOptions* g : gauges) {
     const auto it = std::find_if(traces.begin(), traces.end(), [&](const ScopeTrace& t) {
@@ -374,8 +375,9 @@ std::vector<Channel> RawChannels(const SignalOptions& s, const std::filesystem::
     Bad(file.string(), 0, "[[signals.gauge]] or a channel file of its own for a .raw file",
         "the .raw file's own two channels (no [[signals.gauge]])");
   }
-  if (s.units != "volt") {
-    Bad(file.string(), 0, "signals.units = \"" + s.units + "\" for a .raw file",
+  if (s.units != SignalUnit::kVolt) {
+    Bad(file.string(), 0,
+        fmt::format("signals.units = \"{}\" for a .raw file", core::EnumToString(s.units)),
         "units = \"volt\" (.raw files hold volts)");
   }
   LanlRaw raw = ReadLanlRaw(file);
@@ -499,7 +501,9 @@ BarRecord LoadRecord(const ShpbConfig& config) {
     Bad(record.source, 0, fmt::format("only {} samples", record.gauges[0].raw.size()),
         fmt::format("a record of at least {} samples", kMinSamples));
   }
-  record.raw_unit = s.units == "volt" ? "V" : s.units == "millivolt" ? "mV" : s.units;
+  record.raw_unit = s.units == SignalUnit::kVolt        ? "V"
+                    : s.units == SignalUnit::kMillivolt ? "mV"
+                                                        : std::string(core::EnumToString(s.units));
   ToStrain(config, record);
   record.Average();
   return record;

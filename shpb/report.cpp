@@ -214,7 +214,7 @@ void WriteScopeExport(const core::OutputFolder& out, const SynthConfig& config,
                       const VirtualTest& v) {
   const std::vector<core::CsvOutColumn> columns = SignalColumns(v);
   const std::vector<ExportedChannel> channels = ExportedChannels(config);
-  const double volts = config.signals.units == "millivolt" ? 1e-3 : 1.0;
+  const double volts = config.signals.units == SignalUnit::kMillivolt ? 1e-3 : 1.0;
   std::vector<ScopeTrace> traces;
   for (std::size_t k = 0; k < channels.size(); ++k) {
     ScopeTrace t;
@@ -276,10 +276,10 @@ void WriteVirtualTest(const core::OutputFolder& out, const SynthConfig& config,
   core::LinePlot plot;
   plot.title = "virtual bar: recorded signals";
   plot.x_label = "time (us)";
-  plot.y_label = config.signals.units == "volt"          ? "gauge signal (V)"
-                 : config.signals.units == "millivolt"   ? "gauge signal (mV)"
-                 : config.signals.units == "microstrain" ? "gauge strain (microstrain)"
-                                                         : "gauge strain (-)";
+  plot.y_label = config.signals.units == SignalUnit::kVolt          ? "gauge signal (V)"
+                 : config.signals.units == SignalUnit::kMillivolt   ? "gauge signal (mV)"
+                 : config.signals.units == SignalUnit::kMicrostrain ? "gauge strain (microstrain)"
+                                                                    : "gauge strain (-)";
   const std::vector<double> t_us = core::Scaled(v.time, 1e6);
   const std::vector<core::CsvOutColumn> columns = SignalColumns(v);
   for (std::size_t c = 1; c < columns.size(); ++c) {

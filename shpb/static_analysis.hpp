@@ -98,3 +98,9 @@ BdtResult AnalyseBdt(const std::vector<double>& force, const std::vector<double>
                      const std::optional<CompressiveProperties>& c, const StaticAnalysis& analysis);
 
 }  // namespace rocklab::shpb
+
+template <>
+struct rocklab::core::EnumNames<rocklab::shpb::StaticKind> {
+  static constexpr std::array<std::pair<rocklab::shpb::StaticKind, std::string_view>, 2> kValues{
+      {{rocklab::shpb::StaticKind::kUct, "uct"}, {rocklab::shpb::StaticKind::kBdt, "bdt"}}};
+};

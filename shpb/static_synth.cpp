@@ -12,7 +12,7 @@ namespace rocklab::shpb {
 
 void StaticSynthConfig::Describe(core::Schema<StaticSynthConfig>& s) {
   s.Field("seed", &StaticSynthConfig::seed, "random seed (gauge noise)");
-  s.Field("kind", &StaticSynthConfig::kind, "test").OneOf({"uct", "bdt"});
+  s.Field("kind", &StaticSynthConfig::kind, "test");
   s.Table("specimen", &StaticSynthConfig::specimen, "specimen geometry", true);
   s.Field("youngs_modulus", &StaticSynthConfig::youngs_modulus, "E (uct) or E_t (bdt)")
       .Unit("Pa")
@@ -41,17 +41,17 @@ void StaticSynthConfig::Describe(core::Schema<StaticSynthConfig>& s) {
 }
 
 void StaticSynthConfig::Validate(core::TableChecker& check) const {
-  if (kind == "uct" &&
+  if (kind == StaticKind::kUct &&
       !(crack_initiation_stress < crack_damage_stress && crack_damage_stress < peak_stress)) {
     check.Fail("crack_damage_stress",
                "crack_initiation_stress < crack_damage_stress < peak_stress does not hold",
                "CI < CD < UCS");
   }
-  if (kind == "bdt" && !compression)
+  if (kind == StaticKind::kBdt && !compression)
     check.Fail("compression", "missing table [compression]", "E_c and nu_c of the rock");
-  if (kind == "uct" && !specimen.length)
+  if (kind == StaticKind::kUct && !specimen.length)
     check.Fail("specimen", "missing key 'specimen.length'", "the cylinder length (m)");
-  if (kind == "bdt" && !specimen.thickness)
+  if (kind == StaticKind::kBdt && !specimen.thickness)
     check.Fail("specimen", "missing key 'specimen.thickness'", "the disc thickness (m)");
 }
 
@@ -62,7 +62,7 @@ StaticRecord MakeStaticRecord(const StaticSynthConfig& c) {
   core::Rng nb = root.Stream("noise", 1);
   const auto noise = [&](core::Rng& g) { return c.noise > 0 ? c.noise * g.Normal() : 0.0; };
   const double d = c.specimen.diameter;
-  if (c.kind == "uct") {
+  if (c.kind == StaticKind::kUct) {
     const double area = 0.25 * std::numbers::pi * d * d;
     const double a = (1 - 2 * c.poisson_ratio) /
                      (4 * c.youngs_modulus * (c.crack_damage_stress - c.crack_initiation_stress));
@@ -109,7 +109,7 @@ StaticConfig StaticConfigOf(const StaticSynthConfig& c, const std::string& data_
   StaticConfig r;
   r.specimen = c.specimen;
   r.data.file = data_file;
-  if (c.kind == "uct") {
+  if (c.kind == StaticKind::kUct) {
     r.specimen.thickness.reset();
     // The linear range ends below the crack initiation, as a user picks it from the plot.
     r.analysis.linear_range = {0.2,
@@ -124,9 +124,9 @@ StaticConfig StaticConfigOf(const StaticSynthConfig& c, const std::string& data_
 
 std::string StaticConfigToml(const StaticSynthConfig& c, const std::string& data_file) {
   const StaticConfig config = StaticConfigOf(c, data_file);
-  const std::string header =
-      fmt::format("Analyse the {} record written by `rocklab synth static`.", c.kind);
-  if (c.kind == "uct") {
+  const std::string header = fmt::format("Analyse the {} record written by `rocklab synth static`.",
+                                         core::EnumToString(c.kind));
+  if (c.kind == StaticKind::kUct) {
     return core::ConfigToToml(
         config, header,
         {"data.force_column", "data.axial_strain_column", "data.lateral_strain_column"});

@@ -21,7 +21,7 @@ namespace rocklab::shpb {
 
 struct StaticSynthConfig {
   std::uint64_t seed = 1;
-  std::string kind = "uct";  // "uct" or "bdt"
+  StaticKind kind = StaticKind::kUct;
   StaticSpecimen specimen;
   double youngs_modulus = 50e9;                      // Pa, E (uct) or E_t (bdt)
   double poisson_ratio = 0.25;                       // -, nu (uct)

@@ -144,7 +144,7 @@ void SynthConfig::Validate(core::TableChecker& check) const {
   if (f != SignalFormat::kCsv && !signals.Volts()) {
     check.Fail("recorder",
                fmt::format("recorder.format = \"{}\" with signals.units = \"{}\"",
-                           core::EnumToString(f), signals.units),
+                           core::EnumToString(f), core::EnumToString(signals.units)),
                "units = \"volt\" or \"millivolt\" (a scope records volts)");
   }
   if (recorder.mode_shape && !recorder.dispersion) {

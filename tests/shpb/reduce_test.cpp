@@ -27,7 +27,7 @@ TEST(ReduceRoundTrip, CylinderStrainInput) {
 
 TEST(ReduceRoundTrip, CylinderVoltsQuarterBridge12BitCompressionNegative) {
   SynthConfig c = Base(SpecimenKind::kCylinder);
-  c.signals.units = "volt";
+  c.signals.units = SignalUnit::kVolt;
   c.signals.bridge = Bridge::kQuarter;
   c.signals.gauge_factor = 2.1;
   c.signals.excitation_voltage = 10.0;
@@ -44,7 +44,7 @@ TEST(ReduceRoundTrip, DiscStrainInput) {
 
 TEST(ReduceRoundTrip, DiscVoltsHalfBridge) {
   SynthConfig c = Base(SpecimenKind::kDisc);
-  c.signals.units = "volt";
+  c.signals.units = SignalUnit::kVolt;
   c.signals.bridge = Bridge::kHalf;
   c.signals.gauge_factor = 2.0;
   c.signals.excitation_voltage = 5.0;
@@ -146,16 +146,16 @@ TEST(ReduceBadInput, MissingColumn) {
 TEST(ReduceRoundTrip, MicrostrainAndMillivoltRecordsReduceAsStrainAndVolts) {
   SynthConfig strain = Base(SpecimenKind::kCylinder);
   SynthConfig micro = strain;
-  micro.signals.units = "microstrain";
+  micro.signals.units = SignalUnit::kMicrostrain;
   const double peak = VirtualRoundTrip(strain).result.peak_stress;
   EXPECT_NEAR(VirtualRoundTrip(micro).result.peak_stress, peak, 1e-9 * peak);
   SynthConfig volt = strain;
-  volt.signals.units = "volt";
+  volt.signals.units = SignalUnit::kVolt;
   volt.signals.bridge = Bridge::kHalf;
   volt.signals.excitation_voltage = 10.0;
   volt.signals.amplifier_gain = 100.0;
   SynthConfig milli = volt;
-  milli.signals.units = "millivolt";
+  milli.signals.units = SignalUnit::kMillivolt;
   const double v = VirtualRoundTrip(volt).result.peak_stress;
   EXPECT_NEAR(VirtualRoundTrip(milli).result.peak_stress, v, 1e-9 * v);
 }
@@ -164,9 +164,9 @@ TEST(ReduceRoundTrip, MicrostrainAndMillivoltRecordsReduceAsStrainAndVolts) {
 // strains no elastic bar carries are refused, naming signals.units.
 TEST(ReduceBadInput, MicrostrainReadAsStrainIsRefused) {
   SynthConfig c = Base(SpecimenKind::kCylinder);
-  c.signals.units = "microstrain";
+  c.signals.units = SignalUnit::kMicrostrain;
   try {
-    VirtualRoundTrip(c, [](ShpbConfig& cfg) { cfg.signals.units = "strain"; });
+    VirtualRoundTrip(c, [](ShpbConfig& cfg) { cfg.signals.units = SignalUnit::kStrain; });
     FAIL() << "expected an InputError";
   } catch (const core::InputError& e) {
     EXPECT_EQ(e.errors()[0].where.key, "signals.units");
@@ -208,7 +208,7 @@ TEST(ReduceBadInput, PulseCutByRecordEnd) {
 
 TEST(ReduceBadInput, ClippedSignalAtRecorderLimit) {
   SynthConfig c = Base(SpecimenKind::kCylinder);
-  c.signals.units = "volt";
+  c.signals.units = SignalUnit::kVolt;
   c.signals.bridge = Bridge::kHalf;
   c.signals.gauge_factor = 2.0;
   c.signals.excitation_voltage = 10.0;

@@ -192,7 +192,7 @@ SynthConfig VoltRecord() {
   c.recorder.duration = 1.2e-3;
   c.recorder.noise = 2e-6;
   c.recorder.dispersion = true;
-  c.signals.units = "volt";
+  c.signals.units = SignalUnit::kVolt;
   c.signals.bridge = Bridge::kHalf;
   c.signals.excitation_voltage = 5.0;
   c.signals.amplifier_gain = 100.0;
@@ -258,7 +258,7 @@ TEST(ScopeRecord, APicoscopeChannelPastItsRangeIsRefusedNamingIt) {
   EXPECT_NE(missing.find("no channel 'Channel C'"), std::string::npos) << missing;
   EXPECT_NE(missing.find("'Channel B'"), std::string::npos) << missing;
   c.signals.transmitted_column = "Channel B";
-  c.signals.units = "strain";
+  c.signals.units = SignalUnit::kStrain;
   EXPECT_NE(ErrorText([&] { LoadRecord(c); }).find("units = \"volt\""), std::string::npos);
 }
 
