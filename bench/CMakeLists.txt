@@ -48,3 +48,10 @@ add_executable(shpb_scene_bench shpb_scene_bench.cpp)
 target_link_libraries(shpb_scene_bench PRIVATE rocklab_dem benchmark::benchmark)
 target_compile_definitions(shpb_scene_bench PRIVATE ROCKLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 rocklab_warnings(shpb_scene_bench)
+
+# The whole DEM scene (set-up and stepping apart, 1 and 2 threads, 5k and 50k spheres); a plain
+# program, run by scripts/bench.sh into docs/bench/dem_scene.txt.
+add_executable(dem_scene dem_scene.cpp)
+target_link_libraries(dem_scene PRIVATE rocklab_dem OpenMP::OpenMP_CXX)
+target_compile_definitions(dem_scene PRIVATE ROCKLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+rocklab_warnings(dem_scene)

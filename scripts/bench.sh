@@ -30,6 +30,11 @@ if [ -x "$build/bench/dem_trade" ]; then
   echo "== dem_trade"
   "$build/bench/dem_trade" | tee "$here/docs/bench/dem_trade.txt"
 fi
+# The whole DEM scene (a plain program: set-up and stepping, 5k and 50k spheres, about 4 minutes).
+if [ -x "$build/bench/dem_scene" ]; then
+  echo "== dem_scene"
+  "$build/bench/dem_scene" | tee "$here/docs/bench/dem_scene.txt"
+fi
 # The calibration benchmark (a plain program: three strategies, about 10 minutes).
 if [ -x "$build/bench/calibrate_bench" ]; then
   echo "== calibrate_bench"
