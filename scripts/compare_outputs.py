@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Runs every rocklab subcommand on the shipped data_synthetic configs with two builds and
-compares what they write, file by file: byte for byte, except the run's own clock (the wall
-and generation times in summary.json and CSV columns) and HDF5 object times (HDF5 files are
-compared as data and attributes). A refactor that must not change results passes when every file matches.
+compares what they write, file by file: byte for byte, except the run's own clock (the wall and
+generation times in summary.json, JSON lines and CSV columns, HDF5 wall_time datasets) and HDF5
+object times (HDF5 files are compared as data and attributes). A refactor that must not change
+results passes when every file matches.
 
 Usage: scripts/compare_outputs.py OLD_ROCKLAB NEW_ROCKLAB [--out DIR] [--quick]
 (--quick leaves out the runs over a minute: the DEM rock specimens and the calibration.)"""
@@ -18,7 +19,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 DATA = ROOT / "data_synthetic"
 # summary.json keys that hold the run's own clock or machine, not a result.
-VOLATILE = {"wall_time_s", "generation_time_s", "cpu_time_s"}
+VOLATILE = {"wall_time_s", "generation_time_s", "cpu_time_s", "wall_time"}
 
 
 def runs(quick):
@@ -117,6 +118,8 @@ def h5_content(path):
     items = {}
 
     def visit(name, obj):
+        if name.split("/")[-1] in VOLATILE:
+            return
         attrs = {k: np.asarray(v).tobytes() for k, v in obj.attrs.items()}
         data = obj[()].tobytes() if isinstance(obj, h5py.Dataset) else None
         items[name] = (attrs, data)
@@ -138,6 +141,9 @@ def same(a, b, old_top, new_top):
         return "exact" if x.split(b"\n")[0] == y.split(b"\n")[0] else ""
     if a.suffix == ".json":
         u, v = strip(json.loads(x)), strip(json.loads(y))
+    elif a.suffix == ".jsonl":
+        u = [strip(json.loads(line)) for line in x.splitlines() if line.strip()]
+        v = [strip(json.loads(line)) for line in y.splitlines() if line.strip()]
     elif a.suffix == ".csv":
         u, v = csv_rows(x), csv_rows(y)
         if u == v:
