@@ -124,7 +124,8 @@ nlohmann::json Finite(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
 }
 
-// The best point's parameters with their 95 % intervals, and the sensitivities of the targets.
+// The best point's parameters with their 95 % intervals, and the sensitivities of the targets,
+// added to the summary's results `out`.
 void BestParameters(const SearchResult& r, const std::vector<Parameter>& parameters,
                     const std::vector<Target>& targets, nlohmann::json& out) {
   const Evaluation& best = r.evaluations[r.best];
@@ -288,26 +289,21 @@ CalibrationOutcome CalibrateAndWrite(const CalibrationFolder& folder,
     ++out.failed;
     failures.push_back({{"evaluation", e.index}, {"reason", e.failure}});
   }
-  nlohmann::json parts;
-  BestParameters(r, out.parameters, out.targets, parts);
-  out.results = {
-      {"best_parameters", parts["best_parameters"]},
-      {"best_scene_values", scene_values},
-      {"best_evaluation", r.best},
-      {"confidence_intervals_95", parts["confidence_intervals_95"]},
-      {"sensitivities_dln_target_dln_parameter", parts["sensitivities_dln_target_dln_parameter"]},
-      {"objective", best.objective},
-      {"objective_scatter", best.scatter},
-      {"targets", Achieved(best, out.targets)},
-      {"evaluations", r.evaluations.size()},
-      {"failed_evaluations", failures},
-      {"dem_runs", (r.evaluations.size() - r.reused) * scenes.size() *
-                       static_cast<std::size_t>(o.realisations)},
-      {"reused_from_journal", r.reused},
-      {"journal_notes", r.notes},
-      {"resumed", settings.resumed},
-      {"stopped_by", r.stopped_by},
-      {"wall_time_s", wall}};
+  out.results = {{"best_scene_values", scene_values},
+                 {"best_evaluation", r.best},
+                 {"objective", best.objective},
+                 {"objective_scatter", best.scatter},
+                 {"targets", Achieved(best, out.targets)},
+                 {"evaluations", r.evaluations.size()},
+                 {"failed_evaluations", failures},
+                 {"dem_runs", (r.evaluations.size() - r.reused) * scenes.size() *
+                                  static_cast<std::size_t>(o.realisations)},
+                 {"reused_from_journal", r.reused},
+                 {"journal_notes", r.notes},
+                 {"resumed", settings.resumed},
+                 {"stopped_by", r.stopped_by},
+                 {"wall_time_s", wall}};
+  BestParameters(r, out.parameters, out.targets, out.results);
   const nlohmann::json summary = {
       {"command", "calibrate"}, {"results", out.results}, {"config", core::ConfigToJson(config)}};
   core::WriteFileAtomic(folder.dir / "summary.json", summary.dump(2) + "\n");

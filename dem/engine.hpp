@@ -137,8 +137,10 @@ class Engine {
   void WallContacts(WallState& ws, double dt, WallSums& sums);
   // One step's parts (dem/engine_step.cpp), in order.
   struct StepWork {
-    BondWork bonds, contacts;  // the pairs' energies (contacts.damping: the particles' damping)
-    double kinetic = 0, boundary = 0;
+    BondWork bonds, contacts;  // the pairs' energies
+  };
+  struct Motion {
+    double kinetic = 0, damping = 0, boundary = 0;  // J: at mid-step; the step's work
   };
   StepWork PairLoads(bool parallel);
   template <class Law>
@@ -146,7 +148,7 @@ class Engine {
   void SumParticleLoads();
   void ReportBreaks(std::size_t broke);
   WallSums WallLoads();
-  StepWork Integrate(bool parallel);
+  Motion Integrate(bool parallel);
   void IntegrateOne(std::size_t k, double& ke, double& dw, double& bw, std::ptrdiff_t& worst);
   void IntegrateGroup(std::size_t k0, double& kinetic, double& damp_work, double& boundary,
                       std::ptrdiff_t& bad);

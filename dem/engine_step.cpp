@@ -74,7 +74,7 @@ void Engine::Step() {
   energy_.broken += pairs.bonds.broken;
   ReportBreaks(pairs.bonds.broke);
   const WallSums walls = WallLoads();
-  const StepWork motion = Integrate(parallel);
+  const Motion motion = Integrate(parallel);
   for (WallState& ws : walls_) ws.wall.point += dt * ws.wall.velocity;
   energy_.kinetic = motion.kinetic;
   energy_.contact = pairs.contacts.strain + pairs.bonds.strain + walls.energy;
@@ -82,7 +82,7 @@ void Engine::Step() {
   energy_.damping += walls.damping;
   energy_.boundary += walls.work;
   energy_.friction += pairs.contacts.friction + pairs.bonds.friction;
-  energy_.damping += pairs.contacts.damping + pairs.bonds.damping + motion.contacts.damping;
+  energy_.damping += pairs.contacts.damping + pairs.bonds.damping + motion.damping;
   energy_.boundary += motion.boundary;
   // Energy growth: more stored than was there and was put in (checked every kEnergyEvery steps,
   // when the bonds' strain energy is summed).
@@ -281,8 +281,8 @@ void Engine::ReportBreaks(std::size_t broke) {
 }
 
 // Every particle moved one step; the kinetic energy at mid-step, the damping's and the external
-// loads' work (in `contacts.damping` and `boundary`).
-Engine::StepWork Engine::Integrate(bool parallel) {
+// loads' work.
+Engine::Motion Engine::Integrate(bool parallel) {
   double kinetic = 0, damp_work = 0, boundary = 0;
   std::ptrdiff_t bad = -1;
   const auto groups = static_cast<std::ptrdiff_t>(p_.size() / kLanes);
@@ -301,11 +301,7 @@ Engine::StepWork Engine::Integrate(bool parallel) {
   for (std::size_t k = static_cast<std::size_t>(groups) * kLanes; k < p_.size(); ++k)
     IntegrateOne(k, kinetic, damp_work, boundary, bad);
   if (bad >= 0) ThrowNotFinite(static_cast<std::size_t>(bad));
-  StepWork out;
-  out.kinetic = kinetic;
-  out.contacts.damping = damp_work;
-  out.boundary = boundary;
-  return out;
+  return Motion{kinetic, damp_work, boundary};
 }
 
 void Engine::ThrowNotFinite(std::size_t particle) const {

@@ -157,6 +157,19 @@ void FromPreviousWarps(const FrameInputs& in, const std::vector<Warp>& warps,
 
 using Queue = std::priority_queue<std::pair<double, std::size_t>>;
 
+// f(q) for each 4-neighbour q of grid point k, in the order +x, -x, +y, -y.
+template <class F>
+void ForEachEdgeNeighbour(int cols, int rows, std::size_t k, F&& f) {
+  const int i = static_cast<int>(k % static_cast<std::size_t>(cols));
+  const int j = static_cast<int>(k / static_cast<std::size_t>(cols));
+  const int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
+  for (int d = 0; d < 4; ++d) {
+    const int ni = i + di[d], nj = j + dj[d];
+    if (ni < 0 || nj < 0 || ni >= cols || nj >= rows) continue;
+    f(static_cast<std::size_t>(nj) * static_cast<std::size_t>(cols) + static_cast<std::size_t>(ni));
+  }
+}
+
 // The untried neighbours of up to kBatch best-correlated queued points, each matched in parallel
 // from its parent's warp re-expanded about it; the matched ones join the queue.
 void PropagateBatch(const FrameInputs& in, Queue& queue, FrameMatch& m,
@@ -166,18 +179,11 @@ void PropagateBatch(const FrameInputs& in, Queue& queue, FrameMatch& m,
   for (int popped = 0; popped < kBatch && !queue.empty(); ++popped) {
     const std::size_t k = queue.top().second;
     queue.pop();
-    const int i = static_cast<int>(k % static_cast<std::size_t>(cols));
-    const int j = static_cast<int>(k / static_cast<std::size_t>(cols));
-    const int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
-    for (int d = 0; d < 4; ++d) {
-      const int ni = i + di[d], nj = j + dj[d];
-      if (ni < 0 || nj < 0 || ni >= cols || nj >= rows) continue;
-      const std::size_t q = static_cast<std::size_t>(nj) * static_cast<std::size_t>(cols) +
-                            static_cast<std::size_t>(ni);
-      if (m.done[q] || m.tried[q] || !in.trackable[q]) continue;
+    ForEachEdgeNeighbour(cols, rows, k, [&](std::size_t q) {
+      if (m.done[q] || m.tried[q] || !in.trackable[q]) return;
       m.tried[q] = 1;
       batch.push_back({q, k});
-    }
+    });
   }
 #pragma omp parallel num_threads(in.threads)
   {
@@ -246,23 +252,15 @@ void Propagate(const FrameInputs& in, FrameMatch& m) {
 // matches replaces its result. False when none matched.
 bool Rematch(const FrameInputs& in, std::size_t k, const std::vector<std::uint8_t>& bad,
              ReferenceSubset& local, FrameMatch& m) {
-  const int cols = in.grid.cols, rows = in.grid.rows;
-  const int i = static_cast<int>(k % static_cast<std::size_t>(cols)),
-            j = static_cast<int>(k / static_cast<std::size_t>(cols));
   IcgnResult best = m.results[k];
   best.zncc = -1.0;
-  const int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
-  for (int d = 0; d < 4; ++d) {
-    const int ni = i + di[d], nj = j + dj[d];
-    if (ni < 0 || nj < 0 || ni >= cols || nj >= rows) continue;
-    const std::size_t q = static_cast<std::size_t>(nj) * static_cast<std::size_t>(cols) +
-                          static_cast<std::size_t>(ni);
-    if (!m.done[q] || bad[q]) continue;
+  ForEachEdgeNeighbour(in.grid.cols, in.grid.rows, k, [&](std::size_t q) {
+    if (!m.done[q] || bad[q]) return;
     local.Reset(m.cx[k], m.cy[k]);
     const IcgnResult again =
         local.Match(in.spline, Recentred(m.results[q].warp, m.cx[k] - m.cx[q], m.cy[k] - m.cy[q]));
     if (again.status == PointStatus::kOk && again.zncc > best.zncc) best = again;
-  }
+  });
   if (best.zncc >= 0.0) m.results[k] = best;
   return best.zncc >= 0.0;
 }

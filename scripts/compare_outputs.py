@@ -10,7 +10,6 @@ Usage: scripts/compare_outputs.py OLD_ROCKLAB NEW_ROCKLAB [--out DIR] [--quick]
 import argparse
 import json
 import math
-import os
 import shutil
 import subprocess
 import sys
