@@ -254,12 +254,24 @@ class Schema {
     fields_.push_back(std::move(field));
     return ref;
   }
+  // A key held by a base of T (a struct that extends another's keys with its own).
+  template <Codec V, class B>
+  requires(std::derived_from<T, B> && !std::same_as<T, B>) ValueField<T, V>
+  &Field(std::string name, V B::*member, std::string doc) {
+    return Field(std::move(name), static_cast<V T::*>(member), std::move(doc));
+  }
 
   // A nested table [name] with its own schema. A plain member: an absent table is read as an
   // empty one (its required keys are reported missing). A std::optional member: an absent
   // table leaves it unset.
   template <class S>
   void Table(std::string name, S T::*member, std::string doc, bool required = false);
+  template <class S, class B>
+  requires(std::derived_from<T, B> && !std::same_as<T, B>) void Table(std::string name,
+                                                                      S B::*member, std::string doc,
+                                                                      bool required = false) {
+    Table(std::move(name), static_cast<S T::*>(member), std::move(doc), required);
+  }
 
   // An array of tables [[name]], each element read by S's schema.
   template <Described S>

@@ -5,8 +5,11 @@
 
 namespace rocklab::dem {
 
-double BarOptions::WaveSpeed() const { return std::sqrt(youngs_modulus / density); }
-double BarOptions::Area() const { return 0.25 * std::numbers::pi * diameter * diameter; }
+BarOptions::BarOptions() {
+  youngs_modulus = 200e9;
+  density = 7850.0;
+  diameter = 0.025;
+}
 
 void BarOptions::Describe(core::Schema<BarOptions>& s) {
   s.Field("youngs_modulus", &BarOptions::youngs_modulus, "Young's modulus of the bars")
@@ -14,6 +17,16 @@ void BarOptions::Describe(core::Schema<BarOptions>& s) {
       .Above(0);
   s.Field("density", &BarOptions::density, "density of the bars").Unit("kg/m^3").Above(0);
   s.Field("diameter", &BarOptions::diameter, "bar diameter").Unit("m").Above(0);
+  s.Field("poisson_ratio", &BarOptions::poisson_ratio,
+          "Poisson's ratio of the bars (handed to the reduction)")
+      .Min(0.05)
+      .Below(0.5);
+  s.Field("wave_speed", &BarOptions::wave_speed, "bar wave speed; sqrt(E/rho) when unset")
+      .Unit("m/s")
+      .Above(0);
+  s.Table("transmitted", &BarOptions::transmitted,
+          "the transmitted bar where it differs from the incident one: any of the keys above, as "
+          "in a reduction's [bars.transmitted]");
   s.Field("incident_length", &BarOptions::incident_length, "length of the incident bar")
       .Unit("m")
       .Above(0);
@@ -46,10 +59,12 @@ void RecorderOptions::Describe(core::Schema<RecorderOptions>& s) {
 
 SplitBar::SplitBar(const BarOptions& bars, const StrikerOptions& striker, double dt)
     : bars_(bars),
-      pulse_(striker, bars.WaveSpeed()),
+      pulse_(striker, bars.Incident().WaveSpeed()),
       dt_(dt),
-      c_(bars.WaveSpeed()),
-      ea_(bars.youngs_modulus * bars.Area()) {
+      c1_(bars.Incident().WaveSpeed()),
+      ea1_(bars.Incident().AxialStiffness()),
+      c2_(bars.Transmitted().WaveSpeed()),
+      ea2_(bars.Transmitted().AxialStiffness()) {
   duration_ = pulse_.duration();
 }
 
@@ -63,7 +78,7 @@ double SplitBar::At(const std::vector<double>& h, double t) const {
 }
 
 double SplitBar::IncidentAtFace(double t) const {
-  return pulse_(t) - ReflectedAtFace(t - 2.0 * bars_.incident_length / c_);
+  return pulse_(t) - ReflectedAtFace(t - 2.0 * bars_.incident_length / c1_);
 }
 
 double SplitBar::ReflectedAtFace(double t) const {
@@ -81,26 +96,26 @@ double SplitBar::TransmittedAtFace(double t) const {
 }
 
 double SplitBar::TransmittedBack(double t) const {
-  return -TransmittedAtFace(t - 2.0 * bars_.transmitted_length / c_);
+  return -TransmittedAtFace(t - 2.0 * bars_.transmitted_length / c2_);
 }
 
 void SplitBar::Step(double front_force, double back_force) {
   const double t = time();
   const double f1 = IncidentAtFace(t);
-  const double g1 = front_force / ea_ - f1;
+  const double g1 = front_force / ea1_ - f1;
   const double g2 = TransmittedBack(t);
-  const double f2 = back_force / ea_ - g2;
+  const double f2 = back_force / ea2_ - g2;
   g1_.push_back(g1);
   f2_.push_back(f2);
-  v1_ = c_ * (f1 - g1);
-  v2_ = c_ * (f2 - g2);
+  v1_ = c1_ * (f1 - g1);
+  v2_ = c2_ * (f2 - g2);
 }
 
 BarSignals SplitBar::Gauges(const RecorderOptions& recorder) const {
   const double d1 = bars_.incident_gauge, d2 = bars_.transmitted_gauge;
-  const double duration =
-      recorder.duration > 0 ? recorder.duration
-                            : recorder.pre_trigger + 1.2 * duration_ + 2.0 * std::max(d1, d2) / c_;
+  const double duration = recorder.duration > 0 ? recorder.duration
+                                                : recorder.pre_trigger + 1.2 * duration_ +
+                                                      2.0 * std::max(d1 / c1_, d2 / c2_);
   const auto n = static_cast<std::size_t>(std::ceil(duration * recorder.sample_rate));
   BarSignals s;
   s.time.resize(n);
@@ -108,10 +123,10 @@ BarSignals SplitBar::Gauges(const RecorderOptions& recorder) const {
   s.transmitted.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     const double tr = -recorder.pre_trigger + static_cast<double>(k) / recorder.sample_rate;
-    const double tf = tr - d1 / c_;  // the face clock
+    const double tf = tr - d1 / c1_;  // the face clock
     s.time[k] = tr;
-    s.incident[k] = IncidentAtFace(tf + d1 / c_) + ReflectedAtFace(tf - d1 / c_);
-    s.transmitted[k] = TransmittedAtFace(tf - d2 / c_) + TransmittedBack(tf + d2 / c_);
+    s.incident[k] = IncidentAtFace(tf + d1 / c1_) + ReflectedAtFace(tf - d1 / c1_);
+    s.transmitted[k] = TransmittedAtFace(tf - d2 / c2_) + TransmittedBack(tf + d2 / c2_);
   }
   return s;
 }

@@ -6,37 +6,38 @@
 // incident bar to the specimen, and from the specimen to the far end of the transmitted bar), g
 // one running back; a wave's particle velocity is c f (resp. -c g), its force E A f. On the face
 // clock (t = 0: the incident front reaches the specimen), with the faces' forces F1 (incident
-// side) and F2 (transmitted side) from the specimen's contacts:
-//   incident bar, length L1:     f1(t) = P(t) - g1(t - 2 L1 / c)   (a free striker end reflects)
-//                                g1(t) = F1(t) / (E A) - f1(t),     v1 = c (f1 - g1) into the
+// side) and F2 (transmitted side) from the specimen's contacts, and each bar's own wave speed c
+// and axial stiffness E A (a transmitted bar of another material has its own):
+//   incident bar, length L1:     f1(t) = P(t) - g1(t - 2 L1 / c1)   (a free striker end reflects)
+//                                g1(t) = F1(t) / (E A)1 - f1(t),    v1 = c1 (f1 - g1) into the
 //                                specimen
-//   transmitted bar, length L2:  g2(t) = -f2(t - 2 L2 / c)          (a free far end reflects)
-//                                f2(t) = F2(t) / (E A) - g2(t),     v2 = c (f2 - g2) away from it
+//   transmitted bar, length L2:  g2(t) = -f2(t - 2 L2 / c2)         (a free far end reflects)
+//                                f2(t) = F2(t) / (E A)2 - g2(t),    v2 = c2 (f2 - g2) away from it
 // P is the striker's pulse (shpb/striker.hpp): amplitude V / (2 c) for 2 Ls / c (a striker of the
-// bars' material), with raised-cosine rise and fall of `rise_time` and a shaper's tail. A gauge
-// d from the face reads f(t + d / c) + g(t - d / c) on the incident bar, f(t - d / c) + g(t + d /
-// c) on the transmitted one. The histories are kept once a step (O(1) a step: the bars cost nothing
-// beside the specimen); after the run the faces are free (a failed specimen carries nothing), so
-// the record can run on past the simulation.
+// incident bar's material), with raised-cosine rise and fall of `rise_time` and a shaper's tail.
+// A gauge d from the face reads f(t + d / c) + g(t - d / c) on the incident bar, f(t - d / c) +
+// g(t + d / c) on the transmitted one. The histories are kept once a step (O(1) a step: the bars
+// cost nothing beside the specimen); after the run the faces are free (a failed specimen carries
+// nothing), so the record can run on past the simulation.
 #pragma once
 
 #include <vector>
 
 #include "core/config.hpp"
+#include "shpb/config.hpp"
 #include "shpb/striker.hpp"
 
 namespace rocklab::dem {
 
-struct BarOptions {
-  double youngs_modulus = 200e9;    // Pa
-  double density = 7850.0;          // kg/m^3
-  double diameter = 0.025;          // m
+// The bars as the reduction describes them (shpb::BarOptions: material, diameter, a measured wave
+// speed, a transmitted bar of its own), with what the 1D rods add: the bars' lengths and where
+// their gauges sit. A scene that sets none is between 25 mm steel bars.
+struct BarOptions : shpb::BarOptions {
+  BarOptions();
   double incident_length = 2.0;     // m
   double transmitted_length = 2.0;  // m
   double incident_gauge = 1.0;      // m from the specimen face
   double transmitted_gauge = 0.5;   // m from the specimen face
-  double WaveSpeed() const;
-  double Area() const;
   static void Describe(core::Schema<BarOptions>& s);
 };
 
@@ -66,7 +67,7 @@ class SplitBar {
   double back_velocity() const { return v2_; }   // m/s, the transmitted bar's face away from it
   double time() const { return static_cast<double>(g1_.size()) * dt_; }
   // The face clock's time at which the recorder's 0 falls (the incident gauge's travel time).
-  double RecorderOffset() const { return -bars_.incident_gauge / c_; }
+  double RecorderOffset() const { return -bars_.incident_gauge / c1_; }
   BarSignals Gauges(const RecorderOptions& recorder) const;
   // The waves at the faces at face time t (strain).
   double IncidentAtFace(double t) const;
@@ -80,7 +81,9 @@ class SplitBar {
 
   BarOptions bars_;
   shpb::StrikerPulse pulse_;
-  double dt_ = 0, c_ = 0, ea_ = 0, duration_ = 0;
+  double dt_ = 0, duration_ = 0;
+  double c1_ = 0, ea1_ = 0;      // the incident bar's wave speed and axial stiffness E A
+  double c2_ = 0, ea2_ = 0;      // the transmitted bar's
   std::vector<double> g1_, f2_;  // per step
   double v1_ = 0, v2_ = 0;
 };

@@ -4,9 +4,7 @@ namespace rocklab::dem {
 
 shpb::ShpbConfig ShpbReduction(const SceneConfig& c, const std::filesystem::path& signals_file) {
   shpb::ShpbConfig r;
-  r.bars.youngs_modulus = c.bars.youngs_modulus;
-  r.bars.density = c.bars.density;
-  r.bars.diameter = c.bars.diameter;
+  r.bars = c.bars;  // the scene's bars are the reduction's (their lengths stay behind)
   r.gauges.incident_distance = c.bars.incident_gauge;
   r.gauges.transmitted_distance = c.bars.transmitted_gauge;
   r.specimen.diameter = c.specimen.diameter;

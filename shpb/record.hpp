@@ -3,6 +3,7 @@
 // the mean of its gauges in use (one a bar unless [[signals.gauge]] names more).
 #pragma once
 
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -36,7 +37,11 @@ struct BarRecord {
   std::vector<GaugeSignal> gauges;
   std::string raw_unit;  // "strain" or "V"
   std::size_t size() const { return incident.size(); }
-  double Time(std::size_t i) const { return t0 + dt * static_cast<double>(i); }
+  // Sample i's time t0 + dt i with the product rounded on its own (fma(a, b, 0) is a b rounded
+  // once), and a fractional sample x's (an onset) in one rounding: each the same bits whether or
+  // not a compiler would fuse the expression.
+  double Time(std::size_t i) const { return t0 + std::fma(dt, static_cast<double>(i), 0.0); }
+  double TimeAt(double x) const { return std::fma(dt, x, t0); }
   // incident and transmitted as the means of each bar's averaged gauges.
   void Average();
   // The gauges of `bar` that are averaged.

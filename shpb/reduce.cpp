@@ -299,7 +299,7 @@ Placement PlaceWaves(const Context& ctx, const DetectOptions& detect, Incident& 
     in.end = TailCut(ctx, in.inc, in.begin, in.end, p.n_r, r);
   p.length = in.end - in.begin;
   r.incident_window = {ctx.record.Time(in.begin), ctx.record.Time(in.end),
-                       ctx.record.Time(0) + in.onset * dt};
+                       ctx.record.TimeAt(in.onset)};
   if (p.n_r < p.length) {
     ctx.Bad(
         fmt::format("the reflected pulse returns to the incident gauge {:.1f} us after the "
@@ -326,7 +326,6 @@ Placement PlaceWaves(const Context& ctx, const DetectOptions& detect, Incident& 
 // and the record must hold the later pulse's whole window.
 void AnalysisWindow(const Context& ctx, Placement& p, ReduceResult& r) {
   const std::size_t n = ctx.record.size();
-  const double dt = ctx.record.dt;
   p.window = std::min(p.length + p.length / 5, p.n_r);
   const std::size_t last = std::max(p.r_start, p.t_start);
   if (last + p.length > n) {
@@ -340,7 +339,7 @@ void AnalysisWindow(const Context& ctx, Placement& p, ReduceResult& r) {
   }
   p.window = std::min(p.window, n - last);
   const auto onset_time = [&](const std::optional<double>& onset) {
-    return onset ? std::optional<double>(ctx.record.Time(0) + *onset * dt) : std::nullopt;
+    return onset ? std::optional<double>(ctx.record.TimeAt(*onset)) : std::nullopt;
   };
   r.reflected_window = {ctx.record.Time(p.r_start), ctx.record.Time(p.r_start + p.length),
                         onset_time(p.onset_r)};

@@ -105,5 +105,37 @@ TEST(SplitBar, AFreeFaceReflectsThePulseInTension) {
   EXPECT_EQ(*std::max_element(s.transmitted.begin(), s.transmitted.end()), 0.0);
 }
 
+// An aluminium transmitted bar ([bars.transmitted], the reduction's own override) in contact
+// with the steel incident bar: 1D wave theory at a junction of impedances Z = E A / c gives the
+// transmitted force 2 Z2 / (Z1 + Z2) of the incident one and the reflected strain
+// (Z2 - Z1) / (Z1 + Z2) of it (in tension: the softer bar gives way), each read mid-pulse.
+TEST(SplitBar, ATransmittedBarOfAnotherMaterialTakesItsImpedanceShare) {
+  BarOptions bars = Bars();
+  bars.transmitted = shpb::BarOverride{};
+  bars.transmitted->youngs_modulus = 70e9;
+  bars.transmitted->density = 2700;
+  const shpb::BarOptions in = bars.Incident(), out = bars.Transmitted();
+  const double z1 = in.AxialStiffness() / in.WaveSpeed();
+  const double z2 = out.AxialStiffness() / out.WaveSpeed();
+  StrikerOptions striker;
+  striker.length = 0.3;
+  striker.velocity = 10;
+  striker.rise_time = 20e-6;
+  const double dt = 1e-8;
+  double peak = 0;
+  const BarSignals s = Joined(bars, striker, 0.5 * std::min(z1, z2) / dt, dt, peak);
+  const double amplitude = striker.velocity / (2 * in.WaveSpeed());
+  const double t_mid = 0.5 * striker.PulseDuration(in.WaveSpeed());
+  const auto At = [&](double t) {  // the record (0: the incident front at its gauge) at t
+    return static_cast<std::size_t>(std::lround((t + 50e-6) / dt));
+  };
+  const double transmitted_force = s.transmitted[At(t_mid + bars.incident_gauge / in.WaveSpeed() +
+                                                    bars.transmitted_gauge / out.WaveSpeed())] *
+                                   out.AxialStiffness();
+  EXPECT_NEAR(transmitted_force / (in.AxialStiffness() * amplitude), 2 * z2 / (z1 + z2), 2e-3);
+  const double reflected = s.incident[At(t_mid + 2 * bars.incident_gauge / in.WaveSpeed())];
+  EXPECT_NEAR(reflected / amplitude, (z2 - z1) / (z1 + z2), 2e-3);
+}
+
 }  // namespace
 }  // namespace rocklab::dem

@@ -76,6 +76,46 @@ Reduced RunAndReduce(const dem::SceneConfig& c) {
   return out;
 }
 
+// The reduced stress against the true forces on the faces (the scene's history, on the same
+// clock): once the specimen is in equilibrium, from half the peak on, the worst ratio of the
+// 1-wave stress to the true back face's, and of the 2-wave stress to the true front face's.
+struct FaceCheck {
+  int compared = 0;
+  double worst_back = 0, worst_front = 0;
+};
+
+FaceCheck AgainstFaces(const Reduced& d, double area) {
+  const double peak = d.reduced.peak_stress;
+  std::vector<double> t, back, front;
+  for (const auto& h : d.run.history)
+    t.push_back(h.time), back.push_back(h.back_force / area), front.push_back(h.front_force / area);
+  FaceCheck out;
+  for (std::size_t i = 0; i < d.reduced.time.size(); ++i) {
+    const double ti = d.reduced.time[i];
+    if (ti > d.reduced.time_of_peak || d.reduced.stress[i] < 0.5 * peak || ti < t.front() ||
+        ti > t.back())
+      continue;
+    const auto j = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), ti) - t.begin());
+    if (j == 0 || j >= t.size()) continue;
+    const double f = (ti - t[j - 1]) / (t[j] - t[j - 1]);
+    const double true_back = back[j - 1] + f * (back[j] - back[j - 1]);
+    const double true_front = front[j - 1] + f * (front[j] - front[j - 1]);
+    out.worst_back = std::max(out.worst_back, std::abs(d.reduced.stress_1wave[i] / true_back - 1));
+    out.worst_front =
+        std::max(out.worst_front, std::abs(d.reduced.stress_2wave[i] / true_front - 1));
+    ++out.compared;
+  }
+  return out;
+}
+
+const char* kBars =
+    "[bars]\nincident_length = 2.0\ntransmitted_length = 1.5\nincident_gauge = "
+    "1.0\ntransmitted_gauge = 0.5\n";
+const char* kStriker =
+    "[striker]\nlength = 0.3\nvelocity = 2.0\nrise_time = 40e-6\n[recorder]\nsample_rate = "
+    "10e6\n";
+constexpr double kArea = 0.25 * 3.141592653589793 * 0.008 * 0.008;
+
 // The modulus that `rocklab shpb reduce` reads from the virtual bar's gauges (slope of stress
 // on strain between 20 and 70 % of the peak) against the same specimen's quasi-static one
 // (between platens at 10 /s, heavily damped): within 5 % (issue 9). Stress on the 1-wave
@@ -90,11 +130,8 @@ TEST(VirtualShpb, ElasticSpecimenGivesItsQuasiStaticModulus) {
   const double top = *std::max_element(qs.begin(), qs.end());
   const double e_static = Slope(qe, qs, 0.2 * top, 0.7 * top);
 
-  auto dynamic = Parse(Cylinder("kind = \"shpb\"\nspecimen = \"cylinder\"\n", "", 0.05) +
-                       "[bars]\nincident_length = 2.0\ntransmitted_length = 1.5\nincident_gauge = "
-                       "1.0\ntransmitted_gauge = 0.5\n"
-                       "[striker]\nlength = 0.3\nvelocity = 2.0\nrise_time = "
-                       "40e-6\n[recorder]\nsample_rate = 10e6\n");
+  auto dynamic =
+      Parse(Cylinder("kind = \"shpb\"\nspecimen = \"cylinder\"\n", "", 0.05) + kBars + kStriker);
   const Reduced d = RunAndReduce(dynamic);
   const double peak = d.reduced.peak_stress;
   const double e_dynamic = Slope(d.reduced.strain, d.reduced.stress, 0.2 * peak, 0.7 * peak);
@@ -102,38 +139,36 @@ TEST(VirtualShpb, ElasticSpecimenGivesItsQuasiStaticModulus) {
   EXPECT_NEAR(e_dynamic / e_static, 1.0, 0.05)
       << "dynamic " << e_dynamic << " Pa, quasi-static " << e_static << " Pa";
 
-  // The reduced stress against the true forces on the faces (the scene's history, on the same
-  // clock): once the specimen is in equilibrium, from half the peak on, the ratio of the 1-wave
-  // stress to the true back face's, and of the 2-wave stress to the true front face's, within 5 %.
-  const double area = 0.25 * 3.141592653589793 * 0.008 * 0.008;
-  std::vector<double> t, back, front;
-  for (const auto& h : d.run.history)
-    t.push_back(h.time), back.push_back(h.back_force / area), front.push_back(h.front_force / area);
-  int compared = 0;
-  double worst_back = 0, worst_front = 0;
-  for (std::size_t i = 0; i < d.reduced.time.size(); ++i) {
-    const double ti = d.reduced.time[i];
-    if (ti > d.reduced.time_of_peak || d.reduced.stress[i] < 0.5 * peak || ti < t.front() ||
-        ti > t.back())
-      continue;
-    const auto j = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), ti) - t.begin());
-    if (j == 0 || j >= t.size()) continue;
-    const double f = (ti - t[j - 1]) / (t[j] - t[j - 1]);
-    const double true_back = back[j - 1] + f * (back[j] - back[j - 1]);
-    const double true_front = front[j - 1] + f * (front[j] - front[j - 1]);
-    worst_back = std::max(worst_back, std::abs(d.reduced.stress_1wave[i] / true_back - 1));
-    worst_front = std::max(worst_front, std::abs(d.reduced.stress_2wave[i] / true_front - 1));
-    ++compared;
-  }
-  EXPECT_GT(compared, 20);
-  EXPECT_LT(worst_back, 0.05);
-  EXPECT_LT(worst_front, 0.05);
+  // Within 5 % of the true forces on the faces once in equilibrium.
+  const FaceCheck faces = AgainstFaces(d, kArea);
+  EXPECT_GT(faces.compared, 20);
+  EXPECT_LT(faces.worst_back, 0.05);
+  EXPECT_LT(faces.worst_front, 0.05);
   std::printf(
       "E dynamic / quasi-static = %.4f (%.4g / %.4g Pa); 1-wave / back face within %.2f %%, 2-wave "
       "/ front face within %.2f %% "
       "over %d samples; peak %.4g Pa, plateau %.4g /s\n",
-      e_dynamic / e_static, e_dynamic, e_static, 100 * worst_back, 100 * worst_front, compared,
-      peak, d.reduced.plateau.mean);
+      e_dynamic / e_static, e_dynamic, e_static, 100 * faces.worst_back, 100 * faces.worst_front,
+      faces.compared, peak, d.reduced.plateau.mean);
+}
+
+// An aluminium transmitted bar (E 70 GPa, 2,700 kg/m^3: the softer bar a weak rock's signal
+// needs) on the same specimen: the scene's bars with their [bars.transmitted] reach the
+// reduction whole, so its 1-wave stress, from the transmitted bar's own E A, still reads the true
+// back face within 5 %, and the 2-wave the front face (the steel bar's E A).
+TEST(VirtualShpb, ATransmittedBarOfItsOwnMaterialReducesToTheFaceForces) {
+  const std::string transmitted = "[bars.transmitted]\nyoungs_modulus = 70e9\ndensity = 2700\n";
+  const auto c = Parse(Cylinder("kind = \"shpb\"\nspecimen = \"cylinder\"\n", "", 0.05) + kBars +
+                       transmitted + kStriker);
+  const Reduced d = RunAndReduce(c);
+  const FaceCheck faces = AgainstFaces(d, kArea);
+  EXPECT_GT(faces.compared, 20);
+  EXPECT_LT(faces.worst_back, 0.05);
+  EXPECT_LT(faces.worst_front, 0.05);
+  std::printf(
+      "aluminium transmitted bar: 1-wave / back face within %.2f %%, 2-wave / front face "
+      "within %.2f %% over %d samples\n",
+      100 * faces.worst_back, 100 * faces.worst_front, faces.compared);
 }
 
 }  // namespace
