@@ -12,6 +12,11 @@ option(ROCKLAB_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(ROCKLAB_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(ROCKLAB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
+# Position-independent code, so that the libraries link into the Python module as well; without
+# semantic interposition the compiler inlines across them as it would in an executable.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-fno-semantic-interposition>)
+
 include(cmake/Dependencies.cmake)
 include(cmake/Warnings.cmake)
 include(cmake/Arch.cmake)
@@ -29,6 +34,9 @@ add_subdirectory(dem)
 add_subdirectory(calibrate)
 add_subdirectory(experiment)
 add_subdirectory(apps)
+if(ROCKLAB_PYTHON)
+  add_subdirectory(python)
+endif()
 include(cmake/Install.cmake)
 
 if(ROCKLAB_BUILD_TESTS)

@@ -36,3 +36,22 @@ find_program(ROCKLAB_GNUPLOT gnuplot)
 if(NOT ROCKLAB_GNUPLOT)
   message(WARNING "gnuplot not found: line plots will fail at run time (apt-get install gnuplot-nox)")
 endif()
+
+# The Python package (python/): pybind11 and the interpreter's headers. Off under the sanitizers
+# (an instrumented module cannot load into an uninstrumented interpreter).
+# Debian's interpreter, which the packages of scripts/deps.sh (numpy, pytest, h5py) serve, unless
+# the configure names another (-DPython_EXECUTABLE=...).
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python 3.9 COMPONENTS Interpreter Development.Module)
+find_package(pybind11 2.10 CONFIG QUIET)
+if(Python_FOUND AND pybind11_FOUND AND NOT ROCKLAB_SANITIZE)
+  set(_rocklab_python_default ON)
+else()
+  set(_rocklab_python_default OFF)
+endif()
+option(ROCKLAB_PYTHON "Build the rocklab Python package" ${_rocklab_python_default})
+if(ROCKLAB_PYTHON AND NOT pybind11_FOUND)
+  message(FATAL_ERROR "ROCKLAB_PYTHON=ON but pybind11 was not found (apt-get install pybind11-dev)")
+endif()

@@ -237,14 +237,19 @@ RunOutcome RunAndWrite(const SceneConfig& config, const core::OutputFolder& out,
                           }()));
   if (damage) core::WriteParticleMap(*damage, out.File("damage.png"));
   if (r.bar_signals) WriteBarRecord(out, config, *r.bar_signals);
+  const nlohmann::json results = RunSummary(config, r, wall);
+  core::WriteSummary(out, "dem run", results, core::ConfigToJson(config));
+  return RunOutcome{std::move(r), results, results.at("broken_bonds_tension").get<std::size_t>(),
+                    results.at("broken_bonds_shear").get<std::size_t>()};
+}
+
+nlohmann::json RunSummary(const SceneConfig& config, const SceneResult& r, double wall) {
   std::size_t tension = 0, shear = 0, cement = 0;
   for (const auto& b : r.breaks) {
     (b.mode == BreakMode::kTension ? tension : shear)++;
     cement += b.grain_i != b.grain_j ? 1 : 0;
   }
-  const nlohmann::json results = RunResults(config, r, wall, tension, shear, cement);
-  core::WriteSummary(out, "dem run", results, core::ConfigToJson(config));
-  return RunOutcome{std::move(r), results, tension, shear};
+  return RunResults(config, r, wall, tension, shear, cement);
 }
 
 void RequireGrains(const SceneConfig& config) {

@@ -30,6 +30,9 @@ struct RunOutcome {
   std::size_t broken_tension = 0, broken_shear = 0;
 };
 
+// summary.json's results of a run that took `wall` seconds.
+nlohmann::json RunSummary(const SceneConfig& config, const SceneResult& r, double wall);
+
 // Runs the scene and writes every output of `rocklab dem run` into `out` (not committed).
 RunOutcome RunAndWrite(const SceneConfig& config, const core::OutputFolder& out,
                        core::Progress& progress);

@@ -40,3 +40,8 @@ if [ -x "$build/bench/calibrate_bench" ]; then
   echo "== calibrate_bench"
   "$build/bench/calibrate_bench" | tee "$here/docs/bench/calibrate_bench.txt"
 fi
+# The Python package against the CLI (about a minute), when the package is built.
+if [ -d "$build/python/rocklab" ]; then
+  echo "== python_overhead"
+  PYTHONPATH="$build/python" /usr/bin/python3 "$here/bench/python_overhead.py" "$build"
+fi

@@ -5,6 +5,14 @@ generation times in summary.json, JSON lines and CSV columns, HDF5 wall_time dat
 object times (HDF5 files are compared as data and attributes). A refactor that must not change
 results passes when every file matches.
 
+The changes made on purpose since the refactors began (INTENDED, each with its reason) are
+applied to the old build's outputs before comparing, and each one met is reported: CSV columns
+of codes that now name their choice, config files written from the typed schema (compared as
+TOML values, not text), the summary's config echo of keys the schema gained and of the striker
+defaults that a scene not of kind shpb echoes but never uses. Build both sides with
+-DCMAKE_CXX_FLAGS=-ffp-contract=off to compare the computations without the compiler's freedom
+to fuse a * b + c (where inlining moves, the fused and unfused results differ in the last bits).
+
 Usage: scripts/compare_outputs.py OLD_ROCKLAB NEW_ROCKLAB [--out DIR] [--quick]
 (--quick leaves out the runs over a minute: the DEM rock specimens and the calibration.)"""
 import argparse
@@ -13,6 +21,7 @@ import math
 import shutil
 import subprocess
 import sys
+import tomllib
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -62,6 +71,28 @@ def run_all(exe, top, quick):
         prev = folder
 
 
+# Columns that held a code and now hold the choice's name: old name -> (new name, codes).
+RENAMED_COLUMNS = {
+    "mode_1tension_2shear": ("mode", {"1": "tension", "2": "shear"}),
+    "crack_start_1contact_2between_3centre":
+        ("crack_start", {"nan": "none", "1": "contact", "2": "between", "3": "centre"}),
+    "stage_0design_1surrogate_2local_3global":
+        ("stage", {"0": "design", "1": "surrogate", "2": "local", "3": "global"}),
+}
+# The striker's keys a scene echoes in summary.json: one model with the virtual bar's defaults
+# (shpb/striker.hpp); a scene not of kind shpb echoes them but has no striker.
+STRIKER_ECHO = "striker"
+INTENDED = {
+    "columns": "CSV columns of codes now name their choice (cracks.csv mode, realisations.csv "
+               "crack_start, history.csv stage)",
+    "toml": "config files written from the typed schema (ConfigToToml): the same TOML values, "
+            "written as the schema orders and formats them, some defaults shown",
+    "echo keys": "the config echo holds keys the schema gained (the bars' shpb keys, the "
+                 "striker's tail)",
+    "striker": "the striker's defaults are the virtual bar's (one striker model), echoed by "
+               "scenes that have no striker",
+}
+
 ROUND_OFF = 1e-13  # relative: numbers this close count as round-off (see close())
 
 
@@ -100,14 +131,64 @@ def strip(value):
     return value
 
 
-def csv_rows(text):
-    """The rows of a CSV without its volatile columns (the header names them)."""
+def csv_rows(text, met=None):
+    """The rows of a CSV without its volatile columns (the header names them); with `met`, the
+    renamed code columns as they are now written (and "columns" added to met)."""
     lines = text.decode().splitlines()
     if not lines:
         return []
-    header = lines[0].split(",")
-    keep = [k for k, name in enumerate(header) if name not in VOLATILE]
-    return [[row[k] for k in keep if k < len(row)] for row in (l.split(",") for l in lines)]
+    rows = [line.split(",") for line in lines]
+    if met is not None:
+        for k, name in enumerate(rows[0]):
+            if name in RENAMED_COLUMNS:
+                new_name, codes = RENAMED_COLUMNS[name]
+                rows[0][k] = new_name
+                for row in rows[1:]:
+                    row[k] = codes.get(row[k], row[k])
+                met.add("columns")
+    keep = [k for k, name in enumerate(rows[0]) if name not in VOLATILE]
+    return [[row[k] for k in keep if k < len(row)] for row in rows]
+
+
+def shown_keys(old, new):
+    """The old TOML table with the keys the new one shows that the old left at their defaults
+    (the run that reads each file echoes its effective config: compared as well)."""
+    out = dict(old)
+    for k, v in new.items():
+        if k not in out:
+            out[k] = v
+        elif isinstance(out[k], dict) and isinstance(v, dict):
+            out[k] = shown_keys(out[k], v)
+    return out
+
+
+def intended_echo(old, new, met):
+    """The old summary's config echo with the keys the new schema gained and, for a scene that
+    is not of kind shpb, the new striker defaults."""
+    if not (isinstance(old, dict) and isinstance(new, dict)):
+        return old
+    out = dict(old)
+    oc, nc = old.get("config"), new.get("config")
+    if not (isinstance(oc, dict) and isinstance(nc, dict)):
+        return out
+    oc = json.loads(json.dumps(oc))
+
+    def gain(o, n):
+        for k, v in n.items():
+            if k not in o:
+                o[k] = v
+                met.add("echo keys")
+            elif isinstance(o[k], dict) and isinstance(v, dict):
+                gain(o[k], v)
+
+    scene = oc.get("scene", {})
+    if isinstance(scene, dict) and scene.get("kind") not in (None, "shpb") and STRIKER_ECHO in nc:
+        if oc.get(STRIKER_ECHO) != nc[STRIKER_ECHO]:
+            oc[STRIKER_ECHO] = nc[STRIKER_ECHO]
+            met.add("striker")
+    gain(oc, nc)
+    out["config"] = oc
+    return out
 
 
 def h5_content(path):
@@ -129,8 +210,9 @@ def h5_content(path):
     return items
 
 
-def same(a, b, old_top, new_top):
-    """'exact', 'round-off' (numbers within ROUND_OFF) or ''."""
+def same(a, b, old_top, new_top, met):
+    """'exact', 'round-off' (numbers within ROUND_OFF) or ''; the INTENDED changes met go into
+    `met`."""
     if a.suffix == ".h5":
         return "exact" if h5_content(a) == h5_content(b) else ""
     x, y = a.read_bytes(), b.read_bytes()
@@ -138,19 +220,27 @@ def same(a, b, old_top, new_top):
     x = x.replace(str(old_top).encode(), str(new_top).encode())
     if a.suffix == ".exit":
         return "exact" if x.split(b"\n")[0] == y.split(b"\n")[0] else ""
+    if x == y:
+        return "exact"
     if a.suffix == ".json":
-        u, v = strip(json.loads(x)), strip(json.loads(y))
+        v = strip(json.loads(y))
+        u = intended_echo(strip(json.loads(x)), v, met)
     elif a.suffix == ".jsonl":
         u = [strip(json.loads(line)) for line in x.splitlines() if line.strip()]
         v = [strip(json.loads(line)) for line in y.splitlines() if line.strip()]
     elif a.suffix == ".csv":
-        u, v = csv_rows(x), csv_rows(y)
+        u, v = csv_rows(x, met), csv_rows(y)
         if u == v:
             return "exact"
         u = [[number(c) for c in row] for row in u]
         v = [[number(c) for c in row] for row in v]
+    elif a.suffix == ".toml":
+        u, v = tomllib.loads(x.decode()), tomllib.loads(y.decode())
+        u = shown_keys(u, v)
+        if u == v:
+            met.add("toml")
     else:
-        return "exact" if x == y else ""
+        return ""
     return "exact" if u == v else "round-off" if match(u, v) else ""
 
 
@@ -159,14 +249,18 @@ def compare(old_top, new_top):
     new = {p.relative_to(new_top) for p in new_top.rglob("*") if p.is_file()}
     problems = [f"only in the old build's outputs: {p}" for p in sorted(old - new)]
     problems += [f"only in the new build's outputs: {p}" for p in sorted(new - old)]
-    rounded = []
+    rounded, met = [], {}
     for p in sorted(old & new):
-        verdict = same(old_top / p, new_top / p, old_top, new_top)
+        changes = set()
+        verdict = same(old_top / p, new_top / p, old_top, new_top, changes)
         if not verdict:
             problems.append(f"differs: {p}")
-        elif verdict == "round-off":
+            continue
+        if verdict == "round-off":
             rounded.append(p)
-    return len(old & new), problems, rounded
+        for c in changes:
+            met.setdefault(c, []).append(p)
+    return len(old & new), problems, rounded, met
 
 
 def main():
@@ -180,9 +274,11 @@ def main():
     shutil.rmtree(top, ignore_errors=True)
     for exe, side in ((a.old, "old"), (a.new, "new")):
         run_all(Path(exe).resolve(), top / side, a.quick)
-    count, problems, rounded = compare(top / "old", top / "new")
+    count, problems, rounded, met = compare(top / "old", top / "new")
     for p in problems:
         print(p)
+    for change, files in met.items():
+        print(f"changed as intended ({INTENDED[change]}): {len(files)} files, e.g. {files[0]}")
     for p in rounded:
         print(f"equal to round-off ({ROUND_OFF:g} relative), not bit for bit: {p}")
     exits = sorted((top / "new").glob("*.exit"))

@@ -14,6 +14,8 @@ ROCKLAB_PACKAGES=(
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libfmt-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev python3-h5py valgrind
+  # the Python package (python/) and its tests
+  python3-dev pybind11-dev python3-numpy python3-pytest
   # ranks across machines (optional in the build, installed so CI exercises it)
   libopenmpi-dev openmpi-bin
 )

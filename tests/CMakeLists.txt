@@ -302,3 +302,14 @@ endif()
 find_program(ROCKLAB_CLANG_FORMAT NAMES clang-format-14 clang-format REQUIRED)
 add_test(NAME style.clang_format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_format.sh ${ROCKLAB_CLANG_FORMAT})
 set_tests_properties(style.clang_format PROPERTIES LABELS unit)
+
+# The Python package: pytest on tests/python with the build's package and CLI side by side
+# (skipped, exit 77, when pytest is not installed).
+if(ROCKLAB_PYTHON)
+  add_test(NAME python.pytest
+           COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${PROJECT_BINARY_DIR}/python
+                   ROCKLAB_EXE=$<TARGET_FILE:rocklab> PYTHONDONTWRITEBYTECODE=1
+                   ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/run_pytest.py
+                   ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.pytest PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
+endif()
