@@ -21,6 +21,7 @@
 
 #include "core/config.hpp"
 #include "core/error.hpp"
+#include "core/output_folder.hpp"
 #include "core/progress.hpp"
 #include "core/version.hpp"
 #include "dem/config.hpp"
@@ -236,6 +237,54 @@ py::dict DemRun(const std::optional<std::string>& path, const std::string& text,
   return out;
 }
 
+// The output folder of a library call that writes one (the config's file among its inputs, so
+// that it is never replaced).
+core::OutputFolder FolderFor(const std::string& out, bool force,
+                             const std::optional<std::string>& path) {
+  std::vector<std::filesystem::path> inputs;
+  if (path) inputs.emplace_back(*path);
+  return core::OutputFolder::Begin(out, force, inputs);
+}
+
+py::dict DemStudy(const std::optional<std::string>& path, const std::string& text,
+                  const std::string& name, const std::string& base_dir, int realisations,
+                  int threads, const std::string& out, bool force, py::object progress,
+                  double interval) {
+  const auto config = ReadConfig<dem::SceneConfig>(path, text, name, base_dir);
+  if (realisations < 1) throw py::value_error("realisations: at least 1");
+  CallbackProgress report(std::move(progress), interval);
+  auto folder = FolderFor(out, force, path);
+  dem::StudyOutcome s;
+  {
+    py::gil_scoped_release release;
+    s = dem::StudyAndWrite(config, realisations, threads, folder, report);
+    folder.Commit();
+  }
+  report.RaiseIfFailed();
+  py::dict d;
+  d["results"] = ToPython(s.results);
+  d["folder"] = folder.final_path().string();
+  return d;
+}
+
+py::dict DemGrains(const std::optional<std::string>& path, const std::string& text,
+                   const std::string& name, const std::string& base_dir, const std::string& out,
+                   bool force) {
+  const auto config = ReadConfig<dem::SceneConfig>(path, text, name, base_dir);
+  dem::RequireGrains(config);
+  auto folder = FolderFor(out, force, path);
+  dem::GrainsOutcome g;
+  {
+    py::gil_scoped_release release;
+    g = dem::DrawGrains(config, folder);
+    folder.Commit();
+  }
+  py::dict d;
+  d["results"] = ToPython(g.results);
+  d["folder"] = folder.final_path().string();
+  return d;
+}
+
 // rocklab.ConfigError(message) with .errors: one dict (file, line, column, key, what,
 // expected) a problem; rocklab.NumericalError(message) with .step, .time, .entity.
 void RegisterErrors(py::module_& m) {
@@ -282,6 +331,13 @@ PYBIND11_MODULE(_rocklab, m) {
         "Reduces a bar record: the config from `path`, else from TOML `text`; `signals` a "
         "mapping of time, incident and transmitted arrays (strain), or None for the config's "
         "file.");
+  m.def("dem_study", &DemStudy, py::arg("path"), py::arg("text"), py::arg("name"),
+        py::arg("base_dir"), py::arg("realisations"), py::arg("threads"), py::arg("out"),
+        py::arg("force"), py::arg("progress"), py::arg("interval"),
+        "Runs a study over seeds and writes what `rocklab dem study` writes into `out`.");
+  m.def("dem_grains", &DemGrains, py::arg("path"), py::arg("text"), py::arg("name"),
+        py::arg("base_dir"), py::arg("out"), py::arg("force"),
+        "Draws the grains and writes what `rocklab dem grains` writes into `out`.");
   m.def("dem_run", &DemRun, py::arg("path"), py::arg("text"), py::arg("name"), py::arg("base_dir"),
         py::arg("progress"), py::arg("interval"),
         "Runs a DEM scene to its stop rule; `progress(label, done, total)` is called at most "

@@ -4,12 +4,14 @@
 
 Usage: scripts/grain_study.py [BUILD_DIR] [--realisations N] [--work DIR]
 Writes docs/bench/grain_study.txt and docs/images/grains_*.png (the grain map, crack paths at
-C_f 0.25 and 0.75, Weibull plots at m = 2 and 20)."""
+C_f 0.25 and 0.75, Weibull plots at m = 2 and 20). Runs on the Python package of BUILD_DIR
+(BUILD_DIR/python): each variant a dict handed to rocklab.dem.study, which writes the study's
+folder as `rocklab dem study` does."""
 import argparse
 import json
 import pathlib
 import shutil
-import subprocess
+import sys
 import tomllib
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
@@ -23,41 +25,15 @@ VARIANTS = [
 ]
 
 
-def dump(table):
-    """TOML text of a two-level table of scalars, arrays and sub-tables."""
-    lines = []
-
-    def value(v):
-        if isinstance(v, bool):
-            return "true" if v else "false"
-        if isinstance(v, str):
-            return json.dumps(v)
-        if isinstance(v, list):
-            return "[" + ", ".join(value(x) for x in v) + "]"
-        return repr(v)
-
-    def emit(name, t):
-        scalars = {k: v for k, v in t.items() if not isinstance(v, dict)}
-        if scalars:
-            lines.append(f"[{name}]")
-            lines.extend(f"{k} = {value(v)}" for k, v in scalars.items())
-            lines.append("")
-        for k, v in t.items():
-            if isinstance(v, dict):
-                emit(f"{name}.{k}", v)
-
-    for name, t in table.items():
-        emit(name, t)
-    return "\n".join(lines)
-
-
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("build", nargs="?", default="build/release")
     ap.add_argument("--realisations", type=int, default=24)
     ap.add_argument("--work", default="/tmp/rocklab_grain_study")
     a = ap.parse_args()
-    exe = pathlib.Path(a.build).resolve() / "apps" / "rocklab"
+    sys.path.insert(0, str(pathlib.Path(a.build).resolve() / "python"))
+    import rocklab
+
     work = pathlib.Path(a.work)
     work.mkdir(parents=True, exist_ok=True)
     base = tomllib.loads(BASE.read_text())
@@ -68,13 +44,8 @@ def main():
         scene["grains"]["cement_factor"] = cf
         scene["weibull"]["tensile_strength"]["shape"] = m
         scene["weibull"]["shear_strength"]["shape"] = m
-        name = f"cf{cf:g}_m{m:g}"
-        path = work / f"{name}.toml"
-        path.write_text(dump(scene))
-        out = work / name
-        subprocess.run([str(exe), "--quiet", "--force", "dem", "study", str(path), "-n", str(a.realisations), "--out", str(out)],
-                       check=True)
-        r = json.loads((out / "summary.json").read_text())["results"]
+        out = work / f"cf{cf:g}_m{m:g}"
+        r = rocklab.dem.study(scene, out, realisations=a.realisations, force=True)["results"]
         outs[(cf, m)] = out
         p, t, s = r["peak_stress_Pa"], r["tortuosity"], r["crack_start_fraction"]
         w = r["peak_stress_weibull"]
@@ -92,7 +63,7 @@ def main():
         f"scripts/grain_study.py --realisations {a.realisations}, base scene {BASE.relative_to(ROOT)}\n\n" + table)
     print(table)
     images = ROOT / "docs" / "images"
-    subprocess.run([str(exe), "--quiet", "--force", "dem", "grains", str(BASE), "--out", str(work / "map")], check=True)
+    rocklab.dem.grains(BASE, work / "map", force=True)
     shutil.copy(work / "map" / "grains.png", images / "grains_map.png")
     shutil.copy(outs[(0.25, 5)] / "cracks" / "realisation_000.png", images / "grains_crack_cf0.25.png")
     shutil.copy(outs[(0.75, 5)] / "cracks" / "realisation_000.png", images / "grains_crack_cf0.75.png")

@@ -11,17 +11,15 @@ scales bond.normal_stiffness and bond.shear_stiffness by 1 / s and contact.norma
 so the specimen's modulus stays put and only the strengths can move. The disc closes at 5 /s
 (2.5 /s in bdt.toml: 5 % higher, the same at every size, a third cheaper).
 
-Usage: scripts/resolution_study.py [BUILD_DIR] [--seeds N] [--work DIR] [--laws flat_joint,parallel]
-Writes docs/bench/resolution_study.txt (one row per run, then the mean per law, test and size)."""
+Usage: scripts/resolution_study.py [BUILD_DIR] [--seeds N] [--laws flat_joint,parallel]
+Runs on the Python package of BUILD_DIR (rocklab.dem.run, one scene dict a run) and writes
+docs/bench/resolution_study.txt (one row per run, then the mean per law, test and size)."""
 import argparse
 import copy
-import json
 import pathlib
 import statistics
-import subprocess
+import sys
 import tomllib
-
-from grain_study import dump
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 ROCK = ROOT / "data_synthetic" / "dem" / "rock"
@@ -43,23 +41,15 @@ def variant(base, law, factor, seed):
     return scene
 
 
-def run(exe, scene, folder):
-    folder.mkdir(parents=True, exist_ok=True)
-    (folder / "scene.toml").write_text(dump(scene))
-    subprocess.run([str(exe), "--quiet", "--force", "dem", "run", str(folder / "scene.toml"),
-                    "--out", str(folder / "out")], check=True)
-    return json.loads((folder / "out" / "summary.json").read_text())["results"]
-
-
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("build", nargs="?", default="build/release")
     ap.add_argument("--seeds", type=int, default=2)
-    ap.add_argument("--work", default="/tmp/rocklab_resolution_study")
     ap.add_argument("--laws", default="flat_joint,parallel")
     a = ap.parse_args()
-    exe = pathlib.Path(a.build).resolve() / "apps" / "rocklab"
-    work = pathlib.Path(a.work)
+    sys.path.insert(0, str(pathlib.Path(a.build).resolve() / "python"))
+    import rocklab
+
     rows, lines = [], []
     header = ("law", "test", "radius_factor", "seed", "particles", "peak_MPa", "E_GPa", "nu",
               "crack_start", "steps", "wall_s")
@@ -69,8 +59,7 @@ def main():
             base = tomllib.loads((ROCK / f"{test}.toml").read_text())
             for factor in FACTORS:
                 for seed in range(1, a.seeds + 1):
-                    r = run(exe, variant(base, law, factor, seed),
-                            work / f"{law}_{test}_{factor}_{seed}")
+                    r = rocklab.dem.run(variant(base, law, factor, seed))["results"]
                     row = (law, test, factor, seed, r["particles"], r["peak_stress_Pa"] / 1e6,
                            (r["youngs_modulus_Pa"] or 0) / 1e9, r["poisson_ratio"] or 0,
                            r["crack_start_y_over_R"] if r["crack_start_y_over_R"] is not None

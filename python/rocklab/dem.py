@@ -1,4 +1,6 @@
-"""The bonded-particle DEM: rocklab.dem.run, the library behind `rocklab dem run`."""
+"""The bonded-particle DEM: rocklab.dem.run, study and grains, the library behind `rocklab dem`."""
+import os
+
 from . import _config, _rocklab
 
 
@@ -17,3 +19,24 @@ def run(config, progress=None, interval=0.5):
     """
     path, text, name, base = _config.source(config, "scene")
     return _rocklab.dem_run(path, text, name, base, progress, float(interval))
+
+
+def study(config, out, realisations=24, threads=0, force=False, progress=None, interval=0.5):
+    """Runs `realisations` seeds of a scene and writes what `rocklab dem study SCENE -n N --out
+    OUT` writes into `out` (summary.json, realisations.csv, the crack maps, weibull.png).
+
+    threads: realisations at a time (0: the machine's cores). force: replace an existing `out`
+    (never one that holds the scene). Returns {"results": the study's summary.json results
+    (peak_stress_Pa mean/std/min/max, its Weibull fit, crack start fractions, tortuosity, ...),
+    "folder": out}.
+    """
+    path, text, name, base = _config.source(config, "scene")
+    return _rocklab.dem_study(path, text, name, base, int(realisations), int(threads),
+                              os.fspath(out), bool(force), progress, float(interval))
+
+
+def grains(config, out, force=False):
+    """Draws a scene's grains and writes what `rocklab dem grains` writes into `out`
+    (grains.csv, grains.png, grains.vtu, summary.json). Returns {"results", "folder"}."""
+    path, text, name, base = _config.source(config, "scene")
+    return _rocklab.dem_grains(path, text, name, base, os.fspath(out), bool(force))

@@ -48,3 +48,21 @@ def test_a_scene_dict_with_a_bad_key_names_it():
     with pytest.raises(rocklab.ConfigError) as info:
         rocklab.dem.run(scene)
     assert [e["key"] for e in info.value.errors] == ["bond.tensile_strength"]
+
+
+def test_study_writes_and_reads_what_the_cli_does(cli, tmp_path):
+    path = DATA / "dem" / "bdt_random" / "scene.toml"
+    cli("dem", "study", path, "-n", "2", "--out", tmp_path / "cli")
+    summary = json.loads((tmp_path / "cli" / "summary.json").read_text())
+    r = rocklab.dem.study(path, tmp_path / "py", realisations=2)
+    assert strip(r["results"]) == strip(summary["results"])
+    assert (tmp_path / "py" / "realisations.csv").read_text().splitlines()[0] == \
+        (tmp_path / "cli" / "realisations.csv").read_text().splitlines()[0]
+    with pytest.raises(rocklab.ConfigError):  # the folder is there: refused without force
+        rocklab.dem.study(path, tmp_path / "py", realisations=2)
+
+
+def test_grains_of_a_scene_without_grains_is_a_config_error(tmp_path):
+    with pytest.raises(rocklab.ConfigError) as info:
+        rocklab.dem.grains(DATA / "dem" / "bdt" / "scene.toml", tmp_path / "g")
+    assert info.value.errors[0]["key"] == "grains.enabled"
