@@ -18,6 +18,7 @@ struct AppContext {
   bool quiet = false;       // --quiet: no progress output
   bool force = false;       // --force: replace an existing output folder
   bool allow_long = false;  // --allow-long: run past the step and CPU-time limits of a DEM run
+  int threads = 0;          // --threads: the parallel work's threads (0: the machine's)
 
   // Progress rendered on stderr: a bar on a terminal, plain lines otherwise, none when quiet.
   std::unique_ptr<core::Progress> MakeProgress() const;

@@ -16,6 +16,7 @@
 #include "apps/shpb_command.hpp"
 #include "calibrate/config.hpp"
 #include "core/error.hpp"
+#include "core/machine.hpp"
 #include "core/version.hpp"
 #include "dem/config.hpp"
 #include "dic/config.hpp"
@@ -122,6 +123,13 @@ int main(int argc, char** argv) {
   app.add_flag("-f,--force", context.force, "Replace an existing output folder");
   app.add_flag("--allow-long", context.allow_long,
                "Run a DEM scene past 1e9 steps or a day of CPU");
+  app.add_option("--threads", context.threads,
+                 "Threads for the parallel work of any subcommand: DEM steps, DIC matching, study "
+                 "and calibration runs at a time (0: OMP_NUM_THREADS, else one per core)")
+      ->check(CLI::Range(0, 4096))
+      ->each([](const std::string& n) {
+        if (std::stoi(n) > 0) rocklab::core::SetDefaultThreads(std::stoi(n));
+      });
   app.require_subcommand(0, 1);
   RegisterCommands(app, context);
   app.footer("Exit codes: 0 ok, 2 bad input, 1 failure while running.");

@@ -15,6 +15,7 @@
 
 #include "calibrate/surrogate.hpp"
 #include "core/error.hpp"
+#include "core/machine.hpp"
 
 namespace rocklab::calibrate {
 
@@ -35,7 +36,7 @@ class Runner {
     if (journal_ != nullptr) {
       for (Evaluation& e : journal_->Load(&notes_)) done_[e.index] = std::move(e);
     }
-    const int hardware = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    const int hardware = core::DefaultThreads();
     threads_ = o.threads > 0 ? o.threads : hardware;
   }
 

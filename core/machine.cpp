@@ -1,7 +1,10 @@
 #include "core/machine.hpp"
 
 #include <fmt/format.h>
+#include <omp.h>
 #include <unistd.h>
+
+#include <algorithm>
 
 namespace rocklab::core {
 
@@ -15,5 +18,9 @@ std::string ByteText(double b) {
   if (b >= 1e6) return fmt::format("{:.3g} MB", b * 1e-6);
   return fmt::format("{:.3g} kB", b * 1e-3);
 }
+
+int DefaultThreads() { return std::max(1, omp_get_max_threads()); }
+
+void SetDefaultThreads(int n) { omp_set_num_threads(std::max(1, n)); }
 
 }  // namespace rocklab::core

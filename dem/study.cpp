@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "core/error.hpp"
+#include "core/machine.hpp"
 
 namespace rocklab::dem {
 
@@ -196,7 +197,7 @@ CrackPath MainCrack(const std::vector<BreakEvent>& breaks, std::size_t particles
 std::vector<Realisation> RunStudy(const SceneConfig& config, int count, int threads,
                                   core::Progress& progress) {
   ROCKLAB_CHECK(count > 0, "a study needs at least one realisation");
-  const int hardware = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int hardware = core::DefaultThreads();
   const int total = threads > 0 ? threads : hardware;
   const int workers = std::min(total, count);
   const int inner = std::max(1, total / workers);

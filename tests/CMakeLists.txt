@@ -14,6 +14,7 @@ add_executable(core_tests
   core/output_folder_test.cpp
   core/file_lock_test.cpp
   core/input_file_test.cpp
+  core/machine_test.cpp
   core/plot_test.cpp
   core/progress_test.cpp
   core/rng_test.cpp
@@ -68,6 +69,7 @@ rocklab_cli_test(version 0 "^rocklab [0-9]+\\.[0-9]+\\.[0-9]+" --version)
 rocklab_cli_test(help 0 "Exit codes: 0 ok, 2 bad input" --help)
 rocklab_cli_test(unknown_option 2 "^rocklab: error: .*--frobnicate" --frobnicate)
 rocklab_cli_test(unknown_subcommand 2 "^rocklab: error: " no-such-command)
+rocklab_cli_test(negative_threads 2 "^rocklab: error: --threads: Value -1 not in range 0 to 4096" --threads -1 dem run x.toml --out y)
 
 # Virtual SHPB tests through the command line, against their truth (data_synthetic/shpb).
 foreach(case cylinder disc shaped scope)
