@@ -11,6 +11,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(tomlplusplus 3 REQUIRED)
 find_package(CLI11 2 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)
 
 if(ROCKLAB_BUILD_TESTS)
   find_package(GTest REQUIRED)

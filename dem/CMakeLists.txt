@@ -23,7 +23,7 @@ add_library(rocklab_dem
 )
 # Ceres for the studies' Weibull fit (dem/study.hpp).
 # shpb for the virtual bar's reduction config (dem/shpb_reduction.hpp).
-target_link_libraries(rocklab_dem PUBLIC rocklab_core rocklab_rock rocklab_shpb PRIVATE fmt::fmt OpenMP::OpenMP_CXX Ceres::ceres)
+target_link_libraries(rocklab_dem PUBLIC rocklab_core rocklab_rock rocklab_shpb PRIVATE fmt::fmt OpenMP::OpenMP_CXX Ceres::ceres ZLIB::ZLIB)
 rocklab_warnings(rocklab_dem)
 # The sanitizer build runs at -O1 (a third less build time), but the pair laws' std::experimental::simd
 # operators only inline at -O2: at -O1 a DEM run under ASan is some 30 x slower.

@@ -217,7 +217,7 @@ void OutputOptions::Describe(core::Schema<OutputOptions>& s) {
   s.Field("vtk_every", &OutputOptions::vtk_every,
           "steps between VTK particle files; 0: the last state only")
       .Min(0);
-  s.Field("vtk", &OutputOptions::vtk, "write the particles as VTK (.vtu) files");
+  s.Field("vtk", &OutputOptions::vtk, "write the particles, bonds and cracks as VTK (.vtu) files");
   s.Field("damage_png", &OutputOptions::damage_png,
           "bdt: write damage.png (fraction of lost bonds on the disc face)");
 }

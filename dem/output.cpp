@@ -206,9 +206,13 @@ RunOutcome RunAndWrite(const SceneConfig& config, const core::OutputFolder& out,
   const SceneObserver observe = [&](const Engine& e) {
     const std::vector<double> d = BondDamage(e);
     if (config.output.vtk && (vtk.empty() || vtk.back().first != e.time())) {
-      const std::string name = fmt::format("particles_{:09d}.vtu", e.steps());
-      core::WriteFileAtomic(out.File("vtk") / name, ParticlesVtu(e.particles(), d));
-      vtk.emplace_back(e.time(), name);
+      const std::string step = fmt::format("{:09d}.vtu", e.steps());
+      core::WriteFileAtomic(out.File("vtk") / ("particles_" + step),
+                            ParticlesVtu(e.particles(), d));
+      std::vector<Bond> bonds(e.bond_count());
+      for (std::size_t k = 0; k < bonds.size(); ++k) bonds[k] = e.bond(k);
+      core::WriteFileAtomic(out.File("vtk") / ("bonds_" + step), BondsVtu(e.particles(), bonds));
+      vtk.emplace_back(e.time(), step);
     }
     if (!uct && config.output.damage_png) {
       core::ParticleMap m;
@@ -229,12 +233,14 @@ RunOutcome RunAndWrite(const SceneConfig& config, const core::OutputFolder& out,
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   WriteHistory(out, r, uct);
   WriteCracks(out, r);
-  if (!vtk.empty())
-    core::WriteFileAtomic(out.File("particles.pvd"), VtkCollection([&] {
-                            auto files = vtk;
-                            for (auto& f : files) f.second = "vtk/" + f.second;
-                            return files;
-                          }()));
+  if (!vtk.empty()) {
+    for (const char* series : {"particles", "bonds"}) {
+      auto files = vtk;
+      for (auto& f : files) f.second = fmt::format("vtk/{}_{}", series, f.second);
+      core::WriteFileAtomic(out.File(fmt::format("{}.pvd", series)), VtkCollection(files));
+    }
+    core::WriteFileAtomic(out.File("cracks.vtu"), CracksVtu(r.breaks));
+  }
   if (damage) core::WriteParticleMap(*damage, out.File("damage.png"));
   if (r.bar_signals) WriteBarRecord(out, config, *r.bar_signals);
   const nlohmann::json results = RunSummary(config, r, wall);

@@ -91,7 +91,12 @@ INTENDED = {
                  "striker's tail)",
     "striker": "the striker's defaults are the virtual bar's (one striker model), echoed by "
                "scenes that have no striker",
+    "vtu": "VTK files written binary (zlib-compressed, appended) instead of ASCII: the same "
+           "arrays to the ASCII file's digits",
+    "new files": "the DEM's bonds and cracks as VTK too (bonds.pvd, vtk/bonds_STEP.vtu, "
+                 "cracks.vtu)",
 }
+NEW_FILES = ("bonds.pvd", "cracks.vtu", "bonds_")
 
 ROUND_OFF = 1e-13  # relative: numbers this close count as round-off (see close())
 
@@ -148,6 +153,47 @@ def csv_rows(text, met=None):
                 met.add("columns")
     keep = [k for k, name in enumerate(rows[0]) if name not in VOLATILE]
     return [[row[k] for k in keep if k < len(row)] for row in rows]
+
+
+def vtu_arrays(data):
+    """Each DataArray of a .vtu file by name, as floats: ASCII text, or appended binary blocks
+    in VTK's zlib layout (UInt64 headers)."""
+    import re
+    import struct
+    import zlib
+
+    text = data.decode("latin-1")
+    types = {"Float64": "d", "Float32": "f", "Int32": "i", "Int64": "q", "UInt8": "B"}
+    start = text.find('<AppendedData encoding="raw">')
+    blob = data[text.find("_", start) + 1:] if start >= 0 else b""
+    out = {}
+    for m in re.finditer(r'<DataArray type="(\w+)" Name="(\w+)"[^>]*?(/?)>', text):
+        kind, name = m.group(1), m.group(2)
+        if m.group(3) != "/":  # ASCII: the values up to </DataArray>
+            body = text[m.end():text.find("</DataArray>", m.end())]
+            out[name] = [float(v) for v in body.split()]
+            continue
+        at = int(re.search(r'offset="(\d+)"', m.group(0)).group(1))
+        blocks, size, last = struct.unpack_from("<3Q", blob, at)
+        packed = struct.unpack_from(f"<{blocks}Q", blob, at + 24)
+        raw, pos = b"", at + 24 + 8 * blocks
+        for c in packed:
+            raw += zlib.decompress(blob[pos:pos + c])
+            pos += c
+        code = types[kind]
+        out[name] = [float(v) for v in struct.unpack(f"<{len(raw) // struct.calcsize(code)}{code}", raw)]
+    return out
+
+
+def same_vtu(x, y):
+    """The arrays of two .vtu files equal to the ASCII writer's digits (6 of them for damage:
+    5e-6 relative)."""
+    u, v = vtu_arrays(x), vtu_arrays(y)
+    if u.keys() != v.keys():
+        return False
+    return all(len(u[k]) == len(v[k]) and
+               all(abs(a - b) <= 1e-5 * max(abs(a), abs(b)) for a, b in zip(u[k], v[k]))
+               for k in u)
 
 
 def shown_keys(old, new):
@@ -234,6 +280,11 @@ def same(a, b, old_top, new_top, met):
             return "exact"
         u = [[number(c) for c in row] for row in u]
         v = [[number(c) for c in row] for row in v]
+    elif a.suffix == ".vtu":
+        if same_vtu(x, y):
+            met.add("vtu")
+            return "exact"
+        return ""
     elif a.suffix == ".toml":
         u, v = tomllib.loads(x.decode()), tomllib.loads(y.decode())
         u = shown_keys(u, v)
@@ -248,8 +299,10 @@ def compare(old_top, new_top):
     old = {p.relative_to(old_top) for p in old_top.rglob("*") if p.is_file()}
     new = {p.relative_to(new_top) for p in new_top.rglob("*") if p.is_file()}
     problems = [f"only in the old build's outputs: {p}" for p in sorted(old - new)]
-    problems += [f"only in the new build's outputs: {p}" for p in sorted(new - old)]
-    rounded, met = [], {}
+    added = sorted(p for p in new - old if any(p.name.startswith(f) for f in NEW_FILES))
+    problems += [f"only in the new build's outputs: {p}" for p in sorted(new - old)
+                 if p not in added]
+    rounded, met = [], {"new files": added} if added else {}
     for p in sorted(old & new):
         changes = set()
         verdict = same(old_top / p, new_top / p, old_top, new_top, changes)

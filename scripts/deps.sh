@@ -9,13 +9,13 @@ ROCKLAB_PACKAGES=(
   # numerics and optimisation
   libeigen3-dev libceres-dev libnlopt-cxx-dev
   # images, bulk data, plotting
-  libopencv-dev libhdf5-dev gnuplot-nox
+  libopencv-dev libhdf5-dev gnuplot-nox zlib1g-dev
   # configuration, command line, formatting
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libfmt-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev python3-h5py valgrind
   # the Python package (python/) and its tests
-  python3-dev pybind11-dev python3-numpy python3-pytest
+  python3-dev pybind11-dev python3-numpy python3-pytest python3-vtk9
   # ranks across machines (optional in the build, installed so CI exercises it)
   libopenmpi-dev openmpi-bin
 )

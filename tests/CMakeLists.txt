@@ -225,7 +225,7 @@ add_executable(dem_tests
   dem/packing_cache_test.cpp
   dem/scene_test.cpp
 )
-target_link_libraries(dem_tests PRIVATE rocklab_dem GTest::gtest_main fmt::fmt OpenMP::OpenMP_CXX)
+target_link_libraries(dem_tests PRIVATE rocklab_dem GTest::gtest_main fmt::fmt OpenMP::OpenMP_CXX ZLIB::ZLIB)
 rocklab_warnings(dem_tests)
 gtest_discover_tests(dem_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 add_test(NAME dem.cli.round_trip.bdt

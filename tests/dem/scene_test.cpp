@@ -2,9 +2,11 @@
 #include "dem/scene.hpp"
 
 #include <gtest/gtest.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <numbers>
 #include <regex>
@@ -292,7 +294,7 @@ TEST(Vtk, ParticlesRoundTrip) {
   RunScene(c, progress, [&](const Engine& e) {
     last = e.particles();
     damage = BondDamage(e);
-    vtu = ParticlesVtu(e.particles(), damage);
+    vtu = ParticlesVtu(e.particles(), damage, {}, VtkEncoding::kAscii);
     n = e.particles().size();
     std::vector<int> total(n, 0), lost(n, 0);
     for (std::size_t q = 0; q < e.bond_count(); ++q) {
@@ -349,6 +351,37 @@ TEST(Vtk, ParticlesRoundTrip) {
   }
   const std::string pvd = VtkCollection({{0.5, "a.vtu"}, {1.0, "b.vtu"}});
   EXPECT_NE(pvd.find("timestep=\"1\" file=\"b.vtu\""), std::string::npos);
+}
+
+// The binary file's radius array decoded as VTK's zlib layout says (UInt64 block count, block
+// size, last partial size, compressed sizes, then the zlib blocks) gives the radii to the bit;
+// tests/python/test_vtk.py reads the files with the VTK library itself.
+TEST(Vtk, BinaryArraysDecodeToTheExactValues) {
+  Particles p;
+  for (int k = 0; k < 5000; ++k)  // 40,000 bytes of radii: two blocks, the last partial
+    p.Add({0.001 * k, 0, 0}, 1e-4 * (1 + 1e-3 * k + 1e-9 * k * k), 2650);
+  const std::string vtu = ParticlesVtu(p, std::vector<double>(p.size(), 0.0));
+  const std::size_t tag = vtu.find("Name=\"radius\"");
+  const std::size_t at = vtu.find("offset=\"", tag) + 8;
+  const std::size_t offset = std::stoul(vtu.substr(at, vtu.find('"', at) - at));
+  const char* data = vtu.data() + vtu.find("<AppendedData encoding=\"raw\">\n_") + 31 + offset;
+  std::uint64_t head[3];
+  std::memcpy(head, data, sizeof head);
+  ASSERT_EQ(head[0], 2u);
+  EXPECT_EQ(head[1], 32768u);
+  EXPECT_EQ(head[2], 5000u * 8 - 32768u);
+  std::uint64_t packed[2];
+  std::memcpy(packed, data + sizeof head, sizeof packed);
+  std::vector<double> radius(p.size());
+  auto* out = reinterpret_cast<Bytef*>(radius.data());
+  const char* block = data + sizeof head + sizeof packed;
+  for (int b = 0; b < 2; ++b) {
+    uLongf size = b == 0 ? head[1] : head[2];
+    ASSERT_EQ(uncompress(out, &size, reinterpret_cast<const Bytef*>(block), packed[b]), Z_OK);
+    out += size;
+    block += packed[b];
+  }
+  EXPECT_EQ(radius, p.radius);
 }
 
 }  // namespace
