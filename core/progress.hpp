@@ -25,6 +25,9 @@ class Progress {
   // `units` more are done; safe to call from several threads.
   virtual void Advance(std::uint64_t units = 1) = 0;
   virtual void Finish() = 0;
+  // Whether the caller asked the work to end early (a Python callback's answer); long loops
+  // ask between their steps and end with what they have, saying so.
+  virtual bool Stopped() const { return false; }
 };
 
 class NullProgress final : public Progress {

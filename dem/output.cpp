@@ -72,7 +72,8 @@ nlohmann::json RunResults(const SceneConfig& config, const SceneResult& r, doubl
           {"wall_time_s", wall},
           {"quasi_static", r.quasi_static},
           {"strain_per_wave_crossing", r.strain_per_wave_crossing},
-          {"stopped_by", r.stop_rule                             ? "post-peak drop"
+          {"stopped_by", r.stopped_early                         ? "stopped by the caller"
+                         : r.stop_rule                           ? "post-peak drop"
                          : config.scene.kind == SceneKind::kShpb ? "end of the pulse"
                                                                  : "max_strain"}};
 }

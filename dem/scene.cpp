@@ -531,6 +531,10 @@ SceneResult RunScene(const SceneConfig& c, core::Progress& progress, const Scene
   while (engine.steps() < loading.max_steps()) {
     const auto [row, stop] = loading.Step();
     if (row) progress.Advance(static_cast<std::uint64_t>(c.output.history_every));
+    if (row && progress.Stopped()) {
+      r.stopped_early = true;
+      break;
+    }
     if (observe && c.output.vtk_every > 0 &&
         engine.steps() % static_cast<std::uint64_t>(c.output.vtk_every) == 0)
       observe(engine);

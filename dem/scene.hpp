@@ -105,6 +105,7 @@ struct SceneResult {
   double time_step = 0;  // s
   bool stop_rule =
       false;  // ended by the post-peak drop (else by max_strain, shpb: the pulse's end)
+  bool stopped_early = false;  // the progress asked the run to end (core::Progress::Stopped)
   std::optional<BarSignals> bar_signals;  // shpb: the gauges' record
 };
 

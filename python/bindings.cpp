@@ -10,6 +10,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -145,6 +146,7 @@ class CallbackProgress final : public core::Progress {
     const std::lock_guard lock(mutex_);
     Call();
   }
+  bool Stopped() const override { return stop_; }
   void RaiseIfFailed() {
     if (error_) std::rethrow_exception(error_);
   }
@@ -154,7 +156,8 @@ class CallbackProgress final : public core::Progress {
     if (callback_.is_none() || error_) return;
     py::gil_scoped_acquire gil;
     try {
-      callback_(label_, done_, total_);
+      const py::object answer = callback_(label_, done_, total_);
+      if (answer.is(py::bool_(false))) stop_ = true;
     } catch (py::error_already_set&) {
       error_ = std::current_exception();
     }
@@ -166,6 +169,7 @@ class CallbackProgress final : public core::Progress {
   std::uint64_t total_ = 0, done_ = 0;
   std::chrono::steady_clock::time_point last_{};
   std::exception_ptr error_;
+  std::atomic<bool> stop_{false};
 };
 
 py::dict HistoryDict(const std::vector<dem::HistoryRow>& rows) {
@@ -215,17 +219,49 @@ py::dict CracksDict(const std::vector<dem::BreakEvent>& breaks) {
   return c;
 }
 
+// The particles' last state, copied when the run ends (the scene's observer).
+struct ParticleState {
+  std::vector<double> position, velocity, angular_velocity, radius, damage;
+  std::vector<std::int32_t> grain;
+  void Take(const dem::Engine& e) {
+    const dem::Particles& p = e.particles();
+    position.clear(), velocity.clear(), angular_velocity.clear();
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      position.insert(position.end(), {p.position[k].x, p.position[k].y, p.position[k].z});
+      velocity.insert(velocity.end(), {p.velocity[k].x, p.velocity[k].y, p.velocity[k].z});
+      const dem::Vec3& w = p.angular_velocity[k];
+      angular_velocity.insert(angular_velocity.end(), {w.x, w.y, w.z});
+    }
+    radius = p.radius, grain = p.grain, damage = dem::BondDamage(e);
+  }
+  py::dict ToDict() {
+    const auto rows = [](std::vector<double>&& v) {
+      const auto n = static_cast<py::ssize_t>(v.size() / 3);
+      return Array(std::move(v)).reshape({n, py::ssize_t{3}});
+    };
+    py::dict d;
+    d["position"] = rows(std::move(position));
+    d["velocity"] = rows(std::move(velocity));
+    d["angular_velocity"] = rows(std::move(angular_velocity));
+    d["radius"] = Array(std::move(radius));
+    d["damage"] = Array(std::move(damage));
+    d["grain"] = py::array_t<std::int32_t>(static_cast<py::ssize_t>(grain.size()), grain.data());
+    return d;
+  }
+};
+
 py::dict DemRun(const std::optional<std::string>& path, const std::string& text,
                 const std::string& name, const std::string& base_dir, py::object progress,
                 double interval) {
   const auto config = ReadConfig<dem::SceneConfig>(path, text, name, base_dir);
   CallbackProgress report(std::move(progress), interval);
   dem::SceneResult r;
+  ParticleState last;
   double wall = 0;
   {
     py::gil_scoped_release release;
     const auto t0 = std::chrono::steady_clock::now();
-    r = dem::RunScene(config, report);
+    r = dem::RunScene(config, report, [&last](const dem::Engine& e) { last.Take(e); });
     wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   report.RaiseIfFailed();
@@ -234,6 +270,7 @@ py::dict DemRun(const std::optional<std::string>& path, const std::string& text,
   out["config"] = ToPython(core::ConfigToJson(config));
   out["history"] = HistoryDict(r.history);
   out["cracks"] = CracksDict(r.breaks);
+  out["particles"] = last.ToDict();
   return out;
 }
 

@@ -9,11 +9,14 @@ def run(config, progress=None, interval=0.5):
 
     config: a path to a scene TOML file, or a dict of its tables.
     progress: None, or a callable progress(label, done, total), called at most every `interval`
-      seconds and at the end; an exception it raises is raised once the run is over.
+      seconds and at the end; an exception it raises is raised once the run is over; an answer
+      of False stops the run at its next history row (stopped_by "stopped by the caller").
     Returns {"results": summary.json's results, "config": the effective config,
              "history": numpy arrays of history.csv's columns (time, stress, axial_strain,
                         broken_tension, energies, ...),
-             "cracks": the broken bonds (time, x, y, z, stress_at_break as arrays, mode a list)}.
+             "cracks": the broken bonds (time, x, y, z, stress_at_break as arrays, mode a list),
+             "particles": the last state (position, velocity, angular_velocity n x 3; radius,
+                          damage, grain)}.
     The GIL is released while the scene runs. Raises rocklab.ConfigError for a bad scene and
     rocklab.NumericalError for a run that blows up.
     """

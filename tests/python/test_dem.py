@@ -66,3 +66,29 @@ def test_grains_of_a_scene_without_grains_is_a_config_error(tmp_path):
     with pytest.raises(rocklab.ConfigError) as info:
         rocklab.dem.grains(DATA / "dem" / "bdt" / "scene.toml", tmp_path / "g")
     assert info.value.errors[0]["key"] == "grains.enabled"
+
+
+def test_the_last_state_comes_back_as_arrays():
+    r = rocklab.dem.run(DATA / "dem" / "bdt" / "scene.toml")
+    p = r["particles"]
+    n = r["results"]["particles"]
+    assert p["position"].shape == (n, 3) and p["velocity"].shape == (n, 3)
+    assert p["radius"].shape == (n,) and np.all(p["radius"] > 0)
+    # Each sphere's damage is its share of lost bonds: the lost bond ends over all bond ends is
+    # what summary.json counts (two ends a broken bond).
+    broken = r["results"]["broken_bonds_tension"] + r["results"]["broken_bonds_shear"]
+    assert 0 < p["damage"].max() <= 1 and broken > 0
+
+
+def test_a_callback_that_answers_false_stops_the_run():
+    full = rocklab.dem.run(DATA / "dem" / "bdt" / "scene.toml")
+    calls = []
+
+    def stop_soon(label, done, total):
+        calls.append(done)
+        return len(calls) < 3  # False on the third call
+
+    r = rocklab.dem.run(DATA / "dem" / "bdt" / "scene.toml", progress=stop_soon, interval=0.0)
+    assert r["results"]["stopped_by"] == "stopped by the caller"
+    assert r["results"]["steps"] < full["results"]["steps"]
+    assert len(r["history"]["time"]) < len(full["history"]["time"])
