@@ -30,6 +30,7 @@
 #include "dem/scene.hpp"
 #include "python/calibrate_bindings.hpp"
 #include "python/convert.hpp"
+#include "python/dic_bindings.hpp"
 #include "shpb/config.hpp"
 #include "shpb/record.hpp"
 #include "shpb/reduce.hpp"
@@ -39,14 +40,6 @@ namespace py = pybind11;
 
 namespace rocklab::python {
 namespace {
-
-// A config from a path, or from TOML text standing for `name` (relative paths from base_dir).
-template <class Config>
-Config ReadConfig(const std::optional<std::string>& path, const std::string& text,
-                  const std::string& name, const std::string& base_dir) {
-  if (path) return core::LoadConfig<Config>(*path);
-  return core::ParseConfig<Config>(core::ConfigDocument::Parse(text, name, base_dir));
-}
 
 // The record given as arrays of strain (compression positive) on a uniform time base.
 shpb::BarRecord RecordOf(const std::vector<double>& time, std::vector<double> incident,
@@ -363,6 +356,7 @@ PYBIND11_MODULE(_rocklab, m) {
   m.attr("__version__") = std::string(rocklab::core::kVersion);
   RegisterErrors(m);
   BindCalibrate(m);
+  BindDic(m);
   m.def("shpb_reduce", &ShpbReduce, py::arg("path"), py::arg("text"), py::arg("name"),
         py::arg("base_dir"), py::arg("signals"),
         "Reduces a bar record: the config from `path`, else from TOML `text`; `signals` a "

@@ -11,9 +11,9 @@ scales bond.normal_stiffness and bond.shear_stiffness by 1 / s and contact.norma
 so the specimen's modulus stays put and only the strengths can move. The disc closes at 5 /s
 (2.5 /s in bdt.toml: 5 % higher, the same at every size, a third cheaper).
 
-Usage: scripts/resolution_study.py [BUILD_DIR] [--seeds N] [--laws flat_joint,parallel]
+Usage: scripts/resolution_study.py [BUILD_DIR] [--seeds N] [--laws flat_joint,parallel] [--out FILE]
 Runs on the Python package of BUILD_DIR (rocklab.dem.run, one scene dict a run) and writes
-docs/bench/resolution_study.txt (one row per run, then the mean per law, test and size)."""
+FILE (docs/bench/resolution_study.txt: one row per run, then the mean per law, test and size)."""
 import argparse
 import copy
 import pathlib
@@ -46,6 +46,7 @@ def main():
     ap.add_argument("build", nargs="?", default="build/release")
     ap.add_argument("--seeds", type=int, default=2)
     ap.add_argument("--laws", default="flat_joint,parallel")
+    ap.add_argument("--out", default=str(ROOT / "docs" / "bench" / "resolution_study.txt"))
     a = ap.parse_args()
     sys.path.insert(0, str(pathlib.Path(a.build).resolve() / "python"))
     import rocklab
@@ -79,8 +80,7 @@ def main():
                 sd = statistics.stdev(peaks) if len(peaks) > 1 else 0.0
                 lines.append(f"{law} {test} {factor} {n:.0f} {statistics.mean(peaks):.4g} "
                              f"{sd:.3g} {statistics.mean(peaks) / ref:.3f}")
-    out = ROOT / "docs" / "bench" / "resolution_study.txt"
-    out.write_text("\n".join(lines) + "\n")
+    pathlib.Path(a.out).write_text("\n".join(lines) + "\n")
     print("\n".join(lines[-(2 + 2 * len(FACTORS) * len(a.laws.split(","))):]))
 
 

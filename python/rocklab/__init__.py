@@ -11,6 +11,6 @@ the CLI's summary.json results, plus the histories as numpy arrays.
 """
 from . import _rocklab
 from ._rocklab import ConfigError, NumericalError, __version__
-from . import calibrate, dem, shpb
+from . import calibrate, dem, dic, shpb
 
-__all__ = ["ConfigError", "NumericalError", "__version__", "calibrate", "dem", "shpb"]
+__all__ = ["ConfigError", "NumericalError", "__version__", "calibrate", "dem", "dic", "shpb"]
