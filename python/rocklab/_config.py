@@ -3,6 +3,10 @@ import json
 import math
 import os
 from pathlib import Path
+from typing import Any, Union
+
+# A config: a path to its TOML file, or a dict of its tables.
+Config = Union[str, "os.PathLike[str]", dict[str, Any]]
 
 
 def _value(v):

@@ -1,10 +1,14 @@
 """The calibration's search with a Python model: rocklab.calibrate.search, the search behind
 `rocklab calibrate` (a space-filling design, a quadratic surrogate's trust region, BOBYQA) with
 the user's own simulator in the DEM's place."""
+from typing import Any, Callable, Mapping, Sequence
+
 from . import _rocklab
 
 
-def search(parameters, targets, simulate, budget=60, realisations=1, seed=1):
+def search(parameters: Sequence[Mapping[str, Any]], targets: Sequence[Mapping[str, Any]],
+           simulate: Callable[[dict[str, float], int, int], Mapping[str, Any]], budget: int = 60,
+           realisations: int = 1, seed: int = 1) -> dict[str, Any]:
     """Searches the parameters until the simulated readings match the targets.
 
     parameters: [{"key": name, "min": lo, "max": hi, "scaling": "linear" | "log"}, ...]

@@ -1,10 +1,14 @@
 """The bonded-particle DEM: rocklab.dem.run, study and grains, the library behind `rocklab dem`."""
 import os
+from typing import Any, Callable, Optional
 
 from . import _config, _rocklab
+from ._config import Config
+
+Progress = Optional[Callable[[str, int, int], Optional[bool]]]
 
 
-def run(config, progress=None, interval=0.5):
+def run(config: Config, progress: Progress = None, interval: float = 0.5) -> dict[str, Any]:
     """Runs a DEM scene to its stop rule as `rocklab dem run SCENE` does (no files written).
 
     config: a path to a scene TOML file, or a dict of its tables.
@@ -24,7 +28,8 @@ def run(config, progress=None, interval=0.5):
     return _rocklab.dem_run(path, text, name, base, progress, float(interval))
 
 
-def study(config, out, realisations=24, threads=0, force=False, progress=None, interval=0.5):
+def study(config: Config, out: "os.PathLike[str] | str", realisations: int = 24, threads: int = 0,
+          force: bool = False, progress: Progress = None, interval: float = 0.5) -> dict[str, Any]:
     """Runs `realisations` seeds of a scene and writes what `rocklab dem study SCENE -n N --out
     OUT` writes into `out` (summary.json, realisations.csv, the crack maps, weibull.png).
 
@@ -38,7 +43,7 @@ def study(config, out, realisations=24, threads=0, force=False, progress=None, i
                               os.fspath(out), bool(force), progress, float(interval))
 
 
-def grains(config, out, force=False):
+def grains(config: Config, out: "os.PathLike[str] | str", force: bool = False) -> dict[str, Any]:
     """Draws a scene's grains and writes what `rocklab dem grains` writes into `out`
     (grains.csv, grains.png, grains.vtu, summary.json). Returns {"results", "folder"}."""
     path, text, name, base = _config.source(config, "scene")

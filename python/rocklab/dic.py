@@ -1,8 +1,12 @@
 """Digital image correlation: rocklab.dic.track, the library behind `rocklab dic track`."""
+from typing import Any, Optional, Sequence
+
 from . import _config, _rocklab
+from ._config import Config
 
 
-def track(config, frames=None, times=None):
+def track(config: Config, frames: Optional[Sequence[Any]] = None,
+          times: Optional[Sequence[float]] = None) -> dict[str, Any]:
     """Tracks a frame sequence as `rocklab dic track CONFIG` does (no files written).
 
     config: a path to a DIC TOML file, or a dict of its tables.
@@ -27,7 +31,7 @@ def track(config, frames=None, times=None):
     return _rocklab.dic_track(path, text, name, base, given)
 
 
-def frames(config):
+def frames(config: Config) -> dict[str, Any]:
     """The frames a DIC config's [images] names (a folder of images, a multi-page TIFF or
     OME-TIFF, a Phantom cine, a video), as numpy arrays (uint8, or uint16 for 16-bit files),
     with their times: {"frames": [arrays], "times": [s]}."""

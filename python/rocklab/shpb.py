@@ -1,10 +1,13 @@
 """Split-Hopkinson bar reduction: rocklab.shpb.reduce, the library behind `rocklab shpb reduce`."""
+from typing import Any, Mapping, Optional
+
 import numpy as np
 
 from . import _config, _rocklab
+from ._config import Config
 
 
-def reduce(config, signals=None):
+def reduce(config: Config, signals: Optional[Mapping[str, Any]] = None) -> dict[str, Any]:
     """Reduces a bar record as `rocklab shpb reduce CONFIG` does.
 
     config: a path to a reduction TOML file, or a dict of its tables.
