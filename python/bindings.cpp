@@ -41,33 +41,6 @@ namespace py = pybind11;
 namespace rocklab::python {
 namespace {
 
-// The record given as arrays of strain (compression positive) on a uniform time base.
-shpb::BarRecord RecordOf(const std::vector<double>& time, std::vector<double> incident,
-                         std::vector<double> transmitted) {
-  const std::size_t n = time.size();
-  if (n < 2 || incident.size() != n || transmitted.size() != n) {
-    throw core::InputError(core::Error{core::Location{"signals", 0, 0, "signals"},
-                                       "time, incident and transmitted arrays of " +
-                                           std::to_string(n) + ", " +
-                                           std::to_string(incident.size()) + " and " +
-                                           std::to_string(transmitted.size()) + " samples",
-                                       "three arrays of one length, at least 2 samples"});
-  }
-  const double dt = (time.back() - time.front()) / static_cast<double>(n - 1);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double expected = time.front() + dt * static_cast<double>(i);
-    if (!(std::abs(time[i] - expected) <= 0.5 * dt) || !std::isfinite(incident[i]) ||
-        !std::isfinite(transmitted[i])) {
-      throw core::InputError(
-          core::Error{core::Location{"signals", static_cast<int>(i), 0, "signals"},
-                      "sample " + std::to_string(i) + " is off a uniform time base or not finite",
-                      "uniformly sampled times and finite strains"});
-    }
-  }
-  return shpb::StrainRecord("signals", time.front(), dt, std::move(incident),
-                            std::move(transmitted));
-}
-
 py::dict ReductionDict(const shpb::ShpbConfig& config, shpb::ReduceResult&& r) {
   py::dict out;
   out["results"] = ToPython(shpb::ReductionSummary(r, config));
@@ -106,8 +79,9 @@ py::dict ShpbReduce(const std::optional<std::string>& path, const std::string& t
   const auto config = ReadConfig<shpb::ShpbConfig>(path, text, name, base_dir);
   std::optional<shpb::BarRecord> given;
   if (!signals.is_none()) {
-    given = RecordOf(VectorOf(signals["time"], "time"), VectorOf(signals["incident"], "incident"),
-                     VectorOf(signals["transmitted"], "transmitted"));
+    given = shpb::StrainRecordOf("signals", VectorOf(signals["time"], "time"),
+                                 VectorOf(signals["incident"], "incident"),
+                                 VectorOf(signals["transmitted"], "transmitted"));
   }
   shpb::ReduceResult result;
   {

@@ -463,6 +463,32 @@ void ToStrain(const ShpbConfig& config, BarRecord& record) {
 
 }  // namespace
 
+BarRecord StrainRecordOf(std::string source, const std::vector<double>& time,
+                         std::vector<double> incident, std::vector<double> transmitted) {
+  const std::size_t n = time.size();
+  if (n < 2 || incident.size() != n || transmitted.size() != n) {
+    throw core::InputError(core::Error{core::Location{source, 0, 0, "signals"},
+                                       "time, incident and transmitted arrays of " +
+                                           std::to_string(n) + ", " +
+                                           std::to_string(incident.size()) + " and " +
+                                           std::to_string(transmitted.size()) + " samples",
+                                       "three arrays of one length, at least 2 samples"});
+  }
+  const double dt = (time.back() - time.front()) / static_cast<double>(n - 1);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double expected = time.front() + dt * static_cast<double>(i);
+    if (!(std::abs(time[i] - expected) <= 0.5 * dt) || !std::isfinite(incident[i]) ||
+        !std::isfinite(transmitted[i])) {
+      throw core::InputError(
+          core::Error{core::Location{source, static_cast<int>(i), 0, "signals"},
+                      "sample " + std::to_string(i) + " is off a uniform time base or not finite",
+                      "uniformly sampled times and finite strains"});
+    }
+  }
+  return StrainRecord(std::move(source), time.front(), dt, std::move(incident),
+                      std::move(transmitted));
+}
+
 BarRecord LoadRecord(const ShpbConfig& config) {
   const SignalOptions& s = config.signals;
   BarRecord record;

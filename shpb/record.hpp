@@ -53,6 +53,12 @@ struct BarRecord {
 BarRecord StrainRecord(std::string source, double t0, double dt, std::vector<double> incident,
                        std::vector<double> transmitted);
 
+// The same from a caller's samples (time in s, strains compression positive): InputError naming
+// `source` and the sample (its index as the line) when the lengths differ, a time is off a
+// uniform grid by half a step, or a strain is not finite.
+BarRecord StrainRecordOf(std::string source, const std::vector<double>& time,
+                         std::vector<double> incident, std::vector<double> transmitted);
+
 // Reads the signals the config names (CSV, or .raw by extension) and converts them to strain.
 // A time column that is not uniformly sampled, too short a record, or a bad cell is an
 // InputError naming the file, row and column.

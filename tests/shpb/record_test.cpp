@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 
 #include "core/error.hpp"
@@ -150,6 +151,32 @@ TEST(Record, RawFileThatIsNotLanlIsAnError) {
   testing::TempDir dir;
   std::ofstream(dir / "x.raw") << "just text\n";
   EXPECT_THROW(ReadLanlRaw(dir / "x.raw"), core::InputError);
+}
+
+// Samples handed over by a caller (the Python package): the time base found, and a NaN strain
+// or a time off the uniform grid named by its sample index.
+TEST(StrainRecordOf, ChecksEachSampleAndNamesTheBadOne) {
+  std::vector<double> t(100), e(100, 1e-4);
+  for (std::size_t i = 0; i < t.size(); ++i) t[i] = -1e-5 + 1e-7 * static_cast<double>(i);
+  const BarRecord r = StrainRecordOf("arrays", t, e, e);
+  EXPECT_DOUBLE_EQ(r.t0, -1e-5);
+  EXPECT_NEAR(r.dt, 1e-7, 1e-20);
+  EXPECT_EQ(r.size(), 100u);
+  const auto bad_line = [&](std::vector<double> time, std::vector<double> inc) {
+    try {
+      StrainRecordOf("arrays", time, std::move(inc), std::vector<double>(time.size(), 0.0));
+    } catch (const core::InputError& err) {
+      return err.errors().at(0).where.line;
+    }
+    return -1;
+  };
+  std::vector<double> nan = e;
+  nan[42] = std::nan("");
+  EXPECT_EQ(bad_line(t, nan), 42);
+  std::vector<double> gap = t;
+  gap[70] += 0.6e-7;  // more than half a step off
+  EXPECT_EQ(bad_line(gap, e), 70);
+  EXPECT_EQ(bad_line(std::vector<double>(t.begin(), t.begin() + 50), e), 0);  // lengths differ
 }
 
 }  // namespace
