@@ -1,8 +1,6 @@
 """Split-Hopkinson bar reduction: rocklab.shpb.reduce, the library behind `rocklab shpb reduce`."""
 from typing import Any, Mapping, Optional
 
-import numpy as np
-
 from . import _config, _rocklab
 from ._config import Config
 
@@ -20,6 +18,8 @@ def reduce(config: Config, signals: Optional[Mapping[str, Any]] = None) -> dict[
     as numpy arrays on the specimen clock (SI units). Raises rocklab.ConfigError for bad input.
     """
     if signals is not None:
+        import numpy as np  # the results' arrays need it too; `import rocklab` alone does not
+
         signals = {k: np.asarray(signals[k], dtype=float) for k in ("time", "incident", "transmitted")}
         if isinstance(config, dict):
             config = {**config, "signals": {"file": "<arrays>", **config.get("signals", {})}}
