@@ -1,7 +1,7 @@
 #include "dem/bars.hpp"
 
+#include <algorithm>
 #include <cmath>
-#include <numbers>
 
 namespace rocklab::dem {
 
@@ -17,16 +17,7 @@ void BarOptions::Describe(core::Schema<BarOptions>& s) {
       .Above(0);
   s.Field("density", &BarOptions::density, "density of the bars").Unit("kg/m^3").Above(0);
   s.Field("diameter", &BarOptions::diameter, "bar diameter").Unit("m").Above(0);
-  s.Field("poisson_ratio", &BarOptions::poisson_ratio,
-          "Poisson's ratio of the bars (handed to the reduction)")
-      .Min(0.05)
-      .Below(0.5);
-  s.Field("wave_speed", &BarOptions::wave_speed, "bar wave speed; sqrt(E/rho) when unset")
-      .Unit("m/s")
-      .Above(0);
-  s.Table("transmitted", &BarOptions::transmitted,
-          "the transmitted bar where it differs from the incident one: any of the keys above, as "
-          "in a reduction's [bars.transmitted]");
+  DescribeBeyondMaterial(s);
   s.Field("incident_length", &BarOptions::incident_length, "length of the incident bar")
       .Unit("m")
       .Above(0);
@@ -64,9 +55,7 @@ SplitBar::SplitBar(const BarOptions& bars, const StrikerOptions& striker, double
       c1_(bars.Incident().WaveSpeed()),
       ea1_(bars.Incident().AxialStiffness()),
       c2_(bars.Transmitted().WaveSpeed()),
-      ea2_(bars.Transmitted().AxialStiffness()) {
-  duration_ = pulse_.duration();
-}
+      ea2_(bars.Transmitted().AxialStiffness()) {}
 
 double SplitBar::At(const std::vector<double>& h, double t) const {
   if (t <= 0 || h.empty()) return 0.0;
@@ -114,7 +103,7 @@ void SplitBar::Step(double front_force, double back_force) {
 BarSignals SplitBar::Gauges(const RecorderOptions& recorder) const {
   const double d1 = bars_.incident_gauge, d2 = bars_.transmitted_gauge;
   const double duration = recorder.duration > 0 ? recorder.duration
-                                                : recorder.pre_trigger + 1.2 * duration_ +
+                                                : recorder.pre_trigger + 1.2 * pulse_.duration() +
                                                       2.0 * std::max(d1 / c1_, d2 / c2_);
   const auto n = static_cast<std::size_t>(std::ceil(duration * recorder.sample_rate));
   BarSignals s;

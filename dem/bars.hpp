@@ -81,7 +81,7 @@ class SplitBar {
 
   BarOptions bars_;
   shpb::StrikerPulse pulse_;
-  double dt_ = 0, duration_ = 0;
+  double dt_ = 0;
   double c1_ = 0, ea1_ = 0;      // the incident bar's wave speed and axial stiffness E A
   double c2_ = 0, ea2_ = 0;      // the transmitted bar's
   std::vector<double> g1_, f2_;  // per step

@@ -110,6 +110,15 @@ std::vector<std::int64_t> Count(std::size_t n, std::int64_t from, std::int64_t s
   return out;
 }
 
+// One vertex cell a point.
+void VertexCells(VtuWriter& w, std::size_t n) {
+  w.Open("Cells");
+  w.Array("connectivity", Count(n, 0, 1));
+  w.Array("offsets", Count(n, 1, 1));
+  w.Array("types", std::vector<std::uint8_t>(n, 1));  // VTK_VERTEX
+  w.Close("Cells");
+}
+
 std::uint8_t ModeCode(BreakMode m) {
   return m == BreakMode::kTension ? 1 : m == BreakMode::kShear ? 2 : 0;
 }
@@ -135,11 +144,7 @@ std::string ParticlesVtu(const Particles& p, const std::vector<double>& damage,
   w.Open("Points");
   w.Array("position", Flat(p.position), 3);
   w.Close("Points");
-  w.Open("Cells");
-  w.Array("connectivity", Count(n, 0, 1));
-  w.Array("offsets", Count(n, 1, 1));
-  w.Array("types", std::vector<std::uint8_t>(n, 1));  // VTK_VERTEX
-  w.Close("Cells");
+  VertexCells(w, n);
   return w.Finish();
 }
 
@@ -193,11 +198,7 @@ std::string CracksVtu(const std::vector<BreakEvent>& breaks, VtkEncoding encodin
   w.Open("Points");
   w.Array("position", Flat(at), 3);
   w.Close("Points");
-  w.Open("Cells");
-  w.Array("connectivity", Count(n, 0, 1));
-  w.Array("offsets", Count(n, 1, 1));
-  w.Array("types", std::vector<std::uint8_t>(n, 1));  // VTK_VERTEX
-  w.Close("Cells");
+  VertexCells(w, n);
   return w.Finish();
 }
 

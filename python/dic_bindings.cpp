@@ -44,15 +44,16 @@ dic::Sequence SequenceOf(const py::list& frames, const py::object& times,
     s.frames.push_back(std::move(im));
   }
   if (s.frames.size() < 2) throw py::value_error("frames: at least two frames");
-  for (std::size_t k = 0; k < s.frames.size(); ++k) {
-    const double t =
-        images.frame_rate ? static_cast<double>(k) / *images.frame_rate : static_cast<double>(k);
-    s.times.push_back(images.time_of_first_frame + t);
-  }
   if (!times.is_none()) {
     s.times = times.cast<std::vector<double>>();
     s.times_from_file = true;
     if (s.times.size() != s.frames.size()) throw py::value_error("times: one a frame");
+    return s;
+  }
+  for (std::size_t k = 0; k < s.frames.size(); ++k) {
+    const double t =
+        images.frame_rate ? static_cast<double>(k) / *images.frame_rate : static_cast<double>(k);
+    s.times.push_back(images.time_of_first_frame + t);
   }
   return s;
 }

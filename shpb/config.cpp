@@ -60,16 +60,7 @@ void BarOptions::Describe(core::Schema<BarOptions>& s) {
       .Required()
       .Above(0);
   s.Field("diameter", &BarOptions::diameter, "bar diameter").Unit("m").Required().Above(0);
-  s.Field("poisson_ratio", &BarOptions::poisson_ratio,
-          "Poisson's ratio of the bars (dispersion correction, full bridges)")
-      .Min(0.05)
-      .Below(0.5);
-  s.Field("wave_speed", &BarOptions::wave_speed, "bar wave speed; sqrt(E/rho) when unset")
-      .Unit("m/s")
-      .Above(0);
-  s.Table("transmitted", &BarOptions::transmitted,
-          "the transmitted bar where it differs from the incident one ([bars] above): any of the "
-          "keys above");
+  DescribeBeyondMaterial(s);
 }
 
 void GaugeOptions::Describe(core::Schema<GaugeOptions>& s) {

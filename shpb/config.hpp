@@ -59,7 +59,25 @@ struct BarOptions {
     return side == BarSide::kIncident ? Incident() : Transmitted();
   }
   static void Describe(core::Schema<BarOptions>& s);
+  // The keys beyond E, density and diameter (poisson_ratio, wave_speed, [bars.transmitted]), for
+  // this struct and those that extend it (dem::BarOptions).
+  template <class T>
+  static void DescribeBeyondMaterial(core::Schema<T>& s);
 };
+
+template <class T>
+void BarOptions::DescribeBeyondMaterial(core::Schema<T>& s) {
+  s.Field("poisson_ratio", &BarOptions::poisson_ratio,
+          "Poisson's ratio of the bars (dispersion correction, full bridges)")
+      .Min(0.05)
+      .Below(0.5);
+  s.Field("wave_speed", &BarOptions::wave_speed, "bar wave speed; sqrt(E/rho) when unset")
+      .Unit("m/s")
+      .Above(0);
+  s.Table("transmitted", &BarOptions::transmitted,
+          "the transmitted bar where it differs from the incident one ([bars] above): any of the "
+          "keys above");
+}
 
 struct GaugeOptions {
   double incident_distance = 0.0;     // m, incident gauge to the specimen face
