@@ -1,9 +1,7 @@
 #include "apps/calibrate_command.hpp"
 
 #include <fmt/format.h>
-#include <unistd.h>
 
-#include <cerrno>
 #include <iostream>
 #include <memory>
 
@@ -13,9 +11,7 @@
 #endif
 #include "calibrate/run.hpp"
 #include "core/error.hpp"
-#include "core/file_lock.hpp"
 #include "core/input_file.hpp"
-#include "core/output_folder.hpp"
 
 namespace rocklab::apps {
 
@@ -45,14 +41,6 @@ void Print(const calibrate::CalibrationOutcome& c, const fs::path& dir) {
   std::cout << "results in " << dir.string() << '\n';
 }
 
-void Calibrate(const calibrate::CalibrationFolder& folder, const AppContext& context, bool resumed,
-               const calibrate::Dispatch& dispatch) {
-  auto progress = context.MakeProgress();
-  const calibrate::CalibrationOutcome c =
-      calibrate::CalibrateAndWrite(folder, {context.allow_long, resumed, dispatch}, *progress);
-  if (!context.quiet) Print(c, folder.dir);
-}
-
 void CheckArgs(const Args& args) {
   if (!args.resume.empty() && (!args.config.empty() || !args.out.empty())) {
     throw core::InputError(core::Error{core::Location{"--resume", 0, 0, {}},
@@ -66,23 +54,15 @@ void CheckArgs(const Args& args) {
   }
 }
 
-// A new calibration, or the resumed one, under the folder's lock (a second run on it is refused).
+// A new calibration, or the resumed one.
 void Run(const Args& args, const AppContext& context, const calibrate::Dispatch& dispatch) {
-  const std::string& dir = args.resume.empty() ? args.out : args.resume;
-  if (dir.empty())
-    throw core::InputError(
-        core::Error{core::Location{{}, 0, 0, "--out"}, "--out is empty", "a folder name"});
-  if (!args.resume.empty()) {
-    const core::FileLock lock = core::LockFolder(dir);
-    Calibrate(calibrate::CalibrationFolder::Resume(args.resume), context, true, dispatch);
-    return;
-  }
-  const auto config =
-      core::ParseConfig<calibrate::CalibrationConfig>(core::ConfigDocument::Load(args.config));
-  calibrate::CheckBeforeStart(config, args.config, context.allow_long);
-  const core::FileLock lock = core::LockFolder(dir);
-  Calibrate(calibrate::CalibrationFolder::Start(args.config, config, args.out, context.force),
-            context, false, dispatch);
+  auto progress = context.MakeProgress();
+  const calibrate::CalibrationSettings settings{context.allow_long, false, dispatch, {}};
+  const calibrate::CalibrationOutcome c =
+      args.resume.empty()
+          ? calibrate::StartCalibration(args.config, args.out, context.force, settings, *progress)
+          : calibrate::ResumeCalibration(args.resume, settings, *progress);
+  if (!context.quiet) Print(c, args.resume.empty() ? args.out : args.resume);
 }
 
 #ifdef ROCKLAB_WITH_MPI
@@ -131,18 +111,7 @@ void RegisterWorker(CLI::App& app) {
   CLI::App* worker = app.add_subcommand(
       "calibrate-worker", "serves the DEM runs of rocklab calibrate on stdin and stdout");
   worker->group("");
-  worker->callback([] {
-    const int replies = ::dup(STDOUT_FILENO);
-    ::dup2(STDERR_FILENO, STDOUT_FILENO);
-    calibrate::ServeDemRuns(std::cin, [replies](const std::string& line) {
-      for (std::size_t sent = 0; sent < line.size();) {
-        const ssize_t n = ::write(replies, line.data() + sent, line.size() - sent);
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) throw core::RuntimeFailure("the calibration that started this worker has gone");
-        sent += static_cast<std::size_t>(n);
-      }
-    });
-  });
+  worker->callback([] { calibrate::ServeDemRunsOnStdio(); });
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 namespace rocklab::calibrate {
 
 void ParameterOptions::Describe(core::Schema<ParameterOptions>& s) {
@@ -17,6 +19,10 @@ void ParameterOptions::Describe(core::Schema<ParameterOptions>& s) {
           "min and max bounding the "
           "ratio (a ratio the physics sets, ks / kn or cohesion / tensile strength, as a parameter "
           "of its own)");
+  s.Field("scales", &ParameterOptions::scales,
+          "names of the [[target]]s proportional to this key's value, the keys relative to it "
+          "following (the bond strengths for the peak stresses, the bond stiffness for the "
+          "modulus): the staged search moves an evaluated point along it in closed form");
 }
 
 void TargetOptions::Describe(core::Schema<TargetOptions>& s) {
@@ -71,6 +77,40 @@ void CalibrationConfig::Describe(core::Schema<CalibrationConfig>& s) {
   s.TableArray("target", &CalibrationConfig::target, "measured values to match");
 }
 
+std::string TargetOptions::Name() const {
+  return name.empty() ? fmt::format("{}:{}", scene.stem().string(), field) : name;
+}
+
+// A `scales` names targets, each at most once over the parameters, on a parameter that is no
+// multiple of another (moving it moves the keys relative to it).
+void CalibrationConfig::CheckScales(core::TableChecker& check) const {
+  std::vector<std::string> scaled;
+  for (std::size_t k = 0; k < parameter.size(); ++k) {
+    const ParameterOptions& p = parameter[k];
+    if (!p.scales.empty() && !p.relative_to.empty()) {
+      check.Fail(
+          "parameter",
+          fmt::format("parameter {} ({}): scales on a key relative to another", k + 1, p.key),
+          "scales on the base key (its multiples follow it)");
+    }
+    for (const std::string& name : p.scales) {
+      const bool known = std::any_of(target.begin(), target.end(),
+                                     [&name](const TargetOptions& t) { return t.Name() == name; });
+      if (!known) {
+        check.Fail(
+            "parameter",
+            fmt::format("parameter {} ({}): scales names no target \"{}\"", k + 1, p.key, name),
+            "the name of a [[target]]");
+      }
+      if (std::find(scaled.begin(), scaled.end(), name) != scaled.end()) {
+        check.Fail("parameter", fmt::format("target \"{}\" is scaled by two parameters", name),
+                   "each target in one parameter's scales at most");
+      }
+      scaled.push_back(name);
+    }
+  }
+}
+
 void CalibrationConfig::Validate(core::TableChecker& check) const {
   if (parameter.empty())
     check.Fail("parameter", "no [[parameter]]", "at least one [[parameter]] with key, min, max");
@@ -104,6 +144,7 @@ void CalibrationConfig::Validate(core::TableChecker& check) const {
           "the key of a [[parameter]] listed before this one");
     }
   }
+  CheckScales(check);
   for (std::size_t k = 0; k < target.size(); ++k) {
     const TargetOptions& t = target[k];
     if (t.summary.empty() == !t.value.has_value()) {

@@ -22,6 +22,7 @@ struct ParameterOptions {
   double min = 0.0, max = 0.0;
   Scaling scaling = Scaling::kLinear;
   std::string relative_to;  // an earlier parameter's key: searched as a multiple of its value
+  std::vector<std::string> scales;  // names of the targets proportional to this key's value
   static void Describe(core::Schema<ParameterOptions>& s);
 };
 
@@ -36,6 +37,7 @@ struct TargetOptions {
   std::string summary_field;  // its results field (default: `field`)
   double uncertainty = 0.0;   // one standard deviation of the measurement, same unit
   double weight = 1.0;
+  std::string Name() const;  // `name`, or "scene stem:field"
   static void Describe(core::Schema<TargetOptions>& s);
 };
 
@@ -61,6 +63,7 @@ struct CalibrationConfig {
   std::vector<TargetOptions> target;
   static void Describe(core::Schema<CalibrationConfig>& s);
   void Validate(core::TableChecker& check) const;
+  void CheckScales(core::TableChecker& check) const;
   // The files a calibration reads besides its config: the targets' scenes and summaries.
   std::vector<std::filesystem::path> Inputs() const;
 };

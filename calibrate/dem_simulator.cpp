@@ -17,6 +17,7 @@
 #include <cstring>
 #include <fstream>
 #include <functional>
+#include <iostream>
 #include <limits>
 #include <map>
 #include <mutex>
@@ -520,6 +521,19 @@ void ServeDemRuns(std::istream& in, const std::function<void(const std::string&)
     }
     reply_line(reply.dump() + '\n');
   }
+}
+
+void ServeDemRunsOnStdio() {
+  const int replies = ::dup(STDOUT_FILENO);
+  ::dup2(STDERR_FILENO, STDOUT_FILENO);
+  ServeDemRuns(std::cin, [replies](const std::string& line) {
+    for (std::size_t sent = 0; sent < line.size();) {
+      const ssize_t n = ::write(replies, line.data() + sent, line.size() - sent);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) throw core::RuntimeFailure("the calibration that started this worker has gone");
+      sent += static_cast<std::size_t>(n);
+    }
+  });
 }
 
 }  // namespace rocklab::calibrate

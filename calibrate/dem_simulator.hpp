@@ -64,6 +64,11 @@ class DemSimulator final : public Simulator {
 // request is an InputError.
 void ServeDemRuns(std::istream& in, const std::function<void(const std::string&)>& reply);
 
+// A worker process's whole life (`rocklab calibrate-worker`, `python3 -m rocklab._worker`): the
+// requests of stdin served, the replies to the stdout it was started with; anything else written
+// to stdout goes to stderr. It ends at the end of its input, which is when its calibration ends.
+void ServeDemRunsOnStdio();
+
 // InputError (key calibration.budget) when the budget's DEM runs are planned past a day of CPU,
 // unless `allow_long`.
 void CheckBudget(const CalibrationOptions& o, const DemSimulator& simulator, bool allow_long);

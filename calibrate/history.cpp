@@ -36,7 +36,7 @@ void WriteHistoryH5(const std::filesystem::path& path, const std::vector<Evaluat
   h5.Write<std::int64_t>("/evaluations/index", index, {n}, "",
                          "in the order the search asked for them");
   h5.Write<std::uint8_t>("/evaluations/stage", stage, {n}, "",
-                         "0 design, 1 surrogate, 2 local, 3 global");
+                         "0 design, 1 surrogate, 2 local, 3 global, 4 scaled");
   h5.Write<std::uint8_t>("/evaluations/ok", ok, {n}, "", "1: the DEM runs succeeded");
   h5.Write<double>("/evaluations/parameters", values, {n, p}, "",
                    "parameter values, one column per key (attribute columns)");

@@ -34,7 +34,7 @@ std::string Parameter::Label() const { return relative_to.empty() ? key : key + 
 std::vector<Parameter> ParametersOf(const CalibrationConfig& c) {
   std::vector<Parameter> out;
   for (const ParameterOptions& p : c.parameter)
-    out.push_back({p.key, p.min, p.max, p.scaling, p.relative_to});
+    out.push_back({p.key, p.min, p.max, p.scaling, p.relative_to, p.scales});
   return out;
 }
 
@@ -63,7 +63,7 @@ std::vector<Target> TargetsOf(const CalibrationConfig& c) {
     Target target;
     target.field = t.field;
     target.scene = t.scene;
-    target.name = t.name.empty() ? fmt::format("{}:{}", t.scene.stem().string(), t.field) : t.name;
+    target.name = t.Name();
     target.uncertainty = t.uncertainty;
     target.weight = t.weight;
     if (t.value) {

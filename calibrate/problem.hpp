@@ -31,7 +31,8 @@ struct Parameter {
   Scaling scaling = Scaling::kLinear;
   std::string relative_to =
       {};  // empty, or an earlier parameter's key: the value is a multiple of it
-  double FromUnit(double u) const;  // u in [0, 1] to the value
+  std::vector<std::string> scales = {};  // names of the targets proportional to the value
+  double FromUnit(double u) const;       // u in [0, 1] to the value
   double ToUnit(double value) const;
   std::string Label() const;  // the key, or "key/relative_to" for a ratio
 };
@@ -62,8 +63,9 @@ class Simulator {
 };
 
 // The search stage that asked for an evaluation: the space-filling design, the surrogate's
-// trust region, a local search (BOBYQA) or a global one (CRS2).
-enum class Stage : std::uint8_t { kDesign, kSurrogate, kLocal, kGlobal };
+// trust region, a local search (BOBYQA), a global one (CRS2), or an evaluated point moved along
+// its proportional parameters (Parameter::scales).
+enum class Stage : std::uint8_t { kDesign, kSurrogate, kLocal, kGlobal, kScaled };
 
 struct Evaluation {
   std::size_t index = 0;  // in the order the strategy asked for it
@@ -109,9 +111,10 @@ class Journal {
 
 template <>
 struct rocklab::core::EnumNames<rocklab::calibrate::Stage> {
-  static constexpr std::array<std::pair<rocklab::calibrate::Stage, std::string_view>, 4> kValues{
+  static constexpr std::array<std::pair<rocklab::calibrate::Stage, std::string_view>, 5> kValues{
       {{rocklab::calibrate::Stage::kDesign, "design"},
        {rocklab::calibrate::Stage::kSurrogate, "surrogate"},
        {rocklab::calibrate::Stage::kLocal, "local"},
-       {rocklab::calibrate::Stage::kGlobal, "global"}}};
+       {rocklab::calibrate::Stage::kGlobal, "global"},
+       {rocklab::calibrate::Stage::kScaled, "scaled"}}};
 };

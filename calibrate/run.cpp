@@ -11,6 +11,7 @@
 #include "core/atomic_file.hpp"
 #include "core/csv.hpp"
 #include "core/error.hpp"
+#include "core/file_lock.hpp"
 #include "core/input_file.hpp"
 #include "core/output_folder.hpp"
 #include "core/plot.hpp"
@@ -242,11 +243,14 @@ CalibrationConfig CalibrationFolder::Parse() const {
       core::ConfigDocument::Parse(config_text, config.string(), config.parent_path()));
 }
 
-DemRunOptions RunOptionsOf(const CalibrationConfig& config, bool allow_long) {
+DemRunOptions RunOptionsOf(const CalibrationConfig& config, bool allow_long,
+                           const std::vector<std::string>& worker) {
   DemRunOptions o;
   o.allow_long = allow_long;
   o.time_limit = config.calibration.run_time_limit;
-  if (config.calibration.isolate_runs)
+  if (!config.calibration.isolate_runs) return o;
+  o.worker = worker;
+  if (o.worker.empty())
     o.worker = {fs::read_symlink("/proc/self/exe").string(), "calibrate-worker"};
   return o;
 }
@@ -269,7 +273,8 @@ CalibrationOutcome CalibrateAndWrite(const CalibrationFolder& folder,
   const auto t0 = std::chrono::steady_clock::now();
   const CalibrationConfig config = folder.Parse();
   CalibrationOutcome out{{}, ParametersOf(config), TargetsOf(config), {}, 0};
-  DemSimulator simulator(out.targets, out.parameters, RunOptionsOf(config, settings.allow_long));
+  DemSimulator simulator(out.targets, out.parameters,
+                         RunOptionsOf(config, settings.allow_long, settings.worker));
   const SearchOptions o = SearchOptionsOf(config, settings.dispatch);
   const Journal journal(folder.dir / "journal.jsonl");
   out.search = Search(out.parameters, out.targets, simulator, o, &journal, progress);
@@ -308,6 +313,26 @@ CalibrationOutcome CalibrateAndWrite(const CalibrationFolder& folder,
       {"command", "calibrate"}, {"results", out.results}, {"config", core::ConfigToJson(config)}};
   core::WriteFileAtomic(folder.dir / "summary.json", summary.dump(2) + "\n");
   return out;
+}
+
+CalibrationOutcome StartCalibration(const std::string& config, const std::string& out, bool force,
+                                    const CalibrationSettings& settings, core::Progress& progress) {
+  if (out.empty())
+    throw core::InputError(
+        core::Error{core::Location{{}, 0, 0, "--out"}, "--out is empty", "a folder name"});
+  const auto parsed = core::ParseConfig<CalibrationConfig>(core::ConfigDocument::Load(config));
+  CheckBeforeStart(parsed, config, settings.allow_long);
+  const core::FileLock lock = core::LockFolder(out);
+  return CalibrateAndWrite(CalibrationFolder::Start(config, parsed, out, force), settings,
+                           progress);
+}
+
+CalibrationOutcome ResumeCalibration(const std::string& dir, const CalibrationSettings& settings,
+                                     core::Progress& progress) {
+  const core::FileLock lock = core::LockFolder(dir);
+  CalibrationSettings resumed = settings;
+  resumed.resumed = true;
+  return CalibrateAndWrite(CalibrationFolder::Resume(dir), resumed, progress);
 }
 
 }  // namespace rocklab::calibrate

@@ -32,9 +32,10 @@ struct CalibrationFolder {
   CalibrationConfig Parse() const;
 };
 
-// Each DEM run in a child rocklab (this executable's `calibrate-worker`), unless the config keeps
-// them in this process.
-DemRunOptions RunOptionsOf(const CalibrationConfig& config, bool allow_long);
+// Each DEM run in a worker process, unless the config keeps them in this process: `worker` is its
+// command (empty: this executable's `calibrate-worker`; a Python caller names its interpreter).
+DemRunOptions RunOptionsOf(const CalibrationConfig& config, bool allow_long,
+                           const std::vector<std::string>& worker = {});
 
 // The targets, their scenes and the budget checked before a folder is made, so that a bad config
 // leaves nothing; errors name `config_path`.
@@ -42,9 +43,10 @@ void CheckBeforeStart(const CalibrationConfig& config, const std::string& config
                       bool allow_long);
 
 struct CalibrationSettings {
-  bool allow_long = false;  // DEM runs past the step and CPU-time limits
-  bool resumed = false;     // the folder is a resumed one (summary.json says so)
-  Dispatch dispatch;        // empty: the config's threads here
+  bool allow_long = false;          // DEM runs past the step and CPU-time limits
+  bool resumed = false;             // the folder is a resumed one (summary.json says so)
+  Dispatch dispatch;                // empty: the config's threads here
+  std::vector<std::string> worker;  // the DEM worker's command; empty: this executable's
 };
 
 struct CalibrationOutcome {
@@ -58,5 +60,14 @@ struct CalibrationOutcome {
 // Runs the calibration of the folder's config and writes its files into the folder.
 CalibrationOutcome CalibrateAndWrite(const CalibrationFolder& folder,
                                      const CalibrationSettings& settings, core::Progress& progress);
+
+// `rocklab calibrate CONFIG --out DIR [--force]`: the config checked before the folder is made,
+// then the calibration under the folder's lock (a second run on it is refused).
+CalibrationOutcome StartCalibration(const std::string& config, const std::string& out, bool force,
+                                    const CalibrationSettings& settings, core::Progress& progress);
+
+// `rocklab calibrate --resume DIR`: the interrupted calibration of `dir`, under its lock.
+CalibrationOutcome ResumeCalibration(const std::string& dir, const CalibrationSettings& settings,
+                                     core::Progress& progress);
 
 }  // namespace rocklab::calibrate

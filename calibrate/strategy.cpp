@@ -7,10 +7,12 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <map>
 #include <mutex>
 #include <nlopt.hpp>
+#include <optional>
 #include <thread>
 
 #include "calibrate/surrogate.hpp"
@@ -134,6 +136,7 @@ class Runner {
   }
   std::vector<Evaluation>& evaluations() { return evaluations_; }
   std::size_t reused() const { return reused_; }
+  int threads() const { return threads_; }
   const std::vector<std::string>& notes() const { return notes_; }
 
  private:
@@ -205,26 +208,33 @@ void Evaluate(Simulator& simulator, const std::vector<Parameter>& parameters,
 
 namespace {
 
-// NLopt on the true objective, one evaluation at a time, from `x0`; returns why it stopped. With
-// `noise_stop`, it stops once the best objective is within its own scatter (what seed noise
-// leaves in J there: no evaluation could tell a better point from it), or once `patience`
-// evaluations in a row have not improved it by 0.1 %.
+// What a local search minimises at x in its own coordinates (each call one evaluation or more).
+using LocalObjective = std::function<double(const std::vector<double>&)>;
+
+// NLopt on `objective`, from `x0`; returns why it stopped. With `noise_stop`, it stops once the
+// best point is converged (Runner::Converged: its objective within its own scatter, what seed
+// noise leaves in J there, or every target within its uncertainty), or once `patience`
+// evaluations in a row have not improved on the best objective by 0.1 %.
 std::string Local(Runner& runner, nlopt::algorithm algorithm, std::vector<double> x0, double step,
-                  Stage stage, bool noise_stop, int patience) {
+                  const LocalObjective& objective, bool noise_stop, int patience) {
   const unsigned n = static_cast<unsigned>(x0.size());
   nlopt::opt opt(algorithm, n);
   opt.set_lower_bounds(std::vector<double>(n, 0.0));
   opt.set_upper_bounds(std::vector<double>(n, 1.0));
   opt.set_initial_step(std::vector<double>(n, step));
   opt.set_xtol_abs(std::vector<double>(n, 1e-5));
+  const std::size_t first = runner.Best();
   struct Context {
     Runner* runner;
-    Stage stage;
+    const LocalObjective* objective;
     bool noise_stop;
     int patience;
+    double best;
     int stale = 0;
     std::string why;
-  } c{&runner, stage, noise_stop, patience, 0, {}};
+  } c{&runner, &objective, noise_stop, patience,
+      first < runner.evaluations().size() ? runner.evaluations()[first].objective
+                                          : std::numeric_limits<double>::infinity()};
   opt.set_min_objective(
       [](const std::vector<double>& x, std::vector<double>&, void* data) {
         auto* ctx = static_cast<Context*>(data);
@@ -232,12 +242,9 @@ std::string Local(Runner& runner, nlopt::algorithm algorithm, std::vector<double
           ctx->why = ctx->runner->WhyExhausted();
           throw nlopt::forced_stop();
         }
-        const std::size_t before = ctx->runner->Best();
-        const bool had = before < ctx->runner->evaluations().size();
-        const double best = had ? ctx->runner->evaluations()[before].objective
-                                : std::numeric_limits<double>::infinity();
-        const double f = ctx->runner->Batch({x}, ctx->stage).at(0);
-        ctx->stale = f < best - 1e-3 * std::abs(best) ? 0 : ctx->stale + 1;
+        const double f = (*ctx->objective)(x);
+        ctx->stale = f < ctx->best - 1e-3 * std::abs(ctx->best) ? 0 : ctx->stale + 1;
+        ctx->best = std::min(ctx->best, f);
         if (ctx->noise_stop) {
           ctx->why = ctx->runner->Converged();
           if (!ctx->why.empty()) throw nlopt::forced_stop();
@@ -259,19 +266,94 @@ std::string Local(Runner& runner, nlopt::algorithm algorithm, std::vector<double
   return c.why.empty() ? "converged (NLopt's tolerances)" : c.why;
 }
 
+// The true objective of each point, one evaluation a call.
+LocalObjective Plain(Runner& runner, Stage stage) {
+  return [&runner, stage](const std::vector<double>& x) { return runner.Batch({x}, stage).at(0); };
+}
+
+// The closed-form move along the proportional parameters (Parameter::scales) of an evaluated
+// point whose readings are r_t: each such parameter's factor f minimises its targets' share of J,
+// sum_t w_t ((f r_t - v_t) / u_t)^2, so f = sum_t w_t r_t v_t / u_t^2 / sum_t w_t r_t^2 / u_t^2,
+// held within the parameter's bounds; the move predicts f r_t for those targets and the same
+// readings for the others.
+struct Move {
+  std::vector<double> unit;
+  double predicted = 0;  // J of the predicted readings
+};
+
+std::optional<Move> ScaledMove(const Evaluation& e, const std::vector<Parameter>& parameters,
+                               const std::vector<Target>& targets) {
+  std::vector<double> predicted = e.mean;
+  Move m{e.unit, 0};
+  bool any = false;
+  for (std::size_t k = 0; k < parameters.size(); ++k) {
+    const Parameter& p = parameters[k];
+    double rv = 0, rr = 0;
+    std::vector<std::size_t> scaled;
+    for (std::size_t t = 0; t < targets.size(); ++t) {
+      if (std::find(p.scales.begin(), p.scales.end(), targets[t].name) == p.scales.end()) continue;
+      const double u2 = targets[t].uncertainty * targets[t].uncertainty;
+      rv += targets[t].weight * e.mean[t] * targets[t].value / u2;
+      rr += targets[t].weight * e.mean[t] * e.mean[t] / u2;
+      scaled.push_back(t);
+    }
+    if (scaled.empty() || !(rr > 0) || !(rv > 0)) continue;
+    const double value = std::clamp(e.values[k] * rv / rr, p.min, p.max);
+    m.unit[k] = p.ToUnit(value);
+    for (const std::size_t t : scaled) predicted[t] *= value / e.values[k];
+    any = true;
+  }
+  if (!any) return std::nullopt;
+  for (std::size_t t = 0; t < targets.size(); ++t) {
+    const double r = (predicted[t] - targets[t].value) / targets[t].uncertainty;
+    m.predicted += targets[t].weight * r * r;
+  }
+  return m;
+}
+
+// Evaluates the moves of the evaluations not moved before that predict a tenth less than the best
+// J, the best predictions first, as many at once as evaluations run in parallel; false when no
+// move is worth an evaluation. `moved` marks the evaluations whose move was considered.
+bool Rescale(Runner& runner, const std::vector<Parameter>& parameters,
+             const std::vector<Target>& targets, std::vector<bool>& moved) {
+  const std::vector<Evaluation>& all = runner.evaluations();
+  const double best = all[runner.Best()].objective;
+  moved.resize(all.size(), false);
+  std::vector<Move> moves;
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    if (moved[k] || !all[k].ok) continue;
+    moved[k] = true;
+    std::optional<Move> m = ScaledMove(all[k], parameters, targets);
+    if (m && m->predicted < 0.9 * best) moves.push_back(std::move(*m));
+  }
+  std::sort(moves.begin(), moves.end(),
+            [](const Move& a, const Move& b) { return a.predicted < b.predicted; });
+  std::vector<std::vector<double>> points;
+  for (const Move& m : moves) {
+    const bool seen =
+        std::any_of(all.begin(), all.end(), [&m](const Evaluation& e) { return e.unit == m.unit; });
+    if (!seen && static_cast<int>(points.size()) < runner.threads()) points.push_back(m.unit);
+  }
+  if (points.empty()) return false;
+  runner.Batch(points, Stage::kScaled);
+  return true;
+}
+
 // Stage 2 of the staged search, a trust region on response surfaces: the surfaces of the
 // evaluations nearest the best point, minimised within a box of half-width `radius` about it; the
 // minimum is evaluated, and the box grows by half after a gain and halves after none, until it is
 // smaller than 0.02 of the cube or the best J is within its scatter (then `converged` says so).
-// Returns the radius reached.
+// Before each step, the moves along the proportional parameters that promise a gain are
+// evaluated (`rescale`). Returns the radius reached.
 double TrustRegion(Runner& runner, const std::vector<Target>& targets, int realisations, int n,
-                   std::string& converged) {
+                   const std::function<bool()>& rescale, std::string& converged) {
   const std::size_t fit_points = 2 * static_cast<std::size_t>(Quadratic::Terms(n, true));
   double radius = 0.25;
   while (!runner.Exhausted() && radius >= 0.02) {
     const Evaluation& best = runner.evaluations()[runner.Best()];
     converged = runner.Converged();
     if (!converged.empty()) break;
+    if (rescale()) continue;
     std::vector<double> lo(static_cast<std::size_t>(n)), hi(static_cast<std::size_t>(n));
     for (std::size_t k = 0; k < lo.size(); ++k) {
       lo[k] = std::max(0.0, best.unit[k] - radius);
@@ -297,22 +379,65 @@ double TrustRegion(Runner& runner, const std::vector<Target>& targets, int reali
   return radius;
 }
 
+// Stage 3 of the staged search: BOBYQA from the best point with a trust radius `step`. With
+// proportional parameters, over the other coordinates alone (the proportional ones held at the
+// best point's) and on the objective their moves predict, ScaledMove's J, which is what the
+// point would give with each proportional parameter at its factor: a move that predicts a tenth
+// less than the best J is evaluated as well, so the search stops when one meets the targets. The
+// reduced search starts with a step of at least a quarter of the cube: the radius the trust region
+// narrowed was set by the scales, which the moves have taken out.
+std::string Polish(Runner& runner, const std::vector<Parameter>& parameters,
+                   const std::vector<Target>& targets, double step) {
+  const std::vector<double> anchor = runner.evaluations()[runner.Best()].unit;
+  std::vector<std::size_t> free;
+  for (std::size_t k = 0; k < parameters.size(); ++k) {
+    if (parameters[k].scales.empty()) free.push_back(k);
+  }
+  const int patience = 3 * (static_cast<int>(free.size()) + 1);
+  if (free.size() == parameters.size())
+    return Local(runner, nlopt::LN_BOBYQA, anchor, step, Plain(runner, Stage::kLocal), true,
+                 patience);
+  if (free.empty()) return "converged (every parameter proportional: the moves are the search)";
+  const LocalObjective predicted = [&](const std::vector<double>& y) {
+    std::vector<double> u = anchor;
+    for (std::size_t i = 0; i < free.size(); ++i) u[free[i]] = y[i];
+    const double f = runner.Batch({u}, Stage::kLocal).at(0);
+    const Evaluation& e = runner.evaluations().back();
+    const std::optional<Move> m = e.ok ? ScaledMove(e, parameters, targets) : std::nullopt;
+    if (!m) return f;
+    const double best = runner.evaluations()[runner.Best()].objective;
+    if (m->predicted < 0.9 * best && !runner.Exhausted()) runner.Batch({m->unit}, Stage::kScaled);
+    return m->predicted;
+  };
+  std::vector<double> y0;
+  for (const std::size_t k : free) y0.push_back(anchor[k]);
+  return Local(runner, nlopt::LN_BOBYQA, y0, std::max(step, 0.25), predicted, true, patience);
+}
+
 // The staged search: a Latin-hypercube design, the trust region on its response surfaces, then
 // BOBYQA on the true objective from the best point, with a trust radius that the surrogate's work
-// has already narrowed. Returns why it stopped.
-std::string Staged(Runner& runner, const std::vector<Target>& targets, const SearchOptions& o,
-                   int n) {
+// has already narrowed; the moves along proportional parameters before each surrogate step and
+// after BOBYQA. Returns why it stopped.
+std::string Staged(Runner& runner, const std::vector<Parameter>& parameters,
+                   const std::vector<Target>& targets, const SearchOptions& o, int n) {
   const int points = o.design_points > 0 ? o.design_points : 2 * n + 1;
   runner.Batch(LatinHypercube(points, n, core::Rng(o.seed).Stream("calibration design")),
                Stage::kDesign);
   if (runner.Exhausted() || runner.Best() == runner.evaluations().size())
     return runner.Exhausted() ? runner.WhyExhausted() : "every design point failed";
+  std::vector<bool> moved;
+  const auto rescale = [&]() {
+    return !runner.Exhausted() && Rescale(runner, parameters, targets, moved);
+  };
   std::string converged;
-  const double radius = TrustRegion(runner, targets, o.realisations, n, converged);
+  const double radius = TrustRegion(runner, targets, o.realisations, n, rescale, converged);
   if (!converged.empty()) return converged;
   if (runner.Exhausted()) return runner.WhyExhausted();
-  return Local(runner, nlopt::LN_BOBYQA, runner.evaluations()[runner.Best()].unit,
-               std::max(radius, 0.02), Stage::kLocal, true, 3 * (n + 1));
+  const std::string why = Polish(runner, parameters, targets, std::max(radius, 0.02));
+  while (runner.Converged().empty() && rescale()) {
+  }
+  const std::string after = runner.Converged();
+  return after.empty() ? (runner.Exhausted() ? runner.WhyExhausted() : why) : after;
 }
 
 }  // namespace
@@ -329,13 +454,15 @@ SearchResult Search(const std::vector<Parameter>& parameters, const std::vector<
   const std::vector<double> centre(static_cast<std::size_t>(n), 0.5);
   switch (o.strategy) {
     case Strategy::kStaged:
-      result.stopped_by = Staged(runner, targets, o, n);
+      result.stopped_by = Staged(runner, parameters, targets, o, n);
       break;
     case Strategy::kBobyqa:
-      result.stopped_by = Local(runner, nlopt::LN_BOBYQA, centre, 0.25, Stage::kLocal, false, 0);
+      result.stopped_by =
+          Local(runner, nlopt::LN_BOBYQA, centre, 0.25, Plain(runner, Stage::kLocal), false, 0);
       break;
     case Strategy::kCrs2:
-      result.stopped_by = Local(runner, nlopt::GN_CRS2_LM, centre, 0.25, Stage::kGlobal, false, 0);
+      result.stopped_by =
+          Local(runner, nlopt::GN_CRS2_LM, centre, 0.25, Plain(runner, Stage::kGlobal), false, 0);
       break;
   }
   progress.Finish();

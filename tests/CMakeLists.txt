@@ -204,6 +204,7 @@ gtest_discover_tests(fuzz_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 add_executable(calibrate_tests
   calibrate/calibrate_test.cpp
+  calibrate/scales_test.cpp
 )
 target_link_libraries(calibrate_tests PRIVATE rocklab_calibrate_dem GTest::gtest_main fmt::fmt)
 # The rocklab executable: the child process of the calibration's isolated DEM runs.
