@@ -10,11 +10,9 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <mutex>
 #include <optional>
 #include <string>
 #include <utility>
@@ -90,54 +88,6 @@ py::dict ShpbReduce(const std::optional<std::string>& path, const std::string& t
   }
   return ReductionDict(config, std::move(result));
 }
-
-// Progress handed to a Python callable(label, done, total), at most every `interval` seconds
-// and at the end; the first exception it raises is raised again once the run is over.
-class CallbackProgress final : public core::Progress {
- public:
-  CallbackProgress(py::object callback, double interval)
-      : callback_(std::move(callback)), interval_(interval) {}
-  void Start(std::string label, std::uint64_t total) override {
-    const std::lock_guard lock(mutex_);
-    label_ = std::move(label), total_ = total, done_ = 0;
-  }
-  void Advance(std::uint64_t units) override {
-    const std::lock_guard lock(mutex_);
-    done_ += units;
-    const auto now = std::chrono::steady_clock::now();
-    if (std::chrono::duration<double>(now - last_).count() < interval_) return;
-    last_ = now;
-    Call();
-  }
-  void Finish() override {
-    const std::lock_guard lock(mutex_);
-    Call();
-  }
-  bool Stopped() const override { return stop_; }
-  void RaiseIfFailed() {
-    if (error_) std::rethrow_exception(error_);
-  }
-
- private:
-  void Call() {
-    if (callback_.is_none() || error_) return;
-    py::gil_scoped_acquire gil;
-    try {
-      const py::object answer = callback_(label_, done_, total_);
-      if (answer.is(py::bool_(false))) stop_ = true;
-    } catch (py::error_already_set&) {
-      error_ = std::current_exception();
-    }
-  }
-  py::object callback_;
-  double interval_;
-  std::mutex mutex_;
-  std::string label_;
-  std::uint64_t total_ = 0, done_ = 0;
-  std::chrono::steady_clock::time_point last_{};
-  std::exception_ptr error_;
-  std::atomic<bool> stop_{false};
-};
 
 py::dict HistoryDict(const std::vector<dem::HistoryRow>& rows) {
   const auto column = [&rows](auto field) {

@@ -1,5 +1,6 @@
-// rocklab.calibrate.search for Python: the calibration's staged search (design, surrogate,
-// BOBYQA) over a Python simulator, so that a user's own model takes the DEM's place.
+// rocklab.calibrate for Python: the calibration's staged search (design, surrogate, BOBYQA) over
+// a Python simulator, so that a user's own model takes the DEM's place, and the whole DEM
+// calibration of `rocklab calibrate`, its runs in worker processes of this interpreter.
 #include "python/calibrate_bindings.hpp"
 
 #include <pybind11/stl.h>
@@ -9,7 +10,9 @@
 #include <utility>
 #include <vector>
 
+#include "calibrate/dem_simulator.hpp"
 #include "calibrate/problem.hpp"
+#include "calibrate/run.hpp"
 #include "calibrate/strategy.hpp"
 #include "core/progress.hpp"
 #include "python/convert.hpp"
@@ -115,12 +118,42 @@ py::dict Search(const py::list& parameters, const py::list& targets, py::object 
   return out;
 }
 
+// `rocklab calibrate CONFIG --out OUT` (or --resume OUT) with its DEM runs in `worker`.
+py::dict CalibrateRun(const std::string& config, const std::string& out, bool force, bool resume,
+                      const std::vector<std::string>& worker, py::object progress,
+                      double interval) {
+  CallbackProgress report(std::move(progress), interval);
+  const calibrate::CalibrationSettings settings{false, false, {}, worker};
+  calibrate::CalibrationOutcome c;
+  {
+    py::gil_scoped_release release;
+    c = resume ? calibrate::ResumeCalibration(out, settings, report)
+               : calibrate::StartCalibration(config, out, force, settings, report);
+  }
+  report.RaiseIfFailed();
+  py::list evaluations;
+  for (const calibrate::Evaluation& e : c.search.evaluations)
+    evaluations.append(ToPython(ToJson(e)));
+  py::dict out_dict;
+  out_dict["results"] = ToPython(c.results);
+  out_dict["evaluations"] = std::move(evaluations);
+  out_dict["folder"] = out;
+  return out_dict;
+}
+
 }  // namespace
 
 void BindCalibrate(py::module_& m) {
   m.def("calibrate_search", &Search, py::arg("parameters"), py::arg("targets"), py::arg("simulate"),
         py::arg("budget"), py::arg("realisations"), py::arg("seed"),
         "The staged search over a Python simulate(values, realisations, seed).");
+  m.def("calibrate_run", &CalibrateRun, py::arg("config"), py::arg("out"), py::arg("force"),
+        py::arg("resume"), py::arg("worker"), py::arg("progress"), py::arg("interval"),
+        "A DEM calibration as `rocklab calibrate` runs it, its runs in `worker` processes.");
+  m.def(
+      "calibrate_worker", [] { calibrate::ServeDemRunsOnStdio(); },
+      py::call_guard<py::gil_scoped_release>(),
+      "Serves a calibration's DEM runs on stdin and stdout until stdin ends.");
 }
 
 }  // namespace rocklab::python

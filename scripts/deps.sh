@@ -15,7 +15,8 @@ ROCKLAB_PACKAGES=(
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev python3-h5py valgrind
   # the Python package (python/) and its tests
-  python3-dev pybind11-dev python3-numpy python3-pytest python3-vtk9
+  python3-dev pybind11-dev python3-numpy python3-pytest python3-vtk9 python3-matplotlib python3-pandas
+  python3-pip python3-setuptools python3-wheel
   # ranks across machines (optional in the build, installed so CI exercises it)
   libopenmpi-dev openmpi-bin
 )

@@ -1,9 +1,38 @@
-"""The calibration's search with a Python model: rocklab.calibrate.search, the search behind
-`rocklab calibrate` (a space-filling design, a quadratic surrogate's trust region, BOBYQA) with
-the user's own simulator in the DEM's place."""
-from typing import Any, Callable, Mapping, Sequence
+"""The calibration: rocklab.calibrate.run, the DEM calibration of `rocklab calibrate`, and
+rocklab.calibrate.search, the same search (a space-filling design, a quadratic surrogate's trust
+region, BOBYQA) with the user's own simulator in the DEM's place."""
+import os
+from typing import Any, Callable, Mapping, Optional, Sequence
 
-from . import _rocklab
+from . import _rocklab, _worker
+
+
+def run(config: "os.PathLike[str] | str | None", out: "os.PathLike[str] | str",
+        force: bool = False, resume: bool = False,
+        progress: Optional[Callable[[str, int, int], Optional[bool]]] = None,
+        interval: float = 0.5) -> dict[str, Any]:
+    """Calibrates DEM scene keys to measured readings as `rocklab calibrate CONFIG --out OUT`
+    does, writing the same folder (journal.jsonl, best.toml, history.csv, history.h5, the plots,
+    summary.json).
+
+    config: the calibration config's path (its scenes are read relative to it; a resume reads it
+      again, so it is a file, not a dict). resume=True continues the interrupted calibration in
+      `out` (config None). force: replace an existing `out`.
+    Each DEM run goes to a worker process of this interpreter (unless the config's
+    calibration.isolate_runs is false), so a crash of one run fails that evaluation alone.
+    progress(label, done, total) is called as evaluations finish.
+    Returns {"results": summary.json's results (best_scene_values, objective, targets achieved
+             against measured, evaluations, stopped_by, ...), "evaluations": each evaluation's
+             record, "folder": out}.
+    Raises rocklab.ConfigError for a bad config, before anything is written.
+    """
+    if resume and config is not None:
+        raise ValueError("resume continues the folder's own config: pass config=None")
+    if not resume and config is None:
+        raise ValueError("a calibration config is needed (or resume=True)")
+    return _rocklab.calibrate_run("" if config is None else os.fspath(config), os.fspath(out),
+                                  bool(force), bool(resume), _worker.command(), progress,
+                                  float(interval))
 
 
 def search(parameters: Sequence[Mapping[str, Any]], targets: Sequence[Mapping[str, Any]],

@@ -1,7 +1,12 @@
-"""rocklab.calibrate.search with a Python model whose answer is known."""
+"""rocklab.calibrate.search with a Python model whose answer is known, and rocklab.calibrate.run,
+the DEM calibration, against the CLI's."""
+import json
 import math
 
+import pytest
+
 import rocklab
+from conftest import DATA
 
 PARAMETERS = [{"key": "x", "min": 0.5, "max": 4.0, "scaling": "log"},
               {"key": "y", "min": 0.0, "max": 2.0}]
@@ -46,3 +51,43 @@ def test_per_realisation_readings_are_averaged():
     r = rocklab.calibrate.search(PARAMETERS, TARGETS, noisy, budget=60, realisations=3)
     best = r["evaluations"][r["best"]]
     assert len(best["spread"]) == 2 and best["spread"][0] > 0
+
+
+def _small_calibration(tmp_path):
+    """The shipped disc calibration (data_synthetic/calibrate/bdt) cut to 6 evaluations."""
+    case = DATA / "calibrate" / "bdt"
+    (tmp_path / "scene.toml").write_text((case / "scene.toml").read_text())
+    text = (case / "calibrate.toml").read_text().replace("budget = 24", "budget = 6")
+    assert "budget = 6" in text
+    config = tmp_path / "calibrate.toml"
+    config.write_text(text)
+    return config
+
+
+def test_the_dem_calibration_gives_the_clis_numbers(cli, tmp_path):
+    config = _small_calibration(tmp_path)
+    cli("calibrate", config, "--out", tmp_path / "cli")
+    expected = json.loads((tmp_path / "cli" / "summary.json").read_text())["results"]
+    r = rocklab.calibrate.run(config, tmp_path / "py")
+    got = r["results"]
+    # The same search over the same DEM runs (here in Python worker processes): the same numbers.
+    assert got["best_scene_values"] == expected["best_scene_values"]
+    assert got["targets"] == expected["targets"]
+    assert got["evaluations"] == expected["evaluations"] == len(r["evaluations"]) == 6
+    for name in ("best.toml", "history.csv", "history.h5", "journal.jsonl", "summary.json"):
+        assert (tmp_path / "py" / name).is_file(), name
+    # Resumed, it takes every evaluation from the journal and ends at the same point.
+    again = rocklab.calibrate.run(None, tmp_path / "py", resume=True)["results"]
+    assert again["reused_from_journal"] == 6 and again["resumed"]
+    assert again["best_scene_values"] == expected["best_scene_values"]
+
+
+def test_a_bad_calibration_config_raises_before_anything_is_written(tmp_path):
+    config = _small_calibration(tmp_path)
+    config.write_text(config.read_text().replace("budget = 6", "budget = 0"))
+    with pytest.raises(rocklab.ConfigError) as raised:
+        rocklab.calibrate.run(config, tmp_path / "out")
+    assert "calibration.budget" in str(raised.value)
+    assert not (tmp_path / "out").exists()
+    with pytest.raises(ValueError):
+        rocklab.calibrate.run(config, tmp_path / "out", resume=True)
