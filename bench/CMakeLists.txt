@@ -55,3 +55,14 @@ add_executable(dem_scene dem_scene.cpp)
 target_link_libraries(dem_scene PRIVATE rocklab_dem OpenMP::OpenMP_CXX)
 target_compile_definitions(dem_scene PRIVATE ROCKLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 rocklab_warnings(dem_scene)
+
+# The random packing alone from 5,000 to 500,000 spheres (issue 24): a plain program.
+add_executable(packing packing.cpp)
+target_link_libraries(packing PRIVATE rocklab_dem)
+rocklab_warnings(packing)
+
+# A calibration of the random-packed disc with and without its packings reused (issue 24).
+add_executable(calibrate_reuse calibrate_reuse.cpp)
+target_link_libraries(calibrate_reuse PRIVATE rocklab_calibrate_dem rocklab_calibrate rocklab_dem)
+target_compile_definitions(calibrate_reuse PRIVATE ROCKLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+rocklab_warnings(calibrate_reuse)

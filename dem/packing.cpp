@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <numeric>
@@ -293,13 +294,20 @@ void AddContainer(Engine& e, const Domain& domain) {
 struct DemStage {
   double shrink = 1.0, contacts = 0.0;
   int steps = 0;
+  double growth_s = 0, relaxation_s = 0;  // wall time
 };
+
+double SecondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
 
 // The radii grown in the DEM from g0 to 1 (or until contact_number contacts per sphere, the
 // radii then scaled to the factor reached), then relaxed until the motion has died down against
 // the springs' energy. Returns the contacts per sphere; `p` gets the positions.
 double GrowByDem(const RandomPackingOptions& o, const Domain& domain, std::vector<double>& radii,
-                 double g0, Particles& p, int& steps) {
+                 double g0, Particles& p, DemStage& stage) {
+  int& steps = stage.steps;
+  const auto t0 = std::chrono::steady_clock::now();
   const std::size_t n = radii.size();
   Particles q;
   for (std::size_t k = 0; k < n; ++k) {
@@ -342,6 +350,8 @@ double GrowByDem(const RandomPackingOptions& o, const Domain& domain, std::vecto
     for (double& r : radii) r *= f;
   }
   e.RadiiChanged();
+  stage.growth_s = SecondsSince(t0);
+  const auto t1 = std::chrono::steady_clock::now();
   for (int s = 0; s < kRelaxSteps; ++s, ++steps) {
     e.Step();
     const Energies& en = e.energies();
@@ -349,6 +359,7 @@ double GrowByDem(const RandomPackingOptions& o, const Domain& domain, std::vecto
   }
   if (!by_contacts)
     contacts = 2.0 * static_cast<double>(e.touching_pairs()) / static_cast<double>(n);
+  stage.relaxation_s = SecondsSince(t1);
   for (std::size_t k = 0; k < n; ++k) {
     p.position[k] = ep.position[k];
     p.radius[k] = radii[k];
@@ -439,10 +450,12 @@ Particles RandomPacking(const RandomPackingOptions& o, PackingReport* report) {
   const double loose = std::max(o.porosity, planar ? kLooseOneLayer : kLoose3d);
   const double g0 = std::pow((1 - loose) / (1 - o.porosity), 1.0 / (planar ? 2.0 : 3.0));
   int sweeps = 0;
+  const auto t0 = std::chrono::steady_clock::now();
   Particles p = GrowByRelaxation(o, domain, radii, g0, rmax, rng, sweeps);
+  const double sweeps_s = SecondsSince(t0);
   DemStage dem;
   if (o.porosity < loose || o.contact_number > 0) {
-    dem.contacts = GrowByDem(o, domain, radii, g0, p, dem.steps);
+    dem.contacts = GrowByDem(o, domain, radii, g0, p, dem);
     dem.shrink = ShrinkOverlaps(domain, p, radii);
     if (dem.shrink < kShrinkLimit) ThrowJammed(o, planar, dem.shrink, dem.steps);
   }
@@ -455,6 +468,9 @@ Particles RandomPacking(const RandomPackingOptions& o, PackingReport* report) {
     report->steps = dem.steps;
     report->contact_number = dem.contacts;
     report->one_layer = planar;
+    report->sweeps_s = sweeps_s;
+    report->growth_s = dem.growth_s;
+    report->relaxation_s = dem.relaxation_s;
   }
   return CellOrdered(p, radii, o.mean_radius, o.density);
 }

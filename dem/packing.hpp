@@ -56,6 +56,8 @@ struct PackingReport {
   int steps = 0;              // DEM steps
   double contact_number = 0;  // contacts per sphere at the end of the DEM stage
   bool one_layer = false;
+  // Wall time (s) of the stages: the Gauss-Seidel growth, the DEM growth, the DEM relaxation.
+  double sweeps_s = 0, growth_s = 0, relaxation_s = 0;
 };
 
 Particles RandomPacking(const RandomPackingOptions& options, PackingReport* report = nullptr);

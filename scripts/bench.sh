@@ -35,6 +35,16 @@ if [ -x "$build/bench/dem_scene" ]; then
   echo "== dem_scene"
   "$build/bench/dem_scene" | tee "$here/docs/bench/dem_scene.txt"
 fi
+# The random packing alone (5k and 50k spheres, about 2 minutes; `packing 500k` by hand).
+if [ -x "$build/bench/packing" ]; then
+  echo "== packing"
+  "$build/bench/packing" | tee "$here/docs/bench/packing.txt"
+fi
+# A calibration with and without its packings reused (about a minute).
+if [ -x "$build/bench/calibrate_reuse" ]; then
+  echo "== calibrate_reuse"
+  "$build/bench/calibrate_reuse" | tee "$here/docs/bench/calibrate_reuse.txt"
+fi
 # The calibration benchmark (a plain program: three strategies, about 10 minutes).
 if [ -x "$build/bench/calibrate_bench" ]; then
   echo "== calibrate_bench"
