@@ -5,7 +5,7 @@
 # dist-packages for Debian's interpreter).
 # NO_EXTRAS: no link-time optimisation (the libraries are built without it) and no strip.
 pybind11_add_module(_rocklab MODULE NO_EXTRAS bindings.cpp calibrate_bindings.cpp convert.cpp
-                    dic_bindings.cpp)
+                    dic_bindings.cpp record_bindings.cpp)
 target_link_libraries(_rocklab PRIVATE rocklab_calibrate_dem rocklab_calibrate rocklab_dic rocklab_shpb rocklab_dem rocklab_core)
 target_include_directories(_rocklab PRIVATE ${PROJECT_SOURCE_DIR})
 rocklab_warnings(_rocklab)

@@ -29,6 +29,7 @@
 #include "python/calibrate_bindings.hpp"
 #include "python/convert.hpp"
 #include "python/dic_bindings.hpp"
+#include "python/record_bindings.hpp"
 #include "shpb/config.hpp"
 #include "shpb/record.hpp"
 #include "shpb/reduce.hpp"
@@ -281,6 +282,7 @@ PYBIND11_MODULE(_rocklab, m) {
   RegisterErrors(m);
   BindCalibrate(m);
   BindDic(m);
+  BindRecords(m);
   m.def("shpb_reduce", &ShpbReduce, py::arg("path"), py::arg("text"), py::arg("name"),
         py::arg("base_dir"), py::arg("signals"),
         "Reduces a bar record: the config from `path`, else from TOML `text`; `signals` a "
