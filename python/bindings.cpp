@@ -168,6 +168,12 @@ struct ParticleState {
   }
 };
 
+// A scene's effective config (defaults included), or ConfigError: what rocklab.dem.Scene checks.
+py::object DemConfig(const std::optional<std::string>& path, const std::string& text,
+                     const std::string& name, const std::string& base_dir) {
+  return ToPython(core::ConfigToJson(ReadConfig<dem::SceneConfig>(path, text, name, base_dir)));
+}
+
 py::dict DemRun(const std::optional<std::string>& path, const std::string& text,
                 const std::string& name, const std::string& base_dir, py::object progress,
                 double interval) {
@@ -295,6 +301,8 @@ PYBIND11_MODULE(_rocklab, m) {
   m.def("dem_grains", &DemGrains, py::arg("path"), py::arg("text"), py::arg("name"),
         py::arg("base_dir"), py::arg("out"), py::arg("force"),
         "Draws the grains and writes what `rocklab dem grains` writes into `out`.");
+  m.def("dem_config", &DemConfig, py::arg("path"), py::arg("text"), py::arg("name"),
+        py::arg("base_dir"), "A scene's effective config, defaults included.");
   m.def("dem_run", &DemRun, py::arg("path"), py::arg("text"), py::arg("name"), py::arg("base_dir"),
         py::arg("progress"), py::arg("interval"),
         "Runs a DEM scene to its stop rule; `progress(label, done, total)` is called at most "

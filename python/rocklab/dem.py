@@ -1,4 +1,5 @@
-"""The bonded-particle DEM: rocklab.dem.run, study and grains, the library behind `rocklab dem`."""
+"""The bonded-particle DEM: rocklab.dem.Scene, run, study and grains, the library behind
+`rocklab dem`."""
 import os
 from typing import Any, Callable, Optional
 
@@ -6,6 +7,25 @@ from . import _config, _rocklab
 from ._config import Config
 
 Progress = Optional[Callable[[str, int, int], Optional[bool]]]
+
+
+class Scene:
+    """A DEM scene read from a TOML path or a dict, checked when it is made (a bad scene raises
+    rocklab.ConfigError then, with the CLI's messages), and run as often as asked.
+
+        scene = rocklab.dem.Scene("data_synthetic/dem/bdt/scene.toml")
+        scene.config["bond"]["tensile_strength"]       # the effective config, defaults included
+        r = scene.run(progress=lambda label, done, total: done < 10_000)   # False stops it
+    """
+
+    def __init__(self, config: Config):
+        self._source = _config.source(config, "scene")
+        self.config: dict[str, Any] = _rocklab.dem_config(*self._source)
+
+    def run(self, progress: Progress = None, interval: float = 0.5) -> dict[str, Any]:
+        """Runs the scene to its stop rule: what rocklab.dem.run returns (results, config,
+        history, cracks and the particles' last state)."""
+        return _rocklab.dem_run(*self._source, progress, float(interval))
 
 
 def run(config: Config, progress: Progress = None, interval: float = 0.5) -> dict[str, Any]:

@@ -92,3 +92,17 @@ def test_a_callback_that_answers_false_stops_the_run():
     assert r["results"]["stopped_by"] == "stopped by the caller"
     assert r["results"]["steps"] < full["results"]["steps"]
     assert len(r["history"]["time"]) < len(full["history"]["time"])
+
+
+def test_a_scene_is_checked_when_made_and_runs_as_dem_run_does():
+    path = DATA / "dem" / "bdt" / "scene.toml"
+    scene = rocklab.dem.Scene(path)
+    # The effective config: the file's value, and a default the file leaves out.
+    assert scene.config["bond"]["tensile_strength"] == tomllib.loads(path.read_text())["bond"][
+        "tensile_strength"]
+    assert "model" in scene.config["bond"]
+    assert strip(scene.run()["results"]) == strip(rocklab.dem.run(path)["results"])
+    bad = tomllib.loads(path.read_text())
+    bad["bond"]["tensile_strength"] = -5.0
+    with pytest.raises(rocklab.ConfigError):
+        rocklab.dem.Scene(bad)
