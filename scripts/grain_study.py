@@ -2,9 +2,13 @@
 """The heterogeneity study of docs/dem.md: `rocklab dem study` over variants of one grain scene
 (cement factor, Weibull shape of the bond strengths), a table of what came out, and the pictures.
 
-Usage: scripts/grain_study.py [BUILD_DIR] [--realisations N] [--work DIR]
+Usage: scripts/grain_study.py [BUILD_DIR] [--realisations N] [--work DIR] [--bond flat_joint]
+                              [--threads N]
 Writes docs/bench/grain_study.txt and docs/images/grains_*.png (the grain map, crack paths at
-C_f 0.25 and 0.75, Weibull plots at m = 2 and 20). Runs on the Python package of BUILD_DIR
+C_f 0.25 and 0.75, Weibull plots at m = 2 and 20). `--bond flat_joint` reruns the study with the
+flat joint as the bond law, the same strengths (sigma_c and the cohesion are the parallel bond's
+tensile and shear strengths) and stiffnesses: docs/bench/grain_study_flat_joint.txt and
+docs/images/grains_fj_*.png. Runs on the Python package of BUILD_DIR
 (BUILD_DIR/python): each variant a dict handed to rocklab.dem.study, which writes the study's
 folder as `rocklab dem study` does."""
 import argparse
@@ -30,11 +34,15 @@ def main():
     ap.add_argument("build", nargs="?", default="build/release")
     ap.add_argument("--realisations", type=int, default=24)
     ap.add_argument("--work", default="/tmp/rocklab_grain_study")
+    ap.add_argument("--bond", choices=["parallel", "flat_joint"], default="parallel")
+    ap.add_argument("--threads", type=int, default=0, help="runs at a time (0: one a core)")
     a = ap.parse_args()
+    suffix = "" if a.bond == "parallel" else "_flat_joint"
+    prefix = "grains_" if a.bond == "parallel" else "grains_fj_"
     sys.path.insert(0, str(pathlib.Path(a.build).resolve() / "python"))
     import rocklab
 
-    work = pathlib.Path(a.work)
+    work = pathlib.Path(a.work) / a.bond
     work.mkdir(parents=True, exist_ok=True)
     base = tomllib.loads(BASE.read_text())
     rows = []
@@ -44,8 +52,10 @@ def main():
         scene["grains"]["cement_factor"] = cf
         scene["weibull"]["tensile_strength"]["shape"] = m
         scene["weibull"]["shear_strength"]["shape"] = m
+        scene["bond"]["model"] = a.bond
         out = work / f"cf{cf:g}_m{m:g}"
-        r = rocklab.dem.study(scene, out, realisations=a.realisations, force=True)["results"]
+        r = rocklab.dem.study(scene, out, realisations=a.realisations, threads=a.threads,
+                              force=True)["results"]
         outs[(cf, m)] = out
         p, t, s = r["peak_stress_Pa"], r["tortuosity"], r["crack_start_fraction"]
         w = r["peak_stress_weibull"]
@@ -59,16 +69,18 @@ def main():
               "crack damage / peak | first macro crack at contact / between / centre (%) | tortuosity | "
               "cement share of breaks | wall s |\n|---|---|---|---|---|---|---|---|---|---|---|---|")
     table = header + "\n" + "\n".join(rows) + "\n"
-    (ROOT / "docs" / "bench" / "grain_study.txt").write_text(
-        f"scripts/grain_study.py --realisations {a.realisations}, base scene {BASE.relative_to(ROOT)}\n\n" + table)
+    (ROOT / "docs" / "bench" / f"grain_study{suffix}.txt").write_text(
+        f"scripts/grain_study.py --realisations {a.realisations} --bond {a.bond}, base scene "
+        f"{BASE.relative_to(ROOT)}\n\n" + table)
     print(table)
     images = ROOT / "docs" / "images"
-    rocklab.dem.grains(BASE, work / "map", force=True)
-    shutil.copy(work / "map" / "grains.png", images / "grains_map.png")
-    shutil.copy(outs[(0.25, 5)] / "cracks" / "realisation_000.png", images / "grains_crack_cf0.25.png")
-    shutil.copy(outs[(0.75, 5)] / "cracks" / "realisation_000.png", images / "grains_crack_cf0.75.png")
-    shutil.copy(outs[(0.5, 2)] / "weibull.png", images / "grains_weibull_m2.png")
-    shutil.copy(outs[(0.5, 20)] / "weibull.png", images / "grains_weibull_m20.png")
+    if a.bond == "parallel":  # the grains do not depend on the bond law
+        rocklab.dem.grains(BASE, work / "map", force=True)
+        shutil.copy(work / "map" / "grains.png", images / "grains_map.png")
+    shutil.copy(outs[(0.25, 5)] / "cracks" / "realisation_000.png", images / f"{prefix}crack_cf0.25.png")
+    shutil.copy(outs[(0.75, 5)] / "cracks" / "realisation_000.png", images / f"{prefix}crack_cf0.75.png")
+    shutil.copy(outs[(0.5, 2)] / "weibull.png", images / f"{prefix}weibull_m2.png")
+    shutil.copy(outs[(0.5, 20)] / "weibull.png", images / f"{prefix}weibull_m20.png")
 
 
 if __name__ == "__main__":
