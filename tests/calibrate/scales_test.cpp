@@ -70,7 +70,9 @@ TEST(Scales, AMoveHitsASingleScaledTargetExactly) {
     if (e.stage != Stage::kScaled) continue;
     ++moves;
     const bool clamped = e.values[0] <= 1.5e13 * (1 + 1e-12) || e.values[0] >= 2e14 * (1 - 1e-12);
-    if (!clamped) EXPECT_NEAR(e.mean[2] / 60e9, 1, 1e-9) << e.index;
+    if (!clamped) {
+      EXPECT_NEAR(e.mean[2] / 60e9, 1, 1e-9) << e.index;
+    }
   }
   EXPECT_GT(moves, 0);
 }
@@ -104,21 +106,6 @@ CalibrationConfig Parse(const std::string& text) {
 
 // The config names targets by their names; an unknown one, a target in two parameters' scales
 // or scales on a key relative to another is refused, saying which.
-TEST(Scales, Explore) {
-  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
-    RockCase with, without;
-    for (Parameter& p : without.parameters) p.scales.clear();
-    const SearchResult a = Calibrate(with, seed), b = Calibrate(without, seed);
-    if (seed == 10) {
-      for (const Evaluation& e : a.evaluations)
-        std::printf("%d:%.3g[%.3g %.3g] ", (int)e.stage, e.objective, e.values[1], e.values[3]);
-      std::printf("\n");
-    }
-    std::printf("seed %d: %zu (%s) vs %zu (%s)\n", (int)seed, a.evaluations.size(),
-                a.stopped_by.c_str(), b.evaluations.size(), b.stopped_by.c_str());
-  }
-}
-
 TEST(Scales, ConfigChecksTheNames) {
   const std::string targets =
       "[[target]]\nname = \"UCS\"\nscene = \"s.toml\"\nfield = \"peak_stress_Pa\"\nvalue = 1\n"
