@@ -232,9 +232,14 @@ std::string Local(Runner& runner, nlopt::algorithm algorithm, std::vector<double
     double best;
     int stale = 0;
     std::string why;
-  } c{&runner, &objective, noise_stop, patience,
+  } c{&runner,
+      &objective,
+      noise_stop,
+      patience,
       first < runner.evaluations().size() ? runner.evaluations()[first].objective
-                                          : std::numeric_limits<double>::infinity()};
+                                          : std::numeric_limits<double>::infinity(),
+      0,
+      {}};
   opt.set_min_objective(
       [](const std::vector<double>& x, std::vector<double>&, void* data) {
         auto* ctx = static_cast<Context*>(data);
