@@ -9,10 +9,10 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <ctime>
 #include <string>
 #include <vector>
 
+#include "bench/process_cpu.hpp"
 #include "calibrate/dem_simulator.hpp"
 #include "calibrate/strategy.hpp"
 #include "core/progress.hpp"
@@ -42,11 +42,7 @@ class Fresh final : public Simulator {
   Simulator& inner_;
 };
 
-double ProcessCpu() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
+using rocklab::bench::ProcessCpu;
 
 struct Outcome {
   SearchResult search;

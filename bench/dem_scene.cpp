@@ -11,9 +11,9 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <ctime>
 #include <functional>
 
+#include "bench/process_cpu.hpp"
 #include "core/progress.hpp"
 #include "dem/config.hpp"
 #include "dem/packing_cache.hpp"
@@ -27,11 +27,7 @@ struct Times {
   double wall = 0, cpu = 0;  // s
 };
 
-double ProcessCpu() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
+using rocklab::bench::ProcessCpu;
 
 Times Timed(const std::function<void()>& f) {
   const auto w0 = std::chrono::steady_clock::now();

@@ -11,17 +11,14 @@
 
 #include <chrono>
 #include <cstdio>
-#include <ctime>
 #include <map>
 #include <string>
 
+#include "bench/process_cpu.hpp"
+
 namespace {
 
-double ProcessCpu() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
+using rocklab::bench::ProcessCpu;
 
 double PeakMegabytes() {
   rusage u{};

@@ -21,7 +21,8 @@ namespace py = pybind11;
 namespace rocklab::python {
 namespace {
 
-// Sample i's time t0 + dt i, as the record's own Time gives it.
+// Sample i's time t0 + dt i, in the form shpb::BarRecord::Time gives it, for the scope and .raw
+// traces.
 std::vector<double> Times(double t0, double dt, std::size_t n) {
   std::vector<double> t(n);
   for (std::size_t i = 0; i < n; ++i) t[i] = t0 + std::fma(dt, static_cast<double>(i), 0.0);
@@ -55,7 +56,9 @@ py::dict Record(const std::optional<std::string>& path, const std::string& text,
   py::dict out;
   out["source"] = r.source;
   out["raw_unit"] = r.raw_unit;
-  out["time"] = Array(Times(r.t0, r.dt, r.size()));
+  std::vector<double> time(r.size());
+  for (std::size_t i = 0; i < time.size(); ++i) time[i] = r.Time(i);
+  out["time"] = Array(std::move(time));
   out["incident"] = Array(std::move(r.incident));
   out["transmitted"] = Array(std::move(r.transmitted));
   py::list gauges;
