@@ -25,6 +25,15 @@ void ParameterOptions::Describe(core::Schema<ParameterOptions>& s) {
           "modulus): the staged search moves an evaluated point along it in closed form");
 }
 
+void TieOptions::Describe(core::Schema<TieOptions>& s) {
+  s.Field("key", &TieOptions::key, "the scene-file key it sets, e.g. \"contact.normal_stiffness\"")
+      .Required();
+  s.Field("to", &TieOptions::to,
+          "the [[parameter]] key it follows (its scene value, a multiple's included)")
+      .Required();
+  s.Field("ratio", &TieOptions::ratio, "key = ratio x that parameter's value").Required().Above(0);
+}
+
 void TargetOptions::Describe(core::Schema<TargetOptions>& s) {
   s.Field("name", &TargetOptions::name, "label in the tables (default: scene and field)");
   s.Field("scene", &TargetOptions::scene, "scene file simulated for this target").Required();
@@ -74,6 +83,8 @@ void CalibrationOptions::Describe(core::Schema<CalibrationOptions>& s) {
 void CalibrationConfig::Describe(core::Schema<CalibrationConfig>& s) {
   s.Table("calibration", &CalibrationConfig::calibration, "budget and strategy");
   s.TableArray("parameter", &CalibrationConfig::parameter, "the calibrated scene keys");
+  s.TableArray("tie", &CalibrationConfig::tie,
+               "scene keys held at a fixed multiple of a parameter, not searched");
   s.TableArray("target", &CalibrationConfig::target, "measured values to match");
 }
 
@@ -107,6 +118,28 @@ void CalibrationConfig::CheckScales(core::TableChecker& check) const {
                    "each target in one parameter's scales at most");
       }
       scaled.push_back(name);
+    }
+  }
+}
+
+// A tie follows a parameter's key and sets a key that no parameter or other tie sets.
+void CalibrationConfig::CheckTies(core::TableChecker& check) const {
+  const auto parameter_key = [this](const std::string& key) {
+    return std::any_of(parameter.begin(), parameter.end(),
+                       [&key](const ParameterOptions& p) { return p.key == key; });
+  };
+  for (std::size_t k = 0; k < tie.size(); ++k) {
+    const TieOptions& t = tie[k];
+    if (!parameter_key(t.to)) {
+      check.Fail("tie",
+                 fmt::format("tie {} ({}): to = \"{}\" is no parameter's key", k + 1, t.key, t.to),
+                 "the key of a [[parameter]]");
+    }
+    bool twice = parameter_key(t.key);
+    for (std::size_t q = 0; q < k; ++q) twice = twice || tie[q].key == t.key;
+    if (twice) {
+      check.Fail("tie", fmt::format("tie {} ({}): the key is set twice", k + 1, t.key),
+                 "a key no [[parameter]] or other [[tie]] sets");
     }
   }
 }
@@ -145,6 +178,7 @@ void CalibrationConfig::Validate(core::TableChecker& check) const {
     }
   }
   CheckScales(check);
+  CheckTies(check);
   for (std::size_t k = 0; k < target.size(); ++k) {
     const TargetOptions& t = target[k];
     if (t.summary.empty() == !t.value.has_value()) {

@@ -26,6 +26,15 @@ struct ParameterOptions {
   static void Describe(core::Schema<ParameterOptions>& s);
 };
 
+// A scene key held at a fixed multiple of a parameter's value, not searched: the contact
+// stiffness kept in step with the bond stiffness, so that a move of the one scales every stiffness.
+struct TieOptions {
+  std::string key;     // the scene key it sets
+  std::string to;      // the [[parameter]] key it follows
+  double ratio = 0.0;  // key = ratio x that parameter's scene value
+  static void Describe(core::Schema<TieOptions>& s);
+};
+
 struct TargetOptions {
   std::string name;             // for the tables; default: scene stem and field
   std::filesystem::path scene;  // the scene file the target is simulated with
@@ -60,10 +69,12 @@ struct CalibrationOptions {
 struct CalibrationConfig {
   CalibrationOptions calibration;
   std::vector<ParameterOptions> parameter;
+  std::vector<TieOptions> tie;
   std::vector<TargetOptions> target;
   static void Describe(core::Schema<CalibrationConfig>& s);
   void Validate(core::TableChecker& check) const;
   void CheckScales(core::TableChecker& check) const;
+  void CheckTies(core::TableChecker& check) const;
   // The files a calibration reads besides its config: the targets' scenes and summaries.
   std::vector<std::filesystem::path> Inputs() const;
 };

@@ -33,8 +33,13 @@ std::string Parameter::Label() const { return relative_to.empty() ? key : key + 
 
 std::vector<Parameter> ParametersOf(const CalibrationConfig& c) {
   std::vector<Parameter> out;
-  for (const ParameterOptions& p : c.parameter)
-    out.push_back({p.key, p.min, p.max, p.scaling, p.relative_to, p.scales});
+  for (const ParameterOptions& p : c.parameter) {
+    Overrides ties;
+    for (const TieOptions& t : c.tie) {
+      if (t.to == p.key) ties.emplace_back(t.key, t.ratio);
+    }
+    out.push_back({p.key, p.min, p.max, p.scaling, p.relative_to, p.scales, ties});
+  }
   return out;
 }
 
@@ -52,6 +57,10 @@ Overrides SceneValues(const std::vector<Parameter>& parameters, const std::vecto
       v *= base->second;
     }
     out.emplace_back(parameters[k].key, v);
+  }
+  for (std::size_t k = 0; k < parameters.size(); ++k) {
+    for (const auto& [key, ratio] : parameters[k].ties)
+      out.emplace_back(key, ratio * out[k].second);
   }
   return out;
 }

@@ -32,7 +32,8 @@ struct Parameter {
   std::string relative_to =
       {};  // empty, or an earlier parameter's key: the value is a multiple of it
   std::vector<std::string> scales = {};  // names of the targets proportional to the value
-  double FromUnit(double u) const;       // u in [0, 1] to the value
+  Overrides ties = {};              // keys set to ratio x this parameter's scene value ([[tie]])
+  double FromUnit(double u) const;  // u in [0, 1] to the value
   double ToUnit(double value) const;
   std::string Label() const;  // the key, or "key/relative_to" for a ratio
 };
@@ -49,7 +50,7 @@ std::vector<Parameter> ParametersOf(const CalibrationConfig& c);
 std::vector<Target> TargetsOf(const CalibrationConfig& c);
 
 // The scene keys' values for the searched `values`: a parameter relative to another is its value
-// times the other's scene value.
+// times the other's scene value; each of a parameter's ties follows its scene value.
 Overrides SceneValues(const std::vector<Parameter>& parameters, const std::vector<double>& values);
 
 // Runs `realisations` seeds (seed, seed + 1, ...) of every target's scene with the parameter values

@@ -283,13 +283,14 @@ LocalObjective Plain(Runner& runner, Stage stage) {
 // readings for the others.
 struct Move {
   std::vector<double> unit;
-  double predicted = 0;  // J of the predicted readings
+  double predicted = 0;          // J of the predicted readings
+  std::vector<double> readings;  // per target
 };
 
 std::optional<Move> ScaledMove(const Evaluation& e, const std::vector<Parameter>& parameters,
                                const std::vector<Target>& targets) {
   std::vector<double> predicted = e.mean;
-  Move m{e.unit, 0};
+  Move m{e.unit, 0, {}};
   bool any = false;
   for (std::size_t k = 0; k < parameters.size(); ++k) {
     const Parameter& p = parameters[k];
@@ -313,7 +314,43 @@ std::optional<Move> ScaledMove(const Evaluation& e, const std::vector<Parameter>
     const double r = (predicted[t] - targets[t].value) / targets[t].uncertainty;
     m.predicted += targets[t].weight * r * r;
   }
+  m.readings = std::move(predicted);
   return m;
+}
+
+// The coordinates no target is proportional to (the ratios), in order.
+std::vector<std::size_t> FreeCoordinates(const std::vector<Parameter>& parameters) {
+  std::vector<std::size_t> free;
+  for (std::size_t k = 0; k < parameters.size(); ++k) {
+    if (parameters[k].scales.empty()) free.push_back(k);
+  }
+  return free;
+}
+
+// The successful evaluations as points of the reduced problem: at their free coordinates, with
+// the readings and the J their moves predict (their own where no move applies); `full` receives
+// each one's moved point in the whole cube.
+std::vector<Evaluation> Reduced(const std::vector<Evaluation>& all,
+                                const std::vector<Parameter>& parameters,
+                                const std::vector<Target>& targets,
+                                const std::vector<std::size_t>& free,
+                                std::vector<std::vector<double>>& full) {
+  std::vector<Evaluation> out;
+  full.clear();
+  for (const Evaluation& e : all) {
+    if (!e.ok) continue;
+    Evaluation r = e;
+    r.unit.clear();
+    for (const std::size_t k : free) r.unit.push_back(e.unit[k]);
+    const std::optional<Move> m = ScaledMove(e, parameters, targets);
+    if (m) {
+      r.mean = m->readings;
+      r.objective = m->predicted;
+    }
+    full.push_back(m ? m->unit : e.unit);
+    out.push_back(std::move(r));
+  }
+  return out;
 }
 
 // Evaluates the moves of the evaluations not moved before that predict a tenth less than the best
@@ -384,6 +421,61 @@ double TrustRegion(Runner& runner, const std::vector<Target>& targets, int reali
   return radius;
 }
 
+// Stage 2 with proportional parameters: the trust region above in the free coordinates alone, on
+// what every evaluation's move predicts (Reduced), so that each evaluation, wherever its
+// proportional parameters lay, is a point of the reduced problem and the design is one in the
+// ratios, an evaluation a point. The box is about the point whose move predicts the least J and
+// starts at half the cube (the reduced problem is small and the design spans it). Its surrogate's
+// minimum is evaluated with the proportional coordinates of that point's move, and the minimum's
+// own move follows through `rescale` when it promises a gain; the box grows by half after a
+// predicted gain and halves after none.
+double ReducedTrustRegion(Runner& runner, const std::vector<Parameter>& parameters,
+                          const std::vector<Target>& targets, int realisations,
+                          const std::function<bool()>& rescale, std::string& converged) {
+  const std::vector<std::size_t> free = FreeCoordinates(parameters);
+  const std::size_t fit_points =
+      2 * static_cast<std::size_t>(Quadratic::Terms(static_cast<int>(free.size()), true));
+  double radius = 0.5;
+  while (!runner.Exhausted() && radius >= 0.02) {
+    converged = runner.Converged();
+    if (!converged.empty()) break;
+    if (rescale()) continue;
+    std::vector<std::vector<double>> full;
+    const std::vector<Evaluation> reduced =
+        Reduced(runner.evaluations(), parameters, targets, free, full);
+    std::size_t b = 0;
+    for (std::size_t k = 1; k < reduced.size(); ++k) {
+      if (reduced[k].objective < reduced[b].objective) b = k;
+    }
+    std::vector<double> lo(free.size()), hi(free.size());
+    for (std::size_t i = 0; i < free.size(); ++i) {
+      lo[i] = std::max(0.0, reduced[b].unit[i] - radius);
+      hi[i] = std::min(1.0, reduced[b].unit[i] + radius);
+    }
+    const Surrogate s =
+        FitSurrogate(Nearest(reduced, reduced[b].unit, fit_points), targets, realisations);
+    const std::vector<double> y = MinimiseSurrogate(s, targets, reduced[b].unit, lo, hi);
+    std::vector<double> u = full[b];
+    for (std::size_t i = 0; i < free.size(); ++i) u[free[i]] = y[i];
+    const bool repeat = std::any_of(reduced.begin(), reduced.end(), [&y](const Evaluation& e) {
+      double d2 = 0;
+      for (std::size_t i = 0; i < y.size(); ++i) d2 += (y[i] - e.unit[i]) * (y[i] - e.unit[i]);
+      return d2 < 1e-8;
+    });
+    if (repeat) {
+      radius *= 0.5;
+      continue;
+    }
+    const double before = reduced[b].objective;
+    runner.Batch({u}, Stage::kSurrogate);
+    const Evaluation& e = runner.evaluations().back();
+    const std::optional<Move> m = e.ok ? ScaledMove(e, parameters, targets) : std::nullopt;
+    const double after = m ? m->predicted : (e.ok ? e.objective : before);
+    radius = after < before - 1e-3 * before ? std::min(0.5, 1.5 * radius) : 0.5 * radius;
+  }
+  return radius;
+}
+
 // Stage 3 of the staged search: BOBYQA from the best point with a trust radius `step`. With
 // proportional parameters, over the other coordinates alone (the proportional ones held at the
 // best point's) and on the objective their moves predict, ScaledMove's J, which is what the
@@ -394,10 +486,7 @@ double TrustRegion(Runner& runner, const std::vector<Target>& targets, int reali
 std::string Polish(Runner& runner, const std::vector<Parameter>& parameters,
                    const std::vector<Target>& targets, double step) {
   const std::vector<double> anchor = runner.evaluations()[runner.Best()].unit;
-  std::vector<std::size_t> free;
-  for (std::size_t k = 0; k < parameters.size(); ++k) {
-    if (parameters[k].scales.empty()) free.push_back(k);
-  }
+  const std::vector<std::size_t> free = FreeCoordinates(parameters);
   const int patience = 3 * (static_cast<int>(free.size()) + 1);
   if (free.size() == parameters.size())
     return Local(runner, nlopt::LN_BOBYQA, anchor, step, Plain(runner, Stage::kLocal), true,
@@ -435,7 +524,11 @@ std::string Staged(Runner& runner, const std::vector<Parameter>& parameters,
     return !runner.Exhausted() && Rescale(runner, parameters, targets, moved);
   };
   std::string converged;
-  const double radius = TrustRegion(runner, targets, o.realisations, n, rescale, converged);
+  const std::size_t free = FreeCoordinates(parameters).size();
+  const double radius =
+      free > 0 && free < parameters.size()
+          ? ReducedTrustRegion(runner, parameters, targets, o.realisations, rescale, converged)
+          : TrustRegion(runner, targets, o.realisations, n, rescale, converged);
   if (!converged.empty()) return converged;
   if (runner.Exhausted()) return runner.WhyExhausted();
   const std::string why = Polish(runner, parameters, targets, std::max(radius, 0.02));

@@ -81,6 +81,51 @@ TEST(Calibrate, RelativeParametersAreMultiplesOfAnother) {
   EXPECT_THROW(parse(ks + kn + target), core::InputError);  // the base comes after it
 }
 
+// A tie holds a key at a fixed multiple of a parameter's scene value, a multiple's included: kn
+// 4e13 Pa/m with the contact tied at 8e-7 m^2 gives 3.2e7 N/m, ks = 2.5 kn = 1e14 with a tie of
+// 0.5 gives 5e13 (the products by hand). A tie to no parameter, or of a key a parameter or another
+// tie sets, is refused saying which.
+TEST(Calibrate, TiesFollowTheirParameter) {
+  const auto parse = [](const std::string& text) {
+    return core::ParseConfig<CalibrationConfig>(
+        core::ConfigDocument::Parse(text, "calibrate.toml", "/cfg"));
+  };
+  const std::string target =
+      "[[target]]\nscene = \"s.toml\"\nfield = \"peak_stress_Pa\"\nvalue = 1\nuncertainty = 1\n";
+  const std::string params =
+      "[[parameter]]\nkey = \"bond.normal_stiffness\"\nmin = 1e13\nmax = 1e14\n"
+      "[[parameter]]\nkey = \"bond.shear_stiffness\"\nmin = 1\nmax = 2\nrelative_to = "
+      "\"bond.normal_stiffness\"\n";
+  const auto tie = [](const std::string& key, const std::string& to, double ratio) {
+    return fmt::format("[[tie]]\nkey = \"{}\"\nto = \"{}\"\nratio = {}\n", key, to, ratio);
+  };
+  const CalibrationConfig c =
+      parse(params + tie("contact.normal_stiffness", "bond.normal_stiffness", 8e-7) +
+            tie("flat_joint.shear_stiffness", "bond.shear_stiffness", 0.5) + target);
+  const Overrides v = SceneValues(ParametersOf(c), {4e13, 2.5});
+  ASSERT_EQ(v.size(), 4u);
+  EXPECT_EQ(v[2].first, "contact.normal_stiffness");
+  EXPECT_DOUBLE_EQ(v[2].second, 3.2e7);
+  EXPECT_EQ(v[3].first, "flat_joint.shear_stiffness");
+  EXPECT_DOUBLE_EQ(v[3].second, 5e13);
+  const auto refused = [&](const std::string& text, const std::string& says) {
+    try {
+      parse(text);
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const core::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+    }
+  };
+  refused(params + tie("contact.normal_stiffness", "bond.tensile_strength", 1) + target,
+          "to = \"bond.tensile_strength\" is no parameter's key");
+  refused(params + tie("bond.shear_stiffness", "bond.normal_stiffness", 1) + target,
+          "the key is set twice");
+  refused(params + tie("contact.normal_stiffness", "bond.normal_stiffness", 1) +
+              tie("contact.normal_stiffness", "bond.shear_stiffness", 1) + target,
+          "the key is set twice");
+  refused(params + tie("contact.normal_stiffness", "bond.normal_stiffness", 0) + target, "ratio");
+}
+
 // J = sum w r^2 and its scatter sqrt(sum (2 w r e)^2) + sum w e^2, e = sd / sqrt(R) / u.
 TEST(Calibrate, ObjectiveAndItsScatter) {
   const std::vector<Target> targets{{"a", "peak_stress_Pa", {}, 10.0, 2.0, 1.0},

@@ -2,6 +2,7 @@
 // rock-like model whose readings are proportional to a strength and a stiffness by construction.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -21,21 +22,28 @@ namespace {
 // strength s and the ratio c / s. The readings: UCS = s g, BTS = s h, E = kn q, nu = p, with g,
 // h, q, p functions of the two ratios alone, so UCS and BTS are exactly proportional to s and E
 // to kn. A 3 % ripple in the ratios stands for the seed's rough response (a crack path that
-// changes with them) which a quadratic surrogate cannot follow.
+// changes with them) which a quadratic surrogate cannot follow. Coupled, as the flat-joint DEM
+// is (measured on data_synthetic/dem/rock/uct.toml: c / sigma_c 30 -> 15 moved nu 0.24 -> 0.10
+// and E 46 -> 50 GPa at the same stiffnesses), nu and E depend on both ratios; its four targets
+// are met near ks / kn 1.4, c / s 51 (a grid search of the formulas).
 class RockModel final : public Simulator {
  public:
+  explicit RockModel(bool coupled = false) : coupled_(coupled) {}
   std::vector<std::vector<double>> Run(const Overrides& v, int realisations,
                                        std::uint64_t) override {
     const double kn = v[0].second, ks = v[1].second / kn, s = v[2].second, c = v[3].second / s;
     const double ripple = 1 + 0.03 * std::sin(23 * std::log(c)) * std::cos(19 * std::log(ks));
     const double ucs = s * (2.2 + 0.45 * c) * std::pow(ks, 0.2) * ripple;
     const double bts = s * 0.9 * std::pow(c, 0.15) / ripple;
-    const double e = kn * 6e-4 * std::pow(ks, 0.3);
-    const double nu = 0.45 / (1 + ks);
+    const double e = kn * 6e-4 * std::pow(ks, 0.3) * (coupled_ ? std::pow(20 / c, 0.2) : 1.0);
+    const double nu = 0.45 / (1 + ks) * (coupled_ ? std::pow(c / 20, 0.3) : 1.0);
     const auto n = static_cast<std::size_t>(realisations);
     return {std::vector<double>(n, ucs), std::vector<double>(n, bts), std::vector<double>(n, e),
             std::vector<double>(n, nu)};
   }
+
+ private:
+  bool coupled_;
 };
 
 struct RockCase {
@@ -49,14 +57,14 @@ struct RockCase {
                               {"nu", "nu", {}, 0.25, 0.03}};
 };
 
-SearchResult Calibrate(const RockCase& k, std::uint64_t seed = 1) {
+SearchResult Calibrate(const RockCase& k, std::uint64_t seed = 1, bool coupled = false) {
   core::NullProgress progress;
   SearchOptions o;
   o.budget = 60;
   o.realisations = 1;
   o.threads = 2;
   o.seed = seed;
-  RockModel model;
+  RockModel model(coupled);
   return Search(k.parameters, k.targets, model, o, nullptr, progress);
 }
 
@@ -79,7 +87,7 @@ TEST(Scales, AMoveHitsASingleScaledTargetExactly) {
 
 // Over twelve designs (seeds), the search with the moves meets all four targets within their
 // uncertainty every time, in fewer evaluations than the same search without them, whose surrogate
-// and BOBYQA steps must find the two scales as well (measured: 168 against 292, two of the plain
+// and BOBYQA steps must find the two scales as well (measured: 148 against 292, two of the plain
 // searches at the budget of 60).
 TEST(Scales, TheMovesReachEveryTargetSooner) {
   std::size_t with_moves = 0, without_moves = 0;
@@ -97,6 +105,24 @@ TEST(Scales, TheMovesReachEveryTargetSooner) {
   std::printf("evaluations over 12 designs: %zu with the moves, %zu without\n", with_moves,
               without_moves);
   EXPECT_LT(static_cast<double>(with_moves), 0.75 * static_cast<double>(without_moves));
+}
+
+// The coupled model: every one of twelve designs meets the four targets within the budget of 60
+// (measured: 154 evaluations in all, at most 13 a design; 183 and 22 with the trust region in
+// the whole cube).
+TEST(Scales, TheCoupledModelIsMetWithinTheBudget) {
+  std::size_t total = 0, most = 0;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    const RockCase k;
+    const SearchResult r = Calibrate(k, seed, true);
+    EXPECT_EQ(r.stopped_by, "converged (every target within its uncertainty)") << seed;
+    const Evaluation& best = r.evaluations[r.best];
+    for (std::size_t t = 0; t < 4; ++t)
+      EXPECT_LE(std::abs(best.mean[t] - k.targets[t].value), k.targets[t].uncertainty) << t;
+    total += r.evaluations.size();
+    most = std::max(most, r.evaluations.size());
+  }
+  std::printf("coupled model, evaluations over 12 designs: %zu, at most %zu\n", total, most);
 }
 
 CalibrationConfig Parse(const std::string& text) {
