@@ -329,19 +329,30 @@ std::vector<std::size_t> FreeCoordinates(const std::vector<Parameter>& parameter
 
 // The successful evaluations as points of the reduced problem: at their free coordinates, with
 // the readings and the J their moves predict (their own where no move applies); `full` receives
-// each one's moved point in the whole cube.
+// each one's moved point in the whole cube. Of the evaluations at the same free coordinates (a
+// point and its moves) only the one nearest the targets counts: its move is the shortest, and
+// the DEM is proportional only over short moves (its contacts' geometry changes with the strain
+// at the peak, which a move of the strength over the stiffness changes).
 std::vector<Evaluation> Reduced(const std::vector<Evaluation>& all,
                                 const std::vector<Parameter>& parameters,
                                 const std::vector<Target>& targets,
                                 const std::vector<std::size_t>& free,
                                 std::vector<std::vector<double>>& full) {
+  const auto at = [&free](const Evaluation& e) {
+    std::vector<double> y;
+    for (const std::size_t k : free) y.push_back(e.unit[k]);
+    return y;
+  };
   std::vector<Evaluation> out;
   full.clear();
   for (const Evaluation& e : all) {
     if (!e.ok) continue;
+    const bool nearer = std::any_of(all.begin(), all.end(), [&](const Evaluation& o) {
+      return o.ok && o.objective < e.objective && at(o) == at(e);
+    });
+    if (nearer) continue;
     Evaluation r = e;
-    r.unit.clear();
-    for (const std::size_t k : free) r.unit.push_back(e.unit[k]);
+    r.unit = at(e);
     const std::optional<Move> m = ScaledMove(e, parameters, targets);
     if (m) {
       r.mean = m->readings;

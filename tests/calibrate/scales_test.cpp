@@ -25,7 +25,8 @@ namespace {
 // changes with them) which a quadratic surrogate cannot follow. Coupled, as the flat-joint DEM
 // is (measured on data_synthetic/dem/rock/uct.toml: c / sigma_c 30 -> 15 moved nu 0.24 -> 0.10
 // and E 46 -> 50 GPa at the same stiffnesses), nu and E depend on both ratios; its four targets
-// are met near ks / kn 1.4, c / s 51 (a grid search of the formulas).
+// are met near ks / kn 1.4, c / s 51 (a grid search of the formulas; the strain term below is 1
+// there).
 class RockModel final : public Simulator {
  public:
   explicit RockModel(bool coupled = false) : coupled_(coupled) {}
@@ -36,7 +37,10 @@ class RockModel final : public Simulator {
     const double ucs = s * (2.2 + 0.45 * c) * std::pow(ks, 0.2) * ripple;
     const double bts = s * 0.9 * std::pow(c, 0.15) / ripple;
     const double e = kn * 6e-4 * std::pow(ks, 0.3) * (coupled_ ? std::pow(20 / c, 0.2) : 1.0);
-    const double nu = 0.45 / (1 + ks) * (coupled_ ? std::pow(c / 20, 0.3) : 1.0);
+    // Coupled, nu also grows with the strain at the peak (UCS / E; 1 at the targets'), which a
+    // move of s or kn changes: the moves are then proportional only nearly.
+    const double strain = coupled_ ? std::pow(ucs / e / (200.0 / 60e3), 0.15) : 1.0;
+    const double nu = 0.45 / (1 + ks) * (coupled_ ? std::pow(c / 20, 0.3) * strain : 1.0);
     const auto n = static_cast<std::size_t>(realisations);
     return {std::vector<double>(n, ucs), std::vector<double>(n, bts), std::vector<double>(n, e),
             std::vector<double>(n, nu)};
@@ -108,7 +112,7 @@ TEST(Scales, TheMovesReachEveryTargetSooner) {
 }
 
 // The coupled model: every one of twelve designs meets the four targets within the budget of 60
-// (measured: 154 evaluations in all, at most 13 a design; 183 and 22 with the trust region in
+// (measured: 167 evaluations in all, at most 18 a design; 197 and 24 with the trust region in
 // the whole cube).
 TEST(Scales, TheCoupledModelIsMetWithinTheBudget) {
   std::size_t total = 0, most = 0;
