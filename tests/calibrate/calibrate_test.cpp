@@ -126,6 +126,34 @@ TEST(Calibrate, TiesFollowTheirParameter) {
   refused(params + tie("contact.normal_stiffness", "bond.normal_stiffness", 0) + target, "ratio");
 }
 
+// Every committed calibration config loads, and each of its targets' scenes takes its keys, the
+// ties' included (the check a calibration makes before it runs anything; no DEM run). The rock
+// configs tie the contact stiffness at 8e-7 m^2: 8e-7 x the middle of kn's log bounds,
+// sqrt(1.5e13 x 2e14), in the scene the check reads.
+TEST(Calibrate, TheCommittedConfigsTakeTheirKeys) {
+  const std::filesystem::path root =
+      std::filesystem::path(ROCKLAB_SOURCE_DIR) / "data_synthetic/calibrate";
+  int configs = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(root)) {
+    const std::filesystem::path file = entry.path() / "calibrate.toml";
+    if (!std::filesystem::exists(file)) continue;
+    SCOPED_TRACE(file.string());
+    const auto c = core::LoadConfig<CalibrationConfig>(file);
+    EXPECT_NO_THROW(DemSimulator(TargetsOf(c), ParametersOf(c)));
+    ++configs;
+  }
+  EXPECT_GE(configs, 3);
+  const auto rock = core::LoadConfig<CalibrationConfig>(root / "rock/calibrate.toml");
+  const std::vector<Parameter> p = ParametersOf(rock);
+  std::vector<double> middle;
+  for (const Parameter& q : p) middle.push_back(q.FromUnit(0.5));
+  const Overrides v = SceneValues(p, middle);
+  const auto contact = std::find_if(
+      v.begin(), v.end(), [](const auto& kv) { return kv.first == "contact.normal_stiffness"; });
+  ASSERT_NE(contact, v.end());
+  EXPECT_NEAR(contact->second, 8e-7 * std::sqrt(1.5e13 * 2e14), 1e-6 * contact->second);
+}
+
 // J = sum w r^2 and its scatter sqrt(sum (2 w r e)^2) + sum w e^2, e = sd / sqrt(R) / u.
 TEST(Calibrate, ObjectiveAndItsScatter) {
   const std::vector<Target> targets{{"a", "peak_stress_Pa", {}, 10.0, 2.0, 1.0},
