@@ -185,21 +185,20 @@ std::vector<Evaluation> Reduced(const std::vector<Evaluation>& all,
                                 const std::vector<Target>& targets,
                                 const std::vector<std::size_t>& free,
                                 std::vector<std::vector<double>>& full) {
-  const auto at = [&free](const Evaluation& e) {
-    std::vector<double> y;
-    for (const std::size_t k : free) y.push_back(e.unit[k]);
-    return y;
-  };
+  std::vector<std::vector<double>> at(all.size());
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    for (const std::size_t i : free) at[k].push_back(all[k].unit[i]);
+  }
   std::vector<Evaluation> out;
   full.clear();
-  for (const Evaluation& e : all) {
-    if (!e.ok) continue;
-    const bool nearer = std::any_of(all.begin(), all.end(), [&](const Evaluation& o) {
-      return o.ok && o.objective < e.objective && at(o) == at(e);
-    });
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    const Evaluation& e = all[k];
+    bool nearer = !e.ok;
+    for (std::size_t q = 0; q < all.size() && !nearer; ++q)
+      nearer = all[q].ok && all[q].objective < e.objective && at[q] == at[k];
     if (nearer) continue;
     Evaluation r = e;
-    r.unit = at(e);
+    r.unit = at[k];
     const std::optional<Move> m = ScaledMove(e, parameters, targets);
     if (m) {
       r.mean = m->readings;
@@ -239,42 +238,58 @@ bool Rescale(Runner& runner, const std::vector<Parameter>& parameters,
   return true;
 }
 
+// One step's proposal of a trust region: the surrogate of the successful `points` nearest
+// `centre` (twice the full quadratic's terms at most) minimised within the box of half-width
+// `radius` about it; nullopt when that minimum is one of the points already.
+std::optional<std::vector<double>> Propose(const std::vector<Evaluation>& points,
+                                           const std::vector<double>& centre, double radius,
+                                           const std::vector<Target>& targets, int realisations) {
+  const std::size_t fit_points =
+      2 * static_cast<std::size_t>(Quadratic::Terms(static_cast<int>(centre.size()), true));
+  std::vector<double> lo(centre.size()), hi(centre.size());
+  for (std::size_t k = 0; k < centre.size(); ++k) {
+    lo[k] = std::max(0.0, centre[k] - radius);
+    hi[k] = std::min(1.0, centre[k] + radius);
+  }
+  const Surrogate s = FitSurrogate(Nearest(points, centre, fit_points), targets, realisations);
+  std::vector<double> x = MinimiseSurrogate(s, targets, centre, lo, hi);
+  const bool repeat = std::any_of(points.begin(), points.end(), [&x](const Evaluation& e) {
+    double d2 = 0;
+    for (std::size_t k = 0; k < x.size(); ++k) d2 += (x[k] - e.unit[k]) * (x[k] - e.unit[k]);
+    return d2 < 1e-8;
+  });
+  if (repeat) return std::nullopt;
+  return x;
+}
+
+// The trust region's next half-width: grown by half (to 0.5 at most) after a gain of 0.1 % in J,
+// halved after none.
+double NextRadius(double radius, double before, double after) {
+  return after < before - 1e-3 * before ? std::min(0.5, 1.5 * radius) : 0.5 * radius;
+}
+
 // Stage 2 of the staged search, a trust region on response surfaces: the surfaces of the
 // evaluations nearest the best point, minimised within a box of half-width `radius` about it; the
 // minimum is evaluated, and the box grows by half after a gain and halves after none, until it is
 // smaller than 0.02 of the cube or the best J is within its scatter (then `converged` says so).
 // Before each step, the moves along the proportional parameters that promise a gain are
 // evaluated (`rescale`). Returns the radius reached.
-double TrustRegion(Runner& runner, const std::vector<Target>& targets, int realisations, int n,
+double TrustRegion(Runner& runner, const std::vector<Target>& targets, int realisations,
                    const std::function<bool()>& rescale, std::string& converged) {
-  const std::size_t fit_points = 2 * static_cast<std::size_t>(Quadratic::Terms(n, true));
   double radius = 0.25;
   while (!runner.Exhausted() && radius >= 0.02) {
-    const Evaluation& best = runner.evaluations()[runner.Best()];
     converged = runner.Converged();
     if (!converged.empty()) break;
     if (rescale()) continue;
-    std::vector<double> lo(static_cast<std::size_t>(n)), hi(static_cast<std::size_t>(n));
-    for (std::size_t k = 0; k < lo.size(); ++k) {
-      lo[k] = std::max(0.0, best.unit[k] - radius);
-      hi[k] = std::min(1.0, best.unit[k] + radius);
-    }
-    const Surrogate s =
-        FitSurrogate(Nearest(runner.evaluations(), best.unit, fit_points), targets, realisations);
-    const std::vector<double> x = MinimiseSurrogate(s, targets, best.unit, lo, hi);
-    bool repeat = false;
-    for (const Evaluation& e : runner.evaluations()) {
-      double d2 = 0;
-      for (std::size_t k = 0; k < x.size(); ++k) d2 += (x[k] - e.unit[k]) * (x[k] - e.unit[k]);
-      repeat = repeat || d2 < 1e-8;
-    }
-    if (repeat) {
+    const Evaluation& best = runner.evaluations()[runner.Best()];
+    const double before = best.objective;
+    const std::optional<std::vector<double>> x =
+        Propose(runner.evaluations(), best.unit, radius, targets, realisations);
+    if (!x) {
       radius *= 0.5;
       continue;
     }
-    const double before = best.objective;
-    const double f = runner.Batch({x}, Stage::kSurrogate).at(0);
-    radius = f < before - 1e-3 * before ? std::min(0.5, 1.5 * radius) : 0.5 * radius;
+    radius = NextRadius(radius, before, runner.Batch({*x}, Stage::kSurrogate).at(0));
   }
   return radius;
 }
@@ -291,8 +306,6 @@ double ReducedTrustRegion(Runner& runner, const std::vector<Parameter>& paramete
                           const std::vector<Target>& targets, int realisations,
                           const std::function<bool()>& rescale, std::string& converged) {
   const std::vector<std::size_t> free = FreeCoordinates(parameters);
-  const std::size_t fit_points =
-      2 * static_cast<std::size_t>(Quadratic::Terms(static_cast<int>(free.size()), true));
   double radius = 0.5;
   while (!runner.Exhausted() && radius >= 0.02) {
     converged = runner.Converged();
@@ -305,31 +318,19 @@ double ReducedTrustRegion(Runner& runner, const std::vector<Parameter>& paramete
     for (std::size_t k = 1; k < reduced.size(); ++k) {
       if (reduced[k].objective < reduced[b].objective) b = k;
     }
-    std::vector<double> lo(free.size()), hi(free.size());
-    for (std::size_t i = 0; i < free.size(); ++i) {
-      lo[i] = std::max(0.0, reduced[b].unit[i] - radius);
-      hi[i] = std::min(1.0, reduced[b].unit[i] + radius);
-    }
-    const Surrogate s =
-        FitSurrogate(Nearest(reduced, reduced[b].unit, fit_points), targets, realisations);
-    const std::vector<double> y = MinimiseSurrogate(s, targets, reduced[b].unit, lo, hi);
-    std::vector<double> u = full[b];
-    for (std::size_t i = 0; i < free.size(); ++i) u[free[i]] = y[i];
-    const bool repeat = std::any_of(reduced.begin(), reduced.end(), [&y](const Evaluation& e) {
-      double d2 = 0;
-      for (std::size_t i = 0; i < y.size(); ++i) d2 += (y[i] - e.unit[i]) * (y[i] - e.unit[i]);
-      return d2 < 1e-8;
-    });
-    if (repeat) {
+    const std::optional<std::vector<double>> y =
+        Propose(reduced, reduced[b].unit, radius, targets, realisations);
+    if (!y) {
       radius *= 0.5;
       continue;
     }
+    std::vector<double> u = full[b];
+    for (std::size_t i = 0; i < free.size(); ++i) u[free[i]] = (*y)[i];
     const double before = reduced[b].objective;
     runner.Batch({u}, Stage::kSurrogate);
     const Evaluation& e = runner.evaluations().back();
     const std::optional<Move> m = e.ok ? ScaledMove(e, parameters, targets) : std::nullopt;
-    const double after = m ? m->predicted : (e.ok ? e.objective : before);
-    radius = after < before - 1e-3 * before ? std::min(0.5, 1.5 * radius) : 0.5 * radius;
+    radius = NextRadius(radius, before, m ? m->predicted : (e.ok ? e.objective : before));
   }
   return radius;
 }
@@ -386,7 +387,7 @@ std::string Staged(Runner& runner, const std::vector<Parameter>& parameters,
   const double radius =
       free > 0 && free < parameters.size()
           ? ReducedTrustRegion(runner, parameters, targets, o.realisations, rescale, converged)
-          : TrustRegion(runner, targets, o.realisations, n, rescale, converged);
+          : TrustRegion(runner, targets, o.realisations, rescale, converged);
   if (!converged.empty()) return converged;
   if (runner.Exhausted()) return runner.WhyExhausted();
   const std::string why = Polish(runner, parameters, targets, std::max(radius, 0.02));
