@@ -58,7 +58,7 @@ rocklab_warnings(dem_scene)
 
 # The random packing alone from 5,000 to 500,000 spheres (issue 24): a plain program.
 add_executable(packing packing.cpp)
-target_link_libraries(packing PRIVATE rocklab_dem)
+target_link_libraries(packing PRIVATE rocklab_dem OpenMP::OpenMP_CXX)
 rocklab_warnings(packing)
 
 # A calibration of the random-packed disc with and without its packings reused (issue 24).

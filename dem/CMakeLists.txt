@@ -6,6 +6,7 @@ add_library(rocklab_dem
   grains.cpp
   neighbours.cpp
   packing.cpp
+  packing_dem.cpp
   packing_cache.cpp
   bond/bond.cpp
   bond/flat_joint.cpp

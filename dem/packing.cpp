@@ -11,8 +11,9 @@
 
 #include "core/error.hpp"
 #include "core/rng.hpp"
-#include "dem/engine.hpp"
 #include "dem/neighbours.hpp"
+#include "dem/packing_dem.hpp"
+#include "dem/packing_domain.hpp"
 
 namespace rocklab::dem {
 
@@ -47,117 +48,23 @@ Particles Hcp(double r, double density, const Vec3& h, int axis, Keep keep) {
   return p;
 }
 
-// The specimen as a region for sphere centres: inside, and the push back in.
-struct Domain {
-  Region region;
-  double radius = 0, half = 0;  // disc and cylinder: R, half thickness or length
-  Vec3 box;                     // block: half sizes
-  bool one_layer = false;
-
-  double Volume() const {
-    switch (region) {
-      case Region::kDisc:
-        return one_layer ? std::numbers::pi * radius * radius
-                         : std::numbers::pi * radius * radius * 2 * half;
-      case Region::kCylinder:
-        return std::numbers::pi * radius * radius * 2 * half;
-      case Region::kBlock:
-        return 8 * box.x * box.y * box.z;
-    }
-    return 0;
-  }
-  // Moves the centre x of a sphere of radius r inside; returns how far it was outside.
-  double Confine(Vec3& x, double r) const {
-    double out = 0;
-    const auto clamp = [&out](double& v, double limit) {
-      const double lim = std::max(0.0, limit);
-      if (std::abs(v) > lim) {
-        out = std::max(out, std::abs(v) - lim);
-        v = std::copysign(lim, v);
-      }
-    };
-    const auto round = [&out](double& a, double& b, double limit) {
-      const double lim = std::max(0.0, limit), h = std::hypot(a, b);
-      if (h > lim) {
-        out = std::max(out, h - lim);
-        a *= lim / h;
-        b *= lim / h;
-      }
-    };
-    switch (region) {
-      case Region::kDisc:
-        round(x.x, x.y, radius - r);
-        if (one_layer)
-          x.z = 0;
-        else
-          clamp(x.z, half - r);
-        break;
-      case Region::kCylinder:
-        round(x.x, x.z, radius - r);
-        clamp(x.y, half - r);
-        break;
-      case Region::kBlock:
-        clamp(x.x, box.x - r);
-        clamp(x.y, box.y - r);
-        clamp(x.z, box.z - r);
-        break;
-    }
-    return out;
-  }
-  Vec3 Sample(core::Rng& rng, double r) const {
-    Vec3 x;
-    switch (region) {
-      case Region::kDisc:
-      case Region::kCylinder: {
-        const double a = 2 * std::numbers::pi * rng.Uniform(),
-                     s = (radius - r) * std::sqrt(rng.Uniform());
-        const double along = (one_layer ? 0.0 : rng.Uniform(-1, 1) * std::max(0.0, half - r));
-        x = region == Region::kDisc ? Vec3{s * std::cos(a), s * std::sin(a), along}
-                                    : Vec3{s * std::cos(a), along, s * std::sin(a)};
-        break;
-      }
-      case Region::kBlock:
-        x = {rng.Uniform(-1, 1) * (box.x - r), rng.Uniform(-1, 1) * (box.y - r),
-             rng.Uniform(-1, 1) * (box.z - r)};
-        break;
-    }
-    return x;
-  }
-};
-
-// The relaxation's loose porosities (the sweeps reach them in a few hundred), the DEM's growth
-// and relaxation steps, and the least mean shrink accepted after it (1 %).
-constexpr double kLoose3d = 0.45, kLooseOneLayer = 0.25;
-constexpr int kGrowSteps = 2000, kRelaxSteps = 6000, kGrowLimit = 40000;
-constexpr double kShrinkLimit = 0.99;
-
-// Gauss-Seidel sweeps at the present radii until no overlap (pair or boundary) exceeds `tol` or
-// `limit` sweeps, each pair parted by push_factor x its overlap; returns the largest overlap of
-// the last sweep.
-double Relax(Particles& p, const Domain& domain, NeighbourList& list, double tol, int limit,
-             int& sweeps, double push_factor) {
-  double worst = 0;
-  for (int s = 0; s < limit; ++s) {
-    if (list.Stale(p)) list.Build(p);
-    worst = 0;
-    for (const auto& [i, j] : list.pairs()) {
-      Vec3 d = p.position[j] - p.position[i];
-      const double dist = Norm(d);
-      const double overlap = p.radius[i] + p.radius[j] - dist;
-      if (overlap <= 0) continue;
-      worst = std::max(worst, overlap);
-      const Vec3 n = dist > 0 ? (1.0 / dist) * d : Vec3{1, 0, 0};
-      const Vec3 push = (0.5 * push_factor * overlap) * n;
-      p.position[i] -= push;
-      p.position[j] += push;
-    }
-    for (std::size_t k = 0; k < p.size(); ++k)
-      worst = std::max(worst, domain.Confine(p.position[k], p.radius[k]));
-    ++sweeps;
-    if (worst <= tol) break;
-  }
-  return worst;
-}
+// The DEM's schedule: the radii grow from kStart of their targets to them in kGrowSteps steps,
+// the spheres then relax under local damping kDamping until the springs' rms overlap is below
+// kSettled of the mean radius (at most kRelaxSteps steps; statistics every kCheckEvery). With a
+// target contact number, the radii grow at that rate up to the loose porosity (kLoose3d, one
+// layer kLooseOneLayer; none jams there), then by (1 - g0) in 10 kGrowSteps, the contacts
+// counted every kCheckContacts steps, for at most kGrowLimit steps; the jammed packing relaxes
+// under kJammedDamping to kJammedSettled, so that the shrink after leaves the pairs that touch
+// within about 0.01 % of their radii of contact (wider gaps soften a bonded packing at small
+// strains: its bonded pairs' contact springs engage late; at 2.5e-4 the virtual bar's cylinder
+// read a quasi-static modulus 5-6 % under its dynamic one, at 1e-4 3.3-3.5 %). Measured on the
+// bench disc and the cylinder of tests/integration/virtual_shpb_test.cpp against the schedule
+// before (docs/benchmarks.md); the least mean shrink accepted after the relaxation is 1 %.
+constexpr double kStart = 0.5, kLoose3d = 0.45, kLooseOneLayer = 0.25;
+constexpr int kGrowSteps = 200, kRelaxSteps = 20000, kGrowLimit = 40000, kCheckEvery = 50,
+              kCheckContacts = 10;
+constexpr double kDamping = 0.3, kSettled = 2.5e-3, kJammedDamping = 0.7, kJammedSettled = 1e-4;
+constexpr double kSkin = 0.3, kShrinkLimit = 0.99;
 
 Domain MakeDomain(const RandomPackingOptions& o, double rmax) {
   Domain domain;
@@ -213,10 +120,15 @@ std::vector<double> DrawRadii(const RandomPackingOptions& o, const Domain& domai
   return radii;
 }
 
+// The specimen's thinnest side (of a one-layer disc, its diameter).
+double Thinnest(const RandomPackingOptions& o, bool one_layer) {
+  if (o.region == Region::kBlock) return std::min({o.size.x, o.size.y, o.size.z});
+  return one_layer ? o.size.x : std::min(o.size.x, o.size.y);
+}
+
 [[noreturn]] void ThrowDoesNotFit(const RandomPackingOptions& o, std::size_t n, double rmax,
                                   double worst) {
-  const double thinnest = o.region == Region::kBlock ? std::min({o.size.x, o.size.y, o.size.z})
-                                                     : std::min(o.size.x, o.size.y);
+  const double thinnest = Thinnest(o, false);
   const bool across = o.region != Region::kBlock && o.size.x <= o.size.y;
   throw core::InputError(core::Error{
       core::Location{{},
@@ -234,60 +146,39 @@ std::vector<double> DrawRadii(const RandomPackingOptions& o, const Domain& domai
       "larger specimen.porosity"});
 }
 
-// Dropped at random at half size, grown by Gauss-Seidel relaxation up to the radius factor g0
-// (a loose porosity, below which the sweeps crawl); the spheres do not fit when overlaps stay.
-Particles GrowByRelaxation(const RandomPackingOptions& o, const Domain& domain,
-                           const std::vector<double>& radii, double g0, double rmax, core::Rng& rng,
-                           int& sweeps) {
-  Particles p;
-  constexpr double kStart = 0.5;
-  for (const double r : radii) p.Add(domain.Sample(rng, r), kStart * g0 * r, o.density);
-  NeighbourList list(0.3 * o.mean_radius);
-  constexpr int kStages = 16;
-  double worst = 0;
-  for (int stage = 1; stage <= kStages; ++stage) {
-    const double f = g0 * (kStart + (1 - kStart) * stage / kStages);
-    for (std::size_t k = 0; k < radii.size(); ++k) p.radius[k] = f * radii[k];
-    list.Build(p);  // the radii grew: pairs may have come within reach
-    const bool last = stage == kStages;
-    // Pushed a little past contact, so that the sweeps do not crawl towards it.
-    worst = Relax(p, domain, list, (last ? 1e-3 : 1e-2) * o.mean_radius, last ? 5000 : 200, sweeps,
-                  1.02);
+// The spheres' order along a cell grid of one mean diameter (z, then y, then x), so that the
+// spheres a sphere touches lie near it in memory.
+std::vector<std::size_t> CellOrder(const std::vector<Vec3>& x, double mean_radius) {
+  const std::size_t n = x.size();
+  const double cell = 2 * mean_radius;
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::vector<std::array<long, 3>> key(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    key[k] = {std::lround(std::floor(x[k].z / cell)), std::lround(std::floor(x[k].y / cell)),
+              std::lround(std::floor(x[k].x / cell))};
   }
-  if (!(worst <= 1e-3 * o.mean_radius)) ThrowDoesNotFit(o, radii.size(), rmax, worst);
-  return p;
+  std::stable_sort(order.begin(), order.end(),
+                   [&key](std::size_t a, std::size_t b) { return key[a] < key[b]; });
+  return order;
 }
 
-// The specimen's container as frictionless walls.
-void AddContainer(Engine& e, const Domain& domain) {
-  const auto flat = [&e](Vec3 at, Vec3 normal) { e.AddWall(Wall{at, normal, {}, 0.0}); };
-  switch (domain.region) {
-    case Region::kDisc:
-      e.AddWall(Wall{{domain.radius, 0, 0}, {-1, 0, 0}, {}, 0.0, domain.radius, {0, 0, 1}});
-      if (!domain.one_layer) {
-        flat({0, 0, domain.half}, {0, 0, -1});
-        flat({0, 0, -domain.half}, {0, 0, 1});
-      }
-      break;
-    case Region::kCylinder:
-      e.AddWall(Wall{{domain.radius, 0, 0}, {-1, 0, 0}, {}, 0.0, domain.radius, {0, 1, 0}});
-      flat({0, domain.half, 0}, {0, -1, 0});
-      flat({0, -domain.half, 0}, {0, 1, 0});
-      break;
-    case Region::kBlock:
-      for (int axis = 0; axis < 3; ++axis) {
-        const auto component = [axis](Vec3& v) -> double& {
-          return axis == 0 ? v.x : axis == 1 ? v.y : v.z;
-        };
-        for (const double side : {-1.0, 1.0}) {
-          Vec3 at, normal, box = domain.box;
-          component(at) = side * component(box);
-          component(normal) = -side;
-          flat(at, normal);
-        }
-      }
-      break;
+// The spheres dropped at random centres at kStart of their radii, in cell order (`radii`
+// reordered with them).
+Particles Drop(const RandomPackingOptions& o, const Domain& domain, std::vector<double>& radii,
+               core::Rng& rng) {
+  std::vector<Vec3> dropped;
+  dropped.reserve(radii.size());
+  for (const double r : radii) dropped.push_back(domain.Sample(rng, r));
+  Particles p;
+  std::vector<double> sorted;
+  sorted.reserve(radii.size());
+  for (const std::size_t k : CellOrder(dropped, o.mean_radius)) {
+    p.Add(dropped[k], kStart * radii[k], o.density);
+    sorted.push_back(radii[k]);
   }
+  radii = std::move(sorted);
+  return p;
 }
 
 // What the DEM stage reached.
@@ -301,41 +192,29 @@ double SecondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// The radii grown in the DEM from g0 to 1 (or until contact_number contacts per sphere, the
-// radii then scaled to the factor reached), then relaxed until the motion has died down against
-// the springs' energy. Returns the contacts per sphere; `p` gets the positions.
+// The radii grown in the DEM from kStart to 1 (or until contact_number contacts per sphere, past
+// the loose scale g0 at a tenth of the rate, the radii then scaled to the factor reached), then
+// relaxed. Returns the contacts per sphere; `p` gets the positions.
 double GrowByDem(const RandomPackingOptions& o, const Domain& domain, std::vector<double>& radii,
                  double g0, Particles& p, DemStage& stage) {
   int& steps = stage.steps;
   const auto t0 = std::chrono::steady_clock::now();
   const std::size_t n = radii.size();
-  Particles q;
-  for (std::size_t k = 0; k < n; ++k) {
-    q.Add(p.position[k], radii[k], o.density);
-    q.radius[k] = p.radius[k];
-  }
-  const double kn = 1e7;  // N/m; the packing's geometry does not depend on it
-  EngineOptions eo;
-  eo.local_damping = 0.7;
-  eo.skin = 0.2 * o.mean_radius;
-  eo.check_energy = false;
-  Engine e(std::move(q), {}, ContactProperties{kn, 0.0, 0.0, 0.0}, eo);
-  AddContainer(e, domain);
-  Particles& ep = e.particles();
-  double grown = 0, f = g0, contacts = 0;
-  const double rate = (1 - g0) / kGrowSteps;  // radius factor per step
   const bool by_contacts = o.contact_number > 0;
-  for (int s = 1; by_contacts ? s <= kGrowLimit : s <= kGrowSteps; ++s, ++steps) {
-    f = by_contacts ? g0 + rate * s : g0 + (1 - g0) * s / kGrowSteps;
-    for (std::size_t k = 0; k < n; ++k) ep.radius[k] = f * radii[k];
-    grown += rate * o.mean_radius * o.size_ratio;
-    if (grown > 0.2 * eo.skin) {
-      e.RadiiChanged();
-      grown = 0;
-    }
-    e.Step();
-    if (by_contacts && s % 50 == 0) {
-      contacts = 2.0 * static_cast<double>(e.touching_pairs()) / static_cast<double>(n);
+  SpringPacking dem(domain, p.position, radii, kStart, kSkin * o.mean_radius,
+                    by_contacts ? kJammedDamping : kDamping);
+  const auto per_sphere = [n](const SpringStats& st) {
+    return 2.0 * static_cast<double>(st.touching) / static_cast<double>(n);
+  };
+  // Radius factor per step; with a contact number, past g0: (1 - g0) in 10 kGrowSteps.
+  const double rate = (1 - kStart) / kGrowSteps, slow = (1 - g0) / (10 * kGrowSteps);
+  double f = kStart, contacts = 0;
+  for (int s = 1; by_contacts ? s <= kGrowLimit : f < 1; ++s, ++steps) {
+    f = std::min(by_contacts ? 1e9 : 1.0, f + (by_contacts && f >= g0 ? slow : rate));
+    dem.Scale(f);
+    dem.Step();
+    if (by_contacts && f >= g0 && s % kCheckContacts == 0) {
+      contacts = per_sphere(dem.Stats());
       if (contacts >= o.contact_number) break;
     }
   }
@@ -349,19 +228,20 @@ double GrowByDem(const RandomPackingOptions& o, const Domain& domain, std::vecto
   if (by_contacts) {
     for (double& r : radii) r *= f;
   }
-  e.RadiiChanged();
   stage.growth_s = SecondsSince(t0);
   const auto t1 = std::chrono::steady_clock::now();
-  for (int s = 0; s < kRelaxSteps; ++s, ++steps) {
-    e.Step();
-    const Energies& en = e.energies();
-    if (s > 100 && en.kinetic < 1e-4 * en.contact) break;
+  SpringStats st = dem.Stats();
+  const auto settled = [&o](const SpringStats& t) {
+    return t.RmsOverlap() < (o.contact_number > 0 ? kJammedSettled : kSettled) * o.mean_radius;
+  };
+  for (int s = 1; s <= kRelaxSteps && !settled(st); ++s, ++steps) {
+    dem.Step();
+    if (s % kCheckEvery == 0) st = dem.Stats();
   }
-  if (!by_contacts)
-    contacts = 2.0 * static_cast<double>(e.touching_pairs()) / static_cast<double>(n);
+  if (!by_contacts) contacts = per_sphere(st);
   stage.relaxation_s = SecondsSince(t1);
   for (std::size_t k = 0; k < n; ++k) {
-    p.position[k] = ep.position[k];
+    p.position[k] = dem.position()[k];
     p.radius[k] = radii[k];
   }
   return contacts;
@@ -415,26 +295,6 @@ double ShrinkOverlaps(const Domain& domain, const Particles& p, std::vector<doub
   return 1 - lost / before;
 }
 
-// Masses at the final radii, and the spheres ordered by a cell grid of one mean diameter.
-Particles CellOrdered(const Particles& p, const std::vector<double>& radii, double mean_radius,
-                      double density) {
-  const std::size_t n = radii.size();
-  const double cell = 2 * mean_radius;
-  std::vector<std::size_t> order(n);
-  std::iota(order.begin(), order.end(), 0);
-  std::vector<std::array<long, 3>> key(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    const Vec3& x = p.position[k];
-    key[k] = {std::lround(std::floor(x.z / cell)), std::lround(std::floor(x.y / cell)),
-              std::lround(std::floor(x.x / cell))};
-  }
-  std::stable_sort(order.begin(), order.end(),
-                   [&key](std::size_t a, std::size_t b) { return key[a] < key[b]; });
-  Particles out;
-  for (const std::size_t k : order) out.Add(p.position[k], radii[k], density);
-  return out;
-}
-
 }  // namespace
 
 Particles RandomPacking(const RandomPackingOptions& o, PackingReport* report) {
@@ -445,34 +305,37 @@ Particles RandomPacking(const RandomPackingOptions& o, PackingReport* report) {
   const bool planar = domain.one_layer;
   core::Rng rng = core::Rng(o.seed).Stream("packing");
   std::vector<double> radii = DrawRadii(o, domain, rmin, rmax, rng);
-  // Grown by relaxation to a loose porosity, then to the target by DEM: frictionless contacts
-  // in the specimen's container while the radii grow, and relaxation under local damping.
+  // Dropped at half size and grown to the target in the DEM: frictionless contacts in the
+  // specimen's container while the radii grow, and relaxation under local damping.
   const double loose = std::max(o.porosity, planar ? kLooseOneLayer : kLoose3d);
   const double g0 = std::pow((1 - loose) / (1 - o.porosity), 1.0 / (planar ? 2.0 : 3.0));
-  int sweeps = 0;
-  const auto t0 = std::chrono::steady_clock::now();
-  Particles p = GrowByRelaxation(o, domain, radii, g0, rmax, rng, sweeps);
-  const double sweeps_s = SecondsSince(t0);
+  Particles p = Drop(o, domain, radii, rng);
   DemStage dem;
-  if (o.porosity < loose || o.contact_number > 0) {
-    dem.contacts = GrowByDem(o, domain, radii, g0, p, dem);
-    dem.shrink = ShrinkOverlaps(domain, p, radii);
-    if (dem.shrink < kShrinkLimit) ThrowJammed(o, planar, dem.shrink, dem.steps);
+  dem.contacts = GrowByDem(o, domain, radii, g0, p, dem);
+  dem.shrink = ShrinkOverlaps(domain, p, radii);
+  if (dem.shrink < kShrinkLimit) {
+    // Overlaps left in a specimen under 4 of its largest spheres across: they do not fit.
+    if (Thinnest(o, planar) < 8 * rmax) {
+      ThrowDoesNotFit(o, radii.size(), rmax, 2 * (1 - dem.shrink) * o.mean_radius);
+    }
+    ThrowJammed(o, planar, dem.shrink, dem.steps);
   }
   if (report) {
     double filled = 0;
     for (const double r : radii) filled += SphereVolume(r, planar);
     report->porosity = 1 - filled / domain.Volume();
     report->shrink = dem.shrink;
-    report->sweeps = sweeps;
     report->steps = dem.steps;
     report->contact_number = dem.contacts;
     report->one_layer = planar;
-    report->sweeps_s = sweeps_s;
     report->growth_s = dem.growth_s;
     report->relaxation_s = dem.relaxation_s;
   }
-  return CellOrdered(p, radii, o.mean_radius, o.density);
+  // Masses at the final radii, in cell order.
+  Particles out;
+  for (const std::size_t k : CellOrder(p.position, o.mean_radius))
+    out.Add(p.position[k], radii[k], o.density);
+  return out;
 }
 
 Particles HcpDisc(double diameter, double thickness, double r, double density) {

@@ -9,15 +9,15 @@
 // RandomPacking fills a disc, a cylinder or a block with spheres of radii uniform on
 // [r_min, r_max] (r_max / r_min = size_ratio, mean radius as asked) by radius expansion: as many
 // spheres as give the target porosity (radii scaled so the solid volume is exactly (1 - n) V) are
-// dropped at random centres at half size and grown in two parts. Up to a loose porosity (0.45;
-// one layer 0.25), in 16 stages each relaxed by Gauss-Seidel sweeps that push every overlapping
-// pair apart along its line of centres and every sphere back inside; then to the target by DEM:
-// frictionless spring contacts inside the specimen's walls while the radii grow over 2,000 steps,
-// relaxed under local damping until the kinetic energy is below 1e-4 of the springs'. With a
-// target contact number instead, the radii keep growing at that rate until the spheres touch
-// that many others on average (a jammed packing; the porosity is what it gives). The overlaps
-// left go by shrinking each sphere by half its largest overlap (at most 1 % on average, else the
-// target is past jamming: an InputError), so that no locked-in force is left.
+// dropped at random centres at half size (in cell order) and grown in the DEM of
+// dem/packing_dem.hpp: frictionless springs inside the specimen's walls while the radii grow over
+// 200 steps, then relaxed under local damping until the springs' rms overlap is below 0.25 % of
+// the mean radius. With a target contact number instead, the radii grow on past the loose
+// porosity 0.45 (one layer 0.25) at a tenth of the rate until the spheres touch that many others
+// on average (a jammed packing; the porosity is what it gives). The overlaps left go by
+// shrinking each sphere by half its largest overlap (at most 1 % on average, else the target is
+// past jamming, or the specimen is under 4 of its largest spheres across: an InputError), so
+// that no locked-in force is left.
 // A disc no thicker than 2 r_max is one layer: centres on z = 0, porosity by area
 // (1 - sum pi r^2 / (pi R^2)). A porosity the relaxation cannot reach is an InputError. The
 // spheres come out ordered by a cell grid (neighbours close in memory).
@@ -52,12 +52,11 @@ struct RandomPackingOptions {
 struct PackingReport {
   double porosity = 0.0;      // reached
   double shrink = 1.0;        // mean radius factor that took away the overlaps the DEM stage left
-  int sweeps = 0;             // Gauss-Seidel sweeps, all stages
   int steps = 0;              // DEM steps
   double contact_number = 0;  // contacts per sphere at the end of the DEM stage
   bool one_layer = false;
-  // Wall time (s) of the stages: the Gauss-Seidel growth, the DEM growth, the DEM relaxation.
-  double sweeps_s = 0, growth_s = 0, relaxation_s = 0;
+  // Wall time (s) of the DEM's growth and relaxation.
+  double growth_s = 0, relaxation_s = 0;
 };
 
 Particles RandomPacking(const RandomPackingOptions& options, PackingReport* report = nullptr);

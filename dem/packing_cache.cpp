@@ -19,8 +19,8 @@ namespace rocklab::dem {
 namespace {
 
 // Bump when RandomPacking changes what it returns for the same options.
-constexpr int kPackingVersion = 1;
-constexpr char kMagic[8] = {'R', 'L', 'P', 'A', 'C', 'K', '0', '2'};
+constexpr int kPackingVersion = 2;
+constexpr char kMagic[8] = {'R', 'L', 'P', 'A', 'C', 'K', '0', '3'};
 
 struct Stored {
   std::vector<Vec3> position;
@@ -82,7 +82,6 @@ std::string Serialise(const std::string& key, const Stored& s) {
   for (const double r : s.radius) Put(out, r);
   const PackingReport& r = s.report;
   for (const double v : {r.porosity, r.shrink, r.contact_number}) Put(out, v);
-  Put<std::int64_t>(out, r.sweeps);
   Put<std::int64_t>(out, r.steps);
   Put<std::uint8_t>(out, r.one_layer ? 1 : 0);
   return out;
@@ -110,12 +109,11 @@ bool Load(const std::filesystem::path& file, const std::string& key, Stored& s) 
     if (!Take(data, at, r)) return false;
   }
   PackingReport& r = s.report;
-  std::int64_t sweeps = 0, steps = 0;
+  std::int64_t steps = 0;
   std::uint8_t one_layer = 0;
   const bool whole = Take(data, at, r.porosity) && Take(data, at, r.shrink) &&
-                     Take(data, at, r.contact_number) && Take(data, at, sweeps) &&
-                     Take(data, at, steps) && Take(data, at, one_layer) && at == data.size();
-  r.sweeps = static_cast<int>(sweeps);
+                     Take(data, at, r.contact_number) && Take(data, at, steps) &&
+                     Take(data, at, one_layer) && at == data.size();
   r.steps = static_cast<int>(steps);
   r.one_layer = one_layer != 0;
   return whole;

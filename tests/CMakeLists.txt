@@ -219,6 +219,7 @@ add_executable(dem_tests
   dem/flat_joint_test.cpp
   dem/hertz_mindlin_test.cpp
   dem/packing_test.cpp
+  dem/packing_dem_test.cpp
   dem/extremes_test.cpp
   dem/grains_test.cpp
   dem/study_test.cpp

@@ -1,0 +1,234 @@
+#include "dem/packing_dem.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace rocklab::dem {
+
+namespace {
+
+// Below this many spheres a step runs on one thread (the fork costs more than it saves).
+constexpr std::size_t kParallelFrom = 2048;
+// The statistics' blocks: summed within, then over the blocks in order.
+constexpr std::size_t kBlock = 4096;
+// Two centres closer than this share of their reach push along nothing (only coincident ones).
+constexpr double kTiny = 1e-300;
+
+// -alpha |f| sign(v): the local damping force of one component (none where v = 0).
+double Damped(double alpha, double f, double v) {
+  return f - alpha * std::abs(f) * ((v > 0 ? 1.0 : 0.0) - (v < 0 ? 1.0 : 0.0));
+}
+
+// A cell grid over the spheres (cells at least `cell` wide, coarser when the spheres are spread
+// thin) with the spheres sorted by cell.
+struct Grid {
+  Vec3 lo;
+  double cell = 0;
+  long nx = 1, ny = 1, nz = 1;
+  std::vector<std::uint32_t> start, order;
+
+  std::array<long, 3> CellOf(const Vec3& x) const {
+    return {std::min(nx - 1, static_cast<long>((x.x - lo.x) / cell)),
+            std::min(ny - 1, static_cast<long>((x.y - lo.y) / cell)),
+            std::min(nz - 1, static_cast<long>((x.z - lo.z) / cell))};
+  }
+  std::size_t Index(long i, long j, long k) const {
+    return static_cast<std::size_t>((k * ny + j) * nx + i);
+  }
+};
+
+Grid MakeGrid(const std::vector<Vec3>& x, double reach) {
+  Grid g;
+  g.lo = x[0];
+  Vec3 hi = x[0];
+  for (const Vec3& q : x) {
+    g.lo = {std::min(g.lo.x, q.x), std::min(g.lo.y, q.y), std::min(g.lo.z, q.z)};
+    hi = {std::max(hi.x, q.x), std::max(hi.y, q.y), std::max(hi.z, q.z)};
+  }
+  g.cell = reach;
+  const auto cells = [&g](double a, double b) {
+    return std::max(1L, static_cast<long>(std::floor((b - a) / g.cell)) + 1);
+  };
+  const double n = static_cast<double>(x.size());
+  while (static_cast<double>(cells(g.lo.x, hi.x)) * static_cast<double>(cells(g.lo.y, hi.y)) *
+             static_cast<double>(cells(g.lo.z, hi.z)) >
+         8.0 * n + 64.0) {
+    g.cell *= 2;
+  }
+  g.nx = cells(g.lo.x, hi.x);
+  g.ny = cells(g.lo.y, hi.y);
+  g.nz = cells(g.lo.z, hi.z);
+  const std::size_t total = g.Index(0, 0, g.nz);
+  std::vector<std::uint32_t> of(x.size());
+  g.start.assign(total + 1, 0);
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    const auto c = g.CellOf(x[k]);
+    of[k] = static_cast<std::uint32_t>(g.Index(c[0], c[1], c[2]));
+    ++g.start[of[k] + 1];
+  }
+  for (std::size_t c = 0; c < total; ++c) g.start[c + 1] += g.start[c];
+  std::vector<std::uint32_t> fill(g.start.begin(), g.start.end() - 1);
+  g.order.resize(x.size());
+  for (std::size_t k = 0; k < x.size(); ++k) g.order[fill[of[k]]++] = static_cast<std::uint32_t>(k);
+  return g;
+}
+
+// Calls visit(j) for every sphere j != a of the cells around a's.
+template <class Visit>
+void ForCandidates(const Grid& g, const Vec3& xa, std::size_t a, Visit visit) {
+  const auto c = g.CellOf(xa);
+  for (long k = std::max(0L, c[2] - 1); k <= std::min(g.nz - 1, c[2] + 1); ++k) {
+    for (long j = std::max(0L, c[1] - 1); j <= std::min(g.ny - 1, c[1] + 1); ++j) {
+      for (long i = std::max(0L, c[0] - 1); i <= std::min(g.nx - 1, c[0] + 1); ++i) {
+        const std::size_t cc = g.Index(i, j, k);
+        for (std::uint32_t s = g.start[cc]; s < g.start[cc + 1]; ++s) {
+          if (g.order[s] != a) visit(g.order[s]);
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+
+double SpringStats::RmsOverlap() const {
+  return touching > 0 ? std::sqrt(overlap2 / static_cast<double>(touching)) : 0.0;
+}
+
+SpringPacking::SpringPacking(const Domain& domain, std::vector<Vec3> position,
+                             std::vector<double> target, double scale, double skin, double damping)
+    : domain_(domain),
+      x_(std::move(position)),
+      next_(x_.size()),
+      v_(x_.size()),
+      target_(std::move(target)),
+      scale_(scale),
+      skin_(skin),
+      damping_(damping) {
+  for (const double r : target_) rmax_ = std::max(rmax_, r);
+}
+
+void SpringPacking::Scale(double scale) {
+  if (scale > scale_) grown_ += (scale - scale_) * rmax_;
+  scale_ = scale;
+}
+
+// The full list: for every sphere, in the grid's order, the spheres whose surfaces are within
+// the skin of its own.
+void SpringPacking::Build() {
+  const std::size_t n = x_.size();
+  built_ = x_;
+  moved_ = grown_ = 0;
+  ++builds_;
+  start_.assign(n + 1, 0);
+  if (n < 2) {
+    neighbours_.clear();
+    return;
+  }
+  const Grid grid = MakeGrid(x_, 2 * scale_ * rmax_ + skin_);
+  const auto near = [this](std::size_t a, std::size_t b) {
+    const Vec3 d = x_[b] - x_[a];
+    const double reach = scale_ * (target_[a] + target_[b]) + skin_;
+    return Dot(d, d) < reach * reach;
+  };
+  // Each thread lists its share of the spheres in a row buffer of its own; the rows are then
+  // joined in the spheres' order.
+  const int threads = n >= kParallelFrom ? omp_get_max_threads() : 1;
+  rows_.resize(static_cast<std::size_t>(threads));
+  std::vector<std::size_t> first(static_cast<std::size_t>(threads) + 1, n);
+  std::size_t used = 1;
+#pragma omp parallel num_threads(threads)
+  {
+    const auto t = static_cast<std::size_t>(omp_get_thread_num()),
+               nt = static_cast<std::size_t>(omp_get_num_threads());
+    const std::size_t a0 = n * t / nt, a1 = n * (t + 1) / nt;
+    first[t] = a0;
+    if (t == 0) used = nt;
+    std::vector<std::uint32_t>& row = rows_[t];
+    row.clear();
+    for (std::size_t a = a0; a < a1; ++a) {
+      ForCandidates(grid, x_[a], a, [&](std::uint32_t b) {
+        if (near(a, b)) row.push_back(b);
+      });
+      start_[a + 1] = static_cast<std::uint32_t>(row.size());
+    }
+  }
+  std::size_t total = 0;
+  for (std::size_t t = 0; t < used; ++t) {
+    const auto base = static_cast<std::uint32_t>(total);
+    for (std::size_t a = first[t]; a < (t + 1 < used ? first[t + 1] : n); ++a)
+      start_[a + 1] += base;
+    total += rows_[t].size();
+  }
+  neighbours_.resize(total);
+  auto at = neighbours_.begin();
+  for (std::size_t t = 0; t < used; ++t) at = std::copy(rows_[t].begin(), rows_[t].end(), at);
+}
+
+void SpringPacking::Step() {
+  if (Stale()) Build();
+  const std::size_t n = x_.size();
+  const double dt = kTimeStep, alpha = damping_, scale = scale_;
+  double moved2 = 0;
+#pragma omp parallel for schedule(static) reduction(max : moved2) if (n >= kParallelFrom)
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 xi = x_[i];
+    const double ri = scale * target_[i];
+    double depth2 = 0;
+    Vec3 f = domain_.Push(xi, ri, depth2);
+    for (std::uint32_t k = start_[i]; k < start_[i + 1]; ++k) {
+      const std::uint32_t j = neighbours_[k];
+      const Vec3 d = xi - x_[j];
+      // Branch-free (a neighbour within the skin touches about two times in three, which no
+      // predictor follows): the pairs apart add nothing.
+      const double dist = std::sqrt(Dot(d, d)), reach = ri + scale * target_[j];
+      f += (std::max(0.0, reach - dist) / std::max(dist, kTiny * reach)) * d;
+    }
+    Vec3 v = v_[i];
+    v.x += dt * Damped(alpha, f.x, v.x);
+    v.y += dt * Damped(alpha, f.y, v.y);
+    v.z += dt * Damped(alpha, f.z, v.z);
+    v_[i] = v;
+    const Vec3 next = xi + dt * v, moved = next - built_[i];
+    next_[i] = next;
+    moved2 = std::max(moved2, Dot(moved, moved));
+  }
+  x_.swap(next_);
+  moved_ = std::sqrt(moved2);
+}
+
+SpringStats SpringPacking::Stats() {
+  if (Stale()) Build();
+  const std::size_t n = x_.size(), blocks = (n + kBlock - 1) / kBlock;
+  std::vector<SpringStats> part(blocks);
+#pragma omp parallel for schedule(static) if (n >= kParallelFrom)
+  for (std::size_t b = 0; b < blocks; ++b) {
+    SpringStats s;
+    for (std::size_t i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i) {
+      s.kinetic += 0.5 * Dot(v_[i], v_[i]);
+      const double ri = scale_ * target_[i];
+      const auto pair = [&](std::size_t j) {
+        if (j <= i) return;
+        const double overlap = ri + scale_ * target_[j] - Norm(x_[j] - x_[i]);
+        if (overlap > 0) {
+          s.overlap2 += overlap * overlap;
+          ++s.touching;
+        }
+      };
+      for (std::uint32_t k = start_[i]; k < start_[i + 1]; ++k) pair(neighbours_[k]);
+    }
+    part[b] = s;
+  }
+  SpringStats all;
+  for (const SpringStats& s : part) {
+    all.kinetic += s.kinetic;
+    all.overlap2 += s.overlap2;
+    all.touching += s.touching;
+  }
+  return all;
+}
+
+}  // namespace rocklab::dem
