@@ -13,14 +13,14 @@
 // dem/packing_dem.hpp: frictionless springs inside the specimen's walls while the radii grow over
 // 200 steps, then relaxed under local damping until the springs' rms overlap is below 0.25 % of
 // the mean radius. With a target contact number instead, the radii grow on past the loose
-// porosity 0.45 (one layer 0.25) at a tenth of the rate until the spheres touch that many others
-// on average (a jammed packing; the porosity is what it gives). The overlaps left go by
-// shrinking each sphere by half its largest overlap (at most 1 % on average, else the target is
-// past jamming, or the specimen is under 4 of its largest spheres across: an InputError), so
-// that no locked-in force is left.
-// A disc no thicker than 2 r_max is one layer: centres on z = 0, porosity by area
-// (1 - sum pi r^2 / (pi R^2)). A porosity the relaxation cannot reach is an InputError. The
-// spheres come out ordered by a cell grid (neighbours close in memory).
+// porosity 0.45 (one layer 0.25) by (1 - g0) in 2,000 steps (g0 the loose porosity's radius
+// factor) until the spheres touch that many others on average (a jammed packing; the porosity is
+// what it gives). The overlaps left go by shrinking each sphere by half its largest overlap (at
+// most 1 % on average, else the target is past jamming, or the specimen is under 4 of its largest
+// spheres across: an InputError), so that no locked-in force is left. A disc no thicker than 2
+// r_max is one layer: centres on z = 0, porosity by area (1 - sum pi r^2 / (pi R^2)). A porosity
+// the relaxation cannot reach is an InputError. The spheres come out ordered by a cell grid
+// (neighbours close in memory).
 #pragma once
 
 #include <cstdint>

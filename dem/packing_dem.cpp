@@ -108,7 +108,14 @@ SpringPacking::SpringPacking(const Domain& domain, std::vector<Vec3> position,
       scale_(scale),
       skin_(skin),
       damping_(damping) {
-  for (const double r : target_) rmax_ = std::max(rmax_, r);
+  double rmin = 1e300;
+  for (const double r : target_) {
+    rmax_ = std::max(rmax_, r);
+    rmin = std::min(rmin, r);
+  }
+  if (target_.empty()) return;
+  const double sin_t = rmin / (rmax_ + rmin), springs = 2 / (1 - std::sqrt(1 - sin_t * sin_t)) + 3;
+  dt_ = std::min(kTimeStep, 2 / std::sqrt(2 * springs));
 }
 
 void SpringPacking::Scale(double scale) {
@@ -171,7 +178,7 @@ void SpringPacking::Build() {
 void SpringPacking::Step() {
   if (Stale()) Build();
   const std::size_t n = x_.size();
-  const double dt = kTimeStep, alpha = damping_, scale = scale_;
+  const double dt = dt_, alpha = damping_, scale = scale_;
   double moved2 = 0;
 #pragma omp parallel for schedule(static) reduction(max : moved2) if (n >= kParallelFrom)
   for (std::size_t i = 0; i < n; ++i) {

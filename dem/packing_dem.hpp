@@ -3,12 +3,14 @@
 // damping, their radii a common factor of their targets.
 //
 // Only the geometry the packing reaches matters, so the units are the packing's own: unit
-// masses and spring stiffnesses (a force is an overlap in metres), and a time step of 0.25. Equal
-// masses give every sphere the same time scale: the small spheres do not set the step and the
-// large ones do not lag. Stability: for unit masses joined by unit springs the squared
-// frequencies are at most 2 z (Gershgorin's bound on the stiffness matrix, z the springs a sphere
-// carries), so the leapfrog is stable below 2 / sqrt(2 z): 0.25 holds up to z = 32, beyond the
-// contacts any sphere of size ratio up to 3 can carry with its walls.
+// masses and spring stiffnesses (a force is an overlap in metres). Equal masses give every
+// sphere the same time scale: the small spheres do not set the step and the large ones do not
+// lag. Stability: for unit masses joined by unit springs the squared frequencies are at most 2 z
+// (the block Gershgorin bound on the stiffness matrix, z the most springs a sphere carries), so
+// the leapfrog is stable below 2 / sqrt(2 z). A sphere of radius R touches at most
+// 2 / (1 - cos t) spheres of radius r, sin t = r / (R + r) (the caps they hide on it), so with
+// its three walls z <= 27 at size ratio 1.5 and 66 at 3: the step is 0.25, or that limit where
+// it is smaller.
 //
 // A step is one pass over the spheres: each sums its own springs over its neighbours (a full
 // list in compressed rows: every pair twice, so that no two spheres write one force), reading the
@@ -48,7 +50,8 @@ class SpringPacking {
   const std::vector<Vec3>& position() const { return x_; }
   int builds() const { return builds_; }
 
-  static constexpr double kTimeStep = 0.25;
+  double time_step() const { return dt_; }
+  static constexpr double kTimeStep = 0.25;  // the most
 
  private:
   void Build();
@@ -57,7 +60,7 @@ class SpringPacking {
   Domain domain_;
   std::vector<Vec3> x_, next_, v_, built_;
   std::vector<double> target_;
-  double rmax_ = 0, scale_, skin_, damping_;
+  double rmax_ = 0, dt_ = kTimeStep, scale_, skin_, damping_;
   double moved_ = 0, grown_ = 0;  // since the last build: the largest move, the radii's growth
   std::vector<std::uint32_t> start_, neighbours_;  // compressed rows of the full list
   std::vector<std::vector<std::uint32_t>> rows_;   // each thread's rows while building

@@ -40,6 +40,19 @@ TEST(SpringPacking, TwoSpheresPartWithTheSpringsEnergy) {
   EXPECT_EQ(dem.Stats().touching, 0u);
 }
 
+// The step is 0.25 while the springs a sphere can carry allow it: at size ratio 3 a sphere of
+// radius 3 touches at most 2 / (1 - cos t) = 62.98 of radius 1 (sin t = 1 / 4), 65.98 springs
+// with three walls, so the step is the leapfrog's limit 2 / sqrt(2 x 65.98) = 0.1741.
+TEST(SpringPacking, TheStepFollowsTheSpringsASphereCanCarry) {
+  EXPECT_EQ(
+      SpringPacking(Block(1.0), {{0, 0, 0}, {1, 0, 0}}, {1e-3, 1.5e-3}, 1.0, 1e-4, 0.3).time_step(),
+      0.25);
+  const SpringPacking wide(Block(1.0), {{0, 0, 0}, {1, 0, 0}}, {1e-3, 3e-3}, 1.0, 1e-4, 0.3);
+  const double cos_t = std::sqrt(15.0) / 4;
+  EXPECT_NEAR(wide.time_step(), 2 / std::sqrt(2 * (2 / (1 - cos_t) + 3)), 1e-15);
+  EXPECT_NEAR(wide.time_step(), 0.1741, 1e-4);
+}
+
 // The walls' push is the depth along each normal: the disc's round wall along the radius, its
 // faces along the axis. Two spheres stacked between the faces, pressed by both and by each
 // other, come to rest under local damping where the unit springs balance: at z = +-a the faces'
