@@ -358,18 +358,28 @@ std::vector<Bond> BondNeighbours(const Particles& p, const BondProperties& props
   for (const double r : p.radius) rmin = std::min(rmin, r);
   NeighbourList list(std::max(interlocking_range, slit_range) * rmin + 1e-9 * rmin);
   list.Build(p);
-  std::vector<Bond> bonds;
-  for (const auto& [i, j] : list.pairs()) {
+  // 0 apart, 1 a bond, 2 a slit.
+  const auto kind = [&](std::uint32_t i, std::uint32_t j) {
     const double gap = Norm(p.position[j] - p.position[i]) - p.radius[i] - p.radius[j];
     const double smaller = std::min(p.radius[i], p.radius[j]);
-    if (gap <= interlocking_range * smaller + 1e-9 * rmin) {
-      bonds.push_back(Bond::Make(i, j, p.radius[i], p.radius[j], props));
-    } else if (gap <= slit_range * smaller + 1e-9 * rmin) {
-      Bond b = Bond::Make(i, j, p.radius[i], p.radius[j], props);
+    if (gap <= interlocking_range * smaller + 1e-9 * rmin) return 1;
+    return gap <= slit_range * smaller + 1e-9 * rmin ? 2 : 0;
+  };
+  // Counted first, so that the bonds take their memory once (a growing vector of a 500,000-sphere
+  // specimen's bonds held three times theirs while it grew).
+  std::size_t count = 0;
+  for (const auto& [i, j] : list.pairs()) count += kind(i, j) > 0 ? 1 : 0;
+  std::vector<Bond> bonds;
+  bonds.reserve(count);
+  for (const auto& [i, j] : list.pairs()) {
+    const int k = kind(i, j);
+    if (k == 0) continue;
+    Bond b = Bond::Make(i, j, p.radius[i], p.radius[j], props);
+    if (k == 2) {
       b.slit = true;
-      b.gap = static_cast<float>(gap);
-      bonds.push_back(b);
+      b.gap = static_cast<float>(Norm(p.position[j] - p.position[i]) - p.radius[i] - p.radius[j]);
     }
+    bonds.push_back(b);
   }
   return bonds;
 }
