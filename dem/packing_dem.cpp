@@ -129,7 +129,6 @@ void SpringPacking::Build() {
   const std::size_t n = x_.size();
   built_ = x_;
   moved_ = grown_ = 0;
-  ++builds_;
   start_.assign(n + 1, 0);
   if (n < 2) {
     neighbours_.clear();

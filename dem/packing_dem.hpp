@@ -48,7 +48,6 @@ class SpringPacking {
   // At the present positions and radii (rebuilding the list first if it is stale).
   SpringStats Stats();
   const std::vector<Vec3>& position() const { return x_; }
-  int builds() const { return builds_; }
 
   double time_step() const { return dt_; }
   static constexpr double kTimeStep = 0.25;  // the most
@@ -64,7 +63,6 @@ class SpringPacking {
   double moved_ = 0, grown_ = 0;  // since the last build: the largest move, the radii's growth
   std::vector<std::uint32_t> start_, neighbours_;  // compressed rows of the full list
   std::vector<std::vector<std::uint32_t>> rows_;   // each thread's rows while building
-  int builds_ = 0;
 };
 
 }  // namespace rocklab::dem
