@@ -9,7 +9,6 @@
 // held-out disc), 50k or 500k, in the order given (default 5k=4000 50k=400);
 // scripts/bench.sh records it in docs/bench/dem_scene.txt.
 #include <omp.h>
-#include <sys/resource.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -54,12 +53,6 @@ double ResidentBytes() {
     std::fclose(f);
   }
   return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE));
-}
-
-double PeakBytes() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return 1024.0 * static_cast<double>(u.ru_maxrss);
 }
 
 // The disc at mean radius r (m).
@@ -109,7 +102,8 @@ void Row(const char* size, int threads, SceneConfig c, int max_steps) {
       "| %s | %zu | %d | %.2f / %.2f | %.2f / %.2f | %llu | %.2f / %.2f | %.1f | %.0f / %.0f |\n",
       size, spheres, threads, fresh.wall, fresh.cpu, reused.wall, reused.cpu,
       static_cast<unsigned long long>(steps), step_wall, step_cpu,
-      1e6 * step_wall / static_cast<double>(steps), stepping_bytes / n, PeakBytes() / n);
+      1e6 * step_wall / static_cast<double>(steps), stepping_bytes / n,
+      rocklab::bench::PeakResidentBytes() / n);
   std::fflush(stdout);
 }
 

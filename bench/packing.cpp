@@ -8,7 +8,6 @@
 #include "dem/packing.hpp"
 
 #include <omp.h>
-#include <sys/resource.h>
 
 #include <chrono>
 #include <cstdio>
@@ -20,12 +19,6 @@
 namespace {
 
 using rocklab::bench::ProcessCpu;
-
-double PeakMegabytes() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_maxrss) / 1024.0;
-}
 
 void Row(const std::string& size, double radius) {
   rocklab::dem::RandomPackingOptions o;
@@ -42,7 +35,8 @@ void Row(const std::string& size, double radius) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
   std::printf("| %s | %zu | %d | %.4f | %.2f | %d | %.2f | %.2f | %.2f / %.2f | %.0f |\n",
               size.c_str(), n, omp_get_max_threads(), r.porosity, r.contact_number, r.steps,
-              r.growth_s, r.relaxation_s, wall, cpu, PeakMegabytes());
+              r.growth_s, r.relaxation_s, wall, cpu,
+              rocklab::bench::PeakResidentBytes() / (1024.0 * 1024.0));
   std::fflush(stdout);
 }
 

@@ -16,68 +16,58 @@ bool NeighbourList::Stale(const Particles& p) const {
   return false;
 }
 
+CellGrid MakeCellGrid(const std::vector<Vec3>& x, double reach) {
+  CellGrid g;
+  g.lo = x[0];
+  Vec3 hi = x[0];
+  for (const Vec3& q : x) {
+    g.lo = {std::min(g.lo.x, q.x), std::min(g.lo.y, q.y), std::min(g.lo.z, q.z)};
+    hi = {std::max(hi.x, q.x), std::max(hi.y, q.y), std::max(hi.z, q.z)};
+  }
+  g.cell = reach;
+  const auto cells = [&g](double a, double b) {
+    return std::max(1L, static_cast<long>(std::floor((b - a) / g.cell)) + 1);
+  };
+  const double n = static_cast<double>(x.size());
+  while (static_cast<double>(cells(g.lo.x, hi.x)) * static_cast<double>(cells(g.lo.y, hi.y)) *
+             static_cast<double>(cells(g.lo.z, hi.z)) >
+         8.0 * n + 64.0) {
+    g.cell *= 2;
+  }
+  g.nx = cells(g.lo.x, hi.x);
+  g.ny = cells(g.lo.y, hi.y);
+  g.nz = cells(g.lo.z, hi.z);
+  const std::size_t total = g.Index(0, 0, g.nz);
+  std::vector<std::uint32_t> of(x.size());
+  g.start.assign(total + 1, 0);
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    const auto c = g.CellOf(x[k]);
+    of[k] = static_cast<std::uint32_t>(g.Index(c[0], c[1], c[2]));
+    ++g.start[of[k] + 1];
+  }
+  for (std::size_t c = 0; c < total; ++c) g.start[c + 1] += g.start[c];
+  std::vector<std::uint32_t> fill(g.start.begin(), g.start.end() - 1);
+  g.order.resize(x.size());
+  for (std::size_t k = 0; k < x.size(); ++k) g.order[fill[of[k]]++] = static_cast<std::uint32_t>(k);
+  return g;
+}
+
 void NeighbourList::Build(const Particles& p) {
   built_at_ = p.position;
   pairs_.clear();
   const std::size_t n = p.size();
   if (n < 2) return;
   double rmax = 0;
-  Vec3 lo = p.position[0], hi = p.position[0];
-  for (std::size_t k = 0; k < n; ++k) {
-    rmax = std::max(rmax, p.radius[k]);
-    lo = {std::min(lo.x, p.position[k].x), std::min(lo.y, p.position[k].y),
-          std::min(lo.z, p.position[k].z)};
-    hi = {std::max(hi.x, p.position[k].x), std::max(hi.y, p.position[k].y),
-          std::max(hi.z, p.position[k].z)};
-  }
-  // Cells of at least the largest reach; coarser when the particles are spread thin (a sparse
-  // box must not cost more cells than a few per particle).
-  double cell = 2 * rmax + skin_;
-  const auto cells = [&](double a, double b) {
-    return std::max(1L, static_cast<long>(std::floor((b - a) / cell)) + 1);
-  };
-  while (static_cast<double>(cells(lo.x, hi.x)) * static_cast<double>(cells(lo.y, hi.y)) *
-             static_cast<double>(cells(lo.z, hi.z)) >
-         8.0 * static_cast<double>(n) + 64.0) {
-    cell *= 2;
-  }
-  const long nx = cells(lo.x, hi.x), ny = cells(lo.y, hi.y), nz = cells(lo.z, hi.z);
-  const auto cell_of = [&](const Vec3& x) {
-    const long i = std::min(nx - 1, static_cast<long>((x.x - lo.x) / cell));
-    const long j = std::min(ny - 1, static_cast<long>((x.y - lo.y) / cell));
-    const long k = std::min(nz - 1, static_cast<long>((x.z - lo.z) / cell));
-    return std::array<long, 3>{i, j, k};
-  };
-  // Particles sorted by cell (counting sort): start[c] .. start[c + 1].
-  const std::size_t total = static_cast<std::size_t>(nx * ny * nz);
-  std::vector<std::uint32_t> start(total + 1, 0), order(n);
-  std::vector<std::uint32_t> of(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    const auto c = cell_of(p.position[k]);
-    of[k] = static_cast<std::uint32_t>((c[2] * ny + c[1]) * nx + c[0]);
-    ++start[of[k] + 1];
-  }
-  for (std::size_t c = 0; c < total; ++c) start[c + 1] += start[c];
-  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-  for (std::size_t k = 0; k < n; ++k) order[fill[of[k]]++] = static_cast<std::uint32_t>(k);
+  for (const double r : p.radius) rmax = std::max(rmax, r);
+  // Cells of at least the largest reach.
+  const CellGrid grid = MakeCellGrid(p.position, 2 * rmax + skin_);
   for (std::size_t a = 0; a < n; ++a) {
-    const auto c = cell_of(p.position[a]);
-    for (long dz = -1; dz <= 1; ++dz) {
-      for (long dy = -1; dy <= 1; ++dy) {
-        for (long dx = -1; dx <= 1; ++dx) {
-          const long i = c[0] + dx, j = c[1] + dy, k = c[2] + dz;
-          if (i < 0 || j < 0 || k < 0 || i >= nx || j >= ny || k >= nz) continue;
-          const std::size_t cc = static_cast<std::size_t>((k * ny + j) * nx + i);
-          for (std::uint32_t s = start[cc]; s < start[cc + 1]; ++s) {
-            const std::uint32_t b = order[s];
-            if (b <= a) continue;
-            const Vec3 d = p.position[b] - p.position[a];
-            const double reach = p.radius[a] + p.radius[b] + skin_;
-            if (Dot(d, d) < reach * reach) pairs_.push_back({static_cast<std::uint32_t>(a), b});
-          }
-        }
-      }
-    }
+    grid.ForCandidates(p.position[a], a, [&](std::uint32_t b) {
+      if (b <= a) return;
+      const Vec3 d = p.position[b] - p.position[a];
+      const double reach = p.radius[a] + p.radius[b] + skin_;
+      if (Dot(d, d) < reach * reach) pairs_.push_back({static_cast<std::uint32_t>(a), b});
+    });
   }
   std::sort(pairs_.begin(), pairs_.end());
 }

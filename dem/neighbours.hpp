@@ -3,6 +3,8 @@
 // half the skin since it was built (then no pair outside it can have come into contact).
 #pragma once
 
+#include <algorithm>
+#include <array>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -10,6 +12,44 @@
 #include "dem/particles.hpp"
 
 namespace rocklab::dem {
+
+// A cell grid over points (cells at least `reach` wide, coarser when the points are spread thin:
+// never more than 8 cells a point) with the points sorted by cell (a counting sort: within a
+// cell, in index order).
+struct CellGrid {
+  Vec3 lo;
+  double cell = 0;
+  long nx = 1, ny = 1, nz = 1;
+  std::vector<std::uint32_t> start, order;  // cell c holds order[start[c]] .. order[start[c + 1]]
+
+  std::array<long, 3> CellOf(const Vec3& x) const {
+    return {std::min(nx - 1, static_cast<long>((x.x - lo.x) / cell)),
+            std::min(ny - 1, static_cast<long>((x.y - lo.y) / cell)),
+            std::min(nz - 1, static_cast<long>((x.z - lo.z) / cell))};
+  }
+  std::size_t Index(long i, long j, long k) const {
+    return static_cast<std::size_t>((k * ny + j) * nx + i);
+  }
+  // visit(b) for every point b != a of the 27 cells about xa (a's position), cell by cell in
+  // z, y, x order.
+  template <class Visit>
+  void ForCandidates(const Vec3& xa, std::size_t a, Visit visit) const {
+    const auto c = CellOf(xa);
+    for (long k = std::max(0L, c[2] - 1); k <= std::min(nz - 1, c[2] + 1); ++k) {
+      for (long j = std::max(0L, c[1] - 1); j <= std::min(ny - 1, c[1] + 1); ++j) {
+        for (long i = std::max(0L, c[0] - 1); i <= std::min(nx - 1, c[0] + 1); ++i) {
+          const std::size_t cc = Index(i, j, k);
+          for (std::uint32_t s = start[cc]; s < start[cc + 1]; ++s) {
+            if (order[s] != a) visit(order[s]);
+          }
+        }
+      }
+    }
+  }
+};
+
+// The grid of `x` (not empty).
+CellGrid MakeCellGrid(const std::vector<Vec3>& x, double reach);
 
 class NeighbourList {
  public:

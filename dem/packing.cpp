@@ -193,8 +193,8 @@ double SecondsSince(std::chrono::steady_clock::time_point t0) {
 }
 
 // The radii grown in the DEM from kStart to 1 (or until contact_number contacts per sphere, past
-// the loose scale g0 at a tenth of the rate, the radii then scaled to the factor reached), then
-// relaxed. Returns the contacts per sphere; `p` gets the positions.
+// the loose scale g0 by (1 - g0) in 10 kGrowSteps, the radii then scaled to the factor reached),
+// then relaxed. Returns the contacts per sphere; `p` gets the positions.
 double GrowByDem(const RandomPackingOptions& o, const Domain& domain, std::vector<double>& radii,
                  double g0, Particles& p, DemStage& stage) {
   int& steps = stage.steps;
@@ -231,9 +231,8 @@ double GrowByDem(const RandomPackingOptions& o, const Domain& domain, std::vecto
   stage.growth_s = SecondsSince(t0);
   const auto t1 = std::chrono::steady_clock::now();
   SpringStats st = dem.Stats();
-  const auto settled = [&o](const SpringStats& t) {
-    return t.RmsOverlap() < (o.contact_number > 0 ? kJammedSettled : kSettled) * o.mean_radius;
-  };
+  const double settled_rms = (by_contacts ? kJammedSettled : kSettled) * o.mean_radius;
+  const auto settled = [settled_rms](const SpringStats& t) { return t.RmsOverlap() < settled_rms; };
   for (int s = 1; s <= kRelaxSteps && !settled(st); ++s, ++steps) {
     dem.Step();
     if (s % kCheckEvery == 0) st = dem.Stats();

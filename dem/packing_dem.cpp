@@ -3,8 +3,9 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
+
+#include "dem/neighbours.hpp"
 
 namespace rocklab::dem {
 
@@ -20,76 +21,6 @@ constexpr double kTiny = 1e-300;
 // -alpha |f| sign(v): the local damping force of one component (none where v = 0).
 double Damped(double alpha, double f, double v) {
   return f - alpha * std::abs(f) * ((v > 0 ? 1.0 : 0.0) - (v < 0 ? 1.0 : 0.0));
-}
-
-// A cell grid over the spheres (cells at least `cell` wide, coarser when the spheres are spread
-// thin) with the spheres sorted by cell.
-struct Grid {
-  Vec3 lo;
-  double cell = 0;
-  long nx = 1, ny = 1, nz = 1;
-  std::vector<std::uint32_t> start, order;
-
-  std::array<long, 3> CellOf(const Vec3& x) const {
-    return {std::min(nx - 1, static_cast<long>((x.x - lo.x) / cell)),
-            std::min(ny - 1, static_cast<long>((x.y - lo.y) / cell)),
-            std::min(nz - 1, static_cast<long>((x.z - lo.z) / cell))};
-  }
-  std::size_t Index(long i, long j, long k) const {
-    return static_cast<std::size_t>((k * ny + j) * nx + i);
-  }
-};
-
-Grid MakeGrid(const std::vector<Vec3>& x, double reach) {
-  Grid g;
-  g.lo = x[0];
-  Vec3 hi = x[0];
-  for (const Vec3& q : x) {
-    g.lo = {std::min(g.lo.x, q.x), std::min(g.lo.y, q.y), std::min(g.lo.z, q.z)};
-    hi = {std::max(hi.x, q.x), std::max(hi.y, q.y), std::max(hi.z, q.z)};
-  }
-  g.cell = reach;
-  const auto cells = [&g](double a, double b) {
-    return std::max(1L, static_cast<long>(std::floor((b - a) / g.cell)) + 1);
-  };
-  const double n = static_cast<double>(x.size());
-  while (static_cast<double>(cells(g.lo.x, hi.x)) * static_cast<double>(cells(g.lo.y, hi.y)) *
-             static_cast<double>(cells(g.lo.z, hi.z)) >
-         8.0 * n + 64.0) {
-    g.cell *= 2;
-  }
-  g.nx = cells(g.lo.x, hi.x);
-  g.ny = cells(g.lo.y, hi.y);
-  g.nz = cells(g.lo.z, hi.z);
-  const std::size_t total = g.Index(0, 0, g.nz);
-  std::vector<std::uint32_t> of(x.size());
-  g.start.assign(total + 1, 0);
-  for (std::size_t k = 0; k < x.size(); ++k) {
-    const auto c = g.CellOf(x[k]);
-    of[k] = static_cast<std::uint32_t>(g.Index(c[0], c[1], c[2]));
-    ++g.start[of[k] + 1];
-  }
-  for (std::size_t c = 0; c < total; ++c) g.start[c + 1] += g.start[c];
-  std::vector<std::uint32_t> fill(g.start.begin(), g.start.end() - 1);
-  g.order.resize(x.size());
-  for (std::size_t k = 0; k < x.size(); ++k) g.order[fill[of[k]]++] = static_cast<std::uint32_t>(k);
-  return g;
-}
-
-// Calls visit(j) for every sphere j != a of the cells around a's.
-template <class Visit>
-void ForCandidates(const Grid& g, const Vec3& xa, std::size_t a, Visit visit) {
-  const auto c = g.CellOf(xa);
-  for (long k = std::max(0L, c[2] - 1); k <= std::min(g.nz - 1, c[2] + 1); ++k) {
-    for (long j = std::max(0L, c[1] - 1); j <= std::min(g.ny - 1, c[1] + 1); ++j) {
-      for (long i = std::max(0L, c[0] - 1); i <= std::min(g.nx - 1, c[0] + 1); ++i) {
-        const std::size_t cc = g.Index(i, j, k);
-        for (std::uint32_t s = g.start[cc]; s < g.start[cc + 1]; ++s) {
-          if (g.order[s] != a) visit(g.order[s]);
-        }
-      }
-    }
-  }
 }
 
 }  // namespace
@@ -134,7 +65,7 @@ void SpringPacking::Build() {
     neighbours_.clear();
     return;
   }
-  const Grid grid = MakeGrid(x_, 2 * scale_ * rmax_ + skin_);
+  const CellGrid grid = MakeCellGrid(x_, 2 * scale_ * rmax_ + skin_);
   const auto near = [this](std::size_t a, std::size_t b) {
     const Vec3 d = x_[b] - x_[a];
     const double reach = scale_ * (target_[a] + target_[b]) + skin_;
@@ -156,7 +87,7 @@ void SpringPacking::Build() {
     std::vector<std::uint32_t>& row = rows_[t];
     row.clear();
     for (std::size_t a = a0; a < a1; ++a) {
-      ForCandidates(grid, x_[a], a, [&](std::uint32_t b) {
+      grid.ForCandidates(x_[a], a, [&](std::uint32_t b) {
         if (near(a, b)) row.push_back(b);
       });
       start_[a + 1] = static_cast<std::uint32_t>(row.size());
