@@ -43,6 +43,13 @@ inline void AddContactLoad(const Particles& p, std::uint32_t i, std::uint32_t j,
   }
 }
 
+// Components c, c + 1, c + 2 of bond b's output (BondView's layout; the engine and its laws
+// share the DEM library's kLanes, checked at construction, so the offsets are constants).
+inline Vec3 OutPart(const float* out, std::size_t b, std::size_t c) {
+  const float* o = out + (b / kLanes) * (kOutParts * kLanes) + b % kLanes + c * kLanes;
+  return {o[0], o[kLanes], o[2 * kLanes]};
+}
+
 // -alpha |f| sign(v), the local damping force of one component (none where v = 0).
 double Damping(double alpha, double f, double v) {
   return -alpha * std::abs(f) * ((v > 0 ? 1.0 : 0.0) - (v < 0 ? 1.0 : 0.0));
@@ -140,19 +147,19 @@ void Engine::AdvanceContacts(BondWork& mine) {
 void Engine::SumParticleLoads() {
   const auto np = static_cast<std::ptrdiff_t>(p_.size());
   const bool use_contacts = o_.contacts;
+  const float* const out = bonds_.out;
 #pragma omp for schedule(static)
   for (std::ptrdiff_t q = 0; q < np; ++q) {
     const auto k = static_cast<std::size_t>(q);
     Vec3 f = p_.external[k], m;
-    // As i: the load L on j is -L on k, and the moment G on j is -G - (x_j - x_k) x L on k.
+    // As i: the load L on j is -L on k, with the law's moment on i.
     for (std::uint32_t b = bond_first_[k]; b < bond_first_[k + 1]; ++b) {
-      const Vec3 load = bonds_.Load(b);
-      f -= load;
-      m -= bonds_.Moment(b) + Cross(p_.position[bonds_.j[b]] - p_.position[k], load);
+      f -= OutPart(out, b, 0);
+      m += OutPart(out, b, 6);
     }
     for (std::uint32_t e = bond_j_start_[k]; e < bond_j_start_[k + 1]; ++e) {
-      f += bonds_.Load(bond_ends_[e]);
-      m += bonds_.Moment(bond_ends_[e]);
+      f += OutPart(out, bond_ends_[e], 0);
+      m += OutPart(out, bond_ends_[e], 3);
     }
     if (use_contacts) {
       for (std::uint32_t e = contact_start_[k]; e < contact_start_[k + 1]; ++e) {

@@ -112,7 +112,7 @@ FlatJointLaw::FlatJointLaw(const std::vector<Bond>& bonds, const Particles& p,
   for (std::size_t k = 0; k < count_; ++k) {
     if (bonds[k].slit) std::fill_n(Element(k), ne, -double(bonds[k].gap));
   }
-  out_.assign(6 * n, 0.0f);
+  out_.assign(kOutParts * n, 0.0f);
 }
 
 void FlatJointLaw::Advance(const BondStep& step, std::size_t first, std::size_t last,
@@ -202,10 +202,12 @@ void FlatJointLaw::AdvanceJoint(const BondStep& step, std::size_t k, BondWork& w
   }
   bonded_[k] = mask;
   if (before != 0 && mask == 0) ++work.broke;
-  moment -= aj * Cross(n, force);
-  const std::size_t base = (k >> lane_bits_) * 6 * kLanes + (k & lane_mask_);
-  const double parts[6] = {force.x, force.y, force.z, moment.x, moment.y, moment.z};
-  for (std::size_t c = 0; c < 6; ++c) out_[base + c * kLanes] = static_cast<float>(parts[c]);
+  const Vec3 lever = Cross(n, force), on_j = moment - aj * lever, on_i = -1.0 * moment - ai * lever;
+  const std::size_t base = (k >> lane_bits_) * kOutParts * kLanes + (k & lane_mask_);
+  const double parts[kOutParts] = {force.x, force.y, force.z, on_j.x, on_j.y,
+                                   on_j.z,  on_i.x,  on_i.y,  on_i.z};
+  for (std::size_t c = 0; c < kOutParts; ++c)
+    out_[base + c * kLanes] = static_cast<float>(parts[c]);
   state_[k] = static_cast<std::uint8_t>((state_[k] & ~BondState::kTouching) |
                                         (touching ? BondState::kTouching : 0));
 }

@@ -3,7 +3,7 @@
 // and calls it once per step and thread with a range of blocks of kLanes bonds, so the choice is
 // made outside the laws' own SIMD loops. A law keeps its per-pair state as it likes; what every
 // law hands the engine is the same layout, the BondView: the pairs (i < j, in pair order), a
-// state byte per bond and this step's load and moment on j in blocks of kLanes. The engine sums
+// state byte per bond and this step's load and moments in blocks of kLanes. The engine sums
 // those onto the particles, reports the breaks, books the energies and finds the time step
 // with the law's stiffnesses.
 //
@@ -31,23 +31,32 @@ struct BondState {
   enum : std::uint8_t { kModeBits = 3, kTouching = 4, kReported = 8, kPad = 16 };
 };
 
+// The components of a bond's output: its load on j (3), its moment on j (3) and on i (3). The
+// moment on i is the law's, -G - a_i n x L with G the couple and a_i the arm from i to the bond
+// centre, so that the engine's sum reads it instead of the pair's positions.
+inline constexpr std::size_t kOutParts = 9;
+
 // What every law shows the engine: its pairs, their states and this step's loads. The arrays
 // are padded to whole blocks of kLanes (padding: broken, reported and marked kPad).
 struct BondView {
   const std::uint32_t* i = nullptr;
   const std::uint32_t* j = nullptr;
   const std::uint8_t* state = nullptr;
-  // This step's load and moment on j, per block of kLanes bonds: the block's kLanes x loads,
-  // then y, z, and the moments' x, y, z.
+  // This step's load on j, its moment on j and its moment on i, per block of kLanes bonds: the
+  // block's kLanes x loads, then y, z, then the moments' x, y, z on j, then on i (kOutParts).
   const float* out = nullptr;
   std::size_t count = 0, padded = 0;
   std::size_t lane_bits = 0, lane_mask = 0;
 
   std::size_t Out(std::size_t k, std::size_t c) const {
-    return (((k >> lane_bits) * 6 + c) << lane_bits) | (k & lane_mask);
+    return (((k >> lane_bits) * kOutParts + c) << lane_bits) | (k & lane_mask);
   }
-  Vec3 Load(std::size_t k) const { return {out[Out(k, 0)], out[Out(k, 1)], out[Out(k, 2)]}; }
-  Vec3 Moment(std::size_t k) const { return {out[Out(k, 3)], out[Out(k, 4)], out[Out(k, 5)]}; }
+  Vec3 Load(std::size_t k) const { return Part(k, 0); }
+  Vec3 Moment(std::size_t k) const { return Part(k, 3); }
+  Vec3 MomentOnI(std::size_t k) const { return Part(k, 6); }
+  Vec3 Part(std::size_t k, std::size_t c) const {
+    return {out[Out(k, c)], out[Out(k, c + 1)], out[Out(k, c + 2)]};
+  }
   BreakMode Mode(std::size_t k) const {
     return static_cast<BreakMode>(state[k] & BondState::kModeBits);
   }

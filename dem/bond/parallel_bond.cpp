@@ -37,7 +37,7 @@ BondStore::BondStore(const std::vector<Bond>& bonds, const std::vector<double>& 
     cx[k] = b.couple.x, cy[k] = b.couple.y, cz[k] = b.couple.z;
     sx[k] = b.shear.x, sy[k] = b.shear.y, sz[k] = b.shear.z;
   }
-  out.assign(6 * n, 0.0f);
+  out.assign(kOutParts * n, 0.0f);
 }
 
 Bond BondStore::Get(std::size_t k) const {

@@ -18,7 +18,7 @@
 // per-bond properties are single precision (the material's parameters are not known to 7
 // digits; among them the root of the pair's reduced mass, for its contact's dashpot), the
 // forces, moments and spring histories double; the load each pair hands to its particles in a
-// step is single precision (it is summed once and never accumulates): 129 bytes a bond.
+// step is single precision (it is summed once and never accumulates): 141 bytes a bond.
 #pragma once
 
 #include <cmath>
@@ -50,8 +50,7 @@ struct BondStore {
   std::vector<float> root_mass;                            // sqrt of the pair's reduced mass
   std::vector<std::uint8_t> state;                         // BreakMode in the low bits, State flags
   std::vector<double> fx, fy, fz, cx, cy, cz, sx, sy, sz;  // force, couple, contact spring (Bond's)
-  // This step's load and moment on j, per block of kLanes bonds: the block's kLanes x loads,
-  // then y, z, and the moments' x, y, z (the gather finds a bond's six in three cache lines).
+  // This step's load and moments, per block of kLanes bonds, as BondView lays them out.
   std::vector<float> out;
   std::size_t count = 0;                     // bonds, without the padding
   std::size_t lane_bits = 0, lane_mask = 0;  // kLanes = 1 << lane_bits
@@ -66,10 +65,9 @@ struct BondStore {
   // Where bond k's component c is in `out`. The block width is the DEM library's (kept here so
   // that code built for another instruction set reads the same layout).
   std::size_t Out(std::size_t k, std::size_t c) const {
-    return (((k >> lane_bits) * 6 + c) << lane_bits) | (k & lane_mask);
+    return (((k >> lane_bits) * kOutParts + c) << lane_bits) | (k & lane_mask);
   }
   Vec3 Load(std::size_t k) const { return {out[Out(k, 0)], out[Out(k, 1)], out[Out(k, 2)]}; }
-  Vec3 Moment(std::size_t k) const { return {out[Out(k, 3)], out[Out(k, 4)], out[Out(k, 5)]}; }
   // Asks the memory for the block of bonds from q (a multiple of kLanes) ahead of its update: a
   // cache line holds 8 doubles or 16 floats or indices, so the double arrays' line is fetched
   // every 8 bonds, the others' every 16.
@@ -89,10 +87,10 @@ struct BondStore {
       __builtin_prefetch(j.data() + q);
     }
     if (q % 64 == 0) __builtin_prefetch(state.data() + q, 1);
-    // The block's loads: six components of kLanes floats.
-    const float* o = out.data() + 6 * q;
-    for (std::size_t b = 0; b < 6 * kLanes; b += 16) __builtin_prefetch(o + b, 1);
-    __builtin_prefetch(o + 6 * kLanes - 1, 1);
+    // The block's loads: kOutParts components of kLanes floats.
+    const float* o = out.data() + kOutParts * q;
+    for (std::size_t b = 0; b < kOutParts * kLanes; b += 16) __builtin_prefetch(o + b, 1);
+    __builtin_prefetch(o + kOutParts * kLanes - 1, 1);
   }
   // Forgets a broken bond's force and couple once its break is reported.
   void Retire(std::size_t k);
@@ -104,7 +102,7 @@ struct BondStore {
 
 // Advances the kLanes bonded pairs from `q` (a multiple of kLanes) by dt: each bond (while
 // intact) and, with `contacts`, its pair's contact (while the surfaces overlap). Sets the
-// pairs' loads and moments on j and, in the step a bond breaks, its mode (its force and couple
+// pairs' loads and moments and, in the step a bond breaks, its mode (its force and couple
 // then stay as they were at the break for the engine to read, and no longer act); returns how
 // many broke.
 template <class ContactLaw>
@@ -183,14 +181,14 @@ template <class ContactLaw>
   const LaneMask live = intact && !(tensile || sheared);
   const V3 zero{};
   load += Select(live, new_force, zero);
-  const V3 moment = Select(live, new_couple, zero) - aj * Cross(n, load);
-  float* out = &s.out[q * 6];
-  StoreLanes(load.x, out);
-  StoreLanes(load.y, out + kLanes);
-  StoreLanes(load.z, out + 2 * kLanes);
-  StoreLanes(moment.x, out + 3 * kLanes);
-  StoreLanes(moment.y, out + 4 * kLanes);
-  StoreLanes(moment.z, out + 5 * kLanes);
+  const V3 couple_on_j = Select(live, new_couple, zero), lever = Cross(n, load);
+  const V3 moment = couple_on_j - aj * lever, moment_i = -1.0 * couple_on_j - ai * lever;
+  float* out = &s.out[q * kOutParts];
+  for (const V c :
+       {load.x, load.y, load.z, moment.x, moment.y, moment.z, moment_i.x, moment_i.y, moment_i.z}) {
+    StoreLanes(c, out);
+    out += kLanes;
+  }
   const LaneMask broke = intact && !live;
   const Lanes state =
       stdx::static_simd_cast<Lanes>(bits & ~BondStore::kTouching) +
