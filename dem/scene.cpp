@@ -75,52 +75,62 @@ std::size_t RemoveFloaters(Particles& p, std::vector<Bond>& bonds) {
 
 // Union-find of particles joined by broken bonds, with each cluster's extent in the disc face
 // and its first break: a macro crack is a cluster whose bounding box in x-y has a diagonal of at
-// least the set length, and it started where its first break was.
+// least the set length, and it started where its first break was. A particle gets its node at
+// its first break (4 B a sphere before that, not the 84 of a node each).
 class CrackClusters {
  public:
-  explicit CrackClusters(std::size_t n)
-      : parent_(n),
-        lo_(n, Vec3{1e300, 1e300, 0}),
-        hi_(n, Vec3{-1e300, -1e300, 0}),
-        first_(n, kNone),
-        origin_(n) {
-    std::iota(parent_.begin(), parent_.end(), 0u);
-  }
+  explicit CrackClusters(std::size_t n) : node_(n, kNoNode) {}
   // Adds a break (in time order); returns the diagonal of its cluster's extent.
   double Add(std::uint32_t i, std::uint32_t j, const Vec3& at) {
-    const std::uint32_t a = Find(i), b = Find(j);
+    const std::uint32_t a = Find(NodeOf(i)), b = Find(NodeOf(j));
+    Node& r = nodes_[a];
     if (a != b) {
-      parent_[b] = a;
-      lo_[a] = {std::min(lo_[a].x, lo_[b].x), std::min(lo_[a].y, lo_[b].y), 0};
-      hi_[a] = {std::max(hi_[a].x, hi_[b].x), std::max(hi_[a].y, hi_[b].y), 0};
-      if (first_[b] < first_[a]) {
-        first_[a] = first_[b];
-        origin_[a] = origin_[b];
+      const Node& o = nodes_[b];
+      nodes_[b].parent = a;
+      r.lo = {std::min(r.lo.x, o.lo.x), std::min(r.lo.y, o.lo.y), 0};
+      r.hi = {std::max(r.hi.x, o.hi.x), std::max(r.hi.y, o.hi.y), 0};
+      if (o.first < r.first) {
+        r.first = o.first;
+        r.origin = o.origin;
       }
     }
-    if (first_[a] == kNone) {
-      first_[a] = count_;
-      origin_[a] = at;
+    if (r.first == kNone) {
+      r.first = count_;
+      r.origin = at;
     }
     ++count_;
-    lo_[a] = {std::min(lo_[a].x, at.x), std::min(lo_[a].y, at.y), 0};
-    hi_[a] = {std::max(hi_[a].x, at.x), std::max(hi_[a].y, at.y), 0};
+    r.lo = {std::min(r.lo.x, at.x), std::min(r.lo.y, at.y), 0};
+    r.hi = {std::max(r.hi.x, at.x), std::max(r.hi.y, at.y), 0};
     last_ = a;
-    return std::hypot(hi_[a].x - lo_[a].x, hi_[a].y - lo_[a].y);
+    return std::hypot(r.hi.x - r.lo.x, r.hi.y - r.lo.y);
   }
   // Where the cluster of the last break added began.
-  const Vec3& Origin() const { return origin_[last_]; }
+  const Vec3& Origin() const { return nodes_[last_].origin; }
 
  private:
   static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+  static constexpr std::uint32_t kNoNode = static_cast<std::uint32_t>(-1);
+  struct Node {
+    std::uint32_t parent = 0;
+    Vec3 lo{1e300, 1e300, 0}, hi{-1e300, -1e300, 0};
+    std::size_t first = kNone;  // a root's: the index of its earliest break
+    Vec3 origin;                // a root's: where that break was
+  };
+  std::uint32_t NodeOf(std::uint32_t particle) {
+    if (node_[particle] == kNoNode) {
+      node_[particle] = static_cast<std::uint32_t>(nodes_.size());
+      Node fresh;
+      fresh.parent = node_[particle];
+      nodes_.push_back(fresh);
+    }
+    return node_[particle];
+  }
   std::uint32_t Find(std::uint32_t k) {
-    while (parent_[k] != k) k = parent_[k] = parent_[parent_[k]];
+    while (nodes_[k].parent != k) k = nodes_[k].parent = nodes_[nodes_[k].parent].parent;
     return k;
   }
-  std::vector<std::uint32_t> parent_;
-  std::vector<Vec3> lo_, hi_;
-  std::vector<std::size_t> first_;  // per root: the index of its earliest break
-  std::vector<Vec3> origin_;        // per root: where that break was
+  std::vector<std::uint32_t> node_;  // per particle: its node, kNoNode before its first break
+  std::vector<Node> nodes_;
   std::size_t count_ = 0;
   std::uint32_t last_ = 0;
 };
