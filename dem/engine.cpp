@@ -93,8 +93,7 @@ Engine::Engine(Particles particles, std::vector<Bond> bonds, const ContactProper
   for (std::size_t b = 0; b < nb; ++b)
     bond_ends_[fill[bonds_.j[b]]++] = static_cast<std::uint32_t>(b);
   // The arrays were grown by appends: give back their slack.
-  for (auto* v :
-       {&p_.position, &p_.velocity, &p_.angular_velocity, &p_.force, &p_.moment, &p_.external})
+  for (auto* v : {&p_.position, &p_.velocity, &p_.angular_velocity, &p_.force, &p_.moment})
     v->shrink_to_fit();
   for (auto* v : {&p_.radius, &p_.mass, &p_.inertia}) v->shrink_to_fit();
   p_.grain.shrink_to_fit();
@@ -433,10 +432,10 @@ std::vector<std::array<double, 6>> Engine::StressVolumes() const {
 std::size_t Engine::MemoryBytes() const {
   const auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   return bytes(p_.position) + bytes(p_.velocity) + bytes(p_.angular_velocity) + bytes(p_.force) +
-         bytes(p_.moment) + bytes(p_.external) + bytes(p_.radius) + bytes(p_.mass) +
-         bytes(p_.inertia) + bytes(p_.grain) + bytes(p_.flags) + law_->MemoryBytes() +
-         bytes(contacts_) + bytes(bond_first_) + bytes(bond_j_start_) + bytes(bond_ends_) +
-         bytes(contact_start_) + bytes(contact_ends_) + neighbours_.MemoryBytes();
+         bytes(p_.moment) + bytes(p_.radius) + bytes(p_.mass) + bytes(p_.inertia) +
+         bytes(p_.grain) + bytes(p_.flags) + law_->MemoryBytes() + bytes(contacts_) +
+         bytes(bond_first_) + bytes(bond_j_start_) + bytes(bond_ends_) + bytes(contact_start_) +
+         bytes(contact_ends_) + neighbours_.MemoryBytes();
 }
 
 }  // namespace rocklab::dem

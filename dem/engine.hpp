@@ -57,7 +57,7 @@ struct Wall {
 struct Energies {
   double kinetic = 0, bond = 0, contact = 0;  // J, stored now
   double friction = 0, damping = 0;           // J, dissipated so far
-  double boundary = 0;                        // J, put in by external loads and fixed particles
+  double boundary = 0;                        // J, put in by the walls and fixed particles
   double broken = 0;                          // J, strain energy lost with broken bonds
   // Stored + dissipated - put in: constant in an exact integration (the balance).
   double Balance() const {
@@ -105,7 +105,7 @@ class Engine {
   const Particles& particles() const { return p_; }
   std::size_t bond_count() const { return bonds_.count; }
   // Bond k as a record (bonds in pair order, i < j).
-  Bond bond(std::size_t k) const { return law_->Get(k); }
+  BondRecord bond(std::size_t k) const { return law_->Get(k); }
   BreakMode bond_mode(std::size_t k) const { return bonds_.Mode(k); }
   const BondLaw& bond_law() const { return *law_; }
   // The energy book at the present step (sums the bonds' strain energy).
@@ -150,8 +150,7 @@ class Engine {
   WallSums WallLoads();
   Motion Integrate(bool parallel);
   void IntegrateOne(std::size_t k, double& ke, double& dw, double& bw, std::ptrdiff_t& worst);
-  void IntegrateGroup(std::size_t k0, double& kinetic, double& damp_work, double& boundary,
-                      std::ptrdiff_t& bad);
+  void IntegrateGroup(std::size_t k0, double& kinetic, double& damp_work, std::ptrdiff_t& bad);
   [[noreturn]] void ThrowNotFinite(std::size_t particle) const;
   static constexpr std::uint64_t kEnergyEvery = 64;  // steps between energy-growth checks
   // Pairs plus particles below which a step runs on one thread (a fork and its barriers cost

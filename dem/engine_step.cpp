@@ -151,7 +151,7 @@ void Engine::SumParticleLoads() {
 #pragma omp for schedule(static)
   for (std::ptrdiff_t q = 0; q < np; ++q) {
     const auto k = static_cast<std::size_t>(q);
-    Vec3 f = p_.external[k], m;
+    Vec3 f, m;
     // As i: the load L on j is -L on k, with the law's moment on i.
     for (std::uint32_t b = bond_first_[k]; b < bond_first_[k + 1]; ++b) {
       f -= OutPart(out, b, 0);
@@ -206,7 +206,7 @@ void Engine::ReportBreaks(std::size_t broke) {
   Vec3& w = p_.angular_velocity[k];
   if (p_.flags[k] & kFixed) {
     // A prescribed particle: what the assembly pushes on it, it pushes back, doing work.
-    bw -= (Dot(f - p_.external[k], v) + Dot(m, w)) * dt;
+    bw -= (Dot(f, v) + Dot(m, w)) * dt;
   } else {
     const Vec3 v0 = v, w0 = w;
     Vec3 fd, md;
@@ -218,7 +218,6 @@ void Engine::ReportBreaks(std::size_t broke) {
     w += (dt / p_.inertia[k]) * (m + md);
     const Vec3 vm = 0.5 * (v0 + v), wm = 0.5 * (w0 + w);
     dw -= (Dot(fd, vm) + Dot(md, wm)) * dt;
-    bw += Dot(p_.external[k], vm) * dt;
     ke += 0.5 * p_.mass[k] * Dot(vm, vm) + 0.5 * p_.inertia[k] * Dot(wm, wm);
     if (!std::isfinite(v.x + v.y + v.z + w.x + w.y + w.z))
       worst = std::max(worst, static_cast<std::ptrdiff_t>(k));
@@ -229,22 +228,20 @@ void Engine::ReportBreaks(std::size_t broke) {
 // kLanes free particles from k0 at once: their 3 kLanes components of each array are contiguous,
 // so the same updates run on three packs of lanes (each component as IntegrateOne computes it).
 [[gnu::always_inline]] inline void Engine::IntegrateGroup(std::size_t k0, double& kinetic,
-                                                          double& damp_work, double& boundary,
-                                                          std::ptrdiff_t& bad) {
+                                                          double& damp_work, std::ptrdiff_t& bad) {
   const double dt = dt_, alpha = o_.local_damping;
   double* const force = reinterpret_cast<double*>(p_.force.data());
   double* const moment = reinterpret_cast<double*>(p_.moment.data());
   double* const velocity = reinterpret_cast<double*>(p_.velocity.data());
   double* const spin = reinterpret_cast<double*>(p_.angular_velocity.data());
   double* const position = reinterpret_cast<double*>(p_.position.data());
-  const double* const external = reinterpret_cast<const double*>(p_.external.data());
   alignas(64) double mass[kLanes], inertia[kLanes], rate_v[kLanes], rate_w[kLanes];
   const Lanes mv(&p_.mass[k0], stdx::element_aligned), iv(&p_.inertia[k0], stdx::element_aligned);
   mv.copy_to(mass, stdx::vector_aligned);
   iv.copy_to(inertia, stdx::vector_aligned);
   (dt / mv).copy_to(rate_v, stdx::vector_aligned);
   (dt / iv).copy_to(rate_w, stdx::vector_aligned);
-  Lanes ke = 0, dw = 0, bw = 0;
+  Lanes ke = 0, dw = 0;
   LaneMask finite(true);
   const auto chunk = [&]<std::size_t C>(std::integral_constant<std::size_t, C>) {
     const std::size_t at = 3 * k0 + C * kLanes;
@@ -265,7 +262,6 @@ void Engine::ReportBreaks(std::size_t broke) {
     const Lanes vn = v + per(rate_v) * (f + fd), wn = w + per(rate_w) * (m + md);
     const Lanes vm = 0.5 * (v + vn), wm = 0.5 * (w + wn);
     dw -= (fd * vm + md * wm) * dt;
-    bw += Lanes(external + at, stdx::element_aligned) * vm * dt;
     ke += 0.5 * per(mass) * (vm * vm) + 0.5 * per(inertia) * (wm * wm);
     finite = finite && stdx::isfinite(vn) && stdx::isfinite(wn);
     vn.copy_to(velocity + at, stdx::element_aligned);
@@ -278,7 +274,6 @@ void Engine::ReportBreaks(std::size_t broke) {
   chunk(std::integral_constant<std::size_t, 2>{});
   kinetic += Sum(ke);
   damp_work += Sum(dw);
-  boundary += Sum(bw);
   if (stdx::all_of(finite)) return;
   for (std::size_t l = 0; l < kLanes; ++l) {
     const Vec3 &v = p_.velocity[k0 + l], &w = p_.angular_velocity[k0 + l];
@@ -287,8 +282,8 @@ void Engine::ReportBreaks(std::size_t broke) {
   }
 }
 
-// Every particle moved one step; the kinetic energy at mid-step, the damping's and the external
-// loads' work.
+// Every particle moved one step; the kinetic energy at mid-step, the damping's work and the
+// fixed particles' work.
 Engine::Motion Engine::Integrate(bool parallel) {
   double kinetic = 0, damp_work = 0, boundary = 0;
   std::ptrdiff_t bad = -1;
@@ -302,7 +297,7 @@ Engine::Motion Engine::Integrate(bool parallel) {
       for (std::size_t l = 0; l < kLanes; ++l)
         IntegrateOne(k0 + l, kinetic, damp_work, boundary, bad);
     } else {
-      IntegrateGroup(k0, kinetic, damp_work, boundary, bad);
+      IntegrateGroup(k0, kinetic, damp_work, bad);
     }
   }
   for (std::size_t k = static_cast<std::size_t>(groups) * kLanes; k < p_.size(); ++k)

@@ -332,6 +332,7 @@ Particles RandomPacking(const RandomPackingOptions& o, PackingReport* report) {
   }
   // Masses at the final radii, in cell order.
   Particles out;
+  out.Reserve(p.size());
   for (const std::size_t k : CellOrder(p.position, o.mean_radius))
     out.Add(p.position[k], radii[k], o.density);
   return out;

@@ -46,6 +46,7 @@ Cache& TheCache() {
 
 Particles Rebuild(const Stored& s, double density) {
   Particles p;
+  p.Reserve(s.position.size());
   for (std::size_t k = 0; k < s.position.size(); ++k) p.Add(s.position[k], s.radius[k], density);
   return p;
 }

@@ -4,6 +4,13 @@
 
 namespace rocklab::dem {
 
+void Particles::Reserve(std::size_t n) {
+  for (auto* v : {&position, &velocity, &angular_velocity, &force, &moment}) v->reserve(n);
+  for (auto* v : {&radius, &mass, &inertia}) v->reserve(n);
+  grain.reserve(n);
+  flags.reserve(n);
+}
+
 std::size_t Particles::Add(const Vec3& at, double r, double density) {
   const double m = density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
   position.push_back(at);
@@ -11,7 +18,6 @@ std::size_t Particles::Add(const Vec3& at, double r, double density) {
   angular_velocity.push_back({});
   force.push_back({});
   moment.push_back({});
-  external.push_back({});
   radius.push_back(r);
   mass.push_back(m);
   inertia.push_back(0.4 * m * r * r);

@@ -21,7 +21,6 @@ struct Particles {
   std::vector<Vec3> angular_velocity;  // rad/s, at the half step
   std::vector<Vec3> force;             // N, this step's total
   std::vector<Vec3> moment;            // N m
-  std::vector<Vec3> external;          // N, applied loads (boundary work)
   std::vector<double> radius;          // m
   std::vector<double> mass;            // kg
   std::vector<double> inertia;         // kg m^2 (2/5 m R^2)
@@ -29,6 +28,8 @@ struct Particles {
   std::vector<std::uint8_t> flags;
 
   std::size_t size() const { return position.size(); }
+  // Room for n spheres in every array (a set-up that knows its count holds no slack).
+  void Reserve(std::size_t n);
   // Appends a sphere of `radius` and `density` at rest; returns its index.
   std::size_t Add(const Vec3& at, double radius, double density);
 };

@@ -56,6 +56,7 @@ std::size_t RemoveFloaters(Particles& p, std::vector<Bond>& bonds) {
   std::erase_if(bonds, [&held](const Bond& b) { return !held[b.i] || !held[b.j]; });
   std::vector<std::uint32_t> index(p.size(), 0);
   Particles kept;
+  kept.Reserve(static_cast<std::size_t>(std::count(held.begin(), held.end(), 1)));
   for (std::size_t k = 0; k < p.size(); ++k) {
     if (!held[k]) continue;
     index[k] = static_cast<std::uint32_t>(kept.Add(p.position[k], p.radius[k], 1.0));
@@ -189,7 +190,7 @@ std::vector<double> BondDamage(const Engine& engine) {
   const std::size_t n = engine.particles().size();
   std::vector<double> total(n, 0), lost(n, 0);
   for (std::size_t k = 0; k < engine.bond_count(); ++k) {
-    const Bond b = engine.bond(k);
+    const BondRecord b = engine.bond(k);
     if (b.slit) continue;
     total[b.i] += 1;
     total[b.j] += 1;

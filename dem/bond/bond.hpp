@@ -1,4 +1,4 @@
-// A bond as a record: what a packing creates (the pair, its stiffnesses and strengths), what the
+// A bond: what a packing creates (the pair, its stiffnesses and strengths), what the
 // grains and Weibull laws of issue 6 set, and what the engine reports of it under any law
 // (dem/bond/law.hpp). The parallel bond (dem/bond/parallel_bond.hpp) reads kn, ks, sigma_c and
 // tau_c as its cement's; the flat joint (dem/bond/flat_joint.hpp) as its elements', tau_c their
@@ -53,7 +53,9 @@ template <class T>
          Select(ks > zero, 0.5 * (Dot(fs, fs) + 2.0 * mn * mn / r2) / (ks * area), zero);
 }
 
-// One bond as a record: what a packing creates and what the engine reports.
+// One bond as it is installed: what a packing creates and the grains and Weibull laws set (36
+// bytes: a 500,000-sphere specimen's 2.3 million of them are held beside the engine's arrays
+// while it is made).
 struct Bond {
   std::uint32_t i = 0, j = 0;
   float kn = 0, ks = 0, sigma_c = 0, tau_c = 0;  // Pa/m, Pa/m, Pa, Pa
@@ -63,22 +65,26 @@ struct Bond {
       false;      // installed without a bonded element (flat joint): faces that only press and rub
   float gap = 0;  // m, the surfaces' gap at installation (a slit's faces start that far apart)
   bool touching = false;  // the pair's surfaces overlapped in the last step
-  Vec3 force;             // N, the bond's force on j: Fn n (Fn > 0 in compression) + Fs
-  Vec3 couple;            // N m, the bond's moment on j: Mn n + Ms
-  Vec3 shear;             // N, the pair's contact shear spring (history)
-  Vec3 load;              // N, this step's total force on j (bond and contact)
 
   double Area() const { return std::numbers::pi * double(radius) * radius; }  // A
   double Inertia() const { return 0.25 * Area() * double(radius) * radius; }  // I
   double Polar() const { return 2.0 * Inertia(); }                            // J
+  // A bond between spheres of radii ri and rj.
+  static Bond Make(std::uint32_t i, std::uint32_t j, double ri, double rj, const BondProperties& p);
+};
+
+// A bond as the engine reports it under any law: what it was installed as, and what it carries.
+struct BondRecord : Bond {
+  Vec3 force;   // N, the bond's force on j: Fn n (Fn > 0 in compression) + Fs
+  Vec3 couple;  // N m, the bond's moment on j: Mn n + Ms
+  Vec3 shear;   // N, the pair's contact shear spring (history)
+  Vec3 load;    // N, this step's total force on j (bond and contact)
+
   // The bond's normal force (compression positive) and its parts along the unit normal n.
   double Fn(const Vec3& n) const { return Dot(force, n); }
   Vec3 Fs(const Vec3& n) const { return force - Dot(force, n) * n; }
   double Mn(const Vec3& n) const { return Dot(couple, n); }
   Vec3 Ms(const Vec3& n) const { return couple - Dot(couple, n) * n; }
-
-  // A bond between spheres of radii ri and rj.
-  static Bond Make(std::uint32_t i, std::uint32_t j, double ri, double rj, const BondProperties& p);
   // Strain energy held by the bond at normal n, J.
   double Energy(const Vec3& n) const {
     return BondStrainEnergy<double>(force, couple, kn, ks, radius, n);

@@ -212,8 +212,8 @@ void FlatJointLaw::AdvanceJoint(const BondStep& step, std::size_t k, BondWork& w
                                         (touching ? BondState::kTouching : 0));
 }
 
-Bond FlatJointLaw::Get(std::size_t k) const {
-  Bond b;
+BondRecord FlatJointLaw::Get(std::size_t k) const {
+  BondRecord b;
   b.i = i_[k];
   b.j = j_[k];
   b.kn = kn_[k];

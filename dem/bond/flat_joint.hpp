@@ -85,7 +85,7 @@ class FlatJointLaw final : public BondLaw {
             count_,    i_.size(), lane_bits_,    lane_mask_};
   }
   void Advance(const BondStep& step, std::size_t first, std::size_t last, BondWork& work) override;
-  Bond Get(std::size_t k) const override;
+  BondRecord Get(std::size_t k) const override;
   BrokenBond Break(std::size_t k, const Vec3&) const override { return {break_stress_[k], 0.0}; }
   void Retire(std::size_t k) override { state_[k] |= BondState::kReported; }
   double Energy(const Vec3* x) const override;

@@ -102,7 +102,7 @@ class BondLaw {
   virtual void Advance(const BondStep& step, std::size_t first, std::size_t last,
                        BondWork& work) = 0;
   // Bond k as a record (force and couple: what it carries now on j).
-  virtual Bond Get(std::size_t k) const = 0;
+  virtual BondRecord Get(std::size_t k) const = 0;
   // Bond k just broke for good, n its pair's unit normal: its report.
   virtual BrokenBond Break(std::size_t k, const Vec3& n) const = 0;
   // Marks bond k's break reported (and forgets what a broken bond no longer carries).
@@ -136,9 +136,10 @@ struct BondLawChoice {
   FlatJointSettings flat_joint;
 };
 
-// The bonds between particles p under the chosen law.
-using BondLawMaker = std::unique_ptr<BondLaw> (*)(const std::vector<Bond>& bonds,
-                                                  const Particles& p, const BondLawChoice& choice);
+// The bonds between particles p under the chosen law (the law takes the list, and may release
+// it before it allocates its own state).
+using BondLawMaker = std::unique_ptr<BondLaw> (*)(std::vector<Bond>&& bonds, const Particles& p,
+                                                  const BondLawChoice& choice);
 struct BondLawEntry {
   std::string_view name;
   std::string_view summary;
@@ -147,7 +148,7 @@ struct BondLawEntry {
 std::span<const BondLawEntry> BondLaws();
 // The law of that name; an unknown name is an InputError naming `bond.model` and the laws there
 // are.
-std::unique_ptr<BondLaw> MakeBondLaw(const std::vector<Bond>& bonds, const Particles& p,
+std::unique_ptr<BondLaw> MakeBondLaw(std::vector<Bond> bonds, const Particles& p,
                                      const BondLawChoice& choice);
 
 }  // namespace rocklab::dem

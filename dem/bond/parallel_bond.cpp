@@ -6,7 +6,7 @@
 
 namespace rocklab::dem {
 
-BondStore::BondStore(const std::vector<Bond>& bonds, const std::vector<double>& mass)
+BondStore::BondStore(std::vector<Bond>&& bonds, const std::vector<double>& mass)
     : count(bonds.size()) {
   static_assert(std::has_single_bit(kLanes));
   lane_bits = static_cast<std::size_t>(std::countr_zero(kLanes));
@@ -30,18 +30,14 @@ BondStore::BondStore(const std::vector<Bond>& bonds, const std::vector<double>& 
     if (k >= count) st = static_cast<std::uint8_t>(BreakMode::kTension) | kReported | kPad;
     state.push_back(st);
   }
+  std::vector<Bond>().swap(bonds);
+  // An installed bond carries nothing yet.
   for (auto* a : {&fx, &fy, &fz, &cx, &cy, &cz, &sx, &sy, &sz}) a->assign(n, 0.0);
-  for (std::size_t k = 0; k < count; ++k) {
-    const Bond& b = bonds[k];
-    fx[k] = b.force.x, fy[k] = b.force.y, fz[k] = b.force.z;
-    cx[k] = b.couple.x, cy[k] = b.couple.y, cz[k] = b.couple.z;
-    sx[k] = b.shear.x, sy[k] = b.shear.y, sz[k] = b.shear.z;
-  }
   out.assign(kOutParts * n, 0.0f);
 }
 
-Bond BondStore::Get(std::size_t k) const {
-  Bond b;
+BondRecord BondStore::Get(std::size_t k) const {
+  BondRecord b;
   b.i = i[k];
   b.j = j[k];
   b.kn = kn[k];
@@ -91,7 +87,7 @@ void ParallelBondLaw::Advance(const BondStep& step, std::size_t first, std::size
 }
 
 BrokenBond ParallelBondLaw::Break(std::size_t k, const Vec3& n) const {
-  const Bond b = s_.Get(k);
+  const BondRecord b = s_.Get(k);
   return {b.broken == BreakMode::kTension ? b.TensileStress(n) : b.ShearStress(n), b.Energy(n)};
 }
 

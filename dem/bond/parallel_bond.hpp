@@ -55,10 +55,11 @@ struct BondStore {
   std::size_t count = 0;                     // bonds, without the padding
   std::size_t lane_bits = 0, lane_mask = 0;  // kLanes = 1 << lane_bits
 
-  // The bonds between particles of masses `mass`.
-  BondStore(const std::vector<Bond>& bonds, const std::vector<double>& mass);
+  // The bonds between particles of masses `mass`; `bonds` is released once its properties are
+  // copied, before the forces, springs and loads are allocated (the set-up's memory peak).
+  BondStore(std::vector<Bond>&& bonds, const std::vector<double>& mass);
   std::size_t padded() const { return i.size(); }
-  Bond Get(std::size_t k) const;
+  BondRecord Get(std::size_t k) const;
   BreakMode Mode(std::size_t k) const { return static_cast<BreakMode>(state[k] & kModeBits); }
   Vec3 Force(std::size_t k) const { return {fx[k], fy[k], fz[k]}; }
   Vec3 Couple(std::size_t k) const { return {cx[k], cy[k], cz[k]}; }
@@ -204,12 +205,12 @@ template <class ContactLaw>
 // The parallel bond as a law of the registry ("parallel"): its BondStore advanced block by block.
 class ParallelBondLaw final : public BondLaw {
  public:
-  ParallelBondLaw(const std::vector<Bond>& bonds, const std::vector<double>& mass)
-      : s_(bonds, mass) {}
+  ParallelBondLaw(std::vector<Bond>&& bonds, const std::vector<double>& mass)
+      : s_(std::move(bonds), mass) {}
   std::string_view name() const override { return "parallel"; }
   BondView view() const override { return s_.View(); }
   void Advance(const BondStep& step, std::size_t first, std::size_t last, BondWork& work) override;
-  Bond Get(std::size_t k) const override { return s_.Get(k); }
+  BondRecord Get(std::size_t k) const override { return s_.Get(k); }
   BrokenBond Break(std::size_t k, const Vec3& n) const override;
   void Retire(std::size_t k) override { s_.Retire(k); }
   double Energy(const Vec3* x) const override;

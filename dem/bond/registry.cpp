@@ -12,12 +12,12 @@ namespace rocklab::dem {
 
 namespace {
 
-std::unique_ptr<BondLaw> MakeParallel(const std::vector<Bond>& bonds, const Particles& p,
+std::unique_ptr<BondLaw> MakeParallel(std::vector<Bond>&& bonds, const Particles& p,
                                       const BondLawChoice&) {
-  return std::make_unique<ParallelBondLaw>(bonds, p.mass);
+  return std::make_unique<ParallelBondLaw>(std::move(bonds), p.mass);
 }
 
-std::unique_ptr<BondLaw> MakeFlatJoint(const std::vector<Bond>& bonds, const Particles& p,
+std::unique_ptr<BondLaw> MakeFlatJoint(std::vector<Bond>&& bonds, const Particles& p,
                                        const BondLawChoice& choice) {
   return std::make_unique<FlatJointLaw>(bonds, p, choice.flat_joint);
 }
@@ -35,11 +35,11 @@ constexpr std::array kLaws{
 
 std::span<const BondLawEntry> BondLaws() { return kLaws; }
 
-std::unique_ptr<BondLaw> MakeBondLaw(const std::vector<Bond>& bonds, const Particles& p,
+std::unique_ptr<BondLaw> MakeBondLaw(std::vector<Bond> bonds, const Particles& p,
                                      const BondLawChoice& choice) {
   std::string names;
   for (const BondLawEntry& law : kLaws) {
-    if (law.name == choice.model) return law.make(bonds, p, choice);
+    if (law.name == choice.model) return law.make(std::move(bonds), p, choice);
     names += fmt::format("{}{}", names.empty() ? "" : ", ", law.name);
   }
   throw core::InputError(
