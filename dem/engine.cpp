@@ -184,8 +184,9 @@ void Engine::SetTimeStep(double dt) {
 
 void Engine::RefreshContacts() {
   if (!o_.contacts) return;
-  if (!neighbours_.Stale(p_)) return;
+  if (!neighbours_.StaleAfter(p_.size(), moved2_)) return;
   neighbours_.Build(p_);
+  moved2_ = 0;
   // The candidates that no bond joins (a bonded pair's contact is its bond's), keeping the
   // history of those that stay candidates (all three lists sorted by pair).
   std::vector<Contact> next;
@@ -361,13 +362,13 @@ void Engine::WallContacts(WallState& ws, double dt, WallSums& sums) {
 Engine::WallSums Engine::WallLoads() {
   WallSums sums;
   if (walls_.empty()) return sums;
-  bool stale = walls_stale_ || wall_search_at_.size() != p_.size();
+  // The particles' largest move since the search: Integrate's (wall_moved2_).
   const double limit = 0.0625 * neighbours_.skin() * neighbours_.skin();
-  for (std::size_t k = 0; !stale && k < p_.size(); ++k) {
-    const Vec3 d = p_.position[k] - wall_search_at_[k];
-    stale = Dot(d, d) > limit;
+  const bool stale = walls_stale_ || wall_search_at_.size() != p_.size() || wall_moved2_ > limit;
+  if (stale) {
+    wall_search_at_ = p_.position;
+    wall_moved2_ = 0;
   }
-  if (stale) wall_search_at_ = p_.position;
   for (WallState& ws : walls_) {
     const Vec3 moved = ws.wall.point - ws.searched_at;
     RefreshWall(ws, stale || Dot(moved, moved) > limit);

@@ -176,6 +176,9 @@ class Engine {
   };
   std::vector<WallState> walls_;
   std::vector<Vec3> wall_search_at_;  // positions at the last wall search
+  // The largest squared move of a particle since the neighbour list's build and since the wall
+  // search, m^2 (found by Integrate).
+  double moved2_ = 0.0, wall_moved2_ = 0.0;
   bool walls_stale_ = true;
   // Each particle's pairs. Bonds are in pair order, so particle k is the i of bonds
   // bond_first_[k] .. bond_first_[k + 1] and the j of bond_ends_[bond_j_start_[k] ..

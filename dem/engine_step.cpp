@@ -284,11 +284,31 @@ void Engine::ReportBreaks(std::size_t broke) {
 
 // Every particle moved one step; the kinetic energy at mid-step, the damping's work and the
 // fixed particles' work.
+// The pass also finds how far the particles have moved since the neighbour list was built and
+// since the walls' search, so that the next step's staleness tests need no scan of their own.
 Engine::Motion Engine::Integrate(bool parallel) {
-  double kinetic = 0, damp_work = 0, boundary = 0;
+  double kinetic = 0, damp_work = 0, boundary = 0, moved = 0, wall_moved = 0;
   std::ptrdiff_t bad = -1;
-  const auto groups = static_cast<std::ptrdiff_t>(p_.size() / kLanes);
-#pragma omp parallel for if (parallel) schedule(static) reduction(+ : kinetic, damp_work, boundary) reduction(max : bad)
+  const std::size_t n = p_.size();
+  const Vec3* const built =
+      neighbours_.built_at().size() == n ? neighbours_.built_at().data() : nullptr;
+  const Vec3* const searched = wall_search_at_.size() == n ? wall_search_at_.data() : nullptr;
+  // The maxima by reference: inside the loop they are the threads' own copies of the reduction.
+  const auto track = [this, built, searched](std::size_t k0, std::size_t count, double& most,
+                                             double& wall_most) {
+    for (std::size_t k = k0; k < k0 + count; ++k) {
+      if (built) {
+        const Vec3 d = p_.position[k] - built[k];
+        most = std::max(most, Dot(d, d));
+      }
+      if (searched) {
+        const Vec3 d = p_.position[k] - searched[k];
+        wall_most = std::max(wall_most, Dot(d, d));
+      }
+    }
+  };
+  const auto groups = static_cast<std::ptrdiff_t>(n / kLanes);
+#pragma omp parallel for if (parallel) schedule(static) reduction(+ : kinetic, damp_work, boundary) reduction(max : bad, moved, wall_moved)
   for (std::ptrdiff_t g = 0; g < groups; ++g) {
     const std::size_t k0 = static_cast<std::size_t>(g) * kLanes;
     bool fixed = false;
@@ -299,10 +319,14 @@ Engine::Motion Engine::Integrate(bool parallel) {
     } else {
       IntegrateGroup(k0, kinetic, damp_work, bad);
     }
+    track(k0, kLanes, moved, wall_moved);
   }
-  for (std::size_t k = static_cast<std::size_t>(groups) * kLanes; k < p_.size(); ++k)
-    IntegrateOne(k, kinetic, damp_work, boundary, bad);
+  const std::size_t tail = static_cast<std::size_t>(groups) * kLanes;
+  for (std::size_t k = tail; k < n; ++k) IntegrateOne(k, kinetic, damp_work, boundary, bad);
+  track(tail, n - tail, moved, wall_moved);
   if (bad >= 0) ThrowNotFinite(static_cast<std::size_t>(bad));
+  moved2_ = moved;
+  wall_moved2_ = wall_moved;
   return Motion{kinetic, damp_work, boundary};
 }
 

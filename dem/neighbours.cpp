@@ -8,12 +8,12 @@ namespace rocklab::dem {
 
 bool NeighbourList::Stale(const Particles& p) const {
   if (built_at_.size() != p.size()) return true;
-  const double limit = 0.25 * skin_ * skin_;
+  double moved2 = 0;
   for (std::size_t k = 0; k < p.size(); ++k) {
     const Vec3 d = p.position[k] - built_at_[k];
-    if (Dot(d, d) > limit) return true;
+    moved2 = std::max(moved2, Dot(d, d));
   }
-  return false;
+  return StaleAfter(p.size(), moved2);
 }
 
 CellGrid MakeCellGrid(const std::vector<Vec3>& x, double reach) {

@@ -56,6 +56,12 @@ class NeighbourList {
   explicit NeighbourList(double skin) : skin_(skin) {}
   // Whether the list must be rebuilt for the present positions.
   bool Stale(const Particles& p) const;
+  // The same for n particles whose largest squared move since the build is moved2 (m^2).
+  bool StaleAfter(std::size_t n, double moved2) const {
+    return built_at_.size() != n || moved2 > 0.25 * skin_ * skin_;
+  }
+  // The positions at the last build (empty while stale for want of one).
+  const std::vector<Vec3>& built_at() const { return built_at_; }
   // Rebuilds; the pairs (i < j) come out sorted.
   void Build(const Particles& p);
   const std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs() const { return pairs_; }

@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <numeric>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include "core/error.hpp"
 #include "dem/packing.hpp"
@@ -509,6 +511,16 @@ void Describe(const Specimen& sp, const Engine& engine, SceneResult& r) {
       r.particles > 0 ? 2.0 * static_cast<double>(r.bonds) / static_cast<double>(r.particles) : 0;
 }
 
+// Gives the set-up's freed blocks (the packing's work arrays, the bond list) back to the system.
+// glibc keeps freed blocks inside its heap resident, and it serves large arrays from the heap once
+// its mmap threshold has risen after the first large free: a 500,000-sphere disc held 100 B a
+// sphere more while it stepped than its arrays need.
+void ReturnFreedMemory() {
+#if defined(__GLIBC__)
+  malloc_trim(0);
+#endif
+}
+
 const char* ProgressName(const SceneConfig& c) {
   if (c.scene.kind == SceneKind::kShpb) return c.Disc() ? "dem shpb disc" : "dem shpb cylinder";
   return c.Disc() ? "dem bdt" : "dem uct";
@@ -536,6 +548,7 @@ SceneResult RunScene(const SceneConfig& c, core::Progress& progress, const Scene
   eo.safety_factor = c.time.safety_factor;
   eo.bond_law = BondLawOf(c);
   Engine engine(std::move(sp.particles), std::move(sp.bonds), ContactPropertiesOf(c), eo);
+  ReturnFreedMemory();
   Describe(sp, engine, r);
   Loading loading(c, engine, std::move(band), r);
   progress.Start(ProgressName(c), loading.max_steps());

@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "dem/engine.hpp"
 #include "dem/particles.hpp"
 
 namespace rocklab::dem {
@@ -53,6 +54,37 @@ TEST(NeighbourList, SameAsBruteForce) {
     p.position[7].x += 0.2 * skin;
     EXPECT_TRUE(list.Stale(p));
   }
+}
+
+// The engine finds a pair and a wall that close from many skins away: the integration's pass
+// tracks how far the spheres have moved since the list was built and the walls searched (no scan
+// of its own), and must rebuild in time. Head-on, frictionless, undamped, equal masses: the two
+// spheres exchange their velocities; a sphere against a fixed wall comes back at its speed
+// (elastic impacts; the contact begins and ends within a step, an error of the order of the step
+// over the impact's time, under 1 % at the engine's half critical step, 2 % held). Missed, a
+// sphere passes through at its speed.
+TEST(NeighbourList, TheEngineRebuildsAsTheSpheresMove) {
+  constexpr double kR = 1e-3, kV = 0.5;
+  ContactProperties contact;
+  contact.normal_stiffness = 1e5;
+  contact.friction = 0.0;
+  Particles p;
+  p.Add({0, 0, 0}, kR, 2600);
+  p.Add({6 * kR, 0, 0}, kR, 2600);  // a gap of 4 R: 40 skins of R / 10
+  p.Add({0, 10 * kR, 0}, kR, 2600);
+  p.velocity[0] = {kV, 0, 0};
+  p.velocity[2] = {0, kV, 0};
+  EngineOptions o;
+  o.check_energy = false;
+  Engine e(std::move(p), {}, contact, o);
+  e.AddWall(Wall{{0, 15 * kR, 0}, {0, -1, 0}, {0, 0, 0}, 0.0});  // 4 R beyond sphere 2
+  // 4 R at 0.5 m/s is 8 ms; the impacts last pi sqrt(m / (2 k)) and pi sqrt(m / k), under 1 ms.
+  const auto steps = static_cast<std::uint64_t>(0.012 / e.time_step());
+  e.Run(steps);
+  const Particles& q = e.particles();
+  EXPECT_NEAR(q.velocity[0].x, 0.0, 0.02 * kV);
+  EXPECT_NEAR(q.velocity[1].x, kV, 0.02 * kV);
+  EXPECT_NEAR(q.velocity[2].y, -kV, 0.02 * kV);
 }
 
 }  // namespace
