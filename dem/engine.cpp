@@ -188,14 +188,24 @@ void Engine::RefreshContacts() {
   neighbours_.Build(p_);
   moved2_ = 0;
   // The candidates that no bond joins (a bonded pair's contact is its bond's), keeping the
-  // history of those that stay candidates (all three lists sorted by pair).
+  // history of those that stay candidates (all three lists sorted by pair). Counted first, so
+  // that the list holds no room for the bonded pairs, most of a bonded specimen's.
+  const auto unbonded = [this](auto visit) {
+    std::size_t bond = 0;
+    for (const auto& [i, j] : neighbours_.pairs()) {
+      while (bond < bonds_.count && std::pair{bonds_.i[bond], bonds_.j[bond]} < std::pair{i, j})
+        ++bond;
+      if (bond < bonds_.count && bonds_.i[bond] == i && bonds_.j[bond] == j) continue;
+      visit(i, j);
+    }
+  };
+  std::size_t count = 0;
+  unbonded([&count](std::uint32_t, std::uint32_t) { ++count; });
   std::vector<Contact> next;
-  next.reserve(neighbours_.pairs().size());
-  std::size_t old = 0, bond = 0;
-  for (const auto& [i, j] : neighbours_.pairs()) {
+  next.reserve(count);
+  std::size_t old = 0;
+  unbonded([&](std::uint32_t i, std::uint32_t j) {
     const std::pair key{i, j};
-    while (bond < bonds_.count && std::pair{bonds_.i[bond], bonds_.j[bond]} < key) ++bond;
-    if (bond < bonds_.count && bonds_.i[bond] == i && bonds_.j[bond] == j) continue;
     while (old < contacts_.size() && std::pair{contacts_[old].i, contacts_[old].j} < key) ++old;
     if (old < contacts_.size() && contacts_[old].i == i && contacts_[old].j == j) {
       next.push_back(contacts_[old]);
@@ -205,8 +215,7 @@ void Engine::RefreshContacts() {
       c.j = j;
       next.push_back(c);
     }
-  }
-  next.shrink_to_fit();
+  });
   contacts_ = std::move(next);
   neighbours_.ReleasePairs();
   Incidence(p_.size(), contacts_, contact_start_, contact_ends_);
