@@ -62,10 +62,10 @@ template <class T, class M>
 
 // The vectors v[index[l]] of the kLanes pairs (a gather from an array of Vec3). With AVX-512:
 // each vector's three components by one masked load (the fourth double is neither read nor can
-// it fault), two vectors to a register, then a transpose; the hardware gathers, one a component,
-// cost the whole step 7 % more (the 6,602-sphere disc). A single array's values by one hardware
-// gather (the index fits an int32). With AVX2 lane by lane, which measured faster there than its
-// gathers.
+// it fault), two vectors to a register, then a transpose: the 6,602-sphere disc's whole step
+// 12-17 % faster than with a hardware gather a component, lane-by-lane loads 7 %. A single
+// array's values by one hardware gather (the index fits an int32). With AVX2 lane by lane, which
+// measured faster there than its gathers.
 #if defined(__AVX512F__)
 static_assert(kLanes == 8);
 [[gnu::always_inline]] inline __m256i LaneIndex(const std::uint32_t* index) {
