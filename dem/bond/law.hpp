@@ -51,12 +51,7 @@ struct BondView {
   std::size_t Out(std::size_t k, std::size_t c) const {
     return (((k >> lane_bits) * kOutParts + c) << lane_bits) | (k & lane_mask);
   }
-  Vec3 Load(std::size_t k) const { return Part(k, 0); }
-  Vec3 Moment(std::size_t k) const { return Part(k, 3); }
-  Vec3 MomentOnI(std::size_t k) const { return Part(k, 6); }
-  Vec3 Part(std::size_t k, std::size_t c) const {
-    return {out[Out(k, c)], out[Out(k, c + 1)], out[Out(k, c + 2)]};
-  }
+  Vec3 Load(std::size_t k) const { return {out[Out(k, 0)], out[Out(k, 1)], out[Out(k, 2)]}; }
   BreakMode Mode(std::size_t k) const {
     return static_cast<BreakMode>(state[k] & BondState::kModeBits);
   }
