@@ -230,7 +230,8 @@ RunOutcome RunAndWrite(const SceneConfig& config, const core::OutputFolder& out,
       damage = std::move(m);
     }
   };
-  SceneResult r = RunScene(config, progress, observe);
+  // One run in this process: its packing is not kept in memory (the disk cache still serves).
+  SceneResult r = RunScene(config, progress, observe, PackingMemory::kDoNotKeep);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   WriteHistory(out, r, uct);
   WriteCracks(out, r);
@@ -387,7 +388,7 @@ void WriteGrainPictures(const Specimen& sp, const std::vector<std::uint8_t>& bou
 GrainsOutcome DrawGrains(const SceneConfig& config, const core::OutputFolder& out) {
   RequireGrains(config);
   const auto t0 = std::chrono::steady_clock::now();
-  const Specimen sp = BuildSpecimen(config);
+  const Specimen sp = BuildSpecimen(config, PackingMemory::kDoNotKeep);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const GrainMap& map = *sp.grains;

@@ -33,7 +33,8 @@ struct RunOutcome {
 // summary.json's results of a run that took `wall` seconds.
 nlohmann::json RunSummary(const SceneConfig& config, const SceneResult& r, double wall);
 
-// Runs the scene and writes every output of `rocklab dem run` into `out` (not committed).
+// Runs the scene and writes every output of `rocklab dem run` into `out` (not committed). The
+// packing is not kept in the process's memory cache (PackingMemory::kDoNotKeep).
 RunOutcome RunAndWrite(const SceneConfig& config, const core::OutputFolder& out,
                        core::Progress& progress);
 

@@ -144,7 +144,7 @@ std::string PackingKey(const RandomPackingOptions& o) {
 }
 
 Particles CachedRandomPacking(const RandomPackingOptions& o, PackingReport* report,
-                              const std::filesystem::path& folder) {
+                              const std::filesystem::path& folder, PackingMemory memory) {
   const std::string key = PackingKey(o);
   Cache& cache = TheCache();
   {
@@ -171,7 +171,7 @@ Particles CachedRandomPacking(const RandomPackingOptions& o, PackingReport* repo
   Particles p = Rebuild(s, o.density);
   std::lock_guard<std::mutex> lock(cache.mutex);
   ++(from_disk ? cache.counters.disk_hits : cache.counters.packed);
-  Keep(cache, key, std::move(s));
+  if (memory == PackingMemory::kKeep) Keep(cache, key, std::move(s));
   return p;
 }
 

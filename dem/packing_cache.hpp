@@ -21,11 +21,17 @@ inline constexpr std::size_t kPackingCacheBytes = std::size_t{512} << 20;
 // algorithm's version: equal keys, equal packings.
 std::string PackingKey(const RandomPackingOptions& options);
 
+// Whether a packing read or made is kept in the memory cache: kKeep in a process that runs the
+// specimen again (a study, a calibration, Python); kDoNotKeep where one run is all (`rocklab dem
+// run`: the copy would cost 32 B a sphere for the whole run and never be read).
+enum class PackingMemory { kKeep, kDoNotKeep };
+
 // RandomPacking, from the memory cache, else from `folder` (when not empty), else packed anew
-// and kept in both. A cache file that is cut short or holds another key is packed anew and
-// replaced.
+// and kept in both (in memory as `memory` says). A cache file that is cut short or holds another
+// key is packed anew and replaced.
 Particles CachedRandomPacking(const RandomPackingOptions& options, PackingReport* report,
-                              const std::filesystem::path& folder = {});
+                              const std::filesystem::path& folder = {},
+                              PackingMemory memory = PackingMemory::kKeep);
 
 struct PackingCacheCounters {
   std::size_t memory_hits = 0, disk_hits = 0, packed = 0;

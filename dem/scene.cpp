@@ -19,7 +19,7 @@ namespace rocklab::dem {
 
 namespace {
 
-Particles BuildPacking(const SceneConfig& c, double& porosity) {
+Particles BuildPacking(const SceneConfig& c, PackingMemory memory, double& porosity) {
   const bool disc = c.Disc();
   const SpecimenOptions& s = c.specimen;
   if (s.packing == Packing::kHcp) {
@@ -43,7 +43,7 @@ Particles BuildPacking(const SceneConfig& c, double& porosity) {
     o.porosity = one_layer ? 0.19 : 0.40;
   }
   PackingReport report;
-  Particles p = CachedRandomPacking(o, &report, s.packing_cache);
+  Particles p = CachedRandomPacking(o, &report, s.packing_cache, memory);
   porosity = report.porosity;
   return p;
 }
@@ -247,11 +247,11 @@ BondLawChoice BondLawOf(const SceneConfig& c) {
   return law;
 }
 
-Specimen BuildSpecimen(const SceneConfig& c) {
+Specimen BuildSpecimen(const SceneConfig& c, PackingMemory memory) {
   const bool disc = c.Disc();
   const SpecimenOptions& s = c.specimen;
   Specimen sp;
-  sp.particles = BuildPacking(c, sp.porosity);
+  sp.particles = BuildPacking(c, memory, sp.porosity);
   Particles& particles = sp.particles;
   if (particles.size() == 0) {
     throw core::InputError(core::Error{
@@ -528,7 +528,8 @@ const char* ProgressName(const SceneConfig& c) {
 
 }  // namespace
 
-SceneResult RunScene(const SceneConfig& c, core::Progress& progress, const SceneObserver& observe) {
+SceneResult RunScene(const SceneConfig& c, core::Progress& progress, const SceneObserver& observe,
+                     PackingMemory memory) {
   SceneResult r;
   const ScenePlan plan = PlanScene(c);
   CheckLoading(c, plan);
@@ -541,7 +542,7 @@ SceneResult RunScene(const SceneConfig& c, core::Progress& progress, const Scene
                     "(at most {:.0e} for a quasi-static reading); the strength reads high",
                     plan.strain_per_crossing, kMaxStrainPerCrossing));
   }
-  Specimen sp = BuildSpecimen(c);
+  Specimen sp = BuildSpecimen(c, memory);
   LateralBand band = c.Disc() ? LateralBand{} : LateralBand::Of(c, sp.particles);
   EngineOptions eo;
   eo.local_damping = c.contact.damping;

@@ -30,6 +30,7 @@
 #include "dem/config.hpp"
 #include "dem/engine.hpp"
 #include "dem/grains.hpp"
+#include "dem/packing_cache.hpp"
 
 namespace rocklab::dem {
 
@@ -61,7 +62,8 @@ struct Specimen {
   std::size_t floaters_removed = 0;  // random packing: spheres left without a bond
 };
 
-Specimen BuildSpecimen(const SceneConfig& config);
+// `memory`: whether a random packing is kept in the process's packing cache.
+Specimen BuildSpecimen(const SceneConfig& config, PackingMemory memory = PackingMemory::kKeep);
 
 // The scene's contact law ([contact] model) and its parameters.
 ContactProperties ContactPropertiesOf(const SceneConfig& config);
@@ -113,7 +115,8 @@ struct SceneResult {
 using SceneObserver = std::function<void(const Engine&)>;
 
 SceneResult RunScene(const SceneConfig& config, core::Progress& progress,
-                     const SceneObserver& observe = {});
+                     const SceneObserver& observe = {},
+                     PackingMemory memory = PackingMemory::kKeep);
 
 // Each particle's fraction of its bonds that broke (0 for a particle that had none).
 std::vector<double> BondDamage(const Engine& engine);

@@ -69,6 +69,23 @@ TEST(PackingCache, ReusedIsFreshBitForBit) {
   EXPECT_EQ(PackingCacheStats().disk_hits, 1u);
 }
 
+// A run that says it is the process's only one (`rocklab dem run`) leaves nothing in memory: the
+// same packing asked again is packed again (counted), and kept only when asked to be.
+TEST(PackingCache, NotKeptWhenTheRunSaysSo) {
+  ClearPackingCache();
+  const RandomPackingOptions o = Options();
+  const Particles fresh = RandomPacking(o, nullptr);
+  ExpectSame(CachedRandomPacking(o, nullptr, {}, PackingMemory::kDoNotKeep), fresh);
+  ExpectSame(CachedRandomPacking(o, nullptr, {}, PackingMemory::kDoNotKeep), fresh);
+  EXPECT_EQ(PackingCacheStats().packed, 2u);
+  EXPECT_EQ(PackingCacheStats().memory_hits, 0u);
+  CachedRandomPacking(o, nullptr, {}, PackingMemory::kKeep);
+  ExpectSame(CachedRandomPacking(o, nullptr, {}, PackingMemory::kDoNotKeep), fresh);
+  EXPECT_EQ(PackingCacheStats().packed, 3u);
+  EXPECT_EQ(PackingCacheStats().memory_hits, 1u);  // a kept packing still serves
+  ClearPackingCache();
+}
+
 TEST(PackingCache, KeyChangesWithEveryPackingInput) {
   const RandomPackingOptions base = Options();
   const std::string key = PackingKey(base);
