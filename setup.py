@@ -39,6 +39,8 @@ class CMakeBuild(build_ext):
         target = pathlib.Path(self.get_ext_fullpath(ext.name))
         target.parent.mkdir(parents=True, exist_ok=True)
         shutil.copy2(built, target)
+        # The DIC's image and video readers, loaded beside the extension (dic/codecs.hpp).
+        shutil.copy2(built.parent / "librocklab_codecs.so", target.parent / "librocklab_codecs.so")
 
 
 (ROOT / "build" / "setuptools").mkdir(parents=True, exist_ok=True)

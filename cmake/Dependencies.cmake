@@ -12,6 +12,7 @@ find_package(tomlplusplus 3 REQUIRED)
 find_package(CLI11 2 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(PNG REQUIRED)
 
 if(ROCKLAB_BUILD_TESTS)
   find_package(GTest REQUIRED)

@@ -16,6 +16,8 @@ install(TARGETS ${_rocklab_targets} EXPORT rocklabTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS rocklab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The DIC's image and video readers, loaded at run time (dic/codecs.hpp says where it looks).
+install(TARGETS rocklab_codecs LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/rocklab)
 foreach(dir core rock shpb dic dem calibrate experiment)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/rocklab/${dir}
           FILES_MATCHING PATTERN "*.hpp")

@@ -12,6 +12,7 @@ add_library(rocklab_core
   hdf5_io.cpp
   output_folder.cpp
   plot.cpp
+  png.cpp
   progress.cpp
   rng.cpp
   suggest.cpp
@@ -22,6 +23,6 @@ target_include_directories(rocklab_core PUBLIC
 # toml++ and nlohmann_json appear in config.hpp and output_folder.hpp, so they are public.
 target_link_libraries(rocklab_core
   PUBLIC tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
-  PRIVATE fmt::fmt hdf5::hdf5 Eigen3::Eigen OpenMP::OpenMP_CXX ${OpenCV_LIBS})
+  PRIVATE fmt::fmt hdf5::hdf5 Eigen3::Eigen OpenMP::OpenMP_CXX opencv_core opencv_imgproc PNG::PNG)
 target_include_directories(rocklab_core SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 rocklab_warnings(rocklab_core)

@@ -10,12 +10,12 @@
 #include <cstdlib>
 #include <fstream>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/png.hpp"
 
 extern char** environ;
 
@@ -246,11 +246,13 @@ namespace {
 
 // Encodes the picture as PNG and writes it atomically.
 void WritePng(const cv::Mat& picture, const std::filesystem::path& png) {
-  std::vector<unsigned char> bytes;
-  if (!cv::imencode(".png", picture, bytes, {cv::IMWRITE_PNG_COMPRESSION, 9})) {
-    throw RuntimeFailure(fmt::format("cannot encode {} as PNG", png.string()));
-  }
-  WriteFileAtomic(png, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  const PngPicture p{picture.data,
+                     picture.cols,
+                     picture.rows,
+                     picture.channels(),
+                     picture.depth() == CV_16U ? 16 : 8,
+                     picture.step[0]};
+  WriteFileAtomic(png, EncodePng(p, PngCompression::kSmall));
 }
 
 cv::ColormapTypes ToOpenCv(ColourMap map) {
@@ -346,10 +348,13 @@ void WritePage(const std::string& title, const std::vector<std::filesystem::path
                 "a page needs panels, columns and a width");
   std::vector<cv::Mat> shown;
   for (const auto& panel : panels) {
-    const cv::Mat picture = cv::imread(panel.string(), cv::IMREAD_COLOR);
-    if (picture.empty())
-      throw RuntimeFailure(
-          fmt::format("cannot read the figure {} for the page {}", panel.string(), png.string()));
+    BgrImage read;
+    try {
+      read = ReadPngBgr(panel);
+    } catch (const RuntimeFailure& e) {
+      throw RuntimeFailure(fmt::format("the page {}: {}", png.string(), e.what()));
+    }
+    const cv::Mat picture(read.height, read.width, CV_8UC3, read.pixels.data());
     cv::Mat scaled;
     const double f = static_cast<double>(panel_width) / picture.cols;
     cv::resize(picture, scaled,

@@ -8,13 +8,13 @@
 #include <cstdint>
 #include <cstring>
 #include <fstream>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/input_file.hpp"
+#include "core/png.hpp"
+#include "dic/codecs.hpp"
 
 namespace rocklab::dic {
 
@@ -97,11 +97,9 @@ Image LoadImage(const std::filesystem::path& path) {
   core::CheckInputFile(path, "frame");
   CheckHeader(path);
   cv::Mat m;
-  try {
-    m = cv::imread(name, cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception& e) {
+  if (std::string error; !TheCodecs().read(name, m, error)) {
     throw core::InputError(core::Error{core::Location{name, 0, 0, {}},
-                                       fmt::format("undecodable frame ({})", e.err),
+                                       fmt::format("undecodable frame ({})", error),
                                        "an 8- or 16-bit PNG, TIFF or BMP image"});
   }
   if (m.empty()) {
@@ -124,28 +122,21 @@ std::vector<Image> LoadSequenceFile(const std::filesystem::path& path) {
   std::vector<Image> frames;
   if (ext == ".tif" || ext == ".tiff") {
     std::vector<cv::Mat> pages;
-    bool read = false;
-    try {
-      read = cv::imreadmulti(name, pages, cv::IMREAD_UNCHANGED);
-    } catch (const cv::Exception&) {
-      read = false;
-    }
-    if (!read || pages.empty()) {
+    if (!TheCodecs().read_pages(name, pages) || pages.empty()) {
       throw core::InputError(core::Error{core::Location{name, 0, 0, "images.file"},
                                          "unreadable TIFF", "a multi-page 8- or 16-bit TIFF"});
     }
     for (std::size_t i = 0; i < pages.size(); ++i)
       frames.push_back(FromMat(pages[i], fmt::format("{} page {}", name, i)));
   } else {
-    cv::VideoCapture video(name);
-    if (!video.isOpened()) {
+    const auto each = [&](const cv::Mat& m) {
+      frames.push_back(FromMat(m.clone(), fmt::format("{} frame {}", name, frames.size())));
+    };
+    if (!TheCodecs().read_video(name, each)) {
       throw core::InputError(
           core::Error{core::Location{name, 0, 0, "images.file"}, "unreadable video",
                       "a video OpenCV can decode (AVI, MP4, ...) or a multi-page TIFF"});
     }
-    cv::Mat m;
-    while (video.read(m))
-      frames.push_back(FromMat(m.clone(), fmt::format("{} frame {}", name, frames.size())));
   }
   if (frames.size() < 2) {
     throw core::InputError(core::Error{core::Location{name, 0, 0, "images.file"},
@@ -182,11 +173,8 @@ void SaveImage(const Image& image, const std::filesystem::path& path) {
       }
     }
   }
-  std::vector<unsigned char> bytes;
-  if (!cv::imencode(".png", m, bytes))
-    throw core::RuntimeFailure(fmt::format("cannot encode {}", path.string()));
-  core::WriteFileAtomic(
-      path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  const core::PngPicture p{m.data, m.cols, m.rows, 1, image.bit_depth == 16 ? 16 : 8, m.step[0]};
+  core::WriteFileAtomic(path, core::EncodePng(p, core::PngCompression::kFast));
 }
 
 }  // namespace rocklab::dic

@@ -11,6 +11,10 @@ target_include_directories(_rocklab PRIVATE ${PROJECT_SOURCE_DIR})
 rocklab_warnings(_rocklab)
 set(ROCKLAB_PYTHON_PACKAGE ${PROJECT_BINARY_DIR}/python/rocklab)
 set_target_properties(_rocklab PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${ROCKLAB_PYTHON_PACKAGE})
+# The DIC's image and video readers beside the extension (dic/codecs.hpp looks there first).
+add_dependencies(_rocklab rocklab_codecs)
+add_custom_command(TARGET _rocklab POST_BUILD COMMAND ${CMAKE_COMMAND} -E copy_if_different
+                   $<TARGET_FILE:rocklab_codecs> ${ROCKLAB_PYTHON_PACKAGE}/)
 
 file(GLOB ROCKLAB_PYTHON_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/rocklab/*.py
      ${CMAKE_CURRENT_SOURCE_DIR}/rocklab/*.pyi ${CMAKE_CURRENT_SOURCE_DIR}/rocklab/py.typed)
@@ -26,5 +30,5 @@ execute_process(COMMAND ${Python_EXECUTABLE} -c
                 OUTPUT_VARIABLE _platlib OUTPUT_STRIP_TRAILING_WHITESPACE)
 set(ROCKLAB_PYTHON_INSTALL_DIR ${_platlib} CACHE STRING
     "where `cmake --install` puts the rocklab package, relative to the prefix")
-install(TARGETS _rocklab LIBRARY DESTINATION ${ROCKLAB_PYTHON_INSTALL_DIR}/rocklab)
+install(TARGETS _rocklab rocklab_codecs LIBRARY DESTINATION ${ROCKLAB_PYTHON_INSTALL_DIR}/rocklab)
 install(FILES ${ROCKLAB_PYTHON_FILES} DESTINATION ${ROCKLAB_PYTHON_INSTALL_DIR}/rocklab)

@@ -16,6 +16,7 @@ add_executable(core_tests
   core/input_file_test.cpp
   core/machine_test.cpp
   core/plot_test.cpp
+  core/png_test.cpp
   core/progress_test.cpp
   core/rng_test.cpp
   core/suggest_test.cpp
@@ -66,6 +67,9 @@ add_test(NAME cli.reliability
                  ${CMAKE_CURRENT_BINARY_DIR}/cli_work/reliability)
 set_tests_properties(cli.reliability PROPERTIES LABELS regression)
 rocklab_cli_test(version 0 "^rocklab [0-9]+\\.[0-9]+\\.[0-9]+" --version)
+add_test(NAME cli.no_codecs_linked
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rocklab> -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/linked_libraries.cmake)
+set_tests_properties(cli.no_codecs_linked PROPERTIES LABELS unit)
 rocklab_cli_test(help 0 "Exit codes: 0 ok, 2 bad input" --help)
 rocklab_cli_test(unknown_option 2 "^rocklab: error: .*--frobnicate" --frobnicate)
 rocklab_cli_test(unknown_subcommand 2 "^rocklab: error: " no-such-command)
