@@ -9,7 +9,7 @@ ROCKLAB_PACKAGES=(
   # numerics and optimisation
   libeigen3-dev libceres-dev libnlopt-cxx-dev
   # images, bulk data, plotting
-  libopencv-dev libhdf5-dev gnuplot-nox zlib1g-dev
+  libopencv-dev libpng-dev libhdf5-dev gnuplot-nox zlib1g-dev
   # configuration, command line, formatting
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libfmt-dev
   # tests and benchmarks
