@@ -15,8 +15,9 @@ namespace {
 
 constexpr const char* kModuleFile = "librocklab_codecs.so";
 
-// The places the module may be, in the order tried.
-std::vector<std::string> Candidates() {
+}  // namespace
+
+std::vector<std::string> CodecsPlaces() {
   std::vector<std::string> places;
   if (const char* env = std::getenv("ROCKLAB_CODECS"); env != nullptr && *env != '\0')
     places.emplace_back(env);
@@ -30,9 +31,9 @@ std::vector<std::string> Candidates() {
   return places;
 }
 
-const Codecs* Load() {
+const Codecs* LoadCodecs(const std::vector<std::string>& places) {
   std::string tried;
-  for (const std::string& place : Candidates()) {
+  for (const std::string& place : places) {
     if (!std::filesystem::exists(place)) {
       tried += fmt::format("\n  {}: no such file", place);
       continue;
@@ -51,12 +52,10 @@ const Codecs* Load() {
       kModuleFile, tried));
 }
 
-}  // namespace
-
 const Codecs& TheCodecs() {
   static std::once_flag once;
   static const Codecs* codecs = nullptr;
-  std::call_once(once, [] { codecs = Load(); });
+  std::call_once(once, [] { codecs = LoadCodecs(CodecsPlaces()); });
   return *codecs;
 }
 

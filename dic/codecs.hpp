@@ -33,4 +33,11 @@ inline constexpr const char* kCodecsSymbol = "rocklab_dic_codecs";
 // RuntimeFailure naming every place tried when none loads.
 const Codecs& TheCodecs();
 
+// The places TheCodecs tries, in order.
+std::vector<std::string> CodecsPlaces();
+
+// The module's table from the first of `places` that loads; RuntimeFailure naming each place with
+// why it did not (no such file, dlopen's reason, no table in it).
+const Codecs* LoadCodecs(const std::vector<std::string>& places);
+
 }  // namespace rocklab::dic

@@ -114,6 +114,7 @@ set_tests_properties(docs.config_keys.static PROPERTIES LABELS unit)
 
 add_executable(dic_tests
   dic/bspline_test.cpp
+  dic/codecs_test.cpp
   dic/crack_test.cpp
   dic/icgn_test.cpp
   dic/speckle_test.cpp
