@@ -16,6 +16,7 @@ add_library(rocklab_dem
   particles.cpp
   plan.cpp
   scene.cpp
+  sphere_stiffness.cpp
   shpb_reduction.cpp
   study.cpp
   output.cpp

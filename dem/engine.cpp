@@ -58,6 +58,29 @@ std::vector<Bond> PairOrder(std::vector<Bond> bonds, std::size_t particles) {
   return bonds;
 }
 
+// Where a sphere at x meets a wall: the unit normal from the wall into it, and the distance of
+// its centre from the surface (negative through it). Beyond a curved wall's span the jaw goes on
+// as a flat shoulder: the plane normal to `normal` through the arc's ends.
+bool WallGeometry(const Wall& w, const Vec3& x, Vec3& n, double& depth) {
+  if (w.radius <= 0) {
+    n = w.normal;
+    depth = Dot(x - w.point, w.normal);
+    return true;
+  }
+  Vec3 d = x - (w.point + w.radius * w.normal);
+  d -= Dot(d, w.axis) * w.axis;
+  const double dist = Norm(d);
+  if (!(dist > 0)) return false;
+  n = (-1.0 / dist) * d;
+  if (w.half_angle < 3.141592653589793 && Dot(n, w.normal) < std::cos(w.half_angle)) {
+    n = w.normal;
+    depth = Dot(x - w.point, w.normal) - w.radius * (1 - std::cos(w.half_angle));
+    return true;
+  }
+  depth = w.radius - dist;
+  return true;
+}
+
 }  // namespace
 
 Engine::Engine(Particles particles, std::vector<Bond> bonds, const ContactProperties& contact,
@@ -136,37 +159,72 @@ Engine::Engine(Particles particles, std::vector<Bond> bonds, const ContactProper
       static_cast<double>(bonds_.count + contacts_.size() + p_.size()) * stiffest * ulps * ulps;
 }
 
-double Engine::CriticalTimeStep() const {
-  const std::size_t n = p_.size();
-  std::vector<double> k_t(n, 0.0), k_r(n, 0.0);
-  // Every bonded pair may also touch, and every candidate pair: their contact springs count,
-  // and at least one per particle (a particle alone can still hit another).
-  std::vector<int> pairs(n, 0);
-  for (std::size_t k = 0; k < bonds_.count; ++k) {
-    ++pairs[bonds_.i[k]];
-    ++pairs[bonds_.j[k]];
-  }
-  law_->AddStiffness(p_.radius.data(), k_t, k_r);
+// Sphere q's block row: its bonds (each with the contact its pair can make), its candidate
+// contacts and the walls, each in its direction.
+SphereStiffness Engine::StiffnessOf(std::size_t q) const {
+  SphereStiffness k;
+  const Vec3 x = p_.position[q];
+  const auto inertia = [this](std::size_t s) {
+    return SphereInertia{p_.mass[s], p_.inertia[s], p_.radius[s]};
+  };
+  const SphereInertia self = inertia(q);
+  const auto [kc, kcs] = WithContactLaw(contact_props_.model, [&]<class Law>(Law) {
+    return Law::StepStiffness(contact_props_, self.arm);
+  });
+  const double cn = o_.contacts ? kc : 0.0, cs = o_.contacts ? kcs : 0.0;
+  std::size_t pairs = 0;
+  // A pair's contact point lies where the engine and the laws put it, mid-way through the gap or
+  // overlap: a_q = (d + r_q - r_o) / 2 from q, d - a_q from its partner.
+  const auto pair = [&](std::uint32_t other, BondSprings s) {
+    const Vec3 d = p_.position[other] - x;
+    const double dist = Norm(d);
+    SphereInertia near = self, partner = inertia(other);
+    near.arm = std::max(self.arm, 0.5 * (dist + self.arm - partner.arm));
+    partner.arm = std::max(partner.arm, dist - near.arm);
+    s.normal += cn;
+    s.shear += cs;
+    ++pairs;
+    if (dist > 0) {
+      k.AddPair((1.0 / dist) * d, near, &partner, s);
+    } else {
+      k.AddAnyDirection(near, &partner, s);
+    }
+  };
+  for (std::uint32_t b = bond_first_[q]; b < bond_first_[q + 1]; ++b)
+    pair(bonds_.j[b], law_->Springs(b));
+  for (std::uint32_t e = bond_j_start_[q]; e < bond_j_start_[q + 1]; ++e)
+    pair(bonds_.i[bond_ends_[e]], law_->Springs(bond_ends_[e]));
+  const BondSprings contact{kc, kcs};
   if (o_.contacts) {
-    for (const Contact& c : contacts_) {
-      ++pairs[c.i];
-      ++pairs[c.j];
+    for (std::uint32_t e = contact_start_[q]; e < contact_start_[q + 1]; ++e) {
+      const Contact& c = contacts_[contact_ends_[e] >> 1];
+      pair(c.i == q ? c.j : c.i, BondSprings{});
+    }
+    // A sphere alone can still hit another (one of its own size).
+    if (pairs == 0) k.AddAnyDirection(self, &self, contact);
+  }
+  for (const WallState& ws : walls_) {
+    Vec3 n;
+    double depth = 0;
+    if (WallGeometry(ws.wall, x, n, depth)) {
+      k.AddPair(-1.0 * n, self, nullptr, contact);
+    } else {
+      k.AddAnyDirection(self, nullptr, contact);
     }
   }
-  double dt = std::numeric_limits<double>::infinity();
-  for (std::size_t q = 0; q < n; ++q) {
-    if (p_.flags[q] & kFixed) continue;
-    const auto [kc, kcs] = WithContactLaw(contact_props_.model, [&]<class Law>(Law) {
-      return Law::StepStiffness(contact_props_, p_.radius[q]);
-    });
-    const double contacts =
-        (o_.contacts ? std::max(1, pairs[q]) : 0) + static_cast<double>(walls_.size());
-    const double kt = k_t[q] + contacts * kc;
-    const double kr = k_r[q] + contacts * kcs * p_.radius[q] * p_.radius[q];
-    if (kt > 0) dt = std::min(dt, std::sqrt(p_.mass[q] / kt));
-    if (kr > 0) dt = std::min(dt, std::sqrt(p_.inertia[q] / kr));
+  return k;
+}
+
+double Engine::CriticalTimeStep() const {
+  const auto n = static_cast<std::ptrdiff_t>(p_.size());
+  double rate2 = 0.0;
+#pragma omp parallel for if (n > 4096) schedule(static) reduction(max : rate2)
+  for (std::ptrdiff_t q = 0; q < n; ++q) {
+    const auto k = static_cast<std::size_t>(q);
+    if (p_.flags[k] & kFixed) continue;
+    rate2 = std::max(rate2, StiffnessOf(k).LargestRate2(p_.mass[k], p_.inertia[k]));
   }
-  return dt;
+  return rate2 > 0 ? 2.0 / std::sqrt(rate2) : std::numeric_limits<double>::infinity();
 }
 
 void Engine::SetTimeStep(double dt) {
@@ -262,33 +320,6 @@ void Engine::RadiiChanged() {
   neighbours_.Invalidate();
   walls_stale_ = true;
 }
-
-namespace {
-
-// Where a sphere at x meets a wall: the unit normal from the wall into it, and the distance of
-// its centre from the surface (negative through it). Beyond a curved wall's span the jaw goes on
-// as a flat shoulder: the plane normal to `normal` through the arc's ends.
-bool WallGeometry(const Wall& w, const Vec3& x, Vec3& n, double& depth) {
-  if (w.radius <= 0) {
-    n = w.normal;
-    depth = Dot(x - w.point, w.normal);
-    return true;
-  }
-  Vec3 d = x - (w.point + w.radius * w.normal);
-  d -= Dot(d, w.axis) * w.axis;
-  const double dist = Norm(d);
-  if (!(dist > 0)) return false;
-  n = (-1.0 / dist) * d;
-  if (w.half_angle < 3.141592653589793 && Dot(n, w.normal) < std::cos(w.half_angle)) {
-    n = w.normal;
-    depth = Dot(x - w.point, w.normal) - w.radius * (1 - std::cos(w.half_angle));
-    return true;
-  }
-  depth = w.radius - dist;
-  return true;
-}
-
-}  // namespace
 
 void Engine::RefreshWall(WallState& ws, bool search) {
   if (!search && !walls_stale_) return;

@@ -24,6 +24,7 @@
 #include "dem/contact.hpp"
 #include "dem/neighbours.hpp"
 #include "dem/particles.hpp"
+#include "dem/sphere_stiffness.hpp"
 
 namespace rocklab::dem {
 
@@ -80,9 +81,10 @@ class Engine {
   Engine(Particles particles, std::vector<Bond> bonds, const ContactProperties& contact,
          const EngineOptions& options);
 
-  // The critical time step: min over particles of sqrt(m / k) and sqrt(I / k_rot), with k the
-  // sum of the translational stiffnesses of its bonds and contact springs, k_rot that of the
-  // bonds' bending and twisting plus the shear springs' lever arms.
+  // The critical time step of central differences, 2 / w_max, with w_max^2 bounded above by
+  // Gershgorin's theorem on the mass-scaled stiffness in 6 x 6 blocks (dem/sphere_stiffness.hpp):
+  // each free particle's bonds, the contact springs of its bonded and candidate pairs (at least
+  // one) and the walls, each in its direction.
   double CriticalTimeStep() const;
   double time_step() const { return dt_; }
   // Sets the step; a step that is not positive or above the critical one is an InputError
@@ -127,6 +129,7 @@ class Engine {
 
  private:
   void RefreshContacts();
+  SphereStiffness StiffnessOf(std::size_t q) const;
   void CheckEnergy();
   struct WallState;
   struct WallSums {

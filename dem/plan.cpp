@@ -72,11 +72,12 @@ double BondsPerSphere(const SceneConfig& c, bool one_layer) {
   return 0.5 * z * (1 + c.bond.interlocking_range);
 }
 
-// Springs on the sphere that sets the critical step, over the mean bonds a sphere: the smallest
-// sphere with the most pairs, the platens among them (the engine's step over the plan's on the
-// synthetic scenes and the 6.6k and 500k discs: within 10 %).
+// The critical step's springs over the mean bonds a sphere, as one sphere's sqrt(m / k) takes
+// them: what the engine's bound (Gershgorin's on the 6 x 6 blocks, dem/sphere_stiffness.hpp)
+// reads on the smallest spheres, fitted to the specimens of tests/dem/plan_test.cpp (hcp 1.42 x
+// the single sphere's step with all its bonds, random packings 1.48-1.65 x).
 double StepSprings(const SceneConfig& c, double per_sphere) {
-  return per_sphere * (c.specimen.packing == Packing::kHcp ? 3.1 : 3.5);
+  return per_sphere * (c.specimen.packing == Packing::kHcp ? 1.54 : 1.46);
 }
 
 double SphereCount(const SceneConfig& c, double r, bool one_layer) {
@@ -96,8 +97,10 @@ double PairStiffness(const SceneConfig& c, double r) {
   const double bond =
       std::max(c.bond.normal_stiffness, c.bond.shear_stiffness) * kPi * lambda_r * lambda_r;
   const ContactProperties cp = ContactPropertiesOf(c);
-  const double contact =
-      WithContactLaw(cp.model, [&]<class Law>(Law) { return Law::StepStiffness(cp, r).first; });
+  const double contact = WithContactLaw(cp.model, [&]<class Law>(Law) {
+    const auto [kn, ks] = Law::StepStiffness(cp, r);
+    return std::max(kn, ks);
+  });
   return bond + contact;
 }
 

@@ -249,19 +249,11 @@ double FlatJointLaw::Energy(const Vec3*) const {
   return total;
 }
 
-void FlatJointLaw::AddStiffness(const double* radius, std::vector<double>& k_t,
-                                std::vector<double>& k_r) const {
+BondSprings FlatJointLaw::Springs(std::size_t k) const {
   // Every joint acts as long as it exists (its unbonded elements press and rub).
-  const double bend = e_.BendingFraction() / 4, twist = e_.TwistFraction() / 2;
-  for (std::size_t k = 0; k < count_; ++k) {
-    const double r = radius_[k], area = std::numbers::pi * r * r, r4 = area * r * r;
-    const double kt = std::max(kn_[k], ks_[k]) * area;
-    const double kr = std::max(kn_[k] * bend * r4, ks_[k] * twist * r4);
-    for (const std::uint32_t q : {i_[k], j_[k]}) {
-      k_t[q] += kt;
-      k_r[q] += kr + ks_[k] * area * radius[q] * radius[q];
-    }
-  }
+  const double r = radius_[k], area = std::numbers::pi * r * r, r4 = area * r * r;
+  return {kn_[k] * area, ks_[k] * area, kn_[k] * e_.BendingFraction() / 4 * r4,
+          ks_[k] * e_.TwistFraction() / 2 * r4};
 }
 
 double FlatJointLaw::Stiffest() const {

@@ -89,8 +89,7 @@ class FlatJointLaw final : public BondLaw {
   BrokenBond Break(std::size_t k, const Vec3&) const override { return {break_stress_[k], 0.0}; }
   void Retire(std::size_t k) override { state_[k] |= BondState::kReported; }
   double Energy(const Vec3* x) const override;
-  void AddStiffness(const double* radius, std::vector<double>& k_t,
-                    std::vector<double>& k_r) const override;
+  BondSprings Springs(std::size_t k) const override;
   double Stiffest() const override;
   std::size_t MemoryBytes() const override;
 

@@ -87,6 +87,11 @@ struct BrokenBond {
   double energy = 0;
 };
 
+// A bond's springs: along its normal and across it (N/m), in bending and in twist (N m/rad).
+struct BondSprings {
+  double normal = 0, shear = 0, bending = 0, twisting = 0;
+};
+
 class BondLaw {
  public:
   virtual ~BondLaw() = default;
@@ -104,10 +109,8 @@ class BondLaw {
   virtual void Retire(std::size_t k) = 0;
   // Strain energy held by the bonds at positions x, J.
   virtual double Energy(const Vec3* x) const = 0;
-  // Adds each bond's translational stiffness (N/m) to both its particles' k_t and its rotational
-  // stiffness (N m/rad, the lever arms of its shear springs included) to k_r.
-  virtual void AddStiffness(const double* radius, std::vector<double>& k_t,
-                            std::vector<double>& k_r) const = 0;
+  // Bond k's springs as the time step sees them: zero once it no longer acts.
+  virtual BondSprings Springs(std::size_t k) const = 0;
   // The stiffest spring of any bond, N/m (the round-off floor of the energy check).
   virtual double Stiffest() const = 0;
   virtual std::size_t MemoryBytes() const = 0;

@@ -117,18 +117,10 @@ double ParallelBondLaw::Energy(const Vec3* x) const {
   return e;
 }
 
-void ParallelBondLaw::AddStiffness(const double* radius, std::vector<double>& k_t,
-                                   std::vector<double>& k_r) const {
-  for (std::size_t k = 0; k < s_.count; ++k) {
-    if (s_.Mode(k) != BreakMode::kNone) continue;
-    const Bond b = s_.Get(k);
-    const double kt = std::max(b.kn, b.ks) * b.Area();
-    const double kr = std::max(b.kn * b.Inertia(), b.ks * b.Polar());
-    for (const std::uint32_t q : {b.i, b.j}) {
-      k_t[q] += kt;
-      k_r[q] += kr + b.ks * b.Area() * radius[q] * radius[q];
-    }
-  }
+BondSprings ParallelBondLaw::Springs(std::size_t k) const {
+  if (s_.Mode(k) != BreakMode::kNone) return {};
+  const Bond b = s_.Get(k);
+  return {b.kn * b.Area(), b.ks * b.Area(), b.kn * b.Inertia(), b.ks * b.Polar()};
 }
 
 double ParallelBondLaw::Stiffest() const {

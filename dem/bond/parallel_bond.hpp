@@ -214,8 +214,7 @@ class ParallelBondLaw final : public BondLaw {
   BrokenBond Break(std::size_t k, const Vec3& n) const override;
   void Retire(std::size_t k) override { s_.Retire(k); }
   double Energy(const Vec3* x) const override;
-  void AddStiffness(const double* radius, std::vector<double>& k_t,
-                    std::vector<double>& k_r) const override;
+  BondSprings Springs(std::size_t k) const override;
   double Stiffest() const override;
   std::size_t MemoryBytes() const override { return s_.MemoryBytes(); }
 

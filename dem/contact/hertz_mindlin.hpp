@@ -14,7 +14,6 @@
 // contact stiffens as it closes, and rock grains in a quasi-static test press far less.
 #pragma once
 
-#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string_view>
@@ -61,12 +60,12 @@ struct HertzMindlinContact {
     }
     return r;
   }
-  // The stiffest spring and the shear spring of a contact of a sphere of that radius, N/m: a
-  // platen (r* = r) at the reference overlap.
+  // The normal and the shear spring of a contact of a sphere of that radius, N/m: a platen
+  // (r* = r) at the reference overlap.
   static std::pair<double, double> StepStiffness(const ContactProperties& p, double radius) {
     const double a = std::sqrt(radius * kReferenceOverlap * radius);
     const double sn = 2 * EffectiveModulus(p) * a, st = 8 * EffectiveShearModulus(p) * a;
-    return {std::max(sn, st), st};
+    return {sn, st};
   }
 };
 

@@ -4,7 +4,6 @@
 // kn overlap^2 / 2 in the normal spring.
 #pragma once
 
-#include <algorithm>
 #include <cmath>
 #include <string_view>
 #include <utility>
@@ -34,10 +33,10 @@ struct LinearContact {
     }
     return r;
   }
-  // The stiffest spring a contact of a sphere of that radius can have and its shear spring, N/m
-  // (the time step's).
+  // The normal and the shear spring of a contact of a sphere of that radius, N/m (the time
+  // step's).
   static std::pair<double, double> StepStiffness(const ContactProperties& p, double /*radius*/) {
-    return {std::max(p.normal_stiffness, p.shear_stiffness), p.shear_stiffness};
+    return {p.normal_stiffness, p.shear_stiffness};
   }
 };
 

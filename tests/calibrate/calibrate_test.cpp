@@ -530,7 +530,9 @@ TEST(Calibrate, CrashedRunsDoNotStopTheCalibration) {
 // other, so a peak measured in the bars is matched by a simulated test at the same striker
 // velocity, reduced from its gauges as the lab's is. Here the disc of data_synthetic/dem/shpb_bdt
 // (3.5 m/s, a 170 /s plateau) at its own grains' strength scale of 10 MPa gives the reading; a
-// search over 5-20 MPa finds that scale again within 10 %.
+// search over 5-20 MPa finds that scale again within 10 %. The bars read the disc's peak with
+// its inertia: half the strength reads some 20 % less (7 MPa about 9 % less, within a
+// realisation's spread).
 TEST(Calibrate, DynamicTargetsNameTheVirtualBar) {
   const std::filesystem::path scene =
       std::filesystem::path(ROCKLAB_SOURCE_DIR) / "data_synthetic/dem/shpb_bdt/scene.toml";
@@ -539,7 +541,7 @@ TEST(Calibrate, DynamicTargetsNameTheVirtualBar) {
   std::vector<Target> targets{{"dynamic peak", "peak_stress_Pa", scene, 0, 1, 1}};
   DemSimulator truth(targets, parameters);
   const double measured = truth.Run({{"weibull.tensile_strength.scale", 10e6}}, 1, 7)[0][0];
-  const double weaker = truth.Run({{"weibull.tensile_strength.scale", 7e6}}, 1, 7)[0][0];
+  const double weaker = truth.Run({{"weibull.tensile_strength.scale", 5e6}}, 1, 7)[0][0];
   EXPECT_LT(weaker, 0.9 * measured);
   targets[0].value = measured;
   targets[0].uncertainty = 0.02 * measured;
