@@ -84,7 +84,7 @@ void Row(const char* size, int threads, SceneConfig c, int max_steps) {
   rocklab::core::NullProgress progress;
   std::uint64_t steps = 0;
   double stepping_bytes = 0;  // resident while the engine steps
-  const auto stop = [&](const rocklab::dem::Engine& e) {
+  const auto stop = [&](const rocklab::dem::Engine& e, rocklab::dem::Observed) {
     steps = e.steps();
     if (steps < static_cast<std::uint64_t>(max_steps)) return;
     stepping_bytes = ResidentBytes();

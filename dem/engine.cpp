@@ -244,26 +244,14 @@ void Engine::SetTimeStep(double dt) {
 void Engine::RefreshContacts() {
   if (!o_.contacts) return;
   if (!neighbours_.StaleAfter(p_.size(), moved2_)) return;
-  neighbours_.Build(p_);
+  // The candidates that no bond joins (a bonded pair's contact is its bond's: the list leaves
+  // the bonds out), keeping the history of those that stay candidates (both sorted by pair).
+  neighbours_.Build(p_, SortedPairs{bonds_.i, bonds_.j, bonds_.count});
   moved2_ = 0;
-  // The candidates that no bond joins (a bonded pair's contact is its bond's), keeping the
-  // history of those that stay candidates (all three lists sorted by pair). Counted first, so
-  // that the list holds no room for the bonded pairs, most of a bonded specimen's.
-  const auto unbonded = [this](auto visit) {
-    std::size_t bond = 0;
-    for (const auto& [i, j] : neighbours_.pairs()) {
-      while (bond < bonds_.count && std::pair{bonds_.i[bond], bonds_.j[bond]} < std::pair{i, j})
-        ++bond;
-      if (bond < bonds_.count && bonds_.i[bond] == i && bonds_.j[bond] == j) continue;
-      visit(i, j);
-    }
-  };
-  std::size_t count = 0;
-  unbonded([&count](std::uint32_t, std::uint32_t) { ++count; });
   std::vector<Contact> next;
-  next.reserve(count);
+  next.reserve(neighbours_.pairs().size());
   std::size_t old = 0;
-  unbonded([&](std::uint32_t i, std::uint32_t j) {
+  for (const auto& [i, j] : neighbours_.pairs()) {
     const std::pair key{i, j};
     while (old < contacts_.size() && std::pair{contacts_[old].i, contacts_[old].j} < key) ++old;
     if (old < contacts_.size() && contacts_[old].i == i && contacts_[old].j == j) {
@@ -274,7 +262,7 @@ void Engine::RefreshContacts() {
       c.j = j;
       next.push_back(c);
     }
-  });
+  }
   contacts_ = std::move(next);
   neighbours_.ReleasePairs();
   Incidence(p_.size(), contacts_, contact_start_, contact_ends_);
@@ -405,9 +393,10 @@ Engine::WallSums Engine::WallLoads() {
   if (walls_.empty()) return sums;
   // The particles' largest move since the search: Integrate's (wall_moved2_).
   const double limit = 0.0625 * neighbours_.skin() * neighbours_.skin();
-  const bool stale = walls_stale_ || wall_search_at_.size() != p_.size() || wall_moved2_ > limit;
+  const bool stale = walls_stale_ || wall_search_at_.size() != p_.size() ||
+                     wall_search_at_.Beyond(wall_moved2_, 0.25 * neighbours_.skin());
   if (stale) {
-    wall_search_at_ = p_.position;
+    wall_search_at_.Take(p_.position);
     wall_moved2_ = 0;
   }
   for (WallState& ws : walls_) {
@@ -477,7 +466,7 @@ std::size_t Engine::MemoryBytes() const {
          bytes(p_.moment) + bytes(p_.radius) + bytes(p_.mass) + bytes(p_.inertia) +
          bytes(p_.grain) + bytes(p_.flags) + law_->MemoryBytes() + bytes(contacts_) +
          bytes(bond_first_) + bytes(bond_j_start_) + bytes(bond_ends_) + bytes(contact_start_) +
-         bytes(contact_ends_) + neighbours_.MemoryBytes();
+         bytes(contact_ends_) + neighbours_.MemoryBytes() + wall_search_at_.MemoryBytes();
 }
 
 }  // namespace rocklab::dem

@@ -183,7 +183,7 @@ class Engine {
     double force = 0.0;
   };
   std::vector<WallState> walls_;
-  std::vector<Vec3> wall_search_at_;  // positions at the last wall search
+  PositionSnapshot wall_search_at_;  // positions at the last wall search
   // The largest squared move of a particle since the neighbour list's build and since the wall
   // search, m^2 (found by Integrate).
   double moved2_ = 0.0, wall_moved2_ = 0.0;

@@ -293,21 +293,16 @@ Engine::Motion Engine::Integrate(bool parallel) {
   double kinetic = 0, damp_work = 0, boundary = 0, moved = 0, wall_moved = 0;
   std::ptrdiff_t bad = -1;
   const std::size_t n = p_.size();
-  const Vec3* const built =
+  const Vec3T<float>* const built =
       neighbours_.built_at().size() == n ? neighbours_.built_at().data() : nullptr;
-  const Vec3* const searched = wall_search_at_.size() == n ? wall_search_at_.data() : nullptr;
+  const Vec3T<float>* const searched =
+      wall_search_at_.size() == n ? wall_search_at_.data() : nullptr;
   // The maxima by reference: inside the loop they are the threads' own copies of the reduction.
   const auto track = [this, built, searched](std::size_t k0, std::size_t count, double& most,
                                              double& wall_most) {
     for (std::size_t k = k0; k < k0 + count; ++k) {
-      if (built) {
-        const Vec3 d = p_.position[k] - built[k];
-        most = std::max(most, Dot(d, d));
-      }
-      if (searched) {
-        const Vec3 d = p_.position[k] - searched[k];
-        wall_most = std::max(wall_most, Dot(d, d));
-      }
+      if (built) most = std::max(most, Moved2(p_.position[k], built[k]));
+      if (searched) wall_most = std::max(wall_most, Moved2(p_.position[k], searched[k]));
     }
   };
   const auto groups = static_cast<std::ptrdiff_t>(n / kLanes);

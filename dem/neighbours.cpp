@@ -9,11 +9,20 @@ namespace rocklab::dem {
 bool NeighbourList::Stale(const Particles& p) const {
   if (built_at_.size() != p.size()) return true;
   double moved2 = 0;
-  for (std::size_t k = 0; k < p.size(); ++k) {
-    const Vec3 d = p.position[k] - built_at_[k];
-    moved2 = std::max(moved2, Dot(d, d));
-  }
+  for (std::size_t k = 0; k < p.size(); ++k)
+    moved2 = std::max(moved2, Moved2(p.position[k], built_at_.data()[k]));
   return StaleAfter(p.size(), moved2);
+}
+
+void PositionSnapshot::Take(const std::vector<Vec3>& x) {
+  at_.resize(x.size());
+  double largest = 0;
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    at_[k] = {static_cast<float>(x[k].x), static_cast<float>(x[k].y), static_cast<float>(x[k].z)};
+    largest = std::max({largest, std::abs(x[k].x), std::abs(x[k].y), std::abs(x[k].z)});
+  }
+  // Each coordinate rounds by at most 2^-24 of its magnitude; three of them.
+  error_ = std::sqrt(3.0) * std::ldexp(largest, -24);
 }
 
 CellGrid MakeCellGrid(const std::vector<Vec3>& x, double reach) {
@@ -52,24 +61,35 @@ CellGrid MakeCellGrid(const std::vector<Vec3>& x, double reach) {
   return g;
 }
 
-void NeighbourList::Build(const Particles& p) {
-  built_at_ = p.position;
+void NeighbourList::Build(const Particles& p, SortedPairs leave_out) {
+  built_at_.Take(p.position);
   pairs_.clear();
   const std::size_t n = p.size();
   if (n < 2) return;
   double rmax = 0;
   for (const double r : p.radius) rmax = std::max(rmax, r);
-  // Cells of at least the largest reach.
+  // Cells of at least the largest reach. Sphere a's partners b > a, sorted, are merged with the
+  // pairs left out, so that the list comes out sorted and never holds those.
   const CellGrid grid = MakeCellGrid(p.position, 2 * rmax + skin_);
+  std::vector<std::uint32_t> near;
+  std::size_t out = 0;
   for (std::size_t a = 0; a < n; ++a) {
+    near.clear();
     grid.ForCandidates(p.position[a], a, [&](std::uint32_t b) {
       if (b <= a) return;
       const Vec3 d = p.position[b] - p.position[a];
       const double reach = p.radius[a] + p.radius[b] + skin_;
-      if (Dot(d, d) < reach * reach) pairs_.push_back({static_cast<std::uint32_t>(a), b});
+      if (Dot(d, d) < reach * reach) near.push_back(b);
     });
+    std::sort(near.begin(), near.end());
+    const auto ia = static_cast<std::uint32_t>(a);
+    while (out < leave_out.count && leave_out.i[out] < ia) ++out;
+    for (const std::uint32_t b : near) {
+      while (out < leave_out.count && leave_out.i[out] == ia && leave_out.j[out] < b) ++out;
+      if (out < leave_out.count && leave_out.i[out] == ia && leave_out.j[out] == b) continue;
+      pairs_.emplace_back(ia, b);
+    }
   }
-  std::sort(pairs_.begin(), pairs_.end());
 }
 
 }  // namespace rocklab::dem

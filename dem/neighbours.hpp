@@ -48,8 +48,44 @@ struct CellGrid {
   }
 };
 
+// The spheres' positions at some moment, kept in single precision, to tell how far each has
+// moved since: a coordinate's rounding is at most 2^-24 of the largest one's magnitude, so a move
+// reads at most error() short of the true one (half the memory of the positions themselves).
+class PositionSnapshot {
+ public:
+  void Take(const std::vector<Vec3>& x);
+  void Clear() { at_.clear(); }
+  std::size_t size() const { return at_.size(); }
+  const Vec3T<float>* data() const { return at_.data(); }
+  double error() const { return error_; }
+  // Whether a largest squared move moved2 (m^2, read against this snapshot) may exceed `limit`.
+  bool Beyond(double moved2, double limit) const {
+    const double safe = std::max(0.0, limit - error_);
+    return moved2 > safe * safe;
+  }
+  std::size_t MemoryBytes() const { return at_.capacity() * sizeof(Vec3T<float>); }
+
+ private:
+  std::vector<Vec3T<float>> at_;
+  double error_ = 0;
+};
+
+// The squared distance of x from a snapshot's point.
+inline double Moved2(const Vec3& x, const Vec3T<float>& at) {
+  const Vec3 d{x.x - double(at.x), x.y - double(at.y), x.z - double(at.z)};
+  return Dot(d, d);
+}
+
 // The grid of `x` (not empty).
 CellGrid MakeCellGrid(const std::vector<Vec3>& x, double reach);
+
+// Pairs (i < j) sorted by (i, j), as two index arrays: the pairs a build leaves out (a bonded
+// specimen's bonds, most of its near pairs, which the list then never holds).
+struct SortedPairs {
+  const std::uint32_t* i = nullptr;
+  const std::uint32_t* j = nullptr;
+  std::size_t count = 0;
+};
 
 class NeighbourList {
  public:
@@ -58,25 +94,25 @@ class NeighbourList {
   bool Stale(const Particles& p) const;
   // The same for n particles whose largest squared move since the build is moved2 (m^2).
   bool StaleAfter(std::size_t n, double moved2) const {
-    return built_at_.size() != n || moved2 > 0.25 * skin_ * skin_;
+    return built_at_.size() != n || built_at_.Beyond(moved2, 0.5 * skin_);
   }
   // The positions at the last build (empty while stale for want of one).
-  const std::vector<Vec3>& built_at() const { return built_at_; }
-  // Rebuilds; the pairs (i < j) come out sorted.
-  void Build(const Particles& p);
+  const PositionSnapshot& built_at() const { return built_at_; }
+  // Rebuilds; the pairs (i < j) come out sorted, without those of `leave_out`.
+  void Build(const Particles& p, SortedPairs leave_out = {});
   const std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs() const { return pairs_; }
   double skin() const { return skin_; }
   // Marks the list stale (the radii changed).
-  void Invalidate() { built_at_.clear(); }
+  void Invalidate() { built_at_.Clear(); }
   // Gives back the pairs' memory once the caller has taken what it needs of them.
   void ReleasePairs() { std::vector<std::pair<std::uint32_t, std::uint32_t>>().swap(pairs_); }
   std::size_t MemoryBytes() const {
-    return built_at_.capacity() * sizeof(Vec3) + pairs_.capacity() * sizeof(pairs_[0]);
+    return built_at_.MemoryBytes() + pairs_.capacity() * sizeof(pairs_[0]);
   }
 
  private:
   double skin_;
-  std::vector<Vec3> built_at_;
+  PositionSnapshot built_at_;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs_;
 };
 

@@ -196,6 +196,28 @@ void WriteBarRecord(const core::OutputFolder& out, const SceneConfig& c, const B
                         core::ConfigToToml(ShpbReduction(c, "signals.csv"), kShpbReductionHeader));
 }
 
+namespace {
+
+// The disc's last state as a map of its spheres, each coloured by its fraction of lost bonds.
+core::ParticleMap DamageMap(const Engine& e, std::vector<double>&& damage) {
+  core::ParticleMap m;
+  const Particles& p = e.particles();
+  m.x.resize(p.size());
+  m.y.resize(p.size());
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    m.x[k] = p.position[k].x;
+    m.y[k] = p.position[k].y;
+  }
+  m.radius = p.radius;
+  m.value = std::move(damage);
+  m.title =
+      fmt::format("damage at t = {:.4g} ms ({} bonds broken)", e.time() * 1e3, e.breaks().size());
+  m.label = "lost bonds";
+  return m;
+}
+
+}  // namespace
+
 RunOutcome RunAndWrite(const SceneConfig& config, const core::OutputFolder& out,
                        core::Progress& progress) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -204,9 +226,12 @@ RunOutcome RunAndWrite(const SceneConfig& config, const core::OutputFolder& out,
   std::vector<std::pair<double, std::string>> vtk;
   if (config.output.vtk) std::filesystem::create_directories(out.File("vtk"));
   std::optional<core::ParticleMap> damage;
-  const SceneObserver observe = [&](const Engine& e) {
-    const std::vector<double> d = BondDamage(e);
-    if (config.output.vtk && (vtk.empty() || vtk.back().first != e.time())) {
+  const SceneObserver observe = [&](const Engine& e, Observed call) {
+    const bool vtu = config.output.vtk && (vtk.empty() || vtk.back().first != e.time());
+    const bool map = call == Observed::kLast && !uct && config.output.damage_png;
+    if (!vtu && !map) return;
+    std::vector<double> d = BondDamage(e);
+    if (vtu) {
       const std::string step = fmt::format("{:09d}.vtu", e.steps());
       core::WriteFileAtomic(out.File("vtk") / ("particles_" + step),
                             ParticlesVtu(e.particles(), d));
@@ -215,20 +240,7 @@ RunOutcome RunAndWrite(const SceneConfig& config, const core::OutputFolder& out,
       core::WriteFileAtomic(out.File("vtk") / ("bonds_" + step), BondsVtu(e.particles(), bonds));
       vtk.emplace_back(e.time(), step);
     }
-    if (!uct && config.output.damage_png) {
-      core::ParticleMap m;
-      const Particles& p = e.particles();
-      for (std::size_t k = 0; k < p.size(); ++k) {
-        m.x.push_back(p.position[k].x);
-        m.y.push_back(p.position[k].y);
-        m.radius.push_back(p.radius[k]);
-      }
-      m.value = d;
-      m.title = fmt::format("damage at t = {:.4g} ms ({} bonds broken)", e.time() * 1e3,
-                            e.breaks().size());
-      m.label = "lost bonds";
-      damage = std::move(m);
-    }
+    if (map) damage = DamageMap(e, std::move(d));
   };
   // One run in this process: its packing is not kept in memory (the disk cache still serves).
   SceneResult r = RunScene(config, progress, observe, PackingMemory::kDoNotKeep);

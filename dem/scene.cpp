@@ -190,7 +190,8 @@ void JudgeSplit(SceneResult& r, double radius) {
 
 std::vector<double> BondDamage(const Engine& engine) {
   const std::size_t n = engine.particles().size();
-  std::vector<double> total(n, 0), lost(n, 0);
+  std::vector<std::uint32_t> total(n, 0);
+  std::vector<double> lost(n, 0);
   for (std::size_t k = 0; k < engine.bond_count(); ++k) {
     const BondRecord b = engine.bond(k);
     if (b.slit) continue;
@@ -562,14 +563,14 @@ SceneResult RunScene(const SceneConfig& c, core::Progress& progress, const Scene
     }
     if (observe && c.output.vtk_every > 0 &&
         engine.steps() % static_cast<std::uint64_t>(c.output.vtk_every) == 0)
-      observe(engine);
+      observe(engine, Observed::kDuring);
     if (stop) {
       r.stop_rule = true;
       break;
     }
   }
   progress.Finish();
-  if (observe) observe(engine);
+  if (observe) observe(engine, Observed::kLast);
   loading.Finish();
   return r;
 }

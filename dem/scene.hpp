@@ -111,8 +111,10 @@ struct SceneResult {
   std::optional<BarSignals> bar_signals;  // shpb: the gauges' record
 };
 
-// Called with the engine every output.vtk_every steps (when > 0) and once at the end.
-using SceneObserver = std::function<void(const Engine&)>;
+// Called with the engine every output.vtk_every steps (when > 0) and once at the end (kLast:
+// what only the last state needs is built then, not held through the run).
+enum class Observed { kDuring, kLast };
+using SceneObserver = std::function<void(const Engine&, Observed)>;
 
 SceneResult RunScene(const SceneConfig& config, core::Progress& progress,
                      const SceneObserver& observe = {},

@@ -215,7 +215,7 @@ std::vector<Realisation> RunStudy(const SceneConfig& config, int count, int thre
       const auto t0 = std::chrono::steady_clock::now();
       try {
         core::NullProgress quiet;
-        const SceneObserver keep = [&r](const Engine& e) {
+        const SceneObserver keep = [&r](const Engine& e, Observed) {
           r.positions = e.particles().position;
           r.radii = e.particles().radius;
           r.damage = BondDamage(e);

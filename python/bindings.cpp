@@ -185,7 +185,9 @@ py::dict DemRun(const std::optional<std::string>& path, const std::string& text,
   {
     py::gil_scoped_release release;
     const auto t0 = std::chrono::steady_clock::now();
-    r = dem::RunScene(config, report, [&last](const dem::Engine& e) { last.Take(e); });
+    r = dem::RunScene(config, report, [&last](const dem::Engine& e, dem::Observed call) {
+      if (call == dem::Observed::kLast) last.Take(e);
+    });
     wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   report.RaiseIfFailed();

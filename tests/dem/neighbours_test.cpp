@@ -1,6 +1,7 @@
 // The cell grid against brute force: every pair of spheres whose surfaces are closer than the
 // skin, found by checking all n (n - 1) / 2 pairs, is the list the grid builds, no more and no
-// fewer, for radii spread over a factor of four, clusters, and spheres far outside the rest.
+// fewer, for radii spread over a factor of four, clusters, and spheres far outside the rest; the
+// pairs a build leaves out; the single-precision snapshot that tells when it goes stale.
 #include "dem/neighbours.hpp"
 
 #include <gtest/gtest.h>
@@ -54,6 +55,77 @@ TEST(NeighbourList, SameAsBruteForce) {
     p.position[7].x += 0.2 * skin;
     EXPECT_TRUE(list.Stale(p));
   }
+}
+
+// A snapshot in single precision reads a sphere's move at most error() off the true one (each
+// coordinate rounds by at most 2^-24 of the largest magnitude: the bound of IEEE rounding to
+// nearest), and calls a move beyond a limit whenever the true move may be: here spheres at rest
+// (true move 0) and moved by a known distance, in a 20 mm specimen away from the origin.
+TEST(PositionSnapshot, ReadsMovesWithinItsRoundingBound) {
+  std::mt19937_64 rng(20261226);
+  std::uniform_real_distribution<double> box(0.01, 0.03);
+  std::vector<Vec3> x(2000);
+  for (Vec3& q : x) q = {box(rng), -box(rng), box(rng)};
+  PositionSnapshot snap;
+  snap.Take(x);
+  ASSERT_EQ(snap.size(), x.size());
+  EXPECT_GT(snap.error(), 0.0);
+  EXPECT_LT(snap.error(), 1e-8);  // sqrt(3) 2^-24 x 0.03 m = 3.1e-9 m
+  const double step = 1e-6;
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    EXPECT_LE(std::sqrt(Moved2(x[k], snap.data()[k])), snap.error());
+    const Vec3 moved{x[k].x + step, x[k].y, x[k].z};
+    EXPECT_NEAR(std::sqrt(Moved2(moved, snap.data()[k])), step, snap.error());
+  }
+  // A read move of the limit less the bound is within it; any more may not be.
+  const double limit = 5e-6, safe = limit - snap.error();
+  EXPECT_FALSE(snap.Beyond(safe * safe, limit));
+  EXPECT_TRUE(snap.Beyond(safe * safe * (1 + 1e-9), limit));
+}
+
+// A build that leaves out a sorted set of pairs (as the engine leaves out its bonds) lists
+// brute force's pairs but those, in the same order; pairs it leaves out that are not near
+// (every third of them, moved far apart in index) change nothing.
+TEST(NeighbourList, LeavesOutTheGivenPairs) {
+  std::mt19937_64 rng(20261225);
+  std::uniform_real_distribution<double> box(0.0, 0.01), radius(0.0003, 0.0006);
+  Particles p;
+  for (int k = 0; k < 800; ++k) p.Add({box(rng), box(rng), box(rng)}, radius(rng), 2600);
+  const double skin = 0.0003;
+  const auto all = BruteForce(p, skin);
+  std::vector<std::uint32_t> li, lj;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> kept;
+  for (std::size_t q = 0; q < all.size(); ++q) {
+    if (q % 3 == 0) {  // left out
+      li.push_back(all[q].first);
+      lj.push_back(all[q].second);
+    } else {
+      kept.push_back(all[q]);
+    }
+    if (q % 5 == 0 && all[q].second + 1 < p.size()) {  // a far pair, absent anyway
+      const auto far = static_cast<std::uint32_t>(p.size() - 1);
+      if (all[q].second < far &&
+          std::find(all.begin(), all.end(), std::pair{all[q].first, far}) == all.end()) {
+        li.push_back(all[q].first);
+        lj.push_back(far);
+      }
+    }
+  }
+  // Sorted by pair, as the engine's bonds are.
+  std::vector<std::size_t> order(li.size());
+  for (std::size_t q = 0; q < order.size(); ++q) order[q] = q;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return std::pair{li[a], lj[a]} < std::pair{li[b], lj[b]};
+  });
+  std::vector<std::uint32_t> si, sj;
+  for (const std::size_t q : order) {
+    si.push_back(li[q]);
+    sj.push_back(lj[q]);
+  }
+  NeighbourList list(skin);
+  list.Build(p, SortedPairs{si.data(), sj.data(), si.size()});
+  ASSERT_GT(kept.size(), 100u);
+  EXPECT_EQ(list.pairs(), kept);
 }
 
 // The engine finds a pair and a wall that close from many skins away: the integration's pass

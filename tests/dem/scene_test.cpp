@@ -322,7 +322,7 @@ TEST(Vtk, ParticlesRoundTrip) {
   std::vector<double> damage;
   std::size_t n = 0, broken_ends = 0;
   Particles last;
-  RunScene(c, progress, [&](const Engine& e) {
+  RunScene(c, progress, [&](const Engine& e, Observed) {
     last = e.particles();
     damage = BondDamage(e);
     vtu = ParticlesVtu(e.particles(), damage, {}, VtkEncoding::kAscii);
