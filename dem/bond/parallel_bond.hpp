@@ -142,9 +142,14 @@ template <class ContactLaw>
   const V3& n = f.n;
   const V overlap = k.ri + k.rj - f.dist;
   const LaneMask on = real && overlap > 0;
-  V3 shear = load3(s.sx, s.sy, s.sz);
-  V3 load = ContactForce<ContactLaw>(shear, was, on, f, overlap, k, contact, dt, work);
-  store3(shear, s.sx, s.sy, s.sz);
+  // The pair's contact, where a lane touches or touched in the last step (in most blocks of a
+  // bonded specimen none does: a lane that did not touch holds no spring and gives no load).
+  V3 load{};
+  if (stdx::any_of(on || was)) {
+    V3 shear = load3(s.sx, s.sy, s.sz);
+    load = ContactForce<ContactLaw>(shear, was, on, f, overlap, k, contact, dt, work);
+    store3(shear, s.sx, s.sy, s.sz);
+  }
 
   // The bond: split along the old plane, carried onto the new one (turned and projected, so
   // that no error accumulates off it).

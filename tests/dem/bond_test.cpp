@@ -248,6 +248,44 @@ TEST(Engine, UnstableTimeStepRefusedOrCaught) {
   }
 }
 
+// A bonded pair's contact acts in its block of bonds when it alone touches: nine bonded pairs
+// far apart (two blocks of eight), the fourth overlapping by delta, the rest with gaps, all at
+// rest and bonded where they stand (no bond force). One step from rest, undamped: the fourth
+// pair's spheres leave at -+ kc delta dt / m (the linear contact's force over the leapfrog's
+// first half step), every other sphere stays at rest.
+TEST(ParallelBond, ItsContactActsWhereItAloneTouchesInItsBlock) {
+  constexpr int kPairs = 9, kTouching = 3;
+  constexpr double kDelta = 1e-3 * kR;
+  Particles p;
+  std::vector<Bond> bonds;
+  for (int q = 0; q < kPairs; ++q) {
+    const double y = 10 * kR * q, d = q == kTouching ? 2 * kR - kDelta : 2.2 * kR;
+    p.Add({0, y, 0}, kR, kDensity);
+    p.Add({d, y, 0}, kR, kDensity);
+    const auto i = static_cast<std::uint32_t>(2 * q);
+    bonds.push_back(Bond::Make(i, i + 1, kR, kR, Properties()));
+  }
+  const double mass = p.mass[0];
+  ContactProperties c;
+  c.normal_stiffness = 1e6;
+  c.shear_stiffness = 4e5;
+  EngineOptions o;
+  o.local_damping = 0.0;
+  Engine e(std::move(p), std::move(bonds), c, o);
+  const double dt = 1e-9;
+  e.SetTimeStep(dt);
+  e.Step();
+  const double v = c.normal_stiffness * kDelta * dt / mass;
+  for (int q = 0; q < kPairs; ++q) {
+    const Vec3 vi = e.particles().velocity[2 * q], vj = e.particles().velocity[2 * q + 1];
+    const double expected = q == kTouching ? v : 0.0;
+    EXPECT_NEAR(vj.x, expected, 1e-9 * v) << "pair " << q;
+    EXPECT_NEAR(vi.x, -expected, 1e-9 * v) << "pair " << q;
+    EXPECT_EQ(vi.y, 0.0);
+    EXPECT_EQ(vj.y, 0.0);
+  }
+}
+
 // The same assembly gives bit-identical results on 1 and 2 threads: a bonded block of 3,375
 // spheres (large enough for the engine's threads: over 16,384 pairs and particles) with
 // contacts, local damping and breaking bonds.
