@@ -392,16 +392,17 @@ Engine::WallSums Engine::WallLoads() {
   WallSums sums;
   if (walls_.empty()) return sums;
   // The particles' largest move since the search: Integrate's (wall_moved2_).
-  const double limit = 0.0625 * neighbours_.skin() * neighbours_.skin();
+  // Each side, the spheres and the wall, may move a quarter of the skin.
+  const double quarter = 0.25 * neighbours_.skin();
   const bool stale = walls_stale_ || wall_search_at_.size() != p_.size() ||
-                     wall_search_at_.Beyond(wall_moved2_, 0.25 * neighbours_.skin());
+                     wall_search_at_.Beyond(wall_moved2_, quarter);
   if (stale) {
     wall_search_at_.Take(p_.position);
     wall_moved2_ = 0;
   }
   for (WallState& ws : walls_) {
     const Vec3 moved = ws.wall.point - ws.searched_at;
-    RefreshWall(ws, stale || Dot(moved, moved) > limit);
+    RefreshWall(ws, stale || Dot(moved, moved) > quarter * quarter);
     WithContactLaw(contact_props_.model, [&]<class Law>(Law) { WallContacts<Law>(ws, dt_, sums); });
   }
   walls_stale_ = false;

@@ -84,8 +84,8 @@ TEST(PositionSnapshot, ReadsMovesWithinItsRoundingBound) {
 }
 
 // A build that leaves out a sorted set of pairs (as the engine leaves out its bonds) lists
-// brute force's pairs but those, in the same order; pairs it leaves out that are not near
-// (every third of them, moved far apart in index) change nothing.
+// brute force's pairs but those, in the same order (every third left out); pairs it leaves out
+// that are not near (each fifth's first sphere with the last one) change nothing.
 TEST(NeighbourList, LeavesOutTheGivenPairs) {
   std::mt19937_64 rng(20261225);
   std::uniform_real_distribution<double> box(0.0, 0.01), radius(0.0003, 0.0006);
@@ -93,34 +93,22 @@ TEST(NeighbourList, LeavesOutTheGivenPairs) {
   for (int k = 0; k < 800; ++k) p.Add({box(rng), box(rng), box(rng)}, radius(rng), 2600);
   const double skin = 0.0003;
   const auto all = BruteForce(p, skin);
-  std::vector<std::uint32_t> li, lj;
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> kept;
+  const auto far = static_cast<std::uint32_t>(p.size() - 1);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> left, kept;
   for (std::size_t q = 0; q < all.size(); ++q) {
-    if (q % 3 == 0) {  // left out
-      li.push_back(all[q].first);
-      lj.push_back(all[q].second);
-    } else {
-      kept.push_back(all[q]);
-    }
-    if (q % 5 == 0 && all[q].second + 1 < p.size()) {  // a far pair, absent anyway
-      const auto far = static_cast<std::uint32_t>(p.size() - 1);
-      if (all[q].second < far &&
-          std::find(all.begin(), all.end(), std::pair{all[q].first, far}) == all.end()) {
-        li.push_back(all[q].first);
-        lj.push_back(far);
-      }
-    }
+    (q % 3 == 0 ? left : kept).push_back(all[q]);
+    const std::pair far_pair{all[q].first, far};  // absent from the list anyway
+    if (q % 5 == 0 && all[q].second < far &&
+        std::find(all.begin(), all.end(), far_pair) == all.end())
+      left.push_back(far_pair);
   }
-  // Sorted by pair, as the engine's bonds are.
-  std::vector<std::size_t> order(li.size());
-  for (std::size_t q = 0; q < order.size(); ++q) order[q] = q;
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return std::pair{li[a], lj[a]} < std::pair{li[b], lj[b]};
-  });
+  // A set sorted by pair, as the engine's bonds are.
+  std::sort(left.begin(), left.end());
+  left.erase(std::unique(left.begin(), left.end()), left.end());
   std::vector<std::uint32_t> si, sj;
-  for (const std::size_t q : order) {
-    si.push_back(li[q]);
-    sj.push_back(lj[q]);
+  for (const auto& [i, j] : left) {
+    si.push_back(i);
+    sj.push_back(j);
   }
   NeighbourList list(skin);
   list.Build(p, SortedPairs{si.data(), sj.data(), si.size()});
