@@ -99,7 +99,7 @@ Engine::Engine(Particles particles, std::vector<Bond> bonds, const ContactProper
           "positive radius and density"});
     }
   }
-  ROCKLAB_CHECK(bonds_.lane_mask == kLanes - 1, "the bond law's blocks are not the engine's");
+  ROCKLAB_CHECK(bonds_.padded % kLanes == 0, "the bond law's blocks are not the engine's");
   const std::size_t nb = bonds_.count;
   bond_first_.assign(p_.size() + 1, 0);
   bond_j_start_.assign(p_.size() + 1, 0);

@@ -43,12 +43,50 @@ inline void AddContactLoad(const Particles& p, std::uint32_t i, std::uint32_t j,
   }
 }
 
-// Components c, c + 1, c + 2 of bond b's output (BondView's layout; the engine and its laws
-// share the DEM library's kLanes, checked at construction, so the offsets are constants).
-inline Vec3 OutPart(const float* out, std::size_t b, std::size_t c) {
-  const float* o = out + (b / kLanes) * (kOutParts * kLanes) + b % kLanes + c * kLanes;
-  return {o[0], o[kLanes], o[2 * kLanes]};
-}
+// Particle k's load (f) and moment (m) from its bonds, in pair order: as i, the load L on j is
+// -L on k, with the law's moment on i; then as j. One load of a bond's record (OutIndex) gives
+// what it puts on that end; each component is summed in the same order as one by one.
+struct BondEnds {
+  const float* out;
+  const float* moment_i_x;  // the x of each bond's moment on i (the one outside its record)
+  const std::uint32_t* ends;
+
+  void Sum(std::uint32_t first, std::uint32_t last, std::uint32_t end_first, std::uint32_t end_last,
+           Vec3& f, Vec3& m) const {
+#if defined(__AVX512F__)
+    // The lanes as the record's floats. As i: (m.y, m.z, f) in lanes 0-4, each record's added
+    // with +1 (its moment on i) and -1 (its load; exact, so one rounding as a subtraction's).
+    const __m512d as_i = _mm512_setr_pd(1, 1, -1, -1, -1, 0, 0, 0);
+    __m512d sum = _mm512_setzero_pd();
+    double mx = 0;
+    for (std::uint32_t b = first; b < last; ++b) {
+      sum = _mm512_fmadd_pd(as_i, _mm512_cvtps_pd(_mm256_loadu_ps(out + kOutRecord * b)), sum);
+      mx += moment_i_x[b];
+    }
+    // As j: (f, m) in lanes 2-7, where a record has its load and moment on j.
+    sum = _mm512_permutexvar_pd(_mm512_setr_epi64(0, 1, 2, 3, 4, 5, 0, 1), sum);
+    sum = _mm512_mask_broadcastsd_pd(sum, 0x20, _mm_set_sd(mx));
+    for (std::uint32_t e = end_first; e < end_last; ++e)
+      sum = _mm512_add_pd(sum, _mm512_cvtps_pd(_mm256_loadu_ps(out + kOutRecord * ends[e])));
+    alignas(64) double lanes[8];
+    _mm512_store_pd(lanes, sum);
+    f = {lanes[2], lanes[3], lanes[4]};
+    m = {lanes[5], lanes[6], lanes[7]};
+#else
+    f = m = Vec3{};
+    for (std::uint32_t b = first; b < last; ++b) {
+      const float* r = out + kOutRecord * b;
+      f -= Vec3{r[2], r[3], r[4]};
+      m += Vec3{moment_i_x[b], r[0], r[1]};
+    }
+    for (std::uint32_t e = end_first; e < end_last; ++e) {
+      const float* r = out + kOutRecord * ends[e];
+      f += Vec3{r[2], r[3], r[4]};
+      m += Vec3{r[5], r[6], r[7]};
+    }
+#endif
+  }
+};
 
 // -alpha |f| sign(v), the local damping force of one component (none where v = 0).
 double Damping(double alpha, double f, double v) {
@@ -150,20 +188,12 @@ void Engine::AdvanceContacts(BondWork& mine) {
 void Engine::SumParticleLoads() {
   const auto np = static_cast<std::ptrdiff_t>(p_.size());
   const bool use_contacts = o_.contacts;
-  const float* const out = bonds_.out;
+  const BondEnds bonds{bonds_.out, bonds_.out + kOutRecord * bonds_.padded, bond_ends_.data()};
 #pragma omp for schedule(static)
   for (std::ptrdiff_t q = 0; q < np; ++q) {
     const auto k = static_cast<std::size_t>(q);
     Vec3 f, m;
-    // As i: the load L on j is -L on k, with the law's moment on i.
-    for (std::uint32_t b = bond_first_[k]; b < bond_first_[k + 1]; ++b) {
-      f -= OutPart(out, b, 0);
-      m += OutPart(out, b, 6);
-    }
-    for (std::uint32_t e = bond_j_start_[k]; e < bond_j_start_[k + 1]; ++e) {
-      f += OutPart(out, bond_ends_[e], 0);
-      m += OutPart(out, bond_ends_[e], 3);
-    }
+    bonds.Sum(bond_first_[k], bond_first_[k + 1], bond_j_start_[k], bond_j_start_[k + 1], f, m);
     if (use_contacts) {
       for (std::uint32_t e = contact_start_[k]; e < contact_start_[k + 1]; ++e) {
         const Contact& c = contacts_[contact_ends_[e] >> 1];

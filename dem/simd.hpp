@@ -101,6 +101,35 @@ static_assert(kLanes == 8);
           Lanes([&](auto l) { return base[3 * index[l] + 2]; })};
 #endif
 }
+// Stores 8 values of each of kLanes pairs as 8 single-precision records, one a pair: record l at
+// at + 8 l holds rows[0..7] of lane l (a transpose of the rows).
+[[gnu::always_inline]] inline void StoreRecords(const Lanes (&rows)[8], float* at) {
+#if defined(__AVX512F__)
+  __m256 r[8];
+  for (int c = 0; c < 8; ++c) r[c] = _mm512_cvtpd_ps(static_cast<__m512d>(rows[c]));
+  // Pairs of rows interleaved, then quadruples, then the halves of lanes 0-3 and 4-7 joined.
+  __m256 t[8], u[8];
+  for (int c = 0; c < 8; c += 2) {
+    t[c] = _mm256_unpacklo_ps(r[c], r[c + 1]);
+    t[c + 1] = _mm256_unpackhi_ps(r[c], r[c + 1]);
+  }
+  for (int c = 0; c < 8; c += 4) {
+    u[c] = _mm256_shuffle_ps(t[c], t[c + 2], 0x44);
+    u[c + 1] = _mm256_shuffle_ps(t[c], t[c + 2], 0xEE);
+    u[c + 2] = _mm256_shuffle_ps(t[c + 1], t[c + 3], 0x44);
+    u[c + 3] = _mm256_shuffle_ps(t[c + 1], t[c + 3], 0xEE);
+  }
+  for (int l = 0; l < 4; ++l) {
+    _mm256_storeu_ps(at + 8 * l, _mm256_permute2f128_ps(u[l], u[l + 4], 0x20));
+    _mm256_storeu_ps(at + 8 * (l + 4), _mm256_permute2f128_ps(u[l], u[l + 4], 0x31));
+  }
+#else
+  for (std::size_t l = 0; l < kLanes; ++l) {
+    for (std::size_t c = 0; c < 8; ++c) at[8 * l + c] = static_cast<float>(rows[c][l]);
+  }
+#endif
+}
+
 [[gnu::always_inline]] inline Lanes GatherLanes(const double* v, const std::uint32_t* index) {
 #if defined(__AVX512F__)
   return GatherAt(v, LaneIndex(index));

@@ -68,9 +68,6 @@ FlatJointLaw::FlatJointLaw(const std::vector<Bond>& bonds, const Particles& p,
       s_(settings),
       tan_phi_(std::tan(settings.friction_angle)),
       count_(bonds.size()) {
-  static_assert(std::has_single_bit(kLanes));
-  lane_bits_ = static_cast<std::size_t>(std::countr_zero(kLanes));
-  lane_mask_ = kLanes - 1;
   const std::size_t n = count_ == 0 ? 0 : (count_ + kLanes - 1) / kLanes * kLanes;
   const auto ne = static_cast<std::size_t>(e_.count);
   const std::uint32_t all = e_.count == 32 ? 0xffffffffu : (1u << e_.count) - 1;
@@ -203,11 +200,10 @@ void FlatJointLaw::AdvanceJoint(const BondStep& step, std::size_t k, BondWork& w
   bonded_[k] = mask;
   if (before != 0 && mask == 0) ++work.broke;
   const Vec3 lever = Cross(n, force), on_j = moment - aj * lever, on_i = -1.0 * moment - ai * lever;
-  const std::size_t base = (k >> lane_bits_) * kOutParts * kLanes + (k & lane_mask_);
   const double parts[kOutParts] = {force.x, force.y, force.z, on_j.x, on_j.y,
                                    on_j.z,  on_i.x,  on_i.y,  on_i.z};
   for (std::size_t c = 0; c < kOutParts; ++c)
-    out_[base + c * kLanes] = static_cast<float>(parts[c]);
+    out_[OutIndex(k, c, i_.size())] = static_cast<float>(parts[c]);
   state_[k] = static_cast<std::uint8_t>((state_[k] & ~BondState::kTouching) |
                                         (touching ? BondState::kTouching : 0));
 }

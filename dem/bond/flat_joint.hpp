@@ -81,8 +81,7 @@ class FlatJointLaw final : public BondLaw {
                const FlatJointSettings& settings);
   std::string_view name() const override { return "flat_joint"; }
   BondView view() const override {
-    return {i_.data(), j_.data(), state_.data(), out_.data(),
-            count_,    i_.size(), lane_bits_,    lane_mask_};
+    return {i_.data(), j_.data(), state_.data(), out_.data(), count_, i_.size()};
   }
   void Advance(const BondStep& step, std::size_t first, std::size_t last, BondWork& work) override;
   BondRecord Get(std::size_t k) const override;
@@ -110,7 +109,7 @@ class FlatJointLaw final : public BondLaw {
   FlatJointElements e_;
   FlatJointSettings s_;
   double tan_phi_ = 0.0;
-  std::size_t count_ = 0, lane_bits_ = 0, lane_mask_ = 0;
+  std::size_t count_ = 0;
   std::vector<std::uint32_t> i_, j_;
   std::vector<std::uint8_t> state_;
   std::vector<float> out_;

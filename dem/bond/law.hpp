@@ -34,7 +34,16 @@ struct BondState {
 // The components of a bond's output: its load on j (3), its moment on j (3) and on i (3). The
 // moment on i is the law's, -G - a_i n x L with G the couple and a_i the arm from i to the bond
 // centre, so that the engine's sum reads it instead of the pair's positions.
-inline constexpr std::size_t kOutParts = 9;
+inline constexpr std::size_t kOutParts = 9, kOutRecord = 8;
+// How they lie, for `padded` bonds: bond k's record of kOutRecord floats at kOutRecord k holds
+// the y and z of its moment on i, its load on j and its moment on j; the x of its moment on i is
+// at kOutRecord padded + k. A particle's sum reads what one end of a bond gives it with one load
+// of the record (as i its first five floats, as j its last six). c as in BondView::Out.
+[[gnu::always_inline]] inline std::size_t OutIndex(std::size_t k, std::size_t c,
+                                                   std::size_t padded) {
+  constexpr std::size_t kSlot[kOutParts] = {2, 3, 4, 5, 6, 7, 0, 0, 1};
+  return c == 6 ? kOutRecord * padded + k : kOutRecord * k + kSlot[c];
+}
 
 // What every law shows the engine: its pairs, their states and this step's loads. The arrays
 // are padded to whole blocks of kLanes (padding: broken, reported and marked kPad).
@@ -42,15 +51,13 @@ struct BondView {
   const std::uint32_t* i = nullptr;
   const std::uint32_t* j = nullptr;
   const std::uint8_t* state = nullptr;
-  // This step's load on j, its moment on j and its moment on i, per block of kLanes bonds: the
-  // block's kLanes x loads, then y, z, then the moments' x, y, z on j, then on i (kOutParts).
+  // This step's load on j, its moment on j and its moment on i (kOutParts floats a bond, laid
+  // out as OutIndex says).
   const float* out = nullptr;
   std::size_t count = 0, padded = 0;
-  std::size_t lane_bits = 0, lane_mask = 0;
 
-  std::size_t Out(std::size_t k, std::size_t c) const {
-    return (((k >> lane_bits) * kOutParts + c) << lane_bits) | (k & lane_mask);
-  }
+  // Where component c of bond k's output is: 0-2 its load on j, 3-5 its moment on j, 6-8 on i.
+  std::size_t Out(std::size_t k, std::size_t c) const { return OutIndex(k, c, padded); }
   Vec3 Load(std::size_t k) const { return {out[Out(k, 0)], out[Out(k, 1)], out[Out(k, 2)]}; }
   BreakMode Mode(std::size_t k) const {
     return static_cast<BreakMode>(state[k] & BondState::kModeBits);

@@ -1,16 +1,12 @@
 #include "dem/bond/parallel_bond.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 
 namespace rocklab::dem {
 
 BondStore::BondStore(std::vector<Bond>&& bonds, const std::vector<double>& mass)
     : count(bonds.size()) {
-  static_assert(std::has_single_bit(kLanes));
-  lane_bits = static_cast<std::size_t>(std::countr_zero(kLanes));
-  lane_mask = kLanes - 1;
   const std::size_t n = count == 0 ? 0 : (count + kLanes - 1) / kLanes * kLanes;
   for (auto* a : {&i, &j}) a->reserve(n);
   for (auto* a : {&kn, &ks, &sigma_c, &tau_c, &radius, &root_mass}) a->reserve(n);

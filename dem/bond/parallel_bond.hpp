@@ -50,10 +50,9 @@ struct BondStore {
   std::vector<float> root_mass;                            // sqrt of the pair's reduced mass
   std::vector<std::uint8_t> state;                         // BreakMode in the low bits, State flags
   std::vector<double> fx, fy, fz, cx, cy, cz, sx, sy, sz;  // force, couple, contact spring (Bond's)
-  // This step's load and moments, per block of kLanes bonds, as BondView lays them out.
+  // This step's load and moments, as OutIndex lays them out.
   std::vector<float> out;
-  std::size_t count = 0;                     // bonds, without the padding
-  std::size_t lane_bits = 0, lane_mask = 0;  // kLanes = 1 << lane_bits
+  std::size_t count = 0;  // bonds, without the padding
 
   // The bonds between particles of masses `mass`; `bonds` is released once its properties are
   // copied, before the forces, springs and loads are allocated (the set-up's memory peak).
@@ -63,11 +62,8 @@ struct BondStore {
   BreakMode Mode(std::size_t k) const { return static_cast<BreakMode>(state[k] & kModeBits); }
   Vec3 Force(std::size_t k) const { return {fx[k], fy[k], fz[k]}; }
   Vec3 Couple(std::size_t k) const { return {cx[k], cy[k], cz[k]}; }
-  // Where bond k's component c is in `out`. The block width is the DEM library's (kept here so
-  // that code built for another instruction set reads the same layout).
-  std::size_t Out(std::size_t k, std::size_t c) const {
-    return (((k >> lane_bits) * kOutParts + c) << lane_bits) | (k & lane_mask);
-  }
+  // Where bond k's component c is in `out`.
+  std::size_t Out(std::size_t k, std::size_t c) const { return OutIndex(k, c, padded()); }
   Vec3 Load(std::size_t k) const { return {out[Out(k, 0)], out[Out(k, 1)], out[Out(k, 2)]}; }
   // Asks the memory for the block of bonds from q (a multiple of kLanes) ahead of its update: a
   // cache line holds 8 doubles or 16 floats or indices, so the double arrays' line is fetched
@@ -88,17 +84,16 @@ struct BondStore {
       __builtin_prefetch(j.data() + q);
     }
     if (q % 64 == 0) __builtin_prefetch(state.data() + q, 1);
-    // The block's loads: kOutParts components of kLanes floats.
-    const float* o = out.data() + kOutParts * q;
-    for (std::size_t b = 0; b < kOutParts * kLanes; b += 16) __builtin_prefetch(o + b, 1);
-    __builtin_prefetch(o + kOutParts * kLanes - 1, 1);
+    // The block's loads: its records, then the x of its moments on i.
+    const float* o = out.data() + kOutRecord * q;
+    for (std::size_t b = 0; b < kOutRecord * kLanes; b += 16) __builtin_prefetch(o + b, 1);
+    __builtin_prefetch(o + kOutRecord * kLanes - 1, 1);
+    __builtin_prefetch(out.data() + kOutRecord * padded() + q, 1);
   }
   // Forgets a broken bond's force and couple once its break is reported.
   void Retire(std::size_t k);
   std::size_t MemoryBytes() const;
-  BondView View() const {
-    return {i.data(), j.data(), state.data(), out.data(), count, padded(), lane_bits, lane_mask};
-  }
+  BondView View() const { return {i.data(), j.data(), state.data(), out.data(), count, padded()}; }
 };
 
 // Advances the kLanes bonded pairs from `q` (a multiple of kLanes) by dt: each bond (while
@@ -189,12 +184,9 @@ template <class ContactLaw>
   load += Select(live, new_force, zero);
   const V3 couple_on_j = Select(live, new_couple, zero), lever = Cross(n, load);
   const V3 moment = couple_on_j - aj * lever, moment_i = -1.0 * couple_on_j - ai * lever;
-  float* out = &s.out[q * kOutParts];
-  for (const V c :
-       {load.x, load.y, load.z, moment.x, moment.y, moment.z, moment_i.x, moment_i.y, moment_i.z}) {
-    StoreLanes(c, out);
-    out += kLanes;
-  }
+  StoreRecords({moment_i.y, moment_i.z, load.x, load.y, load.z, moment.x, moment.y, moment.z},
+               &s.out[kOutRecord * q]);
+  StoreLanes(moment_i.x, &s.out[kOutRecord * s.padded() + q]);
   const LaneMask broke = intact && !live;
   const Lanes state =
       stdx::static_simd_cast<Lanes>(bits & ~BondStore::kTouching) +

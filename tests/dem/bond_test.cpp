@@ -286,6 +286,89 @@ TEST(ParallelBond, ItsContactActsWhereItAloneTouchesInItsBlock) {
   }
 }
 
+// Each particle's force and moment are its bonds' loads and moments (dem/bond/law.hpp) summed in
+// pair order, and each bond's output is where OutIndex puts it: a bonded cubic lattice of 216
+// equal spheres (many blocks of bonds), random velocities, no contacts, 20 steps. Expected: the
+// load on j is the bond's force rounded to single precision (no contact adds to it); with equal
+// radii the arms a_i = a_j = d/2, so the moments on j and i differ by twice the couple and add
+// to -d x L (d from i to j at the step's start, x - dt v); the sums as a scalar loop in pair order
+// gives them (as i: -L and the moment on i, then as j: L and the moment on j), to the bit.
+TEST(Engine, ParticleSumsReadEachBondsOutputInPairOrder) {
+  constexpr int kSide = 6;
+  Particles p;
+  std::vector<Bond> bonds;
+  const auto at = [](int x, int y, int z) {
+    return static_cast<std::uint32_t>((z * kSide + y) * kSide + x);
+  };
+  for (int z = 0; z < kSide; ++z) {
+    for (int y = 0; y < kSide; ++y) {
+      for (int x = 0; x < kSide; ++x) p.Add({2 * kR * x, 2 * kR * y, 2 * kR * z}, kR, kDensity);
+    }
+  }
+  for (int z = 0; z < kSide; ++z) {
+    for (int y = 0; y < kSide; ++y) {
+      for (int x = 0; x < kSide; ++x) {
+        if (x + 1 < kSide)
+          bonds.push_back(Bond::Make(at(x, y, z), at(x + 1, y, z), kR, kR, Properties()));
+        if (y + 1 < kSide)
+          bonds.push_back(Bond::Make(at(x, y, z), at(x, y + 1, z), kR, kR, Properties()));
+        if (z + 1 < kSide)
+          bonds.push_back(Bond::Make(at(x, y, z), at(x, y, z + 1), kR, kR, Properties()));
+      }
+    }
+  }
+  for (std::size_t q = 0; q < p.size(); ++q) {
+    const double s = static_cast<double>(q);
+    p.velocity[q] = {0.01 * std::sin(s), 0.01 * std::cos(1.7 * s), 0.01 * std::sin(2.3 * s)};
+    p.angular_velocity[q] = {10 * std::cos(0.3 * s), 10 * std::sin(1.1 * s), 10 * std::cos(s)};
+  }
+  EngineOptions o;
+  o.contacts = false;
+  o.local_damping = 0.0;
+  Engine e(std::move(p), std::move(bonds), ContactProperties{}, o);
+  const double dt = 1e-9;
+  e.SetTimeStep(dt);
+  e.Run(20);
+  const Particles& now = e.particles();
+  const BondView v = e.bond_law().view();
+  const auto out = [&v](std::size_t k, std::size_t c) { return double(v.out[v.Out(k, c)]); };
+  const auto part = [&](std::size_t k, std::size_t c) {
+    return Vec3{out(k, c), out(k, c + 1), out(k, c + 2)};
+  };
+  std::vector<Vec3> f(now.size()), m(now.size());
+  ASSERT_GT(v.count, 8 * kLanes);
+  for (std::size_t k = 0; k < v.count; ++k) {
+    ASSERT_EQ(v.Mode(k), BreakMode::kNone);
+    const BondRecord b = e.bond(k);
+    const Vec3 load = part(k, 0), on_j = part(k, 3), on_i = part(k, 6);
+    EXPECT_EQ(load.x, double(float(b.force.x)));
+    EXPECT_EQ(load.y, double(float(b.force.y)));
+    EXPECT_EQ(load.z, double(float(b.force.z)));
+    const Vec3 d =
+        (now.position[b.j] - dt * now.velocity[b.j]) - (now.position[b.i] - dt * now.velocity[b.i]);
+    const Vec3 sum = -1.0 * Cross(d, load), diff = 2.0 * b.couple;
+    const double scale = Norm(b.couple) + Norm(d) * Norm(load);
+    EXPECT_LT(Norm(on_j + on_i - sum), 1e-6 * scale) << "bond " << k;
+    EXPECT_LT(Norm(on_j - on_i - diff), 1e-6 * scale) << "bond " << k;
+  }
+  for (std::size_t k = 0; k < v.count; ++k) {  // as i, in pair order
+    f[v.i[k]] -= part(k, 0);
+    m[v.i[k]] += part(k, 6);
+  }
+  for (std::size_t k = 0; k < v.count; ++k) {  // then as j
+    f[v.j[k]] += part(k, 0);
+    m[v.j[k]] += part(k, 3);
+  }
+  for (std::size_t q = 0; q < now.size(); ++q) {
+    EXPECT_EQ(now.force[q].x, f[q].x) << "particle " << q;
+    EXPECT_EQ(now.force[q].y, f[q].y) << "particle " << q;
+    EXPECT_EQ(now.force[q].z, f[q].z) << "particle " << q;
+    EXPECT_EQ(now.moment[q].x, m[q].x) << "particle " << q;
+    EXPECT_EQ(now.moment[q].y, m[q].y) << "particle " << q;
+    EXPECT_EQ(now.moment[q].z, m[q].z) << "particle " << q;
+  }
+}
+
 // The same assembly gives bit-identical results on 1 and 2 threads: a bonded block of 3,375
 // spheres (large enough for the engine's threads: over 16,384 pairs and particles) with
 // contacts, local damping and breaking bonds.
