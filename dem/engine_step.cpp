@@ -144,6 +144,7 @@ Engine::StepWork Engine::PairLoads(bool parallel) {
                            p_.velocity.data(),
                            p_.angular_velocity.data(),
                            p_.radius.data(),
+                           p_.size(),
                            contact_props_,
                            o_.contacts,
                            dt_};

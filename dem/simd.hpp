@@ -82,6 +82,36 @@ static_assert(kLanes == 8);
 }
 #endif
 
+#if defined(__AVX512F__)
+// Lanes whose indices all lie within the 5 particles from the first lane's, as the i of a block
+// of bonds in pair order mostly do (each particle is the i of about four): an array's values are
+// read by one or two loads of 8 doubles from the first and one permute a component, instead of a
+// load a lane and a transpose. `near` when the block is such and the arrays (of n particles)
+// hold 8 from its first (the loads' reach).
+struct NearLanes {
+  std::uint32_t first;
+  __m512i at, at3;  // index - first, and 3 times it (64-bit lanes)
+  bool near;
+  NearLanes(const std::uint32_t* index, std::size_t n) : first(index[0]) {
+    const __m256i rel = _mm256_sub_epi32(LaneIndex(index), _mm256_set1_epi32(int(first)));
+    near = _mm256_cmple_epu32_mask(rel, _mm256_set1_epi32(4)) == 0xFF && first + 8 <= n;
+    at = _mm512_cvtepu32_epi64(rel);
+    at3 = _mm512_add_epi64(at, _mm512_add_epi64(at, at));
+  }
+  [[gnu::always_inline]] Vec3T<Lanes> Gather(const Vec3* v) const {
+    const double* base = &v[first].x;
+    const __m512d a = _mm512_loadu_pd(base), b = _mm512_loadu_pd(base + 8);
+    const __m512i one = _mm512_set1_epi64(1), y = _mm512_add_epi64(at3, one),
+                  z = _mm512_add_epi64(y, one);
+    return {Lanes(_mm512_permutex2var_pd(a, at3, b)), Lanes(_mm512_permutex2var_pd(a, y, b)),
+            Lanes(_mm512_permutex2var_pd(a, z, b))};
+  }
+  [[gnu::always_inline]] Lanes Gather(const double* v) const {
+    return Lanes(_mm512_permutexvar_pd(at, _mm512_loadu_pd(v + first)));
+  }
+};
+#endif
+
 [[gnu::always_inline]] inline Vec3T<Lanes> GatherLanes(const Vec3* v, const std::uint32_t* index) {
 #if defined(__AVX512F__)
   const __m512d r0 = TwoVectors(v, index, 0), r1 = TwoVectors(v, index, 1),

@@ -73,6 +73,7 @@ struct BondStep {
   const Vec3* v = nullptr;
   const Vec3* w = nullptr;
   const double* radius = nullptr;
+  std::size_t particles = 0;  // the arrays' length
   ContactProperties contact;
   bool contacts = true;  // false: the bonded pairs' surfaces do not touch (bonds only)
   double dt = 0.0;

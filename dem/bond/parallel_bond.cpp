@@ -72,8 +72,7 @@ void ParallelBondLaw::Advance(const BondStep& step, std::size_t first, std::size
     for (std::size_t blk = first; blk < last; ++blk) {
       const std::size_t q = blk * kLanes;
       if (q + kPrefetchBonds < s_.padded()) s_.Prefetch(q + kPrefetchBonds);
-      broke += UpdateBondBlock<Law>(s_, q, step.x, step.v, step.w, step.radius, step.contact,
-                                    step.contacts, step.dt, lanes);
+      broke += UpdateBondBlock<Law>(s_, q, step, lanes);
     }
   });
   work.strain += Sum(lanes.strain);

@@ -96,25 +96,52 @@ struct BondStore {
   BondView View() const { return {i.data(), j.data(), state.data(), out.data(), count, padded()}; }
 };
 
+// The kLanes pairs' kinematics from the particles' arrays (BondStep's). Their i, in pair order,
+// mostly lie within a few particles of the block's first, read then as one run (NearLanes).
+[[gnu::always_inline]] inline PairKinematicsT<Lanes> GatherPairs(const BondStep& p,
+                                                                 const std::uint32_t* I,
+                                                                 const std::uint32_t* J,
+                                                                 const float* root_mass) {
+  PairKinematicsT<Lanes> k;
+  const auto side = [&p](const auto& read, Vec3T<Lanes>& x, Vec3T<Lanes>& v, Vec3T<Lanes>& w,
+                         Lanes& r) {
+    x = read(p.x);
+    v = read(p.v);
+    w = read(p.w);
+    r = read(p.radius);
+  };
+  const auto lane_by_lane = [](const std::uint32_t* index) {
+    return [index](const auto* a) { return GatherLanes(a, index); };
+  };
+#if defined(__AVX512F__)
+  const NearLanes near(I, p.particles);
+  if (near.near) {
+    side([&near](const auto* a) { return near.Gather(a); }, k.xi, k.vi, k.wi, k.ri);
+  } else {
+    side(lane_by_lane(I), k.xi, k.vi, k.wi, k.ri);
+  }
+#else
+  side(lane_by_lane(I), k.xi, k.vi, k.wi, k.ri);
+#endif
+  side(lane_by_lane(J), k.xj, k.vj, k.wj, k.rj);
+  k.root_mass = LoadLanes(root_mass);
+  return k;
+}
+
 // Advances the kLanes bonded pairs from `q` (a multiple of kLanes) by dt: each bond (while
 // intact) and, with `contacts`, its pair's contact (while the surfaces overlap). Sets the
 // pairs' loads and moments and, in the step a bond breaks, its mode (its force and couple
 // then stay as they were at the break for the engine to read, and no longer act); returns how
 // many broke.
 template <class ContactLaw>
-[[gnu::always_inline]] inline int UpdateBondBlock(BondStore& s, std::size_t q, const Vec3* x,
-                                                  const Vec3* v, const Vec3* w,
-                                                  const double* radius,
-                                                  const ContactProperties& contact, bool contacts,
-                                                  double dt, PairWorkT<Lanes>& work) {
+[[gnu::always_inline]] inline int UpdateBondBlock(BondStore& s, std::size_t q, const BondStep& p,
+                                                  PairWorkT<Lanes>& work) {
   using V = Lanes;
   using V3 = Vec3T<Lanes>;
-  const std::uint32_t* I = &s.i[q];
-  const std::uint32_t* J = &s.j[q];
-  const PairKinematicsT<V> k{
-      GatherLanes(x, I),      GatherLanes(x, J),      GatherLanes(v, I),
-      GatherLanes(v, J),      GatherLanes(w, I),      GatherLanes(w, J),
-      GatherLanes(radius, I), GatherLanes(radius, J), LoadLanes(&s.root_mass[q])};
+  const ContactProperties& contact = p.contact;
+  const bool contacts = p.contacts;
+  const double dt = p.dt;
+  const PairKinematicsT<V> k = GatherPairs(p, &s.i[q], &s.j[q], &s.root_mass[q]);
   // The lanes' states as small integers, tested and updated in the lanes.
   using Bits = stdx::rebind_simd_t<std::int32_t, Lanes>;
   const Bits bits = stdx::static_simd_cast<Bits>(
