@@ -116,6 +116,13 @@ Engine::Engine(Particles particles, std::vector<Bond> bonds, const ContactProper
   std::vector<std::uint32_t> fill(bond_j_start_.begin(), bond_j_start_.end() - 1);
   for (std::size_t b = 0; b < nb; ++b)
     bond_ends_[fill[bonds_.j[b]]++] = static_cast<std::uint32_t>(b);
+  // A particle's bonds as j come before its bonds as i (their i is lower), each run ascending.
+  first_bond_.resize(p_.size());
+  for (std::size_t k = 0; k < p_.size(); ++k) {
+    first_bond_[k] = bond_j_start_[k] < bond_j_start_[k + 1] ? bond_ends_[bond_j_start_[k]]
+                     : bond_first_[k] < bond_first_[k + 1]   ? bond_first_[k]
+                                                             : static_cast<std::uint32_t>(nb);
+  }
   // The arrays were grown by appends: give back their slack.
   for (auto* v : {&p_.position, &p_.velocity, &p_.angular_velocity, &p_.force, &p_.moment})
     v->shrink_to_fit();
@@ -466,8 +473,9 @@ std::size_t Engine::MemoryBytes() const {
   return bytes(p_.position) + bytes(p_.velocity) + bytes(p_.angular_velocity) + bytes(p_.force) +
          bytes(p_.moment) + bytes(p_.radius) + bytes(p_.mass) + bytes(p_.inertia) +
          bytes(p_.grain) + bytes(p_.flags) + law_->MemoryBytes() + bytes(contacts_) +
-         bytes(bond_first_) + bytes(bond_j_start_) + bytes(bond_ends_) + bytes(contact_start_) +
-         bytes(contact_ends_) + neighbours_.MemoryBytes() + wall_search_at_.MemoryBytes();
+         bytes(bond_first_) + bytes(bond_j_start_) + bytes(bond_ends_) + bytes(first_bond_) +
+         bytes(contact_start_) + bytes(contact_ends_) + neighbours_.MemoryBytes() +
+         wall_search_at_.MemoryBytes();
 }
 
 }  // namespace rocklab::dem

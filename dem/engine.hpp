@@ -148,7 +148,7 @@ class Engine {
   StepWork PairLoads(bool parallel);
   template <class Law>
   void AdvanceContacts(BondWork& mine);
-  void SumParticleLoads();
+  void BondsAndSums(const BondStep& step, int t, int threads);
   void ReportBreaks(std::size_t broke);
   WallSums WallLoads();
   Motion Integrate(bool parallel);
@@ -193,6 +193,8 @@ class Engine {
   // bond_j_start_[k + 1]]; contacts: contact_start_[k] .. contact_start_[k + 1] in contact_ends_
   // (pair index << 1 | 1 for its j end).
   std::vector<std::uint32_t> bond_first_, bond_j_start_, bond_ends_, contact_start_, contact_ends_;
+  // Each particle's first bond in pair order, as i or as j (the bond count where it has none).
+  std::vector<std::uint32_t> first_bond_;
   std::vector<BondWork> chunk_work_;  // per chunk of kChunkBlocks bond blocks: this step's work
   double dt_ = 0.0;
   bool user_time_step_ = false;

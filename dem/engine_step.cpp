@@ -137,8 +137,6 @@ void Engine::Step() {
 }
 
 Engine::StepWork Engine::PairLoads(bool parallel) {
-  const std::size_t blocks = bonds_.padded / kLanes;
-  const auto chunks = static_cast<std::ptrdiff_t>(chunk_work_.size());
   StepWork sum;
   const BondStep bond_step{p_.position.data(),
                            p_.velocity.data(),
@@ -150,21 +148,13 @@ Engine::StepWork Engine::PairLoads(bool parallel) {
                            dt_};
 #pragma omp parallel if (parallel)
   {
-    // Each pair advances its own record: the bonds chunk by chunk, each thread an even share (the
-    // contacts' loop ends on a barrier, after which every bond's load is there)...
-#pragma omp for schedule(static) nowait
-    for (std::ptrdiff_t c = 0; c < chunks; ++c) {
-      const auto first = static_cast<std::size_t>(c) * kChunkBlocks;
-      BondWork& work = chunk_work_[static_cast<std::size_t>(c)];
-      work = {};
-      law_->Advance(bond_step, first, std::min(blocks, first + kChunkBlocks), work);
-    }
+    // Each pair advances its own record: the candidate contacts first (their loop ends on a
+    // barrier, after which every contact's load is there), then the bonds and the particles' sums.
     BondWork contacts;
     WithContactLaw(contact_props_.model, [&]<class Law>(Law) { AdvanceContacts<Law>(contacts); });
 #pragma omp critical(rocklab_dem_pair_work)
     Add(sum.contacts, contacts);
-    // ... then each particle sums its pairs' loads in pair order.
-    SumParticleLoads();
+    BondsAndSums(bond_step, omp_get_thread_num(), omp_get_num_threads());
   }
   for (const BondWork& work : chunk_work_) Add(sum.bonds, work);
   return sum;
@@ -185,17 +175,32 @@ void Engine::AdvanceContacts(BondWork& mine) {
   }
 }
 
-// Inside the parallel region: every particle's force and moment from its pairs, in pair order.
-void Engine::SumParticleLoads() {
-  const auto np = static_cast<std::ptrdiff_t>(p_.size());
-  const bool use_contacts = o_.contacts;
-  const BondEnds bonds{bonds_.out, bonds_.out + kOutRecord * bonds_.padded, bond_ends_.data()};
-#pragma omp for schedule(static)
-  for (std::ptrdiff_t q = 0; q < np; ++q) {
-    const auto k = static_cast<std::size_t>(q);
+// Inside the parallel region, thread t of `threads`: an even share of the bonds, chunk by chunk,
+// and the sums of the particles whose bonds end there (each particle's force and moment from its
+// pairs, in pair order), each summed once its bonds are done, while their outputs are still in
+// cache. A particle that has a bond in an earlier thread's share waits for the barrier.
+void Engine::BondsAndSums(const BondStep& step, int t, int threads) {
+  const std::size_t blocks = bonds_.padded / kLanes, chunks = chunk_work_.size(), np = p_.size();
+  const auto ut = static_cast<std::size_t>(t), nt = static_cast<std::size_t>(threads);
+  const std::size_t c0 = chunks * ut / nt, c1 = chunks * (ut + 1) / nt;
+  const auto bond_at = [this](std::size_t c) {
+    return std::min(bonds_.count, c * kChunkBlocks * kLanes);
+  };
+  const std::size_t b0 = bond_at(c0);
+  // The particles whose bonds as i end in the share, [k0, k1) (bond_first_ rises with k).
+  const auto owned_from = [this](std::size_t bond) {
+    return static_cast<std::size_t>(
+        std::upper_bound(bond_first_.begin() + 1, bond_first_.end(), bond) -
+        (bond_first_.begin() + 1));
+  };
+  const std::size_t k0 = ut == 0 ? 0 : owned_from(b0);
+  const std::size_t k1 = ut + 1 == nt ? np : owned_from(bond_at(c1));
+  const auto before_share = [this, b0](std::size_t k) { return first_bond_[k] < b0; };
+  const BondEnds ends{bonds_.out, bonds_.out + kOutRecord * bonds_.padded, bond_ends_.data()};
+  const auto sum = [&](std::size_t k) {
     Vec3 f, m;
-    bonds.Sum(bond_first_[k], bond_first_[k + 1], bond_j_start_[k], bond_j_start_[k + 1], f, m);
-    if (use_contacts) {
+    ends.Sum(bond_first_[k], bond_first_[k + 1], bond_j_start_[k], bond_j_start_[k + 1], f, m);
+    if (o_.contacts) {
       for (std::uint32_t e = contact_start_[k]; e < contact_start_[k + 1]; ++e) {
         const Contact& c = contacts_[contact_ends_[e] >> 1];
         if (c.touching) AddContactLoad(p_, c.i, c.j, contact_ends_[e] & 1, c.load, f, m);
@@ -203,7 +208,21 @@ void Engine::SumParticleLoads() {
     }
     p_.force[k] = f;
     p_.moment[k] = m;
+  };
+  std::size_t next = k0;
+  for (std::size_t c = c0; c < c1; ++c) {
+    BondWork& work = chunk_work_[c];
+    work = {};
+    law_->Advance(step, c * kChunkBlocks, std::min(blocks, (c + 1) * kChunkBlocks), work);
+    for (const std::size_t done = bond_at(c + 1); next < k1 && bond_first_[next + 1] <= done;
+         ++next)
+      if (!before_share(next)) sum(next);
   }
+  for (; next < k1; ++next)
+    if (!before_share(next)) sum(next);
+#pragma omp barrier
+  for (std::size_t k = k0; k < k1; ++k)
+    if (before_share(k)) sum(k);
 }
 
 // The breaks of this step, in bond order, each reported once.
