@@ -221,7 +221,7 @@ void Engine::BondsAndSums(const BondStep& step, int t, int threads) {
   for (; next < k1; ++next)
     if (!before_share(next)) sum(next);
 #pragma omp barrier
-  for (std::size_t k = k0; k < k1; ++k)
+  for (std::size_t k = b0 > 0 ? k0 : k1; k < k1; ++k)  // none waits where no share is earlier
     if (before_share(k)) sum(k);
 }
 

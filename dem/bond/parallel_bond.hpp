@@ -82,13 +82,13 @@ struct BondStore {
       }
       __builtin_prefetch(i.data() + q);
       __builtin_prefetch(j.data() + q);
+      __builtin_prefetch(out.data() + kOutRecord * padded() + q, 1);  // the x of moments on i
     }
     if (q % 64 == 0) __builtin_prefetch(state.data() + q, 1);
-    // The block's loads: its records, then the x of its moments on i.
+    // The block's records of loads and moments.
     const float* o = out.data() + kOutRecord * q;
     for (std::size_t b = 0; b < kOutRecord * kLanes; b += 16) __builtin_prefetch(o + b, 1);
     __builtin_prefetch(o + kOutRecord * kLanes - 1, 1);
-    __builtin_prefetch(out.data() + kOutRecord * padded() + q, 1);
   }
   // Forgets a broken bond's force and couple once its break is reported.
   void Retire(std::size_t k);
