@@ -93,6 +93,41 @@ double Damping(double alpha, double f, double v) {
   return -alpha * std::abs(f) * ((v > 0 ? 1.0 : 0.0) - (v < 0 ? 1.0 : 0.0));
 }
 
+// The largest Moved2 of the kLanes particles from k0 (positions `x`, snapshot `at`). With
+// AVX-512: their 24 coordinates and snapshot floats by three loads each, the differences split
+// into x, y and z lanes by two permutes a component, each square summed as Moved2's Dot
+// (fma(z, z, fma(x, x, y y))), so the maximum is the one particle by particle gives.
+double GroupMoved2(const Vec3* x, const Vec3T<float>* at, std::size_t k0) {
+#if defined(__AVX512F__)
+  const double* a = &x[k0].x;
+  const float* b = &at[k0].x;
+  __m512d d[3];
+  for (int r = 0; r < 3; ++r)
+    d[r] = _mm512_sub_pd(_mm512_loadu_pd(a + 8 * r),
+                         _mm512_maskz_cvtps_pd(0xFF, _mm256_loadu_ps(b + 8 * r)));
+  // Component c of particle p is coordinate 3 p + c: particles 0-4 (and 5's x) lie in d[0] and
+  // d[1], the rest in d[2] (lanes c - 1, c + 2, c + 5; 5's x in d[1]).
+  const auto split = [&d](int c) {
+    const __m512i low = _mm512_setr_epi64(c, c + 3, c + 6, c + 9, c + 12, 15, 0, 0);
+    const int five = c == 0 ? 5 : 8 + c - 1;
+    const __m512i high = _mm512_setr_epi64(0, 1, 2, 3, 4, five, 8 + c + 2, 8 + c + 5);
+    return _mm512_permutex2var_pd(_mm512_permutex2var_pd(d[0], low, d[1]), high, d[2]);
+  };
+  const __m512d dx = split(0), dy = split(1), dz = split(2);
+  const __m512d m2 = _mm512_fmadd_pd(dz, dz, _mm512_fmadd_pd(dx, dx, _mm512_mul_pd(dy, dy)));
+  // The maximum of the lanes (by the maskz forms: GCC 12's plain ones read an undefined
+  // register it then reports, PR 105593).
+  const __m256d half = _mm256_max_pd(_mm512_maskz_extractf64x4_pd(0xF, m2, 0),
+                                     _mm512_maskz_extractf64x4_pd(0xF, m2, 1));
+  const __m128d q = _mm_max_pd(_mm256_castpd256_pd128(half), _mm256_extractf128_pd(half, 1));
+  return _mm_cvtsd_f64(_mm_max_sd(q, _mm_unpackhi_pd(q, q)));
+#else
+  double most = 0;
+  for (std::size_t k = k0; k < k0 + kLanes; ++k) most = std::max(most, Moved2(x[k], at[k]));
+  return most;
+#endif
+}
+
 void Add(BondWork& to, const BondWork& from) {
   to.strain += from.strain;
   to.friction += from.friction;
@@ -367,7 +402,8 @@ Engine::Motion Engine::Integrate(bool parallel) {
     } else {
       IntegrateGroup(k0, kinetic, damp_work, bad);
     }
-    track(k0, kLanes, moved, wall_moved);
+    if (built) moved = std::max(moved, GroupMoved2(p_.position.data(), built, k0));
+    if (searched) wall_moved = std::max(wall_moved, GroupMoved2(p_.position.data(), searched, k0));
   }
   const std::size_t tail = static_cast<std::size_t>(groups) * kLanes;
   for (std::size_t k = tail; k < n; ++k) IntegrateOne(k, kinetic, damp_work, boundary, bad);
