@@ -30,21 +30,26 @@ struct CellGrid {
   std::size_t Index(long i, long j, long k) const {
     return static_cast<std::size_t>((k * ny + j) * nx + i);
   }
+  // visit(s0, s1) for each run order[s0..s1) of the points of the 27 cells about xa: the three
+  // cells of a row along x are one run of `order`; the rows in z, y order.
+  template <class Visit>
+  void ForCandidateRuns(const Vec3& xa, Visit visit) const {
+    const auto c = CellOf(xa);
+    const long i0 = std::max(0L, c[0] - 1), i1 = std::min(nx - 1, c[0] + 1);
+    for (long k = std::max(0L, c[2] - 1); k <= std::min(nz - 1, c[2] + 1); ++k) {
+      for (long j = std::max(0L, c[1] - 1); j <= std::min(ny - 1, c[1] + 1); ++j)
+        visit(start[Index(i0, j, k)], start[Index(i1, j, k) + 1]);
+    }
+  }
   // visit(b) for every point b != a of the 27 cells about xa (a's position), cell by cell in
   // z, y, x order.
   template <class Visit>
   void ForCandidates(const Vec3& xa, std::size_t a, Visit visit) const {
-    const auto c = CellOf(xa);
-    for (long k = std::max(0L, c[2] - 1); k <= std::min(nz - 1, c[2] + 1); ++k) {
-      for (long j = std::max(0L, c[1] - 1); j <= std::min(ny - 1, c[1] + 1); ++j) {
-        for (long i = std::max(0L, c[0] - 1); i <= std::min(nx - 1, c[0] + 1); ++i) {
-          const std::size_t cc = Index(i, j, k);
-          for (std::uint32_t s = start[cc]; s < start[cc + 1]; ++s) {
-            if (order[s] != a) visit(order[s]);
-          }
-        }
+    ForCandidateRuns(xa, [&](std::uint32_t s0, std::uint32_t s1) {
+      for (std::uint32_t s = s0; s < s1; ++s) {
+        if (order[s] != a) visit(order[s]);
       }
-    }
+    });
   }
 };
 
