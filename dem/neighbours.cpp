@@ -61,6 +61,35 @@ CellGrid MakeCellGrid(const std::vector<Vec3>& x, double reach) {
   return g;
 }
 
+namespace {
+
+// Sphere a's partners b > a whose surfaces lie within `skin` of its own, into `found` in the
+// grid's order (AppendNear with AVX-512).
+void NearAbove(const CellGrid& grid, const Particles& p, std::size_t a, double skin,
+               IndexRun& found) {
+#if defined(__AVX512F__)
+  const __m512d ra = _mm512_set1_pd(p.radius[a]), reach_skin = _mm512_set1_pd(skin),
+                zero = _mm512_setzero_pd();
+  const auto reach = [&](__m256i b, __mmask8 in) {
+    const __m512d rb = _mm512_mask_i32gather_pd(zero, in, b, p.radius.data(), 8);
+    return _mm512_add_pd(_mm512_add_pd(ra, rb), reach_skin);
+  };
+  AppendNear(grid, p.position.data(), static_cast<std::uint32_t>(a), true, reach, found);
+#else
+  grid.ForCandidates(p.position[a], a, [&](std::uint32_t b) {
+    if (b <= a) return;
+    const Vec3 d = p.position[b] - p.position[a];
+    const double reach = p.radius[a] + p.radius[b] + skin;
+    if (Dot(d, d) < reach * reach) {
+      *found.Room() = b;
+      ++found.used;
+    }
+  });
+#endif
+}
+
+}  // namespace
+
 void NeighbourList::Build(const Particles& p, SortedPairs leave_out) {
   built_at_.Take(p.position);
   pairs_.clear();
@@ -74,17 +103,14 @@ void NeighbourList::Build(const Particles& p, SortedPairs leave_out) {
   std::vector<std::uint32_t> near;
   std::size_t out = 0;
   for (std::size_t a = 0; a < n; ++a) {
-    near.clear();
-    grid.ForCandidates(p.position[a], a, [&](std::uint32_t b) {
-      if (b <= a) return;
-      const Vec3 d = p.position[b] - p.position[a];
-      const double reach = p.radius[a] + p.radius[b] + skin_;
-      if (Dot(d, d) < reach * reach) near.push_back(b);
-    });
-    std::sort(near.begin(), near.end());
+    IndexRun found(near);
+    NearAbove(grid, p, a, skin_, found);
+    const auto found_end = near.begin() + static_cast<std::ptrdiff_t>(found.used);
+    std::sort(near.begin(), found_end);
     const auto ia = static_cast<std::uint32_t>(a);
     while (out < leave_out.count && leave_out.i[out] < ia) ++out;
-    for (const std::uint32_t b : near) {
+    for (auto at = near.begin(); at != found_end; ++at) {
+      const std::uint32_t b = *at;
       while (out < leave_out.count && leave_out.i[out] == ia && leave_out.j[out] < b) ++out;
       if (out < leave_out.count && leave_out.i[out] == ia && leave_out.j[out] == b) continue;
       pairs_.emplace_back(ia, b);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "dem/particles.hpp"
+#include "dem/simd.hpp"
 
 namespace rocklab::dem {
 
@@ -52,6 +53,62 @@ struct CellGrid {
     });
   }
 };
+
+// An index list filled kChunk at a time from its start: list[0, used) written, Room() where the
+// next kChunk go. The list's elements past `used` are room already (none is cleared); it grows a
+// page at a time (within a reserve, no page is touched before it is written).
+struct IndexRun {
+  static constexpr std::uint32_t kChunk = 8;
+  explicit IndexRun(std::vector<std::uint32_t>& to) : list(to) {}
+  std::uint32_t* Room() {
+    if (used + kChunk > list.size()) list.resize(list.size() + 1024);
+    return list.data() + used;
+  }
+  std::vector<std::uint32_t>& list;
+  std::size_t used = 0;
+};
+
+#if defined(__AVX512F__)
+// The points b of the runs of `grid` about x[a] (ForCandidateRuns) whose centres lie within
+// reach(b, in) of a's (b != a; b > a with `above`), appended to `out` in the grid's order, eight
+// at a time: their centres by a load a lane where 8 indices can be read (past a run: other
+// points'), else by masked gathers; the near ones kept by a compressing store. reach(b, in) gives
+// the lanes' reach from their indices b (lanes `in`).
+template <class Reach>
+void AppendNear(const CellGrid& grid, const Vec3* x, std::uint32_t a, bool above, Reach reach,
+                IndexRun& out) {
+  constexpr std::uint32_t kChunk = IndexRun::kChunk;
+  const __m512d xa = _mm512_set1_pd(x[a].x), ya = _mm512_set1_pd(x[a].y),
+                za = _mm512_set1_pd(x[a].z), zero = _mm512_setzero_pd();
+  const __m256i self = _mm256_set1_epi32(static_cast<int>(a));
+  const double* centres = &x[0].x;
+  grid.ForCandidateRuns(x[a], [&](std::uint32_t s0, std::uint32_t s1) {
+    for (std::uint32_t s = s0; s < s1; s += kChunk) {
+      const auto in = static_cast<__mmask8>(0xFFu >> (kChunk - std::min(kChunk, s1 - s)));
+      const __m256i b = _mm256_maskz_loadu_epi32(in, grid.order.data() + s);
+      Vec3T<Lanes> xb;
+      if (s + kChunk <= grid.order.size()) {
+        xb = GatherLanes(x, grid.order.data() + s);
+      } else {
+        const __m256i b3 = _mm256_add_epi32(b, _mm256_add_epi32(b, b));
+        xb = {Lanes(_mm512_mask_i32gather_pd(zero, in, b3, centres, 8)),
+              Lanes(_mm512_mask_i32gather_pd(zero, in, b3, centres + 1, 8)),
+              Lanes(_mm512_mask_i32gather_pd(zero, in, b3, centres + 2, 8))};
+      }
+      const __m512d dx = _mm512_sub_pd(static_cast<__m512d>(xb.x), xa);
+      const __m512d dy = _mm512_sub_pd(static_cast<__m512d>(xb.y), ya);
+      const __m512d dz = _mm512_sub_pd(static_cast<__m512d>(xb.z), za);
+      const __m512d d2 = _mm512_fmadd_pd(dz, dz, _mm512_fmadd_pd(dx, dx, _mm512_mul_pd(dy, dy)));
+      const __m512d r = reach(b, in);
+      const __mmask8 other = above ? _mm256_mask_cmpgt_epu32_mask(in, b, self)
+                                   : _mm256_mask_cmpneq_epi32_mask(in, b, self);
+      const __mmask8 keep = _mm512_mask_cmp_pd_mask(other, d2, _mm512_mul_pd(r, r), _CMP_LT_OQ);
+      _mm256_mask_compressstoreu_epi32(out.Room(), keep, b);
+      out.used += static_cast<std::size_t>(__builtin_popcount(keep));
+    }
+  });
+}
+#endif
 
 // The spheres' positions at some moment, kept in single precision, to tell how far each has
 // moved since: a coordinate's rounding is at most 2^-24 of the largest one's magnitude, so a move

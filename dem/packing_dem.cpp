@@ -9,7 +9,6 @@
 #include <cmath>
 
 #include "dem/neighbours.hpp"
-#include "dem/simd.hpp"
 
 namespace rocklab::dem {
 
@@ -88,12 +87,12 @@ void SpringPacking::Build() {
     const std::size_t a0 = n * t / nt, a1 = n * (t + 1) / nt;
     first[t] = a0;
     if (t == 0) used = nt;
-    Row row{rows_[t]};
+    IndexRun row{rows_[t]};
     for (std::size_t a = a0; a < a1; ++a) {
       NearRow(grid, a, row);
       start_[a + 1] = static_cast<std::uint32_t>(row.used);
     }
-    row.rows.resize(row.used);
+    row.list.resize(row.used);
   }
   std::size_t total = 0;
   for (std::size_t t = 0; t < used; ++t) {
@@ -107,54 +106,17 @@ void SpringPacking::Build() {
   for (std::size_t t = 0; t < used; ++t) at = std::copy(rows_[t].begin(), rows_[t].end(), at);
 }
 
-SpringPacking::Row::Row(std::vector<std::uint32_t>& r) : rows(r) { rows.clear(); }
-
-// Grown a page at a time (within the reserve, no page is touched before it is written).
-std::uint32_t* SpringPacking::Row::Room() {
-  if (used + kChunk > rows.size()) rows.resize(rows.size() + 1024);
-  return rows.data() + used;
-}
-
 // Sphere a's neighbours (the spheres whose surfaces are within the skin of its own) appended to
-// `row` in the grid's order. With AVX-512 eight candidates at a time: each run of the grid's
-// order (a row of three cells) in blocks of 8, their centres and radii gathered, the near ones
-// kept by a compressing store (the order stays).
-void SpringPacking::NearRow(const CellGrid& grid, std::size_t a, Row& row) const {
+// `row` in the grid's order (AppendNear with AVX-512).
+void SpringPacking::NearRow(const CellGrid& grid, std::size_t a, IndexRun& row) const {
 #if defined(__AVX512F__)
-  const double* centres = &x_[0].x;
-  const __m512d xa = _mm512_set1_pd(x_[a].x), ya = _mm512_set1_pd(x_[a].y),
-                za = _mm512_set1_pd(x_[a].z), ta = _mm512_set1_pd(target_[a]),
-                scale = _mm512_set1_pd(scale_), skin = _mm512_set1_pd(skin_),
-                zero = _mm512_setzero_pd();
-  const __m256i self = _mm256_set1_epi32(static_cast<int>(a));
-  grid.ForCandidateRuns(x_[a], [&](std::uint32_t s0, std::uint32_t s1) {
-    for (std::uint32_t s = s0; s < s1; s += kChunk) {
-      const auto in =
-          static_cast<__mmask8>(0xFFu >> (kChunk - std::min<std::uint32_t>(kChunk, s1 - s)));
-      const __m256i b = _mm256_maskz_loadu_epi32(in, grid.order.data() + s);
-      // The centres by a load a lane where 8 indices can be read (past the run: other spheres').
-      Vec3T<Lanes> xb;
-      if (s + kChunk <= grid.order.size()) {
-        xb = GatherLanes(x_.data(), grid.order.data() + s);
-      } else {
-        const __m256i b3 = _mm256_add_epi32(b, _mm256_add_epi32(b, b));
-        xb = {Lanes(_mm512_mask_i32gather_pd(zero, in, b3, centres, 8)),
-              Lanes(_mm512_mask_i32gather_pd(zero, in, b3, centres + 1, 8)),
-              Lanes(_mm512_mask_i32gather_pd(zero, in, b3, centres + 2, 8))};
-      }
-      const __m512d dx = _mm512_sub_pd(static_cast<__m512d>(xb.x), xa);
-      const __m512d dy = _mm512_sub_pd(static_cast<__m512d>(xb.y), ya);
-      const __m512d dz = _mm512_sub_pd(static_cast<__m512d>(xb.z), za);
-      const __m512d tb = _mm512_mask_i32gather_pd(zero, in, b, target_.data(), 8);
-      const __m512d reach = _mm512_fmadd_pd(scale, _mm512_add_pd(ta, tb), skin);
-      const __m512d d2 = _mm512_fmadd_pd(dz, dz, _mm512_fmadd_pd(dx, dx, _mm512_mul_pd(dy, dy)));
-      const __mmask8 other = _mm256_mask_cmpneq_epi32_mask(in, b, self);
-      const __mmask8 keep =
-          _mm512_mask_cmp_pd_mask(other, d2, _mm512_mul_pd(reach, reach), _CMP_LT_OQ);
-      _mm256_mask_compressstoreu_epi32(row.Room(), keep, b);
-      row.used += static_cast<std::size_t>(__builtin_popcount(keep));
-    }
-  });
+  const __m512d ta = _mm512_set1_pd(target_[a]), scale = _mm512_set1_pd(scale_),
+                skin = _mm512_set1_pd(skin_), zero = _mm512_setzero_pd();
+  const auto reach = [&](__m256i b, __mmask8 in) {
+    const __m512d tb = _mm512_mask_i32gather_pd(zero, in, b, target_.data(), 8);
+    return _mm512_fmadd_pd(scale, _mm512_add_pd(ta, tb), skin);
+  };
+  AppendNear(grid, x_.data(), static_cast<std::uint32_t>(a), false, reach, row);
 #else
   grid.ForCandidates(x_[a], a, [&](std::uint32_t b) {
     const Vec3 d = x_[b] - x_[a];

@@ -54,16 +54,8 @@ class SpringPacking {
   static constexpr double kTimeStep = 0.25;  // the most
 
  private:
-  // A thread's row buffer while building: rows[0, used) listed, room for kChunk more.
-  static constexpr std::uint32_t kChunk = 8;
-  struct Row {
-    explicit Row(std::vector<std::uint32_t>& r);
-    std::uint32_t* Room();  // where the next kChunk go (the buffer grown to hold them)
-    std::vector<std::uint32_t>& rows;
-    std::size_t used = 0;
-  };
   void Build();
-  void NearRow(const CellGrid& grid, std::size_t a, Row& row) const;
+  void NearRow(const CellGrid& grid, std::size_t a, IndexRun& row) const;
   bool Stale() const { return built_.empty() || 2 * (moved_ + grown_) > skin_; }
 
   Domain domain_;

@@ -6,6 +6,8 @@
 #include <omp.h>
 
 #include <cmath>
+#include <random>
+#include <vector>
 
 #include "dem/packing.hpp"
 
@@ -81,6 +83,39 @@ TEST(SpringPacking, WallsPushAlongTheirNormals) {
 
 // A sphere's sum runs over its own neighbours in their order, whatever the thread: the disc
 // (above the serial threshold of 2,048 spheres) packs to the same bits on one and two threads.
+// The packing's neighbour list (eight candidates at a time with AVX-512) holds every pair that
+// overlaps: its statistics count the touching pairs and sum their squared overlaps as a check of
+// all n (n - 1) / 2 pairs does, for 3,000 spheres of radii 0.5-1.5 mm at random in a 40 mm box
+// (about 1.6 overlaps a sphere, the grid's last cells among them), at two skins.
+TEST(SpringPacking, TheNeighbourListHoldsEveryOverlappingPair) {
+  std::mt19937_64 rng(20261225);
+  std::uniform_real_distribution<double> at(-0.02, 0.02), radius(0.5e-3, 1.5e-3);
+  std::vector<Vec3> x(3000);
+  std::vector<double> r(x.size());
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    x[k] = {at(rng), at(rng), at(rng)};
+    r[k] = radius(rng);
+  }
+  std::size_t touching = 0;
+  double overlap2 = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    for (std::size_t j = i + 1; j < x.size(); ++j) {
+      const double overlap = r[i] + r[j] - Norm(x[j] - x[i]);
+      if (overlap > 0) {
+        ++touching;
+        overlap2 += overlap * overlap;
+      }
+    }
+  }
+  ASSERT_GT(touching, 1000u);
+  for (const double skin : {0.05e-3, 0.5e-3}) {
+    SpringPacking dem(Block(0.03), x, r, 1.0, skin, 0.3);
+    const SpringStats st = dem.Stats();
+    EXPECT_EQ(st.touching, touching) << "skin " << skin;
+    EXPECT_NEAR(st.overlap2, overlap2, 1e-12 * overlap2) << "skin " << skin;
+  }
+}
+
 TEST(SpringPacking, TheSamePackingOnOneAndTwoThreads) {
   RandomPackingOptions o;
   o.size = {12e-3, 6e-3, 0};
