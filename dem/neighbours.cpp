@@ -80,10 +80,7 @@ void NearAbove(const CellGrid& grid, const Particles& p, std::size_t a, double s
     if (b <= a) return;
     const Vec3 d = p.position[b] - p.position[a];
     const double reach = p.radius[a] + p.radius[b] + skin;
-    if (Dot(d, d) < reach * reach) {
-      *found.Room() = b;
-      ++found.used;
-    }
+    if (Dot(d, d) < reach * reach) found.Add(b);
   });
 #endif
 }

@@ -64,6 +64,10 @@ struct IndexRun {
     if (used + kChunk > list.size()) list.resize(list.size() + 1024);
     return list.data() + used;
   }
+  void Add(std::uint32_t b) {
+    *Room() = b;
+    ++used;
+  }
   std::vector<std::uint32_t>& list;
   std::size_t used = 0;
 };

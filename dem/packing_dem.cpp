@@ -121,10 +121,7 @@ void SpringPacking::NearRow(const CellGrid& grid, std::size_t a, IndexRun& row) 
   grid.ForCandidates(x_[a], a, [&](std::uint32_t b) {
     const Vec3 d = x_[b] - x_[a];
     const double reach = scale_ * (target_[a] + target_[b]) + skin_;
-    if (Dot(d, d) < reach * reach) {
-      *row.Room() = b;
-      ++row.used;
-    }
+    if (Dot(d, d) < reach * reach) row.Add(b);
   });
 #endif
 }
